@@ -1,0 +1,3 @@
+add_executable(uavplan main.cpp plan_command.cpp evaluate_command.cpp world_command.cpp)
+target_link_libraries(uavplan PRIVATE uavplan::core CLI11::CLI11)
+uavplan_set_warnings(uavplan)

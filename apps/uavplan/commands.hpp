@@ -1,0 +1,18 @@
+#pragma once
+// The `uavplan` subcommands. Each registers itself on the CLI11 app and
+// returns the process exit code when run.
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace uavplan::cli {
+
+enum ExitCode : int { kSuccess = 0, kBadInput = 2, kNoFeasiblePath = 3 };
+
+/// A subcommand's action, run after parsing.
+using Action = std::function<int()>;
+
+Action add_plan_command(CLI::App& app);
+Action add_evaluate_command(CLI::App& app);
+Action add_world_command(CLI::App& app);
+
+}  // namespace uavplan::cli

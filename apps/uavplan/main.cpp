@@ -1,0 +1,25 @@
+// uavplan: the ground-control-station client.
+#include <cstdio>
+#include <map>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace uavplan::cli;
+  CLI::App app{"uavplan: energy-aware quadcopter path planning (GEPSO)"};
+  app.require_subcommand(1);
+  std::map<std::string, Action> actions;
+  actions["plan"] = add_plan_command(app);
+  actions["evaluate"] = add_evaluate_command(app);
+  actions["world"] = add_world_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kBadInput;  // bad input is exit code 2, whatever CLI11 would return
+  }
+  for (const auto* sub : app.get_subcommands()) return actions.at(sub->get_name())();
+  return kBadInput;
+}

@@ -1,0 +1,29 @@
+#pragma once
+// Shared inputs of the benchmarks: the orchard mission and paths on it.
+#include <random>
+
+#include "uavplan/mission/mission_loader.hpp"
+#include "uavplan/planning/path_problem.hpp"
+
+namespace uavplan::bench {
+
+inline const mission::Mission& orchard() {
+  static const mission::Mission m = mission::load_mission_file(std::string(UAVPLAN_EXAMPLES) + "/orchard.yaml");
+  return m;
+}
+
+/// `count` decision vectors for N = 10: uniform in the box (what the swarm
+/// sees early) or within 1 m of the straight line at 2 m (near-converged).
+inline std::vector<std::vector<double>> decision_vectors(const planning::PathProblem& p, bool near_converged,
+                                                         std::size_t count = 1024) {
+  std::mt19937_64 rng(123);
+  std::uniform_real_distribution<double> u(0, 1);
+  const auto guess = p.initial_guess();
+  std::vector<std::vector<double>> out(count, std::vector<double>(p.dimension()));
+  for (auto& x : out)
+    for (std::size_t d = 0; d < x.size(); ++d)
+      x[d] = near_converged ? guess[d] + (u(rng) - 0.5) * 2.0 : p.lower()[d] + u(rng) * (p.upper()[d] - p.lower()[d]);
+  return out;
+}
+
+}  // namespace uavplan::bench

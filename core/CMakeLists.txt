@@ -1,0 +1,32 @@
+# The core library: everything the paper computes, no DDS.
+add_library(uavplan_core
+  src/geodesy/local_frame.cpp
+  src/world/terrain.cpp
+  src/world/world.cpp
+  src/world/clearance.cpp
+  src/mission/mission_loader.cpp
+  src/cost/energy_model.cpp
+  src/cost/cost_model.cpp
+  src/optim/particle_swarm.cpp
+  src/optim/gepso.cpp
+  src/optim/pso.cpp
+  src/optim/tlbo.cpp
+  src/optim/registry.cpp
+  src/optim/run.cpp
+  src/optim/compass_search.cpp
+  src/island/mailbox_channel.cpp
+  src/island/island.cpp
+  src/island/archipelago.cpp
+  src/planning/path_problem.cpp
+  src/planning/planner.cpp
+  src/io/result_json.cpp
+  src/io/mission_planner_wpl.cpp
+  src/io/path_file.cpp
+)
+add_library(uavplan::core ALIAS uavplan_core)
+target_include_directories(uavplan_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(uavplan_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
+target_link_libraries(uavplan_core
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${GeographicLib_LIBRARIES} Threads::Threads
+  PRIVATE fcl yaml-cpp)
+uavplan_set_warnings(uavplan_core)

@@ -1,0 +1,61 @@
+#pragma once
+// The one cost every part of the system evaluates paths with (cost-model.md).
+#include <limits>
+#include <memory>
+
+#include "uavplan/cost/cost_breakdown.hpp"
+#include "uavplan/cost/energy_model.hpp"
+#include "uavplan/mission/mission.hpp"
+#include "uavplan/world/clearance.hpp"
+
+namespace uavplan::cost {
+
+class CostModel {
+ public:
+  /// `energy_weight` overrides the mission's p_energy (0 = energy-ignored).
+  explicit CostModel(const mission::Mission& mission);
+  CostModel(const mission::Mission& mission, double energy_weight);
+
+  // Each term on its own (weighted, as in the spec).
+  [[nodiscard]] double length_m(const Vec3* p, std::size_t n) const;
+  [[nodiscard]] double safety(const Vec3* p, std::size_t n) const;  ///< J_safe
+  [[nodiscard]] double task(const Vec3* p, std::size_t n) const;    ///< J_task
+  [[nodiscard]] double energy_j(const Vec3* p, std::size_t n) const { return energy_.energy_j(p, n); }
+
+  /// J_total, the optimiser's objective. Stops early at +inf.
+  [[nodiscard]] double total(const Vec3* p, std::size_t n) const;
+  [[nodiscard]] double total(const Path& path) const { return total(path.data(), path.size()); }
+
+  /// Every result field, with the exact FCL clearance.
+  [[nodiscard]] CostBreakdown breakdown(const Path& path) const;
+
+  /// Safety cost of one segment against the mission's obstacle k, unweighted (Eq. 12).
+  [[nodiscard]] double segment_obstacle_cost(const Vec3& a, const Vec3& b, std::size_t k) const;
+
+  [[nodiscard]] const world::ClearanceChecker& clearance() const { return clearance_; }
+  [[nodiscard]] double energy_weight() const { return p_energy_; }
+
+ private:
+  [[nodiscard]] double segment_cost(const Vec3& a, const Vec3& b, std::size_t k) const;
+
+  // Obstacles as structure-of-arrays sorted by centre x: a segment looks
+  // only at the contiguous x-range it can reach.
+  struct ObstacleTable {
+    std::vector<double> cx, cy, radius_eff, clip_z, severity;
+    std::vector<double> radius_eff_sq;
+    double max_clip_z = -std::numeric_limits<double>::infinity();
+    double max_radius_eff = 0;
+    std::vector<std::size_t> position;  // mission obstacle k -> its place in this table
+  };
+
+  world::Terrain terrain_;
+  mission::AltitudeBand band_;
+  mission::Weights weights_;
+  int samples_per_segment_;
+  EnergyModel energy_;
+  world::ClearanceChecker clearance_;
+  ObstacleTable obstacles_;
+  double p_energy_;
+};
+
+}  // namespace uavplan::cost

@@ -1,0 +1,33 @@
+#pragma once
+// Energy of flying a polyline (cost-model.md section 4; paper Eqs. 6-8, Fig. 4).
+#include "uavplan/geometry/vec.hpp"
+#include "uavplan/mission/mission.hpp"
+
+namespace uavplan::cost {
+
+class EnergyModel {
+ public:
+  EnergyModel(const mission::EnergyParams& params, double cruise_speed_mps);
+
+  /// E_total in joules. Closed form: inside a segment consecutive samples
+  /// share one velocity (|v| = V, a = 0), so only the samples that straddle
+  /// a corner, and the last one, are computed one by one. O(N), not O(K).
+  [[nodiscard]] double energy_j(const Vec3* path, std::size_t count) const;
+  [[nodiscard]] double energy_j(const Path& path) const { return energy_j(path.data(), path.size()); }
+  /// Same, with the segment lengths and their sum already known (the cost
+  /// model computes them once per evaluation for the range term too).
+  [[nodiscard]] double energy_j(const Vec3* path, const double* segment_lengths, std::size_t count,
+                                double length) const;
+
+  /// The spec's sample loop, literally; O(K). Kept as the reference the
+  /// closed form is tested against.
+  [[nodiscard]] double energy_j_sampled(const Path& path) const;
+
+  [[nodiscard]] double e_max_j() const { return params_.e_max_j; }
+
+ private:
+  mission::EnergyParams params_;
+  double speed_;
+};
+
+}  // namespace uavplan::cost

@@ -1,0 +1,31 @@
+#pragma once
+// An optimisation algorithm: a named factory of swarms (OMPL's Planner, pagmo's
+// algorithm). Adding one is a new file and one line in registry.cpp.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "uavplan/optim/problem.hpp"
+#include "uavplan/optim/swarm.hpp"
+
+namespace uavplan::optim {
+
+struct SwarmSettings {
+  std::size_t particles = 100;
+  int iterations = 100;  ///< planned total T (GEPSO's Eq. 20 uses it)
+  std::uint64_t seed = 1;
+  std::map<std::string, double> params;  ///< algorithm options by name
+};
+
+class Algorithm {
+ public:
+  virtual ~Algorithm() = default;
+  [[nodiscard]] virtual std::string name() const = 0;
+  /// Creates and initialises (evaluates) a swarm. `problem` must outlive it.
+  /// Throws std::invalid_argument on an unknown or out-of-range param.
+  [[nodiscard]] virtual std::unique_ptr<Swarm> make_swarm(const Problem& problem,
+                                                          const SwarmSettings& settings) const = 0;
+};
+
+}  // namespace uavplan::optim

@@ -1,0 +1,25 @@
+#pragma once
+// Running one swarm to the end: the single-island case.
+#include <functional>
+#include <vector>
+
+#include "uavplan/optim/algorithm.hpp"
+#include "uavplan/optim/termination.hpp"
+
+namespace uavplan::optim {
+
+struct RunResult {
+  Candidate best;
+  std::vector<double> convergence;  ///< global best after each iteration
+  std::size_t evaluations = 0;
+  int iterations_done = 0;
+  StopReason stop = StopReason::completed;
+};
+
+/// Called after each iteration with (iteration, best cost).
+using ProgressFn = std::function<void(int, double)>;
+
+RunResult run_swarm(const Algorithm& algorithm, const Problem& problem, const SwarmSettings& settings,
+                    const Termination& termination, const ProgressFn& progress = {});
+
+}  // namespace uavplan::optim

@@ -1,0 +1,13 @@
+#pragma once
+// Teaching-learning-based optimisation (Rao, Savsani and Vakharia 2011).
+#include "uavplan/optim/algorithm.hpp"
+
+namespace uavplan::optim {
+
+class Tlbo final : public Algorithm {
+ public:
+  [[nodiscard]] std::string name() const override { return "tlbo"; }
+  [[nodiscard]] std::unique_ptr<Swarm> make_swarm(const Problem& problem, const SwarmSettings& settings) const override;
+};
+
+}  // namespace uavplan::optim

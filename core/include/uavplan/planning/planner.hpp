@@ -1,0 +1,36 @@
+#pragma once
+// Planning a mission in this process: what `uavplan plan` runs, and what each
+// planner-pool member runs for its share of islands.
+#include <optional>
+#include <string>
+
+#include "uavplan/cost/cost_breakdown.hpp"
+#include "uavplan/island/archipelago.hpp"
+#include "uavplan/mission/mission.hpp"
+
+namespace uavplan::planning {
+
+struct PlanOptions {
+  bool energy_ignored = false;  ///< p_energy = 0 (E_total still reported)
+};
+
+struct PlanResult {
+  std::string algorithm;
+  std::uint64_t seed = 1;
+  int islands = 1;
+  int best_island = 0;
+  bool energy_ignored = false;
+  Path path;  ///< W_0..W_{N+1}
+  cost::CostBreakdown cost;
+  double min_clearance_m = 0;
+  std::vector<double> convergence;
+  std::size_t evaluations = 0;
+  double wall_time_s = 0;
+  optim::StopReason stop = optim::StopReason::completed;
+};
+
+/// Unknown algorithm names, bad params: std::invalid_argument.
+PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& options,
+                        const optim::Termination& termination, const optim::ProgressFn& progress = {});
+
+}  // namespace uavplan::planning

@@ -1,0 +1,132 @@
+#include "uavplan/cost/energy_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace uavplan::cost {
+
+EnergyModel::EnergyModel(const mission::EnergyParams& params, double cruise_speed_mps)
+    : params_(params), speed_(cruise_speed_mps) {}
+
+namespace {
+
+double path_length(const Vec3* p, std::size_t n) {
+  double length = 0;
+  for (std::size_t j = 0; j + 1 < n; ++j) length += (p[j + 1] - p[j]).norm();
+  return length;
+}
+
+// Walks the polyline forward by arc length; the arc only ever grows.
+class PolylineCursor {
+ public:
+  PolylineCursor(const Vec3* p, const double* lengths, std::size_t n)
+      : p_(p), lengths_(lengths), last_(n - 2), length_(lengths[0]) {}
+
+  Vec3 point_at(double s) {
+    while (segment_ < last_ && s > start_ + length_) advance();
+    if (length_ == 0) return p_[segment_];
+    const double t = std::clamp((s - start_) / length_, 0.0, 1.0);
+    return p_[segment_] + t * (p_[segment_ + 1] - p_[segment_]);
+  }
+  [[nodiscard]] double segment_end() const { return start_ + length_; }
+  [[nodiscard]] double segment_length() const { return length_; }
+  [[nodiscard]] Vec3 segment_vector() const { return p_[segment_ + 1] - p_[segment_]; }
+
+ private:
+  void advance() {
+    start_ += length_;
+    ++segment_;
+    length_ = lengths_[segment_];
+  }
+
+  const Vec3* p_;
+  const double* lengths_;
+  std::size_t segment_ = 0;
+  std::size_t last_;
+  double start_ = 0;
+  double length_;
+};
+
+// Sums |v_k|^2 and |v_k - v_{k-1}|^2 over runs of equal velocities.
+struct VelocityRuns {
+  double sum_v2 = 0;
+  double sum_dv2 = 0;
+  Vec3 previous = Vec3::Zero();
+  bool has_previous = false;
+
+  void add(const Vec3& v, std::size_t count) {
+    sum_v2 += static_cast<double>(count) * v.squaredNorm();
+    if (has_previous) sum_dv2 += (v - previous).squaredNorm();  // a_1 = 0: the first run has no predecessor
+    previous = v;
+    has_previous = true;
+  }
+};
+
+}  // namespace
+
+double EnergyModel::energy_j(const Vec3* p, std::size_t n) const {
+  if (n < 2) return 0;
+  std::vector<double> lengths(n - 1);
+  double length = 0;
+  for (std::size_t j = 0; j + 1 < n; ++j) length += lengths[j] = (p[j + 1] - p[j]).norm();
+  return energy_j(p, lengths.data(), n, length);
+}
+
+double EnergyModel::energy_j(const Vec3* p, const double* segment_lengths, std::size_t n, double length) const {
+  if (n < 2 || length == 0) return 0;
+  const double dt = params_.dt_s;
+  const double step = speed_ * dt;  // arc length between samples
+  const auto samples = static_cast<std::size_t>(std::ceil(length / (speed_ * dt)));
+
+  PolylineCursor cursor(p, segment_lengths, n);
+  VelocityRuns runs;
+  Vec3 previous_point = p[0];
+  std::size_t k = 1;
+  while (k <= samples) {
+    const double seg_end = cursor.segment_end();
+    if (k < samples && cursor.segment_length() > 0 && static_cast<double>(k) * step <= seg_end) {
+      // Chords k..last lie inside one segment: one velocity, no acceleration.
+      const auto fit = static_cast<std::size_t>(std::floor(seg_end / step));
+      const std::size_t last = std::max(k, std::min(samples - 1, fit));
+      const Vec3 v = cursor.segment_vector() * (step / cursor.segment_length() / dt);
+      runs.add(v, last - k + 1);
+      previous_point = cursor.point_at(static_cast<double>(last) * step);
+      k = last + 1;
+    } else {
+      // A chord across a corner, or the last (shorter) one ending at the goal.
+      const Vec3 point = k == samples ? p[n - 1] : cursor.point_at(static_cast<double>(k) * step);
+      runs.add((point - previous_point) / dt, 1);
+      previous_point = point;
+      ++k;
+    }
+  }
+  return dt * (static_cast<double>(samples) * params_.p_hover_w + params_.alpha * runs.sum_v2 +
+               params_.beta * runs.sum_dv2 / (dt * dt));
+}
+
+double EnergyModel::energy_j_sampled(const Path& path) const {
+  const std::size_t n = path.size();
+  if (n < 2) return 0;
+  std::vector<double> lengths(n - 1);
+  for (std::size_t j = 0; j + 1 < n; ++j) lengths[j] = (path[j + 1] - path[j]).norm();
+  const double length = path_length(path.data(), n);
+  if (length == 0) return 0;
+  const double dt = params_.dt_s;
+  const auto samples = static_cast<std::size_t>(std::ceil(length / (speed_ * dt)));
+  PolylineCursor cursor(path.data(), lengths.data(), n);
+  Vec3 previous_point = path[0];
+  Vec3 previous_v = Vec3::Zero();
+  double energy = 0;
+  for (std::size_t k = 1; k <= samples; ++k) {
+    const double s = std::min(static_cast<double>(k) * speed_ * dt, length);
+    const Vec3 point = k == samples ? path[n - 1] : cursor.point_at(s);
+    const Vec3 v = (point - previous_point) / dt;
+    const Vec3 a = k >= 2 ? Vec3((v - previous_v) / dt) : Vec3::Zero();
+    energy += (params_.p_hover_w + params_.alpha * v.squaredNorm() + params_.beta * a.squaredNorm()) * dt;
+    previous_point = point;
+    previous_v = v;
+  }
+  return energy;
+}
+
+}  // namespace uavplan::cost

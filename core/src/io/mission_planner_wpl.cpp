@@ -1,0 +1,45 @@
+#include "uavplan/io/mission_planner_wpl.hpp"
+
+#include <cstdio>
+#include <stdexcept>
+
+namespace uavplan::io {
+
+namespace {
+
+// MAVLink command ids and frames used by the file.
+constexpr int kNavWaypoint = 16, kNavLand = 21, kNavTakeoff = 22;
+constexpr int kFrameGlobal = 0, kFrameRelativeAlt = 3;
+
+void row(std::string& out, int index, int current, int frame, int command, double lat, double lon, double alt) {
+  char line[256];
+  std::snprintf(line, sizeof line, "%d\t%d\t%d\t%d\t0\t0\t0\t0\t%.8f\t%.8f\t%.3f\t1\n", index, current, frame, command,
+                lat, lon, alt);
+  out += line;
+}
+
+}  // namespace
+
+std::string to_qgc_wpl(const mission::Mission& mission, const Path& path) {
+  if (!mission.geo) throw std::invalid_argument("a Mission Planner file needs a geodetic mission");
+  if (path.size() < 2) throw std::invalid_argument("a path needs a start and a goal");
+  const auto& geo = *mission.geo;
+  const Vec3& start = path.front();
+  const double ground_z = mission.world.terrain.height_at(start.x(), start.y());
+  const auto home = geo.to_geodetic({start.x(), start.y(), ground_z});
+  const double home_amsl = home.alt_amsl_m;
+
+  std::string out = "QGC WPL 110\n";
+  int index = 0;
+  row(out, index++, 1, kFrameGlobal, kNavWaypoint, home.lat_deg, home.lon_deg, home_amsl);
+  row(out, index++, 0, kFrameRelativeAlt, kNavTakeoff, home.lat_deg, home.lon_deg, start.z() - ground_z);
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const auto g = geo.to_geodetic(path[i]);
+    row(out, index++, 0, kFrameRelativeAlt, kNavWaypoint, g.lat_deg, g.lon_deg, g.alt_amsl_m - home_amsl);
+  }
+  const auto goal = geo.to_geodetic(path.back());
+  row(out, index, 0, kFrameRelativeAlt, kNavLand, goal.lat_deg, goal.lon_deg, 0.0);
+  return out;
+}
+
+}  // namespace uavplan::io

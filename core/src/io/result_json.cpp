@@ -1,0 +1,77 @@
+#include "uavplan/io/result_json.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace uavplan::io {
+
+namespace {
+// JSON has no infinity: the spec writes +inf as null.
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+}  // namespace
+
+nlohmann::json breakdown_to_json(const cost::CostBreakdown& b) {
+  return {{"length_m", number(b.length_m)}, {"J_range", number(b.J_range)},   {"J_safe", number(b.J_safe)},
+          {"J_task", number(b.J_task)},     {"energy_J", number(b.energy_J)}, {"J_energy", number(b.J_energy)},
+          {"J_total", number(b.J_total)},   {"feasible", b.feasible},         {"collision_free", b.collision_free}};
+}
+
+nlohmann::json plan_result_to_json(const mission::Mission& mission, const planning::PlanResult& r) {
+  nlohmann::json j = breakdown_to_json(r.cost);
+  j["mission"] = mission.name;
+  j["algorithm"] = r.algorithm;
+  j["params"] = mission.planner.params;
+  j["seed"] = r.seed;
+  j["islands"] = r.islands;
+  j["best_island"] = r.best_island;
+  j["energy_ignored"] = r.energy_ignored;
+  j["battery_margin_J"] = mission.vehicle.energy.e_max_j - r.cost.energy_J;
+  j["min_clearance_m"] = number(r.min_clearance_m);
+  j["stop_reason"] = optim::to_string(r.stop);
+  j["evaluations"] = r.evaluations;
+  j["wall_time_s"] = r.wall_time_s;
+  j["iterations"] = r.convergence.size();
+  nlohmann::json enu = nlohmann::json::array(), geo = nlohmann::json::array();
+  for (const Vec3& p : r.path) {
+    enu.push_back({p.x(), p.y(), p.z()});
+    if (mission.geo) {
+      const auto g = mission.geo->to_geodetic(p);
+      geo.push_back({g.lat_deg, g.lon_deg, g.alt_amsl_m});
+    }
+  }
+  j["waypoints_enu"] = enu;
+  j["waypoints_geodetic"] = mission.geo ? geo : nlohmann::json(nullptr);
+  nlohmann::json curve = nlohmann::json::array();
+  for (double c : r.convergence) curve.push_back(number(c));
+  j["convergence"] = curve;
+  return j;
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::filesystem::path target(path);
+  const std::filesystem::path temp = target.string() + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(path + ": cannot be written");
+    out << text;
+    out.flush();
+    if (!out) {
+      std::error_code ignored;
+      std::filesystem::remove(temp, ignored);
+      throw std::runtime_error(path + ": write failed");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp, target, ec);
+  if (ec) {
+    std::filesystem::remove(temp, ec);
+    throw std::runtime_error(path + ": cannot be replaced: " + ec.message());
+  }
+}
+
+}  // namespace uavplan::io

@@ -1,0 +1,62 @@
+#include "uavplan/island/island.hpp"
+
+#include <algorithm>
+
+namespace uavplan::island {
+
+namespace {
+
+// Waits for this epoch's migrants in short slices, so that a cancel or the
+// deadline is seen while waiting too.
+std::optional<MigrantBatch> await_migrants(MigrationChannel& channel, int index, int epoch,
+                                           std::chrono::milliseconds timeout, const optim::Termination& termination) {
+  using Clock = std::chrono::steady_clock;
+  const auto give_up = Clock::now() + timeout;
+  constexpr std::chrono::milliseconds slice{20};
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(give_up - Clock::now());
+    auto got = channel.receive(index, epoch, std::clamp(left, std::chrono::milliseconds{0}, slice));
+    if (got || left <= slice || termination.check() != optim::StopReason::completed) return got;
+  }
+}
+
+}  // namespace
+
+IslandResult run_island(int index, const RingTopology& topology, const optim::Algorithm& algorithm,
+                        const optim::Problem& problem, optim::SwarmSettings settings, const MigrationPolicy& policy,
+                        MigrationChannel& channel, const optim::Termination& termination,
+                        const optim::ProgressFn& on_iteration) {
+  IslandResult out;
+  out.index = index;
+  settings.seed += static_cast<std::uint64_t>(index);  // each island its own seed
+  const auto swarm = algorithm.make_swarm(problem, settings);
+  const bool migrating = topology.size > 1 && policy.migrants > 0 && policy.interval > 0;
+
+  auto& run = out.run;
+  run.convergence.reserve(static_cast<std::size_t>(settings.iterations));
+  for (int t = 1; t <= settings.iterations; ++t) {
+    if ((run.stop = termination.check()) != optim::StopReason::completed) break;
+    swarm->iterate();
+    if (migrating && t % policy.interval == 0 && t < settings.iterations) {
+      const int epoch = t / policy.interval;
+      channel.send(
+          {index, topology.successor(index), epoch, swarm->best_members(static_cast<std::size_t>(policy.migrants))});
+      const auto waited_from = std::chrono::steady_clock::now();
+      const auto batch = await_migrants(channel, index, epoch, policy.timeout, termination);
+      out.stats.wait_time += std::chrono::steady_clock::now() - waited_from;
+      ++out.stats.epochs;
+      if (batch)
+        swarm->replace_worst(batch->migrants);
+      else
+        ++out.stats.batches_missed;
+    }
+    run.convergence.push_back(swarm->best().cost);
+    run.iterations_done = t;
+    if (on_iteration) on_iteration(t, swarm->best().cost);
+  }
+  run.best = swarm->best();
+  run.evaluations = swarm->evaluations();
+  return out;
+}
+
+}  // namespace uavplan::island

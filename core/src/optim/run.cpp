@@ -1,0 +1,34 @@
+#include "uavplan/optim/run.hpp"
+
+namespace uavplan::optim {
+
+const char* to_string(StopReason reason) {
+  switch (reason) {
+    case StopReason::completed:
+      return "completed";
+    case StopReason::canceled:
+      return "canceled";
+    case StopReason::deadline:
+      return "deadline";
+  }
+  return "unknown";
+}
+
+RunResult run_swarm(const Algorithm& algorithm, const Problem& problem, const SwarmSettings& settings,
+                    const Termination& termination, const ProgressFn& progress) {
+  RunResult result;
+  const auto swarm = algorithm.make_swarm(problem, settings);
+  result.convergence.reserve(static_cast<std::size_t>(settings.iterations));
+  for (int t = 1; t <= settings.iterations; ++t) {
+    if ((result.stop = termination.check()) != StopReason::completed) break;
+    swarm->iterate();
+    result.convergence.push_back(swarm->best().cost);
+    result.iterations_done = t;
+    if (progress) progress(t, swarm->best().cost);
+  }
+  result.best = swarm->best();
+  result.evaluations = swarm->evaluations();
+  return result;
+}
+
+}  // namespace uavplan::optim

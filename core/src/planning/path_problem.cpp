@@ -1,0 +1,53 @@
+#include "uavplan/planning/path_problem.hpp"
+
+#include <array>
+
+namespace uavplan::planning {
+
+namespace {
+constexpr std::size_t kStackPoints = 66;  // 64 waypoints (the mission limit) + start + goal
+}
+
+PathProblem::PathProblem(const mission::Mission& mission, const cost::CostModel& cost, int waypoints)
+    : cost_(&cost), start_(mission.start), goal_(mission.goal), waypoints_(waypoints) {
+  const auto& area = mission.world.area;
+  for (int i = 0; i < waypoints; ++i) {
+    lower_.insert(lower_.end(), {0.0, 0.0, 0.0});
+    upper_.insert(upper_.end(), {area.width_m, area.depth_m, area.height_m});
+  }
+}
+
+double PathProblem::evaluate(const double* x) const {
+  const auto n = static_cast<std::size_t>(waypoints_) + 2;
+  // The inner loop of every optimiser: no allocation for mission-sized paths.
+  std::array<Vec3, kStackPoints> stack;
+  std::vector<Vec3> heap;
+  Vec3* p = stack.data();
+  if (n > kStackPoints) {
+    heap.resize(n);
+    p = heap.data();
+  }
+  p[0] = start_;
+  for (std::size_t i = 0; i < static_cast<std::size_t>(waypoints_); ++i)
+    p[i + 1] = Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+  p[n - 1] = goal_;
+  return cost_->total(p, n);
+}
+
+std::vector<double> PathProblem::initial_guess() const {
+  std::vector<double> x;
+  for (int i = 1; i <= waypoints_; ++i) {
+    const Vec3 p = start_ + (goal_ - start_) * (static_cast<double>(i) / (waypoints_ + 1));
+    x.insert(x.end(), {p.x(), p.y(), p.z()});
+  }
+  return x;
+}
+
+Path PathProblem::to_path(const double* x) const {
+  Path path{start_};
+  for (int i = 0; i < waypoints_; ++i) path.emplace_back(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+  path.push_back(goal_);
+  return path;
+}
+
+}  // namespace uavplan::planning

@@ -1,0 +1,9 @@
+#include "uavplan/world/world.hpp"
+
+namespace uavplan::world {
+
+void World::settle_obstacles_on_terrain() {
+  for (Cylinder& c : obstacles) c.base_z = terrain.height_at(c.center.x(), c.center.y());
+}
+
+}  // namespace uavplan::world

@@ -1,0 +1,23 @@
+# Unit tests: GoogleTest under ctest. The data directory holds a copy of the
+# spec's conformance vectors (../shared/spec/vectors) so the tests need
+# nothing outside the repository.
+add_executable(uavplan_unit_tests
+  unit/test_conformance.cpp
+  unit/test_cost_terms.cpp
+  unit/test_energy.cpp
+  unit/test_geodesy_terrain.cpp
+  unit/test_mission_loader.cpp
+  unit/test_clearance.cpp
+  unit/test_optimizers.cpp
+  unit/test_islands.cpp
+  unit/test_planning.cpp
+)
+target_link_libraries(uavplan_unit_tests PRIVATE uavplan::core GTest::gtest_main)
+target_compile_definitions(uavplan_unit_tests PRIVATE
+  UAVPLAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  UAVPLAN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
+uavplan_set_warnings(uavplan_unit_tests)
+include(GoogleTest)
+gtest_discover_tests(uavplan_unit_tests DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(cli)

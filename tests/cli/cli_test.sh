@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# End-to-end checks of the `uavplan` command line: exit codes, files, and
+# that bad input leaves earlier output untouched. Usage: cli_test.sh UAVPLAN EXAMPLES DATA CASE
+set -euo pipefail
+uavplan=$1 examples=$2 data=$3 case=$4
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+expect_exit() {  # expect_exit CODE CMD...: runs CMD, checks its exit code, keeps stderr in $work/err
+  local want=$1; shift
+  set +e; "$@" >"$work/out" 2>"$work/err"; local got=$?; set -e
+  [ "$got" -eq "$want" ] || fail "exit $got, expected $want: $* ($(cat "$work/err"))"
+}
+json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"; }
+
+case $case in
+plan-writes-outputs)
+  expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --islands 2 --iterations 60 --out "$work/o"
+  [ "$(json "$work/o/result.json" "d['feasible'] and d['collision_free']")" = True ] || fail "not feasible"
+  [ "$(json "$work/o/result.json" "len(d['waypoints_enu']), len(d['waypoints_geodetic']), len(d['convergence'])")" = "12 12 60" ] || fail "lengths"
+  head -1 "$work/o/mission.waypoints" | grep -qx "QGC WPL 110" || fail "no QGC header"
+  [ "$(wc -l < "$work/o/mission.waypoints")" -eq 15 ] || fail "expected header + home + takeoff + 11 waypoints + land"
+  grep -q "^mission     nha-trang-orchard" "$work/out" || fail "no summary"
+  ;;
+plan-enu-has-no-waypoints-file)
+  expect_exit 0 "$uavplan" plan "$examples/enu-field.yaml" --out "$work/o"
+  [ -f "$work/o/result.json" ] && [ ! -f "$work/o/mission.waypoints" ] || fail "files"
+  [ "$(json "$work/o/result.json" "d['waypoints_geodetic']")" = None ] || fail "geodetic should be null"
+  ;;
+plan-terrain-grid)
+  expect_exit 0 "$uavplan" plan "$examples/terrain-hill.yaml" --out "$work/o"
+  ;;
+plan-infeasible-exits-3)
+  # A wall of overlapping tall poles across the whole field: no way round.
+  { echo "frame: enu"; echo "area: {size_m: [30, 20], height_m: 10}"
+    echo "start: {x: 2, y: 10, agl_m: 2}"; echo "goal: {x: 28, y: 10, agl_m: 2}"; echo "obstacles:"
+    for y in 0 3 6 9 12 15 18 21; do echo "  - {id: p$y, x: 15, y: $y, radius_m: 2, height_m: 20}"; done
+    echo "planner: {particles: 20, iterations: 20, islands: 1}"; } > "$work/wall.yaml"
+  expect_exit 3 "$uavplan" plan "$work/wall.yaml" --out "$work/o"
+  [ "$(json "$work/o/result.json" "d['feasible']")" = False ] || fail "feasible should be false"
+  ;;
+bad-input-exits-2-and-keeps-output)
+  mkdir -p "$work/o"; echo keep > "$work/o/result.json"
+  expect_exit 2 "$uavplan" plan /nonexistent.yaml --out "$work/o"
+  [ "$(wc -l < "$work/err")" -eq 1 ] || fail "expected one line on stderr"
+  grep -q "/nonexistent.yaml" "$work/err" || fail "message does not name the file"
+  expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --waypoints 0 --out "$work/o"
+  expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --algorithm simplex --out "$work/o"
+  grep -q "simplex" "$work/err" || fail "unknown algorithm not named"
+  expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --param omgea1=0.5 --out "$work/o"
+  grep -q "omgea1" "$work/err" || fail "unknown option not named"
+  expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --param init_line --out "$work/o"
+  printf 'frame: enu\narea: {size_m: [10, 10], height_m: 5}\nstart: {x: 1, y: 1, agl_m: 1}\ngoal: {x: 9, y: 9, agl_m: 1}\nplanner: {colour: red}\n' > "$work/bad.yaml"
+  expect_exit 2 "$uavplan" plan "$work/bad.yaml" --out "$work/o"
+  grep -q "planner.colour" "$work/err" || fail "key path not named: $(cat "$work/err")"
+  [ "$(cat "$work/o/result.json")" = keep ] || fail "earlier output was touched"
+  ;;
+evaluate-matches-the-spec)
+  printf '2,2,2\n20,2,2\n38,6,2\n38,28,2\n' > "$work/p.csv"
+  expect_exit 0 "$uavplan" evaluate "$data/vectors/small-enu.yaml" "$work/p.csv"
+  python3 - "$work/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert abs(d["J_total"] - 74.71541508380622) < 1e-9 * 74.7, d
+assert d["feasible"] is True and d["collision_free"] is True and d["min_clearance_m"] > 0
+PY
+  "$uavplan" plan "$examples/orchard.yaml" --islands 1 --iterations 10 --out "$work/o" >/dev/null || [ $? -eq 3 ]
+  expect_exit 0 "$uavplan" evaluate "$examples/orchard.yaml" "$work/o/result.json"
+  python3 - "$work/out" "$work/o/result.json" <<'PY'
+import json, sys
+a, b = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+for k in ("length_m", "J_range", "J_safe", "J_task", "energy_J", "J_energy", "J_total", "feasible", "collision_free"):
+    assert a[k] == b[k] or abs(a[k] - b[k]) <= 1e-9 * abs(b[k]), (k, a[k], b[k])
+PY
+  printf '1,2\n' > "$work/bad.csv"
+  expect_exit 2 "$uavplan" evaluate "$examples/orchard.yaml" "$work/bad.csv"
+  grep -q "bad.csv:1" "$work/err" || fail "line not named"
+  ;;
+*) fail "unknown case $case" ;;
+esac
+echo "ok: $case"

@@ -1,0 +1,152 @@
+// Each cost term against values worked out by hand (cost-model.md 1-3, 5).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mission_fixture.hpp"
+#include "uavplan/cost/cost_model.hpp"
+
+using namespace uavplan;
+
+namespace {
+
+// One obstacle at (20, 10), r = 1.5, h = 6, so R = 2 with r_safe = 0.5 and
+// the segment cost is clipped at z = 6.5.
+mission::Mission one_tree() {
+  auto m = test::flat_mission();
+  test::add_cylinder(m, 20, 10, 1.5, 6);
+  return m;
+}
+
+double seg_cost(const cost::CostModel& c, Vec3 a, Vec3 b) { return c.segment_obstacle_cost(a, b, 0); }
+
+}  // namespace
+
+TEST(RangeTerm, SumsThreeDimensionalSegmentLengths) {
+  auto m = test::flat_mission();
+  m.weights.range = 2;
+  const cost::CostModel c(m);
+  const Path p{{0, 0, 1}, {3, 4, 1}, {3, 4, 13}};
+  EXPECT_DOUBLE_EQ(c.length_m(p.data(), p.size()), 17.0);
+  EXPECT_DOUBLE_EQ(c.breakdown(p).J_range, 34.0);
+}
+
+TEST(SafetyTerm, ThroughTheCentreIsRadiusTimesChord) {
+  const cost::CostModel c(one_tree());
+  // d = 0 <= l = 4 (the full diameter): R * l = 2 * 4.
+  EXPECT_DOUBLE_EQ(seg_cost(c, {10, 10, 2}, {30, 10, 2}), 8.0);
+}
+
+TEST(SafetyTerm, ChordLongerThanDistanceGivesRadiusTimesChord) {
+  const cost::CostModel c(one_tree());
+  // Line y = 11: d = 1, half chord sqrt(4 - 1), l = 2 sqrt(3) > d.
+  EXPECT_NEAR(seg_cost(c, {10, 11, 2}, {30, 11, 2}), 2 * 2 * std::sqrt(3.0), 1e-12);
+}
+
+TEST(SafetyTerm, ChordShorterThanDistanceDividesByDistance) {
+  const cost::CostModel c(one_tree());
+  // Line y = 11.9: d = 1.9, l = 2 sqrt(4 - 3.61) = 2 sqrt(0.39) < d: R l / d.
+  const double l = 2 * std::sqrt(0.39);
+  EXPECT_NEAR(seg_cost(c, {10, 11.9, 2}, {30, 11.9, 2}), 2 * l / 1.9, 1e-12);
+}
+
+TEST(SafetyTerm, AtOrBeyondTheEffectiveRadiusIsFree) {
+  const cost::CostModel c(one_tree());
+  EXPECT_EQ(seg_cost(c, {10, 12, 2}, {30, 12, 2}), 0.0);  // d == R
+  EXPECT_EQ(seg_cost(c, {10, 15, 2}, {30, 15, 2}), 0.0);
+}
+
+TEST(SafetyTerm, SegmentEndingInsideTheDiskCountsOnlyTheInsidePart) {
+  const cost::CostModel c(one_tree());
+  // Ends at the centre: d = 0, l = R = 2.
+  EXPECT_DOUBLE_EQ(seg_cost(c, {10, 10, 2}, {20, 10, 2}), 4.0);
+}
+
+TEST(SafetyTerm, SegmentAboveTheTopPlusSafetyRadiusIsFree) {
+  const cost::CostModel c(one_tree());
+  EXPECT_EQ(seg_cost(c, {10, 10, 6.5}, {30, 10, 6.5}), 0.0);  // exactly at top + r_safe
+  EXPECT_EQ(seg_cost(c, {10, 10, 9}, {30, 10, 7}), 0.0);
+}
+
+TEST(SafetyTerm, ClimbingSegmentIsClippedAtTopPlusSafetyRadius) {
+  const cost::CostModel c(one_tree());
+  // z from 2.5 at x = 16 to 10.5 at x = 24: z < 6.5 for x < 20, so the kept
+  // part ends at the centre: d = 0, l = 2.
+  EXPECT_NEAR(seg_cost(c, {16, 10, 2.5}, {24, 10, 10.5}), 4.0, 1e-12);
+  // Descending the other way round keeps the far half.
+  EXPECT_NEAR(seg_cost(c, {16, 10, 10.5}, {24, 10, 2.5}), 4.0, 1e-12);
+}
+
+TEST(SafetyTerm, ZeroLengthAndVerticalSegmentsCostNothing) {
+  const cost::CostModel c(one_tree());
+  EXPECT_EQ(seg_cost(c, {20, 10, 2}, {20, 10, 2}), 0.0);  // a point: l = 0
+  EXPECT_EQ(seg_cost(c, {20, 10, 1}, {20, 10, 5}), 0.0);  // projects to a point
+}
+
+TEST(SafetyTerm, WeightedBySeverityAndPenalty) {
+  auto m = test::flat_mission();
+  test::add_cylinder(m, 20, 10, 1.5, 6, 3.0);
+  m.weights.safe = 10;
+  const cost::CostModel c(m);
+  const Path p{{10, 10, 2}, {30, 10, 2}};
+  EXPECT_DOUBLE_EQ(c.safety(p.data(), p.size()), 10 * 3 * 8.0);
+}
+
+TEST(TaskTerm, EveryBranchOfEquation14) {
+  auto m = test::flat_mission();  // band [0.5, 4], p_task 10, S = 4
+  m.weights.task = 1;
+  const cost::CostModel c(m);
+  auto task_of = [&](double z) {
+    const Path p{{0, 0, z}, {4, 0, z}};  // 4 samples + goal, all at z
+    return c.task(p.data(), p.size());
+  };
+  EXPECT_DOUBLE_EQ(task_of(2.0), 0.0);        // in band
+  EXPECT_DOUBLE_EQ(task_of(4.0), 0.0);        // on z_max
+  EXPECT_DOUBLE_EQ(task_of(0.5), 0.0);        // on z_min
+  EXPECT_DOUBLE_EQ(task_of(5.0), 5 * 1.0);    // above: h - z_max
+  EXPECT_DOUBLE_EQ(task_of(0.25), 5 * 0.25);  // 0 < h < z_min: z_min - h
+  EXPECT_TRUE(std::isinf(task_of(0.0)));      // on the ground
+  EXPECT_TRUE(std::isinf(task_of(-1.0)));     // below it
+}
+
+TEST(TaskTerm, SamplesAtQuartersOfEachSegmentPlusTheGoal) {
+  auto m = test::flat_mission();
+  m.weights.task = 1;
+  const cost::CostModel c(m);
+  // z from 4 to 8: samples at 4, 5, 6, 7 and the goal at 8: 0 + 1 + 2 + 3 + 4.
+  const Path p{{0, 0, 4}, {8, 0, 8}};
+  EXPECT_DOUBLE_EQ(c.task(p.data(), p.size()), 10.0);
+}
+
+TEST(TaskTerm, FollowsTheTerrain) {
+  auto m = test::flat_mission();
+  m.world.terrain = world::Terrain::flat(10);
+  m.weights.task = 1;
+  const cost::CostModel c(m);
+  const Path p{{0, 0, 12}, {4, 0, 12}};
+  EXPECT_DOUBLE_EQ(c.task(p.data(), p.size()), 0.0);
+  const Path under{{0, 0, 9}, {4, 0, 9}};
+  EXPECT_TRUE(std::isinf(c.task(under.data(), under.size())));
+}
+
+TEST(TotalCost, IsTheWeightedSumAndInfeasibleWhenAnyConstraintFails) {
+  const auto m = one_tree();
+  const cost::CostModel c(m);
+  const Path clear{{2, 2, 2}, {38, 2, 2}, {38, 28, 2}};
+  const auto b = c.breakdown(clear);
+  EXPECT_DOUBLE_EQ(b.J_total, b.J_range + b.J_safe + b.J_task + 1000 * b.J_energy);
+  EXPECT_TRUE(b.feasible);
+  EXPECT_TRUE(b.collision_free);
+  const Path through{{2, 10, 2}, {38, 10, 2}};
+  EXPECT_FALSE(c.breakdown(through).feasible);
+  EXPECT_FALSE(c.breakdown(through).collision_free);
+}
+
+TEST(TotalCost, EnergyIgnoredDropsTheEnergyTermButReportsIt) {
+  const auto m = one_tree();
+  const cost::CostModel ignored(m, 0.0);
+  const Path p{{2, 2, 2}, {38, 2, 2}};
+  const auto b = ignored.breakdown(p);
+  EXPECT_DOUBLE_EQ(b.J_total, b.J_range);
+  EXPECT_GT(b.energy_J, 0);
+}

@@ -1,0 +1,155 @@
+// mission-file.md: one test per validation rule, and what the message says.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+
+#include "uavplan/mission/mission_loader.hpp"
+
+using namespace uavplan;
+
+namespace {
+
+const std::string kEnu = R"(name: t
+frame: enu
+area: {size_m: [40.0, 30.0], ref_alt_m: 0.0, height_m: 20.0}
+terrain: {flat_m: 0.0}
+start: {x: 2.0, y: 2.0, agl_m: 2.0}
+goal: {x: 38.0, y: 28.0, agl_m: 2.0}
+obstacles:
+  - {id: a, x: 12.0, y: 10.0, radius_m: 2.0, height_m: 6.0}
+)";
+
+const std::string kGeodetic = R"(frame: geodetic
+area:
+  corners: [[12.233106, 109.114506], [12.233563, 109.115220]]
+  height_m: 30.0
+start: {lat: 12.233194, lon: 109.114557, agl_m: 2.0}
+goal: {lat: 12.233411, lon: 109.115187, agl_m: 2.0}
+)";
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+// Loads and expects a MissionError whose message has every fragment.
+void expect_error(const std::string& yaml, std::initializer_list<const char*> fragments) {
+  try {
+    mission::load_mission_text(yaml, "m.yaml");
+    ADD_FAILURE() << "loaded, but expected an error with: " << *fragments.begin();
+  } catch (const mission::MissionError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind("m.yaml", 0), 0u) << "does not name the file: " << msg;
+    for (const char* f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
+  }
+}
+
+}  // namespace
+
+TEST(MissionLoader, LoadsAnEnuMissionWithDefaults) {
+  const auto m = mission::load_mission_text(kEnu, "m.yaml");
+  EXPECT_EQ(m.world.area.width_m, 40.0);
+  EXPECT_EQ(m.start, Vec3(2, 2, 2));
+  EXPECT_EQ(m.world.obstacles.at(0).id, "a");
+  EXPECT_EQ(m.planner.algorithm, "gepso");
+  EXPECT_EQ(m.planner.waypoints, 10);
+  EXPECT_EQ(m.vehicle.energy.e_max_j, 277000);
+  EXPECT_EQ(m.weights.energy, 1000);
+  EXPECT_FALSE(m.geo.has_value());
+}
+
+TEST(MissionLoader, LoadsTheOrchardExample) {
+  const auto m = mission::load_mission_file(std::string(UAVPLAN_EXAMPLES) + "/orchard.yaml");
+  EXPECT_EQ(m.world.obstacles.size(), 29u);
+  EXPECT_TRUE(m.geo.has_value());
+  EXPECT_EQ(m.planner.particles, 100);
+}
+
+TEST(MissionLoader, UnknownKeyNamesItsPath) {
+  expect_error(replace(kEnu, "radius_m: 2.0", "radius_m: 2.0, colour: red"), {"obstacles[0].colour", "unknown key"});
+  expect_error(kEnu + "planner: {algoritm: gepso}\n", {"planner.algoritm", "unknown key"});
+}
+
+TEST(MissionLoader, RequiredKeysMustBePresent) {
+  expect_error(replace(kEnu, "start: {x: 2.0, y: 2.0, agl_m: 2.0}\n", ""), {"start", "is required"});
+}
+
+TEST(MissionLoader, CornersThatDoNotSpanAnArea) {
+  expect_error(replace(kGeodetic, "[12.233563, 109.115220]", "[12.233106, 109.115220]"), {"area.corners", "span"});
+  expect_error(replace(kGeodetic, "[[12.233106, 109.114506], [12.233563, 109.115220]]", "[[12.2, 109.1]]"),
+               {"area.corners", "2 opposite or 4"});
+}
+
+TEST(MissionLoader, StartOrGoalOutsideTheArea) {
+  expect_error(replace(kEnu, "x: 2.0, y: 2.0", "x: 45.0, y: 2.0"), {"start", "outside the area"});
+  expect_error(replace(kEnu, "x: 38.0, y: 28.0, agl_m: 2.0", "x: 38.0, y: 28.0, agl_m: 25.0"), {"goal", "outside"});
+}
+
+TEST(MissionLoader, StartOrGoalBelowTheTerrain) {
+  expect_error(replace(kEnu, "x: 38.0, y: 28.0, agl_m: 2.0", "x: 38.0, y: 28.0, agl_m: -1.0"),
+               {"goal.agl_m", "below the terrain"});
+  expect_error(replace(kEnu, "x: 2.0, y: 2.0, agl_m: 2.0", "x: 2.0, y: 2.0, agl_m: 0"), {"start.agl_m", "on or below"});
+}
+
+TEST(MissionLoader, StartInsideAnObstacle) {
+  expect_error(replace(kEnu, "x: 2.0, y: 2.0", "x: 13.0, y: 11.0"), {"start", "inside obstacle 'a'"});
+  // Above the top it is fine.
+  EXPECT_NO_THROW(mission::load_mission_text(
+      replace(kEnu, "x: 2.0, y: 2.0, agl_m: 2.0", "x: 13.0, y: 11.0, agl_m: 7.0"), "m.yaml"));
+}
+
+TEST(MissionLoader, NegativeOrNonFiniteNumbers) {
+  expect_error(replace(kEnu, "radius_m: 2.0", "radius_m: -2.0"), {"obstacles[0].radius_m", "positive"});
+  expect_error(kEnu + "weights: {safe: -1}\n", {"weights.safe", "non-negative"});
+  expect_error(kEnu + "vehicle: {cruise_speed_mps: .nan}\n", {"vehicle.cruise_speed_mps", "finite"});
+  expect_error(kEnu + "vehicle: {energy: {e_max_j: .inf}}\n", {"vehicle.energy.e_max_j", "finite"});
+  expect_error(replace(kEnu, "height_m: 6.0", "height_m: tall"), {"obstacles[0].height_m", "expected a number"});
+}
+
+TEST(MissionLoader, WaypointsOutsideOneToSixtyFour) {
+  expect_error(kEnu + "planner: {waypoints: 0}\n", {"planner.waypoints", "1..64"});
+  expect_error(kEnu + "planner: {waypoints: 65}\n", {"planner.waypoints", "1..64"});
+  expect_error(kEnu + "planner: {waypoints: 2.5}\n", {"planner.waypoints", "integer"});
+  EXPECT_EQ(mission::load_mission_text(kEnu + "planner: {waypoints: 64}\n", "m.yaml").planner.waypoints, 64);
+}
+
+TEST(MissionLoader, ParticlesOutsideTwoToTenThousand) {
+  expect_error(kEnu + "planner: {particles: 1}\n", {"planner.particles", "2..10000"});
+  expect_error(kEnu + "planner: {particles: 10001}\n", {"planner.particles", "2..10000"});
+}
+
+TEST(MissionLoader, ObstacleIdUsedTwice) {
+  expect_error(kEnu + "  - {id: a, x: 30.0, y: 10.0, radius_m: 1.0, height_m: 6.0}\n",
+               {"obstacles[1].id", "used twice"});
+}
+
+TEST(MissionLoader, UnknownAlgorithm) {
+  expect_error(kEnu + "planner: {algorithm: simplex}\n", {"planner.algorithm", "gepso", "simplex"});
+}
+
+TEST(MissionLoader, TerrainGridMissingMalformedOrTooSmall) {
+  const std::string dir = testing::TempDir();
+  expect_error(replace(kEnu, "terrain: {flat_m: 0.0}", "terrain: {grid: /nonexistent/t.asc}"),
+               {"terrain.grid", "cannot be opened"});
+  std::ofstream(dir + "bad.asc") << "ncols 2\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 50\n1\n";
+  expect_error(replace(kEnu, "terrain: {flat_m: 0.0}", "terrain: {grid: " + dir + "bad.asc}"),
+               {"terrain.grid", "fewer"});
+  std::ofstream(dir + "small.asc") << "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 10\n1 1\n1 1\n";
+  expect_error(replace(kEnu, "terrain: {flat_m: 0.0}", "terrain: {grid: " + dir + "small.asc}"),
+               {"terrain.grid", "must cover"});
+  std::ofstream(dir + "ok.asc") << "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 40\n1 1\n1 1\n";
+  EXPECT_NO_THROW(mission::load_mission_text(
+      replace(kEnu, "terrain: {flat_m: 0.0}", "terrain: {grid: " + dir + "ok.asc}"), "m.yaml"));
+}
+
+TEST(MissionLoader, BadAltitudeBandAndMigrants) {
+  expect_error(kEnu + "altitude_band_m: [4.0, 0.5]\n", {"altitude_band_m", "z_min < z_max"});
+  expect_error(kEnu + "planner: {particles: 4, migration: {migrants: 4}}\n", {"planner.migration.migrants"});
+}
+
+TEST(MissionLoader, NotYamlAtAll) {
+  expect_error("area: [unclosed\n", {"not valid YAML"});
+  expect_error("- just\n- a list\n", {"expected a mapping"});
+}

@@ -1,0 +1,126 @@
+// Planning the paper's orchard mission in process, and the files it writes.
+#include <gtest/gtest.h>
+
+#include "uavplan/cost/cost_model.hpp"
+#include "uavplan/io/mission_planner_wpl.hpp"
+#include "uavplan/io/result_json.hpp"
+#include "uavplan/mission/mission_loader.hpp"
+#include "uavplan/planning/planner.hpp"
+
+using namespace uavplan;
+
+namespace {
+mission::Mission orchard() { return mission::load_mission_file(std::string(UAVPLAN_EXAMPLES) + "/orchard.yaml"); }
+}  // namespace
+
+TEST(Planning, Gepso100x100FindsAFeasibleCollisionFreeOrchardPath) {
+  auto m = orchard();  // the paper's GEPSO, 100 x 100, on the mission's 4 islands
+  for (std::uint64_t seed : {1, 2, 3}) {
+    m.planner.seed = seed;
+    const auto r = planning::plan_mission(m, {}, {});
+    EXPECT_TRUE(r.cost.feasible) << "seed " << seed << " J " << r.cost.J_total;
+    EXPECT_TRUE(r.cost.collision_free) << "seed " << seed;
+    EXPECT_GT(r.min_clearance_m, 0) << "seed " << seed;
+    EXPECT_EQ(r.evaluations, 4 * (100u + 100 * 100));
+    EXPECT_EQ(r.path.size(), 12u);
+    EXPECT_EQ(r.path.front(), m.start);
+    EXPECT_EQ(r.path.back(), m.goal);
+    // What is reported is what the cost model says of the path.
+    EXPECT_DOUBLE_EQ(r.cost.J_total, cost::CostModel(m).total(r.path));
+  }
+}
+
+TEST(Planning, TunedGepsoOnOneIslandIsFeasibleAndNearTheStraightLine) {
+  auto m = orchard();
+  m.planner.islands = 1;
+  m.planner.params = {{"init_line", 0.1}, {"vrand_decay", 1}};
+  for (std::uint64_t seed : {1, 2, 3, 4, 5}) {
+    m.planner.seed = seed;
+    const auto r = planning::plan_mission(m, {}, {});
+    EXPECT_TRUE(r.cost.feasible) << "seed " << seed;
+    // The straight line is 72.63 m; the shortest way round the trees 72.93 m.
+    EXPECT_LT(r.cost.length_m, 72.93 * 1.1) << "seed " << seed;
+  }
+}
+
+TEST(Planning, RefinementOnlyImprovesAndCountsItsEvaluations) {
+  auto m = orchard();
+  m.planner.islands = 1;
+  m.planner.params = {{"init_line", 0.1}};
+  const auto plain = planning::plan_mission(m, {}, {});
+  m.planner.params["refine_evals"] = 500;
+  const auto refined = planning::plan_mission(m, {}, {});
+  EXPECT_LE(refined.cost.J_total, plain.cost.J_total);
+  EXPECT_EQ(refined.evaluations, plain.evaluations + 500);
+}
+
+TEST(Planning, EnergyIgnoredPlansWithoutTheEnergyTerm) {
+  auto m = orchard();
+  m.planner.islands = 1;
+  const auto r = planning::plan_mission(m, {true}, {});
+  EXPECT_TRUE(r.energy_ignored);
+  EXPECT_DOUBLE_EQ(r.cost.J_total, r.cost.J_range + r.cost.J_safe + r.cost.J_task);
+  EXPECT_GT(r.cost.energy_J, 0);
+}
+
+TEST(Planning, SameSeedAndIslandsGiveTheSameResult) {
+  auto m = orchard();
+  m.planner.iterations = 30;
+  m.planner.migration.timeout_ms = 30000;  // no timeouts: reproducible
+  const auto a = planning::plan_mission(m, {}, {});
+  const auto b = planning::plan_mission(m, {}, {});
+  EXPECT_EQ(a.path, b.path);
+  EXPECT_EQ(a.convergence, b.convergence);
+}
+
+TEST(ResultJson, HasTheSpecFieldsAndGeodeticWaypoints) {
+  auto m = orchard();
+  m.planner.islands = 1;
+  m.planner.iterations = 5;
+  const auto r = planning::plan_mission(m, {}, {});
+  const auto j = io::plan_result_to_json(m, r);
+  for (const char* key :
+       {"length_m", "J_range", "J_safe", "J_task", "energy_J", "J_energy", "J_total", "feasible", "collision_free",
+        "waypoints_enu", "waypoints_geodetic", "convergence", "evaluations", "wall_time_s", "algorithm", "seed"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["waypoints_enu"].size(), 12u);
+  EXPECT_EQ(j["waypoints_geodetic"].size(), 12u);
+  EXPECT_NEAR(j["waypoints_geodetic"][0][0].get<double>(), 12.233194, 1e-7);
+  EXPECT_NEAR(j["waypoints_geodetic"][0][1].get<double>(), 109.114557, 1e-7);
+  EXPECT_NEAR(j["waypoints_geodetic"][0][2].get<double>(), 2.0, 1e-9);
+  EXPECT_EQ(j["convergence"].size(), 5u);
+}
+
+TEST(MissionPlannerFile, HomeTakeoffWaypointsLand) {
+  const auto m = orchard();
+  const Path p{m.start, {30, 20, 3}, m.goal};
+  const std::string wpl = io::to_qgc_wpl(m, p);
+  std::istringstream in(wpl);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "QGC WPL 110");
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cols;
+    std::istringstream fields(line);
+    for (std::string c; std::getline(fields, c, '\t');) cols.push_back(c);
+    ASSERT_EQ(cols.size(), 12u) << line;
+    rows.push_back(cols);
+  }
+  ASSERT_EQ(rows.size(), 5u);  // home, takeoff, 2 waypoints, land
+  EXPECT_EQ(rows[0][1], "1");  // home is current
+  EXPECT_EQ(rows[0][3], "16");
+  EXPECT_EQ(rows[1][3], "22");  // takeoff
+  EXPECT_EQ(rows[1][2], "3");   // relative altitude frame
+  EXPECT_NEAR(std::stod(rows[1][10]), 2.0, 1e-3);
+  EXPECT_EQ(rows[2][3], "16");
+  EXPECT_NEAR(std::stod(rows[2][10]), 3.0, 1e-3);
+  EXPECT_EQ(rows[4][3], "21");  // land
+  EXPECT_NEAR(std::stod(rows[3][8]), 12.233411, 1e-7);
+}
+
+TEST(MissionPlannerFile, NeedsAGeodeticMission) {
+  auto m = orchard();
+  m.geo.reset();
+  EXPECT_THROW(io::to_qgc_wpl(m, {m.start, m.goal}), std::invalid_argument);
+}
