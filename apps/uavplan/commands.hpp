@@ -11,6 +11,9 @@ enum ExitCode : int { kSuccess = 0, kBadInput = 2, kNoFeasiblePath = 3 };
 /// A subcommand's action, run after parsing.
 using Action = std::function<int()>;
 
+/// Runs `body`; any exception becomes one line on stderr and exit code 2.
+int exit_code_of(const std::function<int()>& body);
+
 Action add_plan_command(CLI::App& app);
 Action add_evaluate_command(CLI::App& app);
 Action add_world_command(CLI::App& app);

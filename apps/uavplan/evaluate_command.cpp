@@ -18,7 +18,7 @@ struct EvaluateArgs {
 };
 
 int run_evaluate(const EvaluateArgs& args) {
-  try {
+  return exit_code_of([&] {
     const mission::Mission m = mission::load_mission_file(args.mission);
     const Path path = io::read_path_file(args.path);
     const cost::CostModel cost(m, args.energy_ignored ? 0.0 : m.weights.energy);
@@ -28,10 +28,7 @@ int run_evaluate(const EvaluateArgs& args) {
     j["battery_margin_J"] = m.vehicle.energy.e_max_j - j["energy_J"].get<double>();
     std::printf("%s\n", j.dump(2).c_str());
     return kSuccess;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "uavplan: %s\n", e.what());
-    return kBadInput;
-  }
+  });
 }
 
 }  // namespace

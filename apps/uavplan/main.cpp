@@ -4,6 +4,15 @@
 
 #include "commands.hpp"
 
+int uavplan::cli::exit_code_of(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "uavplan: %s\n", e.what());
+    return kBadInput;
+  }
+}
+
 int main(int argc, char** argv) {
   using namespace uavplan::cli;
   CLI::App app{"uavplan: energy-aware quadcopter path planning (GEPSO)"};

@@ -10,7 +10,7 @@ namespace uavplan::cli {
 namespace {
 
 int run_world(const std::string& file) {
-  try {
+  return exit_code_of([&] {
     const mission::Mission m = mission::load_mission_file(file);
     nlohmann::json obstacles = nlohmann::json::array();
     for (const auto& c : m.world.obstacles)
@@ -34,10 +34,7 @@ int run_world(const std::string& file) {
         {"obstacles", obstacles}};
     std::printf("%s\n", j.dump(2).c_str());
     return kSuccess;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "uavplan: %s\n", e.what());
-    return kBadInput;
-  }
+  });
 }
 
 }  // namespace

@@ -29,33 +29,23 @@ IslandResult run_island(int index, const RingTopology& topology, const optim::Al
   IslandResult out;
   out.index = index;
   settings.seed += static_cast<std::uint64_t>(index);  // each island its own seed
-  const auto swarm = algorithm.make_swarm(problem, settings);
   const bool migrating = topology.size > 1 && policy.migrants > 0 && policy.interval > 0;
-
-  auto& run = out.run;
-  run.convergence.reserve(static_cast<std::size_t>(settings.iterations));
-  for (int t = 1; t <= settings.iterations; ++t) {
-    if ((run.stop = termination.check()) != optim::StopReason::completed) break;
-    swarm->iterate();
-    if (migrating && t % policy.interval == 0 && t < settings.iterations) {
-      const int epoch = t / policy.interval;
-      channel.send(
-          {index, topology.successor(index), epoch, swarm->best_members(static_cast<std::size_t>(policy.migrants))});
-      const auto waited_from = std::chrono::steady_clock::now();
-      const auto batch = await_migrants(channel, index, epoch, policy.timeout, termination);
-      out.stats.wait_time += std::chrono::steady_clock::now() - waited_from;
-      ++out.stats.epochs;
-      if (batch)
-        swarm->replace_worst(batch->migrants);
-      else
-        ++out.stats.batches_missed;
-    }
-    run.convergence.push_back(swarm->best().cost);
-    run.iterations_done = t;
-    if (on_iteration) on_iteration(t, swarm->best().cost);
-  }
-  run.best = swarm->best();
-  run.evaluations = swarm->evaluations();
+  const int last = settings.iterations;
+  const auto migrate = [&](int t, optim::Swarm& swarm) {
+    if (!migrating || t % policy.interval != 0 || t >= last) return;
+    const int epoch = t / policy.interval;
+    channel.send(
+        {index, topology.successor(index), epoch, swarm.best_members(static_cast<std::size_t>(policy.migrants))});
+    const auto waited_from = std::chrono::steady_clock::now();
+    const auto batch = await_migrants(channel, index, epoch, policy.timeout, termination);
+    out.stats.wait_time += std::chrono::steady_clock::now() - waited_from;
+    ++out.stats.epochs;
+    if (batch)
+      swarm.replace_worst(batch->migrants);
+    else
+      ++out.stats.batches_missed;
+  };
+  out.run = optim::run_swarm(algorithm, problem, settings, termination, on_iteration, migrate);
   return out;
 }
 

@@ -15,13 +15,14 @@ const char* to_string(StopReason reason) {
 }
 
 RunResult run_swarm(const Algorithm& algorithm, const Problem& problem, const SwarmSettings& settings,
-                    const Termination& termination, const ProgressFn& progress) {
+                    const Termination& termination, const ProgressFn& progress, const IterationHook& hook) {
   RunResult result;
   const auto swarm = algorithm.make_swarm(problem, settings);
   result.convergence.reserve(static_cast<std::size_t>(settings.iterations));
   for (int t = 1; t <= settings.iterations; ++t) {
     if ((result.stop = termination.check()) != StopReason::completed) break;
     swarm->iterate();
+    if (hook) hook(t, *swarm);
     result.convergence.push_back(swarm->best().cost);
     result.iterations_done = t;
     if (progress) progress(t, swarm->best().cost);

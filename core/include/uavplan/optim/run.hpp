@@ -18,8 +18,12 @@ struct RunResult {
 
 /// Called after each iteration with (iteration, best cost).
 using ProgressFn = std::function<void(int, double)>;
+/// Called after each iteration t, before it is recorded: where an island migrates.
+using IterationHook = std::function<void(int t, Swarm& swarm)>;
 
+/// Checks `termination`, iterates, calls `hook`, records the best, reports
+/// progress: `settings.iterations` times, or until stopped.
 RunResult run_swarm(const Algorithm& algorithm, const Problem& problem, const SwarmSettings& settings,
-                    const Termination& termination, const ProgressFn& progress = {});
+                    const Termination& termination, const ProgressFn& progress = {}, const IterationHook& hook = {});
 
 }  // namespace uavplan::optim
