@@ -30,8 +30,12 @@ find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(GeographicLib REQUIRED)
 find_package(Threads REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(services)
 add_subdirectory(apps/uavplan)
 
 if(UAVPLAN_BUILD_TESTS)

@@ -19,6 +19,7 @@ add_library(uavplan_core
   src/island/archipelago.cpp
   src/planning/path_problem.cpp
   src/planning/planner.cpp
+  src/planning/selection.cpp
   src/io/result_json.cpp
   src/io/mission_planner_wpl.cpp
   src/io/path_file.cpp

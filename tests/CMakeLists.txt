@@ -21,3 +21,4 @@ include(GoogleTest)
 gtest_discover_tests(uavplan_unit_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(cli)
+add_subdirectory(system)

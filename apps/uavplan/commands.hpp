@@ -6,7 +6,7 @@
 
 namespace uavplan::cli {
 
-enum ExitCode : int { kSuccess = 0, kBadInput = 2, kNoFeasiblePath = 3 };
+enum ExitCode : int { kSuccess = 0, kBadInput = 2, kNoFeasiblePath = 3, kSystemError = 4, kCanceled = 5 };
 
 /// A subcommand's action, run after parsing.
 using Action = std::function<int()>;
@@ -17,5 +17,8 @@ int exit_code_of(const std::function<int()>& body);
 Action add_plan_command(CLI::App& app);
 Action add_evaluate_command(CLI::App& app);
 Action add_world_command(CLI::App& app);
+Action add_status_command(CLI::App& app);
+Action add_set_default_planner_command(CLI::App& app);
+Action add_launch_command(CLI::App& app);
 
 }  // namespace uavplan::cli

@@ -21,6 +21,9 @@ int main(int argc, char** argv) {
   actions["plan"] = add_plan_command(app);
   actions["evaluate"] = add_evaluate_command(app);
   actions["world"] = add_world_command(app);
+  actions["status"] = add_status_command(app);
+  actions["set-default-planner"] = add_set_default_planner_command(app);
+  actions["launch"] = add_launch_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

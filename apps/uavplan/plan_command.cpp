@@ -4,7 +4,13 @@
 #include <memory>
 #include <optional>
 
+#include <atomic>
+#include <csignal>
+#include <thread>
+
 #include "commands.hpp"
+#include "convert.hpp"
+#include "planning_client.hpp"
 #include "progress_bar.hpp"
 #include "uavplan/io/mission_planner_wpl.hpp"
 #include "uavplan/io/result_json.hpp"
@@ -24,6 +30,10 @@ struct PlanArgs {
   std::vector<std::string> params;  // NAME=VALUE algorithm options
   bool energy_ignored = false;
   std::string out = "out";
+  std::string via = "local";
+  dds::NodeOptions node;
+  int cancel_after_ms = 0;  // tests: cancel the request this long after sending it
+  int requests = 1;         // with --via dds: this many at once, seeds seed .. seed + N - 1
 };
 
 // NAME=VALUE into the mission's planner.params; throws MissionError.
@@ -43,7 +53,8 @@ void apply_param(const std::string& text, mission::Mission& m) {
 }
 
 void apply_overrides(const PlanArgs& a, mission::Mission& m) {
-  if (a.algorithm) m.planner.algorithm = *a.algorithm;
+  // "default": leave the choice to the pool's latched default planner.
+  if (a.algorithm) m.planner.algorithm = *a.algorithm == "default" ? "" : *a.algorithm;
   if (a.seed) m.planner.seed = *a.seed;
   if (a.islands) m.planner.islands = *a.islands;
   if (a.particles) m.planner.particles = *a.particles;
@@ -71,6 +82,97 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
               wrote_wpl ? (", " + out_dir + "/mission.waypoints").c_str() : " (no mission.waypoints: ENU mission)");
 }
 
+std::atomic<bool> g_cancel{false};
+extern "C" void on_interrupt(int) { g_cancel.store(true); }
+
+// The exit code a request's error code means to the caller.
+int exit_code_for(msg::ErrorCode code) {
+  switch (code) {
+    case msg::NONE:
+      return kSuccess;
+    case msg::NO_VALID_PATH:
+      return kNoFeasiblePath;
+    case msg::INVALID_REQUEST:
+    case msg::START_OUTSIDE_MAP:
+    case msg::GOAL_OUTSIDE_MAP:
+    case msg::START_OCCUPIED:
+    case msg::GOAL_OCCUPIED:
+    case msg::INVALID_PLANNER:
+      return kBadInput;
+    case msg::CANCELED:
+      return kCanceled;
+    default:
+      return kSystemError;  // NO_WORLD, NO_PLANNERS, TIMEOUT
+  }
+}
+
+// Plans through the running services; fills `result` when a path came back.
+int plan_via_dds(const PlanArgs& args, const mission::Mission& m, planning::PlanResult& result) {
+  dds::PoolClient client(args.node);
+  ProgressBar bar(m.planner.algorithm, m.planner.iterations);
+  std::signal(SIGINT, on_interrupt);  // Ctrl-C cancels the request rather than killing the client
+  std::thread canceller;
+  if (args.cancel_after_ms > 0)
+    canceller = std::thread([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(args.cancel_after_ms));
+      g_cancel.store(true);
+    });
+  const auto sent = std::chrono::steady_clock::now();
+  const auto outcome = client.plan(
+      m, args.energy_ignored, [&](int t, int, double best) { bar.update(t, best); }, g_cancel);
+  if (canceller.joinable()) canceller.join();
+  bar.finish();
+  const auto& r = outcome.result;
+  if (r.code() != msg::NONE && r.code() != msg::NO_VALID_PATH) {
+    std::fprintf(stderr, "uavplan: %s: %s\n", dds::to_string(r.code()), str(r.message()).c_str());
+    if (r.code() == msg::CANCELED)
+      std::fprintf(stderr, "uavplan: canceled %.0f ms after the request\n",
+                   std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count() -
+                       args.cancel_after_ms);
+    return exit_code_for(r.code());
+  }
+  result = dds::plan_result_from_msg(r);
+  result.energy_ignored = args.energy_ignored;
+  std::printf("served by   %s island %u (world v%llu%s)\n", str(r.member_id()).c_str(), r.island(),
+              static_cast<unsigned long long>(outcome.world_version), outcome.pushed_world ? ", pushed" : "");
+  return kSuccess;
+}
+
+// --requests N: N requests at once from one client, each with its own seed;
+// outputs in DIR/request-I/. Prints one line per request and a tally.
+int plan_many_via_dds(const PlanArgs& args, const mission::Mission& m) {
+  dds::PoolClient client(args.node);
+  std::vector<dds::PlanOutcome> outcomes(static_cast<std::size_t>(args.requests));
+  std::vector<std::thread> threads;
+  std::atomic<bool> never{false};
+  for (int i = 0; i < args.requests; ++i)
+    threads.emplace_back([&, i] {
+      mission::Mission mi = m;
+      mi.planner.seed += static_cast<std::uint64_t>(i);
+      outcomes[static_cast<std::size_t>(i)] = client.plan(mi, args.energy_ignored, {}, never);
+    });
+  for (auto& t : threads) t.join();
+  int worst = kSuccess, answered = 0;
+  for (int i = 0; i < args.requests; ++i) {
+    const auto& r = outcomes[static_cast<std::size_t>(i)].result;
+    answered += r.code() != msg::TIMEOUT;
+    std::printf("request %d %s %s %.4f\n", i, str(r.request_id()).c_str(), dds::to_string(r.code()),
+                r.cost().J_total());
+    worst = std::max(worst, exit_code_for(r.code()));
+    if (r.code() == msg::NONE || r.code() == msg::NO_VALID_PATH) {
+      mission::Mission mi = m;
+      mi.planner.seed += static_cast<std::uint64_t>(i);
+      const std::string dir = args.out + "/request-" + std::to_string(i);
+      std::filesystem::create_directories(dir);
+      io::write_file_atomically(dir + "/result.json",
+                                io::plan_result_to_json(mi, dds::plan_result_from_msg(r)).dump(2) + "\n");
+    }
+  }
+  std::printf("requests %d, answered %d, stray or duplicate results %d\n", args.requests, answered,
+              client.stray_results());
+  return client.stray_results() > 0 ? kSystemError : worst;
+}
+
 int run_plan(const PlanArgs& args) {
   mission::Mission m;
   try {
@@ -80,19 +182,29 @@ int run_plan(const PlanArgs& args) {
     std::fprintf(stderr, "uavplan: %s\n", e.what());
     return kBadInput;
   }
-  if (!optim::find_algorithm(m.planner.algorithm)) {
+  if (m.planner.algorithm.empty() && args.via != "dds") {
+    std::fprintf(stderr, "uavplan: --algorithm default needs --via dds (the pool keeps the default)\n");
+    return kBadInput;
+  }
+  if (!m.planner.algorithm.empty() && !optim::find_algorithm(m.planner.algorithm)) {
     std::fprintf(stderr, "uavplan: --algorithm: unknown algorithm '%s'\n", m.planner.algorithm.c_str());
     return kBadInput;
   }
 
+  if (args.via == "dds" && args.requests > 1) return exit_code_of([&] { return plan_many_via_dds(args, m); });
+
   planning::PlanResult result;
   try {
-    ProgressBar bar(m.planner.algorithm, m.planner.iterations);
-    const optim::Termination termination(
-        optim::Termination::Clock::now() +
-        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(m.planner.deadline_s)));
-    result =
-        planning::plan_mission(m, {args.energy_ignored}, termination, [&](int t, double best) { bar.update(t, best); });
+    if (args.via == "dds") {
+      if (const int code = plan_via_dds(args, m, result); code != kSuccess) return code;
+    } else {
+      ProgressBar bar(m.planner.algorithm, m.planner.iterations);
+      const optim::Termination termination(
+          optim::Termination::Clock::now() +
+          std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(m.planner.deadline_s)));
+      result = planning::plan_mission(m, {args.energy_ignored}, termination,
+                                      [&](int t, double best) { bar.update(t, best); });
+    }
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "uavplan: %s\n", e.what());
     return kBadInput;
@@ -122,7 +234,8 @@ Action add_plan_command(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("plan", "Plan a mission in this process and write result.json and mission.waypoints");
   cmd->add_option("MISSION", args->mission, "Mission file (YAML, see mission-file.md)")->required();
-  cmd->add_option("--algorithm", args->algorithm, "gepso | pso | theta-pso | tlbo (default: the mission's)");
+  cmd->add_option("--algorithm", args->algorithm,
+                  "gepso | pso | theta-pso | tlbo, or 'default' (the pool's, with --via dds)");
   cmd->add_option("--seed", args->seed, "Random seed (default: the mission's)");
   cmd->add_option("--islands", args->islands, "Number of islands")->check(CLI::Range(1, 256));
   cmd->add_option("--particles", args->particles, "Particles per island")->check(CLI::Range(2, 10000));
@@ -131,6 +244,16 @@ Action add_plan_command(CLI::App& app) {
   cmd->add_option("--param", args->params, "Algorithm option NAME=VALUE (repeatable), e.g. refine_evals=2000");
   cmd->add_flag("--energy-ignored", args->energy_ignored, "Plan with p_energy = 0 (energy still reported)");
   cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
+  cmd->add_option("--via", args->via, "local: plan in this process; dds: through the running services")
+      ->check(CLI::IsMember({"local", "dds"}))
+      ->capture_default_str();
+  args->node.profile = UAVPLAN_DEFAULT_PROFILE;
+  args->node.name = "uavplan-client";
+  cmd->add_option("--domain", args->node.domain, "DDS domain id (with --via dds)")->check(CLI::Range(0, 232));
+  cmd->add_option("--profile", args->node.profile, "Fast DDS XML profile (with --via dds)")->capture_default_str();
+  cmd->add_option("--cancel-after-ms", args->cancel_after_ms, "Cancel the request after this many ms (for tests)");
+  cmd->add_option("--requests", args->requests, "With --via dds: send N requests at once (seeds seed..seed+N-1)")
+      ->check(CLI::Range(1, 100));
   return [args] { return run_plan(*args); };
 }
 

@@ -82,14 +82,16 @@ TEST(Archipelago, IslandsUseSeedPlusIndex) {
   EXPECT_EQ(run.islands[1].run.best.x, alone.best.x);
 }
 
-TEST(Island, GoesOnWithoutMigrantsFromADeadPeer) {
-  // Island 1 of a ring of 2 whose island 0 never runs: every epoch times out.
+TEST(Island, GoesOnWithoutMigrantsFromADeadPeerAndWaitsForItOnlyOnce) {
+  // Island 1 of a ring of 2 whose island 0 never runs: every epoch misses,
+  // but only the first one waits the timeout.
   const test::Sphere p(3);
   island::MailboxChannel channel;
-  const auto r = island::run_island(1, {2}, *optim::find_algorithm("gepso"), p, settings(1, 30),
-                                    {10, 2, std::chrono::milliseconds(5)}, channel, {});
-  EXPECT_EQ(r.run.iterations_done, 30);
-  EXPECT_EQ(r.stats.batches_missed, 2);
+  const auto r = island::run_island(1, {2}, *optim::find_algorithm("gepso"), p, settings(1, 100),
+                                    {10, 2, std::chrono::milliseconds(300)}, channel, {});
+  EXPECT_EQ(r.run.iterations_done, 100);
+  EXPECT_EQ(r.stats.batches_missed, 9);
+  EXPECT_LT(r.stats.wait_time, std::chrono::milliseconds(300 * 3));  // not 9 x 300 ms
 }
 
 TEST(Island, CancelWhileWaitingForMigrantsIsSeenPromptly) {

@@ -35,6 +35,7 @@ nlohmann::json plan_result_to_json(const mission::Mission& mission, const planni
   j["stop_reason"] = optim::to_string(r.stop);
   j["evaluations"] = r.evaluations;
   j["wall_time_s"] = r.wall_time_s;
+  j["migration_wait_ms_per_epoch"] = r.migration_wait_ms_per_epoch;
   j["iterations"] = r.convergence.size();
   nlohmann::json enu = nlohmann::json::array(), geo = nlohmann::json::array();
   for (const Vec3& p : r.path) {

@@ -31,13 +31,19 @@ IslandResult run_island(int index, const RingTopology& topology, const optim::Al
   settings.seed += static_cast<std::uint64_t>(index);  // each island its own seed
   const bool migrating = topology.size > 1 && policy.migrants > 0 && policy.interval > 0;
   const int last = settings.iterations;
+  bool predecessor_silent = false;
   const auto migrate = [&](int t, optim::Swarm& swarm) {
     if (!migrating || t % policy.interval != 0 || t >= last) return;
     const int epoch = t / policy.interval;
     channel.send(
         {index, topology.successor(index), epoch, swarm.best_members(static_cast<std::size_t>(policy.migrants))});
     const auto waited_from = std::chrono::steady_clock::now();
-    const auto batch = await_migrants(channel, index, epoch, policy.timeout, termination);
+    // A predecessor that missed an epoch is presumed dead: later epochs only
+    // look for its migrants without waiting, until one arrives again. A dead
+    // peer then costs one timeout, not one per epoch.
+    const auto timeout = predecessor_silent ? std::chrono::milliseconds(0) : policy.timeout;
+    const auto batch = await_migrants(channel, index, epoch, timeout, termination);
+    predecessor_silent = !batch;
     out.stats.wait_time += std::chrono::steady_clock::now() - waited_from;
     ++out.stats.epochs;
     if (batch)

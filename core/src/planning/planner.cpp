@@ -5,6 +5,7 @@
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/path_problem.hpp"
+#include "uavplan/planning/selection.hpp"
 
 namespace uavplan::planning {
 
@@ -31,13 +32,28 @@ PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& opti
   r.algorithm = ps.algorithm;
   r.seed = ps.seed;
   r.islands = ps.islands;
-  r.best_island = run.best_island;
   r.energy_ignored = options.energy_ignored;
-  r.path = problem.to_path(run.best.x.data());
-  r.cost = cost.breakdown(r.path);
+  // Every island's best is scored in full (FCL included) and the result
+  // picked by the rule the energy estimator uses too.
+  std::vector<ScoredPath> scored;
+  for (const auto& island : run.islands) {
+    Path path = problem.to_path(island.run.best.x.data());
+    scored.push_back({island.index, path, cost.breakdown(path)});
+  }
+  const ScoredPath& best = scored[select_best(scored)];
+  r.best_island = best.island;
+  r.path = best.path;
+  r.cost = best.cost;
   r.min_clearance_m = cost.clearance().min_clearance_m(r.path);
   r.convergence = run.convergence;
   r.evaluations = run.evaluations;
+  double wait_ms = 0;
+  int epochs = 0;
+  for (const auto& island : run.islands) {
+    wait_ms += std::chrono::duration<double, std::milli>(island.stats.wait_time).count();
+    epochs += island.stats.epochs;
+  }
+  r.migration_wait_ms_per_epoch = epochs > 0 ? wait_ms / epochs : 0.0;
   r.stop = run.stop;
   return r;
 }

@@ -27,7 +27,9 @@ struct IslandResult {
   IslandStats stats;
 };
 
-/// Runs island `index` of `topology` to the end. `on_iteration` (optional)
+/// Runs island `index` of `topology` to the end. After a missed epoch the
+/// island stops waiting for its predecessor (it polls) until a batch from it
+/// arrives again. `on_iteration` (optional)
 /// is called after each iteration with (iteration, island best cost).
 IslandResult run_island(int index, const RingTopology& topology, const optim::Algorithm& algorithm,
                         const optim::Problem& problem, optim::SwarmSettings settings, const MigrationPolicy& policy,

@@ -26,6 +26,7 @@ struct PlanResult {
   std::vector<double> convergence;
   std::size_t evaluations = 0;
   double wall_time_s = 0;
+  double migration_wait_ms_per_epoch = 0;  ///< mean time an island waited for migrants
   optim::StopReason stop = optim::StopReason::completed;
 };
 

@@ -1,0 +1,109 @@
+// Request to result through the running services against the same islands
+// in one process, measured in one run: the orchard mission, GEPSO 100 x 100,
+// 2 planners x 2 islands over DDS against 4 islands in process. The services
+// are started here, on a random loopback domain.
+#include <benchmark/benchmark.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <random>
+#include <thread>
+
+#include "bench_fixture.hpp"
+#include "convert.hpp"
+#include "planning_client.hpp"
+#include "uavplan/planning/planner.hpp"
+
+extern char** environ;
+
+using namespace uavplan;
+
+namespace {
+
+class Services {
+ public:
+  Services() {
+    domain_ = static_cast<int>(std::random_device{}() % 200 + 10);
+    const auto bin = std::filesystem::read_symlink("/proc/self/exe").parent_path();
+    const std::vector<std::string> common{"--domain", std::to_string(domain_), "--profile", UAVPLAN_DEFAULT_PROFILE};
+    start({(bin / "uavplan-world-model").string(), "--world", std::string(UAVPLAN_EXAMPLES) + "/orchard.yaml"}, common);
+    start({(bin / "uavplan-energy-estimator").string()}, common);
+    start({(bin / "uavplan-planner").string(), "--islands", "2", "--name", "bench-planner-1"}, common);
+    start({(bin / "uavplan-planner").string(), "--islands", "2", "--name", "bench-planner-2"}, common);
+  }
+  ~Services() {
+    for (pid_t pid : pids_) ::kill(pid, SIGTERM);
+    for (pid_t pid : pids_) ::waitpid(pid, nullptr, 0);
+  }
+  [[nodiscard]] int domain() const { return domain_; }
+
+ private:
+  void start(std::vector<std::string> argv, const std::vector<std::string>& common) {
+    argv.insert(argv.end(), common.begin(), common.end());
+    std::vector<char*> raw;
+    for (auto& a : argv) raw.push_back(a.data());
+    raw.push_back(nullptr);
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    posix_spawn_file_actions_addopen(&files, 1, "/dev/null", 1, 0);  // O_WRONLY
+    posix_spawn_file_actions_adddup2(&files, 1, 2);
+    pid_t pid = -1;
+    if (posix_spawn(&pid, argv[0].c_str(), &files, nullptr, raw.data(), environ) == 0) pids_.push_back(pid);
+    posix_spawn_file_actions_destroy(&files);
+  }
+  int domain_ = 0;
+  std::vector<pid_t> pids_;
+};
+
+Services& services() {
+  static Services s;
+  return s;
+}
+
+void through_services(benchmark::State& state) {
+  uavplan::dds::NodeOptions node;
+  node.domain = services().domain();
+  node.profile = UAVPLAN_DEFAULT_PROFILE;
+  node.name = "bench-client";
+  uavplan::dds::PoolClient client(node);
+  if (client.view(std::chrono::seconds(2)).planners.size() < 2) {
+    state.SkipWithError("the planners did not come up");
+    return;
+  }
+  const std::atomic<bool> never{false};
+  auto m = bench::orchard();
+  double wait_ms = 0, service_s = 0;
+  const std::atomic<bool>& no_cancel = never;
+  client.plan(m, false, {}, no_cancel);  // warm up: discovery, world check
+  for (auto _ : state) {
+    const auto outcome = client.plan(m, false, {}, no_cancel);
+    if (outcome.result.code() != msg::NONE && outcome.result.code() != msg::NO_VALID_PATH) {
+      state.SkipWithError(uavplan::dds::to_string(outcome.result.code()));
+      return;
+    }
+    wait_ms += outcome.result.migration_wait_ms_per_epoch();
+    service_s += outcome.result.wall_time_s();
+  }
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["migration_wait_ms_per_epoch"] = wait_ms / n;
+  state.counters["estimator_request_to_result_ms"] = 1000 * service_s / n;
+}
+
+void in_process(benchmark::State& state) {
+  auto m = bench::orchard();
+  m.planner.islands = 4;
+  double wait_ms = 0;
+  for (auto _ : state) wait_ms += planning::plan_mission(m, {}, {}).migration_wait_ms_per_epoch;
+  state.counters["migration_wait_ms_per_epoch"] = wait_ms / static_cast<double>(state.iterations());
+}
+
+}  // namespace
+
+BENCHMARK(in_process)->Name("orchard_4_islands/in_process")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3);
+BENCHMARK(through_services)
+    ->Name("orchard_4_islands/dds_2_planners_x_2")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(3);

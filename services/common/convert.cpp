@@ -1,0 +1,238 @@
+#include "convert.hpp"
+
+#include <cstring>
+
+namespace uavplan::dds {
+
+msg::WorldData world_to_msg(const mission::Mission& m) {
+  msg::WorldData w;
+  w.name(m.name);
+  w.width_m(m.world.area.width_m);
+  w.depth_m(m.world.area.depth_m);
+  w.height_m(m.world.area.height_m);
+  msg::GeoReference geo;
+  geo.valid(m.geo.has_value());
+  if (m.geo) {
+    geo.lat0_deg(m.geo->origin_lat_deg());
+    geo.lon0_deg(m.geo->origin_lon_deg());
+    geo.ref_alt_m(m.geo->ref_alt_m());
+  }
+  w.geo(geo);
+  msg::TerrainData t;
+  const auto& terrain = m.world.terrain;
+  t.flat_z(terrain.flat_height());
+  if (!terrain.is_flat()) {
+    const auto& g = terrain.elevation_grid();
+    t.cols(static_cast<uint32_t>(g.cols));
+    t.rows(static_cast<uint32_t>(g.rows));
+    t.x0(g.x0);
+    t.y0(g.y0);
+    t.cell_size(g.cell_size);
+    t.z(g.z);
+  }
+  w.terrain(t);
+  for (const auto& c : m.world.obstacles) {
+    msg::Obstacle o;
+    o.id(c.id);
+    o.x(c.center.x());
+    o.y(c.center.y());
+    o.radius_m(c.radius);
+    o.height_m(c.height);
+    o.severity(c.severity);
+    w.obstacles().push_back(o);
+  }
+  return w;
+}
+
+void world_from_msg(const msg::WorldData& w, mission::Mission& m) {
+  m.name = str(w.name());
+  m.world.area = {w.width_m(), w.depth_m(), w.height_m()};
+  if (w.geo().valid()) {
+    m.geo.emplace(w.geo().lat0_deg(), w.geo().lon0_deg(), w.geo().ref_alt_m());
+    m.frame = mission::Frame::geodetic;
+  } else {
+    m.geo.reset();
+    m.frame = mission::Frame::enu;
+  }
+  const auto& t = w.terrain();
+  if (t.cols() == 0) {
+    m.world.terrain = world::Terrain::flat(t.flat_z());
+  } else {
+    world::ElevationGrid g;
+    g.cols = static_cast<int>(t.cols());
+    g.rows = static_cast<int>(t.rows());
+    g.x0 = t.x0();
+    g.y0 = t.y0();
+    g.cell_size = t.cell_size();
+    g.z = t.z();
+    m.world.terrain = world::Terrain::grid(std::move(g));
+  }
+  m.world.obstacles.clear();
+  for (const auto& o : w.obstacles()) {
+    world::Cylinder c;
+    c.id = str(o.id());
+    c.center = {o.x(), o.y()};
+    c.radius = o.radius_m();
+    c.height = o.height_m();
+    c.severity = o.severity();
+    m.world.obstacles.push_back(c);
+  }
+  m.world.settle_obstacles_on_terrain();
+}
+
+namespace {
+msg::Point3 point(const Vec3& p) {
+  msg::Point3 q;
+  q.x(p.x());
+  q.y(p.y());
+  q.z(p.z());
+  return q;
+}
+Vec3 point(const msg::Point3& p) { return {p.x(), p.y(), p.z()}; }
+}  // namespace
+
+msg::PlanRequest request_from_mission(const mission::Mission& m, const std::string& request_id,
+                                      const std::string& client_id, bool energy_ignored) {
+  msg::PlanRequest r;
+  r.request_id(request_id);
+  r.client_id(client_id);
+  r.mission_name(m.name);
+  r.start(point(m.start));
+  r.goal(point(m.goal));
+  r.band_min_m(m.band.min_m);
+  r.band_max_m(m.band.max_m);
+  r.task_samples_per_segment(static_cast<uint32_t>(m.planner.task_samples_per_segment));
+  msg::VehicleData v;
+  v.safety_radius_m(m.vehicle.safety_radius_m);
+  v.cruise_speed_mps(m.vehicle.cruise_speed_mps);
+  v.p_hover_w(m.vehicle.energy.p_hover_w);
+  v.alpha(m.vehicle.energy.alpha);
+  v.beta(m.vehicle.energy.beta);
+  v.e_max_j(m.vehicle.energy.e_max_j);
+  v.dt_s(m.vehicle.energy.dt_s);
+  r.vehicle(v);
+  msg::CostWeights w;
+  w.range(m.weights.range);
+  w.safe(m.weights.safe);
+  w.task(m.weights.task);
+  w.energy(m.weights.energy);
+  r.weights(w);
+  msg::PlannerConfig p;
+  p.algorithm(m.planner.algorithm);
+  p.waypoints(static_cast<uint32_t>(m.planner.waypoints));
+  p.particles(static_cast<uint32_t>(m.planner.particles));
+  p.iterations(static_cast<uint32_t>(m.planner.iterations));
+  p.seed(m.planner.seed);
+  p.migration_interval(static_cast<uint32_t>(m.planner.migration.interval));
+  p.migrants(static_cast<uint32_t>(m.planner.migration.migrants));
+  p.migration_timeout_ms(static_cast<uint32_t>(m.planner.migration.timeout_ms));
+  for (const auto& [name, value] : m.planner.params) {
+    msg::Param param;
+    param.name(name);
+    param.value(value);
+    p.params().push_back(param);
+  }
+  r.planner(p);
+  r.deadline_s(m.planner.deadline_s);
+  r.energy_ignored(energy_ignored);
+  return r;
+}
+
+mission::Mission mission_from_request(const msg::PlanRequest& r, const msg::WorldData& world, int islands) {
+  mission::Mission m;
+  world_from_msg(world, m);
+  m.name = str(r.mission_name());
+  m.start = point(r.start());
+  m.goal = point(r.goal());
+  m.band = {r.band_min_m(), r.band_max_m()};
+  const auto& v = r.vehicle();
+  m.vehicle = {v.safety_radius_m(), v.cruise_speed_mps(), {v.p_hover_w(), v.alpha(), v.beta(), v.e_max_j(), v.dt_s()}};
+  m.weights = {r.weights().range(), r.weights().safe(), r.weights().task(), r.weights().energy()};
+  const auto& p = r.planner();
+  auto& s = m.planner;
+  s.algorithm = str(p.algorithm());
+  s.waypoints = static_cast<int>(p.waypoints());
+  s.particles = static_cast<int>(p.particles());
+  s.iterations = static_cast<int>(p.iterations());
+  s.seed = p.seed();
+  s.islands = islands;
+  s.migration = {static_cast<int>(p.migration_interval()), static_cast<int>(p.migrants()),
+                 static_cast<int>(p.migration_timeout_ms())};
+  for (const auto& param : p.params()) s.params[str(param.name())] = param.value();
+  s.deadline_s = r.deadline_s();
+  s.task_samples_per_segment = static_cast<int>(r.task_samples_per_segment());
+  return m;
+}
+
+msg::CostBreakdown breakdown_to_msg(const cost::CostBreakdown& b) {
+  msg::CostBreakdown m;
+  m.length_m(b.length_m);
+  m.J_range(b.J_range);
+  m.J_safe(b.J_safe);
+  m.J_task(b.J_task);
+  m.energy_J(b.energy_J);
+  m.J_energy(b.J_energy);
+  m.J_total(b.J_total);
+  m.feasible(b.feasible);
+  m.collision_free(b.collision_free);
+  return m;
+}
+
+cost::CostBreakdown breakdown_from_msg(const msg::CostBreakdown& m) {
+  return {m.length_m(), m.J_range(), m.J_safe(),   m.J_task(),        m.energy_J(),
+          m.J_energy(), m.J_total(), m.feasible(), m.collision_free()};
+}
+
+planning::PlanResult plan_result_from_msg(const msg::PlanResult& r) {
+  planning::PlanResult p;
+  p.algorithm = str(r.algorithm());
+  p.seed = r.seed();
+  p.islands = static_cast<int>(r.islands());
+  p.best_island = static_cast<int>(r.island());
+  for (const auto& q : r.waypoints()) p.path.push_back(point(q));
+  p.cost = breakdown_from_msg(r.cost());
+  p.min_clearance_m = r.min_clearance_m();
+  p.convergence = r.convergence();
+  p.evaluations = r.evaluations();
+  p.wall_time_s = r.wall_time_s();
+  p.migration_wait_ms_per_epoch = r.migration_wait_ms_per_epoch();
+  const std::string stop = str(r.stop_reason());
+  p.stop = stop == "canceled"   ? optim::StopReason::canceled
+           : stop == "deadline" ? optim::StopReason::deadline
+                                : optim::StopReason::completed;
+  return p;
+}
+
+const char* to_string(msg::ErrorCode code) {
+  switch (code) {
+    case msg::NONE:
+      return "NONE";
+    case msg::INVALID_REQUEST:
+      return "INVALID_REQUEST";
+    case msg::START_OUTSIDE_MAP:
+      return "START_OUTSIDE_MAP";
+    case msg::GOAL_OUTSIDE_MAP:
+      return "GOAL_OUTSIDE_MAP";
+    case msg::START_OCCUPIED:
+      return "START_OCCUPIED";
+    case msg::GOAL_OCCUPIED:
+      return "GOAL_OCCUPIED";
+    case msg::INVALID_PLANNER:
+      return "INVALID_PLANNER";
+    case msg::NO_WORLD:
+      return "NO_WORLD";
+    case msg::NO_PLANNERS:
+      return "NO_PLANNERS";
+    case msg::TIMEOUT:
+      return "TIMEOUT";
+    case msg::NO_VALID_PATH:
+      return "NO_VALID_PATH";
+    case msg::CANCELED:
+      return "CANCELED";
+  }
+  return "UNKNOWN";
+}
+
+bool same_world(const msg::WorldData& a, const msg::WorldData& b) { return a == b; }
+
+}  // namespace uavplan::dds

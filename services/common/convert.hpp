@@ -1,0 +1,40 @@
+#pragma once
+// Between the core library's types and the IDL's messages.
+#include "uavplan.h"
+#include "uavplan/cost/cost_breakdown.hpp"
+#include "uavplan/mission/mission.hpp"
+#include "uavplan/planning/planner.hpp"
+
+namespace uavplan {
+
+/// A bounded IDL string as std::string (fastddsgen makes them fixed_string<N>).
+template <std::size_t N>
+std::string str(const eprosima::fastrtps::fixed_string<N>& s) {
+  return s.to_string();
+}
+
+}  // namespace uavplan
+
+namespace uavplan::dds {
+
+msg::WorldData world_to_msg(const mission::Mission& mission);
+/// The world part of a mission (area, terrain, obstacles, geodetic frame).
+void world_from_msg(const msg::WorldData& world, mission::Mission& into);
+
+msg::PlanRequest request_from_mission(const mission::Mission& mission, const std::string& request_id,
+                                      const std::string& client_id, bool energy_ignored);
+/// A mission from a request and the world it runs in; `islands` total.
+mission::Mission mission_from_request(const msg::PlanRequest& request, const msg::WorldData& world, int islands);
+
+msg::CostBreakdown breakdown_to_msg(const cost::CostBreakdown& b);
+cost::CostBreakdown breakdown_from_msg(const msg::CostBreakdown& b);
+
+/// The result message's path, cost and search figures as a core PlanResult
+/// (what `uavplan plan` writes to its files either way).
+planning::PlanResult plan_result_from_msg(const msg::PlanResult& r);
+
+const char* to_string(msg::ErrorCode code);
+/// True when two worlds are the same to the last bit (then nothing is pushed).
+bool same_world(const msg::WorldData& a, const msg::WorldData& b);
+
+}  // namespace uavplan::dds

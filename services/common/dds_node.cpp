@@ -1,0 +1,86 @@
+#include "dds_node.hpp"
+
+#include <filesystem>
+#include <thread>
+
+namespace uavplan::dds {
+
+namespace {
+using eprosima::fastrtps::types::ReturnCode_t;
+
+// The XML profiles of one process: loaded once, whichever node asks first.
+void load_profile_once(const std::string& profile) {
+  static std::mutex mutex;
+  static std::string loaded;
+  std::lock_guard lock(mutex);
+  if (loaded == profile) return;
+  if (!loaded.empty()) throw DdsError("one process can use one DDS profile; already loaded " + loaded);
+  if (profile.empty())
+    throw DdsError("no DDS profile given (--profile FILE); refusing Fast DDS's default, which multicasts");
+  if (!std::filesystem::exists(profile)) throw DdsError("DDS profile " + profile + " does not exist");
+  if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(profile) != ReturnCode_t::RETCODE_OK)
+    throw DdsError("DDS profile " + profile + " could not be loaded (malformed XML?)");
+  loaded = profile;
+}
+}  // namespace
+
+Node::Node(const NodeOptions& options) : domain_(options.domain) {
+  if (options.domain < 0 || options.domain > 232) throw DdsError("--domain must be in 0..232");
+  load_profile_once(options.profile);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  // PARTICIPANT_QOS_DEFAULT is what makes the profile apply: copying the
+  // factory default QoS first would silently ignore it.
+  participant_ =
+      factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), fdds::PARTICIPANT_QOS_DEFAULT);
+  if (!participant_) throw DdsError("cannot create a DDS participant on domain " + std::to_string(options.domain));
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) throw DdsError("cannot create a publisher or subscriber");
+}
+
+Node::~Node() {
+  if (!participant_) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Node::topic(const std::string& name, const std::string& type) {
+  std::lock_guard lock(mutex_);
+  if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  fdds::Topic* t = participant_->create_topic(name, type, fdds::TOPIC_QOS_DEFAULT);
+  if (!t) throw DdsError("cannot create topic " + name);
+  topics_[name] = t;
+  return t;
+}
+
+namespace {
+template <class Qos>
+void apply(Qos& q, const TopicQos& qos) {
+  q.reliability().kind = qos.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = qos.transient_local ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = qos.depth;
+  // Off: data sharing between processes can drop a sample written right
+  // after matching; the shared-memory transport has no such trap.
+  q.data_sharing().off();
+}
+}  // namespace
+
+fdds::DataWriter* Node::create_writer(const std::string& name, const std::string& type, const TopicQos& qos) {
+  fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
+  apply(q, qos);
+  q.publish_mode().kind = qos.large ? fdds::ASYNCHRONOUS_PUBLISH_MODE : fdds::SYNCHRONOUS_PUBLISH_MODE;
+  fdds::DataWriter* w = publisher_->create_datawriter(topic(name, type), q);
+  if (!w) throw DdsError("cannot create a writer on " + name);
+  return w;
+}
+
+void Node::create_reader(const std::string& name, const std::string& type, const TopicQos& qos,
+                         fdds::DataReaderListener* listener) {
+  fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
+  apply(q, qos);
+  if (!subscriber_->create_datareader(topic(name, type), q, listener))
+    throw DdsError("cannot create a reader on " + name);
+}
+
+}  // namespace uavplan::dds

@@ -1,0 +1,149 @@
+#pragma once
+// A DDS participant and typed readers/writers on it: the only place that
+// talks to the Fast DDS API, so that services stay thin.
+//
+// The participant is always created from the XML profile the caller names
+// (PARTICIPANT_QOS_DEFAULT after loading it); without one we refuse to start
+// rather than fall back to Fast DDS's default, which multicasts on every
+// interface.
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+namespace uavplan::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+/// How a topic behaves; docs/topics.md says which topic uses which and why.
+struct TopicQos {
+  bool reliable = true;
+  bool transient_local = false;  ///< late joiners get the last `depth` samples
+  int depth = 16;                ///< KEEP_LAST depth
+  /// Asynchronous publishing, for samples that may exceed one datagram (a
+  /// world with a terrain grid, a long convergence curve): Fast DDS can only
+  /// fragment those in the background. Small samples go synchronously, which
+  /// saves a hop through the publishing thread on every write.
+  bool large = false;
+};
+
+struct NodeOptions {
+  int domain = 0;
+  std::string profile;  ///< Fast DDS XML profile file (required)
+  std::string name;     ///< participant name, for logs and discovery tools
+};
+
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+template <class T>
+class Writer {
+ public:
+  explicit Writer(fdds::DataWriter* writer) : writer_(writer) {}
+  /// Publishes; false when Fast DDS refused the sample.
+  bool write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
+  [[nodiscard]] int matched() const {
+    fdds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+  /// Waits until at least `count` readers matched; false on timeout.
+  bool wait_for_readers(int count, std::chrono::milliseconds timeout) const;
+
+ private:
+  fdds::DataWriter* writer_;
+};
+
+/// Calls `on_sample(sample, info)` on Fast DDS's listener thread for each
+/// valid sample: keep the handler short, or hand the work to a thread.
+template <class T>
+class Reader final : public fdds::DataReaderListener {
+ public:
+  using Handler = std::function<void(const T&, const fdds::SampleInfo&)>;
+  explicit Reader(Handler handler) : handler_(std::move(handler)) {}
+
+  void on_data_available(fdds::DataReader* reader) override {
+    T sample;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      if (info.valid_data) handler_(sample, info);
+  }
+
+ private:
+  Handler handler_;
+};
+
+class Node {
+ public:
+  explicit Node(const NodeOptions& options);
+  ~Node();
+  Node(const Node&) = delete;
+  Node& operator=(const Node&) = delete;
+
+  template <class T, class PubSubType>
+  Writer<T> writer(const std::string& topic, const TopicQos& qos) {
+    return Writer<T>(create_writer(topic, register_type<PubSubType>(), qos));
+  }
+
+  template <class T, class PubSubType>
+  void reader(const std::string& topic, const TopicQos& qos, typename Reader<T>::Handler handler) {
+    auto listener = std::make_unique<Reader<T>>(std::move(handler));
+    create_reader(topic, register_type<PubSubType>(), qos, listener.get());
+    listeners_.push_back(std::move(listener));
+  }
+
+  [[nodiscard]] int domain() const { return domain_; }
+
+ private:
+  template <class PubSubType>
+  std::string register_type() {
+    fdds::TypeSupport type(new PubSubType());
+    const std::string name = type.get_type_name();
+    std::lock_guard lock(mutex_);
+    if (!types_.count(name)) {
+      type.register_type(participant_);
+      types_[name] = type;
+    }
+    return name;
+  }
+  fdds::Topic* topic(const std::string& name, const std::string& type);
+  fdds::DataWriter* create_writer(const std::string& topic, const std::string& type, const TopicQos& qos);
+  void create_reader(const std::string& topic, const std::string& type, const TopicQos& qos,
+                     fdds::DataReaderListener* listener);
+
+  int domain_;
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, fdds::TypeSupport> types_;
+  std::map<std::string, fdds::Topic*> topics_;
+  std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
+};
+
+template <class T>
+bool Writer<T>::wait_for_readers(int count, std::chrono::milliseconds timeout) const {
+  const auto give_up = std::chrono::steady_clock::now() + timeout;
+  while (matched() < count) {
+    if (std::chrono::steady_clock::now() >= give_up) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+}  // namespace uavplan::dds

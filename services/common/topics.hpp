@@ -1,0 +1,43 @@
+#pragma once
+// Every topic of the system with its QoS, in one place (docs/topics.md is the
+// table of this file, with the reasons).
+#include "dds_node.hpp"
+
+namespace uavplan::dds::topics {
+
+struct Spec {
+  const char* name;
+  TopicQos qos;
+};
+
+// Latched state: late joiners must see the current value at once.
+inline constexpr Spec kWorld{"uavplan/world", {true, true, 1, true}};
+inline constexpr Spec kDefaultPlanner{"uavplan/pool/default", {true, true, 1}};
+
+// Commands and their replies. TRANSIENT_LOCAL so that a sample written just
+// after matching is not lost (VOLATILE can drop it); readers ignore what is
+// stale (expired, or not theirs) when history replays to them.
+inline constexpr Spec kSetWorld{"uavplan/world/set", {true, true, 16, true}};
+inline constexpr Spec kSetWorldReply{"uavplan/world/set_reply", {true, true, 64}};
+inline constexpr Spec kClearanceRequest{"uavplan/clearance/request", {true, true, 64, true}};
+inline constexpr Spec kClearanceReply{"uavplan/clearance/reply", {true, true, 64}};
+inline constexpr Spec kPlanRequest{"uavplan/plan/request", {true, true, 256}};
+inline constexpr Spec kPlanCancel{"uavplan/plan/cancel", {true, true, 256}};
+inline constexpr Spec kPlanAssignment{"uavplan/plan/assignment", {true, true, 256, true}};
+inline constexpr Spec kPlanCandidate{"uavplan/plan/candidate", {true, true, 1024, true}};
+inline constexpr Spec kPlanResult{"uavplan/plan/result", {true, true, 256, true}};
+inline constexpr Spec kSetDefaultPlanner{"uavplan/pool/set_default", {true, true, 16}};
+
+// The migration ring: both ends are matched long before a request runs, and
+// a lost batch is what migration_timeout is for.
+inline constexpr Spec kMigrants{"uavplan/plan/migrants", {true, false, 1024}};
+// Progress: the newest value is all that matters.
+inline constexpr Spec kFeedback{"uavplan/plan/feedback", {false, false, 64}};
+// Heartbeats (every 250 ms); a member silent for 1.5 s counts as gone.
+inline constexpr Spec kPoolStatus{"uavplan/pool/status", {false, false, 8}};
+inline constexpr Spec kServiceStatus{"uavplan/service/status", {false, false, 8}};
+
+inline constexpr auto kHeartbeatPeriod = std::chrono::milliseconds(250);
+inline constexpr auto kMemberTimeout = std::chrono::milliseconds(1500);
+
+}  // namespace uavplan::dds::topics

@@ -1,0 +1,25 @@
+#pragma once
+// What every service checks of a received sample before acting on it: the
+// IDL's limits (Fast DDS does not enforce them), finite numbers, ranges, and
+// the mission rules that give a request its typed error code.
+#include <optional>
+#include <string>
+
+#include "uavplan.h"
+
+namespace uavplan::dds {
+
+struct Rejection {
+  msg::ErrorCode code = msg::INVALID_REQUEST;
+  std::string message;
+};
+
+std::optional<Rejection> check_world(const msg::WorldData& world);
+/// Everything about a request that does not need the world.
+std::optional<Rejection> check_request(const msg::PlanRequest& request);
+/// Start and goal against the world: START_OUTSIDE_MAP ... GOAL_OCCUPIED.
+std::optional<Rejection> check_endpoints(const msg::PlanRequest& request, const msg::WorldData& world);
+std::optional<Rejection> check_migrants(const msg::MigrantBatch& batch, std::size_t dimension, std::size_t islands);
+std::optional<Rejection> check_candidate(const msg::IslandCandidate& candidate, std::size_t dimension);
+
+}  // namespace uavplan::dds

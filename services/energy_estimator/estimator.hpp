@@ -1,0 +1,74 @@
+#pragma once
+// uavplan-energy-estimator: takes plan requests, checks them against the
+// served world and the live pool, assigns islands to pool members, scores
+// every candidate the islands send (cost model in full, exact FCL clearance,
+// battery margin) and publishes exactly one result per request.
+#include <map>
+#include <mutex>
+#include <optional>
+#include <set>
+
+#include "stale.hpp"
+#include "topics.hpp"
+#include "uavplan.h"
+#include "uavplan/mission/mission.hpp"
+#include "uavplanPubSubTypes.h"
+
+namespace uavplan::estimator {
+
+class Estimator {
+ public:
+  explicit Estimator(const dds::NodeOptions& options);
+  /// Watches deadlines and members, heartbeats, until a stop is requested.
+  void run();
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  struct Member {
+    std::uint32_t islands = 0;
+    std::set<std::string> algorithms;
+    Clock::time_point last_seen;
+  };
+  struct Pending {
+    msg::PlanRequest request;
+    mission::Mission mission;
+    std::map<int, std::string> island_owner;  // island -> member expected to send it
+    std::map<int, msg::IslandCandidate> candidates;
+    Clock::time_point started;
+    Clock::time_point deadline;
+  };
+
+  void on_request(const msg::PlanRequest& request, const dds::fdds::SampleInfo& info);
+  void on_candidate(const msg::IslandCandidate& candidate);
+  void on_cancel(const msg::CancelRequest& cancel);
+  void on_status(const msg::PlannerStatus& status);
+  void on_set_default(const msg::SetDefaultPlanner& request, const dds::fdds::SampleInfo& info);
+
+  /// The check, in the order of the error codes; nullopt = accepted.
+  std::optional<std::pair<msg::ErrorCode, std::string>> admit(msg::PlanRequest& request);
+  void assign(const msg::PlanRequest& request);
+  void finish(const std::string& request_id);  // mutex held
+  void reject(const msg::PlanRequest& request, msg::ErrorCode code, const std::string& message);
+  void sweep();                                     // deadlines, lost members, requests awaiting their world
+  void admit_and_assign(msg::PlanRequest request);  // mutex held
+
+  dds::NodeOptions options_;
+  dds::StaleFilter stale_;
+  std::mutex mutex_;
+  std::optional<msg::WorldSnapshot> world_;
+  std::map<std::string, Member> members_;
+  std::map<std::string, Pending> pending_;
+  std::set<std::string> done_;  // every request answered, so that each gets one result
+  // Requests naming a world newer than the one we have: the client saw the
+  // snapshot first. Held (up to kWorldCatchUp) until ours catches up.
+  std::map<std::string, std::pair<msg::PlanRequest, Clock::time_point>> awaiting_world_;
+  std::string default_algorithm_ = "gepso";
+  std::uint64_t default_version_ = 0;
+  dds::Node node_;
+  dds::Writer<msg::PlanAssignment> assignments_;
+  dds::Writer<msg::PlanResult> results_;
+  dds::Writer<msg::DefaultPlanner> default_planner_;
+  dds::Writer<msg::ServiceStatus> status_;
+};
+
+}  // namespace uavplan::estimator

@@ -1,0 +1,214 @@
+#include "pool_member.hpp"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <thread>
+
+#include "convert.hpp"
+#include "uavplan/cost/cost_model.hpp"
+#include "uavplan/island/island.hpp"
+#include "uavplan/optim/registry.hpp"
+#include "uavplan/planning/path_problem.hpp"
+#include "validation.hpp"
+
+namespace uavplan::planner {
+
+namespace t = dds::topics;
+
+// Everything one request needs while its islands run here.
+struct PoolMember::Job {
+  std::string request_id;
+  std::string client_id;
+  mission::Mission mission;
+  std::unique_ptr<cost::CostModel> cost;
+  std::unique_ptr<planning::PathProblem> problem;
+  std::shared_ptr<const optim::Algorithm> algorithm;
+  std::unique_ptr<DdsMigrationChannel> channel;
+  optim::Termination termination;
+  int total_islands = 0;
+  int islands_left = 0;
+};
+
+PoolMember::PoolMember(const MemberOptions& options)
+    : options_(options),
+      node_(options.node),
+      status_(node_.writer<msg::PlannerStatus, msg::PlannerStatusPubSubType>(t::kPoolStatus.name, t::kPoolStatus.qos)),
+      migrants_(node_.writer<msg::MigrantBatch, msg::MigrantBatchPubSubType>(t::kMigrants.name, t::kMigrants.qos)),
+      feedback_(node_.writer<msg::IslandFeedback, msg::IslandFeedbackPubSubType>(t::kFeedback.name, t::kFeedback.qos)),
+      candidates_(node_.writer<msg::IslandCandidate, msg::IslandCandidatePubSubType>(t::kPlanCandidate.name,
+                                                                                     t::kPlanCandidate.qos)) {
+  node_.reader<msg::MigrantBatch, msg::MigrantBatchPubSubType>(
+      t::kMigrants.name, t::kMigrants.qos, [this](const msg::MigrantBatch& b, const auto&) { on_migrants(b); });
+  node_.reader<msg::CancelRequest, msg::CancelRequestPubSubType>(
+      t::kPlanCancel.name, t::kPlanCancel.qos, [this](const msg::CancelRequest& c, const auto&) { on_cancel(c); });
+  node_.reader<msg::PlanAssignment, msg::PlanAssignmentPubSubType>(
+      t::kPlanAssignment.name, t::kPlanAssignment.qos,
+      [this](const msg::PlanAssignment& a, const auto& info) { on_assignment(a, info); });
+}
+
+PoolMember::~PoolMember() = default;
+
+void PoolMember::on_assignment(const msg::PlanAssignment& assignment, const dds::fdds::SampleInfo& info) {
+  const auto& request = assignment.request();
+  if (stale_.before_start(info) || dds::StaleFilter::expired(info, request.deadline_s())) return;
+  for (const auto& member : assignment.members()) {
+    if (str(member.member_id()) != options_.node.name) continue;
+    try {
+      start_job(assignment, member);
+    } catch (const std::exception& e) {  // a bad sample must not stop the service
+      spdlog::error("request {}: cannot start: {}", str(request.request_id()), e.what());
+    }
+    return;
+  }
+}
+
+void PoolMember::start_job(const msg::PlanAssignment& assignment, const msg::PoolMember& me) {
+  const auto& request = assignment.request();
+  if (const auto bad = dds::check_request(request)) throw std::invalid_argument(bad->message);
+  if (const auto bad = dds::check_world(assignment.world())) throw std::invalid_argument(bad->message);
+  const int total = static_cast<int>(assignment.total_islands());
+  if (total < 1 || me.first_island() + me.islands() > assignment.total_islands())
+    throw std::invalid_argument("island range outside the ring");
+
+  auto job = std::make_shared<Job>();
+  job->request_id = str(request.request_id());
+  job->client_id = str(request.client_id());
+  job->mission = dds::mission_from_request(request, assignment.world(), total);
+  job->algorithm = optim::find_algorithm(job->mission.planner.algorithm);
+  if (!job->algorithm) throw std::invalid_argument("unknown algorithm " + job->mission.planner.algorithm);
+  job->cost =
+      std::make_unique<cost::CostModel>(job->mission, request.energy_ignored() ? 0.0 : job->mission.weights.energy);
+  job->problem = std::make_unique<planning::PathProblem>(job->mission, *job->cost, job->mission.planner.waypoints);
+  std::set<int> local;
+  for (uint32_t i = 0; i < me.islands(); ++i) local.insert(static_cast<int>(me.first_island() + i));
+  job->channel = std::make_unique<DdsMigrationChannel>(job->request_id, local, migrants_);
+  // Islands stop a little before the request's deadline, so that their
+  // candidates reach the estimator before it gives up on them.
+  const double margin = std::min(0.5, 0.1 * request.deadline_s());
+  job->termination = optim::Termination(optim::Termination::Clock::now() +
+                                        std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                            std::chrono::duration<double>(request.deadline_s() - margin)));
+  job->total_islands = total;
+  job->islands_left = static_cast<int>(local.size());
+  {
+    std::lock_guard lock(mutex_);
+    if (!seen_.insert(job->request_id).second) return;  // history replayed: already ran
+    jobs_[job->request_id] = job;
+    running_islands_ += job->islands_left;
+    // Migrants that arrived before the assignment did.
+    if (auto early = early_migrants_.extract(job->request_id))
+      for (const auto& b : early.mapped()) job->channel->deliver(b);
+  }
+  spdlog::info("request {}: islands {}..{} of {} ({}, {} x {})", job->request_id, me.first_island(),
+               me.first_island() + me.islands() - 1, total, job->mission.planner.algorithm,
+               job->mission.planner.particles, job->mission.planner.iterations);
+  for (int island : local) std::thread([this, job, island] { run_island(job, island); }).detach();
+}
+
+void PoolMember::run_island(const std::shared_ptr<Job>& job, int index) {
+  const auto& ps = job->mission.planner;
+  optim::SwarmSettings settings;
+  settings.particles = static_cast<std::size_t>(ps.particles);
+  settings.iterations = ps.iterations;
+  settings.seed = ps.seed;
+  settings.params = ps.params;
+  const island::MigrationPolicy policy{ps.migration.interval, ps.migration.migrants,
+                                       std::chrono::milliseconds(ps.migration.timeout_ms)};
+  msg::IslandFeedback feedback;
+  feedback.request_id(job->request_id);
+  feedback.client_id(job->client_id);
+  feedback.member_id(options_.node.name);
+  feedback.island(static_cast<uint32_t>(index));
+  feedback.iterations(static_cast<uint32_t>(ps.iterations));
+  auto last_feedback = std::chrono::steady_clock::time_point{};
+  msg::IslandCandidate candidate;
+  candidate.request_id(job->request_id);
+  candidate.member_id(options_.node.name);
+  candidate.island(static_cast<uint32_t>(index));
+  try {
+    const auto result =
+        island::run_island(index, island::RingTopology{job->total_islands}, *job->algorithm, *job->problem, settings,
+                           policy, *job->channel, job->termination, [&](int it, double best) {
+                             // 20 Hz is plenty for a progress bar; the last iteration always goes.
+                             const auto now = std::chrono::steady_clock::now();
+                             if (it < ps.iterations && now - last_feedback < std::chrono::milliseconds(50)) return;
+                             last_feedback = now;
+                             feedback.iteration(static_cast<uint32_t>(it));
+                             feedback.best_cost(best);
+                             feedback_.write(feedback);
+                           });
+    candidate.x(result.run.best.x);
+    candidate.cost(result.run.best.cost);
+    candidate.evaluations(result.run.evaluations);
+    candidate.stop_reason(optim::to_string(result.run.stop));
+    candidate.convergence(result.run.convergence);
+    candidate.migration_epochs(static_cast<uint32_t>(result.stats.epochs));
+    candidate.migration_wait_ms(std::chrono::duration<double, std::milli>(result.stats.wait_time).count());
+    if (result.stats.batches_missed > 0)
+      spdlog::warn("request {}: island {} went on without migrants {} time(s)", job->request_id, index,
+                   result.stats.batches_missed);
+  } catch (const std::exception& e) {
+    spdlog::error("request {}: island {} failed: {}", job->request_id, index, e.what());
+    candidate.stop_reason("error");
+  }
+  if (!candidate.x().empty()) candidates_.write(candidate);
+  finish_island(job);
+}
+
+void PoolMember::finish_island(const std::shared_ptr<Job>& job) {
+  std::lock_guard lock(mutex_);
+  if (--job->islands_left == 0) jobs_.erase(job->request_id);
+  if (--running_islands_ == 0) idle_.notify_all();
+}
+
+void PoolMember::on_cancel(const msg::CancelRequest& cancel) {
+  std::lock_guard lock(mutex_);
+  if (auto it = jobs_.find(str(cancel.request_id())); it != jobs_.end()) {
+    it->second->termination.cancel();
+    spdlog::info("request {}: canceled", str(cancel.request_id()));
+  }
+  seen_.insert(str(cancel.request_id()));  // an assignment after its cancel never starts
+}
+
+void PoolMember::on_migrants(const msg::MigrantBatch& batch) {
+  std::lock_guard lock(mutex_);
+  if (auto it = jobs_.find(str(batch.request_id())); it != jobs_.end()) {
+    const auto& job = *it->second;
+    if (const auto bad =
+            dds::check_migrants(batch, job.problem->dimension(), static_cast<std::size_t>(job.total_islands))) {
+      spdlog::warn("request {}: dropped migrants: {}", str(batch.request_id()), bad->message);
+      return;
+    }
+    job.channel->deliver(batch);
+  } else if (!seen_.count(str(batch.request_id())) && early_migrants_.size() < 64) {
+    auto& early = early_migrants_[str(batch.request_id())];
+    if (early.size() < 1024) early.push_back(batch);
+  }
+}
+
+void PoolMember::run() {
+  msg::PlannerStatus status;
+  status.member_id(options_.node.name);
+  char host[64] = {};
+  ::gethostname(host, sizeof host - 1);
+  status.host(host);
+  status.islands(static_cast<uint32_t>(options_.islands));
+  for (const auto& name : optim::algorithm_names()) status.algorithms().push_back(name);
+  int ticks = 0;
+  while (!dds::stop_requested()) {
+    {
+      std::lock_guard lock(mutex_);
+      status.active_requests(static_cast<uint32_t>(jobs_.size()));
+      if (++ticks % 240 == 0) early_migrants_.clear();  // once a minute: what never got an assignment
+    }
+    status.heartbeat(dds::now_ms());
+    status_.write(status);
+    dds::sleep_unless_stopped(t::kHeartbeatPeriod);
+  }
+  std::unique_lock lock(mutex_);
+  for (auto& [id, job] : jobs_) job->termination.cancel();
+  idle_.wait_for(lock, std::chrono::seconds(5), [&] { return running_islands_ == 0; });
+}
+
+}  // namespace uavplan::planner

@@ -1,0 +1,14 @@
+# System tests: real service processes on loopback, each test on its own
+# random domain id (system_test.py).
+add_executable(request_probe request_probe.cpp)
+target_link_libraries(request_probe PRIVATE uavplan_dds)
+uavplan_set_warnings(request_probe)
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+foreach(case same-result-as-in-process kill-planner-mid-request late-planner-and-no-planners world-model-restart-and-no-world
+             concurrent-clients bad-requests cancel swap-planners)
+  add_test(NAME system.${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/system_test.py --bin $<TARGET_FILE_DIR:uavplan>
+                   --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback.xml ${case})
+  set_tests_properties(system.${case} PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)
+endforeach()

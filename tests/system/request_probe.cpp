@@ -1,0 +1,87 @@
+// Sends one deliberately bad sample to the running services and prints the
+// error code it got back: what the CLI would never send (NaN, oversized
+// sequences, deadline 0, ...). Used by system_test.py.
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+
+#include "convert.hpp"
+#include "planning_client.hpp"
+#include "topics.hpp"
+#include "uavplan/mission/mission_loader.hpp"
+
+using namespace uavplan;
+
+int main(int argc, char** argv) {
+  CLI::App app{"request_probe"};
+  uavplan::dds::NodeOptions node;
+  node.profile = UAVPLAN_DEFAULT_PROFILE;
+  node.name = "request-probe";
+  std::string mission_file, which;
+  app.add_option("--domain", node.domain);
+  app.add_option("--profile", node.profile);
+  app.add_option("MISSION", mission_file)->required();
+  app.add_option("CASE", which)->required();
+  CLI11_PARSE(app, argc, argv);
+
+  const auto m = mission::load_mission_file(mission_file);
+  uavplan::dds::PoolClient client(node);
+  if (which == "oversized-world" || which == "nan-world") {
+    auto world = uavplan::dds::world_to_msg(m);
+    if (which == "nan-world") world.width_m(NAN);
+    for (int i = 0; which == "oversized-world" && i < 5000; ++i) {
+      msg::Obstacle o;
+      o.id("extra-" + std::to_string(i));
+      o.x(1);
+      o.y(1);
+      o.radius_m(0.1);
+      o.height_m(1);
+      o.severity(1);
+      world.obstacles().push_back(o);
+    }
+    std::printf("%s\n", uavplan::dds::to_string(client.push_world(world, std::chrono::seconds(5)).code()));
+    return 0;
+  }
+  static int counter = 0;
+  msg::PlanRequest r = uavplan::dds::request_from_mission(m, client.client_id() + "-probe-" + std::to_string(++counter),
+                                                          client.client_id(), false);
+  if (which == "nan-start") {
+    r.start().x(NAN);
+  } else if (which == "start-in-tree") {
+    const auto& tree = m.world.obstacles.at(0);
+    r.start().x(tree.center.x());
+    r.start().y(tree.center.y());
+  } else if (which == "goal-outside") {
+    r.goal().x(-10);
+  } else if (which == "unknown-algorithm") {
+    r.planner().algorithm("simplex");
+  } else if (which == "bad-option") {
+    msg::Param p;
+    p.name("omgea1");
+    p.value(1);
+    r.planner().params().push_back(p);
+  } else if (which == "too-many-params") {
+    for (int i = 0; i < 40; ++i) {
+      msg::Param p;
+      p.name("p" + std::to_string(i));
+      p.value(1);
+      r.planner().params().push_back(p);
+    }
+  } else if (which == "too-many-waypoints") {
+    r.planner().waypoints(1000);
+  } else if (which == "deadline-zero") {
+    r.deadline_s(0);
+  } else if (which == "empty-id") {
+    r.request_id("");
+  } else if (which != "valid") {
+    std::fprintf(stderr, "unknown case %s\n", which.c_str());
+    return 2;
+  }
+  const std::atomic<bool> never{false};
+  // An empty id can never be matched to its answer: the service must just
+  // stay up, which the test checks afterwards.
+  const auto timeout = which == "empty-id" ? std::chrono::seconds(1) : std::chrono::seconds(15);
+  const auto result = client.send(r, timeout, {}, never);
+  std::printf("%s\n", uavplan::dds::to_string(result.code()));
+  return 0;
+}

@@ -1,0 +1,274 @@
+#!/usr/bin/env python3
+"""System tests: the real services as processes, on loopback, each test on
+its own random DDS domain id with deploy/fastdds/loopback.xml.
+
+usage: system_test.py --bin DIR --examples DIR --profile FILE CASE"""
+import argparse, json, os, random, re, shutil, signal, subprocess, sys, tempfile, time
+
+args = None
+
+
+class System:
+    """Processes of one test run, all on one random domain."""
+
+    def __init__(self):
+        self.domain = random.SystemRandom().randint(10, 230)
+        self.dir = tempfile.mkdtemp(prefix=f"uavplan-d{self.domain}-")
+        self.procs = {}
+        print(f"domain {self.domain}, logs in {self.dir}", flush=True)
+
+    def common(self):
+        return ["--domain", str(self.domain), "--profile", args.profile]
+
+    def start(self, name, argv):
+        log = open(os.path.join(self.dir, name + ".log"), "w")
+        self.procs[name] = subprocess.Popen(argv + self.common(), stdout=log, stderr=subprocess.STDOUT)
+        return self.procs[name]
+
+    def world_model(self, world=None, name="world-model"):
+        extra = ["--world", world] if world else []
+        return self.start(name, [f"{args.bin}/uavplan-world-model", "--name", name] + extra)
+
+    def estimator(self, name="estimator"):
+        return self.start(name, [f"{args.bin}/uavplan-energy-estimator", "--name", name])
+
+    def planner(self, name, islands=2):
+        return self.start(name, [f"{args.bin}/uavplan-planner", "--name", name, "--islands", str(islands)])
+
+    def uavplan(self, *argv, timeout=60, dds=True):
+        cmd = [f"{args.bin}/uavplan", *argv] + (self.common() if dds else [])
+        return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+
+    def uavplan_async(self, *argv):
+        return subprocess.Popen([f"{args.bin}/uavplan", *argv] + self.common(), stdout=subprocess.PIPE,
+                                stderr=subprocess.PIPE, text=True)
+
+    def probe(self, mission, case):
+        out = subprocess.run([f"{args.bin}/request_probe", mission, case] + self.common(), capture_output=True,
+                             text=True, timeout=60)
+        check(out.returncode == 0, f"probe {case} failed: {out.stderr}")
+        return out.stdout.strip()
+
+    def wait_planners(self, n, timeout=15):
+        out = self.uavplan("status", "--wait-planners", str(n), "--wait", str(timeout), timeout=timeout + 10)
+        check(out.returncode == 0, f"{n} planner(s) not live: {out.stdout}")
+        return out.stdout
+
+    def alive(self, name):
+        return self.procs[name].poll() is None
+
+    def kill(self, name, sig=signal.SIGKILL):
+        self.procs[name].send_signal(sig)
+        self.procs[name].wait(timeout=10)
+
+    def stop(self):
+        for p in self.procs.values():
+            if p.poll() is None:
+                p.send_signal(signal.SIGTERM)
+        for name, p in self.procs.items():
+            try:
+                code = p.wait(timeout=10)
+                if code not in (0, -signal.SIGKILL, -signal.SIGTERM):
+                    print(f"{name} exited with {code}", flush=True)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                fail(f"{name} did not stop on SIGTERM")
+
+    def log(self, name):
+        return open(os.path.join(self.dir, name + ".log")).read()
+
+
+def fail(why):
+    raise AssertionError(why)
+
+
+def check(cond, why):
+    if not cond:
+        fail(why)
+
+
+def result(path):
+    return json.load(open(os.path.join(path, "result.json")))
+
+
+def orchard():
+    return os.path.join(args.examples, "orchard.yaml")
+
+
+def full_system(s, planners=2, islands=2, world=True):
+    if world:
+        s.world_model(orchard())
+    s.estimator()
+    for i in range(planners):
+        s.planner(f"planner-{i + 1}", islands)
+    if planners:
+        s.wait_planners(planners)
+
+
+# ---------------------------------------------------------------- the cases
+
+def same_result_as_in_process(s):
+    full_system(s, planners=2, islands=2)
+    dds_out, local_out = os.path.join(s.dir, "dds"), os.path.join(s.dir, "local")
+    t0 = time.monotonic()
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--seed", "3", "--out", dds_out)
+    print(f"through the services: {time.monotonic() - t0:.2f} s", flush=True)
+    check(out.returncode in (0, 3), f"plan --via dds: {out.returncode} {out.stderr}")
+    out = s.uavplan("plan", orchard(), "--islands", "4", "--seed", "3", "--out", local_out, dds=False)
+    check(out.returncode in (0, 3), f"plan local: {out.stderr}")
+    a, b = result(dds_out), result(local_out)
+    for key in ("waypoints_enu", "convergence", "evaluations", "J_total", "feasible", "collision_free", "best_island"):
+        check(a[key] == b[key], f"{key} differs: dds {a[key]} vs local {b[key]}")
+    check(os.path.exists(os.path.join(dds_out, "mission.waypoints")), "no mission.waypoints via dds")
+
+
+def kill_planner_mid_request(s):
+    full_system(s, planners=2, islands=2)
+    out_dir = os.path.join(s.dir, "out")
+    t0 = time.monotonic()
+    client = s.uavplan_async("plan", orchard(), "--via", "dds", "--iterations", "2500", "--out", out_dir)
+    time.sleep(1.0)
+    s.kill("planner-2")
+    stdout, stderr = client.communicate(timeout=60)
+    elapsed = time.monotonic() - t0
+    check(client.returncode in (0, 3), f"client exit {client.returncode}: {stderr}")
+    check(elapsed < 10, f"result after {elapsed:.1f} s: not before the 10 s deadline")
+    r = result(out_dir)
+    check(r["islands"] == 2, f"expected the 2 islands of planner-1, got {r['islands']}")
+    check(r["best_island"] in (0, 1), f"best island {r['best_island']} was planner-2's")
+    print(f"result in {elapsed:.2f} s from {r['islands']} islands", flush=True)
+
+
+def late_planner_and_no_planners(s):
+    full_system(s, planners=1, islands=2)
+    s.planner("planner-late", islands=1)
+    s.wait_planners(2)
+    out_dir = os.path.join(s.dir, "out")
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--out", out_dir)
+    check(out.returncode in (0, 3), f"plan: {out.stderr}")
+    check(result(out_dir)["islands"] == 3, f"the late planner did not take part: {result(out_dir)['islands']} islands")
+    s.kill("planner-1")
+    s.kill("planner-late")
+    time.sleep(2.0)  # heartbeats stop; members count as gone after 1.5 s
+    t0 = time.monotonic()
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--out", out_dir)
+    elapsed = time.monotonic() - t0
+    check(out.returncode == 4 and "NO_PLANNERS" in out.stderr, f"expected NO_PLANNERS: {out.returncode} {out.stderr}")
+    check(elapsed < 10, f"NO_PLANNERS after {elapsed:.1f} s")
+
+
+def world_model_restart_and_no_world(s):
+    full_system(s, planners=1, islands=1)
+    out_dir = os.path.join(s.dir, "out")
+    check(s.uavplan("plan", orchard(), "--via", "dds", "--out", out_dir).returncode in (0, 3), "first plan")
+    s.kill("world-model")
+    print(f"killed the world model at {time.time():.3f}", flush=True)
+    s.world_model(orchard(), name="world-model-2")
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--seed", "2", "--out", out_dir)
+    check(out.returncode in (0, 3), f"after the restart: {out.returncode} {out.stderr}")
+    # A system that never had a world model.
+    s2 = System()
+    try:
+        s2.estimator()
+        s2.planner("planner-1", 1)
+        s2.wait_planners(1)
+        out = s2.uavplan("plan", orchard(), "--via", "dds", "--out", out_dir)
+        check(out.returncode == 4 and "NO_WORLD" in out.stderr, f"expected NO_WORLD: {out.returncode} {out.stderr}")
+    finally:
+        s2.stop()
+
+
+def concurrent_clients(s):
+    s.world_model(orchard())
+    s.estimator()
+    s.planner("planner-1", 1)
+    s.planner("planner-2", 1)
+    s.wait_planners(2)
+    small = ["--particles", "30", "--iterations", "30", "--waypoints", "6"]
+    clients = [s.uavplan_async("plan", orchard(), "--via", "dds", "--requests", "10", "--seed", str(100 * c), *small,
+                               "--out", os.path.join(s.dir, f"client-{c}")) for c in range(3)]
+    ids = set()
+    for c, p in enumerate(clients):
+        stdout, stderr = p.communicate(timeout=120)
+        check(p.returncode in (0, 3), f"client {c}: exit {p.returncode}: {stderr} {stdout}")
+        check("requests 10, answered 10, stray or duplicate results 0" in stdout, f"client {c}: {stdout}")
+        lines = [l for l in stdout.splitlines() if l.startswith("request ")]
+        check(len(lines) == 10, f"client {c}: {len(lines)} results")
+        for l in lines:
+            ids.add(l.split()[2])
+    check(len(ids) == 30, f"{len(ids)} distinct request ids, expected 30")
+
+
+def bad_requests(s):
+    full_system(s, planners=1, islands=1)
+    m = orchard()
+    expected = {
+        "nan-start": "INVALID_REQUEST", "start-in-tree": "START_OCCUPIED", "goal-outside": "GOAL_OUTSIDE_MAP",
+        "unknown-algorithm": "INVALID_PLANNER", "bad-option": "INVALID_PLANNER", "too-many-params": "INVALID_REQUEST",
+        "too-many-waypoints": "INVALID_REQUEST", "deadline-zero": "INVALID_REQUEST", "empty-id": "INVALID_REQUEST",
+        "oversized-world": "INVALID_REQUEST", "nan-world": "INVALID_REQUEST",
+    }
+    for case, code in expected.items():
+        got = s.probe(m, case)
+        check(got == code, f"{case}: expected {code}, got {got}")
+        print(f"{case}: {got}", flush=True)
+    for name in ("world-model", "estimator", "planner-1"):
+        check(s.alive(name), f"{name} died on bad input")
+    check(s.probe(m, "valid") in ("NONE", "NO_VALID_PATH"), "a good request after the bad ones failed")
+
+
+def cancel(s):
+    full_system(s, planners=1, islands=2)
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--iterations", "20000", "--cancel-after-ms", "800",
+                    "--out", os.path.join(s.dir, "out"))
+    check(out.returncode == 5 and "CANCELED" in out.stderr, f"expected CANCELED: {out.returncode} {out.stderr}")
+    ms = float(re.search(r"canceled (-?[\d.]+) ms after", out.stderr).group(1))
+    print(f"CANCELED {ms:.0f} ms after the cancel", flush=True)
+    check(ms < 200, f"cancel took {ms:.0f} ms")
+    check(s.alive("planner-1") and s.alive("estimator"), "a service died")
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--out", os.path.join(s.dir, "after"))
+    check(out.returncode in (0, 3), f"plan after the cancel: {out.stderr}")
+
+
+def swap_planners(s):
+    full_system(s, planners=2, islands=1)
+    out = s.uavplan("set-default-planner", "tlbo")
+    check(out.returncode == 0, f"set-default-planner: {out.stderr}")
+    for algorithm, expect in (("default", "tlbo"), ("pso", "pso"), ("theta-pso", "theta-pso"), ("default", "tlbo")):
+        d = os.path.join(s.dir, algorithm + expect)
+        out = s.uavplan("plan", orchard(), "--via", "dds", "--algorithm", algorithm, "--iterations", "30", "--out", d)
+        check(out.returncode in (0, 3), f"{algorithm}: {out.stderr}")
+        check(result(d)["algorithm"] == expect, f"--algorithm {algorithm} ran {result(d)['algorithm']}")
+    check("default planner: tlbo" in s.uavplan("status").stdout, "status does not show the latched default")
+
+
+CASES = {name.replace("_", "-"): fn for name, fn in list(globals().items())
+         if callable(fn) and fn.__module__ == "__main__" and name not in ("System", "fail", "check", "result",
+                                                                          "orchard", "full_system", "main")}
+
+
+def main():
+    global args
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--bin", required=True)
+    parser.add_argument("--examples", required=True)
+    parser.add_argument("--profile", required=True)
+    parser.add_argument("case", choices=sorted(CASES))
+    args = parser.parse_args()
+    s = System()
+    try:
+        CASES[args.case](s)
+    except AssertionError as e:
+        print(f"FAIL: {e}", flush=True)
+        for name in s.procs:
+            print(f"--- {name}.log (tail)\n" + "\n".join(s.log(name).splitlines()[-15:]), flush=True)
+        s.stop()
+        return 1
+    s.stop()
+    shutil.rmtree(s.dir, ignore_errors=True)
+    print(f"ok: {args.case}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
