@@ -196,10 +196,7 @@ planning::PlanResult plan_result_from_msg(const msg::PlanResult& r) {
   p.evaluations = r.evaluations();
   p.wall_time_s = r.wall_time_s();
   p.migration_wait_ms_per_epoch = r.migration_wait_ms_per_epoch();
-  const std::string stop = str(r.stop_reason());
-  p.stop = stop == "canceled"   ? optim::StopReason::canceled
-           : stop == "deadline" ? optim::StopReason::deadline
-                                : optim::StopReason::completed;
+  p.stop = optim::stop_reason_from_string(str(r.stop_reason()));
   return p;
 }
 

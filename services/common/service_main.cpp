@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <spdlog/spdlog.h>
+
 #include <csignal>
 #include <thread>
 
@@ -31,6 +33,19 @@ void sleep_unless_stopped(std::chrono::milliseconds period) {
   const auto until = std::chrono::steady_clock::now() + period;
   while (!stop_requested() && std::chrono::steady_clock::now() < until)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
+}
+
+int serve(const std::string& what, const NodeOptions& options, const std::function<void()>& body) {
+  install_stop_handlers();
+  try {
+    spdlog::info("{} '{}' starting on domain {}", what, options.name, options.domain);
+    body();
+    spdlog::info("{} stopping", what);
+    return 0;
+  } catch (const std::exception& e) {
+    spdlog::error("{}: {}", what, e.what());
+    return 2;
+  }
 }
 
 std::string default_instance_name(const std::string& service) {

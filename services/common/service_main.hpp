@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <string>
 
 #include "dds_node.hpp"
@@ -18,6 +19,10 @@ void install_stop_handlers();
 bool stop_requested();
 /// Sleeps up to `period`, returning early when a stop is requested.
 void sleep_unless_stopped(std::chrono::milliseconds period);
+
+/// Installs the stop handlers, runs `body` (build the service, serve until a
+/// stop), logs what ends it; the process exit code: 0, or 2 on an exception.
+int serve(const std::string& what, const NodeOptions& options, const std::function<void()>& body);
 
 /// hostname:pid, a default instance name unique on a GCS network.
 std::string default_instance_name(const std::string& service);

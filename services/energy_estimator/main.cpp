@@ -1,25 +1,13 @@
 // uavplan-energy-estimator: scores candidates and publishes one result per request.
-#include <spdlog/spdlog.h>
-
 #include "estimator.hpp"
 #include "service_main.hpp"
 
 int main(int argc, char** argv) {
-  using namespace uavplan;
+  namespace dds = uavplan::dds;
   CLI::App app{"uavplan-energy-estimator: admits requests, scores candidates, publishes results"};
-  uavplan::dds::NodeOptions options;
+  dds::NodeOptions options;
   options.profile = UAVPLAN_DEFAULT_PROFILE;
-  uavplan::dds::add_node_options(app, options, uavplan::dds::default_instance_name("estimator"));
+  dds::add_node_options(app, options, dds::default_instance_name("estimator"));
   CLI11_PARSE(app, argc, argv);
-  uavplan::dds::install_stop_handlers();
-  try {
-    estimator::Estimator service(options);
-    spdlog::info("energy estimator '{}' up on domain {}", options.name, options.domain);
-    service.run();
-    spdlog::info("energy estimator stopping");
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return 2;
-  }
-  return 0;
+  return dds::serve("energy estimator", options, [&] { uavplan::estimator::Estimator(options).run(); });
 }

@@ -10,6 +10,7 @@
 #include "uavplan/island/island.hpp"
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/path_problem.hpp"
+#include "uavplan/planning/planner.hpp"
 #include "validation.hpp"
 
 namespace uavplan::planner {
@@ -108,13 +109,8 @@ void PoolMember::start_job(const msg::PlanAssignment& assignment, const msg::Poo
 
 void PoolMember::run_island(const std::shared_ptr<Job>& job, int index) {
   const auto& ps = job->mission.planner;
-  optim::SwarmSettings settings;
-  settings.particles = static_cast<std::size_t>(ps.particles);
-  settings.iterations = ps.iterations;
-  settings.seed = ps.seed;
-  settings.params = ps.params;
-  const island::MigrationPolicy policy{ps.migration.interval, ps.migration.migrants,
-                                       std::chrono::milliseconds(ps.migration.timeout_ms)};
+  const optim::SwarmSettings settings = planning::swarm_settings(ps);
+  const island::MigrationPolicy policy = planning::migration_policy(ps);
   msg::IslandFeedback feedback;
   feedback.request_id(job->request_id);
   feedback.client_id(job->client_id);

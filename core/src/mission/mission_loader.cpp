@@ -223,8 +223,7 @@ Vec3 read_endpoint(const Context& c, const YAML::Node& root, const char* key, co
   const double agl = r.number(r.required(node, key, "agl_m"), std::string(key) + ".agl_m");
   // On the ground counts too: Eq. 14 makes h <= 0 infinite, so no path from
   // there could ever be feasible.
-  if (agl <= 0)
-    r.fail(node["agl_m"], std::string(key) + ".agl_m", "is on or below the terrain (expected agl_m > 0)");
+  if (agl <= 0) r.fail(node["agl_m"], std::string(key) + ".agl_m", "is on or below the terrain (expected agl_m > 0)");
   return {xy.x(), xy.y(), m.world.terrain.height_at(xy.x(), xy.y()) + agl};
 }
 

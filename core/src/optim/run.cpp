@@ -14,6 +14,12 @@ const char* to_string(StopReason reason) {
   return "unknown";
 }
 
+StopReason stop_reason_from_string(const std::string& text) {
+  for (const StopReason r : {StopReason::canceled, StopReason::deadline})
+    if (text == to_string(r)) return r;
+  return StopReason::completed;
+}
+
 RunResult run_swarm(const Algorithm& algorithm, const Problem& problem, const SwarmSettings& settings,
                     const Termination& termination, const ProgressFn& progress, const IterationHook& hook) {
   RunResult result;

@@ -9,6 +9,20 @@
 
 namespace uavplan::planning {
 
+optim::SwarmSettings swarm_settings(const mission::PlannerSettings& planner) {
+  optim::SwarmSettings s;
+  s.particles = static_cast<std::size_t>(planner.particles);
+  s.iterations = planner.iterations;
+  s.seed = planner.seed;
+  s.params = planner.params;
+  return s;
+}
+
+island::MigrationPolicy migration_policy(const mission::PlannerSettings& planner) {
+  return {planner.migration.interval, planner.migration.migrants,
+          std::chrono::milliseconds(planner.migration.timeout_ms)};
+}
+
 PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& options,
                         const optim::Termination& termination, const optim::ProgressFn& progress) {
   const auto& ps = mission.planner;
@@ -17,13 +31,8 @@ PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& opti
 
   const cost::CostModel cost(mission, options.energy_ignored ? 0.0 : mission.weights.energy);
   const PathProblem problem(mission, cost, ps.waypoints);
-  optim::SwarmSettings settings;
-  settings.particles = static_cast<std::size_t>(ps.particles);
-  settings.iterations = ps.iterations;
-  settings.seed = ps.seed;
-  settings.params = ps.params;
-  const island::MigrationPolicy policy{ps.migration.interval, ps.migration.migrants,
-                                       std::chrono::milliseconds(ps.migration.timeout_ms)};
+  const optim::SwarmSettings settings = swarm_settings(ps);
+  const island::MigrationPolicy policy = migration_policy(ps);
 
   const auto began = std::chrono::steady_clock::now();
   const auto run = island::run_archipelago(ps.islands, *algorithm, problem, settings, policy, termination, progress);

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <string>
 
 namespace uavplan::optim {
 
@@ -35,5 +36,7 @@ class Termination {
 };
 
 const char* to_string(StopReason reason);
+/// The inverse of to_string; anything else (e.g. "partial") is `completed`.
+StopReason stop_reason_from_string(const std::string& text);
 
 }  // namespace uavplan::optim

@@ -30,6 +30,11 @@ struct PlanResult {
   optim::StopReason stop = optim::StopReason::completed;
 };
 
+/// The swarm settings and migration policy a mission's planner section asks
+/// for: the same in this process and in every pool member.
+optim::SwarmSettings swarm_settings(const mission::PlannerSettings& planner);
+island::MigrationPolicy migration_policy(const mission::PlannerSettings& planner);
+
 /// Unknown algorithm names, bad params: std::invalid_argument.
 PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& options,
                         const optim::Termination& termination, const optim::ProgressFn& progress = {});
