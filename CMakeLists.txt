@@ -30,6 +30,8 @@ find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(GeographicLib REQUIRED)
 find_package(Threads REQUIRED)
+find_package(ompl REQUIRED)  # OMPL 1.5: OMPL_INCLUDE_DIRS / OMPL_LIBRARIES only
+find_package(Boost REQUIRED COMPONENTS serialization filesystem system)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)

@@ -20,6 +20,7 @@ add_library(uavplan_core
   src/planning/path_problem.cpp
   src/planning/planner.cpp
   src/planning/selection.cpp
+  src/planning/rrtstar.cpp
   src/io/result_json.cpp
   src/io/mission_planner_wpl.cpp
   src/io/path_file.cpp
@@ -29,5 +30,6 @@ target_include_directories(uavplan_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_include_directories(uavplan_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(uavplan_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${GeographicLib_LIBRARIES} Threads::Threads
-  PRIVATE fcl yaml-cpp)
+  PRIVATE fcl yaml-cpp ${OMPL_LIBRARIES} Boost::serialization Boost::filesystem Boost::system)
+target_include_directories(uavplan_core SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 uavplan_set_warnings(uavplan_core)

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   actions["status"] = add_status_command(app);
   actions["set-default-planner"] = add_set_default_planner_command(app);
   actions["launch"] = add_launch_command(app);
+  actions["bench"] = add_bench_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

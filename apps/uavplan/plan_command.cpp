@@ -68,9 +68,14 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
                    bool wrote_wpl) {
   const auto& c = r.cost;
   std::printf("mission     %s\n", m.name.c_str());
-  std::printf("planner     %s, %d island(s) x %d particles x %d iterations, seed %llu%s\n", r.algorithm.c_str(),
-              r.islands, m.planner.particles, m.planner.iterations, static_cast<unsigned long long>(r.seed),
-              r.energy_ignored ? ", energy ignored" : "");
+  if (r.algorithm == planning::kRrtStar)
+    std::printf("planner     rrtstar (OMPL RRT*), first solution after %.3f s, seed %llu%s\n",
+                r.time_to_first_solution_s, static_cast<unsigned long long>(r.seed),
+                r.energy_ignored ? ", scored energy-ignored" : "");
+  else
+    std::printf("planner     %s, %d island(s) x %d particles x %d iterations, seed %llu%s\n", r.algorithm.c_str(),
+                r.islands, m.planner.particles, m.planner.iterations, static_cast<unsigned long long>(r.seed),
+                r.energy_ignored ? ", energy ignored" : "");
   std::printf("result      %s, %s (stop: %s)\n", c.feasible ? "feasible" : "NOT feasible",
               c.collision_free ? "collision-free" : "COLLIDES", optim::to_string(r.stop));
   std::printf("J_total     %.4f  (range %.3f + safe %.3f + task %.3f + energy %.3f)\n", c.J_total, c.J_range, c.J_safe,
@@ -186,7 +191,12 @@ int run_plan(const PlanArgs& args) {
     std::fprintf(stderr, "uavplan: --algorithm default needs --via dds (the pool keeps the default)\n");
     return kBadInput;
   }
-  if (!m.planner.algorithm.empty() && !optim::find_algorithm(m.planner.algorithm)) {
+  if (m.planner.algorithm == planning::kRrtStar && args.via == "dds") {
+    std::fprintf(stderr, "uavplan: rrtstar runs in this process (or in the comparator), not in the planner pool\n");
+    return kBadInput;
+  }
+  if (!m.planner.algorithm.empty() && m.planner.algorithm != planning::kRrtStar &&
+      !optim::find_algorithm(m.planner.algorithm)) {
     std::fprintf(stderr, "uavplan: --algorithm: unknown algorithm '%s'\n", m.planner.algorithm.c_str());
     return kBadInput;
   }
@@ -235,7 +245,7 @@ Action add_plan_command(CLI::App& app) {
       app.add_subcommand("plan", "Plan a mission in this process and write result.json and mission.waypoints");
   cmd->add_option("MISSION", args->mission, "Mission file (YAML, see mission-file.md)")->required();
   cmd->add_option("--algorithm", args->algorithm,
-                  "gepso | pso | theta-pso | tlbo, or 'default' (the pool's, with --via dds)");
+                  "gepso | pso | theta-pso | tlbo | rrtstar, or 'default' (the pool's, with --via dds)");
   cmd->add_option("--seed", args->seed, "Random seed (default: the mission's)");
   cmd->add_option("--islands", args->islands, "Number of islands")->check(CLI::Range(1, 256));
   cmd->add_option("--particles", args->particles, "Particles per island")->check(CLI::Range(2, 10000));

@@ -77,6 +77,33 @@ PY
   expect_exit 2 "$uavplan" evaluate "$examples/orchard.yaml" "$work/bad.csv"
   grep -q "bad.csv:1" "$work/err" || fail "line not named"
   ;;
+bench-writes-every-file)
+  expect_exit 0 "$uavplan" bench "$examples/enu-field.yaml" --runs 2 --iterations 10 --particles 10 --out "$work/b"
+  for f in runs.csv table.md convergence.png convergence.svg; do [ -s "$work/b/$f" ] || fail "no $f"; done
+  for a in GEPSO PSO theta-PSO TLBO 'RRT\*' GEPSO+options; do
+    grep -q "^| $a |" "$work/b/table.md" || fail "$a not in table.md"
+  done
+  [ "$(grep -c ',rrtstar,' "$work/b/runs.csv")" -eq 2 ] || fail "expected 2 RRT* rows"
+  grep -q "Energy-aware against energy-ignored" "$work/b/table.md" || fail "no energy comparison"
+  python3 - "$work/b/convergence.png" "$work/b/convergence.svg" <<'PY'
+import struct, sys, zlib, xml.etree.ElementTree as ET
+data = open(sys.argv[1], "rb").read()
+assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+pos, idat, width = 8, b"", 0
+while pos < len(data):  # every chunk, its CRC, and the image data must decompress
+    n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+    body = data[pos + 8:pos + 8 + n]
+    assert zlib.crc32(kind + body) == struct.unpack(">I", data[pos + 8 + n:pos + 12 + n])[0], "bad CRC"
+    if kind == b"IHDR":
+        width = struct.unpack(">I", body[:4])[0]
+    if kind == b"IDAT":
+        idat += body
+    pos += 12 + n
+assert width > 0 and len(zlib.decompress(idat)) > 0
+root = ET.parse(sys.argv[2]).getroot()
+assert root.tag.endswith("svg"), root.tag
+PY
+  ;;
 *) fail "unknown case $case" ;;
 esac
 echo "ok: $case"

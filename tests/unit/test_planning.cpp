@@ -124,3 +124,28 @@ TEST(MissionPlannerFile, NeedsAGeodeticMission) {
   m.geo.reset();
   EXPECT_THROW(io::to_qgc_wpl(m, {m.start, m.goal}), std::invalid_argument);
 }
+
+TEST(RrtStar, FindsACollisionFreeOrchardPathScoredByTheCostModel) {
+  auto m = orchard();
+  m.planner.algorithm = "rrtstar";
+  m.planner.params = {{"budget_s", 1.0}};
+  const auto r = planning::plan_mission(m, {}, {});
+  EXPECT_EQ(r.algorithm, "rrtstar");
+  EXPECT_TRUE(r.cost.collision_free);
+  EXPECT_TRUE(r.cost.feasible) << "J " << r.cost.J_total;
+  EXPECT_GT(r.min_clearance_m, 0);
+  EXPECT_EQ(r.path.front(), m.start);
+  EXPECT_EQ(r.path.back(), m.goal);
+  EXPECT_GE(r.time_to_first_solution_s, 0);
+  EXPECT_LE(r.time_to_first_solution_s, r.wall_time_s);
+  EXPECT_DOUBLE_EQ(r.cost.J_total, cost::CostModel(m).total(r.path));
+  // The orchard's shortest way round is 72.93 m; RRT* is a sampling planner.
+  EXPECT_LT(r.cost.length_m, 72.93 * 1.5);
+}
+
+TEST(RrtStar, UnknownOptionIsRejected) {
+  auto m = orchard();
+  m.planner.algorithm = "rrtstar";
+  m.planner.params = {{"budget", 1.0}};
+  EXPECT_THROW(planning::plan_mission(m, {}, {}), std::invalid_argument);
+}

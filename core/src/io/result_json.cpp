@@ -36,6 +36,7 @@ nlohmann::json plan_result_to_json(const mission::Mission& mission, const planni
   j["evaluations"] = r.evaluations;
   j["wall_time_s"] = r.wall_time_s;
   j["migration_wait_ms_per_epoch"] = r.migration_wait_ms_per_epoch;
+  if (r.time_to_first_solution_s >= 0) j["time_to_first_solution_s"] = r.time_to_first_solution_s;
   j["iterations"] = r.convergence.size();
   nlohmann::json enu = nlohmann::json::array(), geo = nlohmann::json::array();
   for (const Vec3& p : r.path) {

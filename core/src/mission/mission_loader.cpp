@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "uavplan/optim/registry.hpp"
+#include "uavplan/planning/planner.hpp"
 
 namespace uavplan::mission {
 
@@ -292,7 +293,8 @@ void read_planner(const Reader& r, const YAML::Node& root, Mission& m) {
   auto& s = m.planner;
   r.optional(pl, "planner", "algorithm", [&](const YAML::Node& n, const std::string& p) {
     s.algorithm = r.text(n, p);
-    const auto names = optim::algorithm_names();
+    auto names = optim::algorithm_names();
+    names.emplace_back(planning::kRrtStar);
     if (std::find(names.begin(), names.end(), s.algorithm) == names.end()) {
       std::string list;
       for (const auto& a : names) list += (list.empty() ? "" : ", ") + a;

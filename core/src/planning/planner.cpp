@@ -5,6 +5,7 @@
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/path_problem.hpp"
+#include "uavplan/planning/rrtstar.hpp"
 #include "uavplan/planning/selection.hpp"
 
 namespace uavplan::planning {
@@ -23,9 +24,48 @@ island::MigrationPolicy migration_policy(const mission::PlannerSettings& planner
           std::chrono::milliseconds(planner.migration.timeout_ms)};
 }
 
+namespace {
+
+PlanResult plan_with_rrtstar(const mission::Mission& mission, const PlanOptions& options,
+                             const optim::Termination& termination) {
+  const auto& ps = mission.planner;
+  RrtStarOptions o;
+  o.seed = ps.seed;
+  for (const auto& [key, value] : ps.params) {
+    if (key == "budget_s" && value > 0)
+      o.budget_s = value;
+    else if (key == "range_m" && value >= 0)
+      o.range_m = value;
+    else
+      throw std::invalid_argument("rrtstar: unknown or bad option '" + key + "' (known: budget_s > 0, range_m >= 0)");
+  }
+  const auto rrt = plan_rrtstar(mission, o, options.energy_ignored ? 0.0 : mission.weights.energy, termination);
+  PlanResult r;
+  r.algorithm = kRrtStar;
+  r.seed = ps.seed;
+  r.islands = 1;
+  r.energy_ignored = options.energy_ignored;
+  r.wall_time_s = rrt.planning_time_s;
+  r.time_to_first_solution_s = rrt.time_to_first_solution_s;
+  r.stop = termination.check();
+  if (rrt.solved) {
+    r.path = rrt.path;
+    r.cost = rrt.cost;
+    r.min_clearance_m = rrt.min_clearance_m;
+  } else {  // no path: report the straight line, scored, as infeasible
+    r.path = {mission.start, mission.goal};
+    r.cost = cost::CostModel(mission, options.energy_ignored ? 0.0 : mission.weights.energy).breakdown(r.path);
+    r.cost.feasible = false;
+  }
+  return r;
+}
+
+}  // namespace
+
 PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& options,
                         const optim::Termination& termination, const optim::ProgressFn& progress) {
   const auto& ps = mission.planner;
+  if (ps.algorithm == kRrtStar) return plan_with_rrtstar(mission, options, termination);
   const auto algorithm = optim::find_algorithm(ps.algorithm);
   if (!algorithm) throw std::invalid_argument("unknown algorithm '" + ps.algorithm + "'");
 

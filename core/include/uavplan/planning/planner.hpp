@@ -27,6 +27,7 @@ struct PlanResult {
   std::size_t evaluations = 0;
   double wall_time_s = 0;
   double migration_wait_ms_per_epoch = 0;  ///< mean time an island waited for migrants
+  double time_to_first_solution_s = -1;    ///< RRT* only; -1 otherwise
   optim::StopReason stop = optim::StopReason::completed;
 };
 
@@ -35,7 +36,11 @@ struct PlanResult {
 optim::SwarmSettings swarm_settings(const mission::PlannerSettings& planner);
 island::MigrationPolicy migration_policy(const mission::PlannerSettings& planner);
 
-/// Unknown algorithm names, bad params: std::invalid_argument.
+/// The planners that are not swarms: chosen by name like the registry's.
+inline constexpr const char* kRrtStar = "rrtstar";
+
+/// Unknown algorithm names, bad params: std::invalid_argument. "rrtstar"
+/// runs OMPL's RRT* for `params.budget_s` seconds (default 1).
 PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& options,
                         const optim::Termination& termination, const optim::ProgressFn& progress = {});
 

@@ -1,0 +1,278 @@
+// `uavplan bench MISSION`: the benchmark protocol of optimizers.md (paper
+// Section 5.2): seeds 1..runs for GEPSO, PSO, theta-PSO and TLBO (and GEPSO
+// with its options), RRT* at GEPSO's median wall time, and energy-aware
+// against energy-ignored GEPSO. Writes runs.csv, table.md, convergence.png/.svg.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <numeric>
+#include <sstream>
+
+#include "commands.hpp"
+#include "progress_bar.hpp"
+#include "uavplan/io/result_json.hpp"
+#include "uavplan/mission/mission_loader.hpp"
+#include "uavplan/planning/planner.hpp"
+
+namespace uavplan::cli {
+
+namespace {
+
+struct BenchArgs {
+  std::string mission;
+  std::string out = "out/bench";
+  int runs = 30;
+  std::optional<int> iterations, particles;
+  bool rrtstar = true;
+};
+
+struct Variant {
+  std::string label;  // what table.md and runs.csv call it
+  std::string algorithm;
+  std::map<std::string, double> params;
+  bool energy_ignored = false;
+};
+
+struct Run {
+  Variant variant;  // by value: the variant list grows while runs are kept
+  std::uint64_t seed = 0;
+  planning::PlanResult result;
+  int convergence_iteration = 0;
+};
+
+std::string options_text(const std::map<std::string, double>& params) {
+  std::ostringstream s;
+  for (const auto& [k, v] : params) s << (s.tellp() > 0 ? ";" : "") << k << "=" << v;
+  return s.tellp() > 0 ? s.str() : "paper defaults";
+}
+
+// First iteration whose best is within 0.1 % of the run's final best.
+int convergence_iteration(const std::vector<double>& curve) {
+  if (curve.empty() || !std::isfinite(curve.back())) return static_cast<int>(curve.size());
+  const double final = curve.back();
+  for (std::size_t t = 0; t < curve.size(); ++t)
+    if (std::abs(curve[t] - final) <= 1e-3 * std::abs(final)) return static_cast<int>(t + 1);
+  return static_cast<int>(curve.size());
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// RRT* seeds OMPL once per process, so each seeded run is its own process.
+planning::PlanResult run_rrtstar_process(const BenchArgs& a, std::uint64_t seed, double budget_s,
+                                         const std::string& dir) {
+  const auto self = std::filesystem::read_symlink("/proc/self/exe").string();
+  std::ostringstream cmd;
+  cmd << "'" << self << "' plan '" << a.mission << "' --algorithm rrtstar --seed " << seed
+      << " --param budget_s=" << budget_s << " --out '" << dir << "' >/dev/null 2>&1";
+  const int rc = std::system(cmd.str().c_str());
+  if (!WIFEXITED(rc) || (WEXITSTATUS(rc) != 0 && WEXITSTATUS(rc) != 3))
+    throw std::runtime_error("rrtstar run for seed " + std::to_string(seed) + " failed");
+  const auto j = nlohmann::json::parse(std::ifstream(dir + "/result.json"));
+  planning::PlanResult r;
+  r.algorithm = "rrtstar";
+  r.seed = seed;
+  const auto num = [&](const char* k) { return j[k].is_null() ? INFINITY : j[k].get<double>(); };
+  r.cost = {num("length_m"),
+            num("J_range"),
+            num("J_safe"),
+            num("J_task"),
+            num("energy_J"),
+            num("J_energy"),
+            num("J_total"),
+            j["feasible"].get<bool>(),
+            j["collision_free"].get<bool>()};
+  r.wall_time_s = j["wall_time_s"].get<double>();
+  r.time_to_first_solution_s = j.value("time_to_first_solution_s", -1.0);
+  return r;
+}
+
+void write_runs_csv(const std::string& path, const std::vector<Run>& runs) {
+  std::ostringstream s;
+  s << "variant,algorithm,options,seed,energy_ignored,J_total,length_m,energy_J,feasible,collision_free,evaluations,"
+       "wall_time_s,convergence_iteration,time_to_first_solution_s\n";
+  for (const Run& r : runs) {
+    const auto& c = r.result.cost;
+    s << r.variant.label << "," << r.variant.algorithm << "," << options_text(r.variant.params) << "," << r.seed << ","
+      << r.variant.energy_ignored << "," << c.J_total << "," << c.length_m << "," << c.energy_J << "," << c.feasible
+      << "," << c.collision_free << "," << r.result.evaluations << "," << r.result.wall_time_s << ","
+      << r.convergence_iteration << "," << r.result.time_to_first_solution_s << "\n";
+  }
+  io::write_file_atomically(path, s.str());
+}
+
+std::vector<const Run*> runs_of(const std::vector<Run>& runs, const std::string& label) {
+  std::vector<const Run*> out;
+  for (const Run& r : runs)
+    if (r.variant.label == label) out.push_back(&r);
+  return out;
+}
+
+std::string table_md(const BenchArgs& a, const mission::Mission& m, const std::vector<Variant>& variants,
+                     const std::vector<Run>& runs, double rrt_budget) {
+  std::ostringstream s;
+  s << "# Benchmark: " << m.name << "\n\n"
+    << a.runs << " runs per algorithm (seeds 1.." << a.runs << "), " << m.planner.particles << " particles x "
+    << m.planner.iterations << " iterations, one swarm per run; RRT* at GEPSO's median wall time (" << rrt_budget * 1000
+    << " ms). Costs are J_total of cost-model.md.\n\n"
+    << "| Algorithm | Options | Min cost | Median cost | Max cost | Feasible | Convergence iteration | Evaluations | "
+       "Median wall time (ms) |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const Variant& v : variants) {
+    const auto rs = runs_of(runs, v.label);
+    if (rs.empty() || v.energy_ignored) continue;
+    std::vector<double> j, wall;
+    double iters = 0, evals = 0;
+    int feasible = 0;
+    for (const Run* r : rs) {
+      j.push_back(r->result.cost.J_total);
+      wall.push_back(r->result.wall_time_s * 1000);
+      iters += r->convergence_iteration;
+      evals += static_cast<double>(r->result.evaluations);
+      feasible += r->result.cost.feasible;
+    }
+    const auto n = static_cast<double>(rs.size());
+    char row[512];
+    std::snprintf(row, sizeof row, "| %s | %s | %.2f | %.2f | %.2f | %d/%zu | %s | %.0f | %.1f |\n", v.label.c_str(),
+                  options_text(v.params).c_str(), *std::min_element(j.begin(), j.end()), median(j),
+                  *std::max_element(j.begin(), j.end()), feasible, rs.size(),
+                  v.algorithm == "rrtstar" ? "-" : std::to_string(static_cast<int>(std::lround(iters / n))).c_str(),
+                  evals / n, median(wall));
+    s << row;
+  }
+  s << "\n## Energy-aware against energy-ignored planning\n\n"
+    << "| GEPSO | median energy_J, energy-aware | median energy_J, energy-ignored | reduction | all constraints held "
+       "|\n"
+    << "|---|---|---|---|---|\n";
+  for (const Variant& v : variants) {
+    if (!v.energy_ignored) continue;
+    const std::string aware_label = v.label.substr(0, v.label.find(" (energy-ignored)"));
+    const auto aware = runs_of(runs, aware_label), ignored = runs_of(runs, v.label);
+    std::vector<double> ea, ei;
+    bool held = true;
+    for (const Run* r : aware) ea.push_back(r->result.cost.energy_J), held &= r->result.cost.feasible;
+    for (const Run* r : ignored) ei.push_back(r->result.cost.energy_J), held &= r->result.cost.feasible;
+    char row[256];
+    std::snprintf(row, sizeof row, "| %s | %.1f | %.1f | %.2f %% | %s |\n", aware_label.c_str(), median(ea), median(ei),
+                  100 * (median(ei) - median(ea)) / median(ei), held ? "yes" : "no (see runs.csv)");
+    s << row;
+  }
+  return s.str();
+}
+
+// Mean best cost per iteration for each algorithm (finite runs only), via gnuplot.
+void plot_convergence(const std::string& dir, const std::vector<Variant>& variants, const std::vector<Run>& runs) {
+  std::ofstream dat(dir + "/convergence.dat");
+  std::vector<std::string> plotted;
+  for (const Variant& v : variants) {
+    if (v.energy_ignored || v.algorithm == "rrtstar") continue;
+    const auto rs = runs_of(runs, v.label);
+    std::size_t length = 0;
+    for (const Run* r : rs) length = std::max(length, r->result.convergence.size());
+    dat << "# " << v.label << "\n";
+    for (std::size_t t = 0; t < length; ++t) {
+      double sum = 0;
+      int n = 0;
+      for (const Run* r : rs)
+        if (t < r->result.convergence.size() && std::isfinite(r->result.convergence[t]))
+          sum += r->result.convergence[t], ++n;
+      if (n > 0) dat << t + 1 << " " << sum / n << "\n";
+    }
+    dat << "\n\n";
+    plotted.push_back(v.label);
+  }
+  dat.close();
+  std::ostringstream plot;
+  for (std::size_t i = 0; i < plotted.size(); ++i)
+    plot << (i ? ", " : "") << "'" << dir << "/convergence.dat' index " << i << " with lines lw 2 title '" << plotted[i]
+         << "'";
+  for (const auto& [terminal, file] :
+       {std::pair{"pngcairo size 900,600", "convergence.png"}, std::pair{"svg size 900,600", "convergence.svg"}}) {
+    std::ofstream gp(dir + "/convergence.gp");
+    gp << "set terminal " << terminal << "\nset output '" << dir << "/" << file << "'\n"
+       << "set title 'Mean best cost per iteration'\nset xlabel 'iteration'\nset ylabel 'J_{total}'\n"
+       << "set logscale y\nset grid\nset key top right\nplot " << plot.str() << "\n";
+    gp.close();
+    if (std::system(("gnuplot '" + dir + "/convergence.gp' 2>'" + dir + "/gnuplot.log'").c_str()) != 0)
+      throw std::runtime_error("gnuplot failed; see " + dir + "/gnuplot.log");
+  }
+}
+
+int run_bench(const BenchArgs& a) {
+  mission::Mission m = mission::load_mission_file(a.mission);
+  if (a.iterations) m.planner.iterations = *a.iterations;
+  if (a.particles) m.planner.particles = *a.particles;
+  m.planner.islands = 1;  // the protocol: one swarm per run
+  m.planner.migration.migrants = std::min(m.planner.migration.migrants, m.planner.particles - 1);
+  const std::map<std::string, double> tuned{{"init_line", 0.1}, {"vrand_decay", 1}};
+  std::vector<Variant> variants{{"GEPSO", "gepso", {}},
+                                {"PSO", "pso", {}},
+                                {"theta-PSO", "theta-pso", {}},
+                                {"TLBO", "tlbo", {}},
+                                {"GEPSO+options", "gepso", tuned}};
+  variants.push_back({"GEPSO (energy-ignored)", "gepso", {}, true});
+  variants.push_back({"GEPSO+options (energy-ignored)", "gepso", tuned, true});
+  std::filesystem::create_directories(a.out);
+
+  std::vector<Run> runs;
+  ProgressBar bar("bench", static_cast<int>(variants.size() + (a.rrtstar ? 1 : 0)) * a.runs);
+  int done = 0;
+  for (const Variant& v : variants) {
+    for (int seed = 1; seed <= a.runs; ++seed) {
+      mission::Mission mv = m;
+      mv.planner.algorithm = v.algorithm;
+      mv.planner.params = v.params;
+      mv.planner.seed = static_cast<std::uint64_t>(seed);
+      Run r{v, mv.planner.seed, planning::plan_mission(mv, {v.energy_ignored}, {}), 0};
+      r.convergence_iteration = convergence_iteration(r.result.convergence);
+      runs.push_back(std::move(r));
+      bar.update(++done, runs.back().result.cost.J_total);
+    }
+  }
+  std::vector<double> gepso_wall;
+  for (const Run* r : runs_of(runs, "GEPSO")) gepso_wall.push_back(r->result.wall_time_s);
+  const double budget = std::max(0.01, median(gepso_wall));
+  const Variant rrt{"RRT*", "rrtstar", {}};
+  if (a.rrtstar) {
+    variants.insert(variants.begin() + 4, rrt);
+    const std::string tmp = a.out + "/rrtstar-runs";
+    for (int seed = 1; seed <= a.runs; ++seed) {
+      runs.push_back({rrt, static_cast<std::uint64_t>(seed),
+                      run_rrtstar_process(a, static_cast<std::uint64_t>(seed), budget, tmp), 0});
+      bar.update(++done, runs.back().result.cost.J_total);
+    }
+    std::filesystem::remove_all(tmp);
+  }
+  bar.finish();
+  write_runs_csv(a.out + "/runs.csv", runs);
+  const std::string table = table_md(a, m, variants, runs, budget);
+  io::write_file_atomically(a.out + "/table.md", table);
+  plot_convergence(a.out, variants, runs);
+  std::printf("%s\nwrote %s/runs.csv, table.md, convergence.png, convergence.svg\n", table.c_str(), a.out.c_str());
+  return kSuccess;
+}
+
+}  // namespace
+
+Action add_bench_command(CLI::App& app) {
+  auto a = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand("bench", "The paper's benchmark protocol: table, runs, convergence plot");
+  cmd->add_option("MISSION", a->mission, "Mission file")->required();
+  cmd->add_option("--out", a->out, "Output directory")->capture_default_str();
+  cmd->add_option("--runs", a->runs, "Runs (seeds 1..N) per algorithm")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_option("--iterations", a->iterations, "Iterations (default: the mission's)")->check(CLI::Range(1, 100000));
+  cmd->add_option("--particles", a->particles, "Particles (default: the mission's)")->check(CLI::Range(2, 10000));
+  cmd->add_flag("!--no-rrtstar", a->rrtstar, "Leave RRT* out");
+  return [a] { return exit_code_of([&] { return run_bench(*a); }); };
+}
+
+}  // namespace uavplan::cli

@@ -1,0 +1,34 @@
+#pragma once
+// The comparison baseline: OMPL's RRT* over the area box, scored by the same
+// cost model as every other candidate.
+#include <cstdint>
+
+#include "uavplan/cost/cost_breakdown.hpp"
+#include "uavplan/mission/mission.hpp"
+#include "uavplan/optim/termination.hpp"
+
+namespace uavplan::planning {
+
+struct RrtStarOptions {
+  double budget_s = 1.0;             ///< wall-clock budget
+  std::uint64_t seed = 1;            ///< through ompl::RNG::setSeed: once per process (OMPL's rule)
+  double motion_resolution_m = 0.25; ///< motion checks at least this fine
+  double range_m = 0;                ///< RRT* extension length; 0 = OMPL's default
+};
+
+struct RrtStarResult {
+  bool solved = false;  ///< an exact solution (start to goal) was found
+  Path path;            ///< start..goal; empty when not solved
+  cost::CostBreakdown cost;
+  double min_clearance_m = 0;
+  double time_to_first_solution_s = -1;  ///< -1: none
+  double planning_time_s = 0;
+};
+
+/// Valid state: the FCL sphere of radius r_safe touches no cylinder and the
+/// height above the terrain is inside the altitude band. The path is scored
+/// with p_energy = `energy_weight`.
+RrtStarResult plan_rrtstar(const mission::Mission& mission, const RrtStarOptions& options, double energy_weight,
+                           const optim::Termination& termination = {});
+
+}  // namespace uavplan::planning
