@@ -8,6 +8,8 @@
 #include <sys/wait.h>
 
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <random>
 #include <thread>
 
@@ -24,14 +26,15 @@ namespace {
 
 class Services {
  public:
-  Services() {
+  explicit Services(int islands_per_planner) {
     domain_ = static_cast<int>(std::random_device{}() % 200 + 10);
     const auto bin = std::filesystem::read_symlink("/proc/self/exe").parent_path();
     const std::vector<std::string> common{"--domain", std::to_string(domain_), "--profile", UAVPLAN_DEFAULT_PROFILE};
     start({(bin / "uavplan-world-model").string(), "--world", std::string(UAVPLAN_EXAMPLES) + "/orchard.yaml"}, common);
     start({(bin / "uavplan-energy-estimator").string()}, common);
-    start({(bin / "uavplan-planner").string(), "--islands", "2", "--name", "bench-planner-1"}, common);
-    start({(bin / "uavplan-planner").string(), "--islands", "2", "--name", "bench-planner-2"}, common);
+    const std::string k = std::to_string(islands_per_planner);
+    start({(bin / "uavplan-planner").string(), "--islands", k, "--name", "bench-planner-1"}, common);
+    start({(bin / "uavplan-planner").string(), "--islands", k, "--name", "bench-planner-2"}, common);
   }
   ~Services() {
     for (pid_t pid : pids_) ::kill(pid, SIGTERM);
@@ -57,14 +60,17 @@ class Services {
   std::vector<pid_t> pids_;
 };
 
-Services& services() {
-  static Services s;
-  return s;
+// One system per island count, started on first use and kept for the run.
+Services& services(int islands_per_planner) {
+  static std::map<int, std::unique_ptr<Services>> systems;
+  auto& s = systems[islands_per_planner];
+  if (!s) s = std::make_unique<Services>(islands_per_planner);
+  return *s;
 }
 
 void through_services(benchmark::State& state) {
   uavplan::dds::NodeOptions node;
-  node.domain = services().domain();
+  node.domain = services(static_cast<int>(state.range(0))).domain();
   node.profile = UAVPLAN_DEFAULT_PROFILE;
   node.name = "bench-client";
   uavplan::dds::PoolClient client(node);
@@ -93,7 +99,7 @@ void through_services(benchmark::State& state) {
 
 void in_process(benchmark::State& state) {
   auto m = bench::orchard();
-  m.planner.islands = 4;
+  m.planner.islands = static_cast<int>(2 * state.range(0));
   double wait_ms = 0;
   for (auto _ : state) wait_ms += planning::plan_mission(m, {}, {}).migration_wait_ms_per_epoch;
   state.counters["migration_wait_ms_per_epoch"] = wait_ms / static_cast<double>(state.iterations());
@@ -101,9 +107,19 @@ void in_process(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(in_process)->Name("orchard_4_islands/in_process")->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3);
+// Arg: islands per planner. 2 planners x 1 island leaves one core per island,
+// so the wait per epoch is the transport's; 2 x 2 is the target case.
+BENCHMARK(in_process)
+    ->Name("orchard/in_process_islands_2x")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(3);
 BENCHMARK(through_services)
-    ->Name("orchard_4_islands/dds_2_planners_x_2")
+    ->Name("orchard/dds_2_planners_x")
+    ->Arg(1)
+    ->Arg(2)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(3);

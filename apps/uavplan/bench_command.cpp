@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "plots.hpp"
 #include "progress_bar.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/mission/mission_loader.hpp"
@@ -91,6 +92,8 @@ planning::PlanResult run_rrtstar_process(const BenchArgs& a, std::uint64_t seed,
             j["feasible"].get<bool>(),
             j["collision_free"].get<bool>()};
   r.wall_time_s = j["wall_time_s"].get<double>();
+  for (const auto& p : j["waypoints_enu"])
+    r.path.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
   r.time_to_first_solution_s = j.value("time_to_first_solution_s", -1.0);
   return r;
 }
@@ -193,16 +196,23 @@ void plot_convergence(const std::string& dir, const std::vector<Variant>& varian
   for (std::size_t i = 0; i < plotted.size(); ++i)
     plot << (i ? ", " : "") << "'" << dir << "/convergence.dat' index " << i << " with lines lw 2 title '" << plotted[i]
          << "'";
-  for (const auto& [terminal, file] :
-       {std::pair{"pngcairo size 900,600", "convergence.png"}, std::pair{"svg size 900,600", "convergence.svg"}}) {
-    std::ofstream gp(dir + "/convergence.gp");
-    gp << "set terminal " << terminal << "\nset output '" << dir << "/" << file << "'\n"
-       << "set title 'Mean best cost per iteration'\nset xlabel 'iteration'\nset ylabel 'J_{total}'\n"
-       << "set logscale y\nset grid\nset key top right\nplot " << plot.str() << "\n";
-    gp.close();
-    if (std::system(("gnuplot '" + dir + "/convergence.gp' 2>'" + dir + "/gnuplot.log'").c_str()) != 0)
-      throw std::runtime_error("gnuplot failed; see " + dir + "/gnuplot.log");
-  }
+  std::filesystem::create_directories(dir + "/plot-data");
+  render_with_gnuplot(dir, "convergence",
+                      "set title 'Mean best cost per iteration'\nset xlabel 'iteration'\nset ylabel 'J_{total}'\n"
+                      "set logscale y\nset grid\nset key top right\nplot " +
+                          plot.str() + "\n");
+}
+
+// The paths of seed 1: energy-aware and energy-ignored GEPSO (with its
+// options) and RRT*, in the top view, altitude and power plots.
+void plot_paths(const std::string& dir, const mission::Mission& m, const std::vector<Run>& runs) {
+  std::vector<PlottedPath> paths;
+  for (const auto& [label, title] :
+       {std::pair{"GEPSO+options", "GEPSO+options, energy-aware"},
+        std::pair{"GEPSO+options (energy-ignored)", "GEPSO+options, energy-ignored"}, std::pair{"RRT*", "RRT*"}})
+    for (const Run* r : runs_of(runs, label))
+      if (r->seed == 1 && r->result.path.size() >= 2) paths.push_back({title, r->result.path});
+  write_path_plots(dir, m, paths);
 }
 
 int run_bench(const BenchArgs& a) {
@@ -255,7 +265,9 @@ int run_bench(const BenchArgs& a) {
   const std::string table = table_md(a, m, variants, runs, budget);
   io::write_file_atomically(a.out + "/table.md", table);
   plot_convergence(a.out, variants, runs);
-  std::printf("%s\nwrote %s/runs.csv, table.md, convergence.png, convergence.svg\n", table.c_str(), a.out.c_str());
+  plot_paths(a.out, m, runs);
+  std::printf("%s\nwrote %s/runs.csv, table.md, convergence, top-view, altitude, power (.png, .svg)\n", table.c_str(),
+              a.out.c_str());
   return kSuccess;
 }
 

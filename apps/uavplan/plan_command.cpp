@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "convert.hpp"
 #include "planning_client.hpp"
+#include "plots.hpp"
 #include "progress_bar.hpp"
 #include "uavplan/io/mission_planner_wpl.hpp"
 #include "uavplan/io/result_json.hpp"
@@ -230,6 +231,12 @@ int run_plan(const PlanArgs& args) {
     io::write_file_atomically(args.out + "/result.json", json);
     if (wpl) io::write_file_atomically(args.out + "/mission.waypoints", *wpl);
     print_summary(m, result, args.out, wpl.has_value());
+    try {  // plots are a convenience: a failure warns, the result stands
+      write_path_plots(args.out, m, {{result.algorithm.empty() ? "path" : result.algorithm, result.path}});
+      std::printf("plots       %s/top-view, altitude, power (.png, .svg)\n", args.out.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "uavplan: warning: no plots: %s\n", e.what());
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "uavplan: --out %s: %s\n", args.out.c_str(), e.what());
     return kBadInput;

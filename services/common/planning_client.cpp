@@ -26,7 +26,9 @@ PoolClient::PoolClient(const NodeOptions& options)
       requests_(node_.writer<msg::PlanRequest, msg::PlanRequestPubSubType>(t::kPlanRequest.name, t::kPlanRequest.qos)),
       cancels_(node_.writer<msg::CancelRequest, msg::CancelRequestPubSubType>(t::kPlanCancel.name, t::kPlanCancel.qos)),
       set_default_(node_.writer<msg::SetDefaultPlanner, msg::SetDefaultPlannerPubSubType>(t::kSetDefaultPlanner.name,
-                                                                                          t::kSetDefaultPlanner.qos)) {
+                                                                                          t::kSetDefaultPlanner.qos)),
+      clearance_requests_(node_.writer<msg::ClearanceRequest, msg::ClearanceRequestPubSubType>(
+          t::kClearanceRequest.name, t::kClearanceRequest.qos)) {
   const auto keep = [this](auto& into, auto&& apply) {
     std::lock_guard lock(mutex_);
     apply(into);
@@ -38,6 +40,10 @@ PoolClient::PoolClient(const NodeOptions& options)
   node_.reader<msg::SetWorldReply, msg::SetWorldReplyPubSubType>(
       t::kSetWorldReply.name, t::kSetWorldReply.qos, [=, this](const msg::SetWorldReply& r, const auto&) {
         if (str(r.client_id()) == client_id_) keep(set_replies_, [&](auto& m) { m[str(r.request_id())] = r; });
+      });
+  node_.reader<msg::ClearanceReply, msg::ClearanceReplyPubSubType>(
+      t::kClearanceReply.name, t::kClearanceReply.qos, [=, this](const msg::ClearanceReply& r, const auto&) {
+        if (r.client_id() == client_id_) keep(clearance_replies_, [&](auto& m) { m[str(r.request_id())] = r; });
       });
   node_.reader<msg::PlanResult, msg::PlanResultPubSubType>(
       t::kPlanResult.name, t::kPlanResult.qos, [=, this](const msg::PlanResult& r, const auto&) {
@@ -160,6 +166,29 @@ msg::SetWorldReply PoolClient::push_world(const msg::WorldData& world, std::chro
   std::unique_lock lock(mutex_);
   const std::string id = str(request.request_id());
   if (changed_.wait_for(lock, timeout, [&] { return set_replies_.count(id) > 0; })) reply = set_replies_.at(id);
+  return reply;
+}
+
+msg::ClearanceReply PoolClient::clearance(const Path& path, double safety_radius_m, std::chrono::milliseconds timeout) {
+  msg::ClearanceReply reply;
+  reply.code(msg::TIMEOUT);
+  if (!clearance_requests_.wait_for_readers(1, std::chrono::seconds(3))) return reply;
+  msg::ClearanceRequest request;
+  request.request_id(next_request_id());
+  request.client_id(client_id_);
+  request.safety_radius_m(safety_radius_m);
+  for (const Vec3& p : path) {
+    msg::Point3 q;
+    q.x(p.x());
+    q.y(p.y());
+    q.z(p.z());
+    request.path().push_back(q);
+  }
+  clearance_requests_.write(request);
+  const std::string id = str(request.request_id());
+  std::unique_lock lock(mutex_);
+  if (changed_.wait_for(lock, timeout, [&] { return clearance_replies_.count(id) > 0; }))
+    reply = clearance_replies_.at(id);
   return reply;
 }
 

@@ -53,6 +53,10 @@ class PoolClient {
   /// TIMEOUT when none came).
   msg::SetWorldReply push_world(const msg::WorldData& world, std::chrono::milliseconds timeout);
 
+  /// Asks the world model for the exact FCL clearance of `path`; the reply
+  /// (code set here to TIMEOUT when none came).
+  msg::ClearanceReply clearance(const Path& path, double safety_radius_m, std::chrono::milliseconds timeout);
+
   /// What is alive: listens for heartbeats for `listen`.
   PoolView view(std::chrono::milliseconds listen);
 
@@ -85,6 +89,8 @@ class PoolClient {
   Writer<msg::PlanRequest> requests_;
   Writer<msg::CancelRequest> cancels_;
   Writer<msg::SetDefaultPlanner> set_default_;
+  Writer<msg::ClearanceRequest> clearance_requests_;
+  std::map<std::string, msg::ClearanceReply> clearance_replies_;
 };
 
 }  // namespace uavplan::dds

@@ -20,6 +20,7 @@ plan-writes-outputs)
   [ "$(json "$work/o/result.json" "d['feasible'] and d['collision_free']")" = True ] || fail "not feasible"
   [ "$(json "$work/o/result.json" "len(d['waypoints_enu']), len(d['waypoints_geodetic']), len(d['convergence'])")" = "12 12 60" ] || fail "lengths"
   head -1 "$work/o/mission.waypoints" | grep -qx "QGC WPL 110" || fail "no QGC header"
+  for f in top-view altitude power; do [ -s "$work/o/$f.png" ] && [ -s "$work/o/$f.svg" ] || fail "no $f plot"; done
   [ "$(wc -l < "$work/o/mission.waypoints")" -eq 15 ] || fail "expected header + home + takeoff + 11 waypoints + land"
   grep -q "^mission     nha-trang-orchard" "$work/out" || fail "no summary"
   ;;
@@ -79,13 +80,16 @@ PY
   ;;
 bench-writes-every-file)
   expect_exit 0 "$uavplan" bench "$examples/enu-field.yaml" --runs 2 --iterations 10 --particles 10 --out "$work/b"
-  for f in runs.csv table.md convergence.png convergence.svg; do [ -s "$work/b/$f" ] || fail "no $f"; done
+  for f in runs.csv table.md convergence.png convergence.svg top-view.png top-view.svg altitude.png altitude.svg power.png power.svg; do
+    [ -s "$work/b/$f" ] || fail "no $f"
+  done
   for a in GEPSO PSO theta-PSO TLBO 'RRT\*' GEPSO+options; do
     grep -q "^| $a |" "$work/b/table.md" || fail "$a not in table.md"
   done
   [ "$(grep -c ',rrtstar,' "$work/b/runs.csv")" -eq 2 ] || fail "expected 2 RRT* rows"
   grep -q "Energy-aware against energy-ignored" "$work/b/table.md" || fail "no energy comparison"
-  python3 - "$work/b/convergence.png" "$work/b/convergence.svg" <<'PY'
+  for plot in convergence top-view altitude power; do
+  python3 - "$work/b/$plot.png" "$work/b/$plot.svg" <<'PY'
 import struct, sys, zlib, xml.etree.ElementTree as ET
 data = open(sys.argv[1], "rb").read()
 assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
@@ -103,6 +107,7 @@ assert width > 0 and len(zlib.decompress(idat)) > 0
 root = ET.parse(sys.argv[2]).getroot()
 assert root.tag.endswith("svg"), root.tag
 PY
+  done
   ;;
 *) fail "unknown case $case" ;;
 esac

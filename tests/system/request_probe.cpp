@@ -42,6 +42,17 @@ int main(int argc, char** argv) {
     std::printf("%s\n", uavplan::dds::to_string(client.push_world(world, std::chrono::seconds(5)).code()));
     return 0;
   }
+  if (which == "clearance-through-tree" || which == "clearance-clear" || which == "clearance-one-point") {
+    // Through the first tree's centre, or the straight line 30 m up (above
+    // every tree), or a single point (malformed: a path needs two).
+    const auto& tree = m.world.obstacles.at(0);
+    Path path{m.start, {tree.center.x(), tree.center.y(), 2.0}, m.goal};
+    if (which == "clearance-clear") path = {{m.start.x(), m.start.y(), 29.0}, {m.goal.x(), m.goal.y(), 29.0}};
+    if (which == "clearance-one-point") path = {m.start};
+    const auto reply = client.clearance(path, m.vehicle.safety_radius_m, std::chrono::seconds(5));
+    std::printf("%s %s\n", uavplan::dds::to_string(reply.code()), reply.collision_free() ? "clear" : "contact");
+    return 0;
+  }
   static int counter = 0;
   msg::PlanRequest r = uavplan::dds::request_from_mission(m, client.client_id() + "-probe-" + std::to_string(++counter),
                                                           client.client_id(), false);

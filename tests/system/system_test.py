@@ -212,6 +212,11 @@ def bad_requests(s):
         got = s.probe(m, case)
         check(got == code, f"{case}: expected {code}, got {got}")
         print(f"{case}: {got}", flush=True)
+    for case, answer in (("clearance-through-tree", "NONE contact"), ("clearance-clear", "NONE clear"),
+                         ("clearance-one-point", "INVALID_REQUEST contact")):
+        got = s.probe(m, case)
+        check(got == answer, f"{case}: expected {answer}, got {got}")
+        print(f"{case}: {got}", flush=True)
     for name in ("world-model", "estimator", "planner-1"):
         check(s.alive(name), f"{name} died on bad input")
     check(s.probe(m, "valid") in ("NONE", "NO_VALID_PATH"), "a good request after the bad ones failed")

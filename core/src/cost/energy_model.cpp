@@ -104,28 +104,40 @@ double EnergyModel::energy_j(const Vec3* p, const double* segment_lengths, std::
                params_.beta * runs.sum_dv2 / (dt * dt));
 }
 
-double EnergyModel::energy_j_sampled(const Path& path) const {
+template <class Visit>
+void EnergyModel::for_each_sample(const Path& path, Visit&& visit) const {
   const std::size_t n = path.size();
-  if (n < 2) return 0;
+  if (n < 2) return;
   std::vector<double> lengths(n - 1);
   for (std::size_t j = 0; j + 1 < n; ++j) lengths[j] = (path[j + 1] - path[j]).norm();
   const double length = path_length(path.data(), n);
-  if (length == 0) return 0;
+  if (length == 0) return;
   const double dt = params_.dt_s;
   const auto samples = static_cast<std::size_t>(std::ceil(length / (speed_ * dt)));
   PolylineCursor cursor(path.data(), lengths.data(), n);
   Vec3 previous_point = path[0];
   Vec3 previous_v = Vec3::Zero();
-  double energy = 0;
   for (std::size_t k = 1; k <= samples; ++k) {
     const double s = std::min(static_cast<double>(k) * speed_ * dt, length);
     const Vec3 point = k == samples ? path[n - 1] : cursor.point_at(s);
     const Vec3 v = (point - previous_point) / dt;
     const Vec3 a = k >= 2 ? Vec3((v - previous_v) / dt) : Vec3::Zero();
-    energy += (params_.p_hover_w + params_.alpha * v.squaredNorm() + params_.beta * a.squaredNorm()) * dt;
+    visit(k, params_.p_hover_w + params_.alpha * v.squaredNorm() + params_.beta * a.squaredNorm());
     previous_point = point;
     previous_v = v;
   }
+}
+
+std::vector<std::pair<double, double>> EnergyModel::power_profile(const Path& path) const {
+  std::vector<std::pair<double, double>> out;
+  for_each_sample(path,
+                  [&](std::size_t k, double power) { out.emplace_back(static_cast<double>(k) * params_.dt_s, power); });
+  return out;
+}
+
+double EnergyModel::energy_j_sampled(const Path& path) const {
+  double energy = 0;
+  for_each_sample(path, [&](std::size_t, double power) { energy += power * params_.dt_s; });
   return energy;
 }
 

@@ -23,9 +23,17 @@ class EnergyModel {
   /// closed form is tested against.
   [[nodiscard]] double energy_j_sampled(const Path& path) const;
 
+  /// Power P_k at each sample time k dt, k = 1..K (for plots): the terms of
+  /// the sample loop whose sum times dt is energy_j_sampled().
+  [[nodiscard]] std::vector<std::pair<double, double>> power_profile(const Path& path) const;
+
   [[nodiscard]] double e_max_j() const { return params_.e_max_j; }
 
  private:
+  /// The spec's sample loop: calls visit(k, P_k) for k = 1..K.
+  template <class Visit>
+  void for_each_sample(const Path& path, Visit&& visit) const;
+
   mission::EnergyParams params_;
   double speed_;
 };
