@@ -154,28 +154,29 @@ msg::PlanResult PoolClient::send(const msg::PlanRequest& request, std::chrono::m
   return results_.at(id);
 }
 
-msg::SetWorldReply PoolClient::push_world(const msg::WorldData& world, std::chrono::milliseconds timeout) {
-  msg::SetWorldReply reply;
+template <class Reply, class Request>
+Reply PoolClient::ask(Writer<Request>& writer, Request request, const std::map<std::string, Reply>& replies,
+                      std::chrono::milliseconds timeout) {
+  Reply reply;
   reply.code(msg::TIMEOUT);
-  if (!set_world_.wait_for_readers(1, std::chrono::seconds(3))) return reply;
-  msg::SetWorld request;
-  request.request_id(next_request_id());
+  if (!writer.wait_for_readers(1, std::chrono::seconds(3))) return reply;
+  const std::string id = next_request_id();
+  request.request_id(id);
   request.client_id(client_id_);
-  request.world(world);
-  set_world_.write(request);
+  writer.write(request);
   std::unique_lock lock(mutex_);
-  const std::string id = str(request.request_id());
-  if (changed_.wait_for(lock, timeout, [&] { return set_replies_.count(id) > 0; })) reply = set_replies_.at(id);
+  if (changed_.wait_for(lock, timeout, [&] { return replies.count(id) > 0; })) reply = replies.at(id);
   return reply;
 }
 
+msg::SetWorldReply PoolClient::push_world(const msg::WorldData& world, std::chrono::milliseconds timeout) {
+  msg::SetWorld request;
+  request.world(world);
+  return ask(set_world_, std::move(request), set_replies_, timeout);
+}
+
 msg::ClearanceReply PoolClient::clearance(const Path& path, double safety_radius_m, std::chrono::milliseconds timeout) {
-  msg::ClearanceReply reply;
-  reply.code(msg::TIMEOUT);
-  if (!clearance_requests_.wait_for_readers(1, std::chrono::seconds(3))) return reply;
   msg::ClearanceRequest request;
-  request.request_id(next_request_id());
-  request.client_id(client_id_);
   request.safety_radius_m(safety_radius_m);
   for (const Vec3& p : path) {
     msg::Point3 q;
@@ -184,12 +185,7 @@ msg::ClearanceReply PoolClient::clearance(const Path& path, double safety_radius
     q.z(p.z());
     request.path().push_back(q);
   }
-  clearance_requests_.write(request);
-  const std::string id = str(request.request_id());
-  std::unique_lock lock(mutex_);
-  if (changed_.wait_for(lock, timeout, [&] { return clearance_replies_.count(id) > 0; }))
-    reply = clearance_replies_.at(id);
-  return reply;
+  return ask(clearance_requests_, std::move(request), clearance_replies_, timeout);
 }
 
 PoolView PoolClient::view(std::chrono::milliseconds listen) {

@@ -68,6 +68,11 @@ class PoolClient {
 
  private:
   std::uint64_t ensure_world(const msg::WorldData& world, bool& pushed);
+  /// Writes `request` with a fresh id and waits until `replies` has that id:
+  /// the request/reply pattern of the world-set and clearance topics.
+  template <class Reply, class Request>
+  Reply ask(Writer<Request>& writer, Request request, const std::map<std::string, Reply>& replies,
+            std::chrono::milliseconds timeout);
   std::string next_request_id();
 
   std::string client_id_;

@@ -65,22 +65,11 @@ std::optional<std::pair<msg::ErrorCode, std::string>> Estimator::admit(msg::Plan
   if (str(r.planner().algorithm()).empty()) r.planner().algorithm(default_algorithm_);
   if (!optim::find_algorithm(str(r.planner().algorithm())))
     return std::pair{msg::INVALID_PLANNER, "unknown algorithm '" + str(r.planner().algorithm()) + "'"};
-  // Options are the algorithm's to judge: build one swarm's worth of checks.
+  // Options are the algorithm's to judge.
   try {
     std::map<std::string, double> params;
     for (const auto& p : r.planner().params()) params[str(p.name())] = p.value();
-    optim::SwarmSettings probe;
-    probe.particles = 2;
-    probe.iterations = 1;
-    probe.params = params;
-    struct Unit final : optim::Problem {
-      std::vector<double> lo{0.0}, hi{1.0};
-      [[nodiscard]] std::size_t dimension() const override { return 1; }
-      [[nodiscard]] const std::vector<double>& lower() const override { return lo; }
-      [[nodiscard]] const std::vector<double>& upper() const override { return hi; }
-      [[nodiscard]] double evaluate(const double* x) const override { return x[0]; }
-    } unit;
-    (void)optim::find_algorithm(str(r.planner().algorithm()))->make_swarm(unit, probe);
+    optim::find_algorithm(str(r.planner().algorithm()))->check_params(params);
   } catch (const std::invalid_argument& e) {
     return std::pair{msg::INVALID_PLANNER, e.what()};
   }

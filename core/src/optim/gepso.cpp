@@ -99,6 +99,8 @@ class GepsoSwarm final : public ParticleSwarm {
 
 }  // namespace
 
+void Gepso::check_params(const std::map<std::string, double>& params) const { (void)GepsoParams::from(params); }
+
 std::unique_ptr<Swarm> Gepso::make_swarm(const Problem& problem, const SwarmSettings& settings) const {
   return std::make_unique<GepsoSwarm>(problem, settings, GepsoParams::from(settings.params));
 }

@@ -100,6 +100,11 @@ class ThetaPsoSwarm final : public PsoSwarm {
 
 }  // namespace
 
+void Pso::check_params(const std::map<std::string, double>& params) const { (void)PsoParams::from(params, "pso"); }
+void ThetaPso::check_params(const std::map<std::string, double>& params) const {
+  (void)PsoParams::from(params, "theta-pso");
+}
+
 std::unique_ptr<Swarm> Pso::make_swarm(const Problem& problem, const SwarmSettings& settings) const {
   auto swarm = std::make_unique<PsoSwarm>(problem, settings, PsoParams::from(settings.params, "pso"));
   swarm->start();

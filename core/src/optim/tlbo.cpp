@@ -16,7 +16,7 @@ class TlboSwarm final : public Swarm {
  public:
   TlboSwarm(const Problem& problem, const SwarmSettings& s)
       : problem_(problem), n_(s.particles), dim_(problem.dimension()), rng_(s.seed) {
-    reject_unknown_params(s.params, {}, "tlbo");
+    Tlbo{}.check_params(s.params);
     if (n_ < 2) throw std::invalid_argument("tlbo needs at least 2 learners");
     const auto& lb = problem.lower();
     const auto& ub = problem.upper();
@@ -128,6 +128,10 @@ class TlboSwarm final : public Swarm {
 };
 
 }  // namespace
+
+void Tlbo::check_params(const std::map<std::string, double>& params) const {
+  reject_unknown_params(params, {}, "tlbo");
+}
 
 std::unique_ptr<Swarm> Tlbo::make_swarm(const Problem& problem, const SwarmSettings& settings) const {
   return std::make_unique<TlboSwarm>(problem, settings);

@@ -26,6 +26,9 @@ class Algorithm {
   /// Throws std::invalid_argument on an unknown or out-of-range param.
   [[nodiscard]] virtual std::unique_ptr<Swarm> make_swarm(const Problem& problem,
                                                           const SwarmSettings& settings) const = 0;
+  /// Throws std::invalid_argument when `params` holds an unknown or
+  /// out-of-range option: what make_swarm would refuse, without a problem.
+  virtual void check_params(const std::map<std::string, double>& params) const = 0;
 };
 
 }  // namespace uavplan::optim

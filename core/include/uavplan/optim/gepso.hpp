@@ -26,6 +26,7 @@ class Gepso final : public Algorithm {
  public:
   [[nodiscard]] std::string name() const override { return "gepso"; }
   [[nodiscard]] std::unique_ptr<Swarm> make_swarm(const Problem& problem, const SwarmSettings& settings) const override;
+  void check_params(const std::map<std::string, double>& params) const override;
 };
 
 }  // namespace uavplan::optim

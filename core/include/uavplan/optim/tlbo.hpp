@@ -8,6 +8,7 @@ class Tlbo final : public Algorithm {
  public:
   [[nodiscard]] std::string name() const override { return "tlbo"; }
   [[nodiscard]] std::unique_ptr<Swarm> make_swarm(const Problem& problem, const SwarmSettings& settings) const override;
+  void check_params(const std::map<std::string, double>& params) const override;
 };
 
 }  // namespace uavplan::optim
