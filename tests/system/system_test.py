@@ -77,6 +77,15 @@ class System:
     def log(self, name):
         return open(os.path.join(self.dir, name + ".log")).read()
 
+    def wait_log(self, name, pattern, timeout=15):
+        """Waits until the log of `name` matches `pattern` (a regex)."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if re.search(pattern, self.log(name)):
+                return
+            time.sleep(0.02)
+        fail(f"{name} never logged /{pattern}/")
+
 
 def fail(why):
     raise AssertionError(why)
@@ -126,8 +135,10 @@ def kill_planner_mid_request(s):
     full_system(s, planners=2, islands=2)
     out_dir = os.path.join(s.dir, "out")
     t0 = time.monotonic()
-    client = s.uavplan_async("plan", orchard(), "--via", "dds", "--iterations", "2500", "--out", out_dir)
-    time.sleep(1.0)
+    # Long enough (about 10^7 evaluations) that planner-2 is still busy when
+    # it dies, short enough that planner-1 finishes well inside the deadline.
+    client = s.uavplan_async("plan", orchard(), "--via", "dds", "--iterations", "10000", "--out", out_dir)
+    s.wait_log("planner-2", r"request \S+: islands")
     s.kill("planner-2")
     stdout, stderr = client.communicate(timeout=60)
     elapsed = time.monotonic() - t0
@@ -224,7 +235,7 @@ def bad_requests(s):
 
 def cancel(s):
     full_system(s, planners=1, islands=2)
-    out = s.uavplan("plan", orchard(), "--via", "dds", "--iterations", "20000", "--cancel-after-ms", "800",
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--iterations", "60000", "--cancel-after-ms", "800",
                     "--out", os.path.join(s.dir, "out"))
     check(out.returncode == 5 and "CANCELED" in out.stderr, f"expected CANCELED: {out.returncode} {out.stderr}")
     ms = float(re.search(r"canceled (-?[\d.]+) ms after", out.stderr).group(1))
