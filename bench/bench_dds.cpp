@@ -82,9 +82,9 @@ void through_services(benchmark::State& state) {
   auto m = bench::orchard();
   double wait_ms = 0, service_s = 0;
   const std::atomic<bool>& no_cancel = never;
-  client.plan(m, false, {}, no_cancel);  // warm up: discovery, world check
+  client.plan(m, {}, {}, no_cancel);  // warm up: discovery, world check
   for (auto _ : state) {
-    const auto outcome = client.plan(m, false, {}, no_cancel);
+    const auto outcome = client.plan(m, {}, {}, no_cancel);
     if (outcome.result.code() != msg::NONE && outcome.result.code() != msg::NO_VALID_PATH) {
       state.SkipWithError(uavplan::dds::to_string(outcome.result.code()));
       return;

@@ -21,6 +21,7 @@ add_library(uavplan_core
   src/planning/planner.cpp
   src/planning/selection.cpp
   src/planning/rrtstar.cpp
+  src/planning/comparison.cpp
   src/io/result_json.cpp
   src/io/mission_planner_wpl.cpp
   src/io/path_file.cpp

@@ -40,3 +40,7 @@ uavplan_set_warnings(uavplan-planner)
 add_executable(uavplan-energy-estimator energy_estimator/main.cpp energy_estimator/estimator.cpp)
 target_link_libraries(uavplan-energy-estimator PRIVATE uavplan_dds)
 uavplan_set_warnings(uavplan-energy-estimator)
+
+add_executable(uavplan-comparator comparator/main.cpp comparator/comparator.cpp)
+target_link_libraries(uavplan-comparator PRIVATE uavplan_dds)
+uavplan_set_warnings(uavplan-comparator)

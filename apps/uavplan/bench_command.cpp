@@ -67,37 +67,6 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// RRT* seeds OMPL once per process, so each seeded run is its own process.
-planning::PlanResult run_rrtstar_process(const BenchArgs& a, std::uint64_t seed, double budget_s,
-                                         const std::string& dir) {
-  const auto self = std::filesystem::read_symlink("/proc/self/exe").string();
-  std::ostringstream cmd;
-  cmd << "'" << self << "' plan '" << a.mission << "' --algorithm rrtstar --seed " << seed
-      << " --param budget_s=" << budget_s << " --out '" << dir << "' >/dev/null 2>&1";
-  const int rc = std::system(cmd.str().c_str());
-  if (!WIFEXITED(rc) || (WEXITSTATUS(rc) != 0 && WEXITSTATUS(rc) != 3))
-    throw std::runtime_error("rrtstar run for seed " + std::to_string(seed) + " failed");
-  const auto j = nlohmann::json::parse(std::ifstream(dir + "/result.json"));
-  planning::PlanResult r;
-  r.algorithm = "rrtstar";
-  r.seed = seed;
-  const auto num = [&](const char* k) { return j[k].is_null() ? INFINITY : j[k].get<double>(); };
-  r.cost = {num("length_m"),
-            num("J_range"),
-            num("J_safe"),
-            num("J_task"),
-            num("energy_J"),
-            num("J_energy"),
-            num("J_total"),
-            j["feasible"].get<bool>(),
-            j["collision_free"].get<bool>()};
-  r.wall_time_s = j["wall_time_s"].get<double>();
-  for (const auto& p : j["waypoints_enu"])
-    r.path.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
-  r.time_to_first_solution_s = j.value("time_to_first_solution_s", -1.0);
-  return r;
-}
-
 void write_runs_csv(const std::string& path, const std::vector<Run>& runs) {
   std::ostringstream s;
   s << "variant,algorithm,options,seed,energy_ignored,J_total,length_m,energy_J,feasible,collision_free,evaluations,"
@@ -252,13 +221,14 @@ int run_bench(const BenchArgs& a) {
   const Variant rrt{"RRT*", "rrtstar", {}};
   if (a.rrtstar) {
     variants.insert(variants.begin() + 4, rrt);
-    const std::string tmp = a.out + "/rrtstar-runs";
     for (int seed = 1; seed <= a.runs; ++seed) {
-      runs.push_back({rrt, static_cast<std::uint64_t>(seed),
-                      run_rrtstar_process(a, static_cast<std::uint64_t>(seed), budget, tmp), 0});
+      mission::Mission mv = m;
+      mv.planner.algorithm = rrt.algorithm;
+      mv.planner.params = {{"budget_s", budget}};
+      mv.planner.seed = static_cast<std::uint64_t>(seed);
+      runs.push_back({rrt, mv.planner.seed, planning::plan_mission(mv, {}, {}), 0});
       bar.update(++done, runs.back().result.cost.J_total);
     }
-    std::filesystem::remove_all(tmp);
   }
   bar.finish();
   write_runs_csv(a.out + "/runs.csv", runs);

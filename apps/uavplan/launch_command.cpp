@@ -1,6 +1,6 @@
 // `uavplan launch`: the whole system on this machine, on loopback: a world
-// model, an energy estimator and N planners, as child processes, until
-// SIGINT or SIGTERM.
+// model, an energy estimator, N planners and the comparator, as child
+// processes, until SIGINT or SIGTERM.
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -30,6 +30,7 @@ struct LaunchArgs {
   int domain = 0;
   std::string profile = UAVPLAN_DEFAULT_PROFILE;
   std::string log_dir = "out/logs";
+  bool comparator = true;
 };
 
 std::atomic<bool> g_stop{false};
@@ -95,6 +96,8 @@ int run_launch(const LaunchArgs& a) {
     children.push_back(spawn("world-model", wm, a.log_dir + "/world-model.log"));
     children.push_back(
         spawn("energy-estimator", with({sibling("uavplan-energy-estimator")}), a.log_dir + "/energy-estimator.log"));
+    if (a.comparator)
+      children.push_back(spawn("comparator", with({sibling("uavplan-comparator")}), a.log_dir + "/comparator.log"));
     for (int i = 0; i < a.planners; ++i) {
       const std::string name = "planner-" + std::to_string(i + 1);
       children.push_back(
@@ -136,6 +139,7 @@ Action add_launch_command(CLI::App& app) {
   cmd->add_option("--domain", a->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   cmd->add_option("--profile", a->profile, "Fast DDS XML profile")->capture_default_str();
   cmd->add_option("--log-dir", a->log_dir, "Where each service logs")->capture_default_str();
+  cmd->add_flag("!--no-comparator", a->comparator, "Leave out uavplan-comparator (RRT* for --compare requests)");
   return [a] { return exit_code_of([&] { return run_launch(*a); }); };
 }
 

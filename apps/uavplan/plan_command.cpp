@@ -17,6 +17,7 @@
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/optim/registry.hpp"
+#include "uavplan/planning/comparison.hpp"
 #include "uavplan/planning/planner.hpp"
 
 namespace uavplan::cli {
@@ -35,6 +36,7 @@ struct PlanArgs {
   dds::NodeOptions node;
   int cancel_after_ms = 0;  // tests: cancel the request this long after sending it
   int requests = 1;         // with --via dds: this many at once, seeds seed .. seed + N - 1
+  bool compare = false;     // RRT* at the same wall time: comparison.json
 };
 
 // NAME=VALUE into the mission's planner.params; throws MissionError.
@@ -88,6 +90,24 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
               wrote_wpl ? (", " + out_dir + "/mission.waypoints").c_str() : " (no mission.waypoints: ENU mission)");
 }
 
+// The two planners side by side, as `uavplan plan --compare` prints them.
+void print_comparison(const planning::Comparison& c) {
+  const auto& a = c.planned;
+  const auto& b = c.baseline;
+  const auto yes = [](bool v) { return v ? "yes" : "NO"; };
+  std::printf("\ncomparison  RRT* with a %.3f s budget, seed %llu\n", c.budget_s,
+              static_cast<unsigned long long>(a.seed));
+  std::printf("  %-22s %14s %14s\n", "", a.algorithm.c_str(), b.algorithm.c_str());
+  std::printf("  %-22s %14.4f %14.4f\n", "J_total", a.cost.J_total, b.cost.J_total);
+  std::printf("  %-22s %14.2f %14.2f\n", "length_m", a.cost.length_m, b.cost.length_m);
+  std::printf("  %-22s %14.0f %14.0f\n", "energy_J", a.cost.energy_J, b.cost.energy_J);
+  std::printf("  %-22s %14s %14s\n", "feasible", yes(a.cost.feasible), yes(b.cost.feasible));
+  std::printf("  %-22s %14s %14s\n", "collision_free", yes(a.cost.collision_free), yes(b.cost.collision_free));
+  std::printf("  %-22s %14.2f %14.2f\n", "min clearance (m)", a.min_clearance_m, b.min_clearance_m);
+  std::printf("  %-22s %14.3f %14.3f\n", "planning time (s)", a.wall_time_s, b.wall_time_s);
+  std::printf("  %-22s %14s %14.4f\n", "first solution (s)", "-", b.time_to_first_solution_s);
+}
+
 std::atomic<bool> g_cancel{false};
 extern "C" void on_interrupt(int) { g_cancel.store(true); }
 
@@ -112,9 +132,37 @@ int exit_code_for(msg::ErrorCode code) {
   }
 }
 
-// Plans through the running services; fills `result` when a path came back.
-int plan_via_dds(const PlanArgs& args, const mission::Mission& m, planning::PlanResult& result) {
+// The comparator's report as a core Comparison; nullopt (said why) when it
+// has none for us.
+std::optional<planning::Comparison> await_comparison(dds::PoolClient& client, const msg::PlanResult& r,
+                                                     const mission::Mission& m, const planning::PlanResult& planned) {
+  const auto wait = std::chrono::duration<double>(m.planner.deadline_s) + std::chrono::seconds(15);
+  const auto report =
+      client.comparison(str(r.request_id()), std::chrono::duration_cast<std::chrono::milliseconds>(wait));
+  if (!report) {
+    std::fprintf(stderr, "uavplan: no comparison report came (is uavplan-comparator still running?)\n");
+    return std::nullopt;
+  }
+  if (report->code() != msg::NONE) {
+    std::fprintf(stderr, "uavplan: comparison: %s: %s\n", dds::to_string(report->code()),
+                 str(report->message()).c_str());
+    return std::nullopt;
+  }
+  planning::Comparison c{planned, dds::plan_result_from_figures(report->baseline()), report->budget_s()};
+  c.baseline.seed = report->seed();
+  c.baseline.energy_ignored = planned.energy_ignored;
+  return c;
+}
+
+// Plans through the running services; fills `result` when a path came back,
+// and `comparison` when --compare got one.
+int plan_via_dds(const PlanArgs& args, const mission::Mission& m, planning::PlanResult& result,
+                 std::optional<planning::Comparison>& comparison) {
   dds::PoolClient client(args.node);
+  if (args.compare && !client.wait_for_service("comparator", std::chrono::seconds(3))) {
+    std::fprintf(stderr, "uavplan: --compare: no uavplan-comparator is running on domain %d\n", args.node.domain);
+    return kSystemError;
+  }
   ProgressBar bar(m.planner.algorithm, m.planner.iterations);
   std::signal(SIGINT, on_interrupt);  // Ctrl-C cancels the request rather than killing the client
   std::thread canceller;
@@ -125,7 +173,7 @@ int plan_via_dds(const PlanArgs& args, const mission::Mission& m, planning::Plan
     });
   const auto sent = std::chrono::steady_clock::now();
   const auto outcome = client.plan(
-      m, args.energy_ignored, [&](int t, int, double best) { bar.update(t, best); }, g_cancel);
+      m, {args.energy_ignored, args.compare}, [&](int t, int, double best) { bar.update(t, best); }, g_cancel);
   if (canceller.joinable()) canceller.join();
   bar.finish();
   const auto& r = outcome.result;
@@ -141,6 +189,10 @@ int plan_via_dds(const PlanArgs& args, const mission::Mission& m, planning::Plan
   result.energy_ignored = args.energy_ignored;
   std::printf("served by   %s island %u (world v%llu%s)\n", str(r.member_id()).c_str(), r.island(),
               static_cast<unsigned long long>(outcome.world_version), outcome.pushed_world ? ", pushed" : "");
+  if (args.compare) {
+    comparison = await_comparison(client, r, m, result);
+    if (!comparison) return kSystemError;
+  }
   return kSuccess;
 }
 
@@ -155,7 +207,7 @@ int plan_many_via_dds(const PlanArgs& args, const mission::Mission& m) {
     threads.emplace_back([&, i] {
       mission::Mission mi = m;
       mi.planner.seed += static_cast<std::uint64_t>(i);
-      outcomes[static_cast<std::size_t>(i)] = client.plan(mi, args.energy_ignored, {}, never);
+      outcomes[static_cast<std::size_t>(i)] = client.plan(mi, {args.energy_ignored, false}, {}, never);
     });
   for (auto& t : threads) t.join();
   int worst = kSuccess, answered = 0;
@@ -205,9 +257,13 @@ int run_plan(const PlanArgs& args) {
   if (args.via == "dds" && args.requests > 1) return exit_code_of([&] { return plan_many_via_dds(args, m); });
 
   planning::PlanResult result;
+  std::optional<planning::Comparison> comparison;
+  int comparison_failed = kSuccess;  // the plan stands; the exit code says the comparison did not
   try {
     if (args.via == "dds") {
-      if (const int code = plan_via_dds(args, m, result); code != kSuccess) return code;
+      const int code = plan_via_dds(args, m, result, comparison);
+      if (code != kSuccess && result.path.empty()) return code;
+      comparison_failed = code;
     } else {
       ProgressBar bar(m.planner.algorithm, m.planner.iterations);
       const optim::Termination termination(
@@ -215,6 +271,9 @@ int run_plan(const PlanArgs& args) {
           std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(m.planner.deadline_s)));
       result = planning::plan_mission(m, {args.energy_ignored}, termination,
                                       [&](int t, double best) { bar.update(t, best); });
+      bar.finish();
+      if (args.compare)
+        comparison = planning::compare_with_rrtstar(m, result, planning::baseline_budget(m, result, std::nullopt));
     }
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "uavplan: %s\n", e.what());
@@ -226,13 +285,22 @@ int run_plan(const PlanArgs& args) {
   try {
     std::filesystem::create_directories(args.out);
     const std::string json = io::plan_result_to_json(m, result).dump(2) + "\n";
-    std::optional<std::string> wpl;
+    std::optional<std::string> wpl, compared;
     if (m.geo) wpl = io::to_qgc_wpl(m, result.path);
+    if (comparison) compared = planning::comparison_to_json(m, *comparison).dump(2) + "\n";
     io::write_file_atomically(args.out + "/result.json", json);
     if (wpl) io::write_file_atomically(args.out + "/mission.waypoints", *wpl);
+    if (compared) io::write_file_atomically(args.out + "/comparison.json", *compared);
     print_summary(m, result, args.out, wpl.has_value());
+    if (comparison) {
+      print_comparison(*comparison);
+      std::printf("wrote       %s/comparison.json\n", args.out.c_str());
+    }
+    std::vector<PlottedPath> plotted{{result.algorithm.empty() ? "path" : result.algorithm, result.path}};
+    if (comparison && !comparison->baseline.path.empty())
+      plotted.push_back({"rrtstar (same wall time)", comparison->baseline.path});
     try {  // plots are a convenience: a failure warns, the result stands
-      write_path_plots(args.out, m, {{result.algorithm.empty() ? "path" : result.algorithm, result.path}});
+      write_path_plots(args.out, m, plotted);
       std::printf("plots       %s/top-view, altitude, power (.png, .svg)\n", args.out.c_str());
     } catch (const std::exception& e) {
       std::fprintf(stderr, "uavplan: warning: no plots: %s\n", e.what());
@@ -241,6 +309,7 @@ int run_plan(const PlanArgs& args) {
     std::fprintf(stderr, "uavplan: --out %s: %s\n", args.out.c_str(), e.what());
     return kBadInput;
   }
+  if (comparison_failed != kSuccess) return comparison_failed;
   return result.cost.feasible ? kSuccess : kNoFeasiblePath;
 }
 
@@ -269,6 +338,9 @@ Action add_plan_command(CLI::App& app) {
   cmd->add_option("--domain", args->node.domain, "DDS domain id (with --via dds)")->check(CLI::Range(0, 232));
   cmd->add_option("--profile", args->node.profile, "Fast DDS XML profile (with --via dds)")->capture_default_str();
   cmd->add_option("--cancel-after-ms", args->cancel_after_ms, "Cancel the request after this many ms (for tests)");
+  cmd->add_flag("--compare", args->compare,
+                "Also run OMPL RRT* at the same wall time (with --via dds: by uavplan-comparator); "
+                "prints both and writes comparison.json");
   cmd->add_option("--requests", args->requests, "With --via dds: send N requests at once (seeds seed..seed+N-1)")
       ->check(CLI::Range(1, 100));
   return [args] { return run_plan(*args); };

@@ -200,6 +200,28 @@ planning::PlanResult plan_result_from_msg(const msg::PlanResult& r) {
   return p;
 }
 
+msg::PlannerFigures figures_to_msg(const planning::PlanResult& r) {
+  msg::PlannerFigures f;
+  f.algorithm(r.algorithm);
+  f.cost(breakdown_to_msg(r.cost));
+  f.min_clearance_m(r.min_clearance_m);
+  f.planning_time_s(r.wall_time_s);
+  f.time_to_first_solution_s(r.time_to_first_solution_s);
+  for (const Vec3& p : r.path) f.waypoints().push_back(point(p));
+  return f;
+}
+
+planning::PlanResult plan_result_from_figures(const msg::PlannerFigures& f) {
+  planning::PlanResult r;
+  r.algorithm = str(f.algorithm());
+  r.cost = breakdown_from_msg(f.cost());
+  r.min_clearance_m = f.min_clearance_m();
+  r.wall_time_s = f.planning_time_s();
+  r.time_to_first_solution_s = f.time_to_first_solution_s();
+  for (const auto& q : f.waypoints()) r.path.push_back(point(q));
+  return r;
+}
+
 const char* to_string(msg::ErrorCode code) {
   switch (code) {
     case msg::NONE:

@@ -33,6 +33,11 @@ cost::CostBreakdown breakdown_from_msg(const msg::CostBreakdown& b);
 /// (what `uavplan plan` writes to its files either way).
 planning::PlanResult plan_result_from_msg(const msg::PlanResult& r);
 
+/// One side of a comparison report, and back (algorithm, cost, clearance,
+/// times, path).
+msg::PlannerFigures figures_to_msg(const planning::PlanResult& r);
+planning::PlanResult plan_result_from_figures(const msg::PlannerFigures& f);
+
 const char* to_string(msg::ErrorCode code);
 /// True when two worlds are the same to the last bit (then nothing is pushed).
 bool same_world(const msg::WorldData& a, const msg::WorldData& b);

@@ -1,5 +1,6 @@
 #include "planning_client.hpp"
 
+#include <algorithm>
 #include <random>
 
 #include "convert.hpp"
@@ -17,6 +18,8 @@ std::string random_client_id() {
   std::snprintf(id, sizeof id, "gcs-%012llx", static_cast<unsigned long long>(rng() & 0xffffffffffffULL));
   return id;
 }
+// A heartbeat (sender's wall clock, ms) within the last 2 s: the sender is up.
+bool fresh(std::uint64_t heartbeat_ms) { return heartbeat_ms + 2000 >= now_ms(); }
 }  // namespace
 
 PoolClient::PoolClient(const NodeOptions& options)
@@ -62,6 +65,10 @@ PoolClient::PoolClient(const NodeOptions& options)
       t::kServiceStatus.name, t::kServiceStatus.qos, [=, this](const msg::ServiceStatus& s, const auto&) {
         keep(services_, [&](auto& m) { m[str(s.instance())] = s; });
       });
+  node_.reader<msg::ComparisonReport, msg::ComparisonReportPubSubType>(
+      t::kComparison.name, t::kComparison.qos, [=, this](const msg::ComparisonReport& r, const auto&) {
+        if (str(r.client_id()) == client_id_) keep(comparisons_, [&](auto& m) { m[str(r.request_id())] = r; });
+      });
   node_.reader<msg::DefaultPlanner, msg::DefaultPlannerPubSubType>(
       t::kDefaultPlanner.name, t::kDefaultPlanner.qos,
       [=, this](const msg::DefaultPlanner& d, const auto&) { keep(default_, [&](auto& v) { v = d; }); });
@@ -88,13 +95,14 @@ std::uint64_t PoolClient::ensure_world(const msg::WorldData& world, bool& pushed
   return reply.version();
 }
 
-PlanOutcome PoolClient::plan(const mission::Mission& mission, bool energy_ignored,
+PlanOutcome PoolClient::plan(const mission::Mission& mission, const RequestOptions& options,
                              const std::function<void(int, int, double)>& progress, const std::atomic<bool>& cancel,
                              std::chrono::milliseconds slack) {
   PlanOutcome out;
   out.world_version = ensure_world(world_to_msg(mission), out.pushed_world);
-  msg::PlanRequest request = request_from_mission(mission, next_request_id(), client_id_, energy_ignored);
+  msg::PlanRequest request = request_from_mission(mission, next_request_id(), client_id_, options.energy_ignored);
   request.world_version(out.world_version);
+  request.compare(options.compare);
   const auto wait =
       std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::duration<double>(mission.planner.deadline_s));
   out.result = send(request, wait + slack, progress, cancel);
@@ -192,13 +200,28 @@ PoolView PoolClient::view(std::chrono::milliseconds listen) {
   std::this_thread::sleep_for(listen);
   std::lock_guard lock(mutex_);
   PoolView v;
-  const auto fresh = [](std::uint64_t heartbeat) { return heartbeat + 2000 >= now_ms(); };
   for (const auto& [id, s] : planners_)
     if (fresh(s.heartbeat())) v.planners.push_back(s);
   for (const auto& [id, s] : services_)
     if (fresh(s.heartbeat())) v.services.push_back(s);
   if (default_) v.default_planner = str(default_->algorithm());
   return v;
+}
+
+std::optional<msg::ComparisonReport> PoolClient::comparison(const std::string& request_id,
+                                                            std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  if (!changed_.wait_for(lock, timeout, [&] { return comparisons_.count(request_id) > 0; })) return std::nullopt;
+  return comparisons_.at(request_id);
+}
+
+bool PoolClient::wait_for_service(const std::string& service, std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  return changed_.wait_for(lock, timeout, [&] {
+    return std::any_of(services_.begin(), services_.end(), [&](const auto& entry) {
+      return str(entry.second.service()) == service && fresh(entry.second.heartbeat());
+    });
+  });
 }
 
 bool PoolClient::set_default_planner(const std::string& algorithm, std::chrono::milliseconds timeout) {

@@ -23,6 +23,12 @@ struct PlanOutcome {
   bool pushed_world = false;
 };
 
+/// What a request asks for besides the mission.
+struct RequestOptions {
+  bool energy_ignored = false;  ///< plan with p_energy = 0
+  bool compare = false;         ///< ask the comparator for an RRT* comparison
+};
+
 struct PoolView {
   std::vector<msg::PlannerStatus> planners;
   std::vector<msg::ServiceStatus> services;
@@ -37,7 +43,7 @@ class PoolClient {
   /// iterations, best)` follows the slowest island. Raising `cancel` sends a
   /// cancel and waits for its CANCELED. Gives a TIMEOUT result (code set
   /// here) when nothing answers by the request deadline plus `slack`.
-  PlanOutcome plan(const mission::Mission& mission, bool energy_ignored,
+  PlanOutcome plan(const mission::Mission& mission, const RequestOptions& options,
                    const std::function<void(int, int, double)>& progress, const std::atomic<bool>& cancel,
                    std::chrono::milliseconds slack = std::chrono::seconds(5));
 
@@ -45,6 +51,13 @@ class PoolClient {
   /// result until `timeout`; a TIMEOUT result (code set here) if none came.
   msg::PlanResult send(const msg::PlanRequest& request, std::chrono::milliseconds timeout,
                        const std::function<void(int, int, double)>& progress, const std::atomic<bool>& cancel);
+
+  /// Waits up to `timeout` for the comparator's report on `request_id`.
+  std::optional<msg::ComparisonReport> comparison(const std::string& request_id, std::chrono::milliseconds timeout);
+
+  /// True when a service of kind `service` (e.g. "comparator") sends
+  /// heartbeats within `timeout`.
+  bool wait_for_service(const std::string& service, std::chrono::milliseconds timeout);
 
   /// Results this client received for a request id it never sent, or twice.
   [[nodiscard]] int stray_results() const { return stray_results_.load(); }
@@ -96,6 +109,7 @@ class PoolClient {
   Writer<msg::SetDefaultPlanner> set_default_;
   Writer<msg::ClearanceRequest> clearance_requests_;
   std::map<std::string, msg::ClearanceReply> clearance_replies_;
+  std::map<std::string, msg::ComparisonReport> comparisons_;
 };
 
 }  // namespace uavplan::dds

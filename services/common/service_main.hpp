@@ -11,7 +11,8 @@
 
 namespace uavplan::dds {
 
-/// Adds --domain, --profile and --name to `app`; fills `options`.
+/// Adds --domain, --profile (default: deploy/fastdds/loopback.xml) and
+/// --name to `app`; fills `options`.
 void add_node_options(CLI::App& app, NodeOptions& options, const std::string& default_name);
 
 /// Installs SIGINT/SIGTERM handlers; `stop_requested()` turns true on either.

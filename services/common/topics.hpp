@@ -27,6 +27,7 @@ inline constexpr Spec kPlanAssignment{"uavplan/plan/assignment", {true, true, 25
 inline constexpr Spec kPlanCandidate{"uavplan/plan/candidate", {true, true, 1024, true}};
 inline constexpr Spec kPlanResult{"uavplan/plan/result", {true, true, 256, true}};
 inline constexpr Spec kSetDefaultPlanner{"uavplan/pool/set_default", {true, true, 16}};
+inline constexpr Spec kComparison{"uavplan/compare/report", {true, true, 256, true}};
 
 // The migration ring: both ends are matched long before a request runs, and
 // a lost batch is what migration_timeout is for.

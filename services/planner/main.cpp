@@ -6,7 +6,6 @@ int main(int argc, char** argv) {
   namespace dds = uavplan::dds;
   CLI::App app{"uavplan-planner: runs GEPSO (or any registered algorithm) islands for the planner pool"};
   uavplan::planner::MemberOptions options;
-  options.node.profile = UAVPLAN_DEFAULT_PROFILE;
   dds::add_node_options(app, options.node, dds::default_instance_name("planner"));
   app.add_option("--islands", options.islands, "Islands (threads) this member runs per request")
       ->check(CLI::Range(1, 64))

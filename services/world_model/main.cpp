@@ -8,7 +8,6 @@ int main(int argc, char** argv) {
   namespace dds = uavplan::dds;
   CLI::App app{"uavplan-world-model: serves the mission world over DDS"};
   dds::NodeOptions options;
-  options.profile = UAVPLAN_DEFAULT_PROFILE;
   dds::add_node_options(app, options, dds::default_instance_name("world-model"));
   std::string world_file;
   app.add_option("--world", world_file,

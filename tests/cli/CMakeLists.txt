@@ -1,5 +1,5 @@
 # Command-line tests: real runs of the uavplan binary.
-foreach(case plan-writes-outputs plan-enu-has-no-waypoints-file plan-terrain-grid plan-infeasible-exits-3
+foreach(case plan-writes-outputs plan-compare-writes-comparison plan-enu-has-no-waypoints-file plan-terrain-grid plan-infeasible-exits-3
              bad-input-exits-2-and-keeps-output evaluate-matches-the-spec
              bench-writes-every-file)
   add_test(NAME cli.${case}

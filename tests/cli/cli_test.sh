@@ -24,6 +24,15 @@ plan-writes-outputs)
   [ "$(wc -l < "$work/o/mission.waypoints")" -eq 15 ] || fail "expected header + home + takeoff + 11 waypoints + land"
   grep -q "^mission     nha-trang-orchard" "$work/out" || fail "no summary"
   ;;
+plan-compare-writes-comparison)
+  expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --islands 1 --iterations 60 --seed 5 --param init_line=0.1 --compare --out "$work/o"
+  c="$work/o/comparison.json"
+  [ "$(json "$c" "d['planned']['algorithm'], d['baseline']['algorithm'], d['seed']")" = "gepso rrtstar 5" ] || fail "sides"
+  [ "$(json "$c" "d['budget_s'] == json.load(open('$work/o/result.json'))['wall_time_s']")" = True ] || fail "budget is not the plan's wall time"
+  [ "$(json "$c" "d['baseline']['collision_free'] and d['baseline']['time_to_first_solution_s'] >= 0")" = True ] || fail "baseline"
+  grep -q "^comparison  RRT\* with a" "$work/out" && grep -q "^  J_total " "$work/out" || fail "no side-by-side table"
+  grep -q "rrtstar (same wall time)" "$work/o/top-view.svg" || fail "RRT* path not in the top view"
+  ;;
 plan-enu-has-no-waypoints-file)
   expect_exit 0 "$uavplan" plan "$examples/enu-field.yaml" --out "$work/o"
   [ -f "$work/o/result.json" ] && [ ! -f "$work/o/mission.waypoints" ] || fail "files"

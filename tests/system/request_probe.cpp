@@ -53,6 +53,9 @@ int main(int argc, char** argv) {
     std::printf("%s %s\n", uavplan::dds::to_string(reply.code()), reply.collision_free() ? "clear" : "contact");
     return 0;
   }
+  // "compare-CASE": CASE, asking for a comparison; prints both answers' codes.
+  const bool compare = which.rfind("compare-", 0) == 0;
+  if (compare) which = which.substr(8);
   static int counter = 0;
   msg::PlanRequest r = uavplan::dds::request_from_mission(m, client.client_id() + "-probe-" + std::to_string(++counter),
                                                           client.client_id(), false);
@@ -92,7 +95,14 @@ int main(int argc, char** argv) {
   // An empty id can never be matched to its answer: the service must just
   // stay up, which the test checks afterwards.
   const auto timeout = which == "empty-id" ? std::chrono::seconds(1) : std::chrono::seconds(15);
+  r.compare(compare);
   const auto result = client.send(r, timeout, {}, never);
-  std::printf("%s\n", uavplan::dds::to_string(result.code()));
+  if (!compare) {
+    std::printf("%s\n", uavplan::dds::to_string(result.code()));
+    return 0;
+  }
+  const auto report = client.comparison(str(r.request_id()), std::chrono::seconds(15));
+  std::printf("%s %s\n", uavplan::dds::to_string(result.code()),
+              report ? uavplan::dds::to_string(report->code()) : "no-report");
   return 0;
 }

@@ -32,6 +32,9 @@ class System:
     def estimator(self, name="estimator"):
         return self.start(name, [f"{args.bin}/uavplan-energy-estimator", "--name", name])
 
+    def comparator(self, *extra, name="comparator"):
+        return self.start(name, [f"{args.bin}/uavplan-comparator", "--name", name, *extra])
+
     def planner(self, name, islands=2):
         return self.start(name, [f"{args.bin}/uavplan-planner", "--name", name, "--islands", str(islands)])
 
@@ -148,6 +151,38 @@ def kill_planner_mid_request(s):
     check(r["islands"] == 2, f"expected the 2 islands of planner-1, got {r['islands']}")
     check(r["best_island"] in (0, 1), f"best island {r['best_island']} was planner-2's")
     print(f"result in {elapsed:.2f} s from {r['islands']} islands", flush=True)
+
+
+def comparator_end_to_end(s):
+    full_system(s, planners=2, islands=1)
+    # Without a comparator, --compare fails at once and plans nothing.
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--compare", "--out", os.path.join(s.dir, "none"))
+    check(out.returncode == 4 and "no uavplan-comparator" in out.stderr, f"no comparator: {out.returncode} {out.stderr}")
+    check(not os.path.exists(os.path.join(s.dir, "none", "result.json")), "planned although --compare could not be met")
+    s.comparator()
+    out_dir = os.path.join(s.dir, "out")
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--compare", "--seed", "4", "--out", out_dir)
+    check(out.returncode in (0, 3), f"plan --compare: {out.returncode} {out.stderr}")
+    for row in ("J_total", "length_m", "energy_J", "feasible", "collision_free", "planning time", "first solution"):
+        check(re.search(rf"^  {row}", out.stdout, re.M), f"no '{row}' row side by side: {out.stdout}")
+    c = json.load(open(os.path.join(out_dir, "comparison.json")))
+    r = result(out_dir)
+    check(c["planned"]["algorithm"] == "gepso" and c["baseline"]["algorithm"] == "rrtstar", f"sides: {c}")
+    check(c["planned"]["J_total"] == r["J_total"], "the planned side is not the pool's result")
+    check(abs(c["budget_s"] - r["wall_time_s"]) < 1e-9, f"budget {c['budget_s']} is not the pool's {r['wall_time_s']}")
+    b = c["baseline"]
+    check(b["collision_free"] and b["feasible"], f"RRT* path not feasible: {b}")
+    check(0 <= b["time_to_first_solution_s"] <= b["planning_time_s"], f"first solution: {b}")
+    check(b["waypoints_enu"][0] == r["waypoints_enu"][0] and b["waypoints_enu"][-1] == r["waypoints_enu"][-1],
+          "RRT* did not plan from the same start to the same goal")
+    check(c["seed"] == 4 and c["lower_cost"] in ("gepso", "rrtstar"), f"seed or winner: {c}")
+    print(f"gepso {c['planned']['J_total']:.3f} vs rrtstar {b['J_total']:.3f} at {c['budget_s']:.3f} s", flush=True)
+    # A request that does not ask gets no report; a bad one gets its error and the service stays up.
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--out", os.path.join(s.dir, "plain"))
+    check(out.returncode in (0, 3) and "comparison" not in out.stdout, f"plain plan: {out.stdout} {out.stderr}")
+    check(s.probe(orchard(), "compare-start-in-tree") == "START_OCCUPIED START_OCCUPIED", "a bad compared request")
+    check(s.alive("comparator"), "the comparator died on a bad request")
+    check(s.log("comparator").count("rrtstar J_total") == 1, "the comparator compared a request that did not ask")
 
 
 def late_planner_and_no_planners(s):

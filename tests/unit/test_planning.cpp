@@ -5,6 +5,7 @@
 #include "uavplan/io/mission_planner_wpl.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/mission/mission_loader.hpp"
+#include "uavplan/planning/comparison.hpp"
 #include "uavplan/planning/planner.hpp"
 
 using namespace uavplan;
@@ -148,4 +149,52 @@ TEST(RrtStar, UnknownOptionIsRejected) {
   m.planner.algorithm = "rrtstar";
   m.planner.params = {{"budget", 1.0}};
   EXPECT_THROW(planning::plan_mission(m, {}, {}), std::invalid_argument);
+}
+
+TEST(RrtStar, OneSeedRepeatsInOneProcessAndAnotherDoesNot) {
+  auto m = orchard();
+  m.planner.algorithm = "rrtstar";
+  // An iteration cap, not the clock, ends these runs: then a seed repeats exactly.
+  m.planner.params = {{"budget_s", 60.0}, {"max_iterations", 1500}};
+  const auto run = [&](std::uint64_t seed) {
+    m.planner.seed = seed;
+    return planning::plan_mission(m, {}, {});
+  };
+  const auto a = run(7), b = run(8), again = run(7);
+  ASSERT_TRUE(a.cost.collision_free);
+  EXPECT_EQ(a.path, again.path);
+  EXPECT_EQ(a.cost.J_total, again.cost.J_total);
+  EXPECT_NE(a.path, b.path);
+}
+
+TEST(Comparison, BudgetIsThePlansWallTimeUnlessGivenAndNeverPastTheDeadline) {
+  const auto m = orchard();
+  planning::PlanResult planned;
+  planned.wall_time_s = 0.25;
+  EXPECT_DOUBLE_EQ(planning::baseline_budget(m, planned, std::nullopt), 0.25);
+  EXPECT_DOUBLE_EQ(planning::baseline_budget(m, planned, 2.0), 2.0);
+  EXPECT_DOUBLE_EQ(planning::baseline_budget(m, planned, 1e9), m.planner.deadline_s);
+  planned.wall_time_s = 0;
+  EXPECT_DOUBLE_EQ(planning::baseline_budget(m, planned, std::nullopt), 1e-3);
+}
+
+TEST(Comparison, RrtStarRunsWithThePlansSeedAndWeightingAndTheJsonSaysWhoWon) {
+  auto m = orchard();
+  m.planner.islands = 1;
+  m.planner.params = {{"init_line", 0.1}};
+  m.planner.seed = 3;
+  const auto planned = planning::plan_mission(m, {true}, {});
+  const auto c = planning::compare_with_rrtstar(m, planned, 0.2);
+  EXPECT_EQ(c.baseline.algorithm, "rrtstar");
+  EXPECT_EQ(c.baseline.seed, 3u);
+  EXPECT_TRUE(c.baseline.energy_ignored);
+  EXPECT_TRUE(c.baseline.cost.collision_free);
+  EXPECT_DOUBLE_EQ(c.baseline.cost.J_total, cost::CostModel(m, 0.0).total(c.baseline.path));
+  const auto j = planning::comparison_to_json(m, c);
+  EXPECT_EQ(j["budget_s"].get<double>(), 0.2);
+  EXPECT_EQ(j["planned"]["J_total"].get<double>(), planned.cost.J_total);
+  const bool planned_lower = planned.cost.J_total < c.baseline.cost.J_total;
+  EXPECT_EQ(j["lower_cost"].get<std::string>(), planned_lower ? "gepso" : "rrtstar");
+  EXPECT_DOUBLE_EQ(j["J_total_ratio_baseline_to_planned"].get<double>(),
+                   c.baseline.cost.J_total / planned.cost.J_total);
 }

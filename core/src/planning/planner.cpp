@@ -1,5 +1,6 @@
 #include "uavplan/planning/planner.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "uavplan/cost/cost_model.hpp"
@@ -36,8 +37,11 @@ PlanResult plan_with_rrtstar(const mission::Mission& mission, const PlanOptions&
       o.budget_s = value;
     else if (key == "range_m" && value >= 0)
       o.range_m = value;
+    else if (key == "max_iterations" && value >= 0 && value == std::floor(value))
+      o.max_iterations = static_cast<std::uint64_t>(value);
     else
-      throw std::invalid_argument("rrtstar: unknown or bad option '" + key + "' (known: budget_s > 0, range_m >= 0)");
+      throw std::invalid_argument("rrtstar: unknown or bad option '" + key +
+                                  "' (known: budget_s > 0, range_m >= 0, max_iterations >= 0 whole)");
   }
   const auto rrt = plan_rrtstar(mission, o, options.energy_ignored ? 0.0 : mission.weights.energy, termination);
   PlanResult r;

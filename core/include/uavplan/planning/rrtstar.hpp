@@ -10,10 +10,15 @@
 namespace uavplan::planning {
 
 struct RrtStarOptions {
-  double budget_s = 1.0;             ///< wall-clock budget
-  std::uint64_t seed = 1;            ///< through ompl::RNG::setSeed: once per process (OMPL's rule)
-  double motion_resolution_m = 0.25; ///< motion checks at least this fine
-  double range_m = 0;                ///< RRT* extension length; 0 = OMPL's default
+  double budget_s = 1.0;  ///< wall-clock budget
+  /// Seeds the planner's and the sampler's own RNGs, so one seed repeats in
+  /// any process and any number of calls (ompl::RNG::setSeed alone holds
+  /// once per process only). At a wall-clock budget, the number of
+  /// iterations still varies with the machine; `max_iterations` fixes it.
+  std::uint64_t seed = 1;
+  std::uint64_t max_iterations = 0;   ///< 0: the budget alone stops the run
+  double motion_resolution_m = 0.25;  ///< motion checks at least this fine
+  double range_m = 0;                 ///< RRT* extension length; 0 = OMPL's default
 };
 
 struct RrtStarResult {

@@ -1,0 +1,30 @@
+#pragma once
+// A plan against the RRT* baseline at equal wall time: what the comparator
+// service and `uavplan plan --compare` report.
+#include <nlohmann/json.hpp>
+
+#include "uavplan/planning/planner.hpp"
+
+namespace uavplan::planning {
+
+struct Comparison {
+  PlanResult planned;   ///< the swarm's (or the pool's) result
+  PlanResult baseline;  ///< RRT*'s, scored by the same cost model
+  double budget_s = 0;  ///< RRT*'s wall-clock budget
+};
+
+/// RRT*'s budget for comparing with `planned`: `budget_s` when given, else
+/// the wall time `planned` took; never past the mission's deadline.
+double baseline_budget(const mission::Mission& mission, const PlanResult& planned, std::optional<double> budget_s);
+
+/// Runs RRT* on `mission` for `budget_s` with `planned`'s seed and energy
+/// weighting, so that the two differ only in the planner.
+Comparison compare_with_rrtstar(const mission::Mission& mission, const PlanResult& planned, double budget_s,
+                                const optim::Termination& termination = {});
+
+/// comparison.json: both planners' J_total, length_m, energy_J, feasible,
+/// collision_free, min clearance, planning time and (RRT*) time to first
+/// solution; which has the lower J_total, and by how much.
+nlohmann::json comparison_to_json(const mission::Mission& mission, const Comparison& comparison);
+
+}  // namespace uavplan::planning

@@ -1,0 +1,61 @@
+#include "uavplan/planning/comparison.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "uavplan/io/result_json.hpp"
+
+namespace uavplan::planning {
+
+double baseline_budget(const mission::Mission& mission, const PlanResult& planned, std::optional<double> budget_s) {
+  const double budget = budget_s.value_or(planned.wall_time_s);
+  // OMPL needs a positive budget; a plan that took no measurable time still
+  // gives RRT* a millisecond.
+  return std::clamp(budget, 1e-3, std::max(1e-3, mission.planner.deadline_s));
+}
+
+Comparison compare_with_rrtstar(const mission::Mission& mission, const PlanResult& planned, double budget_s,
+                                const optim::Termination& termination) {
+  mission::Mission m = mission;
+  m.planner.algorithm = kRrtStar;
+  m.planner.seed = planned.seed;
+  m.planner.params = {{"budget_s", budget_s}};
+  Comparison c{planned, plan_mission(m, {planned.energy_ignored}, termination), budget_s};
+  return c;
+}
+
+namespace {
+
+nlohmann::json side(const PlanResult& r) {
+  nlohmann::json j = io::breakdown_to_json(r.cost);
+  j["algorithm"] = r.algorithm;
+  j["min_clearance_m"] = std::isfinite(r.min_clearance_m) ? nlohmann::json(r.min_clearance_m) : nlohmann::json();
+  j["planning_time_s"] = r.wall_time_s;
+  j["time_to_first_solution_s"] =
+      r.time_to_first_solution_s >= 0 ? nlohmann::json(r.time_to_first_solution_s) : nlohmann::json();
+  nlohmann::json path = nlohmann::json::array();
+  for (const Vec3& p : r.path) path.push_back({p.x(), p.y(), p.z()});
+  j["waypoints_enu"] = path;
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json comparison_to_json(const mission::Mission& mission, const Comparison& c) {
+  const double a = c.planned.cost.J_total, b = c.baseline.cost.J_total;
+  nlohmann::json j;
+  j["mission"] = mission.name;
+  j["seed"] = c.planned.seed;
+  j["energy_ignored"] = c.planned.energy_ignored;
+  j["budget_s"] = c.budget_s;
+  j["planned"] = side(c.planned);
+  j["baseline"] = side(c.baseline);
+  // Lower J_total wins; a tie (or two infinite costs) is nobody's.
+  j["lower_cost"] =
+      a < b ? nlohmann::json(c.planned.algorithm) : (b < a ? nlohmann::json(c.baseline.algorithm) : nlohmann::json());
+  j["J_total_ratio_baseline_to_planned"] =
+      std::isfinite(a) && std::isfinite(b) && a > 0 ? nlohmann::json(b / a) : nlohmann::json();
+  return j;
+}
+
+}  // namespace uavplan::planning
