@@ -22,3 +22,4 @@ gtest_discover_tests(uavplan_unit_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(cli)
 add_subdirectory(system)
+add_subdirectory(deploy)

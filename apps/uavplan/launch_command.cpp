@@ -30,6 +30,7 @@ struct LaunchArgs {
   int domain = 0;
   std::string profile = UAVPLAN_DEFAULT_PROFILE;
   std::string log_dir = "out/logs";
+  std::string state_dir = "out/state";  // what services keep across restarts
   bool comparator = true;
 };
 
@@ -82,6 +83,7 @@ void stop_all(std::vector<Child>& children) {
 int run_launch(const LaunchArgs& a) {
   if (!std::filesystem::exists(a.profile)) throw std::invalid_argument("--profile " + a.profile + " does not exist");
   std::filesystem::create_directories(a.log_dir);
+  std::filesystem::create_directories(a.state_dir);
   std::signal(SIGINT, on_stop);
   std::signal(SIGTERM, on_stop);
   const std::vector<std::string> common{"--domain", std::to_string(a.domain), "--profile", a.profile};
@@ -94,8 +96,9 @@ int run_launch(const LaunchArgs& a) {
     std::vector<std::string> wm = with({sibling("uavplan-world-model")});
     if (!a.world.empty()) wm.insert(wm.end(), {"--world", a.world});
     children.push_back(spawn("world-model", wm, a.log_dir + "/world-model.log"));
-    children.push_back(
-        spawn("energy-estimator", with({sibling("uavplan-energy-estimator")}), a.log_dir + "/energy-estimator.log"));
+    children.push_back(spawn("energy-estimator",
+                             with({sibling("uavplan-energy-estimator"), "--state", a.state_dir + "/default-planner"}),
+                             a.log_dir + "/energy-estimator.log"));
     if (a.comparator)
       children.push_back(spawn("comparator", with({sibling("uavplan-comparator")}), a.log_dir + "/comparator.log"));
     for (int i = 0; i < a.planners; ++i) {
@@ -139,6 +142,8 @@ Action add_launch_command(CLI::App& app) {
   cmd->add_option("--domain", a->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   cmd->add_option("--profile", a->profile, "Fast DDS XML profile")->capture_default_str();
   cmd->add_option("--log-dir", a->log_dir, "Where each service logs")->capture_default_str();
+  cmd->add_option("--state-dir", a->state_dir, "Where services keep state across restarts (the default planner)")
+      ->capture_default_str();
   cmd->add_flag("!--no-comparator", a->comparator, "Leave out uavplan-comparator (RRT* for --compare requests)");
   return [a] { return exit_code_of([&] { return run_launch(*a); }); };
 }

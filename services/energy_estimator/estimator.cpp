@@ -2,8 +2,13 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
 #include "convert.hpp"
 #include "uavplan/cost/cost_model.hpp"
+#include "uavplan/io/result_json.hpp"
 #include "uavplan/island/archipelago.hpp"
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/path_problem.hpp"
@@ -14,8 +19,9 @@ namespace uavplan::estimator {
 
 namespace t = dds::topics;
 
-Estimator::Estimator(const dds::NodeOptions& options)
+Estimator::Estimator(const dds::NodeOptions& options, std::string state_file)
     : options_(options),
+      state_file_(std::move(state_file)),
       node_(options),
       assignments_(node_.writer<msg::PlanAssignment, msg::PlanAssignmentPubSubType>(t::kPlanAssignment.name,
                                                                                     t::kPlanAssignment.qos)),
@@ -24,6 +30,7 @@ Estimator::Estimator(const dds::NodeOptions& options)
                                                                                         t::kDefaultPlanner.qos)),
       status_(node_.writer<msg::ServiceStatus, msg::ServiceStatusPubSubType>(t::kServiceStatus.name,
                                                                              t::kServiceStatus.qos)) {
+  restore_default_planner();
   msg::DefaultPlanner initial;
   initial.algorithm(default_algorithm_);
   default_planner_.write(initial);
@@ -89,7 +96,7 @@ void Estimator::on_request(const msg::PlanRequest& request, const dds::fdds::Sam
   msg::PlanRequest r = request;
   std::lock_guard lock(mutex_);
   const std::string id = str(r.request_id());
-  if (done_.count(id) || pending_.count(id) || awaiting_world_.count(id)) return;  // each request is answered once
+  if (done_.count(id) || pending_.count(id) || held_.count(id)) return;  // each request is answered once
   admit_and_assign(std::move(r));
 }
 
@@ -97,18 +104,35 @@ namespace {
 // After a world model is killed and restarted, discovering the new one can
 // take a lease duration (3 s) and then some: measured up to ~6 s here.
 constexpr auto kWorldCatchUp = std::chrono::seconds(9);
+// Just after this estimator starts, the planners' heartbeats may not have
+// reached it yet: discovery takes up to an announcement period or two.
+constexpr auto kDiscoveryGrace = std::chrono::seconds(3);
 }  // namespace
+
+std::optional<std::chrono::steady_clock::duration> Estimator::hold_for(const msg::PlanRequest& r) const {
+  if (r.world_version() != 0 && (!world_ || r.world_version() > world_->version())) return kWorldCatchUp;
+  const std::string algorithm =
+      str(r.planner().algorithm()).empty() ? default_algorithm_ : str(r.planner().algorithm());
+  if (Clock::now() - started_ < kDiscoveryGrace && !any_live_member(algorithm)) return kDiscoveryGrace;
+  return std::nullopt;
+}
+
+bool Estimator::any_live_member(const std::string& algorithm) const {
+  const auto now = Clock::now();
+  return std::any_of(members_.begin(), members_.end(), [&](const auto& m) {
+    return now - m.second.last_seen <= t::kMemberTimeout && m.second.algorithms.count(algorithm) > 0;
+  });
+}
 
 void Estimator::admit_and_assign(msg::PlanRequest r) {
   const std::string id = str(r.request_id());
-  const bool newer_world = r.world_version() != 0 && (!world_ || r.world_version() > world_->version());
-  if (newer_world) {
-    const auto [held, first_time] = awaiting_world_.try_emplace(id, r, Clock::now());
-    const auto hold = std::min<Clock::duration>(
-        kWorldCatchUp, std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(r.deadline_s())));
-    if (Clock::now() - held->second.second < hold) return;  // sweep() tries again
+  if (const auto hold = hold_for(r)) {
+    const auto [held, first_time] = held_.try_emplace(id, r, Clock::now());
+    const auto limit = std::min<Clock::duration>(
+        *hold, std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(r.deadline_s())));
+    if (Clock::now() - held->second.second < limit) return;  // sweep() tries again
   }
-  awaiting_world_.erase(id);
+  held_.erase(id);
   if (const auto bad = admit(r)) return reject(r, bad->first, bad->second);
   assign(r);
 }
@@ -260,6 +284,27 @@ void Estimator::on_set_default(const msg::SetDefaultPlanner& r, const dds::fdds:
   d.version(++default_version_);
   default_planner_.write(d);
   spdlog::info("default planner is now {}", default_algorithm_);
+  save_default_planner();
+}
+
+void Estimator::restore_default_planner() {
+  if (state_file_.empty() || !std::filesystem::exists(state_file_)) return;
+  std::string name;
+  std::ifstream(state_file_) >> name;
+  if (!optim::find_algorithm(name))
+    return spdlog::warn("{}: '{}' is not a registered algorithm; the default planner stays {}", state_file_, name,
+                        default_algorithm_);
+  default_algorithm_ = name;
+  spdlog::info("default planner {} (kept in {})", name, state_file_);
+}
+
+void Estimator::save_default_planner() const {
+  if (state_file_.empty()) return;
+  try {  // the new default holds either way; only its surviving a restart is lost
+    io::write_file_atomically(state_file_, default_algorithm_ + "\n");
+  } catch (const std::exception& e) {
+    spdlog::warn("the default planner will not survive a restart: {}", e.what());
+  }
 }
 
 void Estimator::sweep() {
@@ -277,7 +322,7 @@ void Estimator::sweep() {
   }
   for (const auto& id : ready) finish(id);
   std::vector<msg::PlanRequest> held;
-  for (const auto& [id, waiting] : awaiting_world_) held.push_back(waiting.first);
+  for (const auto& [id, waiting] : held_) held.push_back(waiting.first);
   for (auto& r : held) admit_and_assign(std::move(r));
 }
 

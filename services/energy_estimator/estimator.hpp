@@ -18,7 +18,9 @@ namespace uavplan::estimator {
 
 class Estimator {
  public:
-  explicit Estimator(const dds::NodeOptions& options);
+  /// `state_file`: where the default planner is kept across restarts
+  /// (empty: not kept; every start begins with gepso).
+  explicit Estimator(const dds::NodeOptions& options, std::string state_file = {});
   /// Watches deadlines and members, heartbeats, until a stop is requested.
   void run();
 
@@ -49,19 +51,27 @@ class Estimator {
   void assign(const msg::PlanRequest& request);
   void finish(const std::string& request_id);  // mutex held
   void reject(const msg::PlanRequest& request, msg::ErrorCode code, const std::string& message);
-  void sweep();                                     // deadlines, lost members, requests awaiting their world
+  void sweep();                                     // deadlines, lost members, held requests
   void admit_and_assign(msg::PlanRequest request);  // mutex held
+  /// How long `request` may be held for what we have not seen yet; nullopt: not held. Mutex held.
+  [[nodiscard]] std::optional<Clock::duration> hold_for(const msg::PlanRequest& request) const;
+  [[nodiscard]] bool any_live_member(const std::string& algorithm) const;  // mutex held
+  void restore_default_planner();
+  void save_default_planner() const;  // mutex held
 
   dds::NodeOptions options_;
+  std::string state_file_;
   dds::StaleFilter stale_;
   std::mutex mutex_;
   std::optional<msg::WorldSnapshot> world_;
   std::map<std::string, Member> members_;
   std::map<std::string, Pending> pending_;
   std::set<std::string> done_;  // every request answered, so that each gets one result
-  // Requests naming a world newer than the one we have: the client saw the
-  // snapshot first. Held (up to kWorldCatchUp) until ours catches up.
-  std::map<std::string, std::pair<msg::PlanRequest, Clock::time_point>> awaiting_world_;
+  // Requests held for what this estimator has not seen yet (hold_for):
+  // a world newer than ours (the client saw the snapshot first), or, just
+  // after start, any planner. With the time each was first held.
+  std::map<std::string, std::pair<msg::PlanRequest, Clock::time_point>> held_;
+  Clock::time_point started_ = Clock::now();
   std::string default_algorithm_ = "gepso";
   std::uint64_t default_version_ = 0;
   dds::Node node_;

@@ -17,43 +17,52 @@ class System:
         self.procs = {}
         print(f"domain {self.domain}, logs in {self.dir}", flush=True)
 
-    def common(self):
-        return ["--domain", str(self.domain), "--profile", args.profile]
+    net = None  # a Network when the processes run on hosts of their own
 
-    def start(self, name, argv):
+    def common(self, host=None):
+        profile = self.net.profile(host) if self.net else args.profile
+        return ["--domain", str(self.domain), "--profile", profile]
+
+    def command(self, argv, host=None, dds=True):
+        """argv with the DDS options, run on `host` (a network namespace) if given."""
+        prefix = self.net.exec(host) if self.net and host else []
+        return prefix + argv + (self.common(host) if dds else [])
+
+    def start(self, name, argv, host=None):
         log = open(os.path.join(self.dir, name + ".log"), "w")
-        self.procs[name] = subprocess.Popen(argv + self.common(), stdout=log, stderr=subprocess.STDOUT)
+        self.procs[name] = subprocess.Popen(self.command(argv, host), stdout=log, stderr=subprocess.STDOUT)
         return self.procs[name]
 
-    def world_model(self, world=None, name="world-model"):
+    def world_model(self, world=None, name="world-model", host=None):
         extra = ["--world", world] if world else []
-        return self.start(name, [f"{args.bin}/uavplan-world-model", "--name", name] + extra)
+        return self.start(name, [f"{args.bin}/uavplan-world-model", "--name", name] + extra, host)
 
-    def estimator(self, name="estimator"):
-        return self.start(name, [f"{args.bin}/uavplan-energy-estimator", "--name", name])
+    def estimator(self, *extra, name="estimator", host=None):
+        return self.start(name, [f"{args.bin}/uavplan-energy-estimator", "--name", name, *extra], host)
 
-    def comparator(self, *extra, name="comparator"):
-        return self.start(name, [f"{args.bin}/uavplan-comparator", "--name", name, *extra])
+    def comparator(self, *extra, name="comparator", host=None):
+        return self.start(name, [f"{args.bin}/uavplan-comparator", "--name", name, *extra], host)
 
-    def planner(self, name, islands=2):
-        return self.start(name, [f"{args.bin}/uavplan-planner", "--name", name, "--islands", str(islands)])
+    def planner(self, name, islands=2, host=None):
+        return self.start(name, [f"{args.bin}/uavplan-planner", "--name", name, "--islands", str(islands)], host)
 
-    def uavplan(self, *argv, timeout=60, dds=True):
-        cmd = [f"{args.bin}/uavplan", *argv] + (self.common() if dds else [])
+    def uavplan(self, *argv, timeout=60, dds=True, host=None):
+        cmd = self.command([f"{args.bin}/uavplan", *argv], host, dds)
         return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
 
-    def uavplan_async(self, *argv):
-        return subprocess.Popen([f"{args.bin}/uavplan", *argv] + self.common(), stdout=subprocess.PIPE,
+    def uavplan_async(self, *argv, host=None):
+        return subprocess.Popen(self.command([f"{args.bin}/uavplan", *argv], host), stdout=subprocess.PIPE,
                                 stderr=subprocess.PIPE, text=True)
 
     def probe(self, mission, case):
-        out = subprocess.run([f"{args.bin}/request_probe", mission, case] + self.common(), capture_output=True,
+        out = subprocess.run(self.command([f"{args.bin}/request_probe", mission, case]), capture_output=True,
                              text=True, timeout=60)
         check(out.returncode == 0, f"probe {case} failed: {out.stderr}")
         return out.stdout.strip()
 
-    def wait_planners(self, n, timeout=15):
-        out = self.uavplan("status", "--wait-planners", str(n), "--wait", str(timeout), timeout=timeout + 10)
+    def wait_planners(self, n, timeout=15, host=None):
+        out = self.uavplan("status", "--wait-planners", str(n), "--wait", str(timeout), timeout=timeout + 10,
+                           host=host)
         check(out.returncode == 0, f"{n} planner(s) not live: {out.stdout}")
         return out.stdout
 
@@ -80,14 +89,65 @@ class System:
     def log(self, name):
         return open(os.path.join(self.dir, name + ".log")).read()
 
-    def wait_log(self, name, pattern, timeout=15):
-        """Waits until the log of `name` matches `pattern` (a regex)."""
+    def wait_log(self, name, pattern, timeout=15, count=1):
+        """Waits until the log of `name` matches `pattern` (a regex) `count` times."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            if re.search(pattern, self.log(name)):
+            if len(re.findall(pattern, self.log(name))) >= count:
                 return
             time.sleep(0.02)
         fail(f"{name} never logged /{pattern}/")
+
+
+class Network:
+    """Hosts of a GCS network, each a network namespace with one veth on a
+    bridge (in a namespace of its own): 10.231.N.0/24, multicast routed to
+    the bridge. The test makes it and removes it; nothing leaves it. Each
+    host gets deploy/fastdds/lan.xml rendered for its address, without shared
+    memory: the namespaces share /dev/shm, and every sample must cross the
+    network."""
+
+    def __init__(self, tag, hosts, directory):
+        self.names = {h: f"uvp{tag}-{h}" for h in hosts}
+        self.switch = f"uvp{tag}-sw"
+        self.addresses, self.profiles = {}, {}
+        self.ip("netns", "add", self.switch)
+        self.ip("-n", self.switch, "link", "add", "br0", "type", "bridge")
+        self.ip("-n", self.switch, "link", "set", "br0", "up")
+        for i, host in enumerate(hosts):
+            ns, address = self.names[host], f"10.231.{tag}.{i + 1}"
+            self.ip("netns", "add", ns)
+            self.ip("link", "add", "eth0", "netns", ns, "type", "veth", "peer", "name", host, "netns", self.switch)
+            self.ip("-n", self.switch, "link", "set", host, "master", "br0", "up")
+            self.ip("-n", ns, "addr", "add", f"{address}/24", "dev", "eth0")
+            self.ip("-n", ns, "link", "set", "eth0", "up")
+            self.ip("-n", ns, "link", "set", "lo", "up")
+            self.ip("-n", ns, "route", "add", "224.0.0.0/4", "dev", "eth0")
+            self.addresses[host] = address
+            self.profiles[host] = os.path.join(directory, f"profile-{host}.xml")
+            rendered = subprocess.run([args.render_profile, args.lan_profile, "--address", address, "--no-shm"],
+                                      capture_output=True, text=True, check=True).stdout
+            open(self.profiles[host], "w").write(rendered)
+
+    @staticmethod
+    def ip(*argv):
+        out = subprocess.run(["ip", *argv], capture_output=True, text=True)
+        check(out.returncode == 0, f"ip {' '.join(argv)}: {out.stderr.strip()}")
+
+    def exec(self, host):
+        return ["ip", "netns", "exec", self.names[host]]
+
+    def profile(self, host):
+        check(host is not None, "on a Network every process needs a host")
+        return self.profiles[host]
+
+    def cut(self, host):
+        """Unplugs `host` from the bridge: a network partition."""
+        self.ip("-n", self.switch, "link", "set", host, "down")
+
+    def remove(self):
+        for ns in [*self.names.values(), self.switch]:
+            subprocess.run(["ip", "netns", "del", ns], capture_output=True)
 
 
 def fail(why):
@@ -183,6 +243,44 @@ def comparator_end_to_end(s):
     check(s.probe(orchard(), "compare-start-in-tree") == "START_OCCUPIED START_OCCUPIED", "a bad compared request")
     check(s.alive("comparator"), "the comparator died on a bad request")
     check(s.log("comparator").count("rrtstar J_total") == 1, "the comparator compared a request that did not ask")
+
+
+def multi_host(s):
+    """The system spread over three hosts: the GCS (world model, estimator,
+    comparator, client) and two compute hosts of one planner each."""
+    s.net = Network(s.domain, ["gcs", "compute1", "compute2"], s.dir)
+    try:
+        s.world_model(orchard(), host="gcs")
+        s.estimator(host="gcs")
+        s.comparator(host="gcs")
+        s.planner("planner-1", 2, host="compute1")
+        s.planner("planner-2", 2, host="compute2")
+        s.wait_planners(2, timeout=20, host="gcs")
+        # Islands migrate across hosts, and the result equals in-process planning.
+        dds_out, local_out = os.path.join(s.dir, "dds"), os.path.join(s.dir, "local")
+        out = s.uavplan("plan", orchard(), "--via", "dds", "--seed", "5", "--compare", "--out", dds_out, host="gcs")
+        check(out.returncode in (0, 3), f"plan over the network: {out.returncode} {out.stderr}")
+        out = s.uavplan("plan", orchard(), "--islands", "4", "--seed", "5", "--out", local_out, dds=False)
+        a, b = result(dds_out), result(local_out)
+        for key in ("waypoints_enu", "convergence", "J_total"):
+            check(a[key] == b[key], f"{key} differs: over the network {a[key]} vs in process {b[key]}")
+        check(os.path.exists(os.path.join(dds_out, "comparison.json")), "no comparison over the network")
+        print(f"4 islands on 2 hosts: J_total {a['J_total']:.3f}, same as in process", flush=True)
+        # A compute host cut off mid-request: the result comes from the other's islands.
+        client = s.uavplan_async("plan", orchard(), "--via", "dds", "--iterations", "10000", "--out",
+                                 os.path.join(s.dir, "cut"), host="gcs")
+        s.wait_log("planner-2", r"request \S+: islands", count=2)
+        s.net.cut("compute2")
+        t0 = time.monotonic()
+        client.communicate(timeout=60)
+        check(client.returncode in (0, 3), f"after the cut: exit {client.returncode}")
+        r = result(os.path.join(s.dir, "cut"))
+        check(r["islands"] == 2 and r["best_island"] in (0, 1), f"expected planner-1's 2 islands: {r['islands']}")
+        print(f"compute2 cut off: result {time.monotonic() - t0:.2f} s later from {r['islands']} islands", flush=True)
+        check(s.alive("planner-2"), "planner-2 died of the partition")
+    finally:
+        s.stop()
+        s.net.remove()
 
 
 def late_planner_and_no_planners(s):
@@ -282,7 +380,12 @@ def cancel(s):
 
 
 def swap_planners(s):
-    full_system(s, planners=2, islands=1)
+    state = os.path.join(s.dir, "default-planner")
+    s.world_model(orchard())
+    s.estimator("--state", state)
+    s.planner("planner-1", 1)
+    s.planner("planner-2", 1)
+    s.wait_planners(2)
     out = s.uavplan("set-default-planner", "tlbo")
     check(out.returncode == 0, f"set-default-planner: {out.stderr}")
     for algorithm, expect in (("default", "tlbo"), ("pso", "pso"), ("theta-pso", "theta-pso"), ("default", "tlbo")):
@@ -291,10 +394,17 @@ def swap_planners(s):
         check(out.returncode in (0, 3), f"{algorithm}: {out.stderr}")
         check(result(d)["algorithm"] == expect, f"--algorithm {algorithm} ran {result(d)['algorithm']}")
     check("default planner: tlbo" in s.uavplan("status").stdout, "status does not show the latched default")
+    # The default survives a restart of the estimator.
+    s.kill("estimator", signal.SIGTERM)
+    s.estimator("--state", state, name="estimator-2")
+    s.wait_log("estimator-2", "default planner tlbo")
+    d = os.path.join(s.dir, "after-restart")
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--algorithm", "default", "--iterations", "30", "--out", d)
+    check(out.returncode in (0, 3) and result(d)["algorithm"] == "tlbo", f"after a restart: {out.stderr}")
 
 
 CASES = {name.replace("_", "-"): fn for name, fn in list(globals().items())
-         if callable(fn) and fn.__module__ == "__main__" and name not in ("System", "fail", "check", "result",
+         if callable(fn) and fn.__module__ == "__main__" and name not in ("System", "Network", "fail", "check", "result",
                                                                           "orchard", "full_system", "main")}
 
 
@@ -304,6 +414,8 @@ def main():
     parser.add_argument("--bin", required=True)
     parser.add_argument("--examples", required=True)
     parser.add_argument("--profile", required=True)
+    parser.add_argument("--render-profile", help="deploy/render-profile (multi-host)")
+    parser.add_argument("--lan-profile", help="deploy/fastdds/lan.xml (multi-host)")
     parser.add_argument("case", choices=sorted(CASES))
     args = parser.parse_args()
     s = System()

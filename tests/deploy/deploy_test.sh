@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Checks of deploy/: the profile renderer and the compose file.
+# usage: deploy_test.sh SOURCE_DIR CASE
+set -euo pipefail
+src=$1 case=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+render="$src/deploy/render-profile"
+
+case $case in
+render-profile)
+  "$render" "$src/deploy/fastdds/lan.xml" --address 10.9.8.7 > "$work/lan.xml"
+  grep -q "<address>10.9.8.7</address>" "$work/lan.xml" || fail "address not filled in"
+  ! grep -q GCS_INTERFACE_ADDRESS "$work/lan.xml" || fail "placeholder left"
+  grep -q "<type>SHM</type>" "$work/lan.xml" || fail "shared memory dropped without --no-shm"
+  "$render" "$src/deploy/fastdds/lan.xml" --address 10.9.8.7 --no-shm > "$work/udp.xml"
+  ! grep -q "SHM\|local_shm" "$work/udp.xml" || fail "--no-shm left shared memory in"
+  "$render" "$src/deploy/fastdds/discovery-server.xml" --address 10.9.8.7 --server 10.9.8.1 > "$work/ds.xml"
+  grep -q "<address>10.9.8.1</address>" "$work/ds.xml" || fail "server address not filled in"
+  python3 -c "import sys, xml.etree.ElementTree as E; [E.parse(f) for f in sys.argv[1:]]" "$work"/*.xml
+  set +e
+  "$render" "$src/deploy/fastdds/discovery-server.xml" --address 10.9.8.7 2>"$work/err"; a=$?
+  "$render" "$src/deploy/fastdds/lan.xml" --address eth0 2>>"$work/err"; b=$?
+  set -e
+  [ "$a" -eq 2 ] && [ "$b" -eq 2 ] || fail "bad input: exit $a, $b (expected 2, 2)"
+  grep -q "give --server" "$work/err" && grep -q "'eth0' is not an IPv4 address" "$work/err" || fail "errors: $(cat "$work/err")"
+  ;;
+compose-file)
+  # No Docker engine runs here; docker-compose checks the file against its schema without one.
+  compose=(docker-compose -f "$src/deploy/docker/compose.yaml")
+  "${compose[@]}" config -q
+  [ "$("${compose[@]}" config --services | sort | tr '\n' ' ')" = "comparator estimator gcs planner-1 planner-2 world-model " ] ||
+    fail "services: $("${compose[@]}" config --services | tr '\n' ' ')"
+  "${compose[@]}" config > "$work/config.yaml"
+  grep -q "internal: true" "$work/config.yaml" || fail "the network is not internal"
+  sh -n "$src/deploy/docker/entrypoint"
+  ;;
+*) fail "unknown case $case" ;;
+esac
+echo "ok: $case"
