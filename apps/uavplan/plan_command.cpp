@@ -90,22 +90,43 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
               wrote_wpl ? (", " + out_dir + "/mission.waypoints").c_str() : " (no mission.waypoints: ENU mission)");
 }
 
-// The two planners side by side, as `uavplan plan --compare` prints them.
+// The plan, its energy-ignored twin and RRT* side by side, as `uavplan plan
+// --compare` prints them.
 void print_comparison(const planning::Comparison& c) {
-  const auto& a = c.planned;
-  const auto& b = c.baseline;
-  const auto yes = [](bool v) { return v ? "yes" : "NO"; };
+  std::vector<const planning::PlanResult*> sides{&c.planned};
+  if (c.energy_ignored) sides.push_back(&*c.energy_ignored);
+  sides.push_back(&c.baseline);
+  const auto row = [&](const char* name, auto&& cell) {
+    std::printf("  %-20s", name);
+    for (const auto* r : sides) std::printf(" %15s", cell(*r).c_str());
+    std::printf("\n");
+  };
+  const auto fixed = [](double v, int digits) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.*f", digits, v);
+    return std::string(text);
+  };
+  const auto yes = [](bool v) { return std::string(v ? "yes" : "NO"); };
   std::printf("\ncomparison  RRT* with a %.3f s budget, seed %llu\n", c.budget_s,
-              static_cast<unsigned long long>(a.seed));
-  std::printf("  %-22s %14s %14s\n", "", a.algorithm.c_str(), b.algorithm.c_str());
-  std::printf("  %-22s %14.4f %14.4f\n", "J_total", a.cost.J_total, b.cost.J_total);
-  std::printf("  %-22s %14.2f %14.2f\n", "length_m", a.cost.length_m, b.cost.length_m);
-  std::printf("  %-22s %14.0f %14.0f\n", "energy_J", a.cost.energy_J, b.cost.energy_J);
-  std::printf("  %-22s %14s %14s\n", "feasible", yes(a.cost.feasible), yes(b.cost.feasible));
-  std::printf("  %-22s %14s %14s\n", "collision_free", yes(a.cost.collision_free), yes(b.cost.collision_free));
-  std::printf("  %-22s %14.2f %14.2f\n", "min clearance (m)", a.min_clearance_m, b.min_clearance_m);
-  std::printf("  %-22s %14.3f %14.3f\n", "planning time (s)", a.wall_time_s, b.wall_time_s);
-  std::printf("  %-22s %14s %14.4f\n", "first solution (s)", "-", b.time_to_first_solution_s);
+              static_cast<unsigned long long>(c.planned.seed));
+  row("", [&](const auto& r) { return &r == &*c.energy_ignored ? std::string("energy-ignored") : r.algorithm; });
+  row("J_total", [&](const auto& r) { return fixed(r.cost.J_total, 4); });
+  row("length_m", [&](const auto& r) { return fixed(r.cost.length_m, 2); });
+  row("energy_J", [&](const auto& r) { return fixed(r.cost.energy_J, 0); });
+  row("feasible", [&](const auto& r) { return yes(r.cost.feasible); });
+  row("collision_free", [&](const auto& r) { return yes(r.cost.collision_free); });
+  row("min clearance (m)", [&](const auto& r) { return fixed(r.min_clearance_m, 2); });
+  row("planning time (s)", [&](const auto& r) { return fixed(r.wall_time_s, 3); });
+  row("first solution (s)", [&](const auto& r) {
+    return r.time_to_first_solution_s >= 0 ? fixed(r.time_to_first_solution_s, 4) : std::string("-");
+  });
+  if (c.energy_ignored) {
+    const double saving = planning::energy_saving_percent(c);
+    std::printf("energy      the plan uses %.2f %% %s energy than the energy-ignored plan\n", std::abs(saving),
+                saving >= 0 ? "less" : "more");
+  }
+  std::printf("            (J_total: the cost model %s)\n",
+              c.planned.energy_ignored ? "with p_energy = 0, as planned" : "in full, energy term included");
 }
 
 std::atomic<bool> g_cancel{false};
@@ -148,10 +169,25 @@ std::optional<planning::Comparison> await_comparison(dds::PoolClient& client, co
                  str(report->message()).c_str());
     return std::nullopt;
   }
-  planning::Comparison c{planned, dds::plan_result_from_figures(report->baseline()), report->budget_s()};
+  planning::Comparison c{planned, dds::plan_result_from_figures(report->baseline()), report->budget_s(), std::nullopt};
   c.baseline.seed = report->seed();
   c.baseline.energy_ignored = planned.energy_ignored;
   return c;
+}
+
+// The energy-ignored twin of a plan through the pool; nullopt (said why) if
+// the pool gave none.
+std::optional<planning::PlanResult> plan_energy_ignored_via_dds(dds::PoolClient& client, const mission::Mission& m) {
+  const auto twin = client.plan(m, {true, false}, {}, g_cancel).result;
+  if (twin.code() != msg::NONE && twin.code() != msg::NO_VALID_PATH) {
+    std::fprintf(stderr, "uavplan: the energy-ignored plan: %s: %s\n", dds::to_string(twin.code()),
+                 str(twin.message()).c_str());
+    return std::nullopt;
+  }
+  auto r = dds::plan_result_from_msg(twin);
+  r.energy_ignored = true;
+  planning::score_energy_aware(m, r);  // comparable with the other columns
+  return r;
 }
 
 // Plans through the running services; fills `result` when a path came back,
@@ -192,6 +228,8 @@ int plan_via_dds(const PlanArgs& args, const mission::Mission& m, planning::Plan
   if (args.compare) {
     comparison = await_comparison(client, r, m, result);
     if (!comparison) return kSystemError;
+    // After RRT* has run, so that the two do not share the cores.
+    if (!args.energy_ignored) comparison->energy_ignored = plan_energy_ignored_via_dds(client, m);
   }
   return kSuccess;
 }
@@ -272,8 +310,10 @@ int run_plan(const PlanArgs& args) {
       result = planning::plan_mission(m, {args.energy_ignored}, termination,
                                       [&](int t, double best) { bar.update(t, best); });
       bar.finish();
-      if (args.compare)
+      if (args.compare) {
         comparison = planning::compare_with_rrtstar(m, result, planning::baseline_budget(m, result, std::nullopt));
+        if (!args.energy_ignored) comparison->energy_ignored = planning::plan_energy_ignored_twin(m, termination);
+      }
     }
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "uavplan: %s\n", e.what());
@@ -297,6 +337,8 @@ int run_plan(const PlanArgs& args) {
       std::printf("wrote       %s/comparison.json\n", args.out.c_str());
     }
     std::vector<PlottedPath> plotted{{result.algorithm.empty() ? "path" : result.algorithm, result.path}};
+    if (comparison && comparison->energy_ignored)
+      plotted.push_back({"energy-ignored", comparison->energy_ignored->path});
     if (comparison && !comparison->baseline.path.empty())
       plotted.push_back({"rrtstar (same wall time)", comparison->baseline.path});
     try {  // plots are a convenience: a failure warns, the result stands
@@ -339,8 +381,8 @@ Action add_plan_command(CLI::App& app) {
   cmd->add_option("--profile", args->node.profile, "Fast DDS XML profile (with --via dds)")->capture_default_str();
   cmd->add_option("--cancel-after-ms", args->cancel_after_ms, "Cancel the request after this many ms (for tests)");
   cmd->add_flag("--compare", args->compare,
-                "Also run OMPL RRT* at the same wall time (with --via dds: by uavplan-comparator); "
-                "prints both and writes comparison.json");
+                "Also run OMPL RRT* at the same wall time (with --via dds: by uavplan-comparator) and the "
+                "same plan energy-ignored; prints them side by side and writes comparison.json");
   cmd->add_option("--requests", args->requests, "With --via dds: send N requests at once (seeds seed..seed+N-1)")
       ->check(CLI::Range(1, 100));
   return [args] { return run_plan(*args); };

@@ -76,17 +76,19 @@ void Comparator::on_request(const msg::PlanRequest& r, const dds::fdds::SampleIn
   promote_ready();
 }
 
-void Comparator::on_result(const msg::PlanResult& result) {
+void Comparator::on_result(const msg::PlanResult& sample) {
+  msg::PlanResult result = sample;
+  result.convergence().clear();  // not compared, and up to 8 MB a result
   std::lock_guard lock(mutex_);
   const std::string id = str(result.request_id());
   const auto it = waiting_.find(id);
   if (it == waiting_.end()) {
     // The estimator may answer before our copy of the request arrives.
     if (early_results_.size() >= kEarlyResultsKept) early_results_.erase(early_results_.begin());
-    early_results_[id] = result;
+    early_results_[id] = std::move(result);
     return;
   }
-  it->second.pool = result;
+  it->second.pool = std::move(result);
   promote_ready();
 }
 

@@ -31,7 +31,14 @@ plan-compare-writes-comparison)
   [ "$(json "$c" "d['budget_s'] == json.load(open('$work/o/result.json'))['wall_time_s']")" = True ] || fail "budget is not the plan's wall time"
   [ "$(json "$c" "d['baseline']['collision_free'] and d['baseline']['time_to_first_solution_s'] >= 0")" = True ] || fail "baseline"
   grep -q "^comparison  RRT\* with a" "$work/out" && grep -q "^  J_total " "$work/out" || fail "no side-by-side table"
-  grep -q "rrtstar (same wall time)" "$work/o/top-view.svg" || fail "RRT* path not in the top view"
+  grep -q "rrtstar (same wall time)" "$work/o/top-view.svg" && grep -q "energy-ignored" "$work/o/top-view.svg" ||
+    fail "RRT* or energy-ignored path not in the top view"
+  # The energy-ignored twin, scored by the full cost model, and the saving it gives.
+  [ "$(json "$c" "d['energy_ignored']['algorithm'] == 'gepso' and d['energy_ignored']['J_total'] >= d['energy_ignored']['length_m']")" = True ] ||
+    fail "energy-ignored side"
+  [ "$(json "$c" "abs(d['energy_saving_percent'] - 100 * (1 - d['planned']['energy_J'] / d['energy_ignored']['energy_J'])) < 1e-9")" = True ] ||
+    fail "energy saving"
+  grep -q "^energy      the plan uses" "$work/out" || fail "no energy line"
   ;;
 plan-enu-has-no-waypoints-file)
   expect_exit 0 "$uavplan" plan "$examples/enu-field.yaml" --out "$work/o"

@@ -236,6 +236,8 @@ def comparator_end_to_end(s):
     check(b["waypoints_enu"][0] == r["waypoints_enu"][0] and b["waypoints_enu"][-1] == r["waypoints_enu"][-1],
           "RRT* did not plan from the same start to the same goal")
     check(c["seed"] == 4 and c["lower_cost"] in ("gepso", "rrtstar"), f"seed or winner: {c}")
+    e = c["energy_ignored"]  # the same request, energy-ignored, through the pool
+    check(e["feasible"] is not None and isinstance(c["energy_saving_percent"], float), f"energy-ignored side: {e}")
     print(f"gepso {c['planned']['J_total']:.3f} vs rrtstar {b['J_total']:.3f} at {c['budget_s']:.3f} s", flush=True)
     # A request that does not ask gets no report; a bad one gets its error and the service stays up.
     out = s.uavplan("plan", orchard(), "--via", "dds", "--out", os.path.join(s.dir, "plain"))

@@ -1,6 +1,8 @@
 // Planning the paper's orchard mission in process, and the files it writes.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/io/mission_planner_wpl.hpp"
 #include "uavplan/io/result_json.hpp"
@@ -197,4 +199,19 @@ TEST(Comparison, RrtStarRunsWithThePlansSeedAndWeightingAndTheJsonSaysWhoWon) {
   EXPECT_EQ(j["lower_cost"].get<std::string>(), planned_lower ? "gepso" : "rrtstar");
   EXPECT_DOUBLE_EQ(j["J_total_ratio_baseline_to_planned"].get<double>(),
                    c.baseline.cost.J_total / planned.cost.J_total);
+}
+
+TEST(Comparison, TheEnergyIgnoredTwinIsScoredInFullAndGivesTheSaving) {
+  auto m = orchard();
+  m.planner.islands = 1;
+  m.planner.params = {{"init_line", 0.1}, {"vrand_decay", 1}};
+  planning::Comparison c;
+  c.planned = planning::plan_mission(m, {}, {});
+  EXPECT_TRUE(std::isnan(planning::energy_saving_percent(c)));  // nothing to compare with yet
+  c.energy_ignored = planning::plan_energy_ignored_twin(m);
+  EXPECT_TRUE(c.energy_ignored->energy_ignored);
+  EXPECT_DOUBLE_EQ(c.energy_ignored->cost.J_total, cost::CostModel(m).total(c.energy_ignored->path));
+  const double e_aware = c.planned.cost.energy_J, e_ignored = c.energy_ignored->cost.energy_J;
+  EXPECT_DOUBLE_EQ(planning::energy_saving_percent(c), 100 * (e_ignored - e_aware) / e_ignored);
+  EXPECT_EQ(planning::comparison_to_json(m, c)["energy_ignored"]["energy_J"].get<double>(), e_ignored);
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "uavplan/cost/cost_model.hpp"
 #include "uavplan/io/result_json.hpp"
 
 namespace uavplan::planning {
@@ -20,8 +21,24 @@ Comparison compare_with_rrtstar(const mission::Mission& mission, const PlanResul
   m.planner.algorithm = kRrtStar;
   m.planner.seed = planned.seed;
   m.planner.params = {{"budget_s", budget_s}};
-  Comparison c{planned, plan_mission(m, {planned.energy_ignored}, termination), budget_s};
+  Comparison c{planned, plan_mission(m, {planned.energy_ignored}, termination), budget_s, std::nullopt};
   return c;
+}
+
+PlanResult plan_energy_ignored_twin(const mission::Mission& mission, const optim::Termination& termination) {
+  PlanResult r = plan_mission(mission, {true}, termination);
+  score_energy_aware(mission, r);
+  return r;
+}
+
+void score_energy_aware(const mission::Mission& mission, PlanResult& result) {
+  result.cost = cost::CostModel(mission).breakdown(result.path);
+}
+
+double energy_saving_percent(const Comparison& c) {
+  if (!c.energy_ignored) return NAN;
+  const double aware = c.planned.cost.energy_J, ignored = c.energy_ignored->cost.energy_J;
+  return std::isfinite(aware) && std::isfinite(ignored) && ignored > 0 ? 100 * (ignored - aware) / ignored : NAN;
 }
 
 namespace {
@@ -55,6 +72,11 @@ nlohmann::json comparison_to_json(const mission::Mission& mission, const Compari
       a < b ? nlohmann::json(c.planned.algorithm) : (b < a ? nlohmann::json(c.baseline.algorithm) : nlohmann::json());
   j["J_total_ratio_baseline_to_planned"] =
       std::isfinite(a) && std::isfinite(b) && a > 0 ? nlohmann::json(b / a) : nlohmann::json();
+  if (c.energy_ignored) {
+    j["energy_ignored"] = side(*c.energy_ignored);
+    const double saving = energy_saving_percent(c);
+    j["energy_saving_percent"] = std::isfinite(saving) ? nlohmann::json(saving) : nlohmann::json();
+  }
   return j;
 }
 

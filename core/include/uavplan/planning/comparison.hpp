@@ -11,7 +11,21 @@ struct Comparison {
   PlanResult planned;   ///< the swarm's (or the pool's) result
   PlanResult baseline;  ///< RRT*'s, scored by the same cost model
   double budget_s = 0;  ///< RRT*'s wall-clock budget
+  /// The same planner, settings and seed as `planned` with p_energy = 0,
+  /// when `planned` is energy-aware: the paper's energy comparison.
+  std::optional<PlanResult> energy_ignored;
 };
+
+/// Plans `mission` as `planned` was, but with p_energy = 0, and scores the
+/// path with the full cost model, so that its J_total compares with the
+/// others.
+PlanResult plan_energy_ignored_twin(const mission::Mission& mission, const optim::Termination& termination = {});
+
+/// Scores `result`'s path with the full (energy-aware) cost model.
+void score_energy_aware(const mission::Mission& mission, PlanResult& result);
+
+/// (E_ignored - E_aware) / E_ignored in percent; NaN when not comparable.
+double energy_saving_percent(const Comparison& comparison);
 
 /// RRT*'s budget for comparing with `planned`: `budget_s` when given, else
 /// the wall time `planned` took; never past the mission's deadline.
@@ -24,7 +38,8 @@ Comparison compare_with_rrtstar(const mission::Mission& mission, const PlanResul
 
 /// comparison.json: both planners' J_total, length_m, energy_J, feasible,
 /// collision_free, min clearance, planning time and (RRT*) time to first
-/// solution; which has the lower J_total, and by how much.
+/// solution; which has the lower J_total, and by how much; the
+/// energy-ignored plan and the energy saving when there is one.
 nlohmann::json comparison_to_json(const mission::Mission& mission, const Comparison& comparison);
 
 }  // namespace uavplan::planning
