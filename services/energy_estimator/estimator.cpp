@@ -316,7 +316,16 @@ void Estimator::sweep() {
     for (auto it = p.island_owner.begin(); it != p.island_owner.end();) {
       const auto m = members_.find(it->second);
       const bool gone = m == members_.end() || now - m->second.last_seen > t::kMemberTimeout;
-      it = gone && !p.candidates.count(it->first) ? p.island_owner.erase(it) : std::next(it);
+      if (!gone || p.candidates.count(it->first)) {
+        ++it;
+        continue;
+      }
+      spdlog::warn("request {}: {} silent for {} ms: no longer waiting for its island {}", id, it->second,
+                   m == members_.end()
+                       ? -1
+                       : std::chrono::duration_cast<std::chrono::milliseconds>(now - m->second.last_seen).count(),
+                   it->first);
+      it = p.island_owner.erase(it);
     }
     if (p.candidates.size() == p.island_owner.size() || now >= p.deadline) ready.push_back(id);
   }

@@ -199,7 +199,12 @@ void PoolMember::run() {
       if (++ticks % 240 == 0) early_migrants_.clear();  // once a minute: what never got an assignment
     }
     status.heartbeat(dds::now_ms());
+    const auto before = std::chrono::steady_clock::now();
     status_.write(status);
+    // A heartbeat late by kMemberTimeout makes the estimator give up on us: say so when writing it stalls.
+    if (const auto took = std::chrono::steady_clock::now() - before; took > t::kHeartbeatPeriod)
+      spdlog::warn("a heartbeat took {} ms to write",
+                   std::chrono::duration_cast<std::chrono::milliseconds>(took).count());
     dds::sleep_unless_stopped(t::kHeartbeatPeriod);
   }
   std::unique_lock lock(mutex_);

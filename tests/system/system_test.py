@@ -202,6 +202,10 @@ def kill_planner_mid_request(s):
     # it dies, short enough that planner-1 finishes well inside the deadline.
     client = s.uavplan_async("plan", orchard(), "--via", "dds", "--iterations", "10000", "--out", out_dir)
     s.wait_log("planner-2", r"request \S+: islands")
+    # Into the computing, not the first writes: a kill -9 inside a Fast DDS
+    # shared-memory push can leave the receiving port inoperative (Fast DDS
+    # issue 5469), and that is Fast DDS's failure, not the one tested here.
+    time.sleep(0.3)
     s.kill("planner-2")
     stdout, stderr = client.communicate(timeout=60)
     elapsed = time.monotonic() - t0
