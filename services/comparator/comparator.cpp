@@ -25,8 +25,7 @@ Comparator::Comparator(const dds::NodeOptions& node, const ComparatorOptions& op
       node_(node),
       reports_(node_.writer<msg::ComparisonReport, msg::ComparisonReportPubSubType>(t::kComparison.name,
                                                                                     t::kComparison.qos)),
-      status_(node_.writer<msg::ServiceStatus, msg::ServiceStatusPubSubType>(t::kServiceStatus.name,
-                                                                             t::kServiceStatus.qos)) {
+      heartbeat_(node_, node.name, "comparator") {
   worker_ = std::thread([this] { work(); });
   node_.reader<msg::WorldSnapshot, msg::WorldSnapshotPubSubType>(
       t::kWorld.name, t::kWorld.qos, [this](const msg::WorldSnapshot& w, const auto&) { on_world(w); });
@@ -160,12 +159,8 @@ void Comparator::compare(const Job& job, const msg::WorldData& world, const opti
     const double budget = planning::baseline_budget(m, planned, options_.budget_s);
     const auto c = planning::compare_with_rrtstar(m, planned, budget, termination);
     if (termination.canceled()) return report(r, msg::CANCELED, "canceled while RRT* ran");
-    msg::ComparisonReport out;
-    out.request_id(str(r.request_id()));
-    out.client_id(str(r.client_id()));
-    out.code(msg::NONE);
+    msg::ComparisonReport out = report_for(r, msg::NONE);
     out.budget_s(budget);
-    out.seed(planned.seed);
     out.pool(dds::figures_to_msg(c.planned));
     out.baseline(dds::figures_to_msg(c.baseline));
     spdlog::info("request {}: {} J_total {:.3f} in {:.3f} s, rrtstar J_total {:.3f} (first solution {:.3f} s)",
@@ -177,13 +172,18 @@ void Comparator::compare(const Job& job, const msg::WorldData& world, const opti
   }
 }
 
-void Comparator::report(const msg::PlanRequest& r, msg::ErrorCode code, const std::string& message) {
+msg::ComparisonReport Comparator::report_for(const msg::PlanRequest& r, msg::ErrorCode code) {
   msg::ComparisonReport out;
   out.request_id(str(r.request_id()));
   out.client_id(str(r.client_id()));
   out.code(code);
-  out.message(message.substr(0, 500));
   out.seed(r.planner().seed());
+  return out;
+}
+
+void Comparator::report(const msg::PlanRequest& r, msg::ErrorCode code, const std::string& message) {
+  msg::ComparisonReport out = report_for(r, code);
+  out.message(message.substr(0, 500));
   spdlog::info("request {}: {} ({})", str(r.request_id()), dds::to_string(code), message);
   publish(std::move(out));
 }
@@ -195,19 +195,15 @@ void Comparator::publish(msg::ComparisonReport report) {
 }
 
 void Comparator::run() {
-  msg::ServiceStatus status;
-  status.instance(node_options_.name);
-  status.service("comparator");
   while (!dds::stop_requested()) {
+    std::string detail;
     {
       std::lock_guard lock(mutex_);
       promote_ready();
-      status.detail(std::to_string(compared_.load()) + " report(s), " +
-                    std::to_string(waiting_.size() + queue_.size()) + " waiting" +
-                    (running_.empty() ? "" : ", RRT* on " + running_) + (options_.always ? ", --always" : ""));
+      detail = std::to_string(compared_.load()) + " report(s), " + std::to_string(waiting_.size() + queue_.size()) +
+               " waiting" + (running_.empty() ? "" : ", RRT* on " + running_) + (options_.always ? ", --always" : "");
     }
-    status.heartbeat(dds::now_ms());
-    status_.write(status);
+    heartbeat_.beat(detail);
     dds::sleep_unless_stopped(t::kHeartbeatPeriod);
   }
 }

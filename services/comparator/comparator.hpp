@@ -15,6 +15,7 @@
 #include <optional>
 #include <thread>
 
+#include "service_heartbeat.hpp"
 #include "stale.hpp"
 #include "topics.hpp"
 #include "uavplan.h"
@@ -56,6 +57,8 @@ class Comparator {
   const msg::WorldData* world_for(const msg::PlanRequest& request) const;  // mutex held
   void work();                                                             // the RRT* thread
   void compare(const Job& job, const msg::WorldData& world, const optim::Termination& termination);
+  /// A report on `request` with `code` and nothing else filled in.
+  static msg::ComparisonReport report_for(const msg::PlanRequest& request, msg::ErrorCode code);
   void report(const msg::PlanRequest& request, msg::ErrorCode code, const std::string& message);
   void publish(msg::ComparisonReport report);
 
@@ -75,7 +78,7 @@ class Comparator {
   bool stopping_ = false;
   dds::Node node_;
   dds::Writer<msg::ComparisonReport> reports_;
-  dds::Writer<msg::ServiceStatus> status_;
+  dds::ServiceHeartbeat heartbeat_;
   std::thread worker_;
 };
 

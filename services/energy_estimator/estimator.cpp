@@ -28,8 +28,7 @@ Estimator::Estimator(const dds::NodeOptions& options, std::string state_file)
       results_(node_.writer<msg::PlanResult, msg::PlanResultPubSubType>(t::kPlanResult.name, t::kPlanResult.qos)),
       default_planner_(node_.writer<msg::DefaultPlanner, msg::DefaultPlannerPubSubType>(t::kDefaultPlanner.name,
                                                                                         t::kDefaultPlanner.qos)),
-      status_(node_.writer<msg::ServiceStatus, msg::ServiceStatusPubSubType>(t::kServiceStatus.name,
-                                                                             t::kServiceStatus.qos)) {
+      heartbeat_(node_, options.name, "energy-estimator") {
   restore_default_planner();
   msg::DefaultPlanner initial;
   initial.algorithm(default_algorithm_);
@@ -69,7 +68,7 @@ void Estimator::on_status(const msg::PlannerStatus& s) {
 
 std::optional<std::pair<msg::ErrorCode, std::string>> Estimator::admit(msg::PlanRequest& r) {
   if (const auto bad = dds::check_request(r)) return std::pair{bad->code, bad->message};
-  if (str(r.planner().algorithm()).empty()) r.planner().algorithm(default_algorithm_);
+  r.planner().algorithm(algorithm_for(r));
   if (!optim::find_algorithm(str(r.planner().algorithm())))
     return std::pair{msg::INVALID_PLANNER, "unknown algorithm '" + str(r.planner().algorithm()) + "'"};
   // Options are the algorithm's to judge.
@@ -111,17 +110,19 @@ constexpr auto kDiscoveryGrace = std::chrono::seconds(3);
 
 std::optional<std::chrono::steady_clock::duration> Estimator::hold_for(const msg::PlanRequest& r) const {
   if (r.world_version() != 0 && (!world_ || r.world_version() > world_->version())) return kWorldCatchUp;
-  const std::string algorithm =
-      str(r.planner().algorithm()).empty() ? default_algorithm_ : str(r.planner().algorithm());
-  if (Clock::now() - started_ < kDiscoveryGrace && !any_live_member(algorithm)) return kDiscoveryGrace;
+  if (Clock::now() - started_ < kDiscoveryGrace && !any_live_member(algorithm_for(r))) return kDiscoveryGrace;
   return std::nullopt;
+}
+
+std::string Estimator::algorithm_for(const msg::PlanRequest& r) const {
+  const std::string named = str(r.planner().algorithm());
+  return named.empty() ? default_algorithm_ : named;
 }
 
 bool Estimator::any_live_member(const std::string& algorithm) const {
   const auto now = Clock::now();
-  return std::any_of(members_.begin(), members_.end(), [&](const auto& m) {
-    return now - m.second.last_seen <= t::kMemberTimeout && m.second.algorithms.count(algorithm) > 0;
-  });
+  return std::any_of(members_.begin(), members_.end(),
+                     [&](const auto& m) { return m.second.live(now) && m.second.algorithms.count(algorithm) > 0; });
 }
 
 void Estimator::admit_and_assign(msg::PlanRequest r) {
@@ -147,7 +148,7 @@ void Estimator::assign(const msg::PlanRequest& r) {
   Pending p;
   uint32_t next = 0;
   for (const auto& [id, m] : members_) {  // sorted by id: every run numbers the ring the same way
-    if (now - m.last_seen > t::kMemberTimeout || !m.algorithms.count(str(r.planner().algorithm()))) continue;
+    if (!m.live(now) || !m.algorithms.count(str(r.planner().algorithm()))) continue;
     msg::PoolMember pm;
     pm.member_id(id);
     pm.first_island(next);
@@ -315,7 +316,7 @@ void Estimator::sweep() {
     // A member gone silent will not send its islands: stop waiting for them.
     for (auto it = p.island_owner.begin(); it != p.island_owner.end();) {
       const auto m = members_.find(it->second);
-      const bool gone = m == members_.end() || now - m->second.last_seen > t::kMemberTimeout;
+      const bool gone = m == members_.end() || !m->second.live(now);
       if (!gone || p.candidates.count(it->first)) {
         ++it;
         continue;
@@ -336,19 +337,16 @@ void Estimator::sweep() {
 }
 
 void Estimator::run() {
-  msg::ServiceStatus status;
-  status.instance(options_.name);
-  status.service("energy-estimator");
   auto next_heartbeat = Clock::now();
   while (!dds::stop_requested()) {
     sweep();
     if (Clock::now() >= next_heartbeat) {
+      std::string detail;
       {
         std::lock_guard lock(mutex_);
-        status.detail(std::to_string(pending_.size()) + " request(s) in flight, default planner " + default_algorithm_);
+        detail = std::to_string(pending_.size()) + " request(s) in flight, default planner " + default_algorithm_;
       }
-      status.heartbeat(dds::now_ms());
-      status_.write(status);
+      heartbeat_.beat(detail);
       next_heartbeat += t::kHeartbeatPeriod;
     }
     dds::sleep_unless_stopped(std::chrono::milliseconds(20));

@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 
+#include "service_heartbeat.hpp"
 #include "stale.hpp"
 #include "topics.hpp"
 #include "uavplan.h"
@@ -30,6 +31,8 @@ class Estimator {
     std::uint32_t islands = 0;
     std::set<std::string> algorithms;
     Clock::time_point last_seen;
+    /// Heard from within kMemberTimeout of `now`.
+    [[nodiscard]] bool live(Clock::time_point now) const { return now - last_seen <= dds::topics::kMemberTimeout; }
   };
   struct Pending {
     msg::PlanRequest request;
@@ -56,6 +59,8 @@ class Estimator {
   /// How long `request` may be held for what we have not seen yet; nullopt: not held. Mutex held.
   [[nodiscard]] std::optional<Clock::duration> hold_for(const msg::PlanRequest& request) const;
   [[nodiscard]] bool any_live_member(const std::string& algorithm) const;  // mutex held
+  /// The algorithm `request` runs: the one it names, or the pool's default.
+  [[nodiscard]] std::string algorithm_for(const msg::PlanRequest& request) const;  // mutex held
   void restore_default_planner();
   void save_default_planner() const;  // mutex held
 
@@ -78,7 +83,7 @@ class Estimator {
   dds::Writer<msg::PlanAssignment> assignments_;
   dds::Writer<msg::PlanResult> results_;
   dds::Writer<msg::DefaultPlanner> default_planner_;
-  dds::Writer<msg::ServiceStatus> status_;
+  dds::ServiceHeartbeat heartbeat_;
 };
 
 }  // namespace uavplan::estimator

@@ -18,8 +18,7 @@ WorldModel::WorldModel(const dds::NodeOptions& options, std::optional<msg::World
                                                                                   t::kSetWorldReply.qos)),
       clearance_replies_(node_.writer<msg::ClearanceReply, msg::ClearanceReplyPubSubType>(t::kClearanceReply.name,
                                                                                           t::kClearanceReply.qos)),
-      status_(node_.writer<msg::ServiceStatus, msg::ServiceStatusPubSubType>(t::kServiceStatus.name,
-                                                                             t::kServiceStatus.qos)) {
+      heartbeat_(node_, options.name, "world-model") {
   if (initial) publish(std::move(*initial), "file");
   node_.reader<msg::SetWorld, msg::SetWorldPubSubType>(
       t::kSetWorld.name, t::kSetWorld.qos, [this](const msg::SetWorld& r, const auto& info) { on_set_world(r, info); });
@@ -89,18 +88,15 @@ void WorldModel::on_clearance(const msg::ClearanceRequest& request, const dds::f
 }
 
 void WorldModel::run() {
-  msg::ServiceStatus status;
-  status.instance(options_.name);
-  status.service("world-model");
   while (!dds::stop_requested()) {
+    std::string detail = "no world";
     {
       std::lock_guard lock(mutex_);
-      status.detail(current_ ? "world '" + str(current_->world().name()) + "' v" + std::to_string(current_->version()) +
-                                   ", " + std::to_string(current_->world().obstacles().size()) + " obstacles"
-                             : "no world");
+      if (current_)
+        detail = "world '" + str(current_->world().name()) + "' v" + std::to_string(current_->version()) + ", " +
+                 std::to_string(current_->world().obstacles().size()) + " obstacles";
     }
-    status.heartbeat(dds::now_ms());
-    status_.write(status);
+    heartbeat_.beat(detail);
     dds::sleep_unless_stopped(t::kHeartbeatPeriod);
   }
 }

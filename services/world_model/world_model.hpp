@@ -4,6 +4,7 @@
 #include <mutex>
 #include <optional>
 
+#include "service_heartbeat.hpp"
 #include "stale.hpp"
 #include "topics.hpp"
 #include "uavplan.h"
@@ -32,7 +33,7 @@ class WorldModel {
   dds::Writer<msg::WorldSnapshot> snapshots_;
   dds::Writer<msg::SetWorldReply> set_replies_;
   dds::Writer<msg::ClearanceReply> clearance_replies_;
-  dds::Writer<msg::ServiceStatus> status_;
+  dds::ServiceHeartbeat heartbeat_;
 };
 
 }  // namespace uavplan::world_model
