@@ -7,6 +7,8 @@ add_library(uavplan_core
   src/mission/mission_loader.cpp
   src/cost/energy_model.cpp
   src/cost/cost_model.cpp
+  src/cost/flight_checks.cpp
+  src/geometry/polygon.cpp
   src/optim/particle_swarm.cpp
   src/optim/gepso.cpp
   src/optim/pso.cpp

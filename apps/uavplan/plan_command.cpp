@@ -84,7 +84,7 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
   std::printf("J_total     %.4f  (range %.3f + safe %.3f + task %.3f + energy %.3f)\n", c.J_total, c.J_range, c.J_safe,
               c.J_task, c.J_total - c.J_range - c.J_safe - c.J_task);
   std::printf("length      %.2f m, energy %.0f J (%.2f %% of the battery), min clearance %.2f m\n", c.length_m,
-              c.energy_J, 100 * c.J_energy, r.min_clearance_m);
+              c.energy_J, 100 * c.J_energy, c.min_clearance_m);
   std::printf("search      %zu evaluations in %.3f s\n", r.evaluations, r.wall_time_s);
   std::printf("wrote       %s/result.json%s\n", out_dir.c_str(),
               wrote_wpl ? (", " + out_dir + "/mission.waypoints").c_str() : " (no mission.waypoints: ENU mission)");
@@ -115,7 +115,7 @@ void print_comparison(const planning::Comparison& c) {
   row("energy_J", [&](const auto& r) { return fixed(r.cost.energy_J, 0); });
   row("feasible", [&](const auto& r) { return yes(r.cost.feasible); });
   row("collision_free", [&](const auto& r) { return yes(r.cost.collision_free); });
-  row("min clearance (m)", [&](const auto& r) { return fixed(r.min_clearance_m, 2); });
+  row("min clearance (m)", [&](const auto& r) { return fixed(r.cost.min_clearance_m, 2); });
   row("planning time (s)", [&](const auto& r) { return fixed(r.wall_time_s, 3); });
   row("first solution (s)", [&](const auto& r) {
     return r.time_to_first_solution_s >= 0 ? fixed(r.time_to_first_solution_s, 4) : std::string("-");

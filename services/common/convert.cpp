@@ -10,6 +10,14 @@ msg::WorldData world_to_msg(const mission::Mission& m) {
   w.width_m(m.world.area.width_m);
   w.depth_m(m.world.area.depth_m);
   w.height_m(m.world.area.height_m);
+  w.x_min_m(m.world.area.x_min_m);
+  w.y_min_m(m.world.area.y_min_m);
+  for (const Vec2& v : m.world.area.polygon) {
+    msg::Point2 q;
+    q.x(v.x());
+    q.y(v.y());
+    w.polygon().push_back(q);
+  }
   msg::GeoReference geo;
   geo.valid(m.geo.has_value());
   if (m.geo) {
@@ -46,7 +54,8 @@ msg::WorldData world_to_msg(const mission::Mission& m) {
 
 void world_from_msg(const msg::WorldData& w, mission::Mission& m) {
   m.name = str(w.name());
-  m.world.area = {w.width_m(), w.depth_m(), w.height_m()};
+  m.world.area = {w.width_m(), w.depth_m(), w.height_m(), w.x_min_m(), w.y_min_m(), {}};
+  for (const auto& v : w.polygon()) m.world.area.polygon.emplace_back(v.x(), v.y());
   if (w.geo().valid()) {
     m.geo.emplace(w.geo().lat0_deg(), w.geo().lon0_deg(), w.geo().ref_alt_m());
     m.frame = mission::Frame::geodetic;
@@ -146,7 +155,9 @@ mission::Mission mission_from_request(const msg::PlanRequest& r, const msg::Worl
   m.goal = point(r.goal());
   m.band = {r.band_min_m(), r.band_max_m()};
   const auto& v = r.vehicle();
-  m.vehicle = {v.safety_radius_m(), v.cruise_speed_mps(), {v.p_hover_w(), v.alpha(), v.beta(), v.e_max_j(), v.dt_s()}};
+  m.vehicle.safety_radius_m = v.safety_radius_m();
+  m.vehicle.cruise_speed_mps = v.cruise_speed_mps();
+  m.vehicle.energy = {v.p_hover_w(), v.alpha(), v.beta(), v.e_max_j(), v.dt_s()};
   m.weights = {r.weights().range(), r.weights().safe(), r.weights().task(), r.weights().energy()};
   const auto& p = r.planner();
   auto& s = m.planner;
@@ -170,17 +181,42 @@ msg::CostBreakdown breakdown_to_msg(const cost::CostBreakdown& b) {
   m.J_range(b.J_range);
   m.J_safe(b.J_safe);
   m.J_task(b.J_task);
+  m.J_area(b.J_area);
   m.energy_J(b.energy_J);
   m.J_energy(b.J_energy);
   m.J_total(b.J_total);
   m.feasible(b.feasible);
   m.collision_free(b.collision_free);
+  m.above_terrain(b.above_terrain);
+  m.within_band(b.within_band);
+  m.inside_area(b.inside_area);
+  m.flyable(b.flyable);
+  m.min_clearance_m(b.min_clearance_m);
+  m.flight_time_s(b.flight_time_s);
+  m.battery_percent(b.battery_percent);
   return m;
 }
 
 cost::CostBreakdown breakdown_from_msg(const msg::CostBreakdown& m) {
-  return {m.length_m(), m.J_range(), m.J_safe(),   m.J_task(),        m.energy_J(),
-          m.J_energy(), m.J_total(), m.feasible(), m.collision_free()};
+  cost::CostBreakdown b;
+  b.length_m = m.length_m();
+  b.J_range = m.J_range();
+  b.J_safe = m.J_safe();
+  b.J_task = m.J_task();
+  b.J_area = m.J_area();
+  b.energy_J = m.energy_J();
+  b.J_energy = m.J_energy();
+  b.J_total = m.J_total();
+  b.feasible = m.feasible();
+  b.collision_free = m.collision_free();
+  b.above_terrain = m.above_terrain();
+  b.within_band = m.within_band();
+  b.inside_area = m.inside_area();
+  b.flyable = m.flyable();
+  b.min_clearance_m = m.min_clearance_m();
+  b.flight_time_s = m.flight_time_s();
+  b.battery_percent = m.battery_percent();
+  return b;
 }
 
 planning::PlanResult plan_result_from_msg(const msg::PlanResult& r) {
@@ -191,7 +227,6 @@ planning::PlanResult plan_result_from_msg(const msg::PlanResult& r) {
   p.best_island = static_cast<int>(r.island());
   for (const auto& q : r.waypoints()) p.path.push_back(point(q));
   p.cost = breakdown_from_msg(r.cost());
-  p.min_clearance_m = r.min_clearance_m();
   p.convergence = r.convergence();
   p.evaluations = r.evaluations();
   p.wall_time_s = r.wall_time_s();
@@ -204,7 +239,6 @@ msg::PlannerFigures figures_to_msg(const planning::PlanResult& r) {
   msg::PlannerFigures f;
   f.algorithm(r.algorithm);
   f.cost(breakdown_to_msg(r.cost));
-  f.min_clearance_m(r.min_clearance_m);
   f.planning_time_s(r.wall_time_s);
   f.time_to_first_solution_s(r.time_to_first_solution_s);
   for (const Vec3& p : r.path) f.waypoints().push_back(point(p));
@@ -215,7 +249,6 @@ planning::PlanResult plan_result_from_figures(const msg::PlannerFigures& f) {
   planning::PlanResult r;
   r.algorithm = str(f.algorithm());
   r.cost = breakdown_from_msg(f.cost());
-  r.min_clearance_m = f.min_clearance_m();
   r.wall_time_s = f.planning_time_s();
   r.time_to_first_solution_s = f.time_to_first_solution_s();
   for (const auto& q : f.waypoints()) r.path.push_back(point(q));

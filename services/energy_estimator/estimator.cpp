@@ -238,7 +238,6 @@ void Estimator::finish(const std::string& request_id) {
   result.code(best.cost.feasible ? msg::NONE : msg::NO_VALID_PATH);
   result.message(best.cost.feasible ? "" : "no island found a feasible path");
   result.cost(dds::breakdown_to_msg(best.cost));
-  result.min_clearance_m(cost.clearance().min_clearance_m(best.path));
   result.battery_margin_j(p.mission.vehicle.energy.e_max_j - best.cost.energy_J);
   for (const Vec3& q : best.path) {
     msg::Point3 m;

@@ -8,7 +8,9 @@ namespace uavplan::test {
 inline mission::Mission flat_mission() {
   mission::Mission m;
   m.name = "unit";
-  m.world.area = {40, 30, 20};
+  m.world.area.width_m = 40;
+  m.world.area.depth_m = 30;
+  m.world.area.height_m = 20;
   m.start = {2, 2, 2};
   m.goal = {38, 28, 2};
   return m;

@@ -48,16 +48,23 @@ TEST(Conformance, EveryVectorMatchesEveryField) {
       expect_close(b.J_range, e["J_range"], why + " J_range");
       expect_close(b.J_safe, e["J_safe"], why + " J_safe");
       expect_close(b.J_task, e["J_task"], why + " J_task");
+      expect_close(b.J_area, e["J_area"], why + " J_area");
       expect_close(b.energy_J, e["energy_J"], why + " energy_J");
       expect_close(b.J_energy, e["J_energy"], why + " J_energy");
       expect_close(b.J_total, e["J_total"], why + " J_total");
       EXPECT_EQ(b.feasible, e["feasible"].get<bool>()) << why;
+      for (const char* check : {"above_terrain", "within_band", "inside_area"})
+        if (e.contains(check)) {
+          const bool got = check[0] == 'a' ? b.above_terrain : check[0] == 'w' ? b.within_band : b.inside_area;
+          EXPECT_EQ(got, e[check].get<bool>()) << why << " " << check;
+        }
+      EXPECT_EQ(b.flyable, b.feasible && b.above_terrain && b.within_band && b.inside_area) << why;
       // The optimiser's objective is the same number as the breakdown's.
       expect_close(cost.total(path), e["J_total"], why + " total()");
       ++checked;
     }
   }
-  EXPECT_GE(checked, 24);
+  EXPECT_GE(checked, 31);
 }
 
 TEST(Conformance, GeodeticMissionConvertsToTheExpectedEnu) {

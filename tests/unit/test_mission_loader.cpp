@@ -79,7 +79,7 @@ TEST(MissionLoader, RequiredKeysMustBePresent) {
 TEST(MissionLoader, CornersThatDoNotSpanAnArea) {
   expect_error(replace(kGeodetic, "[12.233563, 109.115220]", "[12.233106, 109.115220]"), {"area.corners", "span"});
   expect_error(replace(kGeodetic, "[[12.233106, 109.114506], [12.233563, 109.115220]]", "[[12.2, 109.1]]"),
-               {"area.corners", "2 opposite or 4"});
+               {"area.corners", "2 opposite corners, or 3 or more"});
 }
 
 TEST(MissionLoader, StartOrGoalOutsideTheArea) {
@@ -102,7 +102,7 @@ TEST(MissionLoader, StartInsideAnObstacle) {
 
 TEST(MissionLoader, NegativeOrNonFiniteNumbers) {
   expect_error(replace(kEnu, "radius_m: 2.0", "radius_m: -2.0"), {"obstacles[0].radius_m", "positive"});
-  expect_error(kEnu + "weights: {safe: -1}\n", {"weights.safe", "non-negative"});
+  expect_error(kEnu + "weights: {safe: -1}\n", {"weights.safe", "expected 0 to"});
   expect_error(kEnu + "vehicle: {cruise_speed_mps: .nan}\n", {"vehicle.cruise_speed_mps", "finite"});
   expect_error(kEnu + "vehicle: {energy: {e_max_j: .inf}}\n", {"vehicle.energy.e_max_j", "finite"});
   expect_error(replace(kEnu, "height_m: 6.0", "height_m: tall"), {"obstacles[0].height_m", "expected a number"});
@@ -132,7 +132,7 @@ TEST(MissionLoader, UnknownAlgorithm) {
 TEST(MissionLoader, TerrainGridMissingMalformedOrTooSmall) {
   const std::string dir = testing::TempDir();
   expect_error(replace(kEnu, "terrain: {flat_m: 0.0}", "terrain: {grid: /nonexistent/t.asc}"),
-               {"terrain.grid", "cannot be opened"});
+               {"terrain.grid", "no such regular file"});
   std::ofstream(dir + "bad.asc") << "ncols 2\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 50\n1\n";
   expect_error(replace(kEnu, "terrain: {flat_m: 0.0}", "terrain: {grid: " + dir + "bad.asc}"),
                {"terrain.grid", "fewer"});
@@ -152,4 +152,88 @@ TEST(MissionLoader, BadAltitudeBandAndMigrants) {
 TEST(MissionLoader, NotYamlAtAll) {
   expect_error("area: [unclosed\n", {"not valid YAML"});
   expect_error("- just\n- a list\n", {"expected a mapping"});
+}
+
+// Issue 9: what used to be accepted silently.
+TEST(MissionLoader, DuplicateKeysAreErrors) {
+  expect_error(kEnu + "start: {x: 3.0, y: 3.0, agl_m: 2.0}\n", {"start", "given twice"});
+  expect_error(replace(kEnu, "radius_m: 2.0,", "radius_m: 2.0, radius_m: -5,"), {"radius_m", "given twice"});
+}
+
+TEST(MissionLoader, OnlyOneYamlDocument) {
+  expect_error(kEnu + "---\nname: second\n", {"exactly one YAML document", "2"});
+}
+
+TEST(MissionLoader, CollinearOrSelfIntersectingCornersAreErrors) {
+  expect_error(replace(kGeodetic, "[[12.233106, 109.114506], [12.233563, 109.115220]]",
+                       "[[12.2331, 109.1145], [12.2332, 109.1146], [12.2333, 109.1147], [12.2334, 109.1148]]"),
+               {"area.corners", "collinear"});
+  expect_error(replace(kEnu, "size_m: [40.0, 30.0]", "polygon_m: [[0, 0], [40, 30], [40, 0], [0, 30]]"),
+               {"area.polygon_m", "intersects itself"});
+}
+
+TEST(MissionLoader, StartBelowTheBoxFloorIsAnError) {
+  expect_error(replace(kEnu, "terrain: {flat_m: 0.0}", "terrain: {flat_m: -5.0}"), {"start", "altitude range"});
+}
+
+TEST(MissionLoader, NumbersOutsideTheirPhysicalRange) {
+  expect_error(replace(kEnu, "height_m: 6.0}", "height_m: 1e308}"), {"obstacles[0].height_m", "10000"});
+  expect_error(replace(kEnu, "height_m: 20.0}", "height_m: 9223372036854775808}"), {"area.height_m", "10000"});
+  expect_error(replace(kEnu, "size_m: [40.0, 30.0]", "size_m: [1e308, 30.0]"), {"area.size_m", "50 km"});
+  expect_error(kEnu + "vehicle: {cruise_speed_mps: 1e-300}\n", {"vehicle.cruise_speed_mps", "0.1 to 50"});
+  expect_error(kEnu + "vehicle: {energy: {dt_s: 1e308}}\n", {"vehicle.energy.dt_s", "0.001 to 10"});
+  expect_error(kEnu + "vehicle: {energy: {dt_s: 1e-7}}\n", {"vehicle.energy.dt_s"});
+  expect_error(kEnu + "planner: {deadline_s: 1e10}\n", {"planner.deadline_s", "86400"});
+  expect_error(replace(kEnu, "ref_alt_m: 0.0", "ref_alt_m: 1e308"), {"area.ref_alt_m"});
+  expect_error(replace(kEnu, "flat_m: 0.0", "flat_m: -1e308"), {"terrain.flat_m"});
+}
+
+TEST(MissionLoader, SwarmMemoryIsBoundedBeforeAllocation) {
+  expect_error(kEnu + "planner: {islands: 256, particles: 10000, waypoints: 64}\n", {"planner", "MiB"});
+}
+
+TEST(MissionLoader, LongValuesAreCutInMessages) {
+  const std::string huge(100000, '7');
+  try {
+    mission::load_mission_text(kEnu + "weights: {safe: " + huge + "x}\n", "m.yaml");
+    FAIL() << "loaded";
+  } catch (const mission::MissionError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 300u) << e.what();
+  }
+}
+
+TEST(MissionLoader, NonRegularFilesAreRefused) {
+  for (const char* path : {"/dev/zero", "/dev/null", "/"}) {
+    try {
+      mission::load_mission_file(path);
+      ADD_FAILURE() << path << " loaded";
+    } catch (const mission::MissionError& e) {
+      EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(MissionLoader, APolygonFieldIsItsPolygonWithItsBoundingBox) {
+  const auto m = mission::load_mission_text(
+      replace(kEnu, "size_m: [40.0, 30.0]", "polygon_m: [[0, 0], [40, 0], [40, 30], [10, 30], [0, 20]]"), "m.yaml");
+  ASSERT_TRUE(m.world.area.is_polygon());
+  EXPECT_EQ(m.world.area.width_m, 40.0);
+  EXPECT_EQ(m.world.area.depth_m, 30.0);
+  EXPECT_FALSE(m.world.area.contains_xy(2, 28));  // beyond the cut corner
+  EXPECT_TRUE(m.world.area.contains_xy(20, 20));
+  // The start (2, 2) lies outside this one.
+  expect_error(replace(kEnu, "size_m: [40.0, 30.0]", "polygon_m: [[5, 0], [40, 0], [40, 30], [0, 30], [0, 5]]"),
+               {"start", "outside the area polygon"});
+}
+
+TEST(MissionLoader, GeodeticErrorsSayLatLon) {
+  expect_error(replace(kGeodetic, "start: {lat: 12.233194", "start: {lat: 12.2336"), {"start", "lat 12.2336"});
+}
+
+TEST(MissionLoader, AnEnuMissionMayNameItsOrigin) {
+  const auto m = mission::load_mission_text(
+      replace(kEnu, "ref_alt_m: 0.0,", "origin: {lat: 12.2331, lon: 109.1145}, ref_alt_m: 0.0,"), "m.yaml");
+  ASSERT_TRUE(m.geo.has_value());
+  EXPECT_EQ(m.frame, mission::Frame::enu);
+  EXPECT_NEAR(m.geo->origin_lat_deg(), 12.2331, 1e-12);
 }

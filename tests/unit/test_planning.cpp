@@ -23,7 +23,7 @@ TEST(Planning, Gepso100x100FindsAFeasibleCollisionFreeOrchardPath) {
     const auto r = planning::plan_mission(m, {}, {});
     EXPECT_TRUE(r.cost.feasible) << "seed " << seed << " J " << r.cost.J_total;
     EXPECT_TRUE(r.cost.collision_free) << "seed " << seed;
-    EXPECT_GT(r.min_clearance_m, 0) << "seed " << seed;
+    EXPECT_GT(r.cost.min_clearance_m, 0) << "seed " << seed;
     EXPECT_EQ(r.evaluations, 4 * (100u + 100 * 100));
     EXPECT_EQ(r.path.size(), 12u);
     EXPECT_EQ(r.path.front(), m.start);
@@ -136,7 +136,7 @@ TEST(RrtStar, FindsACollisionFreeOrchardPathScoredByTheCostModel) {
   EXPECT_EQ(r.algorithm, "rrtstar");
   EXPECT_TRUE(r.cost.collision_free);
   EXPECT_TRUE(r.cost.feasible) << "J " << r.cost.J_total;
-  EXPECT_GT(r.min_clearance_m, 0);
+  EXPECT_GT(r.cost.min_clearance_m, 0);
   EXPECT_EQ(r.path.front(), m.start);
   EXPECT_EQ(r.path.back(), m.goal);
   EXPECT_GE(r.time_to_first_solution_s, 0);

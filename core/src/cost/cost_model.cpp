@@ -6,6 +6,8 @@
 #include <limits>
 #include <numeric>
 
+#include "uavplan/cost/flight_checks.hpp"
+
 namespace uavplan::cost {
 
 namespace {
@@ -26,12 +28,14 @@ CostModel::CostModel(const mission::Mission& mission) : CostModel(mission, missi
 
 CostModel::CostModel(const mission::Mission& mission, double energy_weight)
     : terrain_(mission.world.terrain),
+      area_(mission.world.area),
       band_(mission.band),
       weights_(mission.weights),
       samples_per_segment_(mission.planner.task_samples_per_segment),
       energy_(mission.vehicle.energy, mission.vehicle.cruise_speed_mps),
       clearance_(mission.world, mission.vehicle.safety_radius_m),
-      p_energy_(energy_weight) {
+      p_energy_(energy_weight),
+      cruise_speed_(mission.vehicle.cruise_speed_mps) {
   const double r_safe = mission.vehicle.safety_radius_m;
   const auto& cylinders = mission.world.obstacles;
   std::vector<std::size_t> order(cylinders.size());
@@ -155,20 +159,30 @@ double CostModel::safety(const Vec3* p, std::size_t n) const {
   return weights_.safe * sum;
 }
 
-double CostModel::task(const Vec3* p, std::size_t n) const {
-  if (n == 0) return 0;
-  const double z_min = band_.min_m, z_max = band_.max_m;
+template <class Visit>
+void CostModel::for_each_monitoring_point(const Vec3* p, std::size_t n, Visit&& visit) const {
+  if (n == 0) return;
   const int samples = samples_per_segment_;
-  double sum = 0;
   for (std::size_t j = 0; j + 1 < n; ++j) {
     const Vec3 d = p[j + 1] - p[j];
-    for (int i = 0; i < samples; ++i) {
-      const Vec3 q = p[j] + (static_cast<double>(i) / samples) * d;
-      sum += band_penalty(q.z() - terrain_.height_at(q.x(), q.y()), z_min, z_max);
-    }
+    for (int i = 0; i < samples; ++i) visit(Vec3(p[j] + (static_cast<double>(i) / samples) * d));
   }
-  const Vec3& goal = p[n - 1];
-  sum += band_penalty(goal.z() - terrain_.height_at(goal.x(), goal.y()), z_min, z_max);
+  visit(p[n - 1]);
+}
+
+double CostModel::task(const Vec3* p, std::size_t n) const {
+  const double z_min = band_.min_m, z_max = band_.max_m;
+  double sum = 0;
+  for_each_monitoring_point(
+      p, n, [&](const Vec3& q) { sum += band_penalty(q.z() - terrain_.height_at(q.x(), q.y()), z_min, z_max); });
+  return weights_.task * sum;
+}
+
+double CostModel::area(const Vec3* p, std::size_t n) const {
+  if (!area_.is_polygon()) return 0;  // the box keeps every waypoint inside a rectangle
+  double sum = 0;
+  for_each_monitoring_point(p, n,
+                            [&](const Vec3& q) { sum += geometry::distance_outside(area_.polygon, q.head<2>()); });
   return weights_.task * sum;
 }
 
@@ -185,7 +199,7 @@ double CostModel::total(const Vec3* p, std::size_t n) const {
   }
   double length = 0;
   for (std::size_t j = 0; j + 1 < n; ++j) length += lengths[j] = (p[j + 1] - p[j]).norm();
-  double j = weights_.range * length + j_task + safety(p, n);
+  double j = weights_.range * length + j_task + safety(p, n) + area(p, n);
   if (p_energy_ != 0) j += p_energy_ * energy_.energy_j(p, lengths, n, length) / energy_.e_max_j();
   return j;
 }
@@ -198,11 +212,20 @@ CostBreakdown CostModel::breakdown(const Path& path) const {
   b.J_range = weights_.range * b.length_m;
   b.J_safe = safety(p, n);
   b.J_task = task(p, n);
+  b.J_area = area(p, n);
   b.energy_J = energy_.energy_j(p, n);
   b.J_energy = b.energy_J / energy_.e_max_j();
-  b.J_total = b.J_range + b.J_safe + b.J_task + p_energy_ * b.J_energy;
-  b.collision_free = clearance_.collision_free(path);
+  b.J_total = b.J_range + b.J_safe + b.J_task + b.J_area + p_energy_ * b.J_energy;
+  b.min_clearance_m = clearance_.min_clearance_m(path);
+  b.collision_free = b.min_clearance_m > 0;
   b.feasible = b.J_safe == 0 && std::isfinite(b.J_task) && b.collision_free;
+  const FlightChecks checks = check_flight(area_, terrain_, band_, path);
+  b.above_terrain = checks.above_terrain;
+  b.within_band = checks.within_band;
+  b.inside_area = checks.inside_area;
+  b.flyable = b.feasible && b.above_terrain && b.within_band && b.inside_area;
+  b.flight_time_s = b.length_m / cruise_speed_;
+  b.battery_percent = 100 * b.energy_J / energy_.e_max_j();
   return b;
 }
 

@@ -16,9 +16,23 @@ nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : 
 }  // namespace
 
 nlohmann::json breakdown_to_json(const cost::CostBreakdown& b) {
-  return {{"length_m", number(b.length_m)}, {"J_range", number(b.J_range)},   {"J_safe", number(b.J_safe)},
-          {"J_task", number(b.J_task)},     {"energy_J", number(b.energy_J)}, {"J_energy", number(b.J_energy)},
-          {"J_total", number(b.J_total)},   {"feasible", b.feasible},         {"collision_free", b.collision_free}};
+  return {{"length_m", number(b.length_m)},
+          {"J_range", number(b.J_range)},
+          {"J_safe", number(b.J_safe)},
+          {"J_task", number(b.J_task)},
+          {"J_area", number(b.J_area)},
+          {"energy_J", number(b.energy_J)},
+          {"J_energy", number(b.J_energy)},
+          {"J_total", number(b.J_total)},
+          {"feasible", b.feasible},
+          {"collision_free", b.collision_free},
+          {"above_terrain", b.above_terrain},
+          {"within_band", b.within_band},
+          {"inside_area", b.inside_area},
+          {"flyable", b.flyable},
+          {"min_clearance_m", number(b.min_clearance_m)},
+          {"flight_time_s", number(b.flight_time_s)},
+          {"battery_percent", number(b.battery_percent)}};
 }
 
 nlohmann::json plan_result_to_json(const mission::Mission& mission, const planning::PlanResult& r) {
@@ -31,7 +45,6 @@ nlohmann::json plan_result_to_json(const mission::Mission& mission, const planni
   j["best_island"] = r.best_island;
   j["energy_ignored"] = r.energy_ignored;
   j["battery_margin_J"] = mission.vehicle.energy.e_max_j - r.cost.energy_J;
-  j["min_clearance_m"] = number(r.min_clearance_m);
   j["stop_reason"] = optim::to_string(r.stop);
   j["evaluations"] = r.evaluations;
   j["wall_time_s"] = r.wall_time_s;

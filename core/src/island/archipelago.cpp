@@ -4,6 +4,9 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <stdexcept>
+#include <string>
+#include <system_error>
 #include <thread>
 
 #include "uavplan/island/mailbox_channel.hpp"
@@ -51,7 +54,7 @@ ArchipelagoResult run_archipelago(int islands, const optim::Algorithm& algorithm
   std::vector<IslandResult> results(static_cast<std::size_t>(islands));
   std::vector<std::exception_ptr> errors(static_cast<std::size_t>(islands));
   std::vector<std::thread> threads;
-  for (int i = 0; i < islands; ++i) {
+  const auto start_island = [&](int i) {
     threads.emplace_back([&, i] {
       try {
         results[static_cast<std::size_t>(i)] =
@@ -62,8 +65,18 @@ ArchipelagoResult run_archipelago(int islands, const optim::Algorithm& algorithm
         termination.cancel();  // the others should not wait for this one
       }
     });
+  };
+  std::string start_error;
+  for (int i = 0; i < islands && start_error.empty(); ++i) {
+    try {
+      start_island(i);
+    } catch (const std::system_error& e) {  // out of threads: stop the ones that run, then say so
+      start_error = "cannot start island " + std::to_string(i) + " of " + std::to_string(islands) + ": " + e.what();
+      termination.cancel();
+    }
   }
   for (auto& t : threads) t.join();
+  if (!start_error.empty()) throw std::runtime_error(start_error);
   for (auto& e : errors)
     if (e) std::rethrow_exception(e);
   return combine_islands(std::move(results));

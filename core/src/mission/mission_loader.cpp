@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "uavplan/mission/limits.hpp"
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/planner.hpp"
 
@@ -33,8 +34,12 @@ class Reader {
   // A map whose keys must all be in `allowed`.
   void expect_map(const YAML::Node& node, const std::string& path, std::initializer_list<const char*> allowed) const {
     if (!node.IsMap()) fail(node, path, "expected a mapping");
+    std::set<std::string> seen;
     for (const auto& kv : node) {
-      const auto key = kv.first.as<std::string>();
+      if (!kv.first.IsScalar()) fail(kv.first, path, "expected plain keys");
+      const auto key = kv.first.Scalar();
+      // yaml-cpp keeps both and answers the first: a silent override.
+      if (!seen.insert(key).second) fail(kv.first, join(path, key), "is given twice");
       if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
         std::string list;
         for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
@@ -49,29 +54,48 @@ class Reader {
     try {
       v = node.as<double>();
     } catch (const YAML::Exception&) {
-      fail(node, path, "expected a number, got '" + node.Scalar() + "'");
+      fail(node, path, "expected a number, got '" + shown(node.Scalar()) + "'");
     }
-    if (!std::isfinite(v)) fail(node, path, "expected a finite number, got '" + node.Scalar() + "'");
+    if (!std::isfinite(v)) fail(node, path, "expected a finite number, got '" + shown(node.Scalar()) + "'");
     return v;
+  }
+
+  // A number in [lo, hi] (the physical range of limits.hpp).
+  double in_range(const YAML::Node& node, const std::string& path, double lo, double hi, const char* unit) const {
+    const double v = number(node, path);
+    if (v < lo || v > hi) {
+      std::ostringstream msg;
+      msg << "expected " << lo << " to " << hi << (unit[0] ? " " : "") << unit << ", got " << shown(node.Scalar());
+      fail(node, path, msg.str());
+    }
+    return v;
+  }
+
+  // A scalar as it may be echoed in a message: cut, and printable only.
+  static std::string shown(const std::string& text) {
+    std::string out;
+    for (char ch : text.substr(0, 40)) out += (static_cast<unsigned char>(ch) < 0x20 ? '?' : ch);
+    return text.size() > 40 ? out + "..." : out;
   }
 
   double non_negative(const YAML::Node& node, const std::string& path) const {
     const double v = number(node, path);
-    if (v < 0) fail(node, path, "expected a non-negative number, got " + node.Scalar());
+    if (v < 0) fail(node, path, "expected a non-negative number, got " + shown(node.Scalar()));
     return v;
   }
 
   double positive(const YAML::Node& node, const std::string& path) const {
     const double v = number(node, path);
-    if (v <= 0) fail(node, path, "expected a positive number, got " + node.Scalar());
+    if (v <= 0) fail(node, path, "expected a positive number, got " + shown(node.Scalar()));
     return v;
   }
 
   long long integer(const YAML::Node& node, const std::string& path, long long lo, long long hi) const {
     const double v = number(node, path);
     if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
-      fail(node, path,
-           "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + node.Scalar());
+      fail(
+          node, path,
+          "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + shown(node.Scalar()));
     return static_cast<long long>(v);
   }
 
@@ -132,27 +156,88 @@ Vec2 read_position(const Context& c, const YAML::Node& node, const std::string& 
           c.r.number(c.r.required(node, path, "y"), path + ".y")};
 }
 
+// Sets the decision box to the polygon's bounding box and checks the
+// polygon is a simple one of bounded size.
+void set_polygon(const Reader& r, const YAML::Node& node, const std::string& path, geometry::Polygon polygon,
+                 world::Area& area) {
+  if (const auto problem = geometry::simple_polygon_problem(polygon)) r.fail(node, path, *problem);
+  double x_lo = polygon[0].x(), x_hi = x_lo, y_lo = polygon[0].y(), y_hi = y_lo;
+  for (const Vec2& v : polygon) {
+    x_lo = std::min(x_lo, v.x());
+    x_hi = std::max(x_hi, v.x());
+    y_lo = std::min(y_lo, v.y());
+    y_hi = std::max(y_hi, v.y());
+  }
+  area.x_min_m = x_lo;
+  area.y_min_m = y_lo;
+  area.width_m = x_hi;
+  area.depth_m = y_hi;
+  area.polygon = std::move(polygon);
+}
+
+void check_extent(const Reader& r, const YAML::Node& node, const std::string& path, const world::Area& area) {
+  const double w = area.width_m - area.x_min_m, d = area.depth_m - area.y_min_m;
+  if (w <= 0.01 || d <= 0.01) r.fail(node, path, "the corners do not span an area (width and depth must be positive)");
+  if (w > limits::kMaxAreaExtentM || d > limits::kMaxAreaExtentM)
+    r.fail(node, path,
+           "the area is " + std::to_string(static_cast<long>(w)) + " x " + std::to_string(static_cast<long>(d)) +
+               " m; expected at most 50 km a side");
+}
+
+geometry::Polygon read_enu_polygon(const Reader& r, const YAML::Node& node, const std::string& path) {
+  if (!node.IsSequence() || node.size() < 3 || node.size() > limits::kMaxPolygonVertices)
+    r.fail(node, path, "expected 3 to 1024 vertices, each [x, y]");
+  geometry::Polygon polygon;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string p = path + "[" + std::to_string(i) + "]";
+    const auto v = r.numbers(node[i], p, 2);
+    if (std::abs(v[0]) > limits::kMaxCoordinateM || std::abs(v[1]) > limits::kMaxCoordinateM)
+      r.fail(node[i], p, "expected coordinates within 100 km of the origin");
+    polygon.emplace_back(v[0], v[1]);
+  }
+  return polygon;
+}
+
 void read_area(Context& c, const YAML::Node& root, Mission& m) {
   const Reader& r = c.r;
   const YAML::Node area = r.required(root, "", "area");
   if (c.frame == Frame::geodetic)
     r.expect_map(area, "area", {"corners", "ref_alt_m", "height_m"});
   else
-    r.expect_map(area, "area", {"size_m", "ref_alt_m", "height_m"});
-  r.optional(area, "area", "ref_alt_m", [&](const YAML::Node& n, const std::string& p) { c.ref_alt = r.number(n, p); });
+    r.expect_map(area, "area", {"size_m", "polygon_m", "origin", "ref_alt_m", "height_m"});
+  r.optional(area, "area", "ref_alt_m", [&](const YAML::Node& n, const std::string& p) {
+    c.ref_alt = r.in_range(n, p, limits::kMinElevationM, limits::kMaxElevationM, "m AMSL");
+  });
   m.world.area.height_m = r.positive(r.required(area, "area", "height_m"), "area.height_m");
+  if (m.world.area.height_m > limits::kMaxHeightM)
+    r.fail(area["height_m"], "area.height_m",
+           "expected at most 10000 m, got " + Reader::shown(area["height_m"].Scalar()));
 
   if (c.frame == Frame::enu) {
-    const YAML::Node size = r.required(area, "area", "size_m");
-    const auto wd = r.numbers(size, "area.size_m", 2);
-    if (wd[0] <= 0 || wd[1] <= 0) r.fail(size, "area.size_m", "expected a positive width and depth");
-    m.world.area.width_m = wd[0];
-    m.world.area.depth_m = wd[1];
+    if (area["size_m"] && area["polygon_m"]) r.fail(area, "area", "expected one of size_m or polygon_m, not both");
+    if (area["polygon_m"]) {
+      set_polygon(r, area["polygon_m"], "area.polygon_m", read_enu_polygon(r, area["polygon_m"], "area.polygon_m"),
+                  m.world.area);
+      check_extent(r, area["polygon_m"], "area.polygon_m", m.world.area);
+    } else {
+      const YAML::Node size = r.required(area, "area", "size_m");
+      const auto wd = r.numbers(size, "area.size_m", 2);
+      if (wd[0] <= 0 || wd[1] <= 0) r.fail(size, "area.size_m", "expected a positive width and depth");
+      m.world.area.width_m = wd[0];
+      m.world.area.depth_m = wd[1];
+      check_extent(r, size, "area.size_m", m.world.area);
+    }
+    r.optional(area, "area", "origin", [&](const YAML::Node& n, const std::string& p) {
+      r.expect_map(n, p, {"lat", "lon"});
+      const double lat = r.in_range(r.required(n, p, "lat"), p + ".lat", -90, 90, "degrees");
+      const double lon = r.in_range(r.required(n, p, "lon"), p + ".lon", -180, 180, "degrees");
+      c.geo.emplace(lat, lon, c.ref_alt);  // for vehicle files; positions stay in x/y
+    });
     return;
   }
   const YAML::Node corners = r.required(area, "area", "corners");
-  if (!corners.IsSequence() || (corners.size() != 2 && corners.size() != 4))
-    r.fail(corners, "area.corners", "expected 2 opposite or 4 corners, each [lat, lon]");
+  if (!corners.IsSequence() || corners.size() < 2 || corners.size() > limits::kMaxPolygonVertices)
+    r.fail(corners, "area.corners", "expected 2 opposite corners, or 3 or more in order (a polygon), each [lat, lon]");
   std::vector<std::pair<double, double>> latlon;
   for (std::size_t i = 0; i < corners.size(); ++i) {
     const std::string p = "area.corners[" + std::to_string(i) + "]";
@@ -166,16 +251,21 @@ void read_area(Context& c, const YAML::Node& root, Mission& m) {
     lon0 = std::min(lon0, lon);
   }
   c.geo.emplace(lat0, lon0, c.ref_alt);
-  double width = 0, depth = 0;
-  for (const auto& [lat, lon] : latlon) {
-    const Vec2 e = c.geo->to_enu(lat, lon);
-    width = std::max(width, e.x());
-    depth = std::max(depth, e.y());
+  if (latlon.size() == 2) {
+    double width = 0, depth = 0;
+    for (const auto& [lat, lon] : latlon) {
+      const Vec2 e = c.geo->to_enu(lat, lon);
+      width = std::max(width, e.x());
+      depth = std::max(depth, e.y());
+    }
+    m.world.area.width_m = width;
+    m.world.area.depth_m = depth;
+  } else {
+    geometry::Polygon polygon;
+    for (const auto& [lat, lon] : latlon) polygon.push_back(c.geo->to_enu(lat, lon));
+    set_polygon(r, corners, "area.corners", std::move(polygon), m.world.area);
   }
-  if (width <= 0.01 || depth <= 0.01)
-    r.fail(corners, "area.corners", "the corners do not span an area (width and depth must be positive)");
-  m.world.area.width_m = width;
-  m.world.area.depth_m = depth;
+  check_extent(r, corners, "area.corners", m.world.area);
 }
 
 void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
@@ -186,7 +276,9 @@ void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
   r.expect_map(terrain, "terrain", {"flat_m", "grid"});
   if (terrain["flat_m"] && terrain["grid"]) r.fail(terrain, "terrain", "expected one of flat_m or grid, not both");
   if (terrain["flat_m"]) {
-    m.world.terrain = world::Terrain::flat(r.number(terrain["flat_m"], "terrain.flat_m") - c.ref_alt);
+    m.world.terrain = world::Terrain::flat(
+        r.in_range(terrain["flat_m"], "terrain.flat_m", limits::kMinElevationM, limits::kMaxElevationM, "m AMSL") -
+        c.ref_alt);
     return;
   }
   if (!terrain["grid"]) r.fail(terrain, "terrain", "expected flat_m or grid");
@@ -204,10 +296,11 @@ void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
   const double y_hi = grid.y0 + (grid.rows - 1) * grid.cell_size + half;
   const auto& a = m.world.area;
   const double eps = 1e-6;
-  if (x_lo > eps || y_lo > eps || x_hi < a.width_m - eps || y_hi < a.depth_m - eps) {
+  if (x_lo > a.x_min_m + eps || y_lo > a.y_min_m + eps || x_hi < a.width_m - eps || y_hi < a.depth_m - eps) {
     std::ostringstream msg;
     msg << "the grid covers x [" << x_lo << ", " << x_hi << "], y [" << y_lo << ", " << y_hi
-        << "] but must cover the area x [0, " << a.width_m << "], y [0, " << a.depth_m << "]";
+        << "] but must cover the area x [" << a.x_min_m << ", " << a.width_m << "], y [" << a.y_min_m << ", "
+        << a.depth_m << "]";
     r.fail(terrain["grid"], "terrain.grid", msg.str());
   }
   m.world.terrain = world::Terrain::grid(std::move(grid));
@@ -221,7 +314,8 @@ Vec3 read_endpoint(const Context& c, const YAML::Node& root, const char* key, co
   else
     r.expect_map(node, key, {"x", "y", "agl_m"});
   const Vec2 xy = read_position(c, node, key);
-  const double agl = r.number(r.required(node, key, "agl_m"), std::string(key) + ".agl_m");
+  const double agl = r.in_range(r.required(node, key, "agl_m"), std::string(key) + ".agl_m", -limits::kMaxHeightM,
+                                limits::kMaxHeightM, "m");
   // On the ground counts too: Eq. 14 makes h <= 0 infinite, so no path from
   // there could ever be feasible.
   if (agl <= 0) r.fail(node["agl_m"], std::string(key) + ".agl_m", "is on or below the terrain (expected agl_m > 0)");
@@ -233,6 +327,7 @@ void read_obstacles(const Context& c, const YAML::Node& root, Mission& m) {
   const YAML::Node list = root["obstacles"];
   if (!list || list.IsNull()) return;
   if (!list.IsSequence()) r.fail(list, "obstacles", "expected a list of obstacles");
+  if (list.size() > limits::kMaxObstacles) r.fail(list, "obstacles", "expected at most 100000 obstacles");
   std::set<std::string> ids;
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YAML::Node node = list[i];
@@ -246,9 +341,14 @@ void read_obstacles(const Context& c, const YAML::Node& root, Mission& m) {
     if (!ids.insert(cyl.id).second) r.fail(node, p + ".id", "obstacle id '" + cyl.id + "' is used twice");
     cyl.center = read_position(c, node, p);
     cyl.radius = r.positive(r.required(node, p, "radius_m"), p + ".radius_m");
+    if (cyl.radius > limits::kMaxObstacleRadiusM) r.fail(node["radius_m"], p + ".radius_m", "expected at most 1000 m");
     cyl.height = r.positive(r.required(node, p, "height_m"), p + ".height_m");
-    r.optional(node, p, "severity",
-               [&](const YAML::Node& n, const std::string& q) { cyl.severity = r.non_negative(n, q); });
+    if (cyl.height > limits::kMaxHeightM) r.fail(node["height_m"], p + ".height_m", "expected at most 10000 m");
+    if (std::abs(cyl.center.x()) > limits::kMaxCoordinateM || std::abs(cyl.center.y()) > limits::kMaxCoordinateM)
+      r.fail(node, p, "is more than 100 km from the area");
+    r.optional(node, p, "severity", [&](const YAML::Node& n, const std::string& q) {
+      cyl.severity = r.in_range(n, q, 0, limits::kMaxSeverity, "");
+    });
     m.world.obstacles.push_back(std::move(cyl));
   }
   m.world.settle_obstacles_on_terrain();
@@ -257,20 +357,26 @@ void read_obstacles(const Context& c, const YAML::Node& root, Mission& m) {
 void read_vehicle(const Reader& r, const YAML::Node& root, Mission& m) {
   const YAML::Node v = root["vehicle"];
   if (!v) return;
-  r.expect_map(v, "vehicle", {"safety_radius_m", "cruise_speed_mps", "energy"});
+  r.expect_map(v, "vehicle", {"safety_radius_m", "cruise_speed_mps", "warn_clearance_m", "wp_radius_m", "energy"});
   auto& veh = m.vehicle;
-  r.optional(v, "vehicle", "safety_radius_m",
-             [&](const auto& n, const auto& p) { veh.safety_radius_m = r.non_negative(n, p); });
-  r.optional(v, "vehicle", "cruise_speed_mps",
-             [&](const auto& n, const auto& p) { veh.cruise_speed_mps = r.positive(n, p); });
+  namespace L = limits;
+  const auto set = [&](const YAML::Node& map, const std::string& path, const char* key, double& field, double lo,
+                       double hi, const char* unit) {
+    r.optional(map, path, key,
+               [&](const YAML::Node& n, const std::string& p) { field = r.in_range(n, p, lo, hi, unit); });
+  };
+  set(v, "vehicle", "safety_radius_m", veh.safety_radius_m, 0, L::kMaxSafetyRadiusM, "m");
+  set(v, "vehicle", "cruise_speed_mps", veh.cruise_speed_mps, L::kMinSpeedMps, L::kMaxSpeedMps, "m/s");
+  set(v, "vehicle", "warn_clearance_m", veh.warn_clearance_m, 0, L::kMaxSafetyRadiusM, "m");
+  set(v, "vehicle", "wp_radius_m", veh.wp_radius_m, 0, L::kMaxSafetyRadiusM, "m");
   r.optional(v, "vehicle", "energy", [&](const YAML::Node& e, const std::string& p) {
     r.expect_map(e, p, {"p_hover_w", "alpha", "beta", "e_max_j", "dt_s"});
     auto& en = veh.energy;
-    r.optional(e, p, "p_hover_w", [&](const auto& n, const auto& q) { en.p_hover_w = r.non_negative(n, q); });
-    r.optional(e, p, "alpha", [&](const auto& n, const auto& q) { en.alpha = r.non_negative(n, q); });
-    r.optional(e, p, "beta", [&](const auto& n, const auto& q) { en.beta = r.non_negative(n, q); });
-    r.optional(e, p, "e_max_j", [&](const auto& n, const auto& q) { en.e_max_j = r.positive(n, q); });
-    r.optional(e, p, "dt_s", [&](const auto& n, const auto& q) { en.dt_s = r.positive(n, q); });
+    set(e, p, "p_hover_w", en.p_hover_w, 0, L::kMaxPowerW, "W");
+    set(e, p, "alpha", en.alpha, 0, L::kMaxPowerCoefficient, "W s^2/m^2");
+    set(e, p, "beta", en.beta, 0, L::kMaxPowerCoefficient, "W s^4/m^2");
+    set(e, p, "e_max_j", en.e_max_j, 1, L::kMaxBatteryJ, "J");
+    set(e, p, "dt_s", en.dt_s, L::kMinDtS, L::kMaxDtS, "s");
   });
 }
 
@@ -278,10 +384,10 @@ void read_weights(const Reader& r, const YAML::Node& root, Mission& m) {
   const YAML::Node w = root["weights"];
   if (!w) return;
   r.expect_map(w, "weights", {"range", "safe", "task", "energy"});
-  r.optional(w, "weights", "range", [&](const auto& n, const auto& p) { m.weights.range = r.non_negative(n, p); });
-  r.optional(w, "weights", "safe", [&](const auto& n, const auto& p) { m.weights.safe = r.non_negative(n, p); });
-  r.optional(w, "weights", "task", [&](const auto& n, const auto& p) { m.weights.task = r.non_negative(n, p); });
-  r.optional(w, "weights", "energy", [&](const auto& n, const auto& p) { m.weights.energy = r.non_negative(n, p); });
+  for (auto [key, field] : {std::pair{"range", &m.weights.range}, std::pair{"safe", &m.weights.safe},
+                            std::pair{"task", &m.weights.task}, std::pair{"energy", &m.weights.energy}})
+    r.optional(w, "weights", key,
+               [&](const auto& n, const auto& p) { *field = r.in_range(n, p, 0, limits::kMaxWeight, ""); });
 }
 
 void read_planner(const Reader& r, const YAML::Node& root, Mission& m) {
@@ -311,7 +417,8 @@ void read_planner(const Reader& r, const YAML::Node& root, Mission& m) {
              [&](const auto& n, const auto& p) { s.seed = static_cast<std::uint64_t>(r.integer(n, p, 0, 1LL << 52)); });
   r.optional(pl, "planner", "islands",
              [&](const auto& n, const auto& p) { s.islands = static_cast<int>(r.integer(n, p, 1, 256)); });
-  r.optional(pl, "planner", "deadline_s", [&](const auto& n, const auto& p) { s.deadline_s = r.positive(n, p); });
+  r.optional(pl, "planner", "deadline_s",
+             [&](const auto& n, const auto& p) { s.deadline_s = r.in_range(n, p, 1e-3, limits::kMaxDeadlineS, "s"); });
   r.optional(pl, "planner", "migration", [&](const YAML::Node& mg, const std::string& p) {
     r.expect_map(mg, p, {"interval", "migrants", "timeout_ms"});
     r.optional(mg, p, "interval", [&](const auto& n, const auto& q) {
@@ -328,12 +435,13 @@ void read_planner(const Reader& r, const YAML::Node& root, Mission& m) {
     if (params.IsNull()) return;
     if (!params.IsMap()) r.fail(params, p, "expected a mapping of option names to numbers");
     for (const auto& kv : params) {
-      const auto key = kv.first.as<std::string>();
+      const auto key = kv.first.Scalar();
       s.params[key] = r.number(kv.second, p + "." + key);
     }
   });
   if (s.migration.migrants >= s.particles)
     r.fail(pl, "planner.migration.migrants", "expected fewer migrants than particles");
+  if (const auto why = planner_budget_problem(s)) r.fail(pl, "planner", *why);
 }
 
 Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesystem::path& base_dir) {
@@ -356,7 +464,8 @@ Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesys
   m.goal = read_endpoint(c, root, "goal", m);
   r.optional(root, "", "altitude_band_m", [&](const YAML::Node& n, const std::string& p) {
     const auto band = r.numbers(n, p, 2);
-    if (band[0] < 0 || band[1] <= band[0]) r.fail(n, p, "expected [z_min, z_max] with 0 <= z_min < z_max");
+    if (band[0] < 0 || band[1] <= band[0] || band[1] > limits::kMaxHeightM)
+      r.fail(n, p, "expected [z_min, z_max] with 0 <= z_min < z_max <= 10000");
     m.band = {band[0], band[1]};
   });
   read_obstacles(c, root, m);
@@ -371,30 +480,66 @@ Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesys
 
 }  // namespace
 
+std::optional<std::string> planner_budget_problem(const PlannerSettings& s) {
+  if (s.islands < 1 || s.islands > limits::kMaxIslands) return "islands: expected 1..256";
+  const double bytes = limits::swarm_bytes(s.islands, s.particles, s.waypoints);
+  if (bytes > limits::kMaxSwarmBytes) {
+    std::ostringstream msg;
+    msg << s.islands << " islands x " << s.particles << " particles x " << s.waypoints << " waypoints need about "
+        << static_cast<long>(bytes / (1 << 20)) << " MiB of swarm memory; the limit is "
+        << static_cast<long>(limits::kMaxSwarmBytes / (1 << 20)) << " MiB";
+    return msg.str();
+  }
+  return std::nullopt;
+}
+
+std::string describe_position(const Mission& m, const Vec3& p) {
+  std::ostringstream where;
+  where.precision(8);
+  if (m.frame == Frame::geodetic && m.geo) {
+    const auto g = m.geo->to_geodetic(p);
+    where << "(lat " << g.lat_deg << ", lon " << g.lon_deg;
+    where.precision(4);
+    where << ", " << p.z() - m.world.terrain.height_at(p.x(), p.y()) << " m above the terrain)";
+  } else {
+    where.precision(6);
+    where << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+  }
+  return where.str();
+}
+
 void validate_mission(const Mission& m, const std::string& origin) {
   const auto fail = [&](const std::string& what) { throw MissionError(origin + ": " + what); };
   const auto& area = m.world.area;
   const double r_safe = m.vehicle.safety_radius_m;
   for (const auto& [key, p] : {std::pair{"start", m.start}, std::pair{"goal", m.goal}}) {
-    std::ostringstream where;
-    where << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
-    if (!area.contains_xy(p.x(), p.y()) || p.z() > area.height_m)
-      fail(std::string(key) + ": " + where.str() + " is outside the area [0, " + std::to_string(area.width_m) +
-           "] x [0, " + std::to_string(area.depth_m) + "] x [0, " + std::to_string(area.height_m) + "]");
+    const std::string where = describe_position(m, p);
+    if (!area.contains_xy(p.x(), p.y()))
+      fail(std::string(key) + ": " + where + " is outside the area" + (area.is_polygon() ? " polygon" : ""));
+    if (p.z() < 0 || p.z() > area.height_m) {
+      std::ostringstream msg;
+      msg << key << ": " << where << " is at z = " << p.z() << " m, outside the box's altitude range [0, "
+          << area.height_m << "] (area.height_m, from ref_alt_m)";
+      fail(msg.str());
+    }
     for (const world::Cylinder& c : m.world.obstacles) {
       const double d = (p.head<2>() - c.center).norm();
       if (d < c.radius + r_safe && p.z() < c.top_z())
-        fail(std::string(key) + ": " + where.str() + " is inside obstacle '" + c.id + "' (within " +
+        fail(std::string(key) + ": " + where + " is inside obstacle '" + c.id + "' (within " +
              std::to_string(c.radius + r_safe) + " m of its centre and under its top)");
     }
   }
+  if (const auto why = planner_budget_problem(m.planner)) fail("planner: " + *why);
 }
 
 Mission load_mission_text(const std::string& yaml_text, const std::string& origin) {
   const Reader reader(origin);
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
+    const auto documents = YAML::LoadAll(yaml_text);
+    if (documents.size() != 1)
+      throw MissionError(origin + ": expected exactly one YAML document, found " + std::to_string(documents.size()));
+    root = documents.front();
   } catch (const YAML::Exception& e) {
     throw MissionError(origin + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
@@ -407,12 +552,27 @@ Mission load_mission_text(const std::string& yaml_text, const std::string& origi
   }
 }
 
-Mission load_mission_file(const std::string& path) {
-  std::ifstream in(path);
+std::string read_regular_file(const std::string& path, std::size_t max_bytes) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw MissionError(path + ": no such file");
+  // A FIFO or a device would block or never end: only regular files.
+  if (!std::filesystem::is_regular_file(status)) throw MissionError(path + ": not a regular file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw MissionError(path + ": cannot be read");
+  if (size > max_bytes)
+    throw MissionError(path + ": is " + std::to_string(size >> 20) + " MiB; expected at most " +
+                       std::to_string(max_bytes >> 20) + " MiB");
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw MissionError(path + ": cannot be opened");
-  std::stringstream text;
-  text << in.rdbuf();
-  return load_mission_text(text.str(), path);
+  std::string text(size, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (!in) throw MissionError(path + ": cannot be read");
+  return text;
+}
+
+Mission load_mission_file(const std::string& path) {
+  return load_mission_text(read_regular_file(path, limits::kMaxMissionFileBytes), path);
 }
 
 }  // namespace uavplan::mission

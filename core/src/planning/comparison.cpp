@@ -46,7 +46,6 @@ namespace {
 nlohmann::json side(const PlanResult& r) {
   nlohmann::json j = io::breakdown_to_json(r.cost);
   j["algorithm"] = r.algorithm;
-  j["min_clearance_m"] = std::isfinite(r.min_clearance_m) ? nlohmann::json(r.min_clearance_m) : nlohmann::json();
   j["planning_time_s"] = r.wall_time_s;
   j["time_to_first_solution_s"] =
       r.time_to_first_solution_s >= 0 ? nlohmann::json(r.time_to_first_solution_s) : nlohmann::json();

@@ -55,7 +55,6 @@ PlanResult plan_with_rrtstar(const mission::Mission& mission, const PlanOptions&
   if (rrt.solved) {
     r.path = rrt.path;
     r.cost = rrt.cost;
-    r.min_clearance_m = rrt.min_clearance_m;
   } else {  // no path: report the straight line, scored, as infeasible
     r.path = {mission.start, mission.goal};
     r.cost = cost::CostModel(mission, options.energy_ignored ? 0.0 : mission.weights.energy).breakdown(r.path);
@@ -97,7 +96,6 @@ PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& opti
   r.best_island = best.island;
   r.path = best.path;
   r.cost = best.cost;
-  r.min_clearance_m = cost.clearance().min_clearance_m(r.path);
   r.convergence = run.convergence;
   r.evaluations = run.evaluations;
   double wait_ms = 0;

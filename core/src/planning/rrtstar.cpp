@@ -126,9 +126,9 @@ RrtStarResult plan_rrtstar(const mission::Mission& mission, const RrtStarOptions
   const auto& area = mission.world.area;
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
-  bounds.setLow(0, 0);
+  bounds.setLow(0, area.x_min_m);
   bounds.setHigh(0, area.width_m);
-  bounds.setLow(1, 0);
+  bounds.setLow(1, area.y_min_m);
   bounds.setHigh(1, area.depth_m);
   bounds.setLow(2, 0);
   bounds.setHigh(2, area.height_m);
@@ -145,7 +145,8 @@ RrtStarResult plan_rrtstar(const mission::Mission& mission, const RrtStarOptions
   setup.setStateValidityChecker([&](const ob::State* s) {
     const Vec3 p = to_vec(s);
     const double h = p.z() - terrain.height_at(p.x(), p.y());
-    return h >= band.min_m && h <= band.max_m && clearance.collision_free({p, p});  // a zero-length capsule: the sphere
+    return h >= band.min_m && h <= band.max_m && area.contains_xy(p.x(), p.y()) &&
+           clearance.collision_free({p, p});  // a zero-length capsule: the sphere
   });
   si->setStateValidityCheckingResolution(options.motion_resolution_m / space->getMaximumExtent());
   si->setMotionValidator(std::make_shared<CapsuleMotionValidator>(si, clearance));
@@ -188,7 +189,6 @@ RrtStarResult plan_rrtstar(const mission::Mission& mission, const RrtStarOptions
   if (r.time_to_first_solution_s < 0) r.time_to_first_solution_s = r.planning_time_s;
   const cost::CostModel cost(mission, energy_weight);
   r.cost = cost.breakdown(r.path);
-  r.min_clearance_m = cost.clearance().min_clearance_m(r.path);
   return r;
 }
 

@@ -1,107 +1,161 @@
 #include "uavplan/world/clearance.hpp"
 
-#include <fcl/narrowphase/collision.h>
-#include <fcl/narrowphase/distance.h>
-
-#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <limits>
-#include <optional>
 
 namespace uavplan::world {
 
-struct ClearanceChecker::Scene {
-  struct Body {
-    std::shared_ptr<fcl::CollisionGeometryd> geometry;
-    fcl::Transform3d pose;
-    Vec2 center;
-    double radius = 0;
-  };
-  std::vector<Body> cylinders;
-  double safety_radius = 0;
-
-  // The capsule around segment a -> b (a sphere when a == b), as FCL wants
-  // it: centred at the origin along z, then placed.
-  struct Capsule {
-    std::shared_ptr<fcl::CollisionGeometryd> geometry;
-    fcl::Transform3d pose;
-  };
-  [[nodiscard]] Capsule capsule(const Vec3& a, const Vec3& b) const {
-    const Vec3 d = b - a;
-    const double length = d.norm();
-    Capsule c;
-    c.pose = fcl::Transform3d::Identity();
-    c.pose.translation() = 0.5 * (a + b);
-    if (length > 1e-12) {
-      c.geometry = std::make_shared<fcl::Capsuled>(safety_radius, length);
-      c.pose.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), d / length).toRotationMatrix();
-    } else {
-      c.geometry = std::make_shared<fcl::Sphered>(safety_radius);
-    }
-    return c;
-  }
-};
+double signed_distance(const Cylinder& c, const Vec3& p) {
+  // The usual capped-cylinder distance: outside part plus inside part.
+  const double dr = std::hypot(p.x() - c.center.x(), p.y() - c.center.y()) - c.radius;
+  const double dz = std::max(c.base_z - p.z(), p.z() - c.top_z());
+  const double outside = std::hypot(std::max(dr, 0.0), std::max(dz, 0.0));
+  const double inside = std::min(std::max(dr, dz), 0.0);
+  return outside + inside;
+}
 
 namespace {
 
-// 2-D distance from a point to a segment: the cheap test that spares FCL
-// every pair that cannot touch.
-double distance_xy(const Vec3& a, const Vec3& b, const Vec2& c) {
-  const Vec2 a2 = a.head<2>(), ab = b.head<2>() - a2;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((c - a2).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a2 + t * ab - c).norm();
+// Golden-section search for the minimum of f over [0, 1]. f is convex
+// (a convex function of an affine map), so the bracket always holds a
+// minimiser; 80 steps shrink it by 0.618^80 ~ 2e-17, below rounding.
+template <class F>
+std::pair<double, double> minimise_convex(F&& f) {
+  constexpr double kInvPhi = 0.6180339887498949;
+  double lo = 0, hi = 1;
+  double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
+  double f1 = f(x1), f2 = f(x2);
+  for (int i = 0; i < 80 && hi - lo > 1e-17; ++i) {
+    if (f1 <= f2) {
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - kInvPhi * (hi - lo);
+      f1 = f(x1);
+    } else {
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + kInvPhi * (hi - lo);
+      f2 = f(x2);
+    }
+  }
+  std::pair<double, double> best{x1, f1};
+  if (f2 < best.second) best = {x2, f2};
+  // The ends are candidates too (the minimum may sit on one).
+  for (double t : {0.0, 1.0})
+    if (const double v = f(t); v < best.second) best = {t, v};
+  return best;
+}
+
+std::pair<double, double> closest_on_segment(const Cylinder& c, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  return minimise_convex([&](double t) { return signed_distance(c, a + t * d); });
+}
+
+long cell_index(double v, double origin, double size, long count) {
+  const double i = std::floor((v - origin) / size);
+  if (!(i >= 0)) return 0;  // also NaN
+  return i >= static_cast<double>(count - 1) ? count - 1 : static_cast<long>(i);
 }
 
 }  // namespace
 
-ClearanceChecker::ClearanceChecker(const World& world, double safety_radius_m) : scene_(std::make_unique<Scene>()) {
-  scene_->safety_radius = safety_radius_m;
-  for (const Cylinder& c : world.obstacles) {
-    Scene::Body body;
-    body.geometry = std::make_shared<fcl::Cylinderd>(c.radius, c.height);
-    body.pose = fcl::Transform3d::Identity();
-    body.pose.translation() = Vec3(c.center.x(), c.center.y(), c.base_z + 0.5 * c.height);
-    body.center = c.center;
-    body.radius = c.radius;
-    scene_->cylinders.push_back(std::move(body));
+double segment_signed_distance(const Cylinder& c, const Vec3& a, const Vec3& b) {
+  return closest_on_segment(c, a, b).second;
+}
+
+ClearanceChecker::ClearanceChecker(const World& world, double safety_radius_m)
+    : cylinders_(world.obstacles), safety_radius_(safety_radius_m) {
+  if (cylinders_.empty()) return;
+  double x_hi = -std::numeric_limits<double>::infinity(), y_hi = x_hi;
+  x0_ = y0_ = std::numeric_limits<double>::infinity();
+  for (const Cylinder& c : cylinders_) {
+    max_radius_ = std::max(max_radius_, c.radius);
+    x0_ = std::min(x0_, c.center.x());
+    y0_ = std::min(y0_, c.center.y());
+    x_hi = std::max(x_hi, c.center.x());
+    y_hi = std::max(y_hi, c.center.y());
+  }
+  // About one obstacle a cell, never cells smaller than an obstacle's reach,
+  // and never more cells than 4 per obstacle.
+  const double n = static_cast<double>(cylinders_.size());
+  const double extent = std::max({x_hi - x0_, y_hi - y0_, 1e-9});
+  cell_ = std::max({2 * (max_radius_ + safety_radius_), extent / std::sqrt(n), 1e-6});
+  cols_ = std::min<long>(static_cast<long>((x_hi - x0_) / cell_) + 1, static_cast<long>(2 * n) + 1);
+  rows_ = std::min<long>(static_cast<long>((y_hi - y0_) / cell_) + 1, static_cast<long>(2 * n) + 1);
+  cell_ = std::max({cell_, (x_hi - x0_) / static_cast<double>(cols_), (y_hi - y0_) / static_cast<double>(rows_)});
+  cells_.resize(static_cast<std::size_t>(cols_ * rows_));
+  for (std::size_t k = 0; k < cylinders_.size(); ++k) {
+    const long i = cell_index(cylinders_[k].center.x(), x0_, cell_, cols_);
+    const long j = cell_index(cylinders_[k].center.y(), y0_, cell_, rows_);
+    cells_[static_cast<std::size_t>(j * cols_ + i)].push_back(k);
   }
 }
 
-ClearanceChecker::~ClearanceChecker() = default;
-ClearanceChecker::ClearanceChecker(ClearanceChecker&&) noexcept = default;
-ClearanceChecker& ClearanceChecker::operator=(ClearanceChecker&&) noexcept = default;
+template <class Visit>
+void ClearanceChecker::for_each_near(const Vec3& a, const Vec3& b, double reach, Visit&& visit) const {
+  if (cylinders_.empty()) return;
+  const double x_lo = std::min(a.x(), b.x()) - reach, x_hi = std::max(a.x(), b.x()) + reach;
+  const double y_lo = std::min(a.y(), b.y()) - reach, y_hi = std::max(a.y(), b.y()) + reach;
+  const double gx_hi = x0_ + static_cast<double>(cols_) * cell_, gy_hi = y0_ + static_cast<double>(rows_) * cell_;
+  if (x_hi < x0_ || y_hi < y0_ || x_lo > gx_hi || y_lo > gy_hi) return;  // also NaN
+  const long i0 = cell_index(x_lo, x0_, cell_, cols_), i1 = cell_index(x_hi, x0_, cell_, cols_);
+  const long j0 = cell_index(y_lo, y0_, cell_, rows_), j1 = cell_index(y_hi, y0_, cell_, rows_);
+  for (long j = j0; j <= j1; ++j)
+    for (long i = i0; i <= i1; ++i)
+      for (std::size_t k : cells_[static_cast<std::size_t>(j * cols_ + i)]) {
+        const Cylinder& c = cylinders_[k];
+        if (c.center.x() < x_lo || c.center.x() > x_hi || c.center.y() < y_lo || c.center.y() > y_hi) continue;
+        if (!visit(k)) return;
+      }
+}
 
 bool ClearanceChecker::collision_free(const Path& path) const {
-  const double margin = scene_->safety_radius + 1e-6;
-  for (std::size_t j = 0; j + 1 < path.size(); ++j) {
-    const Vec3 &a = path[j], &b = path[j + 1];
-    std::optional<Scene::Capsule> capsule;
-    for (const Scene::Body& body : scene_->cylinders) {
-      if (distance_xy(a, b, body.center) > body.radius + margin) continue;
-      if (!capsule) capsule = scene_->capsule(a, b);
-      fcl::CollisionRequestd request;
-      fcl::CollisionResultd result;
-      fcl::collide(capsule->geometry.get(), capsule->pose, body.geometry.get(), body.pose, request, result);
-      if (result.isCollision()) return false;
+  const double reach = max_radius_ + safety_radius_;
+  bool free = true;
+  for (std::size_t j = 0; free && j + 1 < path.size(); ++j)
+    for_each_near(path[j], path[j + 1], reach, [&](std::size_t k) {
+      free = segment_signed_distance(cylinders_[k], path[j], path[j + 1]) > safety_radius_;
+      return free;
+    });
+  return free;
+}
+
+std::optional<ClosestApproach> ClearanceChecker::closest_approach(const Path& path) const {
+  if (cylinders_.empty() || path.empty()) return std::nullopt;
+  const Path single{path.front(), path.front()};
+  const Path& p = path.size() == 1 ? single : path;
+  std::optional<ClosestApproach> best;
+  // Any obstacle within `extra` of the path has its centre within
+  // max_radius + r_safe + extra of a segment's box: widen until the best
+  // found is inside the searched band, so the far obstacles are never scanned
+  // one by one unless the path is far from all of them.
+  for (double extra = 5; !best || best->clearance_m > extra; extra *= 10) {
+    const bool everything = extra > 1e7;
+    for (std::size_t j = 0; j + 1 < p.size(); ++j) {
+      const auto consider = [&](std::size_t k) {
+        const auto [t, d] = closest_on_segment(cylinders_[k], p[j], p[j + 1]);
+        if (!best || d - safety_radius_ < best->clearance_m)
+          best = ClosestApproach{j, k, p[j] + t * (p[j + 1] - p[j]), d - safety_radius_};
+        return true;
+      };
+      if (everything)
+        for (std::size_t k = 0; k < cylinders_.size(); ++k) consider(k);
+      else
+        for_each_near(p[j], p[j + 1], max_radius_ + safety_radius_ + extra, consider);
     }
+    if (everything) break;
   }
-  return true;
+  // Only a non-finite path finds nothing: it is not clear of anything.
+  if (!best) best = ClosestApproach{0, 0, p[0], std::numeric_limits<double>::quiet_NaN()};
+  return best;
 }
 
 double ClearanceChecker::min_clearance_m(const Path& path) const {
-  double best = std::numeric_limits<double>::infinity();
-  for (std::size_t j = 0; j + 1 < path.size(); ++j) {
-    const Scene::Capsule capsule = scene_->capsule(path[j], path[j + 1]);
-    for (const Scene::Body& body : scene_->cylinders) {
-      fcl::DistanceRequestd request;
-      request.enable_signed_distance = true;
-      fcl::DistanceResultd result;
-      fcl::distance(capsule.geometry.get(), capsule.pose, body.geometry.get(), body.pose, request, result);
-      best = std::min(best, result.min_distance);
-    }
-  }
-  return best;
+  const auto c = closest_approach(path);
+  return c ? c->clearance_m : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace uavplan::world

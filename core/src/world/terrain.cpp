@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -57,6 +58,9 @@ double parse_number(const std::string& path, const std::string& token, const std
 }  // namespace
 
 ElevationGrid read_esri_ascii_grid(const std::string& path, double ref_alt_m) {
+  std::error_code ec;
+  // A FIFO or device would block or never end.
+  if (!std::filesystem::is_regular_file(path, ec)) grid_error(path, "no such regular file");
   std::ifstream in(path);
   if (!in) grid_error(path, "cannot be opened");
 
@@ -67,7 +71,8 @@ ElevationGrid read_esri_ascii_grid(const std::string& path, double ref_alt_m) {
     std::string value;
     in >> key >> value;
     std::transform(key.begin(), key.end(), key.begin(), [](unsigned char c) { return std::tolower(c); });
-    header[key] = value;
+    if (!header.emplace(key, value).second) grid_error(path, "header key " + key + " is given twice");
+    if (header.size() > 16) grid_error(path, "expected a header of at most 6 lines");
   }
   for (const char* required : {"ncols", "nrows", "cellsize"})
     if (!header.count(required)) grid_error(path, std::string("header has no ") + required);
@@ -83,7 +88,7 @@ ElevationGrid read_esri_ascii_grid(const std::string& path, double ref_alt_m) {
   g.cols = static_cast<int>(cols);
   g.rows = static_cast<int>(rows);
   g.cell_size = parse_number(path, header["cellsize"], "cellsize");
-  if (g.cell_size <= 0) grid_error(path, "cellsize: expected a positive number");
+  if (g.cell_size <= 0 || g.cell_size > 1e5) grid_error(path, "cellsize: expected a positive number up to 100 km");
   const double half = corner ? 0.5 * g.cell_size : 0.0;
   g.x0 = parse_number(path, header[corner ? "xllcorner" : "xllcenter"], "xll") + half;
   g.y0 = parse_number(path, header[corner ? "yllcorner" : "yllcenter"], "yll") + half;
@@ -100,6 +105,9 @@ ElevationGrid read_esri_ascii_grid(const std::string& path, double ref_alt_m) {
       if (has_nodata && v == nodata)
         grid_error(path, "NODATA at row " + std::to_string(file_row + 1) + ", column " + std::to_string(col + 1) +
                              ": every cell needs an elevation");
+      if (v < -1000 || v > 10000)
+        grid_error(path, "value at row " + std::to_string(file_row + 1) + ", column " + std::to_string(col + 1) +
+                             ": expected an elevation in -1000..10000 m AMSL");
       g.z[static_cast<std::size_t>(row * g.cols + col)] = v - ref_alt_m;
     }
   }

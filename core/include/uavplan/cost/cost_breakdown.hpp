@@ -7,11 +7,20 @@ struct CostBreakdown {
   double J_range = 0;
   double J_safe = 0;
   double J_task = 0;
+  double J_area = 0;  ///< section 4b; always 0 for a rectangular field
   double energy_J = 0;
   double J_energy = 0;
   double J_total = 0;
   bool feasible = false;        ///< J_safe == 0, J_task finite, collision_free
-  bool collision_free = false;  ///< the exact FCL answer, never the cost terms
+  bool collision_free = false;  ///< the exact clearance answer, never the cost terms
+  // Section 7: the flight checks. flyable = feasible and all three.
+  bool above_terrain = false;
+  bool within_band = false;
+  bool inside_area = false;
+  bool flyable = false;
+  double min_clearance_m = 0;  ///< +inf with no obstacles
+  double flight_time_s = 0;    ///< length_m / V
+  double battery_percent = 0;  ///< 100 energy_J / E_max
 };
 
 }  // namespace uavplan::cost

@@ -20,13 +20,15 @@ class CostModel {
   [[nodiscard]] double length_m(const Vec3* p, std::size_t n) const;
   [[nodiscard]] double safety(const Vec3* p, std::size_t n) const;  ///< J_safe
   [[nodiscard]] double task(const Vec3* p, std::size_t n) const;    ///< J_task
+  [[nodiscard]] double area(const Vec3* p, std::size_t n) const;    ///< J_area (0 for a rectangle)
   [[nodiscard]] double energy_j(const Vec3* p, std::size_t n) const { return energy_.energy_j(p, n); }
 
   /// J_total, the optimiser's objective. Stops early at +inf.
   [[nodiscard]] double total(const Vec3* p, std::size_t n) const;
   [[nodiscard]] double total(const Path& path) const { return total(path.data(), path.size()); }
 
-  /// Every result field, with the exact FCL clearance.
+  /// Every result field: the cost terms, the exact clearance and the
+  /// flight checks of section 7.
   [[nodiscard]] CostBreakdown breakdown(const Path& path) const;
 
   /// Safety cost of one segment against the mission's obstacle k, unweighted (Eq. 12).
@@ -37,6 +39,9 @@ class CostModel {
 
  private:
   [[nodiscard]] double segment_cost(const Vec3& a, const Vec3& b, std::size_t k) const;
+  // Calls visit(q) for each monitoring point of section 3, in order.
+  template <class Visit>
+  void for_each_monitoring_point(const Vec3* p, std::size_t n, Visit&& visit) const;
 
   // Obstacles as structure-of-arrays sorted by centre x: a segment looks
   // only at the contiguous x-range it can reach.
@@ -49,6 +54,7 @@ class CostModel {
   };
 
   world::Terrain terrain_;
+  world::Area area_;
   mission::AltitudeBand band_;
   mission::Weights weights_;
   int samples_per_segment_;
@@ -56,6 +62,7 @@ class CostModel {
   world::ClearanceChecker clearance_;
   ObstacleTable obstacles_;
   double p_energy_;
+  double cruise_speed_;
 };
 
 }  // namespace uavplan::cost

@@ -26,6 +26,8 @@ struct EnergyParams {
 struct Vehicle {
   double safety_radius_m = 0.5;
   double cruise_speed_mps = 3.0;
+  double warn_clearance_m = 1.0;  ///< clearance beyond r_safe under which a result warns
+  double wp_radius_m = 2.0;       ///< the autopilot's waypoint acceptance radius (WPNAV_RADIUS)
   EnergyParams energy;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // Strict loader for mission-file.md: every unknown key and every violated rule
 // is an error naming the file, the key path and what was expected.
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -25,5 +26,17 @@ Mission load_mission_text(const std::string& yaml_text, const std::string& origi
 /// the area, above the terrain, clear of obstacles). load_* call it; it is
 /// public so that a mission built in code can be checked the same way.
 void validate_mission(const Mission& m, const std::string& origin);
+
+/// Why a planner section asks for more islands or swarm memory than one
+/// plan may use (limits.hpp); nullopt when it fits.
+std::optional<std::string> planner_budget_problem(const PlannerSettings& planner);
+
+/// A position as the user wrote it: lat/lon and height above the terrain
+/// for a geodetic mission, ENU x, y, z otherwise.
+std::string describe_position(const Mission& m, const Vec3& p);
+
+/// The contents of a regular file of at most `max_bytes` (a FIFO, device or
+/// larger file is a MissionError naming the path).
+std::string read_regular_file(const std::string& path, std::size_t max_bytes);
 
 }  // namespace uavplan::mission

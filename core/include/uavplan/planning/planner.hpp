@@ -22,7 +22,6 @@ struct PlanResult {
   bool energy_ignored = false;
   Path path;  ///< W_0..W_{N+1}
   cost::CostBreakdown cost;
-  double min_clearance_m = 0;
   std::vector<double> convergence;
   std::size_t evaluations = 0;
   double wall_time_s = 0;

@@ -25,7 +25,6 @@ struct RrtStarResult {
   bool solved = false;  ///< an exact solution (start to goal) was found
   Path path;            ///< start..goal; empty when not solved
   cost::CostBreakdown cost;
-  double min_clearance_m = 0;
   double time_to_first_solution_s = -1;  ///< -1: none
   double planning_time_s = 0;
 };

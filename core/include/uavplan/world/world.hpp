@@ -2,18 +2,38 @@
 // Everything static the planner needs to know about the operating area.
 #include <vector>
 
+#include "uavplan/geometry/polygon.hpp"
 #include "uavplan/world/cylinder.hpp"
 #include "uavplan/world/terrain.hpp"
 
 namespace uavplan::world {
 
-/// The decision box of the optimiser: [0, width] x [0, depth] x [0, height].
+/// The operating area. The decision box of the optimiser is
+/// [x_min, width] x [y_min, depth] x [0, height]; a rectangular field is that
+/// box (x_min = y_min = 0), a polygon field (three or more corners) is
+/// `polygon` and the box is its bounding box.
 struct Area {
-  double width_m = 0;
-  double depth_m = 0;
+  double width_m = 0;  ///< the box's east edge, x_max
+  double depth_m = 0;  ///< the box's north edge, y_max
   double height_m = 0;
+  double x_min_m = 0;
+  double y_min_m = 0;
+  geometry::Polygon polygon;  ///< empty: the rectangle is the area
 
-  [[nodiscard]] bool contains_xy(double x, double y) const { return x >= 0 && x <= width_m && y >= 0 && y <= depth_m; }
+  [[nodiscard]] bool is_polygon() const { return !polygon.empty(); }
+  [[nodiscard]] bool in_box_xy(double x, double y) const {
+    return x >= x_min_m && x <= width_m && y >= y_min_m && y <= depth_m;
+  }
+  /// Inside the closed area: the polygon where there is one, else the box.
+  [[nodiscard]] bool contains_xy(double x, double y) const {
+    return is_polygon() ? in_box_xy(x, y) && geometry::contains(polygon, {x, y}) : in_box_xy(x, y);
+  }
+  /// The area's outline, counter-clockwise or as given (the box's corners
+  /// for a rectangle).
+  [[nodiscard]] geometry::Polygon outline() const {
+    if (is_polygon()) return polygon;
+    return {{x_min_m, y_min_m}, {width_m, y_min_m}, {width_m, depth_m}, {x_min_m, depth_m}};
+  }
 };
 
 struct World {

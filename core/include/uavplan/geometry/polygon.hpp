@@ -1,0 +1,33 @@
+#pragma once
+// Simple polygons in the ground plane: the operating area of a field given by
+// three or more corners (cost-model.md "Frame and path", sections 4b and 7).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "uavplan/geometry/vec.hpp"
+
+namespace uavplan::geometry {
+
+using Polygon = std::vector<Vec2>;
+
+/// Twice the signed area (positive when counter-clockwise).
+[[nodiscard]] double twice_signed_area(const Polygon& polygon);
+
+/// Why `polygon` is not a simple polygon with an area (fewer than 3
+/// vertices, a repeated vertex, all collinear, or two edges that cross or
+/// touch other than at their shared vertex); nullopt when it is one.
+[[nodiscard]] std::optional<std::string> simple_polygon_problem(const Polygon& polygon);
+
+/// Point in the closed polygon (the boundary counts as inside).
+[[nodiscard]] bool contains(const Polygon& polygon, const Vec2& p);
+
+/// Horizontal distance from `p` to the polygon: 0 inside or on it.
+[[nodiscard]] double distance_outside(const Polygon& polygon, const Vec2& p);
+
+/// Whether the whole closed segment a -> b lies in the closed polygon:
+/// exact, not sampled. When it does not, `*outside` (if given) gets a point
+/// of the segment that is outside.
+[[nodiscard]] bool segment_inside(const Polygon& polygon, const Vec2& a, const Vec2& b, Vec2* outside = nullptr);
+
+}  // namespace uavplan::geometry

@@ -1,0 +1,37 @@
+#pragma once
+// The physical range of every number a mission may hold: the mission loader,
+// the DDS services and `evaluate` all check against these, so no input can
+// overflow a sample count, exhaust memory or reach a library assertion.
+#include <cstddef>
+
+namespace uavplan::mission::limits {
+
+inline constexpr double kMaxAreaExtentM = 50'000;   ///< width, depth: 50 km
+inline constexpr double kMaxHeightM = 10'000;       ///< H_max, obstacle heights, band
+inline constexpr double kMaxCoordinateM = 100'000;  ///< |x|, |y| of anything in the frame
+inline constexpr double kMinElevationM = -1'000;    ///< terrain and ref_alt_m, AMSL
+inline constexpr double kMaxElevationM = 10'000;
+inline constexpr double kMaxObstacleRadiusM = 1'000;
+inline constexpr double kMaxSeverity = 1e6;
+inline constexpr double kMaxSafetyRadiusM = 100;
+inline constexpr double kMinSpeedMps = 0.1, kMaxSpeedMps = 50;
+inline constexpr double kMinDtS = 1e-3, kMaxDtS = 10;
+inline constexpr double kMaxPowerW = 1e6;            ///< p_hover_w
+inline constexpr double kMaxPowerCoefficient = 1e6;  ///< alpha, beta
+inline constexpr double kMaxBatteryJ = 1e12;
+inline constexpr double kMaxWeight = 1e9;
+inline constexpr double kMaxDeadlineS = 86'400;  ///< a day
+inline constexpr std::size_t kMaxObstacles = 100'000;
+inline constexpr std::size_t kMaxPolygonVertices = 1'024;
+inline constexpr std::size_t kMaxMissionFileBytes = 64u << 20;
+/// What the swarms of one plan may allocate: islands x particles x
+/// dimension x 8 bytes x (position, velocity, personal best and spare).
+inline constexpr double kMaxSwarmBytes = 2.0 * (1u << 30);
+inline constexpr int kMaxIslands = 256;
+
+/// The swarm memory a planner section asks for, in bytes.
+inline double swarm_bytes(int islands, int particles, int waypoints) {
+  return static_cast<double>(islands) * particles * (3.0 * waypoints) * 8.0 * 5.0;
+}
+
+}  // namespace uavplan::mission::limits
