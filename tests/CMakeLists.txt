@@ -8,11 +8,15 @@ add_executable(uavplan_unit_tests
   unit/test_geodesy_terrain.cpp
   unit/test_mission_loader.cpp
   unit/test_clearance.cpp
+  unit/test_flight_checks.cpp
   unit/test_optimizers.cpp
   unit/test_islands.cpp
   unit/test_planning.cpp
 )
-target_link_libraries(uavplan_unit_tests PRIVATE uavplan::core GTest::gtest_main)
+target_link_libraries(uavplan_unit_tests PRIVATE uavplan::core fcl GTest::gtest_main)  # FCL: cross-checks only
+if(UAVPLAN_SANITIZE)
+  target_compile_definitions(uavplan_unit_tests PRIVATE UAVPLAN_SANITIZED_BUILD)
+endif()
 target_compile_definitions(uavplan_unit_tests PRIVATE
   UAVPLAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   UAVPLAN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
@@ -23,3 +27,4 @@ gtest_discover_tests(uavplan_unit_tests DISCOVERY_TIMEOUT 60)
 add_subdirectory(cli)
 add_subdirectory(system)
 add_subdirectory(deploy)
+add_subdirectory(fuzz)

@@ -163,8 +163,8 @@ void plot_convergence(const std::string& dir, const std::vector<Variant>& varian
   dat.close();
   std::ostringstream plot;
   for (std::size_t i = 0; i < plotted.size(); ++i)
-    plot << (i ? ", " : "") << "'" << dir << "/convergence.dat' index " << i << " with lines lw 2 title '" << plotted[i]
-         << "'";
+    plot << (i ? ", " : "") << "'../convergence.dat' index " << i << " with lines lw 2 title "
+         << gnuplot_quote(plotted[i]) << " noenhanced";
   std::filesystem::create_directories(dir + "/plot-data");
   render_with_gnuplot(dir, "convergence",
                       "set title 'Mean best cost per iteration'\nset xlabel 'iteration'\nset ylabel 'J_{total}'\n"
@@ -181,7 +181,8 @@ void plot_paths(const std::string& dir, const mission::Mission& m, const std::ve
         std::pair{"GEPSO+options (energy-ignored)", "GEPSO+options, energy-ignored"}, std::pair{"RRT*", "RRT*"}})
     for (const Run* r : runs_of(runs, label))
       if (r->seed == 1 && r->result.path.size() >= 2) paths.push_back({title, r->result.path});
-  write_path_plots(dir, m, paths);
+  for (const auto& failure : write_path_plots(dir, m, paths))
+    std::fprintf(stderr, "uavplan: warning: plot %s\n", failure.c_str());
 }
 
 int run_bench(const BenchArgs& a) {

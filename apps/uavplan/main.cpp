@@ -1,6 +1,8 @@
 // uavplan: the ground-control-station client.
 #include <cstdio>
 #include <map>
+#include <new>
+#include <string>
 
 #include "commands.hpp"
 
@@ -17,6 +19,7 @@ int main(int argc, char** argv) {
   using namespace uavplan::cli;
   CLI::App app{"uavplan: energy-aware quadcopter path planning (GEPSO)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("uavplan ") + UAVPLAN_VERSION);
   std::map<std::string, Action> actions;
   actions["plan"] = add_plan_command(app);
   actions["evaluate"] = add_evaluate_command(app);
@@ -33,6 +36,16 @@ int main(int argc, char** argv) {
     app.exit(e);
     return kBadInput;  // bad input is exit code 2, whatever CLI11 would return
   }
-  for (const auto* sub : app.get_subcommands()) return actions.at(sub->get_name())();
+  // Nothing escapes as an abort: an exception a command did not expect is one
+  // line and exit code 4.
+  try {
+    for (const auto* sub : app.get_subcommands()) return actions.at(sub->get_name())();
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "uavplan: out of memory\n");
+    return kSystemError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "uavplan: %s\n", e.what());
+    return kSystemError;
+  }
   return kBadInput;
 }

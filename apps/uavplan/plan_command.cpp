@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <set>
 
 #include <atomic>
 #include <csignal>
@@ -10,9 +11,12 @@
 
 #include "commands.hpp"
 #include "convert.hpp"
+#include "flight_report.hpp"
+#include "output_stage.hpp"
 #include "planning_client.hpp"
 #include "plots.hpp"
 #include "progress_bar.hpp"
+#include "uavplan/cost/cost_model.hpp"
 #include "uavplan/io/mission_planner_wpl.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/mission/mission_loader.hpp"
@@ -37,6 +41,8 @@ struct PlanArgs {
   int cancel_after_ms = 0;  // tests: cancel the request this long after sending it
   int requests = 1;         // with --via dds: this many at once, seeds seed .. seed + N - 1
   bool compare = false;     // RRT* at the same wall time: comparison.json
+  bool force_unsafe = false;
+  std::optional<double> deadline_s;
 };
 
 // NAME=VALUE into the mission's planner.params; throws MissionError.
@@ -63,14 +69,19 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
   if (a.particles) m.planner.particles = *a.particles;
   if (a.iterations) m.planner.iterations = *a.iterations;
   if (a.waypoints) m.planner.waypoints = *a.waypoints;
+  if (a.deadline_s) m.planner.deadline_s = *a.deadline_s;
   for (const auto& p : a.params) apply_param(p, m);
   if (m.planner.migration.migrants >= m.planner.particles) m.planner.migration.migrants = m.planner.particles - 1;
+  if (const auto why = mission::planner_budget_problem(m.planner)) throw mission::MissionError("planner: " + *why);
 }
 
 void print_summary(const mission::Mission& m, const planning::PlanResult& r, const std::string& out_dir,
-                   bool wrote_wpl) {
+                   const std::optional<std::string>& vehicle_file) {
   const auto& c = r.cost;
-  std::printf("mission     %s\n", m.name.c_str());
+  std::string name = m.name.substr(0, 200);
+  for (char& ch : name)
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';  // no terminal control from a file
+  std::printf("mission     %s\n", name.c_str());
   if (r.algorithm == planning::kRrtStar)
     std::printf("planner     rrtstar (OMPL RRT*), first solution after %.3f s, seed %llu%s\n",
                 r.time_to_first_solution_s, static_cast<unsigned long long>(r.seed),
@@ -79,15 +90,25 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
     std::printf("planner     %s, %d island(s) x %d particles x %d iterations, seed %llu%s\n", r.algorithm.c_str(),
                 r.islands, m.planner.particles, m.planner.iterations, static_cast<unsigned long long>(r.seed),
                 r.energy_ignored ? ", energy ignored" : "");
-  std::printf("result      %s, %s (stop: %s)\n", c.feasible ? "feasible" : "NOT feasible",
-              c.collision_free ? "collision-free" : "COLLIDES", optim::to_string(r.stop));
+  std::printf("result      %s: %s, %s, %s, %s, %s (stop: %s)\n", c.flyable ? "flyable" : "NOT FLYABLE",
+              c.feasible ? "feasible" : "NOT feasible", c.collision_free ? "collision-free" : "COLLIDES",
+              c.above_terrain ? "above terrain" : "BELOW TERRAIN", c.within_band ? "within band" : "OUT OF BAND",
+              c.inside_area ? "inside area" : "OUTSIDE AREA", optim::to_string(r.stop));
   std::printf("J_total     %.4f  (range %.3f + safe %.3f + task %.3f + energy %.3f)\n", c.J_total, c.J_range, c.J_safe,
               c.J_task, c.J_total - c.J_range - c.J_safe - c.J_task);
-  std::printf("length      %.2f m, energy %.0f J (%.2f %% of the battery), min clearance %.2f m\n", c.length_m,
-              c.energy_J, 100 * c.J_energy, c.min_clearance_m);
+  const auto figure = [](double v, const char* fmt) {
+    char text[48];
+    std::snprintf(text, sizeof text, fmt, v);
+    return std::isfinite(v) ? std::string(text) : std::string("-");
+  };
+  std::printf("length      %.2f m, flight time %s, energy %s J (%s %% of the battery), min clearance %s\n", c.length_m,
+              figure(c.flight_time_s, "%.1f s").c_str(), figure(c.energy_J, "%.0f").c_str(),
+              figure(c.battery_percent, "%.2f").c_str(), figure(c.min_clearance_m, "%.2f m").c_str());
   std::printf("search      %zu evaluations in %.3f s\n", r.evaluations, r.wall_time_s);
-  std::printf("wrote       %s/result.json%s\n", out_dir.c_str(),
-              wrote_wpl ? (", " + out_dir + "/mission.waypoints").c_str() : " (no mission.waypoints: ENU mission)");
+  const std::string vehicle = vehicle_file ? ", " + out_dir + "/" + *vehicle_file
+                              : m.geo      ? " (no vehicle file: the path is not flyable)"
+                                           : " (no vehicle file: an ENU mission without area.origin)";
+  std::printf("wrote       %s/result.json%s\n", out_dir.c_str(), vehicle.c_str());
 }
 
 // The plan, its energy-ignored twin and RRT* side by side, as `uavplan plan
@@ -269,6 +290,72 @@ int plan_many_via_dds(const PlanArgs& args, const mission::Mission& m) {
   return client.stray_results() > 0 ? kSystemError : worst;
 }
 
+// The files `plan` owns in its out folder: each plan removes the ones it
+// does not write again, and nothing else.
+const std::set<std::string> kOwnedOutputs{
+    "result.json",  "comparison.json", "mission.waypoints", "mission.UNSAFE-NOT-FLYABLE.waypoints",
+    "top-view.png", "top-view.svg",    "altitude.png",      "altitude.svg",
+    "power.png",    "power.svg",       "plot-data"};
+
+// Writes result.json, the vehicle file (only for a flyable path, unless
+// --force-unsafe), comparison.json and the plots, all at once (OutputStage).
+int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning::PlanResult& result,
+                       std::optional<planning::Comparison>& comparison, int comparison_failed) {
+  // The vehicle gets the path as written: waypoints inside the acceptance
+  // radius merged, then every check again on what is left.
+  int merged = 0;
+  if (m.geo && result.path.size() >= 2) {
+    Path written = merge_close_waypoints(result.path, m.vehicle.wp_radius_m, merged);
+    if (merged > 0) {
+      result.path = std::move(written);
+      result.cost = cost::CostModel(m, result.energy_ignored ? 0.0 : m.weights.energy).breakdown(result.path);
+      if (comparison) comparison->planned = result;  // compare what is flown
+    }
+  }
+  const bool flyable = result.cost.flyable;
+  const auto problems = flyability_problems(m, result.path, result.cost);
+  std::optional<std::string> vehicle_file;
+  if (m.geo && (flyable || args.force_unsafe))
+    vehicle_file = flyable ? "mission.waypoints" : "mission.UNSAFE-NOT-FLYABLE.waypoints";
+  try {
+    OutputStage stage(args.out);
+    stage.write("result.json", io::plan_result_to_json(m, result).dump(2) + "\n");
+    if (vehicle_file) stage.write(*vehicle_file, io::to_qgc_wpl(m, result.path));
+    if (comparison) stage.write("comparison.json", planning::comparison_to_json(m, *comparison).dump(2) + "\n");
+    std::vector<PlottedPath> plotted{{result.algorithm.empty() ? "path" : result.algorithm, result.path}};
+    if (comparison && comparison->energy_ignored)
+      plotted.push_back({"energy-ignored", comparison->energy_ignored->path});
+    if (comparison && !comparison->baseline.path.empty())
+      plotted.push_back({"rrtstar (same wall time)", comparison->baseline.path});
+    const auto plot_failures = write_path_plots(stage.dir(), m, plotted);  // a convenience: failures warn
+    stage.commit(kOwnedOutputs);
+
+    print_summary(m, result, args.out, vehicle_file);
+    if (merged > 0)
+      std::printf("merged      %d waypoint(s) closer than vehicle.wp_radius_m (%.2f m) to their neighbour\n", merged,
+                  m.vehicle.wp_radius_m);
+    for (const auto& w : flight_warnings(m, result.cost)) std::printf("warning     %s\n", w.c_str());
+    for (const auto& p : problems) {
+      std::printf("NOT FLYABLE %s\n", p.c_str());
+      std::fprintf(stderr, "uavplan: not flyable: %s\n", p.c_str());
+    }
+    if (!flyable && m.geo && !args.force_unsafe)
+      std::fprintf(stderr, "uavplan: no vehicle file written (--force-unsafe writes one under a name that says so)\n");
+    if (comparison) {
+      print_comparison(*comparison);
+      std::printf("wrote       %s/comparison.json\n", args.out.c_str());
+    }
+    for (const auto& f : plot_failures) std::fprintf(stderr, "uavplan: warning: no plot %s\n", f.c_str());
+    if (plot_failures.size() < 3)
+      std::printf("plots       %s/top-view, altitude, power (.png, .svg)\n", args.out.c_str());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "uavplan: %s\n", e.what());
+    return kBadInput;
+  }
+  if (comparison_failed != kSuccess) return comparison_failed;
+  return flyable ? kSuccess : kNoFeasiblePath;
+}
+
 int run_plan(const PlanArgs& args) {
   mission::Mission m;
   try {
@@ -288,7 +375,10 @@ int run_plan(const PlanArgs& args) {
   }
   if (!m.planner.algorithm.empty() && m.planner.algorithm != planning::kRrtStar &&
       !optim::find_algorithm(m.planner.algorithm)) {
-    std::fprintf(stderr, "uavplan: --algorithm: unknown algorithm '%s'\n", m.planner.algorithm.c_str());
+    std::string names;
+    for (const auto& n : optim::algorithm_names()) names += n + ", ";
+    std::fprintf(stderr, "uavplan: --algorithm: unknown algorithm '%s'; expected one of %srrtstar\n",
+                 m.planner.algorithm.c_str(), names.c_str());
     return kBadInput;
   }
 
@@ -320,39 +410,7 @@ int run_plan(const PlanArgs& args) {
     return kBadInput;
   }
 
-  // Everything is rendered before anything is written, and each file is
-  // replaced atomically: no half-written output.
-  try {
-    std::filesystem::create_directories(args.out);
-    const std::string json = io::plan_result_to_json(m, result).dump(2) + "\n";
-    std::optional<std::string> wpl, compared;
-    if (m.geo) wpl = io::to_qgc_wpl(m, result.path);
-    if (comparison) compared = planning::comparison_to_json(m, *comparison).dump(2) + "\n";
-    io::write_file_atomically(args.out + "/result.json", json);
-    if (wpl) io::write_file_atomically(args.out + "/mission.waypoints", *wpl);
-    if (compared) io::write_file_atomically(args.out + "/comparison.json", *compared);
-    print_summary(m, result, args.out, wpl.has_value());
-    if (comparison) {
-      print_comparison(*comparison);
-      std::printf("wrote       %s/comparison.json\n", args.out.c_str());
-    }
-    std::vector<PlottedPath> plotted{{result.algorithm.empty() ? "path" : result.algorithm, result.path}};
-    if (comparison && comparison->energy_ignored)
-      plotted.push_back({"energy-ignored", comparison->energy_ignored->path});
-    if (comparison && !comparison->baseline.path.empty())
-      plotted.push_back({"rrtstar (same wall time)", comparison->baseline.path});
-    try {  // plots are a convenience: a failure warns, the result stands
-      write_path_plots(args.out, m, plotted);
-      std::printf("plots       %s/top-view, altitude, power (.png, .svg)\n", args.out.c_str());
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "uavplan: warning: no plots: %s\n", e.what());
-    }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "uavplan: --out %s: %s\n", args.out.c_str(), e.what());
-    return kBadInput;
-  }
-  if (comparison_failed != kSuccess) return comparison_failed;
-  return result.cost.feasible ? kSuccess : kNoFeasiblePath;
+  return write_plan_outputs(args, m, result, comparison, comparison_failed);
 }
 
 }  // namespace
@@ -364,7 +422,8 @@ Action add_plan_command(CLI::App& app) {
   cmd->add_option("MISSION", args->mission, "Mission file (YAML, see mission-file.md)")->required();
   cmd->add_option("--algorithm", args->algorithm,
                   "gepso | pso | theta-pso | tlbo | rrtstar, or 'default' (the pool's, with --via dds)");
-  cmd->add_option("--seed", args->seed, "Random seed (default: the mission's)");
+  cmd->add_option("--seed", args->seed, "Random seed, 0 or more (default: the mission's)")
+      ->check(CLI::Range(static_cast<std::uint64_t>(0), static_cast<std::uint64_t>(1) << 52));
   cmd->add_option("--islands", args->islands, "Number of islands")->check(CLI::Range(1, 256));
   cmd->add_option("--particles", args->particles, "Particles per island")->check(CLI::Range(2, 10000));
   cmd->add_option("--iterations", args->iterations, "Iterations")->check(CLI::Range(1, 1000000));
@@ -383,6 +442,11 @@ Action add_plan_command(CLI::App& app) {
   cmd->add_flag("--compare", args->compare,
                 "Also run OMPL RRT* at the same wall time (with --via dds: by uavplan-comparator) and the "
                 "same plan energy-ignored; prints them side by side and writes comparison.json");
+  cmd->add_flag("--force-unsafe", args->force_unsafe,
+                "Write the vehicle file even for a path that is not flyable, as mission.UNSAFE-NOT-FLYABLE.waypoints");
+  cmd->add_option("--deadline", args->deadline_s,
+                  "Planning deadline in seconds (default: the mission's planner.deadline_s)")
+      ->check(CLI::Range(0.001, 86400.0));
   cmd->add_option("--requests", args->requests, "With --via dds: send N requests at once (seeds seed..seed+N-1)")
       ->check(CLI::Range(1, 100));
   return [args] { return run_plan(*args); };

@@ -117,8 +117,13 @@ msg::PlanResult PoolClient::send(const msg::PlanRequest& request, std::chrono::m
   timed_out.request_id(id);
   timed_out.client_id(client_id_);
   timed_out.code(msg::TIMEOUT);
-  if (!requests_.wait_for_readers(1, std::chrono::seconds(3))) {
-    timed_out.message("no energy estimator is running (nothing reads uavplan/plan/request)");
+  // The estimator's own heartbeat, not just any reader of the request topic
+  // (the comparator reads it too): a request written before the estimator
+  // runs is one it would drop as older than itself. 6 s covers an estimator
+  // started with the client, and its discovery.
+  if (!wait_for_service("energy-estimator", std::chrono::seconds(6)) ||
+      !requests_.wait_for_readers(1, std::chrono::seconds(3))) {
+    timed_out.message("no energy estimator is running on this domain (no heartbeat for 6 s)");
     return timed_out;
   }
   {

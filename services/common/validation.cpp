@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/world/terrain.hpp"
 
 namespace uavplan::dds {
@@ -39,6 +40,9 @@ std::optional<Rejection> check_world(const msg::WorldData& w) {
       if (!finite(z)) return invalid("world.terrain: a height is not finite");
   }
   if (w.obstacles().size() > msg::MAX_OBSTACLES) return invalid("world: more than MAX_OBSTACLES obstacles");
+  if (w.polygon().size() > msg::MAX_POLYGON_VERTICES) return invalid("world.polygon: more than MAX_POLYGON_VERTICES");
+  for (const auto& v : w.polygon())
+    if (!finite(v.x()) || !finite(v.y())) return invalid("world.polygon: a vertex is not finite");
   std::set<std::string> ids;
   for (const auto& o : w.obstacles()) {
     if (str(o.id()).empty() || !ids.insert(str(o.id())).second)
@@ -48,6 +52,10 @@ std::optional<Rejection> check_world(const msg::WorldData& w) {
       return invalid("world.obstacles[" + str(o.id()) +
                      "]: expected finite x, y, positive radius and height, severity >= 0");
   }
+  // Then the mission file's physical limits, on the world as the core sees it.
+  mission::Mission m;
+  world_from_msg(w, m);
+  if (const auto why = mission::world_limits_problem(m.world)) return invalid("world: " + *why);
   return std::nullopt;
 }
 
@@ -86,8 +94,10 @@ std::optional<Rejection> check_request(const msg::PlanRequest& r) {
 }
 
 std::optional<Rejection> check_endpoints(const msg::PlanRequest& r, const msg::WorldData& w) {
+  mission::Mission m;
+  world_from_msg(w, m);
   const auto inside = [&](const msg::Point3& p) {
-    return p.x() >= 0 && p.x() <= w.width_m() && p.y() >= 0 && p.y() <= w.depth_m() && p.z() <= w.height_m();
+    return m.world.area.contains_xy(p.x(), p.y()) && p.z() >= 0 && p.z() <= w.height_m();
   };
   if (!inside(r.start())) return reject(msg::START_OUTSIDE_MAP, "start is outside the area");
   if (!inside(r.goal())) return reject(msg::GOAL_OUTSIDE_MAP, "goal is outside the area");

@@ -1,5 +1,7 @@
 #include "estimator.hpp"
 
+#include "uavplan/mission/mission_loader.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -84,6 +86,13 @@ std::optional<std::pair<msg::ErrorCode, std::string>> Estimator::admit(msg::Plan
     return std::pair{msg::INVALID_REQUEST, "world version " + std::to_string(r.world_version()) +
                                                " is not the one served (" + std::to_string(world_->version()) + ")"};
   if (const auto bad = dds::check_endpoints(r, world_->world())) return std::pair{bad->code, bad->message};
+  // The mission file's limits hold for requests too: nothing a sample can
+  // carry overflows a sample count or a memory budget downstream.
+  try {
+    mission::validate_mission(dds::mission_from_request(r, world_->world(), 1), "request");
+  } catch (const std::exception& e) {
+    return std::pair{msg::INVALID_REQUEST, std::string(e.what())};
+  }
   return std::nullopt;
 }
 

@@ -18,10 +18,12 @@ case $case in
 plan-writes-outputs)
   expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --islands 2 --iterations 60 --out "$work/o"
   [ "$(json "$work/o/result.json" "d['feasible'] and d['collision_free']")" = True ] || fail "not feasible"
-  [ "$(json "$work/o/result.json" "len(d['waypoints_enu']), len(d['waypoints_geodetic']), len(d['convergence'])")" = "12 12 60" ] || fail "lengths"
+  [ "$(json "$work/o/result.json" "len(d['waypoints_enu']) <= 12 and len(d['waypoints_enu']) == len(d['waypoints_geodetic']) and len(d['convergence']) == 60")" = True ] || fail "lengths"
   head -1 "$work/o/mission.waypoints" | grep -qx "QGC WPL 110" || fail "no QGC header"
   for f in top-view altitude power; do [ -s "$work/o/$f.png" ] && [ -s "$work/o/$f.svg" ] || fail "no $f plot"; done
-  [ "$(wc -l < "$work/o/mission.waypoints")" -eq 15 ] || fail "expected header + home + takeoff + 11 waypoints + land"
+  [ "$(wc -l < "$work/o/mission.waypoints")" -eq "$(json "$work/o/result.json" "len(d['waypoints_enu']) + 4")" ] ||
+    fail "expected header + home + takeoff + speed + a row per waypoint after the start + land"
+  [ "$(json "$work/o/result.json" "d['flyable'] and d['within_band'] and d['above_terrain'] and d['inside_area']")" = True ] || fail "not flyable"
   grep -q "^mission     nha-trang-orchard" "$work/out" || fail "no summary"
   ;;
 plan-compare-writes-comparison)
@@ -56,6 +58,42 @@ plan-infeasible-exits-3)
     echo "planner: {particles: 20, iterations: 20, islands: 1}"; } > "$work/wall.yaml"
   expect_exit 3 "$uavplan" plan "$work/wall.yaml" --out "$work/o"
   [ "$(json "$work/o/result.json" "d['feasible']")" = False ] || fail "feasible should be false"
+  ;;
+unflyable-writes-no-vehicle-file)
+  # Missions made to fail each flight check: no vehicle file, result.json says why, exit 3.
+  o="$examples/orchard.yaml"
+  sed 's/^start: {\(.*\)agl_m: 2.0}/start: {\1agl_m: 10.0}/' "$o" > "$work/band.yaml"               # out of the band
+  mkdir -p "$work/o"; echo stale > "$work/o/mission.waypoints"; echo stale > "$work/o/comparison.json"; echo mine > "$work/o/notes.txt"
+  for m in band; do  # (underground, outside a polygon and through a tree: unit tests of the checks)
+    expect_exit 3 "$uavplan" plan "$work/$m.yaml" --iterations 20 --out "$work/o"
+    [ ! -e "$work/o/mission.waypoints" ] || fail "$m: a vehicle file for a path that is not flyable"
+    [ ! -e "$work/o/comparison.json" ] || fail "$m: a stale file of an earlier plan is left"
+    [ "$(cat "$work/o/notes.txt")" = mine ] || fail "$m: removed a file it does not own"
+    [ "$(json "$work/o/result.json" "d['flyable']")" = False ] || fail "$m: result.json says flyable"
+    grep -q "not flyable: within_band: segment 0 at (lat" "$work/err" || fail "$m: stderr does not say which check failed where"
+  done
+  expect_exit 3 "$uavplan" plan "$work/band.yaml" --iterations 20 --out "$work/o" --force-unsafe
+  [ -s "$work/o/mission.UNSAFE-NOT-FLYABLE.waypoints" ] && [ ! -e "$work/o/mission.waypoints" ] || fail "--force-unsafe"
+  ;;
+no-code-from-data)
+  # A mission name and an --out path that would run commands if pasted into gnuplot or a shell.
+  sed "s|^name: .*|name: \"x'.system('touch $work/pwned1').'\\\\n!touch $work/pwned2\"|" "$examples/orchard.yaml" > "$work/m.yaml"
+  grep -q "system(" "$work/m.yaml" || fail "the test mission lost its payload"
+  expect_exit 0 "$uavplan" plan "$work/m.yaml" --out "$work/o'\$(touch $work/pwned3)\`touch $work/pwned4\`"
+  ls "$work"/pwned* 2>/dev/null && fail "a command from the data ran"
+  [ -s "$work/o'\$(touch $work/pwned3)\`touch $work/pwned4\`/top-view.svg" ] || fail "no plot"
+  ;;
+hostile-files)
+  mkfifo "$work/fifo.yaml"
+  expect_exit 2 timeout 10 "$uavplan" plan "$work/fifo.yaml" --out "$work/o"
+  grep -q "not a regular file" "$work/err" || fail "fifo: $(cat "$work/err")"
+  expect_exit 2 timeout 10 "$uavplan" plan /dev/zero --out "$work/o"
+  grep -q "not a regular file" "$work/err" || fail "/dev/zero: $(cat "$work/err")"
+  expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --seed -1 --out "$work/o"
+  expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --algorithm nope --out "$work/o"
+  grep -q "expected one of gepso" "$work/err" || fail "unknown algorithm does not list the valid ones"
+  expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --islands 256 --particles 10000 --waypoints 64 --out "$work/o"
+  grep -q "MiB" "$work/err" || fail "no memory budget message"
   ;;
 bad-input-exits-2-and-keeps-output)
   mkdir -p "$work/o"; echo keep > "$work/o/result.json"

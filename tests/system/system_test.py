@@ -307,6 +307,21 @@ def late_planner_and_no_planners(s):
     check(elapsed < 10, f"NO_PLANNERS after {elapsed:.1f} s")
 
 
+def late_estimator(s):
+    """The client waits for the estimator's heartbeat: one started 3 s after the
+    client still gets the request (it used to drop it as older than itself)."""
+    s.world_model(orchard())
+    s.comparator()  # a reader of the request topic that is not the estimator
+    s.planner("planner-1", 2)
+    out_dir = os.path.join(s.dir, "out")
+    client = s.uavplan_async("plan", orchard(), "--via", "dds", "--out", out_dir)
+    time.sleep(3.0)
+    s.estimator()
+    _, err = client.communicate(timeout=60)
+    check(client.returncode in (0, 3), f"plan with a late estimator: {client.returncode} {err}")
+    check(result(out_dir)["islands"] == 2, "no result from the pool")
+
+
 def world_model_restart_and_no_world(s):
     full_system(s, planners=1, islands=1)
     out_dir = os.path.join(s.dir, "out")

@@ -110,16 +110,18 @@ TEST(MissionPlannerFile, HomeTakeoffWaypointsLand) {
     ASSERT_EQ(cols.size(), 12u) << line;
     rows.push_back(cols);
   }
-  ASSERT_EQ(rows.size(), 5u);  // home, takeoff, 2 waypoints, land
+  ASSERT_EQ(rows.size(), 6u);  // home, takeoff, speed, 2 waypoints, land
   EXPECT_EQ(rows[0][1], "1");  // home is current
   EXPECT_EQ(rows[0][3], "16");
   EXPECT_EQ(rows[1][3], "22");  // takeoff
   EXPECT_EQ(rows[1][2], "3");   // relative altitude frame
   EXPECT_NEAR(std::stod(rows[1][10]), 2.0, 1e-3);
-  EXPECT_EQ(rows[2][3], "16");
-  EXPECT_NEAR(std::stod(rows[2][10]), 3.0, 1e-3);
-  EXPECT_EQ(rows[4][3], "21");  // land
-  EXPECT_NEAR(std::stod(rows[3][8]), 12.233411, 1e-7);
+  EXPECT_EQ(rows[2][3], "178");  // DO_CHANGE_SPEED to the cruise speed the energy assumes
+  EXPECT_EQ(std::stod(rows[2][5]), m.vehicle.cruise_speed_mps);
+  EXPECT_EQ(rows[3][3], "16");
+  EXPECT_NEAR(std::stod(rows[3][10]), 3.0, 1e-3);
+  EXPECT_EQ(rows[5][3], "21");  // land
+  EXPECT_NEAR(std::stod(rows[4][8]), 12.233411, 1e-7);
 }
 
 TEST(MissionPlannerFile, NeedsAGeodeticMission) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace uavplan::cost {
 
@@ -128,10 +129,25 @@ void EnergyModel::for_each_sample(const Path& path, Visit&& visit) const {
   }
 }
 
-std::vector<std::pair<double, double>> EnergyModel::power_profile(const Path& path) const {
+std::vector<std::pair<double, double>> EnergyModel::power_profile(const Path& path, std::size_t max_points) const {
   std::vector<std::pair<double, double>> out;
-  for_each_sample(path,
-                  [&](std::size_t k, double power) { out.emplace_back(static_cast<double>(k) * params_.dt_s, power); });
+  const double length = path.size() < 2 ? 0 : path_length(path.data(), path.size());
+  const double samples = std::ceil(length / (speed_ * params_.dt_s));
+  const double cruise = params_.p_hover_w + params_.alpha * speed_ * speed_;
+  if (samples > 100.0 * static_cast<double>(max_points)) {
+    double s = 0;
+    for (std::size_t j = 0; j + 1 < path.size() && out.size() < max_points; ++j) {
+      out.emplace_back(s / speed_, cruise);
+      s += (path[j + 1] - path[j]).norm();
+      out.emplace_back(s / speed_, cruise);
+    }
+    return out;
+  }
+  const auto stride = static_cast<std::size_t>(std::max(1.0, std::ceil(samples / static_cast<double>(max_points))));
+  for_each_sample(path, [&](std::size_t k, double power) {
+    if (k % stride == 0 || std::abs(power - cruise) > 1e-9 * cruise)
+      out.emplace_back(static_cast<double>(k) * params_.dt_s, power);
+  });
   return out;
 }
 

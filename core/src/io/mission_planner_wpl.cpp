@@ -8,13 +8,16 @@ namespace uavplan::io {
 namespace {
 
 // MAVLink command ids and frames used by the file.
-constexpr int kNavWaypoint = 16, kNavLand = 21, kNavTakeoff = 22;
+constexpr int kNavWaypoint = 16, kNavLand = 21, kNavTakeoff = 22, kDoChangeSpeed = 178;
 constexpr int kFrameGlobal = 0, kFrameRelativeAlt = 3;
 
-void row(std::string& out, int index, int current, int frame, int command, double lat, double lon, double alt) {
-  char line[256];
-  std::snprintf(line, sizeof line, "%d\t%d\t%d\t%d\t0\t0\t0\t0\t%.8f\t%.8f\t%.3f\t1\n", index, current, frame, command,
-                lat, lon, alt);
+// 1e-9 degrees is 0.1 mm: the file holds the planned positions to better
+// than a millimetre.
+void row(std::string& out, int index, int current, int frame, int command, double lat, double lon, double alt,
+         double p1 = 0, double p2 = 0, double p3 = 0) {
+  char line[320];
+  std::snprintf(line, sizeof line, "%d\t%d\t%d\t%d\t%g\t%g\t%g\t0\t%.9f\t%.9f\t%.4f\t1\n", index, current, frame,
+                command, p1, p2, p3, lat, lon, alt);
   out += line;
 }
 
@@ -33,6 +36,9 @@ std::string to_qgc_wpl(const mission::Mission& mission, const Path& path) {
   int index = 0;
   row(out, index++, 1, kFrameGlobal, kNavWaypoint, home.lat_deg, home.lon_deg, home_amsl);
   row(out, index++, 0, kFrameRelativeAlt, kNavTakeoff, home.lat_deg, home.lon_deg, start.z() - ground_z);
+  // The energy figures assume the cruise speed; without this ArduCopter
+  // flies at WPNAV_SPEED. Param 1 = 1: ground speed; param 3 = -1: keep throttle.
+  row(out, index++, 0, kFrameRelativeAlt, kDoChangeSpeed, 0, 0, 0, 1, mission.vehicle.cruise_speed_mps, -1);
   for (std::size_t i = 1; i < path.size(); ++i) {
     const auto g = geo.to_geodetic(path[i]);
     row(out, index++, 0, kFrameRelativeAlt, kNavWaypoint, g.lat_deg, g.lon_deg, g.alt_amsl_m - home_amsl);

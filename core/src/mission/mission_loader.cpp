@@ -493,6 +493,56 @@ std::optional<std::string> planner_budget_problem(const PlannerSettings& s) {
   return std::nullopt;
 }
 
+std::optional<std::string> world_limits_problem(const world::World& w) {
+  namespace L = limits;
+  const auto& a = w.area;
+  const auto bad = [](double v, double lo, double hi) { return !(v >= lo && v <= hi); };
+  if (bad(a.width_m - a.x_min_m, 0.01, L::kMaxAreaExtentM) || bad(a.depth_m - a.y_min_m, 0.01, L::kMaxAreaExtentM) ||
+      bad(a.x_min_m, -L::kMaxCoordinateM, L::kMaxCoordinateM) ||
+      bad(a.y_min_m, -L::kMaxCoordinateM, L::kMaxCoordinateM))
+    return "area: expected a positive extent of at most 50 km a side";
+  if (bad(a.height_m, 1e-3, L::kMaxHeightM)) return "area.height_m: expected 0 to 10000 m";
+  if (a.polygon.size() > L::kMaxPolygonVertices) return "area polygon: more than 1024 vertices";
+  if (a.is_polygon())
+    if (const auto why = geometry::simple_polygon_problem(a.polygon)) return "area polygon: " + *why;
+  const auto& t = w.terrain;
+  if (t.is_flat() ? bad(t.flat_height(), 2 * L::kMinElevationM - L::kMaxElevationM, 2 * L::kMaxElevationM)
+                  : std::any_of(t.elevation_grid().z.begin(), t.elevation_grid().z.end(), [&](double z) {
+                      return bad(z, 2 * L::kMinElevationM - L::kMaxElevationM, 2 * L::kMaxElevationM);
+                    }))
+    return "terrain: an elevation outside -1000..10000 m AMSL";
+  if (w.obstacles.size() > L::kMaxObstacles) return "obstacles: more than 100000";
+  for (const auto& c : w.obstacles)
+    if (bad(c.radius, 1e-9, L::kMaxObstacleRadiusM) || bad(c.height, 1e-9, L::kMaxHeightM) ||
+        bad(c.severity, 0, L::kMaxSeverity) || bad(c.center.x(), -L::kMaxCoordinateM, L::kMaxCoordinateM) ||
+        bad(c.center.y(), -L::kMaxCoordinateM, L::kMaxCoordinateM))
+      return "obstacle '" + c.id.substr(0, 64) + "': radius, height, severity or position outside its range";
+  return std::nullopt;
+}
+
+std::optional<std::string> limits_problem(const Mission& m) {
+  namespace L = limits;
+  if (auto why = world_limits_problem(m.world)) return why;
+  const auto bad = [](double v, double lo, double hi) { return !(v >= lo && v <= hi); };
+  const auto& v = m.vehicle;
+  const auto& e = v.energy;
+  if (bad(v.safety_radius_m, 0, L::kMaxSafetyRadiusM)) return "vehicle.safety_radius_m: expected 0 to 100 m";
+  if (bad(v.cruise_speed_mps, L::kMinSpeedMps, L::kMaxSpeedMps)) return "vehicle.cruise_speed_mps: expected 0.1 to 50";
+  if (bad(e.dt_s, L::kMinDtS, L::kMaxDtS)) return "vehicle.energy.dt_s: expected 0.001 to 10 s";
+  if (bad(e.p_hover_w, 0, L::kMaxPowerW) || bad(e.alpha, 0, L::kMaxPowerCoefficient) ||
+      bad(e.beta, 0, L::kMaxPowerCoefficient) || bad(e.e_max_j, 1, L::kMaxBatteryJ))
+    return "vehicle.energy: a value outside its range";
+  for (double w : {m.weights.range, m.weights.safe, m.weights.task, m.weights.energy})
+    if (bad(w, 0, L::kMaxWeight)) return "weights: expected 0 to 1e9";
+  if (bad(m.band.min_m, 0, L::kMaxHeightM) || bad(m.band.max_m, m.band.min_m, L::kMaxHeightM) ||
+      m.band.max_m <= m.band.min_m)
+    return "altitude band: expected 0 <= z_min < z_max <= 10000";
+  if (bad(m.planner.deadline_s, 1e-3, L::kMaxDeadlineS)) return "planner.deadline_s: expected 0.001 to 86400 s";
+  for (const Vec3& p : {m.start, m.goal})
+    if (!p.allFinite()) return "start and goal must be finite";
+  return planner_budget_problem(m.planner);
+}
+
 std::string describe_position(const Mission& m, const Vec3& p) {
   std::ostringstream where;
   where.precision(8);
@@ -510,6 +560,7 @@ std::string describe_position(const Mission& m, const Vec3& p) {
 
 void validate_mission(const Mission& m, const std::string& origin) {
   const auto fail = [&](const std::string& what) { throw MissionError(origin + ": " + what); };
+  if (const auto why = limits_problem(m)) fail(*why);
   const auto& area = m.world.area;
   const double r_safe = m.vehicle.safety_radius_m;
   for (const auto& [key, p] : {std::pair{"start", m.start}, std::pair{"goal", m.goal}}) {

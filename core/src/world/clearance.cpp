@@ -8,9 +8,13 @@ namespace uavplan::world {
 
 double signed_distance(const Cylinder& c, const Vec3& p) {
   // The usual capped-cylinder distance: outside part plus inside part.
-  const double dr = std::hypot(p.x() - c.center.x(), p.y() - c.center.y()) - c.radius;
+  // std::sqrt, not std::hypot: this is the inner loop of the search, and
+  // validated coordinates (|x| <= 1e5 m) cannot overflow the squares.
+  const double dx = p.x() - c.center.x(), dy = p.y() - c.center.y();
+  const double dr = std::sqrt(dx * dx + dy * dy) - c.radius;
   const double dz = std::max(c.base_z - p.z(), p.z() - c.top_z());
-  const double outside = std::hypot(std::max(dr, 0.0), std::max(dz, 0.0));
+  const double ro = std::max(dr, 0.0), zo = std::max(dz, 0.0);
+  const double outside = std::sqrt(ro * ro + zo * zo);
   const double inside = std::min(std::max(dr, dz), 0.0);
   return outside + inside;
 }

@@ -1,5 +1,7 @@
 #pragma once
 // Energy of flying a polyline (cost-model.md section 4; paper Eqs. 6-8, Fig. 4).
+#include <cstdint>
+
 #include "uavplan/geometry/vec.hpp"
 #include "uavplan/mission/mission.hpp"
 
@@ -24,8 +26,13 @@ class EnergyModel {
   [[nodiscard]] double energy_j_sampled(const Path& path) const;
 
   /// Power P_k at each sample time k dt, k = 1..K (for plots): the terms of
-  /// the sample loop whose sum times dt is energy_j_sampled().
-  [[nodiscard]] std::vector<std::pair<double, double>> power_profile(const Path& path) const;
+  /// the sample loop whose sum times dt is energy_j_sampled(). With more than
+  /// `max_points` samples, every stride-th sample, plus every sample whose
+  /// power differs from cruise (the corners), so memory stays bounded and
+  /// no spike is lost; with more than 100 max_points samples, the cruise power
+  /// at each waypoint only (the loop itself would take too long).
+  [[nodiscard]] std::vector<std::pair<double, double>> power_profile(const Path& path,
+                                                                     std::size_t max_points = SIZE_MAX) const;
 
   [[nodiscard]] double e_max_j() const { return params_.e_max_j; }
 

@@ -31,6 +31,11 @@ void validate_mission(const Mission& m, const std::string& origin);
 /// plan may use (limits.hpp); nullopt when it fits.
 std::optional<std::string> planner_budget_problem(const PlannerSettings& planner);
 
+/// Why a mission (or a world) built in code, e.g. from a DDS sample, holds
+/// a number outside the physical range of limits.hpp; nullopt when none.
+std::optional<std::string> limits_problem(const Mission& m);
+std::optional<std::string> world_limits_problem(const world::World& w);
+
 /// A position as the user wrote it: lat/lon and height above the terrain
 /// for a geodetic mission, ENU x, y, z otherwise.
 std::string describe_position(const Mission& m, const Vec3& p);

@@ -1,0 +1,55 @@
+#include "output_stage.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace uavplan::cli {
+
+namespace fs = std::filesystem;
+
+OutputStage::OutputStage(std::string out_dir) : out_(std::move(out_dir)) {
+  std::error_code ec;
+  fs::create_directories(out_, ec);
+  if (ec || !fs::is_directory(out_)) throw std::runtime_error("--out " + out_ + ": cannot create the folder");
+  stage_ = out_ + "/.uavplan-stage-" + std::to_string(::getpid());
+  fs::remove_all(stage_, ec);  // a stage left by a killed run of the same pid
+  if (!fs::create_directory(stage_, ec) || ec)
+    throw std::runtime_error("--out " + out_ + ": cannot write there (" + ec.message() + ")");
+}
+
+OutputStage::~OutputStage() {
+  std::error_code ignored;
+  fs::remove_all(stage_, ignored);
+}
+
+void OutputStage::write(const std::string& name, const std::string& text) {
+  std::ofstream out(stage_ + "/" + name, std::ios::binary | std::ios::trunc);
+  out << text;
+  out.flush();
+  if (!out) throw std::runtime_error("--out " + out_ + ": cannot write " + name + " (disk full?)");
+}
+
+bool OutputStage::has(const std::string& name) const { return fs::is_regular_file(stage_ + "/" + name); }
+
+std::set<std::string> OutputStage::commit(const std::set<std::string>& owned) {
+  std::set<std::string> staged;
+  for (const auto& entry : fs::directory_iterator(stage_))
+    if (entry.is_regular_file()) staged.insert(entry.path().filename().string());
+  // Every target must be replaceable before anything moves.
+  for (const auto& name : staged)
+    if (fs::is_directory(out_ + "/" + name))
+      throw std::runtime_error("--out " + out_ + ": " + name + " is a folder; nothing was replaced");
+  std::error_code ec;
+  for (const auto& name : owned)
+    if (!staged.count(name)) fs::remove_all(out_ + "/" + name, ec);  // a stale file of an earlier plan
+  for (const auto& name : staged) {
+    fs::rename(stage_ + "/" + name, out_ + "/" + name, ec);
+    if (ec) throw std::runtime_error("--out " + out_ + ": cannot replace " + name + " (" + ec.message() + ")");
+  }
+  return staged;
+}
+
+}  // namespace uavplan::cli
