@@ -26,6 +26,7 @@ add_library(uavplan_core
   src/planning/comparison.cpp
   src/io/result_json.cpp
   src/io/mission_planner_wpl.cpp
+  src/io/gcs_formats.cpp
   src/io/path_file.cpp
 )
 add_library(uavplan::core ALIAS uavplan_core)

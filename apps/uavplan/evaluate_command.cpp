@@ -1,10 +1,14 @@
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
 #include "commands.hpp"
+#include "flight_report.hpp"
 #include "uavplan/cost/cost_model.hpp"
+#include "uavplan/io/gcs_formats.hpp"
 #include "uavplan/io/path_file.hpp"
 #include "uavplan/io/result_json.hpp"
+#include "uavplan/mission/limits.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 
 namespace uavplan::cli {
@@ -17,17 +21,56 @@ struct EvaluateArgs {
   bool energy_ignored = false;
 };
 
+// How far a read-back end may be from the mission's start or goal: the
+// vehicle files hold positions to 0.1 mm, CSV files whatever the user typed.
+constexpr double kEndToleranceM = 0.01;
+
+bool is_vehicle_file(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return false;
+  return text.compare(first, 7, "QGC WPL") == 0 || text.find("\"fileType\"") != std::string::npos;
+}
+
+Path read_any_path(const mission::Mission& m, const std::string& file) {
+  const std::string text = mission::read_regular_file(file, mission::limits::kMaxMissionFileBytes);
+  if (!is_vehicle_file(text)) return io::read_path_file(file);
+  if (!m.geo) throw std::runtime_error(file + ": a vehicle file needs a mission with a geodetic reference");
+  return io::read_vehicle_file(m, file, text);
+}
+
+// The path must join the mission's start and goal: name the gap otherwise.
+void check_ends(const mission::Mission& m, const std::string& file, const Path& path) {
+  for (const auto& [what, want, got] :
+       {std::tuple{"start", m.start, path.front()}, std::tuple{"goal", m.goal, path.back()}}) {
+    const double gap = (got - want).norm();
+    if (!(gap <= kEndToleranceM)) {
+      char text[64];
+      std::snprintf(text, sizeof text, "%.3f m", gap);
+      throw std::runtime_error(file + ": the path " + (what[0] == 's' ? "starts " : "ends ") + text + " from the " +
+                               "mission's " + what + " " + mission::describe_position(m, want) + ", at " +
+                               mission::describe_position(m, got));
+    }
+  }
+  for (const Vec3& p : path)
+    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > mission::limits::kMaxCoordinateM)
+      throw std::runtime_error(file + ": a point is not finite or more than 100 km from the area");
+}
+
 int run_evaluate(const EvaluateArgs& args) {
   return exit_code_of([&] {
     const mission::Mission m = mission::load_mission_file(args.mission);
-    const Path path = io::read_path_file(args.path);
+    const Path path = read_any_path(m, args.path);
+    check_ends(m, args.path, path);
     const cost::CostModel cost(m, args.energy_ignored ? 0.0 : m.weights.energy);
-    nlohmann::json j = io::breakdown_to_json(cost.breakdown(path));
-    const double clearance = cost.clearance().min_clearance_m(path);
-    j["min_clearance_m"] = std::isfinite(clearance) ? nlohmann::json(clearance) : nlohmann::json(nullptr);
-    j["battery_margin_J"] = m.vehicle.energy.e_max_j - j["energy_J"].get<double>();
+    const auto b = cost.breakdown(path);
+    nlohmann::json j = io::breakdown_to_json(b);
+    j["battery_margin_J"] = m.vehicle.energy.e_max_j - b.energy_J;
+    const auto problems = flyability_problems(m, path, b);
+    j["problems"] = problems;
+    j["warnings"] = flight_warnings(m, b);
     std::printf("%s\n", j.dump(2).c_str());
-    return kSuccess;
+    for (const auto& p : problems) std::fprintf(stderr, "uavplan: not flyable: %s\n", p.c_str());
+    return b.flyable ? kSuccess : kNoFeasiblePath;
   });
 }
 
@@ -35,9 +78,14 @@ int run_evaluate(const EvaluateArgs& args) {
 
 Action add_evaluate_command(CLI::App& app) {
   auto args = std::make_shared<EvaluateArgs>();
-  CLI::App* cmd = app.add_subcommand("evaluate", "Score a path with the cost model; prints one JSON object");
+  CLI::App* cmd = app.add_subcommand(
+      "evaluate",
+      "Score a path with the cost model and the flight checks; prints one JSON object (exit 3: not flyable)");
   cmd->add_option("MISSION", args->mission, "Mission file")->required();
-  cmd->add_option("PATH", args->path, "CSV of x,y,z lines (ENU, start and goal included) or a result.json")->required();
+  cmd->add_option("PATH", args->path,
+                  "CSV of x,y,z lines (ENU, start and goal included), a result.json, or a vehicle file as a GCS "
+                  "saved it (Mission Planner .waypoints, QGroundControl .plan)")
+      ->required();
   cmd->add_flag("--energy-ignored", args->energy_ignored, "Score with p_energy = 0");
   return [args] { return run_evaluate(*args); };
 }

@@ -17,6 +17,7 @@
 #include "plots.hpp"
 #include "progress_bar.hpp"
 #include "uavplan/cost/cost_model.hpp"
+#include "uavplan/io/gcs_formats.hpp"
 #include "uavplan/io/mission_planner_wpl.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/mission/mission_loader.hpp"
@@ -105,9 +106,10 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
               figure(c.flight_time_s, "%.1f s").c_str(), figure(c.energy_J, "%.0f").c_str(),
               figure(c.battery_percent, "%.2f").c_str(), figure(c.min_clearance_m, "%.2f m").c_str());
   std::printf("search      %zu evaluations in %.3f s\n", r.evaluations, r.wall_time_s);
-  const std::string vehicle = vehicle_file ? ", " + out_dir + "/" + *vehicle_file
-                              : m.geo      ? " (no vehicle file: the path is not flyable)"
-                                           : " (no vehicle file: an ENU mission without area.origin)";
+  const std::string vehicle = vehicle_file ? ", " + out_dir + "/" + *vehicle_file +
+                                                 (r.cost.flyable ? " (and mission.plan, .kml, .geojson)" : "")
+                              : m.geo ? " (no vehicle file: the path is not flyable)"
+                                      : " (no vehicle file: an ENU mission without area.origin)";
   std::printf("wrote       %s/result.json%s\n", out_dir.c_str(), vehicle.c_str());
 }
 
@@ -321,6 +323,11 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
     OutputStage stage(args.out);
     stage.write("result.json", io::plan_result_to_json(m, result).dump(2) + "\n");
     if (vehicle_file) stage.write(*vehicle_file, io::to_qgc_wpl(m, result.path));
+    if (vehicle_file && flyable) {  // the GCS formats, for a flyable plan only
+      stage.write("mission.plan", io::to_qgc_plan(m, result.path));
+      stage.write("mission.kml", io::to_kml(m, result.path));
+      stage.write("mission.geojson", io::to_geojson(m, result.path));
+    }
     if (comparison) stage.write("comparison.json", planning::comparison_to_json(m, *comparison).dump(2) + "\n");
     std::vector<PlottedPath> plotted{{result.algorithm.empty() ? "path" : result.algorithm, result.path}};
     if (comparison && comparison->energy_ignored)

@@ -121,7 +121,8 @@ assert abs(d["J_total"] - 74.71541508380622) < 1e-9 * 74.7, d
 assert d["feasible"] is True and d["collision_free"] is True and d["min_clearance_m"] > 0
 PY
   "$uavplan" plan "$examples/orchard.yaml" --islands 1 --iterations 10 --out "$work/o" >/dev/null || [ $? -eq 3 ]
-  expect_exit 0 "$uavplan" evaluate "$examples/orchard.yaml" "$work/o/result.json"
+  set +e; "$uavplan" evaluate "$examples/orchard.yaml" "$work/o/result.json" > "$work/out"; code=$?; set -e
+  [ "$code" -eq "$(json "$work/o/result.json" "0 if d['flyable'] else 3")" ] || fail "evaluate's exit code is not the flyability"
   python3 - "$work/out" "$work/o/result.json" <<'PY'
 import json, sys
 a, b = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
@@ -131,6 +132,26 @@ PY
   printf '1,2\n' > "$work/bad.csv"
   expect_exit 2 "$uavplan" evaluate "$examples/orchard.yaml" "$work/bad.csv"
   grep -q "bad.csv:1" "$work/err" || fail "line not named"
+  ;;
+gcs-formats-read-back)
+  # Every file a GCS user gets, read back by tools others wrote, matches result.json within 1 mm.
+  expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --out "$work/o"
+  for f in mission.waypoints mission.plan mission.kml mission.geojson; do [ -s "$work/o/$f" ] || fail "no $f"; done
+  python3 "$data/../readback/check_gcs_files.py" "$work/o" "$data/../readback/qgc-plan.schema.json" || fail "read-back"
+  # evaluate reads them back too, as a GCS saved them, and agrees.
+  for f in mission.waypoints mission.plan; do
+    expect_exit 0 "$uavplan" evaluate "$examples/orchard.yaml" "$work/o/$f"
+    [ "$(json "$work/out" "abs(d['length_m'] - json.load(open('$work/o/result.json'))['length_m']) < 1e-3")" = True ] ||
+      fail "$f: evaluate's length differs from the plan's"
+  done
+  # A path that does not join start and goal is refused, naming the gap.
+  printf '3,3,2\n30,20,2\n' > "$work/short.csv"
+  expect_exit 2 "$uavplan" evaluate "$data/vectors/small-enu.yaml" "$work/short.csv"
+  grep -q "starts 1.414 m from the mission's start" "$work/err" || fail "gap not named: $(cat "$work/err")"
+  # A path through a tree: exit 3, with where.
+  printf '2,2,2\n12,10,2\n38,28,2\n' > "$work/tree.csv"
+  expect_exit 3 "$uavplan" evaluate "$data/vectors/small-enu.yaml" "$work/tree.csv"
+  grep -q "not flyable: collision_free: segment" "$work/err" || fail "no collision reason"
   ;;
 bench-writes-every-file)
   expect_exit 0 "$uavplan" bench "$examples/enu-field.yaml" --runs 2 --iterations 10 --particles 10 --out "$work/b"

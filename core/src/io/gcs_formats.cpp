@@ -1,0 +1,323 @@
+#include "uavplan/io/gcs_formats.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+namespace uavplan::io {
+
+namespace {
+
+// MAVLink ids shared with mission_planner_wpl.cpp.
+constexpr int kNavWaypoint = 16, kNavLand = 21, kNavTakeoff = 22, kDoChangeSpeed = 178;
+constexpr int kFrameGlobal = 0, kFrameRelativeAlt = 3, kFrameTerrainAlt = 10;
+constexpr int kCircleVertices = 24;  // trees as polygons in KML
+
+const geodesy::LocalFrame& frame_of(const mission::Mission& m) {
+  if (!m.geo) throw std::invalid_argument("this format needs a mission with a geodetic reference");
+  return *m.geo;
+}
+
+double home_amsl(const mission::Mission& m, const Path& path) {
+  const Vec3& s = path.front();
+  return m.geo->to_geodetic({s.x(), s.y(), m.world.terrain.height_at(s.x(), s.y())}).alt_amsl_m;
+}
+
+std::string xml_escape(const std::string& text) {
+  std::string out;
+  for (char ch : text) {
+    switch (ch) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        // XML 1.0 allows no control characters but tab and newlines.
+        out += (static_cast<unsigned char>(ch) < 0x20 && ch != '\t' && ch != '\n') ? ' ' : ch;
+    }
+  }
+  return out;
+}
+
+std::string lon_lat_alt(const geodesy::Geodetic& g) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%.9f,%.9f,%.4f", g.lon_deg, g.lat_deg, g.alt_amsl_m);
+  return text;
+}
+
+nlohmann::json simple_item(int id, int command, int frame, std::array<double, 7> params) {
+  nlohmann::json p = nlohmann::json::array();
+  for (double v : params) p.push_back(v);
+  return {{"autoContinue", true}, {"command", command}, {"doJumpId", id},
+          {"frame", frame},       {"params", p},        {"type", "SimpleItem"}};
+}
+
+geometry::Polygon circle(const Vec2& c, double r) {
+  geometry::Polygon ring;
+  for (int i = 0; i < kCircleVertices; ++i) {
+    const double a = 2 * M_PI * i / kCircleVertices;
+    ring.emplace_back(c.x() + r * std::cos(a), c.y() + r * std::sin(a));
+  }
+  return ring;
+}
+
+}  // namespace
+
+std::string to_qgc_plan(const mission::Mission& m, const Path& path) {
+  const auto& geo = frame_of(m);
+  if (path.size() < 2) throw std::invalid_argument("a path needs a start and a goal");
+  const double home_alt = home_amsl(m, path);
+  const auto home = geo.to_geodetic({path.front().x(), path.front().y(), 0});
+  nlohmann::json items = nlohmann::json::array();
+  int id = 1;
+  items.push_back(
+      simple_item(id++, kNavTakeoff, kFrameRelativeAlt,
+                  {0, 0, 0, NAN, home.lat_deg, home.lon_deg, path.front().z() + geo.ref_alt_m() - home_alt}));
+  items.push_back(
+      simple_item(id++, kDoChangeSpeed, kFrameRelativeAlt, {1, m.vehicle.cruise_speed_mps, -1, 0, 0, 0, 0}));
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const auto g = geo.to_geodetic(path[i]);
+    items.push_back(simple_item(id++, kNavWaypoint, kFrameRelativeAlt,
+                                {0, 0, 0, NAN, g.lat_deg, g.lon_deg, g.alt_amsl_m - home_alt}));
+  }
+  const auto goal = geo.to_geodetic(path.back());
+  items.push_back(simple_item(id, kNavLand, kFrameRelativeAlt, {0, 0, 0, NAN, goal.lat_deg, goal.lon_deg, 0}));
+  // QGC writes NaN params as null.
+  for (auto& item : items)
+    for (auto& p : item["params"])
+      if (p.is_number_float() && std::isnan(p.get<double>())) p = nullptr;
+
+  nlohmann::json fence_polygon = nlohmann::json::array();
+  for (const Vec2& v : m.world.area.outline()) {
+    const auto g = geo.to_geodetic({v.x(), v.y(), 0});
+    fence_polygon.push_back({g.lat_deg, g.lon_deg});
+  }
+  nlohmann::json circles = nlohmann::json::array();
+  for (const auto& c : m.world.obstacles) {
+    const auto g = geo.to_geodetic({c.center.x(), c.center.y(), 0});
+    circles.push_back(
+        {{"circle", {{"center", {g.lat_deg, g.lon_deg}}, {"radius", c.radius + m.vehicle.safety_radius_m}}},
+         {"inclusion", false},
+         {"version", 1}});
+  }
+  const nlohmann::json plan = {{"fileType", "Plan"},
+                               {"groundStation", "uavplan"},
+                               {"version", 1},
+                               {"mission",
+                                {{"version", 2},
+                                 {"firmwareType", 3},  // MAV_AUTOPILOT_ARDUPILOTMEGA
+                                 {"vehicleType", 2},   // MAV_TYPE_QUADROTOR
+                                 {"globalPlanAltitudeMode", 1},
+                                 {"cruiseSpeed", m.vehicle.cruise_speed_mps},
+                                 {"hoverSpeed", m.vehicle.cruise_speed_mps},
+                                 {"plannedHomePosition", {home.lat_deg, home.lon_deg, home_alt}},
+                                 {"items", items}}},
+                               {"geoFence",
+                                {{"version", 2},
+                                 {"polygons", {{{"inclusion", true}, {"polygon", fence_polygon}, {"version", 1}}}},
+                                 {"circles", circles}}},
+                               {"rallyPoints", {{"version", 2}, {"points", nlohmann::json::array()}}}};
+  return plan.dump(2) + "\n";
+}
+
+std::string to_kml(const mission::Mission& m, const Path& path) {
+  const auto& geo = frame_of(m);
+  std::ostringstream k;
+  k << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n"
+    << "<name>" << xml_escape(m.name) << "</name>\n"
+    << "<Style id=\"path\"><LineStyle><color>ffc06515</color><width>3</width></LineStyle></Style>\n"
+    << "<Style id=\"area\"><LineStyle><color>ff424242</color><width>2</width></LineStyle>"
+       "<PolyStyle><fill>0</fill></PolyStyle></Style>\n"
+    << "<Style id=\"tree\"><PolyStyle><color>802e7d32</color></PolyStyle></Style>\n";
+  // The path at its planned absolute altitude (AMSL): altitudeMode absolute.
+  k << "<Placemark><name>path</name><styleUrl>#path</styleUrl><LineString><altitudeMode>absolute</altitudeMode>"
+       "<coordinates>\n";
+  for (const Vec3& p : path) k << lon_lat_alt(geo.to_geodetic(p)) << "\n";
+  k << "</coordinates></LineString></Placemark>\n";
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    k << "<Placemark><name>";
+    if (i == 0)
+      k << "start";
+    else if (i + 1 == path.size())
+      k << "goal";
+    else
+      k << "W" << i;  // (not "W" + to_string: a GCC 12 -Wrestrict false positive)
+    k << "</name><Point><altitudeMode>absolute</altitudeMode><coordinates>" << lon_lat_alt(geo.to_geodetic(path[i]))
+      << "</coordinates></Point></Placemark>\n";
+  }
+  const auto ring = [&](const geometry::Polygon& polygon) {
+    std::ostringstream r;
+    for (const Vec2& v : polygon) r << lon_lat_alt(geo.to_geodetic({v.x(), v.y(), 0})) << " ";
+    r << lon_lat_alt(geo.to_geodetic({polygon.front().x(), polygon.front().y(), 0}));
+    return r.str();
+  };
+  k << "<Placemark><name>area</name><styleUrl>#area</styleUrl><Polygon><altitudeMode>clampToGround</altitudeMode>"
+       "<outerBoundaryIs><LinearRing><coordinates>"
+    << ring(m.world.area.outline()) << "</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>\n";
+  for (const auto& c : m.world.obstacles)
+    k << "<Placemark><name>" << xml_escape(c.id) << "</name><styleUrl>#tree</styleUrl><Polygon>"
+      << "<altitudeMode>clampToGround</altitudeMode><outerBoundaryIs><LinearRing><coordinates>"
+      << ring(circle(c.center, c.radius)) << "</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>\n";
+  k << "</Document>\n</kml>\n";
+  return k.str();
+}
+
+std::string to_geojson(const mission::Mission& m, const Path& path) {
+  const auto& geo = frame_of(m);
+  const auto lla = [&](const Vec3& p) {
+    const auto g = geo.to_geodetic(p);
+    return nlohmann::json{g.lon_deg, g.lat_deg, g.alt_amsl_m};
+  };
+  nlohmann::json features = nlohmann::json::array();
+  nlohmann::json ring = nlohmann::json::array();
+  for (const Vec2& v : m.world.area.outline()) ring.push_back(lla({v.x(), v.y(), 0}));
+  ring.push_back(ring.front());
+  features.push_back({{"type", "Feature"},
+                      {"properties", {{"kind", "area"}, {"name", m.name}}},
+                      {"geometry", {{"type", "Polygon"}, {"coordinates", {ring}}}}});
+  for (const auto& c : m.world.obstacles)
+    features.push_back(
+        {{"type", "Feature"},
+         {"properties",
+          {{"kind", "tree"}, {"id", c.id}, {"radius_m", c.radius}, {"height_m", c.height}, {"severity", c.severity}}},
+         {"geometry", {{"type", "Point"}, {"coordinates", lla({c.center.x(), c.center.y(), c.base_z})}}}});
+  nlohmann::json line = nlohmann::json::array();
+  for (const Vec3& p : path) line.push_back(lla(p));
+  features.push_back({{"type", "Feature"},
+                      {"properties", {{"kind", "path"}}},
+                      {"geometry", {{"type", "LineString"}, {"coordinates", line}}}});
+  for (std::size_t i = 0; i < path.size(); ++i)
+    features.push_back(
+        {{"type", "Feature"},
+         {"properties",
+          {{"kind", "waypoint"},
+           {"index", i},
+           {"height_above_terrain_m", path[i].z() - m.world.terrain.height_at(path[i].x(), path[i].y())}}},
+         {"geometry", {{"type", "Point"}, {"coordinates", lla(path[i])}}}});
+  return nlohmann::json{{"type", "FeatureCollection"}, {"features", features}}.dump(1) + "\n";
+}
+
+namespace {
+
+// One mission item, whatever file it came from.
+struct Item {
+  int command = 0;
+  int frame = 0;
+  double lat = 0, lon = 0, alt = 0;
+};
+
+Path path_from_items(const mission::Mission& m, const std::string& file, double home_alt,
+                     const std::vector<Item>& items) {
+  const auto& geo = frame_of(m);
+  Path path;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const Item& it = items[i];
+    if (it.command != kNavWaypoint && it.command != kNavTakeoff) continue;  // DO_ commands, LAND
+    if (!std::isfinite(it.lat) || !std::isfinite(it.lon) || !std::isfinite(it.alt) || std::abs(it.lat) > 90 ||
+        std::abs(it.lon) > 180 || std::abs(it.alt) > 1e5)
+      throw std::runtime_error(file + ": item " + std::to_string(i) + ": bad position");
+    const Vec2 xy = geo.to_enu(it.lat, it.lon);
+    double amsl = 0;
+    if (it.frame == kFrameGlobal)
+      amsl = it.alt;
+    else if (it.frame == kFrameRelativeAlt)
+      amsl = home_alt + it.alt;
+    else if (it.frame == kFrameTerrainAlt)
+      amsl = geo.ref_alt_m() + m.world.terrain.height_at(xy.x(), xy.y()) + it.alt;
+    else
+      throw std::runtime_error(file + ": item " + std::to_string(i) + ": frame " + std::to_string(it.frame) +
+                               " is not supported (expected 0, 3 or 10)");
+    path.emplace_back(xy.x(), xy.y(), amsl - geo.ref_alt_m());
+  }
+  if (path.size() < 2) throw std::runtime_error(file + ": fewer than 2 TAKEOFF or NAV_WAYPOINT items");
+  return path;
+}
+
+Path read_wpl(const mission::Mission& m, const std::string& file, const std::string& text) {
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  if (line.rfind("QGC WPL 110", 0) != 0) throw std::runtime_error(file + ":1: expected 'QGC WPL 110'");
+  std::vector<Item> items;
+  double home_alt = NAN;
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::istringstream fields(line);
+    double v[12];
+    for (double& x : v)
+      if (!(fields >> x))
+        throw std::runtime_error(file + ":" + std::to_string(number) + ": expected 12 tab-separated numbers");
+    Item it{static_cast<int>(v[3]), static_cast<int>(v[2]), v[8], v[9], v[10]};
+    if (items.empty() && std::isnan(home_alt) && v[0] == 0) {  // row 0: home, AMSL
+      home_alt = v[10];
+      continue;
+    }
+    items.push_back(it);
+  }
+  if (std::isnan(home_alt)) throw std::runtime_error(file + ": no home row (index 0)");
+  return path_from_items(m, file, home_alt, items);
+}
+
+Path read_plan(const mission::Mission& m, const std::string& file, const std::string& text) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception&) {
+    throw std::runtime_error(file + ": not valid JSON");
+  }
+  const auto number = [&](const nlohmann::json& v, const std::string& what) {
+    if (!v.is_number()) throw std::runtime_error(file + ": " + what + ": expected a number");
+    return v.get<double>();
+  };
+  if (!j.is_object() || j.value("fileType", "") != "Plan" || !j.contains("mission") || !j["mission"].is_object())
+    throw std::runtime_error(file + ": expected a QGroundControl plan (fileType \"Plan\" with a mission)");
+  const auto& mission = j["mission"];
+  if (!mission.contains("plannedHomePosition") || !mission["plannedHomePosition"].is_array() ||
+      mission["plannedHomePosition"].size() != 3)
+    throw std::runtime_error(file + ": mission.plannedHomePosition: expected [lat, lon, alt]");
+  const double home_alt = number(mission["plannedHomePosition"][2], "mission.plannedHomePosition[2]");
+  if (!mission.contains("items") || !mission["items"].is_array())
+    throw std::runtime_error(file + ": mission.items: expected a list");
+  std::vector<Item> items;
+  for (std::size_t i = 0; i < mission["items"].size(); ++i) {
+    const auto& it = mission["items"][i];
+    const std::string where = "mission.items[" + std::to_string(i) + "]";
+    if (!it.is_object() || it.value("type", "") != "SimpleItem")
+      throw std::runtime_error(file + ": " + where + ": only SimpleItem is supported");
+    if (!it.contains("params") || !it["params"].is_array() || it["params"].size() != 7)
+      throw std::runtime_error(file + ": " + where + ".params: expected 7 values");
+    const int command = static_cast<int>(number(it.value("command", nlohmann::json()), where + ".command"));
+    if (command != kNavWaypoint && command != kNavTakeoff) {
+      items.push_back({command, 0, 0, 0, 0});
+      continue;
+    }
+    const auto& p = it["params"];
+    items.push_back({command, static_cast<int>(number(it.value("frame", nlohmann::json()), where + ".frame")),
+                     number(p[4], where + ".params[4]"), number(p[5], where + ".params[5]"),
+                     number(p[6], where + ".params[6]")});
+  }
+  return path_from_items(m, file, home_alt, items);
+}
+
+}  // namespace
+
+Path read_vehicle_file(const mission::Mission& m, const std::string& file, const std::string& text) {
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first != std::string::npos && text[first] == '{') return read_plan(m, file, text);
+  return read_wpl(m, file, text);
+}
+
+}  // namespace uavplan::io
