@@ -23,7 +23,8 @@ include(ProjectWarnings)
 include(Sanitizers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(fcl REQUIRED)
+find_package(fcl REQUIRED)  # the tests' cross-check of the clearance
+find_package(GDAL CONFIG REQUIRED)  # 3.6 on Debian 12: OGR vectors and rasters in
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -28,12 +28,13 @@ add_library(uavplan_core
   src/io/mission_planner_wpl.cpp
   src/io/gcs_formats.cpp
   src/io/path_file.cpp
+  src/geodata/geodata.cpp
 )
 add_library(uavplan::core ALIAS uavplan_core)
 target_include_directories(uavplan_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(uavplan_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(uavplan_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${GeographicLib_LIBRARIES} Threads::Threads
-  PRIVATE fcl yaml-cpp ${OMPL_LIBRARIES} Boost::serialization Boost::filesystem Boost::system)
+  PRIVATE GDAL::GDAL yaml-cpp ${OMPL_LIBRARIES} Boost::serialization Boost::filesystem Boost::system)
 target_include_directories(uavplan_core SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 uavplan_set_warnings(uavplan_core)

@@ -153,6 +153,39 @@ gcs-formats-read-back)
   expect_exit 3 "$uavplan" evaluate "$data/vectors/small-enu.yaml" "$work/tree.csv"
   grep -q "not flyable: collision_free: segment" "$work/err" || fail "no collision reason"
   ;;
+field-data-in)
+  # Trees from KML (and the same trees as GeoJSON, GeoPackage and CSV, made by ogr2ogr), terrain from a
+  # GeoTIFF in UTM: the same obstacles as the YAML orchard, within 1 mm.
+  "$uavplan" world "$examples/orchard.yaml" > "$work/yaml.json"
+  "$uavplan" world "$examples/orchard-geodata.yaml" > "$work/kml.json" || fail "the KML + GeoTIFF example does not load"
+  cp "$examples/orchard-trees.kml" "$examples/orchard-dem.tif" "$work/"
+  ogr2ogr -q -f GeoJSON "$work/trees.geojson" "$work/orchard-trees.kml"
+  ogr2ogr -q -f GPKG "$work/trees.gpkg" "$work/orchard-trees.kml"
+  ogr2ogr -q -f CSV "$work/trees.csv" "$work/orchard-trees.kml" -lco GEOMETRY=AS_XY
+  for f in trees.geojson trees.gpkg trees.csv; do
+    sed "s|file: orchard-trees.kml|file: $f|" "$examples/orchard-geodata.yaml" > "$work/m-$f.yaml"
+    "$uavplan" world "$work/m-$f.yaml" > "$work/$f.json" || fail "$f does not load: $("$uavplan" world "$work/m-$f.yaml" 2>&1 >/dev/null)"
+  done
+  python3 - "$work" <<'PY'
+import json, sys, os
+w = sys.argv[1]
+want = {o["id"]: o for o in json.load(open(os.path.join(w, "yaml.json")))["obstacles"]}
+for f in ("kml.json", "trees.geojson.json", "trees.gpkg.json", "trees.csv.json"):
+    got = json.load(open(os.path.join(w, f)))["obstacles"]
+    assert len(got) == len(want) == 29, (f, len(got))
+    for o in got:
+        y = want[o["id"]]
+        assert abs(o["x"] - y["x"]) < 1e-3 and abs(o["y"] - y["y"]) < 1e-3, (f, o, y)
+        assert o["radius_m"] == y["radius_m"] and o["height_m"] == y["height_m"], (f, o, y)
+        assert o["base_z"] > 0.5, (f, "a tree is not standing on the DEM's hill", o)
+PY
+  expect_exit 0 "$uavplan" plan "$examples/orchard-geodata.yaml" --out "$work/o"
+  # A placemark without a radius and no default: one clear line naming the file and the feature.
+  sed 's/<Data name="radius_m"><value>1.4<\/value><\/Data>//' "$examples/orchard-trees.kml" > "$work/orchard-trees.kml"
+  sed '/^  radius_m: 1.5/d' "$examples/orchard-geodata.yaml" > "$work/nodefault.yaml"
+  expect_exit 2 "$uavplan" world "$work/nodefault.yaml"
+  grep -q "orchard-trees.kml: layer .*: no radius_m attribute and no default radius_m" "$work/err" || fail "$(cat "$work/err")"
+  ;;
 bench-writes-every-file)
   expect_exit 0 "$uavplan" bench "$examples/enu-field.yaml" --runs 2 --iterations 10 --particles 10 --out "$work/b"
   for f in runs.csv table.md convergence.png convergence.svg top-view.png top-view.svg altitude.png altitude.svg power.png power.svg; do

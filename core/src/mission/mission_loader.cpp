@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "uavplan/geodata/geodata.hpp"
 #include "uavplan/mission/limits.hpp"
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/planner.hpp"
@@ -273,15 +274,28 @@ void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
   m.world.terrain = world::Terrain::flat(0);  // default: flat at ref_alt_m
   const YAML::Node terrain = root["terrain"];
   if (!terrain) return;
-  r.expect_map(terrain, "terrain", {"flat_m", "grid"});
-  if (terrain["flat_m"] && terrain["grid"]) r.fail(terrain, "terrain", "expected one of flat_m or grid, not both");
+  r.expect_map(terrain, "terrain", {"flat_m", "grid", "dem"});
+  if (static_cast<int>(bool(terrain["flat_m"])) + bool(terrain["grid"]) + bool(terrain["dem"]) > 1)
+    r.fail(terrain, "terrain", "expected one of flat_m, grid or dem");
+  if (terrain["dem"]) {
+    if (!c.geo) r.fail(terrain["dem"], "terrain.dem", "a DEM needs a geodetic mission (or area.origin)");
+    std::filesystem::path file = r.text(terrain["dem"], "terrain.dem");
+    if (file.is_relative()) file = c.base_dir / file;
+    try {
+      m.world.terrain =
+          world::Terrain::grid(geodata::read_dem(file.string(), *c.geo, m.world.area, limits::kMaxTerrainCells));
+    } catch (const std::exception& e) {
+      r.fail(terrain["dem"], "terrain.dem", e.what());
+    }
+    return;
+  }
   if (terrain["flat_m"]) {
     m.world.terrain = world::Terrain::flat(
         r.in_range(terrain["flat_m"], "terrain.flat_m", limits::kMinElevationM, limits::kMaxElevationM, "m AMSL") -
         c.ref_alt);
     return;
   }
-  if (!terrain["grid"]) r.fail(terrain, "terrain", "expected flat_m or grid");
+  if (!terrain["grid"]) r.fail(terrain, "terrain", "expected flat_m, grid or dem");
   std::filesystem::path file = r.text(terrain["grid"], "terrain.grid");
   if (file.is_relative()) file = c.base_dir / file;
   world::ElevationGrid grid;
@@ -320,6 +334,48 @@ Vec3 read_endpoint(const Context& c, const YAML::Node& root, const char* key, co
   // there could ever be feasible.
   if (agl <= 0) r.fail(node["agl_m"], std::string(key) + ".agl_m", "is on or below the terrain (expected agl_m > 0)");
   return {xy.x(), xy.y(), m.world.terrain.height_at(xy.x(), xy.y()) + agl};
+}
+
+// obstacles_from: one {file, radius_m, height_m, severity} or a list of them.
+void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
+  const Reader& r = c.r;
+  const YAML::Node from = root["obstacles_from"];
+  if (!from) return;
+  if (!c.geo) r.fail(from, "obstacles_from", "needs a geodetic mission (or area.origin)");
+  std::vector<std::pair<YAML::Node, std::string>> sources;
+  if (from.IsSequence())
+    for (std::size_t i = 0; i < from.size(); ++i)
+      sources.emplace_back(from[i], "obstacles_from[" + std::to_string(i) + "]");
+  else
+    sources.emplace_back(from, "obstacles_from");
+  std::set<std::string> ids;
+  for (const auto& o : m.world.obstacles) ids.insert(o.id);
+  for (const auto& [node, path] : sources) {
+    r.expect_map(node, path, {"file", "radius_m", "height_m", "severity"});
+    geodata::ObstacleSource source;
+    std::filesystem::path file = r.text(r.required(node, path, "file"), path + ".file");
+    if (file.is_relative()) file = c.base_dir / file;
+    source.file = file.string();
+    r.optional(node, path, "radius_m", [&](const auto& n, const auto& p) {
+      source.radius_m = r.in_range(n, p, 1e-3, limits::kMaxObstacleRadiusM, "m");
+    });
+    r.optional(node, path, "height_m", [&](const auto& n, const auto& p) {
+      source.height_m = r.in_range(n, p, 1e-3, limits::kMaxHeightM, "m");
+    });
+    r.optional(node, path, "severity",
+               [&](const auto& n, const auto& p) { source.severity = r.in_range(n, p, 0, limits::kMaxSeverity, ""); });
+    std::vector<world::Cylinder> read;
+    try {
+      read = geodata::read_obstacles(source, *c.geo, limits::kMaxObstacles - m.world.obstacles.size());
+    } catch (const std::exception& e) {
+      r.fail(node, path, e.what());
+    }
+    for (auto& cyl : read) {
+      if (!ids.insert(cyl.id).second) r.fail(node, path, "obstacle id '" + cyl.id.substr(0, 64) + "' is used twice");
+      m.world.obstacles.push_back(std::move(cyl));
+    }
+  }
+  m.world.settle_obstacles_on_terrain();
 }
 
 void read_obstacles(const Context& c, const YAML::Node& root, Mission& m) {
@@ -446,8 +502,8 @@ void read_planner(const Reader& r, const YAML::Node& root, Mission& m) {
 
 Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesystem::path& base_dir) {
   r.expect_map(root, "",
-               {"name", "frame", "area", "terrain", "start", "goal", "altitude_band_m", "obstacles", "vehicle",
-                "weights", "planner", "task_samples_per_segment"});
+               {"name", "frame", "area", "terrain", "start", "goal", "altitude_band_m", "obstacles", "obstacles_from",
+                "vehicle", "weights", "planner", "task_samples_per_segment"});
   Mission m;
   Context c{r, base_dir, Frame::enu, std::nullopt, 0.0};
   r.optional(root, "", "name", [&](const auto& n, const auto& p) { m.name = r.text(n, p); });
@@ -469,6 +525,7 @@ Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesys
     m.band = {band[0], band[1]};
   });
   read_obstacles(c, root, m);
+  read_obstacle_files(c, root, m);
   read_vehicle(r, root, m);
   read_weights(r, root, m);
   read_planner(r, root, m);

@@ -23,6 +23,7 @@ inline constexpr double kMaxWeight = 1e9;
 inline constexpr double kMaxDeadlineS = 86'400;  ///< a day
 inline constexpr std::size_t kMaxObstacles = 100'000;
 inline constexpr std::size_t kMaxPolygonVertices = 1'024;
+inline constexpr std::size_t kMaxTerrainCells = 4'194'304;  ///< a DEM is resampled to at most this many
 inline constexpr std::size_t kMaxMissionFileBytes = 64u << 20;
 /// What the swarms of one plan may allocate: islands x particles x
 /// dimension x 8 bytes x (position, velocity, personal best and spare).

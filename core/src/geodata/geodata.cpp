@@ -1,0 +1,225 @@
+#include "uavplan/geodata/geodata.hpp"
+
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <gdal_priv.h>
+#include <ogr_spatialref.h>
+#include <ogrsf_frmts.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+
+namespace uavplan::geodata {
+
+namespace {
+
+// GDAL's messages go nowhere on their own: each failure below is one error
+// of ours that quotes GDAL's last message, cut to a sane length.
+void init_gdal() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    GDALAllRegister();
+    CPLSetErrorHandler(CPLQuietErrorHandler);
+  });
+}
+
+[[noreturn]] void fail(const std::string& file, const std::string& what) {
+  std::string gdal = CPLGetLastErrorMsg();
+  if (gdal.size() > 160) gdal = gdal.substr(0, 160) + "...";
+  throw std::runtime_error(file + ": " + what + (gdal.empty() ? "" : " (GDAL: " + gdal + ")"));
+}
+
+void require_regular_file(const std::string& file) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec)) throw std::runtime_error(file + ": no such regular file");
+}
+
+OGRSpatialReference wgs84() {
+  OGRSpatialReference s;
+  s.importFromEPSG(4326);
+  s.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);  // x = lon, y = lat
+  return s;
+}
+
+struct GdalClose {
+  void operator()(GDALDataset* d) const { GDALClose(d); }
+};
+using Dataset = std::unique_ptr<GDALDataset, GdalClose>;
+
+std::optional<double> number_field(OGRFeature& f, const char* name) {
+  const int i = f.GetFieldIndex(name);
+  if (i < 0 || !f.IsFieldSetAndNotNull(i)) return std::nullopt;
+  return f.GetFieldAsDouble(i);
+}
+
+std::string text_field(OGRFeature& f, std::initializer_list<const char*> names) {
+  for (const char* n : names)
+    if (const int i = f.GetFieldIndex(n); i >= 0 && f.IsFieldSetAndNotNull(i)) return f.GetFieldAsString(i);
+  return {};
+}
+
+}  // namespace
+
+std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame& frame,
+                                            std::size_t max_obstacles) {
+  init_gdal();
+  require_regular_file(source.file);
+  const std::string ext = std::filesystem::path(source.file).extension().string();
+  std::vector<std::string> options_text;
+  if (ext == ".csv" || ext == ".CSV")
+    options_text = {"X_POSSIBLE_NAMES=lon,longitude,Lon,Longitude,x,X", "Y_POSSIBLE_NAMES=lat,latitude,Lat,Latitude,y,Y",
+                    "KEEP_GEOM_COLUMNS=NO"};
+  std::vector<char*> options;
+  for (auto& o : options_text) options.push_back(o.data());
+  options.push_back(nullptr);
+  CPLErrorReset();
+  Dataset ds(static_cast<GDALDataset*>(
+      GDALOpenEx(source.file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, options.data(), nullptr)));
+  if (!ds) fail(source.file, "not a vector file GDAL can read (CSV, GeoJSON, KML, GeoPackage)");
+
+  const OGRSpatialReference target = wgs84();
+  std::vector<world::Cylinder> out;
+  std::set<std::string> ids;
+  for (OGRLayer* layer : ds->GetLayers()) {
+    const OGRSpatialReference* crs = layer->GetSpatialRef();
+    std::unique_ptr<OGRCoordinateTransformation> to_wgs84;
+    // Already WGS84 (KML always, most GeoJSON): no transformation, which
+    // PROJ might otherwise route through a datum shift of centimetres.
+    const char* ignore_axes[] = {"IGNORE_DATA_AXIS_TO_SRS_AXIS_MAPPING=YES", "CRITERION=EQUIVALENT", nullptr};
+    if (crs && !crs->IsSame(&target, ignore_axes)) {
+      OGRSpatialReference from(*crs);
+      from.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+      to_wgs84.reset(OGRCreateCoordinateTransformation(&from, &target));
+      if (!to_wgs84) fail(source.file, std::string("layer ") + layer->GetName() + ": its CRS cannot be turned into WGS84");
+    }
+    layer->ResetReading();
+    for (auto& feature : *layer) {
+      const std::string where = std::string("layer ") + layer->GetName() + ", feature " +
+                                std::to_string(feature->GetFID());
+      const OGRGeometry* g = feature->GetGeometryRef();
+      if (!g || g->IsEmpty()) throw std::runtime_error(source.file + ": " + where + ": no geometry");
+      OGRPoint p;
+      if (wkbFlatten(g->getGeometryType()) == wkbPoint)
+        p = *g->toPoint();
+      else if (g->Centroid(&p) != OGRERR_NONE)
+        throw std::runtime_error(source.file + ": " + where + ": expected a point (or a polygon, by its centroid)");
+      double x = p.getX(), y = p.getY();
+      if (to_wgs84 && !to_wgs84->Transform(1, &x, &y))
+        throw std::runtime_error(source.file + ": " + where + ": cannot be transformed to WGS84");
+      if (!std::isfinite(x) || !std::isfinite(y) || std::abs(y) > 90 || std::abs(x) > 180)
+        throw std::runtime_error(source.file + ": " + where + ": expected a position in lon/lat (got " +
+                                 std::to_string(x) + ", " + std::to_string(y) + ")");
+      world::Cylinder c;
+      c.center = frame.to_enu(y, x);
+      const auto radius = number_field(*feature, "radius_m");
+      const auto height = number_field(*feature, "height_m");
+      if (!radius && !source.radius_m)
+        throw std::runtime_error(source.file + ": " + where + ": no radius_m attribute and no default radius_m");
+      if (!height && !source.height_m)
+        throw std::runtime_error(source.file + ": " + where + ": no height_m attribute and no default height_m");
+      c.radius = radius.value_or(source.radius_m.value_or(0));
+      c.height = height.value_or(source.height_m.value_or(0));
+      c.severity = number_field(*feature, "severity").value_or(source.severity);
+      c.id = text_field(*feature, {"id", "name", "Name"});
+      if (c.id.empty()) c.id = std::filesystem::path(source.file).stem().string() + "-" + std::to_string(out.size() + 1);
+      if (!(c.radius > 0 && c.radius <= 1000 && c.height > 0 && c.height <= 10000 && c.severity >= 0 &&
+            c.severity <= 1e6))
+        throw std::runtime_error(source.file + ": " + where + " ('" + c.id.substr(0, 64) +
+                                 "'): expected radius_m in (0, 1000], height_m in (0, 10000], severity in [0, 1e6]");
+      if (!ids.insert(c.id).second)
+        throw std::runtime_error(source.file + ": " + where + ": obstacle id '" + c.id.substr(0, 64) + "' is used twice");
+      out.push_back(std::move(c));
+      if (out.size() > max_obstacles)
+        throw std::runtime_error(source.file + ": more than " + std::to_string(max_obstacles) + " obstacles");
+    }
+  }
+  return out;
+}
+
+world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame& frame, const world::Area& box,
+                              std::size_t max_cells) {
+  init_gdal();
+  require_regular_file(file);
+  CPLErrorReset();
+  Dataset ds(static_cast<GDALDataset*>(GDALOpenEx(file.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
+  if (!ds) fail(file, "not a raster GDAL can read (GeoTIFF, SRTM .hgt, ...)");
+  double gt[6];
+  if (ds->GetGeoTransform(gt) != CE_None || gt[2] != 0 || gt[4] != 0)
+    fail(file, "expected a north-up georeferenced raster");
+  const OGRSpatialReference* crs = ds->GetSpatialRef();
+  if (!crs) fail(file, "the DEM has no CRS");
+  OGRSpatialReference dem_crs(*crs);
+  dem_crs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  const OGRSpatialReference from = wgs84();
+  std::unique_ptr<OGRCoordinateTransformation> to_dem(OGRCreateCoordinateTransformation(&from, &dem_crs));
+  if (!to_dem) fail(file, "its CRS cannot be reached from WGS84");
+  GDALRasterBand* band = ds->GetRasterBand(1);
+  if (!band) fail(file, "no raster band");
+  int has_nodata = 0;
+  const double nodata = band->GetNoDataValue(&has_nodata);
+
+  // The ENU grid: about the DEM's resolution, capped by max_cells.
+  const double pixel_deg_or_m = std::min(std::abs(gt[1]), std::abs(gt[5]));
+  const double native_m = dem_crs.IsGeographic() ? pixel_deg_or_m * 111320.0 : pixel_deg_or_m * dem_crs.GetLinearUnits();
+  const double w = box.width_m - box.x_min_m, d = box.depth_m - box.y_min_m;
+  double cell = std::max(native_m, 0.1);
+  if ((w / cell + 2) * (d / cell + 2) > static_cast<double>(max_cells)) cell = std::sqrt(w * d / (0.9 * static_cast<double>(max_cells))) + 1e-9;
+  const int cols = static_cast<int>(std::ceil(w / cell)) + 1, rows = static_cast<int>(std::ceil(d / cell)) + 1;
+  const auto n = static_cast<std::size_t>(cols) * static_cast<std::size_t>(rows);
+  std::vector<double> px(n), py(n);
+  for (int r = 0; r < rows; ++r)
+    for (int c = 0; c < cols; ++c) {
+      const auto g = frame.to_geodetic({box.x_min_m + c * cell, box.y_min_m + r * cell, 0});
+      px[static_cast<std::size_t>(r * cols + c)] = g.lon_deg;
+      py[static_cast<std::size_t>(r * cols + c)] = g.lat_deg;
+    }
+  if (!to_dem->Transform(static_cast<int>(n), px.data(), py.data())) fail(file, "cannot transform the area into its CRS");
+  // Fractional pixel coordinates (centres at k + 0.5), and the window they span.
+  double u_lo = INFINITY, u_hi = -INFINITY, v_lo = INFINITY, v_hi = -INFINITY;
+  for (std::size_t i = 0; i < n; ++i) {
+    px[i] = (px[i] - gt[0]) / gt[1] - 0.5;
+    py[i] = (py[i] - gt[3]) / gt[5] - 0.5;
+    u_lo = std::min(u_lo, px[i]), u_hi = std::max(u_hi, px[i]);
+    v_lo = std::min(v_lo, py[i]), v_hi = std::max(v_hi, py[i]);
+  }
+  const int size_x = ds->GetRasterXSize(), size_y = ds->GetRasterYSize();
+  if (!(u_lo >= -0.5 && v_lo >= -0.5 && u_hi <= size_x - 0.5 && v_hi <= size_y - 0.5))
+    throw std::runtime_error(file + ": the DEM does not cover the area");
+  const int x0 = std::max(0, static_cast<int>(std::floor(u_lo))), y0 = std::max(0, static_cast<int>(std::floor(v_lo)));
+  const int x1 = std::min(size_x - 1, static_cast<int>(std::ceil(u_hi))),
+            y1 = std::min(size_y - 1, static_cast<int>(std::ceil(v_hi)));
+  const int wx = x1 - x0 + 1, wy = y1 - y0 + 1;
+  if (static_cast<double>(wx) * wy > 64e6) throw std::runtime_error(file + ": the part covering the area is over 64 M cells");
+  std::vector<double> window(static_cast<std::size_t>(wx) * static_cast<std::size_t>(wy));
+  if (band->RasterIO(GF_Read, x0, y0, wx, wy, window.data(), wx, wy, GDT_Float64, 0, 0) != CE_None)
+    fail(file, "cannot read the elevations");
+  const auto at = [&](int x, int y) { return window[static_cast<std::size_t>((y - y0) * wx + (x - x0))]; };
+
+  world::ElevationGrid g;
+  g.cols = cols;
+  g.rows = rows;
+  g.x0 = box.x_min_m;
+  g.y0 = box.y_min_m;
+  g.cell_size = cell;
+  g.z.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = std::clamp(px[i], 0.0, size_x - 1.0), v = std::clamp(py[i], 0.0, size_y - 1.0);
+    const int c0 = std::min(static_cast<int>(u), std::max(x1 - 1, x0)), r0 = std::min(static_cast<int>(v), std::max(y1 - 1, y0));
+    const int c1 = std::min(c0 + 1, x1), r1 = std::min(r0 + 1, y1);
+    const double fu = u - c0, fv = v - r0;
+    const double corners[4] = {at(c0, r0), at(c1, r0), at(c0, r1), at(c1, r1)};
+    for (double e : corners)
+      if ((has_nodata && e == nodata) || !std::isfinite(e) || e < -1000 || e > 10000)
+        throw std::runtime_error(file + ": NODATA or an elevation outside -1000..10000 m in the area");
+    const double top = corners[0] * (1 - fu) + corners[1] * fu, bottom = corners[2] * (1 - fu) + corners[3] * fu;
+    g.z[i] = top * (1 - fv) + bottom * fv - frame.ref_alt_m();
+  }
+  return g;
+}
+
+}  // namespace uavplan::geodata
