@@ -34,10 +34,15 @@ void OutputStage::write(const std::string& name, const std::string& text) {
 
 bool OutputStage::has(const std::string& name) const { return fs::is_regular_file(stage_ + "/" + name); }
 
-std::set<std::string> OutputStage::commit(const std::set<std::string>& owned) {
+std::set<std::string> OutputStage::names() const {
   std::set<std::string> staged;
   for (const auto& entry : fs::directory_iterator(stage_))
     if (entry.is_regular_file()) staged.insert(entry.path().filename().string());
+  return staged;
+}
+
+std::set<std::string> OutputStage::commit(const std::set<std::string>& owned) {
+  const std::set<std::string> staged = names();
   // Every target must be replaceable before anything moves.
   for (const auto& name : staged)
     if (fs::is_directory(out_ + "/" + name))

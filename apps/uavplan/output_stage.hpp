@@ -22,6 +22,8 @@ class OutputStage {
   [[nodiscard]] const std::string& dir() const { return stage_; }
   void write(const std::string& name, const std::string& text);
   [[nodiscard]] bool has(const std::string& name) const;
+  /// The files staged so far, by name.
+  [[nodiscard]] std::set<std::string> names() const;
 
   /// Removes from OUT every name in `owned` that was not staged, then moves
   /// the staged files into OUT. Returns the names moved.

@@ -16,6 +16,7 @@
 #include "planning_client.hpp"
 #include "plots.hpp"
 #include "progress_bar.hpp"
+#include "report.hpp"
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/io/gcs_formats.hpp"
 #include "uavplan/io/mission_planner_wpl.hpp"
@@ -335,6 +336,11 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
     if (comparison && !comparison->baseline.path.empty())
       plotted.push_back({"rrtstar (same wall time)", comparison->baseline.path});
     const auto plot_failures = write_path_plots(stage.dir(), m, plotted);  // a convenience: failures warn
+    auto files = stage.names();
+    files.insert("report.html");
+    stage.write("report.html",
+                render_report_html(
+                    {m, result, problems, flight_warnings(m, result.cost), {files.begin(), files.end()}, stage.dir()}));
     stage.commit(kOwnedOutputs);
 
     print_summary(m, result, args.out, vehicle_file);
@@ -355,6 +361,8 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
     for (const auto& f : plot_failures) std::fprintf(stderr, "uavplan: warning: no plot %s\n", f.c_str());
     if (plot_failures.size() < 3)
       std::printf("plots       %s/top-view, altitude, power (.png, .svg)\n", args.out.c_str());
+    std::printf("report      %s/report.html (summary, checks, plots, files: read it before you fly)\n",
+                args.out.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "uavplan: %s\n", e.what());
     return kBadInput;

@@ -152,9 +152,26 @@ std::vector<std::string> write_path_plots(const std::string& dir, const mission:
       xy << path[j].x() << " " << path[j].y() << "\n";
       if (j > 0 && j + 1 < path.size()) numbers << path[j].x() << " " << path[j].y() << " " << j << "\n";
     }
-    for (const auto& [s, p] : along(path, kMaxPlotPoints))
-      alt << s << " " << p.z() - m.world.terrain.height_at(p.x(), p.y()) << "\n";
+    std::ostringstream tops, bad, battery;
+    for (const auto& [s, p] : along(path, kMaxPlotPoints)) {
+      const double ground = m.world.terrain.height_at(p.x(), p.y()), h = p.z() - ground;
+      alt << s << " " << h << "\n";
+      if (!(h >= m.band.min_m && h <= m.band.max_m)) bad << s << " " << h << "\n";  // a violation, marked
+      // Tree tops the path passes over or beside (within r + r_safe), in the same frame.
+      for (const auto& c : m.world.obstacles)
+        if ((p.head<2>() - c.center).norm() < c.radius + r_safe) tops << s << " " << c.top_z() - ground << "\n";
+    }
     for (const auto& [t, watts] : energy.power_profile(path, kMaxPlotPoints)) power << t << " " << watts << "\n";
+    // Battery used up to each waypoint (the energy of the path so far).
+    double flown = 0;
+    for (std::size_t j = 1; j < path.size(); ++j) {
+      flown += (path[j] - path[j - 1]).norm();
+      const Path prefix(path.begin(), path.begin() + static_cast<std::ptrdiff_t>(j) + 1);
+      battery << flown / m.vehicle.cruise_speed_mps << " " << 100 * energy.energy_j(prefix) / energy.e_max_j() << "\n";
+    }
+    write_data(dir, "tops" + std::to_string(i) + ".dat", tops.str().empty() ? "0 -1000\n" : tops.str());
+    write_data(dir, "bad" + std::to_string(i) + ".dat", bad.str().empty() ? "0 -1000\n" : bad.str());
+    write_data(dir, "battery" + std::to_string(i) + ".dat", battery.str().empty() ? "0 0\n" : battery.str());
     write_data(dir, "path" + std::to_string(i) + ".dat", xy.str());
     write_data(dir, "numbers" + std::to_string(i) + ".dat", numbers.str());
     write_data(dir, "alt" + std::to_string(i) + ".dat", alt.str());
@@ -181,12 +198,22 @@ std::vector<std::string> write_path_plots(const std::string& dir, const mission:
       << "plot 0 with filledcurves y1=" << std::min(-0.5, m.band.min_m - 1) << " lc rgb '#8d6e63' title 'terrain', "
       << m.band.min_m << " with lines dt 2 lc rgb 'red' title 'z_{min}', " << m.band.max_m
       << " with lines dt 2 lc rgb 'red' title 'z_{max}'"
-      << (paths.empty() ? "" : ", " + series("alt", paths, "with lines lw 2")) << "\n";
+      << (paths.empty() ? "" : ", " + series("alt", paths, "with lines lw 2"));
+  for (std::size_t i = 0; i < paths.size(); ++i)
+    alt << ", 'tops" << i << ".dat' with points pt 9 ps 0.8 lc rgb '#2e7d32' " << (i ? "notitle" : "title 'tree tops'")
+        << ", 'bad" << i << ".dat' with points pt 6 ps 1.2 lc rgb 'red' "
+        << (i ? "notitle" : "title 'out of the band'");
+  alt << "\n";
 
   std::ostringstream pw;
   pw << "set title 'Power along the path (P_{hover} + alpha |v|^2 + beta |a|^2)'\nset xlabel 'time (s)'\n"
-     << "set ylabel 'power (W)'\nset grid\nset key outside right\nplot "
-     << (paths.empty() ? std::string("0 notitle") : series("power", paths, "with lines lw 2")) << "\n";
+     << "set ylabel 'power (W)'\nset y2label 'battery used (%)'\nset y2tics\nset ytics nomirror\nset grid\n"
+     << "set key outside right\nplot "
+     << (paths.empty() ? std::string("0 notitle") : series("power", paths, "with lines lw 2"));
+  for (std::size_t i = 0; i < paths.size(); ++i)
+    pw << ", 'battery" << i << ".dat' axes x1y2 with linespoints dt 3 pt 7 ps 0.4 lc rgb '" << colour(i) << "' title "
+       << gnuplot_quote(paths[i].label + ": battery %") << " noenhanced";
+  pw << "\n";
 
   std::vector<std::string> failed;
   for (const auto& [name, script] :

@@ -186,6 +186,35 @@ PY
   expect_exit 2 "$uavplan" world "$work/nodefault.yaml"
   grep -q "orchard-trees.kml: layer .*: no radius_m attribute and no default radius_m" "$work/err" || fail "$(cat "$work/err")"
   ;;
+report-renders)
+  # report.html: self-contained (no script, no external resource), and headless Chromium renders it.
+  expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --out "$work/o"
+  r="$work/o/report.html"
+  grep -q "FLYABLE: every flight check passed" "$r" || fail "no verdict"
+  for p in "<script" "src=\"http" "href=\"http" "url(http" "src=\"/"; do ! grep -q "$p" "$r" || fail "report.html has '$p'"; done
+  [ "$(grep -c "<svg" "$r")" -ge 3 ] || fail "plots not inlined"
+  timeout 120 chromium --headless=new --no-sandbox --disable-gpu --no-first-run --disable-extensions \
+    --disable-background-networking --disable-component-update --disable-sync --disable-default-apps \
+    --user-data-dir="$work/chrome" --window-size=1100,2400 --screenshot="$work/report.png" "file://$r" >/dev/null 2>&1 ||
+    fail "chromium failed"
+  python3 - "$work/report.png" <<'PY'
+import struct, sys, zlib
+data = open(sys.argv[1], "rb").read()
+assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
+w, h = struct.unpack(">II", data[16:24])
+assert (w, h) == (1100, 2400), (w, h)
+# Inflate the image and count distinct bytes per row: a blank page has one colour.
+pos, idat = 8, b""
+while pos < len(data):
+    n, kind = struct.unpack(">I4s", data[pos:pos + 8])
+    if kind == b"IDAT":
+        idat += data[pos + 8:pos + 8 + n]
+    pos += 12 + n
+raw = zlib.decompress(idat)
+assert len(set(raw[: len(raw) // 3])) > 50, "the screenshot is (nearly) blank"
+print(f"report.png {w}x{h}, {len(data)} bytes")
+PY
+  ;;
 bench-writes-every-file)
   expect_exit 0 "$uavplan" bench "$examples/enu-field.yaml" --runs 2 --iterations 10 --particles 10 --out "$work/b"
   for f in runs.csv table.md convergence.png convergence.svg top-view.png top-view.svg altitude.png altitude.svg power.png power.svg; do
