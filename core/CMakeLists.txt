@@ -23,6 +23,8 @@ add_library(uavplan_core
   src/planning/planner.cpp
   src/planning/selection.cpp
   src/planning/rrtstar.cpp
+  src/planning/reference_routes.cpp
+  src/planning/presets.cpp
   src/planning/comparison.cpp
   src/io/result_json.cpp
   src/io/mission_planner_wpl.cpp

@@ -9,6 +9,7 @@ add_executable(uavplan_unit_tests
   unit/test_mission_loader.cpp
   unit/test_clearance.cpp
   unit/test_flight_checks.cpp
+  unit/test_routes.cpp
   unit/test_optimizers.cpp
   unit/test_islands.cpp
   unit/test_planning.cpp

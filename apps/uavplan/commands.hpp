@@ -21,5 +21,6 @@ Action add_status_command(CLI::App& app);
 Action add_set_default_planner_command(CLI::App& app);
 Action add_launch_command(CLI::App& app);
 Action add_bench_command(CLI::App& app);
+Action add_optimum_command(CLI::App& app);
 
 }  // namespace uavplan::cli

@@ -1,6 +1,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <set>
@@ -25,6 +26,8 @@
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/comparison.hpp"
 #include "uavplan/planning/planner.hpp"
+#include "uavplan/planning/presets.hpp"
+#include "uavplan/planning/reference_routes.hpp"
 
 namespace uavplan::cli {
 
@@ -32,6 +35,7 @@ namespace {
 
 struct PlanArgs {
   std::string mission;
+  std::optional<std::string> preset;
   std::optional<std::string> algorithm;
   std::optional<std::uint64_t> seed;
   std::optional<int> islands, particles, iterations, waypoints;
@@ -65,7 +69,10 @@ void apply_param(const std::string& text, mission::Mission& m) {
 
 void apply_overrides(const PlanArgs& a, mission::Mission& m) {
   // "default": leave the choice to the pool's latched default planner.
-  if (a.algorithm) m.planner.algorithm = *a.algorithm == "default" ? "" : *a.algorithm;
+  if (a.algorithm) {
+    m.planner.algorithm = *a.algorithm == "default" ? "" : *a.algorithm;
+    m.planner.algorithm_given = true;
+  }
   if (a.seed) m.planner.seed = *a.seed;
   if (a.islands) m.planner.islands = *a.islands;
   if (a.particles) m.planner.particles = *a.particles;
@@ -73,8 +80,27 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
   if (a.waypoints) m.planner.waypoints = *a.waypoints;
   if (a.deadline_s) m.planner.deadline_s = *a.deadline_s;
   for (const auto& p : a.params) apply_param(p, m);
+  // The preset last: the user's algorithm and options win over it.
+  const std::string preset = a.preset.value_or(m.planner.preset.empty() ? planning::kDefaultPreset : m.planner.preset);
+  if (!m.planner.algorithm.empty() && m.planner.algorithm != planning::kRrtStar) try {
+      m.planner = planning::with_preset(m.planner, preset, m.planner.algorithm_given);
+    } catch (const std::invalid_argument& e) {
+      throw mission::MissionError(std::string("--preset: ") + e.what());
+    }
+  if (m.planner.waypoints == 0) m.planner.waypoints = planning::resolved_waypoints(m);  // waypoints: auto
   if (m.planner.migration.migrants >= m.planner.particles) m.planner.migration.migrants = m.planner.particles - 1;
   if (const auto why = mission::planner_budget_problem(m.planner)) throw mission::MissionError("planner: " + *why);
+}
+
+// " (init_line=0.1, seed_routes=0.1)" or "".
+std::string params_text(const std::map<std::string, double>& params) {
+  std::string out;
+  for (const auto& [k, v] : params) {
+    char value[32];
+    std::snprintf(value, sizeof value, "%g", v);
+    out += (out.empty() ? " (" : ", ") + k + "=" + value;
+  }
+  return out.empty() ? out : out + ")";
 }
 
 void print_summary(const mission::Mission& m, const planning::PlanResult& r, const std::string& out_dir,
@@ -88,9 +114,13 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
     std::printf("planner     rrtstar (OMPL RRT*), first solution after %.3f s, seed %llu%s\n",
                 r.time_to_first_solution_s, static_cast<unsigned long long>(r.seed),
                 r.energy_ignored ? ", scored energy-ignored" : "");
+  else if (r.algorithm == "optimum")
+    std::printf("planner     optimum (tangent visibility graph), energy ignored\n");
   else
-    std::printf("planner     %s, %d island(s) x %d particles x %d iterations, seed %llu%s\n", r.algorithm.c_str(),
-                r.islands, m.planner.particles, m.planner.iterations, static_cast<unsigned long long>(r.seed),
+    std::printf("planner     %s%s%s, %d island(s) x %d particles x %d iterations, %d waypoints, seed %llu%s\n",
+                m.planner.preset.empty() ? "" : ("preset " + m.planner.preset + ": ").c_str(), r.algorithm.c_str(),
+                params_text(m.planner.params).c_str(), r.islands, m.planner.particles, m.planner.iterations,
+                m.planner.waypoints, static_cast<unsigned long long>(r.seed),
                 r.energy_ignored ? ", energy ignored" : "");
   std::printf("result      %s: %s, %s, %s, %s, %s (stop: %s)\n", c.flyable ? "flyable" : "NOT FLYABLE",
               c.feasible ? "feasible" : "NOT feasible", c.collision_free ? "collision-free" : "COLLIDES",
@@ -397,6 +427,13 @@ int run_plan(const PlanArgs& args) {
     return kBadInput;
   }
 
+  // No swarm can find what does not exist: say so at once.
+  if (m.planner.algorithm != planning::kRrtStar)
+    if (const auto why = planning::no_route_reason(m)) {
+      std::fprintf(stderr, "uavplan: %s\n", why->c_str());
+      return kNoFeasiblePath;
+    }
+
   if (args.via == "dds" && args.requests > 1) return exit_code_of([&] { return plan_many_via_dds(args, m); });
 
   planning::PlanResult result;
@@ -428,13 +465,67 @@ int run_plan(const PlanArgs& args) {
   return write_plan_outputs(args, m, result, comparison, comparison_failed);
 }
 
+// `uavplan optimum`: the exact energy-ignored optimum on flat terrain (the
+// tangent visibility graph), its length, and its path written like a plan.
+int run_optimum(const PlanArgs& args) {
+  mission::Mission m;
+  try {
+    m = mission::load_mission_file(args.mission);
+  } catch (const mission::MissionError& e) {
+    std::fprintf(stderr, "uavplan: %s\n", e.what());
+    return kBadInput;
+  }
+  planning::RouteOptions exact;
+  exact.count = 1;
+  exact.margin_m = 0;
+  exact.full_graph_limit = std::numeric_limits<std::size_t>::max();
+  const auto began = std::chrono::steady_clock::now();
+  const auto best = planning::reference_routes(m, exact);
+  if (best.empty()) {
+    std::fprintf(stderr, "uavplan: %s\n", planning::no_route_reason(m).value_or("no route exists").c_str());
+    return kNoFeasiblePath;
+  }
+  // The path a vehicle is given keeps the warning clearance: one on the
+  // circles touches them, and one a centimetre off them has corners closer
+  // than the autopilot's acceptance radius.
+  planning::RouteOptions near = exact;
+  near.margin_m = std::max(0.01, m.vehicle.warn_clearance_m);
+  const auto flyable = planning::reference_routes(m, near);
+  planning::PlanResult r;
+  r.algorithm = "optimum";
+  r.energy_ignored = true;
+  r.path = flyable.empty() ? best.front().polyline : flyable.front().polyline;
+  r.cost = cost::CostModel(m, 0.0).breakdown(r.path);
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  const bool flat = m.world.terrain.is_flat() && std::abs(m.start.z() - m.goal.z()) < 1e-9;
+  std::printf("optimum     %.6f m around the obstacles (r + r_safe), start to goal%s\n", best.front().length_2d_m,
+              flat ? "" : " (horizontal length: the terrain is not flat or start and goal differ in height)");
+  std::printf("path        %zu points, %.4f m as flown (%.2f m off the circles: vehicle.warn_clearance_m), in %.3f s\n",
+              r.path.size(), r.cost.length_m, near.margin_m, r.wall_time_s);
+  PlanArgs out = args;
+  std::optional<planning::Comparison> none;
+  return write_plan_outputs(out, m, r, none, kSuccess);
+}
+
 }  // namespace
+
+Action add_optimum_command(CLI::App& app) {
+  auto args = std::make_shared<PlanArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "optimum", "The exact shortest path around the obstacles (energy-ignored, flat terrain): length, path and files");
+  cmd->add_option("MISSION", args->mission, "Mission file (YAML, see mission-file.md)")->required();
+  cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
+  return [args] { return run_optimum(*args); };
+}
 
 Action add_plan_command(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* cmd =
       app.add_subcommand("plan", "Plan a mission in this process and write result.json and mission.waypoints");
   cmd->add_option("MISSION", args->mission, "Mission file (YAML, see mission-file.md)")->required();
+  cmd->add_option("--preset", args->preset,
+                  "Named algorithm + options: default (the best measured; used when none is named) | paper (the "
+                  "paper's GEPSO exactly, for reproduction)");
   cmd->add_option("--algorithm", args->algorithm,
                   "gepso | pso | theta-pso | tlbo | rrtstar, or 'default' (the pool's, with --via dds)");
   cmd->add_option("--seed", args->seed, "Random seed, 0 or more (default: the mission's)")
@@ -442,7 +533,8 @@ Action add_plan_command(CLI::App& app) {
   cmd->add_option("--islands", args->islands, "Number of islands")->check(CLI::Range(1, 256));
   cmd->add_option("--particles", args->particles, "Particles per island")->check(CLI::Range(2, 10000));
   cmd->add_option("--iterations", args->iterations, "Iterations")->check(CLI::Range(1, 1000000));
-  cmd->add_option("--waypoints", args->waypoints, "Inner waypoints N")->check(CLI::Range(1, 64));
+  cmd->add_option("--waypoints", args->waypoints, "Inner waypoints N, 1..64, or 0 for auto (from the reference routes)")
+      ->check(CLI::Range(0, 64));
   cmd->add_option("--param", args->params, "Algorithm option NAME=VALUE (repeatable), e.g. refine_evals=2000");
   cmd->add_flag("--energy-ignored", args->energy_ignored, "Plan with p_energy = 0 (energy still reported)");
   cmd->add_option("--out", args->out, "Output directory")->capture_default_str();

@@ -127,6 +127,7 @@ msg::PlanRequest request_from_mission(const mission::Mission& m, const std::stri
   w.energy(m.weights.energy);
   r.weights(w);
   msg::PlannerConfig p;
+  p.preset(m.planner.preset);
   p.algorithm(m.planner.algorithm);
   p.waypoints(static_cast<uint32_t>(m.planner.waypoints));
   p.particles(static_cast<uint32_t>(m.planner.particles));
@@ -161,6 +162,7 @@ mission::Mission mission_from_request(const msg::PlanRequest& r, const msg::Worl
   m.weights = {r.weights().range(), r.weights().safe(), r.weights().task(), r.weights().energy()};
   const auto& p = r.planner();
   auto& s = m.planner;
+  s.preset = str(p.preset());
   s.algorithm = str(p.algorithm());
   s.waypoints = static_cast<int>(p.waypoints());
   s.particles = static_cast<int>(p.particles());

@@ -24,6 +24,7 @@ struct PoolMember::Job {
   mission::Mission mission;
   std::unique_ptr<cost::CostModel> cost;
   std::unique_ptr<planning::PathProblem> problem;
+  optim::SwarmSettings settings;  // once per job: the seeding routes are the same for every island
   std::shared_ptr<const optim::Algorithm> algorithm;
   std::unique_ptr<DdsMigrationChannel> channel;
   optim::Termination termination;
@@ -81,6 +82,7 @@ void PoolMember::start_job(const msg::PlanAssignment& assignment, const msg::Poo
   job->cost =
       std::make_unique<cost::CostModel>(job->mission, request.energy_ignored() ? 0.0 : job->mission.weights.energy);
   job->problem = std::make_unique<planning::PathProblem>(job->mission, *job->cost, job->mission.planner.waypoints);
+  job->settings = planning::swarm_settings(job->mission, job->problem->waypoints());
   std::set<int> local;
   for (uint32_t i = 0; i < me.islands(); ++i) local.insert(static_cast<int>(me.first_island() + i));
   job->channel = std::make_unique<DdsMigrationChannel>(job->request_id, local, migrants_);
@@ -109,7 +111,7 @@ void PoolMember::start_job(const msg::PlanAssignment& assignment, const msg::Poo
 
 void PoolMember::run_island(const std::shared_ptr<Job>& job, int index) {
   const auto& ps = job->mission.planner;
-  const optim::SwarmSettings settings = planning::swarm_settings(ps);
+  const optim::SwarmSettings& settings = job->settings;
   const island::MigrationPolicy policy = planning::migration_policy(ps);
   msg::IslandFeedback feedback;
   feedback.request_id(job->request_id);

@@ -57,7 +57,11 @@ plan-infeasible-exits-3)
     for y in 0 3 6 9 12 15 18 21; do echo "  - {id: p$y, x: 15, y: $y, radius_m: 2, height_m: 20}"; done
     echo "planner: {particles: 20, iterations: 20, islands: 1}"; } > "$work/wall.yaml"
   expect_exit 3 "$uavplan" plan "$work/wall.yaml" --out "$work/o"
-  [ "$(json "$work/o/result.json" "d['feasible']")" = False ] || fail "feasible should be false"
+  grep -q "no route exists" "$work/err" || fail "does not say that no route exists: $(cat "$work/err")"
+  # The same wall with one gap (1 m wide between the safety margins): the default planner finds it.
+  sed 's/  - {id: p9, x: 15, y: 9,/  - {id: p9, x: 15, y: 40,/' "$work/wall.yaml" > "$work/gap.yaml"
+  expect_exit 0 "$uavplan" plan "$work/gap.yaml" --out "$work/o"
+  [ "$(json "$work/o/result.json" "d['flyable'] and d['preset'] == 'default'")" = True ] || fail "the gap was not found"
   ;;
 unflyable-writes-no-vehicle-file)
   # Missions made to fail each flight check: no vehicle file, result.json says why, exit 3.
@@ -100,7 +104,7 @@ bad-input-exits-2-and-keeps-output)
   expect_exit 2 "$uavplan" plan /nonexistent.yaml --out "$work/o"
   [ "$(wc -l < "$work/err")" -eq 1 ] || fail "expected one line on stderr"
   grep -q "/nonexistent.yaml" "$work/err" || fail "message does not name the file"
-  expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --waypoints 0 --out "$work/o"
+  expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --waypoints 65 --out "$work/o"
   expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --algorithm simplex --out "$work/o"
   grep -q "simplex" "$work/err" || fail "unknown algorithm not named"
   expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --param omgea1=0.5 --out "$work/o"

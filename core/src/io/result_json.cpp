@@ -38,7 +38,9 @@ nlohmann::json breakdown_to_json(const cost::CostBreakdown& b) {
 nlohmann::json plan_result_to_json(const mission::Mission& mission, const planning::PlanResult& r) {
   nlohmann::json j = breakdown_to_json(r.cost);
   j["mission"] = mission.name;
+  j["preset"] = mission.planner.preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(mission.planner.preset);
   j["algorithm"] = r.algorithm;
+  j["waypoints"] = r.path.size() >= 2 ? r.path.size() - 2 : 0;
   j["params"] = mission.planner.params;
   j["seed"] = r.seed;
   j["islands"] = r.islands;

@@ -13,6 +13,7 @@
 #include "uavplan/mission/limits.hpp"
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/planner.hpp"
+#include "uavplan/planning/presets.hpp"
 
 namespace uavplan::mission {
 
@@ -449,12 +450,18 @@ void read_weights(const Reader& r, const YAML::Node& root, Mission& m) {
 void read_planner(const Reader& r, const YAML::Node& root, Mission& m) {
   const YAML::Node pl = root["planner"];
   if (!pl) return;
-  r.expect_map(
-      pl, "planner",
-      {"algorithm", "waypoints", "particles", "iterations", "seed", "islands", "migration", "params", "deadline_s"});
+  r.expect_map(pl, "planner",
+               {"preset", "algorithm", "waypoints", "particles", "iterations", "seed", "islands", "migration", "params",
+                "deadline_s"});
   auto& s = m.planner;
+  r.optional(pl, "planner", "preset", [&](const YAML::Node& n, const std::string& p) {
+    s.preset = r.text(n, p);
+    if (!planning::find_preset(s.preset))
+      r.fail(n, p, "expected one of " + planning::preset_names() + ", got '" + Reader::shown(s.preset) + "'");
+  });
   r.optional(pl, "planner", "algorithm", [&](const YAML::Node& n, const std::string& p) {
     s.algorithm = r.text(n, p);
+    s.algorithm_given = true;
     auto names = optim::algorithm_names();
     names.emplace_back(planning::kRrtStar);
     if (std::find(names.begin(), names.end(), s.algorithm) == names.end()) {
@@ -463,8 +470,9 @@ void read_planner(const Reader& r, const YAML::Node& root, Mission& m) {
       r.fail(n, p, "expected one of " + list + ", got '" + s.algorithm + "'");
     }
   });
-  r.optional(pl, "planner", "waypoints",
-             [&](const auto& n, const auto& p) { s.waypoints = static_cast<int>(r.integer(n, p, 1, 64)); });
+  r.optional(pl, "planner", "waypoints", [&](const YAML::Node& n, const std::string& p) {
+    s.waypoints = n.IsScalar() && n.Scalar() == "auto" ? 0 : static_cast<int>(r.integer(n, p, 1, 64));
+  });
   r.optional(pl, "planner", "particles",
              [&](const auto& n, const auto& p) { s.particles = static_cast<int>(r.integer(n, p, 2, 10000)); });
   r.optional(pl, "planner", "iterations",
@@ -539,7 +547,7 @@ Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesys
 
 std::optional<std::string> planner_budget_problem(const PlannerSettings& s) {
   if (s.islands < 1 || s.islands > limits::kMaxIslands) return "islands: expected 1..256";
-  const double bytes = limits::swarm_bytes(s.islands, s.particles, s.waypoints);
+  const double bytes = limits::swarm_bytes(s.islands, s.particles, s.waypoints > 0 ? s.waypoints : 64);
   if (bytes > limits::kMaxSwarmBytes) {
     std::ostringstream msg;
     msg << s.islands << " islands x " << s.particles << " particles x " << s.waypoints << " waypoints need about "

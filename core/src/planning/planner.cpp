@@ -1,11 +1,14 @@
 #include "uavplan/planning/planner.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <stdexcept>
 
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/path_problem.hpp"
+#include "uavplan/planning/reference_routes.hpp"
 #include "uavplan/planning/rrtstar.hpp"
 #include "uavplan/planning/selection.hpp"
 
@@ -18,6 +21,37 @@ optim::SwarmSettings swarm_settings(const mission::PlannerSettings& planner) {
   s.seed = planner.seed;
   s.params = planner.params;
   return s;
+}
+
+optim::SwarmSettings swarm_settings(const mission::Mission& mission, int waypoints) {
+  optim::SwarmSettings s = swarm_settings(mission.planner);
+  const auto& params = mission.planner.params;
+  const double share = params.count("seed_routes") ? params.at("seed_routes") : 0.0;
+  if (share <= 0) return s;
+  const double jitter = params.count("seed_jitter_m") ? params.at("seed_jitter_m") : 0.3;
+  const auto routes = reference_routes(mission);
+  if (routes.empty()) return s;
+  const auto count = static_cast<std::size_t>(std::lround(share * static_cast<double>(s.particles)));
+  const auto& area = mission.world.area;
+  std::mt19937_64 rng(mission.planner.seed ^ 0x5eed5eedULL);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (std::size_t i = 0; i < count; ++i) {
+    std::vector<double> x = route_to_decision(routes[i % routes.size()], waypoints);
+    if (i >= routes.size())  // the routes themselves, then jittered copies
+      for (std::size_t d = 0; d < x.size(); ++d) x[d] += (d % 3 == 2 ? 0.3 : 1.0) * jitter * u(rng);
+    for (std::size_t d = 0; d < x.size(); d += 3) {
+      x[d] = std::clamp(x[d], area.x_min_m, area.width_m);
+      x[d + 1] = std::clamp(x[d + 1], area.y_min_m, area.depth_m);
+      x[d + 2] = std::clamp(x[d + 2], 0.0, area.height_m);
+    }
+    s.seeds.push_back(std::move(x));
+  }
+  return s;
+}
+
+int resolved_waypoints(const mission::Mission& mission) {
+  if (mission.planner.waypoints > 0) return mission.planner.waypoints;
+  return waypoints_for(reference_routes(mission)).value_or(10);
 }
 
 island::MigrationPolicy migration_policy(const mission::PlannerSettings& planner) {
@@ -73,8 +107,9 @@ PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& opti
   if (!algorithm) throw std::invalid_argument("unknown algorithm '" + ps.algorithm + "'");
 
   const cost::CostModel cost(mission, options.energy_ignored ? 0.0 : mission.weights.energy);
-  const PathProblem problem(mission, cost, ps.waypoints);
-  const optim::SwarmSettings settings = swarm_settings(ps);
+  const int waypoints = resolved_waypoints(mission);
+  const PathProblem problem(mission, cost, waypoints);
+  const optim::SwarmSettings settings = swarm_settings(mission, waypoints);
   const island::MigrationPolicy policy = migration_policy(ps);
 
   const auto began = std::chrono::steady_clock::now();

@@ -45,8 +45,10 @@ struct Migration {
 };
 
 struct PlannerSettings {
+  std::string preset;            ///< planner.preset; empty: the product default (planning/presets.hpp)
+  bool algorithm_given = false;  ///< the mission file names planner.algorithm
   std::string algorithm = "gepso";
-  int waypoints = 10;
+  int waypoints = 10;  ///< N; 0 means `auto` (from the reference routes)
   int particles = 100;
   int iterations = 100;
   std::uint64_t seed = 1;

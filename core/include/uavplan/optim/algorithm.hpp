@@ -5,6 +5,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "uavplan/optim/problem.hpp"
 #include "uavplan/optim/swarm.hpp"
@@ -16,6 +17,10 @@ struct SwarmSettings {
   int iterations = 100;  ///< planned total T (GEPSO's Eq. 20 uses it)
   std::uint64_t seed = 1;
   std::map<std::string, double> params;  ///< algorithm options by name
+  /// Decision vectors to start from (e.g. reference routes): after
+  /// initialisation they replace the swarm's worst members, whatever the
+  /// algorithm. Empty: none.
+  std::vector<std::vector<double>> seeds;
 };
 
 class Algorithm {

@@ -66,6 +66,11 @@ class ParticleSwarm : public Swarm {
 /// Reads option `key` from `params` (or `fallback`), and rejects any key not
 /// in `known`: a misspelt option is an error, not silently ignored.
 double take_param(const std::map<std::string, double>& params, const std::string& key, double fallback);
+/// The options every algorithm accepts and leaves to the planning layer:
+/// `seed_routes` (share of the particles started on reference routes, 0..1)
+/// and `seed_jitter_m` (their spread, metres).
+bool is_seeding_option(const std::string& name);
+
 void reject_unknown_params(const std::map<std::string, double>& params, std::initializer_list<const char*> known,
                            const std::string& algorithm);
 

@@ -12,6 +12,7 @@ struct RunResult {
   Candidate best;
   std::vector<double> convergence;  ///< global best after each iteration
   std::size_t evaluations = 0;
+  std::size_t seed_evaluations = 0;  ///< of them, the seeds' (SwarmSettings::seeds)
   int iterations_done = 0;
   StopReason stop = StopReason::completed;
 };

@@ -33,6 +33,15 @@ struct PlanResult {
 /// The swarm settings and migration policy a mission's planner section asks
 /// for: the same in this process and in every pool member.
 optim::SwarmSettings swarm_settings(const mission::PlannerSettings& planner);
+/// The same, with the reference routes as seeds when the planner's params
+/// ask for them (`seed_routes` > 0: that share of the particles, spread by
+/// `seed_jitter_m`, default 0.3 m). The same in this process and in every
+/// pool member, so results over DDS equal in-process planning.
+optim::SwarmSettings swarm_settings(const mission::Mission& mission, int waypoints);
+
+/// N for the mission: planner.waypoints, or with `waypoints: auto` (0) the
+/// corners of the shortest reference route (10 when there is none).
+int resolved_waypoints(const mission::Mission& mission);
 island::MigrationPolicy migration_policy(const mission::PlannerSettings& planner);
 
 /// The planners that are not swarms: chosen by name like the registry's.

@@ -1,0 +1,56 @@
+#pragma once
+// Reference routes around the obstacles, from the tangent visibility graph:
+// nodes are the start, the goal and the tangent points of every free
+// start/goal-to-circle tangent and circle-to-circle bitangent; edges are
+// those tangent segments and the arcs between neighbouring tangent points on
+// each circle (circles: r_k + r_safe + margin). Dijkstra gives the shortest
+// route; on flat terrain with the trees above the band, with margin 0, its
+// length is the exact optimum of energy-ignored planning. Further routes
+// come from penalising the circles the earlier ones touch, so they pass the
+// trees on other sides (other homotopy classes, where the map has them).
+//
+// Large maps: with more than `full_graph_limit` circles each circle is only
+// joined to its nearest neighbours, which keeps the graph linear in size;
+// the route is then near-optimal rather than exact (`exact` says which).
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "uavplan/mission/mission.hpp"
+
+namespace uavplan::planning {
+
+struct RouteOptions {
+  int count = 3;                        ///< routes wanted
+  double margin_m = 0.05;               ///< beyond r + r_safe
+  std::size_t full_graph_limit = 1500;  ///< circles up to which every pair is joined
+  int neighbours = 24;                  ///< on larger maps: bitangents to this many nearest circles
+  /// Height above the terrain the route is flown at, for which trees block
+  /// (height + r_safe above it). Default: the higher of start and goal.
+  std::optional<double> flight_agl_m;
+};
+
+struct ReferenceRoute {
+  double length_2d_m = 0;  ///< along the tangent segments and the arcs (exact)
+  Path polyline;           ///< flyable: arcs replaced by tangent corners outside the circles
+  bool exact = true;       ///< the full graph was used
+};
+
+/// Empty when no route exists (start and goal separated by obstacles or the
+/// area's edge). Throws nothing; bounded in time and memory by the options.
+std::vector<ReferenceRoute> reference_routes(const mission::Mission& mission, const RouteOptions& options = {});
+
+/// The N inner waypoints of a decision vector that follow `route`: every
+/// corner kept while N allows, extra points spread over the long segments.
+std::vector<double> route_to_decision(const ReferenceRoute& route, int waypoints);
+
+/// Why no path can exist (the obstacles that rise above the band, with the
+/// area's edge, separate start and goal); nullopt when a route exists.
+std::optional<std::string> no_route_reason(const mission::Mission& mission);
+
+/// For `waypoints: auto`: the corners of the shortest route (at least 1, at
+/// most 64); nullopt when there is no route.
+std::optional<int> waypoints_for(const std::vector<ReferenceRoute>& routes);
+
+}  // namespace uavplan::planning

@@ -1,0 +1,48 @@
+#include "uavplan/planning/presets.hpp"
+
+#include <stdexcept>
+
+#include "uavplan/optim/particle_swarm.hpp"
+
+namespace uavplan::planning {
+
+const std::vector<Preset>& presets() {
+  // The default's options, each measured on its own in docs/results.md:
+  // seed_routes starts 10 % of the particles on the tangent-graph routes
+  // (the swarm then only refines), init_line starts the rest around the
+  // straight line, vrand_decay damps GEPSO's random-velocity term so that
+  // the swarm can settle.
+  static const std::vector<Preset> all{
+      {kDefaultPreset,
+       "gepso",
+       {{"seed_routes", 0.1}, {"init_line", 0.1}, {"vrand_decay", 1}},
+       "GEPSO seeded with the reference routes of the tangent visibility graph, the rest of the swarm around "
+       "the straight line, v_rand damped: the best configuration measured"},
+      {"paper", "gepso", {}, "the paper's GEPSO exactly: Table 1, box-uniform initialisation"}};
+  return all;
+}
+
+const Preset* find_preset(const std::string& name) {
+  for (const Preset& p : presets())
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+std::string preset_names() {
+  std::string out;
+  for (const Preset& p : presets()) out += (out.empty() ? "" : ", ") + p.name;
+  return out;
+}
+
+mission::PlannerSettings with_preset(mission::PlannerSettings planner, const std::string& name, bool algorithm_chosen) {
+  const Preset* preset = find_preset(name);
+  if (!preset) throw std::invalid_argument("unknown preset '" + name + "' (expected one of " + preset_names() + ")");
+  if (!algorithm_chosen) planner.algorithm = preset->algorithm;
+  const bool same_algorithm = planner.algorithm == preset->algorithm;
+  for (const auto& [key, value] : preset->params)
+    if (same_algorithm || optim::is_seeding_option(key)) planner.params.emplace(key, value);  // the user's win
+  planner.preset = preset->name;
+  return planner;
+}
+
+}  // namespace uavplan::planning

@@ -1,0 +1,400 @@
+#include "uavplan/planning/reference_routes.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <queue>
+
+#include "uavplan/geometry/polygon.hpp"
+
+namespace uavplan::planning {
+
+namespace {
+
+constexpr double kTwoPi = 2 * M_PI;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct Circle {
+  Vec2 c;
+  double r;
+};
+
+// A uniform grid over circle centres, for "which circles can this segment touch".
+class CircleIndex {
+ public:
+  explicit CircleIndex(const std::vector<Circle>& circles) : circles_(circles) {
+    if (circles.empty()) return;
+    double x_hi = -kInf, y_hi = -kInf;
+    x0_ = y0_ = kInf;
+    for (const auto& c : circles) {
+      max_r_ = std::max(max_r_, c.r);
+      x0_ = std::min(x0_, c.c.x()), y0_ = std::min(y0_, c.c.y());
+      x_hi = std::max(x_hi, c.c.x()), y_hi = std::max(y_hi, c.c.y());
+    }
+    const double n = static_cast<double>(circles.size());
+    cell_ = std::max({2 * max_r_, std::max(x_hi - x0_, y_hi - y0_) / std::sqrt(n), 1e-3});
+    cols_ = static_cast<long>((x_hi - x0_) / cell_) + 1;
+    rows_ = static_cast<long>((y_hi - y0_) / cell_) + 1;
+    cells_.resize(static_cast<std::size_t>(cols_ * rows_));
+    for (std::size_t k = 0; k < circles.size(); ++k) cells_[index(circles[k].c)].push_back(k);
+  }
+
+  // visit(k) for circles whose centre is within max_r of the box of a..b; stops when visit returns false.
+  template <class F>
+  bool each_near(const Vec2& a, const Vec2& b, F&& visit) const {
+    if (circles_.empty()) return true;
+    const long i0 = col(std::min(a.x(), b.x()) - max_r_), i1 = col(std::max(a.x(), b.x()) + max_r_);
+    const long j0 = row(std::min(a.y(), b.y()) - max_r_), j1 = row(std::max(a.y(), b.y()) + max_r_);
+    for (long j = j0; j <= j1; ++j)
+      for (long i = i0; i <= i1; ++i)
+        for (std::size_t k : cells_[static_cast<std::size_t>(j * cols_ + i)])
+          if (!visit(k)) return false;
+    return true;
+  }
+
+ private:
+  long clampi(double v, long n) const {
+    return v < 0 ? 0 : v >= static_cast<double>(n - 1) ? n - 1 : static_cast<long>(v);
+  }
+  long col(double x) const { return clampi(std::floor((x - x0_) / cell_), cols_); }
+  long row(double y) const { return clampi(std::floor((y - y0_) / cell_), rows_); }
+  std::size_t index(const Vec2& p) const { return static_cast<std::size_t>(row(p.y()) * cols_ + col(p.x())); }
+
+  const std::vector<Circle>& circles_;
+  double x0_ = 0, y0_ = 0, cell_ = 1, max_r_ = 0;
+  long cols_ = 0, rows_ = 0;
+  std::vector<std::vector<std::size_t>> cells_;
+};
+
+double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+struct Edge {
+  int to;
+  double w;
+  int circle;   // -1: a straight segment; else the arc's circle
+  double from;  // arc: start angle
+  double span;  // arc: signed span (ccw positive)
+};
+
+class TangentGraph {
+ public:
+  TangentGraph(const mission::Mission& m, const RouteOptions& o) : area_(m.world.area.outline()) {
+    const double r_safe = m.vehicle.safety_radius_m;
+    const auto agl = [&](const Vec3& p) { return p.z() - m.world.terrain.height_at(p.x(), p.y()); };
+    const double route_agl = o.flight_agl_m.value_or(std::max(agl(m.start), agl(m.goal)));
+    for (const auto& c : m.world.obstacles)
+      if (c.height + r_safe > route_agl) circles_.push_back({c.center, c.radius + r_safe + o.margin_m});
+    index_ = std::make_unique<CircleIndex>(circles_);
+    start_ = m.start.head<2>();
+    goal_ = m.goal.head<2>();
+    exact_ = circles_.size() <= o.full_graph_limit;
+    build(o);
+  }
+
+  // Dijkstra from node 0 (start) to node 1 (goal) with per-circle weights.
+  std::optional<std::vector<int>> shortest(const std::vector<double>& circle_factor, double& length) const {
+    std::vector<double> dist(pos_.size(), kInf);
+    std::vector<std::pair<int, int>> in_edge(pos_.size(), {-1, -1});
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+    dist[0] = 0;
+    heap.push({0, 0});
+    while (!heap.empty()) {
+      const auto [d, u] = heap.top();
+      heap.pop();
+      if (d > dist[static_cast<std::size_t>(u)]) continue;
+      if (u == 1) break;
+      const auto& out = adjacency_[static_cast<std::size_t>(u)];
+      for (std::size_t e = 0; e < out.size(); ++e) {
+        const Edge& edge = out[e];
+        const double w = edge.w * (edge.circle >= 0 ? circle_factor[static_cast<std::size_t>(edge.circle)] : 1.0);
+        if (d + w < dist[static_cast<std::size_t>(edge.to)]) {
+          dist[static_cast<std::size_t>(edge.to)] = d + w;
+          in_edge[static_cast<std::size_t>(edge.to)] = {u, static_cast<int>(e)};
+          heap.push({d + w, edge.to});
+        }
+      }
+    }
+    if (!std::isfinite(dist[1])) return std::nullopt;
+    route_.clear();
+    for (int v = 1; v != 0;) {
+      const auto [u, e] = in_edge[static_cast<std::size_t>(v)];
+      route_.push_back({u, e});
+      v = u;
+    }
+    std::reverse(route_.begin(), route_.end());
+    length = 0;
+    for (const auto& [u, e] : route_) length += adjacency_[static_cast<std::size_t>(u)][static_cast<std::size_t>(e)].w;
+    std::vector<int> circles_used;
+    for (const auto& [u, e] : route_)
+      if (const int c = adjacency_[static_cast<std::size_t>(u)][static_cast<std::size_t>(e)].circle; c >= 0)
+        circles_used.push_back(c);
+    return circles_used;
+  }
+
+  // The last route as a flyable 2-D polyline: arcs become tangent corners.
+  std::vector<Vec2> polyline() const {
+    std::vector<Vec2> out{pos_[0]};
+    for (const auto& [u, e] : route_) {
+      const Edge& edge = adjacency_[static_cast<std::size_t>(u)][static_cast<std::size_t>(e)];
+      if (edge.circle >= 0) {
+        const Circle& c = circles_[static_cast<std::size_t>(edge.circle)];
+        // Pieces of at most 60 degrees: each corner sits at most 2 r off the circle's centre.
+        const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(edge.span) / (M_PI / 3))));
+        const double step = edge.span / pieces;
+        for (int i = 0; i < pieces; ++i) {
+          const double mid = edge.from + (i + 0.5) * step;
+          const double reach = c.r / std::cos(0.5 * std::abs(step));  // where the two tangents meet
+          out.push_back(c.c + reach * Vec2(std::cos(mid), std::sin(mid)));
+        }
+      }
+      out.push_back(pos_[static_cast<std::size_t>(edge.to)]);
+    }
+    // Drop repeated points (a zero-length tangent), then the tangent points:
+    // each lies on the straight line from its neighbour to the arc's corner.
+    out.erase(std::unique(out.begin(), out.end(), [](const Vec2& a, const Vec2& b) { return (a - b).norm() < 1e-9; }),
+              out.end());
+    std::vector<Vec2> kept{out.front()};
+    for (std::size_t i = 1; i + 1 < out.size(); ++i) {
+      const Vec2 a = out[i] - kept.back(), b = out[i + 1] - out[i];
+      const double cross = a.x() * b.y() - a.y() * b.x();
+      if (std::abs(cross) > 1e-9 * a.norm() * b.norm() || a.dot(b) < 0) kept.push_back(out[i]);
+    }
+    kept.push_back(out.back());
+    return kept;
+  }
+
+  [[nodiscard]] std::size_t circle_count() const { return circles_.size(); }
+  [[nodiscard]] bool exact() const { return exact_; }
+
+ private:
+  bool clear(const Vec2& a, const Vec2& b, int skip1, int skip2) const {
+    const bool free = index_->each_near(a, b, [&](std::size_t k) {
+      if (static_cast<int>(k) == skip1 || static_cast<int>(k) == skip2) return true;
+      return segment_distance(circles_[k].c, a, b) >= circles_[k].r - 1e-9;
+    });
+    return free && geometry::segment_inside(area_, a, b);
+  }
+
+  bool point_free(const Vec2& p, int skip) const {
+    const bool free = index_->each_near(p, p, [&](std::size_t k) {
+      return static_cast<int>(k) == skip || (p - circles_[k].c).norm() >= circles_[k].r - 1e-9;
+    });
+    return free && geometry::contains(area_, p);
+  }
+
+  Vec2 on(int k, double t) const {
+    const Circle& c = circles_[static_cast<std::size_t>(k)];
+    return c.c + c.r * Vec2(std::cos(t), std::sin(t));
+  }
+
+  int node(int k, double t) {
+    pos_.push_back(on(k, t));
+    adjacency_.emplace_back();
+    const int id = static_cast<int>(pos_.size()) - 1;
+    angles_[static_cast<std::size_t>(k)].push_back({std::fmod(std::fmod(t, kTwoPi) + kTwoPi, kTwoPi), id});
+    return id;
+  }
+
+  void edge(int a, int b, double w, int circle = -1, double from = 0, double span = 0) {
+    adjacency_[static_cast<std::size_t>(a)].push_back({b, w, circle, from, span});
+    adjacency_[static_cast<std::size_t>(b)].push_back({a, w, circle, from + span, -span});
+  }
+
+  // The circles a node at p or circle k is joined to.
+  std::vector<int> partners(const Vec2& p, int self, std::size_t neighbours) const {
+    std::vector<int> all(circles_.size());
+    std::iota(all.begin(), all.end(), 0);
+    if (exact_ || all.size() <= neighbours) {
+      all.erase(std::remove(all.begin(), all.end(), self), all.end());
+      return all;
+    }
+    // Nearest by surface distance; nth_element keeps it linear.
+    const auto gap = [&](int k) {
+      return (circles_[static_cast<std::size_t>(k)].c - p).norm() - circles_[static_cast<std::size_t>(k)].r;
+    };
+    std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(neighbours), all.end(),
+                     [&](int a, int b) { return gap(a) < gap(b); });
+    all.resize(neighbours + 1);
+    all.erase(std::remove(all.begin(), all.end(), self), all.end());
+    return all;
+  }
+
+  void build(const RouteOptions& o) {
+    angles_.resize(circles_.size());
+    pos_ = {start_, goal_};
+    adjacency_.resize(2);
+    if (clear(start_, goal_, -1, -1)) edge(0, 1, (goal_ - start_).norm());
+    const auto n_near = static_cast<std::size_t>(std::max(o.neighbours, 1));
+    for (int end = 0; end < 2; ++end) {
+      const Vec2 p = end == 0 ? start_ : goal_;
+      for (int k : partners(p, -1, 4 * n_near)) {
+        const Circle& c = circles_[static_cast<std::size_t>(k)];
+        const double d = (p - c.c).norm();
+        if (d <= c.r) continue;
+        const double base = std::atan2(p.y() - c.c.y(), p.x() - c.c.x()), a = std::acos(c.r / d);
+        for (double t : {base + a, base - a}) {
+          const Vec2 q = on(k, t);
+          if (point_free(q, k) && clear(p, q, k, -1)) edge(end, node(k, t), (q - p).norm());
+        }
+      }
+    }
+    for (int i = 0; i < static_cast<int>(circles_.size()); ++i)
+      for (int j : partners(circles_[static_cast<std::size_t>(i)].c, i, n_near)) {
+        if (exact_ && j < i) continue;  // each pair once in the full graph
+        const Circle &ci = circles_[static_cast<std::size_t>(i)], &cj = circles_[static_cast<std::size_t>(j)];
+        const double d = (cj.c - ci.c).norm();
+        if (d < 1e-12) continue;
+        const double base = std::atan2(cj.c.y() - ci.c.y(), cj.c.x() - ci.c.x());
+        for (int sign : {1, -1}) {  // outer (same side) and inner (crossing) tangents
+          const double rr = (ci.r - sign * cj.r) / d;
+          if (std::abs(rr) > 1) continue;
+          const double a = std::acos(rr);
+          for (double s : {a, -a}) {
+            const double t1 = base + s, t2 = sign == 1 ? t1 : t1 + M_PI;
+            const Vec2 p = on(i, t1), q = on(j, t2);
+            if (point_free(p, i) && point_free(q, j) && clear(p, q, i, j))
+              edge(node(i, t1), node(j, t2), (q - p).norm());
+          }
+        }
+      }
+    // Arcs between neighbouring tangent points on each circle.
+    for (std::size_t k = 0; k < circles_.size(); ++k) {
+      auto& list = angles_[k];
+      std::sort(list.begin(), list.end());
+      for (std::size_t m = 0; m < list.size(); ++m) {
+        const auto [ta, a] = list[m];
+        const auto [tb, b] = list[(m + 1) % list.size()];
+        if (a == b) continue;
+        double span = tb - ta;
+        if (span <= 0) span += kTwoPi;
+        bool free = true;
+        const int samples = std::max(2, static_cast<int>(std::ceil(span / 0.1)));
+        for (int s = 1; s < samples && free; ++s)
+          free = point_free(on(static_cast<int>(k), ta + span * s / samples), static_cast<int>(k));
+        if (free) edge(a, b, circles_[k].r * span, static_cast<int>(k), ta, span);
+      }
+    }
+  }
+
+  geometry::Polygon area_;
+  std::vector<Circle> circles_;
+  std::unique_ptr<CircleIndex> index_;
+  Vec2 start_, goal_;
+  bool exact_ = true;
+  std::vector<Vec2> pos_;
+  std::vector<std::vector<Edge>> adjacency_;
+  std::vector<std::vector<std::pair<double, int>>> angles_;
+  mutable std::vector<std::pair<int, int>> route_;
+};
+
+// The 2-D route lifted to the band: height above the terrain going linearly
+// from the start's to the goal's along the route.
+Path lift(const mission::Mission& m, const std::vector<Vec2>& route) {
+  const auto agl = [&](const Vec3& p) { return p.z() - m.world.terrain.height_at(p.x(), p.y()); };
+  const double h0 = agl(m.start), h1 = agl(m.goal);
+  double total = 0;
+  for (std::size_t i = 1; i < route.size(); ++i) total += (route[i] - route[i - 1]).norm();
+  Path out;
+  double s = 0;
+  for (std::size_t i = 0; i < route.size(); ++i) {
+    if (i > 0) s += (route[i] - route[i - 1]).norm();
+    const double h = total > 0 ? h0 + (h1 - h0) * s / total : h0;
+    out.emplace_back(route[i].x(), route[i].y(), m.world.terrain.height_at(route[i].x(), route[i].y()) + h);
+  }
+  out.front() = m.start;
+  out.back() = m.goal;
+  return out;
+}
+
+}  // namespace
+
+std::vector<ReferenceRoute> reference_routes(const mission::Mission& m, const RouteOptions& o) {
+  const TangentGraph graph(m, o);
+  std::vector<ReferenceRoute> routes;
+  std::vector<double> factor(graph.circle_count(), 1.0);
+  for (int r = 0; r < o.count; ++r) {
+    double length = 0;
+    const auto used = graph.shortest(factor, length);
+    if (!used) break;
+    ReferenceRoute route;
+    route.polyline = lift(m, graph.polyline());
+    route.length_2d_m = length;  // the edges' own lengths, not the penalised ones
+    route.exact = graph.exact();
+    const bool repeat = std::any_of(routes.begin(), routes.end(), [&](const ReferenceRoute& other) {
+      return other.polyline.size() == route.polyline.size() &&
+             std::equal(other.polyline.begin(), other.polyline.end(), route.polyline.begin(),
+                        [](const Vec3& a, const Vec3& b) { return (a - b).norm() < 1e-6; });
+    });
+    if (!repeat) routes.push_back(std::move(route));
+    for (int c : *used) factor[static_cast<std::size_t>(c)] *= 3;  // the next route avoids these circles
+    if (used->empty()) break;  // the straight line: no other class to find by penalties
+  }
+  return routes;
+}
+
+std::vector<double> route_to_decision(const ReferenceRoute& route, int waypoints) {
+  const Path& p = route.polyline;
+  const auto n = static_cast<std::size_t>(waypoints);
+  std::vector<Vec3> inner;
+  const std::size_t corners = p.size() >= 2 ? p.size() - 2 : 0;
+  if (corners <= n) {
+    // Keep every corner; spread the n - corners extra points over the
+    // segments by length (largest remainder).
+    std::vector<double> len(p.size() - 1);
+    double total = 0;
+    for (std::size_t i = 0; i + 1 < p.size(); ++i) total += len[i] = (p[i + 1] - p[i]).norm();
+    std::vector<std::size_t> extra(len.size(), 0);
+    std::size_t left = n - corners;
+    for (std::size_t i = 0; i < len.size() && total > 0; ++i) {
+      extra[i] = static_cast<std::size_t>(std::floor(static_cast<double>(n - corners) * len[i] / total));
+      left -= std::min(left, extra[i]);
+    }
+    for (std::size_t i = 0; left > 0; i = (i + 1) % len.size(), --left) ++extra[i];
+    for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+      if (i > 0) inner.push_back(p[i]);
+      for (std::size_t k = 1; k <= extra[i]; ++k)
+        inner.push_back(p[i] + (static_cast<double>(k) / static_cast<double>(extra[i] + 1)) * (p[i + 1] - p[i]));
+    }
+  } else {
+    // More corners than waypoints: evenly spaced along the route.
+    double total = 0;
+    for (std::size_t i = 0; i + 1 < p.size(); ++i) total += (p[i + 1] - p[i]).norm();
+    std::size_t seg = 0;
+    double at = 0;
+    for (std::size_t k = 1; k <= n; ++k) {
+      const double s = total * static_cast<double>(k) / static_cast<double>(n + 1);
+      while (seg + 2 < p.size() && at + (p[seg + 1] - p[seg]).norm() < s) at += (p[seg + 1] - p[seg]).norm(), ++seg;
+      const double l = (p[seg + 1] - p[seg]).norm();
+      inner.push_back(p[seg] + (l > 0 ? (s - at) / l : 0.0) * (p[seg + 1] - p[seg]));
+    }
+  }
+  std::vector<double> x;
+  for (const Vec3& q : inner) x.insert(x.end(), {q.x(), q.y(), q.z()});
+  return x;
+}
+
+std::optional<std::string> no_route_reason(const mission::Mission& m) {
+  RouteOptions o;
+  o.count = 1;
+  o.margin_m = 0;
+  o.flight_agl_m = m.band.max_m;  // trees lower than the band's top can be flown over
+  if (!reference_routes(m, o).empty()) return std::nullopt;
+  return "no route exists: the obstacles that rise above the altitude band (r + r_safe around each) and the "
+         "area's edge separate the start from the goal";
+}
+
+std::optional<int> waypoints_for(const std::vector<ReferenceRoute>& routes) {
+  if (routes.empty()) return std::nullopt;
+  const auto corners = static_cast<int>(routes.front().polyline.size()) - 2;
+  return std::clamp(corners, 1, 64);
+}
+
+}  // namespace uavplan::planning

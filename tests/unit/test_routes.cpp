@@ -1,0 +1,138 @@
+// Reference routes (tangent visibility graph), presets and seeding (issue 7).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "mission_fixture.hpp"
+#include "uavplan/cost/cost_model.hpp"
+#include "uavplan/planning/planner.hpp"
+#include "uavplan/planning/presets.hpp"
+#include "uavplan/planning/reference_routes.hpp"
+
+using namespace uavplan;
+
+namespace {
+
+planning::RouteOptions exact() {
+  planning::RouteOptions o;
+  o.count = 1;
+  o.margin_m = 0;
+  return o;
+}
+
+// A wall of poles across x = 20 from y = 0 to 30, 2 m apart (r 1.2 + r_safe
+// 0.5: the margins overlap), without the poles listed in `gaps`.
+mission::Mission wall(std::initializer_list<int> gaps) {
+  auto m = test::flat_mission();
+  for (int i = 0; i <= 15; ++i)
+    if (std::find(gaps.begin(), gaps.end(), i) == gaps.end()) test::add_cylinder(m, 20, 2.0 * i, 1.2, 10);
+  return m;
+}
+
+}  // namespace
+
+TEST(Routes, OneCircleBetweenStartAndGoalIsSolvedByHand) {
+  auto m = test::flat_mission();
+  m.start = {5, 15, 2};
+  m.goal = {35, 15, 2};
+  test::add_cylinder(m, 20, 15, 2.5, 10);  // R = 2.5 + 0.5 = 3, d = 15 from either end
+  const double R = 3, d = 15;
+  const double want = 2 * std::sqrt(d * d - R * R) + R * (M_PI - 2 * std::acos(R / d));
+  const auto routes = planning::reference_routes(m, exact());
+  ASSERT_EQ(routes.size(), 1u);
+  EXPECT_NEAR(routes[0].length_2d_m, want, 1e-9);
+  EXPECT_TRUE(routes[0].exact);
+}
+
+TEST(Routes, TheStraightLineWhenNothingIsInTheWay) {
+  const auto m = test::flat_mission();
+  const auto routes = planning::reference_routes(m, exact());
+  ASSERT_EQ(routes.size(), 1u);
+  EXPECT_NEAR(routes[0].length_2d_m, (m.goal - m.start).head<2>().norm(), 1e-12);
+}
+
+TEST(Routes, FindTheOneGapInAWall) {
+  const auto m = wall({11});  // the gap between the poles at y = 20 and y = 24
+  const auto routes = planning::reference_routes(m);
+  ASSERT_FALSE(routes.empty());
+  // The route crosses x = 20 inside the gap, and is clear of every pole.
+  const auto& p = routes[0].polyline;
+  bool crossed = false;
+  for (std::size_t i = 0; i + 1 < p.size(); ++i)
+    if ((p[i].x() - 20) * (p[i + 1].x() - 20) <= 0) {
+      const double t = (20 - p[i].x()) / (p[i + 1].x() - p[i].x());
+      const double y = p[i].y() + t * (p[i + 1].y() - p[i].y());
+      crossed = y > 20 && y < 24;
+    }
+  EXPECT_TRUE(crossed);
+  EXPECT_TRUE(cost::CostModel(m, 0.0).breakdown(p).flyable);
+  EXPECT_FALSE(planning::no_route_reason(m));
+}
+
+TEST(Routes, AClosedWallHasNoRouteAndSaysSo) {
+  auto m = wall({});
+  test::add_cylinder(m, 20, 32, 1.2, 10);  // reaches the north edge too
+  EXPECT_TRUE(planning::reference_routes(m).empty());
+  const auto why = planning::no_route_reason(m);
+  ASSERT_TRUE(why);
+  EXPECT_NE(why->find("no route exists"), std::string::npos);
+}
+
+TEST(Routes, LowTreesDoNotBlockWhatCanBeFlownOver) {
+  auto m = wall({});
+  test::add_cylinder(m, 20, 32, 1.2, 10);
+  for (auto& c : m.world.obstacles) c.height = 2.0;  // under z_max - r_safe = 3.5
+  EXPECT_FALSE(planning::no_route_reason(m));
+}
+
+TEST(Routes, DenseForestWithAutoWaypointsPlansFlyable) {
+  auto m = test::flat_mission();
+  m.world.area.width_m = 100;
+  m.world.area.depth_m = 100;
+  m.start = {2, 2, 2};
+  m.goal = {98, 98, 2};
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(6, 94);
+  for (int k = 0; k < 150; ++k) test::add_cylinder(m, u(rng), u(rng), 0.8, 6);
+  m.planner = planning::with_preset(m.planner, planning::kDefaultPreset, false);
+  m.planner.waypoints = planning::resolved_waypoints(m);  // auto
+  m.planner.islands = 1;
+  m.planner.iterations = 40;
+  ASSERT_GE(m.planner.waypoints, 1);
+  const auto r = planning::plan_mission(
+      m, {true}, optim::Termination(optim::Termination::Clock::now() + std::chrono::seconds(30)));
+  EXPECT_TRUE(r.cost.flyable) << "min clearance " << r.cost.min_clearance_m;
+}
+
+TEST(Presets, AreRecordedAndTheUsersChoicesWin) {
+  mission::PlannerSettings s;
+  const auto d = planning::with_preset(s, "default", false);
+  EXPECT_EQ(d.preset, "default");
+  EXPECT_EQ(d.algorithm, "gepso");
+  EXPECT_EQ(d.params.at("seed_routes"), 0.1);
+  s.params["init_line"] = 0.3;
+  EXPECT_EQ(planning::with_preset(s, "default", false).params.at("init_line"), 0.3);
+  s.params.clear();
+  s.algorithm = "pso";  // another algorithm keeps only the seeding options
+  const auto p = planning::with_preset(s, "default", true);
+  EXPECT_EQ(p.algorithm, "pso");
+  EXPECT_TRUE(p.params.count("seed_routes"));
+  EXPECT_FALSE(p.params.count("init_line"));
+  const auto paper = planning::with_preset({}, "paper", false);
+  EXPECT_TRUE(paper.params.empty());
+  EXPECT_THROW(planning::with_preset({}, "fastest", false), std::invalid_argument);
+}
+
+TEST(Presets, TheDefaultReproducesWithTheSameSeed) {
+  auto m = wall({7});
+  m.planner = planning::with_preset(m.planner, "default", false);
+  m.planner.islands = 2;
+  m.planner.iterations = 20;
+  const optim::Termination never(optim::Termination::Clock::now() + std::chrono::seconds(60));
+  const auto a = planning::plan_mission(m, {}, never);
+  const auto b = planning::plan_mission(m, {}, never);
+  EXPECT_EQ(a.path, b.path);
+  EXPECT_EQ(a.convergence, b.convergence);
+  EXPECT_TRUE(a.cost.flyable);
+}
