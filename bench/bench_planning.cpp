@@ -6,6 +6,9 @@
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/island/archipelago.hpp"
 #include "uavplan/optim/registry.hpp"
+#include "uavplan/planning/planner.hpp"
+#include "uavplan/planning/presets.hpp"
+#include "uavplan/planning/reference_routes.hpp"
 
 using namespace uavplan;
 
@@ -58,3 +61,60 @@ BENCHMARK_CAPTURE(gepso_run, init_line_vrand_decay_100x100,
                   std::map<std::string, double>{{"init_line", 0.1}, {"vrand_decay", 1}})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(archipelago)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Issue 7's scale target: a 2 km forest, planned with the default preset on
+// one core (one island), the reference routes (seeding) included; and the
+// routes alone.
+namespace {
+
+mission::Mission forest(int trees) {
+  mission::Mission m;
+  m.name = "forest";
+  m.world.area.width_m = m.world.area.depth_m = 2000;
+  m.world.area.height_m = 30;
+  m.start = {5, 5, 2};
+  m.goal = {1995, 1995, 2};
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(20, 1980);
+  for (int k = 0; k < trees; ++k) {
+    world::Cylinder c;
+    c.id = std::to_string(k);  // (not "t" + ...: a GCC 12 -Wrestrict false positive)
+    c.center = {u(rng), u(rng)};
+    c.radius = 0.8;
+    c.height = 6;
+    m.world.obstacles.push_back(c);
+  }
+  m.world.settle_obstacles_on_terrain();
+  m.planner = planning::with_preset(m.planner, planning::kDefaultPreset, false);
+  m.planner.islands = 1;
+  m.planner.particles = 50;
+  m.planner.iterations = 60;
+  m.planner.waypoints = 0;  // auto
+  return m;
+}
+
+void plan_forest(benchmark::State& state) {
+  const auto m = forest(static_cast<int>(state.range(0)));
+  double j = 0;
+  bool flyable = false;
+  for (auto _ : state) {
+    const auto r = planning::plan_mission(
+        m, {true}, optim::Termination(optim::Termination::Clock::now() + std::chrono::seconds(60)));
+    j = r.cost.J_total;
+    flyable = r.cost.flyable;
+  }
+  state.counters["J_total"] = j;
+  state.counters["flyable"] = flyable;
+}
+
+void routes_forest(benchmark::State& state) {
+  const auto m = forest(static_cast<int>(state.range(0)));
+  double length = 0;
+  for (auto _ : state) length = planning::reference_routes(m).front().length_2d_m;
+  state.counters["length_m"] = length;
+}
+
+}  // namespace
+
+BENCHMARK(plan_forest)->Arg(2000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(routes_forest)->Arg(2000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);

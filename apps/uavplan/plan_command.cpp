@@ -87,7 +87,8 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
     } catch (const std::invalid_argument& e) {
       throw mission::MissionError(std::string("--preset: ") + e.what());
     }
-  if (m.planner.waypoints == 0) m.planner.waypoints = planning::resolved_waypoints(m);  // waypoints: auto
+  // waypoints: auto goes to the pool as a number; in this process plan_mission resolves it.
+  if (m.planner.waypoints == 0 && a.via == "dds") m.planner.waypoints = planning::resolved_waypoints(m);
   if (m.planner.migration.migrants >= m.planner.particles) m.planner.migration.migrants = m.planner.particles - 1;
   if (const auto why = mission::planner_budget_problem(m.planner)) throw mission::MissionError("planner: " + *why);
 }
@@ -427,8 +428,9 @@ int run_plan(const PlanArgs& args) {
     return kBadInput;
   }
 
-  // No swarm can find what does not exist: say so at once.
-  if (m.planner.algorithm != planning::kRrtStar)
+  // No swarm can find what does not exist: say so at once (plan_mission
+  // finds out itself when it computes the routes anyway).
+  if (m.planner.algorithm != planning::kRrtStar && (args.via == "dds" || !planning::needs_routes(m)))
     if (const auto why = planning::no_route_reason(m)) {
       std::fprintf(stderr, "uavplan: %s\n", why->c_str());
       return kNoFeasiblePath;
@@ -457,6 +459,9 @@ int run_plan(const PlanArgs& args) {
         if (!args.energy_ignored) comparison->energy_ignored = planning::plan_energy_ignored_twin(m, termination);
       }
     }
+  } catch (const planning::NoRouteError& e) {
+    std::fprintf(stderr, "uavplan: %s\n", e.what());
+    return kNoFeasiblePath;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "uavplan: %s\n", e.what());
     return kBadInput;

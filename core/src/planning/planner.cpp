@@ -23,13 +23,24 @@ optim::SwarmSettings swarm_settings(const mission::PlannerSettings& planner) {
   return s;
 }
 
-optim::SwarmSettings swarm_settings(const mission::Mission& mission, int waypoints) {
+namespace {
+double seed_share(const mission::Mission& m) {
+  const auto it = m.planner.params.find("seed_routes");
+  return it == m.planner.params.end() ? 0.0 : it->second;
+}
+}  // namespace
+
+bool needs_routes(const mission::Mission& mission) { return mission.planner.waypoints == 0 || seed_share(mission) > 0; }
+
+optim::SwarmSettings swarm_settings(const mission::Mission& mission, int waypoints,
+                                    const std::vector<ReferenceRoute>* known) {
   optim::SwarmSettings s = swarm_settings(mission.planner);
   const auto& params = mission.planner.params;
-  const double share = params.count("seed_routes") ? params.at("seed_routes") : 0.0;
+  const double share = seed_share(mission);
   if (share <= 0) return s;
   const double jitter = params.count("seed_jitter_m") ? params.at("seed_jitter_m") : 0.3;
-  const auto routes = reference_routes(mission);
+  const std::vector<ReferenceRoute> computed = known ? std::vector<ReferenceRoute>{} : reference_routes(mission);
+  const auto& routes = known ? *known : computed;
   if (routes.empty()) return s;
   const auto count = static_cast<std::size_t>(std::lround(share * static_cast<double>(s.particles)));
   const auto& area = mission.world.area;
@@ -49,9 +60,9 @@ optim::SwarmSettings swarm_settings(const mission::Mission& mission, int waypoin
   return s;
 }
 
-int resolved_waypoints(const mission::Mission& mission) {
+int resolved_waypoints(const mission::Mission& mission, const std::vector<ReferenceRoute>* routes) {
   if (mission.planner.waypoints > 0) return mission.planner.waypoints;
-  return waypoints_for(reference_routes(mission)).value_or(10);
+  return waypoints_for(routes ? *routes : reference_routes(mission)).value_or(10);
 }
 
 island::MigrationPolicy migration_policy(const mission::PlannerSettings& planner) {
@@ -107,9 +118,17 @@ PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& opti
   if (!algorithm) throw std::invalid_argument("unknown algorithm '" + ps.algorithm + "'");
 
   const cost::CostModel cost(mission, options.energy_ignored ? 0.0 : mission.weights.energy);
-  const int waypoints = resolved_waypoints(mission);
+  // The reference routes once: for `waypoints: auto`, the seeds, and to
+  // tell at once when no path can exist.
+  std::vector<ReferenceRoute> routes;
+  if (needs_routes(mission)) {
+    routes = reference_routes(mission);
+    if (routes.empty())
+      if (const auto why = no_route_reason(mission)) throw NoRouteError(*why);
+  }
+  const int waypoints = resolved_waypoints(mission, &routes);
   const PathProblem problem(mission, cost, waypoints);
-  const optim::SwarmSettings settings = swarm_settings(mission, waypoints);
+  const optim::SwarmSettings settings = swarm_settings(mission, waypoints, &routes);
   const island::MigrationPolicy policy = migration_policy(ps);
 
   const auto began = std::chrono::steady_clock::now();

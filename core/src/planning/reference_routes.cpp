@@ -41,17 +41,45 @@ class CircleIndex {
     for (std::size_t k = 0; k < circles.size(); ++k) cells_[index(circles[k].c)].push_back(k);
   }
 
-  // visit(k) for circles whose centre is within max_r of the box of a..b; stops when visit returns false.
+  // visit(k) for every circle whose centre lies within max_r of the segment
+  // a..b (and maybe a few more); stops when visit returns false. Walks the
+  // cells along the segment rather than its bounding box, so that a long
+  // diagonal costs its length, not its area.
   template <class F>
   bool each_near(const Vec2& a, const Vec2& b, F&& visit) const {
     if (circles_.empty()) return true;
-    const long i0 = col(std::min(a.x(), b.x()) - max_r_), i1 = col(std::max(a.x(), b.x()) + max_r_);
-    const long j0 = row(std::min(a.y(), b.y()) - max_r_), j1 = row(std::max(a.y(), b.y()) + max_r_);
-    for (long j = j0; j <= j1; ++j)
-      for (long i = i0; i <= i1; ++i)
-        for (std::size_t k : cells_[static_cast<std::size_t>(j * cols_ + i)])
-          if (!visit(k)) return false;
+    const double length = (b - a).norm();
+    const auto steps = static_cast<long>(std::ceil(length / (0.5 * cell_)));
+    long last_i0 = -1, last_j0 = -1;
+    for (long s = 0; s <= steps; ++s) {
+      const Vec2 p = steps == 0 ? a : Vec2(a + (static_cast<double>(s) / static_cast<double>(steps)) * (b - a));
+      // The cells within max_r + half a step of p: a 3 x 3 block (cells are >= 2 max_r).
+      const long i0 = col(p.x() - cell_), i1 = col(p.x() + cell_), j0 = row(p.y() - cell_), j1 = row(p.y() + cell_);
+      if (i0 == last_i0 && j0 == last_j0) continue;  // the same block as the step before
+      last_i0 = i0, last_j0 = j0;
+      for (long j = j0; j <= j1; ++j)
+        for (long i = i0; i <= i1; ++i)
+          for (std::size_t k : cells_[static_cast<std::size_t>(j * cols_ + i)])
+            if (!visit(k)) return false;
+    }
     return true;
+  }
+
+  // The k nearest circles to p (by centre), found ring by ring on the grid.
+  std::vector<int> nearest(const Vec2& p, std::size_t k) const {
+    std::vector<int> found;
+    const long ci = col(p.x()), cj = row(p.y());
+    for (long ring = 0; ring <= std::max(cols_, rows_); ++ring) {
+      for (long j = cj - ring; j <= cj + ring; ++j)
+        for (long i = ci - ring; i <= ci + ring; ++i) {
+          if (std::max(std::abs(i - ci), std::abs(j - cj)) != ring || i < 0 || j < 0 || i >= cols_ || j >= rows_)
+            continue;
+          for (std::size_t c : cells_[static_cast<std::size_t>(j * cols_ + i)]) found.push_back(static_cast<int>(c));
+        }
+      // Everything within `ring` cells is in; one ring more covers the corners.
+      if (found.size() > k + 1 && ring >= 1) break;
+    }
+    return found;
   }
 
  private:
@@ -85,7 +113,11 @@ struct Edge {
 
 class TangentGraph {
  public:
-  TangentGraph(const mission::Mission& m, const RouteOptions& o) : area_(m.world.area.outline()) {
+  // With a corridor, only the circles within `corridor_m` of it get tangent
+  // nodes (all of them, exactly joined); every circle still blocks.
+  TangentGraph(const mission::Mission& m, const RouteOptions& o, const std::vector<Vec2>* corridor = nullptr,
+               double corridor_m = 0)
+      : area_(m.world.area.outline()) {
     const double r_safe = m.vehicle.safety_radius_m;
     const auto agl = [&](const Vec3& p) { return p.z() - m.world.terrain.height_at(p.x(), p.y()); };
     const double route_agl = o.flight_agl_m.value_or(std::max(agl(m.start), agl(m.goal)));
@@ -94,31 +126,43 @@ class TangentGraph {
     index_ = std::make_unique<CircleIndex>(circles_);
     start_ = m.start.head<2>();
     goal_ = m.goal.head<2>();
-    exact_ = circles_.size() <= o.full_graph_limit;
+    active_.assign(circles_.size(), corridor == nullptr);
+    if (corridor)
+      for (std::size_t i = 0; i + 1 < corridor->size(); ++i)
+        for (std::size_t k = 0; k < circles_.size(); ++k)
+          if (!active_[k] &&
+              segment_distance(circles_[k].c, (*corridor)[i], (*corridor)[i + 1]) < corridor_m + circles_[k].r)
+            active_[k] = true;
+    active_count_ = static_cast<std::size_t>(std::count(active_.begin(), active_.end(), true));
+    exact_ = active_count_ <= o.full_graph_limit;
     build(o);
   }
 
-  // Dijkstra from node 0 (start) to node 1 (goal) with per-circle weights.
+  [[nodiscard]] std::size_t active_count() const { return active_count_; }
+
+  // A* from node 0 (start) to node 1 (goal) with per-circle weights (each
+  // >= 1, so the straight-line distance to the goal stays admissible).
   std::optional<std::vector<int>> shortest(const std::vector<double>& circle_factor, double& length) const {
     std::vector<double> dist(pos_.size(), kInf);
     std::vector<std::pair<int, int>> in_edge(pos_.size(), {-1, -1});
     using Item = std::pair<double, int>;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+    const auto h = [&](int v) { return (pos_[static_cast<std::size_t>(v)] - goal_).norm(); };
     dist[0] = 0;
-    heap.push({0, 0});
+    heap.push({h(0), 0});
     while (!heap.empty()) {
-      const auto [d, u] = heap.top();
+      const auto [f, u] = heap.top();
       heap.pop();
-      if (d > dist[static_cast<std::size_t>(u)]) continue;
+      const double d = dist[static_cast<std::size_t>(u)];
+      if (f > d + h(u) + 1e-9) continue;  // a stale entry
       if (u == 1) break;
-      const auto& out = adjacency_[static_cast<std::size_t>(u)];
-      for (std::size_t e = 0; e < out.size(); ++e) {
-        const Edge& edge = out[e];
+      for (std::size_t e = offsets_[static_cast<std::size_t>(u)]; e < offsets_[static_cast<std::size_t>(u) + 1]; ++e) {
+        const Edge& edge = edges_[e];
         const double w = edge.w * (edge.circle >= 0 ? circle_factor[static_cast<std::size_t>(edge.circle)] : 1.0);
         if (d + w < dist[static_cast<std::size_t>(edge.to)]) {
           dist[static_cast<std::size_t>(edge.to)] = d + w;
           in_edge[static_cast<std::size_t>(edge.to)] = {u, static_cast<int>(e)};
-          heap.push({d + w, edge.to});
+          heap.push({d + w + h(edge.to), edge.to});
         }
       }
     }
@@ -131,11 +175,10 @@ class TangentGraph {
     }
     std::reverse(route_.begin(), route_.end());
     length = 0;
-    for (const auto& [u, e] : route_) length += adjacency_[static_cast<std::size_t>(u)][static_cast<std::size_t>(e)].w;
+    for (const auto& [u, e] : route_) length += edges_[static_cast<std::size_t>(e)].w;
     std::vector<int> circles_used;
     for (const auto& [u, e] : route_)
-      if (const int c = adjacency_[static_cast<std::size_t>(u)][static_cast<std::size_t>(e)].circle; c >= 0)
-        circles_used.push_back(c);
+      if (const int c = edges_[static_cast<std::size_t>(e)].circle; c >= 0) circles_used.push_back(c);
     return circles_used;
   }
 
@@ -143,7 +186,7 @@ class TangentGraph {
   std::vector<Vec2> polyline() const {
     std::vector<Vec2> out{pos_[0]};
     for (const auto& [u, e] : route_) {
-      const Edge& edge = adjacency_[static_cast<std::size_t>(u)][static_cast<std::size_t>(e)];
+      const Edge& edge = edges_[static_cast<std::size_t>(e)];
       if (edge.circle >= 0) {
         const Circle& c = circles_[static_cast<std::size_t>(edge.circle)];
         // Pieces of at most 60 degrees: each corner sits at most 2 r off the circle's centre.
@@ -171,23 +214,94 @@ class TangentGraph {
     return kept;
   }
 
+  // Fewer corners: from each kept point, the farthest later one in sight
+  // with the circles shrunk by half the margin (so the route keeps at least
+  // half of it). Corners of tiny arcs go, and on a large map the detours of
+  // the nearest-neighbour graph; the route stays clear. Quadratic in the
+  // route's corners at worst, each check a walk along one segment.
+  std::vector<Vec2> shortcut(const std::vector<Vec2>& route, double margin) const {
+    std::vector<Vec2> out{route.front()};
+    std::size_t i = 0;
+    while (i + 1 < route.size()) {
+      std::size_t j = i + 1;
+      for (std::size_t k = route.size() - 1; k > i + 1; --k)
+        if (clear(route[i], route[k], -1, -1, 0.5 * margin)) {
+          j = k;
+          break;
+        }
+      out.push_back(route[j]);
+      i = j;
+    }
+    return out;
+  }
+
   [[nodiscard]] std::size_t circle_count() const { return circles_.size(); }
   [[nodiscard]] bool exact() const { return exact_; }
 
  private:
-  bool clear(const Vec2& a, const Vec2& b, int skip1, int skip2) const {
+  bool clear(const Vec2& a, const Vec2& b, int skip1, int skip2, double shrink = 0) const {
     const bool free = index_->each_near(a, b, [&](std::size_t k) {
       if (static_cast<int>(k) == skip1 || static_cast<int>(k) == skip2) return true;
-      return segment_distance(circles_[k].c, a, b) >= circles_[k].r - 1e-9;
+      return segment_distance(circles_[k].c, a, b) >= circles_[k].r - shrink - 1e-9;
     });
     return free && geometry::segment_inside(area_, a, b);
   }
 
-  bool point_free(const Vec2& p, int skip) const {
-    const bool free = index_->each_near(p, p, [&](std::size_t k) {
-      return static_cast<int>(k) == skip || (p - circles_[k].c).norm() >= circles_[k].r - 1e-9;
-    });
-    return free && geometry::contains(area_, p);
+  // A point of circle k at angle t: free of the other circles (its blocked
+  // intervals) and inside the area.
+  bool on_circle_free(int k, double t) const {
+    for (const auto& [centre, half] : blocked_[static_cast<std::size_t>(k)])
+      if (angular_distance(t, centre) < half) return false;
+    return !near_edge_[static_cast<std::size_t>(k)] || geometry::contains(area_, on(k, t));
+  }
+
+  static double angular_distance(double a, double b) {
+    const double d = std::fmod(std::abs(a - b), kTwoPi);
+    return d > M_PI ? kTwoPi - d : d;
+  }
+
+  // For each circle, the arcs the others cover (centre angle, half width),
+  // and whether it reaches the area's edge: what every point and arc on it
+  // is then checked against, without a search.
+  void find_overlaps() {
+    blocked_.assign(circles_.size(), {});
+    near_edge_.assign(circles_.size(), false);
+    for (std::size_t k = 0; k < circles_.size(); ++k) {
+      const Circle& ck = circles_[k];
+      index_->each_near(ck.c, ck.c, [&](std::size_t j) {
+        if (j == k) return true;
+        const Circle& cj = circles_[j];
+        const double d = (cj.c - ck.c).norm();
+        if (d >= ck.r + cj.r) return true;
+        if (d + ck.r <= cj.r) {  // k lies inside j: all of it is blocked
+          blocked_[k].push_back({0, 4 * M_PI});
+          return true;
+        }
+        if (d + cj.r <= ck.r) return true;  // j inside k: touches no point of k's rim
+        const double half = std::acos(std::clamp((ck.r * ck.r + d * d - cj.r * cj.r) / (2 * ck.r * d), -1.0, 1.0));
+        blocked_[k].push_back({std::atan2(cj.c.y() - ck.c.y(), cj.c.x() - ck.c.x()), half});
+        return true;
+      });
+      for (std::size_t e = 0; e < area_.size() && !near_edge_[k]; ++e)
+        near_edge_[k] = segment_distance(ck.c, area_[e], area_[(e + 1) % area_.size()]) <= ck.r;
+      if (!near_edge_[k] && !geometry::contains(area_, ck.c)) near_edge_[k] = true;  // outside: check each point
+    }
+  }
+
+  // The arc of circle k from ta over span (ccw) misses every blocked interval.
+  bool arc_free(int k, double ta, double span) const {
+    for (const auto& [centre, half] : blocked_[static_cast<std::size_t>(k)]) {
+      // Distance from the interval's centre to the arc, along the circle.
+      double rel = std::fmod(centre - ta, kTwoPi);
+      if (rel < 0) rel += kTwoPi;
+      const double gap = rel <= span ? 0.0 : std::min(rel - span, kTwoPi - rel);
+      if (gap < half) return false;
+    }
+    if (!near_edge_[static_cast<std::size_t>(k)]) return true;
+    const int samples = std::max(2, static_cast<int>(std::ceil(span / 0.05)));
+    for (int s = 1; s < samples; ++s)
+      if (!geometry::contains(area_, on(k, ta + span * s / samples))) return false;
+    return true;
   }
 
   Vec2 on(int k, double t) const {
@@ -197,40 +311,41 @@ class TangentGraph {
 
   int node(int k, double t) {
     pos_.push_back(on(k, t));
-    adjacency_.emplace_back();
     const int id = static_cast<int>(pos_.size()) - 1;
     angles_[static_cast<std::size_t>(k)].push_back({std::fmod(std::fmod(t, kTwoPi) + kTwoPi, kTwoPi), id});
     return id;
   }
 
   void edge(int a, int b, double w, int circle = -1, double from = 0, double span = 0) {
-    adjacency_[static_cast<std::size_t>(a)].push_back({b, w, circle, from, span});
-    adjacency_[static_cast<std::size_t>(b)].push_back({a, w, circle, from + span, -span});
+    raw_.push_back({a, {b, w, circle, from, span}});
+    raw_.push_back({b, {a, w, circle, from + span, -span}});
   }
 
   // The circles a node at p or circle k is joined to.
   std::vector<int> partners(const Vec2& p, int self, std::size_t neighbours) const {
-    std::vector<int> all(circles_.size());
-    std::iota(all.begin(), all.end(), 0);
-    if (exact_ || all.size() <= neighbours) {
-      all.erase(std::remove(all.begin(), all.end(), self), all.end());
+    std::vector<int> all;
+    if (exact_ || circles_.size() <= neighbours) {
+      for (std::size_t k = 0; k < circles_.size(); ++k)
+        if (active_[k] && static_cast<int>(k) != self) all.push_back(static_cast<int>(k));
       return all;
     }
-    // Nearest by surface distance; nth_element keeps it linear.
+    // Nearest by surface distance, among the candidates the grid gives.
+    all = index_->nearest(p, neighbours + 1);
     const auto gap = [&](int k) {
       return (circles_[static_cast<std::size_t>(k)].c - p).norm() - circles_[static_cast<std::size_t>(k)].r;
     };
-    std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(neighbours), all.end(),
+    const std::size_t keep = std::min(all.size(), neighbours + 1);
+    std::nth_element(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(keep) - 1, all.end(),
                      [&](int a, int b) { return gap(a) < gap(b); });
-    all.resize(neighbours + 1);
+    all.resize(keep);
     all.erase(std::remove(all.begin(), all.end(), self), all.end());
     return all;
   }
 
   void build(const RouteOptions& o) {
+    find_overlaps();
     angles_.resize(circles_.size());
     pos_ = {start_, goal_};
-    adjacency_.resize(2);
     if (clear(start_, goal_, -1, -1)) edge(0, 1, (goal_ - start_).norm());
     const auto n_near = static_cast<std::size_t>(std::max(o.neighbours, 1));
     for (int end = 0; end < 2; ++end) {
@@ -242,29 +357,30 @@ class TangentGraph {
         const double base = std::atan2(p.y() - c.c.y(), p.x() - c.c.x()), a = std::acos(c.r / d);
         for (double t : {base + a, base - a}) {
           const Vec2 q = on(k, t);
-          if (point_free(q, k) && clear(p, q, k, -1)) edge(end, node(k, t), (q - p).norm());
+          if (on_circle_free(k, t) && clear(p, q, k, -1)) edge(end, node(k, t), (q - p).norm());
         }
       }
     }
     for (int i = 0; i < static_cast<int>(circles_.size()); ++i)
-      for (int j : partners(circles_[static_cast<std::size_t>(i)].c, i, n_near)) {
-        if (exact_ && j < i) continue;  // each pair once in the full graph
-        const Circle &ci = circles_[static_cast<std::size_t>(i)], &cj = circles_[static_cast<std::size_t>(j)];
-        const double d = (cj.c - ci.c).norm();
-        if (d < 1e-12) continue;
-        const double base = std::atan2(cj.c.y() - ci.c.y(), cj.c.x() - ci.c.x());
-        for (int sign : {1, -1}) {  // outer (same side) and inner (crossing) tangents
-          const double rr = (ci.r - sign * cj.r) / d;
-          if (std::abs(rr) > 1) continue;
-          const double a = std::acos(rr);
-          for (double s : {a, -a}) {
-            const double t1 = base + s, t2 = sign == 1 ? t1 : t1 + M_PI;
-            const Vec2 p = on(i, t1), q = on(j, t2);
-            if (point_free(p, i) && point_free(q, j) && clear(p, q, i, j))
-              edge(node(i, t1), node(j, t2), (q - p).norm());
+      if (active_[static_cast<std::size_t>(i)])
+        for (int j : partners(circles_[static_cast<std::size_t>(i)].c, i, n_near)) {
+          if (exact_ && j < i) continue;  // each pair once in the full graph
+          const Circle &ci = circles_[static_cast<std::size_t>(i)], &cj = circles_[static_cast<std::size_t>(j)];
+          const double d = (cj.c - ci.c).norm();
+          if (d < 1e-12) continue;
+          const double base = std::atan2(cj.c.y() - ci.c.y(), cj.c.x() - ci.c.x());
+          for (int sign : {1, -1}) {  // outer (same side) and inner (crossing) tangents
+            const double rr = (ci.r - sign * cj.r) / d;
+            if (std::abs(rr) > 1) continue;
+            const double a = std::acos(rr);
+            for (double s : {a, -a}) {
+              const double t1 = base + s, t2 = sign == 1 ? t1 : t1 + M_PI;
+              const Vec2 p = on(i, t1), q = on(j, t2);
+              if (on_circle_free(i, t1) && on_circle_free(j, t2) && clear(p, q, i, j))
+                edge(node(i, t1), node(j, t2), (q - p).norm());
+            }
           }
         }
-      }
     // Arcs between neighbouring tangent points on each circle.
     for (std::size_t k = 0; k < circles_.size(); ++k) {
       auto& list = angles_[k];
@@ -275,13 +391,17 @@ class TangentGraph {
         if (a == b) continue;
         double span = tb - ta;
         if (span <= 0) span += kTwoPi;
-        bool free = true;
-        const int samples = std::max(2, static_cast<int>(std::ceil(span / 0.1)));
-        for (int s = 1; s < samples && free; ++s)
-          free = point_free(on(static_cast<int>(k), ta + span * s / samples), static_cast<int>(k));
-        if (free) edge(a, b, circles_[k].r * span, static_cast<int>(k), ta, span);
+        if (arc_free(static_cast<int>(k), ta, span)) edge(a, b, circles_[k].r * span, static_cast<int>(k), ta, span);
       }
     }
+    offsets_.assign(pos_.size() + 1, 0);
+    for (const auto& [u, e] : raw_) ++offsets_[static_cast<std::size_t>(u) + 1];
+    for (std::size_t i = 1; i < offsets_.size(); ++i) offsets_[i] += offsets_[i - 1];
+    edges_.resize(raw_.size());
+    std::vector<std::size_t> fill(offsets_.begin(), offsets_.end() - 1);
+    for (const auto& [u, e] : raw_) edges_[fill[static_cast<std::size_t>(u)]++] = e;
+    raw_.clear();
+    raw_.shrink_to_fit();
   }
 
   geometry::Polygon area_;
@@ -289,9 +409,17 @@ class TangentGraph {
   std::unique_ptr<CircleIndex> index_;
   Vec2 start_, goal_;
   bool exact_ = true;
+  std::vector<bool> active_;
+  std::size_t active_count_ = 0;
   std::vector<Vec2> pos_;
-  std::vector<std::vector<Edge>> adjacency_;
+  // Edges by node (CSR): node u's are edges_[offsets_[u] .. offsets_[u+1]).
+  // Built from raw_ once: one allocation, not one per node.
+  std::vector<std::pair<int, Edge>> raw_;
+  std::vector<std::size_t> offsets_;
+  std::vector<Edge> edges_;
   std::vector<std::vector<std::pair<double, int>>> angles_;
+  std::vector<std::vector<std::pair<double, double>>> blocked_;
+  std::vector<bool> near_edge_;
   mutable std::vector<std::pair<int, int>> route_;
 };
 
@@ -316,8 +444,37 @@ Path lift(const mission::Mission& m, const std::vector<Vec2>& route) {
 
 }  // namespace
 
+namespace {
+
+std::vector<ReferenceRoute> routes_on(const mission::Mission& m, const RouteOptions& o, const TangentGraph& graph);
+
+}  // namespace
+
 std::vector<ReferenceRoute> reference_routes(const mission::Mission& m, const RouteOptions& o) {
-  const TangentGraph graph(m, o);
+  TangentGraph graph(m, o);
+  if (graph.exact()) return routes_on(m, o, graph);
+  // A large map: the nearest-neighbour graph finds the corridor, then the
+  // exact graph of the circles near it (every circle still blocking) the
+  // route inside it. Near-optimal: the optimum may leave the corridor.
+  RouteOptions first = o;
+  first.count = 1;
+  const auto rough = routes_on(m, first, graph);
+  if (rough.empty()) return rough;
+  std::vector<Vec2> corridor;
+  for (const Vec3& p : rough.front().polyline) corridor.push_back(p.head<2>());
+  for (double width : {30.0, 15.0}) {
+    const TangentGraph near(m, o, &corridor, width);
+    if (!near.exact()) continue;  // still too many circles: a narrower corridor
+    auto refined = routes_on(m, o, near);
+    for (auto& r : refined) r.exact = false;
+    if (!refined.empty()) return refined;
+  }
+  return routes_on(m, o, graph);
+}
+
+namespace {
+
+std::vector<ReferenceRoute> routes_on(const mission::Mission& m, const RouteOptions& o, const TangentGraph& graph) {
   std::vector<ReferenceRoute> routes;
   std::vector<double> factor(graph.circle_count(), 1.0);
   for (int r = 0; r < o.count; ++r) {
@@ -325,7 +482,7 @@ std::vector<ReferenceRoute> reference_routes(const mission::Mission& m, const Ro
     const auto used = graph.shortest(factor, length);
     if (!used) break;
     ReferenceRoute route;
-    route.polyline = lift(m, graph.polyline());
+    route.polyline = lift(m, o.margin_m > 0 ? graph.shortcut(graph.polyline(), o.margin_m) : graph.polyline());
     route.length_2d_m = length;  // the edges' own lengths, not the penalised ones
     route.exact = graph.exact();
     const bool repeat = std::any_of(routes.begin(), routes.end(), [&](const ReferenceRoute& other) {
@@ -339,6 +496,8 @@ std::vector<ReferenceRoute> reference_routes(const mission::Mission& m, const Ro
   }
   return routes;
 }
+
+}  // namespace
 
 std::vector<double> route_to_decision(const ReferenceRoute& route, int waypoints) {
   const Path& p = route.polyline;

@@ -2,11 +2,13 @@
 // Planning a mission in this process: what `uavplan plan` runs, and what each
 // planner-pool member runs for its share of islands.
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "uavplan/cost/cost_breakdown.hpp"
 #include "uavplan/island/archipelago.hpp"
 #include "uavplan/mission/mission.hpp"
+#include "uavplan/planning/reference_routes.hpp"
 
 namespace uavplan::planning {
 
@@ -37,11 +39,25 @@ optim::SwarmSettings swarm_settings(const mission::PlannerSettings& planner);
 /// ask for them (`seed_routes` > 0: that share of the particles, spread by
 /// `seed_jitter_m`, default 0.3 m). The same in this process and in every
 /// pool member, so results over DDS equal in-process planning.
-optim::SwarmSettings swarm_settings(const mission::Mission& mission, int waypoints);
+/// `routes`: the mission's reference routes when the caller has them
+/// already (nullptr: computed here if the options ask for seeds).
+optim::SwarmSettings swarm_settings(const mission::Mission& mission, int waypoints,
+                                    const std::vector<ReferenceRoute>* routes = nullptr);
 
 /// N for the mission: planner.waypoints, or with `waypoints: auto` (0) the
 /// corners of the shortest reference route (10 when there is none).
-int resolved_waypoints(const mission::Mission& mission);
+int resolved_waypoints(const mission::Mission& mission, const std::vector<ReferenceRoute>* routes = nullptr);
+
+/// Whether planning the mission needs its reference routes (auto
+/// waypoints, or seeds).
+bool needs_routes(const mission::Mission& mission);
+
+/// Thrown by plan_mission when the reference routes show that no path can
+/// exist (the message says why).
+class NoRouteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 island::MigrationPolicy migration_policy(const mission::PlannerSettings& planner);
 
 /// The planners that are not swarms: chosen by name like the registry's.

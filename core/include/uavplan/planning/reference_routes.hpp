@@ -25,7 +25,7 @@ struct RouteOptions {
   int count = 3;                        ///< routes wanted
   double margin_m = 0.05;               ///< beyond r + r_safe
   std::size_t full_graph_limit = 1500;  ///< circles up to which every pair is joined
-  int neighbours = 24;                  ///< on larger maps: bitangents to this many nearest circles
+  int neighbours = 8;                   ///< on larger maps: bitangents to this many nearest circles
   /// Height above the terrain the route is flown at, for which trees block
   /// (height + r_safe above it). Default: the higher of start and goal.
   std::optional<double> flight_agl_m;
