@@ -2,6 +2,8 @@
 // seeds repeat bit for bit, Table 1 gives psi = 2 / 20.75.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "test_functions.hpp"
 #include "uavplan/optim/gepso.hpp"
 #include "uavplan/optim/registry.hpp"
@@ -130,4 +132,19 @@ TEST(Infinity, IsWorseThanEveryFiniteCost) {
     const auto r = run(name, MostlyInfeasible(), 1, 30);
     EXPECT_TRUE(std::isfinite(r.best.cost)) << name;
   }
+}
+
+// optimizers.md: the two readings of GEPSO's v_rand. The peer reading (a
+// particle's velocity of t-1, a snapshot taken before the iteration) is a
+// different algorithm from the uniform one, and as reproducible. What each
+// reaches is measured in docs/results.md (here the peer reading stagnates:
+// its random term dies with the velocities).
+TEST(GepsoReadings, ThePeerReadingIsItsOwnAndReproducible) {
+  const auto peer = run("gepso", test::Sphere(10), 1, 100, {{"vrand_peer", 1}});
+  const auto again = run("gepso", test::Sphere(10), 1, 100, {{"vrand_peer", 1}});
+  const auto uniform = run("gepso", test::Sphere(10), 1, 100);
+  EXPECT_EQ(peer.convergence, again.convergence);
+  EXPECT_NE(peer.convergence, uniform.convergence);
+  std::printf("10-D sphere, 50 x 100: peer %.3g, uniform %.3g\n", peer.best.cost, uniform.best.cost);
+  EXPECT_THROW(run("gepso", test::Sphere(2), 1, 1, {{"vrand_peer", 0.5}}), std::invalid_argument);
 }

@@ -60,6 +60,7 @@ void ParticleSwarm::update_global_best() {
 }
 
 void ParticleSwarm::iterate() {
+  before_iteration();
   const auto& lb = search_.lower();
   const auto& ub = search_.upper();
   for (std::size_t i = 0; i < n_; ++i) {

@@ -15,6 +15,7 @@ struct GepsoParams {
   double init_line = 0;     ///< > 0: start within +-init_line of the box around the problem's guess
   double vrand_decay = 0;   ///< 1: scale the v_rand term by (1 - t/T), so the swarm settles
   double refine_evals = 0;  ///< > 0: compass search on the final best with this many evaluations
+  double vrand_peer = 0;    ///< 1: the peer reading of v_rand (optimizers.md): another particle's velocity at t-1
 
   /// Eq. 19: psi = 2 / |2 - (phi2 - phi3)^2 - 5 (phi2 + phi3)|.
   [[nodiscard]] double psi() const;

@@ -35,6 +35,9 @@ class ParticleSwarm : public Swarm {
 
   /// Writes particle i's new velocity (before constriction) into v(i).
   virtual void update_velocity(std::size_t i) = 0;
+  /// Before each iteration's updates (GEPSO's peer v_rand copies the
+  /// velocities of t-1 here).
+  virtual void before_iteration() {}
   /// After each iteration, with its 1-based number (GEPSO's Eq. 20).
   virtual void after_iteration(int /*t*/) {}
   virtual void to_problem(const double* search, double* out) const;
