@@ -36,6 +36,20 @@ compose-file)
   grep -q "internal: true" "$work/config.yaml" || fail "the network is not internal"
   sh -n "$src/deploy/docker/entrypoint"
   ;;
+systemd-units)
+  # systemd-analyze verify on every unit, with ExecStart pointed at the built binaries (it checks they exist).
+  bin=$3
+  mkdir -p "$work/units"
+  for u in "$src"/deploy/systemd/*.service; do
+    sed "s|/usr/local/bin/|$bin/|" "$u" > "$work/units/$(basename "$u")"
+  done
+  cp "$work/units/uavplan-planner@.service" "$work/units/uavplan-planner@1.service"
+  for u in uavplan-world-model uavplan-energy-estimator uavplan-comparator uavplan-planner@1; do
+    systemd-analyze verify --man=no "$work/units/$u.service" > "$work/verify.log" 2>&1 || fail "$u: $(cat "$work/verify.log")"
+    [ ! -s "$work/verify.log" ] || fail "$u: systemd-analyze says: $(cat "$work/verify.log")"
+  done
+  grep -q "^UAVPLAN_DOMAIN=" "$src/deploy/systemd/uavplan.env" || fail "no domain in uavplan.env"
+  ;;
 *) fail "unknown case $case" ;;
 esac
 echo "ok: $case"

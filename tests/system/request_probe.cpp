@@ -26,9 +26,22 @@ int main(int argc, char** argv) {
 
   const auto m = mission::load_mission_file(mission_file);
   uavplan::dds::PoolClient client(node);
-  if (which == "oversized-world" || which == "nan-world") {
+  // Worlds a hostile client could push: each must be refused, nothing served changes.
+  if (which == "oversized-world" || which == "nan-world" || which.rfind("world-", 0) == 0) {
     auto world = uavplan::dds::world_to_msg(m);
     if (which == "nan-world") world.width_m(NAN);
+    if (which == "world-obstacle-height-1e308") world.obstacles()[0].height_m(1e308);
+    if (which == "world-obstacle-height-2-63") world.obstacles()[0].height_m(9223372036854775808.0);
+    if (which == "world-width-1e308") world.width_m(1e308);
+    if (which == "world-terrain-1e308") world.terrain().flat_z(-1e308);
+    if (which == "world-self-intersecting-polygon") {
+      for (auto [x, y] : {std::pair{0.0, 0.0}, {40.0, 30.0}, {40.0, 0.0}, {0.0, 30.0}}) {
+        msg::Point2 v;
+        v.x(x);
+        v.y(y);
+        world.polygon().push_back(v);
+      }
+    }
     for (int i = 0; which == "oversized-world" && i < 5000; ++i) {
       msg::Obstacle o;
       o.id("extra-" + std::to_string(i));
@@ -87,6 +100,16 @@ int main(int argc, char** argv) {
     r.deadline_s(0);
   } else if (which == "empty-id") {
     r.request_id("");
+  } else if (which == "dt-1e-7") {
+    r.vehicle().dt_s(1e-7);
+  } else if (which == "speed-1e-300") {
+    r.vehicle().cruise_speed_mps(1e-300);
+  } else if (which == "deadline-1e10") {
+    r.deadline_s(1e10);
+  } else if (which == "weight-1e300") {
+    r.weights().energy(1e300);
+  } else if (which == "band-1e308") {
+    r.band_max_m(1e308);
   } else if (which != "valid") {
     std::fprintf(stderr, "unknown case %s\n", which.c_str());
     return 2;

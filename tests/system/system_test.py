@@ -372,6 +372,12 @@ def bad_requests(s):
         "unknown-algorithm": "INVALID_PLANNER", "bad-option": "INVALID_PLANNER", "too-many-params": "INVALID_REQUEST",
         "too-many-waypoints": "INVALID_REQUEST", "deadline-zero": "INVALID_REQUEST", "empty-id": "INVALID_REQUEST",
         "oversized-world": "INVALID_REQUEST", "nan-world": "INVALID_REQUEST",
+        # Issue 9: what used to abort the estimator or overflow a sample count.
+        "world-obstacle-height-1e308": "INVALID_REQUEST", "world-obstacle-height-2-63": "INVALID_REQUEST",
+        "world-width-1e308": "INVALID_REQUEST", "world-terrain-1e308": "INVALID_REQUEST",
+        "world-self-intersecting-polygon": "INVALID_REQUEST", "dt-1e-7": "INVALID_REQUEST",
+        "speed-1e-300": "INVALID_REQUEST", "deadline-1e10": "INVALID_REQUEST", "weight-1e300": "INVALID_REQUEST",
+        "band-1e308": "INVALID_REQUEST",
     }
     for case, code in expected.items():
         got = s.probe(m, case)
