@@ -25,6 +25,7 @@ add_library(uavplan_core
   src/planning/rrtstar.cpp
   src/planning/reference_routes.cpp
   src/planning/presets.cpp
+  src/planning/flight_repair.cpp
   src/planning/comparison.cpp
   src/io/result_json.cpp
   src/io/mission_planner_wpl.cpp

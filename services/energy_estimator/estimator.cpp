@@ -13,6 +13,7 @@
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/island/archipelago.hpp"
 #include "uavplan/optim/registry.hpp"
+#include "uavplan/planning/flight_repair.hpp"
 #include "uavplan/planning/path_problem.hpp"
 #include "uavplan/planning/selection.hpp"
 #include "validation.hpp"
@@ -237,7 +238,8 @@ void Estimator::finish(const std::string& request_id) {
     run.run.best = {c.x(), c.cost()};
     runs.push_back(std::move(run));
   }
-  const auto& best = scored[planning::select_best(scored)];
+  // The same repair as in-process planning, so that both give one answer.
+  const auto best = planning::repair_for_flight(p.mission, cost, scored[planning::select_best(scored)]);
   const auto combined = island::combine_islands(std::move(runs));
   const auto& chosen = p.candidates.at(best.island);
 

@@ -7,6 +7,7 @@
 
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/optim/registry.hpp"
+#include "uavplan/planning/flight_repair.hpp"
 #include "uavplan/planning/path_problem.hpp"
 #include "uavplan/planning/reference_routes.hpp"
 #include "uavplan/planning/rrtstar.hpp"
@@ -146,7 +147,7 @@ PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& opti
     Path path = problem.to_path(island.run.best.x.data());
     scored.push_back({island.index, path, cost.breakdown(path)});
   }
-  const ScoredPath& best = scored[select_best(scored)];
+  const ScoredPath best = repair_for_flight(mission, cost, scored[select_best(scored)]);
   r.best_island = best.island;
   r.path = best.path;
   r.cost = best.cost;

@@ -15,7 +15,7 @@ const std::vector<Preset>& presets() {
   static const std::vector<Preset> all{
       {kDefaultPreset,
        "gepso",
-       {{"seed_routes", 0.1}, {"init_line", 0.1}, {"vrand_decay", 1}},
+       {{"seed_routes", 0.1}, {"init_line", 0.1}, {"vrand_decay", 1}, {"repair_band", 1}},
        "GEPSO seeded with the reference routes of the tangent visibility graph, the rest of the swarm around "
        "the straight line, v_rand damped: the best configuration measured"},
       {"paper", "gepso", {}, "the paper's GEPSO exactly: Table 1, box-uniform initialisation"}};

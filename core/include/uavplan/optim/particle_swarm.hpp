@@ -70,8 +70,9 @@ class ParticleSwarm : public Swarm {
 /// in `known`: a misspelt option is an error, not silently ignored.
 double take_param(const std::map<std::string, double>& params, const std::string& key, double fallback);
 /// The options every algorithm accepts and leaves to the planning layer:
-/// `seed_routes` (share of the particles started on reference routes, 0..1)
-/// and `seed_jitter_m` (their spread, metres).
+/// `seed_routes` (share of the particles started on reference routes, 0..1),
+/// `seed_jitter_m` (their spread, metres) and `repair_band` (0 or 1: the
+/// flight repair of planning/flight_repair.hpp).
 bool is_seeding_option(const std::string& name);
 
 void reject_unknown_params(const std::map<std::string, double>& params, std::initializer_list<const char*> known,

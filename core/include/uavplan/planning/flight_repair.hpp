@@ -1,0 +1,17 @@
+#pragma once
+// A repair step (optimizers.md "Extensions", named option `repair_band=1`):
+// the cost model samples the altitude band at S points per segment, the
+// flight checks every 0.25 m, so a path that hugs z_min over a hill can dip
+// a few millimetres below it between two samples. This lifts (or lowers)
+// the inner waypoints of each offending segment by the violation plus 1 cm,
+// a few passes at most, and keeps the result only when it is better by the
+// flight checks and no worse in collision and feasibility.
+#include "uavplan/cost/cost_model.hpp"
+#include "uavplan/planning/selection.hpp"
+
+namespace uavplan::planning {
+
+/// `best` repaired when the mission's params ask for it and it helps.
+ScoredPath repair_for_flight(const mission::Mission& mission, const cost::CostModel& cost, ScoredPath best);
+
+}  // namespace uavplan::planning
