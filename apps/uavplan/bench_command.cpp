@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -18,6 +19,8 @@
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/planning/planner.hpp"
+#include "uavplan/planning/presets.hpp"
+#include "uavplan/planning/reference_routes.hpp"
 
 namespace uavplan::cli {
 
@@ -67,16 +70,17 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-void write_runs_csv(const std::string& path, const std::vector<Run>& runs) {
+void write_runs_csv(const std::string& path, const std::vector<Run>& runs, double optimum) {
   std::ostringstream s;
-  s << "variant,algorithm,options,seed,energy_ignored,J_total,length_m,energy_J,feasible,collision_free,evaluations,"
-       "wall_time_s,convergence_iteration,time_to_first_solution_s\n";
+  s << "variant,algorithm,options,seed,energy_ignored,J_total,length_m,energy_J,feasible,collision_free,flyable,"
+       "evaluations,wall_time_s,convergence_iteration,time_to_first_solution_s,ratio_to_optimum\n";
   for (const Run& r : runs) {
     const auto& c = r.result.cost;
     s << r.variant.label << "," << r.variant.algorithm << "," << options_text(r.variant.params) << "," << r.seed << ","
       << r.variant.energy_ignored << "," << c.J_total << "," << c.length_m << "," << c.energy_J << "," << c.feasible
-      << "," << c.collision_free << "," << r.result.evaluations << "," << r.result.wall_time_s << ","
-      << r.convergence_iteration << "," << r.result.time_to_first_solution_s << "\n";
+      << "," << c.collision_free << "," << c.flyable << "," << r.result.evaluations << "," << r.result.wall_time_s
+      << "," << r.convergence_iteration << "," << r.result.time_to_first_solution_s << ","
+      << (optimum > 0 ? c.J_total / optimum : NAN) << "\n";
   }
   io::write_file_atomically(path, s.str());
 }
@@ -89,21 +93,24 @@ std::vector<const Run*> runs_of(const std::vector<Run>& runs, const std::string&
 }
 
 std::string table_md(const BenchArgs& a, const mission::Mission& m, const std::vector<Variant>& variants,
-                     const std::vector<Run>& runs, double rrt_budget) {
+                     const std::vector<Run>& runs, double rrt_budget, double optimum) {
   std::ostringstream s;
   s << "# Benchmark: " << m.name << "\n\n"
     << a.runs << " runs per algorithm (seeds 1.." << a.runs << "), " << m.planner.particles << " particles x "
     << m.planner.iterations << " iterations, one swarm per run; RRT* at GEPSO's median wall time (" << rrt_budget * 1000
-    << " ms). Costs are J_total of cost-model.md.\n\n"
-    << "| Algorithm | Options | Min cost | Median cost | Max cost | Feasible | Convergence iteration | Evaluations | "
-       "Median wall time (ms) |\n|---|---|---|---|---|---|---|---|---|\n";
+    << " ms; informed RRT* and BIT* likewise). Costs are J_total of cost-model.md; the exact optimum of "
+       "energy-ignored planning (uavplan optimum) is "
+    << (optimum > 0 ? std::to_string(optimum) + " m" : std::string("not defined here (terrain)")) << ".\n\n"
+    << "| Algorithm | Options | Min cost | Median cost | Max cost | Median / optimum | Feasible | Flyable | "
+       "Convergence iteration | Evaluations | Median wall time (ms) |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Variant& v : variants) {
     const auto rs = runs_of(runs, v.label);
     if (rs.empty() || v.energy_ignored) continue;
     std::vector<double> j, wall;
     double iters = 0, evals = 0;
-    int feasible = 0;
+    int feasible = 0, flyable = 0;
     for (const Run* r : rs) {
+      flyable += r->result.cost.flyable;
       j.push_back(r->result.cost.J_total);
       wall.push_back(r->result.wall_time_s * 1000);
       iters += r->convergence_iteration;
@@ -112,10 +119,14 @@ std::string table_md(const BenchArgs& a, const mission::Mission& m, const std::v
     }
     const auto n = static_cast<double>(rs.size());
     char row[512];
-    std::snprintf(row, sizeof row, "| %s | %s | %.2f | %.2f | %.2f | %d/%zu | %s | %.0f | %.1f |\n", v.label.c_str(),
-                  options_text(v.params).c_str(), *std::min_element(j.begin(), j.end()), median(j),
-                  *std::max_element(j.begin(), j.end()), feasible, rs.size(),
-                  v.algorithm == "rrtstar" ? "-" : std::to_string(static_cast<int>(std::lround(iters / n))).c_str(),
+    char ratio[32] = "-";
+    if (optimum > 0) std::snprintf(ratio, sizeof ratio, "%.4f", median(j) / optimum);
+    std::snprintf(row, sizeof row, "| %s | %s | %.2f | %.2f | %.2f | %s | %d/%zu | %d/%zu | %s | %.0f | %.1f |\n",
+                  v.label.c_str(), options_text(v.params).c_str(), *std::min_element(j.begin(), j.end()), median(j),
+                  *std::max_element(j.begin(), j.end()), ratio, feasible, rs.size(), flyable, rs.size(),
+                  planning::is_sampling_planner(v.algorithm)
+                      ? "-"
+                      : std::to_string(static_cast<int>(std::lround(iters / n))).c_str(),
                   evals / n, median(wall));
     s << row;
   }
@@ -144,7 +155,7 @@ void plot_convergence(const std::string& dir, const std::vector<Variant>& varian
   std::ofstream dat(dir + "/convergence.dat");
   std::vector<std::string> plotted;
   for (const Variant& v : variants) {
-    if (v.energy_ignored || v.algorithm == "rrtstar") continue;
+    if (v.energy_ignored || planning::is_sampling_planner(v.algorithm)) continue;
     const auto rs = runs_of(runs, v.label);
     std::size_t length = 0;
     for (const Run* r : rs) length = std::max(length, r->result.convergence.size());
@@ -197,13 +208,20 @@ int run_bench(const BenchArgs& a) {
                                 {"theta-PSO", "theta-pso", {}},
                                 {"TLBO", "tlbo", {}},
                                 {"GEPSO+options", "gepso", tuned}};
+  // Both readings of GEPSO's v_rand (optimizers.md), and both presets.
+  variants.push_back({"GEPSO peer v_rand", "gepso", {{"vrand_peer", 1}}});
+  variants.push_back({"GEPSO peer v_rand+init_line", "gepso", {{"vrand_peer", 1}, {"init_line", 0.1}}});
+  const auto& best = *planning::find_preset(planning::kDefaultPreset);
+  variants.push_back({"preset default", best.algorithm, best.params});
   variants.push_back({"GEPSO (energy-ignored)", "gepso", {}, true});
   variants.push_back({"GEPSO+options (energy-ignored)", "gepso", tuned, true});
+  variants.push_back({"preset default (energy-ignored)", best.algorithm, best.params, true});
   std::filesystem::create_directories(a.out);
 
   std::vector<Run> runs;
-  ProgressBar bar("bench", static_cast<int>(variants.size() + (a.rrtstar ? 1 : 0)) * a.runs);
+  ProgressBar bar("bench", static_cast<int>(variants.size() + (a.rrtstar ? 3 : 0)) * a.runs);
   int done = 0;
+  double best_so_far = std::numeric_limits<double>::infinity();  // the bar shows the best J so far
   for (const Variant& v : variants) {
     for (int seed = 1; seed <= a.runs; ++seed) {
       mission::Mission mv = m;
@@ -213,27 +231,39 @@ int run_bench(const BenchArgs& a) {
       Run r{v, mv.planner.seed, planning::plan_mission(mv, {v.energy_ignored}, {}), 0};
       r.convergence_iteration = convergence_iteration(r.result.convergence);
       runs.push_back(std::move(r));
-      bar.update(++done, runs.back().result.cost.J_total);
+      best_so_far = std::min(best_so_far, runs.back().result.cost.J_total);
+      bar.update(++done, best_so_far);
     }
   }
   std::vector<double> gepso_wall;
   for (const Run* r : runs_of(runs, "GEPSO")) gepso_wall.push_back(r->result.wall_time_s);
   const double budget = std::max(0.01, median(gepso_wall));
-  const Variant rrt{"RRT*", "rrtstar", {}};
-  if (a.rrtstar) {
-    variants.insert(variants.begin() + 4, rrt);
-    for (int seed = 1; seed <= a.runs; ++seed) {
-      mission::Mission mv = m;
-      mv.planner.algorithm = rrt.algorithm;
-      mv.planner.params = {{"budget_s", budget}};
-      mv.planner.seed = static_cast<std::uint64_t>(seed);
-      runs.push_back({rrt, mv.planner.seed, planning::plan_mission(mv, {}, {}), 0});
-      bar.update(++done, runs.back().result.cost.J_total);
+  // OMPL's sampling planners at GEPSO's median wall time, scored by the same cost model.
+  if (a.rrtstar)
+    for (const Variant& sampler :
+         {Variant{"RRT*", planning::kRrtStar, {}}, Variant{"informed RRT*", planning::kInformedRrtStar, {}},
+          Variant{"BIT*", planning::kBitStar, {}}}) {
+      variants.insert(variants.begin() + 4, sampler);
+      for (int seed = 1; seed <= a.runs; ++seed) {
+        mission::Mission mv = m;
+        mv.planner.algorithm = sampler.algorithm;
+        mv.planner.params = {{"budget_s", budget}};
+        mv.planner.seed = static_cast<std::uint64_t>(seed);
+        runs.push_back({sampler, mv.planner.seed, planning::plan_mission(mv, {}, {}), 0});
+        bar.update(++done, best_so_far);
+      }
     }
-  }
   bar.finish();
-  write_runs_csv(a.out + "/runs.csv", runs);
-  const std::string table = table_md(a, m, variants, runs, budget);
+  // The exact optimum of energy-ignored planning, on flat terrain.
+  double optimum = 0;
+  if (m.world.terrain.is_flat()) {
+    planning::RouteOptions exact;
+    exact.count = 1;
+    exact.margin_m = 0;
+    if (const auto r = planning::reference_routes(m, exact); !r.empty()) optimum = r.front().length_2d_m;
+  }
+  write_runs_csv(a.out + "/runs.csv", runs, optimum);
+  const std::string table = table_md(a, m, variants, runs, budget, optimum);
   io::write_file_atomically(a.out + "/table.md", table);
   plot_convergence(a.out, variants, runs);
   plot_paths(a.out, m, runs);

@@ -82,7 +82,7 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
   for (const auto& p : a.params) apply_param(p, m);
   // The preset last: the user's algorithm and options win over it.
   const std::string preset = a.preset.value_or(m.planner.preset.empty() ? planning::kDefaultPreset : m.planner.preset);
-  if (!m.planner.algorithm.empty() && m.planner.algorithm != planning::kRrtStar) try {
+  if (!m.planner.algorithm.empty() && !planning::is_sampling_planner(m.planner.algorithm)) try {
       m.planner = planning::with_preset(m.planner, preset, m.planner.algorithm_given);
     } catch (const std::invalid_argument& e) {
       throw mission::MissionError(std::string("--preset: ") + e.what());
@@ -111,8 +111,8 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
   for (char& ch : name)
     if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';  // no terminal control from a file
   std::printf("mission     %s\n", name.c_str());
-  if (r.algorithm == planning::kRrtStar)
-    std::printf("planner     rrtstar (OMPL RRT*), first solution after %.3f s, seed %llu%s\n",
+  if (planning::is_sampling_planner(r.algorithm))
+    std::printf("planner     %s (OMPL), first solution after %.3f s, seed %llu%s\n", r.algorithm.c_str(),
                 r.time_to_first_solution_s, static_cast<unsigned long long>(r.seed),
                 r.energy_ignored ? ", scored energy-ignored" : "");
   else if (r.algorithm == "optimum")
@@ -415,22 +415,23 @@ int run_plan(const PlanArgs& args) {
     std::fprintf(stderr, "uavplan: --algorithm default needs --via dds (the pool keeps the default)\n");
     return kBadInput;
   }
-  if (m.planner.algorithm == planning::kRrtStar && args.via == "dds") {
+  if (planning::is_sampling_planner(m.planner.algorithm) && args.via == "dds") {
     std::fprintf(stderr, "uavplan: rrtstar runs in this process (or in the comparator), not in the planner pool\n");
     return kBadInput;
   }
-  if (!m.planner.algorithm.empty() && m.planner.algorithm != planning::kRrtStar &&
+  if (!m.planner.algorithm.empty() && !planning::is_sampling_planner(m.planner.algorithm) &&
       !optim::find_algorithm(m.planner.algorithm)) {
     std::string names;
     for (const auto& n : optim::algorithm_names()) names += n + ", ";
-    std::fprintf(stderr, "uavplan: --algorithm: unknown algorithm '%s'; expected one of %srrtstar\n",
+    std::fprintf(stderr,
+                 "uavplan: --algorithm: unknown algorithm '%s'; expected one of %srrtstar, informed-rrtstar, bitstar\n",
                  m.planner.algorithm.c_str(), names.c_str());
     return kBadInput;
   }
 
   // No swarm can find what does not exist: say so at once (plan_mission
   // finds out itself when it computes the routes anyway).
-  if (m.planner.algorithm != planning::kRrtStar && (args.via == "dds" || !planning::needs_routes(m)))
+  if (!planning::is_sampling_planner(m.planner.algorithm) && (args.via == "dds" || !planning::needs_routes(m)))
     if (const auto why = planning::no_route_reason(m)) {
       std::fprintf(stderr, "uavplan: %s\n", why->c_str());
       return kNoFeasiblePath;

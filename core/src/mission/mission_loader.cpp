@@ -463,7 +463,7 @@ void read_planner(const Reader& r, const YAML::Node& root, Mission& m) {
     s.algorithm = r.text(n, p);
     s.algorithm_given = true;
     auto names = optim::algorithm_names();
-    names.emplace_back(planning::kRrtStar);
+    names.insert(names.end(), {planning::kRrtStar, planning::kInformedRrtStar, planning::kBitStar});
     if (std::find(names.begin(), names.end(), s.algorithm) == names.end()) {
       std::string list;
       for (const auto& a : names) list += (list.empty() ? "" : ", ") + a;

@@ -71,12 +71,17 @@ island::MigrationPolicy migration_policy(const mission::PlannerSettings& planner
           std::chrono::milliseconds(planner.migration.timeout_ms)};
 }
 
+bool is_sampling_planner(const std::string& a) { return a == kRrtStar || a == kInformedRrtStar || a == kBitStar; }
+
 namespace {
 
 PlanResult plan_with_rrtstar(const mission::Mission& mission, const PlanOptions& options,
                              const optim::Termination& termination) {
   const auto& ps = mission.planner;
   RrtStarOptions o;
+  o.planner = ps.algorithm == kBitStar           ? SamplingPlanner::bit_star
+              : ps.algorithm == kInformedRrtStar ? SamplingPlanner::informed_rrt_star
+                                                 : SamplingPlanner::rrt_star;
   o.seed = ps.seed;
   for (const auto& [key, value] : ps.params) {
     if (key == "budget_s" && value > 0)
@@ -91,7 +96,7 @@ PlanResult plan_with_rrtstar(const mission::Mission& mission, const PlanOptions&
   }
   const auto rrt = plan_rrtstar(mission, o, options.energy_ignored ? 0.0 : mission.weights.energy, termination);
   PlanResult r;
-  r.algorithm = kRrtStar;
+  r.algorithm = ps.algorithm;
   r.seed = ps.seed;
   r.islands = 1;
   r.energy_ignored = options.energy_ignored;
@@ -114,7 +119,7 @@ PlanResult plan_with_rrtstar(const mission::Mission& mission, const PlanOptions&
 PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& options,
                         const optim::Termination& termination, const optim::ProgressFn& progress) {
   const auto& ps = mission.planner;
-  if (ps.algorithm == kRrtStar) return plan_with_rrtstar(mission, options, termination);
+  if (is_sampling_planner(ps.algorithm)) return plan_with_rrtstar(mission, options, termination);
   const auto algorithm = optim::find_algorithm(ps.algorithm);
   if (!algorithm) throw std::invalid_argument("unknown algorithm '" + ps.algorithm + "'");
 

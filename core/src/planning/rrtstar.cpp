@@ -4,6 +4,8 @@
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
+#include <ompl/geometric/planners/rrt/InformedRRTstar.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -158,9 +160,18 @@ RrtStarResult plan_rrtstar(const mission::Mission& mission, const RrtStarOptions
   }
   setup.setStartAndGoalStates(start, goal);
   setup.setOptimizationObjective(std::make_shared<ob::PathLengthOptimizationObjective>(si));
-  auto planner = std::make_shared<SeededRrtStar>(si, local_seed(options.seed, 0));
-  if (options.range_m > 0) planner->setRange(options.range_m);
-  setup.setPlanner(planner);
+  if (options.planner == SamplingPlanner::rrt_star) {
+    auto planner = std::make_shared<SeededRrtStar>(si, local_seed(options.seed, 0));
+    if (options.range_m > 0) planner->setRange(options.range_m);
+    setup.setPlanner(planner);
+  } else if (options.planner == SamplingPlanner::informed_rrt_star) {
+    // (Its own RNG is not seeded per call: runs repeat only per process.)
+    auto planner = std::make_shared<og::InformedRRTstar>(si);
+    if (options.range_m > 0) planner->setRange(options.range_m);
+    setup.setPlanner(planner);
+  } else {
+    setup.setPlanner(std::make_shared<og::BITstar>(si));
+  }
   setup.setup();
 
   const auto began = std::chrono::steady_clock::now();

@@ -62,6 +62,10 @@ island::MigrationPolicy migration_policy(const mission::PlannerSettings& planner
 
 /// The planners that are not swarms: chosen by name like the registry's.
 inline constexpr const char* kRrtStar = "rrtstar";
+inline constexpr const char* kInformedRrtStar = "informed-rrtstar";
+inline constexpr const char* kBitStar = "bitstar";
+/// rrtstar, informed-rrtstar or bitstar: OMPL's sampling planners.
+bool is_sampling_planner(const std::string& algorithm);
 
 /// Unknown algorithm names, bad params: std::invalid_argument. "rrtstar"
 /// runs OMPL's RRT* for `params.budget_s` seconds (default 1).

@@ -9,7 +9,12 @@
 
 namespace uavplan::planning {
 
+/// The OMPL planner: RRT* (the comparator's baseline), or the stronger
+/// asymptotically optimal ones of OMPL 1.5 that `bench` also runs.
+enum class SamplingPlanner { rrt_star, informed_rrt_star, bit_star };
+
 struct RrtStarOptions {
+  SamplingPlanner planner = SamplingPlanner::rrt_star;
   double budget_s = 1.0;  ///< wall-clock budget
   /// Seeds the planner's and the sampler's own RNGs, so one seed repeats in
   /// any process and any number of calls (ompl::RNG::setSeed alone holds
