@@ -484,7 +484,7 @@ int run_optimum(const PlanArgs& args) {
   planning::RouteOptions exact;
   exact.count = 1;
   exact.margin_m = 0;
-  exact.full_graph_limit = std::numeric_limits<std::size_t>::max();
+  exact.full_graph_limit = 3000;  // beyond: the corridor method, near-optimal (said below)
   const auto began = std::chrono::steady_clock::now();
   const auto best = planning::reference_routes(m, exact);
   if (best.empty()) {
@@ -504,8 +504,9 @@ int run_optimum(const PlanArgs& args) {
   r.cost = cost::CostModel(m, 0.0).breakdown(r.path);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
   const bool flat = m.world.terrain.is_flat() && std::abs(m.start.z() - m.goal.z()) < 1e-9;
-  std::printf("optimum     %.6f m around the obstacles (r + r_safe), start to goal%s\n", best.front().length_2d_m,
-              flat ? "" : " (horizontal length: the terrain is not flat or start and goal differ in height)");
+  std::printf("optimum     %.6f m around the obstacles (r + r_safe), start to goal%s%s\n", best.front().length_2d_m,
+              flat ? "" : " (horizontal length: the terrain is not flat or start and goal differ in height)",
+              best.front().exact ? "" : " (near-optimal: over 3000 obstacles, the exact graph of a corridor)");
   std::printf("path        %zu points, %.4f m as flown (%.2f m off the circles: vehicle.warn_clearance_m), in %.3f s\n",
               r.path.size(), r.cost.length_m, near.margin_m, r.wall_time_s);
   PlanArgs out = args;
