@@ -1,5 +1,7 @@
 #include "report.hpp"
 
+#include "uavplan/io/gcs_formats.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -39,52 +41,26 @@ std::string inline_svg(const std::string& file) {
 
 }  // namespace
 
-std::string html_escape(const std::string& text) {
-  std::string out;
-  for (char ch : text) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += static_cast<unsigned char>(ch) < 0x20 && ch != '\n' ? ' ' : ch;
-    }
-  }
-  return out;
-}
-
 std::string render_report_html(const ReportInputs& in) {
   const auto& m = in.mission;
   const auto& r = in.result;
   const auto& c = r.cost;
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>uavplan report: "
-    << html_escape(m.name) << "</title>\n<style>\n"
+    << io::xml_escape(m.name) << "</title>\n<style>\n"
     << "body{font-family:sans-serif;margin:2em;max-width:1100px;color:#222}h1{font-size:1.5em}"
        "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 10px;text-align:left}"
        ".ok{color:#2e7d32;font-weight:bold}.bad{color:#c62828;font-weight:bold}"
        ".verdict{font-size:1.3em;padding:0.6em;border-radius:6px}.flyable{background:#e8f5e9}.unsafe{background:#"
        "ffebee}"
        "svg{max-width:100%;height:auto;border:1px solid #eee;margin:0.5em 0}\n</style></head><body>\n";
-  h << "<h1>Mission " << html_escape(m.name) << "</h1>\n";
+  h << "<h1>Mission " << io::xml_escape(m.name) << "</h1>\n";
   h << "<p class=\"verdict "
     << (c.flyable ? "flyable\">&#10004; FLYABLE: every flight check passed"
                   : "unsafe\">&#10008; NOT FLYABLE: no vehicle file was written")
     << "</p>\n";
   h << "<h2>Summary</h2>\n<table>\n"
-    << "<tr><th>planner</th><td>" << html_escape(r.algorithm) << ", " << r.islands << " island(s), seed " << r.seed
+    << "<tr><th>planner</th><td>" << io::xml_escape(r.algorithm) << ", " << r.islands << " island(s), seed " << r.seed
     << (r.energy_ignored ? ", energy ignored" : "") << ", stop: " << optim::to_string(r.stop) << "</td></tr>\n"
     << "<tr><th>J_total</th><td>" << fixed(c.J_total, "%.4f") << " (range " << fixed(c.J_range, "%.3f") << ", safe "
     << fixed(c.J_safe, "%.3f") << ", task " << fixed(c.J_task, "%.3f") << ", area " << fixed(c.J_area, "%.3f")
@@ -108,19 +84,20 @@ std::string render_report_html(const ReportInputs& in) {
     << check_row("flyable", c.flyable, "all of the above: what a vehicle may be given") << "</table>\n";
   if (!in.problems.empty()) {
     h << "<h2 class=\"bad\">Problems</h2>\n<ul>\n";
-    for (const auto& p : in.problems) h << "<li>" << html_escape(p) << "</li>\n";
+    for (const auto& p : in.problems) h << "<li>" << io::xml_escape(p) << "</li>\n";
     h << "</ul>\n";
   }
   if (!in.warnings.empty()) {
     h << "<h2>Warnings</h2>\n<ul>\n";
-    for (const auto& w : in.warnings) h << "<li>" << html_escape(w) << "</li>\n";
+    for (const auto& w : in.warnings) h << "<li>" << io::xml_escape(w) << "</li>\n";
     h << "</ul>\n";
   }
   h << "<h2>Plots</h2>\n";
   for (const char* plot : {"top-view", "altitude", "power"})
     h << "<figure>" << inline_svg(in.plots_dir + "/" + plot + ".svg") << "</figure>\n";
   h << "<h2>Files</h2>\n<ul>\n";
-  for (const auto& f : in.files) h << "<li><a href=\"" << html_escape(f) << "\">" << html_escape(f) << "</a></li>\n";
+  for (const auto& f : in.files)
+    h << "<li><a href=\"" << io::xml_escape(f) << "\">" << io::xml_escape(f) << "</a></li>\n";
   h << "</ul>\n<p>Signed off by: ____________________ &nbsp; date: ____________</p>\n</body></html>\n";
   return h.str();
 }

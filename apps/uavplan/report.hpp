@@ -21,7 +21,4 @@ struct ReportInputs {
 
 std::string render_report_html(const ReportInputs& in);
 
-/// Text made safe for HTML element content and attribute values.
-std::string html_escape(const std::string& text);
-
 }  // namespace uavplan::cli

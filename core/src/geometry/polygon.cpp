@@ -33,6 +33,15 @@ bool segments_meet(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
 
 }  // namespace
 
+std::pair<Vec2, Vec2> bounding_box(const Polygon& polygon) {
+  Vec2 lo = polygon.front(), hi = polygon.front();
+  for (const Vec2& v : polygon) {
+    lo = lo.cwiseMin(v);
+    hi = hi.cwiseMax(v);
+  }
+  return {lo, hi};
+}
+
 double twice_signed_area(const Polygon& polygon) {
   double sum = 0;
   for (std::size_t i = 0, n = polygon.size(); i < n; ++i) {
@@ -67,14 +76,8 @@ std::optional<std::string> simple_polygon_problem(const Polygon& polygon) {
     }
   // Corners on one line up to rounding (lat/lon corners never are exactly
   // collinear in ENU): an area below a millionth of the extent squared.
-  double x_lo = polygon[0].x(), x_hi = x_lo, y_lo = polygon[0].y(), y_hi = y_lo;
-  for (const Vec2& v : polygon) {
-    x_lo = std::min(x_lo, v.x());
-    x_hi = std::max(x_hi, v.x());
-    y_lo = std::min(y_lo, v.y());
-    y_hi = std::max(y_hi, v.y());
-  }
-  const double extent = std::max(x_hi - x_lo, y_hi - y_lo);
+  const auto [lo, hi] = bounding_box(polygon);
+  const double extent = (hi - lo).maxCoeff();
   if (!(std::abs(twice_signed_area(polygon)) > 1e-6 * extent * extent)) return "the corners are collinear (no area)";
   return std::nullopt;
 }

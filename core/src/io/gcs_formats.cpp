@@ -25,6 +25,30 @@ double home_amsl(const mission::Mission& m, const Path& path) {
   return m.geo->to_geodetic({s.x(), s.y(), m.world.terrain.height_at(s.x(), s.y())}).alt_amsl_m;
 }
 
+std::string lon_lat_alt(const geodesy::Geodetic& g) {
+  char text[96];
+  std::snprintf(text, sizeof text, "%.9f,%.9f,%.4f", g.lon_deg, g.lat_deg, g.alt_amsl_m);
+  return text;
+}
+
+nlohmann::json simple_item(int id, int command, int frame, std::array<double, 7> params) {
+  nlohmann::json p = nlohmann::json::array();
+  for (double v : params) p.push_back(v);
+  return {{"autoContinue", true}, {"command", command}, {"doJumpId", id},
+          {"frame", frame},       {"params", p},        {"type", "SimpleItem"}};
+}
+
+geometry::Polygon circle(const Vec2& c, double r) {
+  geometry::Polygon ring;
+  for (int i = 0; i < kCircleVertices; ++i) {
+    const double a = 2 * M_PI * i / kCircleVertices;
+    ring.emplace_back(c.x() + r * std::cos(a), c.y() + r * std::sin(a));
+  }
+  return ring;
+}
+
+}  // namespace
+
 std::string xml_escape(const std::string& text) {
   std::string out;
   for (char ch : text) {
@@ -51,30 +75,6 @@ std::string xml_escape(const std::string& text) {
   }
   return out;
 }
-
-std::string lon_lat_alt(const geodesy::Geodetic& g) {
-  char text[96];
-  std::snprintf(text, sizeof text, "%.9f,%.9f,%.4f", g.lon_deg, g.lat_deg, g.alt_amsl_m);
-  return text;
-}
-
-nlohmann::json simple_item(int id, int command, int frame, std::array<double, 7> params) {
-  nlohmann::json p = nlohmann::json::array();
-  for (double v : params) p.push_back(v);
-  return {{"autoContinue", true}, {"command", command}, {"doJumpId", id},
-          {"frame", frame},       {"params", p},        {"type", "SimpleItem"}};
-}
-
-geometry::Polygon circle(const Vec2& c, double r) {
-  geometry::Polygon ring;
-  for (int i = 0; i < kCircleVertices; ++i) {
-    const double a = 2 * M_PI * i / kCircleVertices;
-    ring.emplace_back(c.x() + r * std::cos(a), c.y() + r * std::sin(a));
-  }
-  return ring;
-}
-
-}  // namespace
 
 std::string to_qgc_plan(const mission::Mission& m, const Path& path) {
   const auto& geo = frame_of(m);

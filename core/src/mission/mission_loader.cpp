@@ -163,17 +163,11 @@ Vec2 read_position(const Context& c, const YAML::Node& node, const std::string& 
 void set_polygon(const Reader& r, const YAML::Node& node, const std::string& path, geometry::Polygon polygon,
                  world::Area& area) {
   if (const auto problem = geometry::simple_polygon_problem(polygon)) r.fail(node, path, *problem);
-  double x_lo = polygon[0].x(), x_hi = x_lo, y_lo = polygon[0].y(), y_hi = y_lo;
-  for (const Vec2& v : polygon) {
-    x_lo = std::min(x_lo, v.x());
-    x_hi = std::max(x_hi, v.x());
-    y_lo = std::min(y_lo, v.y());
-    y_hi = std::max(y_hi, v.y());
-  }
-  area.x_min_m = x_lo;
-  area.y_min_m = y_lo;
-  area.width_m = x_hi;
-  area.depth_m = y_hi;
+  const auto [lo, hi] = geometry::bounding_box(polygon);
+  area.x_min_m = lo.x();
+  area.y_min_m = lo.y();
+  area.width_m = hi.x();
+  area.depth_m = hi.y();
   area.polygon = std::move(polygon);
 }
 

@@ -3,6 +3,7 @@
 // three or more corners (cost-model.md "Frame and path", sections 4b and 7).
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "uavplan/geometry/vec.hpp"
@@ -10,6 +11,9 @@
 namespace uavplan::geometry {
 
 using Polygon = std::vector<Vec2>;
+
+/// The smallest axis-aligned box around the vertices: (min corner, max corner).
+[[nodiscard]] std::pair<Vec2, Vec2> bounding_box(const Polygon& polygon);
 
 /// Twice the signed area (positive when counter-clockwise).
 [[nodiscard]] double twice_signed_area(const Polygon& polygon);

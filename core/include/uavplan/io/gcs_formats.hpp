@@ -13,6 +13,11 @@
 
 namespace uavplan::io {
 
+/// `text` made safe for XML (and HTML) content and attribute values: the
+/// five special characters escaped, control characters but tab and newline
+/// replaced by spaces.
+std::string xml_escape(const std::string& text);
+
 /// Throws std::invalid_argument for a mission without a geodetic reference.
 std::string to_qgc_plan(const mission::Mission& mission, const Path& path);
 std::string to_kml(const mission::Mission& mission, const Path& path);
