@@ -72,14 +72,17 @@ double median(std::vector<double> v) {
 
 void write_runs_csv(const std::string& path, const std::vector<Run>& runs, double optimum) {
   std::ostringstream s;
-  s << "variant,algorithm,options,seed,energy_ignored,J_total,length_m,energy_J,feasible,collision_free,flyable,"
+  s << "variant,algorithm,options,seed,energy_ignored,J_total,J_area,length_m,energy_J,feasible,collision_free,"
+       "above_terrain,within_band,inside_area,flyable,min_clearance_m,flight_time_s,battery_percent,"
        "evaluations,wall_time_s,convergence_iteration,time_to_first_solution_s,ratio_to_optimum\n";
   for (const Run& r : runs) {
     const auto& c = r.result.cost;
     s << r.variant.label << "," << r.variant.algorithm << "," << options_text(r.variant.params) << "," << r.seed << ","
-      << r.variant.energy_ignored << "," << c.J_total << "," << c.length_m << "," << c.energy_J << "," << c.feasible
-      << "," << c.collision_free << "," << c.flyable << "," << r.result.evaluations << "," << r.result.wall_time_s
-      << "," << r.convergence_iteration << "," << r.result.time_to_first_solution_s << ","
+      << r.variant.energy_ignored << "," << c.J_total << "," << c.J_area << "," << c.length_m << "," << c.energy_J
+      << "," << c.feasible << "," << c.collision_free << "," << c.above_terrain << "," << c.within_band << ","
+      << c.inside_area << "," << c.flyable << "," << c.min_clearance_m << "," << c.flight_time_s << ","
+      << c.battery_percent << "," << r.result.evaluations << "," << r.result.wall_time_s << ","
+      << r.convergence_iteration << "," << r.result.time_to_first_solution_s << ","
       << (optimum > 0 ? c.J_total / optimum : NAN) << "\n";
   }
   io::write_file_atomically(path, s.str());

@@ -224,10 +224,13 @@ bench-writes-every-file)
   for f in runs.csv table.md convergence.png convergence.svg top-view.png top-view.svg altitude.png altitude.svg power.png power.svg; do
     [ -s "$work/b/$f" ] || fail "no $f"
   done
-  for a in GEPSO PSO theta-PSO TLBO 'RRT\*' GEPSO+options; do
+  for a in GEPSO PSO theta-PSO TLBO 'RRT\*' 'informed RRT\*' 'BIT\*' GEPSO+options 'GEPSO peer v_rand' 'preset default'; do
     grep -q "^| $a |" "$work/b/table.md" || fail "$a not in table.md"
   done
   [ "$(grep -c ',rrtstar,' "$work/b/runs.csv")" -eq 2 ] || fail "expected 2 RRT* rows"
+  [ "$(grep -c ',bitstar,' "$work/b/runs.csv")" -eq 2 ] || fail "expected 2 BIT* rows"
+  head -1 "$work/b/runs.csv" | grep -q "above_terrain,within_band,inside_area,flyable,min_clearance_m,flight_time_s,battery_percent" ||
+    fail "runs.csv lacks the flight checks"
   grep -q "Energy-aware against energy-ignored" "$work/b/table.md" || fail "no energy comparison"
   for plot in convergence top-view altitude power; do
   python3 - "$work/b/$plot.png" "$work/b/$plot.svg" <<'PY'

@@ -63,6 +63,15 @@ nlohmann::json plan_result_to_json(const mission::Mission& mission, const planni
   }
   j["waypoints_enu"] = enu;
   j["waypoints_geodetic"] = mission.geo ? geo : nlohmann::json(nullptr);
+  // Where the frame is, and what each altitude is measured from.
+  j["origin"] = mission.geo ? nlohmann::json{{"lat", mission.geo->origin_lat_deg()},
+                                             {"lon", mission.geo->origin_lon_deg()},
+                                             {"ref_alt_m", mission.geo->ref_alt_m()}}
+                            : nlohmann::json(nullptr);
+  j["altitude_reference"] = {
+      {"waypoints_enu", "z: metres above the ENU origin (ref_alt_m AMSL); height above the terrain is z - T(x, y)"},
+      {"waypoints_geodetic", "alt: metres AMSL"},
+      {"mission.waypoints", "home row AMSL; the others relative to home (frame 3), from the planned altitudes"}};
   nlohmann::json curve = nlohmann::json::array();
   for (double c : r.convergence) curve.push_back(number(c));
   j["convergence"] = curve;
