@@ -26,7 +26,7 @@ add_library(uavplan_dds STATIC
 target_include_directories(uavplan_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(uavplan_dds PUBLIC uavplan::core uavplan_msgs CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(uavplan_dds PUBLIC
-  UAVPLAN_DEFAULT_PROFILE="${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback.xml")
+  UAVPLAN_DEFAULT_PROFILE="${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml")
 uavplan_set_warnings(uavplan_dds)
 
 add_executable(uavplan-world-model world_model/main.cpp world_model/world_model.cpp)

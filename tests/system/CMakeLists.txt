@@ -9,7 +9,7 @@ foreach(case same-result-as-in-process kill-planner-mid-request late-planner-and
              concurrent-clients bad-requests cancel swap-planners comparator-end-to-end multi-host late-estimator)
   add_test(NAME system.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/system_test.py --bin $<TARGET_FILE_DIR:uavplan>
-                   --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback.xml
+                   --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml
                    --render-profile ${CMAKE_SOURCE_DIR}/deploy/render-profile
                    --lan-profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/lan.xml ${case})
   set_tests_properties(system.${case} PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)

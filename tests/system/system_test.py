@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """System tests: the real services as processes, on loopback, each test on
-its own random DDS domain id with deploy/fastdds/loopback.xml.
+its own random DDS domain id with deploy/fastdds/loopback-udp.xml (UDP on
+127.0.0.1 only: see docs/results.md on kill -9 and shared memory).
 
 usage: system_test.py --bin DIR --examples DIR --profile FILE CASE"""
 import argparse, json, os, random, re, shutil, signal, subprocess, sys, tempfile, time
