@@ -197,7 +197,8 @@ report-renders)
   grep -q "FLYABLE: every flight check passed" "$r" || fail "no verdict"
   for p in "<script" "src=\"http" "href=\"http" "url(http" "src=\"/"; do ! grep -q "$p" "$r" || fail "report.html has '$p'"; done
   [ "$(grep -c "<svg" "$r")" -ge 3 ] || fail "plots not inlined"
-  timeout 120 chromium --headless=new --no-sandbox --disable-gpu --no-first-run --disable-extensions \
+  # In a network namespace of its own: the browser can reach nothing, whatever it would try.
+  timeout 120 unshare --net -- chromium --headless=new --no-sandbox --disable-gpu --no-first-run --disable-extensions \
     --disable-background-networking --disable-component-update --disable-sync --disable-default-apps \
     --user-data-dir="$work/chrome" --window-size=1100,2400 --screenshot="$work/report.png" "file://$r" >/dev/null 2>&1 ||
     fail "chromium failed"
