@@ -32,8 +32,6 @@ void OutputStage::write(const std::string& name, const std::string& text) {
   if (!out) throw std::runtime_error("--out " + out_ + ": cannot write " + name + " (disk full?)");
 }
 
-bool OutputStage::has(const std::string& name) const { return fs::is_regular_file(stage_ + "/" + name); }
-
 std::set<std::string> OutputStage::names() const {
   std::set<std::string> staged;
   for (const auto& entry : fs::directory_iterator(stage_))

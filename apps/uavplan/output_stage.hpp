@@ -21,7 +21,6 @@ class OutputStage {
   /// The staging folder (files written there are committed too).
   [[nodiscard]] const std::string& dir() const { return stage_; }
   void write(const std::string& name, const std::string& text);
-  [[nodiscard]] bool has(const std::string& name) const;
   /// The files staged so far, by name.
   [[nodiscard]] std::set<std::string> names() const;
 

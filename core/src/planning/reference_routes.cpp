@@ -133,12 +133,10 @@ class TangentGraph {
           if (!active_[k] &&
               segment_distance(circles_[k].c, (*corridor)[i], (*corridor)[i + 1]) < corridor_m + circles_[k].r)
             active_[k] = true;
-    active_count_ = static_cast<std::size_t>(std::count(active_.begin(), active_.end(), true));
-    exact_ = active_count_ <= o.full_graph_limit;
+    exact_ = static_cast<std::size_t>(std::count(active_.begin(), active_.end(), true)) <= o.full_graph_limit;
     build(o);
   }
 
-  [[nodiscard]] std::size_t active_count() const { return active_count_; }
 
   // A* from node 0 (start) to node 1 (goal) with per-circle weights (each
   // >= 1, so the straight-line distance to the goal stays admissible).
@@ -410,7 +408,6 @@ class TangentGraph {
   Vec2 start_, goal_;
   bool exact_ = true;
   std::vector<bool> active_;
-  std::size_t active_count_ = 0;
   std::vector<Vec2> pos_;
   // Edges by node (CSR): node u's are edges_[offsets_[u] .. offsets_[u+1]).
   // Built from raw_ once: one allocation, not one per node.
