@@ -137,7 +137,6 @@ class TangentGraph {
     build(o);
   }
 
-
   // A* from node 0 (start) to node 1 (goal) with per-circle weights (each
   // >= 1, so the straight-line distance to the goal stays admissible).
   std::optional<std::vector<int>> shortest(const std::vector<double>& circle_factor, double& length) const {
