@@ -44,3 +44,7 @@ uavplan_set_warnings(uavplan-energy-estimator)
 add_executable(uavplan-comparator comparator/main.cpp comparator/comparator.cpp)
 target_link_libraries(uavplan-comparator PRIVATE uavplan_dds)
 uavplan_set_warnings(uavplan-comparator)
+
+add_executable(uavplan-discovery-server discovery_server/main.cpp)
+target_link_libraries(uavplan-discovery-server PRIVATE uavplan_dds)
+uavplan_set_warnings(uavplan-discovery-server)

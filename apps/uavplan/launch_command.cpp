@@ -16,6 +16,9 @@
 
 #include "commands.hpp"
 #include "dds_node.hpp"
+#include "uavplan/io/result_json.hpp"
+#include "uavplan/optim/registry.hpp"
+#include "uavplan/planning/presets.hpp"
 
 extern char** environ;
 
@@ -32,6 +35,7 @@ struct LaunchArgs {
   std::string log_dir = "out/logs";
   std::string state_dir = "out/state";  // what services keep across restarts
   bool comparator = true;
+  std::string preset;  // the pool's default planner; empty: whatever it was (or the product default)
 };
 
 std::atomic<bool> g_stop{false};
@@ -84,6 +88,13 @@ int run_launch(const LaunchArgs& a) {
   if (!std::filesystem::exists(a.profile)) throw std::invalid_argument("--profile " + a.profile + " does not exist");
   std::filesystem::create_directories(a.log_dir);
   std::filesystem::create_directories(a.state_dir);
+  const std::string default_planner_file = a.state_dir + "/default-planner";
+  if (!a.preset.empty()) {  // latched as set-default-planner would, so that it also survives a restart
+    if (!planning::find_preset(a.preset) && !optim::find_algorithm(a.preset))
+      throw std::invalid_argument("--preset: '" + a.preset + "' is neither a preset (" + planning::preset_names() +
+                                  ") nor an algorithm");
+    io::write_file_atomically(default_planner_file, a.preset + "\n");
+  }
   std::signal(SIGINT, on_stop);
   std::signal(SIGTERM, on_stop);
   const std::vector<std::string> common{"--domain", std::to_string(a.domain), "--profile", a.profile};
@@ -97,7 +108,7 @@ int run_launch(const LaunchArgs& a) {
     if (!a.world.empty()) wm.insert(wm.end(), {"--world", a.world});
     children.push_back(spawn("world-model", wm, a.log_dir + "/world-model.log"));
     children.push_back(spawn("energy-estimator",
-                             with({sibling("uavplan-energy-estimator"), "--state", a.state_dir + "/default-planner"}),
+                             with({sibling("uavplan-energy-estimator"), "--state", default_planner_file}),
                              a.log_dir + "/energy-estimator.log"));
     if (a.comparator)
       children.push_back(spawn("comparator", with({sibling("uavplan-comparator")}), a.log_dir + "/comparator.log"));
@@ -144,6 +155,9 @@ Action add_launch_command(CLI::App& app) {
   cmd->add_option("--log-dir", a->log_dir, "Where each service logs")->capture_default_str();
   cmd->add_option("--state-dir", a->state_dir, "Where services keep state across restarts (the default planner)")
       ->capture_default_str();
+  cmd->add_option("--preset", a->preset,
+                  "The pool's default planner, a preset (default | paper) or an algorithm: what `plan --via dds "
+                  "--algorithm default` runs (kept in --state-dir)");
   cmd->add_flag("!--no-comparator", a->comparator, "Leave out uavplan-comparator (RRT* for --compare requests)");
   return [a] { return exit_code_of([&] { return run_launch(*a); }); };
 }

@@ -93,6 +93,12 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
   if (const auto why = mission::planner_budget_problem(m.planner)) throw mission::MissionError("planner: " + *why);
 }
 
+// "8", or "auto: 12" for `waypoints: auto` (the count the routes gave).
+std::string waypoint_count_text(const mission::Mission& m, const planning::PlanResult& r) {
+  if (m.planner.waypoints > 0) return std::to_string(m.planner.waypoints);
+  return "auto: " + std::to_string(r.path.size() >= 2 ? r.path.size() - 2 : 0);
+}
+
 // " (init_line=0.1, seed_routes=0.1)" or "".
 std::string params_text(const std::map<std::string, double>& params) {
   std::string out;
@@ -118,10 +124,10 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
   else if (r.algorithm == "optimum")
     std::printf("planner     optimum (tangent visibility graph), energy ignored\n");
   else
-    std::printf("planner     %s%s%s, %d island(s) x %d particles x %d iterations, %d waypoints, seed %llu%s\n",
+    std::printf("planner     %s%s%s, %d island(s) x %d particles x %d iterations, %s waypoints, seed %llu%s\n",
                 m.planner.preset.empty() ? "" : ("preset " + m.planner.preset + ": ").c_str(), r.algorithm.c_str(),
                 params_text(m.planner.params).c_str(), r.islands, m.planner.particles, m.planner.iterations,
-                m.planner.waypoints, static_cast<unsigned long long>(r.seed),
+                waypoint_count_text(m, r).c_str(), static_cast<unsigned long long>(r.seed),
                 r.energy_ignored ? ", energy ignored" : "");
   std::printf("result      %s: %s, %s, %s, %s, %s (stop: %s)\n", c.flyable ? "flyable" : "NOT FLYABLE",
               c.feasible ? "feasible" : "NOT feasible", c.collision_free ? "collision-free" : "COLLIDES",
@@ -245,9 +251,17 @@ std::optional<planning::PlanResult> plan_energy_ignored_via_dds(dds::PoolClient&
   return r;
 }
 
+// --algorithm default left the choice to the pool: record what it ran (the
+// preset's options included), so that result.json reproduces in process.
+void record_pool_choice(const msg::PlanResult& r, mission::Mission& m) {
+  if (!m.planner.algorithm.empty()) return;
+  m.planner.algorithm = str(r.algorithm());
+  if (!str(r.preset()).empty()) m.planner = planning::with_preset(m.planner, str(r.preset()), true);
+}
+
 // Plans through the running services; fills `result` when a path came back,
 // and `comparison` when --compare got one.
-int plan_via_dds(const PlanArgs& args, const mission::Mission& m, planning::PlanResult& result,
+int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult& result,
                  std::optional<planning::Comparison>& comparison) {
   dds::PoolClient client(args.node);
   if (args.compare && !client.wait_for_service("comparator", std::chrono::seconds(3))) {
@@ -278,6 +292,7 @@ int plan_via_dds(const PlanArgs& args, const mission::Mission& m, planning::Plan
   }
   result = dds::plan_result_from_msg(r);
   result.energy_ignored = args.energy_ignored;
+  record_pool_choice(r, m);
   std::printf("served by   %s island %u (world v%llu%s)\n", str(r.member_id()).c_str(), r.island(),
               static_cast<unsigned long long>(outcome.world_version), outcome.pushed_world ? ", pushed" : "");
   if (args.compare) {

@@ -129,6 +129,25 @@ void render_with_gnuplot(const std::string& dir, const std::string& name, const 
   }
 }
 
+namespace {
+
+// The trees of the top view: circles (trunk and safety margin) when they
+// are large enough to see; on maps where the margin is under two pixels
+// across, dots. A circle is a polyline in gnuplot's SVG (some 2.8 kB each):
+// 20,000 trees made a 114 MB page and most of a plan's time.
+std::string tree_series(const mission::Mission& m) {
+  constexpr double kPlotWidthPx = 750;  // of the 1000 px terminal, the key outside
+  const double metres_per_px = std::max(m.world.area.width_m, m.world.area.depth_m) / kPlotWidthPx;
+  double largest = 0;
+  for (const auto& c : m.world.obstacles) largest = std::max(largest, c.radius + m.vehicle.safety_radius_m);
+  if (largest >= metres_per_px)
+    return "'trees.dat' using 1:2:3 with circles fill solid 0.5 noborder lc rgb '#2e7d32' title 'trees', "
+           "'trees.dat' using 1:2:4 with circles lc rgb '#66bb6a' dt 2 title 'safety margin (r + r_{safe})'";
+  return "'trees.dat' using 1:2 with points pt 7 ps 0.15 lc rgb '#2e7d32' title 'trees (under a pixel: dots)'";
+}
+
+}  // namespace
+
 std::vector<std::string> write_path_plots(const std::string& dir, const mission::Mission& m,
                                           const std::vector<PlottedPath>& paths) {
   std::filesystem::create_directories(dir + "/plot-data");
@@ -183,9 +202,7 @@ std::vector<std::string> write_path_plots(const std::string& dir, const mission:
   top << "set title " << gnuplot_quote("Top view: " + m.name) << " noenhanced\nset size ratio -1\nset xrange ["
       << area.x_min_m << ":" << area.width_m << "]\nset yrange [" << area.y_min_m << ":" << area.depth_m
       << "]\nset xlabel 'east (m)'\nset ylabel 'north (m)'\nset key outside right\nset grid\n"
-      << "plot 'area.dat' with lines lw 2 lc rgb '#424242' title 'field', "
-      << "'trees.dat' using 1:2:3 with circles fill solid 0.5 noborder lc rgb '#2e7d32' title 'trees', "
-      << "'trees.dat' using 1:2:4 with circles lc rgb '#66bb6a' dt 2 title 'safety margin (r + r_{safe})'";
+      << "plot 'area.dat' with lines lw 2 lc rgb '#424242' title 'field', " << tree_series(m);
   if (!paths.empty()) top << ", " << series("path", paths, "with linespoints lw 2 pt 7 ps 0.6");
   if (!paths.empty()) top << ", 'numbers0.dat' using 1:2:3 with labels offset 0.8,0.8 font ',8' notitle";
   top << ", 'marks.dat' using 1:2 with points pt 5 ps 1.5 lc rgb 'black' notitle"

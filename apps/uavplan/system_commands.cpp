@@ -76,9 +76,11 @@ Action add_status_command(CLI::App& app) {
 
 Action add_set_default_planner_command(CLI::App& app) {
   auto a = std::make_shared<SystemArgs>();
-  CLI::App* cmd = app.add_subcommand("set-default-planner", "Set the pool-wide default algorithm (latched)");
+  CLI::App* cmd = app.add_subcommand("set-default-planner",
+                                     "Set the pool-wide default planner: an algorithm or a preset (latched)");
   add_node_flags(cmd, *a);
-  cmd->add_option("NAME", a->algorithm, "Algorithm name")->required();
+  cmd->add_option("NAME", a->algorithm, "Algorithm (gepso, pso, theta-pso, tlbo) or preset (default, paper)")
+      ->required();
   return [a] { return exit_code_of([&] { return run_set_default(*a); }); };
 }
 

@@ -30,9 +30,16 @@ Node::Node(const NodeOptions& options) : domain_(options.domain) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // PARTICIPANT_QOS_DEFAULT is what makes the profile apply: copying the
   // factory default QoS first would silently ignore it.
-  participant_ =
-      factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), fdds::PARTICIPANT_QOS_DEFAULT);
-  if (!participant_) throw DdsError("cannot create a DDS participant on domain " + std::to_string(options.domain));
+  const auto domain = static_cast<fdds::DomainId_t>(options.domain);
+  participant_ = options.participant_profile.empty()
+                     ? factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT)
+                     : factory->create_participant_with_profile(domain, options.participant_profile);
+  if (!participant_)
+    throw DdsError("cannot create a DDS participant on domain " + std::to_string(options.domain) + " from " +
+                   options.profile +
+                   (options.participant_profile.empty() ? "" : " (profile " + options.participant_profile + ")") +
+                   ": Fast DDS's own log line above says why (an address not on this host, a port in use, "
+                   "or a security file)");
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create a publisher or subscriber");

@@ -44,6 +44,9 @@ struct NodeOptions {
   int domain = 0;
   std::string profile;  ///< Fast DDS XML profile file (required)
   std::string name;     ///< participant name, for logs and discovery tools
+  /// A participant profile of that file by name (a discovery server's);
+  /// empty: the file's default profile.
+  std::string participant_profile;
 };
 
 class DdsError : public std::runtime_error {

@@ -5,10 +5,16 @@
 #include <set>
 #include <sstream>
 
+#include "uavplan/mission/limits.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/world/terrain.hpp"
 
 namespace uavplan::dds {
+
+// A world the loader accepts must fit in a sample, and the other way round.
+static_assert(msg::MAX_OBSTACLES == mission::limits::kMaxObstacles);
+static_assert(msg::MAX_POLYGON_VERTICES == mission::limits::kMaxPolygonVertices);
+static_assert(msg::MAX_TERRAIN_CELLS == mission::limits::kMaxTerrainCells);
 
 namespace {
 
@@ -39,7 +45,9 @@ std::optional<Rejection> check_world(const msg::WorldData& w) {
     for (double z : t.z())
       if (!finite(z)) return invalid("world.terrain: a height is not finite");
   }
-  if (w.obstacles().size() > msg::MAX_OBSTACLES) return invalid("world: more than MAX_OBSTACLES obstacles");
+  if (w.obstacles().size() > msg::MAX_OBSTACLES)
+    return invalid("world: " + std::to_string(w.obstacles().size()) + " obstacles, more than " +
+                   std::to_string(msg::MAX_OBSTACLES));
   if (w.polygon().size() > msg::MAX_POLYGON_VERTICES) return invalid("world.polygon: more than MAX_POLYGON_VERTICES");
   for (const auto& v : w.polygon())
     if (!finite(v.x()) || !finite(v.y())) return invalid("world.polygon: a vertex is not finite");

@@ -15,6 +15,7 @@
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/flight_repair.hpp"
 #include "uavplan/planning/path_problem.hpp"
+#include "uavplan/planning/presets.hpp"
 #include "uavplan/planning/selection.hpp"
 #include "validation.hpp"
 
@@ -22,9 +23,16 @@ namespace uavplan::estimator {
 
 namespace t = dds::topics;
 
-Estimator::Estimator(const dds::NodeOptions& options, std::string state_file)
+namespace {
+bool is_planner_name(const std::string& name) {
+  return optim::find_algorithm(name) != nullptr || planning::find_preset(name) != nullptr;
+}
+}  // namespace
+
+Estimator::Estimator(const dds::NodeOptions& options, std::string state_file, std::string default_planner)
     : options_(options),
       state_file_(std::move(state_file)),
+      default_planner_name_(std::move(default_planner)),
       node_(options),
       assignments_(node_.writer<msg::PlanAssignment, msg::PlanAssignmentPubSubType>(t::kPlanAssignment.name,
                                                                                     t::kPlanAssignment.qos)),
@@ -32,9 +40,12 @@ Estimator::Estimator(const dds::NodeOptions& options, std::string state_file)
       default_planner_(node_.writer<msg::DefaultPlanner, msg::DefaultPlannerPubSubType>(t::kDefaultPlanner.name,
                                                                                         t::kDefaultPlanner.qos)),
       heartbeat_(node_, options.name, "energy-estimator") {
+  if (!is_planner_name(default_planner_name_))
+    throw std::invalid_argument("--default-planner: '" + default_planner_name_ +
+                                "' is neither a registered algorithm nor a preset (" + planning::preset_names() + ")");
   restore_default_planner();
   msg::DefaultPlanner initial;
-  initial.algorithm(default_algorithm_);
+  initial.algorithm(default_planner_name_);
   default_planner_.write(initial);
   node_.reader<msg::WorldSnapshot, msg::WorldSnapshotPubSubType>(
       t::kWorld.name, t::kWorld.qos, [this](const msg::WorldSnapshot& w, const auto&) {
@@ -71,9 +82,9 @@ void Estimator::on_status(const msg::PlannerStatus& s) {
 
 std::optional<std::pair<msg::ErrorCode, std::string>> Estimator::admit(msg::PlanRequest& r) {
   if (const auto bad = dds::check_request(r)) return std::pair{bad->code, bad->message};
-  r.planner().algorithm(algorithm_for(r));
+  apply_default_planner(r);
   if (!optim::find_algorithm(str(r.planner().algorithm())))
-    return std::pair{msg::INVALID_PLANNER, "unknown algorithm '" + str(r.planner().algorithm()) + "'"};
+    return std::pair{msg::INVALID_PLANNER, "unknown algorithm or preset '" + str(r.planner().algorithm()) + "'"};
   // Options are the algorithm's to judge.
   try {
     std::map<std::string, double> params;
@@ -125,8 +136,30 @@ std::optional<std::chrono::steady_clock::duration> Estimator::hold_for(const msg
 }
 
 std::string Estimator::algorithm_for(const msg::PlanRequest& r) const {
-  const std::string named = str(r.planner().algorithm());
-  return named.empty() ? default_algorithm_ : named;
+  msg::PlanRequest resolved = r;
+  apply_default_planner(resolved);
+  return str(resolved.planner().algorithm());
+}
+
+void Estimator::apply_default_planner(msg::PlanRequest& r) const {
+  if (!str(r.planner().algorithm()).empty()) return;
+  // A request may name a preset alone; else the pool's default decides.
+  const std::string requested = str(r.planner().preset());
+  const std::string name = requested.empty() ? default_planner_name_ : requested;
+  if (!planning::find_preset(name)) return r.planner().algorithm(name);
+  // The same merge as `uavplan plan --preset`: one answer in process and in the pool.
+  mission::PlannerSettings s;
+  for (const auto& p : r.planner().params()) s.params[str(p.name())] = p.value();
+  s = planning::with_preset(s, name, false);
+  r.planner().algorithm(s.algorithm);
+  r.planner().preset(s.preset);
+  r.planner().params().clear();
+  for (const auto& [key, value] : s.params) {
+    msg::Param p;
+    p.name(key);
+    p.value(value);
+    r.planner().params().push_back(p);
+  }
 }
 
 bool Estimator::any_live_member(const std::string& algorithm) const {
@@ -212,6 +245,7 @@ void Estimator::reject(const msg::PlanRequest& r, msg::ErrorCode code, const std
   result.code(code);
   result.message(message);
   result.algorithm(str(r.planner().algorithm()));
+  result.preset(str(r.planner().preset()));
   result.seed(r.planner().seed());
   done_.insert(str(r.request_id()));
   results_.write(result);
@@ -261,6 +295,7 @@ void Estimator::finish(const std::string& request_id) {
   result.evaluations(combined.evaluations);
   result.wall_time_s(std::chrono::duration<double>(Clock::now() - p.started).count());
   result.algorithm(p.mission.planner.algorithm);
+  result.preset(p.mission.planner.preset);
   result.seed(p.mission.planner.seed);
   result.islands(static_cast<uint32_t>(p.candidates.size()));
   result.member_id(str(chosen.member_id()));
@@ -286,15 +321,15 @@ void Estimator::finish(const std::string& request_id) {
 
 void Estimator::on_set_default(const msg::SetDefaultPlanner& r, const dds::fdds::SampleInfo& info) {
   if (stale_.before_start(info)) return;
-  if (!optim::find_algorithm(str(r.algorithm())))
-    return spdlog::warn("set-default-planner: unknown '{}'", str(r.algorithm()));
+  if (!is_planner_name(str(r.algorithm())))
+    return spdlog::warn("set-default-planner: '{}' is neither an algorithm nor a preset", str(r.algorithm()));
   std::lock_guard lock(mutex_);
-  default_algorithm_ = str(r.algorithm());
+  default_planner_name_ = str(r.algorithm());
   msg::DefaultPlanner d;
-  d.algorithm(default_algorithm_);
+  d.algorithm(default_planner_name_);
   d.version(++default_version_);
   default_planner_.write(d);
-  spdlog::info("default planner is now {}", default_algorithm_);
+  spdlog::info("default planner is now {}", default_planner_name_);
   save_default_planner();
 }
 
@@ -302,17 +337,17 @@ void Estimator::restore_default_planner() {
   if (state_file_.empty() || !std::filesystem::exists(state_file_)) return;
   std::string name;
   std::ifstream(state_file_) >> name;
-  if (!optim::find_algorithm(name))
-    return spdlog::warn("{}: '{}' is not a registered algorithm; the default planner stays {}", state_file_, name,
-                        default_algorithm_);
-  default_algorithm_ = name;
+  if (!is_planner_name(name))
+    return spdlog::warn("{}: '{}' is neither an algorithm nor a preset; the default planner stays {}", state_file_,
+                        name, default_planner_name_);
+  default_planner_name_ = name;
   spdlog::info("default planner {} (kept in {})", name, state_file_);
 }
 
 void Estimator::save_default_planner() const {
   if (state_file_.empty()) return;
   try {  // the new default holds either way; only its surviving a restart is lost
-    io::write_file_atomically(state_file_, default_algorithm_ + "\n");
+    io::write_file_atomically(state_file_, default_planner_name_ + "\n");
   } catch (const std::exception& e) {
     spdlog::warn("the default planner will not survive a restart: {}", e.what());
   }
@@ -354,7 +389,7 @@ void Estimator::run() {
       std::string detail;
       {
         std::lock_guard lock(mutex_);
-        detail = std::to_string(pending_.size()) + " request(s) in flight, default planner " + default_algorithm_;
+        detail = std::to_string(pending_.size()) + " request(s) in flight, default planner " + default_planner_name_;
       }
       heartbeat_.beat(detail);
       next_heartbeat += t::kHeartbeatPeriod;

@@ -21,7 +21,9 @@ class Estimator {
  public:
   /// `state_file`: where the default planner is kept across restarts
   /// (empty: not kept; every start begins with gepso).
-  explicit Estimator(const dds::NodeOptions& options, std::string state_file = {});
+  /// `default_planner`: an algorithm or a preset, for requests that name no
+  /// algorithm, unless `state_file` holds another.
+  Estimator(const dds::NodeOptions& options, std::string state_file, std::string default_planner);
   /// Watches deadlines and members, heartbeats, until a stop is requested.
   void run();
 
@@ -59,8 +61,12 @@ class Estimator {
   /// How long `request` may be held for what we have not seen yet; nullopt: not held. Mutex held.
   [[nodiscard]] std::optional<Clock::duration> hold_for(const msg::PlanRequest& request) const;
   [[nodiscard]] bool any_live_member(const std::string& algorithm) const;  // mutex held
-  /// The algorithm `request` runs: the one it names, or the pool's default.
+  /// The algorithm `request` runs: the one it names, or the pool's default's.
   [[nodiscard]] std::string algorithm_for(const msg::PlanRequest& request) const;  // mutex held
+  /// A request that names no algorithm gets the pool's default planner: an
+  /// algorithm, or a preset (its algorithm, and its options under the
+  /// request's own). Mutex held.
+  void apply_default_planner(msg::PlanRequest& request) const;
   void restore_default_planner();
   void save_default_planner() const;  // mutex held
 
@@ -77,7 +83,8 @@ class Estimator {
   // after start, any planner. With the time each was first held.
   std::map<std::string, std::pair<msg::PlanRequest, Clock::time_point>> held_;
   Clock::time_point started_ = Clock::now();
-  std::string default_algorithm_ = "gepso";
+  /// An algorithm or a preset name (planning/presets.hpp).
+  std::string default_planner_name_;
   std::uint64_t default_version_ = 0;
   dds::Node node_;
   dds::Writer<msg::PlanAssignment> assignments_;

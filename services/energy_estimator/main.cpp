@@ -1,6 +1,7 @@
 // uavplan-energy-estimator: scores candidates and publishes one result per request.
 #include "estimator.hpp"
 #include "service_main.hpp"
+#include "uavplan/planning/presets.hpp"
 
 int main(int argc, char** argv) {
   namespace dds = uavplan::dds;
@@ -10,6 +11,11 @@ int main(int argc, char** argv) {
   std::string state_file;
   app.add_option("--state", state_file,
                  "File that keeps the default planner across restarts (written on each change; default: not kept)");
+  std::string default_planner = uavplan::planning::kDefaultPreset;
+  app.add_option("--default-planner", default_planner,
+                 "Algorithm or preset for requests that name no algorithm, until set-default-planner changes it")
+      ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  return dds::serve("energy estimator", options, [&] { uavplan::estimator::Estimator(options, state_file).run(); });
+  return dds::serve("energy estimator", options,
+                    [&] { uavplan::estimator::Estimator(options, state_file, default_planner).run(); });
 }

@@ -18,6 +18,10 @@ render-profile)
   ! grep -q "SHM\|local_shm" "$work/udp.xml" || fail "--no-shm left shared memory in"
   "$render" "$src/deploy/fastdds/discovery-server.xml" --address 10.9.8.7 --server 10.9.8.1 > "$work/ds.xml"
   grep -q "<address>10.9.8.1</address>" "$work/ds.xml" || fail "server address not filled in"
+  ! grep -q "SERVER_ADDRESS" "$work/ds.xml" || fail "one --server left the backup server's placeholder in"
+  "$render" "$src/deploy/fastdds/discovery-server.xml" --address 10.9.8.7 --server 10.9.8.1 --server 10.9.8.2 > "$work/ds2.xml"
+  grep -q "<address>10.9.8.2</address>" "$work/ds2.xml" || fail "backup server address not filled in"
+  [ "$(grep -c "RemoteServer prefix" "$work/ds2.xml")" -eq 4 ] || fail "expected 2 servers for clients, 1 for each server"
   python3 -c "import sys, xml.etree.ElementTree as E; [E.parse(f) for f in sys.argv[1:]]" "$work"/*.xml
   set +e
   "$render" "$src/deploy/fastdds/discovery-server.xml" --address 10.9.8.7 2>"$work/err"; a=$?

@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
         world.polygon().push_back(v);
       }
     }
-    for (int i = 0; which == "oversized-world" && i < 5000; ++i) {
+    for (std::uint32_t i = 0; which == "oversized-world" && i <= msg::MAX_OBSTACLES; ++i) {
       msg::Obstacle o;
       o.id("extra-" + std::to_string(i));
       o.x(1);

@@ -108,7 +108,10 @@ class Network:
     memory: the namespaces share /dev/shm, and every sample must cross the
     network."""
 
-    def __init__(self, tag, hosts, directory):
+    def __init__(self, tag, hosts, directory, multicast=True, servers=()):
+        """multicast=False: the bridge drops every multicast datagram (tc),
+        and each host's profile is discovery-server.xml, with `servers` (host
+        names: a primary and a backup) as its discovery servers."""
         self.names = {h: f"uvp{tag}-{h}" for h in hosts}
         self.switch = f"uvp{tag}-sw"
         self.addresses, self.profiles = {}, {}
@@ -125,10 +128,24 @@ class Network:
             self.ip("-n", ns, "link", "set", "lo", "up")
             self.ip("-n", ns, "route", "add", "224.0.0.0/4", "dev", "eth0")
             self.addresses[host] = address
+        if not multicast:  # the bridge forwards no IPv4 multicast (ARP broadcasts still pass)
+            self.ebtables("-A", "FORWARD", "-p", "IPv4", "--ip-dst", "224.0.0.0/4", "-j", "DROP")
+        for host in hosts:
             self.profiles[host] = os.path.join(directory, f"profile-{host}.xml")
-            rendered = subprocess.run([args.render_profile, args.lan_profile, "--address", address, "--no-shm"],
-                                      capture_output=True, text=True, check=True).stdout
+            profile = args.lan_profile if multicast else args.discovery_profile
+            extra = [a for h in servers for a in ("--server", self.addresses[h])]
+            rendered = subprocess.run([args.render_profile, profile, "--address", self.addresses[host], "--no-shm",
+                                       *extra], capture_output=True, text=True, check=True).stdout
             open(self.profiles[host], "w").write(rendered)
+
+    def ebtables(self, *argv):
+        out = subprocess.run(["ip", "netns", "exec", self.switch, "ebtables", *argv], capture_output=True, text=True)
+        check(out.returncode == 0, f"ebtables {' '.join(argv)}: {out.stderr.strip()}")
+        return out.stdout
+
+    def multicast_dropped(self):
+        """Multicast datagrams the bridge dropped so far."""
+        return sum(int(n) for n in re.findall(r"pcnt = (\d+)", self.ebtables("-L", "FORWARD", "--Lc")))
 
     @staticmethod
     def ip(*argv):
@@ -218,6 +235,36 @@ def kill_planner_mid_request(s):
     print(f"result in {elapsed:.2f} s from {r['islands']} islands", flush=True)
 
 
+def large_world(s):
+    """Issue 7: a world of 20,000 trees crosses DDS both ways: the client pushes
+    it (the world model served the orchard), every service takes it, and the
+    plan through the pool is collision-free and equals in-process planning."""
+    rng = random.Random(20000)
+    trees = [f"  - {{id: t{i}, x: {rng.uniform(20, 1980):.3f}, y: {rng.uniform(20, 1980):.3f}, radius_m: 0.8, "
+             f"height_m: 6}}" for i in range(20000)]
+    mission = os.path.join(s.dir, "forest-20000.yaml")
+    open(mission, "w").write("name: forest-20000\nframe: enu\narea: {size_m: [2000, 2000], height_m: 30}\n"
+                             "start: {x: 5, y: 5, agl_m: 2}\ngoal: {x: 1995, y: 1995, agl_m: 2}\nobstacles:\n" +
+                             "\n".join(trees) + "\nplanner: {islands: 1, particles: 40, iterations: 40, waypoints: auto}\n")
+    full_system(s, planners=1, islands=1)
+    dds_out, local_out = os.path.join(s.dir, "dds"), os.path.join(s.dir, "local")
+    t0 = time.monotonic()
+    out = s.uavplan("plan", mission, "--via", "dds", "--seed", "2", "--out", dds_out, timeout=120)
+    elapsed = time.monotonic() - t0
+    check(out.returncode == 0, f"plan of 20,000 trees through the pool: {out.returncode} {out.stderr}")
+    check(", pushed" in out.stdout, f"the client did not push the world: {out.stdout}")
+    for name in ("world-model", "estimator", "planner-1"):
+        check(s.alive(name), f"{name} died on a 20,000-tree world")
+    check(re.search(r"20000 obstacles", s.log("estimator")), "the estimator never took the 20,000-tree world")
+    out = s.uavplan("plan", mission, "--seed", "2", "--out", local_out, dds=False, timeout=120)
+    check(out.returncode == 0, f"in process: {out.returncode} {out.stderr}")
+    a, b = result(dds_out), result(local_out)
+    check(a["collision_free"] and a["flyable"], f"not flyable through the pool: {a['collision_free']} {a['flyable']}")
+    for key in ("waypoints_enu", "J_total"):
+        check(a[key] == b[key], f"{key} differs: pool {a[key]} vs in process {b[key]}")
+    print(f"20,000 trees pushed and planned through the pool in {elapsed:.2f} s", flush=True)
+
+
 def comparator_end_to_end(s):
     full_system(s, planners=2, islands=1)
     # Without a comparator, --compare fails at once and plans nothing.
@@ -285,6 +332,69 @@ def multi_host(s):
         check(r["islands"] == 2 and r["best_island"] in (0, 1), f"expected planner-1's 2 islands: {r['islands']}")
         print(f"compute2 cut off: result {time.monotonic() - t0:.2f} s later from {r['islands']} islands", flush=True)
         check(s.alive("planner-2"), "planner-2 died of the partition")
+    finally:
+        s.stop()
+        s.net.remove()
+
+
+def discovery_servers(s):
+    """Issue 10: a GCS network that drops multicast. Every participant is a
+    client of two uavplan-discovery-servers (a primary on the GCS, a backup on
+    compute1); the pool forms, plans as in process, and survives the primary's
+    kill -9 (a planner that joins meanwhile is found through the backup) and
+    its restart."""
+    s.net = Network(s.domain, ["gcs", "compute1", "compute2"], s.dir, multicast=False, servers=["gcs", "compute1"])
+    try:
+        # The bridge really drops multicast: a datagram from one host to a group never arrives.
+        probe = ("import socket,struct,sys;r=socket.socket(socket.AF_INET,socket.SOCK_DGRAM);r.bind(('',7411));"
+                 "r.setsockopt(socket.IPPROTO_IP,socket.IP_ADD_MEMBERSHIP,struct.pack('4s4s',"
+                 "socket.inet_aton('239.255.0.1'),socket.inet_aton(sys.argv[1])));r.settimeout(1.5);"
+                 "print(len(r.recv(99)))")
+        listener = subprocess.Popen(s.net.exec("compute2") + ["python3", "-c", probe, s.net.addresses["compute2"]],
+                                    stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        time.sleep(0.3)
+        subprocess.run(s.net.exec("gcs") + ["python3", "-c", "import socket;s=socket.socket(socket.AF_INET,"
+                       "socket.SOCK_DGRAM);[s.sendto(b'x',('239.255.0.1',7411)) for _ in range(5)]"], check=True)
+        _, err = listener.communicate(timeout=10)
+        check("timed out" in err, f"a multicast datagram crossed the bridge: {err}")
+        check(s.net.multicast_dropped() >= 5, "the bridge's drop filter counted no multicast")
+
+        server = lambda name, sid, host: s.start(name, [f"{args.bin}/uavplan-discovery-server", "--name", name,
+                                                         "--server-id", str(sid)], host)
+        server("discovery-0", 0, "gcs")
+        server("discovery-1", 1, "compute1")
+        s.world_model(orchard(), host="gcs")
+        s.estimator(host="gcs")
+        s.planner("planner-1", 2, host="compute1")
+        s.planner("planner-2", 2, host="compute2")
+        status = s.wait_planners(2, timeout=20, host="gcs")
+        check(status.count("discovery-server") == 2, f"status does not show both discovery servers: {status}")
+        dds_out, local_out = os.path.join(s.dir, "dds"), os.path.join(s.dir, "local")
+        out = s.uavplan("plan", orchard(), "--via", "dds", "--seed", "6", "--out", dds_out, host="gcs")
+        check(out.returncode == 0, f"plan through discovery servers: {out.returncode} {out.stderr}")
+        out = s.uavplan("plan", orchard(), "--islands", "4", "--seed", "6", "--out", local_out, dds=False)
+        a, b = result(dds_out), result(local_out)
+        for key in ("waypoints_enu", "J_total", "islands"):
+            check(a[key] == b[key], f"{key} differs: {a[key]} vs in process {b[key]}")
+        print(f"4 islands on 2 hosts without multicast: J_total {a['J_total']:.3f}, same as in process", flush=True)
+
+        s.kill("discovery-0")
+        s.planner("planner-3", 1, host="compute2")  # joins while only the backup serves
+        time.sleep(4.0)  # past the 3 s lease: what the primary's death would break is broken by now
+        s.wait_planners(3, timeout=20, host="gcs")
+        out = s.uavplan("plan", orchard(), "--via", "dds", "--out", os.path.join(s.dir, "backup"), host="gcs")
+        check(out.returncode == 0 and result(os.path.join(s.dir, "backup"))["islands"] == 5,
+              f"with the primary dead: {out.returncode} {out.stderr}")
+        print("primary killed: the backup kept 3 planners (5 islands) together", flush=True)
+
+        server("discovery-0-again", 0, "gcs")
+        s.kill("discovery-1")
+        time.sleep(4.0)
+        s.wait_planners(3, timeout=20, host="gcs")
+        out = s.uavplan("plan", orchard(), "--via", "dds", "--out", os.path.join(s.dir, "restart"), host="gcs")
+        check(out.returncode == 0 and result(os.path.join(s.dir, "restart"))["islands"] == 5,
+              f"after the primary's restart and the backup's death: {out.returncode} {out.stderr}")
+        print("primary restarted, backup killed: the pool is whole", flush=True)
     finally:
         s.stop()
         s.net.remove()
@@ -429,6 +539,22 @@ def swap_planners(s):
     d = os.path.join(s.dir, "after-restart")
     out = s.uavplan("plan", orchard(), "--via", "dds", "--algorithm", "default", "--iterations", "30", "--out", d)
     check(out.returncode in (0, 3) and result(d)["algorithm"] == "tlbo", f"after a restart: {out.stderr}")
+    # A preset as the pool's default: its algorithm and options, recorded, and
+    # the same answer as that preset in process.
+    out = s.uavplan("set-default-planner", "paper")
+    check(out.returncode == 0, f"set-default-planner paper: {out.stderr}")
+    pool, local = os.path.join(s.dir, "paper-pool"), os.path.join(s.dir, "paper-local")
+    small = ["--iterations", "30", "--seed", "7"]
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--algorithm", "default", *small, "--out", pool)
+    check(out.returncode in (0, 3), f"plan with the paper preset as default: {out.stderr}")
+    out = s.uavplan("plan", orchard(), "--preset", "paper", "--islands", "2", *small, "--out", local, dds=False)
+    check(out.returncode in (0, 3), f"plan --preset paper: {out.stderr}")
+    a, b = result(pool), result(local)
+    check(a["preset"] == "paper" and a["algorithm"] == "gepso", f"pool ran {a['preset']} / {a['algorithm']}")
+    for key in ("waypoints_enu", "J_total", "params"):
+        check(a[key] == b[key], f"{key} differs: pool {a[key]} vs in process {b[key]}")
+    out = s.uavplan("set-default-planner", "no-such-planner")
+    check(out.returncode == 4, f"an unknown default was taken: {out.returncode} {out.stdout}")
 
 
 CASES = {name.replace("_", "-"): fn for name, fn in list(globals().items())
@@ -444,6 +570,7 @@ def main():
     parser.add_argument("--profile", required=True)
     parser.add_argument("--render-profile", help="deploy/render-profile (multi-host)")
     parser.add_argument("--lan-profile", help="deploy/fastdds/lan.xml (multi-host)")
+    parser.add_argument("--discovery-profile", help="deploy/fastdds/discovery-server.xml (discovery-servers)")
     parser.add_argument("case", choices=sorted(CASES))
     args = parser.parse_args()
     s = System()
