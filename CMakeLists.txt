@@ -35,6 +35,7 @@ find_package(ompl REQUIRED)  # OMPL 1.5: OMPL_INCLUDE_DIRS / OMPL_LIBRARIES only
 find_package(Boost REQUIRED COMPONENTS serialization filesystem system)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
+find_package(OpenSSL REQUIRED)  # DDS Security's files, checked before Fast DDS sees them
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 add_subdirectory(core)

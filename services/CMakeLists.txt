@@ -22,9 +22,10 @@ add_library(uavplan_dds STATIC
   common/convert.cpp
   common/validation.cpp
   common/service_main.cpp
-  common/planning_client.cpp)
+  common/planning_client.cpp
+  common/security_check.cpp)
 target_include_directories(uavplan_dds PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(uavplan_dds PUBLIC uavplan::core uavplan_msgs CLI11::CLI11 spdlog::spdlog)
+target_link_libraries(uavplan_dds PUBLIC uavplan::core uavplan_msgs CLI11::CLI11 spdlog::spdlog OpenSSL::Crypto)
 target_compile_definitions(uavplan_dds PUBLIC
   UAVPLAN_DEFAULT_PROFILE="${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml")
 uavplan_set_warnings(uavplan_dds)

@@ -1,9 +1,12 @@
-# The whole system on one compose network, and a GCS client that plans the
-# orchard mission through it (with the RRT* comparison) and exits with the
-# client's exit code:
+# The whole system on one internal compose network (nothing in it reaches any
+# other address), and a GCS client that plans the orchard mission through it
+# (with the RRT* comparison) and exits with the client's exit code:
+#   deploy/docker/base-image
 #   docker-compose -f deploy/docker/compose.yaml up --build --abort-on-container-exit --exit-code-from gcs
-# The network is internal: nothing in it reaches any other address.
-version: "3.8"
+# Docker drops multicast on internal networks, so discovery goes through two
+# uavplan-discovery-servers (a primary and a backup), found by service name.
+# More planners: --scale planner=N (and UAVPLAN_PLANNERS=N for the client to wait for).
+version: "2.4"
 
 x-uavplan: &uavplan
   image: uavplan
@@ -12,10 +15,18 @@ x-uavplan: &uavplan
     dockerfile: deploy/docker/Dockerfile
   environment:
     UAVPLAN_DOMAIN: "42"
+    UAVPLAN_DISCOVERY_SERVERS: "discovery-1 discovery-2"
   networks: [gcs]
   init: true
+  dns_opt: ["timeout:1", "attempts:1"]
 
 services:
+  discovery-1:
+    <<: *uavplan
+    command: ["uavplan-discovery-server", "--name", "discovery-1", "--server-id", "0"]
+  discovery-2:
+    <<: *uavplan
+    command: ["uavplan-discovery-server", "--name", "discovery-2", "--server-id", "1"]
   world-model:
     <<: *uavplan
     command: ["uavplan-world-model", "--name", "world-model", "--world", "examples/orchard.yaml"]
@@ -26,23 +37,25 @@ services:
   comparator:
     <<: *uavplan
     command: ["uavplan-comparator", "--name", "comparator"]
-  planner-1:
+  # One service, scaled: each replica is named after its container.
+  planner:
     <<: *uavplan
-    command: ["uavplan-planner", "--name", "planner-1", "--islands", "2"]
-  planner-2:
-    <<: *uavplan
-    command: ["uavplan-planner", "--name", "planner-2", "--islands", "2"]
+    scale: 2
+    command: ["uavplan-planner", "--islands", "2"]
   gcs:
     <<: *uavplan
-    depends_on: [world-model, estimator, comparator, planner-1, planner-2]
+    environment:
+      UAVPLAN_DOMAIN: "42"
+      UAVPLAN_DISCOVERY_SERVERS: "discovery-1 discovery-2"
+      UAVPLAN_PLANNERS: "${UAVPLAN_PLANNERS:-2}"
+    depends_on: [discovery-1, discovery-2, world-model, estimator, comparator, planner]
     volumes: ["../../out/compose:/out"]
     entrypoint: ["/bin/sh", "-c"]
     # The entrypoint script renders the profile for each of the two commands.
     command:
       - >-
-        /opt/uavplan/deploy/docker/entrypoint uavplan status --wait-planners 2 --wait 30 &&
-        /opt/uavplan/deploy/docker/entrypoint uavplan plan examples/orchard.yaml --via dds --compare
-        --param init_line=0.1 --param vrand_decay=1 --out /out
+        /opt/uavplan/deploy/docker/entrypoint uavplan status --wait-planners "$$UAVPLAN_PLANNERS" --wait 60 &&
+        /opt/uavplan/deploy/docker/entrypoint uavplan plan examples/orchard.yaml --via dds --compare --out /out
 
 networks:
   gcs:

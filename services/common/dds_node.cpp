@@ -1,4 +1,7 @@
 #include "dds_node.hpp"
+#include "security_check.hpp"
+
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <filesystem>
 #include <thread>
@@ -31,6 +34,18 @@ Node::Node(const NodeOptions& options) : domain_(options.domain) {
   // PARTICIPANT_QOS_DEFAULT is what makes the profile apply: copying the
   // factory default QoS first would silently ignore it.
   const auto domain = static_cast<fdds::DomainId_t>(options.domain);
+  // The profile's properties, checked first: Fast DDS would only say
+  // "cannot create participant" for a bad security file.
+  eprosima::fastrtps::ParticipantAttributes attributes;
+  if (options.participant_profile.empty())
+    eprosima::fastrtps::xmlparser::XMLProfileManager::getDefaultParticipantAttributes(attributes);
+  else if (eprosima::fastrtps::xmlparser::XMLProfileManager::fillParticipantAttributes(
+               options.participant_profile, attributes, false) != eprosima::fastrtps::xmlparser::XMLP_ret::XML_OK)
+    throw DdsError(options.profile + " has no participant profile " + options.participant_profile);
+  fdds::DomainParticipantQos qos;
+  for (const auto& p : attributes.rtps.properties.properties()) qos.properties().properties().push_back(p);
+  check_security_files(qos);
+  secured_ = has_security(qos);
   participant_ = options.participant_profile.empty()
                      ? factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT)
                      : factory->create_participant_with_profile(domain, options.participant_profile);
@@ -51,11 +66,15 @@ Node::~Node() {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
+std::string Node::refusal_hint(const std::string& verb) const {
+  return secured_ ? ": DDS access control refused it (this identity's permissions do not let it " + verb + " it)" : "";
+}
+
 fdds::Topic* Node::topic(const std::string& name, const std::string& type) {
   std::lock_guard lock(mutex_);
   if (auto it = topics_.find(name); it != topics_.end()) return it->second;
   fdds::Topic* t = participant_->create_topic(name, type, fdds::TOPIC_QOS_DEFAULT);
-  if (!t) throw DdsError("cannot create topic " + name);
+  if (!t) throw DdsError("cannot create topic " + name + refusal_hint("use"));
   topics_[name] = t;
   return t;
 }
@@ -78,7 +97,7 @@ fdds::DataWriter* Node::create_writer(const std::string& name, const std::string
   apply(q, qos);
   q.publish_mode().kind = qos.large ? fdds::ASYNCHRONOUS_PUBLISH_MODE : fdds::SYNCHRONOUS_PUBLISH_MODE;
   fdds::DataWriter* w = publisher_->create_datawriter(topic(name, type), q);
-  if (!w) throw DdsError("cannot create a writer on " + name);
+  if (!w) throw DdsError("cannot create a writer on " + name + refusal_hint("publish"));
   return w;
 }
 
@@ -87,7 +106,7 @@ void Node::create_reader(const std::string& name, const std::string& type, const
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
   apply(q, qos);
   if (!subscriber_->create_datareader(topic(name, type), q, listener))
-    throw DdsError("cannot create a reader on " + name);
+    throw DdsError("cannot create a reader on " + name + refusal_hint("subscribe to"));
 }
 
 }  // namespace uavplan::dds

@@ -125,11 +125,14 @@ class Node {
     return name;
   }
   fdds::Topic* topic(const std::string& name, const std::string& type);
+  /// Why an entity may have been refused, for the error ("" without security).
+  [[nodiscard]] std::string refusal_hint(const std::string& verb) const;
   fdds::DataWriter* create_writer(const std::string& topic, const std::string& type, const TopicQos& qos);
   void create_reader(const std::string& topic, const std::string& type, const TopicQos& qos,
                      fdds::DataReaderListener* listener);
 
   int domain_;
+  bool secured_ = false;  ///< DDS Security on: a refused entity is access control's doing
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;

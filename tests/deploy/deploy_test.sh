@@ -34,7 +34,7 @@ compose-file)
   # No Docker engine runs here; docker-compose checks the file against its schema without one.
   compose=(docker-compose -f "$src/deploy/docker/compose.yaml")
   "${compose[@]}" config -q
-  [ "$("${compose[@]}" config --services | sort | tr '\n' ' ')" = "comparator estimator gcs planner-1 planner-2 world-model " ] ||
+  [ "$("${compose[@]}" config --services | sort | tr '\n' ' ')" = "comparator discovery-1 discovery-2 estimator gcs planner world-model " ] ||
     fail "services: $("${compose[@]}" config --services | tr '\n' ' ')"
   "${compose[@]}" config > "$work/config.yaml"
   grep -q "internal: true" "$work/config.yaml" || fail "the network is not internal"
@@ -48,7 +48,8 @@ systemd-units)
     sed "s|/usr/local/bin/|$bin/|" "$u" > "$work/units/$(basename "$u")"
   done
   cp "$work/units/uavplan-planner@.service" "$work/units/uavplan-planner@1.service"
-  for u in uavplan-world-model uavplan-energy-estimator uavplan-comparator uavplan-planner@1; do
+  cp "$work/units/uavplan-discovery-server@.service" "$work/units/uavplan-discovery-server@0.service"
+  for u in uavplan-world-model uavplan-energy-estimator uavplan-comparator uavplan-planner@1 uavplan-discovery-server@0; do
     systemd-analyze verify --man=no "$work/units/$u.service" > "$work/verify.log" 2>&1 || fail "$u: $(cat "$work/verify.log")"
     [ ! -s "$work/verify.log" ] || fail "$u: systemd-analyze says: $(cat "$work/verify.log")"
   done

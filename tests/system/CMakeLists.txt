@@ -7,12 +7,13 @@ uavplan_set_warnings(request_probe)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 foreach(case same-result-as-in-process kill-planner-mid-request late-planner-and-no-planners world-model-restart-and-no-world
              concurrent-clients bad-requests cancel swap-planners comparator-end-to-end multi-host late-estimator
-             discovery-servers large-world)
+             discovery-servers large-world security)
   add_test(NAME system.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/system_test.py --bin $<TARGET_FILE_DIR:uavplan>
                    --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml
                    --render-profile ${CMAKE_SOURCE_DIR}/deploy/render-profile
                    --lan-profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/lan.xml
-                   --discovery-profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/discovery-server.xml ${case})
+                   --discovery-profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/discovery-server.xml
+                   --make-security ${CMAKE_SOURCE_DIR}/deploy/security/make-security ${case})
   set_tests_properties(system.${case} PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)
 endforeach()

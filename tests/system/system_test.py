@@ -4,7 +4,7 @@ its own random DDS domain id with deploy/fastdds/loopback-udp.xml (UDP on
 127.0.0.1 only: see docs/results.md on kill -9 and shared memory).
 
 usage: system_test.py --bin DIR --examples DIR --profile FILE CASE"""
-import argparse, json, os, random, re, shutil, signal, subprocess, sys, tempfile, time
+import argparse, json, os, random, re, shutil, signal, statistics, subprocess, sys, tempfile, time
 
 args = None
 
@@ -20,18 +20,21 @@ class System:
 
     net = None  # a Network when the processes run on hosts of their own
 
-    def common(self, host=None):
-        profile = self.net.profile(host) if self.net else args.profile
+    identity = {}  # process name -> Fast DDS profile, when each has its own (DDS Security)
+
+    def common(self, host=None, profile=None):
+        profile = profile or (self.net.profile(host) if self.net else args.profile)
         return ["--domain", str(self.domain), "--profile", profile]
 
-    def command(self, argv, host=None, dds=True):
+    def command(self, argv, host=None, dds=True, profile=None):
         """argv with the DDS options, run on `host` (a network namespace) if given."""
         prefix = self.net.exec(host) if self.net and host else []
-        return prefix + argv + (self.common(host) if dds else [])
+        return prefix + argv + (self.common(host, profile) if dds else [])
 
     def start(self, name, argv, host=None):
         log = open(os.path.join(self.dir, name + ".log"), "w")
-        self.procs[name] = subprocess.Popen(self.command(argv, host), stdout=log, stderr=subprocess.STDOUT)
+        self.procs[name] = subprocess.Popen(self.command(argv, host, profile=self.identity.get(name)), stdout=log,
+                                            stderr=subprocess.STDOUT)
         return self.procs[name]
 
     def world_model(self, world=None, name="world-model", host=None):
@@ -47,8 +50,8 @@ class System:
     def planner(self, name, islands=2, host=None):
         return self.start(name, [f"{args.bin}/uavplan-planner", "--name", name, "--islands", str(islands)], host)
 
-    def uavplan(self, *argv, timeout=60, dds=True, host=None):
-        cmd = self.command([f"{args.bin}/uavplan", *argv], host, dds)
+    def uavplan(self, *argv, timeout=60, dds=True, host=None, profile=None):
+        cmd = self.command([f"{args.bin}/uavplan", *argv], host, dds, profile or self.identity.get("gcs"))
         return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
 
     def uavplan_async(self, *argv, host=None):
@@ -61,9 +64,9 @@ class System:
         check(out.returncode == 0, f"probe {case} failed: {out.stderr}")
         return out.stdout.strip()
 
-    def wait_planners(self, n, timeout=15, host=None):
+    def wait_planners(self, n, timeout=15, host=None, profile=None):
         out = self.uavplan("status", "--wait-planners", str(n), "--wait", str(timeout), timeout=timeout + 10,
-                           host=host)
+                           host=host, profile=profile)
         check(out.returncode == 0, f"{n} planner(s) not live: {out.stdout}")
         return out.stdout
 
@@ -400,6 +403,115 @@ def discovery_servers(s):
         s.net.remove()
 
 
+def make_identities(s, directory, *identities):
+    out = subprocess.run([args.make_security, directory, *identities], capture_output=True, text=True)
+    check(out.returncode == 0, f"make-security: {out.stderr}")
+
+
+def secure_profile(s, directory, identity, name=None):
+    """The loopback profile with DDS Security, as `identity` of `directory`."""
+    path = os.path.join(s.dir, f"profile-{name or identity}.xml")
+    out = subprocess.run([args.render_profile, args.profile, "--security", directory, "--identity", identity],
+                         capture_output=True, text=True)
+    check(out.returncode == 0, f"render-profile --security: {out.stderr}")
+    open(path, "w").write(out.stdout)
+    return path
+
+
+def timed_plans(s, runs, profile=None):
+    times = []
+    for i in range(runs):
+        t0 = time.monotonic()
+        out = s.uavplan("plan", orchard(), "--via", "dds", "--seed", str(i), "--out", os.path.join(s.dir, f"t{i}"),
+                        profile=profile)
+        times.append(time.monotonic() - t0)
+        check(out.returncode == 0, f"timed plan {i}: {out.returncode} {out.stderr}")
+    return statistics.median(times)
+
+
+def security(s):
+    """Issue 10: DDS Security (PKI-DH, access control, AES-GCM) on every
+    participant. The secured system plans as in process; a participant
+    without credentials sees and changes nothing; a planner's identity may
+    not push a world; an expired or foreign certificate is refused with a
+    line that names the file; and the overhead, measured against a plain
+    system in the same run."""
+    sec = os.path.join(s.dir, "security")
+    make_identities(s, sec)
+    for name, identity in (("world-model", "world-model"), ("estimator", "estimator"), ("planner-1", "planner-1"),
+                           ("planner-2", "planner-2"), ("gcs", "gcs")):
+        s.identity[name] = secure_profile(s, sec, identity)
+    full_system(s, planners=2, islands=2)
+    dds_out, local_out = os.path.join(s.dir, "dds"), os.path.join(s.dir, "local")
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--seed", "3", "--out", dds_out)
+    check(out.returncode == 0, f"secured plan: {out.returncode} {out.stderr}")
+    out = s.uavplan("plan", orchard(), "--islands", "4", "--seed", "3", "--out", local_out, dds=False)
+    a, b = result(dds_out), result(local_out)
+    for key in ("waypoints_enu", "J_total", "convergence"):
+        check(a[key] == b[key], f"{key} differs: secured {a[key]} vs in process {b[key]}")
+    world_before = re.search(r"world '[^']*' v\d+", s.uavplan("status").stdout)
+    check(world_before, "the secured status shows no world")
+
+    # No credentials: nothing seen, nothing accepted.
+    plain = args.profile
+    out = s.uavplan("status", "--listen", "2", profile=plain)
+    check(out.returncode == 0 and "0 planner(s)" in out.stdout and "world-model" not in out.stdout,
+          f"a participant without credentials saw the system: {out.stdout}")
+    out = s.uavplan("plan", os.path.join(args.examples, "enu-field.yaml"), "--via", "dds", "--out",
+                    os.path.join(s.dir, "rogue"), profile=plain)
+    check(out.returncode == 4 and "no energy estimator" in out.stderr,
+          f"a participant without credentials got an answer: {out.returncode} {out.stderr}")
+    # A credentialed planner may not push a world: access control refuses its writer.
+    out = s.uavplan("plan", os.path.join(args.examples, "enu-field.yaml"), "--via", "dds", "--out",
+                    os.path.join(s.dir, "planner-push"), profile=s.identity["planner-1"])
+    check(out.returncode != 0 and "access control refused" in out.stderr and "uavplan/world/set" in out.stderr,
+          f"a planner identity pushed a world: {out.returncode} {out.stderr}")
+    check(re.search(r"world '[^']*' v\d+", s.uavplan("status").stdout).group(0) == world_before.group(0),
+          "the served world changed")
+    served = re.findall(r"serving world|rejected world", s.log("world-model"))
+    check(served == ["serving world"], f"the world model took a push: {served}")
+
+    # Expired, or signed by another CA: refused, with the file named.
+    expired = os.path.join(s.dir, "expired")
+    shutil.copytree(sec, expired, ignore=shutil.ignore_patterns("*.xml"))
+    subprocess.run(["openssl", "req", "-new", "-key", f"{expired}/gcs/key.pem", "-subj", "/O=uavplan/CN=gcs", "-out",
+                    f"{expired}/gcs.csr"], check=True, capture_output=True)
+    subprocess.run(["openssl", "x509", "-req", "-in", f"{expired}/gcs.csr", "-CA", f"{sec}/ca.pem", "-CAkey",
+                    f"{sec}/ca.key", "-days", "0", "-out", f"{expired}/gcs/cert.pem"], check=True, capture_output=True)
+    time.sleep(1.1)
+    out = s.uavplan("status", "--listen", "0.5", profile=secure_profile(s, expired, "gcs", "expired"))
+    check(out.returncode == 2 and "certificate has expired" in out.stderr and "cert.pem" in out.stderr,
+          f"an expired certificate: {out.returncode} {out.stderr}")
+    print(f"expired: {out.stderr.strip().splitlines()[-1]}", flush=True)
+    foreign = os.path.join(s.dir, "foreign")
+    make_identities(s, foreign, "gcs:gcs")
+    mixed = os.path.join(s.dir, "mixed")
+    shutil.copytree(sec, mixed, ignore=shutil.ignore_patterns("*.xml"))
+    for f in ("cert.pem", "key.pem"):
+        shutil.copy(f"{foreign}/gcs/{f}", f"{mixed}/gcs/{f}")
+    out = s.uavplan("status", "--listen", "0.5", profile=secure_profile(s, mixed, "gcs", "mixed"))
+    check(out.returncode == 2 and "identity certificate" in out.stderr and "identity CA" in out.stderr,
+          f"a certificate of another CA: {out.returncode} {out.stderr}")
+    print(f"foreign CA: {out.stderr.strip().splitlines()[-1]}", flush=True)
+    # A whole other network's identity (its own CA, consistent): it starts, and sees nothing.
+    out = s.uavplan("status", "--listen", "2", profile=secure_profile(s, foreign, "gcs", "foreign"))
+    check(out.returncode == 0 and "0 planner(s)" in out.stdout and "world-model" not in out.stdout,
+          f"another network's identity saw the system: {out.stdout}")
+    for name in ("world-model", "estimator", "planner-1", "planner-2"):
+        check(s.alive(name), f"{name} died")
+
+    # The overhead: request to result, secured against plain, in this run.
+    s2 = System()
+    try:
+        full_system(s2, planners=2, islands=2)
+        timed_plans(s, 1), timed_plans(s2, 1)  # warm both
+        secured, plain_s = timed_plans(s, 5), timed_plans(s2, 5)
+        print(f"request to result, median of 5: secured {secured:.3f} s, plain {plain_s:.3f} s, "
+              f"ratio {secured / plain_s:.2f}x", flush=True)
+    finally:
+        s2.stop()
+
+
 def late_planner_and_no_planners(s):
     full_system(s, planners=1, islands=2)
     s.planner("planner-late", islands=1)
@@ -559,7 +671,8 @@ def swap_planners(s):
 
 CASES = {name.replace("_", "-"): fn for name, fn in list(globals().items())
          if callable(fn) and fn.__module__ == "__main__" and name not in ("System", "Network", "fail", "check", "result",
-                                                                          "orchard", "full_system", "main")}
+                                                                          "orchard", "full_system", "main", "make_identities",
+                                                                          "secure_profile", "timed_plans")}
 
 
 def main():
@@ -571,6 +684,7 @@ def main():
     parser.add_argument("--render-profile", help="deploy/render-profile (multi-host)")
     parser.add_argument("--lan-profile", help="deploy/fastdds/lan.xml (multi-host)")
     parser.add_argument("--discovery-profile", help="deploy/fastdds/discovery-server.xml (discovery-servers)")
+    parser.add_argument("--make-security", help="deploy/security/make-security (security)")
     parser.add_argument("case", choices=sorted(CASES))
     args = parser.parse_args()
     s = System()

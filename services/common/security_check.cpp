@@ -1,0 +1,155 @@
+#include "security_check.hpp"
+
+#include <openssl/bio.h>
+#include <openssl/err.h>
+#include <openssl/pem.h>
+#include <openssl/pkcs7.h>
+#include <openssl/x509.h>
+#include <openssl/x509_vfy.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "dds_node.hpp"
+
+namespace uavplan::dds {
+
+namespace {
+
+const std::string kAuth = "dds.sec.auth.builtin.PKI-DH.";
+const std::string kAccess = "dds.sec.access.builtin.Access-Permissions.";
+
+template <class T, void (*Free)(T*)>
+struct Deleter {
+  void operator()(T* p) const { Free(p); }
+};
+using X509Ptr = std::unique_ptr<X509, Deleter<X509, X509_free>>;
+using StorePtr = std::unique_ptr<X509_STORE, Deleter<X509_STORE, X509_STORE_free>>;
+using StoreCtxPtr = std::unique_ptr<X509_STORE_CTX, Deleter<X509_STORE_CTX, X509_STORE_CTX_free>>;
+using KeyPtr = std::unique_ptr<EVP_PKEY, Deleter<EVP_PKEY, EVP_PKEY_free>>;
+using BioPtr = std::unique_ptr<BIO, Deleter<BIO, BIO_free_all>>;
+using Pkcs7Ptr = std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>>;
+
+std::optional<std::string> property(const fdds::DomainParticipantQos& qos, const std::string& name) {
+  for (const auto& p : qos.properties().properties())
+    if (p.name() == name) return p.value();
+  return std::nullopt;
+}
+
+// The path of a file:// property, which must exist.
+std::string file_of(const fdds::DomainParticipantQos& qos, const std::string& name) {
+  const auto uri = property(qos, name);
+  if (!uri) throw DdsError("DDS Security: the profile sets no " + name);
+  if (uri->rfind("file://", 0) != 0) throw DdsError("DDS Security: " + name + " is not a file:// URI: " + *uri);
+  const std::string path = uri->substr(7);
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw DdsError("DDS Security: " + path + " (" + name + ") does not exist or is not a file");
+  if (!std::ifstream(path)) throw DdsError("DDS Security: " + path + " (" + name + ") cannot be read");
+  return path;
+}
+
+std::string openssl_error() {
+  const unsigned long e = ERR_get_error();
+  ERR_clear_error();
+  if (e == 0) return "unknown error";
+  char text[256];
+  ERR_error_string_n(e, text, sizeof text);
+  return text;
+}
+
+X509Ptr read_certificate(const std::string& path, const std::string& what) {
+  BioPtr in(BIO_new_file(path.c_str(), "r"));
+  X509Ptr cert(in ? PEM_read_bio_X509(in.get(), nullptr, nullptr, nullptr) : nullptr);
+  if (!cert) throw DdsError("DDS Security: " + path + " (" + what + ") is not a PEM certificate");
+  return cert;
+}
+
+std::string subject_rfc2253(X509* cert) {
+  BioPtr out(BIO_new(BIO_s_mem()));
+  X509_NAME_print_ex(out.get(), X509_get_subject_name(cert), 0, XN_FLAG_RFC2253);
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(out.get(), &data);
+  return std::string(data, static_cast<std::size_t>(n));
+}
+
+StorePtr store_of(X509* ca) {
+  StorePtr store(X509_STORE_new());
+  X509_STORE_add_cert(store.get(), ca);
+  return store;
+}
+
+void verify_chain(X509* cert, X509* ca, const std::string& cert_path, const std::string& ca_path) {
+  const StorePtr store = store_of(ca);
+  StoreCtxPtr ctx(X509_STORE_CTX_new());
+  X509_STORE_CTX_init(ctx.get(), store.get(), cert, nullptr);
+  if (X509_verify_cert(ctx.get()) != 1)
+    throw DdsError("DDS Security: identity certificate " + cert_path + ": " +
+                   X509_verify_cert_error_string(X509_STORE_CTX_get_error(ctx.get())) + " (identity CA " + ca_path +
+                   ")");
+}
+
+void check_private_key(X509* cert, const std::string& key_path, const std::string& cert_path) {
+  BioPtr in(BIO_new_file(key_path.c_str(), "r"));
+  KeyPtr key(in ? PEM_read_bio_PrivateKey(in.get(), nullptr, nullptr, nullptr) : nullptr);
+  if (!key) throw DdsError("DDS Security: " + key_path + " is not an unencrypted PEM private key");
+  if (X509_check_private_key(cert, key.get()) != 1)
+    throw DdsError("DDS Security: private key " + key_path + " is not the key of " + cert_path);
+}
+
+// An S/MIME document signed by `ca`; returns its content.
+std::string verified_smime(const std::string& path, X509* ca, const std::string& ca_path) {
+  BioPtr in(BIO_new_file(path.c_str(), "r"));
+  BIO* content = nullptr;
+  Pkcs7Ptr p7(in ? SMIME_read_PKCS7(in.get(), &content) : nullptr);
+  BioPtr content_owner(content);
+  if (!p7) throw DdsError("DDS Security: " + path + " is not an S/MIME signed document: " + openssl_error());
+  const StorePtr store = store_of(ca);
+  BioPtr out(BIO_new(BIO_s_mem()));
+  if (PKCS7_verify(p7.get(), nullptr, store.get(), content, out.get(), PKCS7_TEXT) != 1)
+    throw DdsError("DDS Security: " + path + " is not signed by the permissions CA " + ca_path + ": " +
+                   openssl_error());
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(out.get(), &data);
+  return std::string(data, static_cast<std::size_t>(n));
+}
+
+void check_grant(const std::string& permissions, const std::string& subject, const std::string& path) {
+  static const std::regex kSubject("<subject_name>\\s*([^<]*?)\\s*</subject_name>");
+  std::string found;
+  for (auto it = std::sregex_iterator(permissions.begin(), permissions.end(), kSubject); it != std::sregex_iterator();
+       ++it) {
+    if ((*it)[1] == subject) return;
+    found += (found.empty() ? "" : ", ") + (*it)[1].str();
+  }
+  throw DdsError("DDS Security: permissions " + path + " grant nothing to '" + subject +
+                 "', the identity certificate's subject (they name: " + (found.empty() ? "nobody" : found) + ")");
+}
+
+}  // namespace
+
+bool has_security(const fdds::DomainParticipantQos& qos) { return property(qos, "dds.sec.auth.plugin").has_value(); }
+
+void check_security_files(const fdds::DomainParticipantQos& qos) {
+  if (!has_security(qos)) return;
+  const std::string ca_path = file_of(qos, kAuth + "identity_ca");
+  const std::string cert_path = file_of(qos, kAuth + "identity_certificate");
+  const std::string key_path = file_of(qos, kAuth + "private_key");
+  const X509Ptr ca = read_certificate(ca_path, "identity CA");
+  const X509Ptr cert = read_certificate(cert_path, "identity certificate");
+  verify_chain(cert.get(), ca.get(), cert_path, ca_path);
+  check_private_key(cert.get(), key_path, cert_path);
+  if (!property(qos, "dds.sec.access.plugin")) return;
+  const std::string pca_path = file_of(qos, kAccess + "permissions_ca");
+  const X509Ptr pca = read_certificate(pca_path, "permissions CA");
+  verified_smime(file_of(qos, kAccess + "governance"), pca.get(), pca_path);
+  const std::string permissions_path = file_of(qos, kAccess + "permissions");
+  check_grant(verified_smime(permissions_path, pca.get(), pca_path), subject_rfc2253(cert.get()), permissions_path);
+}
+
+}  // namespace uavplan::dds
