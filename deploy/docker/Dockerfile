@@ -15,7 +15,14 @@ WORKDIR /src
 # only the layers below it.
 COPY scripts/install-deps scripts/install-deps
 RUN scripts/install-deps --build && rm -rf /var/lib/apt/lists/*
-COPY . .
+# What the programs are built from, and nothing else: a change to deploy/,
+# the docs or the tests does not rebuild them.
+COPY CMakeLists.txt ./
+COPY cmake cmake
+COPY idl idl
+COPY core core
+COPY services services
+COPY apps apps
 RUN rm -rf build \
  && cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DUAVPLAN_BUILD_TESTS=OFF -DUAVPLAN_BUILD_BENCH=OFF \
  && cmake --build build --parallel "$(nproc)" \

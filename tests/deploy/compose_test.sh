@@ -114,6 +114,20 @@ same_as_in_process "$out/scaled" 6
 say "scaled to 3 planners"
 
 "${compose[@]}" down -v --remove-orphans --timeout 5 >/dev/null 2>&1
+
+# 4. With DDS Security (compose.secure.yaml): the same plan, every container
+#    with its own identity and its role's permissions.
+rm -rf "$src/out/security" "$out"
+mkdir -p "$out"
+"$src/deploy/security/make-security" "$src/out/security" gcs:gcs world-model:world-model estimator:estimator \
+  comparator:comparator planner:planner discovery-server:discovery-1 discovery-server:discovery-2 >/dev/null
+secure=("${compose[@]}" -f "$src/deploy/docker/compose.secure.yaml")
+"${secure[@]}" up --abort-on-container-exit --exit-code-from gcs >"$work/secure.log" 2>&1 ||
+  { tail -30 "$work/secure.log" >&2; fail "the secured compose run failed"; }
+same_as_in_process "$out" 4
+say "secured: the same plan with DDS Security"
+"${secure[@]}" down -v --remove-orphans --timeout 5 >/dev/null 2>&1
+
 left=$(docker ps -aq --filter "label=com.docker.compose.project=$project"
   docker network ls -q --filter "label=com.docker.compose.project=$project"
   docker volume ls -q --filter "label=com.docker.compose.project=$project")

@@ -39,6 +39,8 @@ compose-file)
   "${compose[@]}" config > "$work/config.yaml"
   grep -q "internal: true" "$work/config.yaml" || fail "the network is not internal"
   sh -n "$src/deploy/docker/entrypoint"
+  "${compose[@]}" -f "$src/deploy/docker/compose.secure.yaml" config > "$work/secure.yaml"
+  [ "$(grep -c "UAVPLAN_IDENTITY" "$work/secure.yaml")" -eq 7 ] || fail "compose.secure.yaml: not every service has an identity"
   ;;
 systemd-units)
   # systemd-analyze verify on every unit, with ExecStart pointed at the built binaries (it checks they exist).

@@ -7,7 +7,7 @@ uavplan_set_warnings(request_probe)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 foreach(case same-result-as-in-process kill-planner-mid-request late-planner-and-no-planners world-model-restart-and-no-world
              concurrent-clients bad-requests cancel swap-planners comparator-end-to-end multi-host late-estimator
-             discovery-servers large-world security)
+             discovery-servers large-world security kill-world-model-mid-push)
   add_test(NAME system.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/system_test.py --bin $<TARGET_FILE_DIR:uavplan>
                    --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml

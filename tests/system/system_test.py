@@ -242,13 +242,7 @@ def large_world(s):
     """Issue 7: a world of 20,000 trees crosses DDS both ways: the client pushes
     it (the world model served the orchard), every service takes it, and the
     plan through the pool is collision-free and equals in-process planning."""
-    rng = random.Random(20000)
-    trees = [f"  - {{id: t{i}, x: {rng.uniform(20, 1980):.3f}, y: {rng.uniform(20, 1980):.3f}, radius_m: 0.8, "
-             f"height_m: 6}}" for i in range(20000)]
-    mission = os.path.join(s.dir, "forest-20000.yaml")
-    open(mission, "w").write("name: forest-20000\nframe: enu\narea: {size_m: [2000, 2000], height_m: 30}\n"
-                             "start: {x: 5, y: 5, agl_m: 2}\ngoal: {x: 1995, y: 1995, agl_m: 2}\nobstacles:\n" +
-                             "\n".join(trees) + "\nplanner: {islands: 1, particles: 40, iterations: 40, waypoints: auto}\n")
+    mission = forest_mission(s)
     full_system(s, planners=1, islands=1)
     dds_out, local_out = os.path.join(s.dir, "dds"), os.path.join(s.dir, "local")
     t0 = time.monotonic()
@@ -566,6 +560,40 @@ def world_model_restart_and_no_world(s):
         s2.stop()
 
 
+def forest_mission(s, trees=20000):
+    """A 2 km forest of `trees` trees (seeded), written into the test's folder."""
+    rng = random.Random(trees)
+    path = os.path.join(s.dir, f"forest-{trees}.yaml")
+    rows = [f"  - {{id: t{i}, x: {rng.uniform(20, 1980):.3f}, y: {rng.uniform(20, 1980):.3f}, radius_m: 0.8, "
+            f"height_m: 6}}" for i in range(trees)]
+    open(path, "w").write(f"name: forest-{trees}\nframe: enu\narea: {{size_m: [2000, 2000], height_m: 30}}\n"
+                          "start: {x: 5, y: 5, agl_m: 2}\ngoal: {x: 1995, y: 1995, agl_m: 2}\nobstacles:\n" +
+                          "\n".join(rows) + "\nplanner: {islands: 1, particles: 40, iterations: 40, waypoints: auto}\n")
+    return path
+
+
+def kill_world_model_mid_push(s):
+    """Issue 9: a world model killed with kill -9 as it publishes a 20,000-tree
+    world (a 2 MB sample, fragmented, to the estimator and the planners): the
+    next world model's world is taken, and the next request is served."""
+    full_system(s, planners=2, islands=1)
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--out", os.path.join(s.dir, "before"))
+    check(out.returncode == 0, f"first plan: {out.returncode} {out.stderr}")
+    s.kill("world-model")
+    s.world_model(forest_mission(s), name="world-model-big")
+    s.wait_log("world-model-big", r"serving world", timeout=30)
+    s.kill("world-model-big")  # at once: the snapshot is still going out
+    print(f"killed the world model as it published at {time.time():.3f}", flush=True)
+    s.world_model(orchard(), name="world-model-3")
+    t0 = time.monotonic()
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--seed", "2", "--out", os.path.join(s.dir, "after"))
+    check(out.returncode == 0, f"after the kill mid-push: {out.returncode} {out.stderr}")
+    check(result(os.path.join(s.dir, "after"))["islands"] == 2, "not every planner took part")
+    for name in ("estimator", "planner-1", "planner-2"):
+        check(s.alive(name), f"{name} died")
+    print(f"served {time.monotonic() - t0:.2f} s after the restart", flush=True)
+
+
 def concurrent_clients(s):
     s.world_model(orchard())
     s.estimator()
@@ -671,7 +699,7 @@ def swap_planners(s):
 
 CASES = {name.replace("_", "-"): fn for name, fn in list(globals().items())
          if callable(fn) and fn.__module__ == "__main__" and name not in ("System", "Network", "fail", "check", "result",
-                                                                          "orchard", "full_system", "main", "make_identities",
+                                                                          "orchard", "full_system", "main", "make_identities", "forest_mission",
                                                                           "secure_profile", "timed_plans")}
 
 
