@@ -2,6 +2,10 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -10,14 +14,36 @@ namespace uavplan::cli {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+constexpr const char* kStagePrefix = ".uavplan-stage-";
+
+// Stages of runs killed before they could remove their own: a day is longer
+// than any run (the deadline limit), so an older one is nobody's.
+void remove_abandoned_stages(const std::string& out) {
+  std::error_code ec;
+  const auto too_old = fs::file_time_type::clock::now() - std::chrono::hours(25);
+  for (const auto& entry : fs::directory_iterator(out, ec)) {
+    std::error_code ignored;
+    if (entry.path().filename().string().rfind(kStagePrefix, 0) == 0 && entry.is_directory(ignored) &&
+        entry.last_write_time(ignored) < too_old)
+      fs::remove_all(entry.path(), ignored);
+  }
+}
+
+}  // namespace
+
 OutputStage::OutputStage(std::string out_dir) : out_(std::move(out_dir)) {
   std::error_code ec;
   fs::create_directories(out_, ec);
   if (ec || !fs::is_directory(out_)) throw std::runtime_error("--out " + out_ + ": cannot create the folder");
-  stage_ = out_ + "/.uavplan-stage-" + std::to_string(::getpid());
-  fs::remove_all(stage_, ec);  // a stage left by a killed run of the same pid
-  if (!fs::create_directory(stage_, ec) || ec)
-    throw std::runtime_error("--out " + out_ + ": cannot write there (" + ec.message() + ")");
+  remove_abandoned_stages(out_);
+  // A name no other run can have, even one with the same pid in another
+  // container or on another host writing to the same folder.
+  std::string pattern = out_ + "/" + kStagePrefix + "XXXXXX";
+  if (::mkdtemp(pattern.data()) == nullptr)
+    throw std::runtime_error("--out " + out_ + ": cannot write there (" + std::strerror(errno) + ")");
+  stage_ = pattern;
 }
 
 OutputStage::~OutputStage() {

@@ -11,7 +11,8 @@ namespace uavplan::cli {
 
 class OutputStage {
  public:
-  /// Creates OUT (if needed) and OUT/.uavplan-stage-PID. Throws
+  /// Creates OUT (if needed) and a stage of a unique name in it (OUT/.uavplan-stage-XXXXXX; stages left by killed
+  /// runs are removed after a day). Throws
   /// std::runtime_error naming OUT when it cannot.
   explicit OutputStage(std::string out_dir);
   ~OutputStage();

@@ -220,6 +220,22 @@ assert len(set(raw[: len(raw) // 3])) > 50, "the screenshot is (nearly) blank"
 print(f"report.png {w}x{h}, {len(data)} bytes")
 PY
   ;;
+launch-takes-a-preset)
+  # An unknown preset: a clear error, and nothing started.
+  expect_exit 2 "$uavplan" launch --preset no-such --state-dir "$work/s" --log-dir "$work/l"
+  grep -q "'no-such' is neither a preset" "$work/err" || fail "error: $(cat "$work/err")"
+  [ ! -e "$work/l/energy-estimator.log" ] || fail "a service was started"
+  # --preset paper: the pool's default from the start, latched in the state folder.
+  domain=$((RANDOM % 200 + 20))
+  "$uavplan" launch --preset paper --planners 1 --islands 1 --no-comparator --domain "$domain" \
+    --state-dir "$work/s" --log-dir "$work/l" >"$work/launch.out" 2>&1 &
+  pid=$!
+  for _ in $(seq 1 100); do grep -q "default planner paper" "$work/l/energy-estimator.log" 2>/dev/null && break; sleep 0.1; done
+  kill -TERM "$pid"; wait "$pid" || true
+  grep -q "default planner paper" "$work/l/energy-estimator.log" || fail "estimator: $(cat "$work/l/energy-estimator.log")"
+  [ "$(cat "$work/s/default-planner")" = paper ] || fail "state: $(cat "$work/s/default-planner")"
+  grep -q "uavplan system stopped" "$work/launch.out" || fail "launch did not stop cleanly: $(cat "$work/launch.out")"
+  ;;
 bench-writes-every-file)
   expect_exit 0 "$uavplan" bench "$examples/enu-field.yaml" --runs 2 --iterations 10 --particles 10 --out "$work/b"
   for f in runs.csv table.md convergence.png convergence.svg top-view.png top-view.svg altitude.png altitude.svg power.png power.svg; do

@@ -120,7 +120,7 @@ say "scaled to 3 planners"
 rm -rf "$src/out/security" "$out"
 mkdir -p "$out"
 "$src/deploy/security/make-security" "$src/out/security" gcs:gcs world-model:world-model estimator:estimator \
-  comparator:comparator planner:planner discovery-server:discovery-1 discovery-server:discovery-2 >/dev/null
+  comparator:comparator planner:planner >/dev/null
 secure=("${compose[@]}" -f "$src/deploy/docker/compose.secure.yaml")
 "${secure[@]}" up --abort-on-container-exit --exit-code-from gcs >"$work/secure.log" 2>&1 ||
   { tail -30 "$work/secure.log" >&2; fail "the secured compose run failed"; }

@@ -40,7 +40,7 @@ compose-file)
   grep -q "internal: true" "$work/config.yaml" || fail "the network is not internal"
   sh -n "$src/deploy/docker/entrypoint"
   "${compose[@]}" -f "$src/deploy/docker/compose.secure.yaml" config > "$work/secure.yaml"
-  [ "$(grep -c "UAVPLAN_IDENTITY" "$work/secure.yaml")" -eq 7 ] || fail "compose.secure.yaml: not every service has an identity"
+  [ "$(grep -c "UAVPLAN_IDENTITY" "$work/secure.yaml")" -eq 5 ] || fail "compose.secure.yaml: not every service has an identity"
   ;;
 systemd-units)
   # systemd-analyze verify on every unit, with ExecStart pointed at the built binaries (it checks they exist).
