@@ -72,8 +72,8 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
   const std::string ext = std::filesystem::path(source.file).extension().string();
   std::vector<std::string> options_text;
   if (ext == ".csv" || ext == ".CSV")
-    options_text = {"X_POSSIBLE_NAMES=lon,longitude,Lon,Longitude,x,X", "Y_POSSIBLE_NAMES=lat,latitude,Lat,Latitude,y,Y",
-                    "KEEP_GEOM_COLUMNS=NO"};
+    options_text = {"X_POSSIBLE_NAMES=lon,longitude,Lon,Longitude,x,X",
+                    "Y_POSSIBLE_NAMES=lat,latitude,Lat,Latitude,y,Y", "KEEP_GEOM_COLUMNS=NO"};
   std::vector<char*> options;
   for (auto& o : options_text) options.push_back(o.data());
   options.push_back(nullptr);
@@ -95,12 +95,13 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
       OGRSpatialReference from(*crs);
       from.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
       to_wgs84.reset(OGRCreateCoordinateTransformation(&from, &target));
-      if (!to_wgs84) fail(source.file, std::string("layer ") + layer->GetName() + ": its CRS cannot be turned into WGS84");
+      if (!to_wgs84)
+        fail(source.file, std::string("layer ") + layer->GetName() + ": its CRS cannot be turned into WGS84");
     }
     layer->ResetReading();
     for (auto& feature : *layer) {
-      const std::string where = std::string("layer ") + layer->GetName() + ", feature " +
-                                std::to_string(feature->GetFID());
+      const std::string where =
+          std::string("layer ") + layer->GetName() + ", feature " + std::to_string(feature->GetFID());
       const OGRGeometry* g = feature->GetGeometryRef();
       if (!g || g->IsEmpty()) throw std::runtime_error(source.file + ": " + where + ": no geometry");
       OGRPoint p;
@@ -126,13 +127,15 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
       c.height = height.value_or(source.height_m.value_or(0));
       c.severity = number_field(*feature, "severity").value_or(source.severity);
       c.id = text_field(*feature, {"id", "name", "Name"});
-      if (c.id.empty()) c.id = std::filesystem::path(source.file).stem().string() + "-" + std::to_string(out.size() + 1);
+      if (c.id.empty())
+        c.id = std::filesystem::path(source.file).stem().string() + "-" + std::to_string(out.size() + 1);
       if (!(c.radius > 0 && c.radius <= 1000 && c.height > 0 && c.height <= 10000 && c.severity >= 0 &&
             c.severity <= 1e6))
         throw std::runtime_error(source.file + ": " + where + " ('" + c.id.substr(0, 64) +
                                  "'): expected radius_m in (0, 1000], height_m in (0, 10000], severity in [0, 1e6]");
       if (!ids.insert(c.id).second)
-        throw std::runtime_error(source.file + ": " + where + ": obstacle id '" + c.id.substr(0, 64) + "' is used twice");
+        throw std::runtime_error(source.file + ": " + where + ": obstacle id '" + c.id.substr(0, 64) +
+                                 "' is used twice");
       out.push_back(std::move(c));
       if (out.size() > max_obstacles)
         throw std::runtime_error(source.file + ": more than " + std::to_string(max_obstacles) + " obstacles");
@@ -146,7 +149,8 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
   init_gdal();
   require_regular_file(file);
   CPLErrorReset();
-  Dataset ds(static_cast<GDALDataset*>(GDALOpenEx(file.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
+  Dataset ds(static_cast<GDALDataset*>(
+      GDALOpenEx(file.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
   if (!ds) fail(file, "not a raster GDAL can read (GeoTIFF, SRTM .hgt, ...)");
   double gt[6];
   if (ds->GetGeoTransform(gt) != CE_None || gt[2] != 0 || gt[4] != 0)
@@ -165,10 +169,12 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
 
   // The ENU grid: about the DEM's resolution, capped by max_cells.
   const double pixel_deg_or_m = std::min(std::abs(gt[1]), std::abs(gt[5]));
-  const double native_m = dem_crs.IsGeographic() ? pixel_deg_or_m * 111320.0 : pixel_deg_or_m * dem_crs.GetLinearUnits();
+  const double native_m =
+      dem_crs.IsGeographic() ? pixel_deg_or_m * 111320.0 : pixel_deg_or_m * dem_crs.GetLinearUnits();
   const double w = box.width_m - box.x_min_m, d = box.depth_m - box.y_min_m;
   double cell = std::max(native_m, 0.1);
-  if ((w / cell + 2) * (d / cell + 2) > static_cast<double>(max_cells)) cell = std::sqrt(w * d / (0.9 * static_cast<double>(max_cells))) + 1e-9;
+  if ((w / cell + 2) * (d / cell + 2) > static_cast<double>(max_cells))
+    cell = std::sqrt(w * d / (0.9 * static_cast<double>(max_cells))) + 1e-9;
   const int cols = static_cast<int>(std::ceil(w / cell)) + 1, rows = static_cast<int>(std::ceil(d / cell)) + 1;
   const auto n = static_cast<std::size_t>(cols) * static_cast<std::size_t>(rows);
   std::vector<double> px(n), py(n);
@@ -178,7 +184,8 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
       px[static_cast<std::size_t>(r * cols + c)] = g.lon_deg;
       py[static_cast<std::size_t>(r * cols + c)] = g.lat_deg;
     }
-  if (!to_dem->Transform(static_cast<int>(n), px.data(), py.data())) fail(file, "cannot transform the area into its CRS");
+  if (!to_dem->Transform(static_cast<int>(n), px.data(), py.data()))
+    fail(file, "cannot transform the area into its CRS");
   // Fractional pixel coordinates (centres at k + 0.5), and the window they span.
   double u_lo = INFINITY, u_hi = -INFINITY, v_lo = INFINITY, v_hi = -INFINITY;
   for (std::size_t i = 0; i < n; ++i) {
@@ -194,7 +201,8 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
   const int x1 = std::min(size_x - 1, static_cast<int>(std::ceil(u_hi))),
             y1 = std::min(size_y - 1, static_cast<int>(std::ceil(v_hi)));
   const int wx = x1 - x0 + 1, wy = y1 - y0 + 1;
-  if (static_cast<double>(wx) * wy > 64e6) throw std::runtime_error(file + ": the part covering the area is over 64 M cells");
+  if (static_cast<double>(wx) * wy > 64e6)
+    throw std::runtime_error(file + ": the part covering the area is over 64 M cells");
   std::vector<double> window(static_cast<std::size_t>(wx) * static_cast<std::size_t>(wy));
   if (band->RasterIO(GF_Read, x0, y0, wx, wy, window.data(), wx, wy, GDT_Float64, 0, 0) != CE_None)
     fail(file, "cannot read the elevations");
@@ -209,7 +217,8 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
   g.z.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double u = std::clamp(px[i], 0.0, size_x - 1.0), v = std::clamp(py[i], 0.0, size_y - 1.0);
-    const int c0 = std::min(static_cast<int>(u), std::max(x1 - 1, x0)), r0 = std::min(static_cast<int>(v), std::max(y1 - 1, y0));
+    const int c0 = std::min(static_cast<int>(u), std::max(x1 - 1, x0)),
+              r0 = std::min(static_cast<int>(v), std::max(y1 - 1, y0));
     const int c1 = std::min(c0 + 1, x1), r1 = std::min(r0 + 1, y1);
     const double fu = u - c0, fv = v - r0;
     const double corners[4] = {at(c0, r0), at(c1, r0), at(c0, r1), at(c1, r1)};
