@@ -436,6 +436,15 @@ def security(s):
                            ("planner-2", "planner-2"), ("gcs", "gcs")):
         s.identity[name] = secure_profile(s, sec, identity)
     full_system(s, planners=2, islands=2)
+    # Authentication runs pairwise: the client may see both planners before
+    # the estimator does, and a request then runs on the islands it sees.
+    warm = os.path.join(s.dir, "warm")
+    for _ in range(20):
+        out = s.uavplan("plan", orchard(), "--via", "dds", "--iterations", "5", "--out", warm)
+        if out.returncode == 0 and result(warm)["islands"] == 4:
+            break
+        time.sleep(0.5)
+    check(result(warm)["islands"] == 4, "the estimator never saw both secured planners")
     dds_out, local_out = os.path.join(s.dir, "dds"), os.path.join(s.dir, "local")
     out = s.uavplan("plan", orchard(), "--via", "dds", "--seed", "3", "--out", dds_out)
     check(out.returncode == 0, f"secured plan: {out.returncode} {out.stderr}")
