@@ -42,10 +42,8 @@ Node::Node(const NodeOptions& options) : domain_(options.domain) {
   else if (eprosima::fastrtps::xmlparser::XMLProfileManager::fillParticipantAttributes(
                options.participant_profile, attributes, false) != eprosima::fastrtps::xmlparser::XMLP_ret::XML_OK)
     throw DdsError(options.profile + " has no participant profile " + options.participant_profile);
-  fdds::DomainParticipantQos qos;
-  for (const auto& p : attributes.rtps.properties.properties()) qos.properties().properties().push_back(p);
-  check_security_files(qos);
-  secured_ = has_security(qos);
+  check_security_files(attributes.rtps.properties);
+  secured_ = has_security(attributes.rtps.properties);
   participant_ = options.participant_profile.empty()
                      ? factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT)
                      : factory->create_participant_with_profile(domain, options.participant_profile);

@@ -21,6 +21,8 @@ namespace uavplan::dds {
 
 namespace {
 
+using Properties = eprosima::fastrtps::rtps::PropertyPolicy;
+
 const std::string kAuth = "dds.sec.auth.builtin.PKI-DH.";
 const std::string kAccess = "dds.sec.access.builtin.Access-Permissions.";
 
@@ -35,15 +37,15 @@ using KeyPtr = std::unique_ptr<EVP_PKEY, Deleter<EVP_PKEY, EVP_PKEY_free>>;
 using BioPtr = std::unique_ptr<BIO, Deleter<BIO, BIO_free_all>>;
 using Pkcs7Ptr = std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>>;
 
-std::optional<std::string> property(const fdds::DomainParticipantQos& qos, const std::string& name) {
-  for (const auto& p : qos.properties().properties())
+std::optional<std::string> property(const Properties& properties, const std::string& name) {
+  for (const auto& p : properties.properties())
     if (p.name() == name) return p.value();
   return std::nullopt;
 }
 
 // The path of a file:// property, which must exist.
-std::string file_of(const fdds::DomainParticipantQos& qos, const std::string& name) {
-  const auto uri = property(qos, name);
+std::string file_of(const Properties& properties, const std::string& name) {
+  const auto uri = property(properties, name);
   if (!uri) throw DdsError("DDS Security: the profile sets no " + name);
   if (uri->rfind("file://", 0) != 0) throw DdsError("DDS Security: " + name + " is not a file:// URI: " + *uri);
   const std::string path = uri->substr(7);
@@ -133,22 +135,22 @@ void check_grant(const std::string& permissions, const std::string& subject, con
 
 }  // namespace
 
-bool has_security(const fdds::DomainParticipantQos& qos) { return property(qos, "dds.sec.auth.plugin").has_value(); }
+bool has_security(const Properties& properties) { return property(properties, "dds.sec.auth.plugin").has_value(); }
 
-void check_security_files(const fdds::DomainParticipantQos& qos) {
-  if (!has_security(qos)) return;
-  const std::string ca_path = file_of(qos, kAuth + "identity_ca");
-  const std::string cert_path = file_of(qos, kAuth + "identity_certificate");
-  const std::string key_path = file_of(qos, kAuth + "private_key");
+void check_security_files(const Properties& properties) {
+  if (!has_security(properties)) return;
+  const std::string ca_path = file_of(properties, kAuth + "identity_ca");
+  const std::string cert_path = file_of(properties, kAuth + "identity_certificate");
+  const std::string key_path = file_of(properties, kAuth + "private_key");
   const X509Ptr ca = read_certificate(ca_path, "identity CA");
   const X509Ptr cert = read_certificate(cert_path, "identity certificate");
   verify_chain(cert.get(), ca.get(), cert_path, ca_path);
   check_private_key(cert.get(), key_path, cert_path);
-  if (!property(qos, "dds.sec.access.plugin")) return;
-  const std::string pca_path = file_of(qos, kAccess + "permissions_ca");
+  if (!property(properties, "dds.sec.access.plugin")) return;
+  const std::string pca_path = file_of(properties, kAccess + "permissions_ca");
   const X509Ptr pca = read_certificate(pca_path, "permissions CA");
-  verified_smime(file_of(qos, kAccess + "governance"), pca.get(), pca_path);
-  const std::string permissions_path = file_of(qos, kAccess + "permissions");
+  verified_smime(file_of(properties, kAccess + "governance"), pca.get(), pca_path);
+  const std::string permissions_path = file_of(properties, kAccess + "permissions");
   check_grant(verified_smime(permissions_path, pca.get(), pca_path), subject_rfc2253(cert.get()), permissions_path);
 }
 

@@ -3,7 +3,7 @@
 // missing file, an expired certificate, a certificate from another CA or a
 // permissions document for another subject only as "cannot create
 // participant"; this says which file is wrong and how.
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/rtps/attributes/PropertyPolicy.h>
 
 namespace uavplan::dds {
 
@@ -13,9 +13,9 @@ namespace uavplan::dds {
 /// that governance and permissions are signed by the permissions CA, and that
 /// the permissions grant the certificate's subject. Throws DdsError naming
 /// the file and the fault.
-void check_security_files(const eprosima::fastdds::dds::DomainParticipantQos& qos);
+void check_security_files(const eprosima::fastrtps::rtps::PropertyPolicy& properties);
 
-/// True when the QoS turns DDS Security on.
-bool has_security(const eprosima::fastdds::dds::DomainParticipantQos& qos);
+/// True when the properties turn DDS Security on.
+bool has_security(const eprosima::fastrtps::rtps::PropertyPolicy& properties);
 
 }  // namespace uavplan::dds

@@ -135,17 +135,22 @@ std::optional<std::chrono::steady_clock::duration> Estimator::hold_for(const msg
   return std::nullopt;
 }
 
+std::string Estimator::planner_name_for(const msg::PlanRequest& r) const {
+  const std::string requested = str(r.planner().preset());  // a request may name a preset alone
+  return requested.empty() ? default_planner_name_ : requested;
+}
+
 std::string Estimator::algorithm_for(const msg::PlanRequest& r) const {
-  msg::PlanRequest resolved = r;
-  apply_default_planner(resolved);
-  return str(resolved.planner().algorithm());
+  const std::string named = str(r.planner().algorithm());
+  if (!named.empty()) return named;
+  const std::string name = planner_name_for(r);
+  const planning::Preset* preset = planning::find_preset(name);
+  return preset ? preset->algorithm : name;
 }
 
 void Estimator::apply_default_planner(msg::PlanRequest& r) const {
   if (!str(r.planner().algorithm()).empty()) return;
-  // A request may name a preset alone; else the pool's default decides.
-  const std::string requested = str(r.planner().preset());
-  const std::string name = requested.empty() ? default_planner_name_ : requested;
+  const std::string name = planner_name_for(r);
   if (!planning::find_preset(name)) return r.planner().algorithm(name);
   // The same merge as `uavplan plan --preset`: one answer in process and in the pool.
   mission::PlannerSettings s;

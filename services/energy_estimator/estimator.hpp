@@ -61,6 +61,9 @@ class Estimator {
   /// How long `request` may be held for what we have not seen yet; nullopt: not held. Mutex held.
   [[nodiscard]] std::optional<Clock::duration> hold_for(const msg::PlanRequest& request) const;
   [[nodiscard]] bool any_live_member(const std::string& algorithm) const;  // mutex held
+  /// The preset or algorithm a request that names no algorithm gets: the
+  /// preset it names, or the pool's default. Mutex held.
+  [[nodiscard]] std::string planner_name_for(const msg::PlanRequest& request) const;
   /// The algorithm `request` runs: the one it names, or the pool's default's.
   [[nodiscard]] std::string algorithm_for(const msg::PlanRequest& request) const;  // mutex held
   /// A request that names no algorithm gets the pool's default planner: an
