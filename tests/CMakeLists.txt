@@ -3,6 +3,7 @@
 # nothing outside the repository.
 add_executable(uavplan_unit_tests
   unit/test_conformance.cpp
+  unit/test_bucketed_keys.cpp
   unit/test_cost_terms.cpp
   unit/test_energy.cpp
   unit/test_geodesy_terrain.cpp

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "mission_fixture.hpp"
 #include "uavplan/cost/cost_model.hpp"
@@ -90,6 +91,49 @@ TEST(SafetyTerm, WeightedBySeverityAndPenalty) {
   const cost::CostModel c(m);
   const Path p{{10, 10, 2}, {30, 10, 2}};
   EXPECT_DOUBLE_EQ(c.safety(p.data(), p.size()), 10 * 3 * 8.0);
+}
+
+// safety() narrows each segment to a few candidate obstacles (x index,
+// the part below the highest clip, four-lane filter); the answer must be the
+// spec's plain double sum over every obstacle, candidates or not.
+TEST(SafetyTerm, EqualsTheSumOverEveryObstacleOnRandomAndGrazingPaths) {
+  auto m = test::flat_mission();
+  m.weights.safe = 10;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int k = 0; k < 150; ++k) {
+    // Columns of equal x (orchard rows), duplicates, and scattered trees.
+    const double x = k % 3 == 0 ? 5.0 * static_cast<double>(k % 7) : 40 * u(rng);
+    const double y = k % 11 == 0 ? 15.0 : 30 * u(rng);
+    test::add_cylinder(m, x, y, 0.2 + 1.5 * u(rng), 1 + 9 * u(rng), 1 + u(rng));
+  }
+  const cost::CostModel c(m);
+  const auto& trees = m.world.obstacles;
+  const auto reference = [&](const Path& p) {
+    double sum = 0;
+    for (std::size_t j = 0; j + 1 < p.size(); ++j)
+      for (std::size_t k = 0; k < trees.size(); ++k)
+        sum += trees[k].severity * c.segment_obstacle_cost(p[j], p[j + 1], k);
+    return m.weights.safe * sum;
+  };
+  int charged = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    Path p;
+    if (trial % 3 == 0) {
+      // Grazing: along a tree's effective circle, a hair inside or outside,
+      // climbing through its clip height.
+      const auto& t = trees[static_cast<std::size_t>(trial) % trees.size()];
+      const double offset = t.radius + m.vehicle.safety_radius_m + (trial % 2 == 0 ? -1e-7 : 1e-7);
+      const double top = t.top_z() + m.vehicle.safety_radius_m;
+      p = {{t.center.x() - 5, t.center.y() + offset, top - 2}, {t.center.x() + 5, t.center.y() + offset, top + 2}};
+    } else {
+      for (int i = 0; i < 2 + trial % 9; ++i) p.emplace_back(40 * u(rng), 30 * u(rng), 14 * u(rng) - 1);
+    }
+    const double expected = reference(p);
+    charged += expected > 0;
+    ASSERT_NEAR(c.safety(p.data(), p.size()), expected, 1e-12 * (1 + expected)) << "trial " << trial;
+  }
+  EXPECT_GT(charged, 1000);  // the paths do hit trees
 }
 
 TEST(TaskTerm, EveryBranchOfEquation14) {

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numeric>
 
@@ -20,6 +23,95 @@ double band_penalty(double h, double z_min, double z_max) {
   if (h >= z_min) return 0;
   if (h > 0) return z_min - h;
   return kInf;
+}
+
+using detail::ObstacleBlock;
+constexpr std::size_t kLanes = ObstacleBlock::kLanes;
+
+std::vector<ObstacleBlock> obstacle_blocks(const std::vector<double>& cx, const std::vector<double>& cy,
+                                           const std::vector<double>& r, const std::vector<double>& clip) {
+  std::vector<ObstacleBlock> blocks((cx.size() + kLanes - 1) / kLanes);
+  for (auto& b : blocks)
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      b.x_lo[l] = b.x_hi[l] = b.y_lo[l] = b.y_hi[l] = b.cx[l] = b.cy[l] = b.radius_eff_sq[l] = 0;
+      b.clip_z[l] = -kInf;  // a padding lane: below every segment
+    }
+  for (std::size_t k = 0; k < cx.size(); ++k) {
+    ObstacleBlock& b = blocks[k / kLanes];
+    const std::size_t l = k % kLanes;
+    b.x_lo[l] = cx[k] - r[k];
+    b.x_hi[l] = cx[k] + r[k];
+    b.y_lo[l] = cy[k] - r[k];
+    b.y_hi[l] = cy[k] + r[k];
+    b.cx[l] = cx[k];
+    b.cy[l] = cy[k];
+    b.radius_eff_sq[l] = r[k] * r[k];
+    b.clip_z[l] = clip[k];
+  }
+  return blocks;
+}
+
+// GCC vector extensions: four doubles, one AVX register where the clone has
+// AVX2, two SSE2 registers otherwise; one source for both.
+using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
+
+// By reference: a function returning an AVX vector would change the ABI
+// of the default clone.
+struct BlockLanes {
+  Lanes x_lo, x_hi, y_lo, y_hi, cx, cy, radius_eff_sq, clip_z;
+  explicit BlockLanes(const ObstacleBlock& b) {
+    std::memcpy(&x_lo, b.x_lo, sizeof x_lo);
+    std::memcpy(&x_hi, b.x_hi, sizeof x_hi);
+    std::memcpy(&y_lo, b.y_lo, sizeof y_lo);
+    std::memcpy(&y_hi, b.y_hi, sizeof y_hi);
+    std::memcpy(&cx, b.cx, sizeof cx);
+    std::memcpy(&cy, b.cy, sizeof cy);
+    std::memcpy(&radius_eff_sq, b.radius_eff_sq, sizeof radius_eff_sq);
+    std::memcpy(&clip_z, b.clip_z, sizeof clip_z);
+  }
+};
+
+// An axis-aligned box in the ground plane.
+struct GroundBox {
+  double x_lo, x_hi, y_lo, y_hi;
+};
+
+// For blocks [first, last), sets bit l of hits[b - first] when obstacle lane l
+// of block b is one that segment (ax, ay, z_low) + (dx, dy) can touch: below
+// its clip height, its disk overlapping `box` (which holds the part of the
+// segment that can touch anything), and its centre within R of the
+// segment's line. Branch-free, four lanes at a time; returns whether any was
+// set. The exact cost (segment_cost) decides the rest.
+__attribute__((target_clones("avx2", "default"))) bool mark_candidates(const ObstacleBlock* blocks, std::size_t first,
+                                                                       std::size_t last, double ax, double ay,
+                                                                       double dx, double dy, const GroundBox& box,
+                                                                       double z_low, std::uint8_t* hits) {
+  const double len2 = dx * dx + dy * dy;
+  unsigned any = 0;
+  for (std::size_t b = first; b < last; ++b) {
+    const BlockLanes o(blocks[b]);
+    const Lanes cross = dx * (o.cy - ay) - dy * (o.cx - ax);  // |D| times the line distance
+    const auto h = (z_low < o.clip_z) & (o.x_hi >= box.x_lo) & (o.x_lo <= box.x_hi) & (o.y_hi >= box.y_lo) &
+                   (o.y_lo <= box.y_hi) & (cross * cross < o.radius_eff_sq * len2);
+    const auto bits = static_cast<unsigned>((h[0] & 1) | (h[1] & 2) | (h[2] & 4) | (h[3] & 8));
+    hits[b - first] = static_cast<std::uint8_t>(bits);
+    any |= bits;
+  }
+  return any != 0;
+}
+
+// The ground box of the part of segment a-b below height z_clip, widened by a
+// micrometre so that rounding in the clip never drops a disk the exact cost
+// would charge.
+GroundBox box_below(const Vec3& a, const Vec3& b, double z_clip) {
+  constexpr double kSlack = 1e-6;
+  double t0 = 0, t1 = 1;
+  if (a.z() >= z_clip) t0 = (z_clip - a.z()) / (b.z() - a.z());
+  if (b.z() >= z_clip) t1 = (z_clip - a.z()) / (b.z() - a.z());
+  const double dx = b.x() - a.x(), dy = b.y() - a.y();
+  const double x0 = a.x() + t0 * dx, x1 = a.x() + t1 * dx;
+  const double y0 = a.y() + t0 * dy, y1 = a.y() + t1 * dy;
+  return {std::min(x0, x1) - kSlack, std::max(x0, x1) + kSlack, std::min(y0, y1) - kSlack, std::max(y0, y1) + kSlack};
 }
 
 }  // namespace
@@ -56,6 +148,8 @@ CostModel::CostModel(const mission::Mission& mission, double energy_weight)
     obstacles_.max_clip_z = std::max(obstacles_.max_clip_z, c.top_z() + r_safe);
     obstacles_.max_radius_eff = std::max(obstacles_.max_radius_eff, r);
   }
+  obstacles_.x_index = geometry::BucketedKeys(obstacles_.cx);
+  obstacles_.blocks = obstacle_blocks(obstacles_.cx, obstacles_.cy, obstacles_.radius_eff, obstacles_.clip_z);
 }
 
 double CostModel::length_m(const Vec3* p, std::size_t n) const {
@@ -106,55 +200,32 @@ double CostModel::segment_cost(const Vec3& a, const Vec3& b, std::size_t k) cons
   return d <= l ? r * l : r * l / d;
 }
 
-namespace {
-
-// Marks the obstacles in [first, last) that segment (ax, ay, z_low) + (dx, dy)
-// can touch: below its clip height, its disk overlapping the segment's box,
-// and its centre within R of the segment's line. Branch-free so that it
-// vectorises (and, with AVX2 present, runs four obstacles at a time); returns
-// whether any was marked.
-__attribute__((target_clones("avx2", "default"))) bool mark_candidates(
-    const double* cx, const double* cy, const double* r, const double* r2, const double* clip, std::size_t first,
-    std::size_t last, double ax, double ay, double dx, double dy, double z_low, unsigned char* hit) {
-  const double x_lo = std::min(ax, ax + dx), x_hi = std::max(ax, ax + dx);
-  const double y_lo = std::min(ay, ay + dy), y_hi = std::max(ay, ay + dy);
-  const double len2 = dx * dx + dy * dy;
-  unsigned any = 0;
-  for (std::size_t k = first; k < last; ++k) {
-    const double cross = dx * (cy[k] - ay) - dy * (cx[k] - ax);  // |D| times the line distance
-    const unsigned h = static_cast<unsigned>(z_low < clip[k]) & static_cast<unsigned>(cx[k] + r[k] >= x_lo) &
-                       static_cast<unsigned>(cx[k] - r[k] <= x_hi) & static_cast<unsigned>(cy[k] + r[k] >= y_lo) &
-                       static_cast<unsigned>(cy[k] - r[k] <= y_hi) &
-                       static_cast<unsigned>(cross * cross < r2[k] * len2);
-    hit[k - first] = static_cast<unsigned char>(h);
-    any |= h;
-  }
-  return any != 0;
-}
-
-}  // namespace
-
 double CostModel::safety(const Vec3* p, std::size_t n) const {
-  // Segment-major: a binary search gives the obstacles whose centres lie in
-  // the segment's x-range widened by the largest R, a branch-free pass marks
-  // the ones it can touch, and only those get the exact cost.
+  // Segment-major: the x index gives the obstacles whose centres lie in the
+  // x-range of the segment's part below the highest clip, widened by the
+  // largest R; a branch-free pass over their blocks marks the ones it can
+  // touch, and only those get the exact cost, in table order.
   const auto& o = obstacles_;
-  thread_local std::vector<unsigned char> hit;
-  hit.resize(o.cx.size());
+  thread_local std::vector<std::uint8_t> hits;
+  hits.resize(o.blocks.size());
   double sum = 0;
   for (std::size_t j = 0; j + 1 < n; ++j) {
     const Vec3 &a = p[j], &b = p[j + 1];
     const double z_low = std::min(a.z(), b.z());
     if (z_low >= o.max_clip_z) continue;  // above every obstacle
-    const double x_lo = std::min(a.x(), b.x()) - o.max_radius_eff, x_hi = std::max(a.x(), b.x()) + o.max_radius_eff;
-    const auto first = static_cast<std::size_t>(std::lower_bound(o.cx.begin(), o.cx.end(), x_lo) - o.cx.begin());
-    const auto last = static_cast<std::size_t>(
-        std::upper_bound(o.cx.begin() + static_cast<std::ptrdiff_t>(first), o.cx.end(), x_hi) - o.cx.begin());
-    if (!mark_candidates(o.cx.data(), o.cy.data(), o.radius_eff.data(), o.radius_eff_sq.data(), o.clip_z.data(), first,
-                         last, a.x(), a.y(), b.x() - a.x(), b.y() - a.y(), z_low, hit.data()))
+    const GroundBox box = box_below(a, b, o.max_clip_z);
+    const double x_lo = box.x_lo - o.max_radius_eff, x_hi = box.x_hi + o.max_radius_eff;
+    const std::size_t first = o.x_index.lower_bound(x_lo), last = o.x_index.upper_bound(x_hi);
+    if (first == last) continue;
+    const std::size_t first_block = first / kLanes, last_block = (last + kLanes - 1) / kLanes;
+    if (!mark_candidates(o.blocks.data(), first_block, last_block, a.x(), a.y(), b.x() - a.x(), b.y() - a.y(), box,
+                         z_low, hits.data()))
       continue;
-    for (std::size_t k = first; k < last; ++k)
-      if (hit[k - first]) sum += o.severity[k] * segment_cost(a, b, k);
+    for (std::size_t blk = first_block; blk < last_block; ++blk)
+      for (unsigned m = hits[blk - first_block]; m != 0; m &= m - 1) {
+        const std::size_t k = blk * kLanes + static_cast<std::size_t>(std::countr_zero(m));
+        sum += o.severity[k] * segment_cost(a, b, k);
+      }
   }
   return weights_.safe * sum;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace uavplan::cost {
 
@@ -10,6 +11,14 @@ EnergyModel::EnergyModel(const mission::EnergyParams& params, double cruise_spee
     : params_(params), speed_(cruise_speed_mps) {}
 
 namespace {
+
+// floor and ceil of a non-negative finite x as counts: a conversion rather
+// than a libm call (baseline x86-64 has no roundsd). Exact below 2^53.
+std::size_t floor_count(double x) { return static_cast<std::size_t>(x); }
+std::size_t ceil_count(double x) {
+  const auto t = static_cast<std::size_t>(x);
+  return static_cast<double>(t) < x ? t + 1 : t;
+}
 
 double path_length(const Vec3* p, std::size_t n) {
   double length = 0;
@@ -75,32 +84,36 @@ double EnergyModel::energy_j(const Vec3* p, std::size_t n) const {
 
 double EnergyModel::energy_j(const Vec3* p, const double* segment_lengths, std::size_t n, double length) const {
   if (n < 2 || length == 0) return 0;
+  if (!std::isfinite(length)) return std::numeric_limits<double>::infinity();  // no sample count to loop to
   const double dt = params_.dt_s;
   const double step = speed_ * dt;  // arc length between samples
-  const auto samples = static_cast<std::size_t>(std::ceil(length / (speed_ * dt)));
+  const std::size_t samples = ceil_count(length / (speed_ * dt));
 
-  PolylineCursor cursor(p, segment_lengths, n);
+  // Segment by segment: samples k..last lie on segment j. Chord k starts at
+  // the previous sample, which may lie on an earlier segment (the corner
+  // chord); chords k+1..last lie inside the segment and share its velocity.
   VelocityRuns runs;
   Vec3 previous_point = p[0];
-  std::size_t k = 1;
-  while (k <= samples) {
-    const double seg_end = cursor.segment_end();
-    if (k < samples && cursor.segment_length() > 0 && static_cast<double>(k) * step <= seg_end) {
-      // Chords k..last lie inside one segment: one velocity, no acceleration.
-      const auto fit = static_cast<std::size_t>(std::floor(seg_end / step));
-      const std::size_t last = std::max(k, std::min(samples - 1, fit));
-      const Vec3 v = cursor.segment_vector() * (step / cursor.segment_length() / dt);
-      runs.add(v, last - k + 1);
-      previous_point = cursor.point_at(static_cast<double>(last) * step);
+  std::size_t k = 1;  // the next sample; sample `samples` is the goal itself
+  double seg_start = 0;
+  for (std::size_t j = 0; j + 1 < n && k < samples; ++j) {
+    const double seg_length = segment_lengths[j];
+    const double seg_end = seg_start + seg_length;
+    if (seg_length > 0 && static_cast<double>(k) * step <= seg_end) {
+      const Vec3 d = p[j + 1] - p[j];
+      const auto point_at = [&](std::size_t i) {
+        return Vec3(p[j] + std::clamp((static_cast<double>(i) * step - seg_start) / seg_length, 0.0, 1.0) * d);
+      };
+      const std::size_t last = std::max(k, std::min(samples - 1, floor_count(seg_end / step)));
+      const Vec3 first_point = point_at(k);
+      runs.add((first_point - previous_point) / dt, 1);
+      if (last > k) runs.add(d * (step / seg_length / dt), last - k);
+      previous_point = last > k ? point_at(last) : first_point;
       k = last + 1;
-    } else {
-      // A chord across a corner, or the last (shorter) one ending at the goal.
-      const Vec3 point = k == samples ? p[n - 1] : cursor.point_at(static_cast<double>(k) * step);
-      runs.add((point - previous_point) / dt, 1);
-      previous_point = point;
-      ++k;
     }
+    seg_start = seg_end;
   }
+  runs.add((p[n - 1] - previous_point) / dt, 1);  // the last, shorter chord ends at the goal
   return dt * (static_cast<double>(samples) * params_.p_hover_w + params_.alpha * runs.sum_v2 +
                params_.beta * runs.sum_dv2 / (dt * dt));
 }

@@ -170,7 +170,9 @@ RrtStarResult plan_rrtstar(const mission::Mission& mission, const RrtStarOptions
     if (options.range_m > 0) planner->setRange(options.range_m);
     setup.setPlanner(planner);
   } else {
-    setup.setPlanner(std::make_shared<og::BITstar>(si));
+    // Its default is the k-nearest variant, which OMPL 1.5 renames (with a
+    // warning per run) unless it is given that name.
+    setup.setPlanner(std::make_shared<og::BITstar>(si, "kBITstar"));
   }
   setup.setup();
 

@@ -2,13 +2,25 @@
 // The one cost every part of the system evaluates paths with (cost-model.md).
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include "uavplan/cost/cost_breakdown.hpp"
 #include "uavplan/cost/energy_model.hpp"
+#include "uavplan/geometry/bucketed_keys.hpp"
 #include "uavplan/mission/mission.hpp"
 #include "uavplan/world/clearance.hpp"
 
 namespace uavplan::cost {
+
+namespace detail {
+/// Four obstacles, lane by lane, as the candidate test reads them: the
+/// effective disk's x and y extent, its centre, R^2 and clip height.
+struct alignas(32) ObstacleBlock {
+  static constexpr std::size_t kLanes = 4;
+  double x_lo[kLanes], x_hi[kLanes], y_lo[kLanes], y_hi[kLanes];
+  double cx[kLanes], cy[kLanes], radius_eff_sq[kLanes], clip_z[kLanes];
+};
+}  // namespace detail
 
 class CostModel {
  public:
@@ -51,6 +63,10 @@ class CostModel {
     double max_clip_z = -std::numeric_limits<double>::infinity();
     double max_radius_eff = 0;
     std::vector<std::size_t> position;  // mission obstacle k -> its place in this table
+    // The same obstacles in table order, four to a block; the lanes past
+    // the last obstacle have clip height -inf, so they never hit.
+    std::vector<detail::ObstacleBlock> blocks;
+    geometry::BucketedKeys x_index;  // over cx: a segment's x-range in O(1)
   };
 
   world::Terrain terrain_;
