@@ -17,7 +17,6 @@
 #include "commands.hpp"
 #include "dds_node.hpp"
 #include "uavplan/io/result_json.hpp"
-#include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/presets.hpp"
 
 extern char** environ;
@@ -90,7 +89,7 @@ int run_launch(const LaunchArgs& a) {
   std::filesystem::create_directories(a.state_dir);
   const std::string default_planner_file = a.state_dir + "/default-planner";
   if (!a.preset.empty()) {  // latched as set-default-planner would, so that it also survives a restart
-    if (!planning::find_preset(a.preset) && !optim::find_algorithm(a.preset))
+    if (!planning::is_planner_name(a.preset))
       throw std::invalid_argument("--preset: '" + a.preset + "' is neither a preset (" + planning::preset_names() +
                                   ") nor an algorithm");
     io::write_file_atomically(default_planner_file, a.preset + "\n");

@@ -23,12 +23,6 @@ namespace uavplan::estimator {
 
 namespace t = dds::topics;
 
-namespace {
-bool is_planner_name(const std::string& name) {
-  return optim::find_algorithm(name) != nullptr || planning::find_preset(name) != nullptr;
-}
-}  // namespace
-
 Estimator::Estimator(const dds::NodeOptions& options, std::string state_file, std::string default_planner)
     : options_(options),
       state_file_(std::move(state_file)),
@@ -40,7 +34,7 @@ Estimator::Estimator(const dds::NodeOptions& options, std::string state_file, st
       default_planner_(node_.writer<msg::DefaultPlanner, msg::DefaultPlannerPubSubType>(t::kDefaultPlanner.name,
                                                                                         t::kDefaultPlanner.qos)),
       heartbeat_(node_, options.name, "energy-estimator") {
-  if (!is_planner_name(default_planner_name_))
+  if (!planning::is_planner_name(default_planner_name_))
     throw std::invalid_argument("--default-planner: '" + default_planner_name_ +
                                 "' is neither a registered algorithm nor a preset (" + planning::preset_names() + ")");
   restore_default_planner();
@@ -326,7 +320,7 @@ void Estimator::finish(const std::string& request_id) {
 
 void Estimator::on_set_default(const msg::SetDefaultPlanner& r, const dds::fdds::SampleInfo& info) {
   if (stale_.before_start(info)) return;
-  if (!is_planner_name(str(r.algorithm())))
+  if (!planning::is_planner_name(str(r.algorithm())))
     return spdlog::warn("set-default-planner: '{}' is neither an algorithm nor a preset", str(r.algorithm()));
   std::lock_guard lock(mutex_);
   default_planner_name_ = str(r.algorithm());
@@ -342,7 +336,7 @@ void Estimator::restore_default_planner() {
   if (state_file_.empty() || !std::filesystem::exists(state_file_)) return;
   std::string name;
   std::ifstream(state_file_) >> name;
-  if (!is_planner_name(name))
+  if (!planning::is_planner_name(name))
     return spdlog::warn("{}: '{}' is neither an algorithm nor a preset; the default planner stays {}", state_file_,
                         name, default_planner_name_);
   default_planner_name_ = name;

@@ -20,7 +20,7 @@ namespace uavplan::estimator {
 class Estimator {
  public:
   /// `state_file`: where the default planner is kept across restarts
-  /// (empty: not kept; every start begins with gepso).
+  /// (empty: not kept; every start begins with `default_planner`).
   /// `default_planner`: an algorithm or a preset, for requests that name no
   /// algorithm, unless `state_file` holds another.
   Estimator(const dds::NodeOptions& options, std::string state_file, std::string default_planner);

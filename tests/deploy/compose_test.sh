@@ -72,11 +72,13 @@ EOF
 }
 
 gcs_plan() { # SUBDIR PLANNERS [plan options...]
-  local dir=$1 planners=$2
-  shift 2
-  "${compose[@]}" run --rm -T -e UAVPLAN_PLANNERS="$planners" gcs \
-    "/opt/uavplan/deploy/docker/entrypoint uavplan status --wait-planners $planners --wait 60 >/dev/null &&
-     /opt/uavplan/deploy/docker/entrypoint uavplan plan examples/orchard.yaml --via dds --out /out/$dir $*"
+  # The gcs service's entrypoint is `sh -c`: the arguments follow the script
+  # as its positional parameters, never pasted into it.
+  "${compose[@]}" run --rm -T -e UAVPLAN_PLANNERS="$2" gcs '
+    run=/opt/uavplan/deploy/docker/entrypoint dir=$1 planners=$2
+    shift 2
+    "$run" uavplan status --wait-planners "$planners" --wait 60 >/dev/null &&
+      exec "$run" uavplan plan examples/orchard.yaml --via dds --out "/out/$dir" "$@"' gcs-plan "$@"
 }
 
 # 1. The README's command.

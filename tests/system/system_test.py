@@ -706,10 +706,10 @@ def swap_planners(s):
     check(out.returncode == 4, f"an unknown default was taken: {out.returncode} {out.stdout}")
 
 
+HELPERS = {"System", "Network", "fail", "check", "result", "orchard", "full_system", "main", "make_identities",
+           "forest_mission", "secure_profile", "timed_plans"}
 CASES = {name.replace("_", "-"): fn for name, fn in list(globals().items())
-         if callable(fn) and fn.__module__ == "__main__" and name not in ("System", "Network", "fail", "check", "result",
-                                                                          "orchard", "full_system", "main", "make_identities", "forest_mission",
-                                                                          "secure_profile", "timed_plans")}
+         if callable(fn) and fn.__module__ == "__main__" and name not in HELPERS}
 
 
 def main():

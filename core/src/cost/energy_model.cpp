@@ -87,7 +87,7 @@ double EnergyModel::energy_j(const Vec3* p, const double* segment_lengths, std::
   if (!std::isfinite(length)) return std::numeric_limits<double>::infinity();  // no sample count to loop to
   const double dt = params_.dt_s;
   const double step = speed_ * dt;  // arc length between samples
-  const std::size_t samples = ceil_count(length / (speed_ * dt));
+  const std::size_t samples = ceil_count(length / step);
 
   // Segment by segment: samples k..last lie on segment j. Chord k starts at
   // the previous sample, which may lie on an earlier segment (the corner

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "uavplan/optim/particle_swarm.hpp"
+#include "uavplan/optim/registry.hpp"
 
 namespace uavplan::planning {
 
@@ -32,6 +33,10 @@ std::string preset_names() {
   std::string out;
   for (const Preset& p : presets()) out += (out.empty() ? "" : ", ") + p.name;
   return out;
+}
+
+bool is_planner_name(const std::string& name) {
+  return find_preset(name) != nullptr || optim::find_algorithm(name) != nullptr;
 }
 
 mission::PlannerSettings with_preset(mission::PlannerSettings planner, const std::string& name, bool algorithm_chosen) {

@@ -25,6 +25,8 @@ const std::vector<Preset>& presets();
 const Preset* find_preset(const std::string& name);
 /// "default, paper": for messages.
 std::string preset_names();
+/// A name the pool's default planner may take: a preset or a registered algorithm.
+bool is_planner_name(const std::string& name);
 
 /// The planner settings with the preset applied: its algorithm unless the
 /// user chose one (`algorithm_chosen`), its options under the user's own
