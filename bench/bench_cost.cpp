@@ -3,14 +3,19 @@
 
 #include "bench_fixture.hpp"
 #include "uavplan/cost/cost_model.hpp"
+#include "uavplan/cost/paper_energy.hpp"
 
 using namespace uavplan;
 
 namespace {
 
-void evaluations(benchmark::State& state, bool near_converged) {
-  const cost::CostModel cost(bench::orchard());
-  const planning::PathProblem problem(bench::orchard(), cost, 10);
+// The optimiser's objective per energy model: the paper's closed form, the
+// momentum model at 3 m/s, with planner-chosen speeds, and those in wind.
+// The momentum model's target is at most 3x the paper model's time.
+void evaluations(benchmark::State& state, bool near_converged, bench::Energy energy_model) {
+  const mission::Mission m = bench::orchard(energy_model);
+  const cost::CostModel cost(m);
+  const planning::PathProblem problem(m, cost, 10);
   const auto xs = bench::decision_vectors(problem, near_converged);
   std::size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(problem.evaluate(xs[i++ % xs.size()].data()));
@@ -22,7 +27,7 @@ void sampled_energy(benchmark::State& state, bool near_converged) {
   const cost::CostModel cost(bench::orchard());
   const planning::PathProblem problem(bench::orchard(), cost, 10);
   const auto xs = bench::decision_vectors(problem, near_converged);
-  const cost::EnergyModel energy(bench::orchard().vehicle.energy, bench::orchard().vehicle.cruise_speed_mps);
+  const cost::PaperEnergy energy(bench::orchard().vehicle.energy, bench::orchard().vehicle.cruise_speed_mps);
   std::size_t i = 0;
   for (auto _ : state) {
     const Path p = problem.to_path(xs[i++ % xs.size()].data());
@@ -33,7 +38,29 @@ void sampled_energy(benchmark::State& state, bool near_converged) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(evaluations, random_paths, false);
-BENCHMARK_CAPTURE(evaluations, near_converged, true);
+// The exact momentum profile (17 inflow solves a segment), which the
+// objective's tables replace: what reported figures cost.
+void exact_momentum_energy(benchmark::State& state, bool near_converged) {
+  const mission::Mission m = bench::orchard(bench::Energy::momentum);
+  const cost::CostModel cost(m);
+  const planning::PathProblem problem(m, cost, 10);
+  const auto xs = bench::decision_vectors(problem, near_converged);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Path p = problem.to_path(xs[i++ % xs.size()].data());
+    benchmark::DoNotOptimize(cost.energy().fly(p).energy_j);
+  }
+  state.counters["evals/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+BENCHMARK_CAPTURE(evaluations, random_paths, false, bench::Energy::paper);
+BENCHMARK_CAPTURE(evaluations, near_converged, true, bench::Energy::paper);
+BENCHMARK_CAPTURE(evaluations, momentum_random_paths, false, bench::Energy::momentum);
+BENCHMARK_CAPTURE(evaluations, momentum_near_converged, true, bench::Energy::momentum);
+BENCHMARK_CAPTURE(evaluations, momentum_speeds_random_paths, false, bench::Energy::momentum_speeds);
+BENCHMARK_CAPTURE(evaluations, momentum_speeds_near_converged, true, bench::Energy::momentum_speeds);
+BENCHMARK_CAPTURE(evaluations, momentum_wind_random_paths, false, bench::Energy::momentum_wind);
+BENCHMARK_CAPTURE(evaluations, momentum_wind_near_converged, true, bench::Energy::momentum_wind);
+BENCHMARK_CAPTURE(exact_momentum_energy, random_paths_energy_only, false);
 BENCHMARK_CAPTURE(sampled_energy, random_paths_energy_loop_only, false);
 BENCHMARK_CAPTURE(sampled_energy, near_converged_energy_loop_only, true);

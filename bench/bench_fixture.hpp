@@ -7,8 +7,32 @@
 
 namespace uavplan::bench {
 
+/// The orchard as examples/orchard.yaml has it: the momentum energy model
+/// (the default), 3 m/s.
 inline const mission::Mission& orchard() {
   static const mission::Mission m = mission::load_mission_file(std::string(UAVPLAN_EXAMPLES) + "/orchard.yaml");
+  return m;
+}
+
+/// Energy model variants of the orchard, for benchmarks that compare them.
+enum class Energy { paper, momentum, momentum_speeds, momentum_wind };
+inline const char* energy_name(Energy e) {
+  switch (e) {
+    case Energy::paper:
+      return "paper";
+    case Energy::momentum:
+      return "momentum";
+    case Energy::momentum_speeds:
+      return "momentum_speed_range";
+    default:
+      return "momentum_speed_range_wind6";
+  }
+}
+inline mission::Mission orchard(Energy e) {
+  mission::Mission m = orchard();
+  if (e == Energy::paper) m.vehicle.energy.model = mission::EnergyModelKind::paper;
+  if (e == Energy::momentum_speeds || e == Energy::momentum_wind) m.vehicle.speed_range = mission::SpeedRange{1, 15};
+  if (e == Energy::momentum_wind) m.wind = {6, 250};
   return m;
 }
 

@@ -4,7 +4,12 @@ add_library(uavplan_core
   src/world/terrain.cpp
   src/world/world.cpp
   src/world/clearance.cpp
+  src/mission/mission.cpp
   src/mission/mission_loader.cpp
+  src/cost/momentum_power.cpp
+  src/cost/flight_profile.cpp
+  src/cost/power_table.cpp
+  src/cost/paper_energy.cpp
   src/cost/energy_model.cpp
   src/cost/cost_model.cpp
   src/cost/flight_checks.cpp
@@ -26,6 +31,7 @@ add_library(uavplan_core
   src/planning/reference_routes.cpp
   src/planning/presets.cpp
   src/planning/flight_repair.cpp
+  src/planning/speed_choice.cpp
   src/planning/comparison.cpp
   src/io/result_json.cpp
   src/io/mission_planner_wpl.cpp

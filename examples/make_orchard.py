@@ -1,5 +1,7 @@
 #!/usr/bin/env python3
-"""Writes orchard.yaml: the paper's mission with a synthetic tree layout.
+"""Writes orchard.yaml and orchard-paper.yaml: the paper's mission with a
+synthetic tree layout, flown by the physical energy model (the default,
+cost-model.md 4c) and by the paper's own sampled model (for reproducing it).
 
 The paper gives its corners, start, final point, height, band and swarm size,
 and says the area holds 29 trees, but not where. This lays them out in six
@@ -52,11 +54,7 @@ for i, (x, y) in enumerate(trees):
     radius = 1.4 + 0.1 * ((i * 7) % 6)
     height = 5.0 + 0.5 * ((i * 5) % 7)
     lines.append(f"  - {{id: tree-{i + 1:02d}, lat: {lat:.7f}, lon: {lon:.7f}, radius_m: {radius:.1f}, height_m: {height:.1f}}}")
-lines += [
-    "vehicle:",
-    "  safety_radius_m: 0.5",
-    "  cruise_speed_mps: 3.0",
-    "  energy: {p_hover_w: 222, alpha: 0.2, beta: 2.0, e_max_j: 277000, dt_s: 0.2}",
+tail = [
     "weights: {range: 1, safe: 10, task: 10, energy: 1000}",
     "planner:",
     "  algorithm: gepso",
@@ -68,5 +66,25 @@ lines += [
     "  migration: {interval: 10, migrants: 2, timeout_ms: 200}",
     "  deadline_s: 10",
 ]
-open("orchard.yaml", "w").write("\n".join(lines) + "\n")
+momentum = lines + [
+    "vehicle:                   # a 3DR Solo class quadcopter, momentum-theory power (cost-model.md 4c)",
+    "  safety_radius_m: 0.5",
+    "  cruise_speed_mps: 3.0    # the paper's speed; speed_range_mps lets the planner choose",
+    "  energy: {model: momentum, e_max_j: 277000, reserve: 0.2}",
+] + tail
+paper = lines + [
+    "vehicle:",
+    "  safety_radius_m: 0.5",
+    "  cruise_speed_mps: 3.0",
+    "  energy: {model: paper, p_hover_w: 222, alpha: 0.2, beta: 2.0, e_max_j: 277000, dt_s: 0.2}",
+] + tail
+paper[0:5] = [
+    "# The paper's orchard-monitoring mission (Section 5.1) exactly as the paper",
+    "# sets it up, with its sampled energy model (hover + drag + manoeuvre,",
+    "# cost-model.md section 4): for reproducing Table 2 (uavplan bench",
+    "# --preset paper). The tree layout is SYNTHETIC (make_orchard.py), as in",
+    "# orchard.yaml, which flies the same mission with the physical model.",
+]
+open("orchard.yaml", "w").write("\n".join(momentum) + "\n")
+open("orchard-paper.yaml", "w").write("\n".join(paper).replace("name: nha-trang-orchard", "name: nha-trang-orchard-paper") + "\n")
 print(len(trees), "trees")

@@ -6,6 +6,7 @@ add_executable(uavplan_unit_tests
   unit/test_bucketed_keys.cpp
   unit/test_cost_terms.cpp
   unit/test_energy.cpp
+  unit/test_momentum.cpp
   unit/test_geodesy_terrain.cpp
   unit/test_mission_loader.cpp
   unit/test_clearance.cpp

@@ -376,11 +376,12 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
       stage.write("mission.geojson", io::to_geojson(m, result.path));
     }
     if (comparison) stage.write("comparison.json", planning::comparison_to_json(m, *comparison).dump(2) + "\n");
-    std::vector<PlottedPath> plotted{{result.algorithm.empty() ? "path" : result.algorithm, result.path}};
+    std::vector<PlottedPath> plotted{
+        {result.algorithm.empty() ? "path" : result.algorithm, result.path, result.speeds}};
     if (comparison && comparison->energy_ignored)
-      plotted.push_back({"energy-ignored", comparison->energy_ignored->path});
+      plotted.push_back({"energy-ignored", comparison->energy_ignored->path, comparison->energy_ignored->speeds});
     if (comparison && !comparison->baseline.path.empty())
-      plotted.push_back({"rrtstar (same wall time)", comparison->baseline.path});
+      plotted.push_back({"rrtstar (same wall time)", comparison->baseline.path, comparison->baseline.speeds});
     const auto plot_failures = write_path_plots(stage.dir(), m, plotted);  // a convenience: failures warn
     auto files = stage.names();
     files.insert("report.html");

@@ -163,7 +163,7 @@ std::vector<std::string> write_path_plots(const std::string& dir, const mission:
   write_data(dir, "area.dat", outline.str());
   write_data(dir, "marks.dat", marks.str());
 
-  const cost::EnergyModel energy(m.vehicle.energy, m.vehicle.cruise_speed_mps);
+  const cost::EnergyModel energy(m.vehicle, m.wind);
   for (std::size_t i = 0; i < paths.size(); ++i) {
     std::ostringstream xy, alt, power, numbers;
     const Path& path = paths[i].path;
@@ -180,14 +180,10 @@ std::vector<std::string> write_path_plots(const std::string& dir, const mission:
       for (const auto& c : m.world.obstacles)
         if ((p.head<2>() - c.center).norm() < c.radius + r_safe) tops << s << " " << c.top_z() - ground << "\n";
     }
-    for (const auto& [t, watts] : energy.power_profile(path, kMaxPlotPoints)) power << t << " " << watts << "\n";
-    // Battery used up to each waypoint (the energy of the path so far).
-    double flown = 0;
-    for (std::size_t j = 1; j < path.size(); ++j) {
-      flown += (path[j] - path[j - 1]).norm();
-      const Path prefix(path.begin(), path.begin() + static_cast<std::ptrdiff_t>(j) + 1);
-      battery << flown / m.vehicle.cruise_speed_mps << " " << 100 * energy.energy_j(prefix) / energy.e_max_j() << "\n";
-    }
+    for (const auto& [t, watts] : energy.power_profile(path, paths[i].speeds, kMaxPlotPoints))
+      power << t << " " << watts << "\n";
+    for (const auto& [t, joules] : energy.battery_profile(path, paths[i].speeds, kMaxPlotPoints))
+      battery << t << " " << 100 * joules / energy.e_max_j() << "\n";
     write_data(dir, "tops" + std::to_string(i) + ".dat", tops.str().empty() ? "0 -1000\n" : tops.str());
     write_data(dir, "bad" + std::to_string(i) + ".dat", bad.str().empty() ? "0 -1000\n" : bad.str());
     write_data(dir, "battery" + std::to_string(i) + ".dat", battery.str().empty() ? "0 0\n" : battery.str());

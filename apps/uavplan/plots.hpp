@@ -15,6 +15,7 @@ namespace uavplan::cli {
 struct PlottedPath {
   std::string label;
   Path path;
+  std::vector<double> speeds;  ///< per segment; empty: the cruise speed
 };
 
 /// Points per plotted curve at most: long flights are decimated, so a plot's

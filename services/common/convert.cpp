@@ -1,5 +1,6 @@
 #include "convert.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace uavplan::dds {
@@ -89,6 +90,79 @@ void world_from_msg(const msg::WorldData& w, mission::Mission& m) {
   m.world.settle_obstacles_on_terrain();
 }
 
+msg::VehicleData vehicle_to_msg(const mission::Vehicle& v) {
+  msg::VehicleData d;
+  d.safety_radius_m(v.safety_radius_m);
+  d.cruise_speed_mps(v.cruise_speed_mps);
+  d.speed_range_given(v.speed_range.has_value());
+  if (v.speed_range) {
+    d.speed_min_mps(v.speed_range->min_mps);
+    d.speed_max_mps(v.speed_range->max_mps);
+  }
+  d.accel_max_mps2(v.accel_max_mps2);
+  d.climb_max_mps(v.climb_max_mps);
+  d.descent_max_mps(v.descent_max_mps);
+  d.airspeed_max_mps(v.airspeed_max_mps);
+  const auto& e = v.energy;
+  const auto& mo = e.momentum;
+  msg::EnergyData en;
+  en.model(e.model == mission::EnergyModelKind::paper ? msg::ENERGY_PAPER : msg::ENERGY_MOMENTUM);
+  en.e_max_j(e.e_max_j);
+  en.reserve(e.reserve);
+  en.p_hover_w(e.p_hover_w);
+  en.alpha(e.alpha);
+  en.beta(e.beta);
+  en.dt_s(e.dt_s);
+  en.mass_kg(mo.mass_kg);
+  en.rotors(static_cast<uint32_t>(mo.rotors));
+  en.rotor_radius_m(mo.rotor_radius_m);
+  en.drag_area_m2(mo.drag_area_m2);
+  en.profile_power_w(mo.profile_power_w);
+  en.tip_speed_mps(mo.tip_speed_mps);
+  en.induced_factor(mo.induced_factor);
+  en.hover_power_w(mo.hover_power_w);
+  en.efficiency_given(mo.efficiency.has_value());
+  en.efficiency(mo.efficiency.value_or(0));
+  en.avionics_w(mo.avionics_w);
+  en.air_density(mo.air_density);
+  d.energy(en);
+  return d;
+}
+
+mission::Vehicle vehicle_from_msg(const msg::VehicleData& d) {
+  mission::Vehicle v;
+  v.safety_radius_m = d.safety_radius_m();
+  v.cruise_speed_mps = d.cruise_speed_mps();
+  if (d.speed_range_given()) v.speed_range = mission::SpeedRange{d.speed_min_mps(), d.speed_max_mps()};
+  v.accel_max_mps2 = d.accel_max_mps2();
+  v.climb_max_mps = d.climb_max_mps();
+  v.descent_max_mps = d.descent_max_mps();
+  v.airspeed_max_mps = d.airspeed_max_mps();
+  const auto& en = d.energy();
+  auto& e = v.energy;
+  e.model = en.model() == msg::ENERGY_PAPER ? mission::EnergyModelKind::paper : mission::EnergyModelKind::momentum;
+  e.e_max_j = en.e_max_j();
+  e.reserve = en.reserve();
+  e.p_hover_w = en.p_hover_w();
+  e.alpha = en.alpha();
+  e.beta = en.beta();
+  e.dt_s = en.dt_s();
+  auto& mo = e.momentum;
+  mo.mass_kg = en.mass_kg();
+  // Past the limit is refused by the mission limits; no narrowing wraps it into range.
+  mo.rotors = static_cast<int>(std::min<uint32_t>(en.rotors(), 1u << 30));
+  mo.rotor_radius_m = en.rotor_radius_m();
+  mo.drag_area_m2 = en.drag_area_m2();
+  mo.profile_power_w = en.profile_power_w();
+  mo.tip_speed_mps = en.tip_speed_mps();
+  mo.induced_factor = en.induced_factor();
+  mo.hover_power_w = en.hover_power_w();
+  if (en.efficiency_given()) mo.efficiency = en.efficiency();
+  mo.avionics_w = en.avionics_w();
+  mo.air_density = en.air_density();
+  return v;
+}
+
 namespace {
 msg::Point3 point(const Vec3& p) {
   msg::Point3 q;
@@ -111,15 +185,11 @@ msg::PlanRequest request_from_mission(const mission::Mission& m, const std::stri
   r.band_min_m(m.band.min_m);
   r.band_max_m(m.band.max_m);
   r.task_samples_per_segment(static_cast<uint32_t>(m.planner.task_samples_per_segment));
-  msg::VehicleData v;
-  v.safety_radius_m(m.vehicle.safety_radius_m);
-  v.cruise_speed_mps(m.vehicle.cruise_speed_mps);
-  v.p_hover_w(m.vehicle.energy.p_hover_w);
-  v.alpha(m.vehicle.energy.alpha);
-  v.beta(m.vehicle.energy.beta);
-  v.e_max_j(m.vehicle.energy.e_max_j);
-  v.dt_s(m.vehicle.energy.dt_s);
-  r.vehicle(v);
+  r.vehicle(vehicle_to_msg(m.vehicle));
+  msg::WindData wind;
+  wind.speed_mps(m.wind.speed_mps);
+  wind.from_deg(m.wind.from_deg);
+  r.wind(wind);
   msg::CostWeights w;
   w.range(m.weights.range);
   w.safe(m.weights.safe);
@@ -155,10 +225,8 @@ mission::Mission mission_from_request(const msg::PlanRequest& r, const msg::Worl
   m.start = point(r.start());
   m.goal = point(r.goal());
   m.band = {r.band_min_m(), r.band_max_m()};
-  const auto& v = r.vehicle();
-  m.vehicle.safety_radius_m = v.safety_radius_m();
-  m.vehicle.cruise_speed_mps = v.cruise_speed_mps();
-  m.vehicle.energy = {v.p_hover_w(), v.alpha(), v.beta(), v.e_max_j(), v.dt_s()};
+  m.vehicle = vehicle_from_msg(r.vehicle());
+  m.wind = {r.wind().speed_mps(), r.wind().from_deg()};
   m.weights = {r.weights().range(), r.weights().safe(), r.weights().task(), r.weights().energy()};
   const auto& p = r.planner();
   auto& s = m.planner;
@@ -192,10 +260,15 @@ msg::CostBreakdown breakdown_to_msg(const cost::CostBreakdown& b) {
   m.above_terrain(b.above_terrain);
   m.within_band(b.within_band);
   m.inside_area(b.inside_area);
+  m.within_limits(b.within_limits);
+  m.within_battery(b.within_battery);
   m.flyable(b.flyable);
   m.min_clearance_m(b.min_clearance_m);
   m.flight_time_s(b.flight_time_s);
   m.battery_percent(b.battery_percent);
+  m.max_airspeed_mps(b.max_airspeed_mps);
+  m.energy_model(b.energy_model == mission::EnergyModelKind::paper ? msg::ENERGY_PAPER : msg::ENERGY_MOMENTUM);
+  m.speeds_mps(b.speeds_mps);
   return m;
 }
 
@@ -214,10 +287,16 @@ cost::CostBreakdown breakdown_from_msg(const msg::CostBreakdown& m) {
   b.above_terrain = m.above_terrain();
   b.within_band = m.within_band();
   b.inside_area = m.inside_area();
+  b.within_limits = m.within_limits();
+  b.within_battery = m.within_battery();
   b.flyable = m.flyable();
   b.min_clearance_m = m.min_clearance_m();
   b.flight_time_s = m.flight_time_s();
   b.battery_percent = m.battery_percent();
+  b.max_airspeed_mps = m.max_airspeed_mps();
+  b.energy_model =
+      m.energy_model() == msg::ENERGY_PAPER ? mission::EnergyModelKind::paper : mission::EnergyModelKind::momentum;
+  b.speeds_mps = m.speeds_mps();
   return b;
 }
 
@@ -228,6 +307,7 @@ planning::PlanResult plan_result_from_msg(const msg::PlanResult& r) {
   p.islands = static_cast<int>(r.islands());
   p.best_island = static_cast<int>(r.island());
   for (const auto& q : r.waypoints()) p.path.push_back(point(q));
+  p.speeds = r.speeds();
   p.cost = breakdown_from_msg(r.cost());
   p.convergence = r.convergence();
   p.evaluations = r.evaluations();
@@ -244,6 +324,7 @@ msg::PlannerFigures figures_to_msg(const planning::PlanResult& r) {
   f.planning_time_s(r.wall_time_s);
   f.time_to_first_solution_s(r.time_to_first_solution_s);
   for (const Vec3& p : r.path) f.waypoints().push_back(point(p));
+  f.speeds(r.speeds);
   return f;
 }
 
@@ -254,6 +335,7 @@ planning::PlanResult plan_result_from_figures(const msg::PlannerFigures& f) {
   r.wall_time_s = f.planning_time_s();
   r.time_to_first_solution_s = f.time_to_first_solution_s();
   for (const auto& q : f.waypoints()) r.path.push_back(point(q));
+  r.speeds = f.speeds();
   return r;
 }
 

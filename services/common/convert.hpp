@@ -26,6 +26,10 @@ msg::PlanRequest request_from_mission(const mission::Mission& mission, const std
 /// A mission from a request and the world it runs in; `islands` total.
 mission::Mission mission_from_request(const msg::PlanRequest& request, const msg::WorldData& world, int islands);
 
+/// vehicle: of the mission file, the energy model's keys included.
+msg::VehicleData vehicle_to_msg(const mission::Vehicle& vehicle);
+mission::Vehicle vehicle_from_msg(const msg::VehicleData& vehicle);
+
 msg::CostBreakdown breakdown_to_msg(const cost::CostBreakdown& b);
 cost::CostBreakdown breakdown_from_msg(const msg::CostBreakdown& b);
 

@@ -77,9 +77,18 @@ std::optional<Rejection> check_request(const msg::PlanRequest& r) {
   if (r.task_samples_per_segment() < 1 || r.task_samples_per_segment() > 1000)
     return invalid("task_samples_per_segment: expected 1..1000");
   const auto& v = r.vehicle();
-  if (!non_negative(v.safety_radius_m()) || !positive(v.cruise_speed_mps()) || !non_negative(v.p_hover_w()) ||
-      !non_negative(v.alpha()) || !non_negative(v.beta()) || !positive(v.e_max_j()) || !positive(v.dt_s()))
+  const auto& e = v.energy();
+  if (e.model() != msg::ENERGY_MOMENTUM && e.model() != msg::ENERGY_PAPER)
+    return invalid("vehicle.energy.model: expected momentum or paper");
+  if (!non_negative(v.safety_radius_m()) || !positive(v.cruise_speed_mps()) || !non_negative(e.p_hover_w()) ||
+      !non_negative(e.alpha()) || !non_negative(e.beta()) || !positive(e.e_max_j()) || !positive(e.dt_s()))
     return invalid("vehicle: expected finite, non-negative values (speed, e_max, dt positive)");
+  for (double x : {v.speed_min_mps(), v.speed_max_mps(), v.accel_max_mps2(), v.climb_max_mps(), v.descent_max_mps(),
+                   v.airspeed_max_mps(), e.reserve(), e.mass_kg(), e.rotor_radius_m(), e.drag_area_m2(),
+                   e.profile_power_w(), e.tip_speed_mps(), e.induced_factor(), e.hover_power_w(), e.efficiency(),
+                   e.avionics_w(), e.air_density(), r.wind().speed_mps(), r.wind().from_deg()})
+    if (!finite(x)) return invalid("vehicle and wind: expected finite values");
+  // The ranges themselves are the mission file's (mission::limits_problem, checked on admission).
   const auto& w = r.weights();
   if (!non_negative(w.range()) || !non_negative(w.safe()) || !non_negative(w.task()) || !non_negative(w.energy()))
     return invalid("weights: expected finite, non-negative values");

@@ -13,7 +13,6 @@
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/island/archipelago.hpp"
 #include "uavplan/optim/registry.hpp"
-#include "uavplan/planning/flight_repair.hpp"
 #include "uavplan/planning/path_problem.hpp"
 #include "uavplan/planning/presets.hpp"
 #include "uavplan/planning/selection.hpp"
@@ -262,8 +261,7 @@ void Estimator::finish(const std::string& request_id) {
   std::vector<planning::ScoredPath> scored;
   std::vector<island::IslandResult> runs;
   for (const auto& [island, c] : p.candidates) {
-    Path path = problem.to_path(c.x().data());
-    scored.push_back({island, path, cost.breakdown(path)});
+    scored.push_back(planning::score_island_best(cost, island, problem.to_path(c.x().data())));
     island::IslandResult run;
     run.index = island;
     run.run.convergence = c.convergence();
@@ -271,8 +269,8 @@ void Estimator::finish(const std::string& request_id) {
     run.run.best = {c.x(), c.cost()};
     runs.push_back(std::move(run));
   }
-  // The same repair as in-process planning, so that both give one answer.
-  const auto best = planning::repair_for_flight(p.mission, cost, scored[planning::select_best(scored)]);
+  // The same finishing steps as in-process planning, so that both give one answer.
+  const auto best = planning::finish_plan(p.mission, cost, scored);
   const auto combined = island::combine_islands(std::move(runs));
   const auto& chosen = p.candidates.at(best.island);
 
@@ -290,6 +288,7 @@ void Estimator::finish(const std::string& request_id) {
     m.z(q.z());
     result.waypoints().push_back(m);
   }
+  result.speeds(best.speeds);
   result.convergence(combined.convergence);
   result.evaluations(combined.evaluations);
   result.wall_time_s(std::chrono::duration<double>(Clock::now() - p.started).count());

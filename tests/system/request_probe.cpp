@@ -101,7 +101,21 @@ int main(int argc, char** argv) {
   } else if (which == "empty-id") {
     r.request_id("");
   } else if (which == "dt-1e-7") {
-    r.vehicle().dt_s(1e-7);
+    r.vehicle().energy().model(msg::ENERGY_PAPER);
+    r.vehicle().energy().dt_s(1e-7);
+  } else if (which == "model-7") {  // an enum value no model has
+    r.vehicle().energy().model(static_cast<msg::EnergyModelKind>(7));
+  } else if (which == "eta-above-1") {  // a hover power below what the rotors need
+    r.vehicle().energy().hover_power_w(10);
+  } else if (which == "accel-g") {
+    r.vehicle().accel_max_mps2(9.81);
+  } else if (which == "wind-with-paper") {
+    r.vehicle().energy().model(msg::ENERGY_PAPER);
+    r.wind().speed_mps(3);
+  } else if (which == "speed-range-above-airspeed") {
+    r.vehicle().speed_range_given(true);
+    r.vehicle().speed_min_mps(1);
+    r.vehicle().speed_max_mps(40);
   } else if (which == "speed-1e-300") {
     r.vehicle().cruise_speed_mps(1e-300);
   } else if (which == "deadline-1e10") {

@@ -638,6 +638,9 @@ def bad_requests(s):
         "world-self-intersecting-polygon": "INVALID_REQUEST", "dt-1e-7": "INVALID_REQUEST",
         "speed-1e-300": "INVALID_REQUEST", "deadline-1e10": "INVALID_REQUEST", "weight-1e300": "INVALID_REQUEST",
         "band-1e308": "INVALID_REQUEST",
+        # Issue 16: the momentum model's keys, checked like the mission file's.
+        "model-7": "INVALID_REQUEST", "eta-above-1": "INVALID_REQUEST", "accel-g": "INVALID_REQUEST",
+        "wind-with-paper": "INVALID_REQUEST", "speed-range-above-airspeed": "INVALID_REQUEST",
     }
     for case, code in expected.items():
         got = s.probe(m, case)

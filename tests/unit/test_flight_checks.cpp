@@ -58,10 +58,33 @@ TEST(FlightChecks, FlyableNeedsEveryCheck) {
   auto m = test::flat_mission();
   test::add_cylinder(m, 20, 15, 1, 6);
   const cost::CostModel cost(m);
-  const auto good = cost.breakdown({{2, 2, 2}, {20, 5, 2}, {38, 28, 2}});
+  const Path clear{{2, 2, 2}, {20, 5, 2}, {38, 28, 2}};
+  const auto good = cost.breakdown(clear);
   EXPECT_TRUE(good.flyable);
-  EXPECT_NEAR(good.flight_time_s, good.length_m / m.vehicle.cruise_speed_mps, 1e-12);
+  EXPECT_TRUE(good.within_limits);
+  EXPECT_TRUE(good.within_battery);
+  // The profile ramps up from rest, slows at the corner and stops at the goal:
+  // longer than at the cruise speed all the way, by less than three full ramps.
+  const double v = m.vehicle.cruise_speed_mps, a = m.vehicle.accel_max_mps2;
+  EXPECT_GT(good.flight_time_s, good.length_m / v);
+  EXPECT_LT(good.flight_time_s, good.length_m / v + 3 * v / a);
   EXPECT_NEAR(good.battery_percent, 100 * good.energy_J / m.vehicle.energy.e_max_j, 1e-12);
+  auto paper = m;
+  paper.vehicle.energy.model = mission::EnergyModelKind::paper;
+  EXPECT_NEAR(cost::CostModel(paper).breakdown(clear).flight_time_s, good.length_m / v, 1e-12);
+  // A battery the flight does not leave the reserve of; an airspeed over the limit.
+  auto small = m;
+  small.vehicle.energy.e_max_j = good.energy_J / 0.85;  // 15 % left, under the 20 % reserve
+  const auto drained = cost::CostModel(small).breakdown(clear);
+  EXPECT_FALSE(drained.within_battery);
+  EXPECT_FALSE(drained.flyable);
+  EXPECT_TRUE(drained.feasible);
+  auto windy = m;
+  windy.wind = {13, 45};  // from the north-east, against the path
+  const auto fast = cost::CostModel(windy).breakdown(clear);
+  EXPECT_FALSE(fast.within_limits);  // 3 m/s over the ground into 13 m/s: 16 m/s airspeed
+  EXPECT_GT(fast.max_airspeed_mps, 15);
+  EXPECT_FALSE(fast.flyable);
   const auto through = cost.breakdown({{2, 2, 2}, {20, 15, 2}, {38, 28, 2}});
   EXPECT_FALSE(through.collision_free);
   EXPECT_FALSE(through.flyable);

@@ -181,8 +181,8 @@ TEST(MissionLoader, NumbersOutsideTheirPhysicalRange) {
   expect_error(replace(kEnu, "height_m: 20.0}", "height_m: 9223372036854775808}"), {"area.height_m", "10000"});
   expect_error(replace(kEnu, "size_m: [40.0, 30.0]", "size_m: [1e308, 30.0]"), {"area.size_m", "50 km"});
   expect_error(kEnu + "vehicle: {cruise_speed_mps: 1e-300}\n", {"vehicle.cruise_speed_mps", "0.1 to 50"});
-  expect_error(kEnu + "vehicle: {energy: {dt_s: 1e308}}\n", {"vehicle.energy.dt_s", "0.001 to 10"});
-  expect_error(kEnu + "vehicle: {energy: {dt_s: 1e-7}}\n", {"vehicle.energy.dt_s"});
+  expect_error(kEnu + "vehicle: {energy: {model: paper, dt_s: 1e308}}\n", {"vehicle.energy.dt_s", "0.001 to 10"});
+  expect_error(kEnu + "vehicle: {energy: {model: paper, dt_s: 1e-7}}\n", {"vehicle.energy.dt_s"});
   expect_error(kEnu + "planner: {deadline_s: 1e10}\n", {"planner.deadline_s", "86400"});
   expect_error(replace(kEnu, "ref_alt_m: 0.0", "ref_alt_m: 1e308"), {"area.ref_alt_m"});
   expect_error(replace(kEnu, "flat_m: 0.0", "flat_m: -1e308"), {"terrain.flat_m"});
@@ -236,4 +236,67 @@ TEST(MissionLoader, AnEnuMissionMayNameItsOrigin) {
   ASSERT_TRUE(m.geo.has_value());
   EXPECT_EQ(m.frame, mission::Frame::enu);
   EXPECT_NEAR(m.geo->origin_lat_deg(), 12.2331, 1e-12);
+}
+
+// mission-file.md: the energy models' keys, the speed limits and the wind.
+TEST(MissionLoader, TheMomentumModelIsTheDefaultWithItsKeys) {
+  const auto m = mission::load_mission_text(kEnu, "m.yaml");
+  EXPECT_EQ(m.vehicle.energy.model, mission::EnergyModelKind::momentum);
+  EXPECT_EQ(m.vehicle.energy.momentum.mass_kg, 1.5);
+  EXPECT_EQ(m.vehicle.accel_max_mps2, 2.5);
+  EXPECT_FALSE(m.vehicle.speed_range.has_value());
+  const auto custom = mission::load_mission_text(
+      kEnu +
+          "vehicle:\n  speed_range_mps: [2, 12]\n  accel_max_mps2: 3\n  climb_max_mps: 2\n  descent_max_mps: 1\n"
+          "  airspeed_max_mps: 14\n  energy: {model: momentum, mass_kg: 2.0, rotors: 6, rotor_radius_m: 0.15,\n"
+          "    drag_area_m2: 0.05, profile_power_w: 70, tip_speed_mps: 65, induced_factor: 1.2, efficiency: 0.7,\n"
+          "    avionics_w: 5, air_density: 1.1, reserve: 0.3, e_max_j: 300000}\n"
+          "wind: {speed_mps: 4, from_deg: 270}\n",
+      "m.yaml");
+  EXPECT_EQ(custom.vehicle.speed_range->min_mps, 2);
+  EXPECT_EQ(custom.vehicle.speed_range->max_mps, 12);
+  EXPECT_EQ(custom.vehicle.energy.momentum.rotors, 6);
+  EXPECT_EQ(*custom.vehicle.energy.momentum.efficiency, 0.7);
+  EXPECT_EQ(custom.vehicle.energy.reserve, 0.3);
+  EXPECT_NEAR(custom.wind.velocity().x(), 4, 1e-12);  // from the west: blows east
+}
+
+TEST(MissionLoader, PaperKeysWithoutAModelNameTheFix) {
+  expect_error(kEnu + "vehicle: {energy: {p_hover_w: 222, alpha: 0.2}}\n",
+               {"vehicle.energy.", "paper energy model", "model: paper"});
+  expect_error(kEnu + "vehicle: {energy: {model: momentum, beta: 2}}\n",
+               {"vehicle.energy.beta", "not of model: momentum"});
+  expect_error(kEnu + "vehicle: {energy: {model: paper, mass_kg: 2}}\n",
+               {"vehicle.energy.mass_kg", "not of model: paper"});
+  const auto paper = mission::load_mission_text(kEnu + "vehicle: {energy: {model: paper, p_hover_w: 200}}\n", "m.yaml");
+  EXPECT_EQ(paper.vehicle.energy.model, mission::EnergyModelKind::paper);
+  EXPECT_EQ(paper.vehicle.energy.p_hover_w, 200);
+}
+
+TEST(MissionLoader, EveryMomentumRuleOfTheMissionFile) {
+  const auto bad = [&](const std::string& vehicle, std::initializer_list<const char*> fragments) {
+    expect_error(kEnu + vehicle, fragments);
+  };
+  bad("vehicle: {energy: {model: paper}}\nwind: {speed_mps: 0, from_deg: 0}\n", {"wind", "momentum"});
+  bad("vehicle: {speed_range_mps: [1, 10], energy: {model: paper}}\n", {"vehicle.speed_range_mps", "momentum"});
+  bad("vehicle: {energy: {hover_power_w: 222, efficiency: 0.7}}\n", {"vehicle.energy", "not both"});
+  bad("vehicle: {speed_range_mps: [1, 20]}\n", {"vehicle.speed_range_mps", "airspeed_max_mps"});
+  bad("vehicle: {speed_range_mps: [8, 4]}\n", {"vehicle.speed_range_mps", "v_min <= v_max"});
+  bad("vehicle: {speed_range_mps: [0, 4]}\n", {"vehicle.speed_range_mps"});
+  bad("vehicle: {accel_max_mps2: 9.81}\n", {"vehicle.accel_max_mps2", "9.81"});
+  bad("vehicle: {accel_max_mps2: 0}\n", {"vehicle.accel_max_mps2"});
+  for (const char* key : {"cruise_speed_mps", "climb_max_mps", "descent_max_mps", "airspeed_max_mps"})
+    bad(std::string("vehicle: {") + key + ": 0}\n", {key});
+  for (const char* key : {"mass_kg", "rotor_radius_m", "tip_speed_mps", "air_density", "e_max_j"})
+    bad(std::string("vehicle: {energy: {") + key + ": 0}}\n", {key});
+  bad("vehicle: {energy: {rotors: 2.5}}\n", {"vehicle.energy.rotors", "integer"});
+  bad("vehicle: {energy: {rotors: 0}}\n", {"vehicle.energy.rotors"});
+  bad("vehicle: {energy: {reserve: 1}}\n", {"vehicle.energy.reserve", "[0, 1)"});
+  bad("vehicle: {energy: {reserve: -0.1}}\n", {"vehicle.energy.reserve"});
+  bad("wind: {speed_mps: 3, from_deg: 361}\n", {"wind.from_deg"});
+  bad("wind: {speed_mps: -1}\n", {"wind.speed_mps"});
+  bad("vehicle: {energy: {efficiency: 1.2}}\n", {"vehicle.energy.efficiency", "(0, 1]"});
+  // eta derived from a hover power below what these rotors need: above 1.
+  bad("vehicle: {energy: {hover_power_w: 100}}\n", {"vehicle.energy", "efficiency", "outside (0, 1]"});
+  bad("vehicle: {energy: {model: rotorcraft}}\n", {"vehicle.energy.model", "momentum", "paper"});
 }

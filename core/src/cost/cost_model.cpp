@@ -124,10 +124,9 @@ CostModel::CostModel(const mission::Mission& mission, double energy_weight)
       band_(mission.band),
       weights_(mission.weights),
       samples_per_segment_(mission.planner.task_samples_per_segment),
-      energy_(mission.vehicle.energy, mission.vehicle.cruise_speed_mps),
+      energy_(mission.vehicle, mission.wind),
       clearance_(mission.world, mission.vehicle.safety_radius_m),
-      p_energy_(energy_weight),
-      cruise_speed_(mission.vehicle.cruise_speed_mps) {
+      p_energy_(energy_weight) {
   const double r_safe = mission.vehicle.safety_radius_m;
   const auto& cylinders = mission.world.obstacles;
   std::vector<std::size_t> order(cylinders.size());
@@ -257,34 +256,62 @@ double CostModel::area(const Vec3* p, std::size_t n) const {
   return weights_.task * sum;
 }
 
-double CostModel::total(const Vec3* p, std::size_t n) const {
+namespace {
+// Segment lengths for mission-sized paths without allocation.
+class LengthBuffer {
+ public:
+  explicit LengthBuffer(std::size_t n) {
+    if (n > stack_.size()) heap_.resize(n);
+  }
+  double* data() { return heap_.empty() ? stack_.data() : heap_.data(); }
+
+ private:
+  std::array<double, 128> stack_;
+  std::vector<double> heap_;
+};
+}  // namespace
+
+double CostModel::geometric_terms(const Vec3* p, std::size_t n, double* lengths, double& length) const {
+  length = 0;
   const double j_task = task(p, n);
   if (std::isinf(j_task)) return kInf;  // nothing can make it finite again
-  // Segment lengths once, for the range and the energy term.
-  std::array<double, 128> stack;
-  std::vector<double> heap;
-  double* lengths = stack.data();
-  if (n > stack.size()) {
-    heap.resize(n);
-    lengths = heap.data();
-  }
-  double length = 0;
   for (std::size_t j = 0; j + 1 < n; ++j) length += lengths[j] = (p[j + 1] - p[j]).norm();
-  double j = weights_.range * length + j_task + safety(p, n) + area(p, n);
-  if (p_energy_ != 0) j += p_energy_ * energy_.energy_j(p, lengths, n, length) / energy_.e_max_j();
-  return j;
+  return weights_.range * length + j_task + safety(p, n) + area(p, n);
 }
 
-CostBreakdown CostModel::breakdown(const Path& path) const {
+double CostModel::objective(const Vec3* p, std::size_t n) const {
+  LengthBuffer lengths(n);
+  double length = 0;
+  double j = geometric_terms(p, n, lengths.data(), length);
+  if (std::isinf(j) || p_energy_ == 0) return j;
+  return j + p_energy_ * energy_.objective_energy_j(p, lengths.data(), n, length) / energy_.e_max_j();
+}
+
+double CostModel::total(const Vec3* p, std::size_t n, const double* speeds) const {
+  LengthBuffer lengths(n);
+  double length = 0;
+  double j = geometric_terms(p, n, lengths.data(), length);
+  if (std::isinf(j) || p_energy_ == 0) return j;
+  double energy = 0;
+  if (energy_.paper() && !speeds)
+    energy = energy_.paper()->energy_j(p, lengths.data(), n, length);
+  else
+    energy = energy_.fly(Path(p, p + n), speeds ? std::vector<double>(speeds, speeds + (n - 1)) : std::vector<double>{})
+                 .energy_j;
+  return j + p_energy_ * energy / energy_.e_max_j();
+}
+
+CostBreakdown CostModel::breakdown(const Path& path, const std::vector<double>& speeds) const {
   const Vec3* p = path.data();
   const std::size_t n = path.size();
+  const FlightProfile flight = energy_.fly(path, speeds);
   CostBreakdown b;
   b.length_m = length_m(p, n);
   b.J_range = weights_.range * b.length_m;
   b.J_safe = safety(p, n);
   b.J_task = task(p, n);
   b.J_area = area(p, n);
-  b.energy_J = energy_.energy_j(p, n);
+  b.energy_J = flight.energy_j;
   b.J_energy = b.energy_J / energy_.e_max_j();
   b.J_total = b.J_range + b.J_safe + b.J_task + b.J_area + p_energy_ * b.J_energy;
   b.min_clearance_m = clearance_.min_clearance_m(path);
@@ -294,9 +321,14 @@ CostBreakdown CostModel::breakdown(const Path& path) const {
   b.above_terrain = checks.above_terrain;
   b.within_band = checks.within_band;
   b.inside_area = checks.inside_area;
-  b.flyable = b.feasible && b.above_terrain && b.within_band && b.inside_area;
-  b.flight_time_s = b.length_m / cruise_speed_;
+  b.within_limits = flight.within_limits;
+  b.within_battery = b.energy_J <= (1 - energy_.reserve()) * energy_.e_max_j();
+  b.flyable = b.feasible && b.above_terrain && b.within_band && b.inside_area && b.within_limits && b.within_battery;
+  b.flight_time_s = flight.time_s;
   b.battery_percent = 100 * b.energy_J / energy_.e_max_j();
+  b.max_airspeed_mps = flight.max_airspeed_mps;
+  b.energy_model = energy_.kind();
+  b.speeds_mps = flight.speeds_mps;
   return b;
 }
 

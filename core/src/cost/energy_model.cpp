@@ -1,173 +1,182 @@
 #include "uavplan/cost/energy_model.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
-#include <cstdint>
 #include <limits>
+#include <stdexcept>
+
+#include "uavplan/cost/power_table.hpp"
 
 namespace uavplan::cost {
 
-EnergyModel::EnergyModel(const mission::EnergyParams& params, double cruise_speed_mps)
-    : params_(params), speed_(cruise_speed_mps) {}
-
 namespace {
 
-// floor and ceil of a non-negative finite x as counts: a conversion rather
-// than a libm call (baseline x86-64 has no roundsd). Exact below 2^53.
-std::size_t floor_count(double x) { return static_cast<std::size_t>(x); }
-std::size_t ceil_count(double x) {
-  const auto t = static_cast<std::size_t>(x);
-  return static_cast<double>(t) < x ? t + 1 : t;
+mission::Vehicle vehicle_with(const mission::EnergyParams& energy, double cruise_speed_mps) {
+  mission::Vehicle v;
+  v.energy = energy;
+  v.cruise_speed_mps = cruise_speed_mps;
+  return v;
 }
-
-double path_length(const Vec3* p, std::size_t n) {
-  double length = 0;
-  for (std::size_t j = 0; j + 1 < n; ++j) length += (p[j + 1] - p[j]).norm();
-  return length;
-}
-
-// Walks the polyline forward by arc length; the arc only ever grows.
-class PolylineCursor {
- public:
-  PolylineCursor(const Vec3* p, const double* lengths, std::size_t n)
-      : p_(p), lengths_(lengths), last_(n - 2), length_(lengths[0]) {}
-
-  Vec3 point_at(double s) {
-    while (segment_ < last_ && s > start_ + length_) advance();
-    if (length_ == 0) return p_[segment_];
-    const double t = std::clamp((s - start_) / length_, 0.0, 1.0);
-    return p_[segment_] + t * (p_[segment_ + 1] - p_[segment_]);
-  }
-  [[nodiscard]] double segment_end() const { return start_ + length_; }
-  [[nodiscard]] double segment_length() const { return length_; }
-  [[nodiscard]] Vec3 segment_vector() const { return p_[segment_ + 1] - p_[segment_]; }
-
- private:
-  void advance() {
-    start_ += length_;
-    ++segment_;
-    length_ = lengths_[segment_];
-  }
-
-  const Vec3* p_;
-  const double* lengths_;
-  std::size_t segment_ = 0;
-  std::size_t last_;
-  double start_ = 0;
-  double length_;
-};
-
-// Sums |v_k|^2 and |v_k - v_{k-1}|^2 over runs of equal velocities.
-struct VelocityRuns {
-  double sum_v2 = 0;
-  double sum_dv2 = 0;
-  Vec3 previous = Vec3::Zero();
-  bool has_previous = false;
-
-  void add(const Vec3& v, std::size_t count) {
-    sum_v2 += static_cast<double>(count) * v.squaredNorm();
-    if (has_previous) sum_dv2 += (v - previous).squaredNorm();  // a_1 = 0: the first run has no predecessor
-    previous = v;
-    has_previous = true;
-  }
-};
 
 }  // namespace
 
-double EnergyModel::energy_j(const Vec3* p, std::size_t n) const {
-  if (n < 2) return 0;
-  std::vector<double> lengths(n - 1);
+EnergyModel::EnergyModel(const mission::Vehicle& vehicle, const mission::Wind& wind)
+    : kind_(vehicle.energy.model),
+      e_max_j_(vehicle.energy.e_max_j),
+      reserve_(vehicle.energy.reserve),
+      cruise_(vehicle.cruise_speed_mps) {
+  if (kind_ == mission::EnergyModelKind::paper) {
+    paper_.emplace(vehicle.energy, vehicle.cruise_speed_mps);
+    return;
+  }
+  const Vec3 w = wind.velocity();
+  momentum_.emplace(vehicle, w);
+  range_ = vehicle.speed_range;
+  const double max_speed = std::max(cruise_, range_ ? range_->max_mps : 0.0);
+  table_ = PowerTable::shared(vehicle, w, max_speed);
+}
+
+EnergyModel::EnergyModel(const mission::EnergyParams& energy, double cruise_speed_mps)
+    : EnergyModel(vehicle_with(energy, cruise_speed_mps)) {}
+
+EnergyModel::~EnergyModel() = default;
+EnergyModel::EnergyModel(const EnergyModel&) = default;
+
+FlightProfile EnergyModel::fly(const Path& path, const std::vector<double>& speeds,
+                               std::vector<FlightPhase>* phases) const {
+  if (!speeds.empty() && speeds.size() + 1 != path.size())
+    throw std::invalid_argument("expected one speed per segment: " + std::to_string(path.size() - 1) + ", got " +
+                                std::to_string(speeds.size()));
+  if (momentum_) return momentum_->fly(path, speeds, phases);
+  if (!speeds.empty())
+    throw std::invalid_argument("speeds are given with the paper energy model, which flies the cruise speed only");
+  FlightProfile out;
+  out.energy_j = paper_->energy_j(path);
   double length = 0;
-  for (std::size_t j = 0; j + 1 < n; ++j) length += lengths[j] = (p[j + 1] - p[j]).norm();
-  return energy_j(p, lengths.data(), n, length);
-}
-
-double EnergyModel::energy_j(const Vec3* p, const double* segment_lengths, std::size_t n, double length) const {
-  if (n < 2 || length == 0) return 0;
-  if (!std::isfinite(length)) return std::numeric_limits<double>::infinity();  // no sample count to loop to
-  const double dt = params_.dt_s;
-  const double step = speed_ * dt;  // arc length between samples
-  const std::size_t samples = ceil_count(length / step);
-
-  // Segment by segment: samples k..last lie on segment j. Chord k starts at
-  // the previous sample, which may lie on an earlier segment (the corner
-  // chord); chords k+1..last lie inside the segment and share its velocity.
-  VelocityRuns runs;
-  Vec3 previous_point = p[0];
-  std::size_t k = 1;  // the next sample; sample `samples` is the goal itself
-  double seg_start = 0;
-  for (std::size_t j = 0; j + 1 < n && k < samples; ++j) {
-    const double seg_length = segment_lengths[j];
-    const double seg_end = seg_start + seg_length;
-    if (seg_length > 0 && static_cast<double>(k) * step <= seg_end) {
-      const Vec3 d = p[j + 1] - p[j];
-      const auto point_at = [&](std::size_t i) {
-        return Vec3(p[j] + std::clamp((static_cast<double>(i) * step - seg_start) / seg_length, 0.0, 1.0) * d);
-      };
-      const std::size_t last = std::max(k, std::min(samples - 1, floor_count(seg_end / step)));
-      const Vec3 first_point = point_at(k);
-      runs.add((first_point - previous_point) / dt, 1);
-      if (last > k) runs.add(d * (step / seg_length / dt), last - k);
-      previous_point = last > k ? point_at(last) : first_point;
-      k = last + 1;
-    }
-    seg_start = seg_end;
+  for (std::size_t j = 0; j + 1 < path.size(); ++j) {
+    const double l = (path[j + 1] - path[j]).norm();
+    length += l;
+    out.speeds_mps.push_back(path[j + 1] == path[j] ? 0.0 : cruise_);
   }
-  runs.add((p[n - 1] - previous_point) / dt, 1);  // the last, shorter chord ends at the goal
-  return dt * (static_cast<double>(samples) * params_.p_hover_w + params_.alpha * runs.sum_v2 +
-               params_.beta * runs.sum_dv2 / (dt * dt));
-}
-
-template <class Visit>
-void EnergyModel::for_each_sample(const Path& path, Visit&& visit) const {
-  const std::size_t n = path.size();
-  if (n < 2) return;
-  std::vector<double> lengths(n - 1);
-  for (std::size_t j = 0; j + 1 < n; ++j) lengths[j] = (path[j + 1] - path[j]).norm();
-  const double length = path_length(path.data(), n);
-  if (length == 0) return;
-  const double dt = params_.dt_s;
-  const auto samples = static_cast<std::size_t>(std::ceil(length / (speed_ * dt)));
-  PolylineCursor cursor(path.data(), lengths.data(), n);
-  Vec3 previous_point = path[0];
-  Vec3 previous_v = Vec3::Zero();
-  for (std::size_t k = 1; k <= samples; ++k) {
-    const double s = std::min(static_cast<double>(k) * speed_ * dt, length);
-    const Vec3 point = k == samples ? path[n - 1] : cursor.point_at(s);
-    const Vec3 v = (point - previous_point) / dt;
-    const Vec3 a = k >= 2 ? Vec3((v - previous_v) / dt) : Vec3::Zero();
-    visit(k, params_.p_hover_w + params_.alpha * v.squaredNorm() + params_.beta * a.squaredNorm());
-    previous_point = point;
-    previous_v = v;
-  }
-}
-
-std::vector<std::pair<double, double>> EnergyModel::power_profile(const Path& path, std::size_t max_points) const {
-  std::vector<std::pair<double, double>> out;
-  const double length = path.size() < 2 ? 0 : path_length(path.data(), path.size());
-  const double samples = std::ceil(length / (speed_ * params_.dt_s));
-  const double cruise = params_.p_hover_w + params_.alpha * speed_ * speed_;
-  if (samples > 100.0 * static_cast<double>(max_points)) {
-    double s = 0;
-    for (std::size_t j = 0; j + 1 < path.size() && out.size() < max_points; ++j) {
-      out.emplace_back(s / speed_, cruise);
-      s += (path[j + 1] - path[j]).norm();
-      out.emplace_back(s / speed_, cruise);
-    }
-    return out;
-  }
-  const auto stride = static_cast<std::size_t>(std::max(1.0, std::ceil(samples / static_cast<double>(max_points))));
-  for_each_sample(path, [&](std::size_t k, double power) {
-    if (k % stride == 0 || std::abs(power - cruise) > 1e-9 * cruise)
-      out.emplace_back(static_cast<double>(k) * params_.dt_s, power);
-  });
+  out.time_s = length / cruise_;
+  out.max_airspeed_mps = 0;  // the paper model has no airspeed
   return out;
 }
 
-double EnergyModel::energy_j_sampled(const Path& path) const {
+double EnergyModel::energy_j(const Vec3* p, std::size_t n) const {
+  if (paper_) return paper_->energy_j(p, n);
+  return momentum_->fly(p, n, nullptr).energy_j;
+}
+
+double EnergyModel::planned_speed(const Vec3& d) const {
+  if (!range_) return cruise_;
+  const double best = table_->best_speed(table_->locate(d));
+  // The airspeed limit wins over v_min, as the climb and descent caps do.
+  return std::min(momentum_->airspeed_limited_speed(d), best);
+}
+
+double EnergyModel::objective_energy_j(const Vec3* p, const double* lengths, std::size_t n, double length) const {
+  if (paper_) return paper_->energy_j(p, lengths, n, length);
+  if (!std::isfinite(length)) return std::numeric_limits<double>::infinity();
+  // The flight profile of MomentumFlight::fly, with the tabulated power; no
+  // allocation for mission-sized paths.
+  struct Leg {
+    PowerTable::Direction where;
+    double length, speed, cos_next;
+    Vec3 direction;
+  };
+  constexpr std::size_t kStack = 72;
+  std::array<Leg, kStack> stack_legs;
+  std::array<double, kStack + 1> stack_corner;
+  std::vector<Leg> heap_legs;
+  std::vector<double> heap_corner;
+  Leg* legs = stack_legs.data();
+  double* corner = stack_corner.data();
+  if (n > kStack) {
+    heap_legs.resize(n);
+    heap_corner.resize(n + 1);
+    legs = heap_legs.data();
+    corner = heap_corner.data();
+  }
+  std::size_t m = 0;
+  for (std::size_t j = 0; j + 1 < n; ++j) {
+    if (lengths[j] == 0) continue;
+    const Vec3 d = (p[j + 1] - p[j]) / lengths[j];
+    legs[m].direction = d;
+    legs[m].where = table_->locate(d);
+    legs[m].length = lengths[j];
+    const double wanted =
+        range_ ? std::min(momentum_->airspeed_limited_speed(d), table_->best_speed(legs[m].where)) : cruise_;
+    legs[m].speed = momentum_->capped_speed(d, wanted);
+    ++m;
+  }
+  if (m == 0) return 0;
+  const double a = momentum_->accel_max();
+  corner[0] = corner[m] = 0;
+  for (std::size_t j = 1; j < m; ++j)
+    corner[j] =
+        std::min(legs[j - 1].speed, legs[j].speed) * std::max(0.0, legs[j - 1].direction.dot(legs[j].direction));
+  for (std::size_t j = m; j-- > 0;)
+    corner[j] = std::min(corner[j], std::sqrt(corner[j + 1] * corner[j + 1] + 2 * a * legs[j].length));
+  for (std::size_t j = 0; j < m; ++j)
+    corner[j + 1] = std::min(corner[j + 1], std::sqrt(corner[j] * corner[j] + 2 * a * legs[j].length));
   double energy = 0;
-  for_each_sample(path, [&](std::size_t, double power) { energy += power * params_.dt_s; });
+  for (std::size_t j = 0; j < m; ++j) {
+    const Leg& leg = legs[j];
+    const double c0 = corner[j], c1 = corner[j + 1];
+    const double peak = std::min(leg.speed, std::sqrt((2 * a * leg.length + c0 * c0 + c1 * c1) / 2));
+    const double cruise = std::max(0.0, leg.length - (2 * peak * peak - c0 * c0 - c1 * c1) / (2 * a));
+    energy += table_->ramp_energy_j(leg.where, c0, peak) + table_->ramp_energy_j(leg.where, peak, c1);
+    if (cruise > 0) energy += table_->cruise_power_w(leg.where, peak) * cruise / peak;
+  }
   return energy;
+}
+
+std::vector<std::pair<double, double>> EnergyModel::power_profile(const Path& path, const std::vector<double>& speeds,
+                                                                  std::size_t max_points) const {
+  if (paper_) return paper_->power_profile(path, max_points);
+  std::vector<FlightPhase> phases;
+  momentum_->fly(path, speeds, &phases);
+  std::vector<std::pair<double, double>> out;
+  // A ramp's power changes along it: a few points each; a cruise is flat.
+  const std::size_t per_ramp = std::clamp<std::size_t>(max_points / std::max<std::size_t>(1, 2 * phases.size()), 2, 16);
+  const auto& power = momentum_->power();
+  const double a = momentum_->accel_max();
+  for (const FlightPhase& ph : phases) {
+    const std::size_t points = ph.accel == 0 ? 2 : per_ramp;
+    for (std::size_t i = 0; i < points; ++i) {
+      const double f = static_cast<double>(i) / static_cast<double>(points - 1);
+      const double s = ph.speed_from + f * (ph.speed_to - ph.speed_from);
+      out.emplace_back(ph.start_s + f * ph.duration_s, power.power_w(s * ph.direction, ph.accel * a * ph.direction));
+    }
+  }
+  return out;
+}
+
+std::vector<std::pair<double, double>> EnergyModel::battery_profile(const Path& path, const std::vector<double>& speeds,
+                                                                    std::size_t max_points) const {
+  std::vector<std::pair<double, double>> out{{0.0, 0.0}};
+  if (paper_) {
+    // The paper's samples end at the goal: the energy of each prefix.
+    double flown = 0;
+    const std::size_t stride = std::max<std::size_t>(1, path.size() / std::max<std::size_t>(1, max_points));
+    for (std::size_t j = 1; j < path.size(); ++j) {
+      flown += (path[j] - path[j - 1]).norm();
+      if (j % stride != 0 && j + 1 != path.size()) continue;
+      out.emplace_back(flown / cruise_, paper_->energy_j(path.data(), j + 1));
+    }
+    return out;
+  }
+  std::vector<FlightPhase> phases;
+  momentum_->fly(path, speeds, &phases);
+  const std::size_t stride = std::max<std::size_t>(1, phases.size() / std::max<std::size_t>(1, max_points));
+  double used = 0;
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    used += phases[i].energy_j;
+    if (i % stride == 0 || i + 1 == phases.size()) out.emplace_back(phases[i].start_s + phases[i].duration_s, used);
+  }
+  return out;
 }
 
 }  // namespace uavplan::cost

@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "uavplan/cost/momentum_power.hpp"
 #include "uavplan/geodata/geodata.hpp"
 #include "uavplan/mission/limits.hpp"
 #include "uavplan/optim/registry.hpp"
@@ -34,7 +35,7 @@ class Reader {
   }
 
   // A map whose keys must all be in `allowed`.
-  void expect_map(const YAML::Node& node, const std::string& path, std::initializer_list<const char*> allowed) const {
+  void expect_map(const YAML::Node& node, const std::string& path, const std::vector<const char*>& allowed) const {
     if (!node.IsMap()) fail(node, path, "expected a mapping");
     std::set<std::string> seen;
     for (const auto& kv : node) {
@@ -405,10 +406,99 @@ void read_obstacles(const Context& c, const YAML::Node& root, Mission& m) {
   m.world.settle_obstacles_on_terrain();
 }
 
+// The keys of each energy model's own (mission-file.md): a key of the other
+// model than the one named is an error.
+constexpr std::initializer_list<const char*> kPaperEnergyKeys = {"p_hover_w", "alpha", "beta", "dt_s"};
+constexpr std::initializer_list<const char*> kMomentumEnergyKeys = {
+    "mass_kg",        "rotors",        "rotor_radius_m", "drag_area_m2", "profile_power_w", "tip_speed_mps",
+    "induced_factor", "hover_power_w", "efficiency",     "avionics_w",   "air_density"};
+
+bool has_key(const YAML::Node& map, std::initializer_list<const char*> keys, std::string& which) {
+  for (const char* k : keys)
+    if (map[k]) {
+      which = k;
+      return true;
+    }
+  return false;
+}
+
+EnergyModelKind read_energy_model(const Reader& r, const YAML::Node& e, const std::string& p) {
+  EnergyModelKind model = EnergyModelKind::momentum;
+  r.optional(e, p, "model", [&](const YAML::Node& n, const std::string& q) {
+    const std::string name = r.text(n, q);
+    if (name != "momentum" && name != "paper")
+      r.fail(n, q, "expected momentum (cost-model.md 4c) or paper (section 4), got '" + Reader::shown(name) + "'");
+    model = name == "paper" ? EnergyModelKind::paper : EnergyModelKind::momentum;
+  });
+  std::string key;
+  if (model == EnergyModelKind::momentum && has_key(e, kPaperEnergyKeys, key)) {
+    if (e["model"]) r.fail(e[key], p + "." + key, "is a key of the paper energy model, not of model: momentum");
+    r.fail(e[key], p + "." + key,
+           "is a key of the paper energy model, but the default model is now momentum (cost-model.md 4c): add "
+           "`model: paper` to vehicle.energy to keep the paper's model, or remove the paper's keys");
+  }
+  if (model == EnergyModelKind::paper && has_key(e, kMomentumEnergyKeys, key))
+    r.fail(e[key], p + "." + key, "is a key of the momentum energy model, not of model: paper");
+  if (e["hover_power_w"] && e["efficiency"])
+    r.fail(e, p, "expected one of hover_power_w or efficiency, not both (either sets eta)");
+  return model;
+}
+
+void read_energy(const Reader& r, const YAML::Node& e, const std::string& p, EnergyParams& en) {
+  namespace L = limits;
+  std::vector<const char*> allowed{"model", "e_max_j", "reserve"};
+  allowed.insert(allowed.end(), kPaperEnergyKeys);
+  allowed.insert(allowed.end(), kMomentumEnergyKeys);
+  r.expect_map(e, p, allowed);
+  en.model = read_energy_model(r, e, p);
+  const auto set = [&](const char* key, double& field, double lo, double hi, const char* unit) {
+    r.optional(e, p, key, [&](const YAML::Node& n, const std::string& q) { field = r.in_range(n, q, lo, hi, unit); });
+  };
+  set("e_max_j", en.e_max_j, 1, L::kMaxBatteryJ, "J");
+  r.optional(e, p, "reserve", [&](const YAML::Node& n, const std::string& q) {
+    en.reserve = r.number(n, q);
+    if (en.reserve < 0 || en.reserve >= 1)
+      r.fail(n, q, "expected a fraction in [0, 1) of the battery left on landing, got " + Reader::shown(n.Scalar()));
+  });
+  set("p_hover_w", en.p_hover_w, 0, L::kMaxPowerW, "W");
+  set("alpha", en.alpha, 0, L::kMaxPowerCoefficient, "W s^2/m^2");
+  set("beta", en.beta, 0, L::kMaxPowerCoefficient, "W s^4/m^2");
+  set("dt_s", en.dt_s, L::kMinDtS, L::kMaxDtS, "s");
+  auto& mo = en.momentum;
+  set("mass_kg", mo.mass_kg, L::kMinPhysicalValue, L::kMaxMassKg, "kg");
+  r.optional(e, p, "rotors",
+             [&](const auto& n, const auto& q) { mo.rotors = static_cast<int>(r.integer(n, q, 1, L::kMaxRotors)); });
+  set("rotor_radius_m", mo.rotor_radius_m, L::kMinPhysicalValue, L::kMaxRotorRadiusM, "m");
+  set("drag_area_m2", mo.drag_area_m2, 0, L::kMaxDragAreaM2, "m^2");
+  set("profile_power_w", mo.profile_power_w, 0, L::kMaxPowerW, "W");
+  set("tip_speed_mps", mo.tip_speed_mps, L::kMinPhysicalValue, L::kMaxTipSpeedMps, "m/s");
+  set("induced_factor", mo.induced_factor, 0, L::kMaxInducedFactor, "");
+  set("hover_power_w", mo.hover_power_w, 0, L::kMaxPowerW, "W");
+  r.optional(e, p, "efficiency", [&](const YAML::Node& n, const std::string& q) {
+    const double eta = r.number(n, q);
+    if (!(eta > 0 && eta <= 1)) r.fail(n, q, "expected an efficiency in (0, 1], got " + Reader::shown(n.Scalar()));
+    mo.efficiency = eta;
+  });
+  set("avionics_w", mo.avionics_w, 0, L::kMaxPowerW, "W");
+  set("air_density", mo.air_density, L::kMinPhysicalValue, L::kMaxAirDensity, "kg/m^3");
+  if (en.model == EnergyModelKind::momentum && !mo.efficiency) {
+    const double eta = cost::momentum_efficiency(mo);
+    if (!(eta > 0 && eta <= 1)) {
+      std::ostringstream msg;
+      msg << "the rotor efficiency derived from hover_power_w " << mo.hover_power_w << " W is " << eta
+          << ", outside (0, 1]: this vehicle needs " << mo.hover_power_w * eta << " W of shaft power to hover "
+          << "(cost-model.md 4c); give a higher hover_power_w, or efficiency";
+      r.fail(e, p, msg.str());
+    }
+  }
+}
+
 void read_vehicle(const Reader& r, const YAML::Node& root, Mission& m) {
   const YAML::Node v = root["vehicle"];
   if (!v) return;
-  r.expect_map(v, "vehicle", {"safety_radius_m", "cruise_speed_mps", "warn_clearance_m", "wp_radius_m", "energy"});
+  r.expect_map(v, "vehicle",
+               {"safety_radius_m", "cruise_speed_mps", "speed_range_mps", "accel_max_mps2", "climb_max_mps",
+                "descent_max_mps", "airspeed_max_mps", "warn_clearance_m", "wp_radius_m", "energy"});
   auto& veh = m.vehicle;
   namespace L = limits;
   const auto set = [&](const YAML::Node& map, const std::string& path, const char* key, double& field, double lo,
@@ -420,14 +510,43 @@ void read_vehicle(const Reader& r, const YAML::Node& root, Mission& m) {
   set(v, "vehicle", "cruise_speed_mps", veh.cruise_speed_mps, L::kMinSpeedMps, L::kMaxSpeedMps, "m/s");
   set(v, "vehicle", "warn_clearance_m", veh.warn_clearance_m, 0, L::kMaxSafetyRadiusM, "m");
   set(v, "vehicle", "wp_radius_m", veh.wp_radius_m, 0, L::kMaxSafetyRadiusM, "m");
-  r.optional(v, "vehicle", "energy", [&](const YAML::Node& e, const std::string& p) {
-    r.expect_map(e, p, {"p_hover_w", "alpha", "beta", "e_max_j", "dt_s"});
-    auto& en = veh.energy;
-    set(e, p, "p_hover_w", en.p_hover_w, 0, L::kMaxPowerW, "W");
-    set(e, p, "alpha", en.alpha, 0, L::kMaxPowerCoefficient, "W s^2/m^2");
-    set(e, p, "beta", en.beta, 0, L::kMaxPowerCoefficient, "W s^4/m^2");
-    set(e, p, "e_max_j", en.e_max_j, 1, L::kMaxBatteryJ, "J");
-    set(e, p, "dt_s", en.dt_s, L::kMinDtS, L::kMaxDtS, "s");
+  r.optional(v, "vehicle", "accel_max_mps2", [&](const YAML::Node& n, const std::string& p) {
+    veh.accel_max_mps2 = r.number(n, p);
+    if (!(veh.accel_max_mps2 >= L::kMinAccelMps2 && veh.accel_max_mps2 < 9.81))
+      r.fail(
+          n, p,
+          "expected an acceleration of 0.001 m/s^2 up to, not including, g (9.81), got " + Reader::shown(n.Scalar()));
+  });
+  set(v, "vehicle", "climb_max_mps", veh.climb_max_mps, L::kMinRateMps, L::kMaxSpeedMps, "m/s");
+  set(v, "vehicle", "descent_max_mps", veh.descent_max_mps, L::kMinRateMps, L::kMaxSpeedMps, "m/s");
+  set(v, "vehicle", "airspeed_max_mps", veh.airspeed_max_mps, L::kMinSpeedMps, L::kMaxAirspeedMps, "m/s");
+  r.optional(v, "vehicle", "energy",
+             [&](const YAML::Node& e, const std::string& p) { read_energy(r, e, p, veh.energy); });
+  r.optional(v, "vehicle", "speed_range_mps", [&](const YAML::Node& n, const std::string& p) {
+    if (veh.energy.model == EnergyModelKind::paper)
+      r.fail(n, p, "the paper energy model flies the cruise speed only: speed_range_mps needs model: momentum");
+    const auto range = r.numbers(n, p, 2);
+    if (!(range[0] > 0 && range[0] <= range[1] && range[1] <= veh.airspeed_max_mps))
+      r.fail(n, p,
+             "expected [v_min, v_max] with 0 < v_min <= v_max <= airspeed_max_mps (" +
+                 Reader::shown(std::to_string(veh.airspeed_max_mps)) + " m/s)");
+    if (range[0] < L::kMinSpeedMps) r.fail(n, p, "expected v_min of at least 0.1 m/s");
+    veh.speed_range = SpeedRange{range[0], range[1]};
+  });
+}
+
+// wind: {speed_mps, from_deg} (cost-model.md 4d), momentum model only.
+void read_wind(const Reader& r, const YAML::Node& root, Mission& m) {
+  const YAML::Node w = root["wind"];
+  if (!w) return;
+  if (m.vehicle.energy.model == EnergyModelKind::paper)
+    r.fail(w, "wind", "wind acts only through the momentum energy model; remove it, or use model: momentum");
+  r.expect_map(w, "wind", {"speed_mps", "from_deg"});
+  r.optional(w, "wind", "speed_mps", [&](const YAML::Node& n, const std::string& p) {
+    m.wind.speed_mps = r.in_range(n, p, 0, limits::kMaxAirspeedMps, "m/s");
+  });
+  r.optional(w, "wind", "from_deg", [&](const YAML::Node& n, const std::string& p) {
+    m.wind.from_deg = r.in_range(n, p, 0, 360, "degrees (where it blows from, clockwise from north)");
   });
 }
 
@@ -505,7 +624,7 @@ void read_planner(const Reader& r, const YAML::Node& root, Mission& m) {
 Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesystem::path& base_dir) {
   r.expect_map(root, "",
                {"name", "frame", "area", "terrain", "start", "goal", "altitude_band_m", "obstacles", "obstacles_from",
-                "vehicle", "weights", "planner", "task_samples_per_segment"});
+                "vehicle", "wind", "weights", "planner", "task_samples_per_segment"});
   Mission m;
   Context c{r, base_dir, Frame::enu, std::nullopt, 0.0};
   r.optional(root, "", "name", [&](const auto& n, const auto& p) { m.name = r.text(n, p); });
@@ -529,6 +648,7 @@ Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesys
   read_obstacles(c, root, m);
   read_obstacle_files(c, root, m);
   read_vehicle(r, root, m);
+  read_wind(r, root, m);
   read_weights(r, root, m);
   read_planner(r, root, m);
   r.optional(root, "", "task_samples_per_segment", [&](const auto& n, const auto& p) {
@@ -579,6 +699,42 @@ std::optional<std::string> world_limits_problem(const world::World& w) {
   return std::nullopt;
 }
 
+namespace {
+// The momentum model's keys, the speed limits and the wind (mission-file.md).
+std::optional<std::string> vehicle_limits_problem(const Vehicle& v, const Wind& wind) {
+  namespace L = limits;
+  const auto bad = [](double x, double lo, double hi) { return !(x >= lo && x <= hi); };
+  const auto& e = v.energy;
+  const auto& mo = e.momentum;
+  if (bad(v.accel_max_mps2, L::kMinAccelMps2, 9.81) || v.accel_max_mps2 >= 9.81)
+    return "vehicle.accel_max_mps2: expected 0.001 up to, not including, 9.81 m/s^2";
+  if (bad(v.climb_max_mps, L::kMinRateMps, L::kMaxSpeedMps) || bad(v.descent_max_mps, L::kMinRateMps, L::kMaxSpeedMps))
+    return "vehicle.climb_max_mps and descent_max_mps: expected 0.01 to 50 m/s";
+  if (bad(v.airspeed_max_mps, L::kMinSpeedMps, L::kMaxAirspeedMps))
+    return "vehicle.airspeed_max_mps: expected 0.1 to 100 m/s";
+  if (v.speed_range && (bad(v.speed_range->min_mps, L::kMinSpeedMps, v.speed_range->max_mps) ||
+                        bad(v.speed_range->max_mps, v.speed_range->min_mps, v.airspeed_max_mps)))
+    return "vehicle.speed_range_mps: expected 0.1 <= v_min <= v_max <= airspeed_max_mps";
+  if (bad(e.reserve, 0, 1) || e.reserve >= 1) return "vehicle.energy.reserve: expected [0, 1)";
+  if (bad(wind.speed_mps, 0, L::kMaxAirspeedMps) || bad(wind.from_deg, 0, 360))
+    return "wind: expected speed_mps 0 to 100 and from_deg 0 to 360";
+  if (e.model == EnergyModelKind::paper) {
+    if (v.speed_range) return "vehicle.speed_range_mps: needs model: momentum";
+    if (wind.speed_mps != 0) return "wind: needs model: momentum";
+    return std::nullopt;
+  }
+  if (bad(mo.mass_kg, L::kMinPhysicalValue, L::kMaxMassKg) || mo.rotors < 1 || mo.rotors > L::kMaxRotors ||
+      bad(mo.rotor_radius_m, L::kMinPhysicalValue, L::kMaxRotorRadiusM) || bad(mo.drag_area_m2, 0, L::kMaxDragAreaM2) ||
+      bad(mo.profile_power_w, 0, L::kMaxPowerW) || bad(mo.tip_speed_mps, L::kMinPhysicalValue, L::kMaxTipSpeedMps) ||
+      bad(mo.induced_factor, 0, L::kMaxInducedFactor) || bad(mo.hover_power_w, 0, L::kMaxPowerW) ||
+      bad(mo.avionics_w, 0, L::kMaxPowerW) || bad(mo.air_density, L::kMinPhysicalValue, L::kMaxAirDensity))
+    return "vehicle.energy: a momentum-model value outside its range";
+  const double eta = cost::momentum_efficiency(mo);
+  if (!(eta > 0 && eta <= 1)) return "vehicle.energy: the rotor efficiency eta is outside (0, 1]";
+  return std::nullopt;
+}
+}  // namespace
+
 std::optional<std::string> limits_problem(const Mission& m) {
   namespace L = limits;
   if (auto why = world_limits_problem(m.world)) return why;
@@ -591,6 +747,7 @@ std::optional<std::string> limits_problem(const Mission& m) {
   if (bad(e.p_hover_w, 0, L::kMaxPowerW) || bad(e.alpha, 0, L::kMaxPowerCoefficient) ||
       bad(e.beta, 0, L::kMaxPowerCoefficient) || bad(e.e_max_j, 1, L::kMaxBatteryJ))
     return "vehicle.energy: a value outside its range";
+  if (auto why = vehicle_limits_problem(v, m.wind)) return why;
   for (double w : {m.weights.range, m.weights.safe, m.weights.task, m.weights.energy})
     if (bad(w, 0, L::kMaxWeight)) return "weights: expected 0 to 1e9";
   if (bad(m.band.min_m, 0, L::kMaxHeightM) || bad(m.band.max_m, m.band.min_m, L::kMaxHeightM) ||

@@ -32,7 +32,7 @@ PlanResult plan_energy_ignored_twin(const mission::Mission& mission, const optim
 }
 
 void score_energy_aware(const mission::Mission& mission, PlanResult& result) {
-  result.cost = cost::CostModel(mission).breakdown(result.path);
+  result.cost = cost::CostModel(mission).breakdown(result.path, result.speeds);
 }
 
 double energy_saving_percent(const Comparison& c) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "uavplan/cost/flight_checks.hpp"
+#include "uavplan/planning/speed_choice.hpp"
 
 namespace uavplan::planning {
 
@@ -47,11 +48,13 @@ ScoredPath repair_for_flight(const mission::Mission& m, const cost::CostModel& c
     if (!changed) break;
     path = std::move(next);
   }
-  const auto repaired = cost.breakdown(path);
+  const auto speeds = planned_speeds(cost, path);
+  const auto repaired = cost.breakdown(path, speeds);
   const bool better = repaired.within_band && repaired.collision_free >= best.cost.collision_free &&
                       repaired.feasible >= best.cost.feasible && repaired.above_terrain >= best.cost.above_terrain;
   if (better) {
     best.path = std::move(path);
+    best.speeds = speeds;
     best.cost = repaired;
   }
   return best;

@@ -31,7 +31,7 @@ double PathProblem::evaluate(const double* x) const {
   for (std::size_t i = 0; i < static_cast<std::size_t>(waypoints_); ++i)
     p[i + 1] = Vec3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
   p[n - 1] = goal_;
-  return cost_->total(p, n);
+  return cost_->objective(p, n);
 }
 
 std::vector<double> PathProblem::initial_guess() const {

@@ -105,6 +105,7 @@ PlanResult plan_with_rrtstar(const mission::Mission& mission, const PlanOptions&
   r.stop = termination.check();
   if (rrt.solved) {
     r.path = rrt.path;
+    r.speeds = rrt.speeds;
     r.cost = rrt.cost;
   } else {  // no path: report the straight line, scored, as infeasible
     r.path = {mission.start, mission.goal};
@@ -148,13 +149,12 @@ PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& opti
   // Every island's best is scored in full (FCL included) and the result
   // picked by the rule the energy estimator uses too.
   std::vector<ScoredPath> scored;
-  for (const auto& island : run.islands) {
-    Path path = problem.to_path(island.run.best.x.data());
-    scored.push_back({island.index, path, cost.breakdown(path)});
-  }
-  const ScoredPath best = repair_for_flight(mission, cost, scored[select_best(scored)]);
+  for (const auto& island : run.islands)
+    scored.push_back(score_island_best(cost, island.index, problem.to_path(island.run.best.x.data())));
+  const ScoredPath best = finish_plan(mission, cost, scored);
   r.best_island = best.island;
   r.path = best.path;
+  r.speeds = best.speeds;
   r.cost = best.cost;
   r.convergence = run.convergence;
   r.evaluations = run.evaluations;

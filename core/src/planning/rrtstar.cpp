@@ -1,5 +1,7 @@
 #include "uavplan/planning/rrtstar.hpp"
 
+#include "uavplan/planning/speed_choice.hpp"
+
 #include <ompl/base/DiscreteMotionValidator.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
@@ -200,8 +202,11 @@ RrtStarResult plan_rrtstar(const mission::Mission& mission, const RrtStarOptions
   if (!r.solved) return r;
   for (const ob::State* s : setup.getSolutionPath().getStates()) r.path.push_back(to_vec(s));
   if (r.time_to_first_solution_s < 0) r.time_to_first_solution_s = r.planning_time_s;
+  // Its speeds chosen as for the swarms' paths, so that the comparison
+  // differs in the planner only.
   const cost::CostModel cost(mission, energy_weight);
-  r.cost = cost.breakdown(r.path);
+  r.speeds = optimise_speeds(cost, r.path);
+  r.cost = cost.breakdown(r.path, r.speeds);
   return r;
 }
 

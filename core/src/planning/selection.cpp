@@ -3,7 +3,29 @@
 #include <cmath>
 #include <tuple>
 
+#include "uavplan/planning/flight_repair.hpp"
+#include "uavplan/planning/speed_choice.hpp"
+
 namespace uavplan::planning {
+
+ScoredPath score_island_best(const cost::CostModel& cost, int island, Path path) {
+  ScoredPath s;
+  s.island = island;
+  s.speeds = planned_speeds(cost, path);
+  s.cost = cost.breakdown(path, s.speeds);
+  s.path = std::move(path);
+  return s;
+}
+
+ScoredPath finish_plan(const mission::Mission& mission, const cost::CostModel& cost,
+                       const std::vector<ScoredPath>& islands) {
+  ScoredPath best = repair_for_flight(mission, cost, islands[select_best(islands)]);
+  if (!best.speeds.empty()) {
+    best.speeds = optimise_speeds(cost, best.path, best.speeds);
+    best.cost = cost.breakdown(best.path, best.speeds);
+  }
+  return best;
+}
 
 std::size_t select_best(const std::vector<ScoredPath>& paths) {
   const auto key = [](const ScoredPath& p) {

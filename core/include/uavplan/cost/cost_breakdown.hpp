@@ -1,5 +1,9 @@
 #pragma once
 // The result fields of cost-model.md, with its names.
+#include <vector>
+
+#include "uavplan/mission/mission.hpp"
+
 namespace uavplan::cost {
 
 struct CostBreakdown {
@@ -13,14 +17,19 @@ struct CostBreakdown {
   double J_total = 0;
   bool feasible = false;        ///< J_safe == 0, J_task finite, collision_free
   bool collision_free = false;  ///< the exact clearance answer, never the cost terms
-  // Section 7: the flight checks. flyable = feasible and all three.
+  // Section 7: the flight checks. flyable = feasible and all five.
   bool above_terrain = false;
   bool within_band = false;
   bool inside_area = false;
+  bool within_limits = false;   ///< airspeed <= airspeed_max in every phase (momentum model)
+  bool within_battery = false;  ///< energy_J <= (1 - reserve) E_max
   bool flyable = false;
-  double min_clearance_m = 0;  ///< +inf with no obstacles
-  double flight_time_s = 0;    ///< length_m / V
-  double battery_percent = 0;  ///< 100 energy_J / E_max
+  double min_clearance_m = 0;   ///< +inf with no obstacles
+  double flight_time_s = 0;     ///< the profile's duration (paper model: length_m / V)
+  double battery_percent = 0;   ///< 100 energy_J / E_max
+  double max_airspeed_mps = 0;  ///< the largest airspeed of the profile (0 for the paper model)
+  mission::EnergyModelKind energy_model = mission::EnergyModelKind::momentum;
+  std::vector<double> speeds_mps;  ///< per segment: V_j after the caps, 0 for a zero-length one
 };
 
 }  // namespace uavplan::cost

@@ -35,23 +35,36 @@ class CostModel {
   [[nodiscard]] double area(const Vec3* p, std::size_t n) const;    ///< J_area (0 for a rectangle)
   [[nodiscard]] double energy_j(const Vec3* p, std::size_t n) const { return energy_.energy_j(p, n); }
 
-  /// J_total, the optimiser's objective. Stops early at +inf.
-  [[nodiscard]] double total(const Vec3* p, std::size_t n) const;
-  [[nodiscard]] double total(const Path& path) const { return total(path.data(), path.size()); }
+  /// J_total of the path flown at `speeds` (one per segment; nullptr: the
+  /// cruise speed), exactly as cost-model.md defines it. Stops early at +inf.
+  [[nodiscard]] double total(const Vec3* p, std::size_t n, const double* speeds = nullptr) const;
+  [[nodiscard]] double total(const Path& path, const std::vector<double>& speeds = {}) const {
+    return total(path.data(), path.size(), speeds.empty() ? nullptr : speeds.data());
+  }
+  /// The optimiser's objective: J_total of the path flown at the speeds the
+  /// planner would give it (EnergyModel::planned_speed), with the momentum
+  /// model's tabulated power. Stops early at +inf.
+  [[nodiscard]] double objective(const Vec3* p, std::size_t n) const;
 
   /// Every result field: the cost terms, the exact clearance and the
-  /// flight checks of section 7.
-  [[nodiscard]] CostBreakdown breakdown(const Path& path) const;
+  /// flight checks of section 7, for the path flown at `speeds` (empty:
+  /// the cruise speed). Wrong count, or speeds with the paper model:
+  /// std::invalid_argument.
+  [[nodiscard]] CostBreakdown breakdown(const Path& path, const std::vector<double>& speeds = {}) const;
 
   /// Safety cost of one segment against the mission's obstacle k, unweighted (Eq. 12).
   [[nodiscard]] double segment_obstacle_cost(const Vec3& a, const Vec3& b, std::size_t k) const;
 
   [[nodiscard]] const world::ClearanceChecker& clearance() const { return clearance_; }
+  [[nodiscard]] const EnergyModel& energy() const { return energy_; }
   [[nodiscard]] double energy_weight() const { return p_energy_; }
 
  private:
   [[nodiscard]] double segment_cost(const Vec3& a, const Vec3& b, std::size_t k) const;
   // Calls visit(q) for each monitoring point of section 3, in order.
+  // J_range + J_task + J_safe + J_area, with the segment lengths (and their
+  // sum) left in `lengths`; +inf at once when J_task is.
+  [[nodiscard]] double geometric_terms(const Vec3* p, std::size_t n, double* lengths, double& length) const;
   template <class Visit>
   void for_each_monitoring_point(const Vec3* p, std::size_t n, Visit&& visit) const;
 
@@ -78,7 +91,6 @@ class CostModel {
   world::ClearanceChecker clearance_;
   ObstacleTable obstacles_;
   double p_energy_;
-  double cruise_speed_;
 };
 
 }  // namespace uavplan::cost

@@ -19,6 +19,18 @@ inline constexpr double kMinDtS = 1e-3, kMaxDtS = 10;
 inline constexpr double kMaxPowerW = 1e6;            ///< p_hover_w
 inline constexpr double kMaxPowerCoefficient = 1e6;  ///< alpha, beta
 inline constexpr double kMaxBatteryJ = 1e12;
+// The momentum model's vehicle (cost-model.md 4c) and its limits (4e, 7).
+inline constexpr double kMinAccelMps2 = 1e-3;   ///< a_max; below g (9.81) by the spec
+inline constexpr double kMinRateMps = 0.01;     ///< climb_max, descent_max
+inline constexpr double kMaxAirspeedMps = 100;  ///< airspeed_max, wind
+inline constexpr double kMaxMassKg = 1'000;
+inline constexpr int kMaxRotors = 64;
+inline constexpr double kMaxRotorRadiusM = 10;
+inline constexpr double kMaxDragAreaM2 = 100;
+inline constexpr double kMaxTipSpeedMps = 1'000;
+inline constexpr double kMaxInducedFactor = 100;
+inline constexpr double kMaxAirDensity = 10;       ///< kg/m^3
+inline constexpr double kMinPhysicalValue = 1e-3;  ///< the least a "positive" mass, radius, tip speed or density may be
 inline constexpr double kMaxWeight = 1e9;
 inline constexpr double kMaxDeadlineS = 86'400;  ///< a day
 inline constexpr std::size_t kMaxObstacles = 100'000;

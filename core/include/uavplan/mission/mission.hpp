@@ -15,21 +15,67 @@ struct AltitudeBand {
   double max_m = 4.0;
 };
 
+/// Which power model turns a flight into joules (cost-model.md 4, 4c).
+enum class EnergyModelKind { momentum, paper };
+
+/// Momentum theory with the thrust vector (cost-model.md 4c); the defaults
+/// are a 3DR Solo class quadcopter.
+struct MomentumParams {
+  double mass_kg = 1.5;
+  int rotors = 4;
+  double rotor_radius_m = 0.127;
+  double drag_area_m2 = 0.043;       ///< S_FP, equivalent flat-plate area
+  double profile_power_w = 66;       ///< P_0, shaft
+  double tip_speed_mps = 60;         ///< U_tip
+  double induced_factor = 1.15;      ///< kappa
+  double hover_power_w = 222;        ///< sets eta when `efficiency` is not given
+  std::optional<double> efficiency;  ///< eta
+  double avionics_w = 0;             ///< P_av
+  double air_density = 1.225;        ///< rho
+};
+
 struct EnergyParams {
+  EnergyModelKind model = EnergyModelKind::momentum;
+  double e_max_j = 277000;
+  double reserve = 0.2;  ///< fraction of e_max_j left on landing (within_battery)
+  // The paper's sampled model (section 4, `model: paper`).
   double p_hover_w = 222;
   double alpha = 0.2;  ///< W s^2 / m^2
   double beta = 2.0;   ///< W s^4 / m^2
-  double e_max_j = 277000;
   double dt_s = 0.2;
+  MomentumParams momentum;
+};
+
+/// Uniform steady horizontal wind (cost-model.md 4d), meteorological: the
+/// direction it blows from, degrees clockwise from north.
+struct Wind {
+  double speed_mps = 0;
+  double from_deg = 0;
+  /// The air's velocity in ENU.
+  [[nodiscard]] Vec3 velocity() const;
+};
+
+/// [v_min, v_max]: the planner chooses each segment's speed in it (4e).
+struct SpeedRange {
+  double min_mps = 1;
+  double max_mps = 15;
 };
 
 struct Vehicle {
   double safety_radius_m = 0.5;
   double cruise_speed_mps = 3.0;
-  double warn_clearance_m = 1.0;  ///< clearance beyond r_safe under which a result warns
-  double wp_radius_m = 2.0;       ///< the autopilot's waypoint acceptance radius (WPNAV_RADIUS)
+  std::optional<SpeedRange> speed_range;  ///< momentum only
+  double accel_max_mps2 = 2.5;            ///< a_max, ArduPilot WPNAV_ACCEL
+  double climb_max_mps = 2.5;             ///< WPNAV_SPEED_UP
+  double descent_max_mps = 1.5;           ///< WPNAV_SPEED_DN
+  double airspeed_max_mps = 15;           ///< within_limits
+  double warn_clearance_m = 1.0;          ///< clearance beyond r_safe under which a result warns
+  double wp_radius_m = 2.0;               ///< the autopilot's waypoint acceptance radius (WPNAV_RADIUS)
   EnergyParams energy;
 };
+
+/// The name of an energy model as the mission file and the results spell it.
+const char* to_string(EnergyModelKind model);
 
 struct Weights {
   double range = 1;
@@ -70,6 +116,7 @@ struct Mission {
   Vec3 goal;
   AltitudeBand band;
   Vehicle vehicle;
+  Wind wind;
   Weights weights;
   PlannerSettings planner;
 };

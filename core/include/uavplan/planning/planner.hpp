@@ -22,7 +22,8 @@ struct PlanResult {
   int islands = 1;
   int best_island = 0;
   bool energy_ignored = false;
-  Path path;  ///< W_0..W_{N+1}
+  Path path;                   ///< W_0..W_{N+1}
+  std::vector<double> speeds;  ///< commanded speed per segment (cost-model.md 4e); empty: the cruise speed
   cost::CostBreakdown cost;
   std::vector<double> convergence;
   std::size_t evaluations = 0;

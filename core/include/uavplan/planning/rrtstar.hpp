@@ -27,8 +27,9 @@ struct RrtStarOptions {
 };
 
 struct RrtStarResult {
-  bool solved = false;  ///< an exact solution (start to goal) was found
-  Path path;            ///< start..goal; empty when not solved
+  bool solved = false;         ///< an exact solution (start to goal) was found
+  Path path;                   ///< start..goal; empty when not solved
+  std::vector<double> speeds;  ///< chosen as for every plan (speed_choice.hpp); empty: the cruise speed
   cost::CostBreakdown cost;
   double time_to_first_solution_s = -1;  ///< -1: none
   double planning_time_s = 0;

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "uavplan/cost/cost_breakdown.hpp"
+#include "uavplan/cost/cost_model.hpp"
 #include "uavplan/geometry/vec.hpp"
 
 namespace uavplan::planning {
@@ -12,10 +13,23 @@ struct ScoredPath {
   int island = 0;
   Path path;
   cost::CostBreakdown cost;
+  std::vector<double> speeds;  ///< one per segment; empty: the cruise speed
 };
 
-/// Index of the best: feasible before infeasible, then the lowest J_total
-/// (+inf last), then the lowest island index. `paths` must not be empty.
+/// An island's best path, flown at the speeds the swarm's objective gave it
+/// and scored in full.
+ScoredPath score_island_best(const cost::CostModel& cost, int island, Path path);
+
+/// Index of the best: flyable, then feasible, before the rest, then the
+/// lowest J_total (+inf last), then the lowest island index. `paths` must
+/// not be empty.
 std::size_t select_best(const std::vector<ScoredPath>& paths);
+
+/// The result of a plan from its islands' scored bests: the best of them,
+/// its band repaired where the mission asks for it (flight_repair.hpp), and
+/// its speeds optimised (speed_choice.hpp). The same steps in this process
+/// and in the energy estimator, so that both give the same answer.
+ScoredPath finish_plan(const mission::Mission& mission, const cost::CostModel& cost,
+                       const std::vector<ScoredPath>& islands);
 
 }  // namespace uavplan::planning

@@ -1,0 +1,71 @@
+#pragma once
+// The flight profile of cost-model.md 4c: how a multirotor flies a polyline
+// at commanded speeds (corner speeds, a_max ramps, climb and descent caps),
+// and what that costs in the momentum model's power.
+#include <vector>
+
+#include "uavplan/cost/momentum_power.hpp"
+#include "uavplan/geometry/vec.hpp"
+#include "uavplan/mission/mission.hpp"
+
+namespace uavplan::cost {
+
+/// What flying a path at its speeds takes.
+struct FlightProfile {
+  double energy_j = 0;
+  double time_s = 0;
+  bool within_limits = true;       ///< airspeed <= airspeed_max at both ends of every phase
+  double max_airspeed_mps = 0;     ///< the largest of those airspeeds
+  std::vector<double> speeds_mps;  ///< per segment as given: V_j after the caps, 0 for a zero-length one
+};
+
+/// One phase (accelerate, cruise or decelerate) of one segment.
+struct FlightPhase {
+  std::size_t segment = 0;  ///< j of the path as given
+  int accel = 0;            ///< +1 accelerate, 0 cruise, -1 decelerate
+  double start_s = 0;       ///< time at its start
+  double duration_s = 0;
+  double speed_from = 0, speed_to = 0;  ///< ground speed along the segment at its ends
+  double start_m = 0;                   ///< arc length along the segment at its start
+  double length_m = 0;
+  double energy_j = 0;
+  Vec3 direction = Vec3::UnitX();
+};
+
+class MomentumFlight {
+ public:
+  /// Throws std::invalid_argument for an efficiency outside (0, 1].
+  MomentumFlight(const mission::Vehicle& vehicle, const Vec3& wind);
+
+  /// Flies p[0..n) at `speeds` (one per segment; nullptr: the cruise speed
+  /// everywhere). `phases`, when given, receives every non-empty phase.
+  FlightProfile fly(const Vec3* p, std::size_t n, const double* speeds,
+                    std::vector<FlightPhase>* phases = nullptr) const;
+  FlightProfile fly(const Path& path, const std::vector<double>& speeds = {},
+                    std::vector<FlightPhase>* phases = nullptr) const {
+    return fly(path.data(), path.size(), speeds.empty() ? nullptr : speeds.data(), phases);
+  }
+
+  /// V after the climb and descent caps along unit direction d.
+  [[nodiscard]] double capped_speed(const Vec3& d, double speed) const;
+  /// The largest ground speed along unit direction d whose airspeed stays
+  /// within airspeed_max (0 when even hovering there exceeds it).
+  [[nodiscard]] double airspeed_limited_speed(const Vec3& d) const;
+
+  /// Energy of a ramp along d from speed s0 to s1 (8-point Gauss-Legendre).
+  [[nodiscard]] double ramp_energy_j(const Vec3& d, double s0, double s1) const;
+  /// Power cruising along d at speed s.
+  [[nodiscard]] double cruise_power_w(const Vec3& d, double s) const { return power_.power_w(s * d, Vec3::Zero()); }
+
+  [[nodiscard]] const MomentumPower& power() const { return power_; }
+  [[nodiscard]] double accel_max() const { return a_max_; }
+  [[nodiscard]] double cruise_speed() const { return cruise_; }
+  [[nodiscard]] double climb_max() const { return climb_max_; }
+  [[nodiscard]] double descent_max() const { return descent_max_; }
+
+ private:
+  MomentumPower power_;
+  double cruise_, a_max_, climb_max_, descent_max_, airspeed_max_;
+};
+
+}  // namespace uavplan::cost

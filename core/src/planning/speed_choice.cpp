@@ -1,0 +1,117 @@
+#include "uavplan/planning/speed_choice.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace uavplan::planning {
+
+namespace {
+
+bool chooses_speeds(const cost::CostModel& cost) { return cost.energy_weight() != 0 && cost.energy().plans_speeds(); }
+
+// Where each segment's speed may go: the speed range, the airspeed limit
+// (which wins over v_min) and the climb and descent caps (past which a
+// higher command changes nothing).
+struct SpeedBounds {
+  std::vector<double> lo, hi;
+};
+
+SpeedBounds speed_bounds(const cost::EnergyModel& energy, const Path& path, const mission::SpeedRange& range) {
+  SpeedBounds b;
+  const auto& flight = *energy.momentum();
+  for (std::size_t j = 0; j + 1 < path.size(); ++j) {
+    const Vec3 delta = path[j + 1] - path[j];
+    double lo = range.min_mps, hi = range.max_mps;
+    if (delta != Vec3::Zero()) {
+      const Vec3 d = delta.normalized();
+      hi = std::min({hi, flight.airspeed_limited_speed(d), flight.capped_speed(d, hi)});
+      lo = std::min(lo, hi);
+    }
+    b.lo.push_back(lo);
+    b.hi.push_back(hi);
+  }
+  return b;
+}
+
+// Golden-section search of f on [lo, hi] from the current best (x, fx):
+// keeps x unless a point found is lower.
+template <class F>
+void golden_section(F&& f, double lo, double hi, double& x, double& fx) {
+  constexpr double kRatio = 0.6180339887498949;
+  constexpr double kTolerance = 1e-4;  // m/s
+  double a = lo, b = hi;
+  double x1 = b - kRatio * (b - a), x2 = a + kRatio * (b - a);
+  double f1 = f(x1), f2 = f(x2);
+  while (b - a > kTolerance) {
+    if (f1 <= f2) {
+      b = x2, x2 = x1, f2 = f1;
+      x1 = b - kRatio * (b - a), f1 = f(x1);
+    } else {
+      a = x1, x1 = x2, f1 = f2;
+      x2 = a + kRatio * (b - a), f2 = f(x2);
+    }
+  }
+  for (const auto& [xi, fi] : {std::pair{x1, f1}, std::pair{x2, f2}})
+    if (fi < fx) x = xi, fx = fi;
+}
+
+}  // namespace
+
+std::vector<double> planned_speeds(const cost::CostModel& cost, const Path& path) {
+  if (!chooses_speeds(cost)) return {};
+  std::vector<double> speeds;
+  for (std::size_t j = 0; j + 1 < path.size(); ++j) {
+    const Vec3 delta = path[j + 1] - path[j];
+    speeds.push_back(delta == Vec3::Zero() ? cost.energy().cruise_speed()
+                                           : cost.energy().planned_speed(delta.normalized()));
+  }
+  return speeds;
+}
+
+std::vector<double> optimise_speeds(const cost::CostModel& cost, const Path& path, std::vector<double> speeds) {
+  if (!chooses_speeds(cost) || path.size() < 2) return {};
+  const auto& energy = cost.energy();
+  if (speeds.size() + 1 != path.size()) speeds = planned_speeds(cost, path);
+  const SpeedBounds bounds = speed_bounds(energy, path, *energy.speed_range());
+  const std::size_t n = speeds.size();
+  for (std::size_t j = 0; j < n; ++j) speeds[j] = std::clamp(speeds[j], bounds.lo[j], bounds.hi[j]);
+  const auto joules = [&](const std::vector<double>& v) { return energy.fly(path, v).energy_j; };
+  double best = joules(speeds);
+  for (int sweep = 0; sweep < 8; ++sweep) {
+    const double before = best;
+    // One segment at a time.
+    for (std::size_t j = 0; j < n; ++j) {
+      if (path[j + 1] == path[j] || bounds.lo[j] >= bounds.hi[j]) continue;
+      std::vector<double> trial = speeds;
+      double x = speeds[j];
+      golden_section(
+          [&](double v) {
+            trial[j] = v;
+            return joules(trial);
+          },
+          bounds.lo[j], bounds.hi[j], x, best);
+      speeds[j] = x;
+    }
+    // Neighbours together: both shifted by t, within both bounds.
+    for (std::size_t j = 0; j + 1 < n; ++j) {
+      const double lo = std::max(bounds.lo[j] - speeds[j], bounds.lo[j + 1] - speeds[j + 1]);
+      const double hi = std::min(bounds.hi[j] - speeds[j], bounds.hi[j + 1] - speeds[j + 1]);
+      if (!(hi > lo)) continue;
+      std::vector<double> trial = speeds;
+      double t = 0;
+      golden_section(
+          [&](double shift) {
+            trial[j] = speeds[j] + shift;
+            trial[j + 1] = speeds[j + 1] + shift;
+            return joules(trial);
+          },
+          lo, hi, t, best);
+      speeds[j] += t;
+      speeds[j + 1] += t;
+    }
+    if (before - best <= 1e-9 * before) break;
+  }
+  return speeds;
+}
+
+}  // namespace uavplan::planning
