@@ -37,6 +37,7 @@ add_library(uavplan_core
   src/io/mission_planner_wpl.cpp
   src/io/gcs_formats.cpp
   src/io/path_file.cpp
+  src/io/speed_commands.cpp
   src/geodata/geodata.cpp
 )
 add_library(uavplan::core ALIAS uavplan_core)

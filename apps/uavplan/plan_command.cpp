@@ -28,6 +28,7 @@
 #include "uavplan/planning/planner.hpp"
 #include "uavplan/planning/presets.hpp"
 #include "uavplan/planning/reference_routes.hpp"
+#include "uavplan/planning/speed_choice.hpp"
 
 namespace uavplan::cli {
 
@@ -357,7 +358,9 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
     Path written = merge_close_waypoints(result.path, m.vehicle.wp_radius_m, merged);
     if (merged > 0) {
       result.path = std::move(written);
-      result.cost = cost::CostModel(m, result.energy_ignored ? 0.0 : m.weights.energy).breakdown(result.path);
+      const cost::CostModel cost(m, result.energy_ignored ? 0.0 : m.weights.energy);
+      result.speeds = planning::optimise_speeds(cost, result.path);
+      result.cost = cost.breakdown(result.path, result.speeds);
       if (comparison) comparison->planned = result;  // compare what is flown
     }
   }
@@ -369,9 +372,9 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
   try {
     OutputStage stage(args.out);
     stage.write("result.json", io::plan_result_to_json(m, result).dump(2) + "\n");
-    if (vehicle_file) stage.write(*vehicle_file, io::to_qgc_wpl(m, result.path));
+    if (vehicle_file) stage.write(*vehicle_file, io::to_qgc_wpl(m, result.path, result.cost.speeds_mps));
     if (vehicle_file && flyable) {  // the GCS formats, for a flyable plan only
-      stage.write("mission.plan", io::to_qgc_plan(m, result.path));
+      stage.write("mission.plan", io::to_qgc_plan(m, result.path, result.cost.speeds_mps, result.cost.leg_time_s));
       stage.write("mission.kml", io::to_kml(m, result.path));
       stage.write("mission.geojson", io::to_geojson(m, result.path));
     }

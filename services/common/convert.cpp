@@ -269,6 +269,7 @@ msg::CostBreakdown breakdown_to_msg(const cost::CostBreakdown& b) {
   m.max_airspeed_mps(b.max_airspeed_mps);
   m.energy_model(b.energy_model == mission::EnergyModelKind::paper ? msg::ENERGY_PAPER : msg::ENERGY_MOMENTUM);
   m.speeds_mps(b.speeds_mps);
+  m.leg_time_s(b.leg_time_s);
   return m;
 }
 
@@ -297,6 +298,7 @@ cost::CostBreakdown breakdown_from_msg(const msg::CostBreakdown& m) {
   b.energy_model =
       m.energy_model() == msg::ENERGY_PAPER ? mission::EnergyModelKind::paper : mission::EnergyModelKind::momentum;
   b.speeds_mps = m.speeds_mps();
+  b.leg_time_s = m.leg_time_s();
   return b;
 }
 

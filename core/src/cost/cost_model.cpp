@@ -329,6 +329,7 @@ CostBreakdown CostModel::breakdown(const Path& path, const std::vector<double>& 
   b.max_airspeed_mps = flight.max_airspeed_mps;
   b.energy_model = energy_.kind();
   b.speeds_mps = flight.speeds_mps;
+  b.leg_time_s = flight.leg_time_s;
   return b;
 }
 

@@ -58,6 +58,7 @@ FlightProfile EnergyModel::fly(const Path& path, const std::vector<double>& spee
     const double l = (path[j + 1] - path[j]).norm();
     length += l;
     out.speeds_mps.push_back(path[j + 1] == path[j] ? 0.0 : cruise_);
+    out.leg_time_s.push_back(l / cruise_);
   }
   out.time_s = length / cruise_;
   out.max_airspeed_mps = 0;  // the paper model has no airspeed

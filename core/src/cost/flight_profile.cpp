@@ -62,6 +62,8 @@ FlightProfile MomentumFlight::fly(const Vec3* p, std::size_t n, const double* sp
                                   std::vector<FlightPhase>* phases) const {
   FlightProfile out;
   out.speeds_mps.assign(n > 1 ? n - 1 : 0, 0.0);
+  out.leg_time_s.assign(out.speeds_mps.size(), 0.0);
+  out.leg_energy_j.assign(out.speeds_mps.size(), 0.0);
   std::vector<Leg> legs;
   for (std::size_t j = 0; j + 1 < n; ++j) {
     const Vec3 delta = p[j + 1] - p[j];
@@ -112,6 +114,8 @@ FlightProfile MomentumFlight::fly(const Vec3* p, std::size_t n, const double* sp
     }
     out.energy_j += e_up + e_cruise + e_down;
     out.time_s += t_up + t_cruise + t_down;
+    out.leg_energy_j[leg.segment] = e_up + e_cruise + e_down;
+    out.leg_time_s[leg.segment] = t_up + t_cruise + t_down;
     note_airspeed(leg.direction, c0);
     note_airspeed(leg.direction, peak);
     note_airspeed(leg.direction, c1);

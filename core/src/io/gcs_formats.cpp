@@ -6,6 +6,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "uavplan/cost/energy_model.hpp"
+#include "uavplan/io/speed_commands.hpp"
+
 namespace uavplan::io {
 
 namespace {
@@ -77,6 +80,12 @@ std::string xml_escape(const std::string& text) {
 }
 
 std::string to_qgc_plan(const mission::Mission& m, const Path& path) {
+  const auto flight = cost::EnergyModel(m.vehicle, m.wind).fly(path);
+  return to_qgc_plan(m, path, flight.speeds_mps, flight.leg_time_s);
+}
+
+std::string to_qgc_plan(const mission::Mission& m, const Path& path, const std::vector<double>& speeds_mps,
+                        const std::vector<double>& leg_time_s) {
   const auto& geo = frame_of(m);
   if (path.size() < 2) throw std::invalid_argument("a path needs a start and a goal");
   const double home_alt = home_amsl(m, path);
@@ -86,9 +95,15 @@ std::string to_qgc_plan(const mission::Mission& m, const Path& path) {
   items.push_back(
       simple_item(id++, kNavTakeoff, kFrameRelativeAlt,
                   {0, 0, 0, NAN, home.lat_deg, home.lon_deg, path.front().z() + geo.ref_alt_m() - home_alt}));
-  items.push_back(
-      simple_item(id++, kDoChangeSpeed, kFrameRelativeAlt, {1, m.vehicle.cruise_speed_mps, -1, 0, 0, 0, 0}));
+  // As in mission.waypoints: each segment's horizontal speed before the
+  // waypoint it flies to, wherever it changes.
+  const auto commands = speed_commands(path, speeds_mps);
+  std::optional<double> first_speed;
   for (std::size_t i = 1; i < path.size(); ++i) {
+    if (const auto& h = commands[i - 1]) {
+      items.push_back(simple_item(id++, kDoChangeSpeed, kFrameRelativeAlt, {1, *h, -1, 0, 0, 0, 0}));
+      if (!first_speed) first_speed = *h;
+    }
     const auto g = geo.to_geodetic(path[i]);
     items.push_back(simple_item(id++, kNavWaypoint, kFrameRelativeAlt,
                                 {0, 0, 0, NAN, g.lat_deg, g.lon_deg, g.alt_amsl_m - home_alt}));
@@ -113,23 +128,37 @@ std::string to_qgc_plan(const mission::Mission& m, const Path& path) {
          {"inclusion", false},
          {"version", 1}});
   }
-  const nlohmann::json plan = {{"fileType", "Plan"},
-                               {"groundStation", "uavplan"},
-                               {"version", 1},
-                               {"mission",
-                                {{"version", 2},
-                                 {"firmwareType", 3},  // MAV_AUTOPILOT_ARDUPILOTMEGA
-                                 {"vehicleType", 2},   // MAV_TYPE_QUADROTOR
-                                 {"globalPlanAltitudeMode", 1},
-                                 {"cruiseSpeed", m.vehicle.cruise_speed_mps},
-                                 {"hoverSpeed", m.vehicle.cruise_speed_mps},
-                                 {"plannedHomePosition", {home.lat_deg, home.lon_deg, home_alt}},
-                                 {"items", items}}},
-                               {"geoFence",
-                                {{"version", 2},
-                                 {"polygons", {{{"inclusion", true}, {"polygon", fence_polygon}, {"version", 1}}}},
-                                 {"circles", circles}}},
-                               {"rallyPoints", {{"version", 2}, {"points", nlohmann::json::array()}}}};
+  // QGroundControl's own estimate flies cruiseSpeed until a change: the
+  // first segment's. Each leg's time from the flight profile rides along
+  // under a key of uavplan's own, which QGroundControl does not read.
+  const double cruise = first_speed.value_or(m.vehicle.cruise_speed_mps);
+  nlohmann::json legs = nlohmann::json::array();
+  double total_time = 0;
+  for (std::size_t j = 0; j + 1 < path.size(); ++j) {
+    const double t = j < leg_time_s.size() ? leg_time_s[j] : 0.0;
+    total_time += t;
+    legs.push_back({{"to_waypoint", j + 1}, {"speed_mps", j < speeds_mps.size() ? speeds_mps[j] : 0.0}, {"time_s", t}});
+  }
+  const nlohmann::json plan = {
+      {"fileType", "Plan"},
+      {"groundStation", "uavplan"},
+      {"version", 1},
+      {"mission",
+       {{"version", 2},
+        {"firmwareType", 3},  // MAV_AUTOPILOT_ARDUPILOTMEGA
+        {"vehicleType", 2},   // MAV_TYPE_QUADROTOR
+        {"globalPlanAltitudeMode", 1},
+        {"cruiseSpeed", cruise},
+        {"hoverSpeed", cruise},
+        {"plannedHomePosition", {home.lat_deg, home.lon_deg, home_alt}},
+        {"items", items}}},
+      {"geoFence",
+       {{"version", 2},
+        {"polygons", {{{"inclusion", true}, {"polygon", fence_polygon}, {"version", 1}}}},
+        {"circles", circles}}},
+      {"rallyPoints", {{"version", 2}, {"points", nlohmann::json::array()}}},
+      {"uavplan",
+       {{"energy_model", mission::to_string(m.vehicle.energy.model)}, {"flight_time_s", total_time}, {"legs", legs}}}};
   return plan.dump(2) + "\n";
 }
 
@@ -217,15 +246,23 @@ struct Item {
   int command = 0;
   int frame = 0;
   double lat = 0, lon = 0, alt = 0;
+  double speed = 0;  // DO_CHANGE_SPEED's param 2
 };
 
 Path path_from_items(const mission::Mission& m, const std::string& file, double home_alt,
-                     const std::vector<Item>& items) {
+                     const std::vector<Item>& items, std::vector<std::optional<double>>* commanded) {
   const auto& geo = frame_of(m);
   Path path;
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Item& it = items[i];
-    if (it.command != kNavWaypoint && it.command != kNavTakeoff) continue;  // DO_ commands, LAND
+    if (it.command == kDoChangeSpeed && commanded && !path.empty()) {
+      // It takes effect on the segment from the last waypoint; -1 is "no change".
+      if (!std::isfinite(it.speed) || it.speed > 1e3)
+        throw std::runtime_error(file + ": item " + std::to_string(i) + ": DO_CHANGE_SPEED: bad speed");
+      commanded->resize(path.size());
+      if (it.speed > 0) commanded->back() = it.speed;
+    }
+    if (it.command != kNavWaypoint && it.command != kNavTakeoff) continue;  // other DO_ commands, LAND
     if (!std::isfinite(it.lat) || !std::isfinite(it.lon) || !std::isfinite(it.alt) || std::abs(it.lat) > 90 ||
         std::abs(it.lon) > 180 || std::abs(it.alt) > 1e5)
       throw std::runtime_error(file + ": item " + std::to_string(i) + ": bad position");
@@ -243,10 +280,12 @@ Path path_from_items(const mission::Mission& m, const std::string& file, double 
     path.emplace_back(xy.x(), xy.y(), amsl - geo.ref_alt_m());
   }
   if (path.size() < 2) throw std::runtime_error(file + ": fewer than 2 TAKEOFF or NAV_WAYPOINT items");
+  if (commanded) commanded->resize(path.size() - 1);
   return path;
 }
 
-Path read_wpl(const mission::Mission& m, const std::string& file, const std::string& text) {
+Path read_wpl(const mission::Mission& m, const std::string& file, const std::string& text,
+              std::vector<std::optional<double>>* commanded) {
   std::istringstream in(text);
   std::string line;
   std::getline(in, line);
@@ -260,7 +299,7 @@ Path read_wpl(const mission::Mission& m, const std::string& file, const std::str
     for (double& x : v)
       if (!(fields >> x))
         throw std::runtime_error(file + ":" + std::to_string(number) + ": expected 12 tab-separated numbers");
-    Item it{static_cast<int>(v[3]), static_cast<int>(v[2]), v[8], v[9], v[10]};
+    Item it{static_cast<int>(v[3]), static_cast<int>(v[2]), v[8], v[9], v[10], v[5]};
     if (items.empty() && std::isnan(home_alt) && v[0] == 0) {  // row 0: home, AMSL
       home_alt = v[10];
       continue;
@@ -268,10 +307,11 @@ Path read_wpl(const mission::Mission& m, const std::string& file, const std::str
     items.push_back(it);
   }
   if (std::isnan(home_alt)) throw std::runtime_error(file + ": no home row (index 0)");
-  return path_from_items(m, file, home_alt, items);
+  return path_from_items(m, file, home_alt, items, commanded);
 }
 
-Path read_plan(const mission::Mission& m, const std::string& file, const std::string& text) {
+Path read_plan(const mission::Mission& m, const std::string& file, const std::string& text,
+               std::vector<std::optional<double>>* commanded) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -300,24 +340,29 @@ Path read_plan(const mission::Mission& m, const std::string& file, const std::st
     if (!it.contains("params") || !it["params"].is_array() || it["params"].size() != 7)
       throw std::runtime_error(file + ": " + where + ".params: expected 7 values");
     const int command = static_cast<int>(number(it.value("command", nlohmann::json()), where + ".command"));
+    if (command == kDoChangeSpeed) {
+      items.push_back({command, 0, 0, 0, 0, number(it["params"][1], where + ".params[1]")});
+      continue;
+    }
     if (command != kNavWaypoint && command != kNavTakeoff) {
-      items.push_back({command, 0, 0, 0, 0});
+      items.push_back({command, 0, 0, 0, 0, 0});
       continue;
     }
     const auto& p = it["params"];
     items.push_back({command, static_cast<int>(number(it.value("frame", nlohmann::json()), where + ".frame")),
                      number(p[4], where + ".params[4]"), number(p[5], where + ".params[5]"),
-                     number(p[6], where + ".params[6]")});
+                     number(p[6], where + ".params[6]"), 0});
   }
-  return path_from_items(m, file, home_alt, items);
+  return path_from_items(m, file, home_alt, items, commanded);
 }
 
 }  // namespace
 
-Path read_vehicle_file(const mission::Mission& m, const std::string& file, const std::string& text) {
+Path read_vehicle_file(const mission::Mission& m, const std::string& file, const std::string& text,
+                       std::vector<std::optional<double>>* commanded) {
   const auto first = text.find_first_not_of(" \t\r\n");
-  if (first != std::string::npos && text[first] == '{') return read_plan(m, file, text);
-  return read_wpl(m, file, text);
+  if (first != std::string::npos && text[first] == '{') return read_plan(m, file, text, commanded);
+  return read_wpl(m, file, text, commanded);
 }
 
 }  // namespace uavplan::io

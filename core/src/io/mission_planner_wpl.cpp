@@ -3,6 +3,9 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "uavplan/cost/energy_model.hpp"
+#include "uavplan/io/speed_commands.hpp"
+
 namespace uavplan::io {
 
 namespace {
@@ -24,6 +27,10 @@ void row(std::string& out, int index, int current, int frame, int command, doubl
 }  // namespace
 
 std::string to_qgc_wpl(const mission::Mission& mission, const Path& path) {
+  return to_qgc_wpl(mission, path, cost::EnergyModel(mission.vehicle, mission.wind).fly(path).speeds_mps);
+}
+
+std::string to_qgc_wpl(const mission::Mission& mission, const Path& path, const std::vector<double>& speeds_mps) {
   if (!mission.geo) throw std::invalid_argument("a Mission Planner file needs a geodetic mission");
   if (path.size() < 2) throw std::invalid_argument("a path needs a start and a goal");
   const auto& geo = *mission.geo;
@@ -36,10 +43,13 @@ std::string to_qgc_wpl(const mission::Mission& mission, const Path& path) {
   int index = 0;
   row(out, index++, 1, kFrameGlobal, kNavWaypoint, home.lat_deg, home.lon_deg, home_amsl);
   row(out, index++, 0, kFrameRelativeAlt, kNavTakeoff, home.lat_deg, home.lon_deg, start.z() - ground_z);
-  // The energy figures assume the cruise speed; without this ArduCopter
-  // flies at WPNAV_SPEED. Param 1 = 1: ground speed; param 3 = -1: keep throttle.
-  row(out, index++, 0, kFrameRelativeAlt, kDoChangeSpeed, 0, 0, 0, 1, mission.vehicle.cruise_speed_mps, -1);
+  // The energy figures assume each segment's speed; without these ArduCopter
+  // flies at WPNAV_SPEED. A DO_ command runs once the waypoint before it is
+  // reached, so each stands before the waypoint its segment flies to.
+  // Param 1 = 1: ground speed; param 3 = -1: keep throttle.
+  const auto commands = speed_commands(path, speeds_mps);
   for (std::size_t i = 1; i < path.size(); ++i) {
+    if (const auto& h = commands[i - 1]) row(out, index++, 0, kFrameRelativeAlt, kDoChangeSpeed, 0, 0, 0, 1, *h, -1);
     const auto g = geo.to_geodetic(path[i]);
     row(out, index++, 0, kFrameRelativeAlt, kNavWaypoint, g.lat_deg, g.lon_deg, g.alt_amsl_m - home_amsl);
   }

@@ -10,7 +10,7 @@ namespace uavplan::io {
 
 namespace {
 
-Path read_result_json(const std::string& file, const std::string& text) {
+PathWithSpeeds read_result_json(const std::string& file, const std::string& text) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -26,39 +26,88 @@ Path read_result_json(const std::string& file, const std::string& text) {
       throw std::runtime_error(file + ": waypoints_enu[" + std::to_string(i) + "]: expected [x, y, z] numbers");
     path.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
   }
-  return path;
+  PathWithSpeeds out{std::move(path), {}, false};
+  // A paper-model result lists the cruise speed for every segment: the paper
+  // model flies no other, so only a momentum result's speeds are given ones.
+  if (j.contains("speeds_mps") && j.value("energy_model", "") == "momentum") {
+    const auto& v = j["speeds_mps"];
+    if (!v.is_array()) throw std::runtime_error(file + ": speeds_mps: expected a list of numbers");
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].is_number())
+        throw std::runtime_error(file + ": speeds_mps[" + std::to_string(i) + "]: expected a number");
+      out.speeds.push_back(v[i].get<double>());
+    }
+    out.speeds_from_momentum_result = true;
+  }
+  return out;
 }
 
-Path read_csv(const std::string& file, const std::string& text) {
-  Path path;
+PathWithSpeeds read_csv(const std::string& file, const std::string& text) {
+  PathWithSpeeds out;
   std::istringstream in(text);
   std::string line;
+  int last_line = 0;
+  bool last_had_speed = false;
   for (int number = 1; std::getline(in, line); ++number) {
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     std::replace(line.begin(), line.end(), ',', ' ');
     std::istringstream fields(line);
-    double x = 0, y = 0, z = 0;
+    double x = 0, y = 0, z = 0, speed = 0;
     std::string extra;
-    if (!(fields >> x >> y >> z) || (fields >> extra) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
-      throw std::runtime_error(file + ":" + std::to_string(number) + ": expected 'x,y,z' (three finite numbers)");
-    path.emplace_back(x, y, z);
+    const std::string where = file + ":" + std::to_string(number);
+    if (!(fields >> x >> y >> z) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+      throw std::runtime_error(where + ": expected 'x,y,z' or 'x,y,z,speed' (finite numbers)");
+    const bool has_speed = static_cast<bool>(fields >> speed);
+    if (!has_speed && !fields.eof()) throw std::runtime_error(where + ": the speed (4th column) is not a number");
+    if (fields >> extra) throw std::runtime_error(where + ": expected at most 4 columns, x,y,z,speed");
+    if (has_speed && !(std::isfinite(speed) && speed >= 0))
+      throw std::runtime_error(where + ": the speed must be a finite number of m/s, >= 0");
+    out.path.emplace_back(x, y, z);
+    if (has_speed) out.speeds.push_back(speed);
+    last_had_speed = has_speed;
+    last_line = number;
   }
-  return path;
+  // Every row but the goal's has a speed, or none has.
+  if (out.speeds.empty()) return out;
+  if (last_had_speed)
+    throw std::runtime_error(file + ":" + std::to_string(last_line) +
+                             ": the goal's row has a speed; segment j's speed is on row j (none on the goal's row)");
+  if (out.speeds.size() + 1 != out.path.size())
+    throw std::runtime_error(file + ": " + std::to_string(out.speeds.size()) + " of " +
+                             std::to_string(out.path.size() - 1) +
+                             " segments have a speed: give one on every row but the goal's, or none");
+  return out;
+}
+
+// Given speeds are positive and finite where the segment has a length.
+void check_speeds(const std::string& file, const PathWithSpeeds& p) {
+  if (p.speeds.empty()) return;
+  if (p.speeds.size() + 1 != p.path.size())
+    throw std::runtime_error(file + ": " + std::to_string(p.speeds.size()) + " speeds for " +
+                             std::to_string(p.path.size() - 1) + " segments");
+  for (std::size_t j = 0; j < p.speeds.size(); ++j)
+    if (p.path[j + 1] != p.path[j] && !(p.speeds[j] > 0 && std::isfinite(p.speeds[j]) && p.speeds[j] <= 1e3))
+      throw std::runtime_error(file + ": the speed of segment " + std::to_string(j) +
+                               " must be positive and finite (m/s), got " + std::to_string(p.speeds[j]));
 }
 
 }  // namespace
 
-Path read_path_file(const std::string& file) {
+PathWithSpeeds read_path_with_speeds(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw std::runtime_error(file + ": cannot be opened");
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
   const auto first = text.find_first_not_of(" \t\r\n");
-  Path path = first != std::string::npos && text[first] == '{' ? read_result_json(file, text) : read_csv(file, text);
-  if (path.size() < 2) throw std::runtime_error(file + ": a path needs at least a start and a goal (2 points)");
-  return path;
+  PathWithSpeeds p =
+      first != std::string::npos && text[first] == '{' ? read_result_json(file, text) : read_csv(file, text);
+  if (p.path.size() < 2) throw std::runtime_error(file + ": a path needs at least a start and a goal (2 points)");
+  check_speeds(file, p);
+  return p;
 }
+
+Path read_path_file(const std::string& file) { return read_path_with_speeds(file).path; }
 
 }  // namespace uavplan::io

@@ -13,6 +13,11 @@ namespace uavplan::io {
 namespace {
 // JSON has no infinity: the spec writes +inf as null.
 nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json numbers(const std::vector<double>& values) {
+  nlohmann::json out = nlohmann::json::array();
+  for (double v : values) out.push_back(number(v));
+  return out;
+}
 }  // namespace
 
 nlohmann::json breakdown_to_json(const cost::CostBreakdown& b) {
@@ -29,10 +34,16 @@ nlohmann::json breakdown_to_json(const cost::CostBreakdown& b) {
           {"above_terrain", b.above_terrain},
           {"within_band", b.within_band},
           {"inside_area", b.inside_area},
+          {"within_limits", b.within_limits},
+          {"within_battery", b.within_battery},
           {"flyable", b.flyable},
           {"min_clearance_m", number(b.min_clearance_m)},
           {"flight_time_s", number(b.flight_time_s)},
-          {"battery_percent", number(b.battery_percent)}};
+          {"battery_percent", number(b.battery_percent)},
+          {"max_airspeed_mps", number(b.max_airspeed_mps)},
+          {"energy_model", mission::to_string(b.energy_model)},
+          {"speeds_mps", numbers(b.speeds_mps)},
+          {"leg_time_s", numbers(b.leg_time_s)}};
 }
 
 nlohmann::json plan_result_to_json(const mission::Mission& mission, const planning::PlanResult& r) {

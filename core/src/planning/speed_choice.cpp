@@ -55,6 +55,27 @@ void golden_section(F&& f, double lo, double hi, double& x, double& fx) {
     if (fi < fx) x = xi, fx = fi;
 }
 
+// A command above the speed a segment can reach changes nothing in the
+// profile, so the search may leave one there; but an autopilot that
+// accelerates harder than a_max would fly it. Each segment gets the
+// lowest command that flies the same: the peak it reaches, where that
+// keeps the energy.
+std::vector<double> lowest_equal_speeds(const cost::EnergyModel& energy, const Path& path, const SpeedBounds& bounds,
+                                        std::vector<double> speeds, double best) {
+  std::vector<cost::FlightPhase> phases;
+  (void)energy.fly(path, speeds, &phases);
+  std::vector<double> peak(speeds.size(), 0.0);
+  for (const auto& ph : phases) peak[ph.segment] = std::max({peak[ph.segment], ph.speed_from, ph.speed_to});
+  for (std::size_t j = 0; j < speeds.size(); ++j) {
+    const double lower = std::max(bounds.lo[j], peak[j]);
+    if (!(lower < speeds[j])) continue;
+    std::vector<double> trial = speeds;
+    trial[j] = lower;
+    if (energy.fly(path, trial).energy_j <= best * (1 + 1e-12)) speeds = std::move(trial);
+  }
+  return speeds;
+}
+
 }  // namespace
 
 std::vector<double> planned_speeds(const cost::CostModel& cost, const Path& path) {
@@ -111,7 +132,7 @@ std::vector<double> optimise_speeds(const cost::CostModel& cost, const Path& pat
     }
     if (before - best <= 1e-9 * before) break;
   }
-  return speeds;
+  return lowest_equal_speeds(energy, path, bounds, std::move(speeds), best);
 }
 
 }  // namespace uavplan::planning

@@ -30,6 +30,7 @@ struct CostBreakdown {
   double max_airspeed_mps = 0;  ///< the largest airspeed of the profile (0 for the paper model)
   mission::EnergyModelKind energy_model = mission::EnergyModelKind::momentum;
   std::vector<double> speeds_mps;  ///< per segment: V_j after the caps, 0 for a zero-length one
+  std::vector<double> leg_time_s;  ///< per segment: how long it is flown (beyond the spec's fields)
 };
 
 }  // namespace uavplan::cost

@@ -14,9 +14,11 @@ namespace uavplan::cost {
 struct FlightProfile {
   double energy_j = 0;
   double time_s = 0;
-  bool within_limits = true;       ///< airspeed <= airspeed_max at both ends of every phase
-  double max_airspeed_mps = 0;     ///< the largest of those airspeeds
-  std::vector<double> speeds_mps;  ///< per segment as given: V_j after the caps, 0 for a zero-length one
+  bool within_limits = true;         ///< airspeed <= airspeed_max at both ends of every phase
+  double max_airspeed_mps = 0;       ///< the largest of those airspeeds
+  std::vector<double> speeds_mps;    ///< per segment as given: V_j after the caps, 0 for a zero-length one
+  std::vector<double> leg_time_s;    ///< per segment as given: the time its phases take
+  std::vector<double> leg_energy_j;  ///< per segment as given: the energy of its phases
 };
 
 /// One phase (accelerate, cruise or decelerate) of one segment.

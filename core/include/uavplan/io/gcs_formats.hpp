@@ -7,7 +7,9 @@
 // - KML for Google Earth: the path (altitudeMode absolute, AMSL), the area
 //   and the trees;
 // - GeoJSON for QGIS (RFC 7946, lon/lat/AMSL): area, trees, path and waypoints.
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "uavplan/mission/mission.hpp"
 
@@ -19,13 +21,22 @@ namespace uavplan::io {
 std::string xml_escape(const std::string& text);
 
 /// Throws std::invalid_argument for a mission without a geodetic reference.
+/// `speeds_mps` and `leg_time_s` as in CostBreakdown: the DO_CHANGE_SPEED
+/// items (speed_commands.hpp), cruiseSpeed (the first), and each leg's time
+/// under the plan's "uavplan" key.
+std::string to_qgc_plan(const mission::Mission& mission, const Path& path, const std::vector<double>& speeds_mps,
+                        const std::vector<double>& leg_time_s);
+/// The same at the mission's cruise speed.
 std::string to_qgc_plan(const mission::Mission& mission, const Path& path);
 std::string to_kml(const mission::Mission& mission, const Path& path);
 std::string to_geojson(const mission::Mission& mission, const Path& path);
 
 /// A path read back from a vehicle file (.waypoints or .plan), in the
 /// mission's ENU frame: the take-off point at its altitude, then every
-/// NAV_WAYPOINT. Throws std::runtime_error naming the file and the row.
-Path read_vehicle_file(const mission::Mission& mission, const std::string& file, const std::string& text);
+/// NAV_WAYPOINT. `commanded`, when given, receives per segment the
+/// DO_CHANGE_SPEED speed commanded on it (nullopt: none there). Throws
+/// std::runtime_error naming the file and the row.
+Path read_vehicle_file(const mission::Mission& mission, const std::string& file, const std::string& text,
+                       std::vector<std::optional<double>>* commanded = nullptr);
 
 }  // namespace uavplan::io

@@ -1,6 +1,7 @@
 #pragma once
 // ArduPilot Mission Planner's waypoint file (QGC WPL 110).
 #include <string>
+#include <vector>
 
 #include "uavplan/mission/mission.hpp"
 
@@ -8,8 +9,13 @@ namespace uavplan::io {
 
 /// Home row (start on the ground, AMSL), TAKEOFF to the start altitude, one
 /// NAV_WAYPOINT per waypoint after the start (goal included), LAND at the
-/// goal. Altitudes of all but the home row are relative to home.
+/// goal; a DO_CHANGE_SPEED before a waypoint wherever the horizontal speed
+/// of the segment to it changes (speed_commands.hpp). Altitudes of all but
+/// the home row are relative to home. `speeds_mps`: each segment's speed
+/// after the caps (CostBreakdown::speeds_mps).
 /// Needs a geodetic mission (throws std::invalid_argument otherwise).
+std::string to_qgc_wpl(const mission::Mission& mission, const Path& path, const std::vector<double>& speeds_mps);
+/// The same at the mission's cruise speed.
 std::string to_qgc_wpl(const mission::Mission& mission, const Path& path);
 
 }  // namespace uavplan::io
