@@ -23,9 +23,12 @@ optim::SwarmSettings paper_settings(std::map<std::string, double> params = {}) {
   return s;
 }
 
-void gepso_run(benchmark::State& state, std::map<std::string, double> params) {
-  const cost::CostModel cost(bench::orchard());
-  const planning::PathProblem problem(bench::orchard(), cost, 10);
+// One 100 x 100 GEPSO swarm on the orchard under each energy model: the
+// paper's sampled one, and the momentum model (target: <= 40 ms).
+void gepso_run(benchmark::State& state, std::map<std::string, double> params, bench::Energy energy_model) {
+  const mission::Mission m = bench::orchard(energy_model);
+  const cost::CostModel cost(m);
+  const planning::PathProblem problem(m, cost, 10);
   const auto gepso = optim::find_algorithm("gepso");
   std::uint64_t seed = 1;
   double best = 0;
@@ -56,9 +59,15 @@ void archipelago(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(gepso_run, paper_100x100, std::map<std::string, double>{})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gepso_run, paper_100x100, std::map<std::string, double>{}, bench::Energy::paper)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gepso_run, momentum_100x100, std::map<std::string, double>{}, bench::Energy::momentum)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(gepso_run, momentum_speed_range_100x100, std::map<std::string, double>{},
+                  bench::Energy::momentum_speeds)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(gepso_run, init_line_vrand_decay_100x100,
-                  std::map<std::string, double>{{"init_line", 0.1}, {"vrand_decay", 1}})
+                  std::map<std::string, double>{{"init_line", 0.1}, {"vrand_decay", 1}}, bench::Energy::paper)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(archipelago)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -28,6 +28,7 @@ include(GoogleTest)
 gtest_discover_tests(uavplan_unit_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(cli)
+add_subdirectory(energy)
 add_subdirectory(system)
 add_subdirectory(deploy)
 add_subdirectory(fuzz)

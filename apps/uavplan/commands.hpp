@@ -21,6 +21,7 @@ Action add_status_command(CLI::App& app);
 Action add_set_default_planner_command(CLI::App& app);
 Action add_launch_command(CLI::App& app);
 Action add_bench_command(CLI::App& app);
+Action add_energy_bench_command(CLI::App& app);
 Action add_optimum_command(CLI::App& app);
 
 }  // namespace uavplan::cli

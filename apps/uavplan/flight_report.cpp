@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "uavplan/cost/energy_model.hpp"
 #include "uavplan/cost/flight_checks.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/world/clearance.hpp"
@@ -36,6 +37,21 @@ std::vector<std::string> flyability_problems(const mission::Mission& m, const Pa
   for (const auto& v : cost::check_flight(m, path).violations)
     out.push_back(v.check + ": segment " + std::to_string(v.segment) + " at " + mission::describe_position(m, v.where) +
                   " is " + v.detail);
+  if (!c.within_limits || !c.within_battery) {
+    const cost::EnergyModel energy(m.vehicle, m.wind);
+    const bool momentum = energy.kind() == mission::EnergyModelKind::momentum;
+    if (!c.within_limits && momentum) {
+      const auto flight = energy.fly(path, c.speeds_mps);
+      out.push_back("within_limits: segment " + std::to_string(flight.max_airspeed_segment) + " flies at " +
+                    format("%.2f m/s", flight.max_airspeed_mps) + " airspeed, over vehicle.airspeed_max_mps (" +
+                    format("%.2f m/s", m.vehicle.airspeed_max_mps) + ")");
+    }
+    if (!c.within_battery)
+      out.push_back("within_battery: the flight uses " + format("%.0f J", c.energy_J) + " (" +
+                    format("%.1f %%", c.battery_percent) + " of vehicle.energy.e_max_j), more than the " +
+                    format("%.0f %%", 100 * (1 - m.vehicle.energy.reserve)) + " the reserve of " +
+                    format("%.0f %%", 100 * m.vehicle.energy.reserve) + " leaves");
+  }
   if (out.empty()) out.push_back("feasible: J_task is not finite");
   return out;
 }

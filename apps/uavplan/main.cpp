@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   actions["set-default-planner"] = add_set_default_planner_command(app);
   actions["launch"] = add_launch_command(app);
   actions["bench"] = add_bench_command(app);
+  actions["bench-energy"] = add_energy_bench_command(app);
   actions["optimum"] = add_optimum_command(app);
   try {
     app.parse(argc, argv);

@@ -152,6 +152,25 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
   std::printf("wrote       %s/result.json%s\n", out_dir.c_str(), vehicle.c_str());
 }
 
+// For a plan flown at one fixed speed (the momentum model, no speed range):
+// what the best single speed would save, e.g. "at 12.5 m/s this path would
+// use 57 % less energy". Nothing when the planner chose the speeds.
+std::optional<std::string> best_speed_line(const mission::Mission& m, const planning::PlanResult& r) {
+  if (m.vehicle.speed_range || r.path.size() < 2 || m.vehicle.energy.model != mission::EnergyModelKind::momentum)
+    return std::nullopt;
+  const cost::EnergyModel energy(m.vehicle, m.wind);
+  const auto best = planning::best_single_speed(energy, r.path);
+  if (!best || !(r.cost.energy_J > 0)) return std::nullopt;
+  const double saving = 100 * (1 - best->energy_j / r.cost.energy_J);
+  if (saving < 0.5) return std::nullopt;
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "flown at %.1f m/s; at %.1f m/s this path would use %.0f %% less energy (vehicle.speed_range_mps "
+                "lets the planner choose)",
+                m.vehicle.cruise_speed_mps, best->speed_mps, saving);
+  return std::string(text);
+}
+
 // The plan, its energy-ignored twin and RRT* side by side, as `uavplan plan
 // --compare` prints them.
 void print_comparison(const planning::Comparison& c) {
@@ -394,6 +413,7 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
     stage.commit(kOwnedOutputs);
 
     print_summary(m, result, args.out, vehicle_file);
+    if (const auto line = best_speed_line(m, result)) std::printf("speed       %s\n", line->c_str());
     if (merged > 0)
       std::printf("merged      %d waypoint(s) closer than vehicle.wp_radius_m (%.2f m) to their neighbour\n", merged,
                   m.vehicle.wp_radius_m);

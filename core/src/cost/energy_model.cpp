@@ -74,7 +74,7 @@ double EnergyModel::planned_speed(const Vec3& d) const {
   if (!range_) return cruise_;
   const double best = table_->best_speed(table_->locate(d));
   // The airspeed limit wins over v_min, as the climb and descent caps do.
-  return std::min(momentum_->airspeed_limited_speed(d), best);
+  return std::min(momentum_->airspeed_limited_speed(d, kAirspeedMarginMps), best);
 }
 
 double EnergyModel::objective_energy_j(const Vec3* p, const double* lengths, std::size_t n, double length) const {
@@ -108,7 +108,8 @@ double EnergyModel::objective_energy_j(const Vec3* p, const double* lengths, std
     legs[m].where = table_->locate(d);
     legs[m].length = lengths[j];
     const double wanted =
-        range_ ? std::min(momentum_->airspeed_limited_speed(d), table_->best_speed(legs[m].where)) : cruise_;
+        range_ ? std::min(momentum_->airspeed_limited_speed(d, kAirspeedMarginMps), table_->best_speed(legs[m].where))
+               : cruise_;
     legs[m].speed = momentum_->capped_speed(d, wanted);
     ++m;
   }

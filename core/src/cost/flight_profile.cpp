@@ -40,11 +40,12 @@ double MomentumFlight::capped_speed(const Vec3& d, double speed) const {
   return speed;
 }
 
-double MomentumFlight::airspeed_limited_speed(const Vec3& d) const {
+double MomentumFlight::airspeed_limited_speed(const Vec3& d, double margin) const {
   // |s d - w| = u_max: s^2 - 2 s (d.w) + |w|^2 - u_max^2 = 0, the larger root.
   const Vec3& w = power_.wind();
   const double dw = d.dot(w);
-  const double disc = dw * dw - w.squaredNorm() + airspeed_max_ * airspeed_max_;
+  const double u_max = std::max(0.0, airspeed_max_ - margin);
+  const double disc = dw * dw - w.squaredNorm() + u_max * u_max;
   return disc < 0 ? 0.0 : std::max(0.0, dw + std::sqrt(disc));
 }
 
@@ -89,8 +90,12 @@ FlightProfile MomentumFlight::fly(const Vec3* p, std::size_t n, const double* sp
     corner[j + 1] = std::min(corner[j + 1], std::sqrt(corner[j] * corner[j] + 2 * a_max_ * legs[j].length));
 
   const Vec3& wind = power_.wind();
-  const auto note_airspeed = [&](const Vec3& d, double s) {
-    out.max_airspeed_mps = std::max(out.max_airspeed_mps, (s * d - wind).norm());
+  const auto note_airspeed = [&](const Vec3& d, double s, std::size_t segment) {
+    const double airspeed = (s * d - wind).norm();
+    if (airspeed > out.max_airspeed_mps) {
+      out.max_airspeed_mps = airspeed;
+      out.max_airspeed_segment = segment;
+    }
   };
   for (std::size_t j = 0; j < m; ++j) {
     const Leg& leg = legs[j];
@@ -116,9 +121,7 @@ FlightProfile MomentumFlight::fly(const Vec3* p, std::size_t n, const double* sp
     out.time_s += t_up + t_cruise + t_down;
     out.leg_energy_j[leg.segment] = e_up + e_cruise + e_down;
     out.leg_time_s[leg.segment] = t_up + t_cruise + t_down;
-    note_airspeed(leg.direction, c0);
-    note_airspeed(leg.direction, peak);
-    note_airspeed(leg.direction, c1);
+    for (double s : {c0, peak, c1}) note_airspeed(leg.direction, s, leg.segment);
   }
   out.within_limits = out.max_airspeed_mps <= airspeed_max_ + 1e-9;
   return out;

@@ -18,7 +18,8 @@ std::vector<std::optional<double>> speed_commands(const Path& path, const std::v
   for (std::size_t j = 0; j < out.size() && j < speeds_mps.size(); ++j) {
     const double fraction = horizontal_fraction(path[j], path[j + 1]);
     if (!(fraction > 1e-9) || !(speeds_mps[j] > 0)) continue;
-    const double h = std::round(speeds_mps[j] * fraction / kSpeedResolutionMps) * kSpeedResolutionMps;
+    // Down, not to the nearest: the file never commands more than was planned.
+    const double h = std::floor(speeds_mps[j] * fraction / kSpeedResolutionMps + 1e-9) * kSpeedResolutionMps;
     if (!(h > 0) || (last && *last == h)) continue;
     out[j] = last = h;
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace uavplan::planning {
 
@@ -24,7 +25,8 @@ SpeedBounds speed_bounds(const cost::EnergyModel& energy, const Path& path, cons
     double lo = range.min_mps, hi = range.max_mps;
     if (delta != Vec3::Zero()) {
       const Vec3 d = delta.normalized();
-      hi = std::min({hi, flight.airspeed_limited_speed(d), flight.capped_speed(d, hi)});
+      hi = std::min(
+          {hi, flight.airspeed_limited_speed(d, cost::EnergyModel::kAirspeedMarginMps), flight.capped_speed(d, hi)});
       lo = std::min(lo, hi);
     }
     b.lo.push_back(lo);
@@ -77,6 +79,22 @@ std::vector<double> lowest_equal_speeds(const cost::EnergyModel& energy, const P
 }
 
 }  // namespace
+
+std::optional<SingleSpeed> best_single_speed(const cost::EnergyModel& energy, const Path& path) {
+  if (!energy.momentum() || path.size() < 2) return std::nullopt;
+  // The least limit over the segments: one speed must keep all of them.
+  const auto& flight = *energy.momentum();
+  double hi = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j + 1 < path.size(); ++j)
+    if (path[j + 1] != path[j])
+      hi = std::min(hi, flight.airspeed_limited_speed((path[j + 1] - path[j]).normalized(),
+                                                      cost::EnergyModel::kAirspeedMarginMps));
+  if (!std::isfinite(hi) || hi < 0.2) return std::nullopt;
+  const auto joules = [&](double v) { return energy.fly(path, std::vector<double>(path.size() - 1, v)).energy_j; };
+  double best = energy.cruise_speed() <= hi ? energy.cruise_speed() : hi, best_energy = joules(best);
+  golden_section(joules, 0.1, hi, best, best_energy);
+  return SingleSpeed{best, best_energy};
+}
 
 std::vector<double> planned_speeds(const cost::CostModel& cost, const Path& path) {
   if (!chooses_speeds(cost)) return {};

@@ -45,9 +45,14 @@ class EnergyModel {
   /// figure; every reported figure is exact). `lengths`: the segment lengths.
   [[nodiscard]] double objective_energy_j(const Vec3* path, const double* lengths, std::size_t count,
                                           double length) const;
+  /// How far under airspeed_max the planner keeps every phase: a vehicle
+  /// file's speeds are written to the centimetre per second, and a plan on
+  /// the limit itself would cross it when read back.
+  static constexpr double kAirspeedMarginMps = 0.05;
   /// The planner's speed for a segment along unit direction d: the speed
   /// of least energy per metre in cruise, within speed_range_mps and the
-  /// airspeed limit (the cruise speed when the planner chooses none).
+  /// airspeed limit less kAirspeedMarginMps (the cruise speed when the
+  /// planner chooses none).
   [[nodiscard]] double planned_speed(const Vec3& d) const;
   /// Whether the planner chooses speeds (a momentum vehicle with a speed range).
   [[nodiscard]] bool plans_speeds() const { return range_.has_value(); }

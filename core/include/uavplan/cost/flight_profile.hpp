@@ -14,11 +14,12 @@ namespace uavplan::cost {
 struct FlightProfile {
   double energy_j = 0;
   double time_s = 0;
-  bool within_limits = true;         ///< airspeed <= airspeed_max at both ends of every phase
-  double max_airspeed_mps = 0;       ///< the largest of those airspeeds
-  std::vector<double> speeds_mps;    ///< per segment as given: V_j after the caps, 0 for a zero-length one
-  std::vector<double> leg_time_s;    ///< per segment as given: the time its phases take
-  std::vector<double> leg_energy_j;  ///< per segment as given: the energy of its phases
+  bool within_limits = true;             ///< airspeed <= airspeed_max at both ends of every phase
+  double max_airspeed_mps = 0;           ///< the largest of those airspeeds
+  std::size_t max_airspeed_segment = 0;  ///< where it is (j of the path as given)
+  std::vector<double> speeds_mps;        ///< per segment as given: V_j after the caps, 0 for a zero-length one
+  std::vector<double> leg_time_s;        ///< per segment as given: the time its phases take
+  std::vector<double> leg_energy_j;      ///< per segment as given: the energy of its phases
 };
 
 /// One phase (accelerate, cruise or decelerate) of one segment.
@@ -51,8 +52,8 @@ class MomentumFlight {
   /// V after the climb and descent caps along unit direction d.
   [[nodiscard]] double capped_speed(const Vec3& d, double speed) const;
   /// The largest ground speed along unit direction d whose airspeed stays
-  /// within airspeed_max (0 when even hovering there exceeds it).
-  [[nodiscard]] double airspeed_limited_speed(const Vec3& d) const;
+  /// within airspeed_max - margin (0 when even hovering there exceeds it).
+  [[nodiscard]] double airspeed_limited_speed(const Vec3& d, double margin = 0) const;
 
   /// Energy of a ramp along d from speed s0 to s1 (8-point Gauss-Legendre).
   [[nodiscard]] double ramp_energy_j(const Vec3& d, double s0, double s1) const;

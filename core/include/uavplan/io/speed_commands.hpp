@@ -13,7 +13,7 @@ namespace uavplan::io {
 /// Speeds are written to the centimetre per second.
 inline constexpr double kSpeedResolutionMps = 0.01;
 
-/// Per segment j: V_j |d_xy| (rounded to kSpeedResolutionMps) when it
+/// Per segment j: V_j |d_xy| (rounded down to kSpeedResolutionMps) when it
 /// differs from the last one commanded, else nullopt; nullopt too for a
 /// segment with no horizontal part (a climb or descent in place flies at the
 /// autopilot's vertical limits). `speeds_mps`: V_j after the caps, one per

@@ -10,6 +10,7 @@
 // section per segment, then per pair of neighbours together (a corner's
 // speed follows the slower of its two segments, which one alone cannot
 // raise), until a sweep gains nothing. Deterministic: no random numbers.
+#include <optional>
 #include <vector>
 
 #include "uavplan/cost/cost_model.hpp"
@@ -25,5 +26,15 @@ std::vector<double> planned_speeds(const cost::CostModel& cost, const Path& path
 /// airspeed limit, from `start` (planned_speeds when empty). Empty when the
 /// planner chooses none.
 std::vector<double> optimise_speeds(const cost::CostModel& cost, const Path& path, std::vector<double> start = {});
+
+/// For a plan flown at one fixed speed: the single speed, in (0,
+/// airspeed_max] and under its margin, at which `path` would use the least
+/// energy, and that energy (momentum model; nullopt for the paper model or a
+/// path of no length). What the report says the best speed would save.
+struct SingleSpeed {
+  double speed_mps = 0;
+  double energy_j = 0;
+};
+std::optional<SingleSpeed> best_single_speed(const cost::EnergyModel& energy, const Path& path);
 
 }  // namespace uavplan::planning
