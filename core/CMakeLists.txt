@@ -32,6 +32,7 @@ add_library(uavplan_core
   src/planning/presets.cpp
   src/planning/flight_repair.cpp
   src/planning/speed_choice.cpp
+  src/planning/energy_optimum.cpp
   src/planning/comparison.cpp
   src/io/result_json.cpp
   src/io/mission_planner_wpl.cpp

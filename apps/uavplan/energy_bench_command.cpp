@@ -1,7 +1,7 @@
 // `uavplan bench-energy`: the paper's claim measured honestly (issue 16).
 // Energy-aware against energy-ignored planning, and planner-chosen speeds
-// against a fixed cruise speed, on the orchard, a hill and a windy
-// orchard, under the paper's sampled model and the momentum model. Writes
+// against a fixed cruise speed, on the orchard, a hill and the orchard in
+// a tailwind and a headwind, under the paper's sampled model and the momentum model. Writes
 // table.md and runs.csv; every plan uses the default preset.
 #include <algorithm>
 #include <cmath>
@@ -50,11 +50,15 @@ double median(std::vector<double> v) {
 std::vector<Setting> settings(const EnergyBenchArgs& a) {
   const auto orchard = mission::load_mission_file(a.orchard);
   const auto hill = mission::load_mission_file(a.hill);
-  auto windy = orchard;
-  windy.wind = {6, 250};  // the vectors' wind: mostly a tailwind on the way to the goal
+  // The orchard's route runs towards 71 deg (clockwise from north): wind
+  // from 250 deg is nearly a tailwind, from 70 deg nearly a headwind.
+  auto tailwind = orchard, headwind = orchard;
+  tailwind.wind = {6, 250};
+  headwind.wind = {6, 70};
   std::vector<Setting> out;
-  for (const auto& [label, base] :
-       {std::pair{"orchard", orchard}, std::pair{"hill", hill}, std::pair{"orchard, 6 m/s wind from 250 deg", windy}}) {
+  for (const auto& [label, base] : {std::pair{"orchard", orchard}, std::pair{"hill", hill},
+                                    std::pair{"orchard, 6 m/s tailwind (from 250 deg)", tailwind},
+                                    std::pair{"orchard, 6 m/s headwind (from 70 deg)", headwind}}) {
     auto paper = base;
     paper.vehicle.energy.model = mission::EnergyModelKind::paper;
     paper.wind = {};  // the paper model has no wind: the calm mission

@@ -9,6 +9,9 @@
 #include "mission_fixture.hpp"
 #include "uavplan/cost/energy_model.hpp"
 #include "uavplan/cost/momentum_power.hpp"
+#include "uavplan/cost/cost_model.hpp"
+#include "uavplan/planning/energy_optimum.hpp"
+#include "uavplan/planning/speed_choice.hpp"
 
 using namespace uavplan;
 
@@ -126,4 +129,52 @@ TEST(Momentum, PlannedSpeedIsTheBestRangeSpeedWithinTheLimits) {
   const cost::EnergyModel limited(m.vehicle, m.wind);
   const double s = limited.planned_speed(east);
   EXPECT_LE((s * east - m.wind.velocity()).norm(), 10 + 1e-9);
+}
+
+// The energy reference of `uavplan optimum` (energy_optimum.hpp).
+TEST(EnergyOptimum, AnOpenFieldIsTheStraightLineAtTheBestSpeed) {
+  auto m = test::flat_mission();
+  m.vehicle.speed_range = mission::SpeedRange{1, 15};
+  const auto opt = planning::energy_optimum(m);
+  ASSERT_TRUE(opt.has_value());
+  const auto& best = opt->best();
+  EXPECT_EQ(best.path.size(), 2u);
+  const double length = (m.goal - m.start).norm();
+  EXPECT_NEAR(best.length_m, length, 1e-9);
+  // Cruise energy: the length at the least energy per metre, found by a scan here.
+  const cost::MomentumFlight flight(m.vehicle, Vec3::Zero());
+  double e_star = 1e9;
+  for (double v = 1; v <= 15; v += 0.001) e_star = std::min(e_star, flight.cruise_power_w(Vec3::UnitX(), v) / v);
+  EXPECT_NEAR(best.cruise_energy_j, length * e_star, 1e-3 * length * e_star);
+  // Flown, the start and the stop cost more than cruising all the way.
+  EXPECT_GT(best.flown_energy_j, best.cruise_energy_j);
+}
+
+TEST(EnergyOptimum, ConvergesAroundTreesAndBeatsEveryPathItWasGiven) {
+  auto m = test::flat_mission();
+  m.vehicle.speed_range = mission::SpeedRange{1, 15};
+  test::add_cylinder(m, 20, 15, 3, 8);
+  test::add_cylinder(m, 12, 8, 2, 8);
+  test::add_cylinder(m, 29, 22, 2, 8);
+  const auto opt = planning::energy_optimum(m, 256);
+  ASSERT_TRUE(opt.has_value());
+  ASSERT_GE(opt->steps.size(), 5u);  // K = 8 .. 128 at least
+  const auto& last = opt->steps.back();
+  const auto& before = opt->steps[opt->steps.size() - 2];
+  EXPECT_LT(std::abs(last.cruise_energy_j / before.cruise_energy_j - 1), 2e-3) << "not converging";
+  // Its route is clear of the trees and flown within the limits.
+  const cost::CostModel cost(m);
+  const auto b = cost.breakdown(opt->best().path, opt->best().speeds);
+  EXPECT_TRUE(b.collision_free);
+  EXPECT_TRUE(b.within_limits);
+  EXPECT_NEAR(b.energy_J, opt->best().flown_energy_j, 1e-9 * b.energy_J);
+  // A detour the other way round costs more.
+  const Path around{m.start, {2, 28, 2}, m.goal};
+  EXPECT_GT(cost.energy().fly(around, planning::optimise_speeds(cost, around)).energy_j, opt->best().flown_energy_j);
+}
+
+TEST(EnergyOptimum, AppliesToTheMomentumModelOnFlatTerrainOnly) {
+  auto m = test::flat_mission();
+  m.vehicle.energy.model = mission::EnergyModelKind::paper;
+  EXPECT_FALSE(planning::energy_optimum(m).has_value());
 }
