@@ -1,8 +1,9 @@
 // `uavplan bench-energy`: the paper's claim measured honestly (issue 16).
 // Energy-aware against energy-ignored planning, and planner-chosen speeds
 // against a fixed cruise speed, on the orchard, a hill and the orchard in
-// a tailwind and a headwind, under the paper's sampled model and the momentum model. Writes
-// table.md and runs.csv; every plan uses the default preset.
+// a tailwind and a headwind, under the paper's sampled model and the
+// momentum model. Writes table.md and runs.csv; every plan uses the default
+// preset.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -213,6 +213,20 @@ def same_result_as_in_process(s):
     for key in ("waypoints_enu", "convergence", "evaluations", "J_total", "feasible", "collision_free", "best_island"):
         check(a[key] == b[key], f"{key} differs: dds {a[key]} vs local {b[key]}")
     check(os.path.exists(os.path.join(dds_out, "mission.waypoints")), "no mission.waypoints via dds")
+    # Issue 16: the vehicle, the wind and the chosen speeds cross too.
+    windy = os.path.join(s.dir, "orchard-speeds-wind.yaml")
+    with open(orchard()) as f:
+        text = f.read()
+    text = re.sub(r"(\n  cruise_speed_mps: 3.0[^\n]*)", r"\1\n  speed_range_mps: [1, 15]", text)
+    with open(windy, "w") as f:
+        f.write(text.replace("\nweights:", "\nwind: {speed_mps: 6, from_deg: 70}\nweights:"))
+    for out_dir, via in ((dds_out + "-wind", ["--via", "dds"]), (local_out + "-wind", ["--islands", "4"])):
+        out = s.uavplan("plan", windy, *via, "--seed", "3", "--out", out_dir, dds=via[0] == "--via")
+        check(out.returncode in (0, 3), f"plan {via}: {out.returncode} {out.stderr}")
+    a, b = result(dds_out + "-wind"), result(local_out + "-wind")
+    for key in ("waypoints_enu", "speeds_mps", "energy_J", "J_total", "flight_time_s", "within_limits", "flyable"):
+        check(a[key] == b[key], f"wind: {key} differs: dds {a[key]} vs local {b[key]}")
+    check(a["energy_model"] == "momentum" and len(set(a["speeds_mps"])) > 1, "no chosen speeds through the services")
 
 
 def kill_planner_mid_request(s):
