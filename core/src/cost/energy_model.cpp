@@ -84,7 +84,7 @@ double EnergyModel::objective_energy_j(const Vec3* p, const double* lengths, std
   // allocation for mission-sized paths.
   struct Leg {
     PowerTable::Direction where;
-    double length, speed, cos_next;
+    double length, speed;
     Vec3 direction;
   };
   constexpr std::size_t kStack = 72;
@@ -115,20 +115,12 @@ double EnergyModel::objective_energy_j(const Vec3* p, const double* lengths, std
   }
   if (m == 0) return 0;
   const double a = momentum_->accel_max();
-  corner[0] = corner[m] = 0;
-  for (std::size_t j = 1; j < m; ++j)
-    corner[j] =
-        std::min(legs[j - 1].speed, legs[j].speed) * std::max(0.0, legs[j - 1].direction.dot(legs[j].direction));
-  for (std::size_t j = m; j-- > 0;)
-    corner[j] = std::min(corner[j], std::sqrt(corner[j + 1] * corner[j + 1] + 2 * a * legs[j].length));
-  for (std::size_t j = 0; j < m; ++j)
-    corner[j + 1] = std::min(corner[j + 1], std::sqrt(corner[j] * corner[j] + 2 * a * legs[j].length));
+  profile::corner_speeds(legs, m, a, corner);
   double energy = 0;
   for (std::size_t j = 0; j < m; ++j) {
     const Leg& leg = legs[j];
     const double c0 = corner[j], c1 = corner[j + 1];
-    const double peak = std::min(leg.speed, std::sqrt((2 * a * leg.length + c0 * c0 + c1 * c1) / 2));
-    const double cruise = std::max(0.0, leg.length - (2 * peak * peak - c0 * c0 - c1 * c1) / (2 * a));
+    const auto [peak, up, down, cruise] = profile::segment_phases(leg.length, leg.speed, c0, c1, a);
     energy += table_->ramp_energy_j(leg.where, c0, peak) + table_->ramp_energy_j(leg.where, peak, c1);
     if (cruise > 0) energy += table_->cruise_power_w(leg.where, peak) * cruise / peak;
   }

@@ -78,16 +78,8 @@ FlightProfile MomentumFlight::fly(const Vec3* p, std::size_t n, const double* sp
   const std::size_t m = legs.size();
   if (m == 0) return out;
 
-  // Speeds at the waypoints: at rest at both ends, a turn of 90 degrees or
-  // more stops the vehicle, then what a_max allows backward and forward.
   std::vector<double> corner(m + 1, 0.0);
-  for (std::size_t j = 1; j < m; ++j)
-    corner[j] =
-        std::min(legs[j - 1].speed, legs[j].speed) * std::max(0.0, legs[j - 1].direction.dot(legs[j].direction));
-  for (std::size_t j = m; j-- > 0;)
-    corner[j] = std::min(corner[j], std::sqrt(corner[j + 1] * corner[j + 1] + 2 * a_max_ * legs[j].length));
-  for (std::size_t j = 0; j < m; ++j)
-    corner[j + 1] = std::min(corner[j + 1], std::sqrt(corner[j] * corner[j] + 2 * a_max_ * legs[j].length));
+  profile::corner_speeds(legs, m, a_max_, corner.data());
 
   const Vec3& wind = power_.wind();
   const auto note_airspeed = [&](const Vec3& d, double s, std::size_t segment) {
@@ -100,10 +92,7 @@ FlightProfile MomentumFlight::fly(const Vec3* p, std::size_t n, const double* sp
   for (std::size_t j = 0; j < m; ++j) {
     const Leg& leg = legs[j];
     const double c0 = corner[j], c1 = corner[j + 1];
-    const double peak = std::min(leg.speed, std::sqrt((2 * a_max_ * leg.length + c0 * c0 + c1 * c1) / 2));
-    const double up = (peak * peak - c0 * c0) / (2 * a_max_);
-    const double down = (peak * peak - c1 * c1) / (2 * a_max_);
-    const double cruise = std::max(0.0, leg.length - up - down);
+    const auto [peak, up, down, cruise] = profile::segment_phases(leg.length, leg.speed, c0, c1, a_max_);
     const double e_up = ramp_energy_j(leg.direction, c0, peak);
     const double e_cruise = cruise > 0 ? cruise_power_w(leg.direction, peak) * cruise / peak : 0.0;
     const double e_down = ramp_energy_j(leg.direction, peak, c1);

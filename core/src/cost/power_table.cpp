@@ -1,5 +1,7 @@
 #include "uavplan/cost/power_table.hpp"
 
+#include "uavplan/optim/golden_section.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -35,27 +37,13 @@ Vec3 grid_direction(double dz, double cos_psi, const Vec3& wind_unit) {
   return d.normalized();
 }
 
-// The cruise speed of least P(s d, 0) / s in [lo, hi]: golden section (the
-// energy per metre is unimodal in the speed), then the better end.
+// The cruise speed of least P(s d, 0) / s in [lo, hi] (the energy per
+// metre is unimodal in the speed), the ends included.
 double least_energy_per_metre(const MomentumFlight& flight, const Vec3& d, double lo, double hi) {
   const auto per_metre = [&](double s) { return flight.cruise_power_w(d, s) / s; };
-  const double ratio = (std::sqrt(5.0) - 1) / 2;
-  double a = lo, b = hi;
-  double x1 = b - ratio * (b - a), x2 = a + ratio * (b - a);
-  double f1 = per_metre(x1), f2 = per_metre(x2);
-  for (int i = 0; i < 60 && b - a > 1e-6; ++i) {
-    if (f1 <= f2) {
-      b = x2, x2 = x1, f2 = f1;
-      x1 = b - ratio * (b - a), f1 = per_metre(x1);
-    } else {
-      a = x1, x1 = x2, f1 = f2;
-      x2 = a + ratio * (b - a), f2 = per_metre(x2);
-    }
-  }
-  const double mid = 0.5 * (a + b);
-  double best = mid, f_best = per_metre(mid);
-  for (double end : {lo, hi})
-    if (const double f = per_metre(end); f < f_best) best = end, f_best = f;
+  double best = lo, f_best = per_metre(lo);
+  if (const double f = per_metre(hi); f < f_best) best = hi, f_best = f;
+  optim::golden_section(per_metre, lo, hi, 1e-6, best, f_best);
   return best;
 }
 

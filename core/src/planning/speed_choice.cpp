@@ -1,5 +1,7 @@
 #include "uavplan/planning/speed_choice.hpp"
 
+#include "uavplan/optim/golden_section.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -35,27 +37,7 @@ SpeedBounds speed_bounds(const cost::EnergyModel& energy, const Path& path, cons
   return b;
 }
 
-// Golden-section search of f on [lo, hi] from the current best (x, fx):
-// keeps x unless a point found is lower.
-template <class F>
-void golden_section(F&& f, double lo, double hi, double& x, double& fx) {
-  constexpr double kRatio = 0.6180339887498949;
-  constexpr double kTolerance = 1e-4;  // m/s
-  double a = lo, b = hi;
-  double x1 = b - kRatio * (b - a), x2 = a + kRatio * (b - a);
-  double f1 = f(x1), f2 = f(x2);
-  while (b - a > kTolerance) {
-    if (f1 <= f2) {
-      b = x2, x2 = x1, f2 = f1;
-      x1 = b - kRatio * (b - a), f1 = f(x1);
-    } else {
-      a = x1, x1 = x2, f1 = f2;
-      x2 = a + kRatio * (b - a), f2 = f(x2);
-    }
-  }
-  for (const auto& [xi, fi] : {std::pair{x1, f1}, std::pair{x2, f2}})
-    if (fi < fx) x = xi, fx = fi;
-}
+constexpr double kSpeedTolerance = 1e-4;  // m/s
 
 // A command above the speed a segment can reach changes nothing in the
 // profile, so the search may leave one there; but an autopilot that
@@ -92,7 +74,7 @@ std::optional<SingleSpeed> best_single_speed(const cost::EnergyModel& energy, co
   if (!std::isfinite(hi) || hi < 0.2) return std::nullopt;
   const auto joules = [&](double v) { return energy.fly(path, std::vector<double>(path.size() - 1, v)).energy_j; };
   double best = energy.cruise_speed() <= hi ? energy.cruise_speed() : hi, best_energy = joules(best);
-  golden_section(joules, 0.1, hi, best, best_energy);
+  optim::golden_section(joules, 0.1, hi, kSpeedTolerance, best, best_energy);
   return SingleSpeed{best, best_energy};
 }
 
@@ -123,12 +105,12 @@ std::vector<double> optimise_speeds(const cost::CostModel& cost, const Path& pat
       if (path[j + 1] == path[j] || bounds.lo[j] >= bounds.hi[j]) continue;
       std::vector<double> trial = speeds;
       double x = speeds[j];
-      golden_section(
+      optim::golden_section(
           [&](double v) {
             trial[j] = v;
             return joules(trial);
           },
-          bounds.lo[j], bounds.hi[j], x, best);
+          bounds.lo[j], bounds.hi[j], kSpeedTolerance, x, best);
       speeds[j] = x;
     }
     // Neighbours together: both shifted by t, within both bounds.
@@ -138,13 +120,13 @@ std::vector<double> optimise_speeds(const cost::CostModel& cost, const Path& pat
       if (!(hi > lo)) continue;
       std::vector<double> trial = speeds;
       double t = 0;
-      golden_section(
+      optim::golden_section(
           [&](double shift) {
             trial[j] = speeds[j] + shift;
             trial[j + 1] = speeds[j + 1] + shift;
             return joules(trial);
           },
-          lo, hi, t, best);
+          lo, hi, kSpeedTolerance, t, best);
       speeds[j] += t;
       speeds[j + 1] += t;
     }

@@ -2,6 +2,8 @@
 // The flight profile of cost-model.md 4c: how a multirotor flies a polyline
 // at commanded speeds (corner speeds, a_max ramps, climb and descent caps),
 // and what that costs in the momentum model's power.
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "uavplan/cost/momentum_power.hpp"
@@ -34,6 +36,39 @@ struct FlightPhase {
   double energy_j = 0;
   Vec3 direction = Vec3::UnitX();
 };
+
+/// The profile's arithmetic (cost-model.md 4c), shared by the exact flight
+/// and the optimiser's tabulated one.
+namespace profile {
+
+/// Speeds at the waypoints of the m flown segments `legs[0..m)` (each with
+/// .speed, .length and unit .direction): at rest at both ends, a turn of 90
+/// degrees or more stops the vehicle, then what a_max allows backward and
+/// forward. `corner` has m + 1 entries.
+template <class Legs>
+void corner_speeds(const Legs& legs, std::size_t m, double a_max, double* corner) {
+  corner[0] = corner[m] = 0;
+  for (std::size_t j = 1; j < m; ++j)
+    corner[j] =
+        std::min(legs[j - 1].speed, legs[j].speed) * std::max(0.0, legs[j - 1].direction.dot(legs[j].direction));
+  for (std::size_t j = m; j-- > 0;)
+    corner[j] = std::min(corner[j], std::sqrt(corner[j + 1] * corner[j + 1] + 2 * a_max * legs[j].length));
+  for (std::size_t j = 0; j < m; ++j)
+    corner[j + 1] = std::min(corner[j + 1], std::sqrt(corner[j] * corner[j] + 2 * a_max * legs[j].length));
+}
+
+/// A segment's three phases from its corner speeds: the peak it reaches and
+/// the lengths of its ramps up and down and of its cruise between.
+struct Phases {
+  double peak, up, down, cruise;
+};
+inline Phases segment_phases(double length, double speed, double c0, double c1, double a_max) {
+  const double peak = std::min(speed, std::sqrt((2 * a_max * length + c0 * c0 + c1 * c1) / 2));
+  const double up = (peak * peak - c0 * c0) / (2 * a_max), down = (peak * peak - c1 * c1) / (2 * a_max);
+  return {peak, up, down, std::max(0.0, length - up - down)};  // rounding may leave a cruise below 0
+}
+
+}  // namespace profile
 
 class MomentumFlight {
  public:
