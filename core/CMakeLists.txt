@@ -31,12 +31,15 @@ add_library(uavplan_core
   src/planning/reference_routes.cpp
   src/planning/presets.cpp
   src/planning/flight_repair.cpp
+  src/planning/waypoint_acceptance.cpp
+  src/planning/planning_margin.cpp
   src/planning/speed_choice.cpp
   src/planning/energy_optimum.cpp
   src/planning/comparison.cpp
   src/io/result_json.cpp
   src/io/mission_planner_wpl.cpp
   src/io/gcs_formats.cpp
+  src/io/gis_layers.cpp
   src/io/path_file.cpp
   src/io/speed_commands.cpp
   src/geodata/geodata.cpp

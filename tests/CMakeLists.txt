@@ -1,6 +1,5 @@
 # Unit tests: GoogleTest under ctest. The data directory holds a copy of the
-# spec's conformance vectors (../shared/spec/vectors) so the tests need
-# nothing outside the repository.
+# spec's conformance vectors so the tests need nothing outside the repository.
 add_executable(uavplan_unit_tests
   unit/test_conformance.cpp
   unit/test_bucketed_keys.cpp
@@ -9,6 +8,7 @@ add_executable(uavplan_unit_tests
   unit/test_momentum.cpp
   unit/test_geodesy_terrain.cpp
   unit/test_mission_loader.cpp
+  unit/test_mission_doc.cpp
   unit/test_clearance.cpp
   unit/test_flight_checks.cpp
   unit/test_routes.cpp
@@ -16,19 +16,21 @@ add_executable(uavplan_unit_tests
   unit/test_islands.cpp
   unit/test_planning.cpp
 )
-target_link_libraries(uavplan_unit_tests PRIVATE uavplan::core fcl GTest::gtest_main)  # FCL: cross-checks only
+target_link_libraries(uavplan_unit_tests PRIVATE uavplan::core fcl yaml-cpp GTest::gtest_main)  # FCL: cross-checks only
 if(UAVPLAN_SANITIZE)
   target_compile_definitions(uavplan_unit_tests PRIVATE UAVPLAN_SANITIZED_BUILD)
 endif()
 target_compile_definitions(uavplan_unit_tests PRIVATE
   UAVPLAN_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  UAVPLAN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
+  UAVPLAN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples"
+  UAVPLAN_DOCS="${CMAKE_SOURCE_DIR}/docs")
 uavplan_set_warnings(uavplan_unit_tests)
 include(GoogleTest)
 gtest_discover_tests(uavplan_unit_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(cli)
 add_subdirectory(energy)
+add_subdirectory(maps)
 add_subdirectory(system)
 add_subdirectory(deploy)
 add_subdirectory(fuzz)

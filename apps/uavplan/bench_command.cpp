@@ -74,7 +74,7 @@ void write_runs_csv(const std::string& path, const std::vector<Run>& runs, doubl
   std::ostringstream s;
   s << "variant,algorithm,options,seed,energy_ignored,J_total,J_area,length_m,energy_J,feasible,collision_free,"
        "above_terrain,within_band,inside_area,flyable,min_clearance_m,flight_time_s,battery_percent,"
-       "evaluations,wall_time_s,convergence_iteration,time_to_first_solution_s,ratio_to_optimum\n";
+       "evaluations,wall_time_s,convergence_iteration,time_to_first_solution_s,length_to_optimum\n";
   for (const Run& r : runs) {
     const auto& c = r.result.cost;
     s << r.variant.label << "," << r.variant.algorithm << "," << options_text(r.variant.params) << "," << r.seed << ","
@@ -83,7 +83,7 @@ void write_runs_csv(const std::string& path, const std::vector<Run>& runs, doubl
       << c.inside_area << "," << c.flyable << "," << c.min_clearance_m << "," << c.flight_time_s << ","
       << c.battery_percent << "," << r.result.evaluations << "," << r.result.wall_time_s << ","
       << r.convergence_iteration << "," << r.result.time_to_first_solution_s << ","
-      << (optimum > 0 ? c.J_total / optimum : NAN) << "\n";
+      << (optimum > 0 ? c.length_m / optimum : NAN) << "\n";
   }
   io::write_file_atomically(path, s.str());
 }
@@ -103,18 +103,21 @@ std::string table_md(const BenchArgs& a, const mission::Mission& m, const std::v
     << m.planner.iterations << " iterations, one swarm per run; RRT* at GEPSO's median wall time (" << rrt_budget * 1000
     << " ms; informed RRT* and BIT* likewise). Costs are J_total of cost-model.md; the exact optimum of "
        "energy-ignored planning (uavplan optimum) is "
-    << (optimum > 0 ? std::to_string(optimum) + " m" : std::string("not defined here (terrain)")) << ".\n\n"
-    << "| Algorithm | Options | Min cost | Median cost | Max cost | Median / optimum | Feasible | Flyable | "
+    << (optimum > 0 ? std::to_string(optimum) + " m" : std::string("not defined here (terrain)"))
+    << ". \"Median length / shortest\" compares like with like: the median path length against that shortest "
+       "length (the costs add the energy term, which a length has not).\n\n"
+    << "| Algorithm | Options | Min cost | Median cost | Max cost | Median length / shortest | Feasible | Flyable | "
        "Convergence iteration | Evaluations | Median wall time (ms) |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Variant& v : variants) {
     const auto rs = runs_of(runs, v.label);
     if (rs.empty() || v.energy_ignored) continue;
-    std::vector<double> j, wall;
+    std::vector<double> j, wall, length;
     double iters = 0, evals = 0;
     int feasible = 0, flyable = 0;
     for (const Run* r : rs) {
       flyable += r->result.cost.flyable;
       j.push_back(r->result.cost.J_total);
+      length.push_back(r->result.cost.length_m);
       wall.push_back(r->result.wall_time_s * 1000);
       iters += r->convergence_iteration;
       evals += static_cast<double>(r->result.evaluations);
@@ -123,7 +126,7 @@ std::string table_md(const BenchArgs& a, const mission::Mission& m, const std::v
     const auto n = static_cast<double>(rs.size());
     char row[512];
     char ratio[32] = "-";
-    if (optimum > 0) std::snprintf(ratio, sizeof ratio, "%.4f", median(j) / optimum);
+    if (optimum > 0) std::snprintf(ratio, sizeof ratio, "%.4f", median(length) / optimum);
     std::snprintf(row, sizeof row, "| %s | %s | %.2f | %.2f | %.2f | %s | %d/%zu | %d/%zu | %s | %.0f | %.1f |\n",
                   v.label.c_str(), options_text(v.params).c_str(), *std::min_element(j.begin(), j.end()), median(j),
                   *std::max_element(j.begin(), j.end()), ratio, feasible, rs.size(), flyable, rs.size(),
@@ -196,7 +199,7 @@ void plot_paths(const std::string& dir, const mission::Mission& m, const std::ve
     for (const Run* r : runs_of(runs, label))
       if (r->seed == 1 && r->result.path.size() >= 2) paths.push_back({title, r->result.path, r->result.speeds});
   for (const auto& failure : write_path_plots(dir, m, paths))
-    std::fprintf(stderr, "uavplan: warning: plot %s\n", failure.c_str());
+    std::fprintf(stderr, "uavplan: warning: plot %s: %s\n", failure.plot.c_str(), failure.reason.c_str());
 }
 
 int run_bench(const BenchArgs& a) {

@@ -19,40 +19,50 @@ std::string format(const char* fmt, double v) {
 
 }  // namespace
 
-std::vector<std::string> flyability_problems(const mission::Mission& m, const Path& path,
-                                             const cost::CostBreakdown& c) {
-  std::vector<std::string> out;
+std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c) {
+  std::vector<CheckFinding> out;
   if (c.flyable) return out;
   if (!c.collision_free) {
     const world::ClearanceChecker checker(m.world, m.vehicle.safety_radius_m);
     if (const auto at = checker.closest_approach(path); at && at->obstacle < m.world.obstacles.size())
-      out.push_back("collision_free: segment " + std::to_string(at->segment) + " comes " +
-                    format("%.2f m", -at->clearance_m) + " inside the safety radius of obstacle '" +
-                    m.world.obstacles[at->obstacle].id + "' at " + mission::describe_position(m, at->where));
+      out.push_back(
+          {"collision_free", "segment " + std::to_string(at->segment) + " comes " + format("%.2f m", -at->clearance_m) +
+                                 " inside the safety radius of obstacle '" + m.world.obstacles[at->obstacle].id +
+                                 "' at " + mission::describe_position(m, at->where)});
     else
-      out.push_back("collision_free: the path is not clear of the obstacles");
+      out.push_back({"collision_free", "the path is not clear of the obstacles"});
   }
   if (c.J_safe > 0 && c.collision_free)
-    out.push_back("feasible: J_safe = " + format("%.3f", c.J_safe) + " (a segment crosses an obstacle's r + r_safe)");
+    out.push_back(
+        {"feasible", "J_safe = " + format("%.3f", c.J_safe) + " (a segment crosses an obstacle's r + r_safe)"});
   for (const auto& v : cost::check_flight(m, path).violations)
-    out.push_back(v.check + ": segment " + std::to_string(v.segment) + " at " + mission::describe_position(m, v.where) +
-                  " is " + v.detail);
+    out.push_back({v.check, "segment " + std::to_string(v.segment) + " at " + mission::describe_position(m, v.where) +
+                                " is " + v.detail});
   if (!c.within_limits || !c.within_battery) {
     const cost::EnergyModel energy(m.vehicle, m.wind);
     const bool momentum = energy.kind() == mission::EnergyModelKind::momentum;
     if (!c.within_limits && momentum) {
       const auto flight = energy.fly(path, c.speeds_mps);
-      out.push_back("within_limits: segment " + std::to_string(flight.max_airspeed_segment) + " flies at " +
-                    format("%.2f m/s", flight.max_airspeed_mps) + " airspeed, over vehicle.airspeed_max_mps (" +
-                    format("%.2f m/s", m.vehicle.airspeed_max_mps) + ")");
+      out.push_back({"within_limits", "segment " + std::to_string(flight.max_airspeed_segment) + " flies at " +
+                                          format("%.2f m/s", flight.max_airspeed_mps) +
+                                          " airspeed, over vehicle.airspeed_max_mps (" +
+                                          format("%.2f m/s", m.vehicle.airspeed_max_mps) + ")"});
     }
     if (!c.within_battery)
-      out.push_back("within_battery: the flight uses " + format("%.0f J", c.energy_J) + " (" +
-                    format("%.1f %%", c.battery_percent) + " of vehicle.energy.e_max_j), more than the " +
-                    format("%.0f %%", 100 * (1 - m.vehicle.energy.reserve)) + " the reserve of " +
-                    format("%.0f %%", 100 * m.vehicle.energy.reserve) + " leaves");
+      out.push_back(
+          {"within_battery", "the flight uses " + format("%.0f J", c.energy_J) + " (" +
+                                 format("%.1f %%", c.battery_percent) + " of vehicle.energy.e_max_j), more than the " +
+                                 format("%.0f %%", 100 * (1 - m.vehicle.energy.reserve)) + " the reserve of " +
+                                 format("%.0f %%", 100 * m.vehicle.energy.reserve) + " leaves"});
   }
-  if (out.empty()) out.push_back("feasible: J_task is not finite");
+  if (out.empty()) out.push_back({"feasible", "J_task is not finite"});
+  return out;
+}
+
+std::vector<std::string> flyability_problems(const mission::Mission& m, const Path& path,
+                                             const cost::CostBreakdown& c) {
+  std::vector<std::string> out;
+  for (const auto& f : check_findings(m, path, c)) out.push_back(f.check + ": " + f.where);
   return out;
 }
 
@@ -60,22 +70,8 @@ std::vector<std::string> flight_warnings(const mission::Mission& m, const cost::
   std::vector<std::string> out;
   if (c.min_clearance_m > 0 && c.min_clearance_m < m.vehicle.warn_clearance_m)
     out.push_back("clearance " + format("%.2f m", c.min_clearance_m) + " beyond the safety radius is under " +
-                  "vehicle.warn_clearance_m (" + format("%.2f m", m.vehicle.warn_clearance_m) + ")");
-  return out;
-}
-
-Path merge_close_waypoints(const Path& path, double radius, int& merged) {
-  merged = 0;
-  if (path.size() < 3 || radius <= 0) return path;
-  Path out{path.front()};
-  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
-    if ((path[i] - out.back()).norm() < radius || (path.back() - path[i]).norm() < radius) {
-      ++merged;
-      continue;
-    }
-    out.push_back(path[i]);
-  }
-  out.push_back(path.back());
+                  "vehicle.warn_clearance_m (" + format("%.2f m", m.vehicle.warn_clearance_m) +
+                  "): the planner searched with that margin and found no wider way there");
   return out;
 }
 

@@ -9,18 +9,21 @@
 
 namespace uavplan::cli {
 
-/// One line per failed check of cost-model.md section 7 (and the collision
-/// and feasibility behind `flyable`): the check, the segment, the position
-/// (lat/lon for a geodetic mission) and by how much. Empty when flyable.
+/// A failed check of cost-model.md section 7 (or the collision and
+/// feasibility behind `flyable`), where it fails worst.
+struct CheckFinding {
+  std::string check;  ///< collision_free, feasible, above_terrain, within_band, inside_area
+  std::string where;  ///< the segment, the position (lat/lon for a geodetic mission) and by how much
+};
+
+/// One finding per failed check, its worst place. Empty when flyable.
+std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c);
+
+/// The findings as lines: "within_band: segment 3 at (...) is 6.00 m above z_max ...".
 std::vector<std::string> flyability_problems(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c);
 
 /// Warnings that do not stop a flight: a clearance under
 /// vehicle.warn_clearance_m.
 std::vector<std::string> flight_warnings(const mission::Mission& m, const cost::CostBreakdown& c);
-
-/// The path with every inner waypoint closer than `radius` to the one kept
-/// before it (or to the goal) dropped: an autopilot counts such a waypoint
-/// as reached before it gets there. `merged` gets how many were dropped.
-Path merge_close_waypoints(const Path& path, double radius, int& merged);
 
 }  // namespace uavplan::cli

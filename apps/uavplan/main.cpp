@@ -1,10 +1,14 @@
 // uavplan: the ground-control-station client.
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <new>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
+#include "run_identity.hpp"
 
 int uavplan::cli::exit_code_of(const std::function<int()>& body) {
   try {
@@ -15,8 +19,41 @@ int uavplan::cli::exit_code_of(const std::function<int()>& body) {
   }
 }
 
+namespace {
+
+// Levenshtein distance: how many edits make `a` into `b`.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The command a user meant: the nearest name, if it is near enough to be
+// a slip (or the word starts one); empty otherwise.
+std::string nearest_command(const std::string& typed, const std::vector<std::string>& names) {
+  std::string best;
+  std::size_t best_distance = SIZE_MAX;
+  for (const auto& name : names) {
+    const std::size_t d = name.rfind(typed, 0) == 0 ? 1 : edit_distance(typed, name);
+    if (d < best_distance) best_distance = d, best = name;
+  }
+  return best_distance <= std::max<std::size_t>(2, typed.size() / 3) ? best : std::string();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace uavplan::cli;
+  remember_command_line(argc, argv);
   CLI::App app{"uavplan: energy-aware quadcopter path planning (GEPSO)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("uavplan ") + UAVPLAN_VERSION);
@@ -30,9 +67,27 @@ int main(int argc, char** argv) {
   actions["bench"] = add_bench_command(app);
   actions["bench-energy"] = add_energy_bench_command(app);
   actions["optimum"] = add_optimum_command(app);
+
+  // A first word that is no command: name it, and the one meant.
+  if (argc >= 2 && argv[1][0] != '-' && !actions.count(argv[1])) {
+    std::vector<std::string> names;
+    for (const auto& [name, action] : actions) names.push_back(name);
+    const std::string meant = nearest_command(argv[1], names);
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    std::string typed(argv[1]);
+    for (char& ch : typed)
+      if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';  // no terminal control from argv
+    if (!meant.empty())
+      std::fprintf(stderr, "uavplan: '%s' is not a command; did you mean '%s'? (uavplan --help lists them)\n",
+                   typed.c_str(), meant.c_str());
+    else
+      std::fprintf(stderr, "uavplan: '%s' is not a command; expected one of: %s\n", typed.c_str(), list.c_str());
+    return kBadInput;
+  }
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
+  } catch (const CLI::Success& e) {  // --help, --version: what was asked for, exit 0
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

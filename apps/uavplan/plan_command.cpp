@@ -18,17 +18,23 @@
 #include "plots.hpp"
 #include "progress_bar.hpp"
 #include "report.hpp"
+#include "run_identity.hpp"
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/io/gcs_formats.hpp"
+#include "uavplan/io/gis_layers.hpp"
 #include "uavplan/io/mission_planner_wpl.hpp"
 #include "uavplan/io/result_json.hpp"
+#include "uavplan/mission/limits.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/comparison.hpp"
 #include "uavplan/planning/planner.hpp"
+#include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/presets.hpp"
 #include "uavplan/planning/reference_routes.hpp"
+#include "uavplan/planning/selection.hpp"
 #include "uavplan/planning/speed_choice.hpp"
+#include "uavplan/planning/waypoint_acceptance.hpp"
 
 namespace uavplan::cli {
 
@@ -49,6 +55,7 @@ struct PlanArgs {
   int requests = 1;         // with --via dds: this many at once, seeds seed .. seed + N - 1
   bool compare = false;     // RRT* at the same wall time: comparison.json
   bool force_unsafe = false;
+  bool json = false;  // a machine-readable summary on stdout instead of the text
   std::optional<double> deadline_s;
 };
 
@@ -81,6 +88,15 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
   if (a.waypoints) m.planner.waypoints = *a.waypoints;
   if (a.deadline_s) m.planner.deadline_s = *a.deadline_s;
   for (const auto& p : a.params) apply_param(p, m);
+  // Through the pool, a plan that names no planner (no --algorithm or
+  // --preset, no planner.algorithm or planner.preset in the mission) gets
+  // the pool's default planner (set-default-planner, launch --preset): the
+  // request carries neither, and the estimator fills them in.
+  const bool named = a.preset || a.algorithm || m.planner.algorithm_given || !m.planner.preset.empty();
+  if (a.via == "dds" && !named) {
+    m.planner.algorithm.clear();
+    m.planner.preset.clear();
+  }
   // The preset last: the user's algorithm and options win over it.
   const std::string preset = a.preset.value_or(m.planner.preset.empty() ? planning::kDefaultPreset : m.planner.preset);
   if (!m.planner.algorithm.empty() && !planning::is_sampling_planner(m.planner.algorithm)) try {
@@ -130,12 +146,13 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
                 params_text(m.planner.params).c_str(), r.islands, m.planner.particles, m.planner.iterations,
                 waypoint_count_text(m, r).c_str(), static_cast<unsigned long long>(r.seed),
                 r.energy_ignored ? ", energy ignored" : "");
-  std::printf("result      %s: %s, %s, %s, %s, %s (stop: %s)\n", c.flyable ? "flyable" : "NOT FLYABLE",
+  std::printf("result      %s: %s, %s, %s, %s, %s, %s, %s (stop: %s)\n", c.flyable ? "flyable" : "NOT FLYABLE",
               c.feasible ? "feasible" : "NOT feasible", c.collision_free ? "collision-free" : "COLLIDES",
               c.above_terrain ? "above terrain" : "BELOW TERRAIN", c.within_band ? "within band" : "OUT OF BAND",
-              c.inside_area ? "inside area" : "OUTSIDE AREA", optim::to_string(r.stop));
-  std::printf("J_total     %.4f  (range %.3f + safe %.3f + task %.3f + energy %.3f)\n", c.J_total, c.J_range, c.J_safe,
-              c.J_task, c.J_total - c.J_range - c.J_safe - c.J_task);
+              c.inside_area ? "inside area" : "OUTSIDE AREA", c.within_limits ? "within limits" : "OVER THE LIMITS",
+              c.within_battery ? "within battery" : "OVER THE BATTERY", optim::to_string(r.stop));
+  std::printf("J_total     %.4f  (range %.3f + safe %.3f + task %.3f + area %.3f + energy %.3f)\n", c.J_total,
+              c.J_range, c.J_safe, c.J_task, c.J_area, c.J_total - c.J_range - c.J_safe - c.J_task - c.J_area);
   const auto figure = [](double v, const char* fmt) {
     char text[48];
     std::snprintf(text, sizeof text, fmt, v);
@@ -145,8 +162,9 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
               figure(c.flight_time_s, "%.1f s").c_str(), figure(c.energy_J, "%.0f").c_str(),
               figure(c.battery_percent, "%.2f").c_str(), figure(c.min_clearance_m, "%.2f m").c_str());
   std::printf("search      %zu evaluations in %.3f s\n", r.evaluations, r.wall_time_s);
-  const std::string vehicle = vehicle_file ? ", " + out_dir + "/" + *vehicle_file +
-                                                 (r.cost.flyable ? " (and mission.plan, .kml, .geojson)" : "")
+  const std::string vehicle = vehicle_file
+                                  ? ", " + out_dir + "/" + *vehicle_file +
+                                        (r.cost.flyable ? " (and mission.plan, mission.kml, mission-*.geojson)" : "")
                               : m.geo ? " (no vehicle file: the path is not flyable)"
                                       : " (no vehicle file: an ENU mission without area.origin)";
   std::printf("wrote       %s/result.json%s\n", out_dir.c_str(), vehicle.c_str());
@@ -211,6 +229,15 @@ void print_comparison(const planning::Comparison& c) {
 }
 
 std::atomic<bool> g_cancel{false};
+bool g_json_printed = false;  // --json: the summary object is out
+
+// --json: a run that ended before its outputs (bad input, no route, a
+// system error) still prints one object, with the exit code; why is on stderr.
+int with_json_summary(const PlanArgs& args, int code) {
+  if (args.json && !g_json_printed)
+    std::printf("%s\n", nlohmann::json{{"exit_code", code}, {"outputs_written", false}}.dump(2).c_str());
+  return code;
+}
 extern "C" void on_interrupt(int) { g_cancel.store(true); }
 
 // The exit code a request's error code means to the caller.
@@ -282,13 +309,13 @@ void record_pool_choice(const msg::PlanResult& r, mission::Mission& m) {
 // Plans through the running services; fills `result` when a path came back,
 // and `comparison` when --compare got one.
 int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult& result,
-                 std::optional<planning::Comparison>& comparison) {
+                 std::optional<planning::Comparison>& comparison, std::string& planned_by) {
   dds::PoolClient client(args.node);
   if (args.compare && !client.wait_for_service("comparator", std::chrono::seconds(3))) {
     std::fprintf(stderr, "uavplan: --compare: no uavplan-comparator is running on domain %d\n", args.node.domain);
     return kSystemError;
   }
-  ProgressBar bar(m.planner.algorithm, m.planner.iterations);
+  ProgressBar bar(m.planner.algorithm.empty() ? "pool default" : m.planner.algorithm, m.planner.iterations);
   std::signal(SIGINT, on_interrupt);  // Ctrl-C cancels the request rather than killing the client
   std::thread canceller;
   if (args.cancel_after_ms > 0)
@@ -313,8 +340,11 @@ int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult
   result = dds::plan_result_from_msg(r);
   result.energy_ignored = args.energy_ignored;
   record_pool_choice(r, m);
-  std::printf("served by   %s island %u (world v%llu%s)\n", str(r.member_id()).c_str(), r.island(),
-              static_cast<unsigned long long>(outcome.world_version), outcome.pushed_world ? ", pushed" : "");
+  char served[320];
+  std::snprintf(served, sizeof served, "%s island %u (world v%llu%s)", str(r.member_id()).c_str(), r.island(),
+                static_cast<unsigned long long>(outcome.world_version), outcome.pushed_world ? ", pushed" : "");
+  planned_by = std::string("the planner pool over DDS (domain ") + std::to_string(args.node.domain) + "): " + served;
+  if (!args.json) std::printf("served by   %s\n", served);
   if (args.compare) {
     comparison = await_comparison(client, r, m, result);
     if (!comparison) return kSystemError;
@@ -361,90 +391,175 @@ int plan_many_via_dds(const PlanArgs& args, const mission::Mission& m) {
 
 // The files `plan` owns in its out folder: each plan removes the ones it
 // does not write again, and nothing else.
-const std::set<std::string> kOwnedOutputs{
-    "result.json",  "comparison.json", "mission.waypoints", "mission.UNSAFE-NOT-FLYABLE.waypoints",
-    "top-view.png", "top-view.svg",    "altitude.png",      "altitude.svg",
-    "power.png",    "power.svg",       "plot-data"};
+const std::set<std::string> kOwnedOutputs{"result.json",
+                                          "comparison.json",
+                                          "mission.waypoints",
+                                          "mission.UNSAFE-NOT-FLYABLE.waypoints",
+                                          "mission-field.geojson",
+                                          "mission-trees.geojson",
+                                          "mission-path.geojson",
+                                          "mission-waypoints.geojson",
+                                          "top-view.png",
+                                          "top-view.svg",
+                                          "altitude.png",
+                                          "altitude.svg",
+                                          "power.png",
+                                          "power.svg",
+                                          "plot-data"};
+
+// What the text summary prints after the files are in place.
+void print_outcome(const PlanArgs& args, const mission::Mission& m, const planning::PlanResult& result,
+                   const std::optional<std::string>& vehicle_file, int merged, const std::vector<std::string>& problems,
+                   const std::optional<planning::Comparison>& comparison,
+                   const std::vector<PlotFailure>& plot_failures) {
+  print_summary(m, result, args.out, vehicle_file);
+  if (const auto line = best_speed_line(m, result)) std::printf("speed       %s\n", line->c_str());
+  if (merged > 0)
+    std::printf("merged      %d waypoint(s) closer than vehicle.wp_radius_m (%.2f m) to their neighbour\n", merged,
+                m.vehicle.wp_radius_m);
+  for (const auto& w : flight_warnings(m, result.cost)) std::printf("warning     %s\n", w.c_str());
+  for (const auto& p : problems) std::printf("NOT FLYABLE %s\n", p.c_str());
+  if (comparison) {
+    print_comparison(*comparison);
+    std::printf("wrote       %s/comparison.json\n", args.out.c_str());
+  }
+  for (const auto& f : plot_failures) std::printf("PLOT FAILED %s: %s\n", f.plot.c_str(), f.reason.c_str());
+  if (plot_failures.size() < std::size(kPathPlotNames))
+    std::printf("plots       %s/top-view, altitude, power (.png, .svg)\n", args.out.c_str());
+  std::printf("report      %s/report.html (summary, checks, plots, files: read it before you fly)\n", args.out.c_str());
+}
+
+// The summary for --json: one object on stdout, for scripts.
+nlohmann::json outcome_json(const PlanArgs& args, const mission::Mission& m, const planning::PlanResult& result,
+                            const RunIdentity& id, const std::optional<std::string>& vehicle_file, int merged,
+                            const std::vector<CheckFinding>& findings, const std::set<std::string>& files,
+                            const std::vector<PlotFailure>& plot_failures,
+                            const std::optional<planning::Comparison>& comparison) {
+  nlohmann::json j;
+  j["uavplan"] = id.version;
+  j["mission"] = m.name;
+  j["mission_file"] = id.mission_file;
+  j["mission_sha256"] = id.mission_sha256;
+  j["planned_by"] = id.planned_by;
+  j["out"] = args.out;
+  j["preset"] = m.planner.preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(m.planner.preset);
+  j["algorithm"] = result.algorithm;
+  j["params"] = m.planner.params;
+  j["seed"] = result.seed;
+  j["energy_ignored"] = result.energy_ignored;
+  j["cost"] = io::breakdown_to_json(result.cost);
+  j["flyable"] = result.cost.flyable;
+  nlohmann::json problems = nlohmann::json::array();
+  for (const auto& f : findings) problems.push_back({{"check", f.check}, {"where", f.where}});
+  j["problems"] = problems;
+  j["warnings"] = flight_warnings(m, result.cost);
+  j["merged_waypoints"] = merged;
+  j["vehicle_file"] = vehicle_file ? nlohmann::json(*vehicle_file) : nlohmann::json(nullptr);
+  j["files"] = files;
+  nlohmann::json failed = nlohmann::json::array();
+  for (const auto& f : plot_failures) failed.push_back({{"plot", f.plot}, {"reason", f.reason}});
+  j["plots_failed"] = failed;
+  if (comparison) j["comparison"] = planning::comparison_to_json(m, *comparison);
+  return j;
+}
 
 // Writes result.json, the vehicle file (only for a flyable path, unless
-// --force-unsafe), comparison.json and the plots, all at once (OutputStage).
+// --force-unsafe), the GCS and GIS formats (flyable only), comparison.json,
+// the plots and report.html, all at once (OutputStage). A plot that fails is
+// said in the summary and the report, and the exit code is 4 (the other
+// files are written).
 int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning::PlanResult& result,
-                       std::optional<planning::Comparison>& comparison, int comparison_failed) {
-  // The vehicle gets the path as written: waypoints inside the acceptance
-  // radius merged, then every check again on what is left.
-  int merged = 0;
-  if (m.geo && result.path.size() >= 2) {
-    Path written = merge_close_waypoints(result.path, m.vehicle.wp_radius_m, merged);
-    if (merged > 0) {
-      result.path = std::move(written);
-      const cost::CostModel cost(m, result.energy_ignored ? 0.0 : m.weights.energy);
-      result.speeds = planning::optimise_speeds(cost, result.path);
-      result.cost = cost.breakdown(result.path, result.speeds);
-      if (comparison) comparison->planned = result;  // compare what is flown
-    }
+                       std::optional<planning::Comparison>& comparison, int comparison_failed, const RunIdentity& id) {
+  // The planner scored the path as flown (waypoints inside the acceptance
+  // radius merged); a path from the services is merged again here, where it
+  // lands, and every check runs again on what is left.
+  auto accepted = planning::merge_within_acceptance(result.path, m.vehicle.wp_radius_m);
+  if (accepted.merged > 0) {
+    result.path = std::move(accepted.path);
+    const cost::CostModel cost(m, result.energy_ignored ? 0.0 : m.weights.energy);
+    result.speeds = planning::optimise_speeds(cost, result.path);
+    result.cost = cost.breakdown(result.path, result.speeds);
+    result.merged_waypoints += accepted.merged;
+    if (comparison) comparison->planned = result;  // compare what is flown
   }
+  const int merged = result.merged_waypoints;
   const bool flyable = result.cost.flyable;
+  const auto findings = check_findings(m, result.path, result.cost);
   const auto problems = flyability_problems(m, result.path, result.cost);
   std::optional<std::string> vehicle_file;
   if (m.geo && (flyable || args.force_unsafe))
     vehicle_file = flyable ? "mission.waypoints" : "mission.UNSAFE-NOT-FLYABLE.waypoints";
+  std::vector<PlotFailure> plot_failures;
+  std::set<std::string> files;
   try {
     OutputStage stage(args.out);
     stage.write("result.json", io::plan_result_to_json(m, result).dump(2) + "\n");
     if (vehicle_file) stage.write(*vehicle_file, io::to_qgc_wpl(m, result.path, result.cost.speeds_mps));
-    if (vehicle_file && flyable) {  // the GCS formats, for a flyable plan only
+    if (vehicle_file && flyable) {  // the GCS and GIS formats, for a flyable plan only
       stage.write("mission.plan", io::to_qgc_plan(m, result.path, result.cost.speeds_mps, result.cost.leg_time_s));
       stage.write("mission.kml", io::to_kml(m, result.path));
-      stage.write("mission.geojson", io::to_geojson(m, result.path));
+      for (const auto& layer : io::to_geojson_layers(m, result.path)) stage.write(layer.name, layer.text);
     }
     if (comparison) stage.write("comparison.json", planning::comparison_to_json(m, *comparison).dump(2) + "\n");
-    std::vector<PlottedPath> plotted{
-        {result.algorithm.empty() ? "path" : result.algorithm, result.path, result.speeds}};
+    const std::string plan_label =
+        result.algorithm.empty() ? "planned path" : "planned path (" + result.algorithm + ")";
+    std::vector<PlottedPath> plotted{{plan_label, result.path, result.speeds}};
     if (comparison && comparison->energy_ignored)
       plotted.push_back({"energy-ignored", comparison->energy_ignored->path, comparison->energy_ignored->speeds});
     if (comparison && !comparison->baseline.path.empty())
       plotted.push_back({"rrtstar (same wall time)", comparison->baseline.path, comparison->baseline.speeds});
-    const auto plot_failures = write_path_plots(stage.dir(), m, plotted);  // a convenience: failures warn
-    auto files = stage.names();
+    plot_failures = write_path_plots(stage.dir(), m, plotted);
+    files = stage.names();
     files.insert("report.html");
-    stage.write("report.html",
-                render_report_html(
-                    {m, result, problems, flight_warnings(m, result.cost), {files.begin(), files.end()}, stage.dir()}));
+    stage.write("report.html", render_report_html({m,
+                                                   result,
+                                                   id,
+                                                   findings,
+                                                   flight_warnings(m, result.cost),
+                                                   {files.begin(), files.end()},
+                                                   plot_failures,
+                                                   stage.dir(),
+                                                   vehicle_file,
+                                                   merged,
+                                                   best_speed_line(m, result)}));
     stage.commit(kOwnedOutputs);
-
-    print_summary(m, result, args.out, vehicle_file);
-    if (const auto line = best_speed_line(m, result)) std::printf("speed       %s\n", line->c_str());
-    if (merged > 0)
-      std::printf("merged      %d waypoint(s) closer than vehicle.wp_radius_m (%.2f m) to their neighbour\n", merged,
-                  m.vehicle.wp_radius_m);
-    for (const auto& w : flight_warnings(m, result.cost)) std::printf("warning     %s\n", w.c_str());
-    for (const auto& p : problems) {
-      std::printf("NOT FLYABLE %s\n", p.c_str());
-      std::fprintf(stderr, "uavplan: not flyable: %s\n", p.c_str());
-    }
-    if (!flyable && m.geo && !args.force_unsafe)
-      std::fprintf(stderr, "uavplan: no vehicle file written (--force-unsafe writes one under a name that says so)\n");
-    if (comparison) {
-      print_comparison(*comparison);
-      std::printf("wrote       %s/comparison.json\n", args.out.c_str());
-    }
-    for (const auto& f : plot_failures) std::fprintf(stderr, "uavplan: warning: no plot %s\n", f.c_str());
-    if (plot_failures.size() < 3)
-      std::printf("plots       %s/top-view, altitude, power (.png, .svg)\n", args.out.c_str());
-    std::printf("report      %s/report.html (summary, checks, plots, files: read it before you fly)\n",
-                args.out.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "uavplan: %s\n", e.what());
     return kBadInput;
   }
-  if (comparison_failed != kSuccess) return comparison_failed;
-  return flyable ? kSuccess : kNoFeasiblePath;
+  for (const auto& p : problems) std::fprintf(stderr, "uavplan: not flyable: %s\n", p.c_str());
+  if (!flyable && m.geo && !args.force_unsafe)
+    std::fprintf(stderr, "uavplan: no vehicle file written (--force-unsafe writes one under a name that says so)\n");
+  for (const auto& f : plot_failures)
+    std::fprintf(stderr, "uavplan: no plot %s: %s\n", f.plot.c_str(), f.reason.c_str());
+  int code = flyable ? kSuccess : kNoFeasiblePath;
+  if (code == kSuccess && comparison_failed != kSuccess) code = comparison_failed;
+  if (code == kSuccess && !plot_failures.empty()) code = kSystemError;
+  if (args.json) {
+    auto j = outcome_json(args, m, result, id, vehicle_file, merged, findings, files, plot_failures, comparison);
+    j["exit_code"] = code;
+    j["outputs_written"] = true;
+    std::printf("%s\n", j.dump(2).c_str());
+    g_json_printed = true;
+  } else {
+    print_outcome(args, m, result, vehicle_file, merged, problems, comparison, plot_failures);
+  }
+  return code;
+}
+
+// Loads the mission file once: the bytes the plan is made from are the
+// bytes the report's SHA-256 is of.
+mission::Mission load_identified(const std::string& file, RunIdentity& id) {
+  const std::string text = mission::read_regular_file(file, mission::limits::kMaxMissionFileBytes);
+  id = identify_run(file, text);
+  return mission::load_mission_text(text, file);
 }
 
 int run_plan(const PlanArgs& args) {
   mission::Mission m;
+  RunIdentity id;
   try {
-    m = mission::load_mission_file(args.mission);
+    m = load_identified(args.mission, id);
     apply_overrides(args, m);
   } catch (const mission::MissionError& e) {
     std::fprintf(stderr, "uavplan: %s\n", e.what());
@@ -483,8 +598,23 @@ int run_plan(const PlanArgs& args) {
   int comparison_failed = kSuccess;  // the plan stands; the exit code says the comparison did not
   try {
     if (args.via == "dds") {
-      const int code = plan_via_dds(args, m, result, comparison);
+      int code = plan_via_dds(args, m, result, comparison, id.planned_by);
       if (code != kSuccess && result.path.empty()) return code;
+      if (!result.cost.flyable && planning::planning_margin_m(m) > 0) {
+        // As in one process: again at the hard radius, the better result.
+        planning::PlanResult hard;
+        std::optional<planning::Comparison> hard_comparison;
+        mission::Mission hard_mission = planning::without_margin(m);
+        const int hard_code = plan_via_dds(args, hard_mission, hard, hard_comparison, id.planned_by);
+        const std::vector<planning::ScoredPath> both{{0, result.path, result.cost, result.speeds},
+                                                     {1, hard.path, hard.cost, hard.speeds}};
+        if (!hard.path.empty() && planning::select_best(both) == 1) {
+          result = std::move(hard);
+          result.margin_dropped = true;
+          comparison = std::move(hard_comparison);
+          code = hard_code;
+        }
+      }
       comparison_failed = code;
     } else {
       ProgressBar bar(m.planner.algorithm, m.planner.iterations);
@@ -507,15 +637,16 @@ int run_plan(const PlanArgs& args) {
     return kBadInput;
   }
 
-  return write_plan_outputs(args, m, result, comparison, comparison_failed);
+  return write_plan_outputs(args, m, result, comparison, comparison_failed, id);
 }
 
 // `uavplan optimum`: the exact energy-ignored optimum on flat terrain (the
 // tangent visibility graph), its length, and its path written like a plan.
 int run_optimum(const PlanArgs& args) {
   mission::Mission m;
+  RunIdentity id;
   try {
-    m = mission::load_mission_file(args.mission);
+    m = load_identified(args.mission, id);
   } catch (const mission::MissionError& e) {
     std::fprintf(stderr, "uavplan: %s\n", e.what());
     return kBadInput;
@@ -543,14 +674,30 @@ int run_optimum(const PlanArgs& args) {
   r.cost = cost::CostModel(m, 0.0).breakdown(r.path);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
   const bool flat = m.world.terrain.is_flat() && std::abs(m.start.z() - m.goal.z()) < 1e-9;
-  std::printf("optimum     %.6f m around the obstacles (r + r_safe), start to goal%s%s\n", best.front().length_2d_m,
-              flat ? "" : " (horizontal length: the terrain is not flat or start and goal differ in height)",
-              best.front().exact ? "" : " (near-optimal: over 3000 obstacles, the exact graph of a corridor)");
-  std::printf("path        %zu points, %.4f m as flown (%.2f m off the circles: vehicle.warn_clearance_m), in %.3f s\n",
-              r.path.size(), r.cost.length_m, near.margin_m, r.wall_time_s);
+  if (!args.json) {
+    std::printf("optimum     %.6f m around the obstacles (r + r_safe), start to goal%s%s\n", best.front().length_2d_m,
+                flat ? "" : " (horizontal length: the terrain is not flat or start and goal differ in height)",
+                best.front().exact ? "" : " (near-optimal: over 3000 obstacles, the exact graph of a corridor)");
+    // The route was laid near.margin_m outside the circles; its straight
+    // chords cut the arcs, so the clearance the checks measure is less.
+    std::printf(
+        "path        %zu points, %.4f m as flown, routed %.2f m outside the circles (vehicle.warn_clearance_m); "
+        "its corners cut the arcs, so its clearance is %.2f m\n",
+        r.path.size(), r.cost.length_m, near.margin_m, r.cost.min_clearance_m);
+  }
   PlanArgs out = args;
   std::optional<planning::Comparison> none;
-  return write_plan_outputs(out, m, r, none, kSuccess);
+  id.planned_by = "this process (uavplan optimum: the tangent visibility graph)";
+  return write_plan_outputs(out, m, r, none, kSuccess, id);
+}
+
+// Every name --algorithm takes, from the registry: the swarms and OMPL's planners.
+std::string algorithm_help() {
+  std::string names;
+  for (const auto& n : optim::algorithm_names()) names += n + " | ";
+  return names + planning::kRrtStar + " | " + planning::kInformedRrtStar + " | " + planning::kBitStar +
+         " (OMPL, in this process), or 'default' (the pool's default planner, with --via dds; also what a plan "
+         "through the pool gets when neither the mission nor the command line names a planner)";
 }
 
 }  // namespace
@@ -559,21 +706,23 @@ Action add_optimum_command(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* cmd = app.add_subcommand(
       "optimum", "The exact shortest path around the obstacles (energy-ignored, flat terrain): length, path and files");
-  cmd->add_option("MISSION", args->mission, "Mission file (YAML, see mission-file.md)")->required();
+  cmd->add_option("MISSION", args->mission, "Mission file (YAML, see docs/mission-file.md)")->required();
   cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
-  return [args] { return run_optimum(*args); };
+  cmd->add_flag("--json", args->json, "Print the summary as one JSON object on stdout");
+  return [args] { return with_json_summary(*args, run_optimum(*args)); };
 }
 
 Action add_plan_command(CLI::App& app) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* cmd =
-      app.add_subcommand("plan", "Plan a mission in this process and write result.json and mission.waypoints");
-  cmd->add_option("MISSION", args->mission, "Mission file (YAML, see mission-file.md)")->required();
+      app.add_subcommand("plan",
+                         "Plan a mission (in this process, or --via dds through the services) and write its files: "
+                         "result.json, mission.waypoints, mission.plan, KML, GeoJSON, plots, report.html");
+  cmd->add_option("MISSION", args->mission, "Mission file (YAML, see docs/mission-file.md)")->required();
   cmd->add_option("--preset", args->preset,
                   "Named algorithm + options: default (the best measured; used when none is named) | paper (the "
                   "paper's GEPSO exactly, for reproduction)");
-  cmd->add_option("--algorithm", args->algorithm,
-                  "gepso | pso | theta-pso | tlbo | rrtstar, or 'default' (the pool's, with --via dds)");
+  cmd->add_option("--algorithm", args->algorithm, algorithm_help());
   cmd->add_option("--seed", args->seed, "Random seed, 0 or more (default: the mission's)")
       ->check(CLI::Range(static_cast<std::uint64_t>(0), static_cast<std::uint64_t>(1) << 52));
   cmd->add_option("--islands", args->islands, "Number of islands")->check(CLI::Range(1, 256));
@@ -597,12 +746,14 @@ Action add_plan_command(CLI::App& app) {
                 "same plan energy-ignored; prints them side by side and writes comparison.json");
   cmd->add_flag("--force-unsafe", args->force_unsafe,
                 "Write the vehicle file even for a path that is not flyable, as mission.UNSAFE-NOT-FLYABLE.waypoints");
+  cmd->add_flag("--json", args->json,
+                "Print the summary as one JSON object on stdout (files, checks, costs, problems, exit code)");
   cmd->add_option("--deadline", args->deadline_s,
                   "Planning deadline in seconds (default: the mission's planner.deadline_s)")
       ->check(CLI::Range(0.001, 86400.0));
   cmd->add_option("--requests", args->requests, "With --via dds: send N requests at once (seeds seed..seed+N-1)")
       ->check(CLI::Range(1, 100));
-  return [args] { return run_plan(*args); };
+  return [args] { return with_json_summary(*args, run_plan(*args)); };
 }
 
 }  // namespace uavplan::cli

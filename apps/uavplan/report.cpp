@@ -1,104 +1,320 @@
 #include "report.hpp"
 
-#include "uavplan/io/gcs_formats.hpp"
-
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 
+#include "uavplan/io/gcs_formats.hpp"
 #include "uavplan/optim/termination.hpp"
+#include "waypoint_table.hpp"
 
 namespace uavplan::cli {
 
 namespace {
 
+using io::xml_escape;
+
 std::string fixed(double v, const char* fmt) {
   if (!std::isfinite(v)) return "-";
-  char text[64];
+  char text[96];
   std::snprintf(text, sizeof text, fmt, v);
   return text;
 }
 
-std::string check_row(const char* name, bool ok, const std::string& meaning) {
-  return std::string("<tr><td>") + name + "</td><td class=\"" + (ok ? "ok\">&#10004; yes" : "bad\">&#10008; NO") +
-         "</td><td>" + meaning + "</td></tr>\n";
+std::string row(const std::string& name, const std::string& value) {
+  return "<tr><th>" + name + "</th><td>" + value + "</td></tr>\n";
 }
 
 // An SVG written by gnuplot, inlined (it is ours, but is escaped nowhere
 // else: only its <svg> element on is kept, and no <script> can be in it).
 std::string inline_svg(const std::string& file) {
   std::ifstream in(file);
-  if (!in) return "<p class=\"bad\">(plot missing)</p>";
+  if (!in) return "";
   std::stringstream text;
   text << in.rdbuf();
-  std::string svg = text.str();
+  const std::string svg = text.str();
   const auto at = svg.find("<svg");
-  if (at == std::string::npos || svg.find("<script") != std::string::npos)
-    return "<p class=\"bad\">(plot unreadable)</p>";
+  if (at == std::string::npos || svg.find("<script") != std::string::npos) return "";
   return svg.substr(at);
 }
+
+std::string params_text(const std::map<std::string, double>& params) {
+  std::string out;
+  for (const auto& [k, v] : params) out += (out.empty() ? "" : ", ") + k + "=" + fixed(v, "%g");
+  return out.empty() ? "none" : out;
+}
+
+std::string identity_table(const ReportInputs& in) {
+  const auto& m = in.mission;
+  const auto& r = in.result;
+  const auto& id = in.identity;
+  const auto& s = m.planner;
+  std::ostringstream h;
+  h << "<table class=\"kv\">\n"
+    << row("program", xml_escape(id.version)) << row("generated", xml_escape(id.generated_utc) + " (UTC)")
+    << row("mission file", "<code>" + xml_escape(id.mission_file) + "</code>")
+    << row("SHA-256", "<code class=\"hash\">" + xml_escape(id.mission_sha256) + "</code>")
+    << row("command", "<code>" + xml_escape(id.command_line) + "</code>");
+  std::string planner = xml_escape(r.algorithm);
+  if (!s.preset.empty()) planner = "preset <b>" + xml_escape(s.preset) + "</b>: " + planner;
+  h << row("planner", planner + ", options " + xml_escape(params_text(s.params)) +
+                          (r.energy_ignored ? ", <b>energy ignored</b> (p_energy = 0)" : ""))
+    << row("search", std::to_string(r.islands) + " island(s) &times; " + std::to_string(s.particles) +
+                         " particles &times; " + std::to_string(s.iterations) + " iterations, " +
+                         std::to_string((r.path.size() >= 2 ? r.path.size() - 2 : 0) +
+                                        static_cast<std::size_t>(in.merged_waypoints)) +
+                         " waypoints, seed " + std::to_string(r.seed) + ", deadline " + fixed(s.deadline_s, "%g s") +
+                         "; stop: " + optim::to_string(r.stop) + ", " + std::to_string(r.evaluations) +
+                         " evaluations in " + fixed(r.wall_time_s, "%.3f s"))
+    << row("planned by", xml_escape(id.planned_by));
+  if (!r.path.empty()) {
+    const Vec3& start = r.path.front();
+    const double ground = m.world.terrain.height_at(start.x(), start.y());
+    std::string home;
+    if (m.geo) {
+      const auto g = m.geo->to_geodetic({start.x(), start.y(), ground});
+      home = "lat " + fixed(g.lat_deg, "%.7f") + ", lon " + fixed(g.lon_deg, "%.7f") + ", ground " +
+             fixed(g.alt_amsl_m, "%.2f m AMSL");
+    } else {
+      home = "x " + fixed(start.x(), "%.2f") + " m, y " + fixed(start.y(), "%.2f") +
+             " m (ENU; no geodetic reference: set area.origin for vehicle files)";
+    }
+    h << row("home (take-off)", home + "; take-off to " + fixed(start.z() - ground, "%.2f m") + " above it");
+  }
+  h << row("vehicle", "cruise " + fixed(m.vehicle.cruise_speed_mps, "%.1f m/s") + ", safety radius " +
+                          fixed(m.vehicle.safety_radius_m, "%.2f m") + ", waypoint radius " +
+                          fixed(m.vehicle.wp_radius_m, "%.2f m") +
+                          (in.merged_waypoints > 0
+                               ? " (" + std::to_string(in.merged_waypoints) + " waypoint(s) closer than that merged)"
+                               : std::string()))
+    << "</table>\n";
+  return h.str();
+}
+
+// Every term of J (cost-model.md section 5), the energy term included.
+std::string cost_table(const ReportInputs& in) {
+  const auto& c = in.result.cost;
+  const double p_energy = in.result.energy_ignored ? 0.0 : in.mission.weights.energy;
+  std::ostringstream h;
+  h << "<table>\n<tr><th>term</th><th>value</th><th>what it is</th></tr>\n"
+    << "<tr><td>J_range</td><td class=\"num\">" << fixed(c.J_range, "%.4f")
+    << "</td><td>path length (m), times p_range</td></tr>\n"
+    << "<tr><td>J_safe</td><td class=\"num\">" << fixed(c.J_safe, "%.4f")
+    << "</td><td>collision penalty: segments within r + r_safe of a tree</td></tr>\n"
+    << "<tr><td>J_task</td><td class=\"num\">" << fixed(c.J_task, "%.4f")
+    << "</td><td>altitude-band penalty at the monitoring points</td></tr>\n"
+    << "<tr><td>J_area</td><td class=\"num\">" << fixed(c.J_area, "%.4f")
+    << "</td><td>outside a polygon field (0 for a rectangle)</td></tr>\n"
+    << "<tr><td>energy term</td><td class=\"num\">" << fixed(p_energy * c.J_energy, "%.4f") << "</td><td>p_energy "
+    << fixed(p_energy, "%g") << " &times; J_energy " << fixed(c.J_energy, "%.6f") << " (E "
+    << fixed(c.energy_J, "%.0f J") << " / E_max)</td></tr>\n"
+    << "<tr class=\"total\"><td>J_total</td><td class=\"num\">" << fixed(c.J_total, "%.4f")
+    << "</td><td>the sum: what the planner minimised</td></tr>\n</table>\n";
+  return h.str();
+}
+
+std::string checks_table(const ReportInputs& in) {
+  const auto& m = in.mission;
+  const auto& c = in.result.cost;
+  std::map<std::string, std::string> worst;
+  for (const auto& f : in.findings) worst[f.check] += (worst[f.check].empty() ? "" : "; ") + f.where;
+  const auto check = [&](const char* name, bool ok, const std::string& meaning) {
+    std::string w = worst.count(name) ? xml_escape(worst[name]) : ok ? "" : "(see the problems below)";
+    return std::string("<tr><td>") + name + "</td><td class=\"" + (ok ? "ok\">&#10004; yes" : "bad\">&#10008; NO") +
+           "</td><td>" + meaning + "</td><td>" + (w.empty() ? "&ndash;" : "<span class=\"bad\">" + w + "</span>") +
+           "</td></tr>\n";
+  };
+  std::ostringstream h;
+  h << "<table>\n<tr><th>check</th><th>passed</th><th>meaning</th><th>worst violation</th></tr>\n"
+    << check("collision_free", c.collision_free,
+             "no segment comes within the safety radius (" + fixed(m.vehicle.safety_radius_m, "%.2f m") +
+                 ") of a tree; min clearance " + fixed(c.min_clearance_m, "%.2f m"))
+    << check("feasible", c.feasible, "no collision cost, a finite altitude cost (the paper's meaning)")
+    << check("above_terrain", c.above_terrain, "every 0.25 m sample is above the terrain")
+    << check("within_band", c.within_band,
+             "every 0.25 m sample is " + fixed(m.band.min_m, "%.2f") + " to " + fixed(m.band.max_m, "%.2f m") +
+                 " above the terrain")
+    << check("inside_area", c.inside_area, "every segment lies inside the field")
+    << check("flyable", c.flyable, "all of the above: what a vehicle may be given") << "</table>\n";
+  return h.str();
+}
+
+// One row per waypoint: where, the three altitudes, and the leg to it at
+// its speed.
+std::string waypoint_table_html(const ReportInputs& in) {
+  const auto& m = in.mission;
+  const auto rows = waypoint_table(m, in.result.path, in.result.speeds);
+  std::ostringstream h;
+  h << "<table class=\"wp\">\n<tr><th>#</th>"
+    << (m.geo ? "<th>lat</th><th>lon</th><th>AMSL (m)</th>" : "<th>x (m)</th><th>y (m)</th><th>z (m)</th>")
+    << "<th>AGL (m)</th><th>rel. home (m)</th><th>leg (m)</th><th>speed (m/s)</th><th>leg time (s)</th>"
+       "<th>distance (m)</th><th>time (s)</th></tr>\n";
+  for (const auto& r : rows) {
+    const bool band_ok = r.agl_m >= m.band.min_m && r.agl_m <= m.band.max_m;
+    h << "<tr><td>" << r.name << "</td>";
+    if (r.geo)
+      h << "<td>" << fixed(r.geo->lat_deg, "%.7f") << "</td><td>" << fixed(r.geo->lon_deg, "%.7f")
+        << "</td><td class=\"num\">" << fixed(r.geo->alt_amsl_m, "%.2f") << "</td>";
+    else
+      h << "<td class=\"num\">" << fixed(r.enu.x(), "%.2f") << "</td><td class=\"num\">" << fixed(r.enu.y(), "%.2f")
+        << "</td><td class=\"num\">" << fixed(r.enu.z(), "%.2f") << "</td>";
+    h << "<td class=\"num" << (band_ok ? "" : " bad") << "\">" << fixed(r.agl_m, "%.2f") << "</td><td class=\"num\">"
+      << fixed(r.above_home_m, "%.2f") << "</td>";
+    if (r.leg_m > 0 || &r != &rows.front())
+      h << "<td class=\"num\">" << fixed(r.leg_m, "%.2f") << "</td><td class=\"num\">" << fixed(r.leg_speed_mps, "%.1f")
+        << "</td><td class=\"num\">" << fixed(r.leg_s, "%.1f") << "</td>";
+    else
+      h << "<td></td><td></td><td></td>";
+    h << "<td class=\"num\">" << fixed(r.distance_m, "%.2f") << "</td><td class=\"num\">" << fixed(r.time_s, "%.1f")
+      << "</td></tr>\n";
+  }
+  h << "</table>\n<p class=\"note\">AGL: above the terrain under the waypoint. rel. home: above the ground at the "
+       "start, as mission.waypoints and mission.plan give it (frame 3). Between waypoints the vehicle flies the "
+       "straight segment the flight checks sampled.</p>\n";
+  return h.str();
+}
+
+// The speeds flown and, in wind, the wind; for a plan at one fixed speed
+// what the best speed would save.
+std::string speed_rows(const ReportInputs& in) {
+  const auto& c = in.result.cost;
+  const auto& m = in.mission;
+  std::ostringstream h;
+  if (!c.speeds_mps.empty()) {
+    const auto [lo, hi] = std::minmax_element(c.speeds_mps.begin(), c.speeds_mps.end());
+    std::string speeds = *lo == *hi ? fixed(*lo, "%.2f m/s") : fixed(*lo, "%.2f") + " to " + fixed(*hi, "%.2f m/s");
+    speeds += m.vehicle.speed_range ? " (chosen by the planner in " + fixed(m.vehicle.speed_range->min_mps, "%g") +
+                                          " to " + fixed(m.vehicle.speed_range->max_mps, "%g m/s)")
+                                    : " (the cruise speed)";
+    if (c.energy_model == mission::EnergyModelKind::momentum)
+      speeds += "; airspeed at most " + fixed(c.max_airspeed_mps, "%.2f m/s") + " (limit " +
+                fixed(m.vehicle.airspeed_max_mps, "%.1f") + ")";
+    h << row("speeds", speeds);
+  }
+  if (m.wind.speed_mps > 0)
+    h << row("wind", fixed(m.wind.speed_mps, "%.1f m/s") + " from " + fixed(m.wind.from_deg, "%.0f") +
+                         " deg (the arrow on the top view)");
+  if (in.speed_note) h << row("best speed", xml_escape(*in.speed_note));
+  return h.str();
+}
+
+std::string plots_html(const ReportInputs& in) {
+  static const std::map<std::string, std::string> captions{
+      {"top-view", "The field from above: trees with their safety margins, the path and its numbered waypoints."},
+      {"altitude",
+       "Altitude along the path over the terrain under it, the altitude band, and the trees beside "
+       "and under the path."},
+      {"power",
+       "Power drawn along the path (cost-model.md section 4 or 4c: with the momentum model the ramps at "
+       "every corner show) and the battery used so far."}};
+  std::map<std::string, std::string> failed;
+  for (const auto& f : in.plot_failures) failed[f.plot] = f.reason;
+  std::ostringstream h;
+  for (const char* plot : kPathPlotNames) {
+    const std::string svg = failed.count(plot) ? "" : inline_svg(in.plots_dir + "/" + plot + ".svg");
+    h << "<figure>";
+    if (svg.empty())
+      h << "<p class=\"bad missing\">No " << plot
+        << " plot: " << xml_escape(failed.count(plot) ? failed[plot] : "its SVG is missing or unreadable") << "</p>";
+    else
+      h << svg;
+    h << "<figcaption>" << captions.at(plot) << "</figcaption></figure>\n";
+  }
+  return h.str();
+}
+
+std::string files_html(const ReportInputs& in) {
+  static const std::map<std::string, std::string> what{
+      {"result.json", "every figure of this page, machine-readable"},
+      {"mission.waypoints", "ArduPilot Mission Planner: Plan &rsaquo; Load WP File"},
+      {"mission.UNSAFE-NOT-FLYABLE.waypoints", "written by --force-unsafe for a path that is NOT flyable"},
+      {"mission.plan", "QGroundControl: Plan &rsaquo; Open (mission, geofence)"},
+      {"mission.kml", "Google Earth: path, waypoints, trees (extruded), field"},
+      {"comparison.json", "the plan, its energy-ignored twin and RRT* side by side"},
+      {"report.html", "this page"}};
+  std::ostringstream h;
+  h << "<table>\n<tr><th>file</th><th>open it with</th></tr>\n";
+  for (const auto& f : in.files) {
+    std::string use = what.count(f) ? what.at(f) : "";
+    if (use.empty() && f.size() > 8 && f.compare(f.size() - 8, 8, ".geojson") == 0) use = "QGIS, ogr2ogr: one layer";
+    if (use.empty() &&
+        (f.size() > 4 && (f.compare(f.size() - 4, 4, ".png") == 0 || f.compare(f.size() - 4, 4, ".svg") == 0)))
+      use = "a plot (also on this page)";
+    h << "<tr><td><a href=\"" << xml_escape(f) << "\">" << xml_escape(f) << "</a></td><td>" << use << "</td></tr>\n";
+  }
+  h << "</table>\n";
+  return h.str();
+}
+
+constexpr const char* kStyle =
+    "body{font-family:'DejaVu Sans',Arial,sans-serif;margin:2em auto;max-width:1060px;color:#222;padding:0 1em;"
+    "line-height:1.35}"
+    "h1{font-size:1.6em;margin-bottom:0.1em}h2{font-size:1.2em;border-bottom:2px solid #e0e0e0;padding-bottom:3px;"
+    "margin-top:1.6em}.sub{color:#666;margin-top:0}"
+    "table{border-collapse:collapse;margin:0.6em 0;font-size:0.92em}td,th{border:1px solid #d0d0d0;padding:4px 9px;"
+    "text-align:left;vertical-align:top}th{background:#f5f5f5}table.kv th{width:9.5em}"
+    "td.num{text-align:right;font-variant-numeric:tabular-nums}tr.total td{font-weight:bold;background:#fafafa}"
+    "table.wp td,table.wp th{padding:3px 7px}code{font-size:0.92em}code.hash{word-break:break-all}"
+    ".ok{color:#2e7d32;font-weight:bold}.bad{color:#c62828;font-weight:bold}"
+    ".verdict{font-size:1.25em;padding:0.6em 0.8em;border-radius:6px;margin:1em 0}"
+    ".flyable{background:#e8f5e9;border:1px solid #a5d6a7}.unsafe{background:#ffebee;border:1px solid #ef9a9a}"
+    ".note{color:#555;font-size:0.88em}figure{margin:1em 0}figcaption{color:#555;font-size:0.9em}"
+    ".missing{border:1px dashed #c62828;padding:1em}"
+    "svg{max-width:100%;height:auto;display:block}"
+    ".signoff td{height:2.4em;min-width:14em}"
+    "@media print{body{margin:0;max-width:none}h2{page-break-after:avoid}figure,table{page-break-inside:avoid}"
+    "a{color:inherit;text-decoration:none}}";
 
 }  // namespace
 
 std::string render_report_html(const ReportInputs& in) {
   const auto& m = in.mission;
-  const auto& r = in.result;
-  const auto& c = r.cost;
+  const auto& c = in.result.cost;
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>uavplan report: "
-    << io::xml_escape(m.name) << "</title>\n<style>\n"
-    << "body{font-family:sans-serif;margin:2em;max-width:1100px;color:#222}h1{font-size:1.5em}"
-       "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:4px 10px;text-align:left}"
-       ".ok{color:#2e7d32;font-weight:bold}.bad{color:#c62828;font-weight:bold}"
-       ".verdict{font-size:1.3em;padding:0.6em;border-radius:6px}.flyable{background:#e8f5e9}.unsafe{background:#"
-       "ffebee}"
-       "svg{max-width:100%;height:auto;border:1px solid #eee;margin:0.5em 0}\n</style></head><body>\n";
-  h << "<h1>Mission " << io::xml_escape(m.name) << "</h1>\n";
-  h << "<p class=\"verdict "
-    << (c.flyable ? "flyable\">&#10004; FLYABLE: every flight check passed"
-                  : "unsafe\">&#10008; NOT FLYABLE: no vehicle file was written")
-    << "</p>\n";
-  h << "<h2>Summary</h2>\n<table>\n"
-    << "<tr><th>planner</th><td>" << io::xml_escape(r.algorithm) << ", " << r.islands << " island(s), seed " << r.seed
-    << (r.energy_ignored ? ", energy ignored" : "") << ", stop: " << optim::to_string(r.stop) << "</td></tr>\n"
-    << "<tr><th>J_total</th><td>" << fixed(c.J_total, "%.4f") << " (range " << fixed(c.J_range, "%.3f") << ", safe "
-    << fixed(c.J_safe, "%.3f") << ", task " << fixed(c.J_task, "%.3f") << ", area " << fixed(c.J_area, "%.3f")
-    << ")</td></tr>\n"
-    << "<tr><th>length</th><td>" << fixed(c.length_m, "%.2f m") << "</td></tr>\n"
-    << "<tr><th>flight time</th><td>" << fixed(c.flight_time_s, "%.1f s") << " at "
-    << fixed(m.vehicle.cruise_speed_mps, "%.1f m/s") << "</td></tr>\n"
-    << "<tr><th>energy</th><td>" << fixed(c.energy_J, "%.0f J") << " (" << fixed(c.battery_percent, "%.2f")
-    << " % of the battery)</td></tr>\n"
-    << "<tr><th>min clearance</th><td>" << fixed(c.min_clearance_m, "%.2f m") << " beyond the safety radius of "
-    << fixed(m.vehicle.safety_radius_m, "%.2f m") << "</td></tr>\n"
-    << "<tr><th>waypoints</th><td>" << r.path.size() << " (start and goal included)</td></tr>\n</table>\n";
-  h << "<h2>Flight checks</h2>\n<table>\n<tr><th>check</th><th>passed</th><th>meaning</th></tr>\n"
-    << check_row("feasible", c.feasible, "no collision cost, finite altitude cost (the paper's meaning)")
-    << check_row("collision_free", c.collision_free, "no segment's safety capsule touches a tree")
-    << check_row("above_terrain", c.above_terrain, "every 0.25 m sample is above the terrain")
-    << check_row(
-           "within_band", c.within_band,
-           "every sample is within the band " + fixed(m.band.min_m, "%.2f") + " to " + fixed(m.band.max_m, "%.2f m"))
-    << check_row("inside_area", c.inside_area, "every segment lies inside the field")
-    << check_row("flyable", c.flyable, "all of the above: what a vehicle may be given") << "</table>\n";
-  if (!in.problems.empty()) {
+    << xml_escape(m.name) << "</title>\n<style>\n"
+    << kStyle << "\n</style></head><body>\n";
+  h << "<h1>Flight plan: " << xml_escape(m.name) << "</h1>\n<p class=\"sub\">" << xml_escape(in.identity.version)
+    << " &middot; " << xml_escape(in.identity.generated_utc) << " UTC</p>\n";
+  h << "<p class=\"verdict ";
+  if (c.flyable)
+    h << "flyable\">&#10004; FLYABLE: every flight check passed";
+  else if (in.vehicle_file)
+    h << "unsafe\">&#10008; NOT FLYABLE: written only as " << xml_escape(*in.vehicle_file)
+      << " (--force-unsafe); do not fly it";
+  else
+    h << "unsafe\">&#10008; NOT FLYABLE: no file a vehicle could fly was written";
+  h << "</p>\n";
+  if (!in.findings.empty()) {
     h << "<h2 class=\"bad\">Problems</h2>\n<ul>\n";
-    for (const auto& p : in.problems) h << "<li>" << io::xml_escape(p) << "</li>\n";
+    for (const auto& f : in.findings) h << "<li><b>" << f.check << "</b>: " << xml_escape(f.where) << "</li>\n";
     h << "</ul>\n";
   }
   if (!in.warnings.empty()) {
     h << "<h2>Warnings</h2>\n<ul>\n";
-    for (const auto& w : in.warnings) h << "<li>" << io::xml_escape(w) << "</li>\n";
+    for (const auto& w : in.warnings) h << "<li>" << xml_escape(w) << "</li>\n";
     h << "</ul>\n";
   }
-  h << "<h2>Plots</h2>\n";
-  for (const char* plot : {"top-view", "altitude", "power"})
-    h << "<figure>" << inline_svg(in.plots_dir + "/" + plot + ".svg") << "</figure>\n";
-  h << "<h2>Files</h2>\n<ul>\n";
-  for (const auto& f : in.files)
-    h << "<li><a href=\"" << io::xml_escape(f) << "\">" << io::xml_escape(f) << "</a></li>\n";
-  h << "</ul>\n<p>Signed off by: ____________________ &nbsp; date: ____________</p>\n</body></html>\n";
+  h << "<h2>What was planned</h2>\n" << identity_table(in);
+  h << "<h2>Result</h2>\n<table class=\"kv\">\n"
+    << row("length", fixed(c.length_m, "%.2f m")) << row("flight time", fixed(c.flight_time_s, "%.1f s"))
+    << row("energy", fixed(c.energy_J, "%.0f J") + " (" + fixed(c.battery_percent, "%.2f") + " % of the battery, " +
+                         mission::to_string(c.energy_model) + " model)")
+    << row("battery at landing", fixed(100 - c.battery_percent, "%.1f %%") + " left; the reserve is " +
+                                     fixed(100 * in.mission.vehicle.energy.reserve, "%.0f %%") +
+                                     (c.within_battery ? "" : ": <b class=\"bad\">under the reserve</b>"))
+    << speed_rows(in) << row("min clearance", fixed(c.min_clearance_m, "%.2f m") + " beyond the safety radius")
+    << "</table>\n";
+  h << "<h2>Cost (J_total and every term)</h2>\n" << cost_table(in);
+  h << "<h2>Flight checks</h2>\n" << checks_table(in);
+  h << "<h2>Waypoints</h2>\n" << waypoint_table_html(in);
+  h << "<h2>Plots</h2>\n" << plots_html(in);
+  h << "<h2>Files</h2>\n" << files_html(in);
+  h << "<h2>Sign-off</h2>\n<table class=\"signoff\">\n<tr><th>checked by</th><td></td></tr>\n"
+       "<tr><th>signature</th><td></td></tr>\n<tr><th>date</th><td></td></tr>\n</table>\n</body></html>\n";
   return h.str();
 }
 

@@ -1,10 +1,16 @@
 #pragma once
 // report.html: one self-contained page a person reads and signs off before
-// a flight: the summary, every flight check, the problems and warnings, the
-// plots (inline SVG) and the files written. No script, no external resource.
+// a flight: what was planned, by what, from which file (its SHA-256); every
+// cost term and flight check, each failed check where it fails worst; the
+// waypoints with their altitudes and legs; the plots (inline SVG), the files
+// and a sign-off block. No script, no external resource; prints on A4.
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "flight_report.hpp"
+#include "plots.hpp"
+#include "run_identity.hpp"
 #include "uavplan/mission/mission.hpp"
 #include "uavplan/planning/planner.hpp"
 
@@ -13,10 +19,15 @@ namespace uavplan::cli {
 struct ReportInputs {
   const mission::Mission& mission;
   const planning::PlanResult& result;
-  std::vector<std::string> problems;
+  const RunIdentity& identity;
+  std::vector<CheckFinding> findings;  ///< the worst place of each failed check
   std::vector<std::string> warnings;
   std::vector<std::string> files;  ///< names in the out folder
-  std::string plots_dir;           ///< where top-view.svg etc. are
+  std::vector<PlotFailure> plot_failures;
+  std::string plots_dir;                    ///< where top-view.svg etc. are
+  std::optional<std::string> vehicle_file;  ///< the .waypoints written, if any
+  int merged_waypoints = 0;                 ///< closer than vehicle.wp_radius_m, merged before writing
+  std::optional<std::string> speed_note;    ///< what the best single speed would save, for a fixed-speed plan
 };
 
 std::string render_report_html(const ReportInputs& in);

@@ -1,6 +1,8 @@
 // `uavplan status` and `uavplan set-default-planner`: the pool as a GCS sees it.
 #include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
+
 #include "convert.hpp"
 
 #include "commands.hpp"
@@ -15,6 +17,7 @@ struct SystemArgs {
   double listen_s = 1.5;
   int wait_planners = 0;  // status: wait until this many planners are live
   double wait_s = 0;
+  bool json = false;  // status: one JSON object on stdout
   std::string algorithm;
 };
 
@@ -31,6 +34,31 @@ int run_status(const SystemArgs& a) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(a.wait_s * 1000));
   while (static_cast<int>(view.planners.size()) < a.wait_planners && std::chrono::steady_clock::now() < until)
     view = client.view(std::chrono::milliseconds(250));
+  const int code = static_cast<int>(view.planners.size()) >= a.wait_planners ? kSuccess : kSystemError;
+  if (a.json) {
+    nlohmann::json services = nlohmann::json::array(), planners = nlohmann::json::array();
+    unsigned islands = 0;
+    for (const auto& s : view.services)
+      services.push_back({{"service", str(s.service())}, {"instance", str(s.instance())}, {"detail", str(s.detail())}});
+    for (const auto& p : view.planners) {
+      nlohmann::json algorithms = nlohmann::json::array();
+      for (const auto& name : p.algorithms()) algorithms.push_back(str(name));
+      planners.push_back({{"member_id", str(p.member_id())},
+                          {"islands", p.islands()},
+                          {"active_requests", p.active_requests()},
+                          {"algorithms", algorithms}});
+      islands += p.islands();
+    }
+    const nlohmann::json j = {
+        {"domain", a.node.domain},
+        {"services", services},
+        {"default_planner", view.default_planner ? nlohmann::json(*view.default_planner) : nlohmann::json(nullptr)},
+        {"planners", planners},
+        {"islands", islands},
+        {"exit_code", code}};
+    std::printf("%s\n", j.dump(2).c_str());
+    return code;
+  }
   std::printf("services\n");
   for (const auto& s : view.services)
     std::printf("  %-18s %-40s %s\n", str(s.service()).c_str(), str(s.instance()).c_str(), str(s.detail()).c_str());
@@ -47,7 +75,7 @@ int run_status(const SystemArgs& a) {
     islands += p.islands();
   }
   std::printf("%zu planner(s), %u island(s)\n", view.planners.size(), islands);
-  return static_cast<int>(view.planners.size()) >= a.wait_planners ? kSuccess : kSystemError;
+  return code;
 }
 
 int run_set_default(const SystemArgs& a) {
@@ -71,6 +99,7 @@ Action add_status_command(CLI::App& app) {
   cmd->add_option("--listen", a->listen_s, "Seconds to listen for heartbeats")->capture_default_str();
   cmd->add_option("--wait-planners", a->wait_planners, "Wait until this many planners are live (exit 4 if not)");
   cmd->add_option("--wait", a->wait_s, "Seconds to wait for --wait-planners");
+  cmd->add_flag("--json", a->json, "Print the services and the pool as one JSON object on stdout");
   return [a] { return exit_code_of([&] { return run_status(*a); }); };
 }
 

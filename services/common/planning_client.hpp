@@ -66,7 +66,7 @@ class PoolClient {
   /// TIMEOUT when none came).
   msg::SetWorldReply push_world(const msg::WorldData& world, std::chrono::milliseconds timeout);
 
-  /// Asks the world model for the exact FCL clearance of `path`; the reply
+  /// Asks the world model for the exact (closed-form) clearance of `path`; the reply
   /// (code set here to TIMEOUT when none came).
   msg::ClearanceReply clearance(const Path& path, double safety_radius_m, std::chrono::milliseconds timeout);
 

@@ -1,7 +1,7 @@
 #pragma once
 // uavplan-energy-estimator: takes plan requests, checks them against the
 // served world and the live pool, assigns islands to pool members, scores
-// every candidate the islands send (cost model in full, exact FCL clearance,
+// every candidate the islands send (cost model in full, exact closed-form clearance,
 // battery margin) and publishes exactly one result per request.
 #include <map>
 #include <mutex>

@@ -1,4 +1,4 @@
-// uavplan-world-model: serves the world (area, terrain, FCL cylinders).
+// uavplan-world-model: serves the world (area, terrain, cylinders) and clearance queries.
 #include "convert.hpp"
 #include "service_main.hpp"
 #include "uavplan/mission/mission_loader.hpp"

@@ -2,8 +2,17 @@
 foreach(case plan-writes-outputs plan-compare-writes-comparison plan-enu-has-no-waypoints-file plan-terrain-grid plan-infeasible-exits-3
              bad-input-exits-2-and-keeps-output evaluate-matches-the-spec
              bench-writes-every-file unflyable-writes-no-vehicle-file no-code-from-data hostile-files
-             gcs-formats-read-back field-data-in report-renders launch-takes-a-preset)
+             gcs-formats-read-back field-data-in report-renders launch-takes-a-preset plot-failure-is-said cli-surface)
   add_test(NAME cli.${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavplan> ${CMAKE_SOURCE_DIR}/examples
                    ${CMAKE_SOURCE_DIR}/tests/data ${case})
 endforeach()
+
+# The README's commands, verbatim, from another working directory.
+add_test(NAME cli.readme-first-plan
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.sh ${CMAKE_SOURCE_DIR}/README.md $<TARGET_FILE_DIR:uavplan>
+                 ${CMAKE_SOURCE_DIR}/examples local)
+add_test(NAME system.readme-dds
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.sh ${CMAKE_SOURCE_DIR}/README.md $<TARGET_FILE_DIR:uavplan>
+                 ${CMAKE_SOURCE_DIR}/examples dds)
+set_tests_properties(system.readme-dds PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)

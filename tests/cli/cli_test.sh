@@ -140,7 +140,9 @@ PY
 gcs-formats-read-back)
   # Every file a GCS user gets, read back by tools others wrote, matches result.json within 1 mm.
   expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --out "$work/o"
-  for f in mission.waypoints mission.plan mission.kml mission.geojson; do [ -s "$work/o/$f" ] || fail "no $f"; done
+  for f in mission.waypoints mission.plan mission.kml mission-field.geojson mission-trees.geojson mission-path.geojson mission-waypoints.geojson; do
+    [ -s "$work/o/$f" ] || fail "no $f"
+  done
   python3 "$data/../readback/check_gcs_files.py" "$work/o" "$data/../readback/qgc-plan.schema.json" || fail "read-back"
   # evaluate reads them back too, as a GCS saved them, and agrees.
   for f in mission.waypoints mission.plan; do
@@ -219,6 +221,58 @@ raw = zlib.decompress(idat)
 assert len(set(raw[: len(raw) // 3])) > 50, "the screenshot is (nearly) blank"
 print(f"report.png {w}x{h}, {len(data)} bytes")
 PY
+  ;;
+cli-surface)
+  expect_exit 0 "$uavplan" --version
+  grep -qx "uavplan [0-9.]*" "$work/out" || fail "--version: $(cat "$work/out")"
+  expect_exit 2 "$uavplan" plam "$examples/orchard.yaml"
+  grep -q "'plam' is not a command; did you mean 'plan'?" "$work/err" || fail "misspelled: $(cat "$work/err")"
+  expect_exit 2 "$uavplan" frobnicate
+  grep -q "expected one of: bench, bench-energy, evaluate, launch, optimum, plan" "$work/err" || fail "unknown: $(cat "$work/err")"
+  expect_exit 0 "$uavplan" plan --help
+  for a in gepso pso theta-pso tlbo rrtstar informed-rrtstar bitstar; do grep -q -- "$a" "$work/out" || fail "plan --help lacks $a"; done
+  # --json: one object on stdout that agrees with result.json and names every file.
+  expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --iterations 30 --out "$work/o" --json
+  python3 - "$work/out" "$work/o" <<'PY'
+import json, os, sys
+j, out = json.load(open(sys.argv[1])), sys.argv[2]
+r = json.load(open(os.path.join(out, "result.json")))
+assert j["exit_code"] == 0 and j["flyable"] is True and j["cost"]["J_total"] == r["J_total"], j
+assert set(j["files"]) == set(os.listdir(out)) - {"plot-data"}, (j["files"], os.listdir(out))
+assert j["vehicle_file"] == "mission.waypoints" and len(j["mission_sha256"]) == 64
+PY
+  # The report: the mission file's hash, every J term (energy too), a row per waypoint.
+  sha=$(sha256sum "$examples/orchard.yaml" | cut -d' ' -f1)
+  grep -q "$sha" "$work/o/report.html" || fail "report.html lacks the mission's SHA-256"
+  for t in J_range J_safe J_task J_area "energy term" J_total; do grep -q "<td>$t</td>" "$work/o/report.html" || fail "no $t row"; done
+  [ "$(grep -c '<tr><td>W[0-9]*</td>' "$work/o/report.html")" -eq "$(json "$work/o/result.json" "len(d['waypoints_enu']) - 2")" ] ||
+    fail "the waypoint table has not a row per waypoint"
+  # The worst violation, not the first: the path climbs out of the band to a
+  # goal 10 m up, 6 m over the 4 m band (where it first leaves it, barely).
+  sed 's/^goal:  {\(.*\)agl_m: 2.0}/goal:  {\1agl_m: 10.0}/' "$examples/orchard.yaml" > "$work/band.yaml"
+  grep -q "agl_m: 10.0" "$work/band.yaml" || fail "the test mission was not made"
+  expect_exit 3 "$uavplan" plan "$work/band.yaml" --iterations 20 --out "$work/u"
+  grep -q "within_band: segment [0-9]* at .* is 6.00 m above z_max" "$work/err" || fail "not the worst: $(cat "$work/err")"
+  grep -q "6.00 m above z_max" "$work/u/report.html" || fail "report.html lacks the worst violation"
+  # optimum's lines agree: the clearance it reports is the one the checks measured.
+  expect_exit 0 "$uavplan" optimum "$examples/orchard.yaml" --out "$work/opt"
+  said=$(sed -n 's/.*so its clearance is \([0-9.]*\) m$/\1/p' "$work/out")
+  [ -n "$said" ] && [ "$said" = "$(json "$work/opt/result.json" "'%.2f' % d['min_clearance_m']")" ] || fail "optimum: $(cat "$work/out")"
+  ! grep -q "m off the circles" "$work/out" || fail "optimum still claims the full margin"
+  ;;
+plot-failure-is-said)
+  # No gnuplot on PATH: every other file is written, and the summary, stderr
+  # and report.html say which plot is missing and why; exit 4.
+  expect_exit 4 env PATH=/nonexistent "$uavplan" plan "$examples/orchard.yaml" --iterations 20 --out "$work/o"
+  for f in result.json mission.waypoints mission.plan mission.kml report.html; do [ -s "$work/o/$f" ] || fail "no $f"; done
+  [ ! -e "$work/o/top-view.png" ] || fail "a plot file was left"
+  grep -q "^PLOT FAILED top-view: cannot run gnuplot" "$work/out" || fail "summary: $(cat "$work/out")"
+  grep -q "no plot altitude: cannot run gnuplot" "$work/err" || fail "stderr: $(cat "$work/err")"
+  grep -q "No power plot: cannot run gnuplot" "$work/o/report.html" || fail "report.html does not say why"
+  # --json says it too.
+  expect_exit 4 env PATH=/nonexistent "$uavplan" plan "$examples/orchard.yaml" --iterations 20 --out "$work/o" --json
+  [ "$(json "$work/out" "[f['plot'] for f in d['plots_failed']] == ['top-view', 'altitude', 'power'] and d['exit_code'] == 4")" = True ] ||
+    fail "--json: $(head -c 400 "$work/out")"
   ;;
 launch-takes-a-preset)
   # An unknown preset: a clear error, and nothing started.

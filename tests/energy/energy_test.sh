@@ -32,7 +32,8 @@ for c in rows[2:]:  # after home and TAKEOFF
     elif c[3] == "16":
         h = horizontal(segment)
         if h is not None:
-            assert commanded is not None and abs(commanded - h) <= 0.0051, f"segment {segment}: {commanded} m/s commanded, {h} planned"
+            # Rounded down to the cm/s: never more than planned.
+            assert commanded is not None and -1e-9 <= h - commanded < 0.01 + 1e-9, f"segment {segment}: {commanded} m/s commanded, {h} planned"
         segment += 1
 assert segment == len(enu) - 1, f"{segment} waypoints after the start, {len(enu) - 1} expected"
 plan = json.load(open(sys.argv[2]))

@@ -698,6 +698,10 @@ def swap_planners(s):
         check(out.returncode in (0, 3), f"{algorithm}: {out.stderr}")
         check(result(d)["algorithm"] == expect, f"--algorithm {algorithm} ran {result(d)['algorithm']}")
     check("default planner: tlbo" in s.uavplan("status").stdout, "status does not show the latched default")
+    status = json.loads(s.uavplan("status", "--json").stdout)
+    check(status["default_planner"] == "tlbo" and len(status["planners"]) == 2 and status["islands"] == 2 and
+          {x["service"] for x in status["services"]} >= {"world-model", "energy-estimator"},
+          f"status --json: {status}")
     # The default survives a restart of the estimator.
     s.kill("estimator", signal.SIGTERM)
     s.estimator("--state", state, name="estimator-2")
@@ -719,6 +723,28 @@ def swap_planners(s):
     check(a["preset"] == "paper" and a["algorithm"] == "gepso", f"pool ran {a['preset']} / {a['algorithm']}")
     for key in ("waypoints_enu", "J_total", "params"):
         check(a[key] == b[key], f"{key} differs: pool {a[key]} vs in process {b[key]}")
+    # A plain `plan --via dds` of a mission that names no planner gets the
+    # pool's default: no --algorithm default needed.
+    plain = os.path.join(s.dir, "no-planner.yaml")
+    text = open(orchard()).read()
+    open(plain, "w").write(text[:text.index("\nplanner:")] + "\n")
+    plain_out = os.path.join(s.dir, "plain-paper")
+    out = s.uavplan("plan", plain, "--via", "dds", *small, "--out", plain_out)
+    check(out.returncode in (0, 3), f"plain plan with the paper preset as default: {out.stderr}")
+    c = result(plain_out)
+    check(c["preset"] == "paper" and c["params"] == b["params"], f"a plain plan ran {c['preset']} {c['params']}")
+    out = s.uavplan("set-default-planner", "tlbo")
+    check(out.returncode == 0, f"set-default-planner tlbo: {out.stderr}")
+    plain_out = os.path.join(s.dir, "plain-tlbo")
+    out = s.uavplan("plan", plain, "--via", "dds", *small, "--out", plain_out, "--json")
+    check(out.returncode in (0, 3) and result(plain_out)["algorithm"] == "tlbo", f"a plain plan: {out.stderr}")
+    check(json.loads(out.stdout)["algorithm"] == "tlbo", f"--json: {out.stdout[:300]}")
+    # A mission (or command line) that names its planner keeps it.
+    named = os.path.join(s.dir, "named")
+    out = s.uavplan("plan", orchard(), "--via", "dds", *small, "--out", named)
+    check(out.returncode in (0, 3), f"plan of a mission that names gepso: {out.stderr}")
+    check(result(named)["algorithm"] == "gepso" and result(named)["preset"] == "default",
+          f"the mission's planner was overridden: {result(named)['algorithm']} {result(named)['preset']}")
     out = s.uavplan("set-default-planner", "no-such-planner")
     check(out.returncode == 4, f"an unknown default was taken: {out.returncode} {out.stdout}")
 

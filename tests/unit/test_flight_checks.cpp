@@ -90,3 +90,25 @@ TEST(FlightChecks, FlyableNeedsEveryCheck) {
   EXPECT_FALSE(through.flyable);
   EXPECT_LT(through.min_clearance_m, 0);
 }
+
+TEST(FlightChecks, EachFailedCheckReportsItsWorstSample) {
+  // A path that leaves the band by a little at once and by 6 m at W1: the
+  // report must name the 6 m (an operator fixes what is worst), at W1.
+  auto m = test::flat_mission();  // band [0.5, 4]
+  const Path p{{2, 2, 4.05}, {20, 2, 10}, {38, 28, 2}};
+  const auto checks = cost::check_flight(m, p);
+  ASSERT_EQ(checks.violations.size(), 1u);
+  const auto& v = checks.violations.front();
+  EXPECT_EQ(v.check, "within_band");
+  EXPECT_NEAR(v.by_m, 6.0, 1e-9);
+  EXPECT_NEAR((v.where - Vec3(20, 2, 10)).norm(), 0, 1e-9);
+  EXPECT_NE(v.detail.find("6.00 m above z_max"), std::string::npos) << v.detail;
+
+  // Outside the area: the farthest point, not the first one found.
+  const auto out = cost::check_flight(m, {{2, 2, 2}, {20, -3, 2}, {38, 28, 2}});
+  ASSERT_FALSE(out.inside_area);
+  for (const auto& w : out.violations)
+    if (w.check == "inside_area") {
+      EXPECT_NEAR(w.by_m, 3.0, 1e-9);
+    }
+}

@@ -54,7 +54,7 @@ TEST(MissionLoader, LoadsAnEnuMissionWithDefaults) {
   EXPECT_EQ(m.start, Vec3(2, 2, 2));
   EXPECT_EQ(m.world.obstacles.at(0).id, "a");
   EXPECT_EQ(m.planner.algorithm, "gepso");
-  EXPECT_EQ(m.planner.waypoints, 10);
+  EXPECT_EQ(m.planner.waypoints, 0);  // auto: from the map (reference_routes.hpp)
   EXPECT_EQ(m.vehicle.energy.e_max_j, 277000);
   EXPECT_EQ(m.weights.energy, 1000);
   EXPECT_FALSE(m.geo.has_value());

@@ -8,7 +8,9 @@
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/planning/comparison.hpp"
+#include "uavplan/planning/path_problem.hpp"
 #include "uavplan/planning/planner.hpp"
+#include "uavplan/planning/waypoint_acceptance.hpp"
 
 using namespace uavplan;
 
@@ -25,7 +27,12 @@ TEST(Planning, Gepso100x100FindsAFeasibleCollisionFreeOrchardPath) {
     EXPECT_TRUE(r.cost.collision_free) << "seed " << seed;
     EXPECT_GT(r.cost.min_clearance_m, 0) << "seed " << seed;
     EXPECT_EQ(r.evaluations, 4 * (100u + 100 * 100));
-    EXPECT_EQ(r.path.size(), 12u);
+    // At most the 10 waypoints, fewer where two fell inside the acceptance
+    // radius: the path is as flown, no two points closer than wp_radius_m.
+    EXPECT_LE(r.path.size(), 12u);
+    EXPECT_EQ(r.merged_waypoints, 12 - static_cast<int>(r.path.size()));
+    for (std::size_t j = 0; j + 1 < r.path.size(); ++j)
+      EXPECT_GE((r.path[j + 1] - r.path[j]).norm(), m.vehicle.wp_radius_m) << "seed " << seed << " segment " << j;
     EXPECT_EQ(r.path.front(), m.start);
     EXPECT_EQ(r.path.back(), m.goal);
     // What is reported is what the cost model says of the path.
@@ -86,8 +93,8 @@ TEST(ResultJson, HasTheSpecFieldsAndGeodeticWaypoints) {
        {"length_m", "J_range", "J_safe", "J_task", "energy_J", "J_energy", "J_total", "feasible", "collision_free",
         "waypoints_enu", "waypoints_geodetic", "convergence", "evaluations", "wall_time_s", "algorithm", "seed"})
     EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_EQ(j["waypoints_enu"].size(), 12u);
-  EXPECT_EQ(j["waypoints_geodetic"].size(), 12u);
+  EXPECT_EQ(j["waypoints_enu"].size(), r.path.size());
+  EXPECT_EQ(j["waypoints_geodetic"].size(), r.path.size());
   EXPECT_NEAR(j["waypoints_geodetic"][0][0].get<double>(), 12.233194, 1e-7);
   EXPECT_NEAR(j["waypoints_geodetic"][0][1].get<double>(), 109.114557, 1e-7);
   EXPECT_NEAR(j["waypoints_geodetic"][0][2].get<double>(), 2.0, 1e-9);
@@ -116,8 +123,13 @@ TEST(MissionPlannerFile, HomeTakeoffWaypointsLand) {
   EXPECT_EQ(rows[1][3], "22");  // takeoff
   EXPECT_EQ(rows[1][2], "3");   // relative altitude frame
   EXPECT_NEAR(std::stod(rows[1][10]), 2.0, 1e-3);
-  EXPECT_EQ(rows[2][3], "178");  // DO_CHANGE_SPEED to the cruise speed the energy assumes
-  EXPECT_EQ(std::stod(rows[2][5]), m.vehicle.cruise_speed_mps);
+  // DO_CHANGE_SPEED: the horizontal part of the speed the energy assumes on
+  // the first leg (ArduCopter's WPNAV_SPEED is horizontal), rounded down to 1 cm/s.
+  EXPECT_EQ(rows[2][3], "178");
+  const Vec3 leg = p[1] - p[0];
+  const double horizontal = m.vehicle.cruise_speed_mps * leg.head<2>().norm() / leg.norm();
+  EXPECT_LE(std::stod(rows[2][5]), horizontal);
+  EXPECT_GT(std::stod(rows[2][5]), horizontal - 0.0101);
   EXPECT_EQ(rows[3][3], "16");
   EXPECT_NEAR(std::stod(rows[3][10]), 3.0, 1e-3);
   EXPECT_EQ(rows[5][3], "21");  // land
@@ -216,4 +228,33 @@ TEST(Comparison, TheEnergyIgnoredTwinIsScoredInFullAndGivesTheSaving) {
   const double e_aware = c.planned.cost.energy_J, e_ignored = c.energy_ignored->cost.energy_J;
   EXPECT_DOUBLE_EQ(planning::energy_saving_percent(c), 100 * (e_ignored - e_aware) / e_ignored);
   EXPECT_EQ(planning::comparison_to_json(m, c)["energy_ignored"]["energy_J"].get<double>(), e_ignored);
+}
+
+TEST(WaypointAcceptance, MergesWhatTheAutopilotPassesAsReached) {
+  const Path p{{0, 0, 2}, {10, 0, 2}, {10.5, 0.5, 2}, {20, 0, 2}, {29, 0, 2}, {30, 0, 2}};
+  // {10.5,...} is 0.71 m from the kept {10,...}; {29,...} is 1 m from the goal.
+  const auto earlier = planning::merge_within_acceptance(p, 2.0);
+  EXPECT_EQ(earlier.merged, 2);
+  EXPECT_EQ(earlier.path, (Path{{0, 0, 2}, {10, 0, 2}, {20, 0, 2}, {30, 0, 2}}));
+  const auto later = planning::merge_within_acceptance(p, 2.0, planning::KeepWaypoint::later);
+  EXPECT_EQ(later.merged, 2);
+  EXPECT_EQ(later.path, (Path{{0, 0, 2}, {10.5, 0.5, 2}, {20, 0, 2}, {30, 0, 2}}));
+  EXPECT_EQ(planning::merge_within_acceptance(p, 0.0).path, p);  // wp_radius_m: 0 merges nothing
+  const Path two{{0, 0, 2}, {0.1, 0, 2}};
+  EXPECT_EQ(planning::merge_within_acceptance(two, 2.0).path, two);  // start and goal always stay
+}
+
+TEST(WaypointAcceptance, TheSwarmScoresThePathAsFlown) {
+  auto m = orchard();
+  const cost::CostModel cost(m);
+  const planning::PathProblem problem(m, cost, 2);
+  // Two waypoints 1 cm apart score as the one the autopilot flies to.
+  const Vec3 a(30, 20, 3);
+  const std::vector<double> x{a.x(), a.y(), a.z(), a.x() + 0.01, a.y(), a.z()};
+  const Path flown{m.start, a, m.goal};
+  EXPECT_DOUBLE_EQ(problem.evaluate(x.data()), cost.objective(flown.data(), flown.size()));
+  m.vehicle.wp_radius_m = 0;  // no merge: the 1 cm segment is scored as it is
+  const planning::PathProblem exact(m, cost, 2);
+  const Path all{m.start, a, a + Vec3(0.01, 0, 0), m.goal};
+  EXPECT_DOUBLE_EQ(exact.evaluate(x.data()), cost.objective(all.data(), all.size()));
 }

@@ -51,6 +51,22 @@ double twice_signed_area(const Polygon& polygon) {
   return sum;
 }
 
+std::vector<Vec2> reflex_corners(const Polygon& polygon, double inset) {
+  std::vector<Vec2> out;
+  const double orientation = twice_signed_area(polygon) > 0 ? 1.0 : -1.0;
+  for (std::size_t i = 0, n = polygon.size(); i < n && n >= 3; ++i) {
+    const Vec2 &a = polygon[(i + n - 1) % n], &v = polygon[i], &c = polygon[(i + 1) % n];
+    const Vec2 in = v - a, on = c - v;
+    if (orientation * (in.x() * on.y() - in.y() * on.x()) >= 0) continue;  // convex or straight
+    // At a reflex corner the two edges' directions away from it sum to a
+    // vector pointing out of the polygon: inward is the other way.
+    const Vec2 bisector = -((a - v).normalized() + (c - v).normalized());
+    const Vec2 inward = bisector.norm() > 1e-12 ? Vec2(bisector.normalized()) : Vec2(-on.y(), on.x()).normalized();
+    out.push_back(v + inset * inward);
+  }
+  return out;
+}
+
 std::optional<std::string> simple_polygon_problem(const Polygon& polygon) {
   const std::size_t n = polygon.size();
   if (n < 3) return "a polygon needs at least 3 corners";

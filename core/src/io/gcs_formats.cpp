@@ -1,5 +1,6 @@
 #include "uavplan/io/gcs_formats.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -16,7 +17,6 @@ namespace {
 // MAVLink ids shared with mission_planner_wpl.cpp.
 constexpr int kNavWaypoint = 16, kNavLand = 21, kNavTakeoff = 22, kDoChangeSpeed = 178;
 constexpr int kFrameGlobal = 0, kFrameRelativeAlt = 3, kFrameTerrainAlt = 10;
-constexpr int kCircleVertices = 24;  // trees as polygons in KML
 
 const geodesy::LocalFrame& frame_of(const mission::Mission& m) {
   if (!m.geo) throw std::invalid_argument("this format needs a mission with a geodetic reference");
@@ -28,12 +28,6 @@ double home_amsl(const mission::Mission& m, const Path& path) {
   return m.geo->to_geodetic({s.x(), s.y(), m.world.terrain.height_at(s.x(), s.y())}).alt_amsl_m;
 }
 
-std::string lon_lat_alt(const geodesy::Geodetic& g) {
-  char text[96];
-  std::snprintf(text, sizeof text, "%.9f,%.9f,%.4f", g.lon_deg, g.lat_deg, g.alt_amsl_m);
-  return text;
-}
-
 nlohmann::json simple_item(int id, int command, int frame, std::array<double, 7> params) {
   nlohmann::json p = nlohmann::json::array();
   for (double v : params) p.push_back(v);
@@ -41,13 +35,18 @@ nlohmann::json simple_item(int id, int command, int frame, std::array<double, 7>
           {"frame", frame},       {"params", p},        {"type", "SimpleItem"}};
 }
 
-geometry::Polygon circle(const Vec2& c, double r) {
-  geometry::Polygon ring;
-  for (int i = 0; i < kCircleVertices; ++i) {
-    const double a = 2 * M_PI * i / kCircleVertices;
-    ring.emplace_back(c.x() + r * std::cos(a), c.y() + r * std::sin(a));
+/// The least horizontal distance from the path to `centre`: a tree the path
+/// flies over (a shrub under the band) must get no fence, since ArduPilot's
+/// exclusion circles have no top.
+double horizontal_distance(const Path& path, const Vec2& centre) {
+  double best = path.empty() ? INFINITY : (path.front().head<2>() - centre).norm();
+  for (std::size_t j = 0; j + 1 < path.size(); ++j) {
+    const Vec2 a = path[j].head<2>(), b = path[j + 1].head<2>();
+    const Vec2 d = b - a;
+    const double t = d.squaredNorm() > 0 ? std::clamp((centre - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+    best = std::min(best, (a + t * d - centre).norm());
   }
-  return ring;
+  return best;
 }
 
 }  // namespace
@@ -121,12 +120,13 @@ std::string to_qgc_plan(const mission::Mission& m, const Path& path, const std::
     fence_polygon.push_back({g.lat_deg, g.lon_deg});
   }
   nlohmann::json circles = nlohmann::json::array();
+  // Each tree the path passes beside fenced at its own radius, so that the
+  // planned r_safe lies inside the fence as room for tracking error.
   for (const auto& c : m.world.obstacles) {
+    if (horizontal_distance(path, c.center) <= c.radius) continue;
     const auto g = geo.to_geodetic({c.center.x(), c.center.y(), 0});
     circles.push_back(
-        {{"circle", {{"center", {g.lat_deg, g.lon_deg}}, {"radius", c.radius + m.vehicle.safety_radius_m}}},
-         {"inclusion", false},
-         {"version", 1}});
+        {{"circle", {{"center", {g.lat_deg, g.lon_deg}}, {"radius", c.radius}}}, {"inclusion", false}, {"version", 1}});
   }
   // QGroundControl's own estimate flies cruiseSpeed until a change: the
   // first segment's. Each leg's time from the flight profile rides along
@@ -160,83 +160,6 @@ std::string to_qgc_plan(const mission::Mission& m, const Path& path, const std::
       {"uavplan",
        {{"energy_model", mission::to_string(m.vehicle.energy.model)}, {"flight_time_s", total_time}, {"legs", legs}}}};
   return plan.dump(2) + "\n";
-}
-
-std::string to_kml(const mission::Mission& m, const Path& path) {
-  const auto& geo = frame_of(m);
-  std::ostringstream k;
-  k << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n"
-    << "<name>" << xml_escape(m.name) << "</name>\n"
-    << "<Style id=\"path\"><LineStyle><color>ffc06515</color><width>3</width></LineStyle></Style>\n"
-    << "<Style id=\"area\"><LineStyle><color>ff424242</color><width>2</width></LineStyle>"
-       "<PolyStyle><fill>0</fill></PolyStyle></Style>\n"
-    << "<Style id=\"tree\"><PolyStyle><color>802e7d32</color></PolyStyle></Style>\n";
-  // The path at its planned absolute altitude (AMSL): altitudeMode absolute.
-  k << "<Placemark><name>path</name><styleUrl>#path</styleUrl><LineString><altitudeMode>absolute</altitudeMode>"
-       "<coordinates>\n";
-  for (const Vec3& p : path) k << lon_lat_alt(geo.to_geodetic(p)) << "\n";
-  k << "</coordinates></LineString></Placemark>\n";
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    k << "<Placemark><name>";
-    if (i == 0)
-      k << "start";
-    else if (i + 1 == path.size())
-      k << "goal";
-    else
-      k << "W" << i;  // (not "W" + to_string: a GCC 12 -Wrestrict false positive)
-    k << "</name><Point><altitudeMode>absolute</altitudeMode><coordinates>" << lon_lat_alt(geo.to_geodetic(path[i]))
-      << "</coordinates></Point></Placemark>\n";
-  }
-  const auto ring = [&](const geometry::Polygon& polygon) {
-    std::ostringstream r;
-    for (const Vec2& v : polygon) r << lon_lat_alt(geo.to_geodetic({v.x(), v.y(), 0})) << " ";
-    r << lon_lat_alt(geo.to_geodetic({polygon.front().x(), polygon.front().y(), 0}));
-    return r.str();
-  };
-  k << "<Placemark><name>area</name><styleUrl>#area</styleUrl><Polygon><altitudeMode>clampToGround</altitudeMode>"
-       "<outerBoundaryIs><LinearRing><coordinates>"
-    << ring(m.world.area.outline()) << "</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>\n";
-  for (const auto& c : m.world.obstacles)
-    k << "<Placemark><name>" << xml_escape(c.id) << "</name><styleUrl>#tree</styleUrl><Polygon>"
-      << "<altitudeMode>clampToGround</altitudeMode><outerBoundaryIs><LinearRing><coordinates>"
-      << ring(circle(c.center, c.radius)) << "</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>\n";
-  k << "</Document>\n</kml>\n";
-  return k.str();
-}
-
-std::string to_geojson(const mission::Mission& m, const Path& path) {
-  const auto& geo = frame_of(m);
-  const auto lla = [&](const Vec3& p) {
-    const auto g = geo.to_geodetic(p);
-    return nlohmann::json{g.lon_deg, g.lat_deg, g.alt_amsl_m};
-  };
-  nlohmann::json features = nlohmann::json::array();
-  nlohmann::json ring = nlohmann::json::array();
-  for (const Vec2& v : m.world.area.outline()) ring.push_back(lla({v.x(), v.y(), 0}));
-  ring.push_back(ring.front());
-  features.push_back({{"type", "Feature"},
-                      {"properties", {{"kind", "area"}, {"name", m.name}}},
-                      {"geometry", {{"type", "Polygon"}, {"coordinates", {ring}}}}});
-  for (const auto& c : m.world.obstacles)
-    features.push_back(
-        {{"type", "Feature"},
-         {"properties",
-          {{"kind", "tree"}, {"id", c.id}, {"radius_m", c.radius}, {"height_m", c.height}, {"severity", c.severity}}},
-         {"geometry", {{"type", "Point"}, {"coordinates", lla({c.center.x(), c.center.y(), c.base_z})}}}});
-  nlohmann::json line = nlohmann::json::array();
-  for (const Vec3& p : path) line.push_back(lla(p));
-  features.push_back({{"type", "Feature"},
-                      {"properties", {{"kind", "path"}}},
-                      {"geometry", {{"type", "LineString"}, {"coordinates", line}}}});
-  for (std::size_t i = 0; i < path.size(); ++i)
-    features.push_back(
-        {{"type", "Feature"},
-         {"properties",
-          {{"kind", "waypoint"},
-           {"index", i},
-           {"height_above_terrain_m", path[i].z() - m.world.terrain.height_at(path[i].x(), path[i].y())}}},
-         {"geometry", {{"type", "Point"}, {"coordinates", lla(path[i])}}}});
-  return nlohmann::json{{"type", "FeatureCollection"}, {"features", features}}.dump(1) + "\n";
 }
 
 namespace {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "uavplan/cost/flight_checks.hpp"
 #include "uavplan/planning/speed_choice.hpp"
@@ -10,53 +11,114 @@ namespace uavplan::planning {
 
 namespace {
 
-// Largest amount segment j goes below z_min (low) and above z_max (high),
-// sampled like the flight checks.
-std::pair<double, double> band_excess(const mission::Mission& m, const Vec3& a, const Vec3& b) {
+// How far segment a -> b goes below z_min (low) and above z_max (high),
+// sampled like the flight checks, and where along it (0 at a, 1 at b).
+struct BandExcess {
+  double low = 0, high = 0;
+  double low_at = 0, high_at = 0;
+};
+
+BandExcess band_excess(const mission::Mission& m, const Vec3& a, const Vec3& b) {
   const double length = (b - a).norm();
   const auto steps = static_cast<int>(std::min(1e5, std::ceil(length / cost::kFlightCheckSpacingM)));
-  double low = 0, high = 0;
+  BandExcess e;
   for (int i = 0; i <= steps; ++i) {
-    const Vec3 p = steps == 0 ? a : Vec3(a + (static_cast<double>(i) / steps) * (b - a));
+    const double t = steps == 0 ? 0.0 : static_cast<double>(i) / steps;
+    const Vec3 p = a + t * (b - a);
     const double h = p.z() - m.world.terrain.height_at(p.x(), p.y());
-    low = std::max(low, m.band.min_m - h);
-    high = std::max(high, h - m.band.max_m);
+    if (m.band.min_m - h > e.low) e = {m.band.min_m - h, e.high, t, e.high_at};
+    if (h - m.band.max_m > e.high) e = {e.low, h - m.band.max_m, e.low_at, t};
   }
-  return {low, high};
+  return e;
+}
+
+// One pass over the band: a segment that dips (or rises) out of it has its
+// inner ends moved up (or down) so that its worst point comes back inside by
+// 1 cm, the lever of a fixed start or goal allowed for. A segment that is
+// out both ways (over a crest) gets a waypoint at its worst point, in the
+// middle of the band, if that lies outside the acceptance radius of both
+// ends. Returns whether anything changed.
+bool band_pass(const mission::Mission& m, Path& path) {
+  for (std::size_t j = 0; j + 1 < path.size(); ++j) {
+    const auto e = band_excess(m, path[j], path[j + 1]);
+    if (e.low <= 0 && e.high <= 0) continue;
+    const bool first_fixed = j == 0, last_fixed = j + 2 == path.size();
+    const double at = e.low > 0 ? e.low_at : e.high_at;
+    const double lever = first_fixed && last_fixed ? 0.0 : first_fixed ? at : last_fixed ? 1 - at : 1.0;
+    if ((e.low > 0 && e.high > 0) || lever < 0.25) {
+      const Vec3 p = path[j] + at * (path[j + 1] - path[j]);
+      if ((p - path[j]).norm() < m.vehicle.wp_radius_m || (path[j + 1] - p).norm() < m.vehicle.wp_radius_m) continue;
+      const double ground = m.world.terrain.height_at(p.x(), p.y());
+      path.insert(
+          path.begin() + static_cast<std::ptrdiff_t>(j) + 1,
+          Vec3(p.x(), p.y(), std::clamp(ground + 0.5 * (m.band.min_m + m.band.max_m), 0.0, m.world.area.height_m)));
+      return true;
+    }
+    const double shift = (e.low > 0 ? e.low + 0.01 : -(e.high + 0.01)) / lever;
+    for (std::size_t k : {j, j + 1})
+      if (k > 0 && k + 1 < path.size()) path[k].z() = std::clamp(path[k].z() + shift, 0.0, m.world.area.height_m);
+    return true;
+  }
+  return false;
+}
+
+// Pushes the inner ends of the segment that comes closest to a tree out of
+// its safety radius by the overlap plus 1 cm, away from the trunk (or up,
+// where the segment passes over the top), a few passes at most. The swarm
+// searches with the planning margin, so in a gap narrower than the margin
+// it settles where the wider trees overlap least, which may be a few cm
+// inside the real radius.
+Path push_out_of_trees(const mission::Mission& m, const cost::CostModel& cost, Path path) {
+  for (int pass = 0; pass < 16; ++pass) {
+    const auto near = cost.clearance().closest_approach(path);
+    if (!near || near->clearance_m >= 0) break;
+    const auto& tree = m.world.obstacles[near->obstacle];
+    Vec3 away(near->where.x() - tree.center.x(), near->where.y() - tree.center.y(), 0);
+    if (near->where.z() >= tree.top_z() || away.norm() < 1e-9)
+      away = Vec3::UnitZ();
+    else
+      away.normalize();
+    // Both inner ends move by the overlap; one end (beside start or goal)
+    // by as much more as its lever is short.
+    const std::size_t j = near->segment;
+    const bool first_fixed = j == 0, last_fixed = j + 2 == path.size();
+    if (first_fixed && last_fixed) break;
+    const double length = (path[j + 1] - path[j]).norm();
+    const double at = length > 0 ? (near->where - path[j]).norm() / length : 0.5;
+    const double lever = first_fixed ? at : last_fixed ? 1 - at : 1.0;
+    const double step = (0.01 - near->clearance_m) / std::max(lever, 0.25);
+    for (std::size_t k : {j, j + 1})
+      if (k > 0 && k + 1 < path.size()) path[k] += step * away;  // start and goal stay
+  }
+  return path;
+}
+
+// `path` scored at its planned speeds, kept over `best` when it is better by
+// the flight checks and no worse in collision and feasibility.
+bool keep_if_better(const cost::CostModel& cost, Path path, ScoredPath& best) {
+  const auto speeds = planned_speeds(cost, path);
+  const auto c = cost.breakdown(path, speeds);
+  const auto rank = [](const cost::CostBreakdown& b) {
+    return std::tuple(b.flyable, b.collision_free, b.feasible, b.above_terrain, b.within_band);
+  };
+  if (!(rank(c) > rank(best.cost))) return false;
+  best.path = std::move(path);
+  best.speeds = speeds;
+  best.cost = c;
+  return true;
 }
 
 }  // namespace
 
 ScoredPath repair_for_flight(const mission::Mission& m, const cost::CostModel& cost, ScoredPath best) {
   const auto it = m.planner.params.find("repair_band");
-  if (it == m.planner.params.end() || it->second == 0 || best.cost.within_band || best.path.size() < 3) return best;
+  if (it == m.planner.params.end() || it->second == 0 || best.path.size() < 3) return best;
+  if (!best.cost.collision_free) keep_if_better(cost, push_out_of_trees(m, cost, best.path), best);
+  if (best.cost.within_band) return best;
   Path path = best.path;
-  for (int pass = 0; pass < 5; ++pass) {
-    bool changed = false;
-    Path next = path;
-    for (std::size_t j = 0; j + 1 < path.size(); ++j) {
-      const auto [low, high] = band_excess(m, path[j], path[j + 1]);
-      if (low > 0 && high > 0) continue;  // both ways at once: nothing a shift can mend
-      const double shift = low > 0 ? low + 0.01 : high > 0 ? -(high + 0.01) : 0.0;
-      if (shift == 0) continue;
-      for (std::size_t k : {j, j + 1})
-        if (k > 0 && k + 1 < path.size()) {  // start and goal stay
-          next[k].z() = std::clamp(next[k].z() + shift, 0.0, m.world.area.height_m);
-          changed = true;
-        }
-    }
-    if (!changed) break;
-    path = std::move(next);
+  for (int pass = 0; pass < 24 && band_pass(m, path); ++pass) {
   }
-  const auto speeds = planned_speeds(cost, path);
-  const auto repaired = cost.breakdown(path, speeds);
-  const bool better = repaired.within_band && repaired.collision_free >= best.cost.collision_free &&
-                      repaired.feasible >= best.cost.feasible && repaired.above_terrain >= best.cost.above_terrain;
-  if (better) {
-    best.path = std::move(path);
-    best.speeds = speeds;
-    best.cost = repaired;
-  }
+  keep_if_better(cost, std::move(path), best);
   return best;
 }
 

@@ -9,6 +9,7 @@
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/flight_repair.hpp"
 #include "uavplan/planning/path_problem.hpp"
+#include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/reference_routes.hpp"
 #include "uavplan/planning/rrtstar.hpp"
 #include "uavplan/planning/selection.hpp"
@@ -61,6 +62,12 @@ optim::SwarmSettings swarm_settings(const mission::Mission& mission, int waypoin
   return s;
 }
 
+std::vector<ReferenceRoute> seeding_routes(const mission::Mission& mission) {
+  if (planning_margin_m(mission) > 0)
+    if (auto routes = reference_routes(searched_mission(mission)); !routes.empty()) return routes;
+  return reference_routes(mission);
+}
+
 int resolved_waypoints(const mission::Mission& mission, const std::vector<ReferenceRoute>* routes) {
   if (mission.planner.waypoints > 0) return mission.planner.waypoints;
   return waypoints_for(routes ? *routes : reference_routes(mission)).value_or(10);
@@ -104,9 +111,13 @@ PlanResult plan_with_rrtstar(const mission::Mission& mission, const PlanOptions&
   r.time_to_first_solution_s = rrt.time_to_first_solution_s;
   r.stop = termination.check();
   if (rrt.solved) {
-    r.path = rrt.path;
-    r.speeds = rrt.speeds;
-    r.cost = rrt.cost;
+    const cost::CostModel cost(mission, options.energy_ignored ? 0.0 : mission.weights.energy);
+    ScoredPath tree_path{0, rrt.path, rrt.cost, rrt.speeds};
+    const ScoredPath flown = as_flown(mission, cost, tree_path);
+    r.path = flown.path;
+    r.speeds = flown.speeds;
+    r.cost = flown.cost;
+    r.merged_waypoints = flown.merged_waypoints;
   } else {  // no path: report the straight line, scored, as infeasible
     r.path = {mission.start, mission.goal};
     r.cost = cost::CostModel(mission, options.energy_ignored ? 0.0 : mission.weights.energy).breakdown(r.path);
@@ -117,25 +128,57 @@ PlanResult plan_with_rrtstar(const mission::Mission& mission, const PlanOptions&
 
 }  // namespace
 
+namespace {
+PlanResult plan_swarm(const mission::Mission& mission, const PlanOptions& options,
+                      const optim::Termination& termination, const optim::ProgressFn& progress);
+}  // namespace
+
 PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& options,
                         const optim::Termination& termination, const optim::ProgressFn& progress) {
+  if (is_sampling_planner(mission.planner.algorithm)) return plan_with_rrtstar(mission, options, termination);
+  PlanResult first = plan_swarm(mission, options, termination, progress);
+  if (first.cost.flyable || planning_margin_m(mission) <= 0 || termination.check() != optim::StopReason::completed)
+    return first;
+  // The margin closed the only way (or bent the search off it): again at
+  // the hard radius, in what is left of the deadline; the better result.
+  PlanResult hard = plan_swarm(without_margin(mission), options, termination, progress);
+  hard.wall_time_s += first.wall_time_s;
+  hard.evaluations += first.evaluations;
+  hard.margin_dropped = true;
+  const std::vector<ScoredPath> both{{0, first.path, first.cost, first.speeds}, {1, hard.path, hard.cost, hard.speeds}};
+  return select_best(both) == 1 ? hard : first;
+}
+
+mission::Mission without_margin(const mission::Mission& mission) {
+  mission::Mission m = mission;
+  m.planner.params["margin"] = 0;
+  return m;
+}
+
+namespace {
+PlanResult plan_swarm(const mission::Mission& mission, const PlanOptions& options,
+                      const optim::Termination& termination, const optim::ProgressFn& progress) {
   const auto& ps = mission.planner;
-  if (is_sampling_planner(ps.algorithm)) return plan_with_rrtstar(mission, options, termination);
   const auto algorithm = optim::find_algorithm(ps.algorithm);
   if (!algorithm) throw std::invalid_argument("unknown algorithm '" + ps.algorithm + "'");
 
-  const cost::CostModel cost(mission, options.energy_ignored ? 0.0 : mission.weights.energy);
+  const double weight = options.energy_ignored ? 0.0 : mission.weights.energy;
+  const cost::CostModel cost(mission, weight);
+  // The swarm searches with the planning margin (planning_margin.hpp); every
+  // path is scored and picked in the real world.
+  const mission::Mission searched = searched_mission(mission);
+  const cost::CostModel search_cost(searched, weight);
   // The reference routes once: for `waypoints: auto`, the seeds, and to
   // tell at once when no path can exist.
   std::vector<ReferenceRoute> routes;
   if (needs_routes(mission)) {
-    routes = reference_routes(mission);
+    routes = seeding_routes(mission);
     if (routes.empty())
       if (const auto why = no_route_reason(mission)) throw NoRouteError(*why);
   }
   const int waypoints = resolved_waypoints(mission, &routes);
-  const PathProblem problem(mission, cost, waypoints);
-  const optim::SwarmSettings settings = swarm_settings(mission, waypoints, &routes);
+  const PathProblem problem(searched, search_cost, waypoints);
+  const optim::SwarmSettings settings = swarm_settings(searched, waypoints, &routes);
   const island::MigrationPolicy policy = migration_policy(ps);
 
   const auto began = std::chrono::steady_clock::now();
@@ -146,7 +189,7 @@ PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& opti
   r.seed = ps.seed;
   r.islands = ps.islands;
   r.energy_ignored = options.energy_ignored;
-  // Every island's best is scored in full (FCL included) and the result
+  // Every island's best is scored in full (the exact clearance included) and the result
   // picked by the rule the energy estimator uses too.
   std::vector<ScoredPath> scored;
   for (const auto& island : run.islands)
@@ -156,6 +199,7 @@ PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& opti
   r.path = best.path;
   r.speeds = best.speeds;
   r.cost = best.cost;
+  r.merged_waypoints = best.merged_waypoints;
   r.convergence = run.convergence;
   r.evaluations = run.evaluations;
   double wait_ms = 0;
@@ -168,5 +212,6 @@ PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& opti
   r.stop = run.stop;
   return r;
 }
+}  // namespace
 
 }  // namespace uavplan::planning

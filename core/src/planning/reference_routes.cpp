@@ -318,6 +318,22 @@ class TangentGraph {
     raw_.push_back({b, {a, w, circle, from + span, -span}});
   }
 
+  // Tangents from the point node `id` (start, goal, a reflex corner) to the
+  // circles near it.
+  void join_point(int id, std::size_t neighbours) {
+    const Vec2 p = pos_[static_cast<std::size_t>(id)];
+    for (int k : partners(p, -1, neighbours)) {
+      const Circle& c = circles_[static_cast<std::size_t>(k)];
+      const double d = (p - c.c).norm();
+      if (d <= c.r) continue;
+      const double base = std::atan2(p.y() - c.c.y(), p.x() - c.c.x()), a = std::acos(c.r / d);
+      for (double t : {base + a, base - a}) {
+        const Vec2 q = on(k, t);
+        if (on_circle_free(k, t) && clear(p, q, k, -1)) edge(id, node(k, t), (q - p).norm());
+      }
+    }
+  }
+
   // The circles a node at p or circle k is joined to.
   std::vector<int> partners(const Vec2& p, int self, std::size_t neighbours) const {
     std::vector<int> all;
@@ -345,18 +361,25 @@ class TangentGraph {
     pos_ = {start_, goal_};
     if (clear(start_, goal_, -1, -1)) edge(0, 1, (goal_ - start_).norm());
     const auto n_near = static_cast<std::size_t>(std::max(o.neighbours, 1));
-    for (int end = 0; end < 2; ++end) {
-      const Vec2 p = end == 0 ? start_ : goal_;
-      for (int k : partners(p, -1, 4 * n_near)) {
-        const Circle& c = circles_[static_cast<std::size_t>(k)];
-        const double d = (p - c.c).norm();
-        if (d <= c.r) continue;
-        const double base = std::atan2(p.y() - c.c.y(), p.x() - c.c.x()), a = std::acos(c.r / d);
-        for (double t : {base + a, base - a}) {
-          const Vec2 q = on(k, t);
-          if (on_circle_free(k, t) && clear(p, q, k, -1)) edge(end, node(k, t), (q - p).norm());
-        }
-      }
+    for (int end = 0; end < 2; ++end) join_point(end, 4 * n_near);
+    // A concave field's reflex corners, 1 cm inside: a shortest way round
+    // the field's own edge bends there (issue 15), so each is a node joined
+    // to start, goal, the other corners and the circles' tangent points.
+    std::vector<int> corners;
+    for (const Vec2& q : geometry::reflex_corners(area_, 0.01)) {
+      if (!geometry::contains(area_, q) ||
+          !index_->each_near(q, q, [&](std::size_t k) { return (q - circles_[k].c).norm() >= circles_[k].r; }))
+        continue;  // inside a tree's margin: no way passes here
+      pos_.push_back(q);
+      const int id = static_cast<int>(pos_.size()) - 1;
+      for (int other : {0, 1})
+        if (clear(pos_[static_cast<std::size_t>(other)], q, -1, -1))
+          edge(other, id, (q - pos_[static_cast<std::size_t>(other)]).norm());
+      for (int c : corners)
+        if (clear(pos_[static_cast<std::size_t>(c)], q, -1, -1))
+          edge(c, id, (q - pos_[static_cast<std::size_t>(c)]).norm());
+      corners.push_back(id);
+      join_point(id, 4 * n_near);
     }
     for (int i = 0; i < static_cast<int>(circles_.size()); ++i)
       if (active_[static_cast<std::size_t>(i)])
@@ -419,9 +442,38 @@ class TangentGraph {
   mutable std::vector<std::pair<int, int>> route_;
 };
 
+// Segment a -> b split where the terrain under it bends away from the chord
+// by more than a quarter of the band, so that the lifted route follows hills
+// and ridges inside the band (issue 15). Pieces stay longer than twice the
+// acceptance radius, so that no split point is merged away.
+void follow_terrain(const mission::Mission& m, const Vec2& a, const Vec2& b, int depth, std::vector<Vec2>& out) {
+  const auto& t = m.world.terrain;
+  const double ta = t.height_at(a.x(), a.y()), tb = t.height_at(b.x(), b.y());
+  double bend = 0;
+  constexpr int kSamples = 16;
+  for (int i = 1; i < kSamples; ++i) {
+    const double f = static_cast<double>(i) / kSamples;
+    const Vec2 p = a + f * (b - a);
+    bend = std::max(bend, std::abs(t.height_at(p.x(), p.y()) - (ta + f * (tb - ta))));
+  }
+  const bool split = bend > 0.25 * (m.band.max_m - m.band.min_m) && depth < 8 &&
+                     (b - a).norm() > 4 * std::max(m.vehicle.wp_radius_m, 0.5);
+  if (!split) return;
+  const Vec2 mid = 0.5 * (a + b);
+  follow_terrain(m, a, mid, depth + 1, out);
+  out.push_back(mid);
+  follow_terrain(m, mid, b, depth + 1, out);
+}
+
 // The 2-D route lifted to the band: height above the terrain going linearly
-// from the start's to the goal's along the route.
-Path lift(const mission::Mission& m, const std::vector<Vec2>& route) {
+// from the start's to the goal's along the route, with points added where
+// the terrain bends (follow_terrain).
+Path lift(const mission::Mission& m, const std::vector<Vec2>& route_2d) {
+  std::vector<Vec2> route;
+  for (std::size_t i = 0; i < route_2d.size(); ++i) {
+    if (i > 0) follow_terrain(m, route_2d[i - 1], route_2d[i], 0, route);
+    route.push_back(route_2d[i]);
+  }
   const auto agl = [&](const Vec3& p) { return p.z() - m.world.terrain.height_at(p.x(), p.y()); };
   const double h0 = agl(m.start), h1 = agl(m.goal);
   double total = 0;
@@ -548,8 +600,11 @@ std::optional<std::string> no_route_reason(const mission::Mission& m) {
 
 std::optional<int> waypoints_for(const std::vector<ReferenceRoute>& routes) {
   if (routes.empty()) return std::nullopt;
+  // Two to spare: the energy-aware optimum, the planning margin and the
+  // terrain may bend the path where the shortest route does not (spare
+  // waypoints cost nothing: the swarm merges them, waypoint_acceptance.hpp).
   const auto corners = static_cast<int>(routes.front().polyline.size()) - 2;
-  return std::clamp(corners, 1, 64);
+  return std::clamp(corners + 2, 3, 64);
 }
 
 }  // namespace uavplan::planning

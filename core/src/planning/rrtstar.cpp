@@ -66,7 +66,7 @@ Vec3 to_vec(const ob::State* s) {
   return {r->values[0], r->values[1], r->values[2]};
 }
 
-// A motion is valid when its capsule touches no cylinder (exactly, by FCL:
+// A motion is valid when its capsule touches no cylinder (exactly, closed form:
 // sampling alone lets a segment graze a trunk between two valid samples)
 // and its samples, 0.25 m apart or closer, are inside the altitude band.
 class CapsuleMotionValidator : public ob::MotionValidator {

@@ -5,6 +5,7 @@
 
 #include "uavplan/planning/flight_repair.hpp"
 #include "uavplan/planning/speed_choice.hpp"
+#include "uavplan/planning/waypoint_acceptance.hpp"
 
 namespace uavplan::planning {
 
@@ -17,9 +18,23 @@ ScoredPath score_island_best(const cost::CostModel& cost, int island, Path path)
   return s;
 }
 
+ScoredPath as_flown(const mission::Mission& mission, const cost::CostModel& cost, const ScoredPath& s) {
+  std::vector<ScoredPath> ways;
+  for (const KeepWaypoint keep : {KeepWaypoint::earlier, KeepWaypoint::later}) {
+    auto accepted = merge_within_acceptance(s.path, mission.vehicle.wp_radius_m, keep);
+    if (accepted.merged == 0) return s;
+    ways.push_back(score_island_best(cost, s.island, std::move(accepted.path)));
+    ways.back().merged_waypoints = accepted.merged;
+  }
+  return ways[select_best(ways)];
+}
+
 ScoredPath finish_plan(const mission::Mission& mission, const cost::CostModel& cost,
                        const std::vector<ScoredPath>& islands) {
-  ScoredPath best = repair_for_flight(mission, cost, islands[select_best(islands)]);
+  std::vector<ScoredPath> flown;
+  flown.reserve(islands.size());
+  for (const auto& s : islands) flown.push_back(as_flown(mission, cost, s));
+  ScoredPath best = repair_for_flight(mission, cost, flown[select_best(flown)]);
   if (!best.speeds.empty()) {
     best.speeds = optimise_speeds(cost, best.path, best.speeds);
     best.cost = cost.breakdown(best.path, best.speeds);

@@ -12,7 +12,7 @@ namespace uavplan::cost {
 /// Spacing of the altitude samples along every segment.
 inline constexpr double kFlightCheckSpacingM = 0.25;
 
-/// The first place a check fails.
+/// Where a check fails worst (the largest by_m over every sample).
 struct FlightViolation {
   std::string check;          ///< above_terrain, within_band, inside_area, collision_free
   std::size_t segment = 0;    ///< j of W_j -> W_{j+1}
@@ -25,7 +25,7 @@ struct FlightChecks {
   bool above_terrain = true;
   bool within_band = true;
   bool inside_area = true;
-  std::vector<FlightViolation> violations;  ///< at most one per check, in path order
+  std::vector<FlightViolation> violations;  ///< at most one per check, its worst; by segment
 };
 
 /// Samples every segment every 0.25 m (both ends) for the height checks and

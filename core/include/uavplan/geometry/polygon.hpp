@@ -18,6 +18,11 @@ using Polygon = std::vector<Vec2>;
 /// Twice the signed area (positive when counter-clockwise).
 [[nodiscard]] double twice_signed_area(const Polygon& polygon);
 
+/// The reflex corners of a simple polygon (interior angle over 180
+/// degrees), each moved `inset` metres into the polygon along its bisector:
+/// where a shortest way round a concave field bends. Empty when convex.
+[[nodiscard]] std::vector<Vec2> reflex_corners(const Polygon& polygon, double inset);
+
 /// Why `polygon` is not a simple polygon with an area (fewer than 3
 /// vertices, a repeated vertex, all collinear, or two edges that cross or
 /// touch other than at their shared vertex); nullopt when it is one.

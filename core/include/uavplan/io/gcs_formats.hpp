@@ -4,9 +4,7 @@
 // - QGroundControl `.plan` (JSON): the mission items of mission.waypoints,
 //   the planned home, and a geofence (the area polygon as an inclusion, each
 //   tree as an exclusion circle of r + r_safe);
-// - KML for Google Earth: the path (altitudeMode absolute, AMSL), the area
-//   and the trees;
-// - GeoJSON for QGIS (RFC 7946, lon/lat/AMSL): area, trees, path and waypoints.
+// (KML and GeoJSON: gis_layers.hpp.)
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,8 +26,6 @@ std::string to_qgc_plan(const mission::Mission& mission, const Path& path, const
                         const std::vector<double>& leg_time_s);
 /// The same at the mission's cruise speed.
 std::string to_qgc_plan(const mission::Mission& mission, const Path& path);
-std::string to_kml(const mission::Mission& mission, const Path& path);
-std::string to_geojson(const mission::Mission& mission, const Path& path);
 
 /// A path read back from a vehicle file (.waypoints or .plan), in the
 /// mission's ENU frame: the take-off point at its altitude, then every

@@ -94,7 +94,7 @@ struct PlannerSettings {
   std::string preset;            ///< planner.preset; empty: the product default (planning/presets.hpp)
   bool algorithm_given = false;  ///< the mission file names planner.algorithm
   std::string algorithm = "gepso";
-  int waypoints = 10;  ///< N; 0 means `auto` (from the reference routes)
+  int waypoints = 0;  ///< N; 0 means `auto` (from the reference routes), the default
   int particles = 100;
   int iterations = 100;
   std::uint64_t seed = 1;

@@ -1,6 +1,10 @@
 #pragma once
-// A repair step (optimizers.md "Extensions", named option `repair_band=1`):
-// the cost model samples the altitude band at S points per segment, the
+// Repair steps after the search (named option `repair_band=1`, the default
+// preset's): first, a path that comes inside a tree's safety radius (the
+// swarm searched with the planning margin, planning_margin.hpp, and a gap
+// narrower than the margin leaves it a few cm off) has the ends of that
+// segment pushed out, a few passes at most. Then the band:
+// (optimizers.md "Extensions") the cost model samples the altitude band at S points per segment, the
 // flight checks every 0.25 m, so a path that hugs z_min over a hill can dip
 // a few millimetres below it between two samples. This lifts (or lowers)
 // the inner waypoints of each offending segment by the violation plus 1 cm,

@@ -1,7 +1,12 @@
 #pragma once
 // The mission as an optimisation problem: the decision vector is the N inner
-// waypoints (x1, y1, z1, ..., xN, yN, zN) in the area box.
+// waypoints (x1, y1, z1, ..., xN, yN, zN) in the area box, scored as the
+// vehicle flies them: waypoints inside its acceptance radius merged
+// (waypoint_acceptance.hpp), and on a concave field each segment that
+// leaves it between the cost model's samples (cutting a reflex corner)
+// penalised exactly, as the flight check `inside_area` will find it.
 #include "uavplan/cost/cost_model.hpp"
+#include "uavplan/geometry/polygon.hpp"
 #include "uavplan/optim/problem.hpp"
 
 namespace uavplan::planning {
@@ -22,9 +27,14 @@ class PathProblem final : public optim::Problem {
   [[nodiscard]] int waypoints() const { return waypoints_; }
 
  private:
+  [[nodiscard]] double corner_cut_penalty(const Vec3* points, std::size_t count) const;
+
   const cost::CostModel* cost_;
   Vec3 start_, goal_;
   int waypoints_;
+  double acceptance_radius_m_;
+  geometry::Polygon concave_area_;  ///< empty unless the field has a reflex corner
+  double area_weight_;
   std::vector<double> lower_, upper_;
 };
 

@@ -22,8 +22,10 @@ struct PlanResult {
   int islands = 1;
   int best_island = 0;
   bool energy_ignored = false;
-  Path path;                   ///< W_0..W_{N+1}
-  std::vector<double> speeds;  ///< commanded speed per segment (cost-model.md 4e); empty: the cruise speed
+  Path path;                    ///< W_0..W_{N+1}
+  std::vector<double> speeds;   ///< commanded speed per segment (cost-model.md 4e); empty: the cruise speed
+  int merged_waypoints = 0;     ///< dropped inside the acceptance radius (waypoint_acceptance.hpp)
+  bool margin_dropped = false;  ///< planned again at the hard radius: the margin left no flyable path
   cost::CostBreakdown cost;
   std::vector<double> convergence;
   std::size_t evaluations = 0;
@@ -49,6 +51,11 @@ optim::SwarmSettings swarm_settings(const mission::Mission& mission, int waypoin
 /// corners of the shortest reference route (10 when there is none).
 int resolved_waypoints(const mission::Mission& mission, const std::vector<ReferenceRoute>* routes = nullptr);
 
+/// The reference routes the swarm is seeded from: those that keep the
+/// planning margin (planning_margin.hpp) where there are any, else those
+/// of the real world. The same in this process and in every pool member.
+std::vector<ReferenceRoute> seeding_routes(const mission::Mission& mission);
+
 /// Whether planning the mission needs its reference routes (auto
 /// waypoints, or seeds).
 bool needs_routes(const mission::Mission& mission);
@@ -68,6 +75,13 @@ inline constexpr const char* kBitStar = "bitstar";
 /// rrtstar, informed-rrtstar or bitstar: OMPL's sampling planners.
 bool is_sampling_planner(const std::string& algorithm);
 
+/// `mission` with the planning margin off (planner option margin = 0).
+mission::Mission without_margin(const mission::Mission& mission);
+
+/// A swarm plan that is not flyable with the planning margin
+/// (planning_margin.hpp) is planned again at the hard radius, in what is
+/// left of the deadline, and the better of the two returned
+/// (`margin_dropped` says so).
 /// Unknown algorithm names, bad params: std::invalid_argument. "rrtstar"
 /// runs OMPL's RRT* for `params.budget_s` seconds (default 1).
 PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& options,

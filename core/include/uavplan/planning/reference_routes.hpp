@@ -49,8 +49,8 @@ std::vector<double> route_to_decision(const ReferenceRoute& route, int waypoints
 /// area's edge, separate start and goal); nullopt when a route exists.
 std::optional<std::string> no_route_reason(const mission::Mission& mission);
 
-/// For `waypoints: auto`: the corners of the shortest route (at least 1, at
-/// most 64); nullopt when there is no route.
+/// For `waypoints: auto` (the default): the corners of the shortest route
+/// and two more (at least 3, at most 64); nullopt when there is no route.
 std::optional<int> waypoints_for(const std::vector<ReferenceRoute>& routes);
 
 }  // namespace uavplan::planning

@@ -35,7 +35,7 @@ struct RrtStarResult {
   double planning_time_s = 0;
 };
 
-/// Valid state: the FCL sphere of radius r_safe touches no cylinder and the
+/// Valid state: the sphere of radius r_safe touches no cylinder and the
 /// height above the terrain is inside the altitude band. The path is scored
 /// with p_energy = `energy_weight`.
 RrtStarResult plan_rrtstar(const mission::Mission& mission, const RrtStarOptions& options, double energy_weight,

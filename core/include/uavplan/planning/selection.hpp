@@ -14,6 +14,7 @@ struct ScoredPath {
   Path path;
   cost::CostBreakdown cost;
   std::vector<double> speeds;  ///< one per segment; empty: the cruise speed
+  int merged_waypoints = 0;    ///< inside the acceptance radius, merged (waypoint_acceptance.hpp)
 };
 
 /// An island's best path, flown at the speeds the swarm's objective gave it
@@ -25,7 +26,12 @@ ScoredPath score_island_best(const cost::CostModel& cost, int island, Path path)
 /// not be empty.
 std::size_t select_best(const std::vector<ScoredPath>& paths);
 
-/// The result of a plan from its islands' scored bests: the best of them,
+/// `s` as the vehicle flies it: waypoints inside the acceptance radius
+/// merged, keeping the earlier or the later of a close pair, whichever
+/// select_best prefers; `s` itself when nothing is merged.
+ScoredPath as_flown(const mission::Mission& mission, const cost::CostModel& cost, const ScoredPath& s);
+
+/// The result of a plan from its islands' scored bests: each as flown, the best of them,
 /// its band repaired where the mission asks for it (flight_repair.hpp), and
 /// its speeds optimised (speed_choice.hpp). The same steps in this process
 /// and in the energy estimator, so that both give the same answer.

@@ -1,0 +1,240 @@
+// The profiles along the path: altitude over the terrain with the band and
+// the trees beside the path, and the power drawn with the battery used.
+// Both mark the waypoints (S, 1 .. N, G) on their top axis, as in the top
+// view and the report's waypoint table.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "gnuplot.hpp"
+#include "plot_scripts.hpp"
+#include "uavplan/cost/energy_model.hpp"
+#include "waypoint_table.hpp"
+
+namespace uavplan::cli::plot {
+
+namespace {
+
+// Trees whose trunk edge is this close to the path horizontally are drawn
+// in the altitude plot: the ones the path passes beside, not only over.
+constexpr double kBesideM = 3.0;
+
+std::string fixed(double v, const char* fmt) {
+  char text[64];
+  std::snprintf(text, sizeof text, fmt, v);
+  return text;
+}
+
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 d = b - a;
+  const double len2 = d.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * d)).norm();
+}
+
+// The trees near the path, in the frame of the altitude plot. A tree the
+// path comes within r + r_safe of (horizontally) is "under" it: a box over
+// the stretch of path above it, from its base to its top (x y xlow xhigh
+// ylow yhigh). A tree whose trunk edge is within kBesideM of the path is
+// "beside" it: its trunk as a stem at the closest approach (x base 0 height
+// gap), labelled with the horizontal gap from the path to its trunk.
+void tree_shapes(const mission::Mission& m, const Path& path, const std::vector<std::pair<double, Vec3>>& samples,
+                 double offset, std::string& under, std::string& beside, double& top) {
+  const double r_safe = m.vehicle.safety_radius_m;
+  std::ostringstream u, b;
+  for (const auto& c : m.world.obstacles) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j + 1 < path.size(); ++j)
+      nearest = std::min(nearest, distance_to_segment(c.center, path[j].head<2>(), path[j + 1].head<2>()));
+    if (nearest - c.radius > kBesideM) continue;
+    top = std::max(top, c.top_z() + offset);
+    const double lo = c.base_z + offset, hi = c.top_z() + offset;
+    if (nearest >= c.radius + r_safe) {
+      double closest_s = 0, closest = std::numeric_limits<double>::infinity();
+      for (const auto& [s, p] : samples)
+        if (const double d = (p.head<2>() - c.center).norm(); d < closest) closest = d, closest_s = s;
+      b << num(closest_s) << " " << num(lo) << " 0 " << num(hi - lo) << " " << fixed(nearest - c.radius, "%.1f")
+        << "\n";
+      continue;
+    }
+    double s0 = NAN, s1 = NAN;
+    const auto emit = [&] {
+      if (std::isnan(s0)) return;
+      u << num(0.5 * (s0 + s1)) << " " << num(0.5 * (lo + hi)) << " " << num(s0) << " " << num(std::max(s1, s0 + 0.2))
+        << " " << num(lo) << " " << num(hi) << "\n";
+      s0 = s1 = NAN;
+    };
+    for (const auto& [s, p] : samples) {
+      if ((p.head<2>() - c.center).norm() < c.radius + r_safe) {
+        if (std::isnan(s0)) s0 = s;
+        s1 = s;
+      } else {
+        emit();
+      }
+    }
+    emit();
+  }
+  under = u.str();
+  beside = b.str();
+}
+
+}  // namespace
+
+Script altitude(const std::string& dir, const mission::Mission& m, const std::vector<PlottedPath>& paths) {
+  const double offset = m.geo ? m.geo->ref_alt_m() : 0;
+  const auto& terrain = m.world.terrain;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  std::vector<std::string> layers;
+  std::ostringstream extra;
+
+  if (!paths.empty()) {
+    const Path& plan = paths.front().path;
+    const auto samples = along(plan, kMaxPlotPoints);
+    std::ostringstream profile;
+    for (const auto& [s, p] : samples) {
+      const double ground = terrain.height_at(p.x(), p.y()) + offset;
+      profile << num(s) << " " << num(ground) << " " << num(ground + m.band.min_m) << " " << num(ground + m.band.max_m)
+              << "\n";
+      lo = std::min(lo, ground), hi = std::max(hi, ground + m.band.max_m);
+    }
+    write_plot_data(dir, "profile.dat", profile.str());
+    std::string under, beside;
+    tree_shapes(m, plan, samples, offset, under, beside, hi);
+    layers.push_back("'profile.dat' using 1:2 with filledcurves x1 lc rgb '#bcaaa4' title 'terrain'");
+    layers.push_back(
+        "'profile.dat' using 1:3:4 with filledcurves fs transparent solid 0.22 noborder lc rgb '#1e88e5' title "
+        "'altitude band (" +
+        fixed(m.band.min_m, "%g") + " to " + fixed(m.band.max_m, "%g") + " m above the terrain)'");
+    if (!beside.empty()) {
+      write_plot_data(dir, "trees-beside.dat", beside);
+      layers.push_back(
+          "'trees-beside.dat' using 1:2:3:4 with vectors nohead lw 4 lc rgb '#81c784' title 'trees within " +
+          fixed(kBesideM, "%g") + " m beside the path, trunk to top (label: the gap, m)'");
+      layers.push_back("'trees-beside.dat' using 1:($2 + $4) with points pt 9 ps 1.3 lc rgb '#2e7d32' notitle");
+      layers.push_back(
+          "'trees-beside.dat' using 1:($2 + $4):5 with labels offset 0,0.9 font ',9' tc rgb '#2e7d32' notitle");
+    }
+    if (!under.empty()) {
+      write_plot_data(dir, "trees-under.dat", under);
+      layers.push_back(
+          "'trees-under.dat' using 1:2:3:4:5:6 with boxxyerror fs solid 0.8 noborder lc rgb '#1b5e20' title "
+          "'trees under the path (within r + r_{safe})'");
+    }
+    std::vector<double> at;
+    for (const auto& row : waypoint_table(m, plan, paths.front().speeds)) at.push_back(row.distance_m);
+    extra << waypoint_axis(samples.back().first, at);
+  }
+  bool any_bad = false;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    std::ostringstream alt, bad;
+    double worst = 0, length = 0;
+    std::pair<double, double> worst_at{0, 0};
+    for (const auto& [s, p] : along(paths[i].path, kMaxPlotPoints)) {
+      length = s;
+      const double z = p.z() + offset, h = p.z() - terrain.height_at(p.x(), p.y());
+      alt << num(s) << " " << num(z) << "\n";
+      lo = std::min(lo, z), hi = std::max(hi, z);
+      if (!(h >= m.band.min_m && h <= m.band.max_m)) {
+        bad << num(s) << " " << num(z) << "\n";
+        const double by = h < m.band.min_m ? m.band.min_m - h : h - m.band.max_m;
+        if (by > worst) worst = by, worst_at = {s, z};
+      }
+    }
+    write_plot_data(dir, "alt" + std::to_string(i) + ".dat", alt.str());
+    layers.push_back("'alt" + std::to_string(i) + ".dat' with lines lw " + (i ? "1.5" : "2.5") + " lc rgb '" +
+                     colour(i) + "' title " + gnuplot_quote(paths[i].label) + " noenhanced");
+    if (!bad.str().empty()) {
+      write_plot_data(dir, "bad" + std::to_string(i) + ".dat", bad.str());
+      layers.push_back("'bad" + std::to_string(i) + ".dat' with points pt 6 ps 0.9 lc rgb '#d50000' " +
+                       (any_bad ? "notitle" : "title 'out of the band'"));
+      any_bad = true;
+      if (i == 0) {  // the worst place, said where it is (inside the plot, whichever end it is at)
+        const bool right_half = worst_at.first > 0.5 * length;
+        extra << "set label 10 'worst: " << fixed(worst, "%.2f") << " m out of the band' at " << num(worst_at.first)
+              << "," << num(worst_at.second) << (right_half ? " right offset -1,1" : " left offset 1,1")
+              << " tc rgb '#d50000' front\n";
+      }
+    }
+  }
+  if (!std::isfinite(lo)) lo = 0, hi = 1;
+  const double span = std::max(hi - lo, 1.0);
+  std::ostringstream s;
+  s << "set title 'Altitude along the path, over the terrain under it'\n"
+    << "set xlabel 'distance along the path (m)'\nset ylabel '"
+    << (m.geo ? "altitude (m AMSL)" : "altitude z (m, ENU frame)") << "'\n"
+    << "set yrange [" << num(lo - 0.06 * span) << ":" << num(hi + 0.1 * span) << "]\n"
+    << "set grid ytics lc rgb '#dddddd'\nset xtics nomirror\nset key outside below horizontal samplen 2.5\n"
+    << "set lmargin 10\nset rmargin 4\n"
+    << extra.str() << plot_command(layers);
+  return {s.str(), {1000, 520}};
+}
+
+Script power(const std::string& dir, const mission::Mission& m, const std::vector<PlottedPath>& paths) {
+  const cost::EnergyModel energy(m.vehicle, m.wind);
+  std::vector<double> watts;
+  std::vector<std::pair<double, double>> peaks;  // per path: (t, P) of its highest sample
+  double battery_top = 0, t_end = 0;
+  std::vector<std::string> layers;
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    const Path& path = paths[i].path;
+    std::ostringstream power, battery;
+    battery << "0 0\n";
+    std::pair<double, double> peak{0, -1};
+    for (const auto& [t, w] : energy.power_profile(path, paths[i].speeds, kMaxPlotPoints)) {
+      power << num(t) << " " << num(w) << "\n";
+      watts.push_back(w);
+      if (w > peak.second) peak = {t, w};
+      t_end = std::max(t_end, t);
+    }
+    peaks.push_back(peak);
+    // The battery used so far, at each phase's end (momentum) or waypoint (paper).
+    for (const auto& [t, joules] : energy.battery_profile(path, paths[i].speeds, kMaxPlotPoints)) {
+      const double percent = 100 * joules / energy.e_max_j();
+      battery << num(t) << " " << num(percent) << "\n";
+      battery_top = std::max(battery_top, percent);
+    }
+    write_plot_data(dir, "power" + std::to_string(i) + ".dat", power.str().empty() ? "0 NaN\n" : power.str());
+    write_plot_data(dir, "battery" + std::to_string(i) + ".dat", battery.str());
+    layers.push_back("'power" + std::to_string(i) + ".dat' with lines lw " + (i ? "1.5" : "2") + " lc rgb '" +
+                     colour(i) + "' title " + gnuplot_quote(paths[i].label + ": power") + " noenhanced");
+    layers.push_back("'battery" + std::to_string(i) + ".dat' axes x1y2 with linespoints dt 2 pt 7 ps 0.5 lc rgb '" +
+                     colour(i) + "' title " + gnuplot_quote(paths[i].label + ": battery used") + " noenhanced");
+  }
+  // The axis starts at 0 and fits what is flown, not one sample: a peak over
+  // twice the 99th percentile is written down, not drawn to scale.
+  double y_top = 1;
+  std::ostringstream extra;
+  if (!watts.empty()) {
+    std::vector<double> sorted = watts;
+    std::sort(sorted.begin(), sorted.end());
+    const double typical = sorted[static_cast<std::size_t>(0.99 * static_cast<double>(sorted.size() - 1))];
+    const double highest = sorted.back();
+    y_top = highest <= 2 * typical ? 1.1 * highest : 1.25 * typical;
+    for (std::size_t i = 0; i < peaks.size(); ++i)
+      if (peaks[i].second > y_top)
+        extra << "set label " << 20 + i << " "
+              << gnuplot_quote("peak " + fixed(peaks[i].second, "%.0f") + " W at " + fixed(peaks[i].first, "%.1f") +
+                               " s (off the scale)")
+              << " at " << num(peaks[i].first) << "," << num(y_top * (0.96 - 0.06 * static_cast<double>(i)))
+              << " right offset -1,0 tc rgb '" << colour(i) << "' front noenhanced\n"
+              << "set arrow " << 20 + i << " from " << num(peaks[i].first) << "," << num(y_top * 0.9) << " to "
+              << num(peaks[i].first) << "," << num(y_top) << " head filled size screen 0.008,25 lc rgb '" << colour(i)
+              << "' front\n";
+  }
+  if (!paths.empty()) {
+    std::vector<double> at;
+    for (const auto& row : waypoint_table(m, paths.front().path, paths.front().speeds)) at.push_back(row.time_s);
+    extra << waypoint_axis(std::max(t_end, at.back()), at);
+  }
+  std::ostringstream s;
+  s << "set title 'Power drawn along the path, and the battery used'\nset xlabel 'flight time (s)'\n"
+    << "set ylabel 'power (W)'\nset y2label 'battery used (%)'\nset yrange [0:" << num(y_top) << "]\n"
+    << "set y2range [0:" << num(std::max(0.1, 1.15 * battery_top)) << "]\nset y2tics\nset ytics nomirror\n"
+    << "set xtics nomirror\nset grid ytics lc rgb '#dddddd'\nset key outside below horizontal samplen 2.5\n"
+    << "set lmargin 10\nset rmargin 10\n"
+    << extra.str() << plot_command(layers);
+  return {s.str(), {1000, 480}};
+}
+
+}  // namespace uavplan::cli::plot

@@ -1,0 +1,318 @@
+// The top view: the field as a map. Drawn at one scale in x and y, sized to
+// the field so that little of it is blank, with a scale bar and a north
+// arrow in a strip below the field, lat/lon ticks on geodetic missions, the
+// terrain shaded where it is not flat, and numbered waypoints whose labels
+// are placed clear of each other and of the path.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "gnuplot.hpp"
+#include "plot_scripts.hpp"
+
+namespace uavplan::cli::plot {
+
+namespace {
+
+// Pixel layout of the canvas (PNG pixels; the SVG has the same numbers).
+constexpr int kWidth = 1000, kMinWidth = 640;
+constexpr int kMaxPlotHeight = 860, kMinPlotHeight = 280;
+constexpr int kStripPx = 62;  // below the field: scale bar and north arrow
+constexpr int kLeftPx = 70, kTitlePx = 40, kAxisBelowPx = 46, kKeyRowPx = 19;
+constexpr double kKeyCharPx = 11, kKeySamplePx = 70;  // a key entry as gnuplot sizes it: text at 11 pt, sample
+
+struct View {
+  double x_lo, x_hi, y_lo, y_hi;  // the plotted range, metres
+  double field_y_lo;              // where the strip ends and the field begins
+  double mpp;                     // metres per pixel
+  int width, height, left, right, top, bottom;
+  int key_rows;
+};
+
+struct Box {
+  double cx, cy, hw, hh;
+  [[nodiscard]] bool overlaps(const Box& o) const {
+    return std::abs(cx - o.cx) < hw + o.hw && std::abs(cy - o.cy) < hh + o.hh;
+  }
+};
+
+// Whether segment a-b meets the box (slab clipping).
+bool crosses(const Box& box, const Vec2& a, const Vec2& b) {
+  double t0 = 0, t1 = 1;
+  const Vec2 d = b - a;
+  for (int axis = 0; axis < 2; ++axis) {
+    const double lo = (axis ? box.cy - box.hh : box.cx - box.hw), hi = (axis ? box.cy + box.hh : box.cx + box.hw);
+    const double p = a[axis], v = d[axis];
+    if (std::abs(v) < 1e-12) {
+      if (p < lo || p > hi) return false;
+      continue;
+    }
+    double u0 = (lo - p) / v, u1 = (hi - p) / v;
+    if (u0 > u1) std::swap(u0, u1);
+    t0 = std::max(t0, u0);
+    t1 = std::min(t1, u1);
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+View layout(const mission::Mission& m, const std::vector<PlottedPath>& paths, const std::vector<std::string>& key) {
+  const auto& area = m.world.area;
+  double x0 = area.x_min_m, x1 = area.width_m, y0 = area.y_min_m, y1 = area.depth_m;
+  for (const auto& p : paths)
+    for (const Vec3& v : p.path) {
+      x0 = std::min(x0, v.x()), x1 = std::max(x1, v.x());
+      y0 = std::min(y0, v.y()), y1 = std::max(y1, v.y());
+    }
+  const double pad = 0.025 * std::max(x1 - x0, y1 - y0);
+  x0 -= pad, x1 += pad, y0 -= pad, y1 += pad;
+  View v{};
+  v.left = kLeftPx;
+  v.right = (m.geo ? 92 : 28) + (m.world.terrain.is_flat() ? 0 : 96);
+  v.top = kTitlePx + (m.geo ? 22 : 0);
+  int plot_w = kWidth - v.left - v.right;
+  v.mpp = (x1 - x0) / plot_w;
+  double plot_h = (y1 - y0) / v.mpp + kStripPx;
+  if (plot_h > kMaxPlotHeight) {  // a tall field: narrower, not taller
+    plot_h = kMaxPlotHeight;
+    v.mpp = (y1 - y0) / (plot_h - kStripPx);
+    plot_w = static_cast<int>(std::lround((x1 - x0) / v.mpp));
+    if (plot_w < kMinWidth - v.left - v.right) {
+      plot_w = kMinWidth - v.left - v.right;
+      const double grow = 0.5 * (plot_w * v.mpp - (x1 - x0));
+      x0 -= grow, x1 += grow;
+    }
+  } else if (plot_h < kMinPlotHeight) {  // a long thin strip: show more ground around it
+    const double grow = 0.5 * (kMinPlotHeight - plot_h) * v.mpp;
+    y0 -= grow, y1 += grow;
+    plot_h = kMinPlotHeight;
+  }
+  v.width = plot_w + v.left + v.right;
+  // The key below the plot: as many columns as its widest entry allows.
+  std::size_t widest = 1;
+  for (const auto& entry : key) widest = std::max(widest, entry.size());
+  const double entry_px = kKeyCharPx * static_cast<double>(widest) + kKeySamplePx;
+  const int columns = std::clamp(static_cast<int>((v.width - 40) / entry_px), 1, 4);
+  const int entries = static_cast<int>(key.size());
+  const int rows = (entries + columns - 1) / columns;
+  v.key_rows = rows;
+  v.bottom = kAxisBelowPx + rows * kKeyRowPx + 6;
+  v.height = static_cast<int>(std::lround(plot_h)) + v.top + v.bottom;
+  v.x_lo = x0, v.x_hi = x0 + plot_w * v.mpp;
+  v.field_y_lo = y0;
+  v.y_lo = y0 - kStripPx * v.mpp;
+  v.y_hi = v.y_lo + plot_h * v.mpp;
+  return v;
+}
+
+// Degrees as a tick label: 109.1147°E, 12.2333°N.
+std::string degrees(double value, double step, bool latitude) {
+  const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+  char text[48];
+  std::snprintf(text, sizeof text, "%.*f°%s", decimals, std::abs(value),
+                latitude ? (value >= 0 ? "N" : "S") : (value >= 0 ? "E" : "W"));
+  return text;
+}
+
+// set x2tics / y2tics at round longitudes and latitudes.
+std::string geodetic_tics(const mission::Mission& m, const View& v) {
+  const auto& geo = *m.geo;
+  const double x_mid = 0.5 * (v.x_lo + v.x_hi), y_mid = 0.5 * (v.field_y_lo + v.y_hi);
+  const double lon_lo = geo.to_geodetic({v.x_lo, y_mid, 0}).lon_deg,
+               lon_hi = geo.to_geodetic({v.x_hi, y_mid, 0}).lon_deg;
+  const double lat_lo = geo.to_geodetic({x_mid, v.field_y_lo, 0}).lat_deg;
+  const double lat_hi = geo.to_geodetic({x_mid, v.y_hi, 0}).lat_deg;
+  const double lat_mid = geo.to_geodetic({x_mid, y_mid, 0}).lat_deg,
+               lon_mid = geo.to_geodetic({x_mid, y_mid, 0}).lon_deg;
+  std::ostringstream s;
+  const double lon_step = nice_step(lon_hi - lon_lo, 5), lat_step = nice_step(lat_hi - lat_lo, 5);
+  std::string tics;
+  for (double lon = std::ceil(lon_lo / lon_step) * lon_step; lon <= lon_hi; lon += lon_step)
+    tics += (tics.empty() ? "" : ", ") + gnuplot_quote(degrees(lon, lon_step, false)) + " " +
+            num(geo.to_enu(lat_mid, lon).x());
+  s << "set x2range [" << num(v.x_lo) << ":" << num(v.x_hi) << "]\nset x2tics out nomirror (" << tics << ")\n";
+  tics.clear();
+  for (double lat = std::ceil(lat_lo / lat_step) * lat_step; lat <= lat_hi; lat += lat_step)
+    tics += (tics.empty() ? "" : ", ") + gnuplot_quote(degrees(lat, lat_step, true)) + " " +
+            num(geo.to_enu(lat, lon_mid).y());
+  s << "set y2range [" << num(v.y_lo) << ":" << num(v.y_hi) << "]\nset y2tics out nomirror (" << tics << ")\n"
+    << "set xtics nomirror\nset ytics nomirror\n";
+  return s.str();
+}
+
+// The scale bar (two halves, black and white) and the north arrow, in the
+// strip below the field.
+std::string scale_and_north(const View& v) {
+  const double length = nice_step(v.x_hi - v.x_lo, 5);
+  const double x = v.x_lo + 14 * v.mpp, y = v.y_lo + 14 * v.mpp, h = 7 * v.mpp;
+  std::ostringstream s;
+  s << "set object 1 rect from " << num(x) << "," << num(y) << " to " << num(x + length / 2) << "," << num(y + h)
+    << " fc rgb 'black' fs solid 1 border lc rgb 'black' front\n"
+    << "set object 2 rect from " << num(x + length / 2) << "," << num(y) << " to " << num(x + length) << ","
+    << num(y + h) << " fc rgb 'white' fs solid 1 border lc rgb 'black' front\n"
+    << "set label 1 '0' at " << num(x) << "," << num(y + h + 10 * v.mpp) << " center front\n"
+    << "set label 2 '" << num(length) << " m' at " << num(x + length) << "," << num(y + h + 10 * v.mpp)
+    << " center front\n";
+  const double ax = v.x_hi - 22 * v.mpp;
+  s << "set arrow 1 from " << num(ax) << "," << num(v.y_lo + 8 * v.mpp) << " to " << num(ax) << ","
+    << num(v.y_lo + 40 * v.mpp) << " head filled size screen 0.012,25 lw 2 lc rgb 'black' front\n"
+    << "set label 3 'N' at " << num(ax) << "," << num(v.y_lo + 50 * v.mpp) << " center front font ',12'\n";
+  return s.str();
+}
+
+// The wind (cost-model.md 4d), in the strip below the field left of the
+// north arrow: an arrow the way the air moves, its speed and where from.
+std::string wind_arrow(const mission::Mission& m, const View& v) {
+  if (!(m.wind.speed_mps > 0)) return "";
+  const Vec3 w = m.wind.velocity() / m.wind.speed_mps;
+  const double cx = v.x_hi - 80 * v.mpp, cy = v.y_lo + 26 * v.mpp, half = 16 * v.mpp;
+  std::ostringstream s;
+  s << "set arrow 2 from " << num(cx - half * w.x()) << "," << num(cy - half * w.y()) << " to "
+    << num(cx + half * w.x()) << "," << num(cy + half * w.y())
+    << " head filled size screen 0.012,25 lw 3 lc rgb '#1565c0' front\n"
+    << "set label 4 " << gnuplot_quote(num(m.wind.speed_mps) + " m/s from " + num(m.wind.from_deg) + " deg") << " at "
+    << num(cx) << "," << num(v.y_lo + 50 * v.mpp) << " center front tc rgb '#1565c0' noenhanced\n";
+  return s.str();
+}
+
+// Labels for the plan's waypoints (1 .. N) and for start and goal, each at
+// the first of a ring of places around its point that overlaps no other
+// label, no segment of the plan and no tree's margin.
+std::string waypoint_labels(const mission::Mission& m, const Path& path, const View& v) {
+  std::vector<Box> taken;
+  const double r_safe = m.vehicle.safety_radius_m;
+  std::ostringstream out;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const std::string text = i == 0 ? "start" : i + 1 == path.size() ? "goal" : std::to_string(i);
+    const Vec2 p = path[i].head<2>();
+    const double hw = (3.2 * static_cast<double>(text.size()) + 3) * v.mpp, hh = 7 * v.mpp;
+    // First choice: away from the corner (the outward bisector), else across the path.
+    Vec2 out_dir(0, 1);
+    Vec2 sum = Vec2::Zero();
+    if (i > 0) sum += (path[i - 1].head<2>() - p).normalized();
+    if (i + 1 < path.size()) sum += (path[i + 1].head<2>() - p).normalized();
+    if (sum.norm() > 1e-6)
+      out_dir = -sum.normalized();
+    else if (path.size() > 1) {
+      const Vec2 d = (path[std::min(i + 1, path.size() - 1)] - path[i == 0 ? 0 : i - 1]).head<2>().normalized();
+      out_dir = {-d.y(), d.x()};
+    }
+    Box best{p.x(), p.y() + 12 * v.mpp, hw, hh};
+    double best_score = 1e300;
+    for (const double gap : {6.0, 14.0, 24.0})
+      for (const int turn : {0, 1, -1, 2, -2, 3, -3, 4}) {
+        const double a = std::atan2(out_dir.y(), out_dir.x()) + turn * M_PI / 4;
+        const Vec2 d(std::cos(a), std::sin(a));
+        const double reach = std::abs(d.x()) * hw + std::abs(d.y()) * hh + gap * v.mpp;
+        const Box b{p.x() + reach * d.x(), p.y() + reach * d.y(), hw, hh};
+        double score = 0.01 * gap;  // near the point is better, all else equal
+        for (const Box& t : taken) score += b.overlaps(t) ? 100 : 0;
+        for (std::size_t j = 0; j + 1 < path.size(); ++j)
+          score += crosses(b, path[j].head<2>(), path[j + 1].head<2>()) ? 30 : 0;
+        if (b.cx - hw < v.x_lo || b.cx + hw > v.x_hi || b.cy - hh < v.field_y_lo || b.cy + hh > v.y_hi) score += 200;
+        for (const auto& c : m.world.obstacles)
+          if (std::abs(c.center.x() - b.cx) < hw + c.radius + r_safe &&
+              std::abs(c.center.y() - b.cy) < hh + c.radius + r_safe)
+            score += 2;
+        if (score < best_score) best_score = score, best = b;
+        if (score < 1) break;
+      }
+    taken.push_back(best);
+    out << num(best.cx) << " " << num(best.cy) << " " << text << "\n";
+  }
+  return out.str();
+}
+
+// The terrain as an image (elevations AMSL where the mission has a reference).
+std::string terrain_image(const mission::Mission& m, const View& v) {
+  constexpr int kCells = 160;
+  const double offset = m.geo ? m.geo->ref_alt_m() : 0;
+  std::ostringstream s;
+  for (int j = 0; j <= kCells; ++j) {
+    const double y = v.field_y_lo + (v.y_hi - v.field_y_lo) * j / kCells;
+    for (int i = 0; i <= kCells; ++i) {
+      const double x = v.x_lo + (v.x_hi - v.x_lo) * i / kCells;
+      s << num(x) << " " << num(y) << " " << num(m.world.terrain.height_at(x, y) + offset) << "\n";
+    }
+    s << "\n";
+  }
+  return s.str();
+}
+
+}  // namespace
+
+Script top_view(const std::string& dir, const mission::Mission& m, const std::vector<PlottedPath>& paths) {
+  const double r_safe = m.vehicle.safety_radius_m;
+  const bool hill = !m.world.terrain.is_flat();
+  std::vector<std::string> key{"field", "trees", "safety margin (r + r_{safe})", "start, goal"};
+  for (const auto& p : paths) key.push_back(p.label.substr(0, 200));
+  const View v = layout(m, paths, key);
+
+  std::ostringstream trees, outline, marks;
+  for (const auto& c : m.world.obstacles)
+    trees << num(c.center.x()) << " " << num(c.center.y()) << " " << num(c.radius) << " " << num(c.radius + r_safe)
+          << "\n";
+  const auto polygon = m.world.area.outline();
+  for (const Vec2& p : polygon) outline << num(p.x()) << " " << num(p.y()) << "\n";
+  outline << num(polygon.front().x()) << " " << num(polygon.front().y()) << "\n";
+  marks << num(m.start.x()) << " " << num(m.start.y()) << "\n" << num(m.goal.x()) << " " << num(m.goal.y()) << "\n";
+  write_plot_data(dir, "trees.dat", trees.str().empty() ? "0 0 0 0\n" : trees.str());
+  write_plot_data(dir, "area.dat", outline.str());
+  write_plot_data(dir, "marks.dat", marks.str());
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    std::ostringstream xy;
+    for (const Vec3& p : paths[i].path) xy << num(p.x()) << " " << num(p.y()) << "\n";
+    write_plot_data(dir, "path" + std::to_string(i) + ".dat", xy.str());
+  }
+  write_plot_data(dir, "labels.dat", paths.empty() ? "" : waypoint_labels(m, paths.front().path, v));
+  if (hill) write_plot_data(dir, "terrain.dat", terrain_image(m, v));
+
+  std::ostringstream s;
+  s << "set title " << gnuplot_quote("Top view: " + m.name) << " noenhanced\n"
+    << "set lmargin at screen " << num(static_cast<double>(v.left) / v.width) << "\nset rmargin at screen "
+    << num(1 - static_cast<double>(v.right) / v.width) << "\nset tmargin at screen "
+    << num(1 - static_cast<double>(v.top) / v.height) << "\nset bmargin at screen "
+    << num(static_cast<double>(v.bottom) / v.height) << "\n"
+    << "set xrange [" << num(v.x_lo) << ":" << num(v.x_hi) << "]\nset yrange [" << num(v.y_lo) << ":" << num(v.y_hi)
+    << "]\nset xlabel 'east (m)' offset 0,0.5\nset ylabel 'north (m)'\nset grid lc rgb '#dddddd' lw 1\n"
+    << "set key at screen 0.5," << num(static_cast<double>(v.bottom - kAxisBelowPx) / v.height)
+    << " center top vertical maxrows " << v.key_rows << " width 1 samplen 2.5\n";
+  if (m.geo) s << geodetic_tics(m, v);
+  s << scale_and_north(v) << wind_arrow(m, v);
+  if (hill)
+    s << "set palette defined (0 '#f3efe6', 1 '#d9c7a7', 2 '#a88f6a')\nset cblabel 'terrain (m"
+      << (m.geo ? " AMSL" : "") << ")'\nset colorbox user origin screen "
+      << num(1 - (v.right - (m.geo ? 80.0 : 14.0)) / v.width) << "," << num(static_cast<double>(v.bottom) / v.height)
+      << " size screen " << num(14.0 / v.width) << ","
+      << num((v.height - v.top - v.bottom) / static_cast<double>(v.height)) << "\n";
+  else
+    s << "unset colorbox\n";
+
+  // Trees as circles (trunk and safety margin) when they are large enough
+  // to see; where the margin is under a pixel across, dots. (A circle is a
+  // polyline in gnuplot's SVG, some 2.8 kB each: 20,000 trees made a 114 MB
+  // page and most of a plan's time.)
+  double largest = 0;
+  for (const auto& c : m.world.obstacles) largest = std::max(largest, c.radius + r_safe);
+  std::vector<std::string> layers;
+  if (hill) layers.push_back("'terrain.dat' using 1:2:3 with image notitle");
+  layers.push_back("'area.dat' with lines lw 2 lc rgb '#424242' title 'field'");
+  if (!m.world.obstacles.empty()) {
+    if (largest >= v.mpp)
+      layers.push_back(
+          "'trees.dat' using 1:2:3 with circles fill solid 0.75 noborder lc rgb '#2e7d32' title 'trees', "
+          "'trees.dat' using 1:2:4 with circles fill empty lc rgb '#43a047' dt 2 title 'safety margin (r + r_{safe})'");
+    else
+      layers.push_back("'trees.dat' using 1:2 with points pt 7 ps 0.15 lc rgb '#2e7d32' title 'trees (dots)'");
+  }
+  for (std::size_t i = 0; i < paths.size(); ++i)
+    layers.push_back("'path" + std::to_string(i) + ".dat' with linespoints lw " + (i ? "1.5" : "2.5") +
+                     " pt 7 ps 0.7 lc rgb '" + colour(i) + "' title " + gnuplot_quote(paths[i].label) + " noenhanced");
+  layers.push_back("'marks.dat' using 1:2 with points pt 5 ps 1.4 lc rgb 'black' title 'start, goal'");
+  if (!paths.empty())
+    layers.push_back("'labels.dat' using 1:2:3 with labels font ',9' tc rgb '" + colour(0) + "' notitle");
+  s << plot_command(layers);
+  return {s.str(), {v.width, v.height}};
+}
+
+}  // namespace uavplan::cli::plot

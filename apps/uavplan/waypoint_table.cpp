@@ -1,0 +1,36 @@
+#include "waypoint_table.hpp"
+
+#include "uavplan/cost/energy_model.hpp"
+#include "uavplan/io/gis_layers.hpp"
+
+namespace uavplan::cli {
+
+std::vector<WaypointRow> waypoint_table(const mission::Mission& m, const Path& path,
+                                        const std::vector<double>& speeds) {
+  std::vector<WaypointRow> rows;
+  if (path.empty()) return rows;
+  const auto flight = cost::EnergyModel(m.vehicle, m.wind).fly(path, speeds);
+  const auto& terrain = m.world.terrain;
+  const double home_ground = terrain.height_at(path.front().x(), path.front().y());
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Vec3& p = path[i];
+    WaypointRow row;
+    row.name = io::waypoint_name(i, path.size());
+    row.enu = p;
+    if (m.geo) row.geo = m.geo->to_geodetic(p);
+    row.agl_m = p.z() - terrain.height_at(p.x(), p.y());
+    row.above_home_m = p.z() - home_ground;
+    if (i > 0) {
+      const WaypointRow& before = rows.back();
+      row.leg_m = (p - path[i - 1]).norm();
+      row.leg_speed_mps = flight.speeds_mps[i - 1];
+      row.leg_s = flight.leg_time_s[i - 1];
+      row.distance_m = before.distance_m + row.leg_m;
+      row.time_s = before.time_s + row.leg_s;
+    }
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+}  // namespace uavplan::cli

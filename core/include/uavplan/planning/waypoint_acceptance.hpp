@@ -1,0 +1,33 @@
+#pragma once
+// The autopilot's waypoint acceptance radius (ArduCopter's WPNAV_RADIUS, the
+// mission's `vehicle.wp_radius_m`): a waypoint closer than that to the one
+// before is reached as soon as the vehicle arrives at the one before, so it
+// turns for the next at once. What is flown is the path with such waypoints
+// merged, and that is the path the planner scores and picks (issue 15: a
+// near-optimal path with two points a few cm apart at a tight corner clipped
+// a tree once merged after planning).
+#include <cstddef>
+
+#include "uavplan/geometry/vec.hpp"
+
+namespace uavplan::planning {
+
+struct AcceptedPath {
+  Path path;
+  int merged = 0;  ///< waypoints dropped
+};
+
+/// Which of two close waypoints stays.
+enum class KeepWaypoint { earlier, later };
+
+/// Inner waypoints closer than `radius` to their kept neighbour (the one
+/// before, or for `later` the one after) or to the far end of the path
+/// dropped. Start and goal always stay; `radius <= 0` keeps every point.
+AcceptedPath merge_within_acceptance(const Path& path, double radius, KeepWaypoint keep = KeepWaypoint::earlier);
+
+/// The same (`earlier`) in place on `count` points; returns how many are
+/// left. The swarm's objective scores what this leaves, so the optimiser
+/// works on the path that is flown and collapsing spare waypoints is free.
+std::size_t merge_within_acceptance(Vec3* points, std::size_t count, double radius);
+
+}  // namespace uavplan::planning
