@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -28,6 +29,7 @@
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/comparison.hpp"
+#include "uavplan/planning/energy_optimum.hpp"
 #include "uavplan/planning/planner.hpp"
 #include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/presets.hpp"
@@ -105,7 +107,15 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
       throw mission::MissionError(std::string("--preset: ") + e.what());
     }
   // waypoints: auto goes to the pool as a number; in this process plan_mission resolves it.
-  if (m.planner.waypoints == 0 && a.via == "dds") m.planner.waypoints = planning::resolved_waypoints(m);
+  // A request that leaves the planner to the pool is counted as the default
+  // preset counts it (its planning margin bends the routes), so that it
+  // equals in-process planning when the pool's default is that preset.
+  if (m.planner.waypoints == 0 && a.via == "dds") {
+    mission::Mission counted = m;
+    if (counted.planner.algorithm.empty())
+      counted.planner = planning::with_preset(counted.planner, planning::kDefaultPreset, false);
+    m.planner.waypoints = planning::resolved_waypoints(counted);
+  }
   if (m.planner.migration.migrants >= m.planner.particles) m.planner.migration.migrants = m.planner.particles - 1;
   if (const auto why = mission::planner_budget_problem(m.planner)) throw mission::MissionError("planner: " + *why);
 }
@@ -640,6 +650,26 @@ int run_plan(const PlanArgs& args) {
   return write_plan_outputs(args, m, result, comparison, comparison_failed, id);
 }
 
+// The least energy to fly the mission (planning/energy_optimum.hpp): the
+// reference the energy-aware plan is measured against, where it applies.
+void print_energy_optimum(const mission::Mission& m) {
+  const auto e = planning::energy_optimum(m);
+  if (!e) {
+    std::printf(
+        "energy      no energy optimum here (it needs the momentum model, flat terrain and start and goal "
+        "at one height above it)\n");
+    return;
+  }
+  const auto& best = e->best();
+  const auto [slow, fast] = best.speeds.empty() ? std::pair{m.vehicle.cruise_speed_mps, m.vehicle.cruise_speed_mps}
+                                                : std::pair{*std::min_element(best.speeds.begin(), best.speeds.end()),
+                                                            *std::max_element(best.speeds.begin(), best.speeds.end())};
+  std::printf(
+      "energy      %.1f J at least: a %.2f m route at %.1f-%.1f m/s, ramps included (K = %d points per "
+      "tree, %zu refinements)\n",
+      best.flown_energy_j, best.length_m, slow, fast, best.points_per_circle, e->steps.size());
+}
+
 // `uavplan optimum`: the exact energy-ignored optimum on flat terrain (the
 // tangent visibility graph), its length, and its path written like a plan.
 int run_optimum(const PlanArgs& args) {
@@ -684,6 +714,7 @@ int run_optimum(const PlanArgs& args) {
         "path        %zu points, %.4f m as flown, routed %.2f m outside the circles (vehicle.warn_clearance_m); "
         "its corners cut the arcs, so its clearance is %.2f m\n",
         r.path.size(), r.cost.length_m, near.margin_m, r.cost.min_clearance_m);
+    print_energy_optimum(m);
   }
   PlanArgs out = args;
   std::optional<planning::Comparison> none;

@@ -70,7 +70,7 @@ std::vector<ReferenceRoute> seeding_routes(const mission::Mission& mission) {
 
 int resolved_waypoints(const mission::Mission& mission, const std::vector<ReferenceRoute>* routes) {
   if (mission.planner.waypoints > 0) return mission.planner.waypoints;
-  return waypoints_for(routes ? *routes : reference_routes(mission)).value_or(10);
+  return waypoints_for(routes ? *routes : seeding_routes(mission)).value_or(10);
 }
 
 island::MigrationPolicy migration_policy(const mission::PlannerSettings& planner) {
