@@ -87,7 +87,7 @@ int run_evaluate(const EvaluateArgs& args) {
     j["battery_margin_J"] = m.vehicle.energy.e_max_j - b.energy_J;
     const auto problems = flyability_problems(m, path, b);
     j["problems"] = problems;
-    j["warnings"] = flight_warnings(m, b);
+    j["warnings"] = flight_warnings(m, path, b);
     std::printf("%s\n", j.dump(2).c_str());
     for (const auto& p : problems) std::fprintf(stderr, "uavplan: not flyable: %s\n", p.c_str());
     return b.flyable ? kSuccess : kNoFeasiblePath;

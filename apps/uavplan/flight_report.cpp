@@ -1,6 +1,9 @@
 #include "flight_report.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "uavplan/cost/energy_model.hpp"
 #include "uavplan/cost/flight_checks.hpp"
@@ -63,6 +66,51 @@ std::vector<std::string> flyability_problems(const mission::Mission& m, const Pa
                                              const cost::CostBreakdown& c) {
   std::vector<std::string> out;
   for (const auto& f : check_findings(m, path, c)) out.push_back(f.check + ": " + f.where);
+  return out;
+}
+
+namespace {
+// ArduCopter (4.x, S-curves) does not fly through an inner waypoint: it
+// starts the turn within WPNAV_RADIUS of it (the mission's
+// `vehicle.wp_radius_m`) and stays inside the triangle of the corner and
+// the two points that far along its legs. Closest to the inside of the turn
+// is the chord between those points: clear of every tree's r + r_safe, the
+// cut corner is too (a tree small enough to fit inside the triangle aside).
+// The largest radius whose chords are all clear, by bisection.
+double chord_clearance(const world::ClearanceChecker& clearance, const Path& path, std::size_t i, double radius) {
+  const Vec3 in = path[i - 1] - path[i], out = path[i + 1] - path[i];
+  const double a = std::min(radius, 0.5 * in.norm()), b = std::min(radius, 0.5 * out.norm());
+  if (!(a > 0) || !(b > 0)) return INFINITY;
+  return clearance.min_clearance_m({path[i] + (a / in.norm()) * in, path[i] + (b / out.norm()) * out});
+}
+
+std::optional<std::string> corner_cut_warning(const mission::Mission& m, const Path& path) {
+  const double radius = m.vehicle.wp_radius_m;
+  if (path.size() < 3 || !(radius > 0)) return std::nullopt;
+  const world::ClearanceChecker clearance(m.world, m.vehicle.safety_radius_m);
+  double safe = radius, worst = INFINITY;
+  std::size_t where = 0;
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+    const double c = chord_clearance(clearance, path, i, radius);
+    if (c >= 0) continue;
+    if (c < worst) worst = c, where = i;
+    double lo = 0, hi = std::min(safe, radius);
+    for (int k = 0; k < 20; ++k)
+      (chord_clearance(clearance, path, i, 0.5 * (lo + hi)) >= 0 ? lo : hi) = 0.5 * (lo + hi);
+    safe = std::min(safe, lo);
+  }
+  if (!std::isfinite(worst)) return std::nullopt;
+  return "corner at waypoint " + std::to_string(where) + ": cut as ArduCopter cuts it within WPNAV_RADIUS (" +
+         format("%.2f m", radius) + ", vehicle.wp_radius_m) it passes " + format("%.2f m", -worst) +
+         " inside a tree's r + r_safe; set WPNAV_RADIUS to at most " + format("%.0f cm", 100 * safe) +
+         " (and vehicle.wp_radius_m to match)";
+}
+}  // namespace
+
+std::vector<std::string> flight_warnings(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c) {
+  auto out = flight_warnings(m, c);
+  if (c.collision_free)
+    if (auto w = corner_cut_warning(m, path)) out.push_back(*w);
   return out;
 }
 

@@ -25,5 +25,8 @@ std::vector<std::string> flyability_problems(const mission::Mission& m, const Pa
 /// Warnings that do not stop a flight: a clearance under
 /// vehicle.warn_clearance_m.
 std::vector<std::string> flight_warnings(const mission::Mission& m, const cost::CostBreakdown& c);
+/// The same, and a corner the autopilot would cut into a tree's margin
+/// (WPNAV_RADIUS), with the largest radius that keeps clear.
+std::vector<std::string> flight_warnings(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c);
 
 }  // namespace uavplan::cli

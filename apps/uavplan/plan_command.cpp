@@ -427,7 +427,7 @@ void print_outcome(const PlanArgs& args, const mission::Mission& m, const planni
   if (merged > 0)
     std::printf("merged      %d waypoint(s) closer than vehicle.wp_radius_m (%.2f m) to their neighbour\n", merged,
                 m.vehicle.wp_radius_m);
-  for (const auto& w : flight_warnings(m, result.cost)) std::printf("warning     %s\n", w.c_str());
+  for (const auto& w : flight_warnings(m, result.path, result.cost)) std::printf("warning     %s\n", w.c_str());
   for (const auto& p : problems) std::printf("NOT FLYABLE %s\n", p.c_str());
   if (comparison) {
     print_comparison(*comparison);
@@ -462,7 +462,7 @@ nlohmann::json outcome_json(const PlanArgs& args, const mission::Mission& m, con
   nlohmann::json problems = nlohmann::json::array();
   for (const auto& f : findings) problems.push_back({{"check", f.check}, {"where", f.where}});
   j["problems"] = problems;
-  j["warnings"] = flight_warnings(m, result.cost);
+  j["warnings"] = flight_warnings(m, result.path, result.cost);
   j["merged_waypoints"] = merged;
   j["vehicle_file"] = vehicle_file ? nlohmann::json(*vehicle_file) : nlohmann::json(nullptr);
   j["files"] = files;
@@ -525,7 +525,7 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
                                                    result,
                                                    id,
                                                    findings,
-                                                   flight_warnings(m, result.cost),
+                                                   flight_warnings(m, result.path, result.cost),
                                                    {files.begin(), files.end()},
                                                    plot_failures,
                                                    stage.dir(),

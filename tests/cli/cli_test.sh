@@ -115,6 +115,27 @@ bad-input-exits-2-and-keeps-output)
   grep -q "planner.colour" "$work/err" || fail "key path not named: $(cat "$work/err")"
   [ "$(cat "$work/o/result.json")" = keep ] || fail "earlier output was touched"
   ;;
+corner-cut-is-warned)
+  # A right-angle turn 0.1 m outside a tree's r + r_safe: flyable as a
+  # polyline, but ArduCopter cuts the corner within WPNAV_RADIUS (2 m) and
+  # its chord passes 0.65 m inside; the largest safe radius is 1.08 m.
+  { echo "frame: enu"; echo "area: {size_m: [20, 20], height_m: 10}"
+    echo "start: {x: 5, y: 11.6, agl_m: 2}"; echo "goal: {x: 11.6, y: 5, agl_m: 2}"
+    echo "obstacles: [{id: oak, x: 10, y: 10, radius_m: 1, height_m: 8}]"; } > "$work/corner.yaml"
+  printf '5,11.6,2\n11.6,11.6,2\n11.6,5,2\n' > "$work/corner.csv"
+  expect_exit 0 "$uavplan" evaluate "$work/corner.yaml" "$work/corner.csv"
+  python3 - "$work/out" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["collision_free"] and d["flyable"], d
+w = [x for x in d["warnings"] if x.startswith("corner at waypoint 1")]
+assert w and "0.65 m inside" in w[0] and "at most 108 cm" in w[0], d["warnings"]
+PY
+  # With WPNAV_RADIUS (vehicle.wp_radius_m) at 1 m the cut corner is clear: no warning.
+  sed 's/^start:/vehicle: {wp_radius_m: 1.0}\nstart:/' "$work/corner.yaml" > "$work/corner1.yaml"
+  expect_exit 0 "$uavplan" evaluate "$work/corner1.yaml" "$work/corner.csv"
+  ! grep -q "corner at" "$work/out" || fail "warned at a radius that keeps clear: $(cat "$work/out")"
+  ;;
 evaluate-matches-the-spec)
   printf '2,2,2\n20,2,2\n38,6,2\n38,28,2\n' > "$work/p.csv"
   expect_exit 0 "$uavplan" evaluate "$data/vectors/small-enu.yaml" "$work/p.csv"
