@@ -42,6 +42,7 @@ add_library(uavplan_core
   src/io/gis_layers.cpp
   src/io/path_file.cpp
   src/io/speed_commands.cpp
+  src/io/printable.cpp
   src/geodata/geodata.cpp
 )
 add_library(uavplan::core ALIAS uavplan_core)

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "output_stage.hpp"
 #include "plots.hpp"
 #include "progress_bar.hpp"
 #include "uavplan/io/result_json.hpp"
@@ -222,8 +223,6 @@ int run_bench(const BenchArgs& a) {
   variants.push_back({"GEPSO (energy-ignored)", "gepso", {}, true});
   variants.push_back({"GEPSO+options (energy-ignored)", "gepso", tuned, true});
   variants.push_back({"preset default (energy-ignored)", best.algorithm, best.params, true});
-  std::filesystem::create_directories(a.out);
-
   std::vector<Run> runs;
   ProgressBar bar("bench", static_cast<int>(variants.size() + (a.rrtstar ? 3 : 0)) * a.runs);
   int done = 0;
@@ -268,11 +267,16 @@ int run_bench(const BenchArgs& a) {
     exact.margin_m = 0;
     if (const auto r = planning::reference_routes(m, exact); !r.empty()) optimum = r.front().length_2d_m;
   }
-  write_runs_csv(a.out + "/runs.csv", runs, optimum);
+  // Staged and renamed into place (output_stage.hpp): nothing in --out is
+  // written through a symlink, and a user's files there stay.
+  OutputStage stage(a.out);
+  write_runs_csv(stage.dir() + "/runs.csv", runs, optimum);
   const std::string table = table_md(a, m, variants, runs, budget, optimum);
-  io::write_file_atomically(a.out + "/table.md", table);
-  plot_convergence(a.out, variants, runs);
-  plot_paths(a.out, m, runs);
+  stage.write("table.md", table);
+  plot_convergence(stage.dir(), variants, runs);
+  plot_paths(stage.dir(), m, runs);
+  stage.commit({"runs.csv", "table.md", "convergence.dat", "convergence.png", "convergence.svg", "top-view.png",
+                "top-view.svg", "altitude.png", "altitude.svg", "power.png", "power.svg"});
   std::printf("%s\nwrote %s/runs.csv, table.md, convergence, top-view, altitude, power (.png, .svg)\n", table.c_str(),
               a.out.c_str());
   return kSuccess;

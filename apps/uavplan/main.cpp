@@ -9,12 +9,13 @@
 
 #include "commands.hpp"
 #include "run_identity.hpp"
+#include "uavplan/io/printable.hpp"
 
 int uavplan::cli::exit_code_of(const std::function<int()>& body) {
   try {
     return body();
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "uavplan: %s\n", e.what());
+    std::fprintf(stderr, "uavplan: %s\n", uavplan::io::printable(e.what()).c_str());
     return kBadInput;
   }
 }
@@ -101,7 +102,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "uavplan: out of memory\n");
     return kSystemError;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "uavplan: %s\n", e.what());
+    std::fprintf(stderr, "uavplan: %s\n", uavplan::io::printable(e.what()).c_str());
     return kSystemError;
   }
   return kBadInput;

@@ -65,19 +65,45 @@ std::set<std::string> OutputStage::names() const {
   return staged;
 }
 
+namespace {
+constexpr const char* kManifest = ".uavplan-outputs";
+
+// The names the last commit into `out` wrote (empty if it left no list, or
+// the list is not a regular file of sane size).
+std::set<std::string> last_written(const std::string& out) {
+  const std::string path = out + "/" + kManifest;
+  std::error_code ec;
+  if (fs::symlink_status(path, ec).type() != fs::file_type::regular || fs::file_size(path, ec) > 65536) return {};
+  std::ifstream in(path);
+  std::set<std::string> names;
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line.find('/') == std::string::npos) names.insert(line);
+  return names;
+}
+}  // namespace
+
 std::set<std::string> OutputStage::commit(const std::set<std::string>& owned) {
-  const std::set<std::string> staged = names();
+  std::set<std::string> staged = names();
+  staged.erase(kManifest);
   // Every target must be replaceable before anything moves.
   for (const auto& name : staged)
-    if (fs::is_directory(out_ + "/" + name))
+    if (fs::is_directory(fs::symlink_status(out_ + "/" + name)))
       throw std::runtime_error("--out " + out_ + ": " + name + " is a folder; nothing was replaced");
+  const std::set<std::string> before = last_written(out_);
+  std::string manifest;
+  for (const auto& name : staged) manifest += name + "\n";
+  write(kManifest, manifest);
   std::error_code ec;
-  for (const auto& name : owned)
-    if (!staged.count(name)) fs::remove_all(out_ + "/" + name, ec);  // a stale file of an earlier plan
   for (const auto& name : staged) {
     fs::rename(stage_ + "/" + name, out_ + "/" + name, ec);
     if (ec) throw std::runtime_error("--out " + out_ + ": cannot replace " + name + " (" + ec.message() + ")");
   }
+  for (const auto& name : owned) {  // a stale output of the last plan, and only that
+    const std::string path = out_ + "/" + name;
+    if (!staged.count(name) && before.count(name) && fs::symlink_status(path, ec).type() == fs::file_type::regular)
+      fs::remove(path, ec);
+  }
+  fs::rename(stage_ + "/" + kManifest, out_ + "/" + kManifest, ec);
   return staged;
 }
 

@@ -25,8 +25,12 @@ class OutputStage {
   /// The files staged so far, by name.
   [[nodiscard]] std::set<std::string> names() const;
 
-  /// Removes from OUT every name in `owned` that was not staged, then moves
-  /// the staged files into OUT. Returns the names moved.
+  /// Moves the staged files into OUT (a rename: a symlink there is replaced,
+  /// never written through), then removes every name in `owned` that was
+  /// not staged now but was written by the last commit into OUT (its list,
+  /// OUT/.uavplan-outputs) and is still a regular file: a stale output of an
+  /// earlier plan goes, a file or folder of the user's never does. Returns
+  /// the names moved.
   std::set<std::string> commit(const std::set<std::string>& owned);
 
  private:

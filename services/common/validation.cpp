@@ -5,6 +5,7 @@
 #include <set>
 #include <sstream>
 
+#include "uavplan/io/printable.hpp"
 #include "uavplan/mission/limits.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/world/terrain.hpp"
@@ -53,8 +54,8 @@ std::optional<Rejection> check_world(const msg::WorldData& w) {
     if (!finite(v.x()) || !finite(v.y())) return invalid("world.polygon: a vertex is not finite");
   std::set<std::string> ids;
   for (const auto& o : w.obstacles()) {
-    if (str(o.id()).empty() || !ids.insert(str(o.id())).second)
-      return invalid("world.obstacles: id '" + str(o.id()) + "' is empty or used twice");
+    if (str(o.id()).empty() || !ids.insert(str(o.id())).second || !io::is_printable(str(o.id())))
+      return invalid("world.obstacles: id '" + io::printable(str(o.id())) + "' is empty, used twice or not printable");
     if (!finite(o.x()) || !finite(o.y()) || !positive(o.radius_m()) || !positive(o.height_m()) ||
         !non_negative(o.severity()))
       return invalid("world.obstacles[" + str(o.id()) +
@@ -70,6 +71,10 @@ std::optional<Rejection> check_world(const msg::WorldData& w) {
 std::optional<Rejection> check_request(const msg::PlanRequest& r) {
   if (str(r.request_id()).empty() || str(r.client_id()).empty())
     return invalid("request_id and client_id must not be empty");
+  // They reach every service's log: no control characters (io/printable.hpp).
+  if (!io::is_printable(str(r.request_id())) || !io::is_printable(str(r.client_id())))
+    return invalid("request_id and client_id must be printable UTF-8 (got '" + io::printable(str(r.request_id())) +
+                   "', '" + io::printable(str(r.client_id())) + "')");
   for (const auto* p : {&r.start(), &r.goal()})
     if (!finite(p->x()) || !finite(p->y()) || !finite(p->z())) return invalid("start and goal must be finite");
   if (!non_negative(r.band_min_m()) || !finite(r.band_max_m()) || r.band_max_m() <= r.band_min_m())

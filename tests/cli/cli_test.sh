@@ -67,12 +67,23 @@ unflyable-writes-no-vehicle-file)
   # Missions made to fail each flight check: no vehicle file, result.json says why, exit 3.
   o="$examples/orchard.yaml"
   sed 's/^start: {\(.*\)agl_m: 2.0}/start: {\1agl_m: 10.0}/' "$o" > "$work/band.yaml"               # out of the band
-  mkdir -p "$work/o"; echo stale > "$work/o/mission.waypoints"; echo stale > "$work/o/comparison.json"; echo mine > "$work/o/notes.txt"
+  # An earlier flyable plan's outputs in the folder, and the user's own
+  # things beside them: a note, a plot-data folder, a folder named like an
+  # output. The stale outputs go; the user's never do (issue 18).
+  expect_exit 0 "$uavplan" plan "$o" --iterations 20 --islands 1 --compare --out "$work/o"
+  [ -s "$work/o/mission.waypoints" ] && [ -s "$work/o/comparison.json" ] || fail "the flyable plan wrote no vehicle file"
+  echo mine > "$work/o/notes.txt"; mkdir -p "$work/o/plot-data" "$work/o/mission-path.geojson.d"
+  echo mine > "$work/o/plot-data/keep.dat"
+  mkdir -p "$work/u"; mkdir "$work/u/mission.waypoints"; echo mine > "$work/u/mission.waypoints/inside"
   for m in band; do  # (underground, outside a polygon and through a tree: unit tests of the checks)
     expect_exit 3 "$uavplan" plan "$work/$m.yaml" --iterations 20 --out "$work/o"
     [ ! -e "$work/o/mission.waypoints" ] || fail "$m: a vehicle file for a path that is not flyable"
     [ ! -e "$work/o/comparison.json" ] || fail "$m: a stale file of an earlier plan is left"
+    [ ! -e "$work/o/mission.plan" ] && [ ! -e "$work/o/mission-path.geojson" ] || fail "$m: a stale GCS file is left"
     [ "$(cat "$work/o/notes.txt")" = mine ] || fail "$m: removed a file it does not own"
+    [ "$(cat "$work/o/plot-data/keep.dat")" = mine ] || fail "$m: removed the user's plot-data folder"
+    expect_exit 3 "$uavplan" plan "$work/$m.yaml" --iterations 20 --out "$work/u"
+    [ "$(cat "$work/u/mission.waypoints/inside")" = mine ] || fail "$m: removed a user folder named mission.waypoints"
     [ "$(json "$work/o/result.json" "d['flyable']")" = False ] || fail "$m: result.json says flyable"
     grep -q "not flyable: within_band: segment 0 at (lat" "$work/err" || fail "$m: stderr does not say which check failed where"
   done
@@ -81,7 +92,12 @@ unflyable-writes-no-vehicle-file)
   ;;
 no-code-from-data)
   # A mission name and an --out path that would run commands if pasted into gnuplot or a shell.
-  sed "s|^name: .*|name: \"x'.system('touch $work/pwned1').'\\\\n!touch $work/pwned2\"|" "$examples/orchard.yaml" > "$work/m.yaml"
+  # (A newline, for gnuplot's "!" shell escape at the start of a line, is a
+  # control character: refused at load, naming the key.)
+  sed "s|^name: .*|name: \"x'.system('touch $work/pwned1').'\\\\n!touch $work/pwned2\"|" "$examples/orchard.yaml" > "$work/nl.yaml"
+  expect_exit 2 "$uavplan" plan "$work/nl.yaml" --out "$work/o"
+  grep -q "name: contains a control character" "$work/err" || fail "a newline in the name: $(cat "$work/err")"
+  sed "s|^name: .*|name: \"x'.system('touch $work/pwned1').' ; !touch $work/pwned2\"|" "$examples/orchard.yaml" > "$work/m.yaml"
   grep -q "system(" "$work/m.yaml" || fail "the test mission lost its payload"
   expect_exit 0 "$uavplan" plan "$work/m.yaml" --out "$work/o'\$(touch $work/pwned3)\`touch $work/pwned4\`"
   ls "$work"/pwned* 2>/dev/null && fail "a command from the data ran"
@@ -98,6 +114,65 @@ hostile-files)
   grep -q "expected one of gepso" "$work/err" || fail "unknown algorithm does not list the valid ones"
   expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --islands 256 --particles 10000 --waypoints 64 --out "$work/o"
   grep -q "MiB" "$work/err" || fail "no memory budget message"
+  ;;
+hostile-geodata)
+  # GDAL as a reader of local files only (issue 18): a VRT (it could name
+  # MEM:::, /vsicurl/ or Python), a FIFO sidecar, an empty source, control
+  # characters in ids. Each a clear error, exit 2, within seconds.
+  g="$work/g"; mkdir -p "$g"
+  cp "$examples/orchard-geodata.yaml" "$examples/orchard-trees.kml" "$examples/orchard-dem.tif" "$g/"
+  expect_exit 0 "$uavplan" plan "$g/orchard-geodata.yaml" --iterations 5 --islands 1 --out "$work/o"
+  python3 -m http.server 0 --bind 127.0.0.1 --directory "$g" > "$work/http.log" 2>&1 & http=$!
+  sleep 1
+  port=$(python3 - "$http" <<'PY'
+import os, re, sys
+for l in open(f"/proc/{sys.argv[1]}/net/tcp").read().splitlines()[1:]:
+    f = l.split()
+    if f[3] == "0A":  # LISTEN
+        print(int(f[1].split(":")[1], 16)); break
+PY
+)
+  printf '<VRTDataset rasterXSize="10" rasterYSize="10"><SRS>EPSG:4326</SRS><GeoTransform>109.1,0.001,0,12.24,0,-0.001</GeoTransform><VRTRasterBand dataType="Float32" band="1"><SimpleSource><SourceFilename>/vsicurl/http://127.0.0.1:%s/orchard-dem.tif</SourceFilename><SourceBand>1</SourceBand></SimpleSource></VRTRasterBand></VRTDataset>\n' "$port" > "$g/dem.vrt"
+  sed 's/dem: orchard-dem.tif/dem: dem.vrt/' "$g/orchard-geodata.yaml" > "$g/vrt.yaml"
+  expect_exit 2 timeout 20 "$uavplan" plan "$g/vrt.yaml" --out "$work/o"
+  grep -q "dem.vrt: not a raster uavplan reads" "$work/err" || fail "vrt: $(cat "$work/err")"
+  kill "$http"; wait "$http" 2>/dev/null || true
+  ! grep -q "GET " "$work/http.log" || fail "uavplan sent an HTTP request: $(cat "$work/http.log")"
+  # A .plan with one waypoint moved to Peru (the far side of the Earth would
+  # fold onto the field in the local frame): refused, naming the item.
+  expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --iterations 5 --islands 1 --out "$work/p"
+  python3 - "$work/p/mission.plan" "$work/peru.plan" <<'PY'
+import json, sys
+p = json.load(open(sys.argv[1]))
+nav = [i for i in p["mission"]["items"] if i["command"] == 16]
+nav[1]["params"][4], nav[1]["params"][5] = -12.1, -76.9
+json.dump(p, open(sys.argv[2], "w"))
+PY
+  expect_exit 2 "$uavplan" evaluate "$examples/orchard.yaml" "$work/peru.plan"
+  grep -q "km from the mission's area" "$work/err" || fail "a waypoint in Peru: $(cat "$work/err")"
+  # A FIFO where GDAL would look for a sidecar: refused, not a hang.
+  mkfifo "$g/orchard-dem.tif.aux.xml"
+  expect_exit 2 timeout 20 "$uavplan" plan "$g/orchard-geodata.yaml" --out "$work/o"
+  grep -q "orchard-dem.tif.aux.xml beside it is not a regular file" "$work/err" || fail "fifo sidecar: $(cat "$work/err")"
+  rm "$g/orchard-dem.tif.aux.xml"
+  # A source with no features: an error unless allowed.
+  printf 'lon,lat,radius_m,height_m\n' > "$g/none.csv"
+  sed 's/file: orchard-trees.kml/file: none.csv/' "$g/orchard-geodata.yaml" > "$g/none.yaml"
+  expect_exit 2 "$uavplan" plan "$g/none.yaml" --out "$work/o"
+  grep -q "none.csv: no features (say allow_empty: true" "$work/err" || fail "empty source: $(cat "$work/err")"
+  sed 's/file: none.csv/file: none.csv\n  allow_empty: true/' "$g/none.yaml" > "$g/allowed.yaml"
+  expect_exit 0 "$uavplan" plan "$g/allowed.yaml" --iterations 5 --islands 1 --out "$work/o"
+  # Control characters: refused in the mission, escaped from geodata.
+  python3 -c 'import sys; print(open(sys.argv[1]).read().replace("id: tree-01", "id: \"tree\\e[2Kok\""), end="")' \
+    "$examples/orchard.yaml" > "$g/esc.yaml"
+  expect_exit 2 "$uavplan" plan "$g/esc.yaml" --out "$work/o"
+  grep -q "contains a control character" "$work/err" || fail "control character in an id: $(cat "$work/err")"
+  # (the same id twice, so that a message names it: OSC 52 would set the clipboard)
+  printf 'lon,lat,radius_m,height_m,id\n109.1148,12.2333,1.5,6,"a\033]52;c;cm0gLXJmIH4=\007b"\n109.1149,12.2334,1.5,6,"a\033]52;c;cm0gLXJmIH4=\007b"\n' > "$g/esc.csv"
+  sed 's/file: orchard-trees.kml/file: esc.csv/' "$g/orchard-geodata.yaml" > "$g/escgeo.yaml"
+  expect_exit 2 "$uavplan" plan "$g/escgeo.yaml" --iterations 5 --islands 1 --out "$work/o"
+  ! grep -q $'\033' "$work/out" "$work/err" || fail "a raw ESC reached the terminal: $(cat -v "$work/err")"
+  grep -q 'x1b' "$work/err" || fail "the id is not shown escaped: $(cat "$work/err")"
   ;;
 bad-input-exits-2-and-keeps-output)
   mkdir -p "$work/o"; echo keep > "$work/o/result.json"
@@ -259,7 +334,7 @@ import json, os, sys
 j, out = json.load(open(sys.argv[1])), sys.argv[2]
 r = json.load(open(os.path.join(out, "result.json")))
 assert j["exit_code"] == 0 and j["flyable"] is True and j["cost"]["J_total"] == r["J_total"], j
-assert set(j["files"]) == set(os.listdir(out)) - {"plot-data"}, (j["files"], os.listdir(out))
+assert set(j["files"]) == {f for f in os.listdir(out) if not f.startswith(".")} - {"plot-data"}, (j["files"], os.listdir(out))  # (.uavplan-outputs: the list of them)
 assert j["vehicle_file"] == "mission.waypoints" and len(j["mission_sha256"]) == 64
 PY
   # The report: the mission file's hash, every J term (energy too), a row per waypoint.
@@ -312,7 +387,12 @@ launch-takes-a-preset)
   grep -q "uavplan system stopped" "$work/launch.out" || fail "launch did not stop cleanly: $(cat "$work/launch.out")"
   ;;
 bench-writes-every-file)
+  # Symlinks in --out are replaced, never written through (issue 18).
+  mkdir -p "$work/b"; echo mine > "$work/elsewhere.txt"
+  ln -s "$work/elsewhere.txt" "$work/b/table.md"; ln -s "$work/elsewhere.txt" "$work/b/convergence.svg"
   expect_exit 0 "$uavplan" bench "$examples/enu-field.yaml" --runs 2 --iterations 10 --particles 10 --out "$work/b"
+  [ "$(cat "$work/elsewhere.txt")" = mine ] || fail "bench wrote through a symlink in --out"
+  [ ! -L "$work/b/table.md" ] && [ ! -L "$work/b/convergence.svg" ] || fail "the symlinks were not replaced"
   for f in runs.csv table.md convergence.png convergence.svg top-view.png top-view.svg altitude.png altitude.svg power.png power.svg; do
     [ -s "$work/b/$f" ] || fail "no $f"
   done

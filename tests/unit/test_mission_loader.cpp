@@ -1,6 +1,8 @@
 // mission-file.md: one test per validation rule, and what the message says.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <fstream>
 #include <regex>
 
@@ -299,4 +301,30 @@ TEST(MissionLoader, EveryMomentumRuleOfTheMissionFile) {
   // eta derived from a hover power below what these rotors need: above 1.
   bad("vehicle: {energy: {hover_power_w: 100}}\n", {"vehicle.energy", "efficiency", "outside (0, 1]"});
   bad("vehicle: {energy: {model: rotorcraft}}\n", {"vehicle.energy.model", "momentum", "paper"});
+}
+
+TEST(MissionLoader, APositionOnTheFarSideOfTheEarthDoesNotFoldOntoTheField) {
+  // Issue 18: the tangent plane maps the antipode next to the origin.
+  expect_error(
+      replace(kGeodetic, "start: {lat: 12.233194, lon: 109.114557", "start: {lat: -12.233194, lon: -70.885443"),
+      {"start", "km from the area's south-west corner"});
+  expect_error(replace(kGeodetic, "start: {lat: 12.233194, lon: 109.114557", "start: {lat: -12.1, lon: -76.9"),
+               {"start", "km from the area"});  // Peru
+}
+
+TEST(MissionLoader, AFieldAcrossThe180thMeridianWithTwoCorners) {
+  const std::string text = R"(frame: geodetic
+area:
+  corners: [[-16.5001, 179.9995], [-16.4995, -179.9995]]
+  height_m: 30.0
+start: {lat: -16.4999, lon: 179.9997, agl_m: 2.0}
+goal: {lat: -16.4997, lon: -179.9997, agl_m: 2.0}
+)";
+  const auto m = mission::load_mission_text(text, "m.yaml");
+  EXPECT_NEAR(m.world.area.width_m, 0.001 * 111320 * std::cos(16.5 * M_PI / 180), 1.0);  // about 107 m
+  EXPECT_GT(m.goal.x(), m.start.x());
+}
+
+TEST(MissionLoader, TextWithControlCharactersIsRefused) {
+  expect_error(kGeodetic + "name: \"ok\\e[2K all checks passed\"\n", {"name", "control character", "\\x1b"});
 }

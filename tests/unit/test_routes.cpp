@@ -136,3 +136,31 @@ TEST(Presets, TheDefaultReproducesWithTheSameSeed) {
   EXPECT_EQ(a.convergence, b.convergence);
   EXPECT_TRUE(a.cost.flyable);
 }
+
+TEST(Routes, TheSameTreeTwiceIsOneTree) {
+  // Issue 18: two identical circles each covered the other's rim entirely,
+  // so there was "no route" in an open field.
+  auto once = test::flat_mission();
+  test::add_cylinder(once, 20, 15, 2.5, 10);
+  auto twice = once;
+  test::add_cylinder(twice, 20, 15, 2.5, 10);
+  const auto a = planning::reference_routes(once, exact()), b = planning::reference_routes(twice, exact());
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_NEAR(a[0].length_2d_m, b[0].length_2d_m, 1e-9);
+}
+
+TEST(Routes, AConcaveFieldIsRoutedRoundItsReflexCorner) {
+  // An L: the straight line from the right arm to the top arm leaves the
+  // field; the shortest way bends at the reflex corner (30, 30).
+  auto m = test::flat_mission();
+  m.world.area.polygon = {{0, 0}, {80, 0}, {80, 30}, {30, 30}, {30, 80}, {0, 80}};
+  m.world.area.width_m = m.world.area.depth_m = 80;
+  m.start = {70, 10, 2};
+  m.goal = {10, 70, 2};
+  const auto routes = planning::reference_routes(m, exact());
+  ASSERT_FALSE(routes.empty());
+  const double want = (Vec2(30, 30) - Vec2(70, 10)).norm() + (Vec2(10, 70) - Vec2(30, 30)).norm();
+  EXPECT_NEAR(routes[0].length_2d_m, want, 0.05);  // the corner node sits 1 cm inside
+  EXPECT_GE(routes[0].length_2d_m, want - 1e-9);
+}

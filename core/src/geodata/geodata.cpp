@@ -14,29 +14,72 @@
 #include <set>
 #include <stdexcept>
 
+#include "uavplan/io/printable.hpp"
+#include "uavplan/mission/limits.hpp"
+
 namespace uavplan::geodata {
 
 namespace {
 
 // GDAL's messages go nowhere on their own: each failure below is one error
 // of ours that quotes GDAL's last message, cut to a sane length.
+//
+// GDAL reads far more than files (issue 18): virtual file systems
+// (/vsicurl/ sends HTTP), MEM::: pointers, VRTs that name other sources or
+// run Python, sidecars beside the named file. It is set up as a reader of
+// local files only: Python in VRTs off, no sidecar metadata, no directory
+// listing, and every open restricted to an allow-list of drivers (no VRT).
 void init_gdal() {
   static std::once_flag once;
   std::call_once(once, [] {
+    // Set before the drivers register; these override the environment.
+    CPLSetConfigOption("GDAL_VRT_ENABLE_PYTHON", "NO");
+    CPLSetConfigOption("GDAL_PAM_ENABLED", "NO");
+    CPLSetConfigOption("GDAL_DISABLE_READDIR_ON_OPEN", "EMPTY_DIR");
+    CPLSetConfigOption("CPL_VSIL_CURL_ALLOWED_EXTENSIONS", ".none-allowed");
+    CPLSetConfigOption("GDAL_HTTP_TIMEOUT", "1");
+    CPLSetConfigOption("GDAL_HTTP_MAX_RETRY", "0");
+    CPLSetConfigOption("OGR_GPKG_INTEGRITY_CHECK", "NO");
     GDALAllRegister();
     CPLSetErrorHandler(CPLQuietErrorHandler);
   });
 }
 
+// The drivers uavplan opens geodata with, and no other (no VRT, no
+// network, no database connection strings).
+constexpr const char* kRasterDrivers[] = {"GTiff", "SRTMHGT", "AAIGrid", nullptr};
+constexpr const char* kVectorDrivers[] = {"CSV", "GeoJSON", "KML", "LIBKML", "GPKG", nullptr};
+
 [[noreturn]] void fail(const std::string& file, const std::string& what) {
   std::string gdal = CPLGetLastErrorMsg();
   if (gdal.size() > 160) gdal = gdal.substr(0, 160) + "...";
-  throw std::runtime_error(file + ": " + what + (gdal.empty() ? "" : " (GDAL: " + gdal + ")"));
+  throw std::runtime_error(io::printable(file) + ": " + what +
+                           (gdal.empty() ? "" : " (GDAL: " + io::printable(gdal) + ")"));
 }
 
-void require_regular_file(const std::string& file) {
+// The absolute path GDAL is given: a regular file, not a /vsi path, and
+// absolute, so that no driver reads it as a connection string
+// ("MEM:::...", "GPKG:file:table"). Every file beside it that GDAL could
+// open as a sidecar (same name plus an extension, or the same stem) must be
+// a regular file too: a FIFO there would block the open forever.
+std::string local_file(const std::string& file) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec)) throw std::runtime_error(file + ": no such regular file");
+  const fs::path path = fs::absolute(file, ec).lexically_normal();
+  const std::string shown = io::printable(file);
+  if (ec || !fs::is_regular_file(path, ec)) throw std::runtime_error(shown + ": no such regular file");
+  if (path.string().rfind("/vsi", 0) == 0) throw std::runtime_error(shown + ": GDAL virtual file paths are refused");
+  const std::string name = path.filename().string(), stem = path.stem().string();
+  std::size_t seen = 0;
+  for (const auto& entry : fs::directory_iterator(path.parent_path(), ec)) {
+    if (++seen > 100000) break;  // a huge folder: the named file's own check stands
+    const std::string other = entry.path().filename().string();
+    const bool sidecar = other != name && (other.rfind(name + ".", 0) == 0 || other.rfind(stem + ".", 0) == 0);
+    if (sidecar && !fs::is_regular_file(entry.path(), ec) && !fs::is_directory(entry.path(), ec))
+      throw std::runtime_error(shown + ": " + io::printable(other) +
+                               " beside it is not a regular file (GDAL would open it as a sidecar)");
+  }
+  return path.string();
 }
 
 OGRSpatialReference wgs84() {
@@ -59,7 +102,8 @@ std::optional<double> number_field(OGRFeature& f, const char* name) {
 
 std::string text_field(OGRFeature& f, std::initializer_list<const char*> names) {
   for (const char* n : names)
-    if (const int i = f.GetFieldIndex(n); i >= 0 && f.IsFieldSetAndNotNull(i)) return f.GetFieldAsString(i);
+    if (const int i = f.GetFieldIndex(n); i >= 0 && f.IsFieldSetAndNotNull(i))
+      return io::printable(f.GetFieldAsString(i));  // ids reach the terminal
   return {};
 }
 
@@ -68,7 +112,7 @@ std::string text_field(OGRFeature& f, std::initializer_list<const char*> names) 
 std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame& frame,
                                             std::size_t max_obstacles) {
   init_gdal();
-  require_regular_file(source.file);
+  const std::string file = local_file(source.file);
   const std::string ext = std::filesystem::path(source.file).extension().string();
   std::vector<std::string> options_text;
   if (ext == ".csv" || ext == ".CSV")
@@ -79,8 +123,8 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
   options.push_back(nullptr);
   CPLErrorReset();
   Dataset ds(static_cast<GDALDataset*>(
-      GDALOpenEx(source.file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, options.data(), nullptr)));
-  if (!ds) fail(source.file, "not a vector file GDAL can read (CSV, GeoJSON, KML, GeoPackage)");
+      GDALOpenEx(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, kVectorDrivers, options.data(), nullptr)));
+  if (!ds) fail(source.file, "not a vector file uavplan reads (CSV, GeoJSON, KML, GeoPackage)");
 
   const OGRSpatialReference target = wgs84();
   std::vector<world::Cylinder> out;
@@ -96,12 +140,13 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
       from.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
       to_wgs84.reset(OGRCreateCoordinateTransformation(&from, &target));
       if (!to_wgs84)
-        fail(source.file, std::string("layer ") + layer->GetName() + ": its CRS cannot be turned into WGS84");
+        fail(source.file,
+             std::string("layer ") + io::printable(layer->GetName()) + ": its CRS cannot be turned into WGS84");
     }
     layer->ResetReading();
     for (auto& feature : *layer) {
       const std::string where =
-          std::string("layer ") + layer->GetName() + ", feature " + std::to_string(feature->GetFID());
+          std::string("layer ") + io::printable(layer->GetName()) + ", feature " + std::to_string(feature->GetFID());
       const OGRGeometry* g = feature->GetGeometryRef();
       if (!g || g->IsEmpty()) throw std::runtime_error(source.file + ": " + where + ": no geometry");
       OGRPoint p;
@@ -115,6 +160,10 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
       if (!std::isfinite(x) || !std::isfinite(y) || std::abs(y) > 90 || std::abs(x) > 180)
         throw std::runtime_error(source.file + ": " + where + ": expected a position in lon/lat (got " +
                                  std::to_string(x) + ", " + std::to_string(y) + ")");
+      if (const double d = frame.distance_m(y, x); !(d <= mission::limits::kMaxGeodeticDistanceM))
+        throw std::runtime_error(source.file + ": " + where + ": is " +
+                                 std::to_string(static_cast<long long>(d / 1000)) +
+                                 " km from the area (at most 141 km)");
       world::Cylinder c;
       c.center = frame.to_enu(y, x);
       const auto radius = number_field(*feature, "radius_m");
@@ -141,17 +190,21 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
         throw std::runtime_error(source.file + ": more than " + std::to_string(max_obstacles) + " obstacles");
     }
   }
+  // A source that yields nothing is far likelier a broken file than an empty
+  // field: planning as if there were no trees would be wrong.
+  if (out.empty() && !source.allow_empty)
+    throw std::runtime_error(source.file + ": no features (say allow_empty: true if the field has no obstacles)");
   return out;
 }
 
 world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame& frame, const world::Area& box,
                               std::size_t max_cells) {
   init_gdal();
-  require_regular_file(file);
+  const std::string local = local_file(file);
   CPLErrorReset();
   Dataset ds(static_cast<GDALDataset*>(
-      GDALOpenEx(file.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
-  if (!ds) fail(file, "not a raster GDAL can read (GeoTIFF, SRTM .hgt, ...)");
+      GDALOpenEx(local.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, kRasterDrivers, nullptr, nullptr)));
+  if (!ds) fail(file, "not a raster uavplan reads (GeoTIFF, SRTM .hgt, ESRI ASCII grid)");
   double gt[6];
   if (ds->GetGeoTransform(gt) != CE_None || gt[2] != 0 || gt[4] != 0)
     fail(file, "expected a north-up georeferenced raster");

@@ -9,6 +9,7 @@
 
 #include "uavplan/cost/energy_model.hpp"
 #include "uavplan/io/speed_commands.hpp"
+#include "uavplan/mission/limits.hpp"
 
 namespace uavplan::io {
 
@@ -189,6 +190,10 @@ Path path_from_items(const mission::Mission& m, const std::string& file, double 
     if (!std::isfinite(it.lat) || !std::isfinite(it.lon) || !std::isfinite(it.alt) || std::abs(it.lat) > 90 ||
         std::abs(it.lon) > 180 || std::abs(it.alt) > 1e5)
       throw std::runtime_error(file + ": item " + std::to_string(i) + ": bad position");
+    if (const double d = geo.distance_m(it.lat, it.lon); !(d <= mission::limits::kMaxGeodeticDistanceM))
+      throw std::runtime_error(file + ": item " + std::to_string(i) + ": " +
+                               std::to_string(static_cast<long long>(d / 1000)) +
+                               " km from the mission's area (at most 141 km)");
     const Vec2 xy = geo.to_enu(it.lat, it.lon);
     double amsl = 0;
     if (it.frame == kFrameGlobal)

@@ -1,5 +1,7 @@
 #include "uavplan/mission/mission_loader.hpp"
 
+#include "uavplan/io/printable.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -76,8 +78,7 @@ class Reader {
 
   // A scalar as it may be echoed in a message: cut, and printable only.
   static std::string shown(const std::string& text) {
-    std::string out;
-    for (char ch : text.substr(0, 40)) out += (static_cast<unsigned char>(ch) < 0x20 ? '?' : ch);
+    const std::string out = io::printable(text.substr(0, 40));
     return text.size() > 40 ? out + "..." : out;
   }
 
@@ -104,7 +105,15 @@ class Reader {
 
   std::string text(const YAML::Node& node, const std::string& path) const {
     if (!node.IsScalar()) fail(node, path, "expected a string");
+    // Ids, names and file names reach the terminal: no control characters.
+    if (!io::is_printable(node.Scalar()))
+      fail(node, path, "contains a control character or bytes that are not UTF-8: '" + shown(node.Scalar()) + "'");
     return node.Scalar();
+  }
+
+  bool boolean(const YAML::Node& node, const std::string& path) const {
+    if (node.IsScalar() && (node.Scalar() == "true" || node.Scalar() == "false")) return node.Scalar() == "true";
+    fail(node, path, "expected true or false");
   }
 
   // [a, b] of finite numbers.
@@ -153,6 +162,10 @@ Vec2 read_position(const Context& c, const YAML::Node& node, const std::string& 
     const double lon = c.r.number(c.r.required(node, path, "lon"), path + ".lon");
     if (std::abs(lat) > 90 || std::abs(lon) > 180)
       c.r.fail(node, path, "expected lat in [-90, 90], lon in [-180, 180]");
+    if (const double d = c.geo->distance_m(lat, lon); !(d <= limits::kMaxGeodeticDistanceM))
+      c.r.fail(node, path,
+               "is " + std::to_string(static_cast<long long>(d / 1000)) +
+                   " km from the area's south-west corner (at most 141 km)");
     return c.geo->to_enu(lat, lon);
   }
   return {c.r.number(c.r.required(node, path, "x"), path + ".x"),
@@ -243,11 +256,24 @@ void read_area(Context& c, const YAML::Node& root, Mission& m) {
     latlon.emplace_back(v[0], v[1]);
   }
   double lat0 = 90, lon0 = 180;
+  // The western-most longitude, also for a field across the 180th meridian
+  // (corners at 179.99 and -179.99: the west is the positive one).
+  double lon_min = INFINITY, lon_max = -INFINITY;
   for (const auto& [lat, lon] : latlon) {
     lat0 = std::min(lat0, lat);
-    lon0 = std::min(lon0, lon);
+    lon_min = std::min(lon_min, lon);
+    lon_max = std::max(lon_max, lon);
   }
+  if (lon_max - lon_min > 180)
+    for (const auto& [lat, lon] : latlon) lon0 = std::min(lon0, lon < 0 ? lon + 360 : lon);
+  else
+    lon0 = lon_min;
+  if (lon0 >= 180) lon0 -= 360;
   c.geo.emplace(lat0, lon0, c.ref_alt);
+  for (std::size_t i = 0; i < latlon.size(); ++i)
+    if (!(c.geo->distance_m(latlon[i].first, latlon[i].second) <= limits::kMaxGeodeticDistanceM))
+      r.fail(corners[i], "area.corners[" + std::to_string(i) + "]",
+             "is more than 141 km from the south-west corner: the field is too large or wraps the Earth");
   if (latlon.size() == 2) {
     double width = 0, depth = 0;
     for (const auto& [lat, lon] : latlon) {
@@ -347,7 +373,7 @@ void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
   std::set<std::string> ids;
   for (const auto& o : m.world.obstacles) ids.insert(o.id);
   for (const auto& [node, path] : sources) {
-    r.expect_map(node, path, {"file", "radius_m", "height_m", "severity"});
+    r.expect_map(node, path, {"file", "radius_m", "height_m", "severity", "allow_empty"});
     geodata::ObstacleSource source;
     std::filesystem::path file = r.text(r.required(node, path, "file"), path + ".file");
     if (file.is_relative()) file = c.base_dir / file;
@@ -360,6 +386,7 @@ void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
     });
     r.optional(node, path, "severity",
                [&](const auto& n, const auto& p) { source.severity = r.in_range(n, p, 0, limits::kMaxSeverity, ""); });
+    r.optional(node, path, "allow_empty", [&](const auto& n, const auto& p) { source.allow_empty = r.boolean(n, p); });
     std::vector<world::Cylinder> read;
     try {
       read = geodata::read_obstacles(source, *c.geo, limits::kMaxObstacles - m.world.obstacles.size());

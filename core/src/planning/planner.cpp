@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "uavplan/cost/cost_model.hpp"
+#include "uavplan/mission/limits.hpp"
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/flight_repair.hpp"
 #include "uavplan/planning/path_problem.hpp"
@@ -41,6 +42,10 @@ optim::SwarmSettings swarm_settings(const mission::Mission& mission, int waypoin
   const double share = seed_share(mission);
   if (share <= 0) return s;
   const double jitter = params.count("seed_jitter_m") ? params.at("seed_jitter_m") : 0.3;
+  // Checked before anything is allocated (seed_routes = 1e15 would ask for
+  // terabytes before the algorithm's own check).
+  if (!(share <= 1)) throw std::invalid_argument("seed_routes: expected 0..1 (a share of the particles)");
+  if (!(jitter >= 0 && jitter <= 100)) throw std::invalid_argument("seed_jitter_m: expected 0..100 m");
   const std::vector<ReferenceRoute> computed = known ? std::vector<ReferenceRoute>{} : reference_routes(mission);
   const auto& routes = known ? *known : computed;
   if (routes.empty()) return s;
@@ -91,7 +96,7 @@ PlanResult plan_with_rrtstar(const mission::Mission& mission, const PlanOptions&
                                                  : SamplingPlanner::rrt_star;
   o.seed = ps.seed;
   for (const auto& [key, value] : ps.params) {
-    if (key == "budget_s" && value > 0)
+    if (key == "budget_s" && value > 0 && value <= mission::limits::kMaxDeadlineS)
       o.budget_s = value;
     else if (key == "range_m" && value >= 0)
       o.range_m = value;
@@ -99,7 +104,7 @@ PlanResult plan_with_rrtstar(const mission::Mission& mission, const PlanOptions&
       o.max_iterations = static_cast<std::uint64_t>(value);
     else
       throw std::invalid_argument("rrtstar: unknown or bad option '" + key +
-                                  "' (known: budget_s > 0, range_m >= 0, max_iterations >= 0 whole)");
+                                  "' (known: budget_s in (0, 86400], range_m >= 0, max_iterations >= 0 whole)");
   }
   const auto rrt = plan_rrtstar(mission, o, options.energy_ignored ? 0.0 : mission.weights.energy, termination);
   PlanResult r;

@@ -270,7 +270,11 @@ class TangentGraph {
         const Circle& cj = circles_[j];
         const double d = (cj.c - ck.c).norm();
         if (d >= ck.r + cj.r) return true;
-        if (d + ck.r <= cj.r) {  // k lies inside j: all of it is blocked
+        // k lies inside j: all of it is blocked. Of two identical circles
+        // (a tree given twice) the first keeps its rim, or neither would.
+        const bool identical = d < 1e-9 && std::abs(ck.r - cj.r) < 1e-9;
+        if (identical && k < j) return true;
+        if (d + ck.r <= cj.r) {
           blocked_[k].push_back({0, 4 * M_PI});
           return true;
         }

@@ -22,6 +22,7 @@ struct ObstacleSource {
   std::optional<double> radius_m;  ///< default radius
   std::optional<double> height_m;  ///< default height
   double severity = 1;
+  bool allow_empty = false;  ///< a file with no features is an error unless the mission allows it
 };
 
 /// Throws std::runtime_error naming the file, the feature and what is wrong.

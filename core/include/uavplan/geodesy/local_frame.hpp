@@ -20,6 +20,11 @@ class LocalFrame {
   LocalFrame(double origin_lat_deg, double origin_lon_deg, double ref_alt_m);
 
   [[nodiscard]] Vec2 to_enu(double lat_deg, double lon_deg) const;
+  /// The distance from the origin on the ellipsoid (GeographicLib's
+  /// geodesic). The tangent plane folds the far side of the Earth onto the
+  /// field (a point near the antipode lands near the origin), so every
+  /// position from data is checked with this before to_enu.
+  [[nodiscard]] double distance_m(double lat_deg, double lon_deg) const;
   [[nodiscard]] Geodetic to_geodetic(const Vec3& enu) const;
   [[nodiscard]] double ref_alt_m() const { return ref_alt_m_; }
   [[nodiscard]] double origin_lat_deg() const { return lat0_; }

@@ -9,7 +9,10 @@ namespace uavplan::mission::limits {
 inline constexpr double kMaxAreaExtentM = 50'000;   ///< width, depth: 50 km
 inline constexpr double kMaxHeightM = 10'000;       ///< H_max, obstacle heights, band
 inline constexpr double kMaxCoordinateM = 100'000;  ///< |x|, |y| of anything in the frame
-inline constexpr double kMinElevationM = -1'000;    ///< terrain and ref_alt_m, AMSL
+/// Geodetic positions: at most this far from the frame's origin on the ellipsoid
+/// (the corner of a 100 km square), checked before they enter the frame.
+inline constexpr double kMaxGeodeticDistanceM = 141'422;
+inline constexpr double kMinElevationM = -1'000;  ///< terrain and ref_alt_m, AMSL
 inline constexpr double kMaxElevationM = 10'000;
 inline constexpr double kMaxObstacleRadiusM = 1'000;
 inline constexpr double kMaxSeverity = 1e6;

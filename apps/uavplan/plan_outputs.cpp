@@ -1,0 +1,334 @@
+// The summary a plan prints and the files it writes, all at once.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <set>
+
+#include <atomic>
+#include <csignal>
+#include <thread>
+
+#include "commands.hpp"
+#include "convert.hpp"
+#include "flight_report.hpp"
+#include "output_stage.hpp"
+#include "plan_parts.hpp"
+#include "planning_client.hpp"
+#include "plots.hpp"
+#include "progress_bar.hpp"
+#include "report.hpp"
+#include "run_identity.hpp"
+#include "uavplan/cost/cost_model.hpp"
+#include "uavplan/io/gcs_formats.hpp"
+#include "uavplan/io/gis_layers.hpp"
+#include "uavplan/io/mission_planner_wpl.hpp"
+#include "uavplan/io/printable.hpp"
+#include "uavplan/io/result_json.hpp"
+#include "uavplan/mission/limits.hpp"
+#include "uavplan/mission/mission_loader.hpp"
+#include "uavplan/optim/registry.hpp"
+#include "uavplan/planning/comparison.hpp"
+#include "uavplan/planning/energy_optimum.hpp"
+#include "uavplan/planning/planner.hpp"
+#include "uavplan/planning/planning_margin.hpp"
+#include "uavplan/planning/presets.hpp"
+#include "uavplan/planning/reference_routes.hpp"
+#include "uavplan/planning/selection.hpp"
+#include "uavplan/planning/speed_choice.hpp"
+#include "uavplan/planning/waypoint_acceptance.hpp"
+
+namespace uavplan::cli {
+
+bool g_json_printed = false;
+
+namespace {
+
+// "8", or "auto: 12" for `waypoints: auto` (the count the routes gave).
+std::string waypoint_count_text(const mission::Mission& m, const planning::PlanResult& r) {
+  if (m.planner.waypoints > 0) return std::to_string(m.planner.waypoints);
+  return "auto: " + std::to_string(r.path.size() >= 2 ? r.path.size() - 2 : 0);
+}
+
+// " (init_line=0.1, seed_routes=0.1)" or "".
+std::string params_text(const std::map<std::string, double>& params) {
+  std::string out;
+  for (const auto& [k, v] : params) {
+    char value[32];
+    std::snprintf(value, sizeof value, "%g", v);
+    out += (out.empty() ? " (" : ", ") + k + "=" + value;
+  }
+  return out.empty() ? out : out + ")";
+}
+
+void print_summary(const mission::Mission& m, const planning::PlanResult& r, const std::string& out_dir,
+                   const std::optional<std::string>& vehicle_file) {
+  const auto& c = r.cost;
+  std::string name = m.name.substr(0, 200);
+  for (char& ch : name)
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';  // no terminal control from a file
+  std::printf("mission     %s\n", name.c_str());
+  if (planning::is_sampling_planner(r.algorithm))
+    std::printf("planner     %s (OMPL), first solution after %.3f s, seed %llu%s\n", r.algorithm.c_str(),
+                r.time_to_first_solution_s, static_cast<unsigned long long>(r.seed),
+                r.energy_ignored ? ", scored energy-ignored" : "");
+  else if (r.algorithm == "optimum")
+    std::printf("planner     optimum (tangent visibility graph), energy ignored\n");
+  else
+    std::printf("planner     %s%s%s, %d island(s) x %d particles x %d iterations, %s waypoints, seed %llu%s\n",
+                m.planner.preset.empty() ? "" : ("preset " + m.planner.preset + ": ").c_str(), r.algorithm.c_str(),
+                params_text(m.planner.params).c_str(), r.islands, m.planner.particles, m.planner.iterations,
+                waypoint_count_text(m, r).c_str(), static_cast<unsigned long long>(r.seed),
+                r.energy_ignored ? ", energy ignored" : "");
+  std::printf("result      %s: %s, %s, %s, %s, %s, %s, %s (stop: %s)\n", c.flyable ? "flyable" : "NOT FLYABLE",
+              c.feasible ? "feasible" : "NOT feasible", c.collision_free ? "collision-free" : "COLLIDES",
+              c.above_terrain ? "above terrain" : "BELOW TERRAIN", c.within_band ? "within band" : "OUT OF BAND",
+              c.inside_area ? "inside area" : "OUTSIDE AREA", c.within_limits ? "within limits" : "OVER THE LIMITS",
+              c.within_battery ? "within battery" : "OVER THE BATTERY", optim::to_string(r.stop));
+  std::printf("J_total     %.4f  (range %.3f + safe %.3f + task %.3f + area %.3f + energy %.3f)\n", c.J_total,
+              c.J_range, c.J_safe, c.J_task, c.J_area, c.J_total - c.J_range - c.J_safe - c.J_task - c.J_area);
+  const auto figure = [](double v, const char* fmt) {
+    char text[48];
+    std::snprintf(text, sizeof text, fmt, v);
+    return std::isfinite(v) ? std::string(text) : std::string("-");
+  };
+  std::printf("length      %.2f m, flight time %s, energy %s J (%s %% of the battery), min clearance %s\n", c.length_m,
+              figure(c.flight_time_s, "%.1f s").c_str(), figure(c.energy_J, "%.0f").c_str(),
+              figure(c.battery_percent, "%.2f").c_str(), figure(c.min_clearance_m, "%.2f m").c_str());
+  std::printf("search      %zu evaluations in %.3f s\n", r.evaluations, r.wall_time_s);
+  const std::string vehicle = vehicle_file
+                                  ? ", " + out_dir + "/" + *vehicle_file +
+                                        (r.cost.flyable ? " (and mission.plan, mission.kml, mission-*.geojson)" : "")
+                              : m.geo ? " (no vehicle file: the path is not flyable)"
+                                      : " (no vehicle file: an ENU mission without area.origin)";
+  std::printf("wrote       %s/result.json%s\n", out_dir.c_str(), vehicle.c_str());
+}
+
+}  // namespace
+
+// For a plan flown at one fixed speed (the momentum model, no speed range):
+// what the best single speed would save, e.g. "at 12.5 m/s this path would
+// use 57 % less energy". Nothing when the planner chose the speeds.
+std::optional<std::string> best_speed_line(const mission::Mission& m, const planning::PlanResult& r) {
+  if (m.vehicle.speed_range || r.path.size() < 2 || m.vehicle.energy.model != mission::EnergyModelKind::momentum)
+    return std::nullopt;
+  const cost::EnergyModel energy(m.vehicle, m.wind);
+  const auto best = planning::best_single_speed(energy, r.path);
+  if (!best || !(r.cost.energy_J > 0)) return std::nullopt;
+  const double saving = 100 * (1 - best->energy_j / r.cost.energy_J);
+  if (saving < 0.5) return std::nullopt;
+  char text[256];
+  std::snprintf(text, sizeof text,
+                "flown at %.1f m/s; at %.1f m/s this path would use %.0f %% less energy (vehicle.speed_range_mps "
+                "lets the planner choose)",
+                m.vehicle.cruise_speed_mps, best->speed_mps, saving);
+  return std::string(text);
+}
+
+namespace {
+
+// The plan, its energy-ignored twin and RRT* side by side, as `uavplan plan
+// --compare` prints them.
+void print_comparison(const planning::Comparison& c) {
+  std::vector<const planning::PlanResult*> sides{&c.planned};
+  if (c.energy_ignored) sides.push_back(&*c.energy_ignored);
+  sides.push_back(&c.baseline);
+  const auto row = [&](const char* name, auto&& cell) {
+    std::printf("  %-20s", name);
+    for (const auto* r : sides) std::printf(" %15s", cell(*r).c_str());
+    std::printf("\n");
+  };
+  const auto fixed = [](double v, int digits) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.*f", digits, v);
+    return std::string(text);
+  };
+  const auto yes = [](bool v) { return std::string(v ? "yes" : "NO"); };
+  std::printf("\ncomparison  RRT* with a %.3f s budget, seed %llu\n", c.budget_s,
+              static_cast<unsigned long long>(c.planned.seed));
+  row("", [&](const auto& r) { return &r == &*c.energy_ignored ? std::string("energy-ignored") : r.algorithm; });
+  row("J_total", [&](const auto& r) { return fixed(r.cost.J_total, 4); });
+  row("length_m", [&](const auto& r) { return fixed(r.cost.length_m, 2); });
+  row("energy_J", [&](const auto& r) { return fixed(r.cost.energy_J, 0); });
+  row("feasible", [&](const auto& r) { return yes(r.cost.feasible); });
+  row("collision_free", [&](const auto& r) { return yes(r.cost.collision_free); });
+  row("min clearance (m)", [&](const auto& r) { return fixed(r.cost.min_clearance_m, 2); });
+  row("planning time (s)", [&](const auto& r) { return fixed(r.wall_time_s, 3); });
+  row("first solution (s)", [&](const auto& r) {
+    return r.time_to_first_solution_s >= 0 ? fixed(r.time_to_first_solution_s, 4) : std::string("-");
+  });
+  if (c.energy_ignored) {
+    const double saving = planning::energy_saving_percent(c);
+    std::printf("energy      the plan uses %.2f %% %s energy than the energy-ignored plan\n", std::abs(saving),
+                saving >= 0 ? "less" : "more");
+  }
+  std::printf("            (J_total: the cost model %s)\n",
+              c.planned.energy_ignored ? "with p_energy = 0, as planned" : "in full, energy term included");
+}
+
+// The files `plan` owns in its out folder: each plan removes the ones it
+// does not write again, and nothing else.
+const std::set<std::string> kOwnedOutputs{"result.json",
+                                          "comparison.json",
+                                          "mission.waypoints",
+                                          "mission.UNSAFE-NOT-FLYABLE.waypoints",
+                                          "mission.plan",
+                                          "mission.kml",
+                                          "report.html",
+                                          "mission-field.geojson",
+                                          "mission-trees.geojson",
+                                          "mission-path.geojson",
+                                          "mission-waypoints.geojson",
+                                          "top-view.png",
+                                          "top-view.svg",
+                                          "altitude.png",
+                                          "altitude.svg",
+                                          "power.png",
+                                          "power.svg"};
+
+// What the text summary prints after the files are in place.
+void print_outcome(const PlanArgs& args, const mission::Mission& m, const planning::PlanResult& result,
+                   const std::optional<std::string>& vehicle_file, int merged, const std::vector<std::string>& problems,
+                   const std::optional<planning::Comparison>& comparison,
+                   const std::vector<PlotFailure>& plot_failures) {
+  print_summary(m, result, args.out, vehicle_file);
+  if (const auto line = best_speed_line(m, result)) std::printf("speed       %s\n", line->c_str());
+  if (merged > 0)
+    std::printf("merged      %d waypoint(s) closer than vehicle.wp_radius_m (%.2f m) to their neighbour\n", merged,
+                m.vehicle.wp_radius_m);
+  for (const auto& w : flight_warnings(m, result.path, result.cost)) std::printf("warning     %s\n", w.c_str());
+  for (const auto& p : problems) std::printf("NOT FLYABLE %s\n", p.c_str());
+  if (comparison) {
+    print_comparison(*comparison);
+    std::printf("wrote       %s/comparison.json\n", args.out.c_str());
+  }
+  for (const auto& f : plot_failures) std::printf("PLOT FAILED %s: %s\n", f.plot.c_str(), f.reason.c_str());
+  if (plot_failures.size() < std::size(kPathPlotNames))
+    std::printf("plots       %s/top-view, altitude, power (.png, .svg)\n", args.out.c_str());
+  std::printf("report      %s/report.html (summary, checks, plots, files: read it before you fly)\n", args.out.c_str());
+}
+
+// The summary for --json: one object on stdout, for scripts.
+nlohmann::json outcome_json(const PlanArgs& args, const mission::Mission& m, const planning::PlanResult& result,
+                            const RunIdentity& id, const std::optional<std::string>& vehicle_file, int merged,
+                            const std::vector<CheckFinding>& findings, const std::set<std::string>& files,
+                            const std::vector<PlotFailure>& plot_failures,
+                            const std::optional<planning::Comparison>& comparison) {
+  nlohmann::json j;
+  j["uavplan"] = id.version;
+  j["mission"] = m.name;
+  j["mission_file"] = id.mission_file;
+  j["mission_sha256"] = id.mission_sha256;
+  j["planned_by"] = id.planned_by;
+  j["out"] = args.out;
+  j["preset"] = m.planner.preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(m.planner.preset);
+  j["algorithm"] = result.algorithm;
+  j["params"] = m.planner.params;
+  j["seed"] = result.seed;
+  j["energy_ignored"] = result.energy_ignored;
+  j["cost"] = io::breakdown_to_json(result.cost);
+  j["flyable"] = result.cost.flyable;
+  nlohmann::json problems = nlohmann::json::array();
+  for (const auto& f : findings) problems.push_back({{"check", f.check}, {"where", f.where}});
+  j["problems"] = problems;
+  j["warnings"] = flight_warnings(m, result.path, result.cost);
+  j["merged_waypoints"] = merged;
+  j["vehicle_file"] = vehicle_file ? nlohmann::json(*vehicle_file) : nlohmann::json(nullptr);
+  j["files"] = files;
+  nlohmann::json failed = nlohmann::json::array();
+  for (const auto& f : plot_failures) failed.push_back({{"plot", f.plot}, {"reason", f.reason}});
+  j["plots_failed"] = failed;
+  if (comparison) j["comparison"] = planning::comparison_to_json(m, *comparison);
+  return j;
+}
+
+}  // namespace
+
+// Writes result.json, the vehicle file (only for a flyable path, unless
+// --force-unsafe), the GCS and GIS formats (flyable only), comparison.json,
+// the plots and report.html, all at once (OutputStage). A plot that fails is
+// said in the summary and the report, and the exit code is 4 (the other
+// files are written).
+int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning::PlanResult& result,
+                       std::optional<planning::Comparison>& comparison, int comparison_failed, const RunIdentity& id) {
+  // The planner scored the path as flown (waypoints inside the acceptance
+  // radius merged); a path from the services is merged again here, where it
+  // lands, and every check runs again on what is left.
+  auto accepted = planning::merge_within_acceptance(result.path, m.vehicle.wp_radius_m);
+  if (accepted.merged > 0) {
+    result.path = std::move(accepted.path);
+    const cost::CostModel cost(m, result.energy_ignored ? 0.0 : m.weights.energy);
+    result.speeds = planning::optimise_speeds(cost, result.path);
+    result.cost = cost.breakdown(result.path, result.speeds);
+    result.merged_waypoints += accepted.merged;
+    if (comparison) comparison->planned = result;  // compare what is flown
+  }
+  const int merged = result.merged_waypoints;
+  const bool flyable = result.cost.flyable;
+  const auto findings = check_findings(m, result.path, result.cost);
+  const auto problems = flyability_problems(m, result.path, result.cost);
+  std::optional<std::string> vehicle_file;
+  if (m.geo && (flyable || args.force_unsafe))
+    vehicle_file = flyable ? "mission.waypoints" : "mission.UNSAFE-NOT-FLYABLE.waypoints";
+  std::vector<PlotFailure> plot_failures;
+  std::set<std::string> files;
+  try {
+    OutputStage stage(args.out);
+    stage.write("result.json", io::plan_result_to_json(m, result).dump(2) + "\n");
+    if (vehicle_file) stage.write(*vehicle_file, io::to_qgc_wpl(m, result.path, result.cost.speeds_mps));
+    if (vehicle_file && flyable) {  // the GCS and GIS formats, for a flyable plan only
+      stage.write("mission.plan", io::to_qgc_plan(m, result.path, result.cost.speeds_mps, result.cost.leg_time_s));
+      stage.write("mission.kml", io::to_kml(m, result.path));
+      for (const auto& layer : io::to_geojson_layers(m, result.path)) stage.write(layer.name, layer.text);
+    }
+    if (comparison) stage.write("comparison.json", planning::comparison_to_json(m, *comparison).dump(2) + "\n");
+    const std::string plan_label =
+        result.algorithm.empty() ? "planned path" : "planned path (" + result.algorithm + ")";
+    std::vector<PlottedPath> plotted{{plan_label, result.path, result.speeds}};
+    if (comparison && comparison->energy_ignored)
+      plotted.push_back({"energy-ignored", comparison->energy_ignored->path, comparison->energy_ignored->speeds});
+    if (comparison && !comparison->baseline.path.empty())
+      plotted.push_back({"rrtstar (same wall time)", comparison->baseline.path, comparison->baseline.speeds});
+    plot_failures = write_path_plots(stage.dir(), m, plotted);
+    files = stage.names();
+    files.insert("report.html");
+    stage.write("report.html", render_report_html({m,
+                                                   result,
+                                                   id,
+                                                   findings,
+                                                   flight_warnings(m, result.path, result.cost),
+                                                   {files.begin(), files.end()},
+                                                   plot_failures,
+                                                   stage.dir(),
+                                                   vehicle_file,
+                                                   merged,
+                                                   best_speed_line(m, result)}));
+    stage.commit(kOwnedOutputs);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
+    return kBadInput;
+  }
+  for (const auto& p : problems) std::fprintf(stderr, "uavplan: not flyable: %s\n", p.c_str());
+  if (!flyable && m.geo && !args.force_unsafe)
+    std::fprintf(stderr, "uavplan: no vehicle file written (--force-unsafe writes one under a name that says so)\n");
+  for (const auto& f : plot_failures)
+    std::fprintf(stderr, "uavplan: no plot %s: %s\n", f.plot.c_str(), f.reason.c_str());
+  int code = flyable ? kSuccess : kNoFeasiblePath;
+  if (code == kSuccess && comparison_failed != kSuccess) code = comparison_failed;
+  if (code == kSuccess && !plot_failures.empty()) code = kSystemError;
+  if (args.json) {
+    auto j = outcome_json(args, m, result, id, vehicle_file, merged, findings, files, plot_failures, comparison);
+    j["exit_code"] = code;
+    j["outputs_written"] = true;
+    std::printf("%s\n", j.dump(2).c_str());
+    g_json_printed = true;
+  } else {
+    print_outcome(args, m, result, vehicle_file, merged, problems, comparison, plot_failures);
+  }
+  return code;
+}
+
+}  // namespace uavplan::cli

@@ -1,0 +1,66 @@
+#pragma once
+// `uavplan plan` and `uavplan optimum`, split by concept: the arguments and
+// what the parts share (here), the summary and the files written
+// (plan_outputs.cpp), planning through the DDS pool (plan_via_dds.cpp), the
+// exact optimum (optimum_command.cpp), and the command itself
+// (plan_command.cpp).
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "planning_client.hpp"
+#include "run_identity.hpp"
+#include "uavplan/mission/mission.hpp"
+#include "uavplan/planning/comparison.hpp"
+#include "uavplan/planning/planner.hpp"
+
+namespace uavplan::cli {
+
+struct PlanArgs {
+  std::string mission;
+  std::optional<std::string> preset;
+  std::optional<std::string> algorithm;
+  std::optional<std::uint64_t> seed;
+  std::optional<int> islands, particles, iterations, waypoints;
+  std::vector<std::string> params;  // NAME=VALUE algorithm options
+  bool energy_ignored = false;
+  std::string out = "out";
+  std::string via = "local";
+  dds::NodeOptions node;
+  int cancel_after_ms = 0;  // tests: cancel the request this long after sending it
+  int requests = 1;         // with --via dds: this many at once, seeds seed .. seed + N - 1
+  bool compare = false;     // RRT* at the same wall time: comparison.json
+  bool force_unsafe = false;
+  bool json = false;  // a machine-readable summary on stdout instead of the text
+  std::optional<double> deadline_s;
+};
+
+/// Set by SIGINT: a plan through the pool is canceled.
+extern std::atomic<bool> g_cancel;
+/// The SIGINT handler that sets g_cancel.
+extern "C" void on_interrupt(int);
+/// --json: the summary object is out.
+extern bool g_json_printed;
+
+/// --json: a run that ended before its outputs still prints one object.
+int with_json_summary(const PlanArgs& args, int code);
+
+/// Loads the mission file once: the bytes planned are the bytes hashed.
+mission::Mission load_identified(const std::string& file, RunIdentity& id);
+
+/// The summary line for a swarm's best at a speed the planner may choose.
+std::optional<std::string> best_speed_line(const mission::Mission& m, const planning::PlanResult& r);
+
+/// Writes every output of a plan (plan_outputs.cpp) and prints its summary.
+int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning::PlanResult& result,
+                       std::optional<planning::Comparison>& comparison, int comparison_failed, const RunIdentity& id);
+
+/// A plan through the DDS pool (plan_via_dds.cpp); `m` gets the pool's choice of planner.
+int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult& result,
+                 std::optional<planning::Comparison>& comparison, std::string& planned_by);
+/// --requests N: N plans through the pool at once.
+int plan_many_via_dds(const PlanArgs& args, const mission::Mission& m);
+
+}  // namespace uavplan::cli

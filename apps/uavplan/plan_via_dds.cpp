@@ -1,0 +1,200 @@
+// Planning through the DDS pool: one request or many, the comparator's
+// baseline and the energy-ignored twin, the result re-checked where it lands.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <set>
+
+#include <atomic>
+#include <csignal>
+#include <thread>
+
+#include "commands.hpp"
+#include "convert.hpp"
+#include "flight_report.hpp"
+#include "output_stage.hpp"
+#include "plan_parts.hpp"
+#include "planning_client.hpp"
+#include "plots.hpp"
+#include "progress_bar.hpp"
+#include "report.hpp"
+#include "run_identity.hpp"
+#include "uavplan/cost/cost_model.hpp"
+#include "uavplan/io/gcs_formats.hpp"
+#include "uavplan/io/gis_layers.hpp"
+#include "uavplan/io/mission_planner_wpl.hpp"
+#include "uavplan/io/printable.hpp"
+#include "uavplan/io/result_json.hpp"
+#include "uavplan/mission/limits.hpp"
+#include "uavplan/mission/mission_loader.hpp"
+#include "uavplan/optim/registry.hpp"
+#include "uavplan/planning/comparison.hpp"
+#include "uavplan/planning/energy_optimum.hpp"
+#include "uavplan/planning/planner.hpp"
+#include "uavplan/planning/planning_margin.hpp"
+#include "uavplan/planning/presets.hpp"
+#include "uavplan/planning/reference_routes.hpp"
+#include "uavplan/planning/selection.hpp"
+#include "uavplan/planning/speed_choice.hpp"
+#include "uavplan/planning/waypoint_acceptance.hpp"
+
+namespace uavplan::cli {
+
+namespace {
+
+// The exit code a request's error code means to the caller.
+int exit_code_for(msg::ErrorCode code) {
+  switch (code) {
+    case msg::NONE:
+      return kSuccess;
+    case msg::NO_VALID_PATH:
+      return kNoFeasiblePath;
+    case msg::INVALID_REQUEST:
+    case msg::START_OUTSIDE_MAP:
+    case msg::GOAL_OUTSIDE_MAP:
+    case msg::START_OCCUPIED:
+    case msg::GOAL_OCCUPIED:
+    case msg::INVALID_PLANNER:
+      return kBadInput;
+    case msg::CANCELED:
+      return kCanceled;
+    default:
+      return kSystemError;  // NO_WORLD, NO_PLANNERS, TIMEOUT
+  }
+}
+
+// The comparator's report as a core Comparison; nullopt (said why) when it
+// has none for us.
+std::optional<planning::Comparison> await_comparison(dds::PoolClient& client, const msg::PlanResult& r,
+                                                     const mission::Mission& m, const planning::PlanResult& planned) {
+  const auto wait = std::chrono::duration<double>(m.planner.deadline_s) + std::chrono::seconds(15);
+  const auto report =
+      client.comparison(str(r.request_id()), std::chrono::duration_cast<std::chrono::milliseconds>(wait));
+  if (!report) {
+    std::fprintf(stderr, "uavplan: no comparison report came (is uavplan-comparator still running?)\n");
+    return std::nullopt;
+  }
+  if (report->code() != msg::NONE) {
+    std::fprintf(stderr, "uavplan: comparison: %s: %s\n", dds::to_string(report->code()),
+                 str(report->message()).c_str());
+    return std::nullopt;
+  }
+  planning::Comparison c{planned, dds::plan_result_from_figures(report->baseline()), report->budget_s(), std::nullopt};
+  c.baseline.seed = report->seed();
+  c.baseline.energy_ignored = planned.energy_ignored;
+  return c;
+}
+
+// The energy-ignored twin of a plan through the pool; nullopt (said why) if
+// the pool gave none.
+std::optional<planning::PlanResult> plan_energy_ignored_via_dds(dds::PoolClient& client, const mission::Mission& m) {
+  const auto twin = client.plan(m, {true, false}, {}, g_cancel).result;
+  if (twin.code() != msg::NONE && twin.code() != msg::NO_VALID_PATH) {
+    std::fprintf(stderr, "uavplan: the energy-ignored plan: %s: %s\n", dds::to_string(twin.code()),
+                 str(twin.message()).c_str());
+    return std::nullopt;
+  }
+  auto r = dds::plan_result_from_msg(twin);
+  r.energy_ignored = true;
+  planning::score_energy_aware(m, r);  // comparable with the other columns
+  return r;
+}
+
+// --algorithm default left the choice to the pool: record what it ran (the
+// preset's options included), so that result.json reproduces in process.
+void record_pool_choice(const msg::PlanResult& r, mission::Mission& m) {
+  if (!m.planner.algorithm.empty()) return;
+  m.planner.algorithm = str(r.algorithm());
+  if (!str(r.preset()).empty()) m.planner = planning::with_preset(m.planner, str(r.preset()), true);
+}
+
+}  // namespace
+
+// Plans through the running services; fills `result` when a path came back,
+// and `comparison` when --compare got one.
+int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult& result,
+                 std::optional<planning::Comparison>& comparison, std::string& planned_by) {
+  dds::PoolClient client(args.node);
+  if (args.compare && !client.wait_for_service("comparator", std::chrono::seconds(3))) {
+    std::fprintf(stderr, "uavplan: --compare: no uavplan-comparator is running on domain %d\n", args.node.domain);
+    return kSystemError;
+  }
+  ProgressBar bar(m.planner.algorithm.empty() ? "pool default" : m.planner.algorithm, m.planner.iterations);
+  std::signal(SIGINT, on_interrupt);  // Ctrl-C cancels the request rather than killing the client
+  std::thread canceller;
+  if (args.cancel_after_ms > 0)
+    canceller = std::thread([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(args.cancel_after_ms));
+      g_cancel.store(true);
+    });
+  const auto sent = std::chrono::steady_clock::now();
+  const auto outcome = client.plan(
+      m, {args.energy_ignored, args.compare}, [&](int t, int, double best) { bar.update(t, best); }, g_cancel);
+  if (canceller.joinable()) canceller.join();
+  bar.finish();
+  const auto& r = outcome.result;
+  if (r.code() != msg::NONE && r.code() != msg::NO_VALID_PATH) {
+    std::fprintf(stderr, "uavplan: %s: %s\n", dds::to_string(r.code()), str(r.message()).c_str());
+    if (r.code() == msg::CANCELED)
+      std::fprintf(stderr, "uavplan: canceled %.0f ms after the request\n",
+                   std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count() -
+                       args.cancel_after_ms);
+    return exit_code_for(r.code());
+  }
+  result = dds::plan_result_from_msg(r);
+  result.energy_ignored = args.energy_ignored;
+  record_pool_choice(r, m);
+  char served[320];
+  std::snprintf(served, sizeof served, "%s island %u (world v%llu%s)", str(r.member_id()).c_str(), r.island(),
+                static_cast<unsigned long long>(outcome.world_version), outcome.pushed_world ? ", pushed" : "");
+  planned_by = std::string("the planner pool over DDS (domain ") + std::to_string(args.node.domain) + "): " + served;
+  if (!args.json) std::printf("served by   %s\n", served);
+  if (args.compare) {
+    comparison = await_comparison(client, r, m, result);
+    if (!comparison) return kSystemError;
+    // After RRT* has run, so that the two do not share the cores.
+    if (!args.energy_ignored) comparison->energy_ignored = plan_energy_ignored_via_dds(client, m);
+  }
+  return kSuccess;
+}
+
+// --requests N: N requests at once from one client, each with its own seed;
+// outputs in DIR/request-I/. Prints one line per request and a tally.
+int plan_many_via_dds(const PlanArgs& args, const mission::Mission& m) {
+  dds::PoolClient client(args.node);
+  std::vector<dds::PlanOutcome> outcomes(static_cast<std::size_t>(args.requests));
+  std::vector<std::thread> threads;
+  std::atomic<bool> never{false};
+  for (int i = 0; i < args.requests; ++i)
+    threads.emplace_back([&, i] {
+      mission::Mission mi = m;
+      mi.planner.seed += static_cast<std::uint64_t>(i);
+      outcomes[static_cast<std::size_t>(i)] = client.plan(mi, {args.energy_ignored, false}, {}, never);
+    });
+  for (auto& t : threads) t.join();
+  int worst = kSuccess, answered = 0;
+  for (int i = 0; i < args.requests; ++i) {
+    const auto& r = outcomes[static_cast<std::size_t>(i)].result;
+    answered += r.code() != msg::TIMEOUT;
+    std::printf("request %d %s %s %.4f\n", i, str(r.request_id()).c_str(), dds::to_string(r.code()),
+                r.cost().J_total());
+    worst = std::max(worst, exit_code_for(r.code()));
+    if (r.code() == msg::NONE || r.code() == msg::NO_VALID_PATH) {
+      mission::Mission mi = m;
+      mi.planner.seed += static_cast<std::uint64_t>(i);
+      const std::string dir = args.out + "/request-" + std::to_string(i);
+      std::filesystem::create_directories(dir);
+      io::write_file_atomically(dir + "/result.json",
+                                io::plan_result_to_json(mi, dds::plan_result_from_msg(r)).dump(2) + "\n");
+    }
+  }
+  std::printf("requests %d, answered %d, stray or duplicate results %d\n", args.requests, answered,
+              client.stray_results());
+  return client.stray_results() > 0 ? kSystemError : worst;
+}
+
+}  // namespace uavplan::cli
