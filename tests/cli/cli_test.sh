@@ -167,8 +167,8 @@ PY
     "$examples/orchard.yaml" > "$g/esc.yaml"
   expect_exit 2 "$uavplan" plan "$g/esc.yaml" --out "$work/o"
   grep -q "contains a control character" "$work/err" || fail "control character in an id: $(cat "$work/err")"
-  # (the same id twice, so that a message names it: OSC 52 would set the clipboard)
-  printf 'lon,lat,radius_m,height_m,id\n109.1148,12.2333,1.5,6,"a\033]52;c;cm0gLXJmIH4=\007b"\n109.1149,12.2334,1.5,6,"a\033]52;c;cm0gLXJmIH4=\007b"\n' > "$g/esc.csv"
+  # (a radius of 0, so that the error names the id: OSC 52 would set the clipboard)
+  printf 'lon,lat,radius_m,height_m,id\n109.1148,12.2333,0,6,"a\033]52;c;cm0gLXJmIH4=\007b"\n' > "$g/esc.csv"
   sed 's/file: orchard-trees.kml/file: esc.csv/' "$g/orchard-geodata.yaml" > "$g/escgeo.yaml"
   expect_exit 2 "$uavplan" plan "$g/escgeo.yaml" --iterations 5 --islands 1 --out "$work/o"
   ! grep -q $'\033' "$work/out" "$work/err" || fail "a raw ESC reached the terminal: $(cat -v "$work/err")"
@@ -282,11 +282,41 @@ for f in ("kml.json", "trees.geojson.json", "trees.gpkg.json", "trees.csv.json")
         assert o["base_z"] > 0.5, (f, "a tree is not standing on the DEM's hill", o)
 PY
   expect_exit 0 "$uavplan" plan "$examples/orchard-geodata.yaml" --out "$work/o"
+  # A spreadsheet's columns as people name them: LAT/LNG, radius, height (or a diameter).
+  printf 'LAT,LNG,radius,height,name\n12.2333,109.1148,1.0,9,a\n12.2334,109.1149,1.2,8.5,b\n' > "$work/sheet.csv"
+  printf 'lat,lon,diameter,h,name\n12.2333,109.1148,3.0,9,a\n' > "$work/diam.csv"
+  for f in sheet.csv diam.csv; do
+    sed "s|file: orchard-trees.kml|file: $f|" "$examples/orchard-geodata.yaml" > "$work/m-$f.yaml"
+    "$uavplan" world "$work/m-$f.yaml" > "$work/$f.json" || fail "$f: $("$uavplan" world "$work/m-$f.yaml" 2>&1 >/dev/null)"
+  done
+  python3 - "$work/sheet.csv.json" "$work/diam.csv.json" <<'PY'
+import json, sys
+a = {o["id"]: o for o in json.load(open(sys.argv[1]))["obstacles"]}
+assert (a["a"]["radius_m"], a["a"]["height_m"], a["b"]["radius_m"], a["b"]["height_m"]) == (1.0, 9, 1.2, 8.5), a
+d = json.load(open(sys.argv[2]))["obstacles"][0]
+assert (d["radius_m"], d["height_m"]) == (1.5, 9), d
+PY
+  # A decimal comma or a unit in a number: an error naming the cell, never a truncated number.
+  printf 'lat;lon;radius_m;height_m\n12.2333;109.1148;2,5;9\n' > "$work/comma.csv"
+  printf 'lat,lon,radius_m,height_m\n12.2333,109.1148,1.5,7.5 m\n' > "$work/unit.csv"
+  for f in comma.csv unit.csv; do
+    sed "s|file: orchard-trees.kml|file: $f|" "$examples/orchard-geodata.yaml" > "$work/m-$f.yaml"
+    expect_exit 2 "$uavplan" world "$work/m-$f.yaml"
+    grep -q "$f: layer .*: .* is not a number (metres, with a decimal point and no unit)" "$work/err" || fail "$f: $(cat "$work/err")"
+  done
+  # Google Earth pins all named "Untitled Placemark": each keeps an id of its own.
+  python3 - "$examples/orchard-trees.kml" "$work/untitled.kml" <<'PY'
+import re, sys
+print(re.sub(r"<name>tree-0[12]</name>", "<name>Untitled Placemark</name>", open(sys.argv[1]).read()), end="", file=open(sys.argv[2], "w"))
+PY
+  sed "s|file: orchard-trees.kml|file: untitled.kml|" "$examples/orchard-geodata.yaml" > "$work/m-untitled.yaml"
+  "$uavplan" world "$work/m-untitled.yaml" > "$work/untitled.json" || fail "repeated pin names: $("$uavplan" world "$work/m-untitled.yaml" 2>&1 >/dev/null)"
+  python3 -c 'import json,sys; ids=[o["id"] for o in json.load(open(sys.argv[1]))["obstacles"]]; assert "Untitled Placemark" in ids and "Untitled Placemark (2)" in ids and len(ids) == 29, ids' "$work/untitled.json"
   # A placemark without a radius and no default: one clear line naming the file and the feature.
   sed 's/<Data name="radius_m"><value>1.4<\/value><\/Data>//' "$examples/orchard-trees.kml" > "$work/orchard-trees.kml"
   sed '/^  radius_m: 1.5/d' "$examples/orchard-geodata.yaml" > "$work/nodefault.yaml"
   expect_exit 2 "$uavplan" world "$work/nodefault.yaml"
-  grep -q "orchard-trees.kml: layer .*: no radius_m attribute and no default radius_m" "$work/err" || fail "$(cat "$work/err")"
+  grep -q "orchard-trees.kml: layer .*: no radius_m attribute .or radius, r, diameter_m, diameter, d. and no default radius_m" "$work/err" || fail "$(cat "$work/err")"
   ;;
 report-renders)
   # report.html: self-contained (no script, no external resource), and headless Chromium renders it.

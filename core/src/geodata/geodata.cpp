@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <set>
+#include <span>
 #include <stdexcept>
 
 #include "uavplan/io/printable.hpp"
@@ -94,10 +95,40 @@ struct GdalClose {
 };
 using Dataset = std::unique_ptr<GDALDataset, GdalClose>;
 
-std::optional<double> number_field(OGRFeature& f, const char* name) {
-  const int i = f.GetFieldIndex(name);
-  if (i < 0 || !f.IsFieldSetAndNotNull(i)) return std::nullopt;
-  return f.GetFieldAsDouble(i);
+// The attribute names read, case-insensitively, in this order (issue 17:
+// a spreadsheet's `radius`/`height` columns were ignored for the defaults).
+// A diameter is halved.
+struct Attribute {
+  const char* name;
+  double scale;
+};
+constexpr Attribute kRadiusNames[] = {{"radius_m", 1},     {"radius", 1},     {"r", 1},
+                                      {"diameter_m", 0.5}, {"diameter", 0.5}, {"d", 0.5}};
+constexpr Attribute kHeightNames[] = {{"height_m", 1}, {"height", 1}, {"h", 1}, {"elevation", 1}};
+constexpr Attribute kSeverityNames[] = {{"severity", 1}};
+
+// The cell as a number: a numeric field as it is, a text field only if all
+// of it is one plain number ("2,5" and "7.5 m" are errors naming the cell,
+// never 2 and 7.5).
+std::optional<double> number_field(OGRFeature& f, std::span<const Attribute> names, const std::string& where) {
+  OGRFeatureDefn* defn = f.GetDefnRef();
+  for (const Attribute& a : names)
+    for (int i = 0; i < defn->GetFieldCount(); ++i) {
+      if (!EQUAL(defn->GetFieldDefn(i)->GetNameRef(), a.name) || !f.IsFieldSetAndNotNull(i)) continue;
+      const OGRFieldType type = defn->GetFieldDefn(i)->GetType();
+      if (type == OFTReal || type == OFTInteger || type == OFTInteger64) return a.scale * f.GetFieldAsDouble(i);
+      const std::string text = f.GetFieldAsString(i);
+      const char* begin = text.c_str();
+      char* end = nullptr;
+      const double v = std::strtod(begin, &end);
+      while (end && (*end == ' ' || *end == '\t')) ++end;
+      if (end == begin || !end || *end != '\0')
+        throw std::runtime_error(where + ": " + io::printable(defn->GetFieldDefn(i)->GetNameRef()) + " '" +
+                                 io::printable(text.substr(0, 40)) +
+                                 "' is not a number (metres, with a decimal point and no unit)");
+      return a.scale * v;
+    }
+  return std::nullopt;
 }
 
 std::string text_field(OGRFeature& f, std::initializer_list<const char*> names) {
@@ -116,8 +147,8 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
   const std::string ext = std::filesystem::path(source.file).extension().string();
   std::vector<std::string> options_text;
   if (ext == ".csv" || ext == ".CSV")
-    options_text = {"X_POSSIBLE_NAMES=lon,longitude,Lon,Longitude,x,X",
-                    "Y_POSSIBLE_NAMES=lat,latitude,Lat,Latitude,y,Y", "KEEP_GEOM_COLUMNS=NO"};
+    options_text = {"X_POSSIBLE_NAMES=lon,Lon,LON,longitude,Longitude,LONGITUDE,lng,Lng,LNG,long,Long,LONG,x,X",
+                    "Y_POSSIBLE_NAMES=lat,Lat,LAT,latitude,Latitude,LATITUDE,y,Y", "KEEP_GEOM_COLUMNS=NO"};
   std::vector<char*> options;
   for (auto& o : options_text) options.push_back(o.data());
   options.push_back(nullptr);
@@ -148,7 +179,10 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
       const std::string where =
           std::string("layer ") + io::printable(layer->GetName()) + ", feature " + std::to_string(feature->GetFID());
       const OGRGeometry* g = feature->GetGeometryRef();
-      if (!g || g->IsEmpty()) throw std::runtime_error(source.file + ": " + where + ": no geometry");
+      if (!g || g->IsEmpty())
+        throw std::runtime_error(source.file + ": " + where +
+                                 ": no geometry (a CSV needs a lon, longitude, lng, long or x column and a lat, "
+                                 "latitude or y column)");
       OGRPoint p;
       if (wkbFlatten(g->getGeometryType()) == wkbPoint)
         p = *g->toPoint();
@@ -166,18 +200,24 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
                                  " km from the area (at most 141 km)");
       world::Cylinder c;
       c.center = frame.to_enu(y, x);
-      const auto radius = number_field(*feature, "radius_m");
-      const auto height = number_field(*feature, "height_m");
+      const std::string cell = source.file + ": " + where;
+      const auto radius = number_field(*feature, kRadiusNames, cell);
+      const auto height = number_field(*feature, kHeightNames, cell);
       if (!radius && !source.radius_m)
-        throw std::runtime_error(source.file + ": " + where + ": no radius_m attribute and no default radius_m");
+        throw std::runtime_error(cell + ": no radius_m attribute (or radius, r, diameter_m, diameter, d) and no " +
+                                 "default radius_m");
       if (!height && !source.height_m)
-        throw std::runtime_error(source.file + ": " + where + ": no height_m attribute and no default height_m");
+        throw std::runtime_error(cell + ": no height_m attribute (or height, h, elevation) and no default height_m");
       c.radius = radius.value_or(source.radius_m.value_or(0));
       c.height = height.value_or(source.height_m.value_or(0));
-      c.severity = number_field(*feature, "severity").value_or(source.severity);
+      c.severity = number_field(*feature, kSeverityNames, cell).value_or(source.severity);
       c.id = text_field(*feature, {"id", "name", "Name"});
       if (c.id.empty())
         c.id = std::filesystem::path(source.file).stem().string() + "-" + std::to_string(out.size() + 1);
+      // Google Earth names every new pin "Untitled Placemark": a repeated
+      // name gets a number, so that each tree keeps an id of its own.
+      for (int k = 2; ids.count(c.id) && k < 1000000; ++k)
+        if (!ids.count(c.id + " (" + std::to_string(k) + ")")) c.id += " (" + std::to_string(k) + ")";
       if (!(c.radius > 0 && c.radius <= 1000 && c.height > 0 && c.height <= 10000 && c.severity >= 0 &&
             c.severity <= 1e6))
         throw std::runtime_error(source.file + ": " + where + " ('" + c.id.substr(0, 64) +
