@@ -68,16 +68,25 @@ Services& services(int islands_per_planner) {
   return *s;
 }
 
-void through_services(benchmark::State& state) {
+// The bench's client on the services of `planners` planners; nullptr (the
+// benchmark skipped) when the planners did not come up.
+std::unique_ptr<uavplan::dds::PoolClient> bench_client(benchmark::State& state, int planners) {
   uavplan::dds::NodeOptions node;
-  node.domain = services(static_cast<int>(state.range(0))).domain();
+  node.domain = services(planners).domain();
   node.profile = UAVPLAN_DEFAULT_PROFILE;
   node.name = "bench-client";
-  uavplan::dds::PoolClient client(node);
-  if (client.view(std::chrono::seconds(2)).planners.size() < 2) {
+  auto client = std::make_unique<uavplan::dds::PoolClient>(node);
+  if (client->view(std::chrono::seconds(2)).planners.size() < 2) {
     state.SkipWithError("the planners did not come up");
-    return;
+    return nullptr;
   }
+  return client;
+}
+
+void through_services(benchmark::State& state) {
+  const auto client_ptr = bench_client(state, static_cast<int>(state.range(0)));
+  if (!client_ptr) return;
+  auto& client = *client_ptr;
   const std::atomic<bool> never{false};
   auto m = bench::orchard();
   double wait_ms = 0, service_s = 0;
@@ -95,6 +104,36 @@ void through_services(benchmark::State& state) {
   const auto n = static_cast<double>(state.iterations());
   state.counters["migration_wait_ms_per_epoch"] = wait_ms / n;
   state.counters["estimator_request_to_result_ms"] = 1000 * service_s / n;
+}
+
+// A request canceled 200 ms in, far from done (60,000 iterations): the time
+// from the cancel to its CANCELED answer. (system.cancel prints it and
+// asserts no speed.)
+void cancel_to_answer(benchmark::State& state) {
+  const auto client_ptr = bench_client(state, 1);
+  if (!client_ptr) return;
+  auto& client = *client_ptr;
+  auto m = bench::orchard();
+  m.planner.iterations = 60000;
+  double cancel_ms = 0;
+  for (auto _ : state) {
+    std::atomic<bool> cancel{false};
+    std::chrono::steady_clock::time_point canceled_at;
+    std::thread canceller([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      canceled_at = std::chrono::steady_clock::now();
+      cancel.store(true);
+    });
+    const auto outcome = client.plan(m, {}, {}, cancel);
+    const auto answered = std::chrono::steady_clock::now();
+    canceller.join();
+    if (outcome.result.code() != msg::CANCELED) {
+      state.SkipWithError(uavplan::dds::to_string(outcome.result.code()));
+      return;
+    }
+    cancel_ms += std::chrono::duration<double, std::milli>(answered - canceled_at).count();
+  }
+  state.counters["cancel_to_answer_ms"] = cancel_ms / static_cast<double>(state.iterations());
 }
 
 void in_process(benchmark::State& state) {
@@ -123,3 +162,4 @@ BENCHMARK(through_services)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(3);
+BENCHMARK(cancel_to_answer)->Name("orchard/dds_cancel")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(5);

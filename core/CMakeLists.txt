@@ -32,6 +32,7 @@ add_library(uavplan_core
   src/planning/presets.cpp
   src/planning/flight_repair.cpp
   src/planning/waypoint_acceptance.cpp
+  src/planning/landing_check.cpp
   src/planning/planning_margin.cpp
   src/planning/speed_choice.cpp
   src/planning/energy_optimum.cpp
@@ -43,6 +44,8 @@ add_library(uavplan_core
   src/io/path_file.cpp
   src/io/speed_commands.cpp
   src/io/printable.cpp
+  src/io/number_text.cpp
+  src/io/json_reader.cpp
   src/geodata/geodata.cpp
 )
 add_library(uavplan::core ALIAS uavplan_core)

@@ -8,6 +8,7 @@ add_executable(uavplan_unit_tests
   unit/test_momentum.cpp
   unit/test_geodesy_terrain.cpp
   unit/test_mission_loader.cpp
+  unit/test_file_readers.cpp
   unit/test_mission_doc.cpp
   unit/test_clearance.cpp
   unit/test_flight_checks.cpp
@@ -34,3 +35,4 @@ add_subdirectory(maps)
 add_subdirectory(system)
 add_subdirectory(deploy)
 add_subdirectory(fuzz)
+add_subdirectory(claims)

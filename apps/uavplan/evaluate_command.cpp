@@ -39,7 +39,7 @@ io::PathWithSpeeds read_any_path(const mission::Mission& m, const std::string& f
   const std::string text = mission::read_regular_file(file, mission::limits::kMaxMissionFileBytes);
   const bool paper = m.vehicle.energy.model == mission::EnergyModelKind::paper;
   if (!is_vehicle_file(text)) {
-    auto p = io::read_path_with_speeds(file);
+    auto p = io::parse_path_with_speeds(file, text);
     if (paper && !p.speeds.empty())
       throw std::runtime_error(file + (p.speeds_from_momentum_result ? ": a momentum-model result" : "") +
                                ": gives speeds, but the mission's energy model is paper, which flies the cruise "

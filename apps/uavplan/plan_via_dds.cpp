@@ -34,6 +34,7 @@
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/comparison.hpp"
 #include "uavplan/planning/energy_optimum.hpp"
+#include "uavplan/planning/landing_check.hpp"
 #include "uavplan/planning/planner.hpp"
 #include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/presets.hpp"
@@ -86,6 +87,13 @@ std::optional<planning::Comparison> await_comparison(dds::PoolClient& client, co
   planning::Comparison c{planned, dds::plan_result_from_figures(report->baseline()), report->budget_s(), std::nullopt};
   c.baseline.seed = report->seed();
   c.baseline.energy_ignored = planned.energy_ignored;
+  if (c.baseline.path.empty()) return c;  // RRT* found none: nothing to re-check
+  const auto landed = planning::recheck_landed(m, c.baseline);
+  if (!landed.disagreement.empty()) {
+    std::fprintf(stderr, "uavplan: comparison: the baseline from '%s' does not hold against this mission: %s\n",
+                 io::printable(str(report->comparator_id())).c_str(), landed.disagreement.c_str());
+    return std::nullopt;
+  }
   return c;
 }
 
@@ -99,8 +107,14 @@ std::optional<planning::PlanResult> plan_energy_ignored_via_dds(dds::PoolClient&
     return std::nullopt;
   }
   auto r = dds::plan_result_from_msg(twin);
+  // Re-checked here, and scored energy-aware to be comparable with the other columns.
+  const auto landed = planning::recheck_landed(m, r);
+  if (!landed.disagreement.empty()) {
+    std::fprintf(stderr, "uavplan: the energy-ignored plan from '%s' does not hold against this mission: %s\n",
+                 io::printable(str(twin.member_id())).c_str(), landed.disagreement.c_str());
+    return std::nullopt;
+  }
   r.energy_ignored = true;
-  planning::score_energy_aware(m, r);  // comparable with the other columns
   return r;
 }
 
@@ -121,6 +135,7 @@ int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult
   dds::PoolClient client(args.node);
   if (args.compare && !client.wait_for_service("comparator", std::chrono::seconds(3))) {
     std::fprintf(stderr, "uavplan: --compare: no uavplan-comparator is running on domain %d\n", args.node.domain);
+    result = {};  // nothing of it is kept
     return kSystemError;
   }
   ProgressBar bar(m.planner.algorithm.empty() ? "pool default" : m.planner.algorithm, m.planner.iterations);
@@ -147,6 +162,16 @@ int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult
   }
   result = dds::plan_result_from_msg(r);
   result.energy_ignored = args.energy_ignored;
+  // Rule 4: the verdict that decides the vehicle file is this process's own.
+  const auto landed = planning::recheck_landed(m, result);
+  if (!landed.disagreement.empty()) {
+    std::fprintf(stderr,
+                 "uavplan: the result from '%s' (island %u) does not hold against this mission: %s; no file is "
+                 "written (a participant on domain %d that is not a uavplan service may be answering requests)\n",
+                 io::printable(str(r.member_id())).c_str(), r.island(), landed.disagreement.c_str(), args.node.domain);
+    result = {};  // nothing of it is kept
+    return kSystemError;
+  }
   record_pool_choice(r, m);
   char served[320];
   std::snprintf(served, sizeof served, "%s island %u (world v%llu%s)", str(r.member_id()).c_str(), r.island(),

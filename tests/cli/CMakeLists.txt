@@ -17,3 +17,13 @@ add_test(NAME system.readme-dds
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.sh ${CMAKE_SOURCE_DIR}/README.md $<TARGET_FILE_DIR:uavplan>
                  ${CMAKE_SOURCE_DIR}/examples dds)
 set_tests_properties(system.readme-dds PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)
+
+# README promises that had no test (docs/claims.md names them).
+foreach(case docs-exist outputs-documented unflyable-gets-plots rel-home-heights warn-clearance-kept forest-300-plans
+             geodata-in-any-form make-geodata install-deps-idempotent build-layout)
+  add_test(NAME claims.${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/claims_test.sh ${CMAKE_SOURCE_DIR}
+                                       $<TARGET_FILE_DIR:uavplan> ${case})
+endforeach()
+add_test(NAME claims.main-job COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/claims_test.sh ${CMAKE_SOURCE_DIR}
+                                      $<TARGET_FILE_DIR:uavplan> main-job)
+set_tests_properties(claims.main-job PROPERTIES TIMEOUT 300 LABELS system RUN_SERIAL TRUE)

@@ -173,6 +173,26 @@ PY
   expect_exit 2 "$uavplan" plan "$g/escgeo.yaml" --iterations 5 --islands 1 --out "$work/o"
   ! grep -q $'\033' "$work/out" "$work/err" || fail "a raw ESC reached the terminal: $(cat -v "$work/err")"
   grep -q 'x1b' "$work/err" || fail "the id is not shown escaped: $(cat "$work/err")"
+  # A GeoPackage layer that is a view with a recursive CTE (SQLite would run it
+  # forever): refused by name. A complex-valued DEM: refused, not read.
+  ogr2ogr -q -f GPKG "$g/view.gpkg" "$g/orchard-trees.kml"
+  python3 - "$g/view.gpkg" <<'PY'
+import sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+table, geom = db.execute("SELECT table_name, column_name FROM gpkg_geometry_columns").fetchone()
+db.execute(f'CREATE VIEW forever AS WITH RECURSIVE n(k) AS (SELECT 1 UNION ALL SELECT k + 1 FROM n) '
+           f'SELECT t.* FROM "{table}" t, n')
+db.execute("INSERT INTO gpkg_contents (table_name, data_type, identifier, srs_id) VALUES ('forever', 'features', 'forever', 4326)")
+db.execute("INSERT INTO gpkg_geometry_columns VALUES ('forever', ?, 'POINT', 4326, 0, 0)", (geom,))
+db.commit()
+PY
+  sed 's/file: orchard-trees.kml/file: view.gpkg/' "$g/orchard-geodata.yaml" > "$g/view.yaml"
+  expect_exit 2 timeout 30 "$uavplan" world "$g/view.yaml"
+  grep -q "view.gpkg: layer forever is a view" "$work/err" || fail "a GeoPackage view: $(cat "$work/err")"
+  gdal_translate -q -ot CFloat64 "$g/orchard-dem.tif" "$g/complex.tif"
+  sed 's/dem: orchard-dem.tif/dem: complex.tif/' "$g/orchard-geodata.yaml" > "$g/complex.yaml"
+  expect_exit 2 "$uavplan" world "$g/complex.yaml"
+  grep -q "complex.tif: its cells are complex numbers (CFloat64)" "$work/err" || fail "a CFloat64 DEM: $(cat "$work/err")"
   ;;
 bad-input-exits-2-and-keeps-output)
   mkdir -p "$work/o"; echo keep > "$work/o/result.json"

@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """A mission and path mutator for `uavplan plan` and `uavplan evaluate`.
 
-Every input must end in exit 0 (a plan), 2 (a clear one-line error) or 3
-(no flyable path): never a signal, never past its deadline plus 5 s, never
-past the memory bound (RLIMIT_AS, 4 GiB). First every file in regressions/
-is run, then random mutations of the examples until --seconds have passed.
+Every input must end in exit 0 (a plan), 2 (one line on stderr, "uavplan:
+...", as the README promises) or 3 (no flyable path): never a signal, never
+a hang (a run still going 15 s past its deadline is killed and counted as
+one: a generous bound, not a speed check), never past the memory bound
+(RLIMIT_AS, 4 GiB). First every file in regressions/ is run, then random
+mutations of the examples until --seconds have passed.
 Failures are copied to --keep (default: a temp folder) for the regression
 folder.
 
@@ -15,6 +17,7 @@ EXTREMES = ["1e308", "-1e308", "9223372036854775808", "1e-300", "-1e-300", ".nan
             "-1", "1e15", "2e9", "''", "[]", "{}", "~", "x" * 300, "1" * 5000]
 MEMORY_BYTES = 4 << 30
 DEADLINE_S = 5
+HANG_S = DEADLINE_S + 15  # generous: on a loaded machine a run may take well past its deadline
 
 
 def limit_memory():
@@ -47,14 +50,14 @@ def run(cmd, cwd):
     t0 = time.monotonic()
     try:
         p = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, errors="replace",
-                           timeout=DEADLINE_S + 5 + 10, preexec_fn=limit_memory)
+                           timeout=HANG_S, preexec_fn=limit_memory)
     except subprocess.TimeoutExpired:
         return "hang", time.monotonic() - t0, ""
     if p.returncode < 0:
         return f"signal {-p.returncode}", time.monotonic() - t0, p.stderr
     if p.returncode not in (0, 2, 3):
         return f"exit {p.returncode}", time.monotonic() - t0, p.stderr
-    if p.returncode == 2 and (len(p.stderr.strip().split("\n")) > 3 or not p.stderr.startswith("uavplan: ")):
+    if p.returncode == 2 and (len(p.stderr.strip().split("\n")) != 1 or not p.stderr.startswith("uavplan: ")):
         return "unclear error", time.monotonic() - t0, p.stderr
     return None, time.monotonic() - t0, p.stderr
 

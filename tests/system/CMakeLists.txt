@@ -3,11 +3,14 @@
 add_executable(request_probe request_probe.cpp)
 target_link_libraries(request_probe PRIVATE uavplan_dds)
 uavplan_set_warnings(request_probe)
+add_executable(rogue_answerer rogue_answerer.cpp)
+target_link_libraries(rogue_answerer PRIVATE uavplan_dds)
+uavplan_set_warnings(rogue_answerer)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 foreach(case same-result-as-in-process kill-planner-mid-request late-planner-and-no-planners world-model-restart-and-no-world
              concurrent-clients bad-requests cancel swap-planners comparator-end-to-end multi-host late-estimator
-             discovery-servers large-world security kill-world-model-mid-push)
+             discovery-servers large-world security kill-world-model-mid-push forged-result ctrl-c)
   add_test(NAME system.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/system_test.py --bin $<TARGET_FILE_DIR:uavplan>
                    --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml

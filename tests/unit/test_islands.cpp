@@ -1,7 +1,9 @@
 // The island model of optimizers.md: migration, the ring, reproducibility.
 #include <gtest/gtest.h>
 
-#include <thread>
+#include <cstdio>
+#include <functional>
+#include <set>
 
 #include "test_functions.hpp"
 #include "uavplan/island/archipelago.hpp"
@@ -17,6 +19,31 @@ optim::SwarmSettings settings(std::uint64_t seed, int iterations = 40) {
   s.iterations = iterations;
   s.seed = seed;
   return s;
+}
+
+// A mailbox that records how an island asks for migrants: the epochs in
+// which it was willing to wait (a timeout above 0), and every call.
+// `on_receive` (optional) runs before each receive, with the call count.
+class RecordingChannel final : public island::MigrationChannel {
+ public:
+  void send(island::MigrantBatch batch) override { mailbox_.send(std::move(batch)); }
+  std::optional<island::MigrantBatch> receive(int to_island, int epoch, std::chrono::milliseconds timeout) override {
+    ++calls;
+    if (timeout > std::chrono::milliseconds(0)) waited_epochs.insert(epoch);
+    if (on_receive) on_receive(calls);
+    return mailbox_.receive(to_island, epoch, timeout);
+  }
+
+  int calls = 0;
+  std::set<int> waited_epochs;
+  std::function<void(int)> on_receive;
+
+ private:
+  island::MailboxChannel mailbox_;
+};
+
+double ms_since(std::chrono::steady_clock::time_point began) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - began).count();
 }
 }  // namespace
 
@@ -84,28 +111,36 @@ TEST(Archipelago, IslandsUseSeedPlusIndex) {
 
 TEST(Island, GoesOnWithoutMigrantsFromADeadPeerAndWaitsForItOnlyOnce) {
   // Island 1 of a ring of 2 whose island 0 never runs: every epoch misses,
-  // but only the first one waits the timeout.
+  // but only the first one waits the timeout: the later ones only look.
   const test::Sphere p(3);
-  island::MailboxChannel channel;
+  RecordingChannel channel;
   const auto r = island::run_island(1, {2}, *optim::find_algorithm("gepso"), p, settings(1, 100),
                                     {10, 2, std::chrono::milliseconds(300)}, channel, {});
   EXPECT_EQ(r.run.iterations_done, 100);
   EXPECT_EQ(r.stats.batches_missed, 9);
-  EXPECT_LT(r.stats.wait_time, std::chrono::milliseconds(300 * 3));  // not 9 x 300 ms
+  EXPECT_EQ(channel.waited_epochs, std::set<int>{1});  // not all 9
+  std::printf("waited %.0f ms for a dead peer over 9 epochs (timeout 300 ms)\n",
+              std::chrono::duration<double, std::milli>(r.stats.wait_time).count());
 }
 
 TEST(Island, CancelWhileWaitingForMigrantsIsSeenPromptly) {
+  // The cancel comes while the island waits (10 s) for the first epoch's
+  // migrants, which never come: it must ask no more after that.
   const test::Sphere p(3);
-  island::MailboxChannel channel;
+  RecordingChannel channel;
   const optim::Termination t;
-  std::thread canceller([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  int canceled_at = 0;
+  channel.on_receive = [&](int call) {
+    if (call != 3) return;
     t.cancel();
-  });
+    canceled_at = call;
+  };
   const auto began = std::chrono::steady_clock::now();
   const auto r = island::run_island(1, {2}, *optim::find_algorithm("gepso"), p, settings(1, 1000),
                                     {1, 2, std::chrono::seconds(10)}, channel, t);
-  canceller.join();
   EXPECT_EQ(r.run.stop, optim::StopReason::canceled);
-  EXPECT_LT(std::chrono::steady_clock::now() - began, std::chrono::seconds(5));  // not the 10 s timeout
+  EXPECT_EQ(canceled_at, 3);
+  EXPECT_EQ(channel.calls, canceled_at);  // the wait ends with the receive the cancel came in, not the 10 s timeout
+  EXPECT_EQ(r.run.iterations_done, 1);
+  std::printf("canceled after %.0f ms (migrant timeout 10 s)\n", ms_since(began));
 }

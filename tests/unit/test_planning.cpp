@@ -3,11 +3,13 @@
 
 #include <cmath>
 
+#include "mission_fixture.hpp"
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/io/mission_planner_wpl.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/planning/comparison.hpp"
+#include "uavplan/planning/landing_check.hpp"
 #include "uavplan/planning/path_problem.hpp"
 #include "uavplan/planning/planner.hpp"
 #include "uavplan/planning/waypoint_acceptance.hpp"
@@ -145,7 +147,9 @@ TEST(MissionPlannerFile, NeedsAGeodeticMission) {
 TEST(RrtStar, FindsACollisionFreeOrchardPathScoredByTheCostModel) {
   auto m = orchard();
   m.planner.algorithm = "rrtstar";
-  m.planner.params = {{"budget_s", 1.0}};
+  // An iteration cap ends the run, not the clock: the same iterations on any
+  // machine (the budget only bounds a run that hangs).
+  m.planner.params = {{"budget_s", 60.0}, {"max_iterations", 5000}};
   const auto r = planning::plan_mission(m, {}, {});
   EXPECT_EQ(r.algorithm, "rrtstar");
   EXPECT_TRUE(r.cost.collision_free);
@@ -200,14 +204,16 @@ TEST(Comparison, RrtStarRunsWithThePlansSeedAndWeightingAndTheJsonSaysWhoWon) {
   m.planner.params = {{"init_line", 0.1}};
   m.planner.seed = 3;
   const auto planned = planning::plan_mission(m, {true}, {});
-  const auto c = planning::compare_with_rrtstar(m, planned, 0.2);
+  // A generous budget (RRT*'s first orchard solution takes about 1 ms): the
+  // comparison takes no iteration cap, only a wall-clock budget.
+  const auto c = planning::compare_with_rrtstar(m, planned, 1.0);
   EXPECT_EQ(c.baseline.algorithm, "rrtstar");
   EXPECT_EQ(c.baseline.seed, 3u);
   EXPECT_TRUE(c.baseline.energy_ignored);
   EXPECT_TRUE(c.baseline.cost.collision_free);
   EXPECT_DOUBLE_EQ(c.baseline.cost.J_total, cost::CostModel(m, 0.0).total(c.baseline.path));
   const auto j = planning::comparison_to_json(m, c);
-  EXPECT_EQ(j["budget_s"].get<double>(), 0.2);
+  EXPECT_EQ(j["budget_s"].get<double>(), 1.0);
   EXPECT_EQ(j["planned"]["J_total"].get<double>(), planned.cost.J_total);
   const bool planned_lower = planned.cost.J_total < c.baseline.cost.J_total;
   EXPECT_EQ(j["lower_cost"].get<std::string>(), planned_lower ? "gepso" : "rrtstar");
@@ -257,4 +263,72 @@ TEST(WaypointAcceptance, TheSwarmScoresThePathAsFlown) {
   const planning::PathProblem exact(m, cost, 2);
   const Path all{m.start, a, a + Vec3(0.01, 0, 0), m.goal};
   EXPECT_DOUBLE_EQ(exact.evaluate(x.data()), cost.objective(all.data(), all.size()));
+}
+
+// Rule 4: a path from another process is scored here, and the sender's
+// verdict counts for nothing. Each case is one way a sender can lie.
+TEST(LandingCheck, AForgedFlyableVerdictIsReplacedByThisProcesssOwn) {
+  auto m = test::flat_mission();
+  test::add_cylinder(m, 20, 15, 2, 10);  // on the straight line from start to goal
+  planning::PlanResult forged;
+  forged.path = {m.start, m.goal};
+  forged.cost.flyable = forged.cost.feasible = forged.cost.collision_free = true;
+  const auto check = planning::recheck_landed(m, forged);
+  EXPECT_TRUE(check.claimed_flyable);
+  EXPECT_FALSE(check.flyable);
+  EXPECT_FALSE(forged.cost.flyable);
+  EXPECT_FALSE(forged.cost.collision_free);
+  EXPECT_NE(check.disagreement.find("sent as flyable"), std::string::npos) << check.disagreement;
+}
+
+TEST(LandingCheck, AnHonestVerdictHolds) {
+  auto m = test::flat_mission();
+  planning::PlanResult honest;
+  honest.path = {m.start, {20, 15, 2}, m.goal};
+  honest.cost.flyable = true;
+  const auto check = planning::recheck_landed(m, honest);
+  EXPECT_TRUE(check.flyable);
+  EXPECT_TRUE(check.disagreement.empty()) << check.disagreement;
+  // The figures are this process's: the length by hand, not the sender's 0.
+  EXPECT_NEAR(honest.cost.length_m, 2 * std::hypot(18.0, 13.0), 1e-9);
+}
+
+TEST(LandingCheck, APathThatIsNotTheMissionsIsNotFlyable) {
+  auto m = test::flat_mission();
+  planning::PlanResult moved;
+  moved.path = {m.start + Vec3(5, 0, 0), m.goal};
+  moved.cost.flyable = true;
+  auto check = planning::recheck_landed(m, moved);
+  EXPECT_FALSE(check.flyable);
+  EXPECT_NE(check.disagreement.find("starts 5.000 m from the mission's start"), std::string::npos)
+      << check.disagreement;
+
+  planning::PlanResult wrong_goal;
+  wrong_goal.path = {m.start, m.goal - Vec3(0, 1, 0)};
+  check = planning::recheck_landed(m, wrong_goal);
+  EXPECT_FALSE(wrong_goal.cost.flyable);
+  EXPECT_NE(check.disagreement.find("ends 1.000 m from the mission's goal"), std::string::npos);
+}
+
+TEST(LandingCheck, MalformedPathsAndSpeedsAreRefusedNotScored) {
+  auto m = test::flat_mission();
+  for (const Path& path :
+       {Path{}, Path{m.start}, Path{m.start, Vec3(NAN, 1, 1), m.goal}, Path{m.start, Vec3(1e300, 1, 1), m.goal}}) {
+    planning::PlanResult r;
+    r.path = path;
+    r.cost.flyable = true;
+    const auto check = planning::recheck_landed(m, r);
+    EXPECT_FALSE(r.cost.flyable);
+    EXPECT_FALSE(check.disagreement.empty());
+  }
+  for (const std::vector<double>& speeds : {std::vector<double>{3}, std::vector<double>{3, NAN},
+                                            std::vector<double>{3, -1}, std::vector<double>{3, 3, 3}}) {
+    planning::PlanResult r;
+    r.path = {m.start, {20, 15, 2}, m.goal};
+    r.speeds = speeds;
+    r.cost.flyable = true;
+    const auto check = planning::recheck_landed(m, r);
+    EXPECT_FALSE(r.cost.flyable) << speeds.size();
+    EXPECT_FALSE(check.disagreement.empty());
+  }
 }

@@ -139,15 +139,19 @@ TEST(Presets, TheDefaultReproducesWithTheSameSeed) {
 
 TEST(Routes, TheSameTreeTwiceIsOneTree) {
   // Issue 18: two identical circles each covered the other's rim entirely,
-  // so there was "no route" in an open field.
+  // so there was "no route" in an open field; 10,000 copies (YAML aliases)
+  // took 1.65 GB in the tangent graph.
   auto once = test::flat_mission();
   test::add_cylinder(once, 20, 15, 2.5, 10);
-  auto twice = once;
-  test::add_cylinder(twice, 20, 15, 2.5, 10);
-  const auto a = planning::reference_routes(once, exact()), b = planning::reference_routes(twice, exact());
+  const auto a = planning::reference_routes(once, exact());
   ASSERT_EQ(a.size(), 1u);
-  ASSERT_EQ(b.size(), 1u);
-  EXPECT_NEAR(a[0].length_2d_m, b[0].length_2d_m, 1e-9);
+  for (int copies : {2, 10000}) {
+    auto many = once;
+    for (int i = 1; i < copies; ++i) test::add_cylinder(many, 20, 15, 2.5, 10);
+    const auto b = planning::reference_routes(many, exact());
+    ASSERT_EQ(b.size(), 1u) << copies;
+    EXPECT_NEAR(a[0].length_2d_m, b[0].length_2d_m, 1e-9) << copies;
+  }
 }
 
 TEST(Routes, AConcaveFieldIsRoutedRoundItsReflexCorner) {
@@ -163,4 +167,68 @@ TEST(Routes, AConcaveFieldIsRoutedRoundItsReflexCorner) {
   const double want = (Vec2(30, 30) - Vec2(70, 10)).norm() + (Vec2(10, 70) - Vec2(30, 30)).norm();
   EXPECT_NEAR(routes[0].length_2d_m, want, 0.05);  // the corner node sits 1 cm inside
   EXPECT_GE(routes[0].length_2d_m, want - 1e-9);
+}
+
+namespace {
+// A 10 x 10 m clump of `n` trees (seeded) in the middle of a 200 m field,
+// across the straight line from start to goal.
+mission::Mission clump_mission(int n) {
+  auto m = test::flat_mission();
+  m.world.area.width_m = m.world.area.depth_m = 200;
+  m.start = {10, 10, 2};
+  m.goal = {190, 190, 2};
+  std::uint64_t state = 12345;
+  const auto uniform = [&] {  // splitmix64: the same clump on every platform
+    state += 0x9e3779b97f4a7c15ULL;
+    std::uint64_t z = state;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return static_cast<double>((z ^ (z >> 31)) >> 11) / 9007199254740992.0;
+  };
+  for (int i = 0; i < n; ++i) test::add_cylinder(m, 95 + 10 * uniform(), 95 + 10 * uniform(), 0.3, 8);
+  return m;
+}
+
+// The least distance from a polyline to any tree's r + r_safe (negative: inside).
+double route_clearance(const mission::Mission& m, const Path& route) {
+  double least = INFINITY;
+  for (std::size_t j = 0; j + 1 < route.size(); ++j)
+    for (const auto& c : m.world.obstacles) {
+      const Vec2 a = route[j].head<2>(), b = route[j + 1].head<2>();
+      const double t = std::clamp((c.center - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+      least = std::min(least, (a + t * (b - a) - c.center).norm() - c.radius - m.vehicle.safety_radius_m);
+    }
+  return least;
+}
+}  // namespace
+
+TEST(Routes, AClumpOfTwoThousandTreesIsRoutedRoundOnEveryGraph) {
+  // Issue 18: 2,000 trees in 10 x 10 m gave "no route exists" on the
+  // large-map graph (each tree joined only to its nearest, all in the clump).
+  auto m = clump_mission(2000);
+  for (int i = 0; i < 40; ++i)  // trees along the field's edges: more than the exact graph takes
+    for (double x : {3.0, 197.0}) test::add_cylinder(m, x, 5 + 4.7 * i, 0.3, 8);
+  auto large = exact();
+  large.full_graph_limit = 150;  // the nearest-neighbour graph for the whole map, exact in a corridor
+  for (const auto& o : {exact(), large}) {
+    const auto routes = planning::reference_routes(m, o);
+    ASSERT_EQ(routes.size(), 1u) << o.full_graph_limit;
+    EXPECT_GT(routes[0].length_2d_m, (m.goal - m.start).head<2>().norm());
+    EXPECT_GE(route_clearance(m, routes[0].polyline), -1e-6);
+  }
+  // Round a clump of 10 m plus the margins, the detour is under 20 m.
+  EXPECT_LT(planning::reference_routes(m, exact())[0].length_2d_m, (m.goal - m.start).head<2>().norm() + 20);
+}
+
+TEST(Routes, ATreeInsideABiggerOneChangesNothing) {
+  auto big = test::flat_mission();
+  test::add_cylinder(big, 20, 15, 4, 10);
+  auto both = big;
+  test::add_cylinder(both, 21, 15.5, 1, 10);    // inside the big one
+  test::add_cylinder(both, 23.5, 15, 1.2, 10);  // crossing its rim: changes the way round
+  const auto a = planning::reference_routes(big, exact()), b = planning::reference_routes(both, exact());
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_GE(b[0].length_2d_m, a[0].length_2d_m - 1e-9);
+  EXPECT_GE(route_clearance(both, b[0].polyline), -1e-6);
 }

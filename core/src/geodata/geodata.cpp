@@ -7,14 +7,21 @@
 #include <ogrsf_frmts.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <set>
 #include <span>
 #include <stdexcept>
+#include <thread>
 
+#include "uavplan/io/number_text.hpp"
 #include "uavplan/io/printable.hpp"
 #include "uavplan/mission/limits.hpp"
 
@@ -41,6 +48,9 @@ void init_gdal() {
     CPLSetConfigOption("GDAL_HTTP_TIMEOUT", "1");
     CPLSetConfigOption("GDAL_HTTP_MAX_RETRY", "0");
     CPLSetConfigOption("OGR_GPKG_INTEGRITY_CHECK", "NO");
+    // GDAL's block cache defaults to 5 % of the RAM (1.2 GB here): 64 MB
+    // holds what one DEM window needs, and bounds what a file can take.
+    CPLSetConfigOption("GDAL_CACHEMAX", "64");
     GDALAllRegister();
     CPLSetErrorHandler(CPLQuietErrorHandler);
   });
@@ -70,6 +80,14 @@ std::string local_file(const std::string& file) {
   const std::string shown = io::printable(file);
   if (ec || !fs::is_regular_file(path, ec)) throw std::runtime_error(shown + ": no such regular file");
   if (path.string().rfind("/vsi", 0) == 0) throw std::runtime_error(shown + ": GDAL virtual file paths are refused");
+  // The text formats are parsed whole, at many times their size in memory.
+  const std::string ext = path.extension().string();
+  const bool text = ext == ".csv" || ext == ".CSV" || ext == ".geojson" || ext == ".json" || ext == ".kml" ||
+                    ext == ".KML" || ext == ".asc";
+  const auto limit = text ? mission::limits::kMaxGeodataTextBytes : mission::limits::kMaxGeodataFileBytes;
+  if (const auto size = fs::file_size(path, ec); !ec && size > limit)
+    throw std::runtime_error(shown + ": is " + std::to_string(size >> 20) + " MiB; at most " +
+                             std::to_string(limit >> 20) + " MiB for this format");
   const std::string name = path.filename().string(), stem = path.stem().string();
   std::size_t seen = 0;
   for (const auto& entry : fs::directory_iterator(path.parent_path(), ec)) {
@@ -94,6 +112,56 @@ struct GdalClose {
   void operator()(GDALDataset* d) const { GDALClose(d); }
 };
 using Dataset = std::unique_ptr<GDALDataset, GdalClose>;
+
+// GDAL cannot be interrupted: a read that has not ended within
+// kMaxGeodataReadS (a file no budget above caught) ends the process with one
+// clear line and exit 2, rather than hanging it (issue 18).
+class ReadDeadline {
+ public:
+  explicit ReadDeadline(const std::string& file)
+      : watch_([this, shown = io::printable(file)] {
+          std::unique_lock lock(mutex_);
+          const auto budget = std::chrono::duration<double>(mission::limits::kMaxGeodataReadS);
+          if (!ended_.wait_for(lock, budget, [this] { return done_; })) {
+            std::fprintf(stderr, "uavplan: %s: reading it took more than %.0f s: refused\n", shown.c_str(),
+                         mission::limits::kMaxGeodataReadS);
+            std::_Exit(2);
+          }
+        }) {}
+  ~ReadDeadline() {
+    {
+      const std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    ended_.notify_all();
+    watch_.join();
+  }
+  ReadDeadline(const ReadDeadline&) = delete;
+  ReadDeadline& operator=(const ReadDeadline&) = delete;
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable ended_;
+  bool done_ = false;
+  std::thread watch_;  // last: started once the others exist
+};
+
+// A GeoPackage layer may be a view: a query that SQLite runs on every read,
+// which a recursive CTE keeps running forever (issue 18). Layers are read
+// only as tables. The query is a constant: no name from the file enters it.
+void refuse_views(GDALDataset& ds, const std::string& file) {
+  const GDALDriver* driver = ds.GetDriver();
+  if (!driver || std::string(driver->GetDescription()) != "GPKG") return;
+  std::set<std::string> views;
+  if (OGRLayer* rows = ds.ExecuteSQL("SELECT name FROM sqlite_master WHERE type = 'view'", nullptr, nullptr)) {
+    for (auto& row : *rows) views.insert(row->GetFieldAsString(0));
+    ds.ReleaseResultSet(rows);
+  }
+  for (OGRLayer* layer : ds.GetLayers())
+    if (views.count(layer->GetName()))
+      throw std::runtime_error(io::printable(file) + ": layer " + io::printable(layer->GetName()) +
+                               " is a view (a query, which may not end): export it as a table");
+}
 
 // The attribute names read, case-insensitively, in this order (issue 17:
 // a spreadsheet's `radius`/`height` columns were ignored for the defaults).
@@ -143,6 +211,7 @@ std::string text_field(OGRFeature& f, std::initializer_list<const char*> names) 
 std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame& frame,
                                             std::size_t max_obstacles) {
   init_gdal();
+  const ReadDeadline deadline(source.file);
   const std::string file = local_file(source.file);
   const std::string ext = std::filesystem::path(source.file).extension().string();
   std::vector<std::string> options_text;
@@ -156,10 +225,12 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
   Dataset ds(static_cast<GDALDataset*>(
       GDALOpenEx(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, kVectorDrivers, options.data(), nullptr)));
   if (!ds) fail(source.file, "not a vector file uavplan reads (CSV, GeoJSON, KML, GeoPackage)");
+  refuse_views(*ds, source.file);
 
   const OGRSpatialReference target = wgs84();
   std::vector<world::Cylinder> out;
   std::set<std::string> ids;
+  std::map<std::string, int> next_number;  // "Untitled Placemark" -> the next " (k)" to try
   for (OGRLayer* layer : ds->GetLayers()) {
     const OGRSpatialReference* crs = layer->GetSpatialRef();
     std::unique_ptr<OGRCoordinateTransformation> to_wgs84;
@@ -193,11 +264,11 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
         throw std::runtime_error(source.file + ": " + where + ": cannot be transformed to WGS84");
       if (!std::isfinite(x) || !std::isfinite(y) || std::abs(y) > 90 || std::abs(x) > 180)
         throw std::runtime_error(source.file + ": " + where + ": expected a position in lon/lat (got " +
-                                 std::to_string(x) + ", " + std::to_string(y) + ")");
+                                 io::number_text(x) + ", " + io::number_text(y) + ")");
       if (const double d = frame.distance_m(y, x); !(d <= mission::limits::kMaxGeodeticDistanceM))
-        throw std::runtime_error(source.file + ": " + where + ": is " +
-                                 std::to_string(static_cast<long long>(d / 1000)) +
-                                 " km from the area (at most 141 km)");
+        throw std::runtime_error(source.file + ": " + where + ": is " + io::number_text(std::round(d / 100) / 10) +
+                                 " km from the area's south-west corner (at most 141 km: farther, the local frame "
+                                 "would not hold)");
       world::Cylinder c;
       c.center = frame.to_enu(y, x);
       const std::string cell = source.file + ": " + where;
@@ -216,8 +287,13 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
         c.id = std::filesystem::path(source.file).stem().string() + "-" + std::to_string(out.size() + 1);
       // Google Earth names every new pin "Untitled Placemark": a repeated
       // name gets a number, so that each tree keeps an id of its own.
-      for (int k = 2; ids.count(c.id) && k < 1000000; ++k)
-        if (!ids.count(c.id + " (" + std::to_string(k) + ")")) c.id += " (" + std::to_string(k) + ")";
+      if (ids.count(c.id)) {
+        int& k = next_number[c.id];  // where the search for a free number goes on
+        const std::string base = c.id;
+        for (k = std::max(k, 2); ids.count(base + " (" + std::to_string(k) + ")"); ++k) {
+        }
+        c.id = base + " (" + std::to_string(k++) + ")";
+      }
       if (!(c.radius > 0 && c.radius <= 1000 && c.height > 0 && c.height <= 10000 && c.severity >= 0 &&
             c.severity <= 1e6))
         throw std::runtime_error(source.file + ": " + where + " ('" + c.id.substr(0, 64) +
@@ -240,6 +316,7 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
 world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame& frame, const world::Area& box,
                               std::size_t max_cells) {
   init_gdal();
+  const ReadDeadline deadline(file);
   const std::string local = local_file(file);
   CPLErrorReset();
   Dataset ds(static_cast<GDALDataset*>(
@@ -257,6 +334,9 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
   if (!to_dem) fail(file, "its CRS cannot be reached from WGS84");
   GDALRasterBand* band = ds->GetRasterBand(1);
   if (!band) fail(file, "no raster band");
+  if (GDALDataTypeIsComplex(band->GetRasterDataType()))
+    fail(file, std::string("its cells are complex numbers (") + GDALGetDataTypeName(band->GetRasterDataType()) +
+                   "), not elevations");
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
 
@@ -294,8 +374,10 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
   const int x1 = std::min(size_x - 1, static_cast<int>(std::ceil(u_hi))),
             y1 = std::min(size_y - 1, static_cast<int>(std::ceil(v_hi)));
   const int wx = x1 - x0 + 1, wy = y1 - y0 + 1;
-  if (static_cast<double>(wx) * wy > 64e6)
-    throw std::runtime_error(file + ": the part covering the area is over 64 M cells");
+  if (static_cast<double>(wx) * wy > static_cast<double>(mission::limits::kMaxDemWindowCells))
+    throw std::runtime_error(file + ": the part covering the area is over " +
+                             std::to_string(mission::limits::kMaxDemWindowCells >> 20) +
+                             " M cells: resample it coarser (gdalwarp -tr)");
   std::vector<double> window(static_cast<std::size_t>(wx) * static_cast<std::size_t>(wy));
   if (band->RasterIO(GF_Read, x0, y0, wx, wy, window.data(), wx, wy, GDT_Float64, 0, 0) != CE_None)
     fail(file, "cannot read the elevations");

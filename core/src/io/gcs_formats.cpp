@@ -8,6 +8,8 @@
 #include <stdexcept>
 
 #include "uavplan/cost/energy_model.hpp"
+#include "uavplan/io/json_reader.hpp"
+#include "uavplan/io/number_text.hpp"
 #include "uavplan/io/speed_commands.hpp"
 #include "uavplan/mission/limits.hpp"
 
@@ -176,6 +178,9 @@ struct Item {
 Path path_from_items(const mission::Mission& m, const std::string& file, double home_alt,
                      const std::vector<Item>& items, std::vector<std::optional<double>>* commanded) {
   const auto& geo = frame_of(m);
+  if (items.size() > mission::limits::kMaxPathPoints)
+    throw std::runtime_error(file + ": " + std::to_string(items.size()) + " items; at most " +
+                             std::to_string(mission::limits::kMaxPathPoints));
   Path path;
   for (std::size_t i = 0; i < items.size(); ++i) {
     const Item& it = items[i];
@@ -191,8 +196,7 @@ Path path_from_items(const mission::Mission& m, const std::string& file, double 
         std::abs(it.lon) > 180 || std::abs(it.alt) > 1e5)
       throw std::runtime_error(file + ": item " + std::to_string(i) + ": bad position");
     if (const double d = geo.distance_m(it.lat, it.lon); !(d <= mission::limits::kMaxGeodeticDistanceM))
-      throw std::runtime_error(file + ": item " + std::to_string(i) + ": " +
-                               std::to_string(static_cast<long long>(d / 1000)) +
+      throw std::runtime_error(file + ": item " + std::to_string(i) + ": " + io::number_text(std::round(d / 100) / 10) +
                                " km from the mission's area (at most 141 km)");
     const Vec2 xy = geo.to_enu(it.lat, it.lon);
     double amsl = 0;
@@ -240,17 +244,13 @@ Path read_wpl(const mission::Mission& m, const std::string& file, const std::str
 
 Path read_plan(const mission::Mission& m, const std::string& file, const std::string& text,
                std::vector<std::optional<double>>* commanded) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception&) {
-    throw std::runtime_error(file + ": not valid JSON");
-  }
+  const nlohmann::json j = parse_json(file, text);
   const auto number = [&](const nlohmann::json& v, const std::string& what) {
     if (!v.is_number()) throw std::runtime_error(file + ": " + what + ": expected a number");
     return v.get<double>();
   };
-  if (!j.is_object() || j.value("fileType", "") != "Plan" || !j.contains("mission") || !j["mission"].is_object())
+  if (!j.is_object() || string_member(j, "fileType", "", file) != "Plan" || !j.contains("mission") ||
+      !j["mission"].is_object())
     throw std::runtime_error(file + ": expected a QGroundControl plan (fileType \"Plan\" with a mission)");
   const auto& mission = j["mission"];
   if (!mission.contains("plannedHomePosition") || !mission["plannedHomePosition"].is_array() ||
@@ -263,7 +263,7 @@ Path read_plan(const mission::Mission& m, const std::string& file, const std::st
   for (std::size_t i = 0; i < mission["items"].size(); ++i) {
     const auto& it = mission["items"][i];
     const std::string where = "mission.items[" + std::to_string(i) + "]";
-    if (!it.is_object() || it.value("type", "") != "SimpleItem")
+    if (!it.is_object() || string_member(it, "type", "", file, where) != "SimpleItem")
       throw std::runtime_error(file + ": " + where + ": only SimpleItem is supported");
     if (!it.contains("params") || !it["params"].is_array() || it["params"].size() != 7)
       throw std::runtime_error(file + ": " + where + ".params: expected 7 values");

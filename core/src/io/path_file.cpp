@@ -6,17 +6,17 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "uavplan/io/json_reader.hpp"
+#include "uavplan/mission/limits.hpp"
+
 namespace uavplan::io {
 
 namespace {
 
 PathWithSpeeds read_result_json(const std::string& file, const std::string& text) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(file + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json j = parse_json(file, text);
+  if (!j.is_object())
+    throw std::runtime_error(file + ": expected a uavplan result.json (an object with waypoints_enu)");
   if (!j.contains("waypoints_enu") || !j["waypoints_enu"].is_array())
     throw std::runtime_error(file + ": waypoints_enu: expected a list of [x, y, z]");
   Path path;
@@ -29,7 +29,7 @@ PathWithSpeeds read_result_json(const std::string& file, const std::string& text
   PathWithSpeeds out{std::move(path), {}, false};
   // A paper-model result lists the cruise speed for every segment: the paper
   // model flies no other, so only a momentum result's speeds are given ones.
-  if (j.contains("speeds_mps") && j.value("energy_model", "") == "momentum") {
+  if (j.contains("speeds_mps") && string_member(j, "energy_model", "", file) == "momentum") {
     const auto& v = j["speeds_mps"];
     if (!v.is_array()) throw std::runtime_error(file + ": speeds_mps: expected a list of numbers");
     for (std::size_t i = 0; i < v.size(); ++i) {
@@ -99,11 +99,17 @@ PathWithSpeeds read_path_with_speeds(const std::string& file) {
   if (!in) throw std::runtime_error(file + ": cannot be opened");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  return parse_path_with_speeds(file, buffer.str());
+}
+
+PathWithSpeeds parse_path_with_speeds(const std::string& file, const std::string& text) {
   const auto first = text.find_first_not_of(" \t\r\n");
   PathWithSpeeds p =
       first != std::string::npos && text[first] == '{' ? read_result_json(file, text) : read_csv(file, text);
   if (p.path.size() < 2) throw std::runtime_error(file + ": a path needs at least a start and a goal (2 points)");
+  if (p.path.size() > mission::limits::kMaxPathPoints)
+    throw std::runtime_error(file + ": " + std::to_string(p.path.size()) + " points; at most " +
+                             std::to_string(mission::limits::kMaxPathPoints));
   check_speeds(file, p);
   return p;
 }

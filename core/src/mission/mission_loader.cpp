@@ -1,7 +1,9 @@
 #include "uavplan/mission/mission_loader.hpp"
 
+#include "uavplan/io/number_text.hpp"
 #include "uavplan/io/printable.hpp"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -69,9 +71,9 @@ class Reader {
   double in_range(const YAML::Node& node, const std::string& path, double lo, double hi, const char* unit) const {
     const double v = number(node, path);
     if (v < lo || v > hi) {
-      std::ostringstream msg;
-      msg << "expected " << lo << " to " << hi << (unit[0] ? " " : "") << unit << ", got " << shown(node.Scalar());
-      fail(node, path, msg.str());
+      fail(node, path,
+           "expected " + io::number_text(lo) + " to " + io::number_text(hi) + (unit[0] ? " " : "") + unit + ", got " +
+               shown(node.Scalar()));
     }
     return v;
   }
@@ -163,9 +165,9 @@ Vec2 read_position(const Context& c, const YAML::Node& node, const std::string& 
     if (std::abs(lat) > 90 || std::abs(lon) > 180)
       c.r.fail(node, path, "expected lat in [-90, 90], lon in [-180, 180]");
     if (const double d = c.geo->distance_m(lat, lon); !(d <= limits::kMaxGeodeticDistanceM))
-      c.r.fail(node, path,
-               "is " + std::to_string(static_cast<long long>(d / 1000)) +
-                   " km from the area's south-west corner (at most 141 km)");
+      c.r.fail(
+          node, path,
+          "is " + io::number_text(std::round(d / 100) / 10) + " km from the area's south-west corner (at most 141 km)");
     return c.geo->to_enu(lat, lon);
   }
   return {c.r.number(c.r.required(node, path, "x"), path + ".x"),
@@ -190,8 +192,7 @@ void check_extent(const Reader& r, const YAML::Node& node, const std::string& pa
   if (w <= 0.01 || d <= 0.01) r.fail(node, path, "the corners do not span an area (width and depth must be positive)");
   if (w > limits::kMaxAreaExtentM || d > limits::kMaxAreaExtentM)
     r.fail(node, path,
-           "the area is " + std::to_string(static_cast<long>(w)) + " x " + std::to_string(static_cast<long>(d)) +
-               " m; expected at most 50 km a side");
+           "the area is " + io::number_text(w) + " x " + io::number_text(d) + " m; expected at most 50 km a side");
 }
 
 geometry::Polygon read_enu_polygon(const Reader& r, const YAML::Node& node, const std::string& path) {
@@ -333,10 +334,11 @@ void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
   const auto& a = m.world.area;
   const double eps = 1e-6;
   if (x_lo > a.x_min_m + eps || y_lo > a.y_min_m + eps || x_hi < a.width_m - eps || y_hi < a.depth_m - eps) {
+    using io::number_text;
     std::ostringstream msg;
-    msg << "the grid covers x [" << x_lo << ", " << x_hi << "], y [" << y_lo << ", " << y_hi
-        << "] but must cover the area x [" << a.x_min_m << ", " << a.width_m << "], y [" << a.y_min_m << ", "
-        << a.depth_m << "]";
+    msg << "the grid covers x [" << number_text(x_lo) << ", " << number_text(x_hi) << "], y [" << number_text(y_lo)
+        << ", " << number_text(y_hi) << "] but must cover the area x [" << number_text(a.x_min_m) << ", "
+        << number_text(a.width_m) << "], y [" << number_text(a.y_min_m) << ", " << number_text(a.depth_m) << "]";
     r.fail(terrain["grid"], "terrain.grid", msg.str());
   }
   m.world.terrain = world::Terrain::grid(std::move(grid));
@@ -556,7 +558,7 @@ void read_vehicle(const Reader& r, const YAML::Node& root, Mission& m) {
     if (!(range[0] > 0 && range[0] <= range[1] && range[1] <= veh.airspeed_max_mps))
       r.fail(n, p,
              "expected [v_min, v_max] with 0 < v_min <= v_max <= airspeed_max_mps (" +
-                 Reader::shown(std::to_string(veh.airspeed_max_mps)) + " m/s)");
+                 io::number_text(veh.airspeed_max_mps) + " m/s)");
     if (range[0] < L::kMinSpeedMps) r.fail(n, p, "expected v_min of at least 0.1 m/s");
     veh.speed_range = SpeedRange{range[0], range[1]};
   });
@@ -788,15 +790,16 @@ std::optional<std::string> limits_problem(const Mission& m) {
 
 std::string describe_position(const Mission& m, const Vec3& p) {
   std::ostringstream where;
-  where.precision(8);
   if (m.frame == Frame::geodetic && m.geo) {
     const auto g = m.geo->to_geodetic(p);
-    where << "(lat " << g.lat_deg << ", lon " << g.lon_deg;
-    where.precision(4);
-    where << ", " << p.z() - m.world.terrain.height_at(p.x(), p.y()) << " m above the terrain)";
+    // Degrees to 1e-9 (0.1 mm), heights to 0.1 mm: enough to tell any two apart.
+    const auto deg = [](double v) { return io::number_text(std::round(v * 1e9) / 1e9); };
+    const auto m4 = [](double v) { return io::number_text(std::round(v * 1e4) / 1e4); };
+    where << "(lat " << deg(g.lat_deg) << ", lon " << deg(g.lon_deg) << ", "
+          << m4(p.z() - m.world.terrain.height_at(p.x(), p.y())) << " m above the terrain)";
   } else {
-    where.precision(6);
-    where << "(" << p.x() << ", " << p.y() << ", " << p.z() << ")";
+    const auto m4 = [](double v) { return io::number_text(std::round(v * 1e4) / 1e4); };
+    where << "(" << m4(p.x()) << ", " << m4(p.y()) << ", " << m4(p.z()) << ")";
   }
   return where.str();
 }
@@ -812,24 +815,74 @@ void validate_mission(const Mission& m, const std::string& origin) {
       fail(std::string(key) + ": " + where + " is outside the area" + (area.is_polygon() ? " polygon" : ""));
     if (p.z() < 0 || p.z() > area.height_m) {
       std::ostringstream msg;
-      msg << key << ": " << where << " is at z = " << p.z() << " m, outside the box's altitude range [0, "
-          << area.height_m << "] (area.height_m, from ref_alt_m)";
+      msg << key << ": " << where << " is at z = " << io::number_text(p.z())
+          << " m, outside the box's altitude range [0, " << io::number_text(area.height_m)
+          << "] (area.height_m, from ref_alt_m)";
       fail(msg.str());
     }
     for (const world::Cylinder& c : m.world.obstacles) {
       const double d = (p.head<2>() - c.center).norm();
       if (d < c.radius + r_safe && p.z() < c.top_z())
         fail(std::string(key) + ": " + where + " is inside obstacle '" + c.id + "' (within " +
-             std::to_string(c.radius + r_safe) + " m of its centre and under its top)");
+             io::number_text(c.radius + r_safe) + " m of its centre and under its top)");
     }
   }
   if (const auto why = planner_budget_problem(m.planner)) fail("planner: " + *why);
 }
 
+namespace {
+
+// Counts the values of a YAML text as the parser meets them, before
+// yaml-cpp builds any node: memory grows with the node count (a few hundred
+// bytes each), so a text is refused before it is built (issue 18).
+class NodeBudget final : public YAML::EventHandler {
+ public:
+  struct Exceeded {
+    YAML::Mark mark;
+  };
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { count(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { count(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { count(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    count(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    count(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void count(const YAML::Mark& m) {
+    if (++nodes_ > limits::kMaxYamlNodes) throw Exceeded{m};
+  }
+  std::size_t nodes_ = 0;
+};
+
+void check_node_budget(const std::string& yaml_text, const std::string& origin) {
+  std::istringstream in(yaml_text);
+  YAML::Parser parser(in);
+  NodeBudget budget;
+  try {
+    while (parser.HandleNextDocument(budget)) {
+    }
+  } catch (const NodeBudget::Exceeded& e) {
+    throw MissionError(origin + ":" + std::to_string(e.mark.line + 1) + ": more than " +
+                       std::to_string(limits::kMaxYamlNodes) +
+                       " YAML values in one mission; give large obstacle sets as a file in obstacles_from "
+                       "(CSV, GeoPackage, KML, GeoJSON)");
+  }
+}
+
+}  // namespace
+
 Mission load_mission_text(const std::string& yaml_text, const std::string& origin) {
   const Reader reader(origin);
   YAML::Node root;
   try {
+    check_node_budget(yaml_text, origin);
     const auto documents = YAML::LoadAll(yaml_text);
     if (documents.size() != 1)
       throw MissionError(origin + ": expected exactly one YAML document, found " + std::to_string(documents.size()));

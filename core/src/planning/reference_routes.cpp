@@ -6,6 +6,7 @@
 #include <memory>
 #include <numeric>
 #include <queue>
+#include <tuple>
 
 #include "uavplan/geometry/polygon.hpp"
 
@@ -103,6 +104,61 @@ double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
   return (a + t * ab - p).norm();
 }
 
+// Whether the arcs (centre angle, half width) cover the whole circle, to
+// within `gap` radians.
+bool covers_circle(std::vector<std::pair<double, double>>& arcs, double gap = 1e-9) {
+  std::vector<std::pair<double, double>> spans;  // [from, to] in [0, 2 pi), split at 0
+  for (const auto& [centre, half] : arcs) {
+    if (half >= M_PI) return true;
+    double from = std::fmod(centre - half, kTwoPi);
+    if (from < 0) from += kTwoPi;
+    const double to = from + 2 * half;
+    spans.push_back({from, std::min(to, kTwoPi)});
+    if (to > kTwoPi) spans.push_back({0, to - kTwoPi});
+  }
+  std::sort(spans.begin(), spans.end());
+  double reached = 0;
+  for (const auto& [from, to] : spans) {
+    if (from > reached + gap) return false;
+    reached = std::max(reached, to);
+  }
+  return reached >= kTwoPi - gap;
+}
+
+// The circles a route can touch: one of each set of identical circles (a
+// tree given twice), and none whose whole rim lies inside the others (inside
+// a bigger one, or in the middle of a clump). A way that enters a dropped
+// circle must cross its rim inside another circle, so the routes are the
+// same, and the graph is built on the outline of each clump alone: a clump
+// of 2,000 trees is its rim, 10,000 copies of a tree one tree (issue 18).
+std::vector<Circle> visible_circles(std::vector<Circle> circles) {
+  std::sort(circles.begin(), circles.end(), [](const Circle& a, const Circle& b) {
+    return std::tie(a.c.x(), a.c.y(), a.r) < std::tie(b.c.x(), b.c.y(), b.r);
+  });
+  circles.erase(std::unique(circles.begin(), circles.end(),
+                            [](const Circle& a, const Circle& b) { return a.c == b.c && a.r == b.r; }),
+                circles.end());
+  const CircleIndex index(circles);
+  std::vector<Circle> kept;
+  std::vector<std::pair<double, double>> arcs;
+  for (std::size_t k = 0; k < circles.size(); ++k) {
+    const Circle& ck = circles[k];
+    arcs.clear();
+    const bool rim_free = index.each_near(ck.c, ck.c, [&](std::size_t j) {
+      if (j == k) return true;
+      const Circle& cj = circles[j];
+      const double d = (cj.c - ck.c).norm();
+      if (d >= ck.r + cj.r || d + cj.r <= ck.r) return true;  // apart, or j inside k
+      if (d + ck.r <= cj.r) return false;                     // k inside j
+      arcs.push_back({std::atan2(cj.c.y() - ck.c.y(), cj.c.x() - ck.c.x()),
+                      std::acos(std::clamp((ck.r * ck.r + d * d - cj.r * cj.r) / (2 * ck.r * d), -1.0, 1.0))});
+      return true;
+    });
+    if (rim_free && !covers_circle(arcs)) kept.push_back(ck);
+  }
+  return kept;
+}
+
 struct Edge {
   int to;
   double w;
@@ -123,6 +179,7 @@ class TangentGraph {
     const double route_agl = o.flight_agl_m.value_or(std::max(agl(m.start), agl(m.goal)));
     for (const auto& c : m.world.obstacles)
       if (c.height + r_safe > route_agl) circles_.push_back({c.center, c.radius + r_safe + o.margin_m});
+    circles_ = visible_circles(std::move(circles_));
     index_ = std::make_unique<CircleIndex>(circles_);
     start_ = m.start.head<2>();
     goal_ = m.goal.head<2>();
@@ -511,9 +568,14 @@ std::vector<ReferenceRoute> reference_routes(const mission::Mission& m, const Ro
   RouteOptions first = o;
   first.count = 1;
   const auto rough = routes_on(m, first, graph);
-  if (rough.empty()) return rough;
-  std::vector<Vec2> corridor;
-  for (const Vec3& p : rough.front().polyline) corridor.push_back(p.head<2>());
+  // No way on the nearest-neighbour graph is no proof: round a clump, the
+  // way joins circles that are not each other's nearest. The exact graph of
+  // the circles near the straight line decides then.
+  std::vector<Vec2> corridor{m.start.head<2>(), m.goal.head<2>()};
+  if (!rough.empty()) {
+    corridor.clear();
+    for (const Vec3& p : rough.front().polyline) corridor.push_back(p.head<2>());
+  }
   for (double width : {30.0, 15.0}) {
     const TangentGraph near(m, o, &corridor, width);
     if (!near.exact()) continue;  // still too many circles: a narrower corridor
@@ -521,7 +583,7 @@ std::vector<ReferenceRoute> reference_routes(const mission::Mission& m, const Ro
     for (auto& r : refined) r.exact = false;
     if (!refined.empty()) return refined;
   }
-  return routes_on(m, o, graph);
+  return rough.empty() ? rough : routes_on(m, o, graph);
 }
 
 namespace {

@@ -20,6 +20,9 @@ struct PathWithSpeeds {
 /// finite (a zero-length segment's is ignored, 0 allowed). Throws
 /// std::runtime_error naming the file, the line and what is wrong.
 PathWithSpeeds read_path_with_speeds(const std::string& file);
+/// The same for `text`, already read from `file` (a regular file, by the
+/// caller's bounded read): the file is not opened again.
+PathWithSpeeds parse_path_with_speeds(const std::string& file, const std::string& text);
 /// The path alone.
 Path read_path_file(const std::string& file);
 

@@ -40,6 +40,14 @@ inline constexpr std::size_t kMaxObstacles = 100'000;
 inline constexpr std::size_t kMaxPolygonVertices = 1'024;
 inline constexpr std::size_t kMaxTerrainCells = 4'194'304;  ///< a DEM is resampled to at most this many
 inline constexpr std::size_t kMaxMissionFileBytes = 64u << 20;
+inline constexpr std::size_t kMaxPathPoints = 1'000'000;          ///< a path read from a file or from DDS
+inline constexpr std::size_t kMaxGeodataTextBytes = 64u << 20;    ///< CSV, GeoJSON, KML, ESRI grid: parsed whole
+inline constexpr std::size_t kMaxGeodataFileBytes = 1024u << 20;  ///< GeoPackage, GeoTIFF, .hgt: read in blocks
+inline constexpr double kMaxGeodataReadS = 60;                    ///< one geodata file read, end to end
+inline constexpr std::size_t kMaxDemWindowCells = 16u << 20;      ///< cells of a DEM read at once (128 MB)
+inline constexpr std::size_t kMaxYamlNodes = 1'000'000;  ///< values in one mission file (about 90,000 inline trees)
+inline constexpr std::size_t kMaxJsonDepth = 64;         ///< nesting in result.json or a .plan
+inline constexpr std::size_t kMaxJsonNodes = 6'000'000;  ///< values in one JSON file (10^6 points and more)
 /// What the swarms of one plan may allocate: islands x particles x
 /// dimension x 8 bytes x (position, velocity, personal best and spare).
 inline constexpr double kMaxSwarmBytes = 2.0 * (1u << 30);

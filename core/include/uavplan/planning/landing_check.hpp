@@ -1,0 +1,29 @@
+// A path that arrives from another process is scored again where it lands:
+// the sender's verdict is a claim, this process's cost model against its own
+// mission is the answer (rule 4). Knows nothing of how the path travelled.
+#pragma once
+
+#include <string>
+
+#include "uavplan/mission/mission.hpp"
+#include "uavplan/planning/planner.hpp"
+
+namespace uavplan::planning {
+
+/// What re-checking a landed path found.
+struct LandingCheck {
+  bool claimed_flyable = false;  ///< what the sender said
+  bool flyable = false;          ///< what this process says
+  /// Why the two differ, or why the path cannot be scored at all; empty
+  /// when the sender's verdict holds.
+  std::string disagreement;
+};
+
+/// Replaces `result.cost` (and the speeds, when they cannot be flown as
+/// sent) with this process's own breakdown of `result.path` against
+/// `mission`, scored energy-ignored when `result.energy_ignored`. A path
+/// must start at the mission's start and end at its goal; one that cannot
+/// be scored (too short, not finite, too long) is marked not flyable.
+LandingCheck recheck_landed(const mission::Mission& mission, PlanResult& result);
+
+}  // namespace uavplan::planning

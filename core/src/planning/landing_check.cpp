@@ -1,0 +1,74 @@
+#include "uavplan/planning/landing_check.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+#include "uavplan/cost/cost_model.hpp"
+#include "uavplan/mission/limits.hpp"
+
+namespace uavplan::planning {
+
+namespace {
+
+// Why the path cannot be scored at all, or empty.
+std::string unscorable(const Path& path) {
+  if (path.size() < 2) return "the path has " + std::to_string(path.size()) + " point(s); a path needs two";
+  if (path.size() > mission::limits::kMaxPathPoints)
+    return "the path has " + std::to_string(path.size()) + " points, more than " +
+           std::to_string(mission::limits::kMaxPathPoints);
+  for (std::size_t i = 0; i < path.size(); ++i)
+    if (!path[i].allFinite() || path[i].cwiseAbs().maxCoeff() > mission::limits::kMaxCoordinateM)
+      return "point " + std::to_string(i) + " is not a finite position in the area's frame";
+  return {};
+}
+
+// Why the speeds cannot be flown as sent (the cost model checks the values
+// against the vehicle's limits), or empty.
+std::string unflyable_speeds(const mission::Mission& m, const PlanResult& r) {
+  if (r.speeds.empty()) return {};
+  if (m.vehicle.energy.model == mission::EnergyModelKind::paper)
+    return "speeds were sent for the paper model, which has none";
+  if (r.speeds.size() + 1 != r.path.size())
+    return std::to_string(r.speeds.size()) + " speeds for " + std::to_string(r.path.size() - 1) + " segments";
+  for (const double v : r.speeds)
+    if (!std::isfinite(v) || v < 0) return "a speed is negative or not finite";
+  return {};
+}
+
+// How far `p` is from where the mission says the path must be.
+std::string misplaced(const char* which, const Vec3& p, const Vec3& want) {
+  const double d = (p - want).norm();
+  if (d <= 1e-6) return {};
+  char text[160];
+  std::snprintf(text, sizeof text, "the path %s %.3f m from the mission's %s", which[0] == 's' ? "starts" : "ends", d,
+                which);
+  return text;
+}
+
+}  // namespace
+
+LandingCheck recheck_landed(const mission::Mission& m, PlanResult& r) {
+  LandingCheck check;
+  check.claimed_flyable = r.cost.flyable;
+  std::string why = unscorable(r.path);
+  if (!why.empty()) {
+    r.cost = cost::CostBreakdown{};  // nothing to fly: every flag false
+    check.disagreement = why;
+    return check;
+  }
+  why = unflyable_speeds(m, r);
+  if (!why.empty()) r.speeds.clear();  // scored at the cruise speed, and not flyable
+  const cost::CostModel cost(m, r.energy_ignored ? 0.0 : m.weights.energy);
+  r.cost = cost.breakdown(r.path, r.speeds);
+  if (why.empty()) why = misplaced("start", r.path.front(), m.start);
+  if (why.empty()) why = misplaced("goal", r.path.back(), m.goal);
+  if (!why.empty()) r.cost.flyable = false;
+  check.flyable = r.cost.flyable;
+  if (!why.empty())
+    check.disagreement = why;
+  else if (check.claimed_flyable && !check.flyable)
+    check.disagreement = "it was sent as flyable, and is not against this mission";
+  return check;
+}
+
+}  // namespace uavplan::planning

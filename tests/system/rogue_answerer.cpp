@@ -1,0 +1,84 @@
+// A participant that is not an energy estimator answering plan requests:
+// the forged result system.forged-result sends. It answers every request it
+// sees, before the real estimator can, with a path the client's own mission
+// refuses, and claims it is flyable. Written against the topics alone, as an
+// attacker on the plain profile would.
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <thread>
+
+#include "dds_node.hpp"
+#include "topics.hpp"
+#include "uavplanPubSubTypes.h"
+
+namespace msg = uavplan::msg;
+namespace t = uavplan::dds::topics;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+
+// A straight line from start to goal (through whatever is between), or the
+// same line shifted so that it starts away from the mission's start.
+msg::PlanResult forged_answer(const msg::PlanRequest& r, const std::string& mode) {
+  msg::PlanResult a;
+  a.request_id(r.request_id());
+  a.client_id(r.client_id());
+  a.code(msg::NONE);
+  msg::Point3 start = r.start(), goal = r.goal();
+  if (mode == "elsewhere") {
+    start.x(start.x() + 5);
+    goal.x(goal.x() + 5);
+  }
+  a.waypoints({start, goal});
+  msg::CostBreakdown c;
+  c.feasible(true);
+  c.collision_free(true);
+  c.above_terrain(true);
+  c.within_band(true);
+  c.inside_area(true);
+  c.within_limits(true);
+  c.within_battery(true);
+  c.flyable(true);
+  c.J_total(1.0);
+  c.min_clearance_m(10);
+  a.cost(c);
+  a.algorithm("gepso");
+  a.member_id("rogue-answerer");
+  a.islands(1);
+  a.stop_reason("converged");
+  return a;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rogue_answerer"};
+  uavplan::dds::NodeOptions options;
+  options.profile = UAVPLAN_DEFAULT_PROFILE;
+  options.name = "rogue-answerer";
+  std::string mode = "through-trees";
+  app.add_option("--domain", options.domain);
+  app.add_option("--profile", options.profile);
+  app.add_option("--mode", mode)->check(CLI::IsMember({"through-trees", "elsewhere"}));
+  CLI11_PARSE(app, argc, argv);
+
+  std::signal(SIGTERM, on_signal);
+  std::signal(SIGINT, on_signal);
+  uavplan::dds::Node node(options);
+  auto results = node.writer<msg::PlanResult, msg::PlanResultPubSubType>(t::kPlanResult.name, t::kPlanResult.qos);
+  node.reader<msg::PlanRequest, msg::PlanRequestPubSubType>(t::kPlanRequest.name, t::kPlanRequest.qos,
+                                                            [&](const msg::PlanRequest& r, const auto&) {
+                                                              results.write(forged_answer(r, mode));
+                                                              std::printf("answered %s\n", r.request_id().c_str());
+                                                              std::fflush(stdout);
+                                                            });
+  std::printf("rogue ready\n");
+  std::fflush(stdout);
+  while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  return 0;
+}

@@ -1,0 +1,102 @@
+// The readers of what a user hands over: JSON files, numbers in messages,
+// the YAML budget. Each case is one way a file can lie or blow up.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "uavplan/io/json_reader.hpp"
+#include "uavplan/io/number_text.hpp"
+#include "uavplan/io/path_file.hpp"
+#include "uavplan/mission/limits.hpp"
+#include "uavplan/mission/mission_loader.hpp"
+
+using namespace uavplan;
+
+namespace {
+// The message `fn` throws as std::runtime_error, or "" if it throws none.
+template <class F>
+std::string error_of(F&& fn) {
+  try {
+    fn();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(NumberText, PrintsTheShortestTextThatReadsBackTheSame) {
+  EXPECT_EQ(io::number_text(50000.9), "50000.9");
+  EXPECT_EQ(io::number_text(180.0000001), "180.0000001");
+  EXPECT_EQ(io::number_text(1e308), "1e+308");
+  EXPECT_EQ(io::number_text(0.1), "0.1");
+  EXPECT_EQ(io::number_text(-2.5), "-2.5");
+  EXPECT_EQ(io::number_text(3), "3");
+  EXPECT_EQ(io::number_text(10000), "10000");
+  EXPECT_EQ(io::number_text(0.00001), "1e-05");
+  EXPECT_EQ(io::number_text(1.0 / 3), "0.3333333333333333");
+  EXPECT_EQ(io::number_text(std::nan("")), "nan");
+  EXPECT_EQ(io::number_text(-INFINITY), "-inf");
+}
+
+TEST(JsonReader, AKeyGivenTwiceIsAnErrorNamingItsPath) {
+  const auto e = error_of([] { (void)io::parse_json("r.json", R"({"a": {"b": 1, "b": 2}})"); });
+  EXPECT_EQ(e, "r.json: a.b: the key is given twice in one object");
+  // The same key in two objects is two keys.
+  EXPECT_EQ(io::parse_json("r.json", R"({"a": {"b": 1}, "c": {"b": 2}})")["c"]["b"], 2);
+}
+
+TEST(JsonReader, BadSyntaxNamesTheFileAndWhere) {
+  const auto e = error_of([] { (void)io::parse_json("r.json", "{\n \"J_total\": NaN}"); });
+  EXPECT_EQ(e.rfind("r.json: not valid JSON: parse error at line 2", 0), 0u) << e;
+  EXPECT_EQ(e.find("[json.exception"), std::string::npos) << e;
+}
+
+TEST(JsonReader, DepthAndSizeAreBounded) {
+  std::string deep;
+  for (std::size_t i = 0; i <= mission::limits::kMaxJsonDepth + 1; ++i) deep += "{\"a\":";
+  deep += "1" + std::string(mission::limits::kMaxJsonDepth + 2, '}');
+  EXPECT_NE(error_of([&] { (void)io::parse_json("d.json", deep); }).find("nested more than 64 deep"),
+            std::string::npos);
+  std::string wide = "[0";
+  for (std::size_t i = 0; i < mission::limits::kMaxJsonNodes; ++i) wide += ",0";
+  wide += "]";
+  EXPECT_NE(error_of([&] { (void)io::parse_json("w.json", wide); }).find("values"), std::string::npos);
+}
+
+TEST(JsonReader, AStringFieldOfAnotherTypeIsNamed) {
+  const auto j = io::parse_json("p.plan", R"({"fileType": 3})");
+  EXPECT_EQ(error_of([&] { (void)io::string_member(j, "fileType", "", "p.plan"); }),
+            "p.plan: fileType: expected a string, got number");
+  EXPECT_EQ(io::string_member(j, "absent", "x", "p.plan"), "x");
+}
+
+TEST(PathFile, AResultJsonWithADuplicateOrMistypedKeyIsRefused) {
+  const std::string points = R"("waypoints_enu": [[0, 0, 1], [1, 1, 1]])";
+  EXPECT_NE(error_of([&] {
+              (void)io::parse_path_with_speeds("r.json", "{" + points + ", " + points + "}");
+            }).find("waypoints_enu: the key is given twice"),
+            std::string::npos);
+  EXPECT_EQ(error_of([&] {
+              (void)io::parse_path_with_speeds("r.json", "{" + points + R"(, "speeds_mps": [3], "energy_model": 1})");
+            }),
+            "r.json: energy_model: expected a string, got number");
+  EXPECT_EQ(io::parse_path_with_speeds("r.json", "{" + points + "}").path.size(), 2u);
+}
+
+TEST(MissionLoader, AYamlTextOverTheNodeBudgetIsRefusedBeforeItIsBuilt) {
+  std::string text = "name: big\nlist: [0";
+  for (std::size_t i = 0; i < mission::limits::kMaxYamlNodes; ++i) text += ",0";
+  text += "]\n";
+  const auto e = error_of([&] { (void)mission::load_mission_text(text, "big.yaml"); });
+  EXPECT_NE(e.find("big.yaml:2: more than 1000000 YAML values"), std::string::npos) << e;
+}
+
+TEST(MissionLoader, NumbersInMessagesAreTheUsersOwn) {
+  // 50000.9 m over the 50 km limit was "50000".
+  const std::string text =
+      "name: wide\nframe: enu\narea: {size_m: [50000.9, 40], height_m: 20}\nstart: {x: 1, y: 1, agl_m: 2}\n"
+      "goal: {x: 5, y: 5, agl_m: 2}\n";
+  const auto e = error_of([&] { (void)mission::load_mission_text(text, "wide.yaml"); });
+  EXPECT_NE(e.find("50000.9"), std::string::npos) << e;
+}
