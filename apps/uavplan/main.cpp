@@ -8,12 +8,19 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "dds_node.hpp"
 #include "run_identity.hpp"
 #include "uavplan/io/printable.hpp"
 
 int uavplan::cli::exit_code_of(const std::function<int()>& body) {
   try {
     return body();
+  } catch (const uavplan::dds::DdsConfigError& e) {
+    std::fprintf(stderr, "uavplan: %s\n", uavplan::io::printable(e.what()).c_str());
+    return kBadInput;
+  } catch (const uavplan::dds::DdsError& e) {  // the running system's, as in every command
+    std::fprintf(stderr, "uavplan: %s\n", uavplan::io::printable(e.what()).c_str());
+    return kSystemError;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "uavplan: %s\n", uavplan::io::printable(e.what()).c_str());
     return kBadInput;
@@ -101,6 +108,9 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "uavplan: out of memory\n");
     return kSystemError;
+  } catch (const uavplan::dds::DdsConfigError& e) {  // a bad profile or security file: bad input, in every command
+    std::fprintf(stderr, "uavplan: %s\n", uavplan::io::printable(e.what()).c_str());
+    return kBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "uavplan: %s\n", uavplan::io::printable(e.what()).c_str());
     return kSystemError;

@@ -192,14 +192,14 @@ const std::set<std::string> kOwnedOutputs{"result.json",
 // What the text summary prints after the files are in place.
 void print_outcome(const PlanArgs& args, const mission::Mission& m, const planning::PlanResult& result,
                    const std::optional<std::string>& vehicle_file, int merged, const std::vector<std::string>& problems,
-                   const std::optional<planning::Comparison>& comparison,
-                   const std::vector<PlotFailure>& plot_failures) {
+                   const std::optional<planning::Comparison>& comparison, const std::vector<PlotFailure>& plot_failures,
+                   const std::vector<std::string>& warnings) {
   print_summary(m, result, args.out, vehicle_file);
   if (const auto line = best_speed_line(m, result)) std::printf("speed       %s\n", line->c_str());
   if (merged > 0)
     std::printf("merged      %d waypoint(s) closer than vehicle.wp_radius_m (%.2f m) to their neighbour\n", merged,
                 m.vehicle.wp_radius_m);
-  for (const auto& w : flight_warnings(m, result.path, result.cost)) std::printf("warning     %s\n", w.c_str());
+  for (const auto& w : warnings) std::printf("warning     %s\n", w.c_str());
   for (const auto& p : problems) std::printf("NOT FLYABLE %s\n", p.c_str());
   if (comparison) {
     print_comparison(*comparison);
@@ -216,7 +216,8 @@ nlohmann::json outcome_json(const PlanArgs& args, const mission::Mission& m, con
                             const RunIdentity& id, const std::optional<std::string>& vehicle_file, int merged,
                             const std::vector<CheckFinding>& findings, const std::set<std::string>& files,
                             const std::vector<PlotFailure>& plot_failures,
-                            const std::optional<planning::Comparison>& comparison) {
+                            const std::optional<planning::Comparison>& comparison,
+                            const std::vector<std::string>& warnings) {
   nlohmann::json j;
   j["uavplan"] = id.version;
   j["mission"] = m.name;
@@ -234,7 +235,7 @@ nlohmann::json outcome_json(const PlanArgs& args, const mission::Mission& m, con
   nlohmann::json problems = nlohmann::json::array();
   for (const auto& f : findings) problems.push_back({{"check", f.check}, {"where", f.where}});
   j["problems"] = problems;
-  j["warnings"] = flight_warnings(m, result.path, result.cost);
+  j["warnings"] = warnings;
   j["merged_waypoints"] = merged;
   j["vehicle_file"] = vehicle_file ? nlohmann::json(*vehicle_file) : nlohmann::json(nullptr);
   j["files"] = files;
@@ -268,8 +269,11 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
   }
   const int merged = result.merged_waypoints;
   const bool flyable = result.cost.flyable;
+  // Checked once, for the summary, result's report and --json alike.
   const auto findings = check_findings(m, result.path, result.cost);
-  const auto problems = flyability_problems(m, result.path, result.cost);
+  std::vector<std::string> problems;
+  for (const auto& f : findings) problems.push_back(f.check + ": " + f.where);
+  const auto warnings = flight_warnings(m, result.path, result.cost);
   std::optional<std::string> vehicle_file;
   if (m.geo && (flyable || args.force_unsafe))
     vehicle_file = flyable ? "mission.waypoints" : "mission.UNSAFE-NOT-FLYABLE.waypoints";
@@ -299,7 +303,7 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
                                                    result,
                                                    id,
                                                    findings,
-                                                   flight_warnings(m, result.path, result.cost),
+                                                   warnings,
                                                    {files.begin(), files.end()},
                                                    plot_failures,
                                                    stage.dir(),
@@ -320,13 +324,14 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
   if (code == kSuccess && comparison_failed != kSuccess) code = comparison_failed;
   if (code == kSuccess && !plot_failures.empty()) code = kSystemError;
   if (args.json) {
-    auto j = outcome_json(args, m, result, id, vehicle_file, merged, findings, files, plot_failures, comparison);
+    auto j =
+        outcome_json(args, m, result, id, vehicle_file, merged, findings, files, plot_failures, comparison, warnings);
     j["exit_code"] = code;
     j["outputs_written"] = true;
     std::printf("%s\n", j.dump(2).c_str());
     g_json_printed = true;
   } else {
-    print_outcome(args, m, result, vehicle_file, merged, problems, comparison, plot_failures);
+    print_outcome(args, m, result, vehicle_file, merged, problems, comparison, plot_failures, warnings);
   }
   return code;
 }

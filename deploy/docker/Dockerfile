@@ -39,6 +39,9 @@ RUN printf '%s\n' 'path-exclude=/usr/share/doc/*' 'path-include=/usr/share/doc/*
  && apt-get update -qq \
  && xargs -a /tmp/runtime-packages apt-get install -y -qq --no-install-recommends >/dev/null \
  && apt-get clean && rm -rf /var/lib/apt/lists/* /tmp/runtime-packages
+# The estimator's state directory, for the unprivileged user of
+# compose.secure.yaml (a new named volume takes its owner over).
+RUN install -d -o 10001 -g 10001 -m 700 /state
 WORKDIR /opt/uavplan
 COPY --from=build /src/build/bin/ build/bin/
 COPY examples examples

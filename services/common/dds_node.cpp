@@ -1,10 +1,13 @@
 #include "dds_node.hpp"
-#include "security_check.hpp"
 
 #include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <spdlog/spdlog.h>
 
 #include <filesystem>
+#include <sstream>
 #include <thread>
+
+#include "security_check.hpp"
 
 namespace uavplan::dds {
 
@@ -17,18 +20,18 @@ void load_profile_once(const std::string& profile) {
   static std::string loaded;
   std::lock_guard lock(mutex);
   if (loaded == profile) return;
-  if (!loaded.empty()) throw DdsError("one process can use one DDS profile; already loaded " + loaded);
+  if (!loaded.empty()) throw DdsConfigError("one process can use one DDS profile; already loaded " + loaded);
   if (profile.empty())
-    throw DdsError("no DDS profile given (--profile FILE); refusing Fast DDS's default, which multicasts");
-  if (!std::filesystem::exists(profile)) throw DdsError("DDS profile " + profile + " does not exist");
+    throw DdsConfigError("no DDS profile given (--profile FILE); refusing Fast DDS's default, which multicasts");
+  if (!std::filesystem::exists(profile)) throw DdsConfigError("DDS profile " + profile + " does not exist");
   if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(profile) != ReturnCode_t::RETCODE_OK)
-    throw DdsError("DDS profile " + profile + " could not be loaded (malformed XML?)");
+    throw DdsConfigError("DDS profile " + profile + " could not be loaded (malformed XML?)");
   loaded = profile;
 }
 }  // namespace
 
 Node::Node(const NodeOptions& options) : domain_(options.domain) {
-  if (options.domain < 0 || options.domain > 232) throw DdsError("--domain must be in 0..232");
+  if (options.domain < 0 || options.domain > 232) throw DdsConfigError("--domain must be in 0..232");
   load_profile_once(options.profile);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // PARTICIPANT_QOS_DEFAULT is what makes the profile apply: copying the
@@ -41,12 +44,18 @@ Node::Node(const NodeOptions& options) : domain_(options.domain) {
     eprosima::fastrtps::xmlparser::XMLProfileManager::getDefaultParticipantAttributes(attributes);
   else if (eprosima::fastrtps::xmlparser::XMLProfileManager::fillParticipantAttributes(
                options.participant_profile, attributes, false) != eprosima::fastrtps::xmlparser::XMLP_ret::XML_OK)
-    throw DdsError(options.profile + " has no participant profile " + options.participant_profile);
+    throw DdsConfigError(options.profile + " has no participant profile " + options.participant_profile);
   check_security_files(attributes.rtps.properties);
   secured_ = has_security(attributes.rtps.properties);
-  participant_ = options.participant_profile.empty()
-                     ? factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT)
-                     : factory->create_participant_with_profile(domain, options.participant_profile);
+  watch_.log = options.log_security_events;
+  watch_.name = options.name;
+  // The listener only for discovery and authentication: StatusMask::none()
+  // leaves every data callback with the readers' own listeners.
+  participant_ =
+      options.participant_profile.empty()
+          ? factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT, &watch_, fdds::StatusMask::none())
+          : factory->create_participant_with_profile(domain, options.participant_profile, &watch_,
+                                                     fdds::StatusMask::none());
   if (!participant_)
     throw DdsError("cannot create a DDS participant on domain " + std::to_string(options.domain) + " from " +
                    options.profile +
@@ -56,6 +65,26 @@ Node::Node(const NodeOptions& options) : domain_(options.domain) {
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw DdsError("cannot create a publisher or subscriber");
+}
+
+void Node::ParticipantWatch::on_participant_discovery(fdds::DomainParticipant*,
+                                                      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+  if (info.status == Status::DISCOVERED_PARTICIPANT) ++seen;
+  if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) --seen;
+}
+
+void Node::ParticipantWatch::onParticipantAuthentication(
+    fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+  if (info.status != eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::UNAUTHORIZED_PARTICIPANT) return;
+  ++refused;
+  if (!log) return;
+  std::ostringstream guid;
+  guid << info.guid.guidPrefix;
+  spdlog::warn(
+      "DDS Security: '{}' refused participant {}: its authentication failed (no certificate, one of "
+      "another CA, an expired one, or a key that is not its own)",
+      name, guid.str());
 }
 
 Node::~Node() {

@@ -8,6 +8,7 @@
 // interface.
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -16,6 +17,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <map>
@@ -47,11 +49,23 @@ struct NodeOptions {
   /// A participant profile of that file by name (a discovery server's);
   /// empty: the file's default profile.
   std::string participant_profile;
+  /// Log (spdlog) every participant DDS Security refused: the services do,
+  /// so that a refusal is never silent; a client keeps its one line.
+  bool log_security_events = false;
 };
 
 class DdsError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// The DDS set-up the user gave is wrong: a profile, a domain id, a
+/// security file (expired, another CA's, a key that is not the
+/// certificate's, a grant out of date). Exit code 2 in every command, as
+/// any other bad input; a DdsError otherwise is the running system's (4).
+class DdsConfigError : public DdsError {
+ public:
+  using DdsError::DdsError;
 };
 
 template <class T>
@@ -111,6 +125,11 @@ class Node {
   }
 
   [[nodiscard]] int domain() const { return domain_; }
+  /// Other participants discovered on the domain now (SPDP: even those
+  /// whose services this one cannot see, such as secured ones).
+  [[nodiscard]] int participants_seen() const { return watch_.seen.load(); }
+  /// Participants DDS Security refused since this one started.
+  [[nodiscard]] int participants_refused() const { return watch_.refused.load(); }
 
  private:
   template <class PubSubType>
@@ -131,7 +150,19 @@ class Node {
   void create_reader(const std::string& topic, const std::string& type, const TopicQos& qos,
                      fdds::DataReaderListener* listener);
 
+  // Counts what discovery and authentication report; logs refusals.
+  struct ParticipantWatch final : fdds::DomainParticipantListener {
+    void on_participant_discovery(fdds::DomainParticipant*,
+                                  eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+    void onParticipantAuthentication(fdds::DomainParticipant*,
+                                     eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
+    std::atomic<int> seen{0}, refused{0};
+    bool log = false;
+    std::string name;
+  };
+
   int domain_;
+  ParticipantWatch watch_;
   bool secured_ = false;  ///< DDS Security on: a refused entity is access control's doing
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;

@@ -123,7 +123,12 @@ msg::PlanResult PoolClient::send(const msg::PlanRequest& request, std::chrono::m
   // started with the client, and its discovery.
   if (!wait_for_service("energy-estimator", std::chrono::seconds(6)) ||
       !requests_.wait_for_readers(1, std::chrono::seconds(3))) {
-    timed_out.message("no energy estimator is running on this domain (no heartbeat for 6 s)");
+    const int others = node_.participants_seen();
+    timed_out.message(others == 0 ? std::string("no energy estimator is running on this domain (no heartbeat for 6 s)")
+                                  : "no energy estimator answers on this domain, though " + std::to_string(others) +
+                                        " other participant(s) are on it: if they use DDS Security, this client "
+                                        "needs an identity of theirs (deploy/render-profile --security DIR "
+                                        "--identity NAME)");
     return timed_out;
   }
   {

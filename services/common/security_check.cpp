@@ -7,11 +7,12 @@
 #include <openssl/x509.h>
 #include <openssl/x509_vfy.h>
 
+#include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <memory>
 #include <optional>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -46,13 +47,13 @@ std::optional<std::string> property(const Properties& properties, const std::str
 // The path of a file:// property, which must exist.
 std::string file_of(const Properties& properties, const std::string& name) {
   const auto uri = property(properties, name);
-  if (!uri) throw DdsError("DDS Security: the profile sets no " + name);
-  if (uri->rfind("file://", 0) != 0) throw DdsError("DDS Security: " + name + " is not a file:// URI: " + *uri);
+  if (!uri) throw DdsConfigError("DDS Security: the profile sets no " + name);
+  if (uri->rfind("file://", 0) != 0) throw DdsConfigError("DDS Security: " + name + " is not a file:// URI: " + *uri);
   const std::string path = uri->substr(7);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
-    throw DdsError("DDS Security: " + path + " (" + name + ") does not exist or is not a file");
-  if (!std::ifstream(path)) throw DdsError("DDS Security: " + path + " (" + name + ") cannot be read");
+    throw DdsConfigError("DDS Security: " + path + " (" + name + ") does not exist or is not a file");
+  if (!std::ifstream(path)) throw DdsConfigError("DDS Security: " + path + " (" + name + ") cannot be read");
   return path;
 }
 
@@ -68,7 +69,7 @@ std::string openssl_error() {
 X509Ptr read_certificate(const std::string& path, const std::string& what) {
   BioPtr in(BIO_new_file(path.c_str(), "r"));
   X509Ptr cert(in ? PEM_read_bio_X509(in.get(), nullptr, nullptr, nullptr) : nullptr);
-  if (!cert) throw DdsError("DDS Security: " + path + " (" + what + ") is not a PEM certificate");
+  if (!cert) throw DdsConfigError("DDS Security: " + path + " (" + what + ") is not a PEM certificate");
   return cert;
 }
 
@@ -91,17 +92,17 @@ void verify_chain(X509* cert, X509* ca, const std::string& cert_path, const std:
   StoreCtxPtr ctx(X509_STORE_CTX_new());
   X509_STORE_CTX_init(ctx.get(), store.get(), cert, nullptr);
   if (X509_verify_cert(ctx.get()) != 1)
-    throw DdsError("DDS Security: identity certificate " + cert_path + ": " +
-                   X509_verify_cert_error_string(X509_STORE_CTX_get_error(ctx.get())) + " (identity CA " + ca_path +
-                   ")");
+    throw DdsConfigError("DDS Security: identity certificate " + cert_path + ": " +
+                         X509_verify_cert_error_string(X509_STORE_CTX_get_error(ctx.get())) + " (identity CA " +
+                         ca_path + ")");
 }
 
 void check_private_key(X509* cert, const std::string& key_path, const std::string& cert_path) {
   BioPtr in(BIO_new_file(key_path.c_str(), "r"));
   KeyPtr key(in ? PEM_read_bio_PrivateKey(in.get(), nullptr, nullptr, nullptr) : nullptr);
-  if (!key) throw DdsError("DDS Security: " + key_path + " is not an unencrypted PEM private key");
+  if (!key) throw DdsConfigError("DDS Security: " + key_path + " is not an unencrypted PEM private key");
   if (X509_check_private_key(cert, key.get()) != 1)
-    throw DdsError("DDS Security: private key " + key_path + " is not the key of " + cert_path);
+    throw DdsConfigError("DDS Security: private key " + key_path + " is not the key of " + cert_path);
 }
 
 // An S/MIME document signed by `ca`; returns its content.
@@ -110,27 +111,64 @@ std::string verified_smime(const std::string& path, X509* ca, const std::string&
   BIO* content = nullptr;
   Pkcs7Ptr p7(in ? SMIME_read_PKCS7(in.get(), &content) : nullptr);
   BioPtr content_owner(content);
-  if (!p7) throw DdsError("DDS Security: " + path + " is not an S/MIME signed document: " + openssl_error());
+  if (!p7) throw DdsConfigError("DDS Security: " + path + " is not an S/MIME signed document: " + openssl_error());
   const StorePtr store = store_of(ca);
   BioPtr out(BIO_new(BIO_s_mem()));
   if (PKCS7_verify(p7.get(), nullptr, store.get(), content, out.get(), PKCS7_TEXT) != 1)
-    throw DdsError("DDS Security: " + path + " is not signed by the permissions CA " + ca_path + ": " +
-                   openssl_error());
+    throw DdsConfigError("DDS Security: " + path + " is not signed by the permissions CA " + ca_path + ": " +
+                         openssl_error());
   char* data = nullptr;
   const long n = BIO_get_mem_data(out.get(), &data);
   return std::string(data, static_cast<std::size_t>(n));
 }
 
+// "2026-12-21T05:00:00" (the permissions' UTC dates) as seconds since the
+// epoch; nullopt when it is not such a date.
+std::optional<std::time_t> utc_seconds(const std::string& text) {
+  std::tm tm{};
+  std::istringstream in(text);
+  in >> std::get_time(&tm, "%Y-%m-%dT%H:%M:%S");
+  if (in.fail()) return std::nullopt;
+  return timegm(&tm);
+}
+
+// The text of the first <tag>...</tag> inside `xml`, trimmed.
+std::string element(const std::string& xml, const std::string& tag) {
+  const auto open = xml.find("<" + tag + ">");
+  if (open == std::string::npos) return {};
+  const auto from = open + tag.size() + 2, to = xml.find("</" + tag + ">", from);
+  if (to == std::string::npos) return {};
+  const auto first = xml.find_first_not_of(" \t\r\n", from), last = xml.find_last_not_of(" \t\r\n", to - 1);
+  return first == std::string::npos || first > last ? std::string() : xml.substr(first, last - first + 1);
+}
+
+// The grant for `subject` exists and is valid now: Fast DDS refuses an
+// expired or not-yet-valid grant silently (issue 19).
 void check_grant(const std::string& permissions, const std::string& subject, const std::string& path) {
-  static const std::regex kSubject("<subject_name>\\s*([^<]*?)\\s*</subject_name>");
   std::string found;
-  for (auto it = std::sregex_iterator(permissions.begin(), permissions.end(), kSubject); it != std::sregex_iterator();
-       ++it) {
-    if ((*it)[1] == subject) return;
-    found += (found.empty() ? "" : ", ") + (*it)[1].str();
+  for (std::size_t at = permissions.find("<grant"); at != std::string::npos; at = permissions.find("<grant", at + 1)) {
+    const auto end = permissions.find("</grant>", at);
+    if (end == std::string::npos) break;
+    const std::string grant = permissions.substr(at, end - at);
+    const std::string named = element(grant, "subject_name");
+    if (named != subject) {
+      found += (found.empty() ? "" : ", ") + named;
+      continue;
+    }
+    const std::string from = element(grant, "not_before"), until = element(grant, "not_after");
+    const auto lo = utc_seconds(from), hi = utc_seconds(until);
+    if (!lo || !hi)
+      throw DdsConfigError("DDS Security: permissions " + path + ": the grant to '" + subject +
+                           "' has no valid <validity> dates (not_before '" + from + "', not_after '" + until + "')");
+    const std::time_t now = std::time(nullptr);
+    if (now < *lo || now > *hi)
+      throw DdsConfigError("DDS Security: permissions " + path + ": the grant to '" + subject + "' is valid from " +
+                           from + " to " + until + " (UTC), not now: " + (now < *lo ? "not yet" : "expired") +
+                           "; sign a new one (deploy/security/make-security)");
+    return;
   }
-  throw DdsError("DDS Security: permissions " + path + " grant nothing to '" + subject +
-                 "', the identity certificate's subject (they name: " + (found.empty() ? "nobody" : found) + ")");
+  throw DdsConfigError("DDS Security: permissions " + path + " grant nothing to '" + subject +
+                       "', the identity certificate's subject (they name: " + (found.empty() ? "nobody" : found) + ")");
 }
 
 }  // namespace

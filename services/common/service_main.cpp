@@ -17,6 +17,7 @@ extern "C" void on_signal(int) { g_stop.store(true); }
 void add_node_options(CLI::App& app, NodeOptions& options, const std::string& default_name) {
   options.name = default_name;
   options.profile = UAVPLAN_DEFAULT_PROFILE;
+  options.log_security_events = true;
   app.add_option("--domain", options.domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   app.add_option("--profile", options.profile, "Fast DDS XML profile (e.g. deploy/fastdds/loopback.xml)")
       ->capture_default_str();

@@ -48,7 +48,32 @@ plan-enu-has-no-waypoints-file)
   [ "$(json "$work/o/result.json" "d['waypoints_geodetic']")" = None ] || fail "geodetic should be null"
   ;;
 plan-terrain-grid)
+  # Over an ESRI grid the waypoints keep the band above the ground, read here
+  # from the .asc itself (bilinear between cell centres): with flat ground
+  # in place of the grid they would be up to 6 m too low on the hill.
   expect_exit 0 "$uavplan" plan "$examples/terrain-hill.yaml" --out "$work/o"
+  python3 - "$examples/terrain-hill.asc" "$work/o/result.json" <<'PY'
+import json, sys
+lines = open(sys.argv[1]).read().split("\n")
+head = {l.split()[0].lower(): float(l.split()[1]) for l in lines[:6]}
+rows = [list(map(float, l.split())) for l in lines[6:] if l.strip()]
+n, cell, x0, y0 = len(rows), head["cellsize"], head["xllcorner"], head["yllcorner"]
+def ground(x, y):  # AMSL, cell centres at x0 + (c + 0.5) cell, rows from the north
+    u, v = (x - x0) / cell - 0.5, (y - y0) / cell - 0.5
+    c, r = min(max(int(u), 0), len(rows[0]) - 2), min(max(int(v), 0), n - 2)
+    fu, fv = u - c, v - r
+    z = lambda cc, rr: rows[n - 1 - rr][cc]
+    return (z(c, r) * (1 - fu) + z(c + 1, r) * fu) * (1 - fv) + (z(c, r + 1) * (1 - fu) + z(c + 1, r + 1) * fu) * fv
+d = json.load(open(sys.argv[2]))
+assert d["flyable"] and d["above_terrain"] and d["within_band"], d["flyable"]
+heights = []
+for x, y, z in d["waypoints_enu"]:
+    agl = z + 100.0 - ground(x, y)  # ref_alt_m 100
+    assert 0.5 - 0.05 <= agl <= 4.0 + 0.05, f"waypoint ({x:.1f}, {y:.1f}) is {agl:.2f} m above the grid's ground"
+    heights.append(ground(x, y) - 100.0)
+assert max(heights) - min(heights) > 2.0, f"the path never climbs the hill: ground {min(heights):.2f}..{max(heights):.2f}"
+print(f"{len(heights)} waypoints 0.5..4 m above the grid's ground, which rises {max(heights) - min(heights):.1f} m")
+PY
   ;;
 plan-infeasible-exits-3)
   # A wall of overlapping tall poles across the whole field: no way round.

@@ -1,15 +1,19 @@
 #!/usr/bin/env bash
 # The docker-compose system test (issue 10): the README's compose command, a
 # planner container killed mid-request, and the pool scaled to 3 planners,
-# each result checked against in-process planning.
+# each result checked against in-process planning; the secured compose file
+# (issue 19: least privilege per container); and the systemd units under a
+# real systemd in a container (systemd_in_docker.sh).
 #
 # It starts dockerd itself when none answers (and stops it by its PID), makes
 # the base image with debootstrap (deploy/docker/base-image) and never asks a
 # registry: the build starts only when that image exists. It leaves no
 # container, network or volume behind.
-# usage: compose_test.sh SOURCE_DIR BIN_DIR
+# usage: compose_test.sh SOURCE_DIR BIN_DIR [compose | systemd-boot]
+#   compose (the default): deploy.compose; systemd-boot: deploy.systemd-boot,
+#   the same engine, base image and image, then only the systemd units.
 set -euo pipefail
-src=$(cd "$1" && pwd) bin=$(cd "$2" && pwd)
+src=$(cd "$1" && pwd) bin=$(cd "$2" && pwd) mode=${3:-compose}
 work=$(mktemp -d /tmp/uavplan-compose.XXXXXX)
 project=uavplanci$$
 base=uavplan-base:bookworm
@@ -27,6 +31,7 @@ fail() {
 
 cleanup() {
   "${compose[@]}" down -v --remove-orphans --timeout 5 >/dev/null 2>&1 || true
+  docker rm -f "$project-systemd" >/dev/null 2>&1 || true
   if [ -n "$dockerd_pid" ]; then
     kill "$dockerd_pid" 2>/dev/null || true
     for _ in $(seq 1 100); do kill -0 "$dockerd_pid" 2>/dev/null || break; sleep 0.1; done
@@ -56,6 +61,17 @@ for tool in g++ gcc cc javac java; do
   ! docker run --rm --network none --entrypoint sh uavplan -c "command -v $tool" >/dev/null ||
     fail "the runtime image has $tool"
 done
+
+# The systemd units under a real systemd, in a container of that image.
+if [ "$mode" = systemd-boot ]; then
+  "$(dirname "$0")/systemd_in_docker.sh" "$src" "$project-systemd" || fail "the systemd units"
+  say "systemd units: plain and secured services and clients under systemd 252, and no pool member without AF_NETLINK"
+  # The last of the two Docker tests: no image of the test's own, and no
+  # dangling build stage (1.8 GB), is left behind.
+  docker rmi -f uavplan-systemd >/dev/null 2>&1 || true
+  docker image prune -f >/dev/null 2>&1 || true
+  exit 0
+fi
 
 # The islands of one run, as in process: the same result for the same seed.
 same_as_in_process() { # DIR ISLANDS
@@ -118,17 +134,53 @@ say "scaled to 3 planners"
 "${compose[@]}" down -v --remove-orphans --timeout 5 >/dev/null 2>&1
 
 # 4. With DDS Security (compose.secure.yaml): the same plan, every container
-#    with its own identity and its role's permissions.
+#    with its own identity and its role's permissions, as user 10001 with a
+#    read-only root, no capabilities and its own bundle only.
 rm -rf "$src/out/security" "$out"
-mkdir -p "$out"
-"$src/deploy/security/make-security" "$src/out/security" gcs:gcs world-model:world-model estimator:estimator \
-  comparator:comparator planner:planner >/dev/null
+"$src/deploy/security/make-security" --owner 10001:10001 "$src/out/security" gcs:gcs world-model:world-model \
+  estimator:estimator comparator:comparator planner:planner >/dev/null
+install -d -o 10001 -g 10001 "$out"
 secure=("${compose[@]}" -f "$src/deploy/docker/compose.secure.yaml")
 "${secure[@]}" up --abort-on-container-exit --exit-code-from gcs >"$work/secure.log" 2>&1 ||
   { tail -30 "$work/secure.log" >&2; fail "the secured compose run failed"; }
 same_as_in_process "$out" 4
 say "secured: the same plan with DDS Security"
 "${secure[@]}" down -v --remove-orphans --timeout 5 >/dev/null 2>&1
+
+# Inside a running planner container: not root, no capabilities, a read-only
+# root; its own key and no other (no ca.key, no other identity's bundle); and
+# a world pushed with its identity is refused by access control.
+"${secure[@]}" up -d world-model estimator comparator planner >/dev/null 2>&1 || fail "secured up -d"
+for _ in $(seq 1 100); do
+  "${secure[@]}" logs --no-color world-model 2>&1 | grep -q "serving world" && break
+  sleep 0.2
+done
+"${secure[@]}" exec -T planner sh -c '
+  echo "uid $(id -u)"
+  grep "^CapEff:" /proc/self/status
+  touch /opt/uavplan/x 2>/dev/null && echo "root file system writable"
+  echo "security: $(ls /security | tr "\n" " ")"
+  find / \( -path /proc -o -path /sys \) -prune -o \( -name "*.key" -o -name "key.pem" -o -name "*.srl" \) -print 2>/dev/null
+  true' >"$work/inside.log" 2>&1 || { cat "$work/inside.log" >&2; fail "exec in the planner container"; }
+cat "$work/inside.log" | sed 's/^/  planner container: /'
+grep -qx "uid 10001" "$work/inside.log" || fail "the planner container runs as $(grep uid "$work/inside.log")"
+grep -q "^CapEff:[[:space:]]*0*$" "$work/inside.log" || fail "the planner container has capabilities"
+! grep -q "root file system writable" "$work/inside.log" || fail "the planner container's root is writable"
+grep -qx "security: ca.pem governance.p7s planner " "$work/inside.log" || fail "the planner container sees other bundles"
+[ "$(grep -c "key" "$work/inside.log")" -eq 1 ] && grep -qx "/security/planner/key.pem" "$work/inside.log" ||
+  fail "the planner container sees keys other than its own: $(grep key "$work/inside.log")"
+set +e
+"${secure[@]}" exec -T planner /opt/uavplan/deploy/docker/entrypoint uavplan plan examples/enu-field.yaml --via dds \
+  --out /tmp/push >"$work/push.log" 2>&1
+push=$?
+set -e
+[ "$push" -ne 0 ] && grep -q "access control refused" "$work/push.log" && grep -q "uavplan/world/set" "$work/push.log" ||
+  { cat "$work/push.log" >&2; fail "the planner's identity pushed a world (exit $push)"; }
+say "planner container: $(grep -o "cannot create a writer on uavplan/world/set.*" "$work/push.log" | head -1)"
+served=$("${secure[@]}" logs --no-color world-model 2>&1 | grep -c "serving world\|rejected world" || true)
+[ "$served" -eq 1 ] || fail "the world model took a push ($served world lines)"
+"${secure[@]}" down -v --remove-orphans --timeout 5 >/dev/null 2>&1
+say "secured: own bundle only, non-root, read-only, no capabilities; a planner's world push refused"
 
 left=$(docker ps -aq --filter "label=com.docker.compose.project=$project"
   docker network ls -q --filter "label=com.docker.compose.project=$project"

@@ -41,21 +41,108 @@ compose-file)
   sh -n "$src/deploy/docker/entrypoint"
   "${compose[@]}" -f "$src/deploy/docker/compose.secure.yaml" config > "$work/secure.yaml"
   [ "$(grep -c "UAVPLAN_IDENTITY" "$work/secure.yaml")" -eq 5 ] || fail "compose.secure.yaml: not every service has an identity"
+  # Least privilege: each service mounts its own bundle and nothing else of
+  # out/security, runs as a user other than root, read-only, without capabilities.
+  python3 - "$work/secure.yaml" "$src" <<'PY' || fail "compose.secure.yaml is not least privilege"
+import os, sys, yaml
+services = yaml.safe_load(open(sys.argv[1]))["services"]
+security = os.path.join(sys.argv[2], "out", "security")
+bad = []
+for name, s in services.items():
+    user = str(s.get("user", "0")).split(":")[0]
+    if user in ("0", "root") or s.get("read_only") is not True or s.get("cap_drop") != ["ALL"]:
+        bad.append(f"{name}: user {user}, read_only {s.get('read_only')}, cap_drop {s.get('cap_drop')}")
+    identity = s.get("environment", {}).get("UAVPLAN_IDENTITY")
+    for v in s.get("volumes", []):
+        source = v.split(":")[0]
+        if source.startswith(security) and (identity is None or not source.startswith(os.path.join(security, identity) + os.sep)
+                                            and source != os.path.join(security, identity)):
+            bad.append(f"{name} ({identity}) mounts {source}")
+        if source.startswith(security) and not v.endswith(":ro"):
+            bad.append(f"{name}: {v} is writable")
+for b in bad:
+    print("  " + b, file=sys.stderr)
+sys.exit(1 if bad else 0)
+PY
   ;;
 systemd-units)
-  # systemd-analyze verify on every unit, with ExecStart pointed at the built binaries (it checks they exist).
+  # Every unit, plain and with its DDS Security drop-in (deploy/systemd/security/),
+  # with ExecStart pointed at the built binaries (systemd-analyze checks they exist):
+  # systemd-analyze verify says nothing, netlink sockets are allowed (Fast DDS's
+  # getifaddrs needs them) and the offline security exposure is OK (<= 3.9).
   bin=$3
-  mkdir -p "$work/units"
+  units=(uavplan-world-model uavplan-energy-estimator uavplan-comparator uavplan-planner@1 uavplan-discovery-server@0)
+  secured=(uavplan-world-model uavplan-energy-estimator uavplan-comparator uavplan-planner@1)
+  local_paths() { sed "s|/usr/local/bin/|$bin/|; s|/usr/local/lib/uavplan/|$src/deploy/systemd/|" "$@"; }
+  mkdir -p "$work/plain" "$work/secure"
   for u in "$src"/deploy/systemd/*.service; do
-    sed "s|/usr/local/bin/|$bin/|" "$u" > "$work/units/$(basename "$u")"
+    local_paths "$u" > "$work/plain/$(basename "$u")"
+    local_paths "$u" > "$work/secure/$(basename "$u")"
   done
-  cp "$work/units/uavplan-planner@.service" "$work/units/uavplan-planner@1.service"
-  cp "$work/units/uavplan-discovery-server@.service" "$work/units/uavplan-discovery-server@0.service"
-  for u in uavplan-world-model uavplan-energy-estimator uavplan-comparator uavplan-planner@1 uavplan-discovery-server@0; do
-    systemd-analyze verify --man=no "$work/units/$u.service" > "$work/verify.log" 2>&1 || fail "$u: $(cat "$work/verify.log")"
-    [ ! -s "$work/verify.log" ] || fail "$u: systemd-analyze says: $(cat "$work/verify.log")"
+  for d in "$src"/deploy/systemd/security/*.service.d; do
+    mkdir -p "$work/secure/$(basename "$d")"
+    local_paths "$d/dds-security.conf" > "$work/secure/$(basename "$d")/dds-security.conf"
+  done
+  for dir in plain secure; do
+    cp "$work/$dir/uavplan-planner@.service" "$work/$dir/uavplan-planner@1.service"
+    cp "$work/$dir/uavplan-discovery-server@.service" "$work/$dir/uavplan-discovery-server@0.service"
+  done
+  check_unit() { # DIR UNIT
+    local f="$work/$1/$2.service" what="$2 ($1)" level
+    systemd-analyze verify --man=no "$f" > "$work/verify.log" 2>&1 || fail "$what: $(cat "$work/verify.log")"
+    [ ! -s "$work/verify.log" ] || fail "$what: systemd-analyze says: $(cat "$work/verify.log")"
+    systemd-analyze security --offline=true "$f" > "$work/security.log" 2>&1 || true
+    grep -q "RestrictAddressFamilies=~AF_NETLINK .*may allocate netlink sockets" "$work/security.log" ||
+      fail "$what: netlink sockets are not allowed (RestrictAddressFamilies= needs AF_NETLINK for getifaddrs)"
+    level=$(sed -n "s/.*Overall exposure level for $2.service: \([0-9.]*\) .*/\1/p" "$work/security.log")
+    [ -n "$level" ] || fail "$what: no exposure level in: $(tail -3 "$work/security.log")"
+    awk -v l="$level" 'BEGIN { exit !(l <= 3.9) }' || fail "$what: exposure $level, above 3.9 (OK): $(grep "✗" "$work/security.log")"
+    echo "  $what: exposure $level, netlink allowed"
+  }
+  for u in "${units[@]}"; do check_unit plain "$u"; done
+  for u in "${secured[@]}"; do
+    check_unit secure "$u"
+    # The drop-in's command is the unit's, with the profile it renders.
+    base=${u%@*}; [ "$base" = "$u" ] || base="$base@"
+    a=$(grep "^ExecStart=/" "$src/deploy/systemd/$base.service" | sed 's|--profile [^ ]*||')
+    b=$(grep "^ExecStart=/" "$src/deploy/systemd/security/$base.service.d/dds-security.conf" | sed 's|--profile [^ ]*||')
+    [ "$a" = "$b" ] || fail "$u: the secured ExecStart differs from the unit's: '$b' vs '$a'"
+    grep -q "^ExecStartPre=/usr/local/lib/uavplan/secure-profile %t/" "$src/deploy/systemd/security/$base.service.d/dds-security.conf" ||
+      fail "$u: no secure-profile"
+    for f in cert.pem key.pem permissions.p7s ca.pem governance.p7s; do
+      grep -q "^LoadCredential=$f:/etc/uavplan/security/[a-z0-9-]*/$f$" "$src/deploy/systemd/security/$base.service.d/dds-security.conf" ||
+        fail "$u: no LoadCredential= of $f"
+    done
   done
   grep -q "^UAVPLAN_DOMAIN=" "$src/deploy/systemd/uavplan.env" || fail "no domain in uavplan.env"
+
+  # secure-profile as the ExecStartPre runs it: one identity's bundle as the
+  # credentials directory, the host's rendered profile in UAVPLAN_PROFILE; then
+  # a secured participant starts with it (uavplan's own checks of the files
+  # pass, through the links), on loopback.
+  "$src/deploy/security/make-security" "$work/sec" gcs:gcs >/dev/null
+  mkdir -p "$work/creds"
+  cp "$work/sec/gcs"/{cert.pem,key.pem,permissions.p7s,ca.pem,governance.p7s} "$work/creds/"
+  [ "$(ls "$work/sec/gcs" | tr '\n' ' ')" = "ca.pem cert.pem governance.p7s key.pem permissions.p7s " ] ||
+    fail "the gcs bundle: $(ls "$work/sec/gcs")"
+  for host in lan loopback-udp; do
+    [ $host = lan ] && address=(--address 10.9.8.7) || address=()
+    "$render" "$src/deploy/fastdds/$host.xml" "${address[@]}" > "$work/$host.xml"
+    CREDENTIALS_DIRECTORY=$work/creds UAVPLAN_PROFILE=$work/$host.xml "$src/deploy/systemd/secure-profile" "$work/run-$host" ||
+      fail "secure-profile failed"
+    grep -q "file://$work/run-$host/security/identity/key.pem" "$work/run-$host/profile.xml" || fail "secure-profile: no private key"
+  done
+  grep -q "<address>10.9.8.7</address>" "$work/run-lan/profile.xml" || fail "secure-profile lost the host's address"
+  [ "$(readlink -f "$work/run-lan/security/identity/key.pem")" = "$work/creds/key.pem" ] ||
+    fail "secure-profile: the key is not the credential"
+  timeout 30 "$bin/uavplan" status --listen 0.3 --domain $((100 + $$ % 100)) --profile "$work/run-loopback-udp/profile.xml" \
+    > "$work/status.log" 2>&1 || fail "a participant with the secure-profile profile: $(cat "$work/status.log")"
+  set +e
+  rm "$work/creds/key.pem"
+  CREDENTIALS_DIRECTORY=$work/creds UAVPLAN_PROFILE=$work/lan.xml "$src/deploy/systemd/secure-profile" "$work/run2" 2>"$work/err"
+  a=$?
+  set -e
+  [ "$a" -eq 2 ] && grep -q "key.pem does not exist" "$work/err" || fail "a missing credential: exit $a, $(cat "$work/err")"
   ;;
 *) fail "unknown case $case" ;;
 esac

@@ -206,9 +206,9 @@ def same_result_as_in_process(s):
     t0 = time.monotonic()
     out = s.uavplan("plan", orchard(), "--via", "dds", "--seed", "3", "--out", dds_out)
     print(f"through the services: {time.monotonic() - t0:.2f} s", flush=True)
-    check(out.returncode in (0, 3), f"plan --via dds: {out.returncode} {out.stderr}")
+    check(out.returncode == 0, f"plan --via dds: {out.returncode} {out.stderr}")
     out = s.uavplan("plan", orchard(), "--islands", "4", "--seed", "3", "--out", local_out, dds=False)
-    check(out.returncode in (0, 3), f"plan local: {out.stderr}")
+    check(out.returncode == 0, f"plan local: {out.stderr}")
     a, b = result(dds_out), result(local_out)
     for key in ("waypoints_enu", "convergence", "evaluations", "J_total", "feasible", "collision_free", "best_island"):
         check(a[key] == b[key], f"{key} differs: dds {a[key]} vs local {b[key]}")
@@ -289,7 +289,7 @@ def comparator_end_to_end(s):
     s.comparator()
     out_dir = os.path.join(s.dir, "out")
     out = s.uavplan("plan", orchard(), "--via", "dds", "--compare", "--seed", "4", "--out", out_dir)
-    check(out.returncode in (0, 3), f"plan --compare: {out.returncode} {out.stderr}")
+    check(out.returncode == 0, f"plan --compare: {out.returncode} {out.stderr}")
     for row in ("J_total", "length_m", "energy_J", "feasible", "collision_free", "planning time", "first solution"):
         check(re.search(rf"^  {row}", out.stdout, re.M), f"no '{row}' row side by side: {out.stdout}")
     c = json.load(open(os.path.join(out_dir, "comparison.json")))
@@ -308,7 +308,7 @@ def comparator_end_to_end(s):
     print(f"gepso {c['planned']['J_total']:.3f} vs rrtstar {b['J_total']:.3f} at {c['budget_s']:.3f} s", flush=True)
     # A request that does not ask gets no report; a bad one gets its error and the service stays up.
     out = s.uavplan("plan", orchard(), "--via", "dds", "--out", os.path.join(s.dir, "plain"))
-    check(out.returncode in (0, 3) and "comparison" not in out.stdout, f"plain plan: {out.stdout} {out.stderr}")
+    check(out.returncode == 0 and "comparison" not in out.stdout, f"plain plan: {out.stdout} {out.stderr}")
     check(s.probe(orchard(), "compare-start-in-tree") == "START_OCCUPIED START_OCCUPIED", "a bad compared request")
     check(s.alive("comparator"), "the comparator died on a bad request")
     check(s.log("comparator").count("rrtstar J_total") == 1, "the comparator compared a request that did not ask")
@@ -482,6 +482,12 @@ def security(s):
                     os.path.join(s.dir, "rogue"), profile=plain)
     check(out.returncode == 4 and "no energy estimator" in out.stderr,
           f"a participant without credentials got an answer: {out.returncode} {out.stderr}")
+    print(f"no credentials: {out.stderr.strip().splitlines()[-1]}", flush=True)
+    check("participant(s) are on it: if they use DDS Security" in out.stderr,
+          f"a client without credentials is not told why: {out.stderr}")
+    refused = [n for n in ("world-model", "estimator", "planner-1") if "refused participant" in s.log(n)]
+    print(f"logged the refusal: {refused}", flush=True)
+    check(refused, "no service log says a participant was refused")
     # A credentialed planner may not push a world: access control refuses its writer.
     out = s.uavplan("plan", os.path.join(args.examples, "enu-field.yaml"), "--via", "dds", "--out",
                     os.path.join(s.dir, "planner-push"), profile=s.identity["planner-1"])
@@ -497,13 +503,31 @@ def security(s):
     shutil.copytree(sec, expired, ignore=shutil.ignore_patterns("*.xml"))
     subprocess.run(["openssl", "req", "-new", "-key", f"{expired}/gcs/key.pem", "-subj", "/O=uavplan/CN=gcs", "-out",
                     f"{expired}/gcs.csr"], check=True, capture_output=True)
-    subprocess.run(["openssl", "x509", "-req", "-in", f"{expired}/gcs.csr", "-CA", f"{sec}/ca.pem", "-CAkey",
-                    f"{sec}/ca.key", "-days", "0", "-out", f"{expired}/gcs/cert.pem"], check=True, capture_output=True)
+    subprocess.run(["openssl", "x509", "-req", "-in", f"{expired}/gcs.csr", "-CA", f"{sec}/ca/ca.pem", "-CAkey",
+                    f"{sec}/ca/ca.key", "-days", "0", "-out", f"{expired}/gcs/cert.pem"], check=True, capture_output=True)
     time.sleep(1.1)
     out = s.uavplan("status", "--listen", "0.5", profile=secure_profile(s, expired, "gcs", "expired"))
     check(out.returncode == 2 and "certificate has expired" in out.stderr and "cert.pem" in out.stderr,
           f"an expired certificate: {out.returncode} {out.stderr}")
     print(f"expired: {out.stderr.strip().splitlines()[-1]}", flush=True)
+    # A grant out of date, signed by the right CA: Fast DDS refuses it
+    # silently; uavplan's own check names the dates (issue 19).
+    stale = os.path.join(s.dir, "stale-grant")
+    shutil.copytree(sec, stale, ignore=shutil.ignore_patterns("*.xml", "ca"))
+    grant = subprocess.run(["openssl", "smime", "-verify", "-noverify", "-text", "-in", f"{sec}/gcs/permissions.p7s"],
+                           check=True, capture_output=True, text=True).stdout
+    grant = re.sub(r"<not_after>[^<]*</not_after>", "<not_after>2020-01-02T00:00:00</not_after>",
+                   re.sub(r"<not_before>[^<]*</not_before>", "<not_before>2020-01-01T00:00:00</not_before>", grant))
+    open(f"{stale}/gcs.xml", "w").write(grant)
+    subprocess.run(["openssl", "smime", "-sign", "-text", "-in", f"{stale}/gcs.xml", "-out",
+                    f"{stale}/gcs/permissions.p7s", "-signer", f"{sec}/ca/ca.pem", "-inkey", f"{sec}/ca/ca.key"],
+                   check=True, capture_output=True)
+    for command in (["status", "--listen", "0.5"], ["plan", orchard(), "--via", "dds", "--out",
+                                                    os.path.join(s.dir, "stale-out")]):
+        out = s.uavplan(*command, profile=secure_profile(s, stale, "gcs", "stale"))
+        check(out.returncode == 2 and "the grant to 'CN=gcs,O=uavplan' is valid from 2020-01-01T00:00:00" in out.stderr
+              and "expired" in out.stderr, f"{command[0]}: an expired grant: {out.returncode} {out.stderr}")
+    print(f"stale grant: {out.stderr.strip().splitlines()[-1]}", flush=True)
     foreign = os.path.join(s.dir, "foreign")
     make_identities(s, foreign, "gcs:gcs")
     mixed = os.path.join(s.dir, "mixed")
@@ -637,12 +661,12 @@ def late_estimator(s):
 def world_model_restart_and_no_world(s):
     full_system(s, planners=1, islands=1)
     out_dir = os.path.join(s.dir, "out")
-    check(s.uavplan("plan", orchard(), "--via", "dds", "--out", out_dir).returncode in (0, 3), "first plan")
+    check(s.uavplan("plan", orchard(), "--via", "dds", "--out", out_dir).returncode == 0, "first plan")
     s.kill("world-model")
     print(f"killed the world model at {time.time():.3f}", flush=True)
     s.world_model(orchard(), name="world-model-2")
     out = s.uavplan("plan", orchard(), "--via", "dds", "--seed", "2", "--out", out_dir)
-    check(out.returncode in (0, 3), f"after the restart: {out.returncode} {out.stderr}")
+    check(out.returncode == 0, f"after the restart: {out.returncode} {out.stderr}")
     # A system that never had a world model.
     s2 = System()
     try:
@@ -751,7 +775,7 @@ def cancel(s):
     print(f"CANCELED {ms:.0f} ms after the cancel", flush=True)
     check(s.alive("planner-1") and s.alive("estimator"), "a service died")
     out = s.uavplan("plan", orchard(), "--via", "dds", "--out", os.path.join(s.dir, "after"))
-    check(out.returncode in (0, 3), f"plan after the cancel: {out.stderr}")
+    check(out.returncode == 0, f"plan after the cancel: {out.stderr}")
 
 
 def swap_planners(s):

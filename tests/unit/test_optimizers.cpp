@@ -33,7 +33,10 @@ void PrintTo(const Thresholds& t, std::ostream* os) { *os << t.name; }
 
 // GEPSO as optimizers.md reads it keeps an undamped random velocity term
 // (a5 v_rand), so it settles near the optimum rather than on it.
-const Thresholds kThresholds[] = {{"gepso", 0.5, 40}, {"pso", 1e-8, 20}, {"theta-pso", 1e-8, 20}, {"tlbo", 1e-8, 20}};
+// About twice what each reaches with these seeds (measured: gepso 0.075 and
+// 24.6, pso 3.5e-16 and 7.0, theta-pso 1.3e-15 and 3.3, tlbo 0 and 3.1), far
+// below what a random search of the same budget reaches (about 5 and 60).
+const Thresholds kThresholds[] = {{"gepso", 0.15, 35}, {"pso", 1e-12, 14}, {"theta-pso", 1e-12, 7}, {"tlbo", 1e-12, 7}};
 
 }  // namespace
 

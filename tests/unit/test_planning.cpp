@@ -17,6 +17,12 @@
 using namespace uavplan;
 
 namespace {
+// The path's length summed here, segment by segment: not the cost model's.
+double hand_length(const Path& path) {
+  double length = 0;
+  for (std::size_t j = 0; j + 1 < path.size(); ++j) length += (path[j + 1] - path[j]).norm();
+  return length;
+}
 mission::Mission orchard() { return mission::load_mission_file(std::string(UAVPLAN_EXAMPLES) + "/orchard.yaml"); }
 }  // namespace
 
@@ -39,6 +45,7 @@ TEST(Planning, Gepso100x100FindsAFeasibleCollisionFreeOrchardPath) {
     EXPECT_EQ(r.path.back(), m.goal);
     // What is reported is what the cost model says of the path.
     EXPECT_DOUBLE_EQ(r.cost.J_total, cost::CostModel(m).total(r.path));
+    EXPECT_NEAR(r.cost.length_m, hand_length(r.path), 1e-9);
   }
 }
 
@@ -160,8 +167,9 @@ TEST(RrtStar, FindsACollisionFreeOrchardPathScoredByTheCostModel) {
   EXPECT_GE(r.time_to_first_solution_s, 0);
   EXPECT_LE(r.time_to_first_solution_s, r.wall_time_s);
   EXPECT_DOUBLE_EQ(r.cost.J_total, cost::CostModel(m).total(r.path));
+  EXPECT_NEAR(r.cost.length_m, hand_length(r.path), 1e-9);
   // The orchard's shortest way round is 72.93 m; RRT* is a sampling planner.
-  EXPECT_LT(r.cost.length_m, 72.93 * 1.5);
+  EXPECT_LT(r.cost.length_m, 72.93 * 1.05) << r.cost.length_m;  // 73.80 m (1.012x) with this seed
 }
 
 TEST(RrtStar, UnknownOptionIsRejected) {
