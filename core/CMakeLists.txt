@@ -4,6 +4,7 @@ add_library(uavplan_core
   src/world/terrain.cpp
   src/world/world.cpp
   src/world/clearance.cpp
+  src/world/fcl_clearance.cpp
   src/mission/mission.cpp
   src/mission/mission_loader.cpp
   src/cost/momentum_power.cpp
@@ -53,6 +54,6 @@ target_include_directories(uavplan_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_include_directories(uavplan_core SYSTEM PUBLIC ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(uavplan_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${GeographicLib_LIBRARIES} Threads::Threads
-  PRIVATE GDAL::GDAL yaml-cpp ${OMPL_LIBRARIES} Boost::serialization Boost::filesystem Boost::system)
+  PRIVATE GDAL::GDAL fcl yaml-cpp ${OMPL_LIBRARIES} Boost::serialization Boost::filesystem Boost::system)
 target_include_directories(uavplan_core SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS})
 uavplan_set_warnings(uavplan_core)

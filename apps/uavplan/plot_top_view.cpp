@@ -14,6 +14,8 @@ namespace uavplan::cli::plot {
 
 namespace {
 
+constexpr double kMinCirclePixels = 3;  // a tree's margin, in pixels of radius, to be drawn as a circle
+
 // Pixel layout of the canvas (PNG pixels; the SVG has the same numbers).
 constexpr int kWidth = 1000, kMinWidth = 640;
 constexpr int kMaxPlotHeight = 860, kMinPlotHeight = 280;
@@ -289,16 +291,17 @@ Script top_view(const std::string& dir, const mission::Mission& m, const std::ve
     s << "unset colorbox\n";
 
   // Trees as circles (trunk and safety margin) when they are large enough
-  // to see; where the margin is under a pixel across, dots. (A circle is a
-  // polyline in gnuplot's SVG, some 2.8 kB each: 20,000 trees made a 114 MB
-  // page and most of a plan's time.)
+  // to see as circles; where the largest margin is under 3 pixels in
+  // radius, dots. (A circle is a polyline in gnuplot's SVG, some 2.8 kB
+  // each: 3,000 trees on a 1 km field made a 17 MB SVG, a 17 MB report and
+  // half of a plan's time; 20,000 trees a 114 MB page.)
   double largest = 0;
   for (const auto& c : m.world.obstacles) largest = std::max(largest, c.radius + r_safe);
   std::vector<std::string> layers;
   if (hill) layers.push_back("'terrain.dat' using 1:2:3 with image notitle");
   layers.push_back("'area.dat' with lines lw 2 lc rgb '#424242' title 'field'");
   if (!m.world.obstacles.empty()) {
-    if (largest >= v.mpp)
+    if (largest >= kMinCirclePixels * v.mpp)
       layers.push_back(
           "'trees.dat' using 1:2:3 with circles fill solid 0.75 noborder lc rgb '#2e7d32' title 'trees', "
           "'trees.dat' using 1:2:4 with circles fill empty lc rgb '#43a047' dt 2 title 'safety margin (r + r_{safe})'");

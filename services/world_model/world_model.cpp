@@ -3,7 +3,6 @@
 #include <spdlog/spdlog.h>
 
 #include "convert.hpp"
-#include "uavplan/world/clearance.hpp"
 #include "validation.hpp"
 
 namespace uavplan::world_model {
@@ -78,13 +77,26 @@ void WorldModel::on_clearance(const msg::ClearanceRequest& request, const dds::f
   } else {
     Path path;
     for (const auto& p : request.path()) path.emplace_back(p.x(), p.y(), p.z());
-    const world::ClearanceChecker checker(current_mission_->world, request.safety_radius_m());
+    const world::ClearanceChecker exact(current_mission_->world, request.safety_radius_m());
+    const auto answer = world::cross_checked(fcl_scene(request.safety_radius_m()), exact, path);
+    if (!answer.agree)
+      spdlog::warn("clearance query {} from {}: {}; answered the cautious one", str(request.request_id()),
+                   str(request.client_id()), answer.disagreement);
     reply.code(msg::NONE);
     reply.world_version(current_->version());
-    reply.collision_free(checker.collision_free(path));
-    reply.min_clearance_m(checker.min_clearance_m(path));
+    reply.collision_free(answer.collision_free);
+    reply.min_clearance_m(answer.min_clearance_m);
   }
   clearance_replies_.write(reply);
+}
+
+const world::FclClearance& WorldModel::fcl_scene(double safety_radius_m) {
+  if (!fcl_ || fcl_version_ != current_->version() || fcl_radius_ != safety_radius_m) {
+    fcl_ = std::make_unique<world::FclClearance>(current_mission_->world, safety_radius_m);
+    fcl_version_ = current_->version();
+    fcl_radius_ = safety_radius_m;
+  }
+  return *fcl_;
 }
 
 void WorldModel::run() {

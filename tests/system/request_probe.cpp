@@ -2,6 +2,7 @@
 // error code it got back: what the CLI would never send (NaN, oversized
 // sequences, deadline 0, ...). Used by system_test.py.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -9,6 +10,7 @@
 #include "planning_client.hpp"
 #include "topics.hpp"
 #include "uavplan/mission/mission_loader.hpp"
+#include "uavplan/world/clearance.hpp"
 
 using namespace uavplan;
 
@@ -63,7 +65,18 @@ int main(int argc, char** argv) {
     if (which == "clearance-clear") path = {{m.start.x(), m.start.y(), 29.0}, {m.goal.x(), m.goal.y(), 29.0}};
     if (which == "clearance-one-point") path = {m.start};
     const auto reply = client.clearance(path, m.vehicle.safety_radius_m, std::chrono::seconds(5));
-    std::printf("%s %s\n", uavplan::dds::to_string(reply.code()), reply.collision_free() ? "clear" : "contact");
+    std::printf("%s %s", uavplan::dds::to_string(reply.code()), reply.collision_free() ? "clear" : "contact");
+    // The world model answers with FCL: its clearance must be this
+    // process's closed form (to FCL's GJK tolerance, 1e-4 relative).
+    if (reply.code() == msg::NONE) {
+      const double exact = uavplan::world::ClearanceChecker(m.world, m.vehicle.safety_radius_m).min_clearance_m(path);
+      const bool same = std::abs(reply.min_clearance_m() - exact) <= 1e-4 * std::max(1.0, std::abs(exact));
+      if (same)
+        std::printf(" (clearance as in process)");
+      else
+        std::printf(" (clearance %.9g, in process %.9g)", reply.min_clearance_m(), exact);
+    }
+    std::printf("\n");
     return 0;
   }
   // "compare-CASE": CASE, asking for a comparison; prints both answers' codes.

@@ -756,11 +756,16 @@ def bad_requests(s):
         got = s.probe(m, case)
         check(got == code, f"{case}: expected {code}, got {got}")
         print(f"{case}: {got}", flush=True)
-    for case, answer in (("clearance-through-tree", "NONE contact"), ("clearance-clear", "NONE clear"),
+    # The world model answers clearance with FCL, cross-checked against the
+    # closed form (issue 18): the probe compares with its own closed form.
+    for case, answer in (("clearance-through-tree", "NONE contact (clearance as in process)"),
+                         ("clearance-clear", "NONE clear (clearance as in process)"),
                          ("clearance-one-point", "INVALID_REQUEST contact")):
         got = s.probe(m, case)
         check(got == answer, f"{case}: expected {answer}, got {got}")
         print(f"{case}: {got}", flush=True)
+    check("answered the cautious one" not in s.log("world-model"),
+          f"FCL and the closed form disagreed: {s.log('world-model')}")
     for name in ("world-model", "estimator", "planner-1"):
         check(s.alive(name), f"{name} died on bad input")
     check(s.probe(m, "valid") in ("NONE", "NO_VALID_PATH"), "a good request after the bad ones failed")

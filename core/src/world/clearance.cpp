@@ -135,8 +135,10 @@ std::optional<ClosestApproach> ClearanceChecker::closest_approach(const Path& pa
   // Any obstacle within `extra` of the path has its centre within
   // max_radius + r_safe + extra of a segment's box: widen until the best
   // found is inside the searched band, so the far obstacles are never scanned
-  // one by one unless the path is far from all of them.
-  for (double extra = 5; !best || best->clearance_m > extra; extra *= 10) {
+  // one by one unless the path is far from all of them. The test is against
+  // the band just searched (the world model's FCL cross-check found the
+  // version that tested the next, wider band before searching it).
+  for (double extra = 5;; extra *= 10) {
     const bool everything = extra > 1e7;
     for (std::size_t j = 0; j + 1 < p.size(); ++j) {
       const auto consider = [&](std::size_t k) {
@@ -150,7 +152,7 @@ std::optional<ClosestApproach> ClearanceChecker::closest_approach(const Path& pa
       else
         for_each_near(p[j], p[j + 1], max_radius_ + safety_radius_ + extra, consider);
     }
-    if (everything) break;
+    if (everything || (best && best->clearance_m <= extra)) break;
   }
   // Only a non-finite path finds nothing: it is not clear of anything.
   if (!best) best = ClosestApproach{0, 0, p[0], std::numeric_limits<double>::quiet_NaN()};

@@ -7,8 +7,8 @@
 // point to a solid vertical cylinder is convex, so along a segment it has one
 // minimum, found by golden-section search to rounding precision. FCL's
 // GJK/EPA aborts (libccd assertions) on some ordinary segments and on huge
-// coordinates; this code has no input that can abort it. FCL is kept as a
-// cross-check in the tests.
+// coordinates; this code has no input that can abort it. FCL answers the
+// world model's clearance service (fcl_clearance.hpp), checked against this.
 #include <cstddef>
 #include <optional>
 #include <vector>
