@@ -29,6 +29,98 @@ render-profile)
   set -e
   [ "$a" -eq 2 ] && [ "$b" -eq 2 ] || fail "bad input: exit $a, $b (expected 2, 2)"
   grep -q "give --server" "$work/err" && grep -q "'eth0' is not an IPv4 address" "$work/err" || fail "errors: $(cat "$work/err")"
+  # --peer: simple discovery by unicast. Every participant profile gets one
+  # list of initial peers, the addresses as given and in order; none without --peer.
+  "$render" "$src/deploy/fastdds/lan.xml" --address 10.9.8.7 --peer 10.9.8.1 --peer 10.9.8.2 > "$work/peers.xml"
+  cat > "$work/peers.py" <<'PY'
+import sys, xml.etree.ElementTree as ET
+NS = "{http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles}"
+path, want = sys.argv[1], sys.argv[2:]
+participants = list(ET.parse(path).getroot().iter(NS + "participant"))
+bad = [] if participants else [f"{path}: no participant profile"]
+for p in participants:
+    lists = p.findall(f"{NS}rtps/{NS}builtin/{NS}initialPeersList")
+    got = [[a.text for a in l.findall(f"{NS}locator/{NS}udpv4/{NS}address")] for l in lists]
+    if got != ([want] if want else []):
+        bad.append(f"{path}: participant {p.get('profile_name')}: initial peers {got}, expected {[want] if want else []}")
+if bad:
+    sys.exit("\n".join(bad))
+PY
+  python3 "$work/peers.py" "$work/peers.xml" 10.9.8.1 10.9.8.2 || fail "--peer: the unicast peers are not as given"
+  python3 "$work/peers.py" "$work/lan.xml" || fail "peers without --peer"
+  # --security DIR --identity NAME (docs/security.md): every participant
+  # profile gets the nine DDS Security properties once, each file a file://
+  # URI of an absolute path that exists (DIR given relative), DIR's CA and
+  # governance, and the identity's own certificate, key and permissions.
+  "$src/deploy/security/make-security" "$work/sec" gcs:gcs planner:planner-1 >/dev/null
+  (cd "$work" && "$render" "$src/deploy/fastdds/loopback-udp.xml" --security sec --identity planner-1) > "$work/sec-loopback.xml"
+  "$render" "$src/deploy/fastdds/lan.xml" --address 10.9.8.7 --no-shm --peer 10.9.8.1 --security "$work/sec" \
+    --identity planner-1 > "$work/sec-lan.xml"
+  cat > "$work/security.py" <<'PY'
+import os, subprocess, sys, xml.etree.ElementTree as ET
+NS = "{http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles}"
+path, sec, identity = sys.argv[1:]
+plugins = {"dds.sec.auth.plugin": "builtin.PKI-DH", "dds.sec.access.plugin": "builtin.Access-Permissions",
+           "dds.sec.crypto.plugin": "builtin.AES-GCM-GMAC"}
+files = {"dds.sec.auth.builtin.PKI-DH.identity_ca": "ca.pem",
+         "dds.sec.auth.builtin.PKI-DH.identity_certificate": f"{identity}/cert.pem",
+         "dds.sec.auth.builtin.PKI-DH.private_key": f"{identity}/key.pem",
+         "dds.sec.access.builtin.Access-Permissions.permissions_ca": "ca.pem",
+         "dds.sec.access.builtin.Access-Permissions.governance": "governance.p7s",
+         "dds.sec.access.builtin.Access-Permissions.permissions": f"{identity}/permissions.p7s"}
+participants = list(ET.parse(path).getroot().iter(NS + "participant"))
+bad = [] if participants else ["no participant profile"]
+for p in participants:
+    name = p.get("profile_name")
+    policies = p.findall(f"{NS}rtps/{NS}propertiesPolicy")
+    pairs = [(e.findtext(NS + "name"), e.findtext(NS + "value"))
+             for e in p.findall(f"{NS}rtps/{NS}propertiesPolicy/{NS}properties/{NS}property")]
+    props = dict(pairs)
+    if len(policies) != 1 or len(pairs) != len(props) or set(props) != set(plugins) | set(files):
+        bad.append(f"{name}: {len(policies)} propertiesPolicy, properties {sorted(n for n, _ in pairs)}")
+        continue
+    bad += [f"{name}: {k} is '{props[k]}', expected '{v}'" for k, v in plugins.items() if props[k] != v]
+    for key, file in files.items():
+        value, want = props[key], os.path.join(sec, file)
+        got = value[len("file://"):]
+        if not value.startswith("file://") or not os.path.isabs(got) or not os.path.isfile(got) \
+                or not os.path.samefile(got, want):
+            bad.append(f"{name}: {key} is '{value}', expected file:// and the absolute path of {want}")
+    cert = props["dds.sec.auth.builtin.PKI-DH.identity_certificate"][len("file://"):]
+    subject = subprocess.run(["openssl", "x509", "-in", cert, "-noout", "-subject", "-nameopt", "RFC2253"],
+                             capture_output=True, text=True).stdout.strip()
+    if subject != f"subject=CN={identity},O=uavplan":
+        bad.append(f"{name}: the certificate {cert} is '{subject}', not {identity}'s")
+if bad:
+    sys.exit("\n".join(f"{path}: {b}" for b in bad))
+PY
+  for f in sec-loopback sec-lan; do
+    python3 "$work/security.py" "$work/$f.xml" "$work/sec" planner-1 || fail "--security: $f.xml"
+  done
+  grep -q "<address>10.9.8.7</address>" "$work/sec-lan.xml" && ! grep -q "SHM" "$work/sec-lan.xml" ||
+    fail "--security lost the address or kept shared memory"
+  python3 "$work/peers.py" "$work/sec-lan.xml" 10.9.8.1 || fail "--security with --peer: the peers"
+  # Bad input: exit 2, a line that says what, and no half profile on stdout.
+  refuses() { # MESSAGE ARG...
+    local want=$1 code
+    shift
+    set +e
+    "$render" "$@" > "$work/out" 2> "$work/err"
+    code=$?
+    set -e
+    [ "$code" -eq 2 ] && grep -qF -- "$want" "$work/err" && [ ! -s "$work/out" ] ||
+      fail "render-profile $*: exit $code, $(wc -c < "$work/out") bytes out, expected exit 2 and '$want': $(cat "$work/err")"
+  }
+  loopback=$src/deploy/fastdds/loopback-udp.xml
+  refuses "--security and --identity go together" "$loopback" --security "$work/sec"
+  refuses "--security and --identity go together" "$loopback" --identity planner-1
+  refuses "--identity 'Planner_1': lower-case letters, digits and '-'" "$loopback" --security "$work/sec" --identity Planner_1
+  refuses "$work/sec/planner-9/cert.pem does not exist" "$loopback" --security "$work/sec" --identity planner-9
+  cp -r "$work/sec" "$work/sec-np"
+  rm "$work/sec-np/planner-1/permissions.p7s"
+  refuses "$work/sec-np/planner-1/permissions.p7s does not exist" "$loopback" --security "$work/sec-np" --identity planner-1
+  refuses "'10.9.8' is not an IPv4 address" "$src/deploy/fastdds/lan.xml" --address 10.9.8.7 --peer 10.9.8
+  refuses "'gcs.local' is not an IPv4 address" "$src/deploy/fastdds/lan.xml" --address 10.9.8.7 --peer gcs.local
   ;;
 compose-file)
   # No Docker engine runs here; docker-compose checks the file against its schema without one.
