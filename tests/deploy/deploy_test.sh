@@ -48,6 +48,15 @@ if bad:
 PY
   python3 "$work/peers.py" "$work/peers.xml" 10.9.8.1 10.9.8.2 || fail "--peer: the unicast peers are not as given"
   python3 "$work/peers.py" "$work/lan.xml" || fail "peers without --peer"
+  # A profile of the user's own without <builtin> gets one (it used to get
+  # no peers, silently); the loopback profile's own peer list is extended.
+  printf '%s\n' '<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>' \
+    '<participant profile_name="own" is_default_profile="true"><rtps><name>own</name></rtps></participant>' \
+    '<participant profile_name="bare"/></profiles></dds>' > "$work/own.xml"
+  "$render" "$work/own.xml" --peer 10.9.8.1 > "$work/own-peers.xml"
+  python3 "$work/peers.py" "$work/own-peers.xml" 10.9.8.1 || fail "--peer on a profile without <builtin>"
+  "$render" "$src/deploy/fastdds/loopback-udp.xml" --peer 10.9.8.1 > "$work/lo-peers.xml"
+  python3 "$work/peers.py" "$work/lo-peers.xml" 127.0.0.1 10.9.8.1 || fail "--peer on the loopback profile"
   # --security DIR --identity NAME (docs/security.md): every participant
   # profile gets the nine DDS Security properties once, each file a file://
   # URI of an absolute path that exists (DIR given relative), DIR's CA and
@@ -121,6 +130,8 @@ PY
   refuses "$work/sec-np/planner-1/permissions.p7s does not exist" "$loopback" --security "$work/sec-np" --identity planner-1
   refuses "'10.9.8' is not an IPv4 address" "$src/deploy/fastdds/lan.xml" --address 10.9.8.7 --peer 10.9.8
   refuses "'gcs.local' is not an IPv4 address" "$src/deploy/fastdds/lan.xml" --address 10.9.8.7 --peer gcs.local
+  printf '%s\n' '<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles/></dds>' > "$work/none.xml"
+  refuses "the profile has no <participant> to give --peer to" "$work/none.xml" --peer 10.9.8.1
   ;;
 compose-file)
   # No Docker engine runs here; docker-compose checks the file against its schema without one.
