@@ -42,6 +42,44 @@ plan-compare-writes-comparison)
     fail "energy saving"
   grep -q "^energy      the plan uses" "$work/out" || fail "no energy line"
   ;;
+compare-when-rrtstar-finds-no-path)
+  # --compare where RRT* gets no path: tests/data/maze-9-walls.yaml, nine
+  # walls of overlapping poles across a 100 m x 21 m field, each with one gap
+  # 1 m wide between the safety margins (poles 6 m apart, r 2 + r_safe 0.5
+  # each side), at the north and south ends in turn. The routes take GEPSO
+  # through in milliseconds; RRT*, given GEPSO's wall time, finds nothing
+  # (its first solution takes 1.3-2.7 s, seeds 1-3, against a budget of
+  # about 15 ms). The plan stands: exit 0 and every file, comparison.json
+  # says RRT* found none, and the side-by-side table says so.
+  expect_exit 0 "$uavplan" plan "$data/maze-9-walls.yaml" --compare --out "$work/o"
+  for f in result.json comparison.json report.html top-view.png top-view.svg altitude.svg power.svg; do
+    [ -s "$work/o/$f" ] || fail "no $f"
+  done
+  python3 - "$work/o" "$work/out" <<'PY'
+import json, os, sys
+out, summary = sys.argv[1], open(sys.argv[2]).read()
+r = json.load(open(os.path.join(out, "result.json")))
+c = json.load(open(os.path.join(out, "comparison.json")))
+assert r["flyable"] and r["collision_free"], "the plan itself is not flyable"
+# The plan threads each gap: where it crosses wall k (x = 10 (k + 1)), y is
+# inside the gap, 1 m between the margins of the poles either side of it.
+for k in range(9):
+    x = 10.0 * (k + 1)
+    lo, hi = (15 + 2.5, 21 - 2.5) if k % 2 == 0 else (0 + 2.5, 6 - 2.5)
+    for (x0, y0, _), (x1, y1, _) in zip(r["waypoints_enu"], r["waypoints_enu"][1:]):
+        if x0 <= x <= x1 and x1 > x0:
+            y = y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+            assert lo - 1e-9 <= y <= hi + 1e-9, f"the plan crosses wall {k} at y {y:.3f}, not in its gap {lo}..{hi}"
+b = c["baseline"]
+assert b["algorithm"] == "rrtstar" and c["budget_s"] == r["wall_time_s"], (b["algorithm"], c["budget_s"])
+assert b["time_to_first_solution_s"] is None, f"RRT* found a path after all: {b['time_to_first_solution_s']} s"
+assert b["feasible"] is False and b["collision_free"] is False, b
+assert c["planned"]["feasible"] is True and c["lower_cost"] == "gepso", (c["planned"]["feasible"], c["lower_cost"])
+rows = {l.split()[0]: l.split()[1:] for l in summary.splitlines() if l.startswith("  ") and l.split()}
+assert rows["feasible"] == ["yes", "yes", "NO"] and rows["first"][-1] == "-", (rows["feasible"], rows["first"])
+print(f"RRT* found no path in {c['budget_s'] * 1000:.1f} ms; the plan threads all 9 gaps, {r['length_m']:.2f} m")
+PY
+  ;;
 plan-enu-has-no-waypoints-file)
   expect_exit 0 "$uavplan" plan "$examples/enu-field.yaml" --out "$work/o"
   [ -f "$work/o/result.json" ] && [ ! -f "$work/o/mission.waypoints" ] || fail "files"
@@ -74,6 +112,55 @@ for x, y, z in d["waypoints_enu"]:
 assert max(heights) - min(heights) > 2.0, f"the path never climbs the hill: ground {min(heights):.2f}..{max(heights):.2f}"
 print(f"{len(heights)} waypoints 0.5..4 m above the grid's ground, which rises {max(heights) - min(heights):.1f} m")
 PY
+  ;;
+terrain-grid-duplicate-keys)
+  # An ESRI grid whose header gives a key twice (as written, or in another
+  # case: the keys are case-insensitive) is bad input: exit 2, one line on
+  # stderr naming the grid file and the key, and nothing planned. Each
+  # duplicate repeats the key's own value, so only the repetition is wrong.
+  cp "$examples/terrain-hill.yaml" "$examples/terrain-hill.asc" "$work/"
+  expect_exit 0 "$uavplan" world "$work/terrain-hill.yaml"  # the grid as shipped loads
+  for dup in "ncols 46" "cellsize 2.0" "CELLSIZE 2.0" "yllcorner -1.0"; do
+    key=$(echo "${dup%% *}" | tr 'A-Z' 'a-z'); name="dup-${dup// /-}"
+    grep -qix "$key .*" "$work/terrain-hill.asc" || fail "the grid has no $key line to repeat"
+    awk -v key="$key" -v dup="$dup" '{ print } tolower($1) == key && !done { print dup; done = 1 }' \
+      "$work/terrain-hill.asc" > "$work/$name.asc"
+    [ "$(grep -ic "^$key " "$work/$name.asc")" -eq 2 ] || fail "$name: the key is not there twice"
+    sed "s|grid: terrain-hill.asc|grid: $name.asc|" "$work/terrain-hill.yaml" > "$work/$name.yaml"
+    for cmd in world plan; do
+      if [ $cmd = plan ]; then expect_exit 2 "$uavplan" plan "$work/$name.yaml" --out "$work/o-$name"
+      else expect_exit 2 "$uavplan" world "$work/$name.yaml"; fi
+      [ "$(wc -l < "$work/err")" -eq 1 ] || fail "$name, $cmd: expected one line on stderr: $(cat "$work/err")"
+      grep -q "$name.asc: .*$key" "$work/err" || fail "$name, $cmd: does not name the file and the key: $(cat "$work/err")"
+      [ ! -e "$work/o-$name" ] || fail "$name: planned from a grid with a key given twice"
+    done
+  done
+  ;;
+enu-origin-vehicle-files)
+  # An ENU mission with area.origin (docs/mission-file.md: "origin: for
+  # vehicle files") in the southern and western hemispheres, 520 m AMSL,
+  # planned from another working directory with a relative --out: every
+  # vehicle, GCS and GIS file is written there, read back by GDAL, XML and a
+  # JSON schema (check_gcs_files.py), taken back to ENU through the origin
+  # independently and evaluated (check_enu_origin.py).
+  mkdir -p "$work/m" "$work/cwd"
+  bin=$(realpath "$uavplan") readback=$(realpath "$data/../readback")
+  sed -e 's/^area: {size_m: \[60.0, 40.0\], ref_alt_m: 0.0, height_m: 20.0}$/area: {size_m: [60.0, 40.0], ref_alt_m: 520.0, height_m: 20.0, origin: {lat: -33.4489, lon: -70.6693}}/' \
+      -e 's/^terrain: {flat_m: 0.0}$/terrain: {flat_m: 520.0}/' "$examples/enu-field.yaml" > "$work/m/enu-origin.yaml"
+  [ "$(grep -c "origin: {lat: -33.4489, lon: -70.6693}\|flat_m: 520.0" "$work/m/enu-origin.yaml")" -eq 2 ] ||
+    fail "the test mission was not made"
+  expect_exit 0 env -C "$work/cwd" "$bin" plan ../m/enu-origin.yaml --out rel/o
+  o="$work/cwd/rel/o"
+  for f in result.json report.html mission.waypoints mission.plan mission.kml mission-field.geojson \
+           mission-trees.geojson mission-path.geojson mission-waypoints.geojson; do
+    [ -s "$o/$f" ] || fail "no $f in --out rel/o, relative to the working directory"
+  done
+  [ "$(ls "$work/m")" = enu-origin.yaml ] && [ ! -e "$work/rel" ] || fail "wrote outside --out: $(ls -R "$work/m")"
+  grep -q "^wrote       rel/o/result.json, rel/o/mission.waypoints" "$work/out" || fail "summary: $(cat "$work/out")"
+  [ "$(json "$o/result.json" "d['flyable'] and d['waypoints_geodetic'] is not None")" = True ] || fail "result.json"
+  python3 "$readback/check_gcs_files.py" "$o" "$readback/qgc-plan.schema.json" || fail "read-back"
+  (cd "$work/cwd" && python3 "$readback/check_enu_origin.py" rel/o -33.4489 -70.6693 520 520 "$bin" \
+    ../m/enu-origin.yaml) || fail "back to ENU through the origin"
   ;;
 plan-infeasible-exits-3)
   # A wall of overlapping tall poles across the whole field: no way round.

@@ -10,7 +10,8 @@ uavplan_set_warnings(rogue_answerer)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 foreach(case same-result-as-in-process kill-planner-mid-request late-planner-and-no-planners world-model-restart-and-no-world
              concurrent-clients bad-requests cancel swap-planners comparator-end-to-end multi-host late-estimator
-             discovery-servers large-world security kill-world-model-mid-push forged-result ctrl-c)
+             discovery-servers large-world security kill-world-model-mid-push forged-result ctrl-c
+             compare-without-a-report frozen-mid-request)
   add_test(NAME system.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/system_test.py --bin $<TARGET_FILE_DIR:uavplan>
                    --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml
@@ -20,3 +21,13 @@ foreach(case same-result-as-in-process kill-planner-mid-request late-planner-and
                    --make-security ${CMAKE_SOURCE_DIR}/deploy/security/make-security ${case})
   set_tests_properties(system.${case} PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)
 endforeach()
+
+# The same kill -9 over loopback.xml (UDP + shared memory), the profile
+# docs/deployment.md offers beside the default: docs/results.md, "kill -9 and
+# shared memory", saw it fail once in 200+ runs (a write blocked behind the
+# dead peer's port); 3 of 3 passed when this test was added.
+add_test(NAME system.kill-planner-mid-request-shm
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/system_test.py --bin $<TARGET_FILE_DIR:uavplan>
+                 --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback.xml
+                 kill-planner-mid-request)
+set_tests_properties(system.kill-planner-mid-request-shm PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)

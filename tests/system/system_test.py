@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """System tests: the real services as processes, on loopback, each test on
 its own random DDS domain id with deploy/fastdds/loopback-udp.xml (UDP on
-127.0.0.1 only: see docs/results.md on kill -9 and shared memory).
+127.0.0.1 only: see docs/results.md on kill -9 and shared memory), or the
+--profile given (system.kill-planner-mid-request-shm: loopback.xml).
 
 usage: system_test.py --bin DIR --examples DIR --profile FILE CASE"""
 import argparse, json, os, pty, random, re, select, shutil, signal, statistics, subprocess, sys, tempfile, time
@@ -312,6 +313,90 @@ def comparator_end_to_end(s):
     check(s.probe(orchard(), "compare-start-in-tree") == "START_OCCUPIED START_OCCUPIED", "a bad compared request")
     check(s.alive("comparator"), "the comparator died on a bad request")
     check(s.log("comparator").count("rrtstar J_total") == 1, "the comparator compared a request that did not ask")
+
+
+def finish(client, timeout, what):
+    """client.communicate(timeout): a client still running then is killed, and the test fails (a liveness
+    check: how long it took is printed, never asserted)."""
+    try:
+        return client.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        client.kill()
+        client.communicate()
+        fail(f"{what}: the client was still waiting after {timeout} s")
+
+
+def compare_without_a_report(s):
+    """--compare through the pool where no comparison can be made (docs/architecture.md, exit codes): RRT* in
+    the comparator finds no path in a maze the pool threads at once (as in process, cli.compare-when-rrtstar-
+    finds-no-path: the plan stands, exit 0); and a comparator killed with kill -9 after the request went out:
+    no report comes, the plan's files are still written, stderr says so, exit 4."""
+    full_system(s, planners=1, islands=2)
+    s.comparator()
+    maze = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "maze-9-walls.yaml")
+    out_dir = os.path.join(s.dir, "maze")
+    out = s.uavplan("plan", maze, "--via", "dds", "--compare", "--seed", "1", "--out", out_dir, timeout=90)
+    check(out.returncode == 0, f"maze --compare through the pool: {out.returncode} {out.stderr}")
+    r, c = result(out_dir), json.load(open(os.path.join(out_dir, "comparison.json")))
+    check(r["flyable"] and os.path.exists(os.path.join(out_dir, "report.html")), "the maze plan is not flyable")
+    b = c["baseline"]
+    check(b["algorithm"] == "rrtstar" and b["time_to_first_solution_s"] is None and b["feasible"] is False,
+          f"RRT* found a path in the maze after all: {b['time_to_first_solution_s']} {b['feasible']}")
+    print(f"maze: RRT* found no path in {c['budget_s'] * 1000:.1f} ms; the pool's plan stands", flush=True)
+
+    out_dir = os.path.join(s.dir, "no-report")
+    seen = len(re.findall(r"request \S+: islands", s.log("planner-1")))  # the maze's requests (and its twin's)
+    # 10,000 iterations run into the 3 s deadline: time to kill the comparator
+    # before the pool's result, after which it would run RRT*.
+    client = s.uavplan_async("plan", orchard(), "--via", "dds", "--compare", "--iterations", "10000", "--deadline",
+                             "3", "--out", out_dir)
+    s.wait_log("planner-1", r"request \S+: islands", count=seen + 1)
+    s.kill("comparator")
+    t0 = time.monotonic()
+    stdout, stderr = finish(client, 90, "--compare with the comparator killed")
+    print(f"the client ended {time.monotonic() - t0:.1f} s after the kill: {stderr.strip().splitlines()[-1:]}",
+          flush=True)
+    check(client.returncode == 4, f"expected exit 4 (no report came): {client.returncode} {stderr}")
+    check("no comparison report came" in stderr, f"the user is not told: {stderr}")
+    for f in ("result.json", "report.html", "mission.waypoints", "mission.plan", "mission.kml", "top-view.svg"):
+        check(os.path.exists(os.path.join(out_dir, f)), f"no {f}: the plan's files must still be written")
+    check(not os.path.exists(os.path.join(out_dir, "comparison.json")), "a comparison.json without a report")
+    check(result(out_dir)["flyable"], "the plan written is not flyable")
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--out", os.path.join(s.dir, "after"))
+    check(out.returncode == 0, f"the pool stopped serving: {out.returncode} {out.stderr}")
+
+
+def frozen_mid_request(s):
+    """docs/architecture.md: a client never waits past the request deadline plus 5 s. Once a `--deadline 3`
+    request is out, the energy estimator is frozen (SIGSTOP): no result ever comes, and the client gives up
+    with TIMEOUT, exit 4, writing nothing. Then every planner is frozen instead: the estimator stops waiting
+    for the silent member and answers TIMEOUT, exit 4. Each thawed (SIGCONT), the system serves the next plan.
+    Liveness checks: the times are printed, never asserted."""
+    full_system(s, planners=1, islands=2)
+    for frozen, why in (("estimator", "TIMEOUT: no result before the deadline"),
+                        ("planner-1", "TIMEOUT: no island answered")):
+        out_dir = os.path.join(s.dir, "frozen-" + frozen)
+        seen = len(re.findall(r"request \S+: islands", s.log("planner-1")))
+        client = s.uavplan_async("plan", orchard(), "--via", "dds", "--iterations", "1000000", "--deadline", "3",
+                                 "--out", out_dir)
+        s.wait_log("planner-1", r"request \S+: islands", count=seen + 1)
+        s.procs[frozen].send_signal(signal.SIGSTOP)
+        t0 = time.monotonic()
+        try:
+            stdout, stderr = finish(client, 60, f"plan --deadline 3 with the {frozen} frozen")
+        finally:
+            s.procs[frozen].send_signal(signal.SIGCONT)
+        print(f"{frozen} frozen: the client gave up {time.monotonic() - t0:.1f} s later (deadline 3 s): "
+              f"{stderr.strip().splitlines()[-1:]}", flush=True)
+        check(client.returncode == 4, f"{frozen} frozen: expected exit 4: {client.returncode} {stderr}")
+        check(why in stderr, f"{frozen} frozen: no message that says why: {stderr}")
+        check(not os.path.exists(os.path.join(out_dir, "result.json")), f"{frozen} frozen: files without a result")
+        check(s.alive("estimator") and s.alive("planner-1"), "a service died")
+        s.wait_planners(1)
+        after = os.path.join(s.dir, "after-" + frozen)
+        out = s.uavplan("plan", orchard(), "--via", "dds", "--out", after)
+        check(out.returncode == 0 and result(after)["islands"] == 2,
+              f"after the {frozen} thawed, the next plan: {out.returncode} {out.stderr}")
 
 
 def multi_host(s):
@@ -845,7 +930,7 @@ def swap_planners(s):
 
 
 HELPERS = {"System", "Network", "fail", "check", "result", "orchard", "full_system", "main", "make_identities",
-           "forest_mission", "secure_profile", "timed_plans"}
+           "forest_mission", "secure_profile", "timed_plans", "finish", "read_pty"}
 CASES = {name.replace("_", "-"): fn for name, fn in list(globals().items())
          if callable(fn) and fn.__module__ == "__main__" and name not in HELPERS}
 
