@@ -8,6 +8,7 @@
 #include "uavplan/cost/energy_model.hpp"
 #include "uavplan/cost/flight_checks.hpp"
 #include "uavplan/mission/mission_loader.hpp"
+#include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/world/clearance.hpp"
 
 namespace uavplan::cli {
@@ -119,7 +120,8 @@ std::vector<std::string> flight_warnings(const mission::Mission& m, const cost::
   if (c.min_clearance_m > 0 && c.min_clearance_m < m.vehicle.warn_clearance_m)
     out.push_back("clearance " + format("%.2f m", c.min_clearance_m) + " beyond the safety radius is under " +
                   "vehicle.warn_clearance_m (" + format("%.2f m", m.vehicle.warn_clearance_m) +
-                  "): the planner searched with that margin and found no wider way there");
+                  "): the planner keeps that margin where it makes the route at most " +
+                  format("%.0f %%", 100 * planning::kMarginRouteBudget) + " longer, and found no wider way here");
   return out;
 }
 

@@ -167,15 +167,20 @@ int run_plan(const PlanArgs& args) {
     if (args.via == "dds") {
       int code = plan_via_dds(args, m, result, comparison, id.planned_by);
       if (code != kSuccess && result.path.empty()) return code;
-      if (!result.cost.flyable && planning::planning_margin_m(m) > 0) {
-        // As in one process: again at the hard radius, the better result.
+      const bool unflyable = !result.cost.flyable;
+      if (planning::planning_margin_m(m) > 0 &&
+          (unflyable || planning::margin_cost_too_high(m, result.cost.length_m))) {
+        // As in one process: again at the hard radius; the better result
+        // (plan_mission's rule).
         planning::PlanResult hard;
         std::optional<planning::Comparison> hard_comparison;
         mission::Mission hard_mission = planning::without_margin(m);
         const int hard_code = plan_via_dds(args, hard_mission, hard, hard_comparison, id.planned_by);
         const std::vector<planning::ScoredPath> both{{0, result.path, result.cost, result.speeds},
                                                      {1, hard.path, hard.cost, hard.speeds}};
-        if (!hard.path.empty() && planning::select_best(both) == 1) {
+        const bool keep =
+            unflyable ? planning::select_best(both) == 0 : planning::keep_margin_result(result.cost, hard.cost);
+        if (!hard.path.empty() && !keep) {
           result = std::move(hard);
           result.margin_dropped = true;
           comparison = std::move(hard_comparison);

@@ -82,12 +82,12 @@ void PoolMember::start_job(const msg::PlanAssignment& assignment, const msg::Poo
   if (!job->algorithm) throw std::invalid_argument("unknown algorithm " + job->mission.planner.algorithm);
   // The swarm searches with the planning margin, seeded as in one process;
   // the estimator scores in the real world.
-  const mission::Mission searched = planning::searched_mission(job->mission);
-  job->cost = std::make_unique<cost::CostModel>(searched, request.energy_ignored() ? 0.0 : searched.weights.energy);
-  job->problem = std::make_unique<planning::PathProblem>(searched, *job->cost, job->mission.planner.waypoints);
-  const auto routes = planning::needs_routes(job->mission) ? planning::seeding_routes(job->mission)
-                                                           : std::vector<planning::ReferenceRoute>{};
-  job->settings = planning::swarm_settings(searched, job->problem->waypoints(), &routes);
+  const auto searched = planning::searched_mission(job->mission, planning::needs_routes(job->mission));
+  job->cost = std::make_unique<cost::CostModel>(searched.mission,
+                                                request.energy_ignored() ? 0.0 : searched.mission.weights.energy);
+  job->problem = std::make_unique<planning::PathProblem>(searched.mission, *job->cost, job->mission.planner.waypoints);
+  const auto routes = planning::needs_routes(job->mission) ? searched.routes : std::vector<planning::ReferenceRoute>{};
+  job->settings = planning::swarm_settings(searched.mission, job->problem->waypoints(), &routes);
   std::set<int> local;
   for (uint32_t i = 0; i < me.islands(); ++i) local.insert(static_cast<int>(me.first_island() + i));
   job->channel = std::make_unique<DdsMigrationChannel>(job->request_id, local, migrants_);

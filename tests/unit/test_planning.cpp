@@ -12,6 +12,7 @@
 #include "uavplan/planning/landing_check.hpp"
 #include "uavplan/planning/path_problem.hpp"
 #include "uavplan/planning/planner.hpp"
+#include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/waypoint_acceptance.hpp"
 
 using namespace uavplan;
@@ -339,4 +340,68 @@ TEST(LandingCheck, MalformedPathsAndSpeedsAreRefusedNotScored) {
     EXPECT_FALSE(r.cost.flyable) << speeds.size();
     EXPECT_FALSE(check.disagreement.empty());
   }
+}
+
+// The planning margin is bought only where it is cheap (issue 15): at most
+// kMarginRouteBudget on the shortest route.
+namespace {
+
+mission::Mission with_margin_asked(mission::Mission m) {
+  m.planner.params["margin"] = 1;
+  m.vehicle.warn_clearance_m = 1.0;
+  return m;
+}
+
+// Two walls of touching trees across a 100 x 30 m field, each with a gap
+// at the opposite side: the route zigzags through both gaps, and every
+// metre of margin moves both wall ends and both gap sides.
+mission::Mission two_gates() {
+  auto m = test::flat_mission();
+  m.world.area.width_m = 100;
+  m.start = {3, 15, 2};
+  m.goal = {97, 15, 2};
+  for (double y = 0.5; y < 26; y += 1.5) test::add_cylinder(m, 35, y, 1.0, 8);  // gap at the top
+  for (double y = 29.5; y > 4; y -= 1.5) test::add_cylinder(m, 65, y, 1.0, 8);  // gap at the bottom
+  return m;
+}
+
+double shortest_route(const mission::Mission& m) { return planning::reference_routes(m).front().length_2d_m; }
+
+}  // namespace
+
+TEST(PlanningMargin, IsKeptWholeWhereItCostsLittle) {
+  auto m = with_margin_asked(test::flat_mission());
+  test::add_cylinder(m, 20, 12, 1.0, 8);  // beside the diagonal
+  const auto searched = planning::searched_mission(m, true);
+  EXPECT_DOUBLE_EQ(searched.margin_m, 1.0);
+  EXPECT_DOUBLE_EQ(searched.mission.world.obstacles[0].radius, 2.0);
+  ASSERT_FALSE(searched.routes.empty());
+}
+
+TEST(PlanningMargin, IsCutToTheBudgetWhereTheWholeMarginCostsMore) {
+  const auto m = with_margin_asked(two_gates());
+  const double hard = shortest_route(m);
+  const auto searched = planning::searched_mission(m, true);
+  // The whole metre would cost more than the budget here...
+  auto whole = m;
+  for (auto& tree : whole.world.obstacles) tree.radius += 1.0;
+  ASSERT_GT(shortest_route(whole), (1 + planning::kMarginRouteBudget) * hard);
+  // ... so less is kept: within the budget, and the widest so (to 1 cm).
+  EXPECT_GT(searched.margin_m, 0.0);
+  EXPECT_LT(searched.margin_m, 1.0);
+  ASSERT_FALSE(searched.routes.empty());
+  EXPECT_LE(searched.routes.front().length_2d_m, (1 + planning::kMarginRouteBudget) * hard);
+  auto wider = m;
+  for (auto& tree : wider.world.obstacles) tree.radius += searched.margin_m + 0.02;
+  EXPECT_GT(shortest_route(wider), (1 + planning::kMarginRouteBudget) * hard);
+  EXPECT_NEAR(searched.mission.world.obstacles[0].radius, 1.0 + searched.margin_m, 1e-12);
+}
+
+TEST(PlanningMargin, NoneAskedIsTheMissionItself) {
+  auto m = two_gates();
+  m.planner.params["margin"] = 0;
+  const auto searched = planning::searched_mission(m, false);
+  EXPECT_EQ(searched.margin_m, 0.0);
+  EXPECT_EQ(searched.mission.world.obstacles[0].radius, 1.0);
+  EXPECT_TRUE(searched.routes.empty());
 }

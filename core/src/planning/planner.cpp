@@ -68,9 +68,7 @@ optim::SwarmSettings swarm_settings(const mission::Mission& mission, int waypoin
 }
 
 std::vector<ReferenceRoute> seeding_routes(const mission::Mission& mission) {
-  if (planning_margin_m(mission) > 0)
-    if (auto routes = reference_routes(searched_mission(mission)); !routes.empty()) return routes;
-  return reference_routes(mission);
+  return searched_mission(mission, true).routes;
 }
 
 int resolved_waypoints(const mission::Mission& mission, const std::vector<ReferenceRoute>* routes) {
@@ -142,16 +140,21 @@ PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& opti
                         const optim::Termination& termination, const optim::ProgressFn& progress) {
   if (is_sampling_planner(mission.planner.algorithm)) return plan_with_rrtstar(mission, options, termination);
   PlanResult first = plan_swarm(mission, options, termination, progress);
-  if (first.cost.flyable || planning_margin_m(mission) <= 0 || termination.check() != optim::StopReason::completed)
-    return first;
-  // The margin closed the only way (or bent the search off it): again at
-  // the hard radius, in what is left of the deadline; the better result.
+  if (planning_margin_m(mission) <= 0 || termination.check() != optim::StopReason::completed) return first;
+  const bool unflyable = !first.cost.flyable;
+  if (!unflyable && !margin_cost_too_high(mission, first.cost.length_m)) return first;
+  // The margin closed the only way, or led the search round a detour that
+  // costs more than the margin may: again at the hard radius, in what is
+  // left of the deadline.
   PlanResult hard = plan_swarm(without_margin(mission), options, termination, progress);
-  hard.wall_time_s += first.wall_time_s;
-  hard.evaluations += first.evaluations;
   hard.margin_dropped = true;
   const std::vector<ScoredPath> both{{0, first.path, first.cost, first.speeds}, {1, hard.path, hard.cost, hard.speeds}};
-  return select_best(both) == 1 ? hard : first;
+  const bool keep = unflyable ? select_best(both) == 0 : keep_margin_result(first.cost, hard.cost);
+  PlanResult& kept = keep ? first : hard;
+  const PlanResult& other = keep ? hard : first;
+  kept.wall_time_s += other.wall_time_s;
+  kept.evaluations += other.evaluations;
+  return kept;
 }
 
 mission::Mission without_margin(const mission::Mission& mission) {
@@ -171,19 +174,19 @@ PlanResult plan_swarm(const mission::Mission& mission, const PlanOptions& option
   const cost::CostModel cost(mission, weight);
   // The swarm searches with the planning margin (planning_margin.hpp); every
   // path is scored and picked in the real world.
-  const mission::Mission searched = searched_mission(mission);
-  const cost::CostModel search_cost(searched, weight);
+  const SearchedMission searched = searched_mission(mission, needs_routes(mission));
+  const cost::CostModel search_cost(searched.mission, weight);
   // The reference routes once: for `waypoints: auto`, the seeds, and to
   // tell at once when no path can exist.
   std::vector<ReferenceRoute> routes;
   if (needs_routes(mission)) {
-    routes = seeding_routes(mission);
+    routes = searched.routes;
     if (routes.empty())
       if (const auto why = no_route_reason(mission)) throw NoRouteError(*why);
   }
   const int waypoints = resolved_waypoints(mission, &routes);
-  const PathProblem problem(searched, search_cost, waypoints);
-  const optim::SwarmSettings settings = swarm_settings(searched, waypoints, &routes);
+  const PathProblem problem(searched.mission, search_cost, waypoints);
+  const optim::SwarmSettings settings = swarm_settings(searched.mission, waypoints, &routes);
   const island::MigrationPolicy policy = migration_policy(ps);
 
   const auto began = std::chrono::steady_clock::now();

@@ -79,9 +79,10 @@ bool is_sampling_planner(const std::string& algorithm);
 mission::Mission without_margin(const mission::Mission& mission);
 
 /// A swarm plan that is not flyable with the planning margin
-/// (planning_margin.hpp) is planned again at the hard radius, in what is
+/// (planning_margin.hpp), or that the margin led round a detour
+/// (margin_cost_too_high), is planned again at the hard radius, in what is
 /// left of the deadline, and the better of the two returned
-/// (`margin_dropped` says so).
+/// (keep_margin_result; `margin_dropped` says when it is the second).
 /// Unknown algorithm names, bad params: std::invalid_argument. "rrtstar"
 /// runs OMPL's RRT* for `params.budget_s` seconds (default 1).
 PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& options,
