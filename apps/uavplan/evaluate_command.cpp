@@ -104,8 +104,9 @@ Action add_evaluate_command(CLI::App& app) {
   cmd->add_option("MISSION", args->mission, "Mission file")->required();
   cmd->add_option("PATH", args->path,
                   "CSV of x,y,z lines (ENU, start and goal included; a 4th column on every row but the goal's: "
-                  "that segment's speed in m/s), a result.json, or a vehicle file as a GCS saved it (Mission "
-                  "Planner .waypoints, QGroundControl .plan; speeds from its DO_CHANGE_SPEED items)")
+                  "that segment's speed in m/s; a first row x,y,z[,speed] is a header), a result.json, or a vehicle "
+                  "file as a GCS saved it (Mission Planner .waypoints, QGroundControl .plan; speeds from its "
+                  "DO_CHANGE_SPEED items)")
       ->required();
   cmd->add_flag("--energy-ignored", args->energy_ignored, "Score with p_energy = 0");
   return [args] { return run_evaluate(*args); };

@@ -141,10 +141,11 @@ void print_comparison(const planning::Comparison& c) {
     for (const auto* r : sides) std::printf(" %15s", cell(*r).c_str());
     std::printf("\n");
   };
+  // A side with no path (RRT* found none) has no figures: "-", not NaN.
   const auto fixed = [](double v, int digits) {
     char text[32];
     std::snprintf(text, sizeof text, "%.*f", digits, v);
-    return std::string(text);
+    return std::isfinite(v) ? std::string(text) : std::string("-");
   };
   const auto yes = [](bool v) { return std::string(v ? "yes" : "NO"); };
   std::printf("\ncomparison  RRT* with a %.3f s budget, seed %llu\n", c.budget_s,
@@ -294,8 +295,9 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
     std::vector<PlottedPath> plotted{{plan_label, result.path, result.speeds}};
     if (comparison && comparison->energy_ignored)
       plotted.push_back({"energy-ignored", comparison->energy_ignored->path, comparison->energy_ignored->speeds});
-    if (comparison && !comparison->baseline.path.empty())
-      plotted.push_back({"rrtstar (same wall time)", comparison->baseline.path, comparison->baseline.speeds});
+    if (comparison)  // a legend entry alone where RRT* found no path
+      plotted.push_back({planning::baseline_found(*comparison) ? "rrtstar (same wall time)" : "rrtstar: no path",
+                         comparison->baseline.path, comparison->baseline.speeds});
     plot_failures = write_path_plots(stage.dir(), m, plotted);
     files = stage.names();
     files.insert("report.html");
@@ -316,6 +318,11 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
     return kBadInput;
   }
   for (const auto& p : problems) std::fprintf(stderr, "uavplan: not flyable: %s\n", p.c_str());
+  // In process or through the comparator alike: the plan stands, but a
+  // comparison with nothing on one side must not pass for one.
+  if (comparison && !planning::baseline_found(*comparison))
+    std::fprintf(stderr, "uavplan: comparison: RRT* found no path in its %.3f s budget (seed %llu); the plan stands\n",
+                 comparison->budget_s, static_cast<unsigned long long>(comparison->baseline.seed));
   if (!flyable && m.geo && !args.force_unsafe)
     std::fprintf(stderr, "uavplan: no vehicle file written (--force-unsafe writes one under a name that says so)\n");
   for (const auto& f : plot_failures)

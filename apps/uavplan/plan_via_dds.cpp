@@ -87,7 +87,12 @@ std::optional<planning::Comparison> await_comparison(dds::PoolClient& client, co
   planning::Comparison c{planned, dds::plan_result_from_figures(report->baseline()), report->budget_s(), std::nullopt};
   c.baseline.seed = report->seed();
   c.baseline.energy_ignored = planned.energy_ignored;
-  if (c.baseline.path.empty()) return c;  // RRT* found none: nothing to re-check
+  // RRT* found none: nothing to re-check. (A comparator that sends the
+  // straight line it scored, with no first solution, says the same.)
+  if (!planning::baseline_found(c)) {
+    planning::forget_unfound_path(c.baseline);
+    return c;
+  }
   const auto landed = planning::recheck_landed(m, c.baseline);
   if (!landed.disagreement.empty()) {
     std::fprintf(stderr, "uavplan: comparison: the baseline from '%s' does not hold against this mission: %s\n",

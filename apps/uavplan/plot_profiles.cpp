@@ -127,6 +127,10 @@ Script altitude(const std::string& dir, const mission::Mission& m, const std::ve
   }
   bool any_bad = false;
   for (std::size_t i = 0; i < paths.size(); ++i) {
+    if (paths[i].path.size() < 2) {
+      layers.push_back(legend_only(i, paths[i].label));
+      continue;
+    }
     std::ostringstream alt, bad;
     double worst = 0, length = 0;
     std::pair<double, double> worst_at{0, 0};
@@ -178,6 +182,11 @@ Script power(const std::string& dir, const mission::Mission& m, const std::vecto
   std::vector<std::string> layers;
   for (std::size_t i = 0; i < paths.size(); ++i) {
     const Path& path = paths[i].path;
+    if (path.size() < 2) {
+      peaks.push_back({0, -1});  // peaks[i] is path i's: none here
+      layers.push_back(legend_only(i, paths[i].label));
+      continue;
+    }
     std::ostringstream power, battery;
     battery << "0 0\n";
     std::pair<double, double> peak{0, -1};

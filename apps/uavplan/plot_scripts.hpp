@@ -37,6 +37,10 @@ std::string num(double v);
 /// `positions` (one per waypoint).
 std::string waypoint_axis(double end, const std::vector<double>& positions);
 
+/// A key entry with nothing drawn, in the i-th path's colour: how every plot
+/// shows a path of fewer than 2 points (a planner that found none).
+std::string legend_only(std::size_t i, const std::string& title);
+
 /// "plot A, B, ..." (a line each); "plot NaN notitle" for no layer.
 std::string plot_command(const std::vector<std::string>& layers);
 

@@ -309,8 +309,10 @@ Script top_view(const std::string& dir, const mission::Mission& m, const std::ve
       layers.push_back("'trees.dat' using 1:2 with points pt 7 ps 0.15 lc rgb '#2e7d32' title 'trees (dots)'");
   }
   for (std::size_t i = 0; i < paths.size(); ++i)
-    layers.push_back("'path" + std::to_string(i) + ".dat' with linespoints lw " + (i ? "1.5" : "2.5") +
-                     " pt 7 ps 0.7 lc rgb '" + colour(i) + "' title " + gnuplot_quote(paths[i].label) + " noenhanced");
+    layers.push_back(paths[i].path.size() < 2 ? legend_only(i, paths[i].label)
+                                              : "'path" + std::to_string(i) + ".dat' with linespoints lw " +
+                                                    (i ? "1.5" : "2.5") + " pt 7 ps 0.7 lc rgb '" + colour(i) +
+                                                    "' title " + gnuplot_quote(paths[i].label) + " noenhanced");
   layers.push_back("'marks.dat' using 1:2 with points pt 5 ps 1.4 lc rgb 'black' title 'start, goal'");
   if (!paths.empty())
     layers.push_back("'labels.dat' using 1:2:3 with labels font ',9' tc rgb '" + colour(0) + "' notitle");

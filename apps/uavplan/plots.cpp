@@ -63,6 +63,10 @@ std::string waypoint_axis(double end, const std::vector<double>& positions) {
          ")\nset grid x2tics lc rgb '#cccccc' dt 3\nset x2label 'waypoints' offset 0,-0.6\n";
 }
 
+std::string legend_only(std::size_t i, const std::string& title) {
+  return "NaN with lines lw 1.5 lc rgb '" + colour(i) + "' title " + gnuplot_quote(title) + " noenhanced";
+}
+
 std::string plot_command(const std::vector<std::string>& layers) {
   if (layers.empty()) return "plot NaN notitle\n";
   std::string out = "plot ";

@@ -14,7 +14,7 @@ namespace uavplan::cli {
 
 struct PlottedPath {
   std::string label;
-  Path path;
+  Path path;                   ///< fewer than 2 points: a key entry alone (a planner that found no path)
   std::vector<double> speeds;  ///< per segment; empty: the cruise speed
 };
 

@@ -163,9 +163,13 @@ void Comparator::compare(const Job& job, const msg::WorldData& world, const opti
     out.budget_s(budget);
     out.pool(dds::figures_to_msg(c.planned));
     out.baseline(dds::figures_to_msg(c.baseline));
-    spdlog::info("request {}: {} J_total {:.3f} in {:.3f} s, rrtstar J_total {:.3f} (first solution {:.3f} s)",
-                 str(r.request_id()), c.planned.algorithm, c.planned.cost.J_total, c.planned.wall_time_s,
-                 c.baseline.cost.J_total, c.baseline.time_to_first_solution_s);
+    if (planning::baseline_found(c))
+      spdlog::info("request {}: {} J_total {:.3f} in {:.3f} s, rrtstar J_total {:.3f} (first solution {:.3f} s)",
+                   str(r.request_id()), c.planned.algorithm, c.planned.cost.J_total, c.planned.wall_time_s,
+                   c.baseline.cost.J_total, c.baseline.time_to_first_solution_s);
+    else  // the report carries no waypoints for it: the client says so
+      spdlog::info("request {}: {} J_total {:.3f} in {:.3f} s, rrtstar found no path in its {:.3f} s budget",
+                   str(r.request_id()), c.planned.algorithm, c.planned.cost.J_total, c.planned.wall_time_s, budget);
     publish(std::move(out));
   } catch (const std::exception& e) {  // a request we could not plan must not stop the service
     report(r, msg::INVALID_REQUEST, e.what());

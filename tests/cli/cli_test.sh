@@ -49,11 +49,22 @@ compare-when-rrtstar-finds-no-path)
   # each side), at the north and south ends in turn. The routes take GEPSO
   # through in milliseconds; RRT*, given GEPSO's wall time, finds nothing
   # (its first solution takes 1.3-2.7 s, seeds 1-3, against a budget of
-  # about 15 ms). The plan stands: exit 0 and every file, comparison.json
-  # says RRT* found none, and the side-by-side table says so.
+  # about 15 ms). The plan stands: exit 0 and every file; stderr says in one
+  # line that RRT* found no path in its budget, comparison.json says
+  # "found": false with no path and no figures (not the straight line,
+  # scored), the table has no figures for it, and no plot draws a path for
+  # it (the legend says "rrtstar: no path"). The same with --json.
   expect_exit 0 "$uavplan" plan "$data/maze-9-walls.yaml" --compare --out "$work/o"
   for f in result.json comparison.json report.html top-view.png top-view.svg altitude.svg power.svg; do
     [ -s "$work/o/$f" ] || fail "no $f"
+  done
+  budget=$(json "$work/o/comparison.json" "'%.3f' % d['budget_s']")
+  said="uavplan: comparison: RRT\* found no path in its $budget s budget (seed 1); the plan stands"
+  [ "$(grep -c "RRT\*" "$work/err")" -eq 1 ] && grep -qx "$said" "$work/err" ||
+    fail "stderr does not say in one line that RRT* found no path: $(cat "$work/err")"
+  for plot in top-view altitude power; do
+    ! grep -q "rrtstar (same wall time)" "$work/o/$plot.svg" || fail "$plot draws a path RRT* never found"
+    grep -q "rrtstar: no path" "$work/o/$plot.svg" || fail "$plot: the legend does not say RRT* found no path"
   done
   python3 - "$work/o" "$work/out" <<'PY'
 import json, os, sys
@@ -73,12 +84,22 @@ for k in range(9):
 b = c["baseline"]
 assert b["algorithm"] == "rrtstar" and c["budget_s"] == r["wall_time_s"], (b["algorithm"], c["budget_s"])
 assert b["time_to_first_solution_s"] is None, f"RRT* found a path after all: {b['time_to_first_solution_s']} s"
-assert b["feasible"] is False and b["collision_free"] is False, b
+assert b["found"] is False and c["planned"]["found"] is True and c["energy_ignored"]["found"] is True, b
+assert b["waypoints_enu"] == [] and b["speeds_mps"] == [], f"a path RRT* never found: {b['waypoints_enu']}"
+assert all(b[k] is None for k in ("J_total", "length_m", "energy_J", "min_clearance_m")), b
+assert b["feasible"] is False and b["collision_free"] is False and b["flyable"] is False, b
 assert c["planned"]["feasible"] is True and c["lower_cost"] == "gepso", (c["planned"]["feasible"], c["lower_cost"])
+assert c["J_total_ratio_baseline_to_planned"] is None, c["J_total_ratio_baseline_to_planned"]
 rows = {l.split()[0]: l.split()[1:] for l in summary.splitlines() if l.startswith("  ") and l.split()}
 assert rows["feasible"] == ["yes", "yes", "NO"] and rows["first"][-1] == "-", (rows["feasible"], rows["first"])
+assert rows["J_total"][-1] == rows["length_m"][-1] == rows["energy_J"][-1] == "-", (rows["J_total"], rows["length_m"])
 print(f"RRT* found no path in {c['budget_s'] * 1000:.1f} ms; the plan threads all 9 gaps, {r['length_m']:.2f} m")
 PY
+  expect_exit 0 "$uavplan" plan "$data/maze-9-walls.yaml" --compare --json --out "$work/oj"
+  grep -q "^uavplan: comparison: RRT\* found no path in its .* s budget (seed 1); the plan stands$" "$work/err" ||
+    fail "--json: stderr does not say RRT* found no path: $(cat "$work/err")"
+  [ "$(json "$work/out" "d['comparison']['baseline']['found'], d['comparison']['baseline']['waypoints_enu']")" = \
+    "False []" ] || fail "--json: the comparison does not say RRT* found no path"
   ;;
 plan-enu-has-no-waypoints-file)
   expect_exit 0 "$uavplan" plan "$examples/enu-field.yaml" --out "$work/o"
@@ -116,23 +137,36 @@ PY
 terrain-grid-duplicate-keys)
   # An ESRI grid whose header gives a key twice (as written, or in another
   # case: the keys are case-insensitive) is bad input: exit 2, one line on
-  # stderr naming the grid file and the key, and nothing planned. Each
-  # duplicate repeats the key's own value, so only the repetition is wrong.
+  # stderr naming the grid file, the line and the key, and nothing planned.
+  # Each duplicate repeats the key's own value, so only the repetition is
+  # wrong. terrain.grid reads the grid itself; terrain.dem reads it through
+  # GDAL, which would keep the first value: both refuse it in the same words.
   cp "$examples/terrain-hill.yaml" "$examples/terrain-hill.asc" "$work/"
-  expect_exit 0 "$uavplan" world "$work/terrain-hill.yaml"  # the grid as shipped loads
-  for dup in "ncols 46" "cellsize 2.0" "CELLSIZE 2.0" "yllcorner -1.0"; do
-    key=$(echo "${dup%% *}" | tr 'A-Z' 'a-z'); name="dup-${dup// /-}"
-    grep -qix "$key .*" "$work/terrain-hill.asc" || fail "the grid has no $key line to repeat"
-    awk -v key="$key" -v dup="$dup" '{ print } tolower($1) == key && !done { print dup; done = 1 }' \
-      "$work/terrain-hill.asc" > "$work/$name.asc"
-    [ "$(grep -ic "^$key " "$work/$name.asc")" -eq 2 ] || fail "$name: the key is not there twice"
-    sed "s|grid: terrain-hill.asc|grid: $name.asc|" "$work/terrain-hill.yaml" > "$work/$name.yaml"
-    for cmd in world plan; do
-      if [ $cmd = plan ]; then expect_exit 2 "$uavplan" plan "$work/$name.yaml" --out "$work/o-$name"
-      else expect_exit 2 "$uavplan" world "$work/$name.yaml"; fi
-      [ "$(wc -l < "$work/err")" -eq 1 ] || fail "$name, $cmd: expected one line on stderr: $(cat "$work/err")"
-      grep -q "$name.asc: .*$key" "$work/err" || fail "$name, $cmd: does not name the file and the key: $(cat "$work/err")"
-      [ ! -e "$work/o-$name" ] || fail "$name: planned from a grid with a key given twice"
+  cp "$examples/orchard-geodata.yaml" "$examples/orchard-trees.kml" "$examples/orchard-dem.tif" "$work/"
+  gdal_translate -q -of AAIGrid "$work/orchard-dem.tif" "$work/dem.asc"
+  sed 's|dem: orchard-dem.tif|dem: dem.asc|' "$work/orchard-geodata.yaml" > "$work/dem.yaml"
+  for grid in "grid terrain-hill" "dem dem"; do
+    read -r kind base <<<"$grid"
+    mission=$([ "$kind" = grid ] && echo terrain-hill || echo dem)
+    expect_exit 0 "$uavplan" world "$work/$mission.yaml"  # the grid as it is loads
+    for as in ncols cellsize CELLSIZE yllcorner; do
+      key=$(echo "$as" | tr 'A-Z' 'a-z'); name="dup-$kind-$as"
+      first=$(grep -nim1 "^$key " "$work/$base.asc" | cut -d: -f1)
+      [ -n "$first" ] || fail "$base.asc has no $key line to repeat"
+      awk -v key="$key" -v as="$as" '{ print } tolower($1) == key && !done { $1 = as; print; done = 1 }' \
+        "$work/$base.asc" > "$work/$name.asc"
+      [ ! -e "$work/$base.prj" ] || cp "$work/$base.prj" "$work/$name.prj"  # the DEM's CRS
+      [ "$(grep -ic "^$key " "$work/$name.asc")" -eq 2 ] || fail "$name: the key is not there twice"
+      sed "s|$kind: $base.asc|$kind: $name.asc|" "$work/$mission.yaml" > "$work/$name.yaml"
+      grep -q "$name.asc" "$work/$name.yaml" || fail "$name: the mission does not name the grid"
+      for cmd in world plan; do
+        if [ $cmd = plan ]; then expect_exit 2 "$uavplan" plan "$work/$name.yaml" --out "$work/o-$name"
+        else expect_exit 2 "$uavplan" world "$work/$name.yaml"; fi
+        [ "$(wc -l < "$work/err")" -eq 1 ] || fail "$name, $cmd: expected one line on stderr: $(cat "$work/err")"
+        grep -qF "$name.asc:$((first + 1)): header key $key is given twice (first on line $first)" "$work/err" ||
+          fail "$name, $cmd: does not name the file, the line and the key: $(cat "$work/err")"
+        [ ! -e "$work/o-$name" ] || fail "$name: planned from a grid with a key given twice"
+      done
     done
   done
   ;;
@@ -364,6 +398,17 @@ PY
   printf '1,2\n' > "$work/bad.csv"
   expect_exit 2 "$uavplan" evaluate "$examples/orchard.yaml" "$work/bad.csv"
   grep -q "bad.csv:1" "$work/err" || fail "line not named"
+  # A first row that names the columns (as a spreadsheet writes it) is a
+  # header: the same path scores the same. A row of words after it is not.
+  for header in 'x,y,z' ' X , Y , Z '; do
+    { echo "$header"; cat "$work/p.csv"; } > "$work/h.csv"
+    expect_exit 0 "$uavplan" evaluate "$data/vectors/small-enu.yaml" "$work/h.csv"
+    [ "$(json "$work/out" "abs(d['J_total'] - 74.71541508380622) < 1e-9 * 74.7")" = True ] || fail "header '$header'"
+  done
+  printf 'x,y,z,speed\n2,2,2,3\n20,2,2,3\nx,y,z,speed\n38,6,2,3\n38,28,2\n' > "$work/h2.csv"
+  expect_exit 2 "$uavplan" evaluate "$data/vectors/small-enu.yaml" "$work/h2.csv"
+  grep -qx "uavplan: .*h2.csv:4: expected numbers x,y,z or x,y,z,speed (a header row may name them)" "$work/err" ||
+    fail "a second header row: $(cat "$work/err")"
   ;;
 gcs-formats-read-back)
   # Every file a GCS user gets, read back by tools others wrote, matches result.json within 1 mm.

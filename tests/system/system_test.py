@@ -332,7 +332,7 @@ def finish(client, timeout, what):
 def compare_without_a_report(s):
     """--compare through the pool where no comparison can be made (docs/architecture.md, exit codes): RRT* in
     the comparator finds no path in a maze the pool threads at once (as in process, cli.compare-when-rrtstar-
-    finds-no-path: the plan stands, exit 0); and a comparator killed with kill -9 after the request went out:
+    finds-no-path: the plan stands, exit 0, stderr and comparison.json say RRT* found none); and a comparator killed with kill -9 after the request went out:
     no report comes, the plan's files are still written, stderr says so, exit 4."""
     full_system(s, planners=1, islands=2)
     s.comparator()
@@ -345,6 +345,14 @@ def compare_without_a_report(s):
     b = c["baseline"]
     check(b["algorithm"] == "rrtstar" and b["time_to_first_solution_s"] is None and b["feasible"] is False,
           f"RRT* found a path in the maze after all: {b['time_to_first_solution_s']} {b['feasible']}")
+    # Said as in process: one stderr line, "found": false with no path, and
+    # no plot draws one (the comparator sends no waypoints for it).
+    said = f"uavplan: comparison: RRT* found no path in its {c['budget_s']:.3f} s budget (seed 1); the plan stands"
+    check(said in out.stderr.splitlines(), f"stderr does not say RRT* found no path: {out.stderr}")
+    check(b["found"] is False and b["waypoints_enu"] == [] and b["J_total"] is None,
+          f"comparison.json: a path or figures RRT* never found: {b['found']} {b['waypoints_enu']} {b['J_total']}")
+    top = open(os.path.join(out_dir, "top-view.svg")).read()
+    check("rrtstar: no path" in top and "rrtstar (same wall time)" not in top, "the top view draws an RRT* path")
     print(f"maze: RRT* found no path in {c['budget_s'] * 1000:.1f} ms; the pool's plan stands", flush=True)
 
     out_dir = os.path.join(s.dir, "no-report")

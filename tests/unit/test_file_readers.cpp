@@ -84,6 +84,32 @@ TEST(PathFile, AResultJsonWithADuplicateOrMistypedKeyIsRefused) {
   EXPECT_EQ(io::parse_path_with_speeds("r.json", "{" + points + "}").path.size(), 2u);
 }
 
+TEST(PathFile, AFirstRowThatNamesTheColumnsIsAHeader) {
+  // A spreadsheet's export starts with the column names (issue: refused as
+  // "expected 'x,y,z'", which the row was).
+  const auto plain = io::parse_path_with_speeds("h.csv", "x,y,z\n2,2,2\n20,2,2\n");
+  EXPECT_EQ(plain.path.size(), 2u);
+  EXPECT_EQ(plain.path[1], Vec3(20, 2, 2));
+  EXPECT_TRUE(plain.speeds.empty());
+  for (const char* header : {" X , Y , Z , Speed\n", "# ENU\nx,y,z,speed_mps\r\n", "x y z speed\n"}) {
+    const auto timed = io::parse_path_with_speeds("h.csv", std::string(header) + "2,2,2,4\n20,2,2\n");
+    EXPECT_EQ(timed.path.size(), 2u) << header;
+    EXPECT_EQ(timed.speeds, std::vector<double>{4}) << header;
+  }
+}
+
+TEST(PathFile, ARowThatIsNotNumbersSaysNumbersAreExpected) {
+  const std::string expected = ": expected numbers x,y,z or x,y,z,speed (a header row may name them)";
+  // Only the first row may be a header; a second one is a bad row.
+  EXPECT_EQ(error_of([] { (void)io::parse_path_with_speeds("h.csv", "x,y,z\n2,2,2\nx,y,z\n20,2,2\n"); }),
+            "h.csv:3" + expected);
+  EXPECT_EQ(error_of([] { (void)io::parse_path_with_speeds("h.csv", "x,y,alt\n2,2,2\n20,2,2\n"); }),
+            "h.csv:1" + expected);
+  EXPECT_EQ(error_of([] { (void)io::parse_path_with_speeds("h.csv", "2,2,2\n1,2\n"); }), "h.csv:2" + expected);
+  EXPECT_EQ(error_of([] { (void)io::parse_path_with_speeds("h.csv", "x,y,z,speed,t\n2,2,2\n"); }),
+            "h.csv:1" + expected);
+}
+
 TEST(MissionLoader, AYamlTextOverTheNodeBudgetIsRefusedBeforeItIsBuilt) {
   std::string text = "name: big\nlist: [0";
   for (std::size_t i = 0; i < mission::limits::kMaxYamlNodes; ++i) text += ",0";

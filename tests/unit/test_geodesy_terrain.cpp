@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include "uavplan/geodesy/local_frame.hpp"
 #include "uavplan/world/terrain.hpp"
@@ -87,4 +88,43 @@ TEST(Terrain, BadGridFilesAreClearErrors) {
   EXPECT_THROW(world::read_esri_ascii_grid(nodata, 0), std::runtime_error);
   const auto no_cellsize = write_temp("c.asc", "ncols 1\nnrows 1\nxllcorner 0\nyllcorner 0\n5\n");
   EXPECT_THROW(world::read_esri_ascii_grid(no_cellsize, 0), std::runtime_error);
+}
+
+namespace {
+
+std::string header_error(const std::string& text) {
+  std::istringstream in(text);
+  try {
+    world::read_esri_ascii_header(in, "g.asc");
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(Terrain, GridHeaderLeavesTheStreamAtTheData) {
+  std::istringstream in("NCOLS 2\r\n\n  nrows   1\ncellsize 10\n  7 8\n");
+  const auto header = world::read_esri_ascii_header(in, "g.asc");
+  EXPECT_EQ(header.at("ncols"), "2");
+  EXPECT_EQ(header.at("nrows"), "1");
+  EXPECT_EQ(header.size(), 3u);
+  double a = 0, b = 0;
+  in >> a >> b;
+  EXPECT_EQ(a, 7);
+  EXPECT_EQ(b, 8);
+}
+
+TEST(Terrain, GridHeaderKeyGivenTwiceNamesTheLineInAnyCase) {
+  // Line numbers count blank lines: they are the lines an editor shows.
+  EXPECT_EQ(header_error("ncols 2\n\ncellsize 1\nCellSize 1\n5\n"),
+            "g.asc:4: header key cellsize is given twice (first on line 3)");
+  EXPECT_EQ(header_error("ncols 2\nnrows\n5\n"), "g.asc:2: header line nrows: expected one key and one value");
+  EXPECT_EQ(header_error("ncols 2 nrows 2\n5\n"), "g.asc:1: header line ncols: expected one key and one value");
+  EXPECT_NE(header_error("ncols " + std::string(300, '9') + "\n").find("g.asc:1: expected a header line of at most"),
+            std::string::npos);
+  std::string many;
+  for (int k = 0; k < 17; ++k) many += "key" + std::string(1, static_cast<char>('a' + k)) + " 1\n";
+  EXPECT_EQ(header_error(many), "g.asc:17: expected the values after at most 16 header lines");
 }

@@ -229,6 +229,31 @@ TEST(Comparison, RrtStarRunsWithThePlansSeedAndWeightingAndTheJsonSaysWhoWon) {
                    c.baseline.cost.J_total / planned.cost.J_total);
 }
 
+TEST(Comparison, RrtStarThatFindsNoPathHasNoneAndNoFigures) {
+  // The maze's nine walls take RRT* 1.3-2.7 s to its first solution: in
+  // 10 ms it finds none. It reported the straight line through the walls,
+  // scored, which the plot drew as RRT*'s path.
+  const auto m = mission::load_mission_file(std::string(UAVPLAN_TEST_DATA) + "/maze-9-walls.yaml");
+  planning::PlanResult planned;
+  planned.algorithm = "gepso";
+  planned.path = {m.start, m.goal};
+  planned.cost = cost::CostModel(m).breakdown(planned.path);
+  const auto c = planning::compare_with_rrtstar(m, planned, 0.01);
+  EXPECT_FALSE(planning::baseline_found(c));
+  EXPECT_TRUE(c.baseline.path.empty());
+  EXPECT_TRUE(c.baseline.speeds.empty());
+  EXPECT_FALSE(c.baseline.cost.feasible || c.baseline.cost.collision_free || c.baseline.cost.flyable);
+  const auto j = planning::comparison_to_json(m, c);
+  EXPECT_FALSE(j["baseline"]["found"].get<bool>());
+  EXPECT_TRUE(j["planned"]["found"].get<bool>());
+  EXPECT_TRUE(j["baseline"]["waypoints_enu"].empty());
+  EXPECT_TRUE(j["baseline"]["J_total"].is_null() && j["baseline"]["length_m"].is_null());
+  EXPECT_TRUE(j["baseline"]["time_to_first_solution_s"].is_null());
+  // Any plan costs less than none.
+  EXPECT_EQ(j["lower_cost"].get<std::string>(), "gepso");
+  EXPECT_TRUE(j["J_total_ratio_baseline_to_planned"].is_null());
+}
+
 TEST(Comparison, TheEnergyIgnoredTwinIsScoredInFullAndGivesTheSaving) {
   auto m = orchard();
   m.planner.islands = 1;

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -206,6 +207,18 @@ std::string text_field(OGRFeature& f, std::initializer_list<const char*> names) 
   return {};
 }
 
+// GDAL's AAIGrid driver keeps the first of a header key given twice, where
+// terrain.grid refuses it: an ESRI grid is checked by terrain.grid's own
+// header reader before GDAL opens it, so that both refuse the same files
+// in the same words. Identify reads only the first bytes.
+void check_esri_ascii_header(const std::string& local, const std::string& file) {
+  GDALDriverH driver = GDALIdentifyDriverEx(local.c_str(), GDAL_OF_RASTER, kRasterDrivers, nullptr);
+  if (!driver || std::string(GDALGetDescription(driver)) != "AAIGrid") return;
+  std::ifstream in(local);
+  if (!in) fail(file, "cannot be opened");
+  world::read_esri_ascii_header(in, io::printable(file));
+}
+
 }  // namespace
 
 std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame& frame,
@@ -319,6 +332,7 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
   const ReadDeadline deadline(file);
   const std::string local = local_file(file);
   CPLErrorReset();
+  check_esri_ascii_header(local, file);
   Dataset ds(static_cast<GDALDataset*>(
       GDALOpenEx(local.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, kRasterDrivers, nullptr, nullptr)));
   if (!ds) fail(file, "not a raster uavplan reads (GeoTIFF, SRTM .hgt, ESRI ASCII grid)");

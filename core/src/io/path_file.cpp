@@ -1,10 +1,14 @@
 #include "uavplan/io/path_file.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "uavplan/io/json_reader.hpp"
 #include "uavplan/mission/limits.hpp"
@@ -42,22 +46,37 @@ PathWithSpeeds read_result_json(const std::string& file, const std::string& text
   return out;
 }
 
+// A spreadsheet's export starts with the column names: a first row that is
+// exactly x,y,z or x,y,z,speed (any case, any spaces; speed_mps too) is a
+// header. `fields` is the row with its commas made spaces.
+bool is_header_row(const std::string& fields) {
+  std::istringstream in(fields);
+  std::vector<std::string> names;
+  for (std::string name; names.size() < 5 && in >> name;) {
+    std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
+    names.push_back(name);
+  }
+  const bool xyz = names.size() >= 3 && names[0] == "x" && names[1] == "y" && names[2] == "z";
+  return xyz && (names.size() == 3 || (names.size() == 4 && (names[3] == "speed" || names[3] == "speed_mps")));
+}
+
 PathWithSpeeds read_csv(const std::string& file, const std::string& text) {
   PathWithSpeeds out;
   std::istringstream in(text);
   std::string line;
   int last_line = 0;
-  bool last_had_speed = false;
+  bool last_had_speed = false, first_row = true;
   for (int number = 1; std::getline(in, line); ++number) {
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     std::replace(line.begin(), line.end(), ',', ' ');
+    if (std::exchange(first_row, false) && is_header_row(line)) continue;
     std::istringstream fields(line);
     double x = 0, y = 0, z = 0, speed = 0;
     std::string extra;
     const std::string where = file + ":" + std::to_string(number);
     if (!(fields >> x >> y >> z) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
-      throw std::runtime_error(where + ": expected 'x,y,z' or 'x,y,z,speed' (finite numbers)");
+      throw std::runtime_error(where + ": expected numbers x,y,z or x,y,z,speed (a header row may name them)");
     const bool has_speed = static_cast<bool>(fields >> speed);
     if (!has_speed && !fields.eof()) throw std::runtime_error(where + ": the speed (4th column) is not a number");
     if (fields >> extra) throw std::runtime_error(where + ": expected at most 4 columns, x,y,z,speed");

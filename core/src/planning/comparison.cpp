@@ -22,7 +22,25 @@ Comparison compare_with_rrtstar(const mission::Mission& mission, const PlanResul
   m.planner.seed = planned.seed;
   m.planner.params = {{"budget_s", budget_s}};
   Comparison c{planned, plan_mission(m, {planned.energy_ignored}, termination), budget_s, std::nullopt};
+  if (!baseline_found(c)) forget_unfound_path(c.baseline);
   return c;
+}
+
+bool baseline_found(const Comparison& c) {
+  return c.baseline.time_to_first_solution_s >= 0 && c.baseline.path.size() >= 2;
+}
+
+void forget_unfound_path(PlanResult& result) {
+  cost::CostBreakdown none;  // every check false
+  none.length_m = none.J_range = none.J_safe = none.J_task = none.J_area = NAN;
+  none.energy_J = none.J_energy = none.min_clearance_m = none.flight_time_s = NAN;
+  none.battery_percent = none.max_airspeed_mps = NAN;
+  none.J_total = INFINITY;
+  none.energy_model = result.cost.energy_model;
+  result.cost = none;
+  result.path.clear();
+  result.speeds.clear();
+  result.time_to_first_solution_s = -1;
 }
 
 PlanResult plan_energy_ignored_twin(const mission::Mission& mission, const optim::Termination& termination) {
@@ -46,6 +64,7 @@ namespace {
 nlohmann::json side(const PlanResult& r) {
   nlohmann::json j = io::breakdown_to_json(r.cost);
   j["algorithm"] = r.algorithm;
+  j["found"] = r.path.size() >= 2;  // false: RRT* found no path in its budget
   j["planning_time_s"] = r.wall_time_s;
   j["time_to_first_solution_s"] =
       r.time_to_first_solution_s >= 0 ? nlohmann::json(r.time_to_first_solution_s) : nlohmann::json();

@@ -113,7 +113,8 @@ PlanResult plan_with_rrtstar(const mission::Mission& mission, const PlanOptions&
   r.islands = 1;
   r.energy_ignored = options.energy_ignored;
   r.wall_time_s = rrt.planning_time_s;
-  r.time_to_first_solution_s = rrt.time_to_first_solution_s;
+  // A first solution only for a path found: comparison.hpp reads "none" from it.
+  r.time_to_first_solution_s = rrt.solved ? rrt.time_to_first_solution_s : -1;
   r.stop = termination.check();
   if (rrt.solved) {
     const cost::CostModel cost(mission, options.energy_ignored ? 0.0 : mission.weights.energy);

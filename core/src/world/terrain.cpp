@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "uavplan/io/printable.hpp"
+
 namespace uavplan::world {
 
 Terrain Terrain::flat(double height) {
@@ -55,7 +57,60 @@ double parse_number(const std::string& path, const std::string& token, const std
   }
 }
 
+// A header is 5 to 7 lines (ncols, nrows, xll, yll, cellsize or dx and dy,
+// NODATA_value) of a few dozen characters: these bounds only stop a hostile
+// file from being read whole as one "line".
+constexpr std::size_t kMaxHeaderLines = 16;
+constexpr std::size_t kMaxHeaderLineChars = 256;
+
+// Skips blanks and empty lines, counting the lines; true where a header line
+// starts (a letter), false at the data (a number) or the end.
+bool at_header_line(std::istream& in, int& line) {
+  for (;;) {
+    const int c = in.peek();
+    if (c == '\n') ++line;
+    if (c != ' ' && c != '\t' && c != '\r' && c != '\n') return c != EOF && std::isalpha(c);
+    in.get();
+  }
+}
+
+// The rest of this line, newline consumed; at most kMaxHeaderLineChars.
+std::string header_line(std::istream& in, const std::string& where) {
+  std::string text;
+  for (int c = in.get(); c != EOF && c != '\n'; c = in.get()) {
+    if (text.size() == kMaxHeaderLineChars)
+      throw std::runtime_error(where + ": expected a header line of at most " + std::to_string(kMaxHeaderLineChars) +
+                               " characters");
+    text.push_back(static_cast<char>(c));
+  }
+  return text;
+}
+
 }  // namespace
+
+std::map<std::string, std::string> read_esri_ascii_header(std::istream& in, const std::string& shown) {
+  std::map<std::string, std::string> header;
+  std::map<std::string, int> first_line;
+  for (int line = 1; at_header_line(in, line); ++line) {
+    const std::string where = shown + ":" + std::to_string(line);
+    if (header.size() == kMaxHeaderLines)
+      throw std::runtime_error(where + ": expected the values after at most " + std::to_string(kMaxHeaderLines) +
+                               " header lines");
+    std::istringstream words(header_line(in, where));
+    std::string key, value, extra;
+    words >> key >> value;
+    std::transform(key.begin(), key.end(), key.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (value.empty() || words >> extra)
+      throw std::runtime_error(where + ": header line " + io::printable(key) + ": expected one key and one value");
+    // GDAL keeps a repeated key's first value: a header that says two
+    // things is refused rather than read as one of them.
+    if (const auto [first, fresh] = first_line.emplace(key, line); !fresh)
+      throw std::runtime_error(where + ": header key " + io::printable(key) + " is given twice (first on line " +
+                               std::to_string(first->second) + ")");
+    header.emplace(key, value);
+  }
+  return header;
+}
 
 ElevationGrid read_esri_ascii_grid(const std::string& path, double ref_alt_m) {
   std::error_code ec;
@@ -64,16 +119,7 @@ ElevationGrid read_esri_ascii_grid(const std::string& path, double ref_alt_m) {
   std::ifstream in(path);
   if (!in) grid_error(path, "cannot be opened");
 
-  std::map<std::string, std::string> header;
-  std::string key;
-  // The header is 5 or 6 "key value" lines; data starts at the first number.
-  while (in >> std::ws && in.peek() != EOF && std::isalpha(in.peek())) {
-    std::string value;
-    in >> key >> value;
-    std::transform(key.begin(), key.end(), key.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (!header.emplace(key, value).second) grid_error(path, "header key " + key + " is given twice");
-    if (header.size() > 16) grid_error(path, "expected a header of at most 6 lines");
-  }
+  std::map<std::string, std::string> header = read_esri_ascii_header(in, "terrain grid " + path);
   for (const char* required : {"ncols", "nrows", "cellsize"})
     if (!header.count(required)) grid_error(path, std::string("header has no ") + required);
   const bool corner = header.count("xllcorner") && header.count("yllcorner");

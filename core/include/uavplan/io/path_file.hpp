@@ -15,7 +15,9 @@ struct PathWithSpeeds {
 };
 
 /// CSV: a fourth column on every row but the goal's is segment j's speed
-/// (none on any row: the cruise speed). result.json: waypoints_enu, and its
+/// (none on any row: the cruise speed); a first row that is exactly
+/// x,y,z or x,y,z,speed (any case, spaces allowed; speed_mps too) is a
+/// header and skipped. result.json: waypoints_enu, and its
 /// speeds_mps when its energy_model is momentum. Speeds are positive and
 /// finite (a zero-length segment's is ignored, 0 allowed). Throws
 /// std::runtime_error naming the file, the line and what is wrong.

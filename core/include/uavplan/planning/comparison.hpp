@@ -31,15 +31,27 @@ double energy_saving_percent(const Comparison& comparison);
 /// the wall time `planned` took; never past the mission's deadline.
 double baseline_budget(const mission::Mission& mission, const PlanResult& planned, std::optional<double> budget_s);
 
+/// Whether RRT* found a path in its budget: a first solution, and a path.
+bool baseline_found(const Comparison& comparison);
+
+/// `result` as a planner that found no path: no path and no speeds,
+/// J_total infinite (so that any plan costs less), every other figure NaN
+/// (null in JSON) and every check false. A sampling planner that found none
+/// reports the straight start-to-goal line, scored as infeasible (for `plan
+/// --algorithm rrtstar`); a comparison shows no path where none was found.
+void forget_unfound_path(PlanResult& result);
+
 /// Runs RRT* on `mission` for `budget_s` with `planned`'s seed and energy
-/// weighting, so that the two differ only in the planner.
+/// weighting, so that the two differ only in the planner. When RRT* finds
+/// no path the baseline has none (forget_unfound_path).
 Comparison compare_with_rrtstar(const mission::Mission& mission, const PlanResult& planned, double budget_s,
                                 const optim::Termination& termination = {});
 
 /// comparison.json: both planners' J_total, length_m, energy_J, feasible,
 /// collision_free, min clearance, planning time and (RRT*) time to first
-/// solution; which has the lower J_total, and by how much; the
-/// energy-ignored plan and the energy saving when there is one.
+/// solution, and per side whether it found a path (`found`); which has the
+/// lower J_total, and by how much; the energy-ignored plan and the energy
+/// saving when there is one.
 nlohmann::json comparison_to_json(const mission::Mission& mission, const Comparison& comparison);
 
 }  // namespace uavplan::planning

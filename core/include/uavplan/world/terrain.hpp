@@ -1,5 +1,7 @@
 #pragma once
 // Terrain height T(x, y) in the ENU frame (cost-model.md, "Frame and path").
+#include <istream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -43,5 +45,14 @@ class Terrain {
 /// from north to south) and subtracts `ref_alt_m` from every value.
 /// Throws std::runtime_error naming the file and what is wrong.
 ElevationGrid read_esri_ascii_grid(const std::string& path, double ref_alt_m);
+
+/// Reads the header of an ESRI ASCII grid from `in`: its "key value" lines,
+/// up to the first line that starts with no letter (where `in` is left, at
+/// the data). Keys are lowercased. Shared by read_esri_ascii_grid and the
+/// DEM reader, so that both refuse the same headers in the same words.
+/// Throws std::runtime_error "<shown>:<line>: ..." for a key given twice
+/// (in any case), a line that is not one key and one value, or more than
+/// 16 header lines.
+std::map<std::string, std::string> read_esri_ascii_header(std::istream& in, const std::string& shown);
 
 }  // namespace uavplan::world
