@@ -121,7 +121,7 @@ std::vector<std::string> flight_warnings(const mission::Mission& m, const cost::
     out.push_back("clearance " + format("%.2f m", c.min_clearance_m) + " beyond the safety radius is under " +
                   "vehicle.warn_clearance_m (" + format("%.2f m", m.vehicle.warn_clearance_m) +
                   "): the planner keeps that margin where it makes the route at most " +
-                  format("%.0f %%", 100 * planning::kMarginRouteBudget) + " longer, and found no wider way here");
+                  format("%.2g %%", 100 * planning::kMarginRouteBudget) + " longer, and found no wider way here");
   return out;
 }
 

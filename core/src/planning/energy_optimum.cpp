@@ -26,8 +26,7 @@ class EnergyPerMetre {
     for (int deg = 0; deg <= 360; ++deg) {
       const double a = deg * std::numbers::pi / 180;
       const Vec3 d(std::cos(a), std::sin(a), 0);
-      const double hi =
-          std::min(range_hi, flight.airspeed_limited_speed(d, cost::EnergyModel::kAirspeedMarginMps));
+      const double hi = std::min(range_hi, flight.airspeed_limited_speed(d, cost::EnergyModel::kAirspeedMarginMps));
       double best = std::numeric_limits<double>::infinity();
       if (hi > 0)  // a fine scan, then a local refinement: e(V) is smooth
         for (int i = 0; i <= 400; ++i) {
@@ -137,7 +136,8 @@ const EnergyOptimumStep& EnergyOptimum::best() const {
 
 std::optional<EnergyOptimum> energy_optimum(const mission::Mission& m, int max_k, std::size_t max_nodes) {
   if (m.vehicle.energy.model != mission::EnergyModelKind::momentum || !m.world.terrain.is_flat()) return std::nullopt;
-  const double agl_start = m.start.z() - m.world.terrain.flat_height(), agl_goal = m.goal.z() - m.world.terrain.flat_height();
+  const double agl_start = m.start.z() - m.world.terrain.flat_height(),
+               agl_goal = m.goal.z() - m.world.terrain.flat_height();
   if (std::abs(agl_start - agl_goal) > 1e-9) return std::nullopt;
   const EnergyPerMetre e(m);
   EnergyOptimum out;
