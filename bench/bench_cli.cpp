@@ -3,19 +3,18 @@
 // Issue 15's target: a 3,000-tree forest over 1 km in <= 4 s.
 //
 // The mission is written fresh (a seeded forest with a geodetic origin, so
-// the vehicle files are written too); the command is run with fork and
-// execv, pinned to CPU 0 with sched_setaffinity (no shell, no taskset).
+// the vehicle files are written too); the command runs pinned to CPU 0
+// (bench_process.hpp: no shell, no taskset).
 #include <benchmark/benchmark.h>
-#include <sched.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
 #include <vector>
+
+#include "bench_process.hpp"
 
 namespace {
 
@@ -40,35 +39,14 @@ fs::path write_forest(const fs::path& dir, int trees, double side_m) {
   return file;
 }
 
-// Runs argv on CPU 0 with stdout and stderr to /dev/null; its exit status.
-int run_on_one_core(const std::vector<std::string>& argv) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    cpu_set_t one;
-    CPU_ZERO(&one);
-    CPU_SET(0, &one);
-    sched_setaffinity(0, sizeof one, &one);
-    if (std::freopen("/dev/null", "w", stdout) == nullptr || std::freopen("/dev/null", "w", stderr) == nullptr)
-      _exit(126);
-    std::vector<char*> raw;
-    for (const auto& a : argv) raw.push_back(const_cast<char*>(a.c_str()));
-    raw.push_back(nullptr);
-    execv(raw[0], raw.data());
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
 void cli_plan_forest(benchmark::State& state) {
   const fs::path dir = fs::temp_directory_path() / ("uavplan-bench-cli-" + std::to_string(getpid()));
   fs::create_directories(dir);
   const fs::path mission = write_forest(dir, static_cast<int>(state.range(0)), static_cast<double>(state.range(1)));
   int exit_code = 0, seed = 0;
   for (auto _ : state) {
-    exit_code = run_on_one_core({std::string(UAVPLAN_BIN_DIR) + "/uavplan", "plan", mission.string(), "--out",
-                                 (dir / "out").string(), "--seed", std::to_string(++seed)});
+    exit_code = uavplan::bench::run_on_one_core({std::string(UAVPLAN_BIN_DIR) + "/uavplan", "plan", mission.string(),
+                                                 "--out", (dir / "out").string(), "--seed", std::to_string(++seed)});
     if (exit_code != 0) state.SkipWithError(("uavplan plan exited " + std::to_string(exit_code)).c_str());
   }
   state.counters["flyable"] = exit_code == 0;

@@ -4,7 +4,6 @@
 // are started here, on a random loopback domain.
 #include <benchmark/benchmark.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 
 #include <filesystem>
@@ -14,11 +13,10 @@
 #include <thread>
 
 #include "bench_fixture.hpp"
+#include "bench_process.hpp"
 #include "convert.hpp"
 #include "planning_client.hpp"
 #include "uavplan/planning/planner.hpp"
-
-extern char** environ;
 
 using namespace uavplan;
 
@@ -45,16 +43,7 @@ class Services {
  private:
   void start(std::vector<std::string> argv, const std::vector<std::string>& common) {
     argv.insert(argv.end(), common.begin(), common.end());
-    std::vector<char*> raw;
-    for (auto& a : argv) raw.push_back(a.data());
-    raw.push_back(nullptr);
-    posix_spawn_file_actions_t files;
-    posix_spawn_file_actions_init(&files);
-    posix_spawn_file_actions_addopen(&files, 1, "/dev/null", 1, 0);  // O_WRONLY
-    posix_spawn_file_actions_adddup2(&files, 1, 2);
-    pid_t pid = -1;
-    if (posix_spawn(&pid, argv[0].c_str(), &files, nullptr, raw.data(), environ) == 0) pids_.push_back(pid);
-    posix_spawn_file_actions_destroy(&files);
+    if (const pid_t pid = bench::spawn(std::move(argv)); pid > 0) pids_.push_back(pid);
   }
   int domain_ = 0;
   std::vector<pid_t> pids_;

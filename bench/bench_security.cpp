@@ -7,9 +7,7 @@
 // whole command: discovery and the plan). Reported: the medians and their
 // ratio, secured / plain.
 #include <benchmark/benchmark.h>
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,35 +21,14 @@
 #include <thread>
 #include <vector>
 
-extern char** environ;
+#include "bench_process.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-// Runs argv (no shell) with stdout to `out` ("" : /dev/null); its pid.
-pid_t spawn(std::vector<std::string> argv, const std::string& out = "") {
-  std::vector<char*> raw;
-  for (auto& a : argv) raw.push_back(a.data());
-  raw.push_back(nullptr);
-  posix_spawn_file_actions_t files;
-  posix_spawn_file_actions_init(&files);
-  posix_spawn_file_actions_addopen(&files, 1, out.empty() ? "/dev/null" : out.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                   0600);
-  posix_spawn_file_actions_addopen(&files, 2, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, raw[0], &files, nullptr, raw.data(), environ) != 0) pid = -1;
-  posix_spawn_file_actions_destroy(&files);
-  return pid;
-}
-
-// Runs argv to its end; its exit code (-1: it could not run).
-int run(const std::vector<std::string>& argv, const std::string& out = "") {
-  const pid_t pid = spawn(argv, out);
-  int status = 0;
-  if (pid < 0 || ::waitpid(pid, &status, 0) < 0) return -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using uavplan::bench::run;
+using uavplan::bench::spawn;
 
 class System {
  public:

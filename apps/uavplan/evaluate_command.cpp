@@ -11,6 +11,7 @@
 #include "uavplan/io/speed_commands.hpp"
 #include "uavplan/mission/limits.hpp"
 #include "uavplan/mission/mission_loader.hpp"
+#include "uavplan/planning/landing_check.hpp"
 
 namespace uavplan::cli {
 
@@ -59,20 +60,11 @@ io::PathWithSpeeds read_any_path(const mission::Mission& m, const std::string& f
 
 // The path must join the mission's start and goal: name the gap otherwise.
 void check_ends(const mission::Mission& m, const std::string& file, const Path& path) {
-  for (const auto& [what, want, got] :
-       {std::tuple{"start", m.start, path.front()}, std::tuple{"goal", m.goal, path.back()}}) {
-    const double gap = (got - want).norm();
-    if (!(gap <= kEndToleranceM)) {
-      char text[64];
-      std::snprintf(text, sizeof text, "%.3f m", gap);
-      throw std::runtime_error(file + ": the path " + (what[0] == 's' ? "starts " : "ends ") + text + " from the " +
-                               "mission's " + what + " " + mission::describe_position(m, want) + ", at " +
-                               mission::describe_position(m, got));
-    }
-  }
   for (const Vec3& p : path)
     if (!p.allFinite() || p.cwiseAbs().maxCoeff() > mission::limits::kMaxCoordinateM)
       throw std::runtime_error(file + ": a point is not finite or more than 100 km from the area");
+  if (const std::string why = planning::misplaced_ends(m, path, kEndToleranceM); !why.empty())
+    throw std::runtime_error(file + ": " + why);
 }
 
 int run_evaluate(const EvaluateArgs& args) {

@@ -12,18 +12,25 @@
 #include "run_identity.hpp"
 #include "uavplan/io/printable.hpp"
 
+namespace {
+
+// One line for an exception, and its exit code. In every command a bad DDS
+// set-up (profile, domain, security files) is bad input and an error of the
+// running system is a system error; anything else is `otherwise`.
+int say(const std::exception& e, int otherwise) {
+  std::fprintf(stderr, "uavplan: %s\n", uavplan::io::printable(e.what()).c_str());
+  if (dynamic_cast<const uavplan::dds::DdsConfigError*>(&e) != nullptr) return uavplan::cli::kBadInput;
+  if (dynamic_cast<const uavplan::dds::DdsError*>(&e) != nullptr) return uavplan::cli::kSystemError;
+  return otherwise;
+}
+
+}  // namespace
+
 int uavplan::cli::exit_code_of(const std::function<int()>& body) {
   try {
     return body();
-  } catch (const uavplan::dds::DdsConfigError& e) {
-    std::fprintf(stderr, "uavplan: %s\n", uavplan::io::printable(e.what()).c_str());
-    return kBadInput;
-  } catch (const uavplan::dds::DdsError& e) {  // the running system's, as in every command
-    std::fprintf(stderr, "uavplan: %s\n", uavplan::io::printable(e.what()).c_str());
-    return kSystemError;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "uavplan: %s\n", uavplan::io::printable(e.what()).c_str());
-    return kBadInput;
+  } catch (const std::exception& e) {  // a command's own failures are its input's
+    return say(e, kBadInput);
   }
 }
 
@@ -108,12 +115,8 @@ int main(int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "uavplan: out of memory\n");
     return kSystemError;
-  } catch (const uavplan::dds::DdsConfigError& e) {  // a bad profile or security file: bad input, in every command
-    std::fprintf(stderr, "uavplan: %s\n", uavplan::io::printable(e.what()).c_str());
-    return kBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "uavplan: %s\n", uavplan::io::printable(e.what()).c_str());
-    return kSystemError;
+    return say(e, kSystemError);
   }
   return kBadInput;
 }

@@ -47,6 +47,14 @@ namespace uavplan::cli {
 
 namespace {
 
+// Rule 4's one line: what came from `sender` does not hold against this
+// process's own mission (planning::recheck_landed said why).
+void say_it_does_not_hold(const char* what, const std::string& sender, const std::string& where,
+                          const std::string& why) {
+  std::fprintf(stderr, "uavplan: %s from '%s'%s does not hold against this mission: %s\n", what,
+               io::printable(sender).c_str(), where.c_str(), why.c_str());
+}
+
 // The exit code a request's error code means to the caller.
 int exit_code_for(msg::ErrorCode code) {
   switch (code) {
@@ -95,8 +103,7 @@ std::optional<planning::Comparison> await_comparison(dds::PoolClient& client, co
   }
   const auto landed = planning::recheck_landed(m, c.baseline);
   if (!landed.disagreement.empty()) {
-    std::fprintf(stderr, "uavplan: comparison: the baseline from '%s' does not hold against this mission: %s\n",
-                 io::printable(str(report->comparator_id())).c_str(), landed.disagreement.c_str());
+    say_it_does_not_hold("comparison: the baseline", str(report->comparator_id()), "", landed.disagreement);
     return std::nullopt;
   }
   return c;
@@ -115,8 +122,7 @@ std::optional<planning::PlanResult> plan_energy_ignored_via_dds(dds::PoolClient&
   // Re-checked here, and scored energy-aware to be comparable with the other columns.
   const auto landed = planning::recheck_landed(m, r);
   if (!landed.disagreement.empty()) {
-    std::fprintf(stderr, "uavplan: the energy-ignored plan from '%s' does not hold against this mission: %s\n",
-                 io::printable(str(twin.member_id())).c_str(), landed.disagreement.c_str());
+    say_it_does_not_hold("the energy-ignored plan", str(twin.member_id()), "", landed.disagreement);
     return std::nullopt;
   }
   r.energy_ignored = true;
@@ -170,10 +176,10 @@ int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult
   // Rule 4: the verdict that decides the vehicle file is this process's own.
   const auto landed = planning::recheck_landed(m, result);
   if (!landed.disagreement.empty()) {
-    std::fprintf(stderr,
-                 "uavplan: the result from '%s' (island %u) does not hold against this mission: %s; no file is "
-                 "written (a participant on domain %d that is not a uavplan service may be answering requests)\n",
-                 io::printable(str(r.member_id())).c_str(), r.island(), landed.disagreement.c_str(), args.node.domain);
+    say_it_does_not_hold("the result", str(r.member_id()), " (island " + std::to_string(r.island()) + ")",
+                         landed.disagreement + "; no file is written (a participant on domain " +
+                             std::to_string(args.node.domain) +
+                             " that is not a uavplan service may be answering requests)");
     result = {};  // nothing of it is kept
     return kSystemError;
   }

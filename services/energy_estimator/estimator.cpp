@@ -108,6 +108,7 @@ void Estimator::on_request(const msg::PlanRequest& request, const dds::fdds::Sam
     return;
   msg::PlanRequest r = request;
   std::lock_guard lock(mutex_);
+  discount_own_pause(Clock::now());
   const std::string id = str(r.request_id());
   if (done_.count(id) || pending_.count(id) || held_.count(id)) return;  // each request is answered once
   admit_and_assign(std::move(r));
@@ -158,6 +159,18 @@ void Estimator::apply_default_planner(msg::PlanRequest& r) const {
     p.value(value);
     r.planner().params().push_back(p);
   }
+}
+
+void Estimator::discount_own_pause(Clock::time_point now) {
+  const auto paused = now - last_awake_;
+  last_awake_ = now;
+  if (paused <= t::kMemberTimeout) return;
+  spdlog::warn("this estimator did not run for {} ms: the planners' silence is counted without it",
+               std::chrono::duration_cast<std::chrono::milliseconds>(paused).count());
+  for (auto& [id, m] : members_) m.last_seen = std::min(m.last_seen + paused, now);  // heard since: now
+  // Stopped past the DDS lease, its peers dropped it and are found again as
+  // after a start: requests get the same grace for the planners to reappear.
+  started_ = now;
 }
 
 bool Estimator::any_live_member(const std::string& algorithm) const {
@@ -354,6 +367,7 @@ void Estimator::save_default_planner() const {
 void Estimator::sweep() {
   std::lock_guard lock(mutex_);
   const auto now = Clock::now();
+  discount_own_pause(now);
   std::vector<std::string> ready;
   for (auto& [id, p] : pending_) {
     // A member gone silent will not send its islands: stop waiting for them.

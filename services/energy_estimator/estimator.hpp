@@ -61,6 +61,11 @@ class Estimator {
   /// How long `request` may be held for what we have not seen yet; nullopt: not held. Mutex held.
   [[nodiscard]] std::optional<Clock::duration> hold_for(const msg::PlanRequest& request) const;
   [[nodiscard]] bool any_live_member(const std::string& algorithm) const;  // mutex held
+  /// Members' silence counts in this estimator's own running time: after it
+  /// was itself stopped (SIGSTOP, a stalled host) for longer than
+  /// kMemberTimeout, their heartbeats are still queued, and the first request
+  /// after it would find every planner "silent". Mutex held.
+  void discount_own_pause(Clock::time_point now);
   /// The preset or algorithm a request that names no algorithm gets: the
   /// preset it names, or the pool's default. Mutex held.
   [[nodiscard]] std::string planner_name_for(const msg::PlanRequest& request) const;
@@ -85,7 +90,8 @@ class Estimator {
   // a world newer than ours (the client saw the snapshot first), or, just
   // after start, any planner. With the time each was first held.
   std::map<std::string, std::pair<msg::PlanRequest, Clock::time_point>> held_;
-  Clock::time_point started_ = Clock::now();
+  Clock::time_point started_ = Clock::now();     // or the end of a pause (discount_own_pause)
+  Clock::time_point last_awake_ = Clock::now();  // discount_own_pause
   /// An algorithm or a preset name (planning/presets.hpp).
   std::string default_planner_name_;
   std::uint64_t default_version_ = 0;

@@ -14,6 +14,8 @@ mutations of the files of a fresh plan of the geodetic orchard until
 usage: fuzz_files.py --uavplan BIN --examples DIR [--seconds N] [--seed S] [--keep DIR]"""
 import argparse, json, os, random, re, resource, shutil, sqlite3, subprocess, sys, tempfile, time
 
+from fuzz_verdict import defect
+
 HANG_S = 30
 MAX_RSS_KB = 600 * 1024
 EXTREMES = ["1e308", "-1e308", "nan", "NaN", "inf", "-0", "0", "1e-300", "9223372036854775808", "-91", "181",
@@ -31,15 +33,7 @@ def run(cmd, cwd):
         p.communicate()
         return f"hang ({time.monotonic() - t0:.0f} s)", None, "", 0
     rss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    if p.returncode < 0:
-        return f"signal {-p.returncode}", p.returncode, err, rss
-    if p.returncode not in (0, 2, 3):
-        return f"exit {p.returncode}", p.returncode, err, rss
-    if p.returncode == 2 and (len(err.strip().split("\n")) != 1 or not err.startswith("uavplan: ")):
-        return "unclear error (not one line)", 2, err, rss
-    if "\x1b" in err:
-        return "a raw ESC on stderr", p.returncode, err, rss
-    return None, p.returncode, err, rss
+    return defect(p.returncode, err), p.returncode, err, rss
 
 
 def write(path, text, mode="w"):

@@ -13,6 +13,8 @@ folder.
 usage: fuzz_missions.py --uavplan BIN --examples DIR [--seconds N] [--seed S]"""
 import argparse, os, random, resource, shutil, subprocess, sys, tempfile, time
 
+from fuzz_verdict import defect
+
 EXTREMES = ["1e308", "-1e308", "9223372036854775808", "1e-300", "-1e-300", ".nan", ".inf", "-.inf", "0", "-0",
             "-1", "1e15", "2e9", "''", "[]", "{}", "~", "x" * 300, "1" * 5000]
 MEMORY_BYTES = 4 << 30
@@ -53,13 +55,7 @@ def run(cmd, cwd):
                            timeout=HANG_S, preexec_fn=limit_memory)
     except subprocess.TimeoutExpired:
         return "hang", time.monotonic() - t0, ""
-    if p.returncode < 0:
-        return f"signal {-p.returncode}", time.monotonic() - t0, p.stderr
-    if p.returncode not in (0, 2, 3):
-        return f"exit {p.returncode}", time.monotonic() - t0, p.stderr
-    if p.returncode == 2 and (len(p.stderr.strip().split("\n")) != 1 or not p.stderr.startswith("uavplan: ")):
-        return "unclear error", time.monotonic() - t0, p.stderr
-    return None, time.monotonic() - t0, p.stderr
+    return defect(p.returncode, p.stderr), time.monotonic() - t0, p.stderr
 
 
 def check(args, mission_text, work):

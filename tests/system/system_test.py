@@ -404,10 +404,18 @@ def frozen_mid_request(s):
         check(not os.path.exists(os.path.join(out_dir, "result.json")), f"{frozen} frozen: files without a result")
         check(s.alive("estimator") and s.alive("planner-1"), "a service died")
         s.wait_planners(1)
+        # Frozen for longer than the profile's 3 s lease, the process was
+        # dropped by its peers' discovery and is found again after it thaws:
+        # the system serves again within a few tries (a liveness check).
         after = os.path.join(s.dir, "after-" + frozen)
-        out = s.uavplan("plan", orchard(), "--via", "dds", "--out", after)
+        for attempt in range(1, 4):
+            out = s.uavplan("plan", orchard(), "--via", "dds", "--out", after)
+            if out.returncode == 0 and result(after)["islands"] == 2:
+                break
+            print(f"after the {frozen} thawed, plan {attempt}: {out.returncode} {out.stderr.strip()}", flush=True)
+            time.sleep(2.0)
         check(out.returncode == 0 and result(after)["islands"] == 2,
-              f"after the {frozen} thawed, the next plan: {out.returncode} {out.stderr}")
+              f"after the {frozen} thawed, 3 plans: {out.returncode} {out.stderr}")
 
 
 def multi_host(s):

@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/mission/limits.hpp"
+#include "uavplan/mission/mission_loader.hpp"
 
 namespace uavplan::planning {
 
@@ -35,17 +37,21 @@ std::string unflyable_speeds(const mission::Mission& m, const PlanResult& r) {
   return {};
 }
 
-// How far `p` is from where the mission says the path must be.
-std::string misplaced(const char* which, const Vec3& p, const Vec3& want) {
-  const double d = (p - want).norm();
-  if (d <= 1e-6) return {};
-  char text[160];
-  std::snprintf(text, sizeof text, "the path %s %.3f m from the mission's %s", which[0] == 's' ? "starts" : "ends", d,
-                which);
-  return text;
-}
-
 }  // namespace
+
+std::string misplaced_ends(const mission::Mission& m, const Path& path, double tolerance_m) {
+  if (path.empty()) return "the path has no points";
+  for (const auto& [what, want, got] :
+       {std::tuple{"start", m.start, path.front()}, std::tuple{"goal", m.goal, path.back()}}) {
+    const double gap = (got - want).norm();
+    if (gap <= tolerance_m) continue;
+    char text[64];
+    std::snprintf(text, sizeof text, "%.3f m", gap);
+    return std::string("the path ") + (what[0] == 's' ? "starts " : "ends ") + text + " from the mission's " + what +
+           " " + mission::describe_position(m, want) + ", at " + mission::describe_position(m, got);
+  }
+  return {};
+}
 
 LandingCheck recheck_landed(const mission::Mission& m, PlanResult& r) {
   LandingCheck check;
@@ -60,8 +66,7 @@ LandingCheck recheck_landed(const mission::Mission& m, PlanResult& r) {
   if (!why.empty()) r.speeds.clear();  // scored at the cruise speed, and not flyable
   const cost::CostModel cost(m, r.energy_ignored ? 0.0 : m.weights.energy);
   r.cost = cost.breakdown(r.path, r.speeds);
-  if (why.empty()) why = misplaced("start", r.path.front(), m.start);
-  if (why.empty()) why = misplaced("goal", r.path.back(), m.goal);
+  if (why.empty()) why = misplaced_ends(m, r.path, kLandedEndToleranceM);
   if (!why.empty()) r.cost.flyable = false;
   check.flyable = r.cost.flyable;
   if (!why.empty())

@@ -19,6 +19,16 @@ struct LandingCheck {
   std::string disagreement;
 };
 
+/// How close a landed path's ends must be to the mission's start and goal:
+/// a path planned for this mission has them exactly, to rounding.
+inline constexpr double kLandedEndToleranceM = 1e-6;
+
+/// Why `path` does not start at the mission's start and end at its goal
+/// to within `tolerance_m`: the gap and both positions (lat/lon on a
+/// geodetic mission). Empty when it does. The landing check and `evaluate`
+/// (which allows a GCS file's rounding) share it.
+std::string misplaced_ends(const mission::Mission& mission, const Path& path, double tolerance_m);
+
 /// Replaces `result.cost` (and the speeds, when they cannot be flown as
 /// sent) with this process's own breakdown of `result.path` against
 /// `mission`, scored energy-ignored when `result.energy_ignored`. A path
