@@ -12,6 +12,7 @@ add_executable(uavplan_unit_tests
   unit/test_mission_doc.cpp
   unit/test_clearance.cpp
   unit/test_flight_checks.cpp
+  unit/test_flight_repair.cpp
   unit/test_routes.cpp
   unit/test_optimizers.cpp
   unit/test_islands.cpp
@@ -28,6 +29,13 @@ target_compile_definitions(uavplan_unit_tests PRIVATE
 uavplan_set_warnings(uavplan_unit_tests)
 include(GoogleTest)
 gtest_discover_tests(uavplan_unit_tests DISCOVERY_TIMEOUT 60)
+
+# The services' adapters, without DDS traffic.
+add_executable(uavplan_service_tests services/test_convert.cpp)
+target_link_libraries(uavplan_service_tests PRIVATE uavplan_dds GTest::gtest_main)
+target_compile_definitions(uavplan_service_tests PRIVATE UAVPLAN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
+uavplan_set_warnings(uavplan_service_tests)
+gtest_discover_tests(uavplan_service_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(cli)
 add_subdirectory(energy)

@@ -198,8 +198,8 @@ void print_outcome(const PlanArgs& args, const mission::Mission& m, const planni
   print_summary(m, result, args.out, vehicle_file);
   if (const auto line = best_speed_line(m, result)) std::printf("speed       %s\n", line->c_str());
   if (merged > 0)
-    std::printf("merged      %d waypoint(s) closer than vehicle.wp_radius_m (%.2f m) to their neighbour\n", merged,
-                m.vehicle.wp_radius_m);
+    std::printf("merged      %d waypoint(s) inside vehicle.acceptance_radius_m (%.2f m) of their neighbour\n", merged,
+                m.vehicle.acceptance_radius_m);
   for (const auto& w : warnings) std::printf("warning     %s\n", w.c_str());
   for (const auto& p : problems) std::printf("NOT FLYABLE %s\n", p.c_str());
   if (comparison) {
@@ -259,7 +259,7 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
   // The planner scored the path as flown (waypoints inside the acceptance
   // radius merged); a path from the services is merged again here, where it
   // lands, and every check runs again on what is left.
-  auto accepted = planning::merge_within_acceptance(result.path, m.vehicle.wp_radius_m);
+  auto accepted = planning::merge_within_acceptance(result.path, m.vehicle.acceptance_radius_m);
   if (accepted.merged > 0) {
     result.path = std::move(accepted.path);
     const cost::CostModel cost(m, result.energy_ignored ? 0.0 : m.weights.energy);

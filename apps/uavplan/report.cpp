@@ -85,11 +85,12 @@ std::string identity_table(const ReportInputs& in) {
     h << row("home (take-off)", home + "; take-off to " + fixed(start.z() - ground, "%.2f m") + " above it");
   }
   h << row("vehicle", "cruise " + fixed(m.vehicle.cruise_speed_mps, "%.1f m/s") + ", safety radius " +
-                          fixed(m.vehicle.safety_radius_m, "%.2f m") + ", waypoint radius " +
+                          fixed(m.vehicle.safety_radius_m, "%.2f m") + ", corner radius (WPNAV_RADIUS) " +
                           fixed(m.vehicle.wp_radius_m, "%.2f m") +
-                          (in.merged_waypoints > 0
-                               ? " (" + std::to_string(in.merged_waypoints) + " waypoint(s) closer than that merged)"
-                               : std::string()))
+                          (in.merged_waypoints > 0 ? ", " + std::to_string(in.merged_waypoints) +
+                                                         " waypoint(s) inside the acceptance radius (" +
+                                                         fixed(m.vehicle.acceptance_radius_m, "%.2f m") + ") merged"
+                                                   : std::string()))
     << "</table>\n";
   return h.str();
 }

@@ -103,6 +103,9 @@ msg::VehicleData vehicle_to_msg(const mission::Vehicle& v) {
   d.climb_max_mps(v.climb_max_mps);
   d.descent_max_mps(v.descent_max_mps);
   d.airspeed_max_mps(v.airspeed_max_mps);
+  d.warn_clearance_m(v.warn_clearance_m);
+  d.wp_radius_m(v.wp_radius_m);
+  d.acceptance_radius_m(v.acceptance_radius_m);
   const auto& e = v.energy;
   const auto& mo = e.momentum;
   msg::EnergyData en;
@@ -138,6 +141,9 @@ mission::Vehicle vehicle_from_msg(const msg::VehicleData& d) {
   v.climb_max_mps = d.climb_max_mps();
   v.descent_max_mps = d.descent_max_mps();
   v.airspeed_max_mps = d.airspeed_max_mps();
+  v.warn_clearance_m = d.warn_clearance_m();
+  v.wp_radius_m = d.wp_radius_m();
+  v.acceptance_radius_m = d.acceptance_radius_m();
   const auto& en = d.energy();
   auto& e = v.energy;
   e.model = en.model() == msg::ENERGY_PAPER ? mission::EnergyModelKind::paper : mission::EnergyModelKind::momentum;

@@ -88,10 +88,12 @@ std::optional<Rejection> check_request(const msg::PlanRequest& r) {
   if (!non_negative(v.safety_radius_m()) || !positive(v.cruise_speed_mps()) || !non_negative(e.p_hover_w()) ||
       !non_negative(e.alpha()) || !non_negative(e.beta()) || !positive(e.e_max_j()) || !positive(e.dt_s()))
     return invalid("vehicle: expected finite, non-negative values (speed, e_max, dt positive)");
-  for (double x : {v.speed_min_mps(), v.speed_max_mps(), v.accel_max_mps2(), v.climb_max_mps(), v.descent_max_mps(),
-                   v.airspeed_max_mps(), e.reserve(), e.mass_kg(), e.rotor_radius_m(), e.drag_area_m2(),
-                   e.profile_power_w(), e.tip_speed_mps(), e.induced_factor(), e.hover_power_w(), e.efficiency(),
-                   e.avionics_w(), e.air_density(), r.wind().speed_mps(), r.wind().from_deg()})
+  for (double x :
+       {v.speed_min_mps(),    v.speed_max_mps(),    v.accel_max_mps2(), v.climb_max_mps(),       v.descent_max_mps(),
+        v.airspeed_max_mps(), v.warn_clearance_m(), v.wp_radius_m(),    v.acceptance_radius_m(), e.reserve(),
+        e.mass_kg(),          e.rotor_radius_m(),   e.drag_area_m2(),   e.profile_power_w(),     e.tip_speed_mps(),
+        e.induced_factor(),   e.hover_power_w(),    e.efficiency(),     e.avionics_w(),          e.air_density(),
+        r.wind().speed_mps(), r.wind().from_deg()})
     if (!finite(x)) return invalid("vehicle and wind: expected finite values");
   // The ranges themselves are the mission file's (mission::limits_problem, checked on admission).
   const auto& w = r.weights();

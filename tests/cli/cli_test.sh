@@ -21,8 +21,12 @@ plan-writes-outputs)
   [ "$(json "$work/o/result.json" "len(d['waypoints_enu']) <= 12 and len(d['waypoints_enu']) == len(d['waypoints_geodetic']) and len(d['convergence']) == 60")" = True ] || fail "lengths"
   head -1 "$work/o/mission.waypoints" | grep -qx "QGC WPL 110" || fail "no QGC header"
   for f in top-view altitude power; do [ -s "$work/o/$f.png" ] && [ -s "$work/o/$f.svg" ] || fail "no $f plot"; done
-  [ "$(wc -l < "$work/o/mission.waypoints")" -eq "$(json "$work/o/result.json" "len(d['waypoints_enu']) + 4")" ] ||
-    fail "expected header + home + takeoff + speed + a row per waypoint after the start + land"
+  # A DO_CHANGE_SPEED (178) row wherever the horizontal speed changes (a
+  # climbing segment flies slower over the ground), the first one at least.
+  speeds=$(awk -F'\t' '$4 == 178' "$work/o/mission.waypoints" | wc -l)
+  [ "$speeds" -ge 1 ] || fail "no DO_CHANGE_SPEED row"
+  [ "$(wc -l < "$work/o/mission.waypoints")" -eq "$(json "$work/o/result.json" "len(d['waypoints_enu']) + 3 + $speeds")" ] ||
+    fail "expected header + home + takeoff + speeds + a row per waypoint after the start + land"
   [ "$(json "$work/o/result.json" "d['flyable'] and d['within_band'] and d['above_terrain'] and d['inside_area']")" = True ] || fail "not flyable"
   grep -q "^mission     nha-trang-orchard" "$work/out" || fail "no summary"
   ;;
@@ -376,6 +380,45 @@ PY
   sed 's/^start:/vehicle: {wp_radius_m: 1.0}\nstart:/' "$work/corner.yaml" > "$work/corner1.yaml"
   expect_exit 0 "$uavplan" evaluate "$work/corner1.yaml" "$work/corner.csv"
   ! grep -q "corner at" "$work/out" || fail "warned at a radius that keeps clear: $(cat "$work/out")"
+  ;;
+acceptance-radius)
+  # ArduCopter (the default) flies every waypoint: none is merged and the
+  # .plan asks for no acceptance radius. For PX4 (acceptance_radius_m: 3) no
+  # two waypoints of the plan lie closer than 3 m, and the .plan carries it.
+  expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --iterations 30 --out "$work/ardu"
+  sed 's/^  safety_radius_m: 0.5/  safety_radius_m: 0.5\n  acceptance_radius_m: 3/' "$examples/orchard.yaml" > "$work/px4.yaml"
+  grep -q "acceptance_radius_m: 3" "$work/px4.yaml" || fail "the test could not set the radius"
+  expect_exit 0 "$uavplan" plan "$work/px4.yaml" --iterations 30 --out "$work/px4"
+  python3 - "$work/ardu" "$work/px4" <<'PY'
+import json, math, sys
+for folder, radius in ((sys.argv[1], 0.0), (sys.argv[2], 3.0)):
+    r = json.load(open(folder + "/result.json"))
+    p = r["waypoints_enu"]
+    assert r["flyable"], folder
+    if radius == 0:
+        assert len(p) == 12 and r.get("merged_waypoints", 0) == 0, (len(p), r.get("merged_waypoints"))
+    for a, b in zip(p[1:-2], p[2:-1]):
+        assert math.dist(a, b) >= radius, (folder, a, b)
+    for a in p[1:-1]:
+        assert math.dist(a, p[-1]) >= radius, (folder, a)
+    items = [i for i in json.load(open(folder + "/mission.plan"))["mission"]["items"] if i["command"] == 16]
+    assert len(items) == len(p) - 1 and all(i["params"][1] == radius for i in items), (folder, len(items), len(p))
+PY
+  ;;
+optimum-bounds-a-concave-field)
+  # An L-shaped field: the shortest way bends at the reflex corner (30, 30),
+  # which the graph takes 1 cm inside; optimum prints both bounds.
+  { echo "frame: enu"; echo "area: {polygon_m: [[0, 0], [80, 0], [80, 30], [30, 30], [30, 80], [0, 80]], height_m: 10}"
+    echo "start: {x: 70, y: 10, agl_m: 2}"; echo "goal: {x: 10, y: 70, agl_m: 2}"; echo "obstacles: []"; } > "$work/l.yaml"
+  expect_exit 0 "$uavplan" optimum "$work/l.yaml" --out "$work/opt"
+  python3 - "$work/out" <<'PY'
+import math, sys
+lines = open(sys.argv[1]).read().splitlines()
+upper = float(next(l for l in lines if l.startswith("optimum")).split()[1])
+lower = float(next(l for l in lines if l.startswith("bound")).split()[3])
+exact = math.dist((70, 10), (30, 30)) + math.dist((30, 30), (10, 70))
+assert lower <= exact <= upper and upper - lower <= 0.02 + 1e-9, (lower, exact, upper)
+PY
   ;;
 evaluate-matches-the-spec)
   printf '2,2,2\n20,2,2\n38,6,2\n38,28,2\n' > "$work/p.csv"

@@ -69,7 +69,7 @@ dds)
   python3 - <<'PY' || fail "the pool's default planner was not used"
 import json
 d = json.load(open("out/pool/result.json"))
-assert d["preset"] == "paper" and d["algorithm"] == "gepso", (d["preset"], d["algorithm"])
+assert d["algorithm"] == "tlbo", (d["preset"], d["algorithm"])
 PY
   grep -q "served by" "$work/stdout" || fail "no 'served by' line"
   ;;

@@ -36,12 +36,9 @@ TEST(Planning, Gepso100x100FindsAFeasibleCollisionFreeOrchardPath) {
     EXPECT_TRUE(r.cost.collision_free) << "seed " << seed;
     EXPECT_GT(r.cost.min_clearance_m, 0) << "seed " << seed;
     EXPECT_EQ(r.evaluations, 4 * (100u + 100 * 100));
-    // At most the 10 waypoints, fewer where two fell inside the acceptance
-    // radius: the path is as flown, no two points closer than wp_radius_m.
-    EXPECT_LE(r.path.size(), 12u);
-    EXPECT_EQ(r.merged_waypoints, 12 - static_cast<int>(r.path.size()));
-    for (std::size_t j = 0; j + 1 < r.path.size(); ++j)
-      EXPECT_GE((r.path[j + 1] - r.path[j]).norm(), m.vehicle.wp_radius_m) << "seed " << seed << " segment " << j;
+    // The 10 waypoints: ArduCopter flies every one (acceptance_radius_m 0).
+    EXPECT_EQ(r.path.size(), 12u);
+    EXPECT_EQ(r.merged_waypoints, 0);
     EXPECT_EQ(r.path.front(), m.start);
     EXPECT_EQ(r.path.back(), m.goal);
     // What is reported is what the cost model says of the path.
@@ -279,13 +276,27 @@ TEST(WaypointAcceptance, MergesWhatTheAutopilotPassesAsReached) {
   const auto later = planning::merge_within_acceptance(p, 2.0, planning::KeepWaypoint::later);
   EXPECT_EQ(later.merged, 2);
   EXPECT_EQ(later.path, (Path{{0, 0, 2}, {10.5, 0.5, 2}, {20, 0, 2}, {30, 0, 2}}));
-  EXPECT_EQ(planning::merge_within_acceptance(p, 0.0).path, p);  // wp_radius_m: 0 merges nothing
+  EXPECT_EQ(planning::merge_within_acceptance(p, 0.0).path, p);  // acceptance_radius_m: 0 merges nothing
   const Path two{{0, 0, 2}, {0.1, 0, 2}};
   EXPECT_EQ(planning::merge_within_acceptance(two, 2.0).path, two);  // start and goal always stay
 }
 
+TEST(WaypointAcceptance, APlanForAnAcceptanceRadiusHasNoTwoWaypointsInsideIt) {
+  auto m = orchard();
+  m.vehicle.acceptance_radius_m = 2;  // PX4: a waypoint inside it is reached with the one before
+  for (std::uint64_t seed : {1, 2}) {
+    m.planner.seed = seed;
+    const auto r = planning::plan_mission(m, {}, {});
+    EXPECT_TRUE(r.cost.collision_free) << "seed " << seed;
+    EXPECT_EQ(r.merged_waypoints, 12 - static_cast<int>(r.path.size()));
+    for (std::size_t j = 0; j + 1 < r.path.size(); ++j)
+      EXPECT_GE((r.path[j + 1] - r.path[j]).norm(), 2.0) << "seed " << seed << " segment " << j;
+  }
+}
+
 TEST(WaypointAcceptance, TheSwarmScoresThePathAsFlown) {
   auto m = orchard();
+  m.vehicle.acceptance_radius_m = 2;  // as PX4 with NAV_ACC_RAD 2 m
   const cost::CostModel cost(m);
   const planning::PathProblem problem(m, cost, 2);
   // Two waypoints 1 cm apart score as the one the autopilot flies to.
@@ -293,7 +304,7 @@ TEST(WaypointAcceptance, TheSwarmScoresThePathAsFlown) {
   const std::vector<double> x{a.x(), a.y(), a.z(), a.x() + 0.01, a.y(), a.z()};
   const Path flown{m.start, a, m.goal};
   EXPECT_DOUBLE_EQ(problem.evaluate(x.data()), cost.objective(flown.data(), flown.size()));
-  m.vehicle.wp_radius_m = 0;  // no merge: the 1 cm segment is scored as it is
+  m.vehicle.acceptance_radius_m = 0;  // ArduCopter, the default: the 1 cm segment is scored as it is
   const planning::PathProblem exact(m, cost, 2);
   const Path all{m.start, a, a + Vec3(0.01, 0, 0), m.goal};
   EXPECT_DOUBLE_EQ(exact.evaluate(x.data()), cost.objective(all.data(), all.size()));

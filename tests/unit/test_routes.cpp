@@ -167,6 +167,7 @@ TEST(Routes, AConcaveFieldIsRoutedRoundItsReflexCorner) {
   const double want = (Vec2(30, 30) - Vec2(70, 10)).norm() + (Vec2(10, 70) - Vec2(30, 30)).norm();
   EXPECT_NEAR(routes[0].length_2d_m, want, 0.05);  // the corner node sits 1 cm inside
   EXPECT_GE(routes[0].length_2d_m, want - 1e-9);
+  EXPECT_LE(routes[0].length_2d_m - 2 * planning::kReflexCornerInsetM, want);  // what optimum prints as the bound
 }
 
 namespace {

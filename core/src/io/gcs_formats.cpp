@@ -107,8 +107,11 @@ std::string to_qgc_plan(const mission::Mission& m, const Path& path, const std::
       if (!first_speed) first_speed = *h;
     }
     const auto g = geo.to_geodetic(path[i]);
-    items.push_back(simple_item(id++, kNavWaypoint, kFrameRelativeAlt,
-                                {0, 0, 0, NAN, g.lat_deg, g.lon_deg, g.alt_amsl_m - home_alt}));
+    // Param 2, the acceptance radius, is the one the path was merged for:
+    // PX4 takes it over NAV_ACC_RAD; ArduCopter ignores it.
+    items.push_back(
+        simple_item(id++, kNavWaypoint, kFrameRelativeAlt,
+                    {0, m.vehicle.acceptance_radius_m, 0, NAN, g.lat_deg, g.lon_deg, g.alt_amsl_m - home_alt}));
   }
   const auto goal = geo.to_geodetic(path.back());
   items.push_back(simple_item(id, kNavLand, kFrameRelativeAlt, {0, 0, 0, NAN, goal.lat_deg, goal.lon_deg, 0}));

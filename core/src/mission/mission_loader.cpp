@@ -525,9 +525,10 @@ void read_energy(const Reader& r, const YAML::Node& e, const std::string& p, Ene
 void read_vehicle(const Reader& r, const YAML::Node& root, Mission& m) {
   const YAML::Node v = root["vehicle"];
   if (!v) return;
-  r.expect_map(v, "vehicle",
-               {"safety_radius_m", "cruise_speed_mps", "speed_range_mps", "accel_max_mps2", "climb_max_mps",
-                "descent_max_mps", "airspeed_max_mps", "warn_clearance_m", "wp_radius_m", "energy"});
+  r.expect_map(
+      v, "vehicle",
+      {"safety_radius_m", "cruise_speed_mps", "speed_range_mps", "accel_max_mps2", "climb_max_mps", "descent_max_mps",
+       "airspeed_max_mps", "warn_clearance_m", "wp_radius_m", "acceptance_radius_m", "energy"});
   auto& veh = m.vehicle;
   namespace L = limits;
   const auto set = [&](const YAML::Node& map, const std::string& path, const char* key, double& field, double lo,
@@ -539,6 +540,7 @@ void read_vehicle(const Reader& r, const YAML::Node& root, Mission& m) {
   set(v, "vehicle", "cruise_speed_mps", veh.cruise_speed_mps, L::kMinSpeedMps, L::kMaxSpeedMps, "m/s");
   set(v, "vehicle", "warn_clearance_m", veh.warn_clearance_m, 0, L::kMaxSafetyRadiusM, "m");
   set(v, "vehicle", "wp_radius_m", veh.wp_radius_m, 0, L::kMaxSafetyRadiusM, "m");
+  set(v, "vehicle", "acceptance_radius_m", veh.acceptance_radius_m, 0, L::kMaxSafetyRadiusM, "m");
   r.optional(v, "vehicle", "accel_max_mps2", [&](const YAML::Node& n, const std::string& p) {
     veh.accel_max_mps2 = r.number(n, p);
     if (!(veh.accel_max_mps2 >= L::kMinAccelMps2 && veh.accel_max_mps2 < 9.81))
@@ -741,6 +743,9 @@ std::optional<std::string> vehicle_limits_problem(const Vehicle& v, const Wind& 
     return "vehicle.climb_max_mps and descent_max_mps: expected 0.01 to 50 m/s";
   if (bad(v.airspeed_max_mps, L::kMinSpeedMps, L::kMaxAirspeedMps))
     return "vehicle.airspeed_max_mps: expected 0.1 to 100 m/s";
+  if (bad(v.warn_clearance_m, 0, L::kMaxSafetyRadiusM) || bad(v.wp_radius_m, 0, L::kMaxSafetyRadiusM) ||
+      bad(v.acceptance_radius_m, 0, L::kMaxSafetyRadiusM))
+    return "vehicle.warn_clearance_m, wp_radius_m and acceptance_radius_m: expected 0 to 100 m";
   if (v.speed_range && (bad(v.speed_range->min_mps, L::kMinSpeedMps, v.speed_range->max_mps) ||
                         bad(v.speed_range->max_mps, v.speed_range->min_mps, v.airspeed_max_mps)))
     return "vehicle.speed_range_mps: expected 0.1 <= v_min <= v_max <= airspeed_max_mps";

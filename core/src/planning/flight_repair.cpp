@@ -37,17 +37,20 @@ BandExcess band_excess(const mission::Mission& m, const Vec3& a, const Vec3& b) 
 // 1 cm, the lever of a fixed start or goal allowed for. A segment that is
 // out both ways (over a crest) gets a waypoint at its worst point, in the
 // middle of the band, if that lies outside the acceptance radius of both
-// ends. Returns whether anything changed.
-bool band_pass(const mission::Mission& m, Path& path) {
+// ends; with `insert_only` every segment out of the band does (moving the
+// ends of one segment moves its neighbours too, and on a steep ridge the
+// passes can chase each other). Returns whether anything changed.
+bool band_pass(const mission::Mission& m, Path& path, bool insert_only) {
   for (std::size_t j = 0; j + 1 < path.size(); ++j) {
     const auto e = band_excess(m, path[j], path[j + 1]);
     if (e.low <= 0 && e.high <= 0) continue;
     const bool first_fixed = j == 0, last_fixed = j + 2 == path.size();
     const double at = e.low > 0 ? e.low_at : e.high_at;
     const double lever = first_fixed && last_fixed ? 0.0 : first_fixed ? at : last_fixed ? 1 - at : 1.0;
-    if ((e.low > 0 && e.high > 0) || lever < 0.25) {
+    if (insert_only || (e.low > 0 && e.high > 0) || lever < 0.25) {
       const Vec3 p = path[j] + at * (path[j + 1] - path[j]);
-      if ((p - path[j]).norm() < m.vehicle.wp_radius_m || (path[j + 1] - p).norm() < m.vehicle.wp_radius_m) continue;
+      const double accept = m.vehicle.acceptance_radius_m;
+      if ((p - path[j]).norm() < accept || (path[j + 1] - p).norm() < accept) continue;
       const double ground = m.world.terrain.height_at(p.x(), p.y());
       path.insert(
           path.begin() + static_cast<std::ptrdiff_t>(j) + 1,
@@ -115,10 +118,16 @@ ScoredPath repair_for_flight(const mission::Mission& m, const cost::CostModel& c
   if (it == m.planner.params.end() || it->second == 0 || best.path.size() < 3) return best;
   if (!best.cost.collision_free) keep_if_better(cost, push_out_of_trees(m, cost, best.path), best);
   if (best.cost.within_band) return best;
-  Path path = best.path;
-  for (int pass = 0; pass < 24 && band_pass(m, path); ++pass) {
+  // Ends moved first (no waypoint added); where that does not settle,
+  // waypoints at the worst points instead, from the path as it came.
+  const Path planned = best.path;
+  for (const bool insert_only : {false, true}) {
+    Path path = planned;
+    for (int pass = 0; pass < 24 && band_pass(m, path, insert_only); ++pass) {
+    }
+    keep_if_better(cost, std::move(path), best);
+    if (best.cost.within_band) break;
   }
-  keep_if_better(cost, std::move(path), best);
   return best;
 }
 

@@ -15,7 +15,7 @@ PathProblem::PathProblem(const mission::Mission& mission, const cost::CostModel&
       start_(mission.start),
       goal_(mission.goal),
       waypoints_(waypoints),
-      acceptance_radius_m_(mission.vehicle.wp_radius_m),
+      acceptance_radius_m_(mission.vehicle.acceptance_radius_m),
       area_weight_(mission.weights.task) {
   if (auto outline = mission.world.area.outline(); !geometry::reflex_corners(outline, 0).empty())
     concave_area_ = std::move(outline);

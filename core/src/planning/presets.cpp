@@ -13,11 +13,17 @@ const std::vector<Preset>& presets() {
   // (the swarm then only refines), init_line starts the rest around the
   // straight line, vrand_decay damps GEPSO's random-velocity term so that
   // the swarm can settle; margin keeps vehicle.warn_clearance_m beyond
-  // r + r_safe where the map allows it (planning_margin.hpp).
+  // r + r_safe where the map allows it (planning_margin.hpp); refine_evals
+  // polishes each island's best by compass search (the slalom: 1.0101 -> 1.0083).
   static const std::vector<Preset> all{
       {kDefaultPreset,
        "gepso",
-       {{"seed_routes", 0.1}, {"init_line", 0.1}, {"vrand_decay", 1}, {"repair_band", 1}, {"margin", 1}},
+       {{"seed_routes", 0.1},
+        {"init_line", 0.1},
+        {"vrand_decay", 1},
+        {"repair_band", 1},
+        {"margin", 1},
+        {"refine_evals", 1500}},
        "GEPSO seeded with the reference routes of the tangent visibility graph, the rest of the swarm around "
        "the straight line, v_rand damped: the best configuration measured"},
       {"paper", "gepso", {}, "the paper's GEPSO exactly: Table 1, box-uniform initialisation"}};

@@ -243,8 +243,9 @@ class TangentGraph {
       const Edge& edge = edges_[static_cast<std::size_t>(e)];
       if (edge.circle >= 0) {
         const Circle& c = circles_[static_cast<std::size_t>(edge.circle)];
-        // Pieces of at most 60 degrees: each corner sits at most 2 r off the circle's centre.
-        const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(edge.span) / (M_PI / 3))));
+        // Pieces of at most 30 degrees: each corner sits at most 1.035 r off the
+        // circle's centre, and the polyline is at most 2.4 % longer than the arc.
+        const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(edge.span) / (M_PI / 6))));
         const double step = edge.span / pieces;
         for (int i = 0; i < pieces; ++i) {
           const double mid = edge.from + (i + 0.5) * step;
@@ -427,7 +428,7 @@ class TangentGraph {
     // the field's own edge bends there (issue 15), so each is a node joined
     // to start, goal, the other corners and the circles' tangent points.
     std::vector<int> corners;
-    for (const Vec2& q : geometry::reflex_corners(area_, 0.01)) {
+    for (const Vec2& q : geometry::reflex_corners(area_, kReflexCornerInsetM)) {
       if (!geometry::contains(area_, q) ||
           !index_->each_near(q, q, [&](std::size_t k) { return (q - circles_[k].c).norm() >= circles_[k].r; }))
         continue;  // inside a tree's margin: no way passes here
@@ -667,8 +668,8 @@ std::optional<std::string> no_route_reason(const mission::Mission& m) {
 std::optional<int> waypoints_for(const std::vector<ReferenceRoute>& routes) {
   if (routes.empty()) return std::nullopt;
   // Two to spare: the energy-aware optimum, the planning margin and the
-  // terrain may bend the path where the shortest route does not (spare
-  // waypoints cost nothing: the swarm merges them, waypoint_acceptance.hpp).
+  // terrain may bend the path where the shortest route does not (a spare
+  // waypoint costs nothing: it can lie on a straight segment).
   const auto corners = static_cast<int>(routes.front().polyline.size()) - 2;
   return std::clamp(corners + 2, 3, 64);
 }

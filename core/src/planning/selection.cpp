@@ -21,7 +21,7 @@ ScoredPath score_island_best(const cost::CostModel& cost, int island, Path path)
 ScoredPath as_flown(const mission::Mission& mission, const cost::CostModel& cost, const ScoredPath& s) {
   std::vector<ScoredPath> ways;
   for (const KeepWaypoint keep : {KeepWaypoint::earlier, KeepWaypoint::later}) {
-    auto accepted = merge_within_acceptance(s.path, mission.vehicle.wp_radius_m, keep);
+    auto accepted = merge_within_acceptance(s.path, mission.vehicle.acceptance_radius_m, keep);
     if (accepted.merged == 0) return s;
     ways.push_back(score_island_best(cost, s.island, std::move(accepted.path)));
     ways.back().merged_waypoints = accepted.merged;

@@ -70,7 +70,8 @@ struct Vehicle {
   double descent_max_mps = 1.5;           ///< WPNAV_SPEED_DN
   double airspeed_max_mps = 15;           ///< within_limits
   double warn_clearance_m = 1.0;          ///< clearance beyond r_safe under which a result warns
-  double wp_radius_m = 2.0;               ///< the autopilot's waypoint acceptance radius (WPNAV_RADIUS)
+  double wp_radius_m = 2.0;               ///< ArduCopter's WPNAV_RADIUS: how far a corner is cut
+  double acceptance_radius_m = 0.0;       ///< PX4's NAV_ACC_RAD: waypoints inside it are merged (0: none)
   EnergyParams energy;
 };
 

@@ -8,8 +8,11 @@
 // flight checks every 0.25 m, so a path that hugs z_min over a hill can dip
 // a few millimetres below it between two samples. This lifts (or lowers)
 // the inner waypoints of each offending segment by the violation plus 1 cm,
-// a few passes at most, and keeps the result only when it is better by the
-// flight checks and no worse in collision and feasibility.
+// a few passes at most; where that does not settle (on a steep ridge the
+// passes chase each other from segment to segment), it starts again from
+// the path as it came and puts a waypoint in the middle of the band at each
+// segment's worst point instead. A result is kept only when it is better by
+// the flight checks and no worse in collision and feasibility.
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/planning/selection.hpp"
 

@@ -19,8 +19,8 @@
 
 namespace uavplan::planning {
 
-/// What the margin may cost: the shortest route this much longer (0.75 %).
-inline constexpr double kMarginRouteBudget = 0.0075;
+/// What the margin may cost: the shortest route this much longer (0.6 %).
+inline constexpr double kMarginRouteBudget = 0.006;
 
 /// The margin asked for: `vehicle.warn_clearance_m` when the planner
 /// option `margin` is 1 (the default preset), else 0.

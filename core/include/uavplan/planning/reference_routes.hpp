@@ -31,6 +31,11 @@ struct RouteOptions {
   std::optional<double> flight_agl_m;
 };
 
+/// A concave field's reflex corners are graph nodes this far inside the
+/// field, so that a route through one stays inside; a route is so at most
+/// twice this longer per corner it turns at than the true shortest way.
+inline constexpr double kReflexCornerInsetM = 0.01;
+
 struct ReferenceRoute {
   double length_2d_m = 0;  ///< along the tangent segments and the arcs (exact)
   Path polyline;           ///< flyable: arcs replaced by tangent corners outside the circles

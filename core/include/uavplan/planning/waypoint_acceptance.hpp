@@ -1,11 +1,14 @@
 #pragma once
-// The autopilot's waypoint acceptance radius (ArduCopter's WPNAV_RADIUS, the
-// mission's `vehicle.wp_radius_m`): a waypoint closer than that to the one
+// A waypoint acceptance radius (PX4's NAV_ACC_RAD, the mission's
+// `vehicle.acceptance_radius_m`): a waypoint closer than that to the one
 // before is reached as soon as the vehicle arrives at the one before, so it
 // turns for the next at once. What is flown is the path with such waypoints
 // merged, and that is the path the planner scores and picks (issue 15: a
 // near-optimal path with two points a few cm apart at a tight corner clipped
-// a tree once merged after planning).
+// a tree once merged after planning). ArduCopter 4.x has no such radius for
+// a waypoint it flies through: a "fast" waypoint is done when the S-curve's
+// target reaches it (AC_WPNav::advance_wp_target_along_track), however
+// short the leg, so the default radius is 0 and nothing is merged.
 #include <cstddef>
 
 #include "uavplan/geometry/vec.hpp"
