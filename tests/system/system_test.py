@@ -666,9 +666,13 @@ def pool_plan(s, *argv):
 
 
 def served_world(s):
-    """The world `status` shows, tried 5 times (a new secured client authenticates first)."""
+    """The world `status` shows, tried 5 times. A new secured client
+    authenticates with each participant first, and a handshake that went out
+    before the other side had discovered it is resent only seconds later: so
+    each try listens 6 s, not the default 1.5 s (in CI 1.5 s missed it 5
+    times in a row once)."""
     for _ in range(5):
-        world = re.search(r"world '[^']*' v\d+", s.uavplan("status").stdout)
+        world = re.search(r"world '[^']*' v\d+", s.uavplan("status", "--listen", "6").stdout)
         if world:
             return world.group(0)
     fail("status shows no world, 5 times")
