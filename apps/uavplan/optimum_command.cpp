@@ -23,7 +23,6 @@
 #include "report.hpp"
 #include "run_identity.hpp"
 #include "uavplan/cost/cost_model.hpp"
-#include "uavplan/geometry/polygon.hpp"
 #include "uavplan/io/gcs_formats.hpp"
 #include "uavplan/io/gis_layers.hpp"
 #include "uavplan/io/mission_planner_wpl.hpp"
@@ -45,16 +44,6 @@
 namespace uavplan::cli {
 
 namespace {
-
-// How many of the field's reflex corners (graph nodes kReflexCornerInsetM
-// inside) the route turns at: the optimum is exact to twice that each.
-int field_corners_turned_at(const mission::Mission& m, const Path& route) {
-  int n = 0;
-  for (const Vec2& q : geometry::reflex_corners(m.world.area.outline(), planning::kReflexCornerInsetM))
-    n += static_cast<int>(
-        std::count_if(route.begin(), route.end(), [&](const Vec3& p) { return (p.head<2>() - q).norm() < 1e-9; }));
-  return n;
-}
 
 // The least energy to fly the mission (planning/energy_optimum.hpp): the
 // reference the energy-aware plan is measured against, where it applies.
@@ -114,7 +103,7 @@ int run_optimum(const PlanArgs& args) {
     std::printf("optimum     %.6f m around the obstacles (r + r_safe), start to goal%s%s\n", best.front().length_2d_m,
                 flat ? "" : " (horizontal length: the terrain is not flat or start and goal differ in height)",
                 best.front().exact ? "" : " (near-optimal: over 3000 obstacles, the exact graph of a corridor)");
-    if (const int corners = field_corners_turned_at(m, best.front().polyline); corners > 0)
+    if (const int corners = best.front().field_corners; corners > 0)
       std::printf(
           "bound       at least %.6f m: the route turns at %d corner(s) of the field, each taken %.0f cm inside\n",
           best.front().length_2d_m - 2 * planning::kReflexCornerInsetM * corners, corners,

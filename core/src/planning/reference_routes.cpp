@@ -292,6 +292,13 @@ class TangentGraph {
 
   [[nodiscard]] std::size_t circle_count() const { return circles_.size(); }
   [[nodiscard]] bool exact() const { return exact_; }
+  // How many of the field's reflex corners the last route turns at.
+  [[nodiscard]] int field_corners_on_route() const {
+    return static_cast<int>(std::count_if(route_.begin(), route_.end(), [&](const std::pair<int, int>& step) {
+      const int to = edges_[static_cast<std::size_t>(step.second)].to;
+      return std::find(field_corners_.begin(), field_corners_.end(), to) != field_corners_.end();
+    }));
+  }
 
  private:
   bool clear(const Vec2& a, const Vec2& b, int skip1, int skip2, double shrink = 0) const {
@@ -441,6 +448,7 @@ class TangentGraph {
         if (clear(pos_[static_cast<std::size_t>(c)], q, -1, -1))
           edge(c, id, (q - pos_[static_cast<std::size_t>(c)]).norm());
       corners.push_back(id);
+      field_corners_.push_back(id);
       join_point(id, 4 * n_near);
     }
     for (int i = 0; i < static_cast<int>(circles_.size()); ++i)
@@ -493,6 +501,7 @@ class TangentGraph {
   bool exact_ = true;
   std::vector<bool> active_;
   std::vector<Vec2> pos_;
+  std::vector<int> field_corners_;  // the nodes at the field's reflex corners
   // Edges by node (CSR): node u's are edges_[offsets_[u] .. offsets_[u+1]).
   // Built from raw_ once: one allocation, not one per node.
   std::vector<std::pair<int, Edge>> raw_;
@@ -506,8 +515,9 @@ class TangentGraph {
 
 // Segment a -> b split where the terrain under it bends away from the chord
 // by more than a quarter of the band, so that the lifted route follows hills
-// and ridges inside the band (issue 15). Pieces stay longer than twice the
-// acceptance radius, so that no split point is merged away.
+// and ridges inside the band (issue 15). Pieces stay longer than four
+// times WPNAV_RADIUS (2 m at least), so that the autopilot, cutting each
+// corner within it, still flies near every split point.
 void follow_terrain(const mission::Mission& m, const Vec2& a, const Vec2& b, int depth, std::vector<Vec2>& out) {
   const auto& t = m.world.terrain;
   const double ta = t.height_at(a.x(), a.y()), tb = t.height_at(b.x(), b.y());
@@ -600,6 +610,7 @@ std::vector<ReferenceRoute> routes_on(const mission::Mission& m, const RouteOpti
     route.polyline = lift(m, o.margin_m > 0 ? graph.shortcut(graph.polyline(), o.margin_m) : graph.polyline());
     route.length_2d_m = length;  // the edges' own lengths, not the penalised ones
     route.exact = graph.exact();
+    route.field_corners = graph.field_corners_on_route();
     const bool repeat = std::any_of(routes.begin(), routes.end(), [&](const ReferenceRoute& other) {
       return other.polyline.size() == route.polyline.size() &&
              std::equal(other.polyline.begin(), other.polyline.end(), route.polyline.begin(),

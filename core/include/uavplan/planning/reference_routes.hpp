@@ -40,6 +40,7 @@ struct ReferenceRoute {
   double length_2d_m = 0;  ///< along the tangent segments and the arcs (exact)
   Path polyline;           ///< flyable: arcs replaced by tangent corners outside the circles
   bool exact = true;       ///< the full graph was used
+  int field_corners = 0;   ///< reflex corners of the field it turns at (kReflexCornerInsetM inside)
 };
 
 /// Empty when no route exists (start and goal separated by obstacles or the
