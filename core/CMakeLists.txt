@@ -7,6 +7,10 @@ add_library(uavplan_core
   src/world/fcl_clearance.cpp
   src/mission/mission.cpp
   src/mission/mission_loader.cpp
+  src/autopilot/leg_profile.cpp
+  src/autopilot/waypoint_navigator.cpp
+  src/autopilot/arducopter_flight.cpp
+  src/autopilot/autopilot_frame.cpp
   src/cost/momentum_power.cpp
   src/cost/flight_profile.cpp
   src/cost/power_table.cpp

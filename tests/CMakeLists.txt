@@ -37,6 +37,7 @@ target_compile_definitions(uavplan_service_tests PRIVATE UAVPLAN_EXAMPLES="${CMA
 uavplan_set_warnings(uavplan_service_tests)
 gtest_discover_tests(uavplan_service_tests DISCOVERY_TIMEOUT 60)
 
+add_subdirectory(flights)
 add_subdirectory(cli)
 add_subdirectory(energy)
 add_subdirectory(maps)

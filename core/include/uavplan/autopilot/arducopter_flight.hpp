@@ -1,0 +1,80 @@
+#pragma once
+// The flight ArduCopter 4.x makes of a waypoint mission (cost-model.md 4f,
+// docs/autopilot-model.md): its waypoint navigation generates a target,
+// its position controller makes the airframe follow it, the airframe's
+// drag and tilt limit decide how well. The result is the trajectory in
+// time, from rest at the start to rest at the goal.
+#include <vector>
+
+#include "uavplan/autopilot/waypoint_navigator.hpp"
+#include "uavplan/geometry/vec.hpp"
+
+namespace uavplan::autopilot {
+
+/// The autopilot's parameters the flight depends on, SI units. Defaults:
+/// ArduCopter 4.x's.
+struct ArduCopterParams {
+  NavigationLimits nav;
+  double angle_max_deg = 30;  ///< ANGLE_MAX: the tilt limit
+  double input_tc_s = 0.15;   ///< ATC_INPUT_TC: the attitude's time constant
+  // AC_PosControl's gains (PSC_*).
+  double pos_xy_p = 1.0;
+  double vel_xy_p = 2.0, vel_xy_i = 1.0, vel_xy_d = 0.5;
+  double vel_xy_imax = 10.0;  ///< m/s^2 (PSC_VELXY_IMAX 1000 cm/s^2)
+  double vel_xy_filter_hz = 5.0, vel_xy_d_filter_hz = 5.0;
+  double pos_z_p = 1.0, vel_z_p = 5.0;
+
+  /// The jerk's rate of change ArduCopter derives from the jerk and the
+  /// attitude's time constant (half what the airframe could follow).
+  [[nodiscard]] double snap() const;
+};
+
+/// The airframe the controller flies: its mass and drag. The drag is
+/// 0.5 rho S |u| u on the airspeed u (the momentum model's S_FP) plus
+/// `rotor_drag` u (the rotors' momentum drag, linear in u).
+struct Airframe {
+  double mass_kg = 1.5;
+  double drag_area_m2 = 0.043;
+  double rotor_drag_ns_per_m = 0.0;
+  double air_density = 1.225;
+  double tilt_lag_s = 0.15;   ///< how the attained tilt follows the commanded one (first order)
+  double tilt_delay_s = 0.0;  ///< and how late (a dead time)
+  double lift_lag_s = 0.1;    ///< how the vertical thrust follows its command
+  /// How high the autopilot sits above the ground when it arms: its home
+  /// altitude, from which the file's relative altitudes are flown.
+  double home_height_m = 0.0;
+};
+
+/// One instant of the flight.
+struct FlownSample {
+  double t = 0;  ///< seconds from leaving the start
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  Vec3 accel = Vec3::Zero();
+};
+
+struct FlownTrajectory {
+  std::vector<FlownSample> samples;      ///< from leaving the start to rest at the goal
+  double duration_s = 0;                 ///< flight_time_s
+  std::vector<double> waypoint_times_s;  ///< per mission point, start 0: closest approach
+  std::vector<double> reached_s;         ///< when the autopilot counted each waypoint reached
+  double max_tilt_deg = 0;               ///< the largest tilt the controller commanded
+  bool tilt_saturated = false;           ///< the tilt limit capped the controller somewhere
+  bool completed = true;                 ///< false: the flight did not come to rest within the time limit
+};
+
+struct FlyOptions {
+  double control_rate_hz = 400;               ///< ArduCopter's main loop
+  int sample_every = 4;                       ///< store every n-th control step
+  double max_time_s = 7200;                   ///< give up (completed = false) after this
+  double rest_speed_mps = 0.1;                ///< at rest below this speed, as the SITL corpus measures it
+  bool waypoint_times = true;                 ///< time each waypoint's closest approach (flies on 3 s past the goal)
+  std::vector<Vec3>* target_track = nullptr;  ///< diagnostics: the navigation target at each stored sample
+};
+
+/// Flies `mission` with `params` and `airframe` in `wind` (the air's ENU
+/// velocity). Positions are in the autopilot's own frame.
+FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& params, const Airframe& airframe,
+                    const Vec3& wind, const FlyOptions& options = {});
+
+}  // namespace uavplan::autopilot

@@ -1,0 +1,308 @@
+#include "uavplan/autopilot/leg_profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace uavplan::autopilot {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+// ArduPilot works in single precision and treats |x| < FLT_EPSILON as zero;
+// a leg's direction within that of vertical is flown as vertical.
+constexpr double kZero = 1.1920929e-07;
+
+bool valid_times(double jerk, double ramp, double up, double accel, double down) {
+  for (double x : {jerk, ramp, up, accel, down})
+    if (!std::isfinite(x) || x < 0) return false;
+  return true;
+}
+
+// The acceleration that reaches `distance` with full pulses and no hold at
+// it: the root A > 0 of A^3/J^2 + 2 t A^2/J + (t^2 + 2 v0/J) A + 2 v0 t = d.
+double accel_for_distance(double jerk, double ramp, double v0, double distance) {
+  auto f = [&](double a) {
+    return a * a * a / (jerk * jerk) + 2 * ramp * a * a / jerk + (ramp * ramp + 2 * v0 / jerk) * a + 2 * v0 * ramp -
+           distance;
+  };
+  if (f(0) >= 0) return 0;
+  double lo = 0, hi = 1;
+  while (f(hi) < 0 && hi < 1e9) hi *= 2;
+  for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (f(mid) < 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+double directional_limit(double horizontal, double vertical, double xy_max, double up_max, double down_max) {
+  if (!(xy_max > 0) || !(up_max > 0) || !(down_max > 0)) return 0;
+  const double length = std::hypot(horizontal, vertical);
+  if (!(length > 0)) return 0;
+  const double h = std::abs(horizontal) / length, v = vertical / length;
+  if (h < kZero) return v > 0 ? up_max : down_max;
+  if (std::abs(v) < kZero) return xy_max / h;
+  const double slope = v / h;
+  if (slope > 0) return slope < up_max / xy_max ? xy_max / h : up_max / std::abs(v);
+  return -slope < down_max / xy_max ? xy_max / h : down_max / std::abs(v);
+}
+
+LegProfile::LegProfile(double length, const LegLimits& limits) : limits_(limits), length_(length) {
+  if (!(length > 0) || !(limits.snap > 0) || !(limits.jerk > 0) || !(limits.accel > 0) || !(limits.speed > 0)) {
+    length_ = 0;
+    return;
+  }
+  build_from_rest();
+}
+
+// How ArduCopter times one change of speed (an acceleration block): a jerk
+// pulse up, a hold at the acceleration reached, a pulse down, each pulse a
+// raised-cosine ramp of the jerk, a hold at it, and a ramp back. Which
+// limit binds decides the shape (doc section 2.2).
+LegProfile::Block LegProfile::solve_block(double v0, double v1, double distance) const {
+  Block none;
+  const double snap = limits_.snap;
+  double jerk = limits_.jerk, accel = limits_.accel;
+  if (!(snap > 0) || !(jerk > 0) || !(accel > 0) || !(v1 > 0) || !(distance > 0) || v0 >= v1) return none;
+  double ramp = jerk * kPi / (2 * snap);
+  const double reach = std::min({accel, (v1 - v0) / (2 * ramp), (distance - 4 * v0 * ramp) / (4 * ramp * ramp)});
+  if (!(reach > 0)) return none;
+
+  // The hold at the acceleration that the speed or the distance still allows.
+  auto accel_hold = [&](double a, double j) {
+    const double by_speed = (v1 - v0) / a - ramp - a / j;
+    const double p = ramp + a / j;  // one pulse's length in time, less a ramp
+    const double b = v0 + 1.5 * a * p;
+    const double disc = b * b - 2 * a * (2 * v0 * p + a * p * p - distance);
+    const double by_distance = (-b + std::sqrt(std::max(0.0, disc))) / a;
+    return std::max(0.0, std::min(by_speed, by_distance));
+  };
+
+  Block out;
+  if (reach < jerk * ramp) {
+    // The jerk never reaches its limit: short ramps only.
+    if (v0 == 0) {
+      ramp = std::min({ramp, std::pow(distance * kPi / (8 * snap), 0.25), std::cbrt(v1 * kPi / (4 * snap)),
+                       std::sqrt(accel * kPi / (2 * snap))});
+      jerk = 2 * snap * ramp / kPi;
+      accel = jerk * ramp;
+    } else {
+      accel = reach;
+      jerk = accel / ramp;
+    }
+    if (!(v1 <= v0 + 2 * accel * ramp || distance <= 4 * v0 * ramp + 4 * accel * ramp * ramp))
+      out.hold_accel = accel_hold(accel, jerk);
+  } else {
+    const bool no_hold =
+        v1 < v0 + accel * ramp + accel * accel / jerk ||
+        distance < (accel * accel * accel + accel * jerk * (2 * v0 + 2 * accel * ramp)) / (jerk * jerk) +
+                       2 * v0 * ramp + accel * ramp * ramp;
+    if (no_hold) {
+      const double by_speed = jerk * (-ramp + std::sqrt(ramp * ramp + 4 * (v1 - v0) / jerk)) / 2;
+      accel = std::min({accel, by_speed, accel_for_distance(jerk, ramp, v0, distance)});
+    }
+    out.hold_up = out.hold_down = accel / jerk - ramp;
+    if (!no_hold) out.hold_accel = accel_hold(accel, jerk);
+  }
+  out.jerk = jerk;
+  out.ramp = ramp;
+  if (!valid_times(out.jerk, out.ramp, out.hold_up, out.hold_accel, out.hold_down)) return none;
+  return out;
+}
+
+void LegProfile::append(std::size_t& i, Shape shape, double duration, double jerk) {
+  const Phase& prev = phases_[i - 1];
+  Phase& p = phases_[i++];
+  const LegState s = prev.end;
+  p.shape = shape;
+  p.jerk = jerk;
+  if (!(duration > 0)) {
+    p.shape = Shape::polynomial;
+    p.jerk = shape == Shape::polynomial ? jerk : 0.0;
+    p.end_time = prev.end_time;
+    p.end = s;
+    return;
+  }
+  const double t = duration;
+  p.end_time = prev.end_time + t;
+  switch (shape) {
+    case Shape::polynomial:
+      p.end = {s.accel + jerk * t, s.speed + s.accel * t + 0.5 * jerk * t * t,
+               s.distance + s.speed * t + 0.5 * s.accel * t * t + jerk * t * t * t / 6};
+      break;
+    case Shape::rise:
+    case Shape::fall: {
+      // At the ramp's end sin(pi) = 0 and cos(pi) = -1 (see evaluate()).
+      const double sign = shape == Shape::rise ? -1.0 : 1.0, k2 = (t / kPi) * (t / kPi);
+      p.end = {s.accel + 0.5 * jerk * t, s.speed + s.accel * t + 0.5 * jerk * (0.5 * t * t + sign * 2 * k2),
+               s.distance + s.speed * t + 0.5 * s.accel * t * t + 0.5 * jerk * (t * t * t / 6 + sign * k2 * t)};
+      break;
+    }
+  }
+}
+
+void LegProfile::append_pulse(std::size_t& i, double ramp, double jerk, double hold) {
+  append(i, Shape::rise, ramp, jerk);
+  append(i, Shape::polynomial, hold, jerk);
+  append(i, Shape::fall, ramp, jerk);
+}
+
+void LegProfile::append_block(std::size_t& i, const Block& b, bool decelerate) {
+  const double j = decelerate ? -b.jerk : b.jerk;
+  append_pulse(i, b.ramp, j, decelerate ? b.hold_down : b.hold_up);
+  append(i, Shape::polynomial, b.hold_accel, 0);
+  append_pulse(i, b.ramp, -j, decelerate ? b.hold_up : b.hold_down);
+}
+
+void LegProfile::fill_from(std::size_t first, std::size_t last, std::size_t source) {
+  const Phase s = phases_[source];
+  for (std::size_t i = first; i <= last; ++i)
+    phases_[i] = {Shape::polynomial, 0, s.end_time, {0, s.end.speed, s.end.distance}};
+}
+
+void LegProfile::build_from_rest() {
+  phases_ = {};
+  const Block b = solve_block(0, limits_.speed, length_ / 2);
+  std::size_t i = 1;
+  append_block(i, b, false);
+  phases_[kAccelEnd].end.accel = 0;
+  while (i <= kChangeEnd) append(i, Shape::polynomial, 0, 0);
+  const LegState top = phases_[kChangeEnd].end;
+  append(i, Shape::polynomial, top.speed > 0 ? std::max(0.0, (length_ - 2 * top.distance) / top.speed) : 0.0, 0);
+  append_block(i, b, true);
+  phases_[kDecelEnd].end.accel = 0;
+  phases_[kDecelEnd].end.speed = 0;
+  built_ = true;
+}
+
+void LegProfile::extend_cruise_to(double distance) {
+  const double gap = std::max(0.0, distance - phases_[kDecelEnd].end.distance);
+  const double speed = phases_[kCruise].end.speed;
+  const double dt = speed > 0 ? gap / speed : 0.0;
+  for (std::size_t i = kCruise; i <= kDecelEnd; ++i) {
+    phases_[i].end_time += dt;
+    phases_[i].end.distance += gap;
+  }
+}
+
+void LegProfile::change_speed(double speed, double now) {
+  if (!built_ || !(speed > 0) || std::abs(speed - limits_.speed) <= kZero * std::max(1.0, speed)) return;
+  limits_.speed = speed;
+  if (now >= phases_[kCruise].end_time) return;  // already braking for the end
+  const double end_distance = phases_[kDecelEnd].end.distance;
+  double end_speed = std::min(speed, phases_[kDecelEnd].end.speed);
+  if (now <= 0) {
+    build_from_rest();
+    return;
+  }
+  // Keep what has been flown: the phases under way become the new start.
+  if (now >= phases_[kAccelEnd].end_time && now <= phases_[kChangeEnd].end_time) {
+    phases_[0] = {Shape::polynomial, 0, phases_[kAccelEnd].end_time, phases_[kAccelEnd].end};
+    for (std::size_t i = 1; i <= kAccelEnd; ++i) phases_[i] = phases_[i + kAccelEnd];
+    fill_from(kAccelEnd + 1, kChangeEnd, kAccelEnd);
+  } else if (now > phases_[kChangeEnd].end_time) {
+    const LegState here = at(now);
+    phases_[0] = {Shape::polynomial,
+                  0,
+                  phases_[kChangeEnd].end_time,
+                  {0, phases_[kChangeEnd].end.speed, phases_[kChangeEnd].end.distance}};
+    for (std::size_t i = 1; i <= kChangeEnd; ++i)
+      phases_[i] = {Shape::polynomial, 0, now, {0, here.speed, here.distance}};
+  }
+  // Still in the first acceleration, before its hold ends: aim lower.
+  const Phase& hold = phases_[kAccelHold];
+  if (now <= hold.end_time && hold.end_time - phases_[kAccelHold - 1].end_time > 0 &&
+      speed < phases_[kAccelEnd].end.speed && hold.end.accel > 0) {
+    const double lowest = phases_[kAccelEnd].end.speed -
+                          hold.end.accel * (hold.end_time - std::max(now, phases_[kAccelHold - 1].end_time));
+    const double target = std::max(lowest, speed);
+    std::size_t i = 1;
+    append_block(i, solve_block(phases_[0].end.speed, target, end_distance / 2), false);
+    phases_[kAccelEnd].end.accel = 0;
+    fill_from(kAccelEnd + 1, kCruise, kAccelEnd);
+    i = kCruise + 1;
+    append_block(i, solve_block(0, target, end_distance / 2), true);
+    phases_[kDecelEnd].end.accel = 0;
+    phases_[kDecelEnd].end.speed = std::max(0.0, phases_[kDecelEnd].end.speed);
+    extend_cruise_to(end_distance);
+  }
+  // The speed-change block, from the speed the acceleration ends at.
+  fill_from(kAccelEnd + 1, kChangeEnd, kAccelEnd);
+  const double reached = phases_[kAccelEnd].end.speed;
+  if (std::abs(speed - reached) > kZero * std::max(1.0, speed)) {
+    const double room = phases_[kCruise].end.distance - phases_[kAccelEnd].end.distance;
+    const double ramp_time = std::min(std::cbrt(std::abs(speed - reached) * kPi / (4 * limits_.snap)),
+                                      limits_.jerk * kPi / (2 * limits_.snap));
+    Block b;
+    bool slower = false;
+    if (speed < reached && ramp_time * 12 < room / reached) {
+      b = solve_block(speed, reached, room / 2);
+      slower = true;
+    } else if (speed > reached && room / (ramp_time * 12) > reached) {
+      b = solve_block(reached, std::min(speed, room / (ramp_time * 12)), room / 2);
+    }
+    if (b.jerk != 0) {
+      std::size_t i = kAccelEnd + 1;
+      append_block(i, b, slower);
+      phases_[kChangeEnd].end.accel = 0;
+    }
+  }
+  // The deceleration to the end, from the speed the change leaves.
+  std::size_t i = kCruise;
+  append(i, Shape::polynomial, 0, 0);
+  end_speed = std::min(end_speed, phases_[kChangeEnd].end.speed);
+  if (end_speed < phases_[kChangeEnd].end.speed) {
+    append_block(i, solve_block(end_speed, phases_[kCruise].end.speed, end_distance - phases_[kCruise].end.distance),
+                 true);
+  } else {
+    fill_from(kCruise + 1, kDecelEnd, kCruise);
+  }
+  phases_[kDecelEnd].end.accel = 0;
+  phases_[kDecelEnd].end.speed = std::max(0.0, phases_[kDecelEnd].end.speed);
+  extend_cruise_to(end_distance);
+}
+
+LegState LegProfile::evaluate(std::size_t i, double t) const {
+  const Phase& prev = phases_[i - 1];
+  const Phase& p = phases_[i];
+  const LegState s = prev.end;
+  const double tau = t - prev.end_time, d = p.end_time - prev.end_time, j = p.jerk;
+  if (p.shape == Shape::polynomial)
+    return {s.accel + j * tau, s.speed + s.accel * tau + 0.5 * j * tau * tau,
+            s.distance + s.speed * tau + 0.5 * s.accel * tau * tau + j * tau * tau * tau / 6};
+  if (!(d > 0)) return s;
+  // Jerk (j/2)(1 - cos(pi tau / d)) rising from 0 to j, or (j/2)(1 + cos)
+  // falling from j to 0; integrated three times.
+  const double k = d / kPi, w = tau / k, sign = p.shape == Shape::rise ? -1.0 : 1.0;
+  const double sn = std::sin(w), cs = std::cos(w);
+  return {s.accel + 0.5 * j * (tau + sign * k * sn),
+          s.speed + s.accel * tau + 0.5 * j * (0.5 * tau * tau - sign * k * k * (cs - 1)),
+          s.distance + s.speed * tau + 0.5 * s.accel * tau * tau +
+              0.5 * j * (tau * tau * tau / 6 + sign * k * k * tau - sign * k * k * k * sn)};
+}
+
+LegState LegProfile::at(double t) const {
+  if (!built_) return {};
+  std::size_t i = 0;
+  while (i < kPhases && !(t < phases_[i].end_time)) ++i;
+  LegState s;
+  if (i == 0 || i == kPhases) {
+    const Phase& p = phases_[i == 0 ? 0 : kPhases - 1];
+    const double tau = t - p.end_time;
+    s = {p.end.accel, p.end.speed + p.end.accel * tau,
+         p.end.distance + p.end.speed * tau + 0.5 * p.end.accel * tau * tau};
+  } else {
+    s = evaluate(i, t);
+  }
+  s.distance = std::max(0.0, s.distance);
+  return s;
+}
+
+double LegProfile::duration() const { return built_ ? phases_[kDecelEnd].end_time : 0.0; }
+double LegProfile::accel_end() const { return built_ ? phases_[kAccelEnd].end_time : 0.0; }
+double LegProfile::decel_start() const { return built_ ? phases_[kCruise].end_time : 0.0; }
+
+}  // namespace uavplan::autopilot

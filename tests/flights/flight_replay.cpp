@@ -1,0 +1,87 @@
+// Flies every flight of the corpus (or the folders given) with the model
+// and prints how each compares with the flown track: the tool behind the
+// calibration in docs/autopilot-model.md. `--set name=value` overrides an
+// airframe value (mass, drag_area, rotor_drag, tilt_lag, lift_lag, home_height).
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "flight_corpus.hpp"
+
+int main(int argc, char** argv) {
+  using namespace uavplan;
+  autopilot::Airframe airframe = flights::sitl_airframe();
+  std::vector<std::string> folders;
+  bool detail = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--detail") {
+      detail = true;
+    } else if (a == "--set" && i + 1 < argc) {
+      const std::string kv = argv[++i];
+      const auto eq = kv.find('=');
+      const std::string k = kv.substr(0, eq);
+      const double v = std::atof(kv.substr(eq + 1).c_str());
+      if (k == "mass")
+        airframe.mass_kg = v;
+      else if (k == "drag_area")
+        airframe.drag_area_m2 = v;
+      else if (k == "rotor_drag")
+        airframe.rotor_drag_ns_per_m = v;
+      else if (k == "tilt_lag")
+        airframe.tilt_lag_s = v;
+      else if (k == "lift_lag")
+        airframe.lift_lag_s = v;
+      else if (k == "tilt_delay")
+        airframe.tilt_delay_s = v;
+      else if (k == "home_height")
+        airframe.home_height_m = v;
+      else {
+        std::fprintf(stderr, "unknown --set %s\n", k.c_str());
+        return 2;
+      }
+    } else {
+      folders.push_back(a);
+    }
+  }
+  if (folders.empty()) folders = flights::flight_folders(UAVPLAN_FLIGHT_DATA);
+  double worst_ratio = 0, worst_dt = 0, worst_h = 0, worst_v = 0;
+  for (const std::string& folder : folders) {
+    try {
+      const flights::Flight f = flights::load_flight(folder);
+      const flights::Comparison c = flights::compare(f, airframe);
+      const double ratio = c.model_time_s / c.flown_time_s;
+      std::printf("%-28s T %7.2f / %7.2f (%+5.1f%%)  wp dt %5.2f (#%zu)  path h %5.3f v %5.3f at %6.2f%s\n",
+                  f.name.c_str(), c.model_time_s, c.flown_time_s, 100 * (ratio - 1), c.worst_waypoint_dt_s,
+                  c.worst_waypoint, c.horizontal_m, c.vertical_m, c.at_t, c.windy ? "  (wind)" : "");
+      if (detail) {
+        std::vector<uavplan::Vec3> track;
+        autopilot::FlyOptions o;
+        o.target_track = &track;
+        autopilot::fly(f.mission, f.params, airframe, f.wind, o);
+        for (std::size_t k = 1; k < f.mission.points.size(); ++k) {
+          double best = 1e9;
+          for (const auto& p : track) best = std::min(best, (p - f.mission.points[k]).norm());
+          std::printf("   target closest to wp%zu: %.3f\n", k, best);
+        }
+      }
+      if (detail)
+        for (std::size_t k = 0; k < c.model_waypoint_times_s.size(); ++k)
+          std::printf("   wp%-3zu model t %7.2f d %5.2f | flown t %7.2f d %5.2f\n", k + 1, c.model_waypoint_times_s[k],
+                      c.model_closest_m[k], f.waypoint_times_s[k], f.waypoint_closest_m[k]);
+      worst_ratio = std::max(worst_ratio, std::abs(ratio - 1));
+      worst_dt = std::max(worst_dt, c.worst_waypoint_dt_s);
+      worst_h = std::max(worst_h, c.horizontal_m);
+      worst_v = std::max(worst_v, c.vertical_m);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s\n", e.what());
+      return 1;
+    }
+  }
+  std::printf("worst: time %.1f%%, waypoint %.2f s, path h %.3f m v %.3f m\n", 100 * worst_ratio, worst_dt, worst_h,
+              worst_v);
+  return 0;
+}
