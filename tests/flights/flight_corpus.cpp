@@ -206,12 +206,34 @@ Flight load_flight(const std::string& folder) {
   return f;
 }
 
-autopilot::Airframe sitl_airframe() {
+double isa_density(double altitude_amsl_m) {
+  // The 1976 standard atmosphere's troposphere (AP_Baro's, which SITL uses).
+  return 1.225 * std::pow(1 - 0.0065 * altitude_amsl_m / 288.15, 4.2559);
+}
+
+autopilot::Airframe sitl_airframe(double flight_altitude_amsl_m) {
+  // SITL's default multicopter model (libraries/SITL/SIM_Frame.h, Model):
+  // 3 kg; drag measured as a steady 45-degree lean at 15.08 m/s at 593 m
+  // AMSL; rotor discs 0.385 m^2 in all, momentum drag coefficient 0.2;
+  // hover at 12.09 V x 29.3 A.
+  constexpr double mass = 3.0, g = 9.80665, ref_speed = 15.08, ref_angle = M_PI / 4, ref_alt = 593;
+  constexpr double disc_area = 0.385, mdrag_coef = 0.2, hover_power = 12.09 * 29.3, motors = 4;
+  const double rho_ref = isa_density(ref_alt), rho = isa_density(flight_altitude_amsl_m);
+  // SIM_Frame::init: the lean's drag, less the rotors' momentum drag, is the body's.
+  const double drag_force = mass * g * std::tan(ref_angle);
+  const double ref_thrust = mass * g / std::cos(ref_angle);
+  const double momentum =
+      std::cos(ref_angle) * mdrag_coef * ref_speed * std::cos(ref_angle) * std::sqrt(ref_thrust * rho_ref * disc_area);
   autopilot::Airframe a;
-  a.mass_kg = 3.0;
-  a.air_density = 1.225;
-  a.drag_area_m2 = 0.126;
-  a.rotor_drag_ns_per_m = 0.784;
+  a.mass_kg = mass;
+  a.air_density = rho;
+  a.drag_area_m2 = (drag_force - momentum) / (0.5 * rho_ref * ref_speed * ref_speed);
+  // SIM_Motor: each rotor's drag coef sqrt(rho A_i) sqrt(T_i) u; at hover all
+  // four carry T / 4.
+  const double hover = mass * g;
+  a.rotor_drag_ns_per_m = motors * mdrag_coef * std::sqrt(rho * disc_area / motors) * std::sqrt(hover / motors);
+  const double outflow = 2 * hover_power / hover;
+  a.inflow_area_m2 = hover / (0.5 * rho_ref * outflow * outflow);
   a.tilt_lag_s = 0.15;
   a.lift_lag_s = 0.1;
   a.home_height_m = 0.07;
@@ -263,6 +285,8 @@ Comparison compare(const Flight& flight, const autopilot::Airframe& airframe) {
     c.at_t = at_other;
   }
   c.vertical_m = std::max(c.vertical_m, v2);
+  c.model_t = std::move(mt);
+  c.model_track = std::move(mp);
   return c;
 }
 

@@ -37,8 +37,12 @@ std::vector<std::string> flight_folders(const std::string& default_root);
 /// Reads one flight folder. Throws std::runtime_error naming what is wrong.
 Flight load_flight(const std::string& folder);
 
-/// The SITL copter's airframe (`--model +`): 3 kg, its drag, its lags.
-autopilot::Airframe sitl_airframe();
+/// The air's density (kg/m^3) in the standard atmosphere.
+double isa_density(double altitude_amsl_m);
+
+/// The SITL copter's airframe (`--model +`) flying at that altitude: 3 kg,
+/// its drag, its lags.
+autopilot::Airframe sitl_airframe(double flight_altitude_amsl_m);
 
 struct Comparison {
   double model_time_s = 0, flown_time_s = 0;
@@ -48,6 +52,8 @@ struct Comparison {
   double at_t = 0;                          ///< where (flown clock) the horizontal worst is
   bool windy = false;
   std::vector<double> model_waypoint_times_s, model_closest_m;  ///< per NAV_WAYPOINT
+  std::vector<double> model_t;                                  ///< the model's track: times from leaving the start
+  std::vector<Vec3> model_track;                                ///< and positions in home's ENU, up above home
 };
 
 /// Flies the flight's file with the model and compares.

@@ -1,11 +1,13 @@
 // Flies every flight of the corpus (or the folders given) with the model
 // and prints how each compares with the flown track: the tool behind the
 // calibration in docs/autopilot-model.md. `--set name=value` overrides an
-// airframe value (mass, drag_area, rotor_drag, tilt_lag, lift_lag, home_height).
+// airframe value (mass, drag_area, rotor_drag, tilt_lag, lift_lag, home_height);
+// `--dump DIR` writes each flight's model track to DIR/NAME.csv.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -13,36 +15,21 @@
 
 int main(int argc, char** argv) {
   using namespace uavplan;
-  autopilot::Airframe airframe = flights::sitl_airframe();
+  std::vector<std::pair<std::string, double>> sets;
   std::vector<std::string> folders;
   bool detail = false;
+  std::string dump;  // a folder: each flight's model track as NAME.csv
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--detail") {
       detail = true;
+    } else if (a == "--dump" && i + 1 < argc) {
+      dump = argv[++i];
     } else if (a == "--set" && i + 1 < argc) {
       const std::string kv = argv[++i];
       const auto eq = kv.find('=');
       const std::string k = kv.substr(0, eq);
-      const double v = std::atof(kv.substr(eq + 1).c_str());
-      if (k == "mass")
-        airframe.mass_kg = v;
-      else if (k == "drag_area")
-        airframe.drag_area_m2 = v;
-      else if (k == "rotor_drag")
-        airframe.rotor_drag_ns_per_m = v;
-      else if (k == "tilt_lag")
-        airframe.tilt_lag_s = v;
-      else if (k == "lift_lag")
-        airframe.lift_lag_s = v;
-      else if (k == "tilt_delay")
-        airframe.tilt_delay_s = v;
-      else if (k == "home_height")
-        airframe.home_height_m = v;
-      else {
-        std::fprintf(stderr, "unknown --set %s\n", k.c_str());
-        return 2;
-      }
+      sets.emplace_back(k, std::atof(kv.substr(eq + 1).c_str()));
     } else {
       folders.push_back(a);
     }
@@ -52,6 +39,29 @@ int main(int argc, char** argv) {
   for (const std::string& folder : folders) {
     try {
       const flights::Flight f = flights::load_flight(folder);
+      autopilot::Airframe airframe = flights::sitl_airframe(f.home_alt + f.mission.points.front().z());
+      for (const auto& [k, v] : sets) {
+        if (k == "mass")
+          airframe.mass_kg = v;
+        else if (k == "drag_area")
+          airframe.drag_area_m2 = v;
+        else if (k == "rotor_drag")
+          airframe.rotor_drag_ns_per_m = v;
+        else if (k == "tilt_lag")
+          airframe.tilt_lag_s = v;
+        else if (k == "lift_lag")
+          airframe.lift_lag_s = v;
+        else if (k == "tilt_delay")
+          airframe.tilt_delay_s = v;
+        else if (k == "home_height")
+          airframe.home_height_m = v;
+        else if (k == "inflow_area")
+          airframe.inflow_area_m2 = v;
+        else {
+          std::fprintf(stderr, "unknown --set %s\n", k.c_str());
+          return 2;
+        }
+      }
       const flights::Comparison c = flights::compare(f, airframe);
       const double ratio = c.model_time_s / c.flown_time_s;
       std::printf("%-28s T %7.2f / %7.2f (%+5.1f%%)  wp dt %5.2f (#%zu)  path h %5.3f v %5.3f at %6.2f%s\n",
@@ -72,6 +82,13 @@ int main(int argc, char** argv) {
         for (std::size_t k = 0; k < c.model_waypoint_times_s.size(); ++k)
           std::printf("   wp%-3zu model t %7.2f d %5.2f | flown t %7.2f d %5.2f\n", k + 1, c.model_waypoint_times_s[k],
                       c.model_closest_m[k], f.waypoint_times_s[k], f.waypoint_closest_m[k]);
+      if (!dump.empty()) {
+        std::ofstream out(dump + "/" + f.name + ".csv");
+        out << "t_s,east_m,north_m,up_m\n";
+        for (std::size_t i = 0; i < c.model_t.size(); ++i)
+          out << c.model_t[i] << ',' << c.model_track[i].x() << ',' << c.model_track[i].y() << ','
+              << c.model_track[i].z() << '\n';
+      }
       worst_ratio = std::max(worst_ratio, std::abs(ratio - 1));
       worst_dt = std::max(worst_dt, c.worst_waypoint_dt_s);
       worst_h = std::max(worst_h, c.horizontal_m);

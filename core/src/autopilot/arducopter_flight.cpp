@@ -6,6 +6,8 @@
 #include <limits>
 #include <numbers>
 
+#include <Eigen/Geometry>
+
 namespace uavplan::autopilot {
 
 namespace {
@@ -28,6 +30,67 @@ Vec2 sqrt_correction(const Vec2& error, double p, double accel, double dt) {
   }
   if (dt > 0) out = std::min(out, e / dt);
   return error * (out / e);
+}
+
+double sqrt_correction(double error, double p, double accel, double dt) {
+  const Vec2 c = sqrt_correction(Vec2(error, 0), p, accel, dt);
+  return c.x();
+}
+
+double wrap_pi(double a) { return std::remainder(a, 2 * std::numbers::pi); }
+
+// The heading the attitude controller holds (WP_YAW_BEHAVIOR 2: along the
+// target's velocity), shaped as ArduPilot shapes it: the turn rate fed
+// forward, the error closed at 1/ATC_INPUT_TC, the rate within ATC_SLEW_YAW
+// and its change within ATC_ACCEL_Y_MAX. ENU, counterclockwise from east.
+class HeadingShaper {
+ public:
+  HeadingShaper(const ArduCopterParams& p, double dt)
+      : p_(1 / std::max(p.input_tc_s, 0.01)),
+        slew_(p.yaw_slew_dps * std::numbers::pi / 180),
+        accel_(p.yaw_accel_max_dss * std::numbers::pi / 180),
+        dt_(dt) {}
+
+  // `velocity`, `accel`: the navigation target's; `moving`: fast enough
+  // for the heading to follow it (5 % of WPNAV_SPEED).
+  double update(const Vec2& velocity, const Vec2& accel, double moving) {
+    const double speed = velocity.norm();
+    double desired = heading_, rate_ff = 0;
+    if (speed > moving) {
+      desired = std::atan2(velocity.y(), velocity.x());
+      rate_ff = std::clamp((velocity.x() * accel.y() - velocity.y() * accel.x()) / (speed * speed), -slew_, slew_);
+    }
+    double want = rate_ff + sqrt_correction(wrap_pi(desired - heading_), p_, accel_, dt_);
+    want = std::clamp(want, -slew_, slew_);
+    rate_ = std::clamp(want, rate_ - accel_ * dt_, rate_ + accel_ * dt_);
+    heading_ = wrap_pi(heading_ + rate_ * dt_);
+    return heading_;
+  }
+  void reset(double heading) { heading_ = heading; }
+
+ private:
+  double p_, slew_, accel_, dt_;
+  double heading_ = 0, rate_ = 0;
+};
+
+// The airframe's drag (N) at airspeed `air` with the thrust along `up` (unit)
+// of `thrust` newtons, the nose towards `heading` (SITL's multicopter law).
+Vec3 drag_force(const Airframe& a, const Vec3& air, const Vec3& up, double thrust, double heading) {
+  // Body axes: up, the nose's direction levelled into the rotor plane, and across.
+  Vec3 nose = Vec3(std::cos(heading), std::sin(heading), 0);
+  nose -= up * up.dot(nose);
+  const double n = nose.norm();
+  nose = n > 1e-9 ? Vec3(nose / n) : Vec3(up.unitOrthogonal());
+  const Vec3 side = up.cross(nose);
+  const double q = 0.5 * a.air_density * a.drag_area_m2;
+  Vec3 drag = Vec3::Zero();
+  for (const Vec3& axis : {nose, side, up}) {
+    const double u = air.dot(axis);
+    drag -= q * u * std::abs(u) * axis;
+  }
+  const double hover = a.mass_kg * kGravity;
+  drag -= a.rotor_drag_ns_per_m * std::sqrt(std::max(thrust, 0.0) / hover) * air;
+  return drag;
 }
 
 // The acceleration within the tilt limit, keeping the cross-track part
@@ -136,6 +199,12 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
   const std::size_t legs = mission.points.size() - 1;
 
   VelocityPid pid(params, dt);
+  HeadingShaper heading(params, dt);
+  if (mission.points.size() > 1) {
+    const Vec3 first = mission.points[1] - mission.points[0];
+    if (first.head<2>().norm() > 0) heading.reset(std::atan2(first.y(), first.x()));
+  }
+  double yaw = 0;
   Vec3 pos = mission.points.front(), vel = Vec3::Zero(), thrust = Vec3::Zero();
   NavigationTarget target{pos, Vec3::Zero(), Vec3::Zero()};
   Vec2 limit_vector = Vec2::Zero();
@@ -157,7 +226,7 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
     track_scale += (scale - track_scale) * (dt / track_tc);
     target = nav.advance(track_scale * dt, pos, t);
 
-    const Vec2 correction = sqrt_correction((target.position - pos).head<2>(), params.pos_xy_p, limits.accel_xy, dt);
+    const Vec2 correction = sqrt_correction((target.position - pos).head<2>(), params.pos_xy_p, limits.accel_xy, 0.0);
     const Vec2 vel_error = target.velocity.head<2>() + correction - vel.head<2>();
     Vec2 accel_xy = target.accel.head<2>() + pid.update(vel_error, limit_vector);
     const Vec2 unlimited = accel_xy;
@@ -171,11 +240,12 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
     commanded.pop_front();
     thrust.head<2>() += (applied - thrust.head<2>()) * (dt / airframe.tilt_lag_s);
     thrust.z() += (accel_z - thrust.z()) * (dt / airframe.lift_lag_s);
+    yaw = heading.update(target.velocity.head<2>(), target.accel.head<2>(), 0.05 * limits.speed_xy);
     const Vec3 air = vel - wind;
-    const Vec3 drag =
-        -(0.5 * airframe.air_density * airframe.drag_area_m2 * air.norm() + airframe.rotor_drag_ns_per_m) * air /
-        airframe.mass_kg;
-    Vec3 accel = thrust + drag;
+    const Vec3 specific(thrust.x(), thrust.y(), kGravity + thrust.z());
+    const double specific_norm = specific.norm();
+    const Vec3 up = specific / specific_norm;
+    Vec3 accel = thrust + drag_force(airframe, air, up, airframe.mass_kg * specific_norm, yaw) / airframe.mass_kg;
     accel.z() = thrust.z();  // the altitude loop holds height whatever the drag
     const double speed_before = vel.norm();
     vel += accel * dt;

@@ -15,11 +15,13 @@ namespace uavplan::autopilot {
 /// ArduCopter 4.x's.
 struct ArduCopterParams {
   NavigationLimits nav;
-  double angle_max_deg = 30;  ///< ANGLE_MAX: the tilt limit
-  double input_tc_s = 0.15;   ///< ATC_INPUT_TC: the attitude's time constant
+  double angle_max_deg = 30;       ///< ANGLE_MAX: the tilt limit
+  double input_tc_s = 0.15;        ///< ATC_INPUT_TC: the attitude's time constant
+  double yaw_slew_dps = 60;        ///< ATC_SLEW_YAW: the heading's fastest turn, deg/s
+  double yaw_accel_max_dss = 270;  ///< ATC_ACCEL_Y_MAX: the heading's angular acceleration, deg/s^2
   // AC_PosControl's gains (PSC_*).
   double pos_xy_p = 1.0;
-  double vel_xy_p = 2.0, vel_xy_i = 1.0, vel_xy_d = 0.5;
+  double vel_xy_p = 2.0, vel_xy_i = 1.0, vel_xy_d = 0.25;
   double vel_xy_imax = 10.0;  ///< m/s^2 (PSC_VELXY_IMAX 1000 cm/s^2)
   double vel_xy_filter_hz = 5.0, vel_xy_d_filter_hz = 5.0;
   double pos_z_p = 1.0, vel_z_p = 5.0;
@@ -29,13 +31,18 @@ struct ArduCopterParams {
   [[nodiscard]] double snap() const;
 };
 
-/// The airframe the controller flies: its mass and drag. The drag is
-/// 0.5 rho S |u| u on the airspeed u (the momentum model's S_FP) plus
-/// `rotor_drag` u (the rotors' momentum drag, linear in u).
+/// The airframe the controller flies: its mass and drag (ArduPilot SITL's
+/// multicopter law, docs/autopilot-model.md): on each body axis i the
+/// airspeed's component u_i meets 0.5 rho CdA u_i |u_i| (for flight along
+/// the nose, level, the momentum model's 0.5 rho S_FP v^2), and the rotors'
+/// momentum drag k sqrt(T / m g) u, linear in the airspeed and growing with
+/// the root of the thrust T. Air flowing into the rotors along the thrust
+/// axis at v_in takes 0.5 rho A_eff v_in^2 off the thrust.
 struct Airframe {
   double mass_kg = 1.5;
-  double drag_area_m2 = 0.043;
-  double rotor_drag_ns_per_m = 0.0;
+  double drag_area_m2 = 0.043;       ///< CdA per body axis
+  double rotor_drag_ns_per_m = 0.0;  ///< k: the rotors' momentum drag at hover thrust
+  double inflow_area_m2 = 0.0;       ///< A_eff: all rotors' effective disc area (0: thrust ignores inflow)
   double air_density = 1.225;
   double tilt_lag_s = 0.15;   ///< how the attained tilt follows the commanded one (first order)
   double tilt_delay_s = 0.0;  ///< and how late (a dead time)
