@@ -189,6 +189,7 @@ Flight load_flight(const std::string& folder) {
   for (const auto& w : legs.at("waypoints")) {
     f.waypoint_times_s.push_back(w.at("t_closest_s").get<double>());
     f.waypoint_closest_m.push_back(w.at("closest_3d_m").get<double>());
+    f.waypoint_reached_s.push_back(w.at("t_reached_ardupilot_s").get<double>());
   }
   std::istringstream csv(read_text(dir / "flown.csv"));
   std::string line;
@@ -234,7 +235,7 @@ autopilot::Airframe sitl_airframe(double flight_altitude_amsl_m) {
   a.rotor_drag_ns_per_m = motors * mdrag_coef * std::sqrt(rho * disc_area / motors) * std::sqrt(hover / motors);
   const double outflow = 2 * hover_power / hover;
   a.inflow_area_m2 = hover / (0.5 * rho_ref * outflow * outflow);
-  a.tilt_lag_s = 0.15;
+  a.tilt_lag_s = 0.03;
   a.lift_lag_s = 0.1;
   a.home_height_m = 0.07;
   return a;
@@ -285,6 +286,7 @@ Comparison compare(const Flight& flight, const autopilot::Airframe& airframe) {
     c.at_t = at_other;
   }
   c.vertical_m = std::max(c.vertical_m, v2);
+  c.model_reached_s = flown.reached_s;
   c.model_t = std::move(mt);
   c.model_track = std::move(mp);
   return c;

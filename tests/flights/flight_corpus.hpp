@@ -28,6 +28,7 @@ struct Flight {
   double total_time_s = 0;
   std::vector<double> waypoint_times_s;    ///< t_closest_s per NAV_WAYPOINT
   std::vector<double> waypoint_closest_m;  ///< closest_3d_m per NAV_WAYPOINT
+  std::vector<double> waypoint_reached_s;  ///< t_reached_ardupilot_s per NAV_WAYPOINT
 };
 
 /// The folders given by UAVPLAN_FLIGHTS (colon-separated; each a flight or
@@ -52,6 +53,7 @@ struct Comparison {
   double at_t = 0;                          ///< where (flown clock) the horizontal worst is
   bool windy = false;
   std::vector<double> model_waypoint_times_s, model_closest_m;  ///< per NAV_WAYPOINT
+  std::vector<double> model_reached_s;                          ///< when the model counted each waypoint reached
   std::vector<double> model_t;                                  ///< the model's track: times from leaving the start
   std::vector<Vec3> model_track;                                ///< and positions in home's ENU, up above home
 };

@@ -4,6 +4,7 @@
 // airframe value (mass, drag_area, rotor_drag, tilt_lag, lift_lag, home_height);
 // `--dump DIR` writes each flight's model track to DIR/NAME.csv.
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -12,6 +13,8 @@
 #include <vector>
 
 #include "flight_corpus.hpp"
+#include "uavplan/autopilot/autopilot_frame.hpp"
+#include "uavplan/geodesy/local_frame.hpp"
 
 int main(int argc, char** argv) {
   using namespace uavplan;
@@ -19,10 +22,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> folders;
   bool detail = false;
   std::string dump;  // a folder: each flight's model track as NAME.csv
+  int repeat = 0;    // > 0: time fly() over that many runs of each flight
+  double fly_seconds = 0, flown_seconds = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--detail") {
       detail = true;
+    } else if (a == "--time" && i + 1 < argc) {
+      repeat = std::atoi(argv[++i]);
     } else if (a == "--dump" && i + 1 < argc) {
       dump = argv[++i];
     } else if (a == "--set" && i + 1 < argc) {
@@ -80,9 +87,30 @@ int main(int argc, char** argv) {
       }
       if (detail)
         for (std::size_t k = 0; k < c.model_waypoint_times_s.size(); ++k)
-          std::printf("   wp%-3zu model t %7.2f d %5.2f | flown t %7.2f d %5.2f\n", k + 1, c.model_waypoint_times_s[k],
-                      c.model_closest_m[k], f.waypoint_times_s[k], f.waypoint_closest_m[k]);
+          std::printf("   wp%-3zu model t %7.2f d %5.2f reached %7.2f | flown t %7.2f d %5.2f reached %7.2f\n", k + 1,
+                      c.model_waypoint_times_s[k], c.model_closest_m[k],
+                      k < c.model_reached_s.size() ? c.model_reached_s[k] : -1.0, f.waypoint_times_s[k],
+                      f.waypoint_closest_m[k], f.waypoint_reached_s[k]);
+      if (repeat > 0) {
+        const auto start = std::chrono::steady_clock::now();
+        for (int r = 0; r < repeat; ++r) autopilot::fly(f.mission, f.params, airframe, f.wind);
+        fly_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / repeat;
+        flown_seconds += c.model_time_s;
+      }
       if (!dump.empty()) {
+        std::vector<autopilot::FlownSample> targets;
+        autopilot::FlyOptions o;
+        o.targets = &targets;
+        autopilot::fly(f.mission, f.params, airframe, f.wind, o);
+        std::ofstream tout(dump + "/" + f.name + ".target.csv");
+        tout << "t_s,east_m,north_m,up_m\n";
+        const autopilot::AutopilotFrame frame(f.home_lat, f.home_lon);
+        const geodesy::LocalFrame enu(f.home_lat, f.home_lon, f.home_alt);
+        for (const auto& s : targets) {
+          const Vec2 ll = frame.to_geodetic(s.position);
+          const Vec2 en = enu.to_enu(ll.x(), ll.y());
+          tout << s.t << ',' << en.x() << ',' << en.y() << ',' << s.position.z() + airframe.home_height_m << '\n';
+        }
         std::ofstream out(dump + "/" + f.name + ".csv");
         out << "t_s,east_m,north_m,up_m\n";
         for (std::size_t i = 0; i < c.model_t.size(); ++i)
@@ -98,6 +126,9 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
+  if (repeat > 0)
+    std::printf("fly(): %.3f ms per flown minute (%.1f ms for all %.0f s)\n", 60e3 * fly_seconds / flown_seconds,
+                1e3 * fly_seconds, flown_seconds);
   std::printf("worst: time %.1f%%, waypoint %.2f s, path h %.3f m v %.3f m\n", 100 * worst_ratio, worst_dt, worst_h,
               worst_v);
   return 0;

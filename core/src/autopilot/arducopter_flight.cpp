@@ -14,11 +14,11 @@ namespace {
 
 constexpr double kGravity = 9.80665;  // ArduPilot's GRAVITY_MSS
 
-// The position loop's correction: proportional near the target, the speed
-// that can still stop at `accel` farther out (ArduPilot's sqrt controller).
-Vec2 sqrt_correction(const Vec2& error, double p, double accel, double dt) {
-  const double e = error.norm();
-  if (!(e > 0)) return Vec2::Zero();
+// ArduPilot's sqrt controller: the correction (a rate) for `error`,
+// proportional at `p` near zero, farther out the rate that can still stop
+// at `accel`; with `dt` > 0 never more than closes the error in one step.
+double sqrt_correction(double error, double p, double accel, double dt) {
+  const double e = std::abs(error);
   double out;
   if (!(accel > 0)) {
     out = p * e;
@@ -29,20 +29,21 @@ Vec2 sqrt_correction(const Vec2& error, double p, double accel, double dt) {
     out = e > linear ? std::sqrt(2 * accel * (e - linear / 2)) : p * e;
   }
   if (dt > 0) out = std::min(out, e / dt);
-  return error * (out / e);
+  return error < 0 ? -out : out;
 }
 
-double sqrt_correction(double error, double p, double accel, double dt) {
-  const Vec2 c = sqrt_correction(Vec2(error, 0), p, accel, dt);
-  return c.x();
+// The same along the error's direction (the position loop's correction).
+Vec2 sqrt_correction(const Vec2& error, double p, double accel, double dt) {
+  const double e = error.norm();
+  if (!(e > 0)) return Vec2::Zero();
+  return error * (sqrt_correction(e, p, accel, dt) / e);
 }
-
-double wrap_pi(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
 // The heading the attitude controller holds (WP_YAW_BEHAVIOR 2: along the
 // target's velocity), shaped as ArduPilot shapes it: the turn rate fed
 // forward, the error closed at 1/ATC_INPUT_TC, the rate within ATC_SLEW_YAW
-// and its change within ATC_ACCEL_Y_MAX. ENU, counterclockwise from east.
+// and its change within ATC_ACCEL_Y_MAX. Kept as the nose's unit vector in
+// the horizontal plane (east, north).
 class HeadingShaper {
  public:
   HeadingShaper(const ArduCopterParams& p, double dt)
@@ -53,31 +54,73 @@ class HeadingShaper {
 
   // `velocity`, `accel`: the navigation target's; `moving`: fast enough
   // for the heading to follow it (5 % of WPNAV_SPEED).
-  double update(const Vec2& velocity, const Vec2& accel, double moving) {
-    const double speed = velocity.norm();
-    double desired = heading_, rate_ff = 0;
-    if (speed > moving) {
-      desired = std::atan2(velocity.y(), velocity.x());
-      rate_ff = std::clamp((velocity.x() * accel.y() - velocity.y() * accel.x()) / (speed * speed), -slew_, slew_);
+  const Vec2& update(const Vec2& velocity, const Vec2& accel, double moving) {
+    const double speed2 = velocity.squaredNorm();
+    double error = 0, rate_ff = 0;
+    if (speed2 > moving * moving) {
+      const double cross = nose_.x() * velocity.y() - nose_.y() * velocity.x();
+      error = std::atan2(cross, nose_.dot(velocity));
+      rate_ff = std::clamp((velocity.x() * accel.y() - velocity.y() * accel.x()) / speed2, -slew_, slew_);
     }
-    double want = rate_ff + sqrt_correction(wrap_pi(desired - heading_), p_, accel_, dt_);
-    want = std::clamp(want, -slew_, slew_);
+    const double want = std::clamp(rate_ff + sqrt_correction(error, p_, accel_, dt_), -slew_, slew_);
     rate_ = std::clamp(want, rate_ - accel_ * dt_, rate_ + accel_ * dt_);
-    heading_ = wrap_pi(heading_ + rate_ * dt_);
-    return heading_;
+    const double turn = rate_ * dt_;
+    nose_ += turn * Vec2(-nose_.y(), nose_.x());
+    nose_.normalize();
+    return nose_;
   }
-  void reset(double heading) { heading_ = heading; }
+  void reset(const Vec2& nose) {
+    if (nose.norm() > 0) nose_ = nose.normalized();
+  }
 
  private:
   double p_, slew_, accel_, dt_;
-  double heading_ = 0, rate_ = 0;
+  Vec2 nose_ = Vec2(0, 1);
+  double rate_ = 0;
+};
+
+// The lean the airframe attains (as tan(tilt) along east and north: the
+// horizontal acceleration per g): ArduPilot's attitude target moves towards
+// the lean the position controller asks at 1/ATC_INPUT_TC with its angular
+// acceleration within ATC_ACCEL_R/P_MAX (input shaping), and the airframe
+// follows the target through the rate loop: the target's rate fed forward,
+// the error closed at ATC_ANG_RLL_P, the rate attained with a first-order lag.
+class AttitudeModel {
+ public:
+  AttitudeModel(const ArduCopterParams& p, const Airframe& a, double dt)
+      : p_(1 / std::max(p.input_tc_s, 0.01)),
+        accel_(p.roll_pitch_accel_max_dss * std::numbers::pi / 180),
+        angle_p_(p.angle_p),
+        rate_gain_(a.tilt_lag_s > 0 ? std::min(1.0, dt / a.tilt_lag_s) : 1.0),
+        dt_(dt) {}
+
+  // `lean`: the asked horizontal acceleration per g. Returns the attained
+  // one. Worked in the lean (tan of the tilt) rather than the angle: the
+  // same for small tilts, the angular acceleration limit mapped by
+  // d tan = (1 + tan^2) d angle.
+  Vec2 update(const Vec2& lean) {
+    const double accel = accel_ * (1 + target_.squaredNorm());
+    for (int i = 0; i < 2; ++i) {
+      const double rate = sqrt_correction(lean[i] - target_[i], p_, accel, dt_);
+      target_rate_[i] = std::clamp(rate, target_rate_[i] - accel * dt_, target_rate_[i] + accel * dt_);
+    }
+    target_ += target_rate_ * dt_;
+    const Vec2 rate_cmd = target_rate_ + angle_p_ * (target_ - tilt_);
+    rate_ += (rate_cmd - rate_) * rate_gain_;
+    tilt_ += rate_ * dt_;
+    return tilt_;
+  }
+
+ private:
+  double p_, accel_, angle_p_, rate_gain_, dt_;
+  Vec2 target_ = Vec2::Zero(), target_rate_ = Vec2::Zero(), tilt_ = Vec2::Zero(), rate_ = Vec2::Zero();
 };
 
 // The airframe's drag (N) at airspeed `air` with the thrust along `up` (unit)
-// of `thrust` newtons, the nose towards `heading` (SITL's multicopter law).
-Vec3 drag_force(const Airframe& a, const Vec3& air, const Vec3& up, double thrust, double heading) {
+// of `thrust` newtons, the nose towards `heading` (a unit vector east, north; SITL's multicopter law).
+Vec3 drag_force(const Airframe& a, const Vec3& air, const Vec3& up, double thrust, const Vec2& heading) {
   // Body axes: up, the nose's direction levelled into the rotor plane, and across.
-  Vec3 nose = Vec3(std::cos(heading), std::sin(heading), 0);
+  Vec3 nose(heading.x(), heading.y(), 0);
   nose -= up * up.dot(nose);
   const double n = nose.norm();
   nose = n > 1e-9 ? Vec3(nose / n) : Vec3(up.unitOrthogonal());
@@ -140,12 +183,17 @@ class VelocityPid {
     }
     derivative_ += d_gain_ * ((error_ - previous_) / dt_ - derivative_);
     previous_ = error_;
-    // No wind-up towards a limit the output already presses against.
-    if (!(limited_by.squaredNorm() > 0) || error_.dot(limited_by) < 0) {
-      integral_ += p_.vel_xy_i * error_ * dt_;
-      const double n = integral_.norm();
-      if (n > p_.vel_xy_imax) integral_ *= p_.vel_xy_imax / n;
+    // AC_PID_2D's anti-windup: while the output presses against a limit,
+    // the integrator may turn towards the error but not grow along it.
+    const Vec2 delta = p_.vel_xy_i * error_ * dt_;
+    const double before = integral_.norm();
+    integral_ += delta;
+    if (delta.dot(limited_by) > 0) {
+      const double after = integral_.norm();
+      if (after > before) integral_ *= before / after;
     }
+    const double n = integral_.norm();
+    if (n > p_.vel_xy_imax) integral_ *= p_.vel_xy_imax / n;
     return p_.vel_xy_p * error_ + integral_ + p_.vel_xy_d * derivative_;
   }
 
@@ -200,11 +248,11 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
 
   VelocityPid pid(params, dt);
   HeadingShaper heading(params, dt);
+  AttitudeModel attitude(params, airframe, dt);
   if (mission.points.size() > 1) {
     const Vec3 first = mission.points[1] - mission.points[0];
-    if (first.head<2>().norm() > 0) heading.reset(std::atan2(first.y(), first.x()));
+    heading.reset(first.head<2>());
   }
-  double yaw = 0;
   Vec3 pos = mission.points.front(), vel = Vec3::Zero(), thrust = Vec3::Zero();
   NavigationTarget target{pos, Vec3::Zero(), Vec3::Zero()};
   Vec2 limit_vector = Vec2::Zero();
@@ -238,9 +286,9 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
     commanded.push_back(accel_xy);
     const Vec2 applied = commanded.front();
     commanded.pop_front();
-    thrust.head<2>() += (applied - thrust.head<2>()) * (dt / airframe.tilt_lag_s);
     thrust.z() += (accel_z - thrust.z()) * (dt / airframe.lift_lag_s);
-    yaw = heading.update(target.velocity.head<2>(), target.accel.head<2>(), 0.05 * limits.speed_xy);
+    thrust.head<2>() = (kGravity + thrust.z()) * attitude.update(applied / kGravity);
+    const Vec2& yaw = heading.update(target.velocity.head<2>(), target.accel.head<2>(), 0.05 * limits.speed_xy);
     const Vec3 air = vel - wind;
     const Vec3 specific(thrust.x(), thrust.y(), kGravity + thrust.z());
     const double specific_norm = specific.norm();
@@ -261,6 +309,7 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
     if (step % options.sample_every == 0) {
       raw.push_back({t, pos, vel, accel});
       if (options.target_track) options.target_track->push_back(target.position);
+      if (options.targets) options.targets->push_back({t, target.position, target.velocity, target.accel});
     }
     if (rest >= 0) {
       // Past rest only to time the goal's closest approach, as the corpus does.
@@ -293,6 +342,8 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
     (i < rest_index ? out.samples : tail).push_back(s);
   }
   for (double r : nav.reached_s()) out.reached_s.push_back(r - leave);
+  if (options.targets)
+    for (FlownSample& s : *options.targets) s.t -= leave;
   if (options.waypoint_times) {
     // Each waypoint's closest approach, searched from the previous one's up
     // to the next one's reaching, the goal's up to 3 s past its own (the

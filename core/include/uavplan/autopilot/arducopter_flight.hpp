@@ -15,8 +15,11 @@ namespace uavplan::autopilot {
 /// ArduCopter 4.x's.
 struct ArduCopterParams {
   NavigationLimits nav;
-  double angle_max_deg = 30;       ///< ANGLE_MAX: the tilt limit
-  double input_tc_s = 0.15;        ///< ATC_INPUT_TC: the attitude's time constant
+  double angle_max_deg = 30;  ///< ANGLE_MAX: the tilt limit
+  double input_tc_s = 0.15;   ///< ATC_INPUT_TC: the attitude's time constant
+  double roll_pitch_accel_max_dss =
+      1100;                        ///< ATC_ACCEL_R_MAX, ATC_ACCEL_P_MAX: the lean's angular acceleration, deg/s^2
+  double angle_p = 4.5;            ///< ATC_ANG_RLL_P, ATC_ANG_PIT_P: attitude error to rate, 1/s
   double yaw_slew_dps = 60;        ///< ATC_SLEW_YAW: the heading's fastest turn, deg/s
   double yaw_accel_max_dss = 270;  ///< ATC_ACCEL_Y_MAX: the heading's angular acceleration, deg/s^2
   // AC_PosControl's gains (PSC_*).
@@ -44,7 +47,7 @@ struct Airframe {
   double rotor_drag_ns_per_m = 0.0;  ///< k: the rotors' momentum drag at hover thrust
   double inflow_area_m2 = 0.0;       ///< A_eff: all rotors' effective disc area (0: thrust ignores inflow)
   double air_density = 1.225;
-  double tilt_lag_s = 0.15;   ///< how the attained tilt follows the commanded one (first order)
+  double tilt_lag_s = 0.03;   ///< how the attained roll and pitch rates follow the rate loop's target (first order)
   double tilt_delay_s = 0.0;  ///< and how late (a dead time)
   double lift_lag_s = 0.1;    ///< how the vertical thrust follows its command
   /// How high the autopilot sits above the ground when it arms: its home
@@ -77,6 +80,9 @@ struct FlyOptions {
   double rest_speed_mps = 0.1;                ///< at rest below this speed, as the SITL corpus measures it
   bool waypoint_times = true;                 ///< time each waypoint's closest approach (flies on 3 s past the goal)
   std::vector<Vec3>* target_track = nullptr;  ///< diagnostics: the navigation target at each stored sample
+  /// Diagnostics: the navigation target (position, velocity, acceleration) at
+  /// each stored sample, timed as the trajectory's samples.
+  std::vector<FlownSample>* targets = nullptr;
 };
 
 /// Flies `mission` with `params` and `airframe` in `wind` (the air's ENU
