@@ -90,19 +90,23 @@ class AttitudeModel {
   AttitudeModel(const ArduCopterParams& p, const Airframe& a, double dt)
       : p_(1 / std::max(p.input_tc_s, 0.01)),
         accel_(p.roll_pitch_accel_max_dss * std::numbers::pi / 180),
+        linear_(accel_ / (p_ * p_)),
         angle_p_(p.angle_p),
         rate_gain_(a.tilt_lag_s > 0 ? std::min(1.0, dt / a.tilt_lag_s) : 1.0),
         dt_(dt) {}
 
   // `lean`: the asked horizontal acceleration per g. Returns the attained
   // one. Worked in the lean (tan of the tilt) rather than the angle: the
-  // same for small tilts, the angular acceleration limit mapped by
-  // d tan = (1 + tan^2) d angle.
+  // same for small tilts; the angular acceleration limit, which rarely
+  // binds, is taken as a limit on the lean's.
   Vec2 update(const Vec2& lean) {
-    const double accel = accel_ * (1 + target_.squaredNorm());
+    const double step = accel_ * dt_;
     for (int i = 0; i < 2; ++i) {
-      const double rate = sqrt_correction(lean[i] - target_[i], p_, accel, dt_);
-      target_rate_[i] = std::clamp(rate, target_rate_[i] - accel * dt_, target_rate_[i] + accel * dt_);
+      const double error = lean[i] - target_[i], e = std::abs(error);
+      double rate = e <= linear_ ? p_ * e : std::sqrt(2 * accel_ * (e - linear_ / 2));
+      rate = std::min(rate, e / dt_);
+      if (error < 0) rate = -rate;
+      target_rate_[i] = std::clamp(rate, target_rate_[i] - step, target_rate_[i] + step);
     }
     target_ += target_rate_ * dt_;
     const Vec2 rate_cmd = target_rate_ + angle_p_ * (target_ - tilt_);
@@ -112,8 +116,55 @@ class AttitudeModel {
   }
 
  private:
-  double p_, accel_, angle_p_, rate_gain_, dt_;
+  double p_, accel_, linear_, angle_p_, rate_gain_, dt_;
   Vec2 target_ = Vec2::Zero(), target_rate_ = Vec2::Zero(), tilt_ = Vec2::Zero(), rate_ = Vec2::Zero();
+};
+
+double lowpass_gain(double hz, double dt) {
+  if (!(hz > 0)) return 1.0;
+  const double rc = 1 / (2 * std::numbers::pi * hz);
+  return dt / (dt + rc);
+}
+
+// ArduPilot's vertical chain (AC_PosControl::update_U_controller): the
+// height error to a climb rate (sqrt controller, P PSC_POSZ_P, within
+// WPNAV_ACCEL_Z), the climb-rate error (filtered at 5 Hz) to an acceleration
+// (P PSC_VELZ_P), the acceleration error against the measured one (filtered
+// at 20 Hz) to throttle (PSC_ACCZ_P, PSC_ACCZ_I about MOT_THST_HOVER), the
+// throttle raised by 1/cos(tilt) and smoothed at 2 Hz by the motors. Returns
+// the thrust per unit mass along the thrust axis.
+class VerticalController {
+ public:
+  VerticalController(const ArduCopterParams& p, double accel_limit, double dt)
+      : p_(p),
+        accel_limit_(accel_limit),
+        dt_(dt),
+        vel_gain_(lowpass_gain(5.0, dt)),
+        accel_gain_(lowpass_gain(20.0, dt)),
+        throttle_gain_(lowpass_gain(2.0, dt)),
+        // Throttle is thrust per hover thrust times the hover throttle; the
+        // PID's gains are throttle per 1000 cm/s^2.
+        to_accel_(kGravity / p.hover_throttle) {}
+
+  double update(const NavigationTarget& target, double z, double vz, double accel_z, double cos_tilt) {
+    const double climb = target.velocity.z() + sqrt_correction(target.position.z() - z, p_.pos_z_p, accel_limit_, 0);
+    vel_error_ += vel_gain_ * (climb - vz - vel_error_);
+    const double want = target.accel.z() + p_.vel_z_p * vel_error_;
+    accel_error_ += accel_gain_ * (want - accel_z - accel_error_);
+    integral_ += p_.accel_z_i * 0.1 * accel_error_ * dt_;
+    const double throttle = p_.hover_throttle + p_.accel_z_p * 0.1 * accel_error_ + integral_;
+    boosted_ += throttle_gain_ * (throttle / std::max(cos_tilt, 0.1) - boosted_);
+    return std::max(0.0, boosted_ * to_accel_);
+  }
+
+ private:
+  const ArduCopterParams& p_;
+  double accel_limit_, dt_, vel_gain_, accel_gain_, throttle_gain_, to_accel_;
+  double vel_error_ = 0, accel_error_ = 0, integral_ = 0;
+  double boosted_ = 0;
+
+ public:
+  void start() { boosted_ = p_.hover_throttle; }
 };
 
 // The airframe's drag (N) at airspeed `air` with the thrust along `up` (unit)
@@ -158,12 +209,6 @@ bool limit_accel(const Vec2& along, Vec2& accel, double limit) {
   }
   accel = cross + u * forward;
   return true;
-}
-
-double lowpass_gain(double hz, double dt) {
-  if (!(hz > 0)) return 1.0;
-  const double rc = 1 / (2 * std::numbers::pi * hz);
-  return dt / (dt + rc);
 }
 
 // The velocity loop: a PID on the filtered velocity error.
@@ -247,16 +292,23 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
   const std::size_t legs = mission.points.size() - 1;
 
   VelocityPid pid(params, dt);
-  HeadingShaper heading(params, dt);
+  // The heading and the drag change slowly: they are worked out every
+  // kSlowSteps control steps (100 Hz at 400 Hz) and held in between.
+  constexpr long kSlowSteps = 4;
+  HeadingShaper heading(params, dt * kSlowSteps);
+  Vec3 drag_accel = Vec3::Zero();
   AttitudeModel attitude(params, airframe, dt);
+  VerticalController vertical(params, limits.accel_z, dt);
+  vertical.start();
+  Vec3 accel_measured = Vec3::Zero();
   if (mission.points.size() > 1) {
     const Vec3 first = mission.points[1] - mission.points[0];
     heading.reset(first.head<2>());
   }
-  Vec3 pos = mission.points.front(), vel = Vec3::Zero(), thrust = Vec3::Zero();
+  Vec3 pos = mission.points.front(), vel = Vec3::Zero();
   NavigationTarget target{pos, Vec3::Zero(), Vec3::Zero()};
   Vec2 limit_vector = Vec2::Zero();
-  double track_scale = 1, t = 0, leave = -1, rest = -1;
+  double track_scale = 1, t = 0, leave = -1, rest = -1, max_accel2 = 0, speed = 0;
   std::vector<FlownSample> raw;
   raw.push_back({0, pos, vel, Vec3::Zero()});
   std::size_t rest_index = 0;
@@ -280,29 +332,37 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
     const Vec2 unlimited = accel_xy;
     const bool limited = limit_accel(target.velocity.head<2>(), accel_xy, tilt_limit);
     limit_vector = limited ? unlimited : Vec2::Zero();
-    const double vz = target.velocity.z() + params.pos_z_p * (target.position.z() - pos.z());
-    const double accel_z = target.accel.z() + params.vel_z_p * (vz - vel.z());
 
-    commanded.push_back(accel_xy);
-    const Vec2 applied = commanded.front();
-    commanded.pop_front();
-    thrust.z() += (accel_z - thrust.z()) * (dt / airframe.lift_lag_s);
-    thrust.head<2>() = (kGravity + thrust.z()) * attitude.update(applied / kGravity);
-    const Vec2& yaw = heading.update(target.velocity.head<2>(), target.accel.head<2>(), 0.05 * limits.speed_xy);
+    Vec2 applied = accel_xy;
+    if (delay_steps > 0) {
+      commanded.push_back(accel_xy);
+      applied = commanded.front();
+      commanded.pop_front();
+    }
+    const Vec2 lean = attitude.update(applied / kGravity);
+    const double cos_tilt = 1 / std::sqrt(1 + lean.squaredNorm());
+    const Vec3 axis(lean.x() * cos_tilt, lean.y() * cos_tilt, cos_tilt);
+    const double specific = vertical.update(target, pos.z(), vel.z(), accel_measured.z(), cos_tilt);
     const Vec3 air = vel - wind;
-    const Vec3 specific(thrust.x(), thrust.y(), kGravity + thrust.z());
-    const double specific_norm = specific.norm();
-    const Vec3 up = specific / specific_norm;
-    Vec3 accel = thrust + drag_force(airframe, air, up, airframe.mass_kg * specific_norm, yaw) / airframe.mass_kg;
-    accel.z() = thrust.z();  // the altitude loop holds height whatever the drag
-    const double speed_before = vel.norm();
+    // Air flowing in along the thrust axis takes thrust away (SIM_Motor).
+    const double inflow = std::max(0.0, air.dot(axis));
+    const double thrust_n = std::max(
+        0.0, airframe.mass_kg * specific - 0.5 * airframe.air_density * airframe.inflow_area_m2 * inflow * inflow);
+    if (step % kSlowSteps == 1) {
+      const Vec2& nose = heading.update(target.velocity.head<2>(), target.accel.head<2>(), 0.05 * limits.speed_xy);
+      drag_accel = drag_force(airframe, air, axis, thrust_n, nose) / airframe.mass_kg;
+    }
+    Vec3 accel = axis * (thrust_n / airframe.mass_kg) + drag_accel;
+    accel.z() -= kGravity;
+    accel_measured = accel;
+    const double speed_before = speed;
     vel += accel * dt;
     pos += vel * dt;
     t = static_cast<double>(step) * dt;
-    const double speed = vel.norm();
+    speed = vel.norm();
     if (rest < 0) {
       if (limited) out.tilt_saturated = true;
-      out.max_tilt_deg = std::max(out.max_tilt_deg, std::atan(accel_xy.norm() / kGravity) * 180 / std::numbers::pi);
+      max_accel2 = std::max(max_accel2, accel_xy.squaredNorm());
       if (leave < 0 && speed >= options.rest_speed_mps)
         leave = t - dt * (speed - options.rest_speed_mps) / std::max(speed - speed_before, 1e-12);
     }
@@ -326,6 +386,7 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
       if (!options.waypoint_times) break;
     }
   }
+  out.max_tilt_deg = std::atan(std::sqrt(max_accel2) / kGravity) * 180 / std::numbers::pi;
   out.completed = rest >= 0;
   if (leave < 0) leave = 0;
   if (rest < 0) {

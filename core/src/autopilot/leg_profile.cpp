@@ -286,8 +286,10 @@ LegState LegProfile::evaluate(std::size_t i, double t) const {
 
 LegState LegProfile::at(double t) const {
   if (!built_) return {};
-  std::size_t i = 0;
+  // The first phase not yet over at t, searched from the last one found.
+  std::size_t i = hint_ < kPhases && (hint_ == 0 || !(t < phases_[hint_ - 1].end_time)) ? hint_ : 0;
   while (i < kPhases && !(t < phases_[i].end_time)) ++i;
+  hint_ = i;
   LegState s;
   if (i == 0 || i == kPhases) {
     const Phase& p = phases_[i == 0 ? 0 : kPhases - 1];

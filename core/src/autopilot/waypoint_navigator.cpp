@@ -110,10 +110,15 @@ NavigationTarget WaypointNavigator::advance(double dt, const Vec3& vehicle, doub
     if (hold_left_ < 0) start_from_rest(k_ + 1);
     return {here, Vec3::Zero(), Vec3::Zero()};
   }
-  prev_.advance(dt);
+  // The previous leg adds its last stretch while the blend lasts; once over
+  // it sits at its end, which is this leg's origin, and adds nothing.
+  NavigationTarget from_prev;
+  if (!prev_.profile.empty() && !prev_.finished()) {
+    prev_.advance(dt);
+    from_prev = prev_.at(prev_.elapsed);
+    from_prev.position -= prev_.delta;
+  }
   this_.advance(dt);
-  NavigationTarget from_prev = prev_.at(prev_.elapsed);
-  from_prev.position -= prev_.delta;
   const NavigationTarget from_this = this_.at(this_.elapsed);
   NavigationTarget target{origin_ + from_prev.position + from_this.position, from_prev.velocity + from_this.velocity,
                           from_prev.accel + from_this.accel};

@@ -28,6 +28,8 @@ struct ArduCopterParams {
   double vel_xy_imax = 10.0;  ///< m/s^2 (PSC_VELXY_IMAX 1000 cm/s^2)
   double vel_xy_filter_hz = 5.0, vel_xy_d_filter_hz = 5.0;
   double pos_z_p = 1.0, vel_z_p = 5.0;
+  double accel_z_p = 0.5, accel_z_i = 1.0;  ///< PSC_ACCZ_P, PSC_ACCZ_I: throttle per 1000 cm/s^2 (and per s)
+  double hover_throttle = 0.39;             ///< MOT_THST_HOVER: the throttle that hovers
 
   /// The jerk's rate of change ArduCopter derives from the jerk and the
   /// attitude's time constant (half what the airframe could follow).

@@ -87,6 +87,7 @@ class LegProfile {
   [[nodiscard]] LegState evaluate(std::size_t phase, double t) const;
 
   std::array<Phase, kPhases> phases_{};
+  mutable std::size_t hint_ = 0;  ///< the phase the last at() found: time mostly moves on
   LegLimits limits_;
   double length_ = 0;
   bool built_ = false;
