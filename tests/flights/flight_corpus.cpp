@@ -44,6 +44,7 @@ autopilot::ArduCopterParams params_from(const nlohmann::json& v) {
   p.nav.wp_radius = std::max(0.05, param(v, "WPNAV_RADIUS", 200) / 100);
   p.angle_max_deg = param(v, "ANGLE_MAX", 3000) / 100;
   p.input_tc_s = param(v, "ATC_INPUT_TC", 0.15);
+  p.land_speed_mps = param(v, "LAND_SPEED", 50) / 100;
   return p;
 }
 

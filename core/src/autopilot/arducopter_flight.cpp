@@ -309,6 +309,7 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
   NavigationTarget target{pos, Vec3::Zero(), Vec3::Zero()};
   Vec2 limit_vector = Vec2::Zero();
   double track_scale = 1, t = 0, leave = -1, rest = -1, max_accel2 = 0, speed = 0;
+  double land_rate = 0, land_drop = 0;
   std::vector<FlownSample> raw;
   raw.push_back({0, pos, vel, Vec3::Zero()});
   std::size_t rest_index = 0;
@@ -325,6 +326,17 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
     }
     track_scale += (scale - track_scale) * (dt / track_tc);
     target = nav.advance(track_scale * dt, pos, t);
+    if (nav.done()) {
+      // NAV_LAND: after a short leg to the land point, a descent at
+      // LAND_SPEED reached within WPNAV_ACCEL_Z (it decides how close the
+      // vehicle comes to the goal while it settles).
+      if (t >= nav.reached_s().back() + params.land_delay_s) {
+        land_rate = std::max(land_rate - limits.accel_z * dt, -params.land_speed_mps);
+        land_drop += land_rate * dt;
+      }
+      target.position.z() += land_drop;
+      target.velocity.z() = land_rate;
+    }
 
     const Vec2 correction = sqrt_correction((target.position - pos).head<2>(), params.pos_xy_p, limits.accel_xy, 0.0);
     const Vec2 vel_error = target.velocity.head<2>() + correction - vel.head<2>();
@@ -413,6 +425,10 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
     all.insert(all.end(), tail.begin(), tail.end());
     out.waypoint_times_s.push_back(0);
     std::size_t from = 0;
+    // The vehicle flies its altitudes above where it armed, home_height above
+    // the ground the file's altitudes are measured from: its closest
+    // approach is to the waypoint that much lower in its own frame.
+    const Vec3 lift(0, 0, airframe.home_height_m);
     for (std::size_t k = 1; k < mission.points.size(); ++k) {
       double until = std::numeric_limits<double>::infinity();
       if (k < out.reached_s.size())
@@ -423,7 +439,7 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
       while (last < all.size() && all[last].t <= until) ++last;
       last = std::min(all.size(), last + 1);
       std::size_t at = from;
-      out.waypoint_times_s.push_back(closest_time(all, from, last, mission.points[k], &at));
+      out.waypoint_times_s.push_back(closest_time(all, from, last, mission.points[k] - lift, &at));
       from = at;
     }
   }

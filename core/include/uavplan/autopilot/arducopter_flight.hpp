@@ -30,6 +30,11 @@ struct ArduCopterParams {
   double pos_z_p = 1.0, vel_z_p = 5.0;
   double accel_z_p = 0.5, accel_z_i = 1.0;  ///< PSC_ACCZ_P, PSC_ACCZ_I: throttle per 1000 cm/s^2 (and per s)
   double hover_throttle = 0.39;             ///< MOT_THST_HOVER: the throttle that hovers
+  double land_speed_mps = 0.5;              ///< LAND_SPEED: the descent after the goal (NAV_LAND)
+  /// How long after the goal counts reached the NAV_LAND descent begins
+  /// (ArduCopter first flies a leg to the land point at its altitude; 1.3 s
+  /// in SITL).
+  double land_delay_s = 1.3;
 
   /// The jerk's rate of change ArduCopter derives from the jerk and the
   /// attitude's time constant (half what the airframe could follow).
