@@ -179,11 +179,11 @@ Flight load_flight(const std::string& folder) {
   f.params = params_from(values);
   const double wind = param(values, "SIM_WIND_SPD", 0), from = param(values, "SIM_WIND_DIR", 180);
   if (wind > 0) {
-    double height = 0;
-    for (const Vec3& p : f.mission.points) height += p.z() / static_cast<double>(f.mission.points.size());
-    const double scale = param(values, "SIM_WIND_T", 0) == 0 ? std::sqrt(std::max(height, 0.0) / 60) : 1.0;
+    // SIM_WIND_DIR is where the wind blows from; SIM_WIND_T 0 (the default)
+    // weakens it as sqrt(h / SIM_WIND_T_ALT) below SIM_WIND_T_ALT (60 m).
     const double rad = from * M_PI / 180;
-    f.wind = -wind * scale * Vec3(std::sin(rad), std::cos(rad), 0);
+    f.wind = -wind * Vec3(std::sin(rad), std::cos(rad), 0);
+    if (param(values, "SIM_WIND_T", 0) == 0) f.wind_sqrt_below_m = param(values, "SIM_WIND_T_ALT", 60);
   }
   const nlohmann::json legs = nlohmann::json::parse(read_text(dir / "legs.json"));
   f.total_time_s = legs.at("total_time_s").get<double>();
@@ -237,13 +237,15 @@ autopilot::Airframe sitl_airframe(double flight_altitude_amsl_m) {
   const double outflow = 2 * hover_power / hover;
   a.inflow_area_m2 = hover / (0.5 * rho_ref * outflow * outflow);
   a.tilt_lag_s = 0.03;
-  a.lift_lag_s = 0.1;
   a.home_height_m = 0.07;
   return a;
 }
 
 Comparison compare(const Flight& flight, const autopilot::Airframe& airframe) {
-  const autopilot::FlownTrajectory flown = autopilot::fly(flight.mission, flight.params, airframe, flight.wind);
+  autopilot::FlyOptions options;
+  options.wind_sqrt_below_m = flight.wind_sqrt_below_m;
+  const autopilot::FlownTrajectory flown =
+      autopilot::fly(flight.mission, flight.params, airframe, flight.wind, options);
   const autopilot::AutopilotFrame frame(flight.home_lat, flight.home_lon);
   const geodesy::LocalFrame enu(flight.home_lat, flight.home_lon, flight.home_alt);
   std::vector<double> mt;

@@ -23,7 +23,8 @@ struct Flight {
   autopilot::WaypointMission mission;  ///< in the autopilot's frame about home
   std::vector<Vec3> waypoints_enu;     ///< the mission's points in home's ENU (legs.json)
   autopilot::ArduCopterParams params;
-  Vec3 wind = Vec3::Zero();  ///< the air's ENU velocity at flight height
+  Vec3 wind = Vec3::Zero();      ///< the air's ENU velocity (at SIM_WIND_T_ALT and above)
+  double wind_sqrt_below_m = 0;  ///< FlyOptions::wind_sqrt_below_m
   std::vector<FlownPoint> flown;
   double total_time_s = 0;
   std::vector<double> waypoint_times_s;    ///< t_closest_s per NAV_WAYPOINT

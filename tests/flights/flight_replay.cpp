@@ -1,7 +1,7 @@
 // Flies every flight of the corpus (or the folders given) with the model
 // and prints how each compares with the flown track: the tool behind the
 // calibration in docs/autopilot-model.md. `--set name=value` overrides an
-// airframe value (mass, drag_area, rotor_drag, tilt_lag, lift_lag, home_height);
+// airframe or autopilot value (see `settable` below);
 // `--dump DIR` writes each flight's model track to DIR/NAME.csv.
 #include <algorithm>
 #include <chrono>
@@ -45,29 +45,35 @@ int main(int argc, char** argv) {
   double worst_ratio = 0, worst_dt = 0, worst_h = 0, worst_v = 0;
   for (const std::string& folder : folders) {
     try {
-      const flights::Flight f = flights::load_flight(folder);
+      flights::Flight f = flights::load_flight(folder);
       autopilot::Airframe airframe = flights::sitl_airframe(f.home_alt + f.mission.points.front().z());
+      autopilot::ArduCopterParams& params = f.params;
+      const std::pair<const char*, double*> settable[] = {
+          {"mass", &airframe.mass_kg},
+          {"drag_area", &airframe.drag_area_m2},
+          {"rotor_drag", &airframe.rotor_drag_ns_per_m},
+          {"inflow_area", &airframe.inflow_area_m2},
+          {"tilt_lag", &airframe.tilt_lag_s},
+          {"tilt_delay", &airframe.tilt_delay_s},
+          {"home_height", &airframe.home_height_m},
+          {"input_tc", &params.input_tc_s},
+          {"angle_p", &params.angle_p},
+          {"yaw_slew", &params.yaw_slew_dps},
+          {"pos_xy_p", &params.pos_xy_p},
+          {"vel_xy_p", &params.vel_xy_p},
+          {"vel_xy_i", &params.vel_xy_i},
+          {"vel_xy_d", &params.vel_xy_d},
+          {"land_delay", &params.land_delay_s},
+      };
       for (const auto& [k, v] : sets) {
-        if (k == "mass")
-          airframe.mass_kg = v;
-        else if (k == "drag_area")
-          airframe.drag_area_m2 = v;
-        else if (k == "rotor_drag")
-          airframe.rotor_drag_ns_per_m = v;
-        else if (k == "tilt_lag")
-          airframe.tilt_lag_s = v;
-        else if (k == "lift_lag")
-          airframe.lift_lag_s = v;
-        else if (k == "tilt_delay")
-          airframe.tilt_delay_s = v;
-        else if (k == "home_height")
-          airframe.home_height_m = v;
-        else if (k == "inflow_area")
-          airframe.inflow_area_m2 = v;
-        else {
+        double* target = nullptr;
+        for (const auto& [name, field] : settable)
+          if (k == name) target = field;
+        if (!target) {
           std::fprintf(stderr, "unknown --set %s\n", k.c_str());
           return 2;
         }
+        *target = v;
       }
       const flights::Comparison c = flights::compare(f, airframe);
       const double ratio = c.model_time_s / c.flown_time_s;

@@ -296,7 +296,12 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
   // kSlowSteps control steps (100 Hz at 400 Hz) and held in between.
   constexpr long kSlowSteps = 4;
   HeadingShaper heading(params, dt * kSlowSteps);
-  Vec3 drag_accel = Vec3::Zero();
+  // The wind where the vehicle is (SITL's height profile, if asked).
+  const auto wind_at = [&](double z) -> Vec3 {
+    const double below = options.wind_sqrt_below_m, h = std::max(0.0, z + airframe.home_height_m);
+    return below > 0 && h < below ? Vec3(wind * std::sqrt(h / below)) : wind;
+  };
+  Vec3 drag_accel = Vec3::Zero(), wind_here = wind_at(mission.points.front().z());
   AttitudeModel attitude(params, airframe, dt);
   VerticalController vertical(params, limits.accel_z, dt);
   vertical.start();
@@ -355,12 +360,13 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
     const double cos_tilt = 1 / std::sqrt(1 + lean.squaredNorm());
     const Vec3 axis(lean.x() * cos_tilt, lean.y() * cos_tilt, cos_tilt);
     const double specific = vertical.update(target, pos.z(), vel.z(), accel_measured.z(), cos_tilt);
-    const Vec3 air = vel - wind;
+    const Vec3 air = vel - wind_here;
     // Air flowing in along the thrust axis takes thrust away (SIM_Motor).
     const double inflow = std::max(0.0, air.dot(axis));
     const double thrust_n = std::max(
         0.0, airframe.mass_kg * specific - 0.5 * airframe.air_density * airframe.inflow_area_m2 * inflow * inflow);
     if (step % kSlowSteps == 1) {
+      wind_here = wind_at(pos.z());
       const Vec2& nose = heading.update(target.velocity.head<2>(), target.accel.head<2>(), 0.05 * limits.speed_xy);
       drag_accel = drag_force(airframe, air, axis, thrust_n, nose) / airframe.mass_kg;
     }

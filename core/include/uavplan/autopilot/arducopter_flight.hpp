@@ -56,7 +56,6 @@ struct Airframe {
   double air_density = 1.225;
   double tilt_lag_s = 0.03;   ///< how the attained roll and pitch rates follow the rate loop's target (first order)
   double tilt_delay_s = 0.0;  ///< and how late (a dead time)
-  double lift_lag_s = 0.1;    ///< how the vertical thrust follows its command
   /// How high the autopilot sits above the ground when it arms: its home
   /// altitude, from which the file's relative altitudes are flown.
   double home_height_m = 0.0;
@@ -81,10 +80,13 @@ struct FlownTrajectory {
 };
 
 struct FlyOptions {
-  double control_rate_hz = 400;               ///< ArduCopter's main loop
-  int sample_every = 4;                       ///< store every n-th control step
-  double max_time_s = 7200;                   ///< give up (completed = false) after this
-  double rest_speed_mps = 0.1;                ///< at rest below this speed, as the SITL corpus measures it
+  double control_rate_hz = 400;  ///< ArduCopter's main loop
+  int sample_every = 4;          ///< store every n-th control step
+  double max_time_s = 7200;      ///< give up (completed = false) after this
+  double rest_speed_mps = 0.1;   ///< at rest below this speed, as the SITL corpus measures it
+  /// > 0: the wind weakens below this height above home as sqrt(h / it)
+  /// (ArduPilot SITL's SIM_WIND_T 0 profile, SIM_WIND_T_ALT); 0: uniform.
+  double wind_sqrt_below_m = 0;
   bool waypoint_times = true;                 ///< time each waypoint's closest approach (flies on 3 s past the goal)
   std::vector<Vec3>* target_track = nullptr;  ///< diagnostics: the navigation target at each stored sample
   /// Diagnostics: the navigation target (position, velocity, acceleration) at
