@@ -237,6 +237,9 @@ autopilot::Airframe sitl_airframe(double flight_altitude_amsl_m) {
   const double outflow = 2 * hover_power / hover;
   a.inflow_area_m2 = hover / (0.5 * rho_ref * outflow * outflow);
   a.tilt_lag_s = 0.03;
+  // Calibrated on the corpus (docs/autopilot-model.md): the best fit lies
+  // between 0.04 and 0.055 s.
+  a.position_lag_s = 0.05;
   a.home_height_m = 0.07;
   return a;
 }

@@ -55,6 +55,7 @@ int main(int argc, char** argv) {
           {"inflow_area", &airframe.inflow_area_m2},
           {"tilt_lag", &airframe.tilt_lag_s},
           {"tilt_delay", &airframe.tilt_delay_s},
+          {"position_lag", &airframe.position_lag_s},
           {"home_height", &airframe.home_height_m},
           {"input_tc", &params.input_tc_s},
           {"angle_p", &params.angle_p},

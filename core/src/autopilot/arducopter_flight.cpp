@@ -14,30 +14,40 @@ namespace {
 
 constexpr double kGravity = 9.80665;  // ArduPilot's GRAVITY_MSS
 
-// ArduPilot's sqrt controller: the correction (a rate) for `error`,
+// ArduPilot's sqrt controller: the correction (a rate) for an error,
 // proportional at `p` near zero, farther out the rate that can still stop
 // at `accel`; with `dt` > 0 never more than closes the error in one step.
-double sqrt_correction(double error, double p, double accel, double dt) {
-  const double e = std::abs(error);
-  double out;
-  if (!(accel > 0)) {
-    out = p * e;
-  } else if (!(p > 0)) {
-    out = std::sqrt(2 * accel * e);
-  } else {
-    const double linear = accel / (p * p);
-    out = e > linear ? std::sqrt(2 * accel * (e - linear / 2)) : p * e;
-  }
-  if (dt > 0) out = std::min(out, e / dt);
-  return error < 0 ? -out : out;
-}
+// The limits are fixed once: it runs every control step.
+class SqrtController {
+ public:
+  SqrtController(double p, double accel, double dt)
+      : p_(p), accel_(accel), linear_(accel > 0 && p > 0 ? accel / (p * p) : 0), inv_dt_(dt > 0 ? 1 / dt : 0) {}
 
-// The same along the error's direction (the position loop's correction).
-Vec2 sqrt_correction(const Vec2& error, double p, double accel, double dt) {
-  const double e = error.norm();
-  if (!(e > 0)) return Vec2::Zero();
-  return error * (sqrt_correction(e, p, accel, dt) / e);
-}
+  [[nodiscard]] double operator()(double error) const {
+    const double e = std::abs(error);
+    double out;
+    if (!(accel_ > 0))
+      out = p_ * e;
+    else if (!(p_ > 0))
+      out = std::sqrt(2 * accel_ * e);
+    else
+      out = e > linear_ ? std::sqrt(2 * accel_ * (e - linear_ / 2)) : p_ * e;
+    if (inv_dt_ > 0) out = std::min(out, e * inv_dt_);
+    return error < 0 ? -out : out;
+  }
+  /// Along the error's direction (the position loop's correction).
+  [[nodiscard]] Vec2 operator()(const Vec2& error) const {
+    const double e2 = error.squaredNorm();
+    // Within the proportional region no root is needed (the common case).
+    if (inv_dt_ == 0 && accel_ > 0 && p_ > 0 && e2 <= linear_ * linear_) return error * p_;
+    const double e = std::sqrt(e2);
+    if (!(e > 0)) return Vec2::Zero();
+    return error * ((*this)(e) / e);
+  }
+
+ private:
+  double p_, accel_, linear_, inv_dt_;
+};
 
 // The heading the attitude controller holds (WP_YAW_BEHAVIOR 2: along the
 // target's velocity), shaped as ArduPilot shapes it: the turn rate fed
@@ -50,7 +60,8 @@ class HeadingShaper {
       : p_(1 / std::max(p.input_tc_s, 0.01)),
         slew_(p.yaw_slew_dps * std::numbers::pi / 180),
         accel_(p.yaw_accel_max_dss * std::numbers::pi / 180),
-        dt_(dt) {}
+        dt_(dt),
+        correct_(p_, accel_, dt) {}
 
   // `velocity`, `accel`: the navigation target's; `moving`: fast enough
   // for the heading to follow it (5 % of WPNAV_SPEED).
@@ -62,7 +73,7 @@ class HeadingShaper {
       error = std::atan2(cross, nose_.dot(velocity));
       rate_ff = std::clamp((velocity.x() * accel.y() - velocity.y() * accel.x()) / speed2, -slew_, slew_);
     }
-    const double want = std::clamp(rate_ff + sqrt_correction(error, p_, accel_, dt_), -slew_, slew_);
+    const double want = std::clamp(rate_ff + correct_(error), -slew_, slew_);
     rate_ = std::clamp(want, rate_ - accel_ * dt_, rate_ + accel_ * dt_);
     const double turn = rate_ * dt_;
     nose_ += turn * Vec2(-nose_.y(), nose_.x());
@@ -75,6 +86,7 @@ class HeadingShaper {
 
  private:
   double p_, slew_, accel_, dt_;
+  SqrtController correct_;
   Vec2 nose_ = Vec2(0, 1);
   double rate_ = 0;
 };
@@ -91,6 +103,7 @@ class AttitudeModel {
       : p_(1 / std::max(p.input_tc_s, 0.01)),
         accel_(p.roll_pitch_accel_max_dss * std::numbers::pi / 180),
         linear_(accel_ / (p_ * p_)),
+        inv_dt_(1 / dt),
         angle_p_(p.angle_p),
         rate_gain_(a.tilt_lag_s > 0 ? std::min(1.0, dt / a.tilt_lag_s) : 1.0),
         dt_(dt) {}
@@ -100,23 +113,26 @@ class AttitudeModel {
   // same for small tilts; the angular acceleration limit, which rarely
   // binds, is taken as a limit on the lean's.
   Vec2 update(const Vec2& lean) {
-    const double step = accel_ * dt_;
-    for (int i = 0; i < 2; ++i) {
-      const double error = lean[i] - target_[i], e = std::abs(error);
-      double rate = e <= linear_ ? p_ * e : std::sqrt(2 * accel_ * (e - linear_ / 2));
-      rate = std::min(rate, e / dt_);
-      if (error < 0) rate = -rate;
-      target_rate_[i] = std::clamp(rate, target_rate_[i] - step, target_rate_[i] + step);
+    const Vec2 error = lean - target_;
+    Vec2 rate = p_ * error;  // the proportional region, where the shaping almost always is
+    if (error.cwiseAbs().maxCoeff() > linear_) {
+      for (int i = 0; i < 2; ++i) {
+        const double e = std::abs(error[i]);
+        if (e <= linear_) continue;
+        rate[i] = std::min(std::sqrt(2 * accel_ * (e - linear_ / 2)), e * inv_dt_);
+        if (error[i] < 0) rate[i] = -rate[i];
+      }
     }
+    const double step = accel_ * dt_;
+    target_rate_ = rate.array().max(target_rate_.array() - step).min(target_rate_.array() + step).matrix();
     target_ += target_rate_ * dt_;
-    const Vec2 rate_cmd = target_rate_ + angle_p_ * (target_ - tilt_);
-    rate_ += (rate_cmd - rate_) * rate_gain_;
+    rate_ += (target_rate_ + angle_p_ * (target_ - tilt_) - rate_) * rate_gain_;
     tilt_ += rate_ * dt_;
     return tilt_;
   }
 
  private:
-  double p_, accel_, linear_, angle_p_, rate_gain_, dt_;
+  double p_, accel_, linear_, inv_dt_, angle_p_, rate_gain_, dt_;
   Vec2 target_ = Vec2::Zero(), target_rate_ = Vec2::Zero(), tilt_ = Vec2::Zero(), rate_ = Vec2::Zero();
 };
 
@@ -131,13 +147,13 @@ double lowpass_gain(double hz, double dt) {
 // WPNAV_ACCEL_Z), the climb-rate error (filtered at 5 Hz) to an acceleration
 // (P PSC_VELZ_P), the acceleration error against the measured one (filtered
 // at 20 Hz) to throttle (PSC_ACCZ_P, PSC_ACCZ_I about MOT_THST_HOVER), the
-// throttle raised by 1/cos(tilt) and smoothed at 2 Hz by the motors. Returns
+// throttle raised by 1/cos(tilt) (at most 10x) and smoothed at 2 Hz by the motors. Returns
 // the thrust per unit mass along the thrust axis.
 class VerticalController {
  public:
   VerticalController(const ArduCopterParams& p, double accel_limit, double dt)
       : p_(p),
-        accel_limit_(accel_limit),
+        correct_(p.pos_z_p, accel_limit, 0),
         dt_(dt),
         vel_gain_(lowpass_gain(5.0, dt)),
         accel_gain_(lowpass_gain(20.0, dt)),
@@ -146,20 +162,21 @@ class VerticalController {
         // PID's gains are throttle per 1000 cm/s^2.
         to_accel_(kGravity / p.hover_throttle) {}
 
-  double update(const NavigationTarget& target, double z, double vz, double accel_z, double cos_tilt) {
-    const double climb = target.velocity.z() + sqrt_correction(target.position.z() - z, p_.pos_z_p, accel_limit_, 0);
+  double update(const NavigationTarget& target, double z, double vz, double accel_z, double sec_tilt) {
+    const double climb = target.velocity.z() + correct_(target.position.z() - z);
     vel_error_ += vel_gain_ * (climb - vz - vel_error_);
     const double want = target.accel.z() + p_.vel_z_p * vel_error_;
     accel_error_ += accel_gain_ * (want - accel_z - accel_error_);
     integral_ += p_.accel_z_i * 0.1 * accel_error_ * dt_;
     const double throttle = p_.hover_throttle + p_.accel_z_p * 0.1 * accel_error_ + integral_;
-    boosted_ += throttle_gain_ * (throttle / std::max(cos_tilt, 0.1) - boosted_);
+    boosted_ += throttle_gain_ * (throttle * std::min(sec_tilt, 10.0) - boosted_);
     return std::max(0.0, boosted_ * to_accel_);
   }
 
  private:
   const ArduCopterParams& p_;
-  double accel_limit_, dt_, vel_gain_, accel_gain_, throttle_gain_, to_accel_;
+  SqrtController correct_;
+  double dt_, vel_gain_, accel_gain_, throttle_gain_, to_accel_;
   double vel_error_ = 0, accel_error_ = 0, integral_ = 0;
   double boosted_ = 0;
 
@@ -217,6 +234,7 @@ class VelocityPid {
   VelocityPid(const ArduCopterParams& p, double dt)
       : p_(p),
         dt_(dt),
+        inv_dt_(1 / dt),
         error_gain_(lowpass_gain(p.vel_xy_filter_hz, dt)),
         d_gain_(lowpass_gain(p.vel_xy_d_filter_hz, dt)) {}
 
@@ -226,25 +244,27 @@ class VelocityPid {
       previous_ = error_;
       started_ = true;
     }
-    derivative_ += d_gain_ * ((error_ - previous_) / dt_ - derivative_);
+    derivative_ += d_gain_ * ((error_ - previous_) * inv_dt_ - derivative_);
     previous_ = error_;
     // AC_PID_2D's anti-windup: while the output presses against a limit,
     // the integrator may turn towards the error but not grow along it.
     const Vec2 delta = p_.vel_xy_i * error_ * dt_;
-    const double before = integral_.norm();
-    integral_ += delta;
     if (delta.dot(limited_by) > 0) {
-      const double after = integral_.norm();
-      if (after > before) integral_ *= before / after;
+      const double before = integral_.squaredNorm();
+      integral_ += delta;
+      const double after = integral_.squaredNorm();
+      if (after > before) integral_ *= std::sqrt(before / after);
+    } else {
+      integral_ += delta;
     }
-    const double n = integral_.norm();
-    if (n > p_.vel_xy_imax) integral_ *= p_.vel_xy_imax / n;
+    const double n = integral_.squaredNorm();
+    if (n > p_.vel_xy_imax * p_.vel_xy_imax) integral_ *= p_.vel_xy_imax / std::sqrt(n);
     return p_.vel_xy_p * error_ + integral_ + p_.vel_xy_d * derivative_;
   }
 
  private:
   const ArduCopterParams& p_;
-  double dt_, error_gain_, d_gain_;
+  double dt_, inv_dt_, error_gain_, d_gain_;
   Vec2 error_ = Vec2::Zero(), previous_ = Vec2::Zero(), derivative_ = Vec2::Zero(), integral_ = Vec2::Zero();
   bool started_ = false;
 };
@@ -285,12 +305,14 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
   WaypointNavigator nav(mission, limits);
   const double dt = 1 / options.control_rate_hz;
   const double tilt_limit = kGravity * std::tan(params.angle_max_deg * std::numbers::pi / 180);
-  const double track_tc = limits.jerk > 0 ? limits.accel_xy / limits.jerk : 1.0;
+  const double track_tc = limits.jerk > 0 ? limits.accel_xy / limits.jerk : 1.0, track_gain = dt / track_tc;
+  const double inv_mass = 1 / airframe.mass_kg;
   const Vec3 goal = mission.points.back();
   const double last_leg = (mission.points.back() - mission.points[mission.points.size() - 2]).norm();
   const double rest_radius = std::max(0.25, std::min(2.0, last_leg / 2));
   const std::size_t legs = mission.points.size() - 1;
 
+  const SqrtController position_p(params.pos_xy_p, limits.accel_xy, 0);
   VelocityPid pid(params, dt);
   // The heading and the drag change slowly: they are worked out every
   // kSlowSteps control steps (100 Hz at 400 Hz) and held in between.
@@ -313,24 +335,34 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
   Vec3 pos = mission.points.front(), vel = Vec3::Zero();
   NavigationTarget target{pos, Vec3::Zero(), Vec3::Zero()};
   Vec2 limit_vector = Vec2::Zero();
-  double track_scale = 1, t = 0, leave = -1, rest = -1, max_accel2 = 0, speed = 0;
+  double track_scale = 1, t = 0, leave = -1, rest = -1, max_accel2 = 0, speed2 = 0;
+  const double rest2 = options.rest_speed_mps * options.rest_speed_mps;
   double land_rate = 0, land_drop = 0;
   std::vector<FlownSample> raw;
   raw.push_back({0, pos, vel, Vec3::Zero()});
   std::size_t rest_index = 0;
   const std::size_t delay_steps = static_cast<std::size_t>(std::lround(airframe.tilt_delay_s / dt));
   std::deque<Vec2> commanded(delay_steps, Vec2::Zero());
+  // The position the autopilot's estimator reports lags the true one
+  // (Airframe::position_lag_s): a ring of the past horizontal positions.
+  std::vector<Vec2> past(static_cast<std::size_t>(std::lround(airframe.position_lag_s / dt)) + 1, pos.head<2>());
+  std::size_t oldest = 0;
+  Vec3 estimate = pos;
   for (long step = 1; t < options.max_time_s; ++step) {
+    past[oldest] = pos.head<2>();
+    oldest = (oldest + 1) % past.size();
+    estimate << past[oldest], pos.z();
     // ArduCopter slows the target's clock when the vehicle falls behind it.
     double scale = 1;
     const double target_speed = target.velocity.norm();
     if (target_speed > 0) {
-      const Vec3 d = target.velocity / target_speed;
+      const double inv_speed = 1 / target_speed;
+      const Vec3 d = target.velocity * inv_speed;
       scale =
-          std::clamp(0.05 + (vel.dot(d) - params.pos_xy_p * (target.position - pos).dot(d)) / target_speed, 0.0, 1.0);
+          std::clamp(0.05 + (vel.dot(d) - params.pos_xy_p * (target.position - estimate).dot(d)) * inv_speed, 0.0, 1.0);
     }
-    track_scale += (scale - track_scale) * (dt / track_tc);
-    target = nav.advance(track_scale * dt, pos, t);
+    track_scale += (scale - track_scale) * track_gain;
+    target = nav.advance(track_scale * dt, estimate, t);
     if (nav.done()) {
       // NAV_LAND: after a short leg to the land point, a descent at
       // LAND_SPEED reached within WPNAV_ACCEL_Z (it decides how close the
@@ -343,7 +375,7 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
       target.velocity.z() = land_rate;
     }
 
-    const Vec2 correction = sqrt_correction((target.position - pos).head<2>(), params.pos_xy_p, limits.accel_xy, 0.0);
+    const Vec2 correction = position_p((target.position - estimate).head<2>());
     const Vec2 vel_error = target.velocity.head<2>() + correction - vel.head<2>();
     Vec2 accel_xy = target.accel.head<2>() + pid.update(vel_error, limit_vector);
     const Vec2 unlimited = accel_xy;
@@ -356,10 +388,10 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
       applied = commanded.front();
       commanded.pop_front();
     }
-    const Vec2 lean = attitude.update(applied / kGravity);
-    const double cos_tilt = 1 / std::sqrt(1 + lean.squaredNorm());
+    const Vec2 lean = attitude.update(applied * (1 / kGravity));
+    const double sec_tilt = std::sqrt(1 + lean.squaredNorm()), cos_tilt = 1 / sec_tilt;
     const Vec3 axis(lean.x() * cos_tilt, lean.y() * cos_tilt, cos_tilt);
-    const double specific = vertical.update(target, pos.z(), vel.z(), accel_measured.z(), cos_tilt);
+    const double specific = vertical.update(target, pos.z(), vel.z(), accel_measured.z(), sec_tilt);
     const Vec3 air = vel - wind_here;
     // Air flowing in along the thrust axis takes thrust away (SIM_Motor).
     const double inflow = std::max(0.0, air.dot(axis));
@@ -368,21 +400,23 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
     if (step % kSlowSteps == 1) {
       wind_here = wind_at(pos.z());
       const Vec2& nose = heading.update(target.velocity.head<2>(), target.accel.head<2>(), 0.05 * limits.speed_xy);
-      drag_accel = drag_force(airframe, air, axis, thrust_n, nose) / airframe.mass_kg;
+      drag_accel = drag_force(airframe, air, axis, thrust_n, nose) * inv_mass;
     }
-    Vec3 accel = axis * (thrust_n / airframe.mass_kg) + drag_accel;
+    Vec3 accel = axis * (thrust_n * inv_mass) + drag_accel;
     accel.z() -= kGravity;
     accel_measured = accel;
-    const double speed_before = speed;
+    const double speed2_before = speed2;
     vel += accel * dt;
     pos += vel * dt;
     t = static_cast<double>(step) * dt;
-    speed = vel.norm();
+    speed2 = vel.squaredNorm();
     if (rest < 0) {
       if (limited) out.tilt_saturated = true;
       max_accel2 = std::max(max_accel2, accel_xy.squaredNorm());
-      if (leave < 0 && speed >= options.rest_speed_mps)
+      if (leave < 0 && speed2 >= rest2) {
+        const double speed = std::sqrt(speed2), speed_before = std::sqrt(speed2_before);
         leave = t - dt * (speed - options.rest_speed_mps) / std::max(speed - speed_before, 1e-12);
+      }
     }
     if (step % options.sample_every == 0) {
       raw.push_back({t, pos, vel, accel});
@@ -396,8 +430,8 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
       continue;
     }
     const bool last_leg_flown = legs < 2 || nav.reached_s().size() + 1 >= legs;
-    if (leave >= 0 && last_leg_flown && speed_before >= options.rest_speed_mps && speed < options.rest_speed_mps &&
-        (pos - goal).norm() < rest_radius) {
+    if (leave >= 0 && last_leg_flown && speed2_before >= rest2 && speed2 < rest2 && (pos - goal).norm() < rest_radius) {
+      const double speed = std::sqrt(speed2), speed_before = std::sqrt(speed2_before);
       rest = t - dt * (options.rest_speed_mps - speed) / std::max(speed_before - speed, 1e-12);
       if (step % options.sample_every != 0) raw.push_back({t, pos, vel, accel});
       rest_index = raw.size();

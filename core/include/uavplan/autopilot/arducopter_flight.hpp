@@ -56,6 +56,11 @@ struct Airframe {
   double air_density = 1.225;
   double tilt_lag_s = 0.03;   ///< how the attained roll and pitch rates follow the rate loop's target (first order)
   double tilt_delay_s = 0.0;  ///< and how late (a dead time)
+  /// How late the autopilot's horizontal position estimate (its EKF's)
+  /// trails the true position: the position loop and the time scaling see
+  /// where the vehicle was this long ago (the velocity and height are
+  /// current).
+  double position_lag_s = 0.0;
   /// How high the autopilot sits above the ground when it arms: its home
   /// altitude, from which the file's relative altitudes are flown.
   double home_height_m = 0.0;
