@@ -347,10 +347,12 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
   // (Airframe::position_lag_s): a ring of the past horizontal positions.
   std::vector<Vec2> past(static_cast<std::size_t>(std::lround(airframe.position_lag_s / dt)) + 1, pos.head<2>());
   std::size_t oldest = 0;
+  const long sample_every = std::max(1, options.sample_every);
+  long until_sample = sample_every;
   Vec3 estimate = pos;
   for (long step = 1; t < options.max_time_s; ++step) {
     past[oldest] = pos.head<2>();
-    oldest = (oldest + 1) % past.size();
+    if (++oldest == past.size()) oldest = 0;
     estimate << past[oldest], pos.z();
     // ArduCopter slows the target's clock when the vehicle falls behind it.
     double scale = 1;
@@ -418,7 +420,9 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
         leave = t - dt * (speed - options.rest_speed_mps) / std::max(speed - speed_before, 1e-12);
       }
     }
-    if (step % options.sample_every == 0) {
+    const bool sampled = --until_sample == 0;
+    if (sampled) {
+      until_sample = sample_every;
       raw.push_back({t, pos, vel, accel});
       if (options.target_track) options.target_track->push_back(target.position);
       if (options.targets) options.targets->push_back({t, target.position, target.velocity, target.accel});
@@ -433,7 +437,7 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
     if (leave >= 0 && last_leg_flown && speed2_before >= rest2 && speed2 < rest2 && (pos - goal).norm() < rest_radius) {
       const double speed = std::sqrt(speed2), speed_before = std::sqrt(speed2_before);
       rest = t - dt * (options.rest_speed_mps - speed) / std::max(speed_before - speed, 1e-12);
-      if (step % options.sample_every != 0) raw.push_back({t, pos, vel, accel});
+      if (!sampled) raw.push_back({t, pos, vel, accel});
       rest_index = raw.size();
       if (!options.waypoint_times) break;
     }

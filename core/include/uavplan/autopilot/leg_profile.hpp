@@ -47,9 +47,13 @@ class LegProfile {
   /// The state at time t (seconds from the leg's start).
   [[nodiscard]] LegState at(double t) const;
 
-  [[nodiscard]] double duration() const;     ///< when it comes to rest at the end
-  [[nodiscard]] double accel_end() const;    ///< when the acceleration block ends
-  [[nodiscard]] double decel_start() const;  ///< when the deceleration block starts
+  // Inline: the navigator asks them several times a control step.
+  /// When it comes to rest at the end.
+  [[nodiscard]] double duration() const { return built_ ? phases_[kDecelEnd].end_time : 0.0; }
+  /// When the acceleration block ends.
+  [[nodiscard]] double accel_end() const { return built_ ? phases_[kAccelEnd].end_time : 0.0; }
+  /// When the deceleration block starts.
+  [[nodiscard]] double decel_start() const { return built_ ? phases_[kCruise].end_time : 0.0; }
   [[nodiscard]] double cruise_end() const { return decel_start(); }
 
   /// A new speed limit from time `now` on (DO_CHANGE_SPEED): the rest of
