@@ -17,6 +17,7 @@ add_library(uavplan_core
   src/cost/paper_energy.cpp
   src/cost/energy_model.cpp
   src/cost/cost_model.cpp
+  src/cost/arducopter_model.cpp
   src/cost/flight_checks.cpp
   src/geometry/polygon.cpp
   src/optim/particle_swarm.cpp

@@ -27,7 +27,7 @@ Vec2 AutopilotFrame::to_geodetic(const Vec3& en) const {
   return {lat, lon0_ + en.x() / (kMetresPerDegree * longitude_scale(0.5 * (lat + lat0_)))};
 }
 
-FrameMap::FrameMap(const geodesy::LocalFrame* mission_frame, const Vec3& home_enu)
+FrameMap::FrameMap(const std::optional<geodesy::LocalFrame>& mission_frame, const Vec3& home_enu)
     : mission_(mission_frame),
       frame_(mission_frame ? mission_frame->to_geodetic(home_enu).lat_deg : 0.0,
              mission_frame ? mission_frame->to_geodetic(home_enu).lon_deg : 0.0),

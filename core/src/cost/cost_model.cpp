@@ -149,6 +149,8 @@ CostModel::CostModel(const mission::Mission& mission, double energy_weight)
   }
   obstacles_.x_index = geometry::BucketedKeys(obstacles_.cx);
   obstacles_.blocks = obstacle_blocks(obstacles_.cx, obstacles_.cy, obstacles_.radius_eff, obstacles_.clip_z);
+  if (mission.vehicle.autopilot == mission::Autopilot::arducopter && energy_.momentum())
+    arducopter_ = std::make_shared<const ArduCopterModel>(mission);
 }
 
 double CostModel::length_m(const Vec3* p, std::size_t n) const {
@@ -248,6 +250,19 @@ double CostModel::task(const Vec3* p, std::size_t n) const {
   return weights_.task * sum;
 }
 
+double CostModel::task_at(const std::vector<Vec3>& points) const {
+  double sum = 0;
+  for (const Vec3& q : points) sum += band_penalty(q.z() - terrain_.height_at(q.x(), q.y()), band_.min_m, band_.max_m);
+  return weights_.task * sum;
+}
+
+double CostModel::area_at(const std::vector<Vec3>& points) const {
+  if (!area_.is_polygon()) return 0;
+  double sum = 0;
+  for (const Vec3& q : points) sum += geometry::distance_outside(area_.polygon, q.head<2>());
+  return weights_.task * sum;
+}
+
 double CostModel::area(const Vec3* p, std::size_t n) const {
   if (!area_.is_polygon()) return 0;  // the box keeps every waypoint inside a rectangle
   double sum = 0;
@@ -301,7 +316,54 @@ double CostModel::total(const Vec3* p, std::size_t n, const double* speeds) cons
   return j + p_energy_ * energy / energy_.e_max_j();
 }
 
+std::optional<FlownPath> CostModel::flown(const Path& path, const std::vector<double>& speeds) const {
+  if (!arducopter_) return std::nullopt;
+  return arducopter_->fly(path, energy_.fly(path, speeds).speeds_mps, samples_per_segment_);
+}
+
+// Every term and check on the flight ArduCopter makes of the file
+// (cost-model.md 4f): J_range on the flown length, J_safe and the
+// clearance on the flown track, J_task and J_area at S points per segment
+// along it, the time and the energy of the flight itself.
+CostBreakdown CostModel::flown_breakdown(const Path& path, const std::vector<double>& speeds) const {
+  const FlightProfile commanded = energy_.fly(path, speeds);  // the speeds after the caps, as the file holds them
+  const FlownPath f = arducopter_->fly(path, commanded.speeds_mps, samples_per_segment_);
+  const Vec3* p = f.track.data();
+  const std::size_t n = f.track.size();
+  CostBreakdown b;
+  b.length_m = f.length_m;
+  b.J_range = weights_.range * b.length_m;
+  b.J_safe = safety(p, n);
+  b.J_task = task_at(f.monitoring);
+  b.J_area = area_at(f.monitoring);
+  b.energy_J = f.energy_j;
+  b.J_energy = b.energy_J / energy_.e_max_j();
+  b.J_total = b.J_range + b.J_safe + b.J_task + b.J_area + p_energy_ * b.J_energy;
+  b.min_clearance_m = clearance_.min_clearance_m(f.track);
+  b.collision_free = b.min_clearance_m > 0;
+  b.feasible = b.J_safe == 0 && std::isfinite(b.J_task) && b.collision_free;
+  const FlightChecks checks = check_flight(area_, terrain_, band_, f.track);
+  b.above_terrain = checks.above_terrain;
+  b.within_band = checks.within_band;
+  b.inside_area = checks.inside_area;
+  b.max_airspeed_mps = f.max_airspeed_mps;
+  b.within_limits = f.completed && f.max_airspeed_mps <= energy_.momentum()->airspeed_limit() + 1e-9;
+  b.within_battery = b.energy_J <= (1 - energy_.reserve()) * energy_.e_max_j();
+  b.flyable = b.feasible && b.above_terrain && b.within_band && b.inside_area && b.within_limits && b.within_battery;
+  b.flight_time_s = f.duration_s;
+  b.battery_percent = 100 * b.energy_J / energy_.e_max_j();
+  b.energy_model = energy_.kind();
+  b.autopilot = mission::Autopilot::arducopter;
+  b.speeds_mps = commanded.speeds_mps;
+  b.waypoint_times_s = f.waypoint_times_s;
+  b.tilt_limited = f.tilt_limited;
+  for (std::size_t j = 0; j + 1 < f.waypoint_times_s.size(); ++j)
+    b.leg_time_s.push_back(f.waypoint_times_s[j + 1] - f.waypoint_times_s[j]);
+  return b;
+}
+
 CostBreakdown CostModel::breakdown(const Path& path, const std::vector<double>& speeds) const {
+  if (arducopter_ && path.size() >= 2) return flown_breakdown(path, speeds);
   const Vec3* p = path.data();
   const std::size_t n = path.size();
   const FlightProfile flight = energy_.fly(path, speeds);

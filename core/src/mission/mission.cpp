@@ -12,5 +12,6 @@ Vec3 Wind::velocity() const {
 }
 
 const char* to_string(EnergyModelKind model) { return model == EnergyModelKind::paper ? "paper" : "momentum"; }
+const char* to_string(Autopilot autopilot) { return autopilot == Autopilot::trapezoid ? "trapezoid" : "arducopter"; }
 
 }  // namespace uavplan::mission

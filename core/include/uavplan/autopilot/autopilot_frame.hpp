@@ -5,6 +5,8 @@
 // of the mean latitude. The ellipsoid's degree of latitude is up to 0.7 %
 // shorter (at the equator), so distances, speeds and times are flown in
 // this frame and the flown track is mapped back to the mission's ENU.
+#include <optional>
+
 #include "uavplan/geodesy/local_frame.hpp"
 #include "uavplan/geometry/vec.hpp"
 
@@ -31,15 +33,15 @@ class AutopilotFrame {
 /// about a home given in that ENU frame (heights unchanged).
 class FrameMap {
  public:
-  /// `mission_frame`: nullptr for a mission without a geodetic origin,
-  /// whose ENU is taken as the autopilot's frame (same metres).
-  FrameMap(const geodesy::LocalFrame* mission_frame, const Vec3& home_enu);
+  /// `mission_frame`: none for a mission without a geodetic origin, whose
+  /// ENU is taken as the autopilot's frame (same metres).
+  FrameMap(const std::optional<geodesy::LocalFrame>& mission_frame, const Vec3& home_enu);
 
   [[nodiscard]] Vec3 to_autopilot(const Vec3& enu) const;
   [[nodiscard]] Vec3 to_enu(const Vec3& autopilot) const;
 
  private:
-  const geodesy::LocalFrame* mission_;
+  std::optional<geodesy::LocalFrame> mission_;
   AutopilotFrame frame_;
   Vec3 home_;
 };

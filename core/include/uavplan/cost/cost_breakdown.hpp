@@ -29,6 +29,11 @@ struct CostBreakdown {
   double battery_percent = 0;   ///< 100 energy_J / E_max
   double max_airspeed_mps = 0;  ///< the largest airspeed of the profile (0 for the paper model)
   mission::EnergyModelKind energy_model = mission::EnergyModelKind::momentum;
+  mission::Autopilot autopilot = mission::Autopilot::trapezoid;  ///< whose flight the figures are of (4f)
+  /// Per vertex of the path (start 0, goal last): when the flown trajectory
+  /// passes it, its closest approach; arducopter only (empty otherwise).
+  std::vector<double> waypoint_times_s;
+  bool tilt_limited = false;       ///< arducopter: the tilt limit capped the controller somewhere
   std::vector<double> speeds_mps;  ///< per segment: V_j after the caps, 0 for a zero-length one
   std::vector<double> leg_time_s;  ///< per segment: how long it is flown (beyond the spec's fields)
 };

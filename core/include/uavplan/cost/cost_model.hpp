@@ -4,6 +4,7 @@
 #include <memory>
 #include <vector>
 
+#include "uavplan/cost/arducopter_model.hpp"
 #include "uavplan/cost/cost_breakdown.hpp"
 #include "uavplan/cost/energy_model.hpp"
 #include "uavplan/geometry/bucketed_keys.hpp"
@@ -52,6 +53,12 @@ class CostModel {
   /// std::invalid_argument.
   [[nodiscard]] CostBreakdown breakdown(const Path& path, const std::vector<double>& speeds = {}) const;
 
+  /// The flight ArduCopter makes of `path` at `speeds` (as breakdown()
+  /// takes them); nullopt unless the vehicle's autopilot is arducopter.
+  [[nodiscard]] std::optional<FlownPath> flown(const Path& path, const std::vector<double>& speeds = {}) const;
+  /// Whether the figures are of ArduCopter's flight (cost-model.md 4f).
+  [[nodiscard]] bool flies_arducopter() const { return arducopter_ != nullptr; }
+
   /// Safety cost of one segment against the mission's obstacle k, unweighted (Eq. 12).
   [[nodiscard]] double segment_obstacle_cost(const Vec3& a, const Vec3& b, std::size_t k) const;
 
@@ -67,6 +74,9 @@ class CostModel {
   [[nodiscard]] double geometric_terms(const Vec3* p, std::size_t n, double* lengths, double& length) const;
   template <class Visit>
   void for_each_monitoring_point(const Vec3* p, std::size_t n, Visit&& visit) const;
+  [[nodiscard]] double task_at(const std::vector<Vec3>& points) const;
+  [[nodiscard]] double area_at(const std::vector<Vec3>& points) const;
+  [[nodiscard]] CostBreakdown flown_breakdown(const Path& path, const std::vector<double>& speeds) const;
 
   // Obstacles as structure-of-arrays sorted by centre x: a segment looks
   // only at the contiguous x-range it can reach.
@@ -91,6 +101,7 @@ class CostModel {
   world::ClearanceChecker clearance_;
   ObstacleTable obstacles_;
   double p_energy_;
+  std::shared_ptr<const ArduCopterModel> arducopter_;  // set for autopilot: arducopter (momentum model)
 };
 
 }  // namespace uavplan::cost

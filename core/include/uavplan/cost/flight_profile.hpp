@@ -100,6 +100,7 @@ class MomentumFlight {
   [[nodiscard]] double cruise_speed() const { return cruise_; }
   [[nodiscard]] double climb_max() const { return climb_max_; }
   [[nodiscard]] double descent_max() const { return descent_max_; }
+  [[nodiscard]] double airspeed_limit() const { return airspeed_max_; }
 
  private:
   MomentumPower power_;

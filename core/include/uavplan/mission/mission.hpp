@@ -61,6 +61,11 @@ struct SpeedRange {
   double max_mps = 15;
 };
 
+/// Whose flight the cost and every check are taken on (cost-model.md 4f):
+/// the trajectory ArduCopter 4.x flies of the mission file, or 4c's
+/// trapezoid profile along the polyline (kept for the vectors).
+enum class Autopilot { arducopter, trapezoid };
+
 struct Vehicle {
   double safety_radius_m = 0.5;
   double cruise_speed_mps = 3.0;
@@ -72,11 +77,21 @@ struct Vehicle {
   double warn_clearance_m = 1.0;          ///< clearance beyond r_safe under which a result warns
   double wp_radius_m = 2.0;               ///< ArduCopter's WPNAV_RADIUS: how far a corner is cut
   double acceptance_radius_m = 0.0;       ///< PX4's NAV_ACC_RAD: waypoints inside it are merged (0: none)
+  Autopilot autopilot = Autopilot::arducopter;
+  double jerk_max_mps3 = 1.0;     ///< WPNAV_JERK
+  double accel_corner_mps2 = 0;   ///< WPNAV_ACCEL_C; 0: twice accel_max_mps2, as ArduCopter reads it
+  double accel_z_max_mps2 = 1.0;  ///< WPNAV_ACCEL_Z
+  double tilt_max_deg = 30;       ///< ANGLE_MAX
   EnergyParams energy;
+  /// WPNAV_ACCEL_C as ArduCopter resolves it.
+  [[nodiscard]] double corner_accel_mps2() const {
+    return accel_corner_mps2 > 0 ? accel_corner_mps2 : 2 * accel_max_mps2;
+  }
 };
 
 /// The name of an energy model as the mission file and the results spell it.
 const char* to_string(EnergyModelKind model);
+const char* to_string(Autopilot autopilot);
 
 struct Weights {
   double range = 1;
