@@ -9,6 +9,7 @@ add_library(uavplan_core
   src/mission/mission_loader.cpp
   src/autopilot/leg_profile.cpp
   src/autopilot/waypoint_navigator.cpp
+  src/autopilot/target_timeline.cpp
   src/autopilot/arducopter_flight.cpp
   src/autopilot/autopilot_frame.cpp
   src/cost/momentum_power.cpp
@@ -18,6 +19,7 @@ add_library(uavplan_core
   src/cost/energy_model.cpp
   src/cost/cost_model.cpp
   src/cost/arducopter_model.cpp
+  src/cost/arducopter_objective.cpp
   src/cost/flight_checks.cpp
   src/geometry/polygon.cpp
   src/optim/particle_swarm.cpp

@@ -199,9 +199,13 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
       continue;
     }
     const bool last_leg_flown = legs < 2 || nav.reached_s().size() + 1 >= legs;
-    if (leave >= 0 && last_leg_flown && speed_before >= options.rest_speed_mps && speed < options.rest_speed_mps &&
-        (pos - goal).norm() < rest_radius) {
-      rest = t - dt * (options.rest_speed_mps - speed) / std::max(speed_before - speed, 1e-12);
+    // At rest: slower than rest_speed near the goal once the last leg is
+    // under way (the corpus's rule: the first downward crossing; where the
+    // vehicle was already that slow, now).
+    if (leave >= 0 && last_leg_flown && speed < options.rest_speed_mps && (pos - goal).norm() < rest_radius) {
+      rest = speed_before >= options.rest_speed_mps
+                 ? t - dt * (options.rest_speed_mps - speed) / std::max(speed_before - speed, 1e-12)
+                 : t;
       if (step % options.sample_every != 0) raw.push_back({t, pos, vel, accel});
       rest_index = raw.size();
       if (!options.waypoint_times) break;

@@ -22,18 +22,19 @@ bool valid_times(double jerk, double ramp, double up, double accel, double down)
 // The acceleration that reaches `distance` with full pulses and no hold at
 // it: the root A > 0 of A^3/J^2 + 2 t A^2/J + (t^2 + 2 v0/J) A + 2 v0 t = d.
 double accel_for_distance(double jerk, double ramp, double v0, double distance) {
-  auto f = [&](double a) {
-    return a * a * a / (jerk * jerk) + 2 * ramp * a * a / jerk + (ramp * ramp + 2 * v0 / jerk) * a + 2 * v0 * ramp -
-           distance;
-  };
-  if (f(0) >= 0) return 0;
-  double lo = 0, hi = 1;
-  while (f(hi) < 0 && hi < 1e9) hi *= 2;
-  for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (f(mid) < 0 ? lo : hi) = mid;
+  // f is increasing and convex on A > 0, so Newton from above falls to the root.
+  const double c3 = 1 / (jerk * jerk), c2 = 2 * ramp / jerk, c1 = ramp * ramp + 2 * v0 / jerk,
+               c0 = 2 * v0 * ramp - distance;
+  if (c0 >= 0) return 0;
+  // Each term alone reaching -c0 bounds the root from above.
+  double a = std::min({std::cbrt(-c0 / c3), std::sqrt(-c0 / c2), -c0 / c1});
+  for (int i = 0; i < 50; ++i) {
+    const double f = ((c3 * a + c2) * a + c1) * a + c0;
+    const double step = f / ((3 * c3 * a + 2 * c2) * a + c1);
+    if (!(step > 1e-14 * a)) break;
+    a -= step;
   }
-  return 0.5 * (lo + hi);
+  return a;
 }
 
 }  // namespace

@@ -149,8 +149,10 @@ CostModel::CostModel(const mission::Mission& mission, double energy_weight)
   }
   obstacles_.x_index = geometry::BucketedKeys(obstacles_.cx);
   obstacles_.blocks = obstacle_blocks(obstacles_.cx, obstacles_.cy, obstacles_.radius_eff, obstacles_.clip_z);
-  if (mission.vehicle.autopilot == mission::Autopilot::arducopter && energy_.momentum())
+  if (mission.vehicle.autopilot == mission::Autopilot::arducopter && energy_.momentum()) {
     arducopter_ = std::make_shared<const ArduCopterModel>(mission);
+    arducopter_objective_ = std::make_shared<const ArduCopterObjective>(mission, energy_.power_table());
+  }
 }
 
 double CostModel::length_m(const Vec3* p, std::size_t n) const {
@@ -294,7 +296,29 @@ double CostModel::geometric_terms(const Vec3* p, std::size_t n, double* lengths,
   return weights_.range * length + j_task + safety(p, n) + area(p, n);
 }
 
+// The objective on the closed-form flight: J_safe on its polyline (corners
+// as blended), J_range its length, energy and time from the target; J_task
+// and J_area at the path's monitoring points (the blends move the path
+// sideways, not through the band).
+double CostModel::arducopter_objective(const Vec3* p, std::size_t n) const {
+  const double j_task = task(p, n);
+  if (std::isinf(j_task)) return kInf;
+  thread_local std::vector<double> speeds;
+  thread_local std::vector<Vec3> track;
+  speeds.resize(n > 1 ? n - 1 : 0);
+  for (std::size_t j = 0; j + 1 < n; ++j) {
+    const Vec3 d = p[j + 1] - p[j];
+    const double length = d.norm();
+    speeds[j] = length > 0 ? energy_.objective_speed(d / length) : 0.0;
+  }
+  const ArduCopterObjective::Flight f = arducopter_objective_->fly(p, n, speeds.data(), track);
+  double j = weights_.range * f.length_m + j_task + safety(track.data(), track.size()) + area(p, n);
+  if (p_energy_ != 0) j += p_energy_ * f.energy_j / energy_.e_max_j();
+  return j;
+}
+
 double CostModel::objective(const Vec3* p, std::size_t n) const {
+  if (arducopter_objective_) return arducopter_objective(p, n);
   LengthBuffer lengths(n);
   double length = 0;
   double j = geometric_terms(p, n, lengths.data(), length);

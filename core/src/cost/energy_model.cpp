@@ -77,6 +77,14 @@ double EnergyModel::planned_speed(const Vec3& d) const {
   return std::min(momentum_->airspeed_limited_speed(d, kAirspeedMarginMps), best);
 }
 
+double EnergyModel::objective_speed(const Vec3& d) const {
+  if (!momentum_) return cruise_;
+  const double wanted =
+      range_ ? std::min(momentum_->airspeed_limited_speed(d, kAirspeedMarginMps), table_->best_speed(table_->locate(d)))
+             : cruise_;
+  return momentum_->capped_speed(d, wanted);
+}
+
 double EnergyModel::objective_energy_j(const Vec3* p, const double* lengths, std::size_t n, double length) const {
   if (paper_) return paper_->energy_j(p, lengths, n, length);
   if (!std::isfinite(length)) return std::numeric_limits<double>::infinity();

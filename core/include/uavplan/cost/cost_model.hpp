@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "uavplan/cost/arducopter_model.hpp"
+#include "uavplan/cost/arducopter_objective.hpp"
 #include "uavplan/cost/cost_breakdown.hpp"
 #include "uavplan/cost/energy_model.hpp"
 #include "uavplan/geometry/bucketed_keys.hpp"
@@ -101,7 +102,9 @@ class CostModel {
   world::ClearanceChecker clearance_;
   ObstacleTable obstacles_;
   double p_energy_;
-  std::shared_ptr<const ArduCopterModel> arducopter_;  // set for autopilot: arducopter (momentum model)
+  std::shared_ptr<const ArduCopterModel> arducopter_;                // set for autopilot: arducopter (momentum model)
+  std::shared_ptr<const ArduCopterObjective> arducopter_objective_;  // its closed-form target, for objective()
+  [[nodiscard]] double arducopter_objective(const Vec3* p, std::size_t n) const;
 };
 
 }  // namespace uavplan::cost

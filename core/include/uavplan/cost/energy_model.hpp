@@ -73,6 +73,10 @@ class EnergyModel {
   [[nodiscard]] double cruise_speed() const { return cruise_; }
   [[nodiscard]] const PaperEnergy* paper() const { return paper_ ? &*paper_ : nullptr; }
   [[nodiscard]] const MomentumFlight* momentum() const { return momentum_ ? &*momentum_ : nullptr; }
+  /// The momentum model's tabulated power (null for the paper model).
+  [[nodiscard]] const std::shared_ptr<const PowerTable>& power_table() const { return table_; }
+  /// The speed of the segment along unit direction d, as the optimiser flies it: planned_speed() after the caps.
+  [[nodiscard]] double objective_speed(const Vec3& d) const;
 
  private:
   mission::EnergyModelKind kind_;

@@ -1,0 +1,47 @@
+#pragma once
+// ArduCopter's navigation target for a whole mission in closed form, for
+// the planner's inner loop: one jerk-limited profile per leg, each leg
+// starting when the previous one lets its blend begin (the same rule as
+// WaypointNavigator, solved rather than stepped through), the target the
+// sum of the legs under way. It leaves out what the airframe adds (lag,
+// overshoot, the target's clock slowing); fly() has all of it.
+#include <vector>
+
+#include "uavplan/autopilot/leg_profile.hpp"
+#include "uavplan/autopilot/waypoint_navigator.hpp"
+
+namespace uavplan::autopilot {
+
+struct TimedLeg {
+  LegProfile profile;
+  Vec3 origin = Vec3::Zero();
+  Vec3 unit = Vec3::Zero();
+  double start = 0;  ///< when the leg starts, on the mission's clock
+  [[nodiscard]] double end() const { return start + profile.duration(); }
+};
+
+class TargetTimeline {
+ public:
+  /// Holds in the mission are not modelled here (a hold stops the vehicle:
+  /// the leg after it starts from rest when the hold ends).
+  TargetTimeline(const WaypointMission& mission, const NavigationLimits& limits);
+
+  [[nodiscard]] const std::vector<TimedLeg>& legs() const { return legs_; }
+  /// When the target comes to rest at the goal.
+  [[nodiscard]] double end() const { return legs_.empty() ? 0.0 : legs_.back().end(); }
+  /// The target (position, velocity, acceleration) at time t.
+  [[nodiscard]] NavigationTarget at(double t) const;
+
+ private:
+  // The leg k's elapsed time at which leg k+1 starts (its profile's
+  // duration when the blend never begins).
+  [[nodiscard]] double blend_start(std::size_t k) const;
+  [[nodiscard]] bool blend_allowed(std::size_t k, double elapsed) const;
+
+  std::vector<TimedLeg> legs_;
+  std::vector<double> accel_z_;
+  std::vector<bool> fast_;
+  NavigationLimits limits_;
+};
+
+}  // namespace uavplan::autopilot

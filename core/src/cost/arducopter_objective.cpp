@@ -1,0 +1,128 @@
+#include "uavplan/cost/arducopter_objective.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "uavplan/autopilot/arducopter_flight.hpp"
+#include "uavplan/autopilot/autopilot_frame.hpp"
+#include "uavplan/autopilot/target_timeline.hpp"
+#include "uavplan/cost/arducopter_model.hpp"
+
+namespace uavplan::cost {
+
+namespace {
+
+// Six-point Gauss-Legendre on [-1, 1].
+constexpr std::array<double, 6> kNodes = {-0.9324695142031521, -0.6612093864662645, -0.2386191860831969,
+                                          0.2386191860831969,  0.6612093864662645,  0.9324695142031521};
+constexpr std::array<double, 6> kWeights = {0.1713244923791704, 0.3607615730481386, 0.4679139345726910,
+                                            0.4679139345726910, 0.3607615730481386, 0.1713244923791704};
+
+}  // namespace
+
+ArduCopterObjective::ArduCopterObjective(const mission::Mission& mission, std::shared_ptr<const PowerTable> power)
+    : power_(std::move(power)),
+      home_(mission.start),
+      home_ground_(mission.world.terrain.height_at(mission.start.x(), mission.start.y())),
+      wind_(mission.wind.velocity()) {
+  const autopilot::ArduCopterParams params = arducopter_params(mission.vehicle);
+  limits_ = params.nav;
+  limits_.snap = params.snap();
+  // Near the field the autopilot's frame is the mission's ENU scaled per axis.
+  const autopilot::FrameMap map(mission.geo, mission.start);
+  const Vec3 o = map.to_autopilot(mission.start);
+  to_autopilot_ = {(map.to_autopilot(mission.start + Vec3::UnitX()) - o).head<2>().norm(),
+                   (map.to_autopilot(mission.start + Vec3::UnitY()) - o).head<2>().norm()};
+}
+
+ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t n, const double* speeds,
+                                                     std::vector<Vec3>& track) const {
+  Flight out;
+  track.clear();
+  if (n == 0) return out;
+  track.push_back(p[0]);
+  if (n < 2) return out;
+  thread_local autopilot::WaypointMission wm;
+  wm.points.resize(n);
+  wm.speed_commands.assign(n - 1, std::nullopt);
+  wm.holds_s.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 d = p[i] - home_;
+    wm.points[i] = {d.x() * to_autopilot_.x(), d.y() * to_autopilot_.y(), p[i].z() - home_ground_};
+  }
+  double last = -1;
+  for (std::size_t j = 0; j + 1 < n; ++j) {
+    const Vec3 d = p[j + 1] - p[j];
+    const double length = d.norm();
+    if (!(length > 0)) continue;
+    const double h = speeds[j] * d.head<2>().norm() / length;
+    if (h > 0 && h != last) wm.speed_commands[j] = last = h;
+  }
+  const autopilot::TargetTimeline timeline(wm, limits_);
+  const auto& legs = timeline.legs();
+  out.time_s = timeline.end();
+
+  // The target's position at t from the legs that can be under way then.
+  auto position = [&](std::size_t k, double t) {
+    Vec3 q = legs[k].origin;
+    for (std::size_t i = (k > 0 ? k - 1 : 0); i < std::min(legs.size(), k + 2); ++i) {
+      const auto& leg = legs[i];
+      if (leg.profile.empty()) continue;
+      const double dist =
+          t <= leg.start ? 0.0 : leg.profile.at(std::min(t - leg.start, leg.profile.duration())).distance;
+      if (i < k) q += leg.unit * (dist - leg.profile.length());
+      if (i >= k) q += leg.unit * dist;
+    }
+    return q;
+  };
+  auto to_enu = [&](const Vec3& a) {
+    return Vec3(home_.x() + a.x() / to_autopilot_.x(), home_.y() + a.y() / to_autopilot_.y(), a.z() + home_ground_);
+  };
+  for (std::size_t k = 0; k + 1 < legs.size(); ++k) {
+    const double begin = legs[k + 1].start, end = legs[k].end();
+    if (end > begin) {  // a blended corner: where it begins, its middle, where it ends
+      track.push_back(to_enu(position(k, begin)));
+      track.push_back(to_enu(position(k, 0.5 * (begin + end))));
+      track.push_back(to_enu(position(k + 1, end)));
+    } else {
+      track.push_back(p[k + 1]);
+    }
+  }
+  track.push_back(p[n - 1]);
+  for (std::size_t i = 0; i + 1 < track.size(); ++i) out.length_m += (track[i + 1] - track[i]).norm();
+
+  // Energy: the cruise power along the target's velocity, Gauss-Legendre on
+  // each piece of the timeline where the same legs are under way.
+  std::vector<double> events;
+  events.reserve(2 * legs.size());
+  for (const auto& leg : legs) {
+    events.push_back(leg.start);
+    events.push_back(leg.end());
+  }
+  std::sort(events.begin(), events.end());
+  const PowerTable& table = *power_;
+  const PowerTable::Direction still = table.locate(Vec3::UnitX());
+  std::size_t first_leg = 0;
+  for (std::size_t e = 0; e + 1 < events.size(); ++e) {
+    const double a = events[e], b = events[e + 1];
+    if (!(b > a)) continue;
+    while (first_leg < legs.size() && legs[first_leg].end() <= a) ++first_leg;
+    const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
+    double sum = 0;
+    for (std::size_t i = 0; i < kNodes.size(); ++i) {
+      const double t = mid + half * kNodes[i];
+      Vec3 v = Vec3::Zero();
+      for (std::size_t k = first_leg; k < legs.size() && legs[k].start < t; ++k)
+        if (t < legs[k].end()) v += legs[k].unit * legs[k].profile.at(t - legs[k].start).speed;
+      const Vec3 ground(v.x() / to_autopilot_.x(), v.y() / to_autopilot_.y(), v.z());
+      const double s = ground.norm();
+      sum +=
+          kWeights[i] * (s > 1e-9 ? table.cruise_power_w(table.locate(ground / s), s) : table.cruise_power_w(still, 0));
+    }
+    out.energy_j += half * sum;
+  }
+  return out;
+}
+
+}  // namespace uavplan::cost
