@@ -51,6 +51,7 @@ add_library(uavplan_core
   src/io/gis_layers.cpp
   src/io/path_file.cpp
   src/io/speed_commands.cpp
+  src/io/autopilot_params.cpp
   src/io/printable.cpp
   src/io/number_text.cpp
   src/io/json_reader.cpp

@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "flight_report.hpp"
 #include "uavplan/cost/cost_model.hpp"
+#include "uavplan/io/autopilot_params.hpp"
 #include "uavplan/io/gcs_formats.hpp"
 #include "uavplan/io/path_file.hpp"
 #include "uavplan/io/result_json.hpp"
@@ -20,6 +21,7 @@ namespace {
 struct EvaluateArgs {
   std::string mission;
   std::string path;
+  std::string params;  ///< an ArduCopter parameter file the vehicle flies with (overrides the mission's keys)
   bool energy_ignored = false;
 };
 
@@ -69,7 +71,13 @@ void check_ends(const mission::Mission& m, const std::string& file, const Path& 
 
 int run_evaluate(const EvaluateArgs& args) {
   return exit_code_of([&] {
-    const mission::Mission m = mission::load_mission_file(args.mission);
+    mission::Mission m = mission::load_mission_file(args.mission);
+    if (!args.params.empty()) {
+      // The flight depends on the autopilot's parameters: score it for the ones given.
+      const std::string text = mission::read_regular_file(args.params, mission::limits::kMaxMissionFileBytes);
+      io::apply_arducopter_parameters(text, args.params, m.vehicle);
+      if (const auto why = mission::limits_problem(m)) throw std::invalid_argument(args.params + ": " + *why);
+    }
     const auto flown = read_any_path(m, args.path);
     const Path& path = flown.path;
     check_ends(m, args.path, path);
@@ -101,6 +109,9 @@ Action add_evaluate_command(CLI::App& app) {
                   "DO_CHANGE_SPEED items)")
       ->required();
   cmd->add_flag("--energy-ignored", args->energy_ignored, "Score with p_energy = 0");
+  cmd->add_option("--params", args->params,
+                  "ArduCopter parameter file the vehicle flies with (Mission Planner NAME,VALUE or QGroundControl "
+                  ".params; WPNAV_*, ANGLE_MAX): the flight is scored for these instead of the mission's keys");
   return [args] { return run_evaluate(*args); };
 }
 

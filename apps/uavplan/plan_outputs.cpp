@@ -23,9 +23,11 @@
 #include "report.hpp"
 #include "run_identity.hpp"
 #include "uavplan/cost/cost_model.hpp"
+#include "uavplan/io/autopilot_params.hpp"
 #include "uavplan/io/gcs_formats.hpp"
 #include "uavplan/io/gis_layers.hpp"
 #include "uavplan/io/mission_planner_wpl.hpp"
+#include "uavplan/io/number_text.hpp"
 #include "uavplan/io/printable.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/mission/limits.hpp"
@@ -105,6 +107,12 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
                               : m.geo ? " (no vehicle file: the path is not flyable)"
                                       : " (no vehicle file: an ENU mission without area.origin)";
   std::printf("wrote       %s/result.json%s\n", out_dir.c_str(), vehicle.c_str());
+  if (c.autopilot == mission::Autopilot::arducopter) {
+    std::string params;
+    for (const auto& p : io::arducopter_parameters(m.vehicle)) params += " " + p.name + "=" + io::number_text(p.value);
+    std::printf("vehicle     timed and checked as ArduCopter 4.x flies the file with%s%s\n", params.c_str(),
+                vehicle_file ? ": set them on the vehicle first (mission.param)" : "");
+  }
 }
 
 }  // namespace
@@ -176,6 +184,7 @@ const std::set<std::string> kOwnedOutputs{"result.json",
                                           "comparison.json",
                                           "mission.waypoints",
                                           "mission.UNSAFE-NOT-FLYABLE.waypoints",
+                                          "mission.param",
                                           "mission.plan",
                                           "mission.kml",
                                           "report.html",
@@ -283,7 +292,12 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
   try {
     OutputStage stage(args.out);
     stage.write("result.json", io::plan_result_to_json(m, result).dump(2) + "\n");
-    if (vehicle_file) stage.write(*vehicle_file, io::to_qgc_wpl(m, result.path, result.cost.speeds_mps));
+    if (vehicle_file) {
+      stage.write(*vehicle_file, io::to_qgc_wpl(m, result.path, result.cost.speeds_mps));
+      // The plan is right only for the parameters it assumed: they go with it.
+      if (m.vehicle.autopilot == mission::Autopilot::arducopter)
+        stage.write("mission.param", io::to_mission_planner_params(m));
+    }
     if (vehicle_file && flyable) {  // the GCS and GIS formats, for a flyable plan only
       stage.write("mission.plan", io::to_qgc_plan(m, result.path, result.cost.speeds_mps, result.cost.leg_time_s));
       stage.write("mission.kml", io::to_kml(m, result.path));

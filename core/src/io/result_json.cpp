@@ -8,6 +8,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "uavplan/io/autopilot_params.hpp"
+
 namespace uavplan::io {
 
 namespace {
@@ -21,29 +23,37 @@ nlohmann::json numbers(const std::vector<double>& values) {
 }  // namespace
 
 nlohmann::json breakdown_to_json(const cost::CostBreakdown& b) {
-  return {{"length_m", number(b.length_m)},
-          {"J_range", number(b.J_range)},
-          {"J_safe", number(b.J_safe)},
-          {"J_task", number(b.J_task)},
-          {"J_area", number(b.J_area)},
-          {"energy_J", number(b.energy_J)},
-          {"J_energy", number(b.J_energy)},
-          {"J_total", number(b.J_total)},
-          {"feasible", b.feasible},
-          {"collision_free", b.collision_free},
-          {"above_terrain", b.above_terrain},
-          {"within_band", b.within_band},
-          {"inside_area", b.inside_area},
-          {"within_limits", b.within_limits},
-          {"within_battery", b.within_battery},
-          {"flyable", b.flyable},
-          {"min_clearance_m", number(b.min_clearance_m)},
-          {"flight_time_s", number(b.flight_time_s)},
-          {"battery_percent", number(b.battery_percent)},
-          {"max_airspeed_mps", number(b.max_airspeed_mps)},
-          {"energy_model", mission::to_string(b.energy_model)},
-          {"speeds_mps", numbers(b.speeds_mps)},
-          {"leg_time_s", numbers(b.leg_time_s)}};
+  nlohmann::json j = {{"length_m", number(b.length_m)},
+                      {"J_range", number(b.J_range)},
+                      {"J_safe", number(b.J_safe)},
+                      {"J_task", number(b.J_task)},
+                      {"J_area", number(b.J_area)},
+                      {"energy_J", number(b.energy_J)},
+                      {"J_energy", number(b.J_energy)},
+                      {"J_total", number(b.J_total)},
+                      {"feasible", b.feasible},
+                      {"collision_free", b.collision_free},
+                      {"above_terrain", b.above_terrain},
+                      {"within_band", b.within_band},
+                      {"inside_area", b.inside_area},
+                      {"within_limits", b.within_limits},
+                      {"within_battery", b.within_battery},
+                      {"flyable", b.flyable},
+                      {"min_clearance_m", number(b.min_clearance_m)},
+                      {"flight_time_s", number(b.flight_time_s)},
+                      {"battery_percent", number(b.battery_percent)},
+                      {"max_airspeed_mps", number(b.max_airspeed_mps)},
+                      {"energy_model", mission::to_string(b.energy_model)},
+                      {"speeds_mps", numbers(b.speeds_mps)},
+                      {"leg_time_s", numbers(b.leg_time_s)}};
+  if (b.autopilot == mission::Autopilot::arducopter) {  // cost-model.md 4f's fields
+    j["autopilot"] = mission::to_string(b.autopilot);
+    j["waypoint_times_s"] = numbers(b.waypoint_times_s);
+    j["tilt_limited"] = b.tilt_limited;
+  } else if (b.energy_model == mission::EnergyModelKind::momentum) {
+    j["autopilot"] = mission::to_string(b.autopilot);
+  }
+  return j;
 }
 
 nlohmann::json plan_result_to_json(const mission::Mission& mission, const planning::PlanResult& r) {
@@ -58,6 +68,14 @@ nlohmann::json plan_result_to_json(const mission::Mission& mission, const planni
   j["best_island"] = r.best_island;
   j["energy_ignored"] = r.energy_ignored;
   j["battery_margin_J"] = mission.vehicle.energy.e_max_j - r.cost.energy_J;
+  if (r.cost.autopilot == mission::Autopilot::arducopter) {
+    // The plan is right only for these: mission.param carries them to the vehicle.
+    nlohmann::json params = nlohmann::json::object(), assumed = nlohmann::json::object();
+    for (const auto& p : arducopter_parameters(mission.vehicle)) params[p.name] = p.value;
+    for (const auto& p : assumed_arducopter_parameters()) assumed[p.name] = p.value;
+    j["autopilot_parameters"] = params;
+    j["autopilot_parameters_assumed"] = assumed;
+  }
   j["stop_reason"] = optim::to_string(r.stop);
   j["evaluations"] = r.evaluations;
   j["wall_time_s"] = r.wall_time_s;
