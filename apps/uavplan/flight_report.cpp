@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <optional>
 
+#include "uavplan/cost/cost_model.hpp"
 #include "uavplan/cost/energy_model.hpp"
 #include "uavplan/cost/flight_checks.hpp"
 #include "uavplan/mission/mission_loader.hpp"
@@ -26,11 +27,19 @@ std::string format(const char* fmt, double v) {
 std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c) {
   std::vector<CheckFinding> out;
   if (c.flyable) return out;
+  // Where the checks failed: on the flight ArduCopter makes of the file
+  // (its track's points carry the path's segment they fly), else the path.
+  const cost::CostModel model(m);
+  const std::optional<cost::FlownPath> flown = model.flown(path, c.speeds_mps);
+  const Path& track = flown ? flown->track : path;
+  auto segment_of = [&](std::size_t i) {
+    return flown ? flown->track_segment[std::min(i, flown->track_segment.size() - 1)] : i;
+  };
   if (!c.collision_free) {
     const world::ClearanceChecker checker(m.world, m.vehicle.safety_radius_m);
-    if (const auto at = checker.closest_approach(path); at && at->obstacle < m.world.obstacles.size())
+    if (const auto at = checker.closest_approach(track); at && at->obstacle < m.world.obstacles.size())
       out.push_back(
-          {"collision_free", "segment " + std::to_string(at->segment) + " comes " + format("%.2f m", -at->clearance_m) +
+          {"collision_free", "segment " + std::to_string(segment_of(at->segment)) + " comes " + format("%.2f m", -at->clearance_m) +
                                  " inside the safety radius of obstacle '" + m.world.obstacles[at->obstacle].id +
                                  "' at " + mission::describe_position(m, at->where)});
     else
@@ -39,13 +48,19 @@ std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& 
   if (c.J_safe > 0 && c.collision_free)
     out.push_back(
         {"feasible", "J_safe = " + format("%.3f", c.J_safe) + " (a segment crosses an obstacle's r + r_safe)"});
-  for (const auto& v : cost::check_flight(m, path).violations)
-    out.push_back({v.check, "segment " + std::to_string(v.segment) + " at " + mission::describe_position(m, v.where) +
+  for (const auto& v : cost::check_flight(m, track).violations)
+    out.push_back({v.check, "segment " + std::to_string(segment_of(v.segment)) + " at " + mission::describe_position(m, v.where) +
                                 " is " + v.detail});
   if (!c.within_limits || !c.within_battery) {
     const cost::EnergyModel energy(m.vehicle, m.wind);
     const bool momentum = energy.kind() == mission::EnergyModelKind::momentum;
-    if (!c.within_limits && momentum) {
+    if (!c.within_limits && flown) {
+      out.push_back({"within_limits", flown->completed
+                                          ? "the flight reaches " + format("%.2f m/s", c.max_airspeed_mps) +
+                                                " airspeed, over vehicle.airspeed_max_mps (" +
+                                                format("%.2f m/s", m.vehicle.airspeed_max_mps) + ")"
+                                          : "the vehicle does not come to rest at the goal as ArduCopter flies the file"});
+    } else if (!c.within_limits && momentum) {
       const auto flight = energy.fly(path, c.speeds_mps);
       out.push_back({"within_limits", "segment " + std::to_string(flight.max_airspeed_segment) + " flies at " +
                                           format("%.2f m/s", flight.max_airspeed_mps) +
@@ -70,49 +85,10 @@ std::vector<std::string> flyability_problems(const mission::Mission& m, const Pa
   return out;
 }
 
-namespace {
-// ArduCopter (4.x, S-curves) does not fly through an inner waypoint: it
-// starts the turn within WPNAV_RADIUS of it (the mission's
-// `vehicle.wp_radius_m`) and stays inside the triangle of the corner and
-// the two points that far along its legs. Closest to the inside of the turn
-// is the chord between those points: clear of every tree's r + r_safe, the
-// cut corner is too (a tree small enough to fit inside the triangle aside).
-// The largest radius whose chords are all clear, by bisection.
-double chord_clearance(const world::ClearanceChecker& clearance, const Path& path, std::size_t i, double radius) {
-  const Vec3 in = path[i - 1] - path[i], out = path[i + 1] - path[i];
-  const double a = std::min(radius, 0.5 * in.norm()), b = std::min(radius, 0.5 * out.norm());
-  if (!(a > 0) || !(b > 0)) return INFINITY;
-  return clearance.min_clearance_m({path[i] + (a / in.norm()) * in, path[i] + (b / out.norm()) * out});
-}
-
-std::optional<std::string> corner_cut_warning(const mission::Mission& m, const Path& path) {
-  const double radius = m.vehicle.wp_radius_m;
-  if (path.size() < 3 || !(radius > 0)) return std::nullopt;
-  const world::ClearanceChecker clearance(m.world, m.vehicle.safety_radius_m);
-  double safe = radius, worst = INFINITY;
-  std::size_t where = 0;
-  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
-    const double c = chord_clearance(clearance, path, i, radius);
-    if (c >= 0) continue;
-    if (c < worst) worst = c, where = i;
-    double lo = 0, hi = std::min(safe, radius);
-    for (int k = 0; k < 20; ++k)
-      (chord_clearance(clearance, path, i, 0.5 * (lo + hi)) >= 0 ? lo : hi) = 0.5 * (lo + hi);
-    safe = std::min(safe, lo);
-  }
-  if (!std::isfinite(worst)) return std::nullopt;
-  return "corner at waypoint " + std::to_string(where) + ": cut as ArduCopter cuts it within WPNAV_RADIUS (" +
-         format("%.2f m", radius) + ", vehicle.wp_radius_m) it passes " + format("%.2f m", -worst) +
-         " inside a tree's r + r_safe; set WPNAV_RADIUS to at most " + format("%.0f cm", 100 * safe) +
-         " (and vehicle.wp_radius_m to match)";
-}
-}  // namespace
-
-std::vector<std::string> flight_warnings(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c) {
-  auto out = flight_warnings(m, c);
-  if (c.collision_free)
-    if (auto w = corner_cut_warning(m, path)) out.push_back(*w);
-  return out;
+std::vector<std::string> flight_warnings(const mission::Mission& m, const Path&, const cost::CostBreakdown& c) {
+  // ArduCopter's corner cuts are in the flight every check is taken on
+  // (cost-model.md 4f): no separate advice on WPNAV_RADIUS.
+  return flight_warnings(m, c);
 }
 
 std::vector<std::string> flight_warnings(const mission::Mission& m, const cost::CostBreakdown& c) {

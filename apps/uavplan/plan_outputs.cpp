@@ -123,15 +123,17 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
 std::optional<std::string> best_speed_line(const mission::Mission& m, const planning::PlanResult& r) {
   if (m.vehicle.speed_range || r.path.size() < 2 || m.vehicle.energy.model != mission::EnergyModelKind::momentum)
     return std::nullopt;
-  const cost::EnergyModel energy(m.vehicle, m.wind);
-  const auto best = planning::best_single_speed(energy, r.path);
+  const auto best = planning::best_single_speed(cost::CostModel(m), r.path);
   if (!best || !(r.cost.energy_J > 0)) return std::nullopt;
   const double saving = 100 * (1 - best->energy_j / r.cost.energy_J);
   if (saving < 0.5) return std::nullopt;
   char text[256];
   std::snprintf(text, sizeof text,
-                "flown at %.1f m/s; at %.1f m/s this path would use %.0f %% less energy (vehicle.speed_range_mps "
-                "lets the planner choose)",
+                m.vehicle.autopilot == mission::Autopilot::arducopter
+                    ? "flown at %.1f m/s; commanded %.1f m/s this path would use %.0f %% less energy as ArduCopter "
+                      "flies it (vehicle.speed_range_mps lets the planner choose)"
+                    : "flown at %.1f m/s; at %.1f m/s this path would use %.0f %% less energy "
+                      "(vehicle.speed_range_mps lets the planner choose)",
                 m.vehicle.cruise_speed_mps, best->speed_mps, saving);
   return std::string(text);
 }

@@ -78,6 +78,24 @@ std::optional<SingleSpeed> best_single_speed(const cost::EnergyModel& energy, co
   return SingleSpeed{best, best_energy};
 }
 
+std::optional<SingleSpeed> best_single_speed(const cost::CostModel& cost, const Path& path) {
+  if (!cost.flies_arducopter()) return best_single_speed(cost.energy(), path);
+  const auto trapezoid = best_single_speed(cost.energy(), path);  // for the bounds only
+  if (!trapezoid || path.size() < 2) return std::nullopt;
+  const auto& flight = *cost.energy().momentum();
+  double hi = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j + 1 < path.size(); ++j)
+    if (path[j + 1] != path[j])
+      hi = std::min(hi, flight.airspeed_limited_speed((path[j + 1] - path[j]).normalized(),
+                                                      cost::EnergyModel::kAirspeedMarginMps));
+  // Each step flies the whole path: a coarser tolerance than the trapezoid's.
+  constexpr double kFlownSpeedTolerance = 0.1;
+  const auto joules = [&](double v) { return cost.flown(path, std::vector<double>(path.size() - 1, v))->energy_j; };
+  double best = std::min(cost.energy().cruise_speed(), hi), best_energy = joules(best);
+  optim::golden_section(joules, 0.5, hi, kFlownSpeedTolerance, best, best_energy);
+  return SingleSpeed{best, best_energy};
+}
+
 std::vector<double> planned_speeds(const cost::CostModel& cost, const Path& path) {
   if (!chooses_speeds(cost)) return {};
   std::vector<double> speeds;

@@ -36,5 +36,9 @@ struct SingleSpeed {
   double energy_j = 0;
 };
 std::optional<SingleSpeed> best_single_speed(const cost::EnergyModel& energy, const Path& path);
+/// The same on the flight `cost` scores (ArduCopter's, where it flies one:
+/// the speed commanded, and the energy of the flight that makes of it, so a
+/// speed the vehicle never reaches saves nothing).
+std::optional<SingleSpeed> best_single_speed(const cost::CostModel& cost, const Path& path);
 
 }  // namespace uavplan::planning
