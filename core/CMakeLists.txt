@@ -7,6 +7,7 @@ add_library(uavplan_core
   src/world/fcl_clearance.cpp
   src/mission/mission.cpp
   src/mission/mission_loader.cpp
+  src/mission/parameters.cpp
   src/cost/momentum_power.cpp
   src/cost/flight_profile.cpp
   src/cost/power_table.cpp

@@ -31,8 +31,8 @@ include(GoogleTest)
 gtest_discover_tests(uavplan_unit_tests DISCOVERY_TIMEOUT 60)
 
 # The services' adapters, without DDS traffic.
-add_executable(uavplan_service_tests services/test_convert.cpp)
-target_link_libraries(uavplan_service_tests PRIVATE uavplan_dds GTest::gtest_main)
+add_executable(uavplan_service_tests services/test_convert.cpp services/test_limits_walk.cpp)
+target_link_libraries(uavplan_service_tests PRIVATE uavplan_dds yaml-cpp GTest::gtest_main)
 target_compile_definitions(uavplan_service_tests PRIVATE UAVPLAN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
 uavplan_set_warnings(uavplan_service_tests)
 gtest_discover_tests(uavplan_service_tests DISCOVERY_TIMEOUT 60)

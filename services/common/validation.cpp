@@ -4,18 +4,37 @@
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <type_traits>
+#include <utility>
 
 #include "uavplan/io/printable.hpp"
 #include "uavplan/mission/limits.hpp"
 #include "uavplan/mission/mission_loader.hpp"
+#include "uavplan/mission/parameters.hpp"
 #include "uavplan/world/terrain.hpp"
 
 namespace uavplan::dds {
 
-// A world the loader accepts must fit in a sample, and the other way round.
+// A mission the loader accepts must fit in a sample, and the other way round.
 static_assert(msg::MAX_OBSTACLES == mission::limits::kMaxObstacles);
 static_assert(msg::MAX_POLYGON_VERTICES == mission::limits::kMaxPolygonVertices);
 static_assert(msg::MAX_TERRAIN_CELLS == mission::limits::kMaxTerrainCells);
+
+namespace {
+constexpr bool top_is(const char* key, unsigned long bound) {
+  return mission::parameter(key).range.hi == static_cast<double>(bound);
+}
+// The N of a string<N> member.
+template <class Text>
+constexpr std::size_t kBound = std::remove_cvref_t<Text>::max_size;
+}  // namespace
+static_assert(top_is("planner.waypoints", msg::MAX_WAYPOINTS));
+static_assert(top_is("planner.particles", msg::MAX_PARTICLES));
+static_assert(top_is("planner.iterations", msg::MAX_ITERATIONS));
+static_assert(top_is("planner.migration.migrants", msg::MAX_MIGRANTS));
+static_assert(kBound<decltype(std::declval<msg::Obstacle&>().id())> == mission::limits::kMaxObstacleIdBytes);
+static_assert(kBound<decltype(std::declval<msg::WorldData&>().name())> == mission::limits::kMaxNameBytes);
+static_assert(kBound<decltype(std::declval<msg::PlanRequest&>().mission_name())> == mission::limits::kMaxNameBytes);
 
 namespace {
 
@@ -75,45 +94,20 @@ std::optional<Rejection> check_request(const msg::PlanRequest& r) {
   if (!io::is_printable(str(r.request_id())) || !io::is_printable(str(r.client_id())))
     return invalid("request_id and client_id must be printable UTF-8 (got '" + io::printable(str(r.request_id())) +
                    "', '" + io::printable(str(r.client_id())) + "')");
-  for (const auto* p : {&r.start(), &r.goal()})
-    if (!finite(p->x()) || !finite(p->y()) || !finite(p->z())) return invalid("start and goal must be finite");
-  if (!non_negative(r.band_min_m()) || !finite(r.band_max_m()) || r.band_max_m() <= r.band_min_m())
-    return invalid("altitude band: expected 0 <= min < max");
-  if (r.task_samples_per_segment() < 1 || r.task_samples_per_segment() > 1000)
-    return invalid("task_samples_per_segment: expected 1..1000");
-  const auto& v = r.vehicle();
-  const auto& e = v.energy();
-  if (e.model() != msg::ENERGY_MOMENTUM && e.model() != msg::ENERGY_PAPER)
+  if (r.vehicle().energy().model() != msg::ENERGY_MOMENTUM && r.vehicle().energy().model() != msg::ENERGY_PAPER)
     return invalid("vehicle.energy.model: expected momentum or paper");
-  if (!non_negative(v.safety_radius_m()) || !positive(v.cruise_speed_mps()) || !non_negative(e.p_hover_w()) ||
-      !non_negative(e.alpha()) || !non_negative(e.beta()) || !positive(e.e_max_j()) || !positive(e.dt_s()))
-    return invalid("vehicle: expected finite, non-negative values (speed, e_max, dt positive)");
-  for (double x :
-       {v.speed_min_mps(),    v.speed_max_mps(),    v.accel_max_mps2(), v.climb_max_mps(),       v.descent_max_mps(),
-        v.airspeed_max_mps(), v.warn_clearance_m(), v.wp_radius_m(),    v.acceptance_radius_m(), e.reserve(),
-        e.mass_kg(),          e.rotor_radius_m(),   e.drag_area_m2(),   e.profile_power_w(),     e.tip_speed_mps(),
-        e.induced_factor(),   e.hover_power_w(),    e.efficiency(),     e.avionics_w(),          e.air_density(),
-        r.wind().speed_mps(), r.wind().from_deg()})
-    if (!finite(x)) return invalid("vehicle and wind: expected finite values");
-  // The ranges themselves are the mission file's (mission::limits_problem, checked on admission).
-  const auto& w = r.weights();
-  if (!non_negative(w.range()) || !non_negative(w.safe()) || !non_negative(w.task()) || !non_negative(w.energy()))
-    return invalid("weights: expected finite, non-negative values");
   const auto& p = r.planner();
-  if (p.waypoints() < 1 || p.waypoints() > msg::MAX_WAYPOINTS) return invalid("planner.waypoints: expected 1..64");
-  if (p.particles() < 2 || p.particles() > msg::MAX_PARTICLES) return invalid("planner.particles: expected 2..10000");
-  if (p.iterations() < 1 || p.iterations() > msg::MAX_ITERATIONS)
-    return invalid("planner.iterations: expected 1..1000000");
-  if (p.migration_interval() < 1) return invalid("planner.migration_interval: expected >= 1");
-  if (p.migrants() >= p.particles() || p.migrants() > msg::MAX_MIGRANTS)
-    return invalid("planner.migrants: expected fewer than particles (and <= 256)");
-  if (p.migration_timeout_ms() > 3600000) return invalid("planner.migration_timeout_ms: expected <= 3600000");
+  // `auto` is the client's to resolve (it has the routes): a request names N.
+  if (p.waypoints() < 1) return invalid("planner.waypoints: expected 1..64, resolved by the client");
   if (p.params().size() > msg::MAX_PARAMS) return invalid("planner.params: more than 32");
   for (const auto& param : p.params())
     if (str(param.name()).empty() || !finite(param.value()))
       return invalid("planner.params: '" + str(param.name()) + "' is not a finite number");
-  if (!positive(r.deadline_s()) || r.deadline_s() > 86400)
-    return invalid("deadline_s: expected a positive number of seconds (<= 86400)");
+  // Every number the mission file has, in the range the mission file gives
+  // it (parameters.hpp): what plans in process is accepted here, and only that.
+  // (One island here: the estimator checks the swarm budget for all of them.)
+  if (const auto why = mission::settings_limits_problem(mission_from_request(r, msg::WorldData{}, 1)))
+    return invalid(*why);
   return std::nullopt;
 }
 

@@ -9,11 +9,13 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <vector>
 
 #include "uavplan/mission/mission_loader.hpp"
+#include "uavplan/mission/parameters.hpp"
 
 using namespace uavplan;
 
@@ -167,6 +169,29 @@ std::set<std::string> documented_keys() {
   return keys;
 }
 
+// The limits column (the fourth) of each key's row.
+std::map<std::string, std::string> documented_limits() {
+  std::ifstream in(std::string(UAVPLAN_DOCS) + "/mission-file.md");
+  std::map<std::string, std::string> limits;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("| `", 0) != 0) continue;
+    std::vector<std::string> cells;
+    std::string cell;
+    for (std::size_t i = 1; i < line.size(); ++i) {
+      if (line[i] == '|' && line[i - 1] != '\\') {
+        cells.push_back(cell);
+        cell.clear();
+      } else {
+        cell += line[i];
+      }
+    }
+    if (cells.size() < 4) continue;
+    const std::string key = cells[0].substr(2, cells[0].find('`', 2) - 2);
+    limits[key] = cells[3];
+  }
+  return limits;
+}
+
 std::string join(const std::set<std::string>& s) {
   std::string out;
   for (const auto& k : s) out += "  " + k + "\n";
@@ -198,4 +223,22 @@ TEST(MissionFileDoc, EveryKeyTheLoaderAcceptsIsHereAndNoOther) {
   EXPECT_TRUE(undocumented.empty()) << "accepted by the loader, missing from docs/mission-file.md:\n"
                                     << join(undocumented);
   EXPECT_TRUE(unknown.empty()) << "in docs/mission-file.md, not accepted by the loader:\n" << join(unknown);
+}
+
+// The limits column says what the parameter table (parameters.hpp) holds:
+// a range changed in the code and not in the doc, or the other way round,
+// fails here by key.
+TEST(MissionFileDoc, EveryRangeIsTheParameterTables) {
+  const auto limits = documented_limits();
+  ASSERT_GT(limits.size(), 50u);
+  for (const auto& p : mission::kParameters) {
+    const std::string key(p.key);
+    const auto row = limits.find(key);
+    if (row == limits.end()) {
+      ADD_FAILURE() << key << " is in the parameter table, not in docs/mission-file.md";
+      continue;
+    }
+    EXPECT_NE(row->second.find(mission::range_text(p)), std::string::npos)
+        << key << ": docs/mission-file.md says '" << row->second << "', the table " << mission::range_text(p);
+  }
 }

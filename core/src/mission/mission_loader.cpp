@@ -16,6 +16,7 @@
 #include "uavplan/cost/momentum_power.hpp"
 #include "uavplan/geodata/geodata.hpp"
 #include "uavplan/mission/limits.hpp"
+#include "uavplan/mission/parameters.hpp"
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/planner.hpp"
 #include "uavplan/planning/presets.hpp"
@@ -39,7 +40,7 @@ class Reader {
   }
 
   // A map whose keys must all be in `allowed`.
-  void expect_map(const YAML::Node& node, const std::string& path, const std::vector<const char*>& allowed) const {
+  void expect_map(const YAML::Node& node, const std::string& path, const std::vector<std::string>& allowed) const {
     if (!node.IsMap()) fail(node, path, "expected a mapping");
     std::set<std::string> seen;
     for (const auto& kv : node) {
@@ -47,9 +48,9 @@ class Reader {
       const auto key = kv.first.Scalar();
       // yaml-cpp keeps both and answers the first: a silent override.
       if (!seen.insert(key).second) fail(kv.first, join(path, key), "is given twice");
-      if (std::none_of(allowed.begin(), allowed.end(), [&](const char* a) { return key == a; })) {
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string list;
-        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
         fail(kv.first, join(path, key), "unknown key, expected one of: " + list);
       }
     }
@@ -67,42 +68,26 @@ class Reader {
     return v;
   }
 
-  // A number in [lo, hi] (the physical range of limits.hpp).
-  double in_range(const YAML::Node& node, const std::string& path, double lo, double hi, const char* unit) const {
+  // A number of the parameter table, in its range (or its word, e.g. auto).
+  double value(const YAML::Node& node, const std::string& path, const Parameter& p) const {
+    if (!p.word.empty() && node.IsScalar() && node.Scalar() == p.word) return p.word_value;
     const double v = number(node, path);
-    if (v < lo || v > hi) {
-      fail(node, path,
-           "expected " + io::number_text(lo) + " to " + io::number_text(hi) + (unit[0] ? " " : "") + unit + ", got " +
-               shown(node.Scalar()));
-    }
+    if (!p.accepts(v)) fail(node, path, "expected " + expected_text(p) + ", got " + shown(node.Scalar()));
     return v;
+  }
+
+  // Every number of the table that the mapping at `path` holds, into its field.
+  void read_numbers(const YAML::Node& map, const std::string& path, Mission& m) const {
+    for (const Parameter& p : kParameters)
+      if (p.field.valid() && p.parent() == path)
+        optional(map, path, std::string(p.name()),
+                 [&](const YAML::Node& n, const std::string& q) { p.field.set(m, value(n, q, p)); });
   }
 
   // A scalar as it may be echoed in a message: cut, and printable only.
   static std::string shown(const std::string& text) {
     const std::string out = io::printable(text.substr(0, 40));
     return text.size() > 40 ? out + "..." : out;
-  }
-
-  double non_negative(const YAML::Node& node, const std::string& path) const {
-    const double v = number(node, path);
-    if (v < 0) fail(node, path, "expected a non-negative number, got " + shown(node.Scalar()));
-    return v;
-  }
-
-  double positive(const YAML::Node& node, const std::string& path) const {
-    const double v = number(node, path);
-    if (v <= 0) fail(node, path, "expected a positive number, got " + shown(node.Scalar()));
-    return v;
-  }
-
-  long long integer(const YAML::Node& node, const std::string& path, long long lo, long long hi) const {
-    const double v = number(node, path);
-    if (v != std::floor(v) || v < static_cast<double>(lo) || v > static_cast<double>(hi))
-      fail(
-          node, path,
-          "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi) + ", got " + shown(node.Scalar()));
-    return static_cast<long long>(v);
   }
 
   std::string text(const YAML::Node& node, const std::string& path) const {
@@ -133,7 +118,7 @@ class Reader {
 
   // Calls `read(value, path)` when `key` is present in `map`.
   template <class Fn>
-  void optional(const YAML::Node& map, const std::string& path, const char* key, Fn read) const {
+  void optional(const YAML::Node& map, const std::string& path, const std::string& key, Fn read) const {
     if (const YAML::Node child = map[key]; child) read(child, join(path, key));
   }
 
@@ -144,6 +129,13 @@ class Reader {
   }
 
   const std::string& origin() const { return origin_; }
+
+  // The keys of the mapping at `path`: the table's numbers there, and `others`.
+  static std::vector<std::string> keys(const std::string& path, std::vector<std::string> others) {
+    for (const Parameter& p : kParameters)
+      if (p.field.valid() && p.parent() == path) others.emplace_back(p.name());
+    return others;
+  }
 
  private:
   std::string origin_;
@@ -162,7 +154,7 @@ Vec2 read_position(const Context& c, const YAML::Node& node, const std::string& 
   if (c.frame == Frame::geodetic) {
     const double lat = c.r.number(c.r.required(node, path, "lat"), path + ".lat");
     const double lon = c.r.number(c.r.required(node, path, "lon"), path + ".lon");
-    if (std::abs(lat) > 90 || std::abs(lon) > 180)
+    if (!table::kLatitude.contains(lat) || !table::kLongitude.contains(lon))
       c.r.fail(node, path, "expected lat in [-90, 90], lon in [-180, 180]");
     if (const double d = c.geo->distance_m(lat, lon); !(d <= limits::kMaxGeodeticDistanceM))
       c.r.fail(
@@ -217,12 +209,10 @@ void read_area(Context& c, const YAML::Node& root, Mission& m) {
   else
     r.expect_map(area, "area", {"size_m", "polygon_m", "origin", "ref_alt_m", "height_m"});
   r.optional(area, "area", "ref_alt_m", [&](const YAML::Node& n, const std::string& p) {
-    c.ref_alt = r.in_range(n, p, limits::kMinElevationM, limits::kMaxElevationM, "m AMSL");
+    c.ref_alt = r.value(n, p, parameter("area.ref_alt_m"));
   });
-  m.world.area.height_m = r.positive(r.required(area, "area", "height_m"), "area.height_m");
-  if (m.world.area.height_m > limits::kMaxHeightM)
-    r.fail(area["height_m"], "area.height_m",
-           "expected at most 10000 m, got " + Reader::shown(area["height_m"].Scalar()));
+  r.required(area, "area", "height_m");
+  r.read_numbers(area, "area", m);
 
   if (c.frame == Frame::enu) {
     if (area["size_m"] && area["polygon_m"]) r.fail(area, "area", "expected one of size_m or polygon_m, not both");
@@ -240,8 +230,8 @@ void read_area(Context& c, const YAML::Node& root, Mission& m) {
     }
     r.optional(area, "area", "origin", [&](const YAML::Node& n, const std::string& p) {
       r.expect_map(n, p, {"lat", "lon"});
-      const double lat = r.in_range(r.required(n, p, "lat"), p + ".lat", -90, 90, "degrees");
-      const double lon = r.in_range(r.required(n, p, "lon"), p + ".lon", -180, 180, "degrees");
+      const double lat = r.value(r.required(n, p, "lat"), p + ".lat", parameter("area.origin.lat"));
+      const double lon = r.value(r.required(n, p, "lon"), p + ".lon", parameter("area.origin.lon"));
       c.geo.emplace(lat, lon, c.ref_alt);  // for vehicle files; positions stay in x/y
     });
     return;
@@ -253,7 +243,8 @@ void read_area(Context& c, const YAML::Node& root, Mission& m) {
   for (std::size_t i = 0; i < corners.size(); ++i) {
     const std::string p = "area.corners[" + std::to_string(i) + "]";
     const auto v = r.numbers(corners[i], p, 2);
-    if (std::abs(v[0]) > 90 || std::abs(v[1]) > 180) r.fail(corners[i], p, "expected [lat, lon] in degrees");
+    if (!table::kLatitude.contains(v[0]) || !table::kLongitude.contains(v[1]))
+      r.fail(corners[i], p, "expected [lat, lon] in degrees");
     latlon.emplace_back(v[0], v[1]);
   }
   double lat0 = 90, lon0 = 180;
@@ -313,9 +304,8 @@ void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
     return;
   }
   if (terrain["flat_m"]) {
-    m.world.terrain = world::Terrain::flat(
-        r.in_range(terrain["flat_m"], "terrain.flat_m", limits::kMinElevationM, limits::kMaxElevationM, "m AMSL") -
-        c.ref_alt);
+    m.world.terrain =
+        world::Terrain::flat(r.value(terrain["flat_m"], "terrain.flat_m", parameter("terrain.flat_m")) - c.ref_alt);
     return;
   }
   if (!terrain["grid"]) r.fail(terrain, "terrain", "expected flat_m, grid or dem");
@@ -352,11 +342,12 @@ Vec3 read_endpoint(const Context& c, const YAML::Node& root, const char* key, co
   else
     r.expect_map(node, key, {"x", "y", "agl_m"});
   const Vec2 xy = read_position(c, node, key);
-  const double agl = r.in_range(r.required(node, key, "agl_m"), std::string(key) + ".agl_m", -limits::kMaxHeightM,
-                                limits::kMaxHeightM, "m");
+  const std::string path = std::string(key) + ".agl_m";
+  const YAML::Node agl_node = r.required(node, key, "agl_m");
   // On the ground counts too: Eq. 14 makes h <= 0 infinite, so no path from
   // there could ever be feasible.
-  if (agl <= 0) r.fail(node["agl_m"], std::string(key) + ".agl_m", "is on or below the terrain (expected agl_m > 0)");
+  if (r.number(agl_node, path) <= 0) r.fail(agl_node, path, "is on or below the terrain (expected agl_m > 0)");
+  const double agl = r.value(agl_node, path, parameter(path));
   return {xy.x(), xy.y(), m.world.terrain.height_at(xy.x(), xy.y()) + agl};
 }
 
@@ -380,22 +371,22 @@ void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
     std::filesystem::path file = r.text(r.required(node, path, "file"), path + ".file");
     if (file.is_relative()) file = c.base_dir / file;
     source.file = file.string();
-    r.optional(node, path, "radius_m", [&](const auto& n, const auto& p) {
-      source.radius_m = r.in_range(n, p, 1e-3, limits::kMaxObstacleRadiusM, "m");
-    });
-    r.optional(node, path, "height_m", [&](const auto& n, const auto& p) {
-      source.height_m = r.in_range(n, p, 1e-3, limits::kMaxHeightM, "m");
-    });
-    r.optional(node, path, "severity",
-               [&](const auto& n, const auto& p) { source.severity = r.in_range(n, p, 0, limits::kMaxSeverity, ""); });
+    const auto read = [&](const char* key, auto& into) {
+      r.optional(node, path, key, [&](const YAML::Node& n, const std::string& p) {
+        into = r.value(n, p, parameter(std::string("obstacles_from.") + key));
+      });
+    };
+    read("radius_m", source.radius_m);
+    read("height_m", source.height_m);
+    read("severity", source.severity);
     r.optional(node, path, "allow_empty", [&](const auto& n, const auto& p) { source.allow_empty = r.boolean(n, p); });
-    std::vector<world::Cylinder> read;
+    std::vector<world::Cylinder> cylinders;
     try {
-      read = geodata::read_obstacles(source, *c.geo, limits::kMaxObstacles - m.world.obstacles.size());
+      cylinders = geodata::read_obstacles(source, *c.geo, limits::kMaxObstacles - m.world.obstacles.size());
     } catch (const std::exception& e) {
       r.fail(node, path, e.what());
     }
-    for (auto& cyl : read) {
+    for (auto& cyl : cylinders) {
       if (!ids.insert(cyl.id).second) r.fail(node, path, "obstacle id '" + cyl.id.substr(0, 64) + "' is used twice");
       m.world.obstacles.push_back(std::move(cyl));
     }
@@ -421,34 +412,24 @@ void read_obstacles(const Context& c, const YAML::Node& root, Mission& m) {
     cyl.id = node["id"] ? r.text(node["id"], p + ".id") : "obstacle-" + std::to_string(i + 1);
     if (!ids.insert(cyl.id).second) r.fail(node, p + ".id", "obstacle id '" + cyl.id + "' is used twice");
     cyl.center = read_position(c, node, p);
-    cyl.radius = r.positive(r.required(node, p, "radius_m"), p + ".radius_m");
-    if (cyl.radius > limits::kMaxObstacleRadiusM) r.fail(node["radius_m"], p + ".radius_m", "expected at most 1000 m");
-    cyl.height = r.positive(r.required(node, p, "height_m"), p + ".height_m");
-    if (cyl.height > limits::kMaxHeightM) r.fail(node["height_m"], p + ".height_m", "expected at most 10000 m");
-    if (std::abs(cyl.center.x()) > limits::kMaxCoordinateM || std::abs(cyl.center.y()) > limits::kMaxCoordinateM)
+    cyl.radius = r.value(r.required(node, p, "radius_m"), p + ".radius_m", parameter("obstacles[].radius_m"));
+    cyl.height = r.value(r.required(node, p, "height_m"), p + ".height_m", parameter("obstacles[].height_m"));
+    if (!parameter("obstacles[].x").range.contains(cyl.center.x()) ||
+        !parameter("obstacles[].y").range.contains(cyl.center.y()))
       r.fail(node, p, "is more than 100 km from the area");
     r.optional(node, p, "severity", [&](const YAML::Node& n, const std::string& q) {
-      cyl.severity = r.in_range(n, q, 0, limits::kMaxSeverity, "");
+      cyl.severity = r.value(n, q, parameter("obstacles[].severity"));
     });
     m.world.obstacles.push_back(std::move(cyl));
   }
   m.world.settle_obstacles_on_terrain();
 }
 
-// The keys of each energy model's own (mission-file.md): a key of the other
-// model than the one named is an error.
-constexpr std::initializer_list<const char*> kPaperEnergyKeys = {"p_hover_w", "alpha", "beta", "dt_s"};
-constexpr std::initializer_list<const char*> kMomentumEnergyKeys = {
-    "mass_kg",        "rotors",        "rotor_radius_m", "drag_area_m2", "profile_power_w", "tip_speed_mps",
-    "induced_factor", "hover_power_w", "efficiency",     "avionics_w",   "air_density"};
-
-bool has_key(const YAML::Node& map, std::initializer_list<const char*> keys, std::string& which) {
-  for (const char* k : keys)
-    if (map[k]) {
-      which = k;
-      return true;
-    }
-  return false;
+// The first key of `model`'s own (the table's) that the mapping holds.
+std::optional<std::string> key_of(const YAML::Node& map, Model model) {
+  for (const Parameter& p : kParameters)
+    if (p.model == model && p.parent() == "vehicle.energy" && map[std::string(p.name())]) return std::string(p.name());
+  return std::nullopt;
 }
 
 EnergyModelKind read_energy_model(const Reader& r, const YAML::Node& e, const std::string& p) {
@@ -459,57 +440,26 @@ EnergyModelKind read_energy_model(const Reader& r, const YAML::Node& e, const st
       r.fail(n, q, "expected momentum (cost-model.md 4c) or paper (section 4), got '" + Reader::shown(name) + "'");
     model = name == "paper" ? EnergyModelKind::paper : EnergyModelKind::momentum;
   });
-  std::string key;
-  if (model == EnergyModelKind::momentum && has_key(e, kPaperEnergyKeys, key)) {
-    if (e["model"]) r.fail(e[key], p + "." + key, "is a key of the paper energy model, not of model: momentum");
-    r.fail(e[key], p + "." + key,
+  // A key of the other model than the one named is an error (mission-file.md).
+  if (const auto key = key_of(e, Model::paper); key && model == EnergyModelKind::momentum) {
+    if (e["model"]) r.fail(e[*key], p + "." + *key, "is a key of the paper energy model, not of model: momentum");
+    r.fail(e[*key], p + "." + *key,
            "is a key of the paper energy model, but the default model is now momentum (cost-model.md 4c): add "
            "`model: paper` to vehicle.energy to keep the paper's model, or remove the paper's keys");
   }
-  if (model == EnergyModelKind::paper && has_key(e, kMomentumEnergyKeys, key))
-    r.fail(e[key], p + "." + key, "is a key of the momentum energy model, not of model: paper");
+  if (const auto key = key_of(e, Model::momentum); key && model == EnergyModelKind::paper)
+    r.fail(e[*key], p + "." + *key, "is a key of the momentum energy model, not of model: paper");
   if (e["hover_power_w"] && e["efficiency"])
     r.fail(e, p, "expected one of hover_power_w or efficiency, not both (either sets eta)");
   return model;
 }
 
-void read_energy(const Reader& r, const YAML::Node& e, const std::string& p, EnergyParams& en) {
-  namespace L = limits;
-  std::vector<const char*> allowed{"model", "e_max_j", "reserve"};
-  allowed.insert(allowed.end(), kPaperEnergyKeys);
-  allowed.insert(allowed.end(), kMomentumEnergyKeys);
-  r.expect_map(e, p, allowed);
+void read_energy(const Reader& r, const YAML::Node& e, const std::string& p, Mission& m) {
+  r.expect_map(e, p, Reader::keys(p, {"model"}));
+  auto& en = m.vehicle.energy;
   en.model = read_energy_model(r, e, p);
-  const auto set = [&](const char* key, double& field, double lo, double hi, const char* unit) {
-    r.optional(e, p, key, [&](const YAML::Node& n, const std::string& q) { field = r.in_range(n, q, lo, hi, unit); });
-  };
-  set("e_max_j", en.e_max_j, 1, L::kMaxBatteryJ, "J");
-  r.optional(e, p, "reserve", [&](const YAML::Node& n, const std::string& q) {
-    en.reserve = r.number(n, q);
-    if (en.reserve < 0 || en.reserve >= 1)
-      r.fail(n, q, "expected a fraction in [0, 1) of the battery left on landing, got " + Reader::shown(n.Scalar()));
-  });
-  set("p_hover_w", en.p_hover_w, 0, L::kMaxPowerW, "W");
-  set("alpha", en.alpha, 0, L::kMaxPowerCoefficient, "W s^2/m^2");
-  set("beta", en.beta, 0, L::kMaxPowerCoefficient, "W s^4/m^2");
-  set("dt_s", en.dt_s, L::kMinDtS, L::kMaxDtS, "s");
-  auto& mo = en.momentum;
-  set("mass_kg", mo.mass_kg, L::kMinPhysicalValue, L::kMaxMassKg, "kg");
-  r.optional(e, p, "rotors",
-             [&](const auto& n, const auto& q) { mo.rotors = static_cast<int>(r.integer(n, q, 1, L::kMaxRotors)); });
-  set("rotor_radius_m", mo.rotor_radius_m, L::kMinPhysicalValue, L::kMaxRotorRadiusM, "m");
-  set("drag_area_m2", mo.drag_area_m2, 0, L::kMaxDragAreaM2, "m^2");
-  set("profile_power_w", mo.profile_power_w, 0, L::kMaxPowerW, "W");
-  set("tip_speed_mps", mo.tip_speed_mps, L::kMinPhysicalValue, L::kMaxTipSpeedMps, "m/s");
-  set("induced_factor", mo.induced_factor, 0, L::kMaxInducedFactor, "");
-  set("hover_power_w", mo.hover_power_w, 0, L::kMaxPowerW, "W");
-  r.optional(e, p, "efficiency", [&](const YAML::Node& n, const std::string& q) {
-    const double eta = r.number(n, q);
-    if (!(eta > 0 && eta <= 1)) r.fail(n, q, "expected an efficiency in (0, 1], got " + Reader::shown(n.Scalar()));
-    mo.efficiency = eta;
-  });
-  set("avionics_w", mo.avionics_w, 0, L::kMaxPowerW, "W");
-  set("air_density", mo.air_density, L::kMinPhysicalValue, L::kMaxAirDensity, "kg/m^3");
+  r.read_numbers(e, p, m);
+  const auto& mo = en.momentum;
   if (en.model == EnergyModelKind::momentum && !mo.efficiency) {
     const double eta = cost::momentum_efficiency(mo);
     if (!(eta > 0 && eta <= 1)) {
@@ -525,34 +475,10 @@ void read_energy(const Reader& r, const YAML::Node& e, const std::string& p, Ene
 void read_vehicle(const Reader& r, const YAML::Node& root, Mission& m) {
   const YAML::Node v = root["vehicle"];
   if (!v) return;
-  r.expect_map(
-      v, "vehicle",
-      {"safety_radius_m", "cruise_speed_mps", "speed_range_mps", "accel_max_mps2", "climb_max_mps", "descent_max_mps",
-       "airspeed_max_mps", "warn_clearance_m", "wp_radius_m", "acceptance_radius_m", "energy"});
+  r.expect_map(v, "vehicle", Reader::keys("vehicle", {"speed_range_mps", "energy"}));
+  r.read_numbers(v, "vehicle", m);
   auto& veh = m.vehicle;
-  namespace L = limits;
-  const auto set = [&](const YAML::Node& map, const std::string& path, const char* key, double& field, double lo,
-                       double hi, const char* unit) {
-    r.optional(map, path, key,
-               [&](const YAML::Node& n, const std::string& p) { field = r.in_range(n, p, lo, hi, unit); });
-  };
-  set(v, "vehicle", "safety_radius_m", veh.safety_radius_m, 0, L::kMaxSafetyRadiusM, "m");
-  set(v, "vehicle", "cruise_speed_mps", veh.cruise_speed_mps, L::kMinSpeedMps, L::kMaxSpeedMps, "m/s");
-  set(v, "vehicle", "warn_clearance_m", veh.warn_clearance_m, 0, L::kMaxSafetyRadiusM, "m");
-  set(v, "vehicle", "wp_radius_m", veh.wp_radius_m, 0, L::kMaxSafetyRadiusM, "m");
-  set(v, "vehicle", "acceptance_radius_m", veh.acceptance_radius_m, 0, L::kMaxSafetyRadiusM, "m");
-  r.optional(v, "vehicle", "accel_max_mps2", [&](const YAML::Node& n, const std::string& p) {
-    veh.accel_max_mps2 = r.number(n, p);
-    if (!(veh.accel_max_mps2 >= L::kMinAccelMps2 && veh.accel_max_mps2 < 9.81))
-      r.fail(
-          n, p,
-          "expected an acceleration of 0.001 m/s^2 up to, not including, g (9.81), got " + Reader::shown(n.Scalar()));
-  });
-  set(v, "vehicle", "climb_max_mps", veh.climb_max_mps, L::kMinRateMps, L::kMaxSpeedMps, "m/s");
-  set(v, "vehicle", "descent_max_mps", veh.descent_max_mps, L::kMinRateMps, L::kMaxSpeedMps, "m/s");
-  set(v, "vehicle", "airspeed_max_mps", veh.airspeed_max_mps, L::kMinSpeedMps, L::kMaxAirspeedMps, "m/s");
-  r.optional(v, "vehicle", "energy",
-             [&](const YAML::Node& e, const std::string& p) { read_energy(r, e, p, veh.energy); });
+  r.optional(v, "vehicle", "energy", [&](const YAML::Node& e, const std::string& p) { read_energy(r, e, p, m); });
   r.optional(v, "vehicle", "speed_range_mps", [&](const YAML::Node& n, const std::string& p) {
     if (veh.energy.model == EnergyModelKind::paper)
       r.fail(n, p, "the paper energy model flies the cruise speed only: speed_range_mps needs model: momentum");
@@ -561,7 +487,7 @@ void read_vehicle(const Reader& r, const YAML::Node& root, Mission& m) {
       r.fail(n, p,
              "expected [v_min, v_max] with 0 < v_min <= v_max <= airspeed_max_mps (" +
                  io::number_text(veh.airspeed_max_mps) + " m/s)");
-    if (range[0] < L::kMinSpeedMps) r.fail(n, p, "expected v_min of at least 0.1 m/s");
+    if (range[0] < limits::kMinSpeedMps) r.fail(n, p, "expected v_min of at least 0.1 m/s");
     veh.speed_range = SpeedRange{range[0], range[1]};
   });
 }
@@ -572,31 +498,22 @@ void read_wind(const Reader& r, const YAML::Node& root, Mission& m) {
   if (!w) return;
   if (m.vehicle.energy.model == EnergyModelKind::paper)
     r.fail(w, "wind", "wind acts only through the momentum energy model; remove it, or use model: momentum");
-  r.expect_map(w, "wind", {"speed_mps", "from_deg"});
-  r.optional(w, "wind", "speed_mps", [&](const YAML::Node& n, const std::string& p) {
-    m.wind.speed_mps = r.in_range(n, p, 0, limits::kMaxAirspeedMps, "m/s");
-  });
-  r.optional(w, "wind", "from_deg", [&](const YAML::Node& n, const std::string& p) {
-    m.wind.from_deg = r.in_range(n, p, 0, 360, "degrees (where it blows from, clockwise from north)");
-  });
+  r.expect_map(w, "wind", Reader::keys("wind", {}));
+  r.read_numbers(w, "wind", m);
 }
 
 void read_weights(const Reader& r, const YAML::Node& root, Mission& m) {
   const YAML::Node w = root["weights"];
   if (!w) return;
-  r.expect_map(w, "weights", {"range", "safe", "task", "energy"});
-  for (auto [key, field] : {std::pair{"range", &m.weights.range}, std::pair{"safe", &m.weights.safe},
-                            std::pair{"task", &m.weights.task}, std::pair{"energy", &m.weights.energy}})
-    r.optional(w, "weights", key,
-               [&](const auto& n, const auto& p) { *field = r.in_range(n, p, 0, limits::kMaxWeight, ""); });
+  r.expect_map(w, "weights", Reader::keys("weights", {}));
+  r.read_numbers(w, "weights", m);
 }
 
 void read_planner(const Reader& r, const YAML::Node& root, Mission& m) {
   const YAML::Node pl = root["planner"];
   if (!pl) return;
-  r.expect_map(pl, "planner",
-               {"preset", "algorithm", "waypoints", "particles", "iterations", "seed", "islands", "migration", "params",
-                "deadline_s"});
+  r.expect_map(pl, "planner", Reader::keys("planner", {"preset", "algorithm", "migration", "params"}));
+  r.read_numbers(pl, "planner", m);
   auto& s = m.planner;
   r.optional(pl, "planner", "preset", [&](const YAML::Node& n, const std::string& p) {
     s.preset = r.text(n, p);
@@ -614,30 +531,9 @@ void read_planner(const Reader& r, const YAML::Node& root, Mission& m) {
       r.fail(n, p, "expected one of " + list + ", got '" + s.algorithm + "'");
     }
   });
-  r.optional(pl, "planner", "waypoints", [&](const YAML::Node& n, const std::string& p) {
-    s.waypoints = n.IsScalar() && n.Scalar() == "auto" ? 0 : static_cast<int>(r.integer(n, p, 1, 64));
-  });
-  r.optional(pl, "planner", "particles",
-             [&](const auto& n, const auto& p) { s.particles = static_cast<int>(r.integer(n, p, 2, 10000)); });
-  r.optional(pl, "planner", "iterations",
-             [&](const auto& n, const auto& p) { s.iterations = static_cast<int>(r.integer(n, p, 1, 1000000)); });
-  r.optional(pl, "planner", "seed",
-             [&](const auto& n, const auto& p) { s.seed = static_cast<std::uint64_t>(r.integer(n, p, 0, 1LL << 52)); });
-  r.optional(pl, "planner", "islands",
-             [&](const auto& n, const auto& p) { s.islands = static_cast<int>(r.integer(n, p, 1, 256)); });
-  r.optional(pl, "planner", "deadline_s",
-             [&](const auto& n, const auto& p) { s.deadline_s = r.in_range(n, p, 1e-3, limits::kMaxDeadlineS, "s"); });
   r.optional(pl, "planner", "migration", [&](const YAML::Node& mg, const std::string& p) {
-    r.expect_map(mg, p, {"interval", "migrants", "timeout_ms"});
-    r.optional(mg, p, "interval", [&](const auto& n, const auto& q) {
-      s.migration.interval = static_cast<int>(r.integer(n, q, 1, 1000000));
-    });
-    r.optional(mg, p, "migrants", [&](const auto& n, const auto& q) {
-      s.migration.migrants = static_cast<int>(r.integer(n, q, 0, 10000));
-    });
-    r.optional(mg, p, "timeout_ms", [&](const auto& n, const auto& q) {
-      s.migration.timeout_ms = static_cast<int>(r.integer(n, q, 0, 3600000));
-    });
+    r.expect_map(mg, p, Reader::keys(p, {}));
+    r.read_numbers(mg, p, m);
   });
   r.optional(pl, "planner", "params", [&](const YAML::Node& params, const std::string& p) {
     if (params.IsNull()) return;
@@ -654,8 +550,8 @@ void read_planner(const Reader& r, const YAML::Node& root, Mission& m) {
 
 Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesystem::path& base_dir) {
   r.expect_map(root, "",
-               {"name", "frame", "area", "terrain", "start", "goal", "altitude_band_m", "obstacles", "obstacles_from",
-                "vehicle", "wind", "weights", "planner", "task_samples_per_segment"});
+               Reader::keys("", {"name", "frame", "area", "terrain", "start", "goal", "altitude_band_m", "obstacles",
+                                 "obstacles_from", "vehicle", "wind", "weights", "planner"}));
   Mission m;
   Context c{r, base_dir, Frame::enu, std::nullopt, 0.0};
   r.optional(root, "", "name", [&](const auto& n, const auto& p) { m.name = r.text(n, p); });
@@ -682,16 +578,15 @@ Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesys
   read_wind(r, root, m);
   read_weights(r, root, m);
   read_planner(r, root, m);
-  r.optional(root, "", "task_samples_per_segment", [&](const auto& n, const auto& p) {
-    m.planner.task_samples_per_segment = static_cast<int>(r.integer(n, p, 1, 1000));
-  });
+  r.read_numbers(root, "", m);
   return m;
 }
 
 }  // namespace
 
 std::optional<std::string> planner_budget_problem(const PlannerSettings& s) {
-  if (s.islands < 1 || s.islands > limits::kMaxIslands) return "islands: expected 1..256";
+  if (const auto& p = parameter("planner.islands"); !p.accepts(s.islands))
+    return "islands: expected " + expected_text(p);
   const double bytes = limits::swarm_bytes(s.islands, s.particles, s.waypoints > 0 ? s.waypoints : 64);
   if (bytes > limits::kMaxSwarmBytes) {
     std::ostringstream msg;
@@ -708,10 +603,10 @@ std::optional<std::string> world_limits_problem(const world::World& w) {
   const auto& a = w.area;
   const auto bad = [](double v, double lo, double hi) { return !(v >= lo && v <= hi); };
   if (bad(a.width_m - a.x_min_m, 0.01, L::kMaxAreaExtentM) || bad(a.depth_m - a.y_min_m, 0.01, L::kMaxAreaExtentM) ||
-      bad(a.x_min_m, -L::kMaxCoordinateM, L::kMaxCoordinateM) ||
-      bad(a.y_min_m, -L::kMaxCoordinateM, L::kMaxCoordinateM))
+      !table::kCoordinate.contains(a.x_min_m) || !table::kCoordinate.contains(a.y_min_m))
     return "area: expected a positive extent of at most 50 km a side";
-  if (bad(a.height_m, 1e-3, L::kMaxHeightM)) return "area.height_m: expected 0 to 10000 m";
+  if (const auto& p = parameter("area.height_m"); !p.accepts(a.height_m))
+    return "area.height_m: expected " + expected_text(p);
   if (a.polygon.size() > L::kMaxPolygonVertices) return "area polygon: more than 1024 vertices";
   if (a.is_polygon())
     if (const auto why = geometry::simple_polygon_problem(a.polygon)) return "area polygon: " + *why;
@@ -722,75 +617,62 @@ std::optional<std::string> world_limits_problem(const world::World& w) {
                     }))
     return "terrain: an elevation outside -1000..10000 m AMSL";
   if (w.obstacles.size() > L::kMaxObstacles) return "obstacles: more than 100000";
-  for (const auto& c : w.obstacles)
-    if (bad(c.radius, 1e-9, L::kMaxObstacleRadiusM) || bad(c.height, 1e-9, L::kMaxHeightM) ||
-        bad(c.severity, 0, L::kMaxSeverity) || bad(c.center.x(), -L::kMaxCoordinateM, L::kMaxCoordinateM) ||
-        bad(c.center.y(), -L::kMaxCoordinateM, L::kMaxCoordinateM))
+  const auto& radius = parameter("obstacles[].radius_m").range;
+  const auto& height = parameter("obstacles[].height_m").range;
+  const auto& severity = parameter("obstacles[].severity").range;
+  const auto& x = parameter("obstacles[].x").range;
+  const auto& y = parameter("obstacles[].y").range;
+  for (const auto& c : w.obstacles) {
+    if (!radius.contains(c.radius) || !height.contains(c.height) || !severity.contains(c.severity) ||
+        !x.contains(c.center.x()) || !y.contains(c.center.y()))
       return "obstacle '" + c.id.substr(0, 64) + "': radius, height, severity or position outside its range";
+    // A longer id would be cut on the way to another process (string<64>).
+    if (c.id.size() > L::kMaxObstacleIdBytes)
+      return "obstacle '" + c.id.substr(0, 64) + "...': an id of at most 64 bytes, got " + std::to_string(c.id.size());
+  }
   return std::nullopt;
 }
 
 namespace {
-// The momentum model's keys, the speed limits and the wind (mission-file.md).
-std::optional<std::string> vehicle_limits_problem(const Vehicle& v, const Wind& wind) {
-  namespace L = limits;
-  const auto bad = [](double x, double lo, double hi) { return !(x >= lo && x <= hi); };
+// The rules that span keys (mission-file.md "Limits that span keys").
+std::optional<std::string> cross_key_problem(const Mission& m) {
+  const auto& v = m.vehicle;
   const auto& e = v.energy;
-  const auto& mo = e.momentum;
-  if (bad(v.accel_max_mps2, L::kMinAccelMps2, 9.81) || v.accel_max_mps2 >= 9.81)
-    return "vehicle.accel_max_mps2: expected 0.001 up to, not including, 9.81 m/s^2";
-  if (bad(v.climb_max_mps, L::kMinRateMps, L::kMaxSpeedMps) || bad(v.descent_max_mps, L::kMinRateMps, L::kMaxSpeedMps))
-    return "vehicle.climb_max_mps and descent_max_mps: expected 0.01 to 50 m/s";
-  if (bad(v.airspeed_max_mps, L::kMinSpeedMps, L::kMaxAirspeedMps))
-    return "vehicle.airspeed_max_mps: expected 0.1 to 100 m/s";
-  if (bad(v.warn_clearance_m, 0, L::kMaxSafetyRadiusM) || bad(v.wp_radius_m, 0, L::kMaxSafetyRadiusM) ||
-      bad(v.acceptance_radius_m, 0, L::kMaxSafetyRadiusM))
-    return "vehicle.warn_clearance_m, wp_radius_m and acceptance_radius_m: expected 0 to 100 m";
-  if (v.speed_range && (bad(v.speed_range->min_mps, L::kMinSpeedMps, v.speed_range->max_mps) ||
-                        bad(v.speed_range->max_mps, v.speed_range->min_mps, v.airspeed_max_mps)))
+  if (v.speed_range &&
+      !(v.speed_range->min_mps >= limits::kMinSpeedMps && v.speed_range->min_mps <= v.speed_range->max_mps &&
+        v.speed_range->max_mps <= v.airspeed_max_mps))
     return "vehicle.speed_range_mps: expected 0.1 <= v_min <= v_max <= airspeed_max_mps";
-  if (bad(e.reserve, 0, 1) || e.reserve >= 1) return "vehicle.energy.reserve: expected [0, 1)";
-  if (bad(wind.speed_mps, 0, L::kMaxAirspeedMps) || bad(wind.from_deg, 0, 360))
-    return "wind: expected speed_mps 0 to 100 and from_deg 0 to 360";
   if (e.model == EnergyModelKind::paper) {
     if (v.speed_range) return "vehicle.speed_range_mps: needs model: momentum";
-    if (wind.speed_mps != 0) return "wind: needs model: momentum";
-    return std::nullopt;
+    if (m.wind.speed_mps != 0) return "wind: needs model: momentum";
+  } else if (const double eta = cost::momentum_efficiency(e.momentum); !(eta > 0 && eta <= 1)) {
+    return "vehicle.energy: the rotor efficiency eta is outside (0, 1]";
   }
-  if (bad(mo.mass_kg, L::kMinPhysicalValue, L::kMaxMassKg) || mo.rotors < 1 || mo.rotors > L::kMaxRotors ||
-      bad(mo.rotor_radius_m, L::kMinPhysicalValue, L::kMaxRotorRadiusM) || bad(mo.drag_area_m2, 0, L::kMaxDragAreaM2) ||
-      bad(mo.profile_power_w, 0, L::kMaxPowerW) || bad(mo.tip_speed_mps, L::kMinPhysicalValue, L::kMaxTipSpeedMps) ||
-      bad(mo.induced_factor, 0, L::kMaxInducedFactor) || bad(mo.hover_power_w, 0, L::kMaxPowerW) ||
-      bad(mo.avionics_w, 0, L::kMaxPowerW) || bad(mo.air_density, L::kMinPhysicalValue, L::kMaxAirDensity))
-    return "vehicle.energy: a momentum-model value outside its range";
-  const double eta = cost::momentum_efficiency(mo);
-  if (!(eta > 0 && eta <= 1)) return "vehicle.energy: the rotor efficiency eta is outside (0, 1]";
+  if (!(m.band.min_m >= 0 && m.band.min_m < m.band.max_m && m.band.max_m <= limits::kMaxHeightM))
+    return "altitude band: expected 0 <= z_min < z_max <= 10000";
+  if (m.planner.migration.migrants >= m.planner.particles)
+    return "planner.migration.migrants: expected fewer migrants than particles";
   return std::nullopt;
 }
 }  // namespace
 
-std::optional<std::string> limits_problem(const Mission& m) {
-  namespace L = limits;
-  if (auto why = world_limits_problem(m.world)) return why;
-  const auto bad = [](double v, double lo, double hi) { return !(v >= lo && v <= hi); };
-  const auto& v = m.vehicle;
-  const auto& e = v.energy;
-  if (bad(v.safety_radius_m, 0, L::kMaxSafetyRadiusM)) return "vehicle.safety_radius_m: expected 0 to 100 m";
-  if (bad(v.cruise_speed_mps, L::kMinSpeedMps, L::kMaxSpeedMps)) return "vehicle.cruise_speed_mps: expected 0.1 to 50";
-  if (bad(e.dt_s, L::kMinDtS, L::kMaxDtS)) return "vehicle.energy.dt_s: expected 0.001 to 10 s";
-  if (bad(e.p_hover_w, 0, L::kMaxPowerW) || bad(e.alpha, 0, L::kMaxPowerCoefficient) ||
-      bad(e.beta, 0, L::kMaxPowerCoefficient) || bad(e.e_max_j, 1, L::kMaxBatteryJ))
-    return "vehicle.energy: a value outside its range";
-  if (auto why = vehicle_limits_problem(v, m.wind)) return why;
-  for (double w : {m.weights.range, m.weights.safe, m.weights.task, m.weights.energy})
-    if (bad(w, 0, L::kMaxWeight)) return "weights: expected 0 to 1e9";
-  if (bad(m.band.min_m, 0, L::kMaxHeightM) || bad(m.band.max_m, m.band.min_m, L::kMaxHeightM) ||
-      m.band.max_m <= m.band.min_m)
-    return "altitude band: expected 0 <= z_min < z_max <= 10000";
-  if (bad(m.planner.deadline_s, 1e-3, L::kMaxDeadlineS)) return "planner.deadline_s: expected 0.001 to 86400 s";
+std::optional<std::string> settings_limits_problem(const Mission& m) {
+  for (const Parameter& p : kParameters) {
+    if (!p.field.valid() || p.parent() == "area") continue;  // the world's are world_limits_problem's
+    if (const auto v = p.field.get(m); v && !p.holds(*v))
+      return std::string(p.key) + ": expected " + expected_text(p) + ", got " + io::number_text(*v);
+  }
+  if (auto why = cross_key_problem(m)) return why;
+  if (m.name.size() > limits::kMaxNameBytes)
+    return "name: expected at most 128 bytes, got " + std::to_string(m.name.size());
   for (const Vec3& p : {m.start, m.goal})
     if (!p.allFinite()) return "start and goal must be finite";
   return planner_budget_problem(m.planner);
+}
+
+std::optional<std::string> limits_problem(const Mission& m) {
+  if (auto why = world_limits_problem(m.world)) return why;
+  return settings_limits_problem(m);
 }
 
 std::string describe_position(const Mission& m, const Vec3& p) {

@@ -23,7 +23,9 @@ inline constexpr double kMaxPowerW = 1e6;            ///< p_hover_w
 inline constexpr double kMaxPowerCoefficient = 1e6;  ///< alpha, beta
 inline constexpr double kMaxBatteryJ = 1e12;
 // The momentum model's vehicle (cost-model.md 4c) and its limits (4e, 7).
-inline constexpr double kMinAccelMps2 = 1e-3;   ///< a_max; below g (9.81) by the spec
+/// g, as cost-model.md fixes it: thrust against it, and a_max stays below it.
+inline constexpr double kGravityMps2 = 9.81;
+inline constexpr double kMinAccelMps2 = 1e-3;   ///< a_max; below g by the spec
 inline constexpr double kMinRateMps = 0.01;     ///< climb_max, descent_max
 inline constexpr double kMaxAirspeedMps = 100;  ///< airspeed_max, wind
 inline constexpr double kMaxMassKg = 1'000;
@@ -51,7 +53,11 @@ inline constexpr std::size_t kMaxJsonNodes = 6'000'000;  ///< values in one JSON
 /// What the swarms of one plan may allocate: islands x particles x
 /// dimension x 8 bytes x (position, velocity, personal best and spare).
 inline constexpr double kMaxSwarmBytes = 2.0 * (1u << 30);
-inline constexpr int kMaxIslands = 256;
+/// Islands (threads) one planner-pool member runs per request.
+inline constexpr int kMaxIslandsPerMember = 64;
+/// Texts that cross DDS in a bounded string (static_asserted against the IDL).
+inline constexpr std::size_t kMaxNameBytes = 128;       ///< the mission's name
+inline constexpr std::size_t kMaxObstacleIdBytes = 64;  ///< an obstacle's id
 
 /// The swarm memory a planner section asks for, in bytes.
 inline double swarm_bytes(int islands, int particles, int waypoints) {

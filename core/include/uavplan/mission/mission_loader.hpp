@@ -32,9 +32,13 @@ void validate_mission(const Mission& m, const std::string& origin);
 std::optional<std::string> planner_budget_problem(const PlannerSettings& planner);
 
 /// Why a mission (or a world) built in code, e.g. from a DDS sample, holds
-/// a number outside the physical range of limits.hpp; nullopt when none.
+/// a number outside its range (parameters.hpp, limits.hpp) or breaks a rule
+/// that spans keys; nullopt when none.
 std::optional<std::string> limits_problem(const Mission& m);
 std::optional<std::string> world_limits_problem(const world::World& w);
+/// limits_problem without the world: the vehicle, wind, weights, band and
+/// planner (what a DDS plan request carries).
+std::optional<std::string> settings_limits_problem(const Mission& m);
 
 /// A position as the user wrote it: lat/lon and height above the terrain
 /// for a geodetic mission, ENU x, y, z otherwise.
