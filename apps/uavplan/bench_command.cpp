@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "mission_ranges.hpp"
 #include "output_stage.hpp"
 #include "plots.hpp"
 #include "progress_bar.hpp"
@@ -292,8 +293,10 @@ Action add_bench_command(CLI::App& app) {
   cmd->add_option("--runs", a->runs, "Runs (seeds 1..N) per algorithm")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  cmd->add_option("--iterations", a->iterations, "Iterations (default: the mission's)")->check(CLI::Range(1, 100000));
-  cmd->add_option("--particles", a->particles, "Particles (default: the mission's)")->check(CLI::Range(2, 10000));
+  cmd->add_option("--iterations", a->iterations, "Iterations (default: the mission's)")
+      ->check(mission_range<int>("planner.iterations"));
+  cmd->add_option("--particles", a->particles, "Particles (default: the mission's)")
+      ->check(mission_range<int>("planner.particles"));
   cmd->add_flag("!--no-rrtstar", a->rrtstar, "Leave RRT* out");
   return [a] { return exit_code_of([&] { return run_bench(*a); }); };
 }

@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "dds_node.hpp"
 #include "uavplan/io/result_json.hpp"
+#include "uavplan/mission/limits.hpp"
 #include "uavplan/planning/presets.hpp"
 
 extern char** environ;
@@ -148,7 +149,9 @@ Action add_launch_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("launch", "Start the whole system on this machine (loopback) until Ctrl-C");
   cmd->add_option("--world", a->world, "Mission file whose world the world model serves at start");
   cmd->add_option("--planners", a->planners, "Planner-pool members")->check(CLI::Range(0, 32))->capture_default_str();
-  cmd->add_option("--islands", a->islands, "Islands per planner")->check(CLI::Range(1, 64))->capture_default_str();
+  cmd->add_option("--islands", a->islands, "Islands per planner")
+      ->check(CLI::Range(1, uavplan::mission::limits::kMaxIslandsPerMember))
+      ->capture_default_str();
   cmd->add_option("--domain", a->domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   cmd->add_option("--profile", a->profile, "Fast DDS XML profile")->capture_default_str();
   cmd->add_option("--log-dir", a->log_dir, "Where each service logs")->capture_default_str();

@@ -14,6 +14,7 @@
 #include "commands.hpp"
 #include "convert.hpp"
 #include "flight_report.hpp"
+#include "mission_ranges.hpp"
 #include "output_stage.hpp"
 #include "plan_parts.hpp"
 #include "planning_client.hpp"
@@ -235,12 +236,13 @@ Action add_plan_command(CLI::App& app) {
                   "paper's GEPSO exactly, for reproduction)");
   cmd->add_option("--algorithm", args->algorithm, algorithm_help());
   cmd->add_option("--seed", args->seed, "Random seed, 0 or more (default: the mission's)")
-      ->check(CLI::Range(static_cast<std::uint64_t>(0), static_cast<std::uint64_t>(1) << 52));
-  cmd->add_option("--islands", args->islands, "Number of islands")->check(CLI::Range(1, 256));
-  cmd->add_option("--particles", args->particles, "Particles per island")->check(CLI::Range(2, 10000));
-  cmd->add_option("--iterations", args->iterations, "Iterations")->check(CLI::Range(1, 1000000));
+      ->check(mission_range<std::uint64_t>("planner.seed"));
+  cmd->add_option("--islands", args->islands, "Number of islands")->check(mission_range<int>("planner.islands"));
+  cmd->add_option("--particles", args->particles, "Particles per island")
+      ->check(mission_range<int>("planner.particles"));
+  cmd->add_option("--iterations", args->iterations, "Iterations")->check(mission_range<int>("planner.iterations"));
   cmd->add_option("--waypoints", args->waypoints, "Inner waypoints N, 1..64, or 0 for auto (from the reference routes)")
-      ->check(CLI::Range(0, 64));
+      ->check(mission_range<int>("planner.waypoints"));
   cmd->add_option("--param", args->params, "Algorithm option NAME=VALUE (repeatable), e.g. refine_evals=2000");
   cmd->add_flag("--energy-ignored", args->energy_ignored, "Plan with p_energy = 0 (energy still reported)");
   cmd->add_option("--out", args->out, "Output directory")->capture_default_str();
@@ -261,7 +263,7 @@ Action add_plan_command(CLI::App& app) {
                 "Print the summary as one JSON object on stdout (files, checks, costs, problems, exit code)");
   cmd->add_option("--deadline", args->deadline_s,
                   "Planning deadline in seconds (default: the mission's planner.deadline_s)")
-      ->check(CLI::Range(0.001, 86400.0));
+      ->check(mission_range<double>("planner.deadline_s"));
   cmd->add_option("--requests", args->requests, "With --via dds: send N requests at once (seeds seed..seed+N-1)")
       ->check(CLI::Range(1, 100));
   return [args] { return with_json_summary(*args, run_plan(*args)); };

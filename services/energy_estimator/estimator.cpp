@@ -12,6 +12,7 @@
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/island/archipelago.hpp"
+#include "uavplan/mission/limits.hpp"
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/path_problem.hpp"
 #include "uavplan/planning/presets.hpp"
@@ -65,7 +66,7 @@ Estimator::Estimator(const dds::NodeOptions& options, std::string state_file, st
 }
 
 void Estimator::on_status(const msg::PlannerStatus& s) {
-  if (str(s.member_id()).empty() || s.islands() < 1 || s.islands() > 64) return;
+  if (str(s.member_id()).empty() || s.islands() < 1 || s.islands() > mission::limits::kMaxIslandsPerMember) return;
   std::lock_guard lock(mutex_);
   auto& m = members_[str(s.member_id())];
   m.islands = s.islands();

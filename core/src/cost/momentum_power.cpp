@@ -16,7 +16,7 @@ double disk_area(const mission::MomentumParams& p) {
 
 // Shaft power in still air at rest (u = 0, a = 0, T = m g): there v_i = v_h.
 double hover_shaft_power(const mission::MomentumParams& p) {
-  const double thrust = p.mass_kg * kGravity;
+  const double thrust = p.mass_kg * mission::limits::kGravityMps2;
   const double v_h = std::sqrt(thrust / (2 * p.air_density * disk_area(p)));
   return p.induced_factor * thrust * v_h + p.profile_power_w;
 }
@@ -101,7 +101,7 @@ double MomentumPower::power_w(const Vec3& velocity, const Vec3& acceleration) co
   const Vec3 u = velocity - wind_;
   const double airspeed = u.norm();
   Vec3 force = p_.mass_kg * acceleration + half_rho_s_ * airspeed * u;
-  force.z() += p_.mass_kg * kGravity;
+  force.z() += p_.mass_kg * mission::limits::kGravityMps2;
   const double thrust = force.norm();
   const Vec3 axis = thrust > 0 ? Vec3(force / thrust) : Vec3::UnitZ();
   const double u_t = u.dot(axis);

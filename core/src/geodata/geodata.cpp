@@ -25,6 +25,7 @@
 #include "uavplan/io/number_text.hpp"
 #include "uavplan/io/printable.hpp"
 #include "uavplan/mission/limits.hpp"
+#include "uavplan/mission/parameters.hpp"
 
 namespace uavplan::geodata {
 
@@ -307,10 +308,14 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
         }
         c.id = base + " (" + std::to_string(k++) + ")";
       }
-      if (!(c.radius > 0 && c.radius <= 1000 && c.height > 0 && c.height <= 10000 && c.severity >= 0 &&
-            c.severity <= 1e6))
-        throw std::runtime_error(source.file + ": " + where + " ('" + c.id.substr(0, 64) +
-                                 "'): expected radius_m in (0, 1000], height_m in (0, 10000], severity in [0, 1e6]");
+      using mission::parameter, mission::interval_text;
+      const auto& r_range = parameter("obstacles[].radius_m").range;
+      const auto& h_range = parameter("obstacles[].height_m").range;
+      const auto& s_range = parameter("obstacles[].severity").range;
+      if (!r_range.contains(c.radius) || !h_range.contains(c.height) || !s_range.contains(c.severity))
+        throw std::runtime_error(source.file + ": " + where + " ('" + c.id.substr(0, 64) + "'): expected radius_m in " +
+                                 interval_text(r_range) + ", height_m in " + interval_text(h_range) + ", severity in " +
+                                 interval_text(s_range));
       if (!ids.insert(c.id).second)
         throw std::runtime_error(source.file + ": " + where + ": obstacle id '" + c.id.substr(0, 64) +
                                  "' is used twice");
@@ -412,7 +417,8 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
     const double fu = u - c0, fv = v - r0;
     const double corners[4] = {at(c0, r0), at(c1, r0), at(c0, r1), at(c1, r1)};
     for (double e : corners)
-      if ((has_nodata && e == nodata) || !std::isfinite(e) || e < -1000 || e > 10000)
+      if ((has_nodata && e == nodata) || !std::isfinite(e) || e < mission::limits::kMinElevationM ||
+          e > mission::limits::kMaxElevationM)
         throw std::runtime_error(file + ": NODATA or an elevation outside -1000..10000 m in the area");
     const double top = corners[0] * (1 - fu) + corners[1] * fu, bottom = corners[2] * (1 - fu) + corners[3] * fu;
     g.z[i] = top * (1 - fv) + bottom * fv - frame.ref_alt_m();

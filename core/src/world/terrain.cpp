@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "uavplan/io/printable.hpp"
+#include "uavplan/mission/limits.hpp"
 
 namespace uavplan::world {
 
@@ -129,12 +130,16 @@ ElevationGrid read_esri_ascii_grid(const std::string& path, double ref_alt_m) {
   ElevationGrid g;
   const double cols = parse_number(path, header["ncols"], "ncols");
   const double rows = parse_number(path, header["nrows"], "nrows");
-  if (cols < 1 || rows < 1 || cols != std::floor(cols) || rows != std::floor(rows) || cols * rows > 5e7)
+  if (cols < 1 || rows < 1 || cols != std::floor(cols) || rows != std::floor(rows))
     grid_error(path, "ncols and nrows: expected positive integers");
+  // What a DDS world carries (MAX_TERRAIN_CELLS), as a DEM is resampled to.
+  if (cols * rows > static_cast<double>(mission::limits::kMaxTerrainCells))
+    grid_error(path, "ncols x nrows: expected at most " + std::to_string(mission::limits::kMaxTerrainCells) + " cells");
   g.cols = static_cast<int>(cols);
   g.rows = static_cast<int>(rows);
   g.cell_size = parse_number(path, header["cellsize"], "cellsize");
-  if (g.cell_size <= 0 || g.cell_size > 1e5) grid_error(path, "cellsize: expected a positive number up to 100 km");
+  if (g.cell_size <= 0 || g.cell_size > mission::limits::kMaxCoordinateM)
+    grid_error(path, "cellsize: expected a positive number up to 100 km");
   const double half = corner ? 0.5 * g.cell_size : 0.0;
   g.x0 = parse_number(path, header[corner ? "xllcorner" : "xllcenter"], "xll") + half;
   g.y0 = parse_number(path, header[corner ? "yllcorner" : "yllcenter"], "yll") + half;
@@ -151,7 +156,7 @@ ElevationGrid read_esri_ascii_grid(const std::string& path, double ref_alt_m) {
       if (has_nodata && v == nodata)
         grid_error(path, "NODATA at row " + std::to_string(file_row + 1) + ", column " + std::to_string(col + 1) +
                              ": every cell needs an elevation");
-      if (v < -1000 || v > 10000)
+      if (v < mission::limits::kMinElevationM || v > mission::limits::kMaxElevationM)
         grid_error(path, "value at row " + std::to_string(file_row + 1) + ", column " + std::to_string(col + 1) +
                              ": expected an elevation in -1000..10000 m AMSL");
       g.z[static_cast<std::size_t>(row * g.cols + col)] = v - ref_alt_m;

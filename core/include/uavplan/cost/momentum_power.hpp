@@ -4,11 +4,10 @@
 // the thrust that carries the weight, the drag and the inertia, and the
 // induced velocity comes from Glauert's inflow equation.
 #include "uavplan/geometry/vec.hpp"
+#include "uavplan/mission/limits.hpp"
 #include "uavplan/mission/mission.hpp"
 
 namespace uavplan::cost {
-
-inline constexpr double kGravity = 9.81;  ///< m/s^2, as the spec fixes it
 
 class MomentumPower {
  public:
