@@ -7,6 +7,13 @@ add_library(uavplan_core
   src/world/fcl_clearance.cpp
   src/mission/mission.cpp
   src/mission/mission_loader.cpp
+  src/mission/yaml_reader.cpp
+  src/mission/area_reader.cpp
+  src/mission/world_reader.cpp
+  src/mission/vehicle_reader.cpp
+  src/mission/planner_reader.cpp
+  src/mission/mission_limits.cpp
+  src/mission/regular_file.cpp
   src/mission/parameters.cpp
   src/cost/momentum_power.cpp
   src/cost/flight_profile.cpp

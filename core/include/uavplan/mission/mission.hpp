@@ -122,4 +122,8 @@ struct Mission {
   PlannerSettings planner;
 };
 
+/// A position as the user wrote it: lat/lon and height above the terrain
+/// for a geodetic mission, ENU x, y, z otherwise.
+std::string describe_position(const Mission& m, const Vec3& p);
+
 }  // namespace uavplan::mission

@@ -1,0 +1,152 @@
+// The world beside the area: the terrain (flat, an ESRI grid, a DEM), the
+// start and goal above it, and the obstacles (listed, or from GIS files).
+#include "uavplan/geodata/geodata.hpp"
+#include "uavplan/io/number_text.hpp"
+#include "uavplan/mission/limits.hpp"
+#include "yaml_reader.hpp"
+
+namespace uavplan::mission::reading {
+
+void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
+  const Reader& r = c.r;
+  m.world.terrain = world::Terrain::flat(0);  // default: flat at ref_alt_m
+  const YAML::Node terrain = root["terrain"];
+  if (!terrain) return;
+  r.expect_map(terrain, "terrain", {"flat_m", "grid", "dem"});
+  if (static_cast<int>(bool(terrain["flat_m"])) + bool(terrain["grid"]) + bool(terrain["dem"]) > 1)
+    r.fail(terrain, "terrain", "expected one of flat_m, grid or dem");
+  if (terrain["dem"]) {
+    if (!c.geo) r.fail(terrain["dem"], "terrain.dem", "a DEM needs a geodetic mission (or area.origin)");
+    std::filesystem::path file = r.text(terrain["dem"], "terrain.dem");
+    if (file.is_relative()) file = c.base_dir / file;
+    try {
+      m.world.terrain =
+          world::Terrain::grid(geodata::read_dem(file.string(), *c.geo, m.world.area, limits::kMaxTerrainCells));
+    } catch (const std::exception& e) {
+      r.fail(terrain["dem"], "terrain.dem", e.what());
+    }
+    return;
+  }
+  if (terrain["flat_m"]) {
+    m.world.terrain =
+        world::Terrain::flat(r.value(terrain["flat_m"], "terrain.flat_m", parameter("terrain.flat_m")) - c.ref_alt);
+    return;
+  }
+  if (!terrain["grid"]) r.fail(terrain, "terrain", "expected flat_m, grid or dem");
+  std::filesystem::path file = r.text(terrain["grid"], "terrain.grid");
+  if (file.is_relative()) file = c.base_dir / file;
+  world::ElevationGrid grid;
+  try {
+    grid = world::read_esri_ascii_grid(file.string(), c.ref_alt);
+  } catch (const std::exception& e) {
+    r.fail(terrain["grid"], "terrain.grid", e.what());
+  }
+  const double half = 0.5 * grid.cell_size;
+  const double x_lo = grid.x0 - half, y_lo = grid.y0 - half;
+  const double x_hi = grid.x0 + (grid.cols - 1) * grid.cell_size + half;
+  const double y_hi = grid.y0 + (grid.rows - 1) * grid.cell_size + half;
+  const auto& a = m.world.area;
+  const double eps = 1e-6;
+  if (x_lo > a.x_min_m + eps || y_lo > a.y_min_m + eps || x_hi < a.width_m - eps || y_hi < a.depth_m - eps) {
+    using io::number_text;
+    std::ostringstream msg;
+    msg << "the grid covers x [" << number_text(x_lo) << ", " << number_text(x_hi) << "], y [" << number_text(y_lo)
+        << ", " << number_text(y_hi) << "] but must cover the area x [" << number_text(a.x_min_m) << ", "
+        << number_text(a.width_m) << "], y [" << number_text(a.y_min_m) << ", " << number_text(a.depth_m) << "]";
+    r.fail(terrain["grid"], "terrain.grid", msg.str());
+  }
+  m.world.terrain = world::Terrain::grid(std::move(grid));
+}
+
+Vec3 read_endpoint(const Context& c, const YAML::Node& root, const char* key, const Mission& m) {
+  const Reader& r = c.r;
+  const YAML::Node node = r.required(root, "", key);
+  if (c.frame == Frame::geodetic)
+    r.expect_map(node, key, {"lat", "lon", "agl_m"});
+  else
+    r.expect_map(node, key, {"x", "y", "agl_m"});
+  const Vec2 xy = read_position(c, node, key);
+  const std::string path = std::string(key) + ".agl_m";
+  const YAML::Node agl_node = r.required(node, key, "agl_m");
+  // On the ground counts too: Eq. 14 makes h <= 0 infinite, so no path from
+  // there could ever be feasible.
+  if (r.number(agl_node, path) <= 0) r.fail(agl_node, path, "is on or below the terrain (expected agl_m > 0)");
+  const double agl = r.value(agl_node, path, parameter(path));
+  return {xy.x(), xy.y(), m.world.terrain.height_at(xy.x(), xy.y()) + agl};
+}
+
+// obstacles_from: one {file, radius_m, height_m, severity} or a list of them.
+void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
+  const Reader& r = c.r;
+  const YAML::Node from = root["obstacles_from"];
+  if (!from) return;
+  if (!c.geo) r.fail(from, "obstacles_from", "needs a geodetic mission (or area.origin)");
+  std::vector<std::pair<YAML::Node, std::string>> sources;
+  if (from.IsSequence())
+    for (std::size_t i = 0; i < from.size(); ++i)
+      sources.emplace_back(from[i], "obstacles_from[" + std::to_string(i) + "]");
+  else
+    sources.emplace_back(from, "obstacles_from");
+  std::set<std::string> ids;
+  for (const auto& o : m.world.obstacles) ids.insert(o.id);
+  for (const auto& [node, path] : sources) {
+    r.expect_map(node, path, {"file", "radius_m", "height_m", "severity", "allow_empty"});
+    geodata::ObstacleSource source;
+    std::filesystem::path file = r.text(r.required(node, path, "file"), path + ".file");
+    if (file.is_relative()) file = c.base_dir / file;
+    source.file = file.string();
+    const auto read = [&](const char* key, auto& into) {
+      r.optional(node, path, key, [&](const YAML::Node& n, const std::string& p) {
+        into = r.value(n, p, parameter(std::string("obstacles_from.") + key));
+      });
+    };
+    read("radius_m", source.radius_m);
+    read("height_m", source.height_m);
+    read("severity", source.severity);
+    r.optional(node, path, "allow_empty", [&](const auto& n, const auto& p) { source.allow_empty = r.boolean(n, p); });
+    std::vector<world::Cylinder> cylinders;
+    try {
+      cylinders = geodata::read_obstacles(source, *c.geo, limits::kMaxObstacles - m.world.obstacles.size());
+    } catch (const std::exception& e) {
+      r.fail(node, path, e.what());
+    }
+    for (auto& cyl : cylinders) {
+      if (!ids.insert(cyl.id).second) r.fail(node, path, "obstacle id '" + cyl.id.substr(0, 64) + "' is used twice");
+      m.world.obstacles.push_back(std::move(cyl));
+    }
+  }
+  m.world.settle_obstacles_on_terrain();
+}
+
+void read_obstacles(const Context& c, const YAML::Node& root, Mission& m) {
+  const Reader& r = c.r;
+  const YAML::Node list = root["obstacles"];
+  if (!list || list.IsNull()) return;
+  if (!list.IsSequence()) r.fail(list, "obstacles", "expected a list of obstacles");
+  if (list.size() > limits::kMaxObstacles) r.fail(list, "obstacles", "expected at most 100000 obstacles");
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const YAML::Node node = list[i];
+    const std::string p = "obstacles[" + std::to_string(i) + "]";
+    if (c.frame == Frame::geodetic)
+      r.expect_map(node, p, {"id", "lat", "lon", "radius_m", "height_m", "severity"});
+    else
+      r.expect_map(node, p, {"id", "x", "y", "radius_m", "height_m", "severity"});
+    world::Cylinder cyl;
+    cyl.id = node["id"] ? r.text(node["id"], p + ".id") : "obstacle-" + std::to_string(i + 1);
+    if (!ids.insert(cyl.id).second) r.fail(node, p + ".id", "obstacle id '" + cyl.id + "' is used twice");
+    cyl.center = read_position(c, node, p);
+    cyl.radius = r.value(r.required(node, p, "radius_m"), p + ".radius_m", parameter("obstacles[].radius_m"));
+    cyl.height = r.value(r.required(node, p, "height_m"), p + ".height_m", parameter("obstacles[].height_m"));
+    if (!parameter("obstacles[].x").range.contains(cyl.center.x()) ||
+        !parameter("obstacles[].y").range.contains(cyl.center.y()))
+      r.fail(node, p, "is more than 100 km from the area");
+    r.optional(node, p, "severity", [&](const YAML::Node& n, const std::string& q) {
+      cyl.severity = r.value(n, q, parameter("obstacles[].severity"));
+    });
+    m.world.obstacles.push_back(std::move(cyl));
+  }
+  m.world.settle_obstacles_on_terrain();
+}
+
+}  // namespace uavplan::mission::reading
