@@ -79,7 +79,7 @@ namespace {
 mission::Mission forest(int trees) {
   mission::Mission m;
   m.name = "forest";
-  m.world.area.width_m = m.world.area.depth_m = 2000;
+  m.world.area.x_max_m = m.world.area.y_max_m = 2000;
   m.world.area.height_m = 30;
   m.start = {5, 5, 2};
   m.goal = {1995, 1995, 2};

@@ -60,7 +60,7 @@ bool crosses(const Box& box, const Vec2& a, const Vec2& b) {
 
 View layout(const mission::Mission& m, const std::vector<PlottedPath>& paths, const std::vector<std::string>& key) {
   const auto& area = m.world.area;
-  double x0 = area.x_min_m, x1 = area.width_m, y0 = area.y_min_m, y1 = area.depth_m;
+  double x0 = area.x_min_m, x1 = area.x_max_m, y0 = area.y_min_m, y1 = area.y_max_m;
   for (const auto& p : paths)
     for (const Vec3& v : p.path) {
       x0 = std::min(x0, v.x()), x1 = std::max(x1, v.x());

@@ -23,7 +23,7 @@ int run_world(const std::string& file) {
                            {"severity", c.severity}});
     const nlohmann::json j = {
         {"name", m.name},
-        {"area_size_m", {m.world.area.width_m, m.world.area.depth_m, m.world.area.height_m}},
+        {"area_size_m", {m.world.area.x_max_m, m.world.area.y_max_m, m.world.area.height_m}},
         {"start", {m.start.x(), m.start.y(), m.start.z()}},
         {"goal", {m.goal.x(), m.goal.y(), m.goal.z()}},
         {"altitude_band_m", {m.band.min_m, m.band.max_m}},

@@ -8,8 +8,8 @@ namespace uavplan::dds {
 msg::WorldData world_to_msg(const mission::Mission& m) {
   msg::WorldData w;
   w.name(m.name);
-  w.width_m(m.world.area.width_m);
-  w.depth_m(m.world.area.depth_m);
+  w.x_max_m(m.world.area.x_max_m);
+  w.y_max_m(m.world.area.y_max_m);
   w.height_m(m.world.area.height_m);
   w.x_min_m(m.world.area.x_min_m);
   w.y_min_m(m.world.area.y_min_m);
@@ -55,7 +55,12 @@ msg::WorldData world_to_msg(const mission::Mission& m) {
 
 void world_from_msg(const msg::WorldData& w, mission::Mission& m) {
   m.name = str(w.name());
-  m.world.area = {w.width_m(), w.depth_m(), w.height_m(), w.x_min_m(), w.y_min_m(), {}};
+  m.world.area = {.x_min_m = w.x_min_m(),
+                  .y_min_m = w.y_min_m(),
+                  .x_max_m = w.x_max_m(),
+                  .y_max_m = w.y_max_m(),
+                  .height_m = w.height_m(),
+                  .polygon = {}};
   for (const auto& v : w.polygon()) m.world.area.polygon.emplace_back(v.x(), v.y());
   if (w.geo().valid()) {
     m.geo.emplace(w.geo().lat0_deg(), w.geo().lon0_deg(), w.geo().ref_alt_m());

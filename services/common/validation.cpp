@@ -48,8 +48,11 @@ bool non_negative(double v) { return std::isfinite(v) && v >= 0; }
 }  // namespace
 
 std::optional<Rejection> check_world(const msg::WorldData& w) {
-  if (!positive(w.width_m()) || !positive(w.depth_m()) || !positive(w.height_m()))
-    return invalid("world: width, depth and height must be positive and finite");
+  // The extent is world_limits_problem's (below): a field west or south of
+  // its ENU origin has a negative x_max or y_max.
+  if (!finite(w.x_min_m()) || !finite(w.y_min_m()) || !finite(w.x_max_m()) || !finite(w.y_max_m()) ||
+      !positive(w.height_m()))
+    return invalid("world: the box's corners must be finite and its height positive");
   if (w.geo().valid() && (!finite(w.geo().lat0_deg()) || !finite(w.geo().lon0_deg()) || !finite(w.geo().ref_alt_m()) ||
                           std::abs(w.geo().lat0_deg()) > 90 || std::abs(w.geo().lon0_deg()) > 180))
     return invalid("world.geo: expected a finite lat/lon origin");

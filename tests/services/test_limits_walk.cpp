@@ -162,3 +162,19 @@ TEST(LimitsWalk, EveryRangeMeansTheSameInTheLoaderAndOverDds) {
   }
   EXPECT_GE(walked, 80);
 }
+
+// An ENU field may lie west and south of its origin (polygon_m within
+// 100 km of it): its box's x_max and y_max are negative, and the world
+// sample must pass as the mission did (it was refused for a "width" <= 0).
+TEST(LimitsWalk, AFieldSouthWestOfItsOriginIsAdmittedOverDds) {
+  const auto m = mission::load_mission_text(R"(
+frame: enu
+area: {polygon_m: [[-40, -30], [-2, -30], [-2, -2], [-40, -2]], height_m: 20}
+start: {x: -38, y: -28, agl_m: 2}
+goal: {x: -4, y: -4, agl_m: 2}
+)",
+                                            "south-west.yaml");
+  ASSERT_LT(m.world.area.x_max_m, 0);
+  std::string why;
+  EXPECT_TRUE(admitted(m, why)) << why;
+}

@@ -31,10 +31,10 @@ int main(int argc, char** argv) {
   // Worlds a hostile client could push: each must be refused, nothing served changes.
   if (which == "oversized-world" || which == "nan-world" || which.rfind("world-", 0) == 0) {
     auto world = uavplan::dds::world_to_msg(m);
-    if (which == "nan-world") world.width_m(NAN);
+    if (which == "nan-world") world.x_max_m(NAN);
     if (which == "world-obstacle-height-1e308") world.obstacles()[0].height_m(1e308);
     if (which == "world-obstacle-height-2-63") world.obstacles()[0].height_m(9223372036854775808.0);
-    if (which == "world-width-1e308") world.width_m(1e308);
+    if (which == "world-width-1e308") world.x_max_m(1e308);
     if (which == "world-terrain-1e308") world.terrain().flat_z(-1e308);
     if (which == "world-self-intersecting-polygon") {
       for (auto [x, y] : {std::pair{0.0, 0.0}, {40.0, 30.0}, {40.0, 0.0}, {0.0, 30.0}}) {

@@ -8,8 +8,8 @@ namespace uavplan::test {
 inline mission::Mission flat_mission() {
   mission::Mission m;
   m.name = "unit";
-  m.world.area.width_m = 40;
-  m.world.area.depth_m = 30;
+  m.world.area.x_max_m = 40;
+  m.world.area.y_max_m = 30;
   m.world.area.height_m = 20;
   m.start = {2, 2, 2};
   m.goal = {38, 28, 2};

@@ -91,8 +91,8 @@ TEST(Conformance, GeodeticMissionConvertsToTheExpectedEnu) {
     EXPECT_NEAR(m.start[i], g["start"][i].get<double>(), mm);
     EXPECT_NEAR(m.goal[i], g["goal"][i].get<double>(), mm);
   }
-  EXPECT_NEAR(m.world.area.width_m, g["area_size_m"][0].get<double>(), mm);
-  EXPECT_NEAR(m.world.area.depth_m, g["area_size_m"][1].get<double>(), mm);
+  EXPECT_NEAR(m.world.area.x_max_m, g["area_size_m"][0].get<double>(), mm);
+  EXPECT_NEAR(m.world.area.y_max_m, g["area_size_m"][1].get<double>(), mm);
   ASSERT_EQ(m.world.obstacles.size(), g["obstacles"].size());
   for (std::size_t k = 0; k < m.world.obstacles.size(); ++k) {
     EXPECT_NEAR(m.world.obstacles[k].center.x(), g["obstacles"][k][0].get<double>(), mm);

@@ -52,7 +52,7 @@ void expect_error(const std::string& yaml, std::initializer_list<const char*> fr
 
 TEST(MissionLoader, LoadsAnEnuMissionWithDefaults) {
   const auto m = mission::load_mission_text(kEnu, "m.yaml");
-  EXPECT_EQ(m.world.area.width_m, 40.0);
+  EXPECT_EQ(m.world.area.x_max_m, 40.0);
   EXPECT_EQ(m.start, Vec3(2, 2, 2));
   EXPECT_EQ(m.world.obstacles.at(0).id, "a");
   EXPECT_EQ(m.planner.algorithm, "gepso");
@@ -219,8 +219,8 @@ TEST(MissionLoader, APolygonFieldIsItsPolygonWithItsBoundingBox) {
   const auto m = mission::load_mission_text(
       replace(kEnu, "size_m: [40.0, 30.0]", "polygon_m: [[0, 0], [40, 0], [40, 30], [10, 30], [0, 20]]"), "m.yaml");
   ASSERT_TRUE(m.world.area.is_polygon());
-  EXPECT_EQ(m.world.area.width_m, 40.0);
-  EXPECT_EQ(m.world.area.depth_m, 30.0);
+  EXPECT_EQ(m.world.area.x_max_m, 40.0);
+  EXPECT_EQ(m.world.area.y_max_m, 30.0);
   EXPECT_FALSE(m.world.area.contains_xy(2, 28));  // beyond the cut corner
   EXPECT_TRUE(m.world.area.contains_xy(20, 20));
   // The start (2, 2) lies outside this one.
@@ -321,7 +321,7 @@ start: {lat: -16.4999, lon: 179.9997, agl_m: 2.0}
 goal: {lat: -16.4997, lon: -179.9997, agl_m: 2.0}
 )";
   const auto m = mission::load_mission_text(text, "m.yaml");
-  EXPECT_NEAR(m.world.area.width_m, 0.001 * 111320 * std::cos(16.5 * M_PI / 180), 1.0);  // about 107 m
+  EXPECT_NEAR(m.world.area.x_max_m, 0.001 * 111320 * std::cos(16.5 * M_PI / 180), 1.0);  // about 107 m
   EXPECT_GT(m.goal.x(), m.start.x());
 }
 

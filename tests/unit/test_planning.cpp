@@ -393,7 +393,7 @@ mission::Mission with_margin_asked(mission::Mission m) {
 // metre of margin moves both wall ends and both gap sides.
 mission::Mission two_gates() {
   auto m = test::flat_mission();
-  m.world.area.width_m = 100;
+  m.world.area.x_max_m = 100;
   m.start = {3, 15, 2};
   m.goal = {97, 15, 2};
   for (double y = 0.5; y < 26; y += 1.5) test::add_cylinder(m, 35, y, 1.0, 8);  // gap at the top

@@ -88,8 +88,8 @@ TEST(Routes, LowTreesDoNotBlockWhatCanBeFlownOver) {
 
 TEST(Routes, DenseForestWithAutoWaypointsPlansFlyable) {
   auto m = test::flat_mission();
-  m.world.area.width_m = 100;
-  m.world.area.depth_m = 100;
+  m.world.area.x_max_m = 100;
+  m.world.area.y_max_m = 100;
   m.start = {2, 2, 2};
   m.goal = {98, 98, 2};
   std::mt19937_64 rng(3);
@@ -159,7 +159,7 @@ TEST(Routes, AConcaveFieldIsRoutedRoundItsReflexCorner) {
   // field; the shortest way bends at the reflex corner (30, 30).
   auto m = test::flat_mission();
   m.world.area.polygon = {{0, 0}, {80, 0}, {80, 30}, {30, 30}, {30, 80}, {0, 80}};
-  m.world.area.width_m = m.world.area.depth_m = 80;
+  m.world.area.x_max_m = m.world.area.y_max_m = 80;
   m.start = {70, 10, 2};
   m.goal = {10, 70, 2};
   const auto routes = planning::reference_routes(m, exact());
@@ -175,7 +175,7 @@ namespace {
 // across the straight line from start to goal.
 mission::Mission clump_mission(int n) {
   auto m = test::flat_mission();
-  m.world.area.width_m = m.world.area.depth_m = 200;
+  m.world.area.x_max_m = m.world.area.y_max_m = 200;
   m.start = {10, 10, 2};
   m.goal = {190, 190, 2};
   std::uint64_t state = 12345;

@@ -363,7 +363,7 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
   const double pixel_deg_or_m = std::min(std::abs(gt[1]), std::abs(gt[5]));
   const double native_m =
       dem_crs.IsGeographic() ? pixel_deg_or_m * 111320.0 : pixel_deg_or_m * dem_crs.GetLinearUnits();
-  const double w = box.width_m - box.x_min_m, d = box.depth_m - box.y_min_m;
+  const double w = box.x_max_m - box.x_min_m, d = box.y_max_m - box.y_min_m;
   double cell = std::max(native_m, 0.1);
   if ((w / cell + 2) * (d / cell + 2) > static_cast<double>(max_cells))
     cell = std::sqrt(w * d / (0.9 * static_cast<double>(max_cells))) + 1e-9;

@@ -35,13 +35,13 @@ void set_polygon(const Reader& r, const YAML::Node& node, const std::string& pat
   const auto [lo, hi] = geometry::bounding_box(polygon);
   area.x_min_m = lo.x();
   area.y_min_m = lo.y();
-  area.width_m = hi.x();
-  area.depth_m = hi.y();
+  area.x_max_m = hi.x();
+  area.y_max_m = hi.y();
   area.polygon = std::move(polygon);
 }
 
 void check_extent(const Reader& r, const YAML::Node& node, const std::string& path, const world::Area& area) {
-  const double w = area.width_m - area.x_min_m, d = area.depth_m - area.y_min_m;
+  const double w = area.x_max_m - area.x_min_m, d = area.y_max_m - area.y_min_m;
   if (w <= 0.01 || d <= 0.01) r.fail(node, path, "the corners do not span an area (width and depth must be positive)");
   if (w > limits::kMaxAreaExtentM || d > limits::kMaxAreaExtentM)
     r.fail(node, path,
@@ -87,8 +87,8 @@ void read_area(Context& c, const YAML::Node& root, Mission& m) {
       const YAML::Node size = r.required(area, "area", "size_m");
       const auto wd = r.numbers(size, "area.size_m", 2);
       if (wd[0] <= 0 || wd[1] <= 0) r.fail(size, "area.size_m", "expected a positive width and depth");
-      m.world.area.width_m = wd[0];
-      m.world.area.depth_m = wd[1];
+      m.world.area.x_max_m = wd[0];
+      m.world.area.y_max_m = wd[1];
       check_extent(r, size, "area.size_m", m.world.area);
     }
     r.optional(area, "area", "origin", [&](const YAML::Node& n, const std::string& p) {
@@ -136,8 +136,8 @@ void read_area(Context& c, const YAML::Node& root, Mission& m) {
       width = std::max(width, e.x());
       depth = std::max(depth, e.y());
     }
-    m.world.area.width_m = width;
-    m.world.area.depth_m = depth;
+    m.world.area.x_max_m = width;
+    m.world.area.y_max_m = depth;
   } else {
     geometry::Polygon polygon;
     for (const auto& [lat, lon] : latlon) polygon.push_back(c.geo->to_enu(lat, lon));

@@ -33,7 +33,7 @@ std::optional<std::string> world_limits_problem(const world::World& w) {
   namespace L = limits;
   const auto& a = w.area;
   const auto bad = [](double v, double lo, double hi) { return !(v >= lo && v <= hi); };
-  if (bad(a.width_m - a.x_min_m, 0.01, L::kMaxAreaExtentM) || bad(a.depth_m - a.y_min_m, 0.01, L::kMaxAreaExtentM) ||
+  if (bad(a.x_max_m - a.x_min_m, 0.01, L::kMaxAreaExtentM) || bad(a.y_max_m - a.y_min_m, 0.01, L::kMaxAreaExtentM) ||
       !table::kCoordinate.contains(a.x_min_m) || !table::kCoordinate.contains(a.y_min_m))
     return "area: expected a positive extent of at most 50 km a side";
   if (const auto& p = parameter("area.height_m"); !p.accepts(a.height_m))

@@ -47,12 +47,12 @@ void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
   const double y_hi = grid.y0 + (grid.rows - 1) * grid.cell_size + half;
   const auto& a = m.world.area;
   const double eps = 1e-6;
-  if (x_lo > a.x_min_m + eps || y_lo > a.y_min_m + eps || x_hi < a.width_m - eps || y_hi < a.depth_m - eps) {
+  if (x_lo > a.x_min_m + eps || y_lo > a.y_min_m + eps || x_hi < a.x_max_m - eps || y_hi < a.y_max_m - eps) {
     using io::number_text;
     std::ostringstream msg;
     msg << "the grid covers x [" << number_text(x_lo) << ", " << number_text(x_hi) << "], y [" << number_text(y_lo)
         << ", " << number_text(y_hi) << "] but must cover the area x [" << number_text(a.x_min_m) << ", "
-        << number_text(a.width_m) << "], y [" << number_text(a.y_min_m) << ", " << number_text(a.depth_m) << "]";
+        << number_text(a.x_max_m) << "], y [" << number_text(a.y_min_m) << ", " << number_text(a.y_max_m) << "]";
     r.fail(terrain["grid"], "terrain.grid", msg.str());
   }
   m.world.terrain = world::Terrain::grid(std::move(grid));

@@ -22,7 +22,7 @@ PathProblem::PathProblem(const mission::Mission& mission, const cost::CostModel&
   const auto& area = mission.world.area;
   for (int i = 0; i < waypoints; ++i) {
     lower_.insert(lower_.end(), {area.x_min_m, area.y_min_m, 0.0});
-    upper_.insert(upper_.end(), {area.width_m, area.depth_m, area.height_m});
+    upper_.insert(upper_.end(), {area.x_max_m, area.y_max_m, area.height_m});
   }
 }
 

@@ -58,8 +58,8 @@ optim::SwarmSettings swarm_settings(const mission::Mission& mission, int waypoin
     if (i >= routes.size())  // the routes themselves, then jittered copies
       for (std::size_t d = 0; d < x.size(); ++d) x[d] += (d % 3 == 2 ? 0.3 : 1.0) * jitter * u(rng);
     for (std::size_t d = 0; d < x.size(); d += 3) {
-      x[d] = std::clamp(x[d], area.x_min_m, area.width_m);
-      x[d + 1] = std::clamp(x[d + 1], area.y_min_m, area.depth_m);
+      x[d] = std::clamp(x[d], area.x_min_m, area.x_max_m);
+      x[d + 1] = std::clamp(x[d + 1], area.y_min_m, area.y_max_m);
       x[d + 2] = std::clamp(x[d + 2], 0.0, area.height_m);
     }
     s.seeds.push_back(std::move(x));

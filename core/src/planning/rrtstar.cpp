@@ -131,9 +131,9 @@ RrtStarResult plan_rrtstar(const mission::Mission& mission, const RrtStarOptions
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
   bounds.setLow(0, area.x_min_m);
-  bounds.setHigh(0, area.width_m);
+  bounds.setHigh(0, area.x_max_m);
   bounds.setLow(1, area.y_min_m);
-  bounds.setHigh(1, area.depth_m);
+  bounds.setHigh(1, area.y_max_m);
   bounds.setLow(2, 0);
   bounds.setHigh(2, area.height_m);
   space->setBounds(bounds);

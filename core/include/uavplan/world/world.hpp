@@ -13,16 +13,17 @@ namespace uavplan::world {
 /// box (x_min = y_min = 0), a polygon field (three or more corners) is
 /// `polygon` and the box is its bounding box.
 struct Area {
-  double width_m = 0;  ///< the box's east edge, x_max
-  double depth_m = 0;  ///< the box's north edge, y_max
-  double height_m = 0;
+  // The decision box [x_min_m, x_max_m] x [y_min_m, y_max_m] x [0, height_m], ENU.
   double x_min_m = 0;
   double y_min_m = 0;
+  double x_max_m = 0;
+  double y_max_m = 0;
+  double height_m = 0;
   geometry::Polygon polygon;  ///< empty: the rectangle is the area
 
   [[nodiscard]] bool is_polygon() const { return !polygon.empty(); }
   [[nodiscard]] bool in_box_xy(double x, double y) const {
-    return x >= x_min_m && x <= width_m && y >= y_min_m && y <= depth_m;
+    return x >= x_min_m && x <= x_max_m && y >= y_min_m && y <= y_max_m;
   }
   /// Inside the closed area: the polygon where there is one, else the box.
   [[nodiscard]] bool contains_xy(double x, double y) const {
@@ -32,7 +33,7 @@ struct Area {
   /// for a rectangle).
   [[nodiscard]] geometry::Polygon outline() const {
     if (is_polygon()) return polygon;
-    return {{x_min_m, y_min_m}, {width_m, y_min_m}, {width_m, depth_m}, {x_min_m, depth_m}};
+    return {{x_min_m, y_min_m}, {x_max_m, y_min_m}, {x_max_m, y_max_m}, {x_min_m, y_max_m}};
   }
 };
 
