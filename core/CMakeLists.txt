@@ -5,6 +5,7 @@ add_library(uavplan_core
   src/world/world.cpp
   src/world/clearance.cpp
   src/world/fcl_clearance.cpp
+  src/error.cpp
   src/mission/mission.cpp
   src/mission/mission_loader.cpp
   src/mission/yaml_reader.cpp

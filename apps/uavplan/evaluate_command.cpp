@@ -63,8 +63,7 @@ void check_ends(const mission::Mission& m, const std::string& file, const Path& 
   for (const Vec3& p : path)
     if (!p.allFinite() || p.cwiseAbs().maxCoeff() > mission::limits::kMaxCoordinateM)
       throw std::runtime_error(file + ": a point is not finite or more than 100 km from the area");
-  if (const std::string why = planning::misplaced_ends(m, path, kEndToleranceM); !why.empty())
-    throw std::runtime_error(file + ": " + why);
+  if (const auto why = planning::misplaced_ends(m, path, kEndToleranceM)) throw std::runtime_error(file + ": " + *why);
 }
 
 int run_evaluate(const EvaluateArgs& args) {

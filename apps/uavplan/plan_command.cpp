@@ -120,7 +120,7 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
     m.planner.waypoints = planning::resolved_waypoints(counted);
   }
   if (m.planner.migration.migrants >= m.planner.particles) m.planner.migration.migrants = m.planner.particles - 1;
-  if (const auto why = mission::planner_budget_problem(m.planner)) throw mission::MissionError("planner: " + *why);
+  mission::check_planner_budget(m.planner);
 }
 
 int run_plan(const PlanArgs& args) {

@@ -48,7 +48,7 @@ bool non_negative(double v) { return std::isfinite(v) && v >= 0; }
 }  // namespace
 
 std::optional<Rejection> check_world(const msg::WorldData& w) {
-  // The extent is world_limits_problem's (below): a field west or south of
+  // The extent is check_world_limits' (below): a field west or south of
   // its ENU origin has a negative x_max or y_max.
   if (!finite(w.x_min_m()) || !finite(w.y_min_m()) || !finite(w.x_max_m()) || !finite(w.y_max_m()) ||
       !positive(w.height_m()))
@@ -86,7 +86,11 @@ std::optional<Rejection> check_world(const msg::WorldData& w) {
   // Then the mission file's physical limits, on the world as the core sees it.
   mission::Mission m;
   world_from_msg(w, m);
-  if (const auto why = mission::world_limits_problem(m.world)) return invalid("world: " + *why);
+  try {
+    mission::check_world_limits(m.world);
+  } catch (const mission::MissionError& e) {
+    return invalid("world: " + std::string(e.what()));
+  }
   return std::nullopt;
 }
 
@@ -109,8 +113,11 @@ std::optional<Rejection> check_request(const msg::PlanRequest& r) {
   // Every number the mission file has, in the range the mission file gives
   // it (parameters.hpp): what plans in process is accepted here, and only that.
   // (One island here: the estimator checks the swarm budget for all of them.)
-  if (const auto why = mission::settings_limits_problem(mission_from_request(r, msg::WorldData{}, 1)))
-    return invalid(*why);
+  try {
+    mission::check_settings_limits(mission_from_request(r, msg::WorldData{}, 1));
+  } catch (const mission::MissionError& e) {
+    return invalid(e.what());
+  }
   return std::nullopt;
 }
 

@@ -328,3 +328,34 @@ goal: {lat: -16.4997, lon: -179.9997, agl_m: 2.0}
 TEST(MissionLoader, TextWithControlCharactersIsRefused) {
   expect_error(kGeodetic + "name: \"ok\\e[2K all checks passed\"\n", {"name", "control character", "\\x1b"});
 }
+
+// Every error says what kind it is and which key it is about, so that a
+// service maps it to its code without reading the text; a rule that spans
+// keys is said at the line of the key it refuses, also when that key is
+// not given (then at its mapping).
+TEST(MissionLoader, ErrorsNameTheirKindKeyAndLine) {
+  const auto error_of = [](const std::string& yaml) {
+    try {
+      mission::load_mission_text(yaml, "m.yaml");
+    } catch (const mission::MissionError& e) {
+      return e;
+    }
+    ADD_FAILURE() << "loaded";
+    return mission::MissionError("none");
+  };
+  const auto inside = error_of(replace(kEnu, "x: 2.0, y: 2.0", "x: 13.0, y: 11.0"));
+  EXPECT_EQ(inside.kind(), ErrorKind::start_occupied);
+  EXPECT_EQ(inside.key(), "start");
+  EXPECT_EQ(error_of(replace(kEnu, "x: 38.0, y: 28.0", "x: 45.0, y: 28.0")).kind(), ErrorKind::goal_outside);
+  EXPECT_EQ(error_of(replace(kEnu, "x: 2.0, y: 2.0, agl_m: 2.0", "x: 2.0, y: 2.0, agl_m: 0")).kind(),
+            ErrorKind::start_occupied);
+  const auto unknown = error_of(kEnu + "planner: {algoritm: gepso}\n");
+  EXPECT_EQ(unknown.kind(), ErrorKind::invalid_input);
+  EXPECT_EQ(unknown.key(), "planner.algoritm");
+  // migrants (2 by default) not fewer than 2 particles: at planner's line, 9.
+  const auto migrants = error_of(kEnu + "planner: {particles: 2}\n");
+  EXPECT_EQ(migrants.key(), "planner.migration.migrants");
+  EXPECT_EQ(std::string(migrants.what()).rfind("m.yaml:9: planner.migration.migrants: ", 0), 0u) << migrants.what();
+  const auto band = error_of(kEnu + "altitude_band_m: [4.0, 0.5]\n");
+  EXPECT_EQ(std::string(band.what()).rfind("m.yaml:9: altitude_band_m: ", 0), 0u) << band.what();
+}

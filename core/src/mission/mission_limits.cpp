@@ -15,39 +15,77 @@
 
 namespace uavplan::mission {
 
-std::optional<std::string> planner_budget_problem(const PlannerSettings& s) {
+namespace {
+
+[[noreturn]] void refuse(const std::string& key, const std::string& problem,
+                         ErrorKind kind = ErrorKind::invalid_input) {
+  throw MissionError(kind, key, problem);
+}
+
+bool outside(double v, double lo, double hi) { return !(v >= lo && v <= hi); }
+
+// The rules that span keys (mission-file.md "Limits that span keys").
+void check_cross_key_rules(const Mission& m) {
+  const auto& v = m.vehicle;
+  const auto& e = v.energy;
+  if (e.model == EnergyModelKind::paper) {
+    if (v.speed_range)
+      refuse("vehicle.speed_range_mps",
+             "the paper energy model flies the cruise speed only: speed_range_mps needs model: momentum");
+    if (m.wind.speed_mps != 0)
+      refuse("wind", "wind acts only through the momentum energy model; remove it, or use model: momentum");
+  } else if (const double eta = cost::momentum_efficiency(e.momentum); !(eta > 0 && eta <= 1)) {
+    std::ostringstream msg;
+    msg << "the rotor efficiency derived from hover_power_w " << e.momentum.hover_power_w << " W is " << eta
+        << ", outside (0, 1]: this vehicle needs " << e.momentum.hover_power_w * eta << " W of shaft power to hover "
+        << "(cost-model.md 4c); give a higher hover_power_w, or efficiency";
+    refuse("vehicle.energy", msg.str());
+  }
+  if (const auto& r = v.speed_range;
+      r && !(r->min_mps >= limits::kMinSpeedMps && r->min_mps <= r->max_mps && r->max_mps <= v.airspeed_max_mps))
+    refuse("vehicle.speed_range_mps", "expected [v_min, v_max] with 0.1 <= v_min <= v_max <= airspeed_max_mps (" +
+                                          io::number_text(v.airspeed_max_mps) + " m/s)");
+  if (!(m.band.min_m >= 0 && m.band.min_m < m.band.max_m && m.band.max_m <= limits::kMaxHeightM))
+    refuse("altitude_band_m", "expected [z_min, z_max] with 0 <= z_min < z_max <= 10000");
+  if (m.planner.migration.migrants >= m.planner.particles)
+    refuse("planner.migration.migrants", "expected fewer migrants than particles");
+}
+
+}  // namespace
+
+void check_planner_budget(const PlannerSettings& s) {
   if (const auto& p = parameter("planner.islands"); !p.accepts(s.islands))
-    return "islands: expected " + expected_text(p);
+    refuse("planner.islands", "expected " + expected_text(p));
   const double bytes = limits::swarm_bytes(s.islands, s.particles, s.waypoints > 0 ? s.waypoints : 64);
   if (bytes > limits::kMaxSwarmBytes) {
     std::ostringstream msg;
     msg << s.islands << " islands x " << s.particles << " particles x " << s.waypoints << " waypoints need about "
         << static_cast<long>(bytes / (1 << 20)) << " MiB of swarm memory; the limit is "
         << static_cast<long>(limits::kMaxSwarmBytes / (1 << 20)) << " MiB";
-    return msg.str();
+    refuse("planner", msg.str());
   }
-  return std::nullopt;
 }
 
-std::optional<std::string> world_limits_problem(const world::World& w) {
+void check_world_limits(const world::World& w) {
   namespace L = limits;
   const auto& a = w.area;
-  const auto bad = [](double v, double lo, double hi) { return !(v >= lo && v <= hi); };
-  if (bad(a.x_max_m - a.x_min_m, 0.01, L::kMaxAreaExtentM) || bad(a.y_max_m - a.y_min_m, 0.01, L::kMaxAreaExtentM) ||
-      !table::kCoordinate.contains(a.x_min_m) || !table::kCoordinate.contains(a.y_min_m))
-    return "area: expected a positive extent of at most 50 km a side";
+  if (outside(a.x_max_m - a.x_min_m, 0.01, L::kMaxAreaExtentM) ||
+      outside(a.y_max_m - a.y_min_m, 0.01, L::kMaxAreaExtentM) || !table::kCoordinate.contains(a.x_min_m) ||
+      !table::kCoordinate.contains(a.y_min_m))
+    refuse("area", "expected a positive extent of at most 50 km a side");
   if (const auto& p = parameter("area.height_m"); !p.accepts(a.height_m))
-    return "area.height_m: expected " + expected_text(p);
-  if (a.polygon.size() > L::kMaxPolygonVertices) return "area polygon: more than 1024 vertices";
+    refuse("area.height_m", "expected " + expected_text(p));
+  if (a.polygon.size() > L::kMaxPolygonVertices) refuse("area", "a polygon of more than 1024 vertices");
   if (a.is_polygon())
-    if (const auto why = geometry::simple_polygon_problem(a.polygon)) return "area polygon: " + *why;
+    if (const auto why = geometry::simple_polygon_problem(a.polygon)) refuse("area", "polygon: " + *why);
   const auto& t = w.terrain;
-  if (t.is_flat() ? bad(t.flat_height(), 2 * L::kMinElevationM - L::kMaxElevationM, 2 * L::kMaxElevationM)
-                  : std::any_of(t.elevation_grid().z.begin(), t.elevation_grid().z.end(), [&](double z) {
-                      return bad(z, 2 * L::kMinElevationM - L::kMaxElevationM, 2 * L::kMaxElevationM);
-                    }))
-    return "terrain: an elevation outside -1000..10000 m AMSL";
-  if (w.obstacles.size() > L::kMaxObstacles) return "obstacles: more than 100000";
+  const auto bad_z = [](double z) {
+    return outside(z, 2 * L::kMinElevationM - L::kMaxElevationM, 2 * L::kMaxElevationM);
+  };
+  if (t.is_flat() ? bad_z(t.flat_height())
+                  : std::any_of(t.elevation_grid().z.begin(), t.elevation_grid().z.end(), bad_z))
+    refuse("terrain", "an elevation outside -1000..10000 m AMSL");
+  if (w.obstacles.size() > L::kMaxObstacles) refuse("obstacles", "more than 100000");
   const auto& radius = parameter("obstacles[].radius_m").range;
   const auto& height = parameter("obstacles[].height_m").range;
   const auto& severity = parameter("obstacles[].severity").range;
@@ -56,80 +94,67 @@ std::optional<std::string> world_limits_problem(const world::World& w) {
   for (const auto& c : w.obstacles) {
     if (!radius.contains(c.radius) || !height.contains(c.height) || !severity.contains(c.severity) ||
         !x.contains(c.center.x()) || !y.contains(c.center.y()))
-      return "obstacle '" + c.id.substr(0, 64) + "': radius, height, severity or position outside its range";
+      refuse("obstacles",
+             "obstacle '" + c.id.substr(0, 64) + "': radius, height, severity or position outside its range");
     // A longer id would be cut on the way to another process (string<64>).
     if (c.id.size() > L::kMaxObstacleIdBytes)
-      return "obstacle '" + c.id.substr(0, 64) + "...': an id of at most 64 bytes, got " + std::to_string(c.id.size());
+      refuse("obstacles", "obstacle '" + c.id.substr(0, 64) + "...': expected an id of at most 64 bytes, got " +
+                              std::to_string(c.id.size()));
   }
-  return std::nullopt;
 }
 
-namespace {
-// The rules that span keys (mission-file.md "Limits that span keys").
-std::optional<std::string> cross_key_problem(const Mission& m) {
-  const auto& v = m.vehicle;
-  const auto& e = v.energy;
-  if (v.speed_range &&
-      !(v.speed_range->min_mps >= limits::kMinSpeedMps && v.speed_range->min_mps <= v.speed_range->max_mps &&
-        v.speed_range->max_mps <= v.airspeed_max_mps))
-    return "vehicle.speed_range_mps: expected 0.1 <= v_min <= v_max <= airspeed_max_mps";
-  if (e.model == EnergyModelKind::paper) {
-    if (v.speed_range) return "vehicle.speed_range_mps: needs model: momentum";
-    if (m.wind.speed_mps != 0) return "wind: needs model: momentum";
-  } else if (const double eta = cost::momentum_efficiency(e.momentum); !(eta > 0 && eta <= 1)) {
-    return "vehicle.energy: the rotor efficiency eta is outside (0, 1]";
-  }
-  if (!(m.band.min_m >= 0 && m.band.min_m < m.band.max_m && m.band.max_m <= limits::kMaxHeightM))
-    return "altitude band: expected 0 <= z_min < z_max <= 10000";
-  if (m.planner.migration.migrants >= m.planner.particles)
-    return "planner.migration.migrants: expected fewer migrants than particles";
-  return std::nullopt;
-}
-}  // namespace
-
-std::optional<std::string> settings_limits_problem(const Mission& m) {
+void check_settings_limits(const Mission& m) {
   for (const Parameter& p : kParameters) {
-    if (!p.field.valid() || p.parent() == "area") continue;  // the world's are world_limits_problem's
+    if (!p.field.valid() || p.parent() == "area") continue;  // the world's are check_world_limits'
     if (const auto v = p.field.get(m); v && !p.holds(*v))
-      return std::string(p.key) + ": expected " + expected_text(p) + ", got " + io::number_text(*v);
+      refuse(std::string(p.key), "expected " + expected_text(p) + ", got " + io::number_text(*v));
   }
-  if (auto why = cross_key_problem(m)) return why;
+  check_cross_key_rules(m);
   if (m.name.size() > limits::kMaxNameBytes)
-    return "name: expected at most 128 bytes, got " + std::to_string(m.name.size());
-  for (const Vec3& p : {m.start, m.goal})
-    if (!p.allFinite()) return "start and goal must be finite";
-  return planner_budget_problem(m.planner);
+    refuse("name", "expected at most 128 bytes, got " + std::to_string(m.name.size()));
+  if (!m.start.allFinite()) refuse("start", "is not finite");
+  if (!m.goal.allFinite()) refuse("goal", "is not finite");
+  check_planner_budget(m.planner);
 }
 
-std::optional<std::string> limits_problem(const Mission& m) {
-  if (auto why = world_limits_problem(m.world)) return why;
-  return settings_limits_problem(m);
+void check_limits(const Mission& m) {
+  check_world_limits(m.world);
+  check_settings_limits(m);
 }
 
-void validate_mission(const Mission& m, const std::string& origin) {
-  const auto fail = [&](const std::string& what) { throw MissionError(origin + ": " + what); };
-  if (const auto why = limits_problem(m)) fail(*why);
+void check_mission(const Mission& m) {
+  check_limits(m);
   const auto& area = m.world.area;
   const double r_safe = m.vehicle.safety_radius_m;
   for (const auto& [key, p] : {std::pair{"start", m.start}, std::pair{"goal", m.goal}}) {
+    const bool start = key[0] == 's';
+    const ErrorKind out = start ? ErrorKind::start_outside : ErrorKind::goal_outside;
     const std::string where = describe_position(m, p);
     if (!area.contains_xy(p.x(), p.y()))
-      fail(std::string(key) + ": " + where + " is outside the area" + (area.is_polygon() ? " polygon" : ""));
+      refuse(key, where + " is outside the area" + (area.is_polygon() ? " polygon" : ""), out);
     if (p.z() < 0 || p.z() > area.height_m) {
       std::ostringstream msg;
-      msg << key << ": " << where << " is at z = " << io::number_text(p.z())
-          << " m, outside the box's altitude range [0, " << io::number_text(area.height_m)
-          << "] (area.height_m, from ref_alt_m)";
-      fail(msg.str());
+      msg << where << " is at z = " << io::number_text(p.z()) << " m, outside the box's altitude range [0, "
+          << io::number_text(area.height_m) << "] (area.height_m, from ref_alt_m)";
+      refuse(key, msg.str(), out);
     }
     for (const world::Cylinder& c : m.world.obstacles) {
       const double d = (p.head<2>() - c.center).norm();
       if (d < c.radius + r_safe && p.z() < c.top_z())
-        fail(std::string(key) + ": " + where + " is inside obstacle '" + c.id + "' (within " +
-             io::number_text(c.radius + r_safe) + " m of its centre and under its top)");
+        refuse(key,
+               where + " is inside obstacle '" + c.id + "' (within " + io::number_text(c.radius + r_safe) +
+                   " m of its centre and under its top)",
+               start ? ErrorKind::start_occupied : ErrorKind::goal_occupied);
     }
   }
-  if (const auto why = planner_budget_problem(m.planner)) fail("planner: " + *why);
+}
+
+void validate_mission(const Mission& m, const std::string& origin) {
+  try {
+    check_mission(m);
+  } catch (const MissionError& e) {
+    throw e.located(origin);
+  }
 }
 
 }  // namespace uavplan::mission

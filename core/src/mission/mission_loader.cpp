@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <sstream>
 
 #include "uavplan/mission/limits.hpp"
 #include "yaml_reader.hpp"
@@ -34,9 +35,7 @@ Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesys
   m.start = read_endpoint(c, root, "start", m);
   m.goal = read_endpoint(c, root, "goal", m);
   r.optional(root, "", "altitude_band_m", [&](const YAML::Node& n, const std::string& p) {
-    const auto band = r.numbers(n, p, 2);
-    if (band[0] < 0 || band[1] <= band[0] || band[1] > limits::kMaxHeightM)
-      r.fail(n, p, "expected [z_min, z_max] with 0 <= z_min < z_max <= 10000");
+    const auto band = r.numbers(n, p, 2);  // its range: check_mission's
     m.band = {band[0], band[1]};
   });
   read_obstacles(c, root, m);
@@ -47,6 +46,20 @@ Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesys
   read_planner(r, root, m);
   r.read_numbers(root, "", m);
   return m;
+}
+
+// The deepest node of `root` on the key path ("planner.migration.migrants":
+// planner.migration when migrants is not given, its default being refused).
+YAML::Node deepest(const YAML::Node& root, const std::string& key) {
+  YAML::Node node;
+  node.reset(root);  // (assignment would write through)
+  std::stringstream parts(key);
+  for (std::string part; std::getline(parts, part, '.');) {
+    if (!node.IsMap() || !node[part]) break;
+    const YAML::Node child = node[part];
+    node.reset(child);
+  }
+  return node;
 }
 
 }  // namespace
@@ -65,7 +78,11 @@ Mission load_mission_text(const std::string& yaml_text, const std::string& origi
   }
   try {
     Mission m = read_mission(root, reader, std::filesystem::path(origin).parent_path());
-    validate_mission(m, origin);
+    try {
+      check_mission(m);
+    } catch (const MissionError& e) {  // said at the line of the key it refuses
+      throw e.located(reader.where(deepest(root, e.key())));
+    }
     return m;
   } catch (const YAML::Exception& e) {  // a type yaml-cpp could not convert
     throw MissionError(origin + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);

@@ -47,9 +47,7 @@ void read_planner(const Reader& r, const YAML::Node& root, Mission& m) {
       s.params[key] = r.number(kv.second, p + "." + key);
     }
   });
-  if (s.migration.migrants >= s.particles)
-    r.fail(pl, "planner.migration.migrants", "expected fewer migrants than particles");
-  if (const auto why = planner_budget_problem(s)) r.fail(pl, "planner", *why);
+  // Migrants against particles and the swarm budget: check_mission's.
 }
 
 }  // namespace uavplan::mission::reading

@@ -43,17 +43,7 @@ void read_energy(const Reader& r, const YAML::Node& e, const std::string& p, Mis
   auto& en = m.vehicle.energy;
   en.model = read_energy_model(r, e, p);
   r.read_numbers(e, p, m);
-  const auto& mo = en.momentum;
-  if (en.model == EnergyModelKind::momentum && !mo.efficiency) {
-    const double eta = cost::momentum_efficiency(mo);
-    if (!(eta > 0 && eta <= 1)) {
-      std::ostringstream msg;
-      msg << "the rotor efficiency derived from hover_power_w " << mo.hover_power_w << " W is " << eta
-          << ", outside (0, 1]: this vehicle needs " << mo.hover_power_w * eta << " W of shaft power to hover "
-          << "(cost-model.md 4c); give a higher hover_power_w, or efficiency";
-      r.fail(e, p, msg.str());
-    }
-  }
+  // The eta it derives is check_mission's to judge (the rule spans keys).
 }
 
 }  // namespace
@@ -65,15 +55,9 @@ void read_vehicle(const Reader& r, const YAML::Node& root, Mission& m) {
   r.read_numbers(v, "vehicle", m);
   auto& veh = m.vehicle;
   r.optional(v, "vehicle", "energy", [&](const YAML::Node& e, const std::string& p) { read_energy(r, e, p, m); });
+  // Its range (and the energy model it needs) are check_mission's.
   r.optional(v, "vehicle", "speed_range_mps", [&](const YAML::Node& n, const std::string& p) {
-    if (veh.energy.model == EnergyModelKind::paper)
-      r.fail(n, p, "the paper energy model flies the cruise speed only: speed_range_mps needs model: momentum");
     const auto range = r.numbers(n, p, 2);
-    if (!(range[0] > 0 && range[0] <= range[1] && range[1] <= veh.airspeed_max_mps))
-      r.fail(n, p,
-             "expected [v_min, v_max] with 0 < v_min <= v_max <= airspeed_max_mps (" +
-                 io::number_text(veh.airspeed_max_mps) + " m/s)");
-    if (range[0] < limits::kMinSpeedMps) r.fail(n, p, "expected v_min of at least 0.1 m/s");
     veh.speed_range = SpeedRange{range[0], range[1]};
   });
 }

@@ -70,7 +70,9 @@ Vec3 read_endpoint(const Context& c, const YAML::Node& root, const char* key, co
   const YAML::Node agl_node = r.required(node, key, "agl_m");
   // On the ground counts too: Eq. 14 makes h <= 0 infinite, so no path from
   // there could ever be feasible.
-  if (r.number(agl_node, path) <= 0) r.fail(agl_node, path, "is on or below the terrain (expected agl_m > 0)");
+  if (r.number(agl_node, path) <= 0)
+    r.fail(agl_node, path, "is on or below the terrain (expected agl_m > 0)",
+           key[0] == 's' ? ErrorKind::start_occupied : ErrorKind::goal_occupied);
   const double agl = r.value(agl_node, path, parameter(path));
   return {xy.x(), xy.y(), m.world.terrain.height_at(xy.x(), xy.y()) + agl};
 }

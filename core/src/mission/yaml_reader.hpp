@@ -27,12 +27,14 @@ class Reader {
  public:
   explicit Reader(std::string origin) : origin_(std::move(origin)) {}
 
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& what) const {
-    std::ostringstream msg;
-    msg << origin_;
-    if (node && node.Mark().line >= 0) msg << ":" << node.Mark().line + 1;
-    msg << ": " << (path.empty() ? "(top level)" : path) << ": " << what;
-    throw MissionError(msg.str());
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& what,
+                         ErrorKind kind = ErrorKind::invalid_input) const {
+    throw MissionError(kind, path.empty() ? "(top level)" : path, what).located(where(node));
+  }
+
+  // "mission.yaml:12": the file and the node's line.
+  std::string where(const YAML::Node& node) const {
+    return node && node.Mark().line >= 0 ? origin_ + ":" + std::to_string(node.Mark().line + 1) : origin_;
   }
 
   // A map whose keys must all be in `allowed`.

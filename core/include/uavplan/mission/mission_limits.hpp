@@ -2,7 +2,6 @@
 // What a mission must hold whatever it came from (a mission file, a DDS
 // sample, code): every number in its range, the rules that span keys, and
 // start and goal inside the area and clear of the obstacles.
-#include <optional>
 #include <string>
 
 #include "uavplan/mission/mission.hpp"
@@ -10,23 +9,26 @@
 
 namespace uavplan::mission {
 
-/// Checks the rules that involve the whole mission (start and goal inside
-/// the area, above the terrain, clear of obstacles) and limits_problem;
-/// throws MissionError. load_* call it; it is public so that a mission
-/// built in code can be checked the same way.
+// Each throws MissionError naming the key it refuses (e.g.
+// "planner.migration.migrants"), unlocated: the loader adds the file and
+// line, a service says "request".
+
+/// A planner section that asks for more islands or swarm memory than one
+/// plan may use (limits.hpp).
+void check_planner_budget(const PlannerSettings& planner);
+/// A world built in code (a DDS sample) with a number outside its range.
+void check_world_limits(const world::World& w);
+/// The rest of the mission's numbers (parameters.hpp) and the rules that
+/// span keys: the vehicle, wind, weights, band and planner, what a DDS plan
+/// request carries.
+void check_settings_limits(const Mission& m);
+/// Both of the above.
+void check_limits(const Mission& m);
+/// check_limits, then start and goal inside the area, in its altitude
+/// range and clear of the obstacles (ErrorKind start_outside ...
+/// goal_occupied).
+void check_mission(const Mission& m);
+/// check_mission with the error located in `origin` (a file, "request").
 void validate_mission(const Mission& m, const std::string& origin);
-
-/// Why a planner section asks for more islands or swarm memory than one
-/// plan may use (limits.hpp); nullopt when it fits.
-std::optional<std::string> planner_budget_problem(const PlannerSettings& planner);
-
-/// Why a mission (or a world) built in code, e.g. from a DDS sample, holds
-/// a number outside its range (parameters.hpp, limits.hpp) or breaks a rule
-/// that spans keys; nullopt when none.
-std::optional<std::string> limits_problem(const Mission& m);
-std::optional<std::string> world_limits_problem(const world::World& w);
-/// limits_problem without the world: the vehicle, wind, weights, band and
-/// planner (what a DDS plan request carries).
-std::optional<std::string> settings_limits_problem(const Mission& m);
 
 }  // namespace uavplan::mission

@@ -3,6 +3,7 @@
 // mission is the answer (rule 4). Knows nothing of how the path travelled.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "uavplan/mission/mission.hpp"
@@ -25,9 +26,9 @@ inline constexpr double kLandedEndToleranceM = 1e-6;
 
 /// Why `path` does not start at the mission's start and end at its goal
 /// to within `tolerance_m`: the gap and both positions (lat/lon on a
-/// geodetic mission). Empty when it does. The landing check and `evaluate`
-/// (which allows a GCS file's rounding) share it.
-std::string misplaced_ends(const mission::Mission& mission, const Path& path, double tolerance_m);
+/// geodetic mission); nullopt when it does. The landing check and
+/// `evaluate` (which allows a GCS file's rounding) share it.
+std::optional<std::string> misplaced_ends(const mission::Mission& mission, const Path& path, double tolerance_m);
 
 /// Replaces `result.cost` (and the speeds, when they cannot be flown as
 /// sent) with this process's own breakdown of `result.path` against

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "uavplan/cost/cost_breakdown.hpp"
+#include "uavplan/error.hpp"
 #include "uavplan/island/archipelago.hpp"
 #include "uavplan/mission/mission.hpp"
 #include "uavplan/planning/reference_routes.hpp"
@@ -62,10 +63,11 @@ bool needs_routes(const mission::Mission& mission);
 
 /// Thrown by plan_mission when the reference routes show that no path can
 /// exist (the message says why).
-class NoRouteError : public std::runtime_error {
+class NoRouteError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit NoRouteError(const std::string& why) : Error(ErrorKind::no_route, why) {}
 };
+
 island::MigrationPolicy migration_policy(const mission::PlannerSettings& planner);
 
 /// The planners that are not swarms: chosen by name like the registry's.
