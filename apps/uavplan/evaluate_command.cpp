@@ -11,6 +11,7 @@
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/speed_commands.hpp"
 #include "uavplan/mission/limits.hpp"
+#include "uavplan/mission/mission_limits.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/planning/landing_check.hpp"
 
@@ -75,7 +76,7 @@ int run_evaluate(const EvaluateArgs& args) {
       // The flight depends on the autopilot's parameters: score it for the ones given.
       const std::string text = mission::read_regular_file(args.params, mission::limits::kMaxMissionFileBytes);
       io::apply_arducopter_parameters(text, args.params, m.vehicle);
-      if (const auto why = mission::limits_problem(m)) throw std::invalid_argument(args.params + ": " + *why);
+      mission::validate_mission(m, args.params);
     }
     const auto flown = read_any_path(m, args.path);
     const Path& path = flown.path;

@@ -33,6 +33,7 @@
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/comparison.hpp"
 #include "uavplan/planning/energy_optimum.hpp"
+#include "uavplan/planning/flight_repair.hpp"
 #include "uavplan/planning/planner.hpp"
 #include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/presets.hpp"
@@ -96,7 +97,16 @@ int run_optimum(const PlanArgs& args) {
   r.algorithm = "optimum";
   r.energy_ignored = true;
   r.path = flyable.empty() ? best.front().polyline : flyable.front().polyline;
-  r.cost = cost::CostModel(m, 0.0).breakdown(r.path);
+  const cost::CostModel scoring(m, 0.0);
+  r.cost = scoring.breakdown(r.path);
+  // ArduCopter's blends cut each corner inwards: where the flight of the
+  // route enters a tree's r + r_safe or leaves the field, its corners move
+  // out until it does not (the printed optimum stays the route's).
+  if (!r.cost.flyable) {
+    const auto cleared = planning::repair_clearance(m, scoring, {0, r.path, r.cost, {}});
+    r.path = cleared.path;
+    r.cost = cleared.cost;
+  }
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
   const bool flat = m.world.terrain.is_flat() && std::abs(m.start.z() - m.goal.z()) < 1e-9;
   if (!args.json) {

@@ -111,6 +111,11 @@ msg::VehicleData vehicle_to_msg(const mission::Vehicle& v) {
   d.warn_clearance_m(v.warn_clearance_m);
   d.wp_radius_m(v.wp_radius_m);
   d.acceptance_radius_m(v.acceptance_radius_m);
+  d.autopilot(v.autopilot == mission::Autopilot::trapezoid ? msg::AUTOPILOT_TRAPEZOID : msg::AUTOPILOT_ARDUCOPTER);
+  d.jerk_max_mps3(v.jerk_max_mps3);
+  d.accel_corner_mps2(v.accel_corner_mps2);
+  d.accel_z_max_mps2(v.accel_z_max_mps2);
+  d.tilt_max_deg(v.tilt_max_deg);
   const auto& e = v.energy;
   const auto& mo = e.momentum;
   msg::EnergyData en;
@@ -149,6 +154,12 @@ mission::Vehicle vehicle_from_msg(const msg::VehicleData& d) {
   v.warn_clearance_m = d.warn_clearance_m();
   v.wp_radius_m = d.wp_radius_m();
   v.acceptance_radius_m = d.acceptance_radius_m();
+  v.autopilot =
+      d.autopilot() == msg::AUTOPILOT_TRAPEZOID ? mission::Autopilot::trapezoid : mission::Autopilot::arducopter;
+  v.jerk_max_mps3 = d.jerk_max_mps3();
+  v.accel_corner_mps2 = d.accel_corner_mps2();
+  v.accel_z_max_mps2 = d.accel_z_max_mps2();
+  v.tilt_max_deg = d.tilt_max_deg();
   const auto& en = d.energy();
   auto& e = v.energy;
   e.model = en.model() == msg::ENERGY_PAPER ? mission::EnergyModelKind::paper : mission::EnergyModelKind::momentum;
@@ -281,6 +292,9 @@ msg::CostBreakdown breakdown_to_msg(const cost::CostBreakdown& b) {
   m.energy_model(b.energy_model == mission::EnergyModelKind::paper ? msg::ENERGY_PAPER : msg::ENERGY_MOMENTUM);
   m.speeds_mps(b.speeds_mps);
   m.leg_time_s(b.leg_time_s);
+  m.autopilot(b.autopilot == mission::Autopilot::arducopter ? msg::AUTOPILOT_ARDUCOPTER : msg::AUTOPILOT_TRAPEZOID);
+  m.waypoint_times_s(b.waypoint_times_s);
+  m.tilt_limited(b.tilt_limited);
   return m;
 }
 
@@ -310,6 +324,10 @@ cost::CostBreakdown breakdown_from_msg(const msg::CostBreakdown& m) {
       m.energy_model() == msg::ENERGY_PAPER ? mission::EnergyModelKind::paper : mission::EnergyModelKind::momentum;
   b.speeds_mps = m.speeds_mps();
   b.leg_time_s = m.leg_time_s();
+  b.autopilot =
+      m.autopilot() == msg::AUTOPILOT_TRAPEZOID ? mission::Autopilot::trapezoid : mission::Autopilot::arducopter;
+  b.waypoint_times_s = m.waypoint_times_s();
+  b.tilt_limited = m.tilt_limited();
   return b;
 }
 

@@ -3,7 +3,7 @@ foreach(case plan-writes-outputs plan-compare-writes-comparison plan-enu-has-no-
              bad-input-exits-2-and-keeps-output evaluate-matches-the-spec
              bench-writes-every-file unflyable-writes-no-vehicle-file no-code-from-data hostile-files
              gcs-formats-read-back field-data-in report-renders launch-takes-a-preset plot-failure-is-said cli-surface
-             corner-cut-is-warned acceptance-radius optimum-bounds-a-concave-field hostile-geodata terrain-grid-duplicate-keys enu-origin-vehicle-files
+             flown-corner-is-checked acceptance-radius optimum-bounds-a-concave-field hostile-geodata terrain-grid-duplicate-keys enu-origin-vehicle-files
              compare-when-rrtstar-finds-no-path)
   add_test(NAME cli.${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavplan> ${CMAKE_SOURCE_DIR}/examples

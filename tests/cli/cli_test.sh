@@ -360,26 +360,38 @@ bad-input-exits-2-and-keeps-output)
   grep -q "planner.colour" "$work/err" || fail "key path not named: $(cat "$work/err")"
   [ "$(cat "$work/o/result.json")" = keep ] || fail "earlier output was touched"
   ;;
-corner-cut-is-warned)
-  # A right-angle turn 0.1 m outside a tree's r + r_safe: flyable as a
-  # polyline, but ArduCopter cuts the corner within WPNAV_RADIUS (2 m) and
-  # its chord passes 0.65 m inside; the largest safe radius is 1.08 m.
-  { echo "frame: enu"; echo "area: {size_m: [20, 20], height_m: 10}"
-    echo "start: {x: 5, y: 11.6, agl_m: 2}"; echo "goal: {x: 11.6, y: 5, agl_m: 2}"
-    echo "obstacles: [{id: oak, x: 10, y: 10, radius_m: 1, height_m: 8}]"; } > "$work/corner.yaml"
-  printf '5,11.6,2\n11.6,11.6,2\n11.6,5,2\n' > "$work/corner.csv"
-  expect_exit 0 "$uavplan" evaluate "$work/corner.yaml" "$work/corner.csv"
+flown-corner-is-checked)
+  # A right-angle turn at 10 m/s with a tree inside it 0.1 m clear of the
+  # legs: clear as a polyline (4c's trapezoid flies it), but ArduCopter's
+  # blend cuts the corner by about 1.7 m and its flight passes through the
+  # tree's r + r_safe: not flyable, and no vehicle file for it (4f).
+  { echo "frame: enu"; echo "area: {size_m: [50, 50], height_m: 10, origin: {lat: 50.08, lon: 8.24}}"
+    echo "start: {x: 10, y: 40, agl_m: 2}"; echo "goal: {x: 40, y: 10, agl_m: 2}"
+    echo "vehicle: {cruise_speed_mps: 10}"
+    echo "obstacles: [{id: oak, x: 37, y: 37, radius_m: 2.4, height_m: 8}]"; } > "$work/corner.yaml"
+  printf '10,40,2\n40,40,2\n40,10,2\n' > "$work/corner.csv"
+  expect_exit 3 "$uavplan" evaluate "$work/corner.yaml" "$work/corner.csv"
   python3 - "$work/out" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
-assert d["collision_free"] and d["flyable"], d
-w = [x for x in d["warnings"] if x.startswith("corner at waypoint 1")]
-assert w and "0.65 m inside" in w[0] and "at most 108 cm" in w[0], d["warnings"]
+assert d["autopilot"] == "arducopter" and not d["collision_free"] and not d["flyable"], d
+assert d["min_clearance_m"] < -0.2, d["min_clearance_m"]  # the blend cuts well inside
+assert any(p.startswith("collision_free") and "oak" in p for p in d["problems"]), d["problems"]
+assert len(d["waypoint_times_s"]) == 3 and d["waypoint_times_s"][0] == 0, d["waypoint_times_s"]
 PY
-  # With WPNAV_RADIUS (vehicle.wp_radius_m) at 1 m the cut corner is clear: no warning.
-  sed 's/^start:/vehicle: {wp_radius_m: 1.0}\nstart:/' "$work/corner.yaml" > "$work/corner1.yaml"
-  expect_exit 0 "$uavplan" evaluate "$work/corner1.yaml" "$work/corner.csv"
-  ! grep -q "corner at" "$work/out" || fail "warned at a radius that keeps clear: $(cat "$work/out")"
+  # The same path under 4c's profile (the polyline is flown) is flyable.
+  sed 's/^vehicle: {/vehicle: {autopilot: trapezoid, /' "$work/corner.yaml" > "$work/corner-trap.yaml"
+  expect_exit 0 "$uavplan" evaluate "$work/corner-trap.yaml" "$work/corner.csv"
+  # plan finds a way whose flight keeps clear, and the file it writes flies so.
+  expect_exit 0 "$uavplan" plan "$work/corner.yaml" --out "$work/cplan"
+  [ -f "$work/cplan/mission.waypoints" ] && [ -f "$work/cplan/mission.param" ] || fail "no vehicle files for a flyable plan"
+  expect_exit 0 "$uavplan" evaluate "$work/corner.yaml" "$work/cplan/mission.waypoints" --params "$work/cplan/mission.param"
+  python3 - "$work/out" "$work/cplan/result.json" <<'PY'
+import json, sys
+e, r = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert e["flyable"] and e["min_clearance_m"] > 0, e
+assert abs(e["flight_time_s"] - r["flight_time_s"]) < 0.05, (e["flight_time_s"], r["flight_time_s"])
+PY
   ;;
 acceptance-radius)
   # ArduCopter (the default) flies every waypoint: none is merged and the
@@ -598,8 +610,10 @@ PY
   sed 's/^goal:  {\(.*\)agl_m: 2.0}/goal:  {\1agl_m: 10.0}/' "$examples/orchard.yaml" > "$work/band.yaml"
   grep -q "agl_m: 10.0" "$work/band.yaml" || fail "the test mission was not made"
   expect_exit 3 "$uavplan" plan "$work/band.yaml" --iterations 20 --out "$work/u"
-  grep -q "within_band: segment [0-9]* at .* is 6.00 m above z_max" "$work/err" || fail "not the worst: $(cat "$work/err")"
-  grep -q "6.00 m above z_max" "$work/u/report.html" || fail "report.html lacks the worst violation"
+  # (The flight comes to rest a centimetre or two short of the goal's height.)
+  worst=$(grep -o "within_band: segment [0-9]* at .* is \(5\.9[5-9]\|6\.00\) m above z_max" "$work/err" | grep -o "[0-9.]* m above z_max") ||
+    fail "not the worst: $(cat "$work/err")"
+  grep -qF "$worst" "$work/u/report.html" || fail "report.html lacks the worst violation ($worst)"
   # optimum's lines agree: the clearance it reports is the one the checks measured.
   expect_exit 0 "$uavplan" optimum "$examples/orchard.yaml" --out "$work/opt"
   said=$(sed -n 's/.*so its clearance is \([0-9.]*\) m$/\1/p' "$work/out")

@@ -51,11 +51,14 @@ case $case in
 plan-chooses-speeds)
   # Held-out orchards, calm and in a 6 m/s wind: flyable, speeds within 1 %
   # of the independent optimum on the same route, 50 % under 3 m/s fixed.
+  # The independent re-implementation is of 4c-4e, so these fly 4c's
+  # profile (autopilot: trapezoid); ArduCopter's flight is the corpus's
+  # and arducopter-speeds-are-reached's to check.
   for seed in 101 202; do
     for wind in calm windy; do
       extra=(); check=()
       [ $wind = windy ] && extra=(--wind 6 "$((seed % 360))") && check=(--wind 6 "$((seed % 360))")
-      python3 "$here/make_orchard.py" "$seed" "m-$seed-$wind.yaml" --speed-range 1 15 "${extra[@]}"
+      python3 "$here/make_orchard.py" "$seed" "m-$seed-$wind.yaml" --speed-range 1 15 --autopilot trapezoid "${extra[@]}"
       "$uavplan" plan "m-$seed-$wind.yaml" --out "out-$seed-$wind" > plan.log 2>&1 || fail "plan $seed $wind: $(cat plan.log)"
       o="out-$seed-$wind"
       [ "$(json "$o/result.json" "d['flyable'] and d['within_limits'] and d['within_battery'] and d['energy_model'] == 'momentum'")" = True ] ||
@@ -90,11 +93,18 @@ for p, s in zip(r["waypoints_enu"], r["speeds_mps"] + [None]):
 PY
   "$uavplan" evaluate m.yaml path.csv > e.json || fail "csv with speeds"
   [ "$(json e.json "abs(d['energy_J'] / $planned - 1) < 1e-12")" = True ] || fail "CSV speeds not flown"
-  # Without speeds the path flies the cruise speed, and costs more.
+  # Without speeds the path flies the cruise speed, and costs more (as
+  # ArduCopter flies these 10 m legs, jerk-limited, a few per cent more:
+  # no leg reaches the speeds 4c's profile would).
   cut -d, -f1-3 path.csv > plain.csv
   "$uavplan" evaluate m.yaml plain.csv > e.json || true
-  [ "$(json e.json "d['energy_J'] > 1.5 * $planned and set(d['speeds_mps']) <= {0.0, 3.0}")" = True ] ||
+  [ "$(json e.json "d['energy_J'] > 1.02 * $planned and set(d['speeds_mps']) <= {0.0, 3.0}")" = True ] ||
     fail "a path without speeds is not flown at the cruise speed"
+  # The speeds are what the flight reaches, but for a command a corner's
+  # earlier blend needs: none over its leg's peak by more than 0.06 m/s
+  # where lowering it would fly the same.
+  [ "$(json o/result.json "len(d['peak_speeds_mps']) == len(d['speeds_mps']) and sum(v > p + 0.06 for v, p in zip(d['speeds_mps'], d['peak_speeds_mps'])) <= len(d['speeds_mps']) // 2")" = True ] ||
+    fail "speeds commanded that the flight does not reach: $(json o/result.json "list(zip(d['speeds_mps'], d['peak_speeds_mps']))")"
   # A speed on the goal's row, a missing one, a negative one: each a clear error naming the file.
   for bad in goal missing negative; do
     case $bad in

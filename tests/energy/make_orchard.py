@@ -11,6 +11,7 @@ ap.add_argument("out")
 ap.add_argument("--speed-range", nargs=2, type=float)
 ap.add_argument("--wind", nargs=2, type=float)
 ap.add_argument("--cruise", type=float, default=3.0)
+ap.add_argument("--autopilot", choices=["arducopter", "trapezoid"])
 a = ap.parse_args()
 rng = random.Random(a.seed)
 lat0, lon0 = rng.uniform(-50, 55), rng.uniform(-170, 170)
@@ -41,6 +42,8 @@ for i, (x, y, r, h) in enumerate(trees):
     lat, lon = to_ll(x, y)
     lines.append(f"  - {{id: t{i}, lat: {lat:.7f}, lon: {lon:.7f}, radius_m: {r:.2f}, height_m: {h:.1f}}}")
 lines += ["vehicle:", f"  cruise_speed_mps: {a.cruise}"]
+if a.autopilot:
+    lines += [f"  autopilot: {a.autopilot}"]
 if a.speed_range:
     lines.append(f"  speed_range_mps: [{a.speed_range[0]}, {a.speed_range[1]}]")
 if a.wind:

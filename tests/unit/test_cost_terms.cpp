@@ -25,11 +25,30 @@ double seg_cost(const cost::CostModel& c, Vec3 a, Vec3 b) { return c.segment_obs
 
 TEST(RangeTerm, SumsThreeDimensionalSegmentLengths) {
   auto m = test::flat_mission();
+  m.vehicle.autopilot = mission::Autopilot::trapezoid;  // 4c: the polyline is what is flown
   m.weights.range = 2;
   const cost::CostModel c(m);
   const Path p{{0, 0, 1}, {3, 4, 1}, {3, 4, 13}};
   EXPECT_DOUBLE_EQ(c.length_m(p.data(), p.size()), 17.0);
   EXPECT_DOUBLE_EQ(c.breakdown(p).J_range, 34.0);
+}
+
+TEST(RangeTerm, IsTheFlownLengthAsArduCopterFliesIt) {
+  auto m = test::flat_mission();
+  m.weights.range = 2;
+  const cost::CostModel c(m);
+  // A right angle after 20 m: the blend cuts it, so the track is shorter.
+  const Path p{{2, 2, 2}, {22, 2, 2}, {22, 22, 2}};
+  const auto b = c.breakdown(p);
+  const auto flown = c.flown(p);
+  ASSERT_TRUE(flown.has_value());
+  double by_hand = 0;
+  for (std::size_t i = 0; i + 1 < flown->track.size(); ++i) by_hand += (flown->track[i + 1] - flown->track[i]).norm();
+  EXPECT_NEAR(b.length_m, by_hand, 1e-9);
+  EXPECT_DOUBLE_EQ(b.J_range, 2 * b.length_m);
+  EXPECT_LT(b.length_m, 40.0 - 0.5);  // the cut saves at least half a metre
+  EXPECT_GT(b.length_m, 40.0 - 4.0);  // but stays within WPNAV_RADIUS of the corner
+  EXPECT_EQ(b.autopilot, mission::Autopilot::arducopter);
 }
 
 TEST(SafetyTerm, ThroughTheCentreIsRadiusTimesChord) {

@@ -43,8 +43,10 @@ TEST(FlightChecks, UndergroundOutOfBandAndOutsideAreReportedWithWhere) {
 }
 
 TEST(FlightChecks, BandIsCheckedBetweenTheMonitoringPoints) {
-  // A hump between two samples of Eq. 14 (S = 4) is caught at 0.25 m.
+  // A hump between two samples of Eq. 14 (S = 4) is caught at 0.25 m (on
+  // the polyline: ArduCopter's blend would round the hump's top off).
   auto m = test::flat_mission();
+  m.vehicle.autopilot = mission::Autopilot::trapezoid;
   m.planner.task_samples_per_segment = 1;
   const cost::CostModel cost(m);
   const Path p{{2, 2, 2}, {20, 2, 4.2}, {38, 2, 2}};
@@ -56,6 +58,7 @@ TEST(FlightChecks, BandIsCheckedBetweenTheMonitoringPoints) {
 
 TEST(FlightChecks, FlyableNeedsEveryCheck) {
   auto m = test::flat_mission();
+  m.vehicle.autopilot = mission::Autopilot::trapezoid;  // 4c's profile: its time bounds below
   test::add_cylinder(m, 20, 15, 1, 6);
   const cost::CostModel cost(m);
   const Path clear{{2, 2, 2}, {20, 5, 2}, {38, 28, 2}};

@@ -35,7 +35,8 @@ const Path kOutOfBand{{5.000050078596551, 25.31185729920392, 2.0001610049077025}
 }  // namespace
 
 TEST(FlightRepair, ARidgeWhereMovedEndsChaseEachOtherGetsWaypointsInTheBand) {
-  const auto m = ridge();
+  auto m = ridge();
+  m.vehicle.autopilot = mission::Autopilot::trapezoid;  // the repair of the polyline the stop's path was
   const cost::CostModel cost(m);
   const auto before = planning::score_island_best(cost, 0, kOutOfBand);
   ASSERT_FALSE(before.cost.within_band);

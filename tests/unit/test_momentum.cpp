@@ -7,9 +7,9 @@
 #include <random>
 
 #include "mission_fixture.hpp"
+#include "uavplan/cost/cost_model.hpp"
 #include "uavplan/cost/energy_model.hpp"
 #include "uavplan/cost/momentum_power.hpp"
-#include "uavplan/cost/cost_model.hpp"
 #include "uavplan/planning/energy_optimum.hpp"
 #include "uavplan/planning/speed_choice.hpp"
 
@@ -152,6 +152,7 @@ TEST(EnergyOptimum, AnOpenFieldIsTheStraightLineAtTheBestSpeed) {
 
 TEST(EnergyOptimum, ConvergesAroundTreesAndBeatsEveryPathItWasGiven) {
   auto m = test::flat_mission();
+  m.vehicle.autopilot = mission::Autopilot::trapezoid;  // the optimum of 4c's profile along the polyline
   m.vehicle.speed_range = mission::SpeedRange{1, 15};
   test::add_cylinder(m, 20, 15, 3, 8);
   test::add_cylinder(m, 12, 8, 2, 8);

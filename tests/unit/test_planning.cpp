@@ -24,6 +24,14 @@ double hand_length(const Path& path) {
   for (std::size_t j = 0; j + 1 < path.size(); ++j) length += (path[j + 1] - path[j]).norm();
   return length;
 }
+// The length of the track ArduCopter flies of the path (the default autopilot):
+// its corners cut, so within the polyline's length and a few metres of it.
+double flown_length(const mission::Mission& m, const Path& path, const std::vector<double>& speeds = {}) {
+  const auto flown = cost::CostModel(m).flown(path, speeds);
+  EXPECT_TRUE(flown.has_value());
+  EXPECT_LE(flown->length_m, hand_length(path) + 0.5);
+  return flown->length_m;
+}
 mission::Mission orchard() { return mission::load_mission_file(std::string(UAVPLAN_EXAMPLES) + "/orchard.yaml"); }
 }  // namespace
 
@@ -43,7 +51,7 @@ TEST(Planning, Gepso100x100FindsAFeasibleCollisionFreeOrchardPath) {
     EXPECT_EQ(r.path.back(), m.goal);
     // What is reported is what the cost model says of the path.
     EXPECT_DOUBLE_EQ(r.cost.J_total, cost::CostModel(m).total(r.path));
-    EXPECT_NEAR(r.cost.length_m, hand_length(r.path), 1e-9);
+    EXPECT_NEAR(r.cost.length_m, flown_length(m, r.path), 1e-9);
   }
 }
 
@@ -165,7 +173,7 @@ TEST(RrtStar, FindsACollisionFreeOrchardPathScoredByTheCostModel) {
   EXPECT_GE(r.time_to_first_solution_s, 0);
   EXPECT_LE(r.time_to_first_solution_s, r.wall_time_s);
   EXPECT_DOUBLE_EQ(r.cost.J_total, cost::CostModel(m).total(r.path));
-  EXPECT_NEAR(r.cost.length_m, hand_length(r.path), 1e-9);
+  EXPECT_NEAR(r.cost.length_m, flown_length(m, r.path), 1e-9);
   // The orchard's shortest way round is 72.93 m; RRT* is a sampling planner.
   EXPECT_LT(r.cost.length_m, 72.93 * 1.05) << r.cost.length_m;  // 73.80 m (1.012x) with this seed
 }
@@ -334,8 +342,11 @@ TEST(LandingCheck, AnHonestVerdictHolds) {
   const auto check = planning::recheck_landed(m, honest);
   EXPECT_TRUE(check.flyable);
   EXPECT_TRUE(check.disagreement.empty()) << check.disagreement;
-  // The figures are this process's: the length by hand, not the sender's 0.
-  EXPECT_NEAR(honest.cost.length_m, 2 * std::hypot(18.0, 13.0), 1e-9);
+  // The figures are this process's: the flown length, not the sender's 0;
+  // ArduCopter cuts the one corner, so less than the polyline's.
+  EXPECT_NEAR(honest.cost.length_m, flown_length(m, honest.path), 1e-9);
+  EXPECT_LT(honest.cost.length_m, 2 * std::hypot(18.0, 13.0));
+  EXPECT_GT(honest.cost.length_m, 2 * std::hypot(18.0, 13.0) - 0.5);
 }
 
 TEST(LandingCheck, APathThatIsNotTheMissionsIsNotFlyable) {

@@ -302,6 +302,13 @@ LegState LegProfile::at(double t) const {
   return s;
 }
 
+double LegProfile::peak_speed() const {
+  double peak = 0;
+  if (built_)
+    for (const Phase& p : phases_) peak = std::max(peak, p.end.speed);
+  return peak;
+}
+
 double LegProfile::duration() const { return built_ ? phases_[kDecelEnd].end_time : 0.0; }
 double LegProfile::accel_end() const { return built_ ? phases_[kAccelEnd].end_time : 0.0; }
 double LegProfile::decel_start() const { return built_ ? phases_[kCruise].end_time : 0.0; }

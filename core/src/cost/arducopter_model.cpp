@@ -183,6 +183,14 @@ FlownPath ArduCopterModel::fly(const Path& path, const std::vector<double>& capp
     while (j + 1 < segments && x >= out.waypoint_times_s[j + 1]) ++j;
     out.track_segment.push_back(j);
   }
+  out.segment_peak_mps.assign(segments, 0.0);
+  for (std::size_t i = 0, k = 0; i < n; ++i) {
+    if (t[i] < 0 || t[i] > out.duration_s) continue;
+    while (k + 1 < segments && t[i] >= out.waypoint_times_s[k + 1]) ++k;
+    const autopilot::FlownSample& sample = flight.samples[i];
+    const Vec3 v(sample.velocity.x() * to_enu_scale_.x(), sample.velocity.y() * to_enu_scale_.y(), sample.velocity.z());
+    out.segment_peak_mps[k] = std::max(out.segment_peak_mps[k], v.norm());
+  }
   const int s = std::max(1, samples_per_segment);
   for (std::size_t k = 0; k < segments; ++k) {
     const double t0 = out.waypoint_times_s[k], t1 = std::max(t0, out.waypoint_times_s[k + 1]);

@@ -9,6 +9,7 @@
 #include <limits>
 #include <numeric>
 
+#include "uavplan/autopilot/target_timeline.hpp"
 #include "uavplan/cost/flight_checks.hpp"
 
 namespace uavplan::cost {
@@ -116,6 +117,31 @@ GroundBox box_below(const Vec3& a, const Vec3& b, double z_clip) {
 
 }  // namespace
 
+CostModel::ObstacleTable CostModel::obstacle_table(const std::vector<world::Cylinder>& cylinders, double r_safe) {
+  ObstacleTable t;
+  std::vector<std::size_t> order(cylinders.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return cylinders[a].center.x() < cylinders[b].center.x(); });
+  t.position.resize(cylinders.size());
+  for (std::size_t pos = 0; pos < order.size(); ++pos) {
+    const world::Cylinder& c = cylinders[order[pos]];
+    t.position[order[pos]] = pos;
+    const double r = c.radius + r_safe;
+    t.cx.push_back(c.center.x());
+    t.cy.push_back(c.center.y());
+    t.radius_eff.push_back(r);
+    t.radius_eff_sq.push_back(r * r);
+    t.clip_z.push_back(c.top_z() + r_safe);
+    t.severity.push_back(c.severity);
+    t.max_clip_z = std::max(t.max_clip_z, c.top_z() + r_safe);
+    t.max_radius_eff = std::max(t.max_radius_eff, r);
+  }
+  t.x_index = geometry::BucketedKeys(t.cx);
+  t.blocks = obstacle_blocks(t.cx, t.cy, t.radius_eff, t.clip_z);
+  return t;
+}
+
 CostModel::CostModel(const mission::Mission& mission) : CostModel(mission, mission.weights.energy) {}
 
 CostModel::CostModel(const mission::Mission& mission, double energy_weight)
@@ -127,31 +153,13 @@ CostModel::CostModel(const mission::Mission& mission, double energy_weight)
       energy_(mission.vehicle, mission.wind),
       clearance_(mission.world, mission.vehicle.safety_radius_m),
       p_energy_(energy_weight) {
-  const double r_safe = mission.vehicle.safety_radius_m;
-  const auto& cylinders = mission.world.obstacles;
-  std::vector<std::size_t> order(cylinders.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return cylinders[a].center.x() < cylinders[b].center.x(); });
-  obstacles_.position.resize(cylinders.size());
-  for (std::size_t pos = 0; pos < order.size(); ++pos) {
-    const world::Cylinder& c = cylinders[order[pos]];
-    obstacles_.position[order[pos]] = pos;
-    const double r = c.radius + r_safe;
-    obstacles_.cx.push_back(c.center.x());
-    obstacles_.cy.push_back(c.center.y());
-    obstacles_.radius_eff.push_back(r);
-    obstacles_.radius_eff_sq.push_back(r * r);
-    obstacles_.clip_z.push_back(c.top_z() + r_safe);
-    obstacles_.severity.push_back(c.severity);
-    obstacles_.max_clip_z = std::max(obstacles_.max_clip_z, c.top_z() + r_safe);
-    obstacles_.max_radius_eff = std::max(obstacles_.max_radius_eff, r);
-  }
-  obstacles_.x_index = geometry::BucketedKeys(obstacles_.cx);
-  obstacles_.blocks = obstacle_blocks(obstacles_.cx, obstacles_.cy, obstacles_.radius_eff, obstacles_.clip_z);
+  obstacles_ = obstacle_table(mission.world.obstacles, mission.vehicle.safety_radius_m);
   if (mission.vehicle.autopilot == mission::Autopilot::arducopter && energy_.momentum()) {
     arducopter_ = std::make_shared<const ArduCopterModel>(mission);
     arducopter_objective_ = std::make_shared<const ArduCopterObjective>(mission, energy_.power_table());
+    // The search keeps kTrackingAllowanceM more: its flight is the target's, the vehicle lags it.
+    objective_obstacles_ = std::make_shared<const ObstacleTable>(
+        obstacle_table(mission.world.obstacles, mission.vehicle.safety_radius_m + kTrackingAllowanceM));
   }
 }
 
@@ -162,12 +170,12 @@ double CostModel::length_m(const Vec3* p, std::size_t n) const {
 }
 
 double CostModel::segment_obstacle_cost(const Vec3& a, const Vec3& b, std::size_t k) const {
-  return segment_cost(a, b, obstacles_.position[k]);
+  return segment_cost(obstacles_, a, b, obstacles_.position[k]);
 }
 
-double CostModel::segment_cost(const Vec3& a, const Vec3& b, std::size_t k) const {
+double CostModel::segment_cost(const ObstacleTable& table, const Vec3& a, const Vec3& b, std::size_t k) {
   // 1. Keep the part with z < top + r_safe (z is linear along the segment).
-  const double clip = obstacles_.clip_z[k];
+  const double clip = table.clip_z[k];
   if (a.z() >= clip && b.z() >= clip) return 0;
   double t0 = 0, t1 = 1;
   if (a.z() >= clip) t0 = (clip - a.z()) / (b.z() - a.z());
@@ -176,7 +184,7 @@ double CostModel::segment_cost(const Vec3& a, const Vec3& b, std::size_t k) cons
   const double dx = (t1 - t0) * (b.x() - a.x()), dy = (t1 - t0) * (b.y() - a.y());
 
   // Cheap reject: the obstacle's disk misses the clipped segment's box.
-  const double cx = obstacles_.cx[k], cy = obstacles_.cy[k], r = obstacles_.radius_eff[k];
+  const double cx = table.cx[k], cy = table.cy[k], r = table.radius_eff[k];
   if (cx + r < std::min(ax, ax + dx) || cx - r > std::max(ax, ax + dx) || cy + r < std::min(ay, ay + dy) ||
       cy - r > std::max(ay, ay + dy))
     return 0;
@@ -189,11 +197,11 @@ double CostModel::segment_cost(const Vec3& a, const Vec3& b, std::size_t k) cons
   const double ex = fx + proj * dx, ey = fy + proj * dy;
   const double d2 = ex * ex + ey * ey;
   // 3. (A point has l = 0 and so costs 0 as well.)
-  if (d2 >= obstacles_.radius_eff_sq[k] || len2 == 0) return 0;
+  if (d2 >= table.radius_eff_sq[k] || len2 == 0) return 0;
   const double d = std::sqrt(d2);  // not std::hypot: this is the inner loop
 
   // 4. Length inside the closed disk: roots of |F + s D|^2 = R^2, s in [0, 1].
-  const double c = fx * fx + fy * fy - obstacles_.radius_eff_sq[k];
+  const double c = fx * fx + fy * fy - table.radius_eff_sq[k];
   const double root = std::sqrt(std::max(0.0, half_b * half_b - len2 * c));
   const double s_in = std::clamp((-half_b - root) / len2, 0.0, 1.0);
   const double s_out = std::clamp((-half_b + root) / len2, 0.0, 1.0);
@@ -203,12 +211,13 @@ double CostModel::segment_cost(const Vec3& a, const Vec3& b, std::size_t k) cons
   return d <= l ? r * l : r * l / d;
 }
 
-double CostModel::safety(const Vec3* p, std::size_t n) const {
+double CostModel::safety(const Vec3* p, std::size_t n) const { return safety(obstacles_, p, n); }
+
+double CostModel::safety(const ObstacleTable& o, const Vec3* p, std::size_t n) const {
   // Segment-major: the x index gives the obstacles whose centres lie in the
   // x-range of the segment's part below the highest clip, widened by the
   // largest R; a branch-free pass over their blocks marks the ones it can
   // touch, and only those get the exact cost, in table order.
-  const auto& o = obstacles_;
   thread_local std::vector<std::uint8_t> hits;
   hits.resize(o.blocks.size());
   double sum = 0;
@@ -227,7 +236,7 @@ double CostModel::safety(const Vec3* p, std::size_t n) const {
     for (std::size_t blk = first_block; blk < last_block; ++blk)
       for (unsigned m = hits[blk - first_block]; m != 0; m &= m - 1) {
         const std::size_t k = blk * kLanes + static_cast<std::size_t>(std::countr_zero(m));
-        sum += o.severity[k] * segment_cost(a, b, k);
+        sum += o.severity[k] * segment_cost(o, a, b, k);
       }
   }
   return weights_.safe * sum;
@@ -312,9 +321,38 @@ double CostModel::arducopter_objective(const Vec3* p, std::size_t n) const {
     speeds[j] = length > 0 ? energy_.objective_speed(d / length) : 0.0;
   }
   const ArduCopterObjective::Flight f = arducopter_objective_->fly(p, n, speeds.data(), track);
-  double j = weights_.range * f.length_m + j_task + safety(track.data(), track.size()) + area(p, n);
+  double j =
+      weights_.range * f.length_m + j_task + safety(*objective_obstacles_, track.data(), track.size()) + area(p, n);
   if (p_energy_ != 0) j += p_energy_ * f.energy_j / energy_.e_max_j();
   return j;
+}
+
+ArduCopterObjective::Flight CostModel::objective_flight(const Path& path, const std::vector<double>& speeds) const {
+  thread_local std::vector<Vec3> track;
+  const std::vector<double> capped = energy_.fly(path, speeds).speeds_mps;
+  return arducopter_objective_->fly(path.data(), path.size(), capped.data(), track);
+}
+
+std::vector<double> CostModel::reachable_speeds(const Path& path, std::vector<double> speeds) const {
+  if (!arducopter_ || path.size() < 2 || speeds.size() + 1 != path.size()) return speeds;
+  // A leg's command lowered to what its flight peaks at (the cm/s above) is
+  // kept where the flight costs no more: the command also sets how early a
+  // corner may blend, so not every lower command flies the same.
+  constexpr double kRoom = 0.05;  // m/s over the peak a command keeps
+  const auto fly = [&](const std::vector<double>& v) { return *flown(path, v); };
+  FlownPath f = fly(speeds);
+  for (std::size_t j = 0; j < speeds.size(); ++j) {
+    const double reached = std::ceil((f.segment_peak_mps[j] + kRoom) * 100) / 100;
+    if (!(reached < speeds[j])) continue;
+    std::vector<double> trial = speeds;
+    trial[j] = reached;
+    FlownPath g = fly(trial);
+    if (g.completed && g.energy_j <= f.energy_j * (1 + 1e-4)) {
+      speeds = std::move(trial);
+      f = std::move(g);
+    }
+  }
+  return speeds;
 }
 
 double CostModel::objective(const Vec3* p, std::size_t n) const {
@@ -327,6 +365,10 @@ double CostModel::objective(const Vec3* p, std::size_t n) const {
 }
 
 double CostModel::total(const Vec3* p, std::size_t n, const double* speeds) const {
+  if (arducopter_ && n >= 2)  // the flight's J_total: the same flight breakdown() scores
+    return flown_breakdown(Path(p, p + n),
+                           speeds ? std::vector<double>(speeds, speeds + (n - 1)) : std::vector<double>{})
+        .J_total;
   LengthBuffer lengths(n);
   double length = 0;
   double j = geometric_terms(p, n, lengths.data(), length);
@@ -380,9 +422,13 @@ CostBreakdown CostModel::flown_breakdown(const Path& path, const std::vector<dou
   b.autopilot = mission::Autopilot::arducopter;
   b.speeds_mps = commanded.speeds_mps;
   b.waypoint_times_s = f.waypoint_times_s;
+  b.peak_speeds_mps = f.segment_peak_mps;
   b.tilt_limited = f.tilt_limited;
+  // Each segment from passing its first waypoint to passing its second;
+  // the last one until the vehicle is at rest, so they add up to the flight.
   for (std::size_t j = 0; j + 1 < f.waypoint_times_s.size(); ++j)
-    b.leg_time_s.push_back(f.waypoint_times_s[j + 1] - f.waypoint_times_s[j]);
+    b.leg_time_s.push_back((j + 2 == f.waypoint_times_s.size() ? f.duration_s : f.waypoint_times_s[j + 1]) -
+                           f.waypoint_times_s[j]);
   return b;
 }
 

@@ -7,6 +7,7 @@
 
 #include "uavplan/io/number_text.hpp"
 #include "uavplan/io/printable.hpp"
+#include "uavplan/mission/parameters.hpp"
 
 namespace uavplan::io {
 
@@ -17,31 +18,29 @@ namespace {
 struct Mapping {
   const char* name;
   const char* unit;
-  double to_si;  // SI value = ArduPilot value * to_si
-  const char* key;
-  double lo, hi;  // the key's range, SI
+  double to_si;     // SI value = ArduPilot value * to_si
+  const char* key;  // the mission key: its range is the parameter table's
   std::function<double&(mission::Vehicle&)> field;
 };
 
 const std::vector<Mapping>& mappings() {
   static const std::vector<Mapping> all = {
-      {"WPNAV_SPEED", "cm/s", 0.01, "vehicle.cruise_speed_mps", 0.1, 50,
+      {"WPNAV_SPEED", "cm/s", 0.01, "vehicle.cruise_speed_mps",
        [](mission::Vehicle& v) -> double& { return v.cruise_speed_mps; }},
-      {"WPNAV_SPEED_UP", "cm/s", 0.01, "vehicle.climb_max_mps", 0.01, 50,
+      {"WPNAV_SPEED_UP", "cm/s", 0.01, "vehicle.climb_max_mps",
        [](mission::Vehicle& v) -> double& { return v.climb_max_mps; }},
-      {"WPNAV_SPEED_DN", "cm/s", 0.01, "vehicle.descent_max_mps", 0.01, 50,
+      {"WPNAV_SPEED_DN", "cm/s", 0.01, "vehicle.descent_max_mps",
        [](mission::Vehicle& v) -> double& { return v.descent_max_mps; }},
-      {"WPNAV_ACCEL", "cm/s/s", 0.01, "vehicle.accel_max_mps2", 0.001, 9.8,
+      {"WPNAV_ACCEL", "cm/s/s", 0.01, "vehicle.accel_max_mps2",
        [](mission::Vehicle& v) -> double& { return v.accel_max_mps2; }},
-      {"WPNAV_ACCEL_C", "cm/s/s", 0.01, "vehicle.accel_corner_mps2", 0, 50,
+      {"WPNAV_ACCEL_C", "cm/s/s", 0.01, "vehicle.accel_corner_mps2",
        [](mission::Vehicle& v) -> double& { return v.accel_corner_mps2; }},
-      {"WPNAV_ACCEL_Z", "cm/s/s", 0.01, "vehicle.accel_z_max_mps2", 0.001, 9.8,
+      {"WPNAV_ACCEL_Z", "cm/s/s", 0.01, "vehicle.accel_z_max_mps2",
        [](mission::Vehicle& v) -> double& { return v.accel_z_max_mps2; }},
-      {"WPNAV_JERK", "m/s/s/s", 1.0, "vehicle.jerk_max_mps3", 0.01, 100,
+      {"WPNAV_JERK", "m/s/s/s", 1.0, "vehicle.jerk_max_mps3",
        [](mission::Vehicle& v) -> double& { return v.jerk_max_mps3; }},
-      {"WPNAV_RADIUS", "cm", 0.01, "vehicle.wp_radius_m", 0.05, 100,
-       [](mission::Vehicle& v) -> double& { return v.wp_radius_m; }},
-      {"ANGLE_MAX", "cdeg", 0.01, "vehicle.tilt_max_deg", 1, 80,
+      {"WPNAV_RADIUS", "cm", 0.01, "vehicle.wp_radius_m", [](mission::Vehicle& v) -> double& { return v.wp_radius_m; }},
+      {"ANGLE_MAX", "cdeg", 0.01, "vehicle.tilt_max_deg",
        [](mission::Vehicle& v) -> double& { return v.tilt_max_deg; }},
   };
   return all;
@@ -139,10 +138,10 @@ std::vector<std::string> apply_arducopter_parameters(const std::string& text, co
       throw std::invalid_argument(origin + ":" + std::to_string(number) + ": " + name + ": '" + value +
                                   "' is not a number");
     const double si = x * m->to_si;
-    if (si < m->lo || si > m->hi)
+    const mission::Parameter& key = mission::parameter(m->key);
+    if (!key.accepts(si))
       throw std::invalid_argument(origin + ":" + std::to_string(number) + ": " + name + " " + value + " " + m->unit +
-                                  " is outside the range of " + m->key + " (" + number_text(m->lo / m->to_si) + " to " +
-                                  number_text(m->hi / m->to_si) + " " + m->unit + ")");
+                                  " is outside the range of " + m->key + " (" + mission::expected_text(key) + ")");
     m->field(vehicle) = si;
   }
   return ignored;

@@ -49,6 +49,7 @@ nlohmann::json breakdown_to_json(const cost::CostBreakdown& b) {
   if (b.autopilot == mission::Autopilot::arducopter) {  // cost-model.md 4f's fields
     j["autopilot"] = mission::to_string(b.autopilot);
     j["waypoint_times_s"] = numbers(b.waypoint_times_s);
+    j["peak_speeds_mps"] = numbers(b.peak_speeds_mps);
     j["tilt_limited"] = b.tilt_limited;
   } else if (b.energy_model == mission::EnergyModelKind::momentum) {
     j["autopilot"] = mission::to_string(b.autopilot);

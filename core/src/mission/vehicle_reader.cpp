@@ -51,9 +51,18 @@ void read_energy(const Reader& r, const YAML::Node& e, const std::string& p, Mis
 void read_vehicle(const Reader& r, const YAML::Node& root, Mission& m) {
   const YAML::Node v = root["vehicle"];
   if (!v) return;
-  r.expect_map(v, "vehicle", Reader::keys("vehicle", {"speed_range_mps", "energy"}));
+  r.expect_map(v, "vehicle", Reader::keys("vehicle", {"speed_range_mps", "energy", "autopilot"}));
   r.read_numbers(v, "vehicle", m);
   auto& veh = m.vehicle;
+  r.optional(v, "vehicle", "autopilot", [&](const YAML::Node& n, const std::string& p) {
+    const std::string name = r.text(n, p);
+    if (name != "arducopter" && name != "trapezoid")
+      r.fail(n, p,
+             "expected arducopter (the flight ArduCopter 4.x makes of the file, cost-model.md 4f) or trapezoid "
+             "(4c's profile), got '" +
+                 Reader::shown(name) + "'");
+    veh.autopilot = name == "trapezoid" ? Autopilot::trapezoid : Autopilot::arducopter;
+  });
   r.optional(v, "vehicle", "energy", [&](const YAML::Node& e, const std::string& p) { read_energy(r, e, p, m); });
   // Its range (and the energy model it needs) are check_mission's.
   r.optional(v, "vehicle", "speed_range_mps", [&](const YAML::Node& n, const std::string& p) {

@@ -5,6 +5,7 @@
 #include <tuple>
 
 #include "uavplan/cost/flight_checks.hpp"
+#include "uavplan/geometry/polygon.hpp"
 #include "uavplan/planning/speed_choice.hpp"
 
 namespace uavplan::planning {
@@ -65,15 +66,46 @@ bool band_pass(const mission::Mission& m, Path& path, bool insert_only) {
   return false;
 }
 
-// Pushes the inner ends of the segment that comes closest to a tree out of
-// its safety radius by the overlap plus 1 cm, away from the trunk (or up,
-// where the segment passes over the top), a few passes at most. The swarm
+// The track the checks are taken on (ArduCopter's flight of the path, or
+// the path itself) and, for each of its points, the path segment flown.
+struct CheckedTrack {
+  Path track;
+  std::vector<std::size_t> segment;
+};
+CheckedTrack checked_track(const cost::CostModel& cost, const Path& path) {
+  if (auto flown = cost.flown(path, planned_speeds(cost, path)))
+    return {std::move(flown->track), std::move(flown->track_segment)};
+  CheckedTrack t{path, {}};
+  for (std::size_t i = 0; i < path.size(); ++i) t.segment.push_back(i);
+  return t;
+}
+
+// Moves the inner ends of path segment j by `step` along `away`; one end
+// (beside start or goal) by as much more as its lever is short. False when
+// both ends are fixed.
+bool push_segment(Path& path, std::size_t j, const Vec3& where, const Vec3& away, double overlap) {
+  const bool first_fixed = j == 0, last_fixed = j + 2 >= path.size();
+  if (first_fixed && last_fixed) return false;
+  const double length = (path[j + 1] - path[j]).norm();
+  const double at =
+      length > 0 ? std::clamp((where - path[j]).dot(path[j + 1] - path[j]) / (length * length), 0.0, 1.0) : 0.5;
+  const double lever = first_fixed ? at : last_fixed ? 1 - at : 1.0;
+  const double step = (0.01 + overlap) / std::max(lever, 0.25);
+  for (std::size_t k : {j, j + 1})
+    if (k > 0 && k + 1 < path.size()) path[k] += step * away;  // start and goal stay
+  return true;
+}
+
+// Pushes the inner ends of the segment whose flight comes closest to a tree
+// out of its safety radius by the overlap plus 1 cm, away from the trunk
+// (or up, where it passes over the top), a few passes at most. The swarm
 // searches with the planning margin, so in a gap narrower than the margin
 // it settles where the wider trees overlap least, which may be a few cm
-// inside the real radius.
+// inside the real radius; and ArduCopter's blend cuts a corner inwards.
 Path push_out_of_trees(const mission::Mission& m, const cost::CostModel& cost, Path path) {
   for (int pass = 0; pass < 16; ++pass) {
-    const auto near = cost.clearance().closest_approach(path);
+    const CheckedTrack t = checked_track(cost, path);
+    const auto near = cost.clearance().closest_approach(t.track);
     if (!near || near->clearance_m >= 0) break;
     const auto& tree = m.world.obstacles[near->obstacle];
     Vec3 away(near->where.x() - tree.center.x(), near->where.y() - tree.center.y(), 0);
@@ -81,17 +113,35 @@ Path push_out_of_trees(const mission::Mission& m, const cost::CostModel& cost, P
       away = Vec3::UnitZ();
     else
       away.normalize();
-    // Both inner ends move by the overlap; one end (beside start or goal)
-    // by as much more as its lever is short.
-    const std::size_t j = near->segment;
-    const bool first_fixed = j == 0, last_fixed = j + 2 == path.size();
-    if (first_fixed && last_fixed) break;
-    const double length = (path[j + 1] - path[j]).norm();
-    const double at = length > 0 ? (near->where - path[j]).norm() / length : 0.5;
-    const double lever = first_fixed ? at : last_fixed ? 1 - at : 1.0;
-    const double step = (0.01 - near->clearance_m) / std::max(lever, 0.25);
-    for (std::size_t k : {j, j + 1})
-      if (k > 0 && k + 1 < path.size()) path[k] += step * away;  // start and goal stay
+    const std::size_t j = t.segment[std::min(near->segment, t.segment.size() - 1)];
+    if (!push_segment(path, j, near->where, away, -near->clearance_m)) break;
+  }
+  return path;
+}
+
+// Where the flight leaves a polygon field (at a reflex corner ArduCopter's
+// blend cuts across the outside), moves the ends of that segment inwards by
+// the excess plus 1 cm, a few passes at most.
+Path push_into_area(const mission::Mission& m, const cost::CostModel& cost, Path path) {
+  const auto& polygon = m.world.area.polygon;
+  if (!m.world.area.is_polygon()) return path;
+  for (int pass = 0; pass < 16; ++pass) {
+    const CheckedTrack t = checked_track(cost, path);
+    // The flight checks' exact segment test: its worst point and how far out.
+    const auto checks = cost::check_flight(m, t.track);
+    const auto v = std::find_if(checks.violations.begin(), checks.violations.end(),
+                                [](const cost::FlightViolation& x) { return x.check == "inside_area"; });
+    if (v == checks.violations.end()) break;
+    // Inwards: down the distance's gradient at the worst point.
+    const Vec2 q = v->where.head<2>();
+    constexpr double h = 1e-4;
+    const auto out = [&](const Vec2& x) { return geometry::distance_outside(polygon, x); };
+    const Vec2 grad((out(q + Vec2(h, 0)) - out(q - Vec2(h, 0))) / (2 * h),
+                    (out(q + Vec2(0, h)) - out(q - Vec2(0, h))) / (2 * h));
+    if (!(grad.norm() > 1e-9)) break;
+    const Vec3 inwards(-grad.x() / grad.norm(), -grad.y() / grad.norm(), 0);
+    const std::size_t seg = std::min(v->segment, t.segment.size() - 1);
+    if (!push_segment(path, t.segment[seg], v->where, inwards, v->by_m)) break;
   }
   return path;
 }
@@ -102,7 +152,7 @@ bool keep_if_better(const cost::CostModel& cost, Path path, ScoredPath& best) {
   const auto speeds = planned_speeds(cost, path);
   const auto c = cost.breakdown(path, speeds);
   const auto rank = [](const cost::CostBreakdown& b) {
-    return std::tuple(b.flyable, b.collision_free, b.feasible, b.above_terrain, b.within_band);
+    return std::tuple(b.flyable, b.collision_free, b.inside_area, b.feasible, b.above_terrain, b.within_band);
   };
   if (!(rank(c) > rank(best.cost))) return false;
   best.path = std::move(path);
@@ -113,10 +163,17 @@ bool keep_if_better(const cost::CostModel& cost, Path path, ScoredPath& best) {
 
 }  // namespace
 
+ScoredPath repair_clearance(const mission::Mission& m, const cost::CostModel& cost, ScoredPath best) {
+  if (best.path.size() < 3) return best;
+  if (!best.cost.collision_free) keep_if_better(cost, push_out_of_trees(m, cost, best.path), best);
+  if (!best.cost.inside_area) keep_if_better(cost, push_into_area(m, cost, best.path), best);
+  return best;
+}
+
 ScoredPath repair_for_flight(const mission::Mission& m, const cost::CostModel& cost, ScoredPath best) {
   const auto it = m.planner.params.find("repair_band");
   if (it == m.planner.params.end() || it->second == 0 || best.path.size() < 3) return best;
-  if (!best.cost.collision_free) keep_if_better(cost, push_out_of_trees(m, cost, best.path), best);
+  best = repair_clearance(m, cost, std::move(best));
   if (best.cost.within_band) return best;
   // Ends moved first (no waypoint added); where that does not settle,
   // waypoints at the worst points instead, from the path as it came.

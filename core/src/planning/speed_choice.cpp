@@ -114,7 +114,11 @@ std::vector<double> optimise_speeds(const cost::CostModel& cost, const Path& pat
   const SpeedBounds bounds = speed_bounds(energy, path, *energy.speed_range());
   const std::size_t n = speeds.size();
   for (std::size_t j = 0; j < n; ++j) speeds[j] = std::clamp(speeds[j], bounds.lo[j], bounds.hi[j]);
-  const auto joules = [&](const std::vector<double>& v) { return energy.fly(path, v).energy_j; };
+  // On the flight the mission is scored on: ArduCopter's (in the
+  // optimiser's closed form), else 4c's profile.
+  const auto joules = [&](const std::vector<double>& v) {
+    return cost.flies_arducopter() ? cost.objective_flight(path, v).energy_j : energy.fly(path, v).energy_j;
+  };
   double best = joules(speeds);
   for (int sweep = 0; sweep < 8; ++sweep) {
     const double before = best;
@@ -150,6 +154,8 @@ std::vector<double> optimise_speeds(const cost::CostModel& cost, const Path& pat
     }
     if (before - best <= 1e-9 * before) break;
   }
+  // A speed over what its leg peaks at flies the same and promises more.
+  if (cost.flies_arducopter()) return cost.reachable_speeds(path, std::move(speeds));
   return lowest_equal_speeds(energy, path, bounds, std::move(speeds), best);
 }
 

@@ -51,6 +51,8 @@ class LegProfile {
   [[nodiscard]] double accel_end() const;    ///< when the acceleration block ends
   [[nodiscard]] double decel_start() const;  ///< when the deceleration block starts
   [[nodiscard]] double cruise_end() const { return decel_start(); }
+  /// The fastest the leg flies (0 for an empty one).
+  [[nodiscard]] double peak_speed() const;
 
   /// A new speed limit from time `now` on (DO_CHANGE_SPEED): the rest of
   /// the leg is re-planned as ArduCopter re-plans it, keeping what has been

@@ -33,6 +33,9 @@ struct CostBreakdown {
   /// Per vertex of the path (start 0, goal last): when the flown trajectory
   /// passes it, its closest approach; arducopter only (empty otherwise).
   std::vector<double> waypoint_times_s;
+  /// Per segment: the fastest the flight goes on it (arducopter only): a
+  /// command over it lets the corner blend earlier, and is not flown.
+  std::vector<double> peak_speeds_mps;
   bool tilt_limited = false;       ///< arducopter: the tilt limit capped the controller somewhere
   std::vector<double> speeds_mps;  ///< per segment: V_j after the caps, 0 for a zero-length one
   std::vector<double> leg_time_s;  ///< per segment: how long it is flown (beyond the spec's fields)

@@ -26,6 +26,12 @@ struct alignas(32) ObstacleBlock {
 
 class CostModel {
  public:
+  /// How much wider than r + r_safe the optimiser's ArduCopter objective
+  /// keeps the trees: it flies the navigation target, which the vehicle
+  /// follows to within centimetres (and the three points a corner gets
+  /// are within a few of the blend).
+  static constexpr double kTrackingAllowanceM = 0.15;
+
   /// `energy_weight` overrides the mission's p_energy (0 = energy-ignored).
   explicit CostModel(const mission::Mission& mission);
   CostModel(const mission::Mission& mission, double energy_weight);
@@ -57,6 +63,14 @@ class CostModel {
   /// The flight ArduCopter makes of `path` at `speeds` (as breakdown()
   /// takes them); nullopt unless the vehicle's autopilot is arducopter.
   [[nodiscard]] std::optional<FlownPath> flown(const Path& path, const std::vector<double>& speeds = {}) const;
+  /// ArduCopter's flight of `path` at `speeds` (one per segment, before the
+  /// caps) in the closed form the optimiser uses: its time and energy.
+  /// Only where flies_arducopter().
+  [[nodiscard]] ArduCopterObjective::Flight objective_flight(const Path& path, const std::vector<double>& speeds) const;
+  /// `speeds` (one per segment) no faster than ArduCopter's flight reaches
+  /// on each leg: a command over what the leg's S-curve peaks at flies the
+  /// same and says more than is flown. Unchanged unless flies_arducopter().
+  [[nodiscard]] std::vector<double> reachable_speeds(const Path& path, std::vector<double> speeds) const;
   /// Whether the figures are of ArduCopter's flight (cost-model.md 4f).
   [[nodiscard]] bool flies_arducopter() const { return arducopter_ != nullptr; }
 
@@ -68,7 +82,8 @@ class CostModel {
   [[nodiscard]] double energy_weight() const { return p_energy_; }
 
  private:
-  [[nodiscard]] double segment_cost(const Vec3& a, const Vec3& b, std::size_t k) const;
+  struct ObstacleTable;
+  static double segment_cost(const ObstacleTable& obstacles, const Vec3& a, const Vec3& b, std::size_t k);
   // Calls visit(q) for each monitoring point of section 3, in order.
   // J_range + J_task + J_safe + J_area, with the segment lengths (and their
   // sum) left in `lengths`; +inf at once when J_task is.
@@ -92,6 +107,8 @@ class CostModel {
     std::vector<detail::ObstacleBlock> blocks;
     geometry::BucketedKeys x_index;  // over cx: a segment's x-range in O(1)
   };
+  static ObstacleTable obstacle_table(const std::vector<world::Cylinder>& cylinders, double r_safe);
+  [[nodiscard]] double safety(const ObstacleTable& obstacles, const Vec3* p, std::size_t n) const;
 
   world::Terrain terrain_;
   world::Area area_;
@@ -104,6 +121,7 @@ class CostModel {
   double p_energy_;
   std::shared_ptr<const ArduCopterModel> arducopter_;                // set for autopilot: arducopter (momentum model)
   std::shared_ptr<const ArduCopterObjective> arducopter_objective_;  // its closed-form target, for objective()
+  std::shared_ptr<const ObstacleTable> objective_obstacles_;         // r_safe + kTrackingAllowanceM
   [[nodiscard]] double arducopter_objective(const Vec3* p, std::size_t n) const;
 };
 

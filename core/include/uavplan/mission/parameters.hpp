@@ -172,6 +172,12 @@ inline constexpr std::array kParameters{
   real("vehicle.warn_clearance_m", "m", kClearance, field<&M::vehicle, &V::warn_clearance_m>),
   real("vehicle.wp_radius_m", "m", kClearance, field<&M::vehicle, &V::wp_radius_m>),
   real("vehicle.acceptance_radius_m", "m", kClearance, field<&M::vehicle, &V::acceptance_radius_m>),
+  // ArduCopter's waypoint navigation (cost-model.md 4f): WPNAV_JERK, WPNAV_ACCEL_C (0: twice accel_max_mps2),
+  // WPNAV_ACCEL_Z, ANGLE_MAX, in the ranges ArduPilot allows them.
+  real("vehicle.jerk_max_mps3", "m/s^3", closed(0.1, 50), field<&M::vehicle, &V::jerk_max_mps3>),
+  real("vehicle.accel_corner_mps2", "m/s^2", closed(0, 50), field<&M::vehicle, &V::accel_corner_mps2>),
+  real("vehicle.accel_z_max_mps2", "m/s^2", below(L::kMinAccelMps2, L::kGravityMps2), field<&M::vehicle, &V::accel_z_max_mps2>),
+  real("vehicle.tilt_max_deg", "deg", closed(10, 80), field<&M::vehicle, &V::tilt_max_deg>),
   real("vehicle.energy.e_max_j", "J", closed(1, L::kMaxBatteryJ), field<&M::vehicle, &V::energy, &E::e_max_j>),
   real("vehicle.energy.reserve", "", below(0, 1), field<&M::vehicle, &V::energy, &E::reserve>),
   real("vehicle.energy.p_hover_w", "W", kPower, field<&M::vehicle, &V::energy, &E::p_hover_w>, Model::paper),

@@ -18,6 +18,11 @@
 
 namespace uavplan::planning {
 
+/// Only the first step, whatever the params: where the flight (ArduCopter's,
+/// where it flies one) enters a tree's r + r_safe or leaves a polygon
+/// field, the ends of that segment pushed out, kept when it helps.
+ScoredPath repair_clearance(const mission::Mission& mission, const cost::CostModel& cost, ScoredPath best);
+
 /// `best` repaired when the mission's params ask for it and it helps.
 ScoredPath repair_for_flight(const mission::Mission& mission, const cost::CostModel& cost, ScoredPath best);
 
