@@ -10,8 +10,10 @@ using namespace uavplan;
 namespace {
 
 // The optimiser's objective per energy model: the paper's closed form, the
-// momentum model at 3 m/s, with planner-chosen speeds, and those in wind.
-// The momentum model's target is at most 3x the paper model's time.
+// momentum model at 3 m/s, with planner-chosen speeds, and those in wind;
+// each on ArduCopter's flight (momentum_*, the default: the closed-form
+// target) and on 4c's trapezoid profile (trapezoid_*). Issue 26's target:
+// an evaluation under arducopter at most 3x one under trapezoid.
 void evaluations(benchmark::State& state, bool near_converged, bench::Energy energy_model) {
   const mission::Mission m = bench::orchard(energy_model);
   const cost::CostModel cost(m);
@@ -53,6 +55,20 @@ void exact_momentum_energy(benchmark::State& state, bool near_converged) {
   state.counters["evals/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+// Every result field of a near-converged path: what the gate and the
+// reports cost, ArduCopter's full flight (400 Hz closed loop) against 4c's.
+void breakdowns(benchmark::State& state, bench::Energy energy_model) {
+  const mission::Mission m = bench::orchard(energy_model);
+  const cost::CostModel cost(m);
+  const planning::PathProblem problem(m, cost, 10);
+  const auto xs = bench::decision_vectors(problem, true, 64);
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(cost.breakdown(problem.to_path(xs[i++ % xs.size()].data())).J_total);
+  state.counters["evals/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(breakdowns, arducopter, bench::Energy::momentum)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(breakdowns, trapezoid, bench::Energy::trapezoid)->Unit(benchmark::kMillisecond);
+
 BENCHMARK_CAPTURE(evaluations, random_paths, false, bench::Energy::paper);
 BENCHMARK_CAPTURE(evaluations, near_converged, true, bench::Energy::paper);
 BENCHMARK_CAPTURE(evaluations, momentum_random_paths, false, bench::Energy::momentum);
@@ -61,6 +77,9 @@ BENCHMARK_CAPTURE(evaluations, momentum_speeds_random_paths, false, bench::Energ
 BENCHMARK_CAPTURE(evaluations, momentum_speeds_near_converged, true, bench::Energy::momentum_speeds);
 BENCHMARK_CAPTURE(evaluations, momentum_wind_random_paths, false, bench::Energy::momentum_wind);
 BENCHMARK_CAPTURE(evaluations, momentum_wind_near_converged, true, bench::Energy::momentum_wind);
+BENCHMARK_CAPTURE(evaluations, trapezoid_random_paths, false, bench::Energy::trapezoid);
+BENCHMARK_CAPTURE(evaluations, trapezoid_near_converged, true, bench::Energy::trapezoid);
+BENCHMARK_CAPTURE(evaluations, trapezoid_speeds_near_converged, true, bench::Energy::trapezoid_speeds);
 BENCHMARK_CAPTURE(exact_momentum_energy, random_paths_energy_only, false);
 BENCHMARK_CAPTURE(sampled_energy, random_paths_energy_loop_only, false);
 BENCHMARK_CAPTURE(sampled_energy, near_converged_energy_loop_only, true);

@@ -15,7 +15,8 @@ inline const mission::Mission& orchard() {
 }
 
 /// Energy model variants of the orchard, for benchmarks that compare them.
-enum class Energy { paper, momentum, momentum_speeds, momentum_wind };
+/// momentum*: ArduCopter's flight (the default autopilot); trapezoid*: 4c's profile.
+enum class Energy { paper, momentum, momentum_speeds, momentum_wind, trapezoid, trapezoid_speeds };
 inline const char* energy_name(Energy e) {
   switch (e) {
     case Energy::paper:
@@ -24,6 +25,10 @@ inline const char* energy_name(Energy e) {
       return "momentum";
     case Energy::momentum_speeds:
       return "momentum_speed_range";
+    case Energy::trapezoid:
+      return "momentum_trapezoid";
+    case Energy::trapezoid_speeds:
+      return "momentum_trapezoid_speed_range";
     default:
       return "momentum_speed_range_wind6";
   }
@@ -31,7 +36,9 @@ inline const char* energy_name(Energy e) {
 inline mission::Mission orchard(Energy e) {
   mission::Mission m = orchard();
   if (e == Energy::paper) m.vehicle.energy.model = mission::EnergyModelKind::paper;
-  if (e == Energy::momentum_speeds || e == Energy::momentum_wind) m.vehicle.speed_range = mission::SpeedRange{1, 15};
+  if (e == Energy::momentum_speeds || e == Energy::momentum_wind || e == Energy::trapezoid_speeds)
+    m.vehicle.speed_range = mission::SpeedRange{1, 15};
+  if (e == Energy::trapezoid || e == Energy::trapezoid_speeds) m.vehicle.autopilot = mission::Autopilot::trapezoid;
   if (e == Energy::momentum_wind) m.wind = {6, 250};
   return m;
 }

@@ -13,11 +13,11 @@ namespace uavplan::cost {
 
 namespace {
 
-// Six-point Gauss-Legendre on [-1, 1].
-constexpr std::array<double, 6> kNodes = {-0.9324695142031521, -0.6612093864662645, -0.2386191860831969,
-                                          0.2386191860831969,  0.6612093864662645,  0.9324695142031521};
-constexpr std::array<double, 6> kWeights = {0.1713244923791704, 0.3607615730481386, 0.4679139345726910,
-                                            0.4679139345726910, 0.3607615730481386, 0.1713244923791704};
+// Four-point Gauss-Legendre on [-1, 1].
+constexpr std::array<double, 4> kNodes = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                                          0.8611363115940526};
+constexpr std::array<double, 4> kWeights = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                                            0.3478548451374538};
 
 }  // namespace
 
@@ -93,7 +93,9 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
   for (std::size_t i = 0; i + 1 < track.size(); ++i) out.length_m += (track[i + 1] - track[i]).norm();
 
   // Energy: the cruise power along the target's velocity, Gauss-Legendre on
-  // each piece of the timeline where the same legs are under way.
+  // each piece of the timeline where the same legs are under way; where one
+  // leg flies alone its direction is located once and its cruise, at one
+  // speed, needs one evaluation.
   std::vector<double> events;
   events.reserve(2 * legs.size());
   for (const auto& leg : legs) {
@@ -103,11 +105,42 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
   std::sort(events.begin(), events.end());
   const PowerTable& table = *power_;
   const PowerTable::Direction still = table.locate(Vec3::UnitX());
+  auto ground = [&](const Vec3& v) { return Vec3(v.x() / to_autopilot_.x(), v.y() / to_autopilot_.y(), v.z()); };
+  auto power = [&](const Vec3& v) {
+    const Vec3 g = ground(v);
+    const double s = g.norm();
+    return s > 1e-9 ? table.cruise_power_w(table.locate(g / s), s) : table.cruise_power_w(still, 0);
+  };
   std::size_t first_leg = 0;
   for (std::size_t e = 0; e + 1 < events.size(); ++e) {
     const double a = events[e], b = events[e + 1];
     if (!(b > a)) continue;
     while (first_leg < legs.size() && legs[first_leg].end() <= a) ++first_leg;
+    std::size_t active = 0, only = 0;
+    for (std::size_t k = first_leg; k < legs.size() && legs[k].start < b; ++k)
+      if (legs[k].end() > a && !legs[k].profile.empty()) ++active, only = k;
+    if (active == 1) {
+      const auto& leg = legs[only];
+      const Vec3 g = ground(leg.unit);
+      const PowerTable::Direction along = table.locate(g / g.norm());
+      const double scale = g.norm();
+      auto single = [&](double t) {
+        const double s = leg.profile.at(t - leg.start).speed * scale;
+        return s > 1e-9 ? table.cruise_power_w(along, s) : table.cruise_power_w(still, 0);
+      };
+      // The cruise at one speed, the ramps either side by quadrature.
+      const double c0 = std::clamp(leg.start + leg.profile.accel_end(), a, b);
+      const double c1 = std::clamp(leg.start + leg.profile.decel_start(), a, b);
+      for (const auto& [x0, x1] : {std::pair{a, c0}, std::pair{c1, b}}) {
+        if (!(x1 > x0)) continue;
+        const double half = 0.5 * (x1 - x0), mid = 0.5 * (x0 + x1);
+        double sum = 0;
+        for (std::size_t i = 0; i < kNodes.size(); ++i) sum += kWeights[i] * single(mid + half * kNodes[i]);
+        out.energy_j += half * sum;
+      }
+      if (c1 > c0) out.energy_j += (c1 - c0) * single(0.5 * (c0 + c1));
+      continue;
+    }
     const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
     double sum = 0;
     for (std::size_t i = 0; i < kNodes.size(); ++i) {
@@ -115,10 +148,7 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
       Vec3 v = Vec3::Zero();
       for (std::size_t k = first_leg; k < legs.size() && legs[k].start < t; ++k)
         if (t < legs[k].end()) v += legs[k].unit * legs[k].profile.at(t - legs[k].start).speed;
-      const Vec3 ground(v.x() / to_autopilot_.x(), v.y() / to_autopilot_.y(), v.z());
-      const double s = ground.norm();
-      sum +=
-          kWeights[i] * (s > 1e-9 ? table.cruise_power_w(table.locate(ground / s), s) : table.cruise_power_w(still, 0));
+      sum += kWeights[i] * power(v);
     }
     out.energy_j += half * sum;
   }

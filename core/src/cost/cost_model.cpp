@@ -160,6 +160,9 @@ CostModel::CostModel(const mission::Mission& mission, double energy_weight)
     // The search keeps kTrackingAllowanceM more: its flight is the target's, the vehicle lags it.
     objective_obstacles_ = std::make_shared<const ObstacleTable>(
         obstacle_table(mission.world.obstacles, mission.vehicle.safety_radius_m + kTrackingAllowanceM));
+    // And inside the altitude band, where the band leaves room for it.
+    const double room = std::clamp(0.25 * (band_.max_m - band_.min_m), 0.0, kTrackingAllowanceM);
+    objective_band_ = {band_.min_m + room, band_.max_m - room};
   }
 }
 
@@ -253,8 +256,10 @@ void CostModel::for_each_monitoring_point(const Vec3* p, std::size_t n, Visit&& 
   visit(p[n - 1]);
 }
 
-double CostModel::task(const Vec3* p, std::size_t n) const {
-  const double z_min = band_.min_m, z_max = band_.max_m;
+double CostModel::task(const Vec3* p, std::size_t n) const { return task(band_, p, n); }
+
+double CostModel::task(const mission::AltitudeBand& band, const Vec3* p, std::size_t n) const {
+  const double z_min = band.min_m, z_max = band.max_m;
   double sum = 0;
   for_each_monitoring_point(
       p, n, [&](const Vec3& q) { sum += band_penalty(q.z() - terrain_.height_at(q.x(), q.y()), z_min, z_max); });
@@ -310,7 +315,7 @@ double CostModel::geometric_terms(const Vec3* p, std::size_t n, double* lengths,
 // and J_area at the path's monitoring points (the blends move the path
 // sideways, not through the band).
 double CostModel::arducopter_objective(const Vec3* p, std::size_t n) const {
-  const double j_task = task(p, n);
+  const double j_task = task(objective_band_, p, n);
   if (std::isinf(j_task)) return kInf;
   thread_local std::vector<double> speeds;
   thread_local std::vector<Vec3> track;
@@ -409,6 +414,8 @@ CostBreakdown CostModel::flown_breakdown(const Path& path, const std::vector<dou
   b.collision_free = b.min_clearance_m > 0;
   b.feasible = b.J_safe == 0 && std::isfinite(b.J_task) && b.collision_free;
   const FlightChecks checks = check_flight(area_, terrain_, band_, f.track);
+  b.lowest_agl_m = checks.lowest_agl_m;
+  b.highest_agl_m = checks.highest_agl_m;
   b.above_terrain = checks.above_terrain;
   b.within_band = checks.within_band;
   b.inside_area = checks.inside_area;
@@ -450,6 +457,8 @@ CostBreakdown CostModel::breakdown(const Path& path, const std::vector<double>& 
   b.collision_free = b.min_clearance_m > 0;
   b.feasible = b.J_safe == 0 && std::isfinite(b.J_task) && b.collision_free;
   const FlightChecks checks = check_flight(area_, terrain_, band_, path);
+  b.lowest_agl_m = checks.lowest_agl_m;
+  b.highest_agl_m = checks.highest_agl_m;
   b.above_terrain = checks.above_terrain;
   b.within_band = checks.within_band;
   b.inside_area = checks.inside_area;

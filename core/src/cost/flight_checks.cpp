@@ -44,6 +44,8 @@ FlightChecks check_flight(const world::Area& area, const world::Terrain& terrain
     for (std::size_t i = 0; i <= count; ++i) {
       const Vec3 p = count == 0 ? a : Vec3(a + (static_cast<double>(i) / static_cast<double>(count)) * (b - a));
       const double h = p.z() - terrain.height_at(p.x(), p.y());
+      out.lowest_agl_m = std::min(out.lowest_agl_m, h);
+      out.highest_agl_m = std::max(out.highest_agl_m, h);
       if (!(h > 0)) {
         out.above_terrain = false;
         if (!terrain_worst || -h > terrain_worst->by_m)

@@ -40,6 +40,8 @@ nlohmann::json breakdown_to_json(const cost::CostBreakdown& b) {
                       {"within_battery", b.within_battery},
                       {"flyable", b.flyable},
                       {"min_clearance_m", number(b.min_clearance_m)},
+          {"lowest_agl_m", number(b.lowest_agl_m)},
+          {"highest_agl_m", number(b.highest_agl_m)},
                       {"flight_time_s", number(b.flight_time_s)},
                       {"battery_percent", number(b.battery_percent)},
                       {"max_airspeed_mps", number(b.max_airspeed_mps)},

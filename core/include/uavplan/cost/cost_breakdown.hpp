@@ -25,6 +25,8 @@ struct CostBreakdown {
   bool within_battery = false;  ///< energy_J <= (1 - reserve) E_max
   bool flyable = false;
   double min_clearance_m = 0;   ///< +inf with no obstacles
+  double lowest_agl_m = 0;      ///< the least height above the terrain along the path as flown (0.25 m samples)
+  double highest_agl_m = 0;     ///< the greatest
   double flight_time_s = 0;     ///< the profile's duration (paper model: length_m / V)
   double battery_percent = 0;   ///< 100 energy_J / E_max
   double max_airspeed_mps = 0;  ///< the largest airspeed of the profile (0 for the paper model)

@@ -27,9 +27,11 @@ struct alignas(32) ObstacleBlock {
 class CostModel {
  public:
   /// How much wider than r + r_safe the optimiser's ArduCopter objective
-  /// keeps the trees: it flies the navigation target, which the vehicle
-  /// follows to within centimetres (and the three points a corner gets
-  /// are within a few of the blend).
+  /// keeps the trees, and how far inside the altitude band (up to a quarter
+  /// of the band's width): it flies the navigation target, which the vehicle
+  /// follows to within centimetres (SITL: 0.07-0.16 m p95 across track,
+  /// 0.10 m vertically), and the three points a corner gets are within a
+  /// few of the blend.
   static constexpr double kTrackingAllowanceM = 0.15;
 
   /// `energy_weight` overrides the mission's p_energy (0 = energy-ignored).
@@ -122,6 +124,8 @@ class CostModel {
   std::shared_ptr<const ArduCopterModel> arducopter_;                // set for autopilot: arducopter (momentum model)
   std::shared_ptr<const ArduCopterObjective> arducopter_objective_;  // its closed-form target, for objective()
   std::shared_ptr<const ObstacleTable> objective_obstacles_;         // r_safe + kTrackingAllowanceM
+  mission::AltitudeBand objective_band_;                             // the band less the allowance (where it fits)
+  [[nodiscard]] double task(const mission::AltitudeBand& band, const Vec3* p, std::size_t n) const;
   [[nodiscard]] double arducopter_objective(const Vec3* p, std::size_t n) const;
 };
 

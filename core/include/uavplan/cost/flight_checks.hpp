@@ -1,6 +1,7 @@
 #pragma once
 // The flight checks of cost-model.md section 7: what a vehicle may be given.
 // They are reported, never cost terms; each failed one says where it failed.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,8 @@ struct FlightChecks {
   bool within_band = true;
   bool inside_area = true;
   std::vector<FlightViolation> violations;  ///< at most one per check, its worst; by segment
+  double lowest_agl_m = std::numeric_limits<double>::infinity();    ///< of every sample: height above the terrain
+  double highest_agl_m = -std::numeric_limits<double>::infinity();
 };
 
 /// Samples every segment every 0.25 m (both ends) for the height checks and
