@@ -5,10 +5,20 @@ add_library(uavplan_core
   src/world/world.cpp
   src/world/clearance.cpp
   src/world/fcl_clearance.cpp
+  src/error.cpp
   src/mission/mission.cpp
   src/mission/mission_loader.cpp
+  src/mission/yaml_reader.cpp
+  src/mission/area_reader.cpp
+  src/mission/world_reader.cpp
+  src/mission/vehicle_reader.cpp
+  src/mission/planner_reader.cpp
+  src/mission/mission_limits.cpp
+  src/mission/regular_file.cpp
+  src/mission/parameters.cpp
   src/autopilot/leg_profile.cpp
   src/autopilot/waypoint_navigator.cpp
+  src/autopilot/target_timeline.cpp
   src/autopilot/arducopter_flight.cpp
   src/autopilot/autopilot_frame.cpp
   src/cost/momentum_power.cpp
@@ -17,6 +27,8 @@ add_library(uavplan_core
   src/cost/paper_energy.cpp
   src/cost/energy_model.cpp
   src/cost/cost_model.cpp
+  src/cost/arducopter_model.cpp
+  src/cost/arducopter_objective.cpp
   src/cost/flight_checks.cpp
   src/geometry/polygon.cpp
   src/optim/particle_swarm.cpp
@@ -48,6 +60,7 @@ add_library(uavplan_core
   src/io/gis_layers.cpp
   src/io/path_file.cpp
   src/io/speed_commands.cpp
+  src/io/autopilot_params.cpp
   src/io/printable.cpp
   src/io/number_text.cpp
   src/io/json_reader.cpp

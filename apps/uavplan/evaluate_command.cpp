@@ -5,11 +5,13 @@
 #include "commands.hpp"
 #include "flight_report.hpp"
 #include "uavplan/cost/cost_model.hpp"
+#include "uavplan/io/autopilot_params.hpp"
 #include "uavplan/io/gcs_formats.hpp"
 #include "uavplan/io/path_file.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/io/speed_commands.hpp"
 #include "uavplan/mission/limits.hpp"
+#include "uavplan/mission/mission_limits.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/planning/landing_check.hpp"
 
@@ -20,6 +22,7 @@ namespace {
 struct EvaluateArgs {
   std::string mission;
   std::string path;
+  std::string params;  ///< an ArduCopter parameter file the vehicle flies with (overrides the mission's keys)
   bool energy_ignored = false;
 };
 
@@ -63,13 +66,18 @@ void check_ends(const mission::Mission& m, const std::string& file, const Path& 
   for (const Vec3& p : path)
     if (!p.allFinite() || p.cwiseAbs().maxCoeff() > mission::limits::kMaxCoordinateM)
       throw std::runtime_error(file + ": a point is not finite or more than 100 km from the area");
-  if (const std::string why = planning::misplaced_ends(m, path, kEndToleranceM); !why.empty())
-    throw std::runtime_error(file + ": " + why);
+  if (const auto why = planning::misplaced_ends(m, path, kEndToleranceM)) throw std::runtime_error(file + ": " + *why);
 }
 
 int run_evaluate(const EvaluateArgs& args) {
   return exit_code_of([&] {
-    const mission::Mission m = mission::load_mission_file(args.mission);
+    mission::Mission m = mission::load_mission_file(args.mission);
+    if (!args.params.empty()) {
+      // The flight depends on the autopilot's parameters: score it for the ones given.
+      const std::string text = mission::read_regular_file(args.params, mission::limits::kMaxMissionFileBytes);
+      io::apply_arducopter_parameters(text, args.params, m.vehicle);
+      mission::validate_mission(m, args.params);
+    }
     const auto flown = read_any_path(m, args.path);
     const Path& path = flown.path;
     check_ends(m, args.path, path);
@@ -101,6 +109,9 @@ Action add_evaluate_command(CLI::App& app) {
                   "DO_CHANGE_SPEED items)")
       ->required();
   cmd->add_flag("--energy-ignored", args->energy_ignored, "Score with p_energy = 0");
+  cmd->add_option("--params", args->params,
+                  "ArduCopter parameter file the vehicle flies with (Mission Planner NAME,VALUE or QGroundControl "
+                  ".params; WPNAV_*, ANGLE_MAX): the flight is scored for these instead of the mission's keys");
   return [args] { return run_evaluate(*args); };
 }
 

@@ -244,6 +244,10 @@ autopilot::Airframe sitl_airframe(double flight_altitude_amsl_m) {
   return a;
 }
 
+autopilot::Airframe sitl_airframe(const Flight& flight) {
+  return sitl_airframe(flight.home_alt + (flight.mission.points.empty() ? 0.0 : flight.mission.points.front().z()));
+}
+
 Comparison compare(const Flight& flight, const autopilot::Airframe& airframe) {
   autopilot::FlyOptions options;
   options.wind_sqrt_below_m = flight.wind_sqrt_below_m;

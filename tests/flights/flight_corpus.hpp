@@ -45,6 +45,8 @@ double isa_density(double altitude_amsl_m);
 /// The SITL copter's airframe (`--model +`) flying at that altitude: 3 kg,
 /// its drag, its lags.
 autopilot::Airframe sitl_airframe(double flight_altitude_amsl_m);
+/// The same at the flight's take-off altitude.
+autopilot::Airframe sitl_airframe(const Flight& flight);
 
 struct Comparison {
   double model_time_s = 0, flown_time_s = 0;

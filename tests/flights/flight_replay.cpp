@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
   for (const std::string& folder : folders) {
     try {
       flights::Flight f = flights::load_flight(folder);
-      autopilot::Airframe airframe = flights::sitl_airframe(f.home_alt + f.mission.points.front().z());
+      autopilot::Airframe airframe = flights::sitl_airframe(f);
       autopilot::ArduCopterParams& params = f.params;
       const std::pair<const char*, double*> settable[] = {
           {"mass", &airframe.mass_kg},

@@ -434,9 +434,13 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
       continue;
     }
     const bool last_leg_flown = legs < 2 || nav.reached_s().size() + 1 >= legs;
-    if (leave >= 0 && last_leg_flown && speed2_before >= rest2 && speed2 < rest2 && (pos - goal).norm() < rest_radius) {
+    // At rest: slower than rest_speed near the goal once the last leg is
+    // under way (the corpus's rule: the first downward crossing; where the
+    // vehicle was already that slow, now).
+    if (leave >= 0 && last_leg_flown && speed2 < rest2 && (pos - goal).norm() < rest_radius) {
       const double speed = std::sqrt(speed2), speed_before = std::sqrt(speed2_before);
-      rest = t - dt * (options.rest_speed_mps - speed) / std::max(speed_before - speed, 1e-12);
+      rest = speed2_before >= rest2 ? t - dt * (options.rest_speed_mps - speed) / std::max(speed_before - speed, 1e-12)
+                                    : t;
       if (!sampled) raw.push_back({t, pos, vel, accel});
       rest_index = raw.size();
       if (!options.waypoint_times) break;

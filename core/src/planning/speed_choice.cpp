@@ -78,6 +78,24 @@ std::optional<SingleSpeed> best_single_speed(const cost::EnergyModel& energy, co
   return SingleSpeed{best, best_energy};
 }
 
+std::optional<SingleSpeed> best_single_speed(const cost::CostModel& cost, const Path& path) {
+  if (!cost.flies_arducopter()) return best_single_speed(cost.energy(), path);
+  const auto trapezoid = best_single_speed(cost.energy(), path);  // for the bounds only
+  if (!trapezoid || path.size() < 2) return std::nullopt;
+  const auto& flight = *cost.energy().momentum();
+  double hi = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j + 1 < path.size(); ++j)
+    if (path[j + 1] != path[j])
+      hi = std::min(hi, flight.airspeed_limited_speed((path[j + 1] - path[j]).normalized(),
+                                                      cost::EnergyModel::kAirspeedMarginMps));
+  // Each step flies the whole path: a coarser tolerance than the trapezoid's.
+  constexpr double kFlownSpeedTolerance = 0.1;
+  const auto joules = [&](double v) { return cost.flown(path, std::vector<double>(path.size() - 1, v))->energy_j; };
+  double best = std::min(cost.energy().cruise_speed(), hi), best_energy = joules(best);
+  optim::golden_section(joules, 0.5, hi, kFlownSpeedTolerance, best, best_energy);
+  return SingleSpeed{best, best_energy};
+}
+
 std::vector<double> planned_speeds(const cost::CostModel& cost, const Path& path) {
   if (!chooses_speeds(cost)) return {};
   std::vector<double> speeds;
@@ -96,7 +114,11 @@ std::vector<double> optimise_speeds(const cost::CostModel& cost, const Path& pat
   const SpeedBounds bounds = speed_bounds(energy, path, *energy.speed_range());
   const std::size_t n = speeds.size();
   for (std::size_t j = 0; j < n; ++j) speeds[j] = std::clamp(speeds[j], bounds.lo[j], bounds.hi[j]);
-  const auto joules = [&](const std::vector<double>& v) { return energy.fly(path, v).energy_j; };
+  // On the flight the mission is scored on: ArduCopter's (in the
+  // optimiser's closed form), else 4c's profile.
+  const auto joules = [&](const std::vector<double>& v) {
+    return cost.flies_arducopter() ? cost.objective_flight(path, v).energy_j : energy.fly(path, v).energy_j;
+  };
   double best = joules(speeds);
   for (int sweep = 0; sweep < 8; ++sweep) {
     const double before = best;
@@ -132,6 +154,8 @@ std::vector<double> optimise_speeds(const cost::CostModel& cost, const Path& pat
     }
     if (before - best <= 1e-9 * before) break;
   }
+  // A speed over what its leg peaks at flies the same and promises more.
+  if (cost.flies_arducopter()) return cost.reachable_speeds(path, std::move(speeds));
   return lowest_equal_speeds(energy, path, bounds, std::move(speeds), best);
 }
 

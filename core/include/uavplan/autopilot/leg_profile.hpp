@@ -55,6 +55,8 @@ class LegProfile {
   /// When the deceleration block starts.
   [[nodiscard]] double decel_start() const { return built_ ? phases_[kCruise].end_time : 0.0; }
   [[nodiscard]] double cruise_end() const { return decel_start(); }
+  /// The fastest the leg flies (0 for an empty one).
+  [[nodiscard]] double peak_speed() const;
 
   /// A new speed limit from time `now` on (DO_CHANGE_SPEED): the rest of
   /// the leg is re-planned as ArduCopter re-plans it, keeping what has been

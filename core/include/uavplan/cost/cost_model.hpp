@@ -4,6 +4,8 @@
 #include <memory>
 #include <vector>
 
+#include "uavplan/cost/arducopter_model.hpp"
+#include "uavplan/cost/arducopter_objective.hpp"
 #include "uavplan/cost/cost_breakdown.hpp"
 #include "uavplan/cost/energy_model.hpp"
 #include "uavplan/geometry/bucketed_keys.hpp"
@@ -24,6 +26,14 @@ struct alignas(32) ObstacleBlock {
 
 class CostModel {
  public:
+  /// How much wider than r + r_safe the optimiser's ArduCopter objective
+  /// keeps the trees, and how far inside the altitude band (up to a quarter
+  /// of the band's width): it flies the navigation target, which the vehicle
+  /// follows to within centimetres (SITL: 0.07-0.16 m p95 across track,
+  /// 0.10 m vertically), and the three points a corner gets are within a
+  /// few of the blend.
+  static constexpr double kTrackingAllowanceM = 0.15;
+
   /// `energy_weight` overrides the mission's p_energy (0 = energy-ignored).
   explicit CostModel(const mission::Mission& mission);
   CostModel(const mission::Mission& mission, double energy_weight);
@@ -52,6 +62,20 @@ class CostModel {
   /// std::invalid_argument.
   [[nodiscard]] CostBreakdown breakdown(const Path& path, const std::vector<double>& speeds = {}) const;
 
+  /// The flight ArduCopter makes of `path` at `speeds` (as breakdown()
+  /// takes them); nullopt unless the vehicle's autopilot is arducopter.
+  [[nodiscard]] std::optional<FlownPath> flown(const Path& path, const std::vector<double>& speeds = {}) const;
+  /// ArduCopter's flight of `path` at `speeds` (one per segment, before the
+  /// caps) in the closed form the optimiser uses: its time and energy.
+  /// Only where flies_arducopter().
+  [[nodiscard]] ArduCopterObjective::Flight objective_flight(const Path& path, const std::vector<double>& speeds) const;
+  /// `speeds` (one per segment) no faster than ArduCopter's flight reaches
+  /// on each leg: a command over what the leg's S-curve peaks at flies the
+  /// same and says more than is flown. Unchanged unless flies_arducopter().
+  [[nodiscard]] std::vector<double> reachable_speeds(const Path& path, std::vector<double> speeds) const;
+  /// Whether the figures are of ArduCopter's flight (cost-model.md 4f).
+  [[nodiscard]] bool flies_arducopter() const { return arducopter_ != nullptr; }
+
   /// Safety cost of one segment against the mission's obstacle k, unweighted (Eq. 12).
   [[nodiscard]] double segment_obstacle_cost(const Vec3& a, const Vec3& b, std::size_t k) const;
 
@@ -60,13 +84,17 @@ class CostModel {
   [[nodiscard]] double energy_weight() const { return p_energy_; }
 
  private:
-  [[nodiscard]] double segment_cost(const Vec3& a, const Vec3& b, std::size_t k) const;
+  struct ObstacleTable;
+  static double segment_cost(const ObstacleTable& obstacles, const Vec3& a, const Vec3& b, std::size_t k);
   // Calls visit(q) for each monitoring point of section 3, in order.
   // J_range + J_task + J_safe + J_area, with the segment lengths (and their
   // sum) left in `lengths`; +inf at once when J_task is.
   [[nodiscard]] double geometric_terms(const Vec3* p, std::size_t n, double* lengths, double& length) const;
   template <class Visit>
   void for_each_monitoring_point(const Vec3* p, std::size_t n, Visit&& visit) const;
+  [[nodiscard]] double task_at(const std::vector<Vec3>& points) const;
+  [[nodiscard]] double area_at(const std::vector<Vec3>& points) const;
+  [[nodiscard]] CostBreakdown flown_breakdown(const Path& path, const std::vector<double>& speeds) const;
 
   // Obstacles as structure-of-arrays sorted by centre x: a segment looks
   // only at the contiguous x-range it can reach.
@@ -81,6 +109,8 @@ class CostModel {
     std::vector<detail::ObstacleBlock> blocks;
     geometry::BucketedKeys x_index;  // over cx: a segment's x-range in O(1)
   };
+  static ObstacleTable obstacle_table(const std::vector<world::Cylinder>& cylinders, double r_safe);
+  [[nodiscard]] double safety(const ObstacleTable& obstacles, const Vec3* p, std::size_t n) const;
 
   world::Terrain terrain_;
   world::Area area_;
@@ -91,6 +121,12 @@ class CostModel {
   world::ClearanceChecker clearance_;
   ObstacleTable obstacles_;
   double p_energy_;
+  std::shared_ptr<const ArduCopterModel> arducopter_;                // set for autopilot: arducopter (momentum model)
+  std::shared_ptr<const ArduCopterObjective> arducopter_objective_;  // its closed-form target, for objective()
+  std::shared_ptr<const ObstacleTable> objective_obstacles_;         // r_safe + kTrackingAllowanceM
+  mission::AltitudeBand objective_band_;                             // the band less the allowance (where it fits)
+  [[nodiscard]] double task(const mission::AltitudeBand& band, const Vec3* p, std::size_t n) const;
+  [[nodiscard]] double arducopter_objective(const Vec3* p, std::size_t n) const;
 };
 
 }  // namespace uavplan::cost
