@@ -4,6 +4,7 @@ add_library(uavplan_core
   src/world/terrain.cpp
   src/world/world.cpp
   src/world/clearance.cpp
+  src/world/prism.cpp
   src/world/fcl_clearance.cpp
   src/mission/mission.cpp
   src/mission/mission_loader.cpp
@@ -13,6 +14,7 @@ add_library(uavplan_core
   src/cost/paper_energy.cpp
   src/cost/energy_model.cpp
   src/cost/cost_model.cpp
+  src/cost/prism_safety.cpp
   src/cost/flight_checks.cpp
   src/geometry/polygon.cpp
   src/optim/particle_swarm.cpp

@@ -17,8 +17,10 @@ add_executable(uavplan_unit_tests
   unit/test_optimizers.cpp
   unit/test_islands.cpp
   unit/test_planning.cpp
+  unit/test_prisms.cpp
+  unit/test_geodata.cpp
 )
-target_link_libraries(uavplan_unit_tests PRIVATE uavplan::core fcl yaml-cpp GTest::gtest_main)  # FCL: cross-checks only
+target_link_libraries(uavplan_unit_tests PRIVATE uavplan::core fcl yaml-cpp GDAL::GDAL GTest::gtest_main)  # FCL: cross-checks; GDAL: fixtures
 if(UAVPLAN_SANITIZE)
   target_compile_definitions(uavplan_unit_tests PRIVATE UAVPLAN_SANITIZED_BUILD)
 endif()

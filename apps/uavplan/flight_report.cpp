@@ -28,10 +28,14 @@ std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& 
   if (c.flyable) return out;
   if (!c.collision_free) {
     const world::ClearanceChecker checker(m.world, m.vehicle.safety_radius_m);
-    if (const auto at = checker.closest_approach(path); at && at->obstacle < m.world.obstacles.size())
+    const auto at = checker.closest_approach(path);
+    const bool known =
+        at && (at->prism ? at->obstacle < m.world.prisms.size() : at->obstacle < m.world.obstacles.size());
+    if (known)
       out.push_back(
           {"collision_free", "segment " + std::to_string(at->segment) + " comes " + format("%.2f m", -at->clearance_m) +
-                                 " inside the safety radius of obstacle '" + m.world.obstacles[at->obstacle].id +
+                                 " inside the safety radius of " + (at->prism ? "building '" : "obstacle '") +
+                                 (at->prism ? m.world.prisms[at->obstacle].id : m.world.obstacles[at->obstacle].id) +
                                  "' at " + mission::describe_position(m, at->where)});
     else
       out.push_back({"collision_free", "the path is not clear of the obstacles"});
@@ -102,9 +106,9 @@ std::optional<std::string> corner_cut_warning(const mission::Mission& m, const P
   }
   if (!std::isfinite(worst)) return std::nullopt;
   return "corner at waypoint " + std::to_string(where) + ": cut as ArduCopter cuts it within WPNAV_RADIUS (" +
-         format("%.2f m", radius) + ", vehicle.wp_radius_m) it passes " + format("%.2f m", -worst) +
-         " inside a tree's r + r_safe; set WPNAV_RADIUS to at most " + format("%.0f cm", 100 * safe) +
-         " (and vehicle.wp_radius_m to match)";
+         format("%.2f m", radius) + ", vehicle.wp_radius_m) it passes " + format("%.2f m", -worst) + " inside " +
+         std::string(m.world.prisms.empty() ? "a tree's r + r_safe" : "an obstacle's safety radius") +
+         "; set WPNAV_RADIUS to at most " + format("%.0f cm", 100 * safe) + " (and vehicle.wp_radius_m to match)";
 }
 }  // namespace
 

@@ -10,6 +10,7 @@
 #include "gnuplot.hpp"
 #include "plot_scripts.hpp"
 #include "uavplan/cost/energy_model.hpp"
+#include "uavplan/world/prism.hpp"
 #include "waypoint_table.hpp"
 
 namespace uavplan::cli::plot {
@@ -67,6 +68,40 @@ void tree_shapes(const mission::Mission& m, const Path& path, const std::vector<
     };
     for (const auto& [s, p] : samples) {
       if ((p.head<2>() - c.center).norm() < c.radius + r_safe) {
+        if (std::isnan(s0)) s0 = s;
+        s1 = s;
+      } else {
+        emit();
+      }
+    }
+    emit();
+  }
+  // Buildings the same way: under the path where it passes within r_safe
+  // of the footprint, beside it within kBesideM.
+  for (const auto& w : m.world.prisms) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t j = 0; j + 1 < path.size(); ++j)
+      nearest = std::min(nearest, world::footprint_distance(w.footprint, path[j].head<2>(), path[j + 1].head<2>()));
+    if (nearest > kBesideM) continue;
+    top = std::max(top, w.top_z() + offset);
+    const double lo = w.base_z + offset, hi = w.top_z() + offset;
+    const auto gap = [&](const Vec3& p) { return world::footprint_distance(w.footprint, p.head<2>(), p.head<2>()); };
+    if (nearest >= r_safe) {
+      double closest_s = 0, closest = std::numeric_limits<double>::infinity();
+      for (const auto& [s, p] : samples)
+        if (const double d = gap(p); d < closest) closest = d, closest_s = s;
+      b << num(closest_s) << " " << num(lo) << " 0 " << num(hi - lo) << " " << fixed(nearest, "%.1f") << "\n";
+      continue;
+    }
+    double s0 = NAN, s1 = NAN;
+    const auto emit = [&] {
+      if (std::isnan(s0)) return;
+      u << num(0.5 * (s0 + s1)) << " " << num(0.5 * (lo + hi)) << " " << num(s0) << " " << num(std::max(s1, s0 + 0.2))
+        << " " << num(lo) << " " << num(hi) << "\n";
+      s0 = s1 = NAN;
+    };
+    for (const auto& [s, p] : samples) {
+      if (gap(p) < r_safe) {
         if (std::isnan(s0)) s0 = s;
         s1 = s;
       } else {

@@ -21,6 +21,16 @@ int run_world(const std::string& file) {
                            {"height_m", c.height},
                            {"base_z", c.base_z},
                            {"severity", c.severity}});
+    nlohmann::json prisms = nlohmann::json::array();
+    for (const auto& b : m.world.prisms) {
+      nlohmann::json corners = nlohmann::json::array();
+      for (const Vec2& v : b.footprint) corners.push_back({v.x(), v.y()});
+      prisms.push_back({{"id", b.id},
+                        {"footprint", corners},
+                        {"height_m", b.height},
+                        {"base_z", b.base_z},
+                        {"severity", b.severity}});
+    }
     const nlohmann::json j = {
         {"name", m.name},
         {"area_size_m", {m.world.area.width_m, m.world.area.depth_m, m.world.area.height_m}},
@@ -31,7 +41,8 @@ int run_world(const std::string& file) {
         {"terrain", m.world.terrain.is_flat()
                         ? nlohmann::json{{"flat_z", m.world.terrain.flat_height()}}
                         : nlohmann::json{{"grid_cells", m.world.terrain.elevation_grid().z.size()}}},
-        {"obstacles", obstacles}};
+        {"obstacles", obstacles},
+        {"prisms", prisms}};
     std::printf("%s\n", j.dump(2).c_str());
     return kSuccess;
   });

@@ -126,6 +126,7 @@ CostModel::CostModel(const mission::Mission& mission, double energy_weight)
       samples_per_segment_(mission.planner.task_samples_per_segment),
       energy_(mission.vehicle, mission.wind),
       clearance_(mission.world, mission.vehicle.safety_radius_m),
+      prisms_(mission.world, mission.vehicle.safety_radius_m),
       p_energy_(energy_weight) {
   const double r_safe = mission.vehicle.safety_radius_m;
   const auto& cylinders = mission.world.obstacles;
@@ -226,7 +227,7 @@ double CostModel::safety(const Vec3* p, std::size_t n) const {
         sum += o.severity[k] * segment_cost(a, b, k);
       }
   }
-  return weights_.safe * sum;
+  return weights_.safe * (sum + prisms_.sum(p, n));
 }
 
 template <class Visit>

@@ -7,6 +7,7 @@
 #include <ogrsf_frmts.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -19,6 +20,7 @@
 #include <mutex>
 #include <set>
 #include <span>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
@@ -221,14 +223,156 @@ void check_esri_ascii_header(const std::string& local, const std::string& file) 
 
 }  // namespace
 
-std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame& frame,
-                                            std::size_t max_obstacles) {
+namespace {
+
+// Metres per unit of a DEM's elevations: the band's unit type as GDAL
+// gives it (GeoTIFF: from its vertical units; "m", "metre", "ft", "foot",
+// "US survey foot", ...), else the vertical CRS's unit, else metres (SRTM
+// and ESRI grids give none). An unknown unit is an error naming the file:
+// guessing metres put waypoints underground (issue 28).
+double elevation_unit_m(const std::string& unit_type, const OGRSpatialReference& crs, const std::string& file) {
+  std::string unit;
+  for (char ch : unit_type)
+    if (ch != ' ' && ch != '_' && ch != '-' && ch != '.')
+      unit += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  if (unit.empty() && crs.IsCompound()) {
+    const char* name = nullptr;
+    const double metres = crs.GetTargetLinearUnits("VERT_CS", &name);
+    if (metres > 0 && std::isfinite(metres)) return metres;
+  }
+  if (unit.empty() || unit == "m" || unit == "metre" || unit == "meter" || unit == "metres" || unit == "meters")
+    return 1.0;
+  if (unit == "ft" || unit == "foot" || unit == "feet" || unit == "internationalfoot" || unit == "intlfoot" ||
+      unit == "footinternational")
+    return 0.3048;
+  if (unit == "ussurveyfoot" || unit == "ussurveyfeet" || unit == "usft" || unit == "ftus" || unit == "footus" ||
+      unit == "surveyfoot")
+    return 1200.0 / 3937.0;
+  if (unit == "cm" || unit == "centimetre" || unit == "centimeter") return 0.01;
+  if (unit == "dm" || unit == "decimetre" || unit == "decimeter") return 0.1;
+  if (unit == "mm" || unit == "millimetre" || unit == "millimeter") return 0.001;
+  throw std::runtime_error(io::printable(file) + ": its elevations are in '" + io::printable(unit_type.substr(0, 40)) +
+                           "', a unit uavplan does not know (metre, foot or US survey foot): convert it, e.g. "
+                           "gdal_translate -scale, and set the unit type");
+}
+
+// One part of a feature: a point (a tree) or a polygon's outer ring (a
+// building), in the layer's CRS.
+struct Part {
+  bool polygon = false;
+  std::vector<std::pair<double, double>> xy;  // one point, or the ring's vertices
+};
+
+// The points and polygons of a geometry, multi-part ones and collections
+// (KML MultiGeometry) taken apart: one part each (issue 28: six trees in a
+// MultiPoint were one tree at their centroid). Curves are linearised. A line
+// is refused: it is neither a tree nor a building.
+void take_apart(const OGRGeometry& g, const std::string& where, std::vector<Part>& out, int depth = 0) {
+  if (depth > 8) throw std::runtime_error(where + ": geometry collections nested more than 8 deep");
+  if (out.size() > mission::limits::kMaxObstacles)
+    throw std::runtime_error(where + ": more than " + std::to_string(mission::limits::kMaxObstacles) + " parts");
+  if (g.hasCurveGeometry()) {
+    const std::unique_ptr<OGRGeometry> linear(g.getLinearGeometry());
+    if (!linear) throw std::runtime_error(where + ": a curve GDAL cannot linearise");
+    take_apart(*linear, where, out, depth + 1);
+    return;
+  }
+  switch (wkbFlatten(g.getGeometryType())) {
+    case wkbPoint: {
+      const OGRPoint& p = *g.toPoint();
+      if (!p.IsEmpty()) out.push_back({false, {{p.getX(), p.getY()}}});
+      return;
+    }
+    case wkbPolygon: {
+      const OGRLinearRing* ring = g.toPolygon()->getExteriorRing();
+      if (!ring || ring->IsEmpty()) return;
+      if (ring->getNumPoints() > static_cast<int>(mission::limits::kMaxPolygonVertices) + 1)
+        throw std::runtime_error(where + ": a polygon of " + std::to_string(ring->getNumPoints()) +
+                                 " vertices; at most " + std::to_string(mission::limits::kMaxPolygonVertices) +
+                                 " (simplify it, e.g. ogr2ogr -simplify 0.1)");
+      Part part{true, {}};
+      for (int i = 0; i < ring->getNumPoints(); ++i) part.xy.emplace_back(ring->getX(i), ring->getY(i));
+      out.push_back(std::move(part));
+      return;
+    }
+    case wkbMultiPoint:
+    case wkbMultiPolygon:
+    case wkbGeometryCollection:
+      for (const OGRGeometry* sub : *g.toGeometryCollection())
+        if (sub) take_apart(*sub, where, out, depth + 1);
+      return;
+    case wkbLineString:
+    case wkbMultiLineString:
+      throw std::runtime_error(where +
+                               ": is a line; give trees as points and buildings or hedges as polygons "
+                               "(their outline)");
+    default:
+      throw std::runtime_error(where + ": a " + std::string(OGRGeometryTypeToName(g.getGeometryType())) +
+                               "; expected points (trees) or polygons (buildings)");
+  }
+}
+
+// A position in lon/lat within the local frame's reach, or an error naming `where`.
+Vec2 to_frame(double x, double y, OGRCoordinateTransformation* to_wgs84, const geodesy::LocalFrame& frame,
+              const std::string& where) {
+  if (to_wgs84 && !to_wgs84->Transform(1, &x, &y)) throw std::runtime_error(where + ": cannot be transformed to WGS84");
+  if (!std::isfinite(x) || !std::isfinite(y) || std::abs(y) > 90 || std::abs(x) > 180)
+    throw std::runtime_error(where + ": expected a position in lon/lat (got " + io::number_text(x) + ", " +
+                             io::number_text(y) + ")");
+  if (const double d = frame.distance_m(y, x); !(d <= mission::limits::kMaxGeodeticDistanceM))
+    throw std::runtime_error(where + ": is " + io::number_text(std::round(d / 100) / 10) +
+                             " km from the area's south-west corner (at most 141 km: farther, the local frame "
+                             "would not hold)");
+  return frame.to_enu(y, x);
+}
+
+// A polygon part as a footprint in the frame: closing and repeated
+// vertices dropped, counter-clockwise, simple.
+geometry::Polygon footprint_of(const Part& part, OGRCoordinateTransformation* to_wgs84,
+                               const geodesy::LocalFrame& frame, const std::string& where) {
+  geometry::Polygon ring;
+  for (const auto& [x, y] : part.xy) {
+    const Vec2 v = to_frame(x, y, to_wgs84, frame, where);
+    if (ring.empty() || (v - ring.back()).norm() > 1e-6) ring.push_back(v);
+  }
+  while (ring.size() > 1 && (ring.front() - ring.back()).norm() <= 1e-6) ring.pop_back();
+  if (const auto why = geometry::simple_polygon_problem(ring))
+    throw std::runtime_error(where + ": the polygon is not a simple outline: " + *why);
+  return world::normalized_footprint(std::move(ring));
+}
+
+// Google Earth names every new pin "Untitled Placemark": an id given before
+// gets the next free " (k)", so that each obstacle keeps one of its own.
+class IdBook {
+ public:
+  std::string claim(std::string id) {
+    if (ids_.count(id)) {
+      int& k = next_number_[id];  // where the search for a free number goes on
+      const std::string base = id;
+      for (k = std::max(k, 2); ids_.count(base + " (" + std::to_string(k) + ")"); ++k) {
+      }
+      id = base + " (" + std::to_string(k++) + ")";
+    }
+    ids_.insert(id);
+    return id;
+  }
+
+ private:
+  std::set<std::string> ids_;
+  std::map<std::string, int> next_number_;  // "Untitled Placemark" -> the next " (k)" to try
+};
+
+}  // namespace
+
+Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame& frame, std::size_t max_obstacles) {
   init_gdal();
   const ReadDeadline deadline(source.file);
   const std::string file = local_file(source.file);
+  const std::string shown = io::printable(source.file);
   const std::string ext = std::filesystem::path(source.file).extension().string();
+  const bool csv = ext == ".csv" || ext == ".CSV";
   std::vector<std::string> options_text;
-  if (ext == ".csv" || ext == ".CSV")
+  if (csv)
     options_text = {"X_POSSIBLE_NAMES=lon,Lon,LON,longitude,Longitude,LONGITUDE,lng,Lng,LNG,long,Long,LONG,x,X",
                     "Y_POSSIBLE_NAMES=lat,Lat,LAT,latitude,Latitude,LATITUDE,y,Y", "KEEP_GEOM_COLUMNS=NO"};
   std::vector<char*> options;
@@ -239,12 +383,19 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
       GDALOpenEx(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, kVectorDrivers, options.data(), nullptr)));
   if (!ds) fail(source.file, "not a vector file uavplan reads (CSV, GeoJSON, KML, GeoPackage)");
   refuse_views(*ds, source.file);
+  const std::string driver = ds->GetDriver() ? ds->GetDriver()->GetDescription() : "";
+  const bool table_of_positions = driver == "CSV";
 
   const OGRSpatialReference target = wgs84();
-  std::vector<world::Cylinder> out;
-  std::set<std::string> ids;
-  std::map<std::string, int> next_number;  // "Untitled Placemark" -> the next " (k)" to try
+  Obstacles out;
+  IdBook ids;
+  std::size_t spatial_layers = 0;
   for (OGRLayer* layer : ds->GetLayers()) {
+    // A GeoPackage holds other tables beside its layers (QGIS keeps its
+    // styles in layer_styles): a table without geometry is no layer of
+    // obstacles. A CSV without position columns is one, and says so below.
+    if (!table_of_positions && layer->GetGeomType() == wkbNone) continue;
+    ++spatial_layers;
     const OGRSpatialReference* crs = layer->GetSpatialRef();
     std::unique_ptr<OGRCoordinateTransformation> to_wgs84;
     // Already WGS84 (KML always, most GeoJSON): no transformation, which
@@ -261,68 +412,68 @@ std::vector<world::Cylinder> read_obstacles(const ObstacleSource& source, const 
     layer->ResetReading();
     for (auto& feature : *layer) {
       const std::string where =
-          std::string("layer ") + io::printable(layer->GetName()) + ", feature " + std::to_string(feature->GetFID());
+          shown + ": layer " + io::printable(layer->GetName()) + ", feature " + std::to_string(feature->GetFID());
       const OGRGeometry* g = feature->GetGeometryRef();
       if (!g || g->IsEmpty())
-        throw std::runtime_error(source.file + ": " + where +
-                                 ": no geometry (a CSV needs a lon, longitude, lng, long or x column and a lat, "
-                                 "latitude or y column)");
-      OGRPoint p;
-      if (wkbFlatten(g->getGeometryType()) == wkbPoint)
-        p = *g->toPoint();
-      else if (g->Centroid(&p) != OGRERR_NONE)
-        throw std::runtime_error(source.file + ": " + where + ": expected a point (or a polygon, by its centroid)");
-      double x = p.getX(), y = p.getY();
-      if (to_wgs84 && !to_wgs84->Transform(1, &x, &y))
-        throw std::runtime_error(source.file + ": " + where + ": cannot be transformed to WGS84");
-      if (!std::isfinite(x) || !std::isfinite(y) || std::abs(y) > 90 || std::abs(x) > 180)
-        throw std::runtime_error(source.file + ": " + where + ": expected a position in lon/lat (got " +
-                                 io::number_text(x) + ", " + io::number_text(y) + ")");
-      if (const double d = frame.distance_m(y, x); !(d <= mission::limits::kMaxGeodeticDistanceM))
-        throw std::runtime_error(source.file + ": " + where + ": is " + io::number_text(std::round(d / 100) / 10) +
-                                 " km from the area's south-west corner (at most 141 km: farther, the local frame "
-                                 "would not hold)");
-      world::Cylinder c;
-      c.center = frame.to_enu(y, x);
-      const std::string cell = source.file + ": " + where;
-      const auto radius = number_field(*feature, kRadiusNames, cell);
-      const auto height = number_field(*feature, kHeightNames, cell);
-      if (!radius && !source.radius_m)
-        throw std::runtime_error(cell + ": no radius_m attribute (or radius, r, diameter_m, diameter, d) and no " +
-                                 "default radius_m");
+        throw std::runtime_error(where + ": no geometry" +
+                                 (table_of_positions ? " (a CSV needs a lon, longitude, lng, long or x column and a "
+                                                       "lat, latitude or y column)"
+                                                     : ""));
+      std::vector<Part> parts;
+      take_apart(*g, where, parts);
+      if (parts.empty()) throw std::runtime_error(where + ": no geometry (every part of it is empty)");
+      const auto radius = number_field(*feature, kRadiusNames, where);
+      const auto height = number_field(*feature, kHeightNames, where);
+      const double severity = number_field(*feature, kSeverityNames, where).value_or(source.severity);
+      std::string base = text_field(*feature, {"id", "name", "Name"});
+      if (base.empty())
+        base = std::filesystem::path(source.file).stem().string() + "-" +
+               std::to_string(out.cylinders.size() + out.prisms.size() + 1);
       if (!height && !source.height_m)
-        throw std::runtime_error(cell + ": no height_m attribute (or height, h, elevation) and no default height_m");
-      c.radius = radius.value_or(source.radius_m.value_or(0));
-      c.height = height.value_or(source.height_m.value_or(0));
-      c.severity = number_field(*feature, kSeverityNames, cell).value_or(source.severity);
-      c.id = text_field(*feature, {"id", "name", "Name"});
-      if (c.id.empty())
-        c.id = std::filesystem::path(source.file).stem().string() + "-" + std::to_string(out.size() + 1);
-      // Google Earth names every new pin "Untitled Placemark": a repeated
-      // name gets a number, so that each tree keeps an id of its own.
-      if (ids.count(c.id)) {
-        int& k = next_number[c.id];  // where the search for a free number goes on
-        const std::string base = c.id;
-        for (k = std::max(k, 2); ids.count(base + " (" + std::to_string(k) + ")"); ++k) {
+        throw std::runtime_error(where + ": no height_m attribute (or height, h, elevation) and no default height_m");
+      for (std::size_t k = 0; k < parts.size(); ++k) {
+        const Part& part = parts[k];
+        // One obstacle per part; a feature of several parts names each.
+        const std::string id = ids.claim(parts.size() == 1 ? base : base + " (part " + std::to_string(k + 1) + ")");
+        const std::string named = where + " ('" + id.substr(0, 64) + "')";
+        if (part.polygon) {
+          world::Prism p;
+          p.id = id;
+          p.footprint = footprint_of(part, to_wgs84.get(), frame, named);
+          p.height = height.value_or(source.height_m.value_or(0));
+          p.severity = severity;
+          if (!(p.height > 0 && p.height <= mission::limits::kMaxHeightM && p.severity >= 0 &&
+                p.severity <= mission::limits::kMaxSeverity))
+            throw std::runtime_error(named + ": expected height_m in (0, 10000], severity in [0, 1e6]");
+          out.prisms.push_back(std::move(p));
+        } else {
+          if (!radius && !source.radius_m)
+            throw std::runtime_error(where + ": no radius_m attribute (or radius, r, diameter_m, diameter, d) and " +
+                                     "no default radius_m");
+          world::Cylinder c;
+          c.id = id;
+          c.center = to_frame(part.xy[0].first, part.xy[0].second, to_wgs84.get(), frame, where);
+          c.radius = radius.value_or(source.radius_m.value_or(0));
+          c.height = height.value_or(source.height_m.value_or(0));
+          c.severity = severity;
+          if (!(c.radius > 0 && c.radius <= 1000 && c.height > 0 && c.height <= 10000 && c.severity >= 0 &&
+                c.severity <= 1e6))
+            throw std::runtime_error(named + ": expected radius_m in (0, 1000], height_m in (0, 10000], severity " +
+                                     "in [0, 1e6]");
+          out.cylinders.push_back(std::move(c));
         }
-        c.id = base + " (" + std::to_string(k++) + ")";
+        if (out.cylinders.size() + out.prisms.size() > max_obstacles)
+          throw std::runtime_error(shown + ": more than " + std::to_string(max_obstacles) + " obstacles");
       }
-      if (!(c.radius > 0 && c.radius <= 1000 && c.height > 0 && c.height <= 10000 && c.severity >= 0 &&
-            c.severity <= 1e6))
-        throw std::runtime_error(source.file + ": " + where + " ('" + c.id.substr(0, 64) +
-                                 "'): expected radius_m in (0, 1000], height_m in (0, 10000], severity in [0, 1e6]");
-      if (!ids.insert(c.id).second)
-        throw std::runtime_error(source.file + ": " + where + ": obstacle id '" + c.id.substr(0, 64) +
-                                 "' is used twice");
-      out.push_back(std::move(c));
-      if (out.size() > max_obstacles)
-        throw std::runtime_error(source.file + ": more than " + std::to_string(max_obstacles) + " obstacles");
     }
   }
+  if (spatial_layers == 0 && !source.allow_empty)
+    throw std::runtime_error(shown + ": no layer with geometry (only tables: " + driver +
+                             "); say allow_empty: true if the field has no obstacles");
   // A source that yields nothing is far likelier a broken file than an empty
   // field: planning as if there were no trees would be wrong.
-  if (out.empty() && !source.allow_empty)
-    throw std::runtime_error(source.file + ": no features (say allow_empty: true if the field has no obstacles)");
+  if (out.cylinders.empty() && out.prisms.empty() && !source.allow_empty)
+    throw std::runtime_error(shown + ": no features (say allow_empty: true if the field has no obstacles)");
   return out;
 }
 
@@ -353,6 +504,15 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
                    "), not elevations");
   int has_nodata = 0;
   const double nodata = band->GetNoDataValue(&has_nodata);
+  // Elevations as the file means them (issue 28: a DEM in feet went 12.7 m
+  // underground, an Int16 DEM with scale 0.1 75 m): raw * scale + offset, in
+  // the band's unit.
+  int has_scale = 0, has_offset = 0;
+  const double scale = band->GetScale(&has_scale), offset = band->GetOffset(&has_offset);
+  if (!std::isfinite(scale) || !std::isfinite(offset) || scale == 0)
+    fail(file, "its scale (" + io::number_text(scale) + ") or offset (" + io::number_text(offset) +
+                   ") is not a usable number");
+  const double to_metres = elevation_unit_m(band->GetUnitType(), dem_crs, file);
 
   // The ENU grid: about the DEM's resolution, capped by max_cells.
   const double pixel_deg_or_m = std::min(std::abs(gt[1]), std::abs(gt[5]));
@@ -364,32 +524,67 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
     cell = std::sqrt(w * d / (0.9 * static_cast<double>(max_cells))) + 1e-9;
   const int cols = static_cast<int>(std::ceil(w / cell)) + 1, rows = static_cast<int>(std::ceil(d / cell)) + 1;
   const auto n = static_cast<std::size_t>(cols) * static_cast<std::size_t>(rows);
+  // The grid's last row and column may lie up to a cell past the box: they
+  // are sampled on the box's edge (outside the area, terrain is the nearest
+  // edge value anyway), so that the DEM needs to cover the box only, judged
+  // on its pixels' footprints (issue 28: a DEM of 24 m pixels over the field
+  // was refused for a grid point 18 m beyond its east edge).
   std::vector<double> px(n), py(n);
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) {
-      const auto g = frame.to_geodetic({box.x_min_m + c * cell, box.y_min_m + r * cell, 0});
+      const double x = std::min(box.x_min_m + c * cell, box.width_m), y = std::min(box.y_min_m + r * cell, box.depth_m);
+      const auto g = frame.to_geodetic({x, y, 0});
       px[static_cast<std::size_t>(r * cols + c)] = g.lon_deg;
       py[static_cast<std::size_t>(r * cols + c)] = g.lat_deg;
     }
   if (!to_dem->Transform(static_cast<int>(n), px.data(), py.data()))
     fail(file, "cannot transform the area into its CRS");
+  // The box's edges between grid points, in the DEM's CRS (a curve there
+  // when the CRS is not the frame's): sampled every tenth of a cell.
+  std::vector<double> ex, ey;
+  constexpr int kEdgeSteps = 10;
+  for (int side = 0; side < 4; ++side) {
+    const int count = (side < 2 ? cols : rows) * kEdgeSteps;
+    for (int i = 0; i <= count; ++i) {
+      const double f = static_cast<double>(i) / count;
+      const double x = side == 0 || side == 1 ? box.x_min_m + f * w : (side == 2 ? box.x_min_m : box.width_m);
+      const double y = side == 2 || side == 3 ? box.y_min_m + f * d : (side == 0 ? box.y_min_m : box.depth_m);
+      const auto g = frame.to_geodetic({x, y, 0});
+      ex.push_back(g.lon_deg);
+      ey.push_back(g.lat_deg);
+    }
+  }
+  if (!to_dem->Transform(static_cast<int>(ex.size()), ex.data(), ey.data()))
+    fail(file, "cannot transform the area into its CRS");
   // Fractional pixel coordinates (centres at k + 0.5), and the window they span.
   double u_lo = INFINITY, u_hi = -INFINITY, v_lo = INFINITY, v_hi = -INFINITY;
-  for (std::size_t i = 0; i < n; ++i) {
-    px[i] = (px[i] - gt[0]) / gt[1] - 0.5;
-    py[i] = (py[i] - gt[3]) / gt[5] - 0.5;
-    u_lo = std::min(u_lo, px[i]), u_hi = std::max(u_hi, px[i]);
-    v_lo = std::min(v_lo, py[i]), v_hi = std::max(v_hi, py[i]);
-  }
+  const auto to_pixel = [&](double& x, double& y) {
+    x = (x - gt[0]) / gt[1] - 0.5;
+    y = (y - gt[3]) / gt[5] - 0.5;
+    u_lo = std::min(u_lo, x), u_hi = std::max(u_hi, x);
+    v_lo = std::min(v_lo, y), v_hi = std::max(v_hi, y);
+  };
+  for (std::size_t i = 0; i < n; ++i) to_pixel(px[i], py[i]);
+  for (std::size_t i = 0; i < ex.size(); ++i) to_pixel(ex[i], ey[i]);
   const int size_x = ds->GetRasterXSize(), size_y = ds->GetRasterYSize();
-  if (!(u_lo >= -0.5 && v_lo >= -0.5 && u_hi <= size_x - 0.5 && v_hi <= size_y - 0.5))
-    throw std::runtime_error(file + ": the DEM does not cover the area");
+  // Pixel k covers [k - 0.5, k + 0.5] in these coordinates: the footprints
+  // of all of them, [-0.5, size - 0.5], must hold the box.
+  constexpr double kSlack = 1e-6;  // rounding of the transform, in pixels
+  if (!(u_lo >= -0.5 - kSlack && v_lo >= -0.5 - kSlack && u_hi <= size_x - 0.5 + kSlack &&
+        v_hi <= size_y - 0.5 + kSlack)) {
+    std::ostringstream msg;
+    msg << io::printable(file) << ": the DEM's pixels do not cover the area's box (it would need pixel columns "
+        << io::number_text(std::floor(u_lo + 0.5)) << ".." << io::number_text(std::floor(u_hi + 0.5)) << " and rows "
+        << io::number_text(std::floor(v_lo + 0.5)) << ".." << io::number_text(std::floor(v_hi + 0.5)) << "; it has 0.."
+        << size_x - 1 << " and 0.." << size_y - 1 << ")";
+    throw std::runtime_error(msg.str());
+  }
   const int x0 = std::max(0, static_cast<int>(std::floor(u_lo))), y0 = std::max(0, static_cast<int>(std::floor(v_lo)));
   const int x1 = std::min(size_x - 1, static_cast<int>(std::ceil(u_hi))),
             y1 = std::min(size_y - 1, static_cast<int>(std::ceil(v_hi)));
   const int wx = x1 - x0 + 1, wy = y1 - y0 + 1;
   if (static_cast<double>(wx) * wy > static_cast<double>(mission::limits::kMaxDemWindowCells))
-    throw std::runtime_error(file + ": the part covering the area is over " +
+    throw std::runtime_error(io::printable(file) + ": the part covering the area is over " +
                              std::to_string(mission::limits::kMaxDemWindowCells >> 20) +
                              " M cells: resample it coarser (gdalwarp -tr)");
   std::vector<double> window(static_cast<std::size_t>(wx) * static_cast<std::size_t>(wy));
@@ -410,10 +605,15 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
               r0 = std::min(static_cast<int>(v), std::max(y1 - 1, y0));
     const int c1 = std::min(c0 + 1, x1), r1 = std::min(r0 + 1, y1);
     const double fu = u - c0, fv = v - r0;
-    const double corners[4] = {at(c0, r0), at(c1, r0), at(c0, r1), at(c1, r1)};
-    for (double e : corners)
-      if ((has_nodata && e == nodata) || !std::isfinite(e) || e < -1000 || e > 10000)
-        throw std::runtime_error(file + ": NODATA or an elevation outside -1000..10000 m in the area");
+    double corners[4] = {at(c0, r0), at(c1, r0), at(c0, r1), at(c1, r1)};
+    for (double& e : corners) {
+      if ((has_nodata && e == nodata) || !std::isfinite(e))
+        throw std::runtime_error(io::printable(file) + ": NODATA in the area");
+      e = (e * (has_scale ? scale : 1.0) + (has_offset ? offset : 0.0)) * to_metres;
+      if (!(e >= mission::limits::kMinElevationM && e <= mission::limits::kMaxElevationM))
+        throw std::runtime_error(io::printable(file) + ": an elevation of " + io::number_text(e) +
+                                 " m in the area, outside -1000..10000 m");
+    }
     const double top = corners[0] * (1 - fu) + corners[1] * fu, bottom = corners[2] * (1 - fu) + corners[3] * fu;
     g.z[i] = top * (1 - fv) + bottom * fv - frame.ref_alt_m();
   }

@@ -134,6 +134,22 @@ std::string to_qgc_plan(const mission::Mission& m, const Path& path, const std::
     circles.push_back(
         {{"circle", {{"center", {g.lat_deg, g.lon_deg}}, {"radius", c.radius}}}, {"inclusion", false}, {"version", 1}});
   }
+  // Each building the path passes beside fenced at its footprint, as a tree
+  // at its radius; one the path flies over gets none (fences have no top).
+  nlohmann::json polygons = nlohmann::json::array();
+  polygons.push_back({{"inclusion", true}, {"polygon", fence_polygon}, {"version", 1}});
+  for (const auto& b : m.world.prisms) {
+    bool over = false;
+    for (std::size_t j = 0; j + 1 < path.size() && !over; ++j)
+      over = world::footprint_distance(b.footprint, path[j].head<2>(), path[j + 1].head<2>()) == 0;
+    if (over) continue;
+    nlohmann::json corners = nlohmann::json::array();
+    for (const Vec2& v : b.footprint) {
+      const auto g = geo.to_geodetic({v.x(), v.y(), 0});
+      corners.push_back({g.lat_deg, g.lon_deg});
+    }
+    polygons.push_back({{"inclusion", false}, {"polygon", std::move(corners)}, {"version", 1}});
+  }
   // QGroundControl's own estimate flies cruiseSpeed until a change: the
   // first segment's. Each leg's time from the flight profile rides along
   // under a key of uavplan's own, which QGroundControl does not read.
@@ -158,10 +174,7 @@ std::string to_qgc_plan(const mission::Mission& m, const Path& path, const std::
         {"hoverSpeed", cruise},
         {"plannedHomePosition", {home.lat_deg, home.lon_deg, home_alt}},
         {"items", items}}},
-      {"geoFence",
-       {{"version", 2},
-        {"polygons", {{{"inclusion", true}, {"polygon", fence_polygon}, {"version", 1}}}},
-        {"circles", circles}}},
+      {"geoFence", {{"version", 2}, {"polygons", polygons}, {"circles", circles}}},
       {"rallyPoints", {{"version", 2}, {"points", nlohmann::json::array()}}},
       {"uavplan",
        {{"energy_model", mission::to_string(m.vehicle.energy.model)}, {"flight_time_s", total_time}, {"legs", legs}}}};

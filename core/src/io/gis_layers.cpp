@@ -94,6 +94,21 @@ std::vector<GisFile> to_geojson_layers(const mission::Mission& m, const Path& pa
                             "Point", lla(base)));
   }
 
+  // Buildings (prisms): the footprint on the terrain, a closed ring.
+  nlohmann::json buildings = nlohmann::json::array();
+  for (const auto& b : m.world.prisms) {
+    nlohmann::json ring_lla = nlohmann::json::array();
+    for (std::size_t i = 0; i <= b.footprint.size(); ++i)
+      ring_lla.push_back(lla(ground(b.footprint[i % b.footprint.size()])));
+    buildings.push_back(
+        feature({{"name", b.id},
+                 {"height_m", b.height},
+                 {"r_safe_m", m.vehicle.safety_radius_m},
+                 {"top_amsl_m", geo.to_geodetic({b.footprint[0].x(), b.footprint[0].y(), b.top_z()}).alt_amsl_m},
+                 {"severity", b.severity}},
+                "Polygon", nlohmann::json::array({std::move(ring_lla)})));
+  }
+
   nlohmann::json line = nlohmann::json::array(), points = nlohmann::json::array();
   const double home = path.empty() ? 0 : terrain.height_at(path.front().x(), path.front().y());
   double length = 0;
@@ -110,10 +125,13 @@ std::vector<GisFile> to_geojson_layers(const mission::Mission& m, const Path& pa
   }
   const nlohmann::json route =
       collection("path", {feature({{"name", m.name}, {"length_m", length}}, "LineString", std::move(line))});
-  return {{"mission-field.geojson", dump(field)},
-          {"mission-trees.geojson", dump(collection("trees", std::move(trees)))},
-          {"mission-path.geojson", dump(route)},
-          {"mission-waypoints.geojson", dump(collection("waypoints", std::move(points)))}};
+  std::vector<GisFile> layers{{"mission-field.geojson", dump(field)},
+                              {"mission-trees.geojson", dump(collection("trees", std::move(trees)))},
+                              {"mission-path.geojson", dump(route)},
+                              {"mission-waypoints.geojson", dump(collection("waypoints", std::move(points)))}};
+  if (!m.world.prisms.empty())
+    layers.push_back({"mission-buildings.geojson", dump(collection("buildings", std::move(buildings)))});
+  return layers;
 }
 
 std::string to_kml(const mission::Mission& m, const Path& path) {
@@ -164,6 +182,21 @@ std::string to_kml(const mission::Mission& m, const Path& path) {
       << "<altitudeMode>relativeToGround</altitudeMode><coordinates>" << ring_at(c.center, c.radius + r_safe, c.height)
       << "</coordinates></LineString></Placemark>\n";
   k << "</Folder>\n";
+  if (!m.world.prisms.empty()) {
+    // Each building a polygon at its height, extruded to the ground: a prism.
+    k << "<Folder><name>buildings</name>\n";
+    for (const auto& b : m.world.prisms) {
+      k << "<Placemark><name>" << xml_escape(b.id) << "</name><description>height " << b.height
+        << " m, kept r_safe = " << r_safe << " m away</description><styleUrl>#tree</styleUrl><Polygon><extrude>1"
+        << "</extrude><altitudeMode>relativeToGround</altitudeMode><outerBoundaryIs><LinearRing><coordinates>";
+      for (std::size_t i = 0; i <= b.footprint.size(); ++i) {
+        const Vec2& v = b.footprint[i % b.footprint.size()];
+        k << kml_point(geo.to_geodetic({v.x(), v.y(), 0}), b.top_z() - terrain.height_at(v.x(), v.y())) << " ";
+      }
+      k << "</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>\n";
+    }
+    k << "</Folder>\n";
+  }
 
   k << "<Folder><name>path</name>\n<Placemark><name>path</name><styleUrl>#path</styleUrl><LineString>"
        "<extrude>1</extrude><altitudeMode>relativeToGround</altitudeMode><coordinates>\n";

@@ -374,6 +374,7 @@ void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
     sources.emplace_back(from, "obstacles_from");
   std::set<std::string> ids;
   for (const auto& o : m.world.obstacles) ids.insert(o.id);
+  for (const auto& o : m.world.prisms) ids.insert(o.id);
   for (const auto& [node, path] : sources) {
     r.expect_map(node, path, {"file", "radius_m", "height_m", "severity", "allow_empty"});
     geodata::ObstacleSource source;
@@ -389,18 +390,60 @@ void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
     r.optional(node, path, "severity",
                [&](const auto& n, const auto& p) { source.severity = r.in_range(n, p, 0, limits::kMaxSeverity, ""); });
     r.optional(node, path, "allow_empty", [&](const auto& n, const auto& p) { source.allow_empty = r.boolean(n, p); });
-    std::vector<world::Cylinder> read;
+    geodata::Obstacles read;
     try {
-      read = geodata::read_obstacles(source, *c.geo, limits::kMaxObstacles - m.world.obstacles.size());
+      read = geodata::read_obstacles(source, *c.geo,
+                                     limits::kMaxObstacles - m.world.obstacles.size() - m.world.prisms.size());
     } catch (const std::exception& e) {
       r.fail(node, path, e.what());
     }
-    for (auto& cyl : read) {
+    for (auto& cyl : read.cylinders) {
       if (!ids.insert(cyl.id).second) r.fail(node, path, "obstacle id '" + cyl.id.substr(0, 64) + "' is used twice");
       m.world.obstacles.push_back(std::move(cyl));
     }
+    for (auto& prism : read.prisms) {
+      if (!ids.insert(prism.id).second)
+        r.fail(node, path, "obstacle id '" + prism.id.substr(0, 64) + "' is used twice");
+      m.world.prisms.push_back(std::move(prism));
+    }
   }
   m.world.settle_obstacles_on_terrain();
+}
+
+// One prism of the obstacles list: {id, corners: [[lat, lon], ...] (or
+// polygon_m: [[x, y], ...]), height_m, severity}. Returns its id.
+std::string read_prism(const Context& c, const YAML::Node& node, const std::string& p, std::size_t i, Mission& m) {
+  const Reader& r = c.r;
+  const char* key = c.frame == Frame::geodetic ? "corners" : "polygon_m";
+  r.expect_map(node, p, {"id", key, "height_m", "severity"});
+  world::Prism prism;
+  prism.id = node["id"] ? r.text(node["id"], p + ".id") : "obstacle-" + std::to_string(i + 1);
+  const YAML::Node corners = r.required(node, p, key);
+  const std::string at = p + "." + key;
+  if (!corners.IsSequence() || corners.size() < 3 || corners.size() > limits::kMaxPolygonVertices)
+    r.fail(corners, at, "expected a list of 3 to 1024 corners");
+  for (std::size_t k = 0; k < corners.size(); ++k) {
+    const auto v = r.numbers(corners[k], at + "[" + std::to_string(k) + "]", 2);
+    if (c.frame == Frame::geodetic) {
+      if (std::abs(v[0]) > 90 || std::abs(v[1]) > 180) r.fail(corners[k], at, "expected [lat, lon] in degrees");
+      if (!(c.geo->distance_m(v[0], v[1]) <= limits::kMaxGeodeticDistanceM))
+        r.fail(corners[k], at, "is more than 141 km from the area");
+      prism.footprint.push_back(c.geo->to_enu(v[0], v[1]));
+    } else {
+      prism.footprint.emplace_back(v[0], v[1]);
+    }
+    if (prism.footprint.back().cwiseAbs().maxCoeff() > limits::kMaxCoordinateM)
+      r.fail(corners[k], at, "is more than 100 km from the area");
+  }
+  if (const auto why = geometry::simple_polygon_problem(prism.footprint)) r.fail(corners, at, *why);
+  prism.footprint = world::normalized_footprint(std::move(prism.footprint));
+  prism.height = r.positive(r.required(node, p, "height_m"), p + ".height_m");
+  if (prism.height > limits::kMaxHeightM) r.fail(node["height_m"], p + ".height_m", "expected at most 10000 m");
+  r.optional(node, p, "severity", [&](const YAML::Node& n, const std::string& q) {
+    prism.severity = r.in_range(n, q, 0, limits::kMaxSeverity, "");
+  });
+  m.world.prisms.push_back(std::move(prism));
+  return m.world.prisms.back().id;
 }
 
 void read_obstacles(const Context& c, const YAML::Node& root, Mission& m) {
@@ -413,6 +456,12 @@ void read_obstacles(const Context& c, const YAML::Node& root, Mission& m) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YAML::Node node = list[i];
     const std::string p = "obstacles[" + std::to_string(i) + "]";
+    // A building: a footprint (corners, or polygon_m in an enu mission) and a height.
+    if (node.IsMap() && (node["corners"] || node["polygon_m"])) {
+      if (!ids.insert(read_prism(c, node, p, i, m)).second)
+        r.fail(node, p + ".id", "obstacle id '" + m.world.prisms.back().id + "' is used twice");
+      continue;
+    }
     if (c.frame == Frame::geodetic)
       r.expect_map(node, p, {"id", "lat", "lon", "radius_m", "height_m", "severity"});
     else
@@ -727,6 +776,17 @@ std::optional<std::string> world_limits_problem(const world::World& w) {
         bad(c.severity, 0, L::kMaxSeverity) || bad(c.center.x(), -L::kMaxCoordinateM, L::kMaxCoordinateM) ||
         bad(c.center.y(), -L::kMaxCoordinateM, L::kMaxCoordinateM))
       return "obstacle '" + c.id.substr(0, 64) + "': radius, height, severity or position outside its range";
+  if (w.obstacles.size() + w.prisms.size() > L::kMaxObstacles) return "obstacles: more than 100000";
+  for (const auto& p : w.prisms) {
+    if (p.footprint.size() > L::kMaxPolygonVertices) return "prism '" + p.id.substr(0, 64) + "': over 1024 corners";
+    if (bad(p.height, 1e-9, L::kMaxHeightM) || bad(p.severity, 0, L::kMaxSeverity) ||
+        bad(p.buffer_m, 0, L::kMaxSafetyRadiusM) ||
+        std::any_of(p.footprint.begin(), p.footprint.end(),
+                    [&](const Vec2& v) { return !(v.cwiseAbs().maxCoeff() <= L::kMaxCoordinateM); }))
+      return "prism '" + p.id.substr(0, 64) + "': height, severity or a corner outside its range";
+    if (const auto why = geometry::simple_polygon_problem(p.footprint))
+      return "prism '" + p.id.substr(0, 64) + "': " + *why;
+  }
   return std::nullopt;
 }
 
@@ -831,6 +891,10 @@ void validate_mission(const Mission& m, const std::string& origin) {
         fail(std::string(key) + ": " + where + " is inside obstacle '" + c.id + "' (within " +
              io::number_text(c.radius + r_safe) + " m of its centre and under its top)");
     }
+    for (const world::Prism& b : m.world.prisms)
+      if (world::segment_signed_distance(b, p, p) < r_safe)
+        fail(std::string(key) + ": " + where + " is inside obstacle '" + b.id + "' (a building: within " +
+             io::number_text(r_safe) + " m, the safety radius, of it)");
   }
   if (const auto why = planner_budget_problem(m.planner)) fail("planner: " + *why);
 }

@@ -75,12 +75,26 @@ Path push_out_of_trees(const mission::Mission& m, const cost::CostModel& cost, P
   for (int pass = 0; pass < 16; ++pass) {
     const auto near = cost.clearance().closest_approach(path);
     if (!near || near->clearance_m >= 0) break;
-    const auto& tree = m.world.obstacles[near->obstacle];
-    Vec3 away(near->where.x() - tree.center.x(), near->where.y() - tree.center.y(), 0);
-    if (near->where.z() >= tree.top_z() || away.norm() < 1e-9)
-      away = Vec3::UnitZ();
-    else
-      away.normalize();
+    Vec3 away = Vec3::UnitZ();
+    if (near->prism) {
+      // Away from the nearest point of the building's footprint (up over its
+      // roof, or out of it when the segment is inside).
+      const auto& b = m.world.prisms[near->obstacle];
+      const Vec2 at = near->where.head<2>();
+      Vec2 nearest = b.footprint.front();
+      for (std::size_t i = 0, n = b.footprint.size(); i < n; ++i) {
+        const Vec2 &p = b.footprint[i], &q = b.footprint[(i + 1) % n];
+        const double t =
+            (q - p).squaredNorm() > 0 ? std::clamp((at - p).dot(q - p) / (q - p).squaredNorm(), 0.0, 1.0) : 0.0;
+        if ((p + t * (q - p) - at).norm() < (nearest - at).norm()) nearest = p + t * (q - p);
+      }
+      const Vec2 out = geometry::contains(b.footprint, at) ? Vec2(nearest - at) : Vec2(at - nearest);
+      if (near->where.z() < b.top_z() && out.norm() > 1e-9) away = Vec3(out.x(), out.y(), 0).normalized();
+    } else {
+      const auto& tree = m.world.obstacles[near->obstacle];
+      const Vec3 from(near->where.x() - tree.center.x(), near->where.y() - tree.center.y(), 0);
+      if (near->where.z() < tree.top_z() && from.norm() >= 1e-9) away = from.normalized();
+    }
     // Both inner ends move by the overlap; one end (beside start or goal)
     // by as much more as its lever is short.
     const std::size_t j = near->segment;

@@ -26,10 +26,21 @@ double room_beside_ends(const mission::Mission& m, const world::Cylinder& c) {
   return std::max(0.0, room);
 }
 
+// The same for a building: how far its safety margin may grow before start
+// or goal would lie inside it.
+double room_beside_ends(const mission::Mission& m, const world::Prism& b) {
+  double room = INFINITY;
+  for (const Vec3& end : {m.start, m.goal})
+    room = std::min(room, world::segment_signed_distance(b, end, end) - m.vehicle.safety_radius_m - 0.01);
+  return std::max(0.0, room);
+}
+
 mission::Mission widened(const mission::Mission& mission, double margin) {
   mission::Mission searched = mission;
   if (margin <= 0) return searched;
   for (auto& tree : searched.world.obstacles) tree.radius += std::min(margin, room_beside_ends(mission, tree));
+  for (auto& building : searched.world.prisms)
+    building.buffer_m += std::min(margin, room_beside_ends(mission, building));
   return searched;
 }
 

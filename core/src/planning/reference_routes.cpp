@@ -9,6 +9,7 @@
 #include <tuple>
 
 #include "uavplan/geometry/polygon.hpp"
+#include "uavplan/world/prism.hpp"
 
 namespace uavplan::planning {
 
@@ -16,6 +17,11 @@ namespace {
 
 constexpr double kTwoPi = 2 * M_PI;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// A building's corner circle is at least this wide (r_safe may be 0), and
+// its footprint is cleared to this much less than its reach (rounding of
+// the tangent points, which lie on the widened outline itself).
+constexpr double kMinPrismReachM = 1e-3;
+constexpr double kPrismTolerance = 1e-7;
 
 struct Circle {
   Vec2 c;
@@ -180,6 +186,8 @@ class TangentGraph {
     for (const auto& c : m.world.obstacles)
       if (c.height + r_safe > route_agl) circles_.push_back({c.center, c.radius + r_safe + o.margin_m});
     circles_ = visible_circles(std::move(circles_));
+    vertex_of_.assign(circles_.size(), -1);
+    add_prisms(m, o, route_agl);
     index_ = std::make_unique<CircleIndex>(circles_);
     start_ = m.start.head<2>();
     goal_ = m.goal.head<2>();
@@ -304,16 +312,71 @@ class TangentGraph {
   bool clear(const Vec2& a, const Vec2& b, int skip1, int skip2, double shrink = 0) const {
     const bool free = index_->each_near(a, b, [&](std::size_t k) {
       if (static_cast<int>(k) == skip1 || static_cast<int>(k) == skip2) return true;
+      if (vertex_of_[k] >= 0) return true;  // a building's corner: its footprint decides (below)
       return segment_distance(circles_[k].c, a, b) >= circles_[k].r - shrink - 1e-9;
     });
-    return free && geometry::segment_inside(area_, a, b);
+    return free && clear_of_prisms(a, b, shrink) && geometry::segment_inside(area_, a, b);
   }
+
+  // Every blocking building's footprint at least its reach (r_safe +
+  // margin) from the segment, less `shrink`; exact (world::footprint_distance).
+  bool clear_of_prisms(const Vec2& a, const Vec2& b, double shrink = 0) const {
+    for (const auto& p : prisms_) {
+      const double need = p.reach - shrink - kPrismTolerance;
+      if (std::max(a.x(), b.x()) < p.lo.x() - need || std::min(a.x(), b.x()) > p.hi.x() + need ||
+          std::max(a.y(), b.y()) < p.lo.y() - need || std::min(a.y(), b.y()) > p.hi.y() + need)
+        continue;
+      if (world::footprint_distance(p.footprint, a, b) < need) return false;
+    }
+    return true;
+  }
+
+  // A building is a polygon obstacle: its footprint widened by its reach R
+  // (r_safe + margin) is the union of the footprint, a band of width R
+  // along each edge and a disk of radius R at each corner. A shortest way
+  // round it bends only on the disks of its convex corners, within each
+  // corner's normal cone (elsewhere the disk lies inside the widened
+  // footprint): so each convex corner is a circle of the graph with the
+  // rest of its rim blocked, and every edge and node is checked against
+  // the footprints exactly. Reflex corners get no circle. The graph stays
+  // exact (the widened footprint's outline is made of those arcs and of the
+  // bitangents of neighbouring corners, which are the offset edges).
+  void add_prisms(const mission::Mission& m, const RouteOptions& o, double route_agl) {
+    const double r_safe = m.vehicle.safety_radius_m;
+    cone_.assign(circles_.size(), {0.0, 0.0});  // a tree's rim: nothing blocked of its own
+    for (const auto& b : m.world.prisms) {
+      double ground = INFINITY;
+      for (const Vec2& v : b.footprint) ground = std::min(ground, m.world.terrain.height_at(v.x(), v.y()));
+      const double reach = std::max(r_safe + b.buffer_m + o.margin_m, kMinPrismReachM);
+      if (!(b.top_z() + reach - ground > route_agl)) continue;  // flown over
+      const auto [lo, hi] = geometry::bounding_box(b.footprint);
+      prisms_.push_back({b.footprint, reach, lo, hi});
+      const auto& f = b.footprint;  // counter-clockwise
+      for (std::size_t i = 0, n = f.size(); i < n; ++i) {
+        const Vec2 &prev = f[(i + n - 1) % n], &v = f[i], &next = f[(i + 1) % n];
+        const Vec2 in = (v - prev).normalized(), out = (next - v).normalized();
+        if (in.x() * out.y() - in.y() * out.x() <= 0) continue;  // reflex or straight: no bend here
+        // The normal cone: from the outward normal of the edge in to that of
+        // the edge out (counter-clockwise); its complement is blocked.
+        const double from = std::atan2(-in.x(), in.y()), to = std::atan2(-out.x(), out.y());
+        double width = to - from;
+        if (width < 0) width += kTwoPi;
+        circles_.push_back({v, reach});
+        vertex_of_.push_back(static_cast<int>(prisms_.size()) - 1);
+        cone_.push_back({from + 0.5 * width + M_PI, M_PI - 0.5 * width - 1e-9});
+      }
+    }
+  }
+
+  // A point no building's widened footprint holds.
+  bool point_clear_of_prisms(const Vec2& q) const { return clear_of_prisms(q, q); }
 
   // A point of circle k at angle t: free of the other circles (its blocked
   // intervals) and inside the area.
   bool on_circle_free(int k, double t) const {
     for (const auto& [centre, half] : blocked_[static_cast<std::size_t>(k)])
       if (angular_distance(t, centre) < half) return false;
+    if (near_prism_[static_cast<std::size_t>(k)] && !point_clear_of_prisms(on(k, t))) return false;
     return !near_edge_[static_cast<std::size_t>(k)] || geometry::contains(area_, on(k, t));
   }
 
@@ -328,6 +391,7 @@ class TangentGraph {
   void find_overlaps() {
     blocked_.assign(circles_.size(), {});
     near_edge_.assign(circles_.size(), false);
+    near_prism_.assign(circles_.size(), false);
     for (std::size_t k = 0; k < circles_.size(); ++k) {
       const Circle& ck = circles_[k];
       index_->each_near(ck.c, ck.c, [&](std::size_t j) {
@@ -351,6 +415,10 @@ class TangentGraph {
       for (std::size_t e = 0; e < area_.size() && !near_edge_[k]; ++e)
         near_edge_[k] = segment_distance(ck.c, area_[e], area_[(e + 1) % area_.size()]) <= ck.r;
       if (!near_edge_[k] && !geometry::contains(area_, ck.c)) near_edge_[k] = true;  // outside: check each point
+      if (cone_[k].second > 0) blocked_[k].push_back(cone_[k]);  // a building's corner: only its cone is free
+      for (const auto& p : prisms_)
+        if (!near_prism_[k] && world::footprint_distance(p.footprint, ck.c, ck.c) < ck.r + p.reach)
+          near_prism_[k] = true;
     }
   }
 
@@ -363,10 +431,14 @@ class TangentGraph {
       const double gap = rel <= span ? 0.0 : std::min(rel - span, kTwoPi - rel);
       if (gap < half) return false;
     }
-    if (!near_edge_[static_cast<std::size_t>(k)]) return true;
+    const auto kk = static_cast<std::size_t>(k);
+    if (!near_edge_[kk] && !near_prism_[kk]) return true;
     const int samples = std::max(2, static_cast<int>(std::ceil(span / 0.05)));
-    for (int s = 1; s < samples; ++s)
-      if (!geometry::contains(area_, on(k, ta + span * s / samples))) return false;
+    for (int s = 1; s < samples; ++s) {
+      const Vec2 q = on(k, ta + span * s / samples);
+      if ((near_edge_[kk] && !geometry::contains(area_, q)) || (near_prism_[kk] && !point_clear_of_prisms(q)))
+        return false;
+    }
     return true;
   }
 
@@ -436,9 +508,9 @@ class TangentGraph {
     // to start, goal, the other corners and the circles' tangent points.
     std::vector<int> corners;
     for (const Vec2& q : geometry::reflex_corners(area_, kReflexCornerInsetM)) {
-      if (!geometry::contains(area_, q) ||
+      if (!geometry::contains(area_, q) || !point_clear_of_prisms(q) ||
           !index_->each_near(q, q, [&](std::size_t k) { return (q - circles_[k].c).norm() >= circles_[k].r; }))
-        continue;  // inside a tree's margin: no way passes here
+        continue;  // inside a tree's or a building's margin: no way passes here
       pos_.push_back(q);
       const int id = static_cast<int>(pos_.size()) - 1;
       for (int other : {0, 1})
@@ -510,6 +582,16 @@ class TangentGraph {
   std::vector<std::vector<std::pair<double, int>>> angles_;
   std::vector<std::vector<std::pair<double, double>>> blocked_;
   std::vector<bool> near_edge_;
+  // The buildings that block, each footprint with its reach and box.
+  struct PrismShape {
+    geometry::Polygon footprint;
+    double reach;
+    Vec2 lo, hi;
+  };
+  std::vector<PrismShape> prisms_;
+  std::vector<int> vertex_of_;                   // per circle: the building whose corner it is, or -1
+  std::vector<std::pair<double, double>> cone_;  // per circle: the blocked rest of a corner's rim
+  std::vector<bool> near_prism_;                 // per circle: a building's widened footprint reaches it
   mutable std::vector<std::pair<int, int>> route_;
 };
 
@@ -672,8 +754,9 @@ std::optional<std::string> no_route_reason(const mission::Mission& m) {
   o.margin_m = 0;
   o.flight_agl_m = m.band.max_m;  // trees lower than the band's top can be flown over
   if (!reference_routes(m, o).empty()) return std::nullopt;
-  return "no route exists: the obstacles that rise above the altitude band (r + r_safe around each) and the "
-         "area's edge separate the start from the goal";
+  return std::string("no route exists: the obstacles that rise above the altitude band (r + r_safe around each") +
+         (m.world.prisms.empty() ? "" : " tree, r_safe around each building") +
+         ") and the area's edge separate the start from the goal";
 }
 
 std::optional<int> waypoints_for(const std::vector<ReferenceRoute>& routes) {

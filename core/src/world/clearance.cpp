@@ -71,7 +71,8 @@ double segment_signed_distance(const Cylinder& c, const Vec3& a, const Vec3& b) 
 }
 
 ClearanceChecker::ClearanceChecker(const World& world, double safety_radius_m)
-    : cylinders_(world.obstacles), safety_radius_(safety_radius_m) {
+    : cylinders_(world.obstacles), prisms_(world.prisms), safety_radius_(safety_radius_m) {
+  prism_index_ = PrismIndex(prisms_, safety_radius_);
   if (cylinders_.empty()) return;
   double x_hi = -std::numeric_limits<double>::infinity(), y_hi = x_hi;
   x0_ = y0_ = std::numeric_limits<double>::infinity();
@@ -119,16 +120,21 @@ void ClearanceChecker::for_each_near(const Vec3& a, const Vec3& b, double reach,
 bool ClearanceChecker::collision_free(const Path& path) const {
   const double reach = max_radius_ + safety_radius_;
   bool free = true;
-  for (std::size_t j = 0; free && j + 1 < path.size(); ++j)
+  thread_local std::vector<std::size_t> near;
+  for (std::size_t j = 0; free && j + 1 < path.size(); ++j) {
     for_each_near(path[j], path[j + 1], reach, [&](std::size_t k) {
       free = segment_signed_distance(cylinders_[k], path[j], path[j + 1]) > safety_radius_;
       return free;
     });
+    prism_index_.near(path[j].head<2>(), path[j + 1].head<2>(), 0, near);
+    for (std::size_t k : near)
+      if (free && !(segment_signed_distance(prisms_[k], path[j], path[j + 1]) > safety_radius_)) free = false;
+  }
   return free;
 }
 
 std::optional<ClosestApproach> ClearanceChecker::closest_approach(const Path& path) const {
-  if (cylinders_.empty() || path.empty()) return std::nullopt;
+  if ((cylinders_.empty() && prisms_.empty()) || path.empty()) return std::nullopt;
   const Path single{path.front(), path.front()};
   const Path& p = path.size() == 1 ? single : path;
   std::optional<ClosestApproach> best;
@@ -144,18 +150,31 @@ std::optional<ClosestApproach> ClearanceChecker::closest_approach(const Path& pa
       const auto consider = [&](std::size_t k) {
         const auto [t, d] = closest_on_segment(cylinders_[k], p[j], p[j + 1]);
         if (!best || d - safety_radius_ < best->clearance_m)
-          best = ClosestApproach{j, k, p[j] + t * (p[j + 1] - p[j]), d - safety_radius_};
+          best = ClosestApproach{j, k, false, p[j] + t * (p[j + 1] - p[j]), d - safety_radius_};
         return true;
       };
       if (everything)
         for (std::size_t k = 0; k < cylinders_.size(); ++k) consider(k);
       else
         for_each_near(p[j], p[j + 1], max_radius_ + safety_radius_ + extra, consider);
+      const auto consider_prism = [&](std::size_t k) {
+        Vec3 where = p[j];
+        const double d = segment_signed_distance(prisms_[k], p[j], p[j + 1], &where);
+        if (!best || d - safety_radius_ < best->clearance_m)
+          best = ClosestApproach{j, k, true, where, d - safety_radius_};
+      };
+      thread_local std::vector<std::size_t> near;
+      if (everything)
+        for (std::size_t k = 0; k < prisms_.size(); ++k) consider_prism(k);
+      else
+        prism_index_.near(p[j].head<2>(), p[j + 1].head<2>(), extra, near);
+      if (!everything)
+        for (std::size_t k : near) consider_prism(k);
     }
     if (everything || (best && best->clearance_m <= extra)) break;
   }
   // Only a non-finite path finds nothing: it is not clear of anything.
-  if (!best) best = ClosestApproach{0, 0, p[0], std::numeric_limits<double>::quiet_NaN()};
+  if (!best) best = ClosestApproach{0, 0, false, p[0], std::numeric_limits<double>::quiet_NaN()};
   return best;
 }
 

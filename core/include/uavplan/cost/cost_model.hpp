@@ -6,6 +6,7 @@
 
 #include "uavplan/cost/cost_breakdown.hpp"
 #include "uavplan/cost/energy_model.hpp"
+#include "uavplan/cost/prism_safety.hpp"
 #include "uavplan/geometry/bucketed_keys.hpp"
 #include "uavplan/mission/mission.hpp"
 #include "uavplan/world/clearance.hpp"
@@ -90,6 +91,7 @@ class CostModel {
   EnergyModel energy_;
   world::ClearanceChecker clearance_;
   ObstacleTable obstacles_;
+  PrismSafety prisms_;  // the buildings' part of J_safe (prism_safety.hpp)
   double p_energy_;
 };
 

@@ -12,13 +12,16 @@
 //   trees      Point (base; radius, height)   mission-trees.geojson
 //   path       LineString Z                   mission-path.geojson
 //   waypoints  Point Z                        mission-waypoints.geojson
+//   buildings  Polygon (footprint; height)    mission-buildings.geojson (with prisms)
 //
 // GeoJSON (RFC 7946) is lon, lat, metres AMSL. The KML is for Google Earth:
 // the path and waypoints `relativeToGround` at their planned height above
 // the terrain (so they sit right on Google Earth's terrain whatever the
 // mission's ref_alt_m), each tree a ring at its height, extruded into a
-// cylinder, with its safety ring (r + r_safe) around it; its folders field,
-// trees, margins (LineStrings), path (LineString) and waypoints (Points).
+// cylinder, with its safety ring (r + r_safe) around it, each building its
+// footprint at its top, extruded into a prism; its folders field, trees,
+// margins (LineStrings), buildings (Polygons), path (LineString) and
+// waypoints (Points).
 // Attribute names have at most 10 characters (Shapefile's limit).
 #include <string>
 #include <vector>
@@ -36,7 +39,7 @@ struct GisFile {
 /// output (KML, GeoJSON, the report, the plots).
 std::string waypoint_name(std::size_t i, std::size_t count);
 
-/// The four GeoJSON layers. Throws std::invalid_argument for a mission
+/// The four GeoJSON layers, and mission-buildings.geojson when there are prisms. Throws std::invalid_argument for a mission
 /// without a geodetic reference.
 std::vector<GisFile> to_geojson_layers(const mission::Mission& mission, const Path& path);
 

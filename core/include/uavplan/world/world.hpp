@@ -4,6 +4,7 @@
 
 #include "uavplan/geometry/polygon.hpp"
 #include "uavplan/world/cylinder.hpp"
+#include "uavplan/world/prism.hpp"
 #include "uavplan/world/terrain.hpp"
 
 namespace uavplan::world {
@@ -40,8 +41,10 @@ struct World {
   Area area;
   Terrain terrain = Terrain::flat(0);
   std::vector<Cylinder> obstacles;
+  std::vector<Prism> prisms;  ///< buildings: polygon footprints with a height (prism.hpp)
 
-  /// Sets every obstacle's base to the terrain height at its centre.
+  /// Sets every cylinder's base to the terrain height at its centre and
+  /// every prism's to the highest terrain under its footprint.
   void settle_obstacles_on_terrain();
 };
 
