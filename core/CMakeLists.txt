@@ -15,6 +15,7 @@ add_library(uavplan_core
   src/cost/energy_model.cpp
   src/cost/cost_model.cpp
   src/cost/prism_safety.cpp
+  src/cost/held_flight.cpp
   src/cost/flight_checks.cpp
   src/geometry/polygon.cpp
   src/optim/particle_swarm.cpp
@@ -43,6 +44,8 @@ add_library(uavplan_core
   src/io/result_json.cpp
   src/io/mission_planner_wpl.cpp
   src/io/gcs_formats.cpp
+  src/io/vehicle_mission.cpp
+  src/io/mavlink_commands.cpp
   src/io/gis_layers.cpp
   src/io/path_file.cpp
   src/io/speed_commands.cpp

@@ -19,6 +19,7 @@ add_executable(uavplan_unit_tests
   unit/test_planning.cpp
   unit/test_prisms.cpp
   unit/test_geodata.cpp
+  unit/test_vehicle_mission.cpp
 )
 target_link_libraries(uavplan_unit_tests PRIVATE uavplan::core fcl yaml-cpp GDAL::GDAL GTest::gtest_main)  # FCL: cross-checks; GDAL: fixtures
 if(UAVPLAN_SANITIZE)

@@ -39,7 +39,12 @@ FlightChecks check_flight(const world::Area& area, const world::Terrain& terrain
     const Vec3& a = path[j];
     const Vec3& b = path.size() == 1 ? path[0] : path[j + 1];
     const double length = (b - a).norm();
-    const double steps = std::min(std::ceil(length / kFlightCheckSpacingM), kMaxSamplesPerSegment);
+    // On flat terrain the height above it is linear along a segment: its
+    // ends are its samples' extremes, the same verdict and worst sample as
+    // every 0.25 m (and a path that leaves the area by 100 km is judged in
+    // microseconds, issue 28).
+    const double steps = terrain.is_flat() ? std::min(std::ceil(length / kFlightCheckSpacingM), 1.0)
+                                           : std::min(std::ceil(length / kFlightCheckSpacingM), kMaxSamplesPerSegment);
     const auto count = static_cast<std::size_t>(std::isfinite(steps) ? steps : kMaxSamplesPerSegment);
     for (std::size_t i = 0; i <= count; ++i) {
       const Vec3 p = count == 0 ? a : Vec3(a + (static_cast<double>(i) / static_cast<double>(count)) * (b - a));

@@ -2,11 +2,14 @@
 
 #include <cpl_conv.h>
 #include <cpl_error.h>
+#include <cpl_vsi.h>
 #include <gdal_priv.h>
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -216,8 +219,14 @@ std::string text_field(OGRFeature& f, std::initializer_list<const char*> names) 
 void check_esri_ascii_header(const std::string& local, const std::string& file) {
   GDALDriverH driver = GDALIdentifyDriverEx(local.c_str(), GDAL_OF_RASTER, kRasterDrivers, nullptr);
   if (!driver || std::string(GDALGetDescription(driver)) != "AAIGrid") return;
-  std::ifstream in(local);
-  if (!in) fail(file, "cannot be opened");
+  // The header only: its first lines (through VSI, so that a copy in
+  // GDAL's memory reads the same).
+  VSILFILE* f = VSIFOpenL(local.c_str(), "rb");
+  if (!f) fail(file, "cannot be opened");
+  std::string head(16384, '\0');
+  head.resize(VSIFReadL(head.data(), 1, head.size(), f));
+  VSIFCloseL(f);
+  std::istringstream in(head);
   world::read_esri_ascii_header(in, io::printable(file));
 }
 
@@ -477,11 +486,58 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
   return out;
 }
 
+namespace {
+
+// GDAL's ESRI grid reader does not skip a byte-order mark (a Windows
+// editor's): a text raster that starts with one is given to GDAL as a copy
+// without it in GDAL's memory file system, with its .prj beside it.
+class WithoutBom {
+ public:
+  explicit WithoutBom(const std::string& local) : path_(local) {
+    std::ifstream in(local, std::ios::binary);
+    char head[3] = {};
+    if (!in.read(head, 3) || std::string(head, 3) != "\xef\xbb\xbf") return;
+    static std::atomic<unsigned> count{0};
+    const std::string dir = "/vsimem/uavplan-" + std::to_string(::getpid()) + "-" + std::to_string(count++);
+    const std::filesystem::path source(local);
+    path_ = dir + "/" + source.filename().string();
+    copy(in, path_);
+    std::filesystem::path prj = source;
+    prj.replace_extension(".prj");
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(prj, ec) && std::filesystem::file_size(prj, ec) < (1u << 20)) {
+      std::ifstream p(prj, std::ios::binary);
+      copy(p, dir + "/" + prj.filename().string());
+    }
+  }
+  ~WithoutBom() {
+    for (const auto& m : made_) VSIUnlink(m.c_str());
+  }
+  WithoutBom(const WithoutBom&) = delete;
+  WithoutBom& operator=(const WithoutBom&) = delete;
+  [[nodiscard]] const std::string& path() const { return path_; }
+
+ private:
+  void copy(std::istream& in, const std::string& to) {
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    VSILFILE* f = VSIFOpenL(to.c_str(), "wb");
+    if (!f) return;
+    VSIFWriteL(bytes.data(), 1, bytes.size(), f);
+    VSIFCloseL(f);
+    made_.push_back(to);
+  }
+  std::string path_;
+  std::vector<std::string> made_;
+};
+
+}  // namespace
+
 world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame& frame, const world::Area& box,
                               std::size_t max_cells) {
   init_gdal();
   const ReadDeadline deadline(file);
-  const std::string local = local_file(file);
+  const WithoutBom text(local_file(file));
+  const std::string& local = text.path();
   CPLErrorReset();
   check_esri_ascii_header(local, file);
   Dataset ds(static_cast<GDALDataset*>(

@@ -8,8 +8,7 @@
 #include <stdexcept>
 
 #include "uavplan/cost/energy_model.hpp"
-#include "uavplan/io/json_reader.hpp"
-#include "uavplan/io/number_text.hpp"
+#include "uavplan/io/mavlink_commands.hpp"
 #include "uavplan/io/speed_commands.hpp"
 #include "uavplan/mission/limits.hpp"
 
@@ -17,9 +16,8 @@ namespace uavplan::io {
 
 namespace {
 
-// MAVLink ids shared with mission_planner_wpl.cpp.
-constexpr int kNavWaypoint = 16, kNavLand = 21, kNavTakeoff = 22, kDoChangeSpeed = 178;
-constexpr int kFrameGlobal = 0, kFrameRelativeAlt = 3, kFrameTerrainAlt = 10;
+using mavlink::kDoChangeSpeed, mavlink::kNavLand, mavlink::kNavTakeoff, mavlink::kNavWaypoint;
+constexpr int kFrameRelativeAlt = mavlink::kFrameGlobalRelativeAlt;
 
 const geodesy::LocalFrame& frame_of(const mission::Mission& m) {
   if (!m.geo) throw std::invalid_argument("this format needs a mission with a geodetic reference");
@@ -179,134 +177,6 @@ std::string to_qgc_plan(const mission::Mission& m, const Path& path, const std::
       {"uavplan",
        {{"energy_model", mission::to_string(m.vehicle.energy.model)}, {"flight_time_s", total_time}, {"legs", legs}}}};
   return plan.dump(2) + "\n";
-}
-
-namespace {
-
-// One mission item, whatever file it came from.
-struct Item {
-  int command = 0;
-  int frame = 0;
-  double lat = 0, lon = 0, alt = 0;
-  double speed = 0;  // DO_CHANGE_SPEED's param 2
-};
-
-Path path_from_items(const mission::Mission& m, const std::string& file, double home_alt,
-                     const std::vector<Item>& items, std::vector<std::optional<double>>* commanded) {
-  const auto& geo = frame_of(m);
-  if (items.size() > mission::limits::kMaxPathPoints)
-    throw std::runtime_error(file + ": " + std::to_string(items.size()) + " items; at most " +
-                             std::to_string(mission::limits::kMaxPathPoints));
-  Path path;
-  for (std::size_t i = 0; i < items.size(); ++i) {
-    const Item& it = items[i];
-    if (it.command == kDoChangeSpeed && commanded && !path.empty()) {
-      // It takes effect on the segment from the last waypoint; -1 is "no change".
-      if (!std::isfinite(it.speed) || it.speed > 1e3)
-        throw std::runtime_error(file + ": item " + std::to_string(i) + ": DO_CHANGE_SPEED: bad speed");
-      commanded->resize(path.size());
-      if (it.speed > 0) commanded->back() = it.speed;
-    }
-    if (it.command != kNavWaypoint && it.command != kNavTakeoff) continue;  // other DO_ commands, LAND
-    if (!std::isfinite(it.lat) || !std::isfinite(it.lon) || !std::isfinite(it.alt) || std::abs(it.lat) > 90 ||
-        std::abs(it.lon) > 180 || std::abs(it.alt) > 1e5)
-      throw std::runtime_error(file + ": item " + std::to_string(i) + ": bad position");
-    if (const double d = geo.distance_m(it.lat, it.lon); !(d <= mission::limits::kMaxGeodeticDistanceM))
-      throw std::runtime_error(file + ": item " + std::to_string(i) + ": " + io::number_text(std::round(d / 100) / 10) +
-                               " km from the mission's area (at most 141 km)");
-    const Vec2 xy = geo.to_enu(it.lat, it.lon);
-    double amsl = 0;
-    if (it.frame == kFrameGlobal)
-      amsl = it.alt;
-    else if (it.frame == kFrameRelativeAlt)
-      amsl = home_alt + it.alt;
-    else if (it.frame == kFrameTerrainAlt)
-      amsl = geo.ref_alt_m() + m.world.terrain.height_at(xy.x(), xy.y()) + it.alt;
-    else
-      throw std::runtime_error(file + ": item " + std::to_string(i) + ": frame " + std::to_string(it.frame) +
-                               " is not supported (expected 0, 3 or 10)");
-    path.emplace_back(xy.x(), xy.y(), amsl - geo.ref_alt_m());
-  }
-  if (path.size() < 2) throw std::runtime_error(file + ": fewer than 2 TAKEOFF or NAV_WAYPOINT items");
-  if (commanded) commanded->resize(path.size() - 1);
-  return path;
-}
-
-Path read_wpl(const mission::Mission& m, const std::string& file, const std::string& text,
-              std::vector<std::optional<double>>* commanded) {
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("QGC WPL 110", 0) != 0) throw std::runtime_error(file + ":1: expected 'QGC WPL 110'");
-  std::vector<Item> items;
-  double home_alt = NAN;
-  for (int number = 2; std::getline(in, line); ++number) {
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::istringstream fields(line);
-    double v[12];
-    for (double& x : v)
-      if (!(fields >> x))
-        throw std::runtime_error(file + ":" + std::to_string(number) + ": expected 12 tab-separated numbers");
-    Item it{static_cast<int>(v[3]), static_cast<int>(v[2]), v[8], v[9], v[10], v[5]};
-    if (items.empty() && std::isnan(home_alt) && v[0] == 0) {  // row 0: home, AMSL
-      home_alt = v[10];
-      continue;
-    }
-    items.push_back(it);
-  }
-  if (std::isnan(home_alt)) throw std::runtime_error(file + ": no home row (index 0)");
-  return path_from_items(m, file, home_alt, items, commanded);
-}
-
-Path read_plan(const mission::Mission& m, const std::string& file, const std::string& text,
-               std::vector<std::optional<double>>* commanded) {
-  const nlohmann::json j = parse_json(file, text);
-  const auto number = [&](const nlohmann::json& v, const std::string& what) {
-    if (!v.is_number()) throw std::runtime_error(file + ": " + what + ": expected a number");
-    return v.get<double>();
-  };
-  if (!j.is_object() || string_member(j, "fileType", "", file) != "Plan" || !j.contains("mission") ||
-      !j["mission"].is_object())
-    throw std::runtime_error(file + ": expected a QGroundControl plan (fileType \"Plan\" with a mission)");
-  const auto& mission = j["mission"];
-  if (!mission.contains("plannedHomePosition") || !mission["plannedHomePosition"].is_array() ||
-      mission["plannedHomePosition"].size() != 3)
-    throw std::runtime_error(file + ": mission.plannedHomePosition: expected [lat, lon, alt]");
-  const double home_alt = number(mission["plannedHomePosition"][2], "mission.plannedHomePosition[2]");
-  if (!mission.contains("items") || !mission["items"].is_array())
-    throw std::runtime_error(file + ": mission.items: expected a list");
-  std::vector<Item> items;
-  for (std::size_t i = 0; i < mission["items"].size(); ++i) {
-    const auto& it = mission["items"][i];
-    const std::string where = "mission.items[" + std::to_string(i) + "]";
-    if (!it.is_object() || string_member(it, "type", "", file, where) != "SimpleItem")
-      throw std::runtime_error(file + ": " + where + ": only SimpleItem is supported");
-    if (!it.contains("params") || !it["params"].is_array() || it["params"].size() != 7)
-      throw std::runtime_error(file + ": " + where + ".params: expected 7 values");
-    const int command = static_cast<int>(number(it.value("command", nlohmann::json()), where + ".command"));
-    if (command == kDoChangeSpeed) {
-      items.push_back({command, 0, 0, 0, 0, number(it["params"][1], where + ".params[1]")});
-      continue;
-    }
-    if (command != kNavWaypoint && command != kNavTakeoff) {
-      items.push_back({command, 0, 0, 0, 0, 0});
-      continue;
-    }
-    const auto& p = it["params"];
-    items.push_back({command, static_cast<int>(number(it.value("frame", nlohmann::json()), where + ".frame")),
-                     number(p[4], where + ".params[4]"), number(p[5], where + ".params[5]"),
-                     number(p[6], where + ".params[6]"), 0});
-  }
-  return path_from_items(m, file, home_alt, items, commanded);
-}
-
-}  // namespace
-
-Path read_vehicle_file(const mission::Mission& m, const std::string& file, const std::string& text,
-                       std::vector<std::optional<double>>* commanded) {
-  const auto first = text.find_first_not_of(" \t\r\n");
-  if (first != std::string::npos && text[first] == '{') return read_plan(m, file, text, commanded);
-  return read_wpl(m, file, text, commanded);
 }
 
 }  // namespace uavplan::io

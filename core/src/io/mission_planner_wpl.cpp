@@ -4,15 +4,15 @@
 #include <stdexcept>
 
 #include "uavplan/cost/energy_model.hpp"
+#include "uavplan/io/mavlink_commands.hpp"
 #include "uavplan/io/speed_commands.hpp"
 
 namespace uavplan::io {
 
 namespace {
 
-// MAVLink command ids and frames used by the file.
-constexpr int kNavWaypoint = 16, kNavLand = 21, kNavTakeoff = 22, kDoChangeSpeed = 178;
-constexpr int kFrameGlobal = 0, kFrameRelativeAlt = 3;
+using mavlink::kDoChangeSpeed, mavlink::kFrameGlobal, mavlink::kNavLand, mavlink::kNavTakeoff, mavlink::kNavWaypoint;
+constexpr int kFrameRelativeAlt = mavlink::kFrameGlobalRelativeAlt;
 
 // 1e-9 degrees is 0.1 mm: the file holds the planned positions to better
 // than a millimetre.

@@ -109,7 +109,9 @@ class Reader {
     if (!node.IsScalar()) fail(node, path, "expected a string");
     // Ids, names and file names reach the terminal: no control characters.
     if (!io::is_printable(node.Scalar()))
-      fail(node, path, "contains a control character or bytes that are not UTF-8: '" + shown(node.Scalar()) + "'");
+      fail(node, path,
+           "contains a control character (or a bidi or invisible one) or bytes that are not UTF-8: '" +
+               shown(node.Scalar()) + "'");
     return node.Scalar();
   }
 

@@ -18,9 +18,17 @@ std::string unscorable(const Path& path) {
   if (path.size() > mission::limits::kMaxPathPoints)
     return "the path has " + std::to_string(path.size()) + " points, more than " +
            std::to_string(mission::limits::kMaxPathPoints);
-  for (std::size_t i = 0; i < path.size(); ++i)
+  double length = 0;
+  for (std::size_t i = 0; i < path.size(); ++i) {
     if (!path[i].allFinite() || path[i].cwiseAbs().maxCoeff() > mission::limits::kMaxCoordinateM)
       return "point " + std::to_string(i) + " is not a finite position in the area's frame";
+    if (i > 0) length += (path[i] - path[i - 1]).norm();
+  }
+  // The flight checks sample every 0.25 m: a path longer than any flight
+  // would keep this process busy for hours (issue 28).
+  if (length > mission::limits::kMaxScoredPathM)
+    return "the path is " + std::to_string(static_cast<long long>(length / 1000)) + " km long, more than " +
+           std::to_string(static_cast<long long>(mission::limits::kMaxScoredPathM / 1000)) + " km";
   return {};
 }
 

@@ -91,6 +91,15 @@ std::string header_line(std::istream& in, const std::string& where) {
 std::map<std::string, std::string> read_esri_ascii_header(std::istream& in, const std::string& shown) {
   std::map<std::string, std::string> header;
   std::map<std::string, int> first_line;
+  // A byte-order mark (a Windows editor's) before the first key is no part of it.
+  if (in.peek() == 0xef) {
+    char bom[3] = {};
+    in.read(bom, 3);
+    if (!(in.gcount() == 3 && bom[1] == '\xbb' && bom[2] == '\xbf')) {
+      in.clear();
+      in.seekg(0);
+    }
+  }
   for (int line = 1; at_header_line(in, line); ++line) {
     const std::string where = shown + ":" + std::to_string(line);
     if (header.size() == kMaxHeaderLines)

@@ -27,12 +27,6 @@ std::string to_qgc_plan(const mission::Mission& mission, const Path& path, const
 /// The same at the mission's cruise speed.
 std::string to_qgc_plan(const mission::Mission& mission, const Path& path);
 
-/// A path read back from a vehicle file (.waypoints or .plan), in the
-/// mission's ENU frame: the take-off point at its altitude, then every
-/// NAV_WAYPOINT. `commanded`, when given, receives per segment the
-/// DO_CHANGE_SPEED speed commanded on it (nullopt: none there). Throws
-/// std::runtime_error naming the file and the row.
-Path read_vehicle_file(const mission::Mission& mission, const std::string& file, const std::string& text,
-                       std::vector<std::optional<double>>* commanded = nullptr);
+// Reading a vehicle file back: vehicle_mission.hpp.
 
 }  // namespace uavplan::io

@@ -1,0 +1,61 @@
+#include "uavplan/cost/held_flight.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace uavplan::cost {
+
+double hover_power_w(const mission::Mission& mission, const EnergyModel& energy) {
+  if (const MomentumFlight* f = energy.momentum()) return f->cruise_power_w(Vec3::UnitX(), 0.0);
+  return mission.vehicle.energy.p_hover_w;
+}
+
+CostBreakdown breakdown_with_stops(const mission::Mission& mission, const CostModel& cost, const Path& path,
+                                   const std::vector<double>& speeds, const std::vector<bool>& stop,
+                                   const std::vector<double>& hold_s) {
+  if (stop.size() != path.size() || hold_s.size() != path.size() ||
+      (!speeds.empty() && speeds.size() + 1 != path.size()))
+    throw std::invalid_argument("breakdown_with_stops: one stop and hold per point, one speed per segment");
+  CostBreakdown b = cost.breakdown(path, speeds);
+  const EnergyModel& energy = cost.energy();
+  // The pieces between stops, each flown from rest to rest.
+  double time = 0, joules = 0, max_airspeed = 0;
+  bool within_limits = true;
+  std::vector<double> flown_speeds, leg_times;
+  std::size_t from = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    if (!stop[i] && i + 1 < path.size()) continue;
+    const Path piece(path.begin() + static_cast<std::ptrdiff_t>(from),
+                     path.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+    const std::vector<double> piece_speeds =
+        speeds.empty() ? std::vector<double>{}
+                       : std::vector<double>(speeds.begin() + static_cast<std::ptrdiff_t>(from),
+                                             speeds.begin() + static_cast<std::ptrdiff_t>(i));
+    const FlightProfile f = energy.fly(piece, piece_speeds);
+    time += f.time_s;
+    joules += f.energy_j;
+    within_limits = within_limits && f.within_limits;
+    max_airspeed = std::max(max_airspeed, f.max_airspeed_mps);
+    flown_speeds.insert(flown_speeds.end(), f.speeds_mps.begin(), f.speeds_mps.end());
+    leg_times.insert(leg_times.end(), f.leg_time_s.begin(), f.leg_time_s.end());
+    from = i;
+  }
+  double held = 0;
+  for (const double h : hold_s) held += std::max(0.0, h);
+  time += held;
+  joules += held * hover_power_w(mission, energy);
+  b.energy_J = joules;
+  b.J_energy = joules / energy.e_max_j();
+  b.J_total = b.J_range + b.J_safe + b.J_task + b.J_area + cost.energy_weight() * b.J_energy;
+  b.flight_time_s = time;
+  b.battery_percent = 100 * joules / energy.e_max_j();
+  b.within_limits = within_limits;
+  b.max_airspeed_mps = max_airspeed;
+  b.within_battery = joules <= (1 - energy.reserve()) * energy.e_max_j();
+  b.flyable = b.feasible && b.above_terrain && b.within_band && b.inside_area && b.within_limits && b.within_battery;
+  if (flown_speeds.size() + 1 == path.size()) b.speeds_mps = flown_speeds;
+  if (leg_times.size() + 1 == path.size()) b.leg_time_s = leg_times;
+  return b;
+}
+
+}  // namespace uavplan::cost
