@@ -14,8 +14,6 @@
 #include <stdexcept>
 #include <thread>
 
-extern char** environ;
-
 namespace uavplan::cli {
 
 namespace {
@@ -46,10 +44,17 @@ std::optional<std::string> run_gnuplot(const std::string& cwd, const std::string
   posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addchdir_np(&actions, cwd.c_str());
-  std::string program = "gnuplot", arg = script;
-  char* argv[] = {program.data(), arg.data(), nullptr};
+  // No start-up file and none of the user's settings (issue 28: a
+  // ~/.gnuplot with `set datafile separator ","` removed every tree from the
+  // top view): --default-settings reads no gnuplotrc or ~/.gnuplot, and the
+  // environment is a fixed one, so that GNUPLOT_LIB, GNUTERM, GDFONTPATH,
+  // GNUPLOT_DRIVER_DIR and HOME's files play no part.
+  std::string program = "gnuplot", defaults = "--default-settings", arg = script;
+  char* argv[] = {program.data(), defaults.data(), arg.data(), nullptr};
+  std::string path = "PATH=/usr/local/bin:/usr/bin:/bin", lang = "LC_ALL=C.UTF-8", home = "HOME=" + cwd;
+  char* envp[] = {path.data(), lang.data(), home.data(), nullptr};
   pid_t pid = 0;
-  const int spawned = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, environ);
+  const int spawned = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv, envp);
   posix_spawn_file_actions_destroy(&actions);
   if (spawned != 0) return std::string("cannot run gnuplot (") + std::strerror(spawned) + "; is it installed?)";
   int status = 0;

@@ -1,6 +1,13 @@
 // uavplan: the ground-control-station client.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <new>
@@ -64,10 +71,78 @@ std::string nearest_command(const std::string& typed, const std::vector<std::str
   return best_distance <= std::max<std::size_t>(2, typed.size() / 3) ? best : std::string();
 }
 
+// Every number on the command line as a person means it (issue 28:
+// CLI11 reads integers in C's base 0, so `--seed 010` was 8 and `--seed
+// 008` out of range; `--deadline nan` passed every range check): integers
+// are decimal (leading zeros allowed, no 0x, 0b or 0o), floating-point
+// options finite. Applied to every option of every command by its type.
+void numbers_as_meant(CLI::App& app) {
+  const auto decimal = CLI::Validator(
+      [](std::string& value) -> std::string {
+        std::size_t i = value.find_first_not_of(" \t");
+        if (i == std::string::npos) return "expected a decimal integer, got '" + value + "'";
+        std::string sign;
+        if (value[i] == '+' || value[i] == '-') sign = value[i] == '-' ? "-" : "", ++i;
+        const std::size_t end = value.find_last_not_of(" \t") + 1;
+        std::string digits = value.substr(i, end - i);
+        if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos)
+          return "expected a decimal integer, got '" + value + "'";
+        digits.erase(0, std::min(digits.find_first_not_of('0'), digits.size() - 1));
+        value = sign + digits;
+        return {};
+      },
+      "", "decimal");
+  const auto finite = CLI::Validator(
+      [](std::string& value) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(value.c_str(), &end);
+        if (value.find_first_of("xXpP") != std::string::npos || !std::isfinite(v))
+          return "expected a finite decimal number, got '" + value + "'";
+        return {};
+      },
+      "", "finite");
+  for (CLI::Option* option : app.get_options()) {
+    const std::string type = option->get_type_name();
+    if (type.rfind("INT", 0) == 0 || type.rfind("UINT", 0) == 0)
+      option->transform(decimal);
+    else if (type.rfind("FLOAT", 0) == 0)
+      option->transform(finite);
+  }
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) numbers_as_meant(*sub);
+}
+
 }  // namespace
+
+// A standard stream the caller closed: its number held by /dev/null, so
+// that no file this process opens becomes "stdout" and gets the summary;
+// a closed stdout is then said as the write error it is.
+bool occupy_closed_streams() {
+  bool stdout_closed = false;
+  for (int fd = 0; fd <= 2; ++fd)
+    if (::fcntl(fd, F_GETFD) < 0 && errno == EBADF) {
+      if (fd == 1) stdout_closed = true;
+      if (::open("/dev/null", fd == 0 ? O_RDONLY : O_WRONLY) != fd) std::_Exit(uavplan::cli::kSystemError);
+    }
+  return stdout_closed;
+}
+
+// The summary or JSON the command printed must have reached stdout: a full
+// disk, a closed pipe or a closed stream is exit 4 with a message (issue 28:
+// exit 0 and nothing said).
+int with_stdout_checked(int code, bool stdout_closed) {
+  errno = 0;
+  const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout);
+  if (!failed && !stdout_closed) return code;
+  const int error = stdout_closed ? EBADF : errno;
+  std::fprintf(stderr, "uavplan: cannot write to standard output (%s): the output is lost\n",
+               error ? std::strerror(error) : "write error");
+  return uavplan::cli::kSystemError;
+}
 
 int main(int argc, char** argv) {
   using namespace uavplan::cli;
+  const bool stdout_closed = occupy_closed_streams();
+  std::signal(SIGPIPE, SIG_IGN);  // a closed pipe is a write error said below, not a silent death
   remember_command_line(argc, argv);
   CLI::App app{"uavplan: energy-aware quadcopter path planning (GEPSO)"};
   app.require_subcommand(1);
@@ -82,6 +157,7 @@ int main(int argc, char** argv) {
   actions["bench"] = add_bench_command(app);
   actions["bench-energy"] = add_energy_bench_command(app);
   actions["optimum"] = add_optimum_command(app);
+  numbers_as_meant(app);
 
   // A first word that is no command: name it, and the one meant.
   if (argc >= 2 && argv[1][0] != '-' && !actions.count(argv[1])) {
@@ -111,7 +187,8 @@ int main(int argc, char** argv) {
   // Nothing escapes as an abort: an exception a command did not expect is one
   // line and exit code 4.
   try {
-    for (const auto* sub : app.get_subcommands()) return actions.at(sub->get_name())();
+    for (const auto* sub : app.get_subcommands())
+      return with_stdout_checked(actions.at(sub->get_name())(), stdout_closed);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "uavplan: out of memory\n");
     return kSystemError;

@@ -1,5 +1,7 @@
 #include "output_stage.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -67,6 +69,28 @@ std::set<std::string> OutputStage::names() const {
 
 namespace {
 constexpr const char* kManifest = ".uavplan-outputs";
+constexpr const char* kLock = ".uavplan-lock";
+constexpr const char* kRetired = ".uavplan-retired";
+
+// OUT's lock, held while a set of outputs moves in or out: flock on a file
+// of its own that stays (removing it would let two runs lock two files).
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& out) {
+    fd_ = ::open((out + "/" + kLock).c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (fd_ < 0)
+      throw std::runtime_error("--out " + out + ": cannot create its lock " + kLock + " (" + std::strerror(errno) +
+                               ")");
+    while (::flock(fd_, LOCK_EX) != 0)
+      if (errno != EINTR) throw std::runtime_error("--out " + out + ": cannot lock it (" + std::strerror(errno) + ")");
+  }
+  ~FolderLock() { ::close(fd_); }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 // The names the last commit into `out` wrote (empty if it left no list, or
 // the list is not a regular file of sane size).
@@ -85,11 +109,22 @@ std::set<std::string> last_written(const std::string& out) {
 std::set<std::string> OutputStage::commit(const std::set<std::string>& owned) {
   std::set<std::string> staged = names();
   staged.erase(kManifest);
-  // Every target must be replaceable before anything moves.
-  for (const auto& name : staged)
-    if (fs::is_directory(fs::symlink_status(out_ + "/" + name)))
-      throw std::runtime_error("--out " + out_ + ": " + name + " is a folder; nothing was replaced");
+  const FolderLock lock(out_);
   const std::set<std::string> before = last_written(out_);
+  // Every target must be replaceable before anything moves: no folder, no
+  // input of this run, no file of the user's (one no commit of uavplan's wrote).
+  if (const std::string why = input_among_outputs(out_, staged, inputs_); !why.empty())
+    throw std::runtime_error(why + "; nothing was replaced");
+  for (const auto& name : staged) {
+    const auto status = fs::symlink_status(out_ + "/" + name);
+    if (fs::is_directory(status))
+      throw std::runtime_error("--out " + out_ + ": " + name + " is a folder; nothing was replaced");
+    // (A symlink there is replaced, never written through, as ever.)
+    if (status.type() == fs::file_type::regular && !before.count(name))
+      throw std::runtime_error("--out " + out_ + ": " + name +
+                               " there is not a file uavplan wrote (.uavplan-outputs does not list it): move it or "
+                               "choose another --out; nothing was replaced");
+  }
   std::string manifest;
   for (const auto& name : staged) manifest += name + "\n";
   write(kManifest, manifest);
@@ -105,6 +140,44 @@ std::set<std::string> OutputStage::commit(const std::set<std::string>& owned) {
   }
   fs::rename(stage_ + "/" + kManifest, out_ + "/" + kManifest, ec);
   return staged;
+}
+
+std::string input_among_outputs(const std::string& out, const std::set<std::string>& names,
+                                const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  for (const auto& name : names) {
+    const fs::path target = fs::path(out) / name;
+    if (!fs::exists(target, ec)) continue;
+    for (const auto& input : inputs)
+      if (fs::equivalent(target, input, ec))
+        return "--out " + out + ": " + name + " there is an input of this run (" + input +
+               "): uavplan would replace it with its own " + name + "; choose another --out";
+  }
+  return {};
+}
+
+std::set<std::string> retire_outputs(const std::string& out) {
+  std::error_code ec;
+  if (!fs::is_directory(out, ec) || fs::symlink_status(out + "/" + kManifest, ec).type() != fs::file_type::regular)
+    return {};
+  const FolderLock lock(out);
+  const std::set<std::string> listed = last_written(out);
+  std::string pattern = out + "/" + kRetired + "-XXXXXX";
+  if (::mkdtemp(pattern.data()) == nullptr) return {};
+  std::set<std::string> moved;
+  for (const auto& name : listed) {
+    const std::string path = out + "/" + name;
+    if (fs::symlink_status(path, ec).type() != fs::file_type::regular) continue;
+    fs::rename(path, pattern + "/" + name, ec);
+    if (!ec) moved.insert(name);
+  }
+  fs::rename(out + "/" + kManifest, pattern + "/" + kManifest, ec);
+  // The retired set replaces the one retired before (a folder only uavplan makes).
+  const std::string retired = out + "/" + kRetired;
+  if (fs::symlink_status(retired, ec).type() == fs::file_type::directory) fs::remove_all(retired, ec);
+  fs::rename(pattern, retired, ec);
+  if (ec) fs::remove_all(pattern, ec);
+  return moved;
 }
 
 }  // namespace uavplan::cli

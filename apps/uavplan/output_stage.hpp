@@ -3,9 +3,13 @@
 // folder inside the out folder; only when all of them exist are the files
 // this command owns removed from the out folder and the new ones renamed into
 // place. A failure before that leaves the previous outputs whole; no file is
-// ever half-written or left empty.
+// ever half-written or left empty. Commits into one folder take its lock
+// (OUT/.uavplan-lock), so that two runs never leave a mixed set (issue 28);
+// a target that is an input of the run, or a file uavplan did not write,
+// is never replaced.
 #include <set>
 #include <string>
+#include <vector>
 
 namespace uavplan::cli {
 
@@ -33,9 +37,27 @@ class OutputStage {
   /// the names moved.
   std::set<std::string> commit(const std::set<std::string>& owned);
 
+  /// Files the commit must never replace (the run's inputs: the mission,
+  /// its geodata and terrain files).
+  void protect(const std::vector<std::string>& inputs) { inputs_ = inputs; }
+
  private:
   std::string out_;
   std::string stage_;
+  std::vector<std::string> inputs_;
 };
+
+/// Why writing `names` into OUT would replace one of `inputs` (the same
+/// file, by device and inode), or empty.
+std::string input_among_outputs(const std::string& out, const std::set<std::string>& names,
+                                const std::vector<std::string>& inputs);
+
+/// After a run that wrote nothing: the set the last commit left in OUT (its
+/// list, OUT/.uavplan-outputs) moved into OUT/.uavplan-retired, replacing the
+/// one retired before, so that OUT holds no vehicle file or result of an
+/// earlier run beside this run's failure. Only files that list names and
+/// that are still regular files move; nothing else is touched. Returns the
+/// names moved (none when OUT does not exist or has no list).
+std::set<std::string> retire_outputs(const std::string& out);
 
 }  // namespace uavplan::cli

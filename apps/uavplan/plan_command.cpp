@@ -47,8 +47,24 @@ std::atomic<bool> g_cancel{false};
 // --json: a run that ended before its outputs (bad input, no route, a
 // system error) still prints one object, with the exit code; why is on stderr.
 int with_json_summary(const PlanArgs& args, int code) {
-  if (args.json && !g_json_printed)
-    std::printf("%s\n", nlohmann::json{{"exit_code", code}, {"outputs_written", false}}.dump(2).c_str());
+  std::set<std::string> retired;
+  if (!g_outputs_committed) try {
+      retired = retire_outputs(args.out);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
+    }
+  if (!retired.empty()) {
+    std::string names;
+    for (const auto& n : retired) names += (names.empty() ? "" : ", ") + n;
+    std::fprintf(stderr,
+                 "uavplan: this run wrote no files; the earlier plan's (%s) are set aside in %s/.uavplan-retired\n",
+                 io::printable(names).c_str(), io::printable(args.out).c_str());
+  }
+  if (args.json && !g_json_printed) {
+    nlohmann::json j{{"exit_code", code}, {"outputs_written", false}};
+    j["retired"] = retired;
+    std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+  }
   return code;
 }
 extern "C" void on_interrupt(int) { g_cancel.store(true); }
@@ -130,6 +146,12 @@ int run_plan(const PlanArgs& args) {
     apply_overrides(args, m);
   } catch (const mission::MissionError& e) {
     std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
+    return kBadInput;
+  }
+  // No output may replace an input (issue 28: --out . beside a tree survey
+  // named mission.kml): said before any planning.
+  if (const std::string why = input_among_outputs(args.out, owned_outputs(), run_inputs(args, m)); !why.empty()) {
+    std::fprintf(stderr, "uavplan: %s\n", io::printable(why).c_str());
     return kBadInput;
   }
   if (m.planner.algorithm.empty() && args.via != "dds") {

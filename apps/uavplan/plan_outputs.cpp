@@ -44,6 +44,7 @@
 namespace uavplan::cli {
 
 bool g_json_printed = false;
+bool g_outputs_committed = false;
 
 namespace {
 
@@ -100,11 +101,11 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
               figure(c.battery_percent, "%.2f").c_str(), figure(c.min_clearance_m, "%.2f m").c_str());
   std::printf("search      %zu evaluations in %.3f s\n", r.evaluations, r.wall_time_s);
   const std::string vehicle = vehicle_file
-                                  ? ", " + out_dir + "/" + *vehicle_file +
+                                  ? ", " + io::printable(out_dir) + "/" + *vehicle_file +
                                         (r.cost.flyable ? " (and mission.plan, mission.kml, mission-*.geojson)" : "")
                               : m.geo ? " (no vehicle file: the path is not flyable)"
                                       : " (no vehicle file: an ENU mission without area.origin)";
-  std::printf("wrote       %s/result.json%s\n", out_dir.c_str(), vehicle.c_str());
+  std::printf("wrote       %s/result.json%s\n", io::printable(out_dir).c_str(), vehicle.c_str());
 }
 
 }  // namespace
@@ -170,6 +171,8 @@ void print_comparison(const planning::Comparison& c) {
               c.planned.energy_ignored ? "with p_energy = 0, as planned" : "in full, energy term included");
 }
 
+}  // namespace
+
 // The files `plan` owns in its out folder: each plan removes the ones it
 // does not write again, and nothing else.
 const std::set<std::string> kOwnedOutputs{"result.json",
@@ -191,6 +194,16 @@ const std::set<std::string> kOwnedOutputs{"result.json",
                                           "power.png",
                                           "power.svg"};
 
+const std::set<std::string>& owned_outputs() { return kOwnedOutputs; }
+
+std::vector<std::string> run_inputs(const PlanArgs& args, const mission::Mission& m) {
+  std::vector<std::string> inputs{args.mission};
+  inputs.insert(inputs.end(), m.input_files.begin(), m.input_files.end());
+  return inputs;
+}
+
+namespace {
+
 // What the text summary prints after the files are in place.
 void print_outcome(const PlanArgs& args, const mission::Mission& m, const planning::PlanResult& result,
                    const std::optional<std::string>& vehicle_file, int merged, const std::vector<std::string>& problems,
@@ -205,12 +218,13 @@ void print_outcome(const PlanArgs& args, const mission::Mission& m, const planni
   for (const auto& p : problems) std::printf("NOT FLYABLE %s\n", p.c_str());
   if (comparison) {
     print_comparison(*comparison);
-    std::printf("wrote       %s/comparison.json\n", args.out.c_str());
+    std::printf("wrote       %s/comparison.json\n", io::printable(args.out).c_str());
   }
   for (const auto& f : plot_failures) std::printf("PLOT FAILED %s: %s\n", f.plot.c_str(), f.reason.c_str());
   if (plot_failures.size() < std::size(kPathPlotNames))
-    std::printf("plots       %s/top-view, altitude, power (.png, .svg)\n", args.out.c_str());
-  std::printf("report      %s/report.html (summary, checks, plots, files: read it before you fly)\n", args.out.c_str());
+    std::printf("plots       %s/top-view, altitude, power (.png, .svg)\n", io::printable(args.out).c_str());
+  std::printf("report      %s/report.html (summary, checks, plots, files: read it before you fly)\n",
+              io::printable(args.out).c_str());
 }
 
 // The summary for --json: one object on stdout, for scripts.
@@ -223,10 +237,10 @@ nlohmann::json outcome_json(const PlanArgs& args, const mission::Mission& m, con
   nlohmann::json j;
   j["uavplan"] = id.version;
   j["mission"] = m.name;
-  j["mission_file"] = id.mission_file;
+  j["mission_file"] = io::printable(id.mission_file);  // paths need not be UTF-8: escaped, as on the terminal
   j["mission_sha256"] = id.mission_sha256;
   j["planned_by"] = id.planned_by;
-  j["out"] = args.out;
+  j["out"] = io::printable(args.out);
   j["preset"] = m.planner.preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(m.planner.preset);
   j["algorithm"] = result.algorithm;
   j["params"] = m.planner.params;
@@ -283,14 +297,21 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
   std::set<std::string> files;
   try {
     OutputStage stage(args.out);
-    stage.write("result.json", io::plan_result_to_json(m, result).dump(2) + "\n");
+    stage.protect(run_inputs(args, m));
+    stage.write(
+        "result.json",
+        io::plan_result_to_json(m, result).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
     if (vehicle_file) stage.write(*vehicle_file, io::to_qgc_wpl(m, result.path, result.cost.speeds_mps));
     if (vehicle_file && flyable) {  // the GCS and GIS formats, for a flyable plan only
       stage.write("mission.plan", io::to_qgc_plan(m, result.path, result.cost.speeds_mps, result.cost.leg_time_s));
       stage.write("mission.kml", io::to_kml(m, result.path));
       for (const auto& layer : io::to_geojson_layers(m, result.path)) stage.write(layer.name, layer.text);
     }
-    if (comparison) stage.write("comparison.json", planning::comparison_to_json(m, *comparison).dump(2) + "\n");
+    if (comparison)
+      stage.write(
+          "comparison.json",
+          planning::comparison_to_json(m, *comparison).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+              "\n");
     const std::string plan_label =
         result.algorithm.empty() ? "planned path" : "planned path (" + result.algorithm + ")";
     std::vector<PlottedPath> plotted{{plan_label, result.path, result.speeds}};
@@ -314,6 +335,7 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
                                                    merged,
                                                    best_speed_line(m, result)}));
     stage.commit(kOwnedOutputs);
+    g_outputs_committed = true;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
     return kBadInput;
@@ -336,7 +358,7 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
         outcome_json(args, m, result, id, vehicle_file, merged, findings, files, plot_failures, comparison, warnings);
     j["exit_code"] = code;
     j["outputs_written"] = true;
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     g_json_printed = true;
   } else {
     print_outcome(args, m, result, vehicle_file, merged, problems, comparison, plot_failures, warnings);

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -43,9 +44,21 @@ extern std::atomic<bool> g_cancel;
 extern "C" void on_interrupt(int);
 /// --json: the summary object is out.
 extern bool g_json_printed;
+/// The outputs of this run are in --out (write_plan_outputs committed them).
+extern bool g_outputs_committed;
 
-/// --json: a run that ended before its outputs still prints one object.
+/// The end of `plan` and `optimum`: a run that ended before its outputs
+/// still prints one object with --json, and sets the earlier run's outputs
+/// in --out aside (output_stage.hpp retire_outputs), so that no vehicle file
+/// of another plan stands beside this failure (issue 28).
 int with_json_summary(const PlanArgs& args, int code);
+
+/// The files `plan` and `optimum` own in their out folder.
+const std::set<std::string>& owned_outputs();
+
+/// The files a run reads that no output may replace: the mission file and
+/// the terrain and geodata files it names.
+std::vector<std::string> run_inputs(const PlanArgs& args, const mission::Mission& m);
 
 /// Loads the mission file once: the bytes planned are the bytes hashed.
 mission::Mission load_identified(const std::string& file, RunIdentity& id);

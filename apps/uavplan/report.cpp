@@ -1,4 +1,5 @@
 #include "report.hpp"
+#include "uavplan/io/printable.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -55,7 +56,7 @@ std::string identity_table(const ReportInputs& in) {
   std::ostringstream h;
   h << "<table class=\"kv\">\n"
     << row("program", xml_escape(id.version)) << row("generated", xml_escape(id.generated_utc) + " (UTC)")
-    << row("mission file", "<code>" + xml_escape(id.mission_file) + "</code>")
+    << row("mission file", "<code>" + xml_escape(io::printable(id.mission_file)) + "</code>")
     << row("SHA-256", "<code class=\"hash\">" + xml_escape(id.mission_sha256) + "</code>")
     << row("command", "<code>" + xml_escape(id.command_line) + "</code>");
   std::string planner = xml_escape(r.algorithm);

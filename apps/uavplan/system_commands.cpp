@@ -56,7 +56,7 @@ int run_status(const SystemArgs& a) {
         {"planners", planners},
         {"islands", islands},
         {"exit_code", code}};
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     return code;
   }
   std::printf("services\n");

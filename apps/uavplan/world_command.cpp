@@ -43,7 +43,7 @@ int run_world(const std::string& file) {
                         : nlohmann::json{{"grid_cells", m.world.terrain.elevation_grid().z.size()}}},
         {"obstacles", obstacles},
         {"prisms", prisms}};
-    std::printf("%s\n", j.dump(2).c_str());
+    std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     return kSuccess;
   });
 }

@@ -96,7 +96,8 @@ TEST(MissionLoader, StartOrGoalBelowTheTerrain) {
 }
 
 TEST(MissionLoader, StartInsideAnObstacle) {
-  expect_error(replace(kEnu, "x: 2.0, y: 2.0", "x: 13.0, y: 11.0"), {"start", "inside obstacle 'a'"});
+  expect_error(replace(kEnu, "x: 2.0, y: 2.0", "x: 13.0, y: 11.0"),
+               {"start", "inside the safety circle of obstacle 'a'"});
   // Above the top it is fine.
   EXPECT_NO_THROW(mission::load_mission_text(
       replace(kEnu, "x: 2.0, y: 2.0, agl_m: 2.0", "x: 13.0, y: 11.0, agl_m: 7.0"), "m.yaml"));

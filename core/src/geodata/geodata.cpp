@@ -580,15 +580,16 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
     cell = std::sqrt(w * d / (0.9 * static_cast<double>(max_cells))) + 1e-9;
   const int cols = static_cast<int>(std::ceil(w / cell)) + 1, rows = static_cast<int>(std::ceil(d / cell)) + 1;
   const auto n = static_cast<std::size_t>(cols) * static_cast<std::size_t>(rows);
-  // The grid's last row and column may lie up to a cell past the box: they
-  // are sampled on the box's edge (outside the area, terrain is the nearest
-  // edge value anyway), so that the DEM needs to cover the box only, judged
-  // on its pixels' footprints (issue 28: a DEM of 24 m pixels over the field
-  // was refused for a grid point 18 m beyond its east edge).
+  // The grid's last row and column may lie up to a cell past the box: the
+  // DEM need cover the box only, judged on its pixels' footprints (issue 28:
+  // a DEM of 24 m pixels over the field was refused for a grid point 18 m
+  // beyond its east edge); a node past the DEM takes its nearest edge value.
   std::vector<double> px(n), py(n);
+  std::vector<bool> in_box(n);
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) {
-      const double x = std::min(box.x_min_m + c * cell, box.width_m), y = std::min(box.y_min_m + r * cell, box.depth_m);
+      const double x = box.x_min_m + c * cell, y = box.y_min_m + r * cell;
+      in_box[static_cast<std::size_t>(r * cols + c)] = x <= box.width_m && y <= box.depth_m;
       const auto g = frame.to_geodetic({x, y, 0});
       px[static_cast<std::size_t>(r * cols + c)] = g.lon_deg;
       py[static_cast<std::size_t>(r * cols + c)] = g.lat_deg;
@@ -612,16 +613,18 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
   }
   if (!to_dem->Transform(static_cast<int>(ex.size()), ex.data(), ey.data()))
     fail(file, "cannot transform the area into its CRS");
-  // Fractional pixel coordinates (centres at k + 0.5), and the window they span.
+  // Fractional pixel coordinates (centres at k + 0.5); the span of those in
+  // the box (its nodes and edges), which the pixels must cover.
   double u_lo = INFINITY, u_hi = -INFINITY, v_lo = INFINITY, v_hi = -INFINITY;
-  const auto to_pixel = [&](double& x, double& y) {
+  const auto to_pixel = [&](double& x, double& y, bool covered) {
     x = (x - gt[0]) / gt[1] - 0.5;
     y = (y - gt[3]) / gt[5] - 0.5;
+    if (!covered) return;
     u_lo = std::min(u_lo, x), u_hi = std::max(u_hi, x);
     v_lo = std::min(v_lo, y), v_hi = std::max(v_hi, y);
   };
-  for (std::size_t i = 0; i < n; ++i) to_pixel(px[i], py[i]);
-  for (std::size_t i = 0; i < ex.size(); ++i) to_pixel(ex[i], ey[i]);
+  for (std::size_t i = 0; i < n; ++i) to_pixel(px[i], py[i], in_box[i]);
+  for (std::size_t i = 0; i < ex.size(); ++i) to_pixel(ex[i], ey[i], true);
   const int size_x = ds->GetRasterXSize(), size_y = ds->GetRasterYSize();
   // Pixel k covers [k - 0.5, k + 0.5] in these coordinates: the footprints
   // of all of them, [-0.5, size - 0.5], must hold the box.
@@ -634,6 +637,12 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
         << io::number_text(std::floor(v_lo + 0.5)) << ".." << io::number_text(std::floor(v_hi + 0.5)) << "; it has 0.."
         << size_x - 1 << " and 0.." << size_y - 1 << ")";
     throw std::runtime_error(msg.str());
+  }
+  // The window every node reads (one past the box clamped onto the DEM).
+  for (std::size_t i = 0; i < n; ++i) {
+    const double u = std::clamp(px[i], 0.0, size_x - 1.0), v = std::clamp(py[i], 0.0, size_y - 1.0);
+    u_lo = std::min(u_lo, u), u_hi = std::max(u_hi, u);
+    v_lo = std::min(v_lo, v), v_hi = std::max(v_hi, v);
   }
   const int x0 = std::max(0, static_cast<int>(std::floor(u_lo))), y0 = std::max(0, static_cast<int>(std::floor(v_lo)));
   const int x1 = std::min(size_x - 1, static_cast<int>(std::ceil(u_hi))),

@@ -306,6 +306,7 @@ void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
     if (!c.geo) r.fail(terrain["dem"], "terrain.dem", "a DEM needs a geodetic mission (or area.origin)");
     std::filesystem::path file = r.text(terrain["dem"], "terrain.dem");
     if (file.is_relative()) file = c.base_dir / file;
+    m.input_files.push_back(file.string());
     try {
       m.world.terrain =
           world::Terrain::grid(geodata::read_dem(file.string(), *c.geo, m.world.area, limits::kMaxTerrainCells));
@@ -324,6 +325,7 @@ void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
   std::filesystem::path file = r.text(terrain["grid"], "terrain.grid");
   if (file.is_relative()) file = c.base_dir / file;
   world::ElevationGrid grid;
+  m.input_files.push_back(file.string());
   try {
     grid = world::read_esri_ascii_grid(file.string(), c.ref_alt);
   } catch (const std::exception& e) {
@@ -383,6 +385,7 @@ void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
     std::filesystem::path file = r.text(r.required(node, path, "file"), path + ".file");
     if (file.is_relative()) file = c.base_dir / file;
     source.file = file.string();
+    m.input_files.push_back(source.file);
     r.optional(node, path, "radius_m", [&](const auto& n, const auto& p) {
       source.radius_m = r.in_range(n, p, 1e-3, limits::kMaxObstacleRadiusM, "m");
     });
@@ -887,16 +890,22 @@ void validate_mission(const Mission& m, const std::string& origin) {
           << "] (area.height_m, from ref_alt_m)";
       fail(msg.str());
     }
+    // On the safety circle counts too: every check wants clearance > 0, so
+    // no path could end there (issue 28: accepted, then "no route exists").
     for (const world::Cylinder& c : m.world.obstacles) {
       const double d = (p.head<2>() - c.center).norm();
-      if (d < c.radius + r_safe && p.z() < c.top_z())
-        fail(std::string(key) + ": " + where + " is inside obstacle '" + c.id + "' (within " +
-             io::number_text(c.radius + r_safe) + " m of its centre and under its top)");
+      if (d <= c.radius + r_safe && p.z() < c.top_z() + r_safe)
+        fail(std::string(key) + ": " + where + (d < c.radius + r_safe ? " is inside" : " is exactly on") +
+             " the safety circle of obstacle '" + c.id + "' (" + io::number_text(c.radius + r_safe) +
+             " m, r + r_safe, from its centre, under its top + r_safe): no path can keep clear of it there; move it "
+             "out");
     }
     for (const world::Prism& b : m.world.prisms)
-      if (world::segment_signed_distance(b, p, p) < r_safe)
-        fail(std::string(key) + ": " + where + " is inside obstacle '" + b.id + "' (a building: within " +
-             io::number_text(r_safe) + " m, the safety radius, of it)");
+      if (world::segment_signed_distance(b, p, p) <= r_safe)
+        fail(std::string(key) + ": " + where + " is within the safety radius (" + io::number_text(r_safe) +
+             " m) of building '" + b.id + "': no path can keep clear of it there; move it out");
+    if (key[0] == 'g' && (m.goal - m.start).norm() < 0.01)
+      fail("goal: " + where + " is the start: a path from a point to itself is nothing to plan");
   }
   if (const auto why = planner_budget_problem(m.planner)) fail("planner: " + *why);
 }

@@ -3,6 +3,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "uavplan/geodesy/local_frame.hpp"
 #include "uavplan/geometry/vec.hpp"
@@ -120,6 +121,9 @@ struct Mission {
   Wind wind;
   Weights weights;
   PlannerSettings planner;
+  /// The files the mission was read from besides its own (terrain grid or
+  /// DEM, obstacles_from), as opened: outputs must never replace them.
+  std::vector<std::string> input_files;
 };
 
 }  // namespace uavplan::mission
