@@ -87,12 +87,12 @@ void check_ends(const mission::Mission& m, const std::string& file, const Flight
                                io::number_text(std::round(gap * 1000) / 1000) + " m from the mission's goal " +
                                mission::describe_position(m, m.goal));
     const Path start_only{path.front(), m.goal};
-    if (const std::string why = planning::misplaced_ends(m, start_only, kEndToleranceM); !why.empty())
-      throw std::runtime_error(io::printable(file) + ": " + why);
+    if (const auto why = planning::misplaced_ends(m, start_only, kEndToleranceM))
+      throw std::runtime_error(io::printable(file) + ": " + *why);
     return;
   }
-  if (const std::string why = planning::misplaced_ends(m, path, kEndToleranceM); !why.empty())
-    throw std::runtime_error(io::printable(file) + ": " + why +
+  if (const auto why = planning::misplaced_ends(m, path, kEndToleranceM))
+    throw std::runtime_error(io::printable(file) + ": " + *why +
                              (f.vehicle ? " (the flight ends at " + f.vehicle->end_source + ")" : ""));
 }
 

@@ -81,8 +81,8 @@ class Geodata : public ::testing::Test {
 
 world::Area box(double w, double d) {
   world::Area a;
-  a.width_m = w;
-  a.depth_m = d;
+  a.x_max_m = w;
+  a.y_max_m = d;
   a.height_m = 30;
   return a;
 }

@@ -153,8 +153,8 @@ TEST(Prisms, AConcaveBuildingIsRoundedOnItsConvexCorners) {
   auto m = test::flat_mission();
   m.start = {2, 2, 2};
   m.goal = {30, 30, 2};
-  m.world.area.width_m = 40;
-  m.world.area.depth_m = 40;
+  m.world.area.x_max_m = 40;
+  m.world.area.y_max_m = 40;
   m.world.prisms.push_back(l_shape(8, 8));
   m.world.prisms.back().footprint =
       world::normalized_footprint({{8, 8}, {24, 8}, {24, 12}, {12, 12}, {12, 24}, {8, 24}});  // an L in the way

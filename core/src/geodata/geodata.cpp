@@ -30,6 +30,7 @@
 #include "uavplan/io/number_text.hpp"
 #include "uavplan/io/printable.hpp"
 #include "uavplan/mission/limits.hpp"
+#include "uavplan/mission/parameters.hpp"
 
 namespace uavplan::geodata {
 
@@ -395,6 +396,10 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
   const std::string driver = ds->GetDriver() ? ds->GetDriver()->GetDescription() : "";
   const bool table_of_positions = driver == "CSV";
 
+  using mission::parameter, mission::interval_text;
+  const auto& r_range = parameter("obstacles[].radius_m").range;
+  const auto& h_range = parameter("obstacles[].height_m").range;
+  const auto& s_range = parameter("obstacles[].severity").range;
   const OGRSpatialReference target = wgs84();
   Obstacles out;
   IdBook ids;
@@ -451,9 +456,9 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
           p.footprint = footprint_of(part, to_wgs84.get(), frame, named);
           p.height = height.value_or(source.height_m.value_or(0));
           p.severity = severity;
-          if (!(p.height > 0 && p.height <= mission::limits::kMaxHeightM && p.severity >= 0 &&
-                p.severity <= mission::limits::kMaxSeverity))
-            throw std::runtime_error(named + ": expected height_m in (0, 10000], severity in [0, 1e6]");
+          if (!h_range.contains(p.height) || !s_range.contains(p.severity))
+            throw std::runtime_error(named + ": expected height_m in " + interval_text(h_range) + ", severity in " +
+                                     interval_text(s_range));
           out.prisms.push_back(std::move(p));
         } else {
           if (!radius && !source.radius_m)
@@ -465,10 +470,9 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
           c.radius = radius.value_or(source.radius_m.value_or(0));
           c.height = height.value_or(source.height_m.value_or(0));
           c.severity = severity;
-          if (!(c.radius > 0 && c.radius <= 1000 && c.height > 0 && c.height <= 10000 && c.severity >= 0 &&
-                c.severity <= 1e6))
-            throw std::runtime_error(named + ": expected radius_m in (0, 1000], height_m in (0, 10000], severity " +
-                                     "in [0, 1e6]");
+          if (!r_range.contains(c.radius) || !h_range.contains(c.height) || !s_range.contains(c.severity))
+            throw std::runtime_error(named + ": expected radius_m in " + interval_text(r_range) + ", height_m in " +
+                                     interval_text(h_range) + ", severity in " + interval_text(s_range));
           out.cylinders.push_back(std::move(c));
         }
         if (out.cylinders.size() + out.prisms.size() > max_obstacles)
@@ -574,7 +578,7 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
   const double pixel_deg_or_m = std::min(std::abs(gt[1]), std::abs(gt[5]));
   const double native_m =
       dem_crs.IsGeographic() ? pixel_deg_or_m * 111320.0 : pixel_deg_or_m * dem_crs.GetLinearUnits();
-  const double w = box.width_m - box.x_min_m, d = box.depth_m - box.y_min_m;
+  const double w = box.x_max_m - box.x_min_m, d = box.y_max_m - box.y_min_m;
   double cell = std::max(native_m, 0.1);
   if ((w / cell + 2) * (d / cell + 2) > static_cast<double>(max_cells))
     cell = std::sqrt(w * d / (0.9 * static_cast<double>(max_cells))) + 1e-9;
@@ -589,7 +593,7 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) {
       const double x = box.x_min_m + c * cell, y = box.y_min_m + r * cell;
-      in_box[static_cast<std::size_t>(r * cols + c)] = x <= box.width_m && y <= box.depth_m;
+      in_box[static_cast<std::size_t>(r * cols + c)] = x <= box.x_max_m && y <= box.y_max_m;
       const auto g = frame.to_geodetic({x, y, 0});
       px[static_cast<std::size_t>(r * cols + c)] = g.lon_deg;
       py[static_cast<std::size_t>(r * cols + c)] = g.lat_deg;
@@ -604,8 +608,8 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
     const int count = (side < 2 ? cols : rows) * kEdgeSteps;
     for (int i = 0; i <= count; ++i) {
       const double f = static_cast<double>(i) / count;
-      const double x = side == 0 || side == 1 ? box.x_min_m + f * w : (side == 2 ? box.x_min_m : box.width_m);
-      const double y = side == 2 || side == 3 ? box.y_min_m + f * d : (side == 0 ? box.y_min_m : box.depth_m);
+      const double x = side == 0 || side == 1 ? box.x_min_m + f * w : (side == 2 ? box.x_min_m : box.x_max_m);
+      const double y = side == 2 || side == 3 ? box.y_min_m + f * d : (side == 0 ? box.y_min_m : box.y_max_m);
       const auto g = frame.to_geodetic({x, y, 0});
       ex.push_back(g.lon_deg);
       ey.push_back(g.lat_deg);

@@ -126,4 +126,8 @@ struct Mission {
   std::vector<std::string> input_files;
 };
 
+/// A position as the user wrote it: lat/lon and height above the terrain
+/// for a geodetic mission, ENU x, y, z otherwise.
+std::string describe_position(const Mission& m, const Vec3& p);
+
 }  // namespace uavplan::mission
