@@ -46,7 +46,8 @@ namespace uavplan::cli {
 std::atomic<bool> g_cancel{false};
 
 // --json: a run that ended before its outputs (bad input, no route, a
-// system error) still prints one object, with the exit code; why is on stderr.
+// system error) still prints one object, with the exit code; why is on
+// stderr. And the earlier run's outputs are set aside (plan_parts.hpp).
 int with_json_summary(const PlanArgs& args, int code) {
   std::set<std::string> retired;
   if (!g_outputs_committed) try {
@@ -54,12 +55,13 @@ int with_json_summary(const PlanArgs& args, int code) {
     } catch (const std::exception& e) {
       std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
     }
-  if (!retired.empty()) {
+  // Said on stdout: an error is stderr's one line.
+  if (!retired.empty() && !args.json) {
     std::string names;
     for (const auto& n : retired) names += (names.empty() ? "" : ", ") + n;
-    std::fprintf(stderr,
-                 "uavplan: this run wrote no files; the earlier plan's (%s) are set aside in %s/.uavplan-retired\n",
-                 io::printable(names).c_str(), io::printable(args.out).c_str());
+    std::printf("retired     this run wrote no files: the earlier plan's in %s (%s) are set aside in %s\n",
+                io::printable(args.out).c_str(), io::printable(names).c_str(),
+                io::printable(args.out + "/.uavplan-retired").c_str());
   }
   if (args.json && !g_json_printed) {
     nlohmann::json j{{"exit_code", code}, {"outputs_written", false}};

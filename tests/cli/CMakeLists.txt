@@ -10,6 +10,14 @@ foreach(case plan-writes-outputs plan-compare-writes-comparison plan-enu-has-no-
                    ${CMAKE_SOURCE_DIR}/tests/data ${case})
 endforeach()
 
+# Field data as GIS tools write it, vehicle files as ArduCopter flies them,
+# outputs that stay one set (issue 28).
+foreach(case dem-units-and-scales multipart-and-buildings geopackage-and-text-as-written
+             evaluate-reads-what-arducopter-flies outputs-stay-one-set numbers-and-streams-as-meant unclear-cases-say-why)
+  add_test(NAME cli.${case}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/field_files_test.sh $<TARGET_FILE:uavplan> ${CMAKE_SOURCE_DIR}/examples ${case})
+endforeach()
+
 # The README's commands, verbatim, from another working directory.
 add_test(NAME cli.readme-first-plan
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.sh ${CMAKE_SOURCE_DIR}/README.md $<TARGET_FILE_DIR:uavplan>

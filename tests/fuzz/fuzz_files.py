@@ -9,10 +9,13 @@ never a signal, never a hang (a run still going after 30 s counts as one),
 and no process may reach 600 MB of resident memory. First a corpus of the
 reproducers of issue 18, each with the exit it must give, then random
 mutations of the files of a fresh plan of the geodetic orchard until
---seconds have passed. Failures are kept in --keep.
+--seconds have passed. Issue 28 added multi-part features and buildings,
+DEMs in feet, in scaled integers and in a unit nobody knows, and vehicle
+files with the items a GCS adds (holds, DO_JUMP, ROI, camera, servo,
+splines, loiters, unknown commands) to the corpus and the seeds. Failures are kept in --keep.
 
 usage: fuzz_files.py --uavplan BIN --examples DIR [--seconds N] [--seed S] [--keep DIR]"""
-import argparse, json, os, random, re, resource, shutil, sqlite3, subprocess, sys, tempfile, time
+import argparse, json, math, os, random, re, resource, shutil, sqlite3, subprocess, sys, tempfile, time
 
 from fuzz_verdict import defect
 
@@ -97,10 +100,96 @@ def corpus(work, examples, plan_dir):
                     os.path.join(work, "complex.tif")], check=True)
     cases.append(("complex.tif", ["world", write(os.path.join(work, "m-complex.yaml"),
                                                  mission.replace("dem: orchard-dem.tif", "dem: complex.tif"))], {2}, "complex numbers"))
+    # Issue 28: multi-part features, buildings, DEM units and scales, and the
+    # MAVLink items a GCS adds.
+    cases.extend(issue28_corpus(work, mission, plan_dir, orchard))
     write(os.path.join(work, "empty.csv"), "lon,lat,radius_m,height_m\n")
     cases.append(("empty.csv", ["plan", write(os.path.join(work, "m-empty.yaml"),
                                               mission.replace("file: orchard-trees.kml", "file: empty.csv")),
                                 "--out", os.path.join(work, "o")], {2}, "no features"))
+    return cases
+
+
+def trees_of(kml):
+    return [(float(x), float(y)) for x, y in re.findall(r"<coordinates>([-\d.]+),([-\d.]+),0</coordinates>", kml)]
+
+
+def lonlat(x, y, lat0=12.233106, lon0=109.114506):
+    return [lon0 + x / (111320 * math.cos(math.radians(lat0))), lat0 + y / 110574]
+
+
+def field_geojson(kml):
+    """The trees as one MultiPoint, a barn and two sheds (a MultiPolygon)."""
+    ring = lambda pts: [[lonlat(x, y) for x, y in pts + pts[:1]]]
+    return json.dumps({"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {"id": "orchard", "radius_m": 1.6},
+         "geometry": {"type": "MultiPoint", "coordinates": [list(t) for t in trees_of(kml)]}},
+        {"type": "Feature", "properties": {"id": "barn", "height_m": 5},
+         "geometry": {"type": "Polygon", "coordinates": ring([(60, 2), (70, 2), (70, 9), (60, 9)])}},
+        {"type": "Feature", "properties": {"id": "sheds", "height_m": 3}, "geometry": {"type": "MultiPolygon", "coordinates": [
+            ring([(3, 40), (7, 40), (7, 44)]), ring([(70, 40), (75, 40), (75, 45), (72, 42), (70, 45)])]}}]})
+
+
+def waypoints_with_items(wpl):
+    """The plan's .waypoints with what a GCS adds: a hold, ROI, camera and
+    servo items, a DO_JUMP back twice."""
+    rows = [r.split("\t") for r in wpl[1:]]
+    nav = [i for i, r in enumerate(rows) if r[3] == "16" and i > 0]
+    rows[nav[1]][4] = "3"
+    for c in ("201", "206", "183", "2000"):
+        rows.insert(nav[2], ["0", "0", "3", c, "1", "1", "0", "0", "12.2333", "109.1148", "0", "1"])
+    rows.insert(len(rows) - 1, ["0", "0", "0", "177", str(nav[0]), "2", "0", "0", "0", "0", "0", "1"])
+    for i, r in enumerate(rows):
+        r[0] = str(i)
+    return "QGC WPL 110\n" + "\n".join("\t".join(r) for r in rows) + "\n"
+
+
+def issue28_corpus(work, mission, plan_dir, orchard):
+    kml = open(os.path.join(work, "orchard-trees.kml")).read()
+    wpl = open(os.path.join(plan_dir, "mission.waypoints")).read().splitlines()
+    cases = []
+
+    def world(name, yaml_text, exits, why=""):
+        cases.append((name, ["world", write(os.path.join(work, "m-" + name + ".yaml"), yaml_text)], exits, why))
+
+    def trees(file):
+        return mission.replace("file: orchard-trees.kml", "file: " + file)
+
+    def dem(file):
+        return mission.replace("dem: orchard-dem.tif", "dem: " + file)
+
+    write(os.path.join(work, "field.geojson"), field_geojson(kml))
+    world("multipart.geojson", trees("field.geojson"), {0})
+    bowtie = [[lonlat(x, y) for x, y in ((10, 10), (20, 20), (20, 10), (10, 20), (10, 10))]]
+    write(os.path.join(work, "bowtie.geojson"), json.dumps({"type": "Feature", "properties": {"height_m": 4},
+                                                           "geometry": {"type": "Polygon", "coordinates": bowtie}}))
+    world("bowtie.geojson", trees("bowtie.geojson"), {2}, "the polygon is not a simple outline")
+    write(os.path.join(work, "line.geojson"), json.dumps({"type": "Feature", "properties": {}, "geometry": {
+        "type": "LineString", "coordinates": [lonlat(1, 1), lonlat(9, 9)]}}))
+    world("line.geojson", trees("line.geojson"), {2}, "is a line")
+    tif = os.path.join(work, "orchard-dem.tif")
+    subprocess.run(["gdal_translate", "-q", "-scale", "0", "100", "0", "328.0839895", tif, os.path.join(work, "ft.tif")], check=True)
+    subprocess.run(["gdal_edit.py", "-units", "ft", os.path.join(work, "ft.tif")], check=True)
+    world("feet.tif", dem("ft.tif"), {0})
+    subprocess.run(["gdal_translate", "-q", "-ot", "Int16", "-scale", "0", "100", "0", "1000", tif,
+                    os.path.join(work, "dm.tif")], check=True)
+    subprocess.run(["gdal_edit.py", "-scale", "0.1", os.path.join(work, "dm.tif")], check=True)
+    world("decimetres.tif", dem("dm.tif"), {0})
+    subprocess.run(["gdal_translate", "-q", tif, os.path.join(work, "cubit.tif")], check=True)
+    subprocess.run(["gdal_edit.py", "-units", "cubit", os.path.join(work, "cubit.tif")], check=True)
+    world("cubit.tif", dem("cubit.tif"), {2}, "a unit uavplan does not know")
+
+    def evaluate(name, text, exits, why=""):
+        cases.append((name, ["evaluate", orchard, write(os.path.join(work, name), text)], exits, why))
+
+    items = waypoints_with_items(wpl)
+    evaluate("items.waypoints", items, {0, 3})
+    nav = [r for r in wpl[1:] if r.split("\t")[3] == "16"]
+    evaluate("spline.waypoints", items.replace("\t16\t", "\t82\t", 2), {2}, "NAV_SPLINE_WAYPOINT")
+    evaluate("forever.waypoints", items.replace("\t177\t", "\t177\t", 1).replace("\t2\t0\t0\t0\t0\t0\t1", "\t-1\t0\t0\t0\t0\t0\t1"),
+             {2}, "repeats for ever")
+    evaluate("unknown.waypoints", items.replace("\t2000\t", "\t31337\t", 1), {2}, "a command uavplan does not know")
+    evaluate("loiter.waypoints", items.replace("\t201\t", "\t17\t", 1), {2}, "loiters until told otherwise")
     return cases
 
 
@@ -165,8 +254,9 @@ def main():
     subprocess.run(["ogr2ogr", "-q", "-f", "CSV", os.path.join(work, "trees.csv"), os.path.join(work, "orchard-trees.kml"),
                     "-lco", "GEOMETRY=AS_XY"], check=True)
     seeds = {n: open(os.path.join(plan_dir, n)).read() for n in ("result.json", "mission.plan", "mission.waypoints")}
-    for n in ("orchard-trees.kml", "trees.geojson", "trees.csv"):
+    for n in ("orchard-trees.kml", "trees.geojson", "trees.csv", "field.geojson"):
         seeds[n] = open(os.path.join(work, n)).read()
+    seeds["items.waypoints"] = waypoints_with_items(seeds["mission.waypoints"].splitlines())
     mission = open(os.path.join(work, "orchard-geodata.yaml")).read()
     orchard = os.path.join(args.examples, "orchard.yaml")
     end, mutated = time.monotonic() + args.seconds, 0
@@ -175,7 +265,7 @@ def main():
         text = mutate(seeds[name], rng)
         target = os.path.join(work, "mutated-" + name)
         write(target, text, "w")
-        if name in ("result.json", "mission.plan", "mission.waypoints"):
+        if name in ("result.json", "mission.plan", "mission.waypoints", "items.waypoints"):
             argv = ["evaluate", orchard, target]
         else:
             argv = ["world", write(os.path.join(work, "m-mutated.yaml"),

@@ -7,6 +7,7 @@
 
 #include "mission_fixture.hpp"
 #include "uavplan/cost/cost_model.hpp"
+#include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/reference_routes.hpp"
 #include "uavplan/world/clearance.hpp"
@@ -186,6 +187,31 @@ TEST(Prisms, ThePlanningMarginWidensABuildingButNotOverTheEnds) {
   EXPECT_GT(wide.buffer_m, 0);
   EXPECT_LE(wide.buffer_m, 1.2 - 0.5 - 0.01 + 1e-12);  // the start stays 1 cm outside the wider shed
   EXPECT_GE(world::segment_signed_distance(wide, m.start, m.start) - 0.5, 0.01 - 1e-12);
+}
+
+TEST(Prisms, AMissionListsABuildingByItsCornersAndKeepsTheEndsOutOfIt) {
+  const std::string base =
+      "frame: enu\narea: {size_m: [40, 30], height_m: 20}\nstart: {x: 2, y: 15, agl_m: 2}\ngoal: {x: 38, y: 15, "
+      "agl_m: 2}\nobstacles:\n  - {id: barn, polygon_m: [[15, 22], [25, 22], [25, 8], [15, 8]], height_m: 6}\n";
+  const auto m = mission::load_mission_text(base, "barn.yaml");
+  ASSERT_EQ(m.world.prisms.size(), 1u);
+  EXPECT_EQ(m.world.prisms[0].id, "barn");
+  EXPECT_GT(geometry::twice_signed_area(m.world.prisms[0].footprint), 0);  // made counter-clockwise
+  EXPECT_EQ(m.world.prisms[0].top_z(), 6);
+  const auto refused = [&](const std::string& text) {
+    try {
+      (void)mission::load_mission_text(text, "barn.yaml");
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("(loaded)");
+  };
+  std::string inside = base;
+  inside.replace(inside.find("x: 2, y: 15"), 11, "x: 14.7, y: 15");
+  EXPECT_NE(refused(inside).find("of building 'barn'"), std::string::npos) << refused(inside);
+  std::string bowtie = base;
+  bowtie.replace(bowtie.find("[[15, 22], [25, 22], [25, 8], [15, 8]]"), 38, "[[15, 22], [25, 8], [25, 22], [15, 8]]");
+  EXPECT_NE(refused(bowtie).find("obstacles[0].polygon_m"), std::string::npos) << refused(bowtie);
 }
 
 TEST(Prisms, TheHighestTerrainUnderTheFootprintIsItsBase) {

@@ -187,10 +187,11 @@ void read_obstacles(const Context& c, const YAML::Node& root, Mission& m) {
         r.fail(node, p + ".id", "obstacle id '" + m.world.prisms.back().id + "' is used twice");
       continue;
     }
+    // (A tree's keys; corners or polygon_m make it a building, above.)
     if (c.frame == Frame::geodetic)
-      r.expect_map(node, p, {"id", "lat", "lon", "radius_m", "height_m", "severity"});
+      r.expect_map(node, p, {"id", "lat", "lon", "radius_m", "height_m", "severity", "corners"});
     else
-      r.expect_map(node, p, {"id", "x", "y", "radius_m", "height_m", "severity"});
+      r.expect_map(node, p, {"id", "x", "y", "radius_m", "height_m", "severity", "polygon_m"});
     world::Cylinder cyl;
     cyl.id = node["id"] ? r.text(node["id"], p + ".id") : "obstacle-" + std::to_string(i + 1);
     if (!ids.insert(cyl.id).second) r.fail(node, p + ".id", "obstacle id '" + cyl.id + "' is used twice");

@@ -135,7 +135,10 @@ const EnergyOptimumStep& EnergyOptimum::best() const {
 }
 
 std::optional<EnergyOptimum> energy_optimum(const mission::Mission& m, int max_k, std::size_t max_nodes) {
-  if (m.vehicle.energy.model != mission::EnergyModelKind::momentum || !m.world.terrain.is_flat()) return std::nullopt;
+  // (Its graph knows circles only: buildings, docs/prisms.md, are not in it.)
+  if (m.vehicle.energy.model != mission::EnergyModelKind::momentum || !m.world.terrain.is_flat() ||
+      !m.world.prisms.empty())
+    return std::nullopt;
   const double agl_start = m.start.z() - m.world.terrain.flat_height(),
                agl_goal = m.goal.z() - m.world.terrain.flat_height();
   if (std::abs(agl_start - agl_goal) > 1e-9) return std::nullopt;

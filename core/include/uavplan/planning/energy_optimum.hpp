@@ -21,9 +21,9 @@
 namespace uavplan::planning {
 
 struct EnergyOptimumStep {
-  int points_per_circle = 0;  ///< K
-  double cruise_energy_j = 0; ///< the graph's least integral of e(psi) ds: cruise only, no ramps
-  double flown_energy_j = 0;  ///< its route flown with optimised speeds, ramps and corners included
+  int points_per_circle = 0;   ///< K
+  double cruise_energy_j = 0;  ///< the graph's least integral of e(psi) ds: cruise only, no ramps
+  double flown_energy_j = 0;   ///< its route flown with optimised speeds, ramps and corners included
   double length_m = 0;
   Path path;
   std::vector<double> speeds;
@@ -36,7 +36,8 @@ struct EnergyOptimum {
 };
 
 /// nullopt when it does not apply (the paper model, terrain that is not
-/// flat, start and goal at different heights above it) or no route exists.
+/// flat, start and goal at different heights above it, buildings) or no
+/// route exists.
 /// Bounded: K doubles from 8 while K x obstacles stays under `max_nodes`.
 std::optional<EnergyOptimum> energy_optimum(const mission::Mission& mission, int max_points_per_circle = 128,
                                             std::size_t max_nodes = 4000);
