@@ -105,7 +105,8 @@ std::string cost_table(const ReportInputs& in) {
     << "<tr><td>J_range</td><td class=\"num\">" << fixed(c.J_range, "%.4f")
     << "</td><td>path length (m), times p_range</td></tr>\n"
     << "<tr><td>J_safe</td><td class=\"num\">" << fixed(c.J_safe, "%.4f")
-    << "</td><td>collision penalty: segments within r + r_safe of a tree</td></tr>\n"
+    << "</td><td>collision penalty: segments within r + r_safe of a tree"
+    << (in.mission.world.prisms.empty() ? "" : " or r_safe of a building") << "</td></tr>\n"
     << "<tr><td>J_task</td><td class=\"num\">" << fixed(c.J_task, "%.4f")
     << "</td><td>altitude-band penalty at the monitoring points</td></tr>\n"
     << "<tr><td>J_area</td><td class=\"num\">" << fixed(c.J_area, "%.4f")
@@ -133,7 +134,8 @@ std::string checks_table(const ReportInputs& in) {
   h << "<table>\n<tr><th>check</th><th>passed</th><th>meaning</th><th>worst violation</th></tr>\n"
     << check("collision_free", c.collision_free,
              "no segment comes within the safety radius (" + fixed(m.vehicle.safety_radius_m, "%.2f m") +
-                 ") of a tree; min clearance " + fixed(c.min_clearance_m, "%.2f m"))
+                 ") of a tree" + (m.world.prisms.empty() ? "" : " or a building") + "; min clearance " +
+                 fixed(c.min_clearance_m, "%.2f m"))
     << check("feasible", c.feasible, "no collision cost, a finite altitude cost (the paper's meaning)")
     << check("above_terrain", c.above_terrain, "every 0.25 m sample is above the terrain")
     << check("within_band", c.within_band,
@@ -234,7 +236,7 @@ std::string files_html(const ReportInputs& in) {
       {"mission.waypoints", "ArduPilot Mission Planner: Plan &rsaquo; Load WP File"},
       {"mission.UNSAFE-NOT-FLYABLE.waypoints", "written by --force-unsafe for a path that is NOT flyable"},
       {"mission.plan", "QGroundControl: Plan &rsaquo; Open (mission, geofence)"},
-      {"mission.kml", "Google Earth: path, waypoints, trees (extruded), field"},
+      {"mission.kml", "Google Earth: path, waypoints, trees and buildings (extruded), field"},
       {"comparison.json", "the plan, its energy-ignored twin and RRT* side by side"},
       {"report.html", "this page"}};
   std::ostringstream h;
