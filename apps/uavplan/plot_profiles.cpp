@@ -34,12 +34,42 @@ double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
   return (p - (a + t * d)).norm();
 }
 
-// The trees near the path, in the frame of the altitude plot. A tree the
-// path comes within r + r_safe of (horizontally) is "under" it: a box over
-// the stretch of path above it, from its base to its top (x y xlow xhigh
-// ylow yhigh). A tree whose trunk edge is within kBesideM of the path is
-// "beside" it: its trunk as a stem at the closest approach (x base 0 height
-// gap), labelled with the horizontal gap from the path to its trunk.
+// One obstacle near the path, in the frame of the altitude plot: `gap(p)`
+// is its horizontal distance from p (to a trunk's edge, or to a
+// footprint), `nearest` the least over the path. One the path comes within
+// r_safe of is "under" it: a box over the stretch of path above it, from
+// its base to its top (x y xlow xhigh ylow yhigh). One within kBesideM is
+// "beside" it: a stem at the closest approach (x base 0 height gap),
+// labelled with the gap.
+template <class Gap>
+void obstacle_shape(Gap&& gap, double nearest, double r_safe, double lo, double hi,
+                    const std::vector<std::pair<double, Vec3>>& samples, std::ostream& under, std::ostream& beside) {
+  if (nearest >= r_safe) {
+    double closest_s = 0, closest = std::numeric_limits<double>::infinity();
+    for (const auto& [s, p] : samples)
+      if (const double d = gap(p); d < closest) closest = d, closest_s = s;
+    beside << num(closest_s) << " " << num(lo) << " 0 " << num(hi - lo) << " " << fixed(nearest, "%.1f") << "\n";
+    return;
+  }
+  double s0 = NAN, s1 = NAN;
+  const auto emit = [&] {
+    if (std::isnan(s0)) return;
+    under << num(0.5 * (s0 + s1)) << " " << num(0.5 * (lo + hi)) << " " << num(s0) << " " << num(std::max(s1, s0 + 0.2))
+          << " " << num(lo) << " " << num(hi) << "\n";
+    s0 = s1 = NAN;
+  };
+  for (const auto& [s, p] : samples) {
+    if (gap(p) < r_safe) {
+      if (std::isnan(s0)) s0 = s;
+      s1 = s;
+    } else {
+      emit();
+    }
+  }
+  emit();
+}
+
+// The trees and buildings near the path (obstacle_shape).
 void tree_shapes(const mission::Mission& m, const Path& path, const std::vector<std::pair<double, Vec3>>& samples,
                  double offset, std::string& under, std::string& beside, double& top) {
   const double r_safe = m.vehicle.safety_radius_m;
@@ -50,65 +80,17 @@ void tree_shapes(const mission::Mission& m, const Path& path, const std::vector<
       nearest = std::min(nearest, distance_to_segment(c.center, path[j].head<2>(), path[j + 1].head<2>()));
     if (nearest - c.radius > kBesideM) continue;
     top = std::max(top, c.top_z() + offset);
-    const double lo = c.base_z + offset, hi = c.top_z() + offset;
-    if (nearest >= c.radius + r_safe) {
-      double closest_s = 0, closest = std::numeric_limits<double>::infinity();
-      for (const auto& [s, p] : samples)
-        if (const double d = (p.head<2>() - c.center).norm(); d < closest) closest = d, closest_s = s;
-      b << num(closest_s) << " " << num(lo) << " 0 " << num(hi - lo) << " " << fixed(nearest - c.radius, "%.1f")
-        << "\n";
-      continue;
-    }
-    double s0 = NAN, s1 = NAN;
-    const auto emit = [&] {
-      if (std::isnan(s0)) return;
-      u << num(0.5 * (s0 + s1)) << " " << num(0.5 * (lo + hi)) << " " << num(s0) << " " << num(std::max(s1, s0 + 0.2))
-        << " " << num(lo) << " " << num(hi) << "\n";
-      s0 = s1 = NAN;
-    };
-    for (const auto& [s, p] : samples) {
-      if ((p.head<2>() - c.center).norm() < c.radius + r_safe) {
-        if (std::isnan(s0)) s0 = s;
-        s1 = s;
-      } else {
-        emit();
-      }
-    }
-    emit();
+    obstacle_shape([&](const Vec3& p) { return (p.head<2>() - c.center).norm() - c.radius; }, nearest - c.radius,
+                   r_safe, c.base_z + offset, c.top_z() + offset, samples, u, b);
   }
-  // Buildings the same way: under the path where it passes within r_safe
-  // of the footprint, beside it within kBesideM.
   for (const auto& w : m.world.prisms) {
     double nearest = std::numeric_limits<double>::infinity();
     for (std::size_t j = 0; j + 1 < path.size(); ++j)
       nearest = std::min(nearest, world::footprint_distance(w.footprint, path[j].head<2>(), path[j + 1].head<2>()));
     if (nearest > kBesideM) continue;
     top = std::max(top, w.top_z() + offset);
-    const double lo = w.base_z + offset, hi = w.top_z() + offset;
-    const auto gap = [&](const Vec3& p) { return world::footprint_distance(w.footprint, p.head<2>(), p.head<2>()); };
-    if (nearest >= r_safe) {
-      double closest_s = 0, closest = std::numeric_limits<double>::infinity();
-      for (const auto& [s, p] : samples)
-        if (const double d = gap(p); d < closest) closest = d, closest_s = s;
-      b << num(closest_s) << " " << num(lo) << " 0 " << num(hi - lo) << " " << fixed(nearest, "%.1f") << "\n";
-      continue;
-    }
-    double s0 = NAN, s1 = NAN;
-    const auto emit = [&] {
-      if (std::isnan(s0)) return;
-      u << num(0.5 * (s0 + s1)) << " " << num(0.5 * (lo + hi)) << " " << num(s0) << " " << num(std::max(s1, s0 + 0.2))
-        << " " << num(lo) << " " << num(hi) << "\n";
-      s0 = s1 = NAN;
-    };
-    for (const auto& [s, p] : samples) {
-      if (gap(p) < r_safe) {
-        if (std::isnan(s0)) s0 = s;
-        s1 = s;
-      } else {
-        emit();
-      }
-    }
-    emit();
+    obstacle_shape([&](const Vec3& p) { return world::footprint_distance(w.footprint, p.head<2>(), p.head<2>()); },
+                   nearest, r_safe, w.base_z + offset, w.top_z() + offset, samples, u, b);
   }
   under = u.str();
   beside = b.str();
