@@ -46,7 +46,7 @@ outputs-documented)
   # planner, every cost term, the checks, length, time, energy and clearance.
   cp -r "$examples" ex
   expect_exit 0 "$uavplan" plan ex/orchard.yaml --iterations 40 --compare --out out
-  files=$(cd out && find . -type f ! -name .uavplan-outputs | sed 's|^\./||' | sort)
+  files=$(cd out && find . -type f ! -name .uavplan-outputs ! -name .uavplan-lock | sed 's|^\./||' | sort)
   [ "$(echo "$files" | wc -l)" -ge 15 ] || fail "only these files: $files"
   for f in $files; do
     # Plots by their name (top-view, .png and .svg), the GeoJSON layers by theirs.

@@ -133,9 +133,11 @@ TEST(VehicleMission, ADoJumpIsUnrolledAndBounded) {
       << refusal(text_of(rows));
   rows[land][4] = "40", rows[land][5] = "2";
   EXPECT_NE(refusal(text_of(rows)).find("jumps to item 40, which the file does not have"), std::string::npos);
-  // Nested loops of 65535 each: more points than any flight, refused.
-  rows[land] = item(177, 3, 65535);
-  rows.insert(rows.begin() + static_cast<std::ptrdiff_t>(land) + 1, item(177, 3, 65535));
+  rows[land][5] = "1e300";
+  EXPECT_NE(refusal(text_of(rows)).find("expected 0 to 32767"), std::string::npos) << refusal(text_of(rows));
+  // Nested loops of 30000 each: more points than any flight, refused.
+  rows[land] = item(177, 3, 30000);
+  rows.insert(rows.begin() + static_cast<std::ptrdiff_t>(land) + 1, item(177, 3, 30000));
   EXPECT_NE(refusal(text_of(rows)).find("refused"), std::string::npos) << refusal(text_of(rows));
 }
 

@@ -196,6 +196,8 @@ class Interpreter {
     const double target = it.p[0], repeat = it.p[1];
     if (!(std::isfinite(repeat) && repeat == std::floor(repeat)) || repeat < 0)
       refuse(file_, it, "repeats for ever (repeat count " + number_text(repeat) + "): the flight never ends");
+    if (repeat > 32767)  // AP_Mission keeps the count in 16 bits
+      refuse(file_, it, "a repeat count of " + number_text(repeat) + ": expected 0 to 32767");
     std::size_t to = items_.items.size();
     if (std::isfinite(target) && target == std::floor(target) && target >= 1 && target <= 1e9) {
       const int t = static_cast<int>(target);

@@ -164,19 +164,18 @@ void check_mission(const Mission& m) {
     const ErrorKind occupied = start ? ErrorKind::start_occupied : ErrorKind::goal_occupied;
     for (const world::Cylinder& c : m.world.obstacles) {
       const double d = (p.head<2>() - c.center).norm();
-      if (d <= c.radius + r_safe && p.z() < c.top_z() + r_safe)
+      if (d <= c.radius + r_safe && p.z() < c.top_z())
         refuse(key,
                where + (d < c.radius + r_safe ? " is inside" : " is exactly on") + " the safety circle of obstacle '" +
                    c.id + "' (" + io::number_text(c.radius + r_safe) +
-                   " m, r + r_safe, from its centre, under its top + r_safe): no path can keep clear of it there; "
-                   "move it out",
+                   " m, r + r_safe, from its centre, under its top): no path can keep clear of it there; move it out",
                occupied);
     }
     for (const world::Prism& b : m.world.prisms)
-      if (world::segment_signed_distance(b, p, p) <= r_safe)
+      if (world::footprint_distance(b.footprint, p.head<2>(), p.head<2>()) <= r_safe && p.z() < b.top_z())
         refuse(key,
                where + " is within the safety radius (" + io::number_text(r_safe) + " m) of building '" + b.id +
-                   "': no path can keep clear of it there; move it out",
+                   "', under its roof: no path can keep clear of it there; move it out",
                occupied);
   }
   if ((m.goal - m.start).norm() < 0.01)
