@@ -4,6 +4,7 @@ add_library(uavplan_core
   src/world/terrain.cpp
   src/world/world.cpp
   src/world/clearance.cpp
+  src/world/prism.cpp
   src/world/fcl_clearance.cpp
   src/error.cpp
   src/mission/mission.cpp
@@ -29,6 +30,8 @@ add_library(uavplan_core
   src/cost/cost_model.cpp
   src/cost/arducopter_model.cpp
   src/cost/arducopter_objective.cpp
+  src/cost/prism_safety.cpp
+  src/cost/held_flight.cpp
   src/cost/flight_checks.cpp
   src/geometry/polygon.cpp
   src/optim/particle_swarm.cpp
@@ -57,6 +60,8 @@ add_library(uavplan_core
   src/io/result_json.cpp
   src/io/mission_planner_wpl.cpp
   src/io/gcs_formats.cpp
+  src/io/vehicle_mission.cpp
+  src/io/mavlink_commands.cpp
   src/io/gis_layers.cpp
   src/io/path_file.cpp
   src/io/speed_commands.cpp

@@ -37,10 +37,15 @@ std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& 
   };
   if (!c.collision_free) {
     const world::ClearanceChecker checker(m.world, m.vehicle.safety_radius_m);
-    if (const auto at = checker.closest_approach(track); at && at->obstacle < m.world.obstacles.size())
+    const auto at = checker.closest_approach(track);
+    const bool known =
+        at && (at->prism ? at->obstacle < m.world.prisms.size() : at->obstacle < m.world.obstacles.size());
+    if (known)
       out.push_back(
-          {"collision_free", "segment " + std::to_string(segment_of(at->segment)) + " comes " + format("%.2f m", -at->clearance_m) +
-                                 " inside the safety radius of obstacle '" + m.world.obstacles[at->obstacle].id +
+          {"collision_free", "segment " + std::to_string(segment_of(at->segment)) + " comes " +
+                                 format("%.2f m", -at->clearance_m) + " inside the safety radius of " +
+                                 (at->prism ? "building '" : "obstacle '") +
+                                 (at->prism ? m.world.prisms[at->obstacle].id : m.world.obstacles[at->obstacle].id) +
                                  "' at " + mission::describe_position(m, at->where)});
     else
       out.push_back({"collision_free", "the path is not clear of the obstacles"});
@@ -49,17 +54,17 @@ std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& 
     out.push_back(
         {"feasible", "J_safe = " + format("%.3f", c.J_safe) + " (a segment crosses an obstacle's r + r_safe)"});
   for (const auto& v : cost::check_flight(m, track).violations)
-    out.push_back({v.check, "segment " + std::to_string(segment_of(v.segment)) + " at " + mission::describe_position(m, v.where) +
-                                " is " + v.detail});
+    out.push_back({v.check, "segment " + std::to_string(segment_of(v.segment)) + " at " +
+                                mission::describe_position(m, v.where) + " is " + v.detail});
   if (!c.within_limits || !c.within_battery) {
     const cost::EnergyModel energy(m.vehicle, m.wind);
     const bool momentum = energy.kind() == mission::EnergyModelKind::momentum;
     if (!c.within_limits && flown) {
-      out.push_back({"within_limits", flown->completed
-                                          ? "the flight reaches " + format("%.2f m/s", c.max_airspeed_mps) +
-                                                " airspeed, over vehicle.airspeed_max_mps (" +
-                                                format("%.2f m/s", m.vehicle.airspeed_max_mps) + ")"
-                                          : "the vehicle does not come to rest at the goal as ArduCopter flies the file"});
+      out.push_back({"within_limits",
+                     flown->completed ? "the flight reaches " + format("%.2f m/s", c.max_airspeed_mps) +
+                                            " airspeed, over vehicle.airspeed_max_mps (" +
+                                            format("%.2f m/s", m.vehicle.airspeed_max_mps) + ")"
+                                      : "the vehicle does not come to rest at the goal as ArduCopter flies the file"});
     } else if (!c.within_limits && momentum) {
       const auto flight = energy.fly(path, c.speeds_mps);
       out.push_back({"within_limits", "segment " + std::to_string(flight.max_airspeed_segment) + " flies at " +

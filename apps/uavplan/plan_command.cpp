@@ -46,10 +46,28 @@ namespace uavplan::cli {
 std::atomic<bool> g_cancel{false};
 
 // --json: a run that ended before its outputs (bad input, no route, a
-// system error) still prints one object, with the exit code; why is on stderr.
+// system error) still prints one object, with the exit code; why is on
+// stderr. And the earlier run's outputs are set aside (plan_parts.hpp).
 int with_json_summary(const PlanArgs& args, int code) {
-  if (args.json && !g_json_printed)
-    std::printf("%s\n", nlohmann::json{{"exit_code", code}, {"outputs_written", false}}.dump(2).c_str());
+  std::set<std::string> retired;
+  if (!g_outputs_committed) try {
+      retired = retire_outputs(args.out);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
+    }
+  // Said on stdout: an error is stderr's one line.
+  if (!retired.empty() && !args.json) {
+    std::string names;
+    for (const auto& n : retired) names += (names.empty() ? "" : ", ") + n;
+    std::printf("retired     this run wrote no files: the earlier plan's in %s (%s) are set aside in %s\n",
+                io::printable(args.out).c_str(), io::printable(names).c_str(),
+                io::printable(args.out + "/.uavplan-retired").c_str());
+  }
+  if (args.json && !g_json_printed) {
+    nlohmann::json j{{"exit_code", code}, {"outputs_written", false}};
+    j["retired"] = retired;
+    std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+  }
   return code;
 }
 extern "C" void on_interrupt(int) { g_cancel.store(true); }
@@ -133,8 +151,24 @@ int run_plan(const PlanArgs& args) {
     std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
     return kBadInput;
   }
+  // No output may replace an input (issue 28: --out . beside a tree survey
+  // named mission.kml): said before any planning.
+  if (const std::string why = input_among_outputs(args.out, owned_outputs(), run_inputs(args, m)); !why.empty()) {
+    std::fprintf(stderr, "uavplan: %s\n", io::printable(why).c_str());
+    return kBadInput;
+  }
   if (m.planner.algorithm.empty() && args.via != "dds") {
     std::fprintf(stderr, "uavplan: --algorithm default needs --via dds (the pool keeps the default)\n");
+    return kBadInput;
+  }
+  if (args.via == "dds" && !m.world.prisms.empty()) {
+    // The IDL's world holds cylinders only: through the services the
+    // buildings would be missing from the search (the client's own check
+    // would then refuse every result). Said, not attempted.
+    std::fprintf(stderr,
+                 "uavplan: the mission has %zu building(s) (polygon obstacles, e.g. '%s'): the DDS world carries "
+                 "cylinders only for now; plan it in this process (--via local)\n",
+                 m.world.prisms.size(), m.world.prisms.front().id.substr(0, 64).c_str());
     return kBadInput;
   }
   if (planning::is_sampling_planner(m.planner.algorithm) && args.via == "dds") {

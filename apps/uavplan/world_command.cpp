@@ -21,6 +21,16 @@ int run_world(const std::string& file) {
                            {"height_m", c.height},
                            {"base_z", c.base_z},
                            {"severity", c.severity}});
+    nlohmann::json prisms = nlohmann::json::array();
+    for (const auto& b : m.world.prisms) {
+      nlohmann::json corners = nlohmann::json::array();
+      for (const Vec2& v : b.footprint) corners.push_back({v.x(), v.y()});
+      prisms.push_back({{"id", b.id},
+                        {"footprint", corners},
+                        {"height_m", b.height},
+                        {"base_z", b.base_z},
+                        {"severity", b.severity}});
+    }
     const nlohmann::json j = {
         {"name", m.name},
         {"area_size_m", {m.world.area.x_max_m, m.world.area.y_max_m, m.world.area.height_m}},
@@ -31,8 +41,9 @@ int run_world(const std::string& file) {
         {"terrain", m.world.terrain.is_flat()
                         ? nlohmann::json{{"flat_z", m.world.terrain.flat_height()}}
                         : nlohmann::json{{"grid_cells", m.world.terrain.elevation_grid().z.size()}}},
-        {"obstacles", obstacles}};
-    std::printf("%s\n", j.dump(2).c_str());
+        {"obstacles", obstacles},
+        {"prisms", prisms}};
+    std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     return kSuccess;
   });
 }

@@ -110,8 +110,8 @@ ArduCopterModel::ArduCopterModel(const mission::Mission& mission)
                    (map_.to_enu(Vec3::UnitY()) - origin).head<2>().norm()};
 }
 
-autopilot::WaypointMission ArduCopterModel::waypoint_mission(const Path& path,
-                                                             const std::vector<double>& capped) const {
+autopilot::WaypointMission ArduCopterModel::waypoint_mission(const Path& path, const std::vector<double>& capped,
+                                                             const std::vector<double>& holds_s) const {
   autopilot::WaypointMission wm;
   wm.points.reserve(path.size());
   for (const Vec3& p : path) {
@@ -121,10 +121,13 @@ autopilot::WaypointMission ArduCopterModel::waypoint_mission(const Path& path,
   }
   wm.speed_commands = io::speed_commands(path, capped);
   wm.holds_s.assign(path.size() > 1 ? path.size() - 1 : 0, 0.0);
+  // Leg k ends at point k + 1: its hold is that point's.
+  for (std::size_t k = 0; k < wm.holds_s.size() && k + 1 < holds_s.size(); ++k) wm.holds_s[k] = holds_s[k + 1];
   return wm;
 }
 
-FlownPath ArduCopterModel::fly(const Path& path, const std::vector<double>& capped, int samples_per_segment) const {
+FlownPath ArduCopterModel::fly(const Path& path, const std::vector<double>& capped, int samples_per_segment,
+                               const std::vector<double>& holds_s) const {
   FlownPath out;
   if (path.size() < 2) {
     if (!path.empty())
@@ -133,7 +136,8 @@ FlownPath ArduCopterModel::fly(const Path& path, const std::vector<double>& capp
     return out;
   }
   const Vec3 wind_ap(wind_.x() / to_enu_scale_.x(), wind_.y() / to_enu_scale_.y(), wind_.z());
-  const autopilot::FlownTrajectory flight = autopilot::fly(waypoint_mission(path, capped), params_, airframe_, wind_ap);
+  const autopilot::FlownTrajectory flight =
+      autopilot::fly(waypoint_mission(path, capped, holds_s), params_, airframe_, wind_ap);
   out.completed = flight.completed;
   out.tilt_limited = flight.tilt_saturated;
   out.duration_s = flight.duration_s;

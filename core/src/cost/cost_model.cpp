@@ -152,6 +152,7 @@ CostModel::CostModel(const mission::Mission& mission, double energy_weight)
       samples_per_segment_(mission.planner.task_samples_per_segment),
       energy_(mission.vehicle, mission.wind),
       clearance_(mission.world, mission.vehicle.safety_radius_m),
+      prisms_(mission.world, mission.vehicle.safety_radius_m),
       p_energy_(energy_weight) {
   obstacles_ = obstacle_table(mission.world.obstacles, mission.vehicle.safety_radius_m);
   if (mission.vehicle.autopilot == mission::Autopilot::arducopter && energy_.momentum()) {
@@ -242,7 +243,7 @@ double CostModel::safety(const ObstacleTable& o, const Vec3* p, std::size_t n) c
         sum += o.severity[k] * segment_cost(o, a, b, k);
       }
   }
-  return weights_.safe * sum;
+  return weights_.safe * (sum + prisms_.sum(p, n));
 }
 
 template <class Visit>
@@ -372,7 +373,7 @@ double CostModel::objective(const Vec3* p, std::size_t n) const {
 double CostModel::total(const Vec3* p, std::size_t n, const double* speeds) const {
   if (arducopter_ && n >= 2)  // the flight's J_total: the same flight breakdown() scores
     return flown_breakdown(Path(p, p + n),
-                           speeds ? std::vector<double>(speeds, speeds + (n - 1)) : std::vector<double>{})
+                           speeds ? std::vector<double>(speeds, speeds + (n - 1)) : std::vector<double>{}, {})
         .J_total;
   LengthBuffer lengths(n);
   double length = 0;
@@ -396,9 +397,10 @@ std::optional<FlownPath> CostModel::flown(const Path& path, const std::vector<do
 // (cost-model.md 4f): J_range on the flown length, J_safe and the
 // clearance on the flown track, J_task and J_area at S points per segment
 // along it, the time and the energy of the flight itself.
-CostBreakdown CostModel::flown_breakdown(const Path& path, const std::vector<double>& speeds) const {
+CostBreakdown CostModel::flown_breakdown(const Path& path, const std::vector<double>& speeds,
+                                         const std::vector<double>& holds_s) const {
   const FlightProfile commanded = energy_.fly(path, speeds);  // the speeds after the caps, as the file holds them
-  const FlownPath f = arducopter_->fly(path, commanded.speeds_mps, samples_per_segment_);
+  const FlownPath f = arducopter_->fly(path, commanded.speeds_mps, samples_per_segment_, holds_s);
   const Vec3* p = f.track.data();
   const std::size_t n = f.track.size();
   CostBreakdown b;
@@ -439,8 +441,9 @@ CostBreakdown CostModel::flown_breakdown(const Path& path, const std::vector<dou
   return b;
 }
 
-CostBreakdown CostModel::breakdown(const Path& path, const std::vector<double>& speeds) const {
-  if (arducopter_ && path.size() >= 2) return flown_breakdown(path, speeds);
+CostBreakdown CostModel::breakdown(const Path& path, const std::vector<double>& speeds,
+                                   const std::vector<double>& holds_s) const {
+  if (arducopter_ && path.size() >= 2) return flown_breakdown(path, speeds, holds_s);
   const Vec3* p = path.data();
   const std::size_t n = path.size();
   const FlightProfile flight = energy_.fly(path, speeds);

@@ -1,6 +1,9 @@
 // The world beside the area: the terrain (flat, an ESRI grid, a DEM), the
 // start and goal above it, and the obstacles (listed, or from GIS files).
+#include <cmath>
+
 #include "uavplan/geodata/geodata.hpp"
+#include "uavplan/geometry/polygon.hpp"
 #include "uavplan/io/number_text.hpp"
 #include "uavplan/mission/limits.hpp"
 #include "yaml_reader.hpp"
@@ -19,6 +22,7 @@ void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
     if (!c.geo) r.fail(terrain["dem"], "terrain.dem", "a DEM needs a geodetic mission (or area.origin)");
     std::filesystem::path file = r.text(terrain["dem"], "terrain.dem");
     if (file.is_relative()) file = c.base_dir / file;
+    m.input_files.push_back(file.string());
     try {
       m.world.terrain =
           world::Terrain::grid(geodata::read_dem(file.string(), *c.geo, m.world.area, limits::kMaxTerrainCells));
@@ -36,6 +40,7 @@ void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
   std::filesystem::path file = r.text(terrain["grid"], "terrain.grid");
   if (file.is_relative()) file = c.base_dir / file;
   world::ElevationGrid grid;
+  m.input_files.push_back(file.string());
   try {
     grid = world::read_esri_ascii_grid(file.string(), c.ref_alt);
   } catch (const std::exception& e) {
@@ -91,12 +96,14 @@ void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
     sources.emplace_back(from, "obstacles_from");
   std::set<std::string> ids;
   for (const auto& o : m.world.obstacles) ids.insert(o.id);
+  for (const auto& o : m.world.prisms) ids.insert(o.id);
   for (const auto& [node, path] : sources) {
     r.expect_map(node, path, {"file", "radius_m", "height_m", "severity", "allow_empty"});
     geodata::ObstacleSource source;
     std::filesystem::path file = r.text(r.required(node, path, "file"), path + ".file");
     if (file.is_relative()) file = c.base_dir / file;
     source.file = file.string();
+    m.input_files.push_back(source.file);
     const auto read = [&](const char* key, auto& into) {
       r.optional(node, path, key, [&](const YAML::Node& n, const std::string& p) {
         into = r.value(n, p, parameter(std::string("obstacles_from.") + key));
@@ -106,18 +113,63 @@ void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
     read("height_m", source.height_m);
     read("severity", source.severity);
     r.optional(node, path, "allow_empty", [&](const auto& n, const auto& p) { source.allow_empty = r.boolean(n, p); });
-    std::vector<world::Cylinder> cylinders;
+    geodata::Obstacles found;
     try {
-      cylinders = geodata::read_obstacles(source, *c.geo, limits::kMaxObstacles - m.world.obstacles.size());
+      found = geodata::read_obstacles(source, *c.geo,
+                                      limits::kMaxObstacles - m.world.obstacles.size() - m.world.prisms.size());
     } catch (const std::exception& e) {
       r.fail(node, path, e.what());
     }
-    for (auto& cyl : cylinders) {
+    for (auto& cyl : found.cylinders) {
       if (!ids.insert(cyl.id).second) r.fail(node, path, "obstacle id '" + cyl.id.substr(0, 64) + "' is used twice");
       m.world.obstacles.push_back(std::move(cyl));
     }
+    for (auto& prism : found.prisms) {
+      if (!ids.insert(prism.id).second)
+        r.fail(node, path, "obstacle id '" + prism.id.substr(0, 64) + "' is used twice");
+      m.world.prisms.push_back(std::move(prism));
+    }
   }
   m.world.settle_obstacles_on_terrain();
+}
+
+// One building of the obstacles list: {id, corners: [[lat, lon], ...] (or
+// polygon_m: [[x, y], ...] in an enu mission), height_m, severity}
+// (docs/prisms.md). Returns its id.
+std::string read_prism(const Context& c, const YAML::Node& node, const std::string& p, std::size_t i, Mission& m) {
+  const Reader& r = c.r;
+  const char* key = c.frame == Frame::geodetic ? "corners" : "polygon_m";
+  r.expect_map(node, p, {"id", key, "height_m", "severity"});
+  world::Prism prism;
+  prism.id = node["id"] ? r.text(node["id"], p + ".id") : "obstacle-" + std::to_string(i + 1);
+  const YAML::Node corners = r.required(node, p, key);
+  const std::string at = p + "." + key;
+  if (!corners.IsSequence() || corners.size() < 3 || corners.size() > limits::kMaxPolygonVertices)
+    r.fail(corners, at, "expected a list of 3 to 1024 corners");
+  for (std::size_t k = 0; k < corners.size(); ++k) {
+    const std::string corner = at + "[" + std::to_string(k) + "]";
+    const auto v = r.numbers(corners[k], corner, 2);
+    if (c.frame == Frame::geodetic) {
+      if (!(std::abs(v[0]) <= 90 && std::abs(v[1]) <= 180))
+        r.fail(corners[k], corner, "expected [lat, lon] in degrees");
+      if (!(c.geo->distance_m(v[0], v[1]) <= limits::kMaxGeodeticDistanceM))
+        r.fail(corners[k], corner, "is more than 141 km from the area");
+      prism.footprint.push_back(c.geo->to_enu(v[0], v[1]));
+    } else {
+      prism.footprint.emplace_back(v[0], v[1]);
+    }
+    if (!parameter("obstacles[].x").range.contains(prism.footprint.back().x()) ||
+        !parameter("obstacles[].y").range.contains(prism.footprint.back().y()))
+      r.fail(corners[k], corner, "is more than 100 km from the area");
+  }
+  if (const auto why = geometry::simple_polygon_problem(prism.footprint)) r.fail(corners, at, *why);
+  prism.footprint = world::normalized_footprint(std::move(prism.footprint));
+  prism.height = r.value(r.required(node, p, "height_m"), p + ".height_m", parameter("obstacles[].height_m"));
+  r.optional(node, p, "severity", [&](const YAML::Node& n, const std::string& q) {
+    prism.severity = r.value(n, q, parameter("obstacles[].severity"));
+  });
+  m.world.prisms.push_back(std::move(prism));
+  return m.world.prisms.back().id;
 }
 
 void read_obstacles(const Context& c, const YAML::Node& root, Mission& m) {
@@ -130,10 +182,16 @@ void read_obstacles(const Context& c, const YAML::Node& root, Mission& m) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const YAML::Node node = list[i];
     const std::string p = "obstacles[" + std::to_string(i) + "]";
+    if (node.IsMap() && (node["corners"] || node["polygon_m"])) {
+      if (!ids.insert(read_prism(c, node, p, i, m)).second)
+        r.fail(node, p + ".id", "obstacle id '" + m.world.prisms.back().id + "' is used twice");
+      continue;
+    }
+    // (A tree's keys; corners or polygon_m make it a building, above.)
     if (c.frame == Frame::geodetic)
-      r.expect_map(node, p, {"id", "lat", "lon", "radius_m", "height_m", "severity"});
+      r.expect_map(node, p, {"id", "lat", "lon", "radius_m", "height_m", "severity", "corners"});
     else
-      r.expect_map(node, p, {"id", "x", "y", "radius_m", "height_m", "severity"});
+      r.expect_map(node, p, {"id", "x", "y", "radius_m", "height_m", "severity", "polygon_m"});
     world::Cylinder cyl;
     cyl.id = node["id"] ? r.text(node["id"], p + ".id") : "obstacle-" + std::to_string(i + 1);
     if (!ids.insert(cyl.id).second) r.fail(node, p + ".id", "obstacle id '" + cyl.id + "' is used twice");

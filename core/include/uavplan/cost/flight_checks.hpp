@@ -26,8 +26,8 @@ struct FlightChecks {
   bool above_terrain = true;
   bool within_band = true;
   bool inside_area = true;
-  std::vector<FlightViolation> violations;  ///< at most one per check, its worst; by segment
-  double lowest_agl_m = std::numeric_limits<double>::infinity();    ///< of every sample: height above the terrain
+  std::vector<FlightViolation> violations;                        ///< at most one per check, its worst; by segment
+  double lowest_agl_m = std::numeric_limits<double>::infinity();  ///< of every sample: height above the terrain
   double highest_agl_m = -std::numeric_limits<double>::infinity();
 };
 
