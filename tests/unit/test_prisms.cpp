@@ -96,6 +96,7 @@ TEST(Prisms, ThePathThroughABarnCollidesAndCostsAndTheOneRoundItDoesNot) {
   auto m = test::flat_mission();
   m.world.prisms.push_back(l_shape());
   m.world.settle_obstacles_on_terrain();
+  m.vehicle.autopilot = mission::Autopilot::trapezoid;  // the polyline flown: its clearance exactly
   const cost::CostModel cost(m);
   const Path through{{2, 12, 2}, {38, 12, 2}};
   const auto b = cost.breakdown(through);
@@ -111,6 +112,11 @@ TEST(Prisms, ThePathThroughABarnCollidesAndCostsAndTheOneRoundItDoesNot) {
   EXPECT_EQ(c.J_safe, 0);
   EXPECT_TRUE(c.collision_free);
   EXPECT_NEAR(c.min_clearance_m, 1 - 0.5, 1e-12);  // (9, 19) -> (19, 19) passes 1 m north of the arm
+  // ArduCopter's flight of it cuts the corners towards the barn: less room, still clear.
+  m.vehicle.autopilot = mission::Autopilot::arducopter;
+  const auto flown = cost::CostModel(m).breakdown(round);
+  EXPECT_LT(flown.min_clearance_m, c.min_clearance_m - 0.05);
+  EXPECT_TRUE(flown.collision_free);
 }
 
 TEST(Prisms, TheRoutesGoRoundABuildingAtItsSafetyRadius) {

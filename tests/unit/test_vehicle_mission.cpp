@@ -99,7 +99,8 @@ TEST(VehicleMission, TakeoffIsAboveHomeWhateverItsPositionAndZeroKeepsThePositio
 }
 
 TEST(VehicleMission, AHoldStopsTheVehicleAndCostsHoverTime) {
-  const auto& m = orchard();
+  auto m = orchard();
+  m.vehicle.autopilot = mission::Autopilot::trapezoid;  // 4c's profile: the pieces' sum exactly
   auto rows = rows_of(io::to_qgc_wpl(m, sample_path()));
   std::size_t second = 0;
   for (std::size_t i = 0, seen = 0; i < rows.size(); ++i)
@@ -118,6 +119,27 @@ TEST(VehicleMission, AHoldStopsTheVehicleAndCostsHoverTime) {
   EXPECT_GT(held.flight_time_s, straight.flight_time_s + 30);  // the stop costs time too
   EXPECT_EQ(held.J_safe, straight.J_safe);
   EXPECT_NEAR(cost::hover_power_w(m, cost.energy()), 222, 1e-6);  // hover_power_w of the orchard's vehicle
+}
+
+TEST(VehicleMission, ArduCopterStopsAndHoversWhereTheFileHolds) {
+  const auto& m = orchard();
+  ASSERT_EQ(m.vehicle.autopilot, mission::Autopilot::arducopter);
+  auto rows = rows_of(io::to_qgc_wpl(m, sample_path()));
+  std::size_t second = 0;
+  for (std::size_t i = 0, seen = 0; i < rows.size(); ++i)
+    if (rows[i][3] == "16" && i > 0 && ++seen == 2) second = i;
+  rows[second][4] = "30";
+  const auto v = io::read_vehicle_mission(m, "m.waypoints", text_of(rows));
+  const cost::CostModel cost(m);
+  ASSERT_TRUE(cost.flies_arducopter());
+  const auto held = cost::breakdown_with_stops(m, cost, v.path, {}, v.stop, v.hold_s);
+  const std::vector<bool> no_stop(v.path.size(), false);
+  const std::vector<double> no_hold(v.path.size(), 0.0);
+  const auto passed = cost::breakdown_with_stops(m, cost, v.path, {}, no_stop, no_hold);
+  EXPECT_NEAR(passed.flight_time_s, cost.breakdown(v.path).flight_time_s, 1e-9);
+  // The hold's 30 s, and the stop's slowing down and speeding up again.
+  EXPECT_GT(held.flight_time_s, passed.flight_time_s + 30);
+  EXPECT_GT(held.energy_J, passed.energy_J + 30 * cost::hover_power_w(m, cost.energy()) * 0.99);
 }
 
 TEST(VehicleMission, ADoJumpIsUnrolledAndBounded) {
