@@ -98,6 +98,15 @@ void apply_param(const std::string& text, mission::Mission& m) {
   m.planner.params[text.substr(0, eq)] = value;
 }
 
+// `waypoints: auto` as the routes of `m` count it (plan_mission's rule).
+void count_waypoints_for_pool(mission::Mission& m) {
+  mission::Mission counted = m;
+  counted.planner.waypoints = 0;
+  if (counted.planner.algorithm.empty())
+    counted.planner = planning::with_preset(counted.planner, planning::kDefaultPreset, false);
+  m.planner.waypoints = planning::resolved_waypoints(counted);
+}
+
 void apply_overrides(const PlanArgs& a, mission::Mission& m) {
   // "default": leave the choice to the pool's latched default planner.
   if (a.algorithm) {
@@ -131,12 +140,7 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
   // A request that leaves the planner to the pool is counted as the default
   // preset counts it (its planning margin bends the routes), so that it
   // equals in-process planning when the pool's default is that preset.
-  if (m.planner.waypoints == 0 && a.via == "dds") {
-    mission::Mission counted = m;
-    if (counted.planner.algorithm.empty())
-      counted.planner = planning::with_preset(counted.planner, planning::kDefaultPreset, false);
-    m.planner.waypoints = planning::resolved_waypoints(counted);
-  }
+  if (m.planner.waypoints == 0 && a.via == "dds") count_waypoints_for_pool(m);
   if (m.planner.migration.migrants >= m.planner.particles) m.planner.migration.migrants = m.planner.particles - 1;
   mission::check_planner_budget(m.planner);
 }
@@ -144,8 +148,10 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
 int run_plan(const PlanArgs& args) {
   mission::Mission m;
   RunIdentity id;
+  bool auto_waypoints = false;
   try {
     m = load_identified(args.mission, id);
+    auto_waypoints = m.planner.waypoints == 0 && !args.waypoints;
     apply_overrides(args, m);
   } catch (const mission::MissionError& e) {
     std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
@@ -210,6 +216,8 @@ int run_plan(const PlanArgs& args) {
         planning::PlanResult hard;
         std::optional<planning::Comparison> hard_comparison;
         mission::Mission hard_mission = planning::without_margin(m);
+        // In one process the hard radius's routes count `auto` again: so here.
+        if (auto_waypoints) count_waypoints_for_pool(hard_mission);
         const int hard_code = plan_via_dds(args, hard_mission, hard, hard_comparison, id.planned_by);
         const std::vector<planning::ScoredPath> both{{0, result.path, result.cost, result.speeds},
                                                      {1, hard.path, hard.cost, hard.speeds}};
