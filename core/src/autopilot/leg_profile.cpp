@@ -73,7 +73,13 @@ double directional_limit(double horizontal, double vertical, double xy_max, doub
   return -slope < down_max / xy_max ? xy_max / h : down_max / std::abs(v);
 }
 
-LegProfile::LegProfile(double length, const LegLimits& limits) : limits_(limits), length_(length) {
+LegProfile::LegProfile(double length, const LegLimits& limits) { reset(length, limits); }
+
+void LegProfile::reset(double length, const LegLimits& limits) {
+  limits_ = limits;
+  length_ = length;
+  hint_ = 0;
+  built_ = false;
   if (!(length > 0) || !(limits.snap > 0) || !(limits.jerk > 0) || !(limits.accel > 0) || !(limits.speed > 0)) {
     length_ = 0;
     return;
@@ -187,7 +193,7 @@ void LegProfile::fill_from(std::size_t first, std::size_t last, std::size_t sour
 }
 
 void LegProfile::build_from_rest() {
-  phases_ = {};
+  phases_[0] = {};  // every later phase is written below
   const Block b = solve_block(0, limits_.speed, length_ / 2);
   std::size_t i = 1;
   append_block(i, b, false);
@@ -325,6 +331,19 @@ LegState LegProfile::at(double t) const {
   }
   s.distance = std::max(0.0, s.distance);
   return s;
+}
+
+LegState LegProfile::peak_magnitudes(double& jerk) const {
+  LegState peak;
+  jerk = 0;
+  if (built_)
+    for (const Phase& p : phases_) {
+      jerk = std::max(jerk, std::abs(p.jerk));
+      peak.accel = std::max(peak.accel, std::abs(p.end.accel));
+      peak.speed = std::max(peak.speed, std::abs(p.end.speed));
+      peak.distance = std::max(peak.distance, std::abs(p.end.distance));
+    }
+  return peak;
 }
 
 double LegProfile::peak_speed() const {

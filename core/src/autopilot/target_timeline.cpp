@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace uavplan::autopilot {
 
@@ -9,9 +10,15 @@ namespace {
 constexpr double kLimitTolerance = 1e-5;  // as WaypointNavigator: "at the limit" passes
 constexpr double kScanStepS = 0.05;       // the blend search's coarse step, then bisection
 constexpr double kResolutionS = 0.0025;   // ArduCopter's loop period
+constexpr double kSkipSlack = 1e-9;       // of a failing test's margin, for rounding
 }  // namespace
 
-TargetTimeline::TargetTimeline(const WaypointMission& mission, const NavigationLimits& limits) : limits_(limits) {
+TargetTimeline::TargetTimeline(const WaypointMission& mission, const NavigationLimits& limits) {
+  reset(mission, limits);
+}
+
+void TargetTimeline::reset(const WaypointMission& mission, const NavigationLimits& limits) {
+  limits_ = limits;
   const std::size_t n = mission.points.size() < 2 ? 0 : mission.points.size() - 1;
   double speed = limits.speed_xy;
   legs_.resize(n);
@@ -20,20 +27,22 @@ TargetTimeline::TargetTimeline(const WaypointMission& mission, const NavigationL
   for (std::size_t k = 0; k < n; ++k) {
     if (k < mission.speed_commands.size() && mission.speed_commands[k] && *mission.speed_commands[k] > 0)
       speed = *mission.speed_commands[k];
-    TimedLeg& leg = legs_[k];
+    TimedLeg& leg = legs_[k];  // reused: every field is set here
     leg.origin = mission.points[k];
+    leg.unit = Vec3::Zero();
+    leg.start = 0;
     const Vec3 delta = mission.points[k + 1] - mission.points[k];
     const double length = delta.norm();
+    LegLimits l;
     if (length > 0) {
       leg.unit = delta / length;
       const double h = delta.head<2>().norm(), v = delta.z();
-      LegLimits l;
       l.snap = limits.snap;
       l.jerk = limits.jerk;
       l.speed = directional_limit(h, v, speed, limits.speed_up, limits.speed_down);
       l.accel = directional_limit(h, v, limits.accel_xy, limits.accel_z, limits.accel_z);
-      leg.profile = LegProfile(length, l);
     }
+    leg.profile.reset(length, l);
     const double hold = k < mission.holds_s.size() ? mission.holds_s[k] : 0.0;
     fast_[k] = k + 1 < n && !(hold > 0);
   }
@@ -43,7 +52,7 @@ TargetTimeline::TargetTimeline(const WaypointMission& mission, const NavigationL
   }
 }
 
-bool TargetTimeline::blend_allowed(std::size_t k, double elapsed) const {
+TargetTimeline::BlendCheck TargetTimeline::blend_check(std::size_t k, double elapsed) const {
   const TimedLeg &a = legs_[k], &b = legs_[k + 1];
   const double half = 0.5 * (a.profile.duration() - elapsed);
   const LegState sa = a.profile.at(elapsed + half), sb = b.profile.at(half);
@@ -52,9 +61,30 @@ bool TargetTimeline::blend_allowed(std::size_t k, double elapsed) const {
   const Vec3 v = a.unit * sa.speed + b.unit * sb.speed;
   const Vec3 acc = a.unit * sa.accel + b.unit * sb.accel;
   const double speed_min = std::min(a.profile.limits().speed, b.profile.limits().speed);
-  return p.norm() < limits_.wp_radius && v.norm() < speed_min &&
-         acc.head<2>().norm() < limits_.accel_corner * (1 + kLimitTolerance) &&
-         std::abs(acc.z()) < std::min(accel_z_[k], accel_z_[k + 1]) * (1 + kLimitTolerance);
+  const double accel_z = std::min(accel_z_[k], accel_z_[k + 1]) * (1 + kLimitTolerance);
+  const double accel_corner = limits_.accel_corner * (1 + kLimitTolerance);
+  BlendCheck out;
+  out.excess = {p.norm() - limits_.wp_radius, v.norm() - speed_min, acc.head<2>().norm() - accel_corner,
+                std::abs(acc.z()) - accel_z};
+  out.allowed = p.norm() < limits_.wp_radius && v.norm() < speed_min && acc.head<2>().norm() < accel_corner &&
+                std::abs(acc.z()) < accel_z;
+  return out;
+}
+
+// The blend's midpoint samples leg a at (duration + e) / 2 and leg b at
+// (duration - e) / 2: per second of e each quantity blend_check() tests
+// changes at most by half the two legs' peak rates, along the legs'
+// directions. So a test failing by more than that rate times the time to a
+// later scan point fails there too: the search skips such points without
+// evaluating them, on the same grid, and finds the same start.
+std::array<double, 4> TargetTimeline::blend_rates(std::size_t k) const {
+  const TimedLeg &a = legs_[k], &b = legs_[k + 1];
+  double jerk_a = 0, jerk_b = 0;
+  const LegState pa = a.profile.peak_magnitudes(jerk_a), pb = b.profile.peak_magnitudes(jerk_b);
+  const double ha = a.unit.head<2>().norm(), hb = b.unit.head<2>().norm();
+  constexpr double kSafety = 0.5 * (1 + 1e-6);
+  return {kSafety * (pa.speed + pb.speed), kSafety * (pa.accel + pb.accel), kSafety * (ha * jerk_a + hb * jerk_b),
+          kSafety * (std::abs(a.unit.z()) * jerk_a + std::abs(b.unit.z()) * jerk_b)};
 }
 
 double TargetTimeline::blend_start(std::size_t k) const {
@@ -63,17 +93,34 @@ double TargetTimeline::blend_start(std::size_t k) const {
   if (a.profile.empty() || b.profile.empty()) return duration;  // an empty leg stops the vehicle
   const double lo = std::max(a.profile.decel_start(), duration - b.profile.accel_end());
   if (lo >= duration) return duration;
-  if (blend_allowed(k, lo)) return lo;
-  double failed = lo;
+  BlendCheck check = blend_check(k, lo);
+  if (check.allowed) return lo;
+  const std::array<double, 4> rates = blend_rates(k);
+  // How long after `checked` a test is sure to fail still.
+  auto failing_for = [&](const BlendCheck& c) {
+    double horizon = 0;
+    for (std::size_t i = 0; i < rates.size(); ++i) {
+      const double margin = c.excess[i] - kSkipSlack;
+      if (!(margin > 0)) continue;
+      horizon = std::max(horizon, rates[i] > 0 ? margin / rates[i] : std::numeric_limits<double>::infinity());
+    }
+    return horizon;
+  };
+  double failed = lo, checked = lo, horizon = failing_for(check);
   for (double e = lo + kScanStepS;; e += kScanStepS) {
     const double at = std::min(e, duration);
-    if (blend_allowed(k, at)) {
-      double passed = at;
-      while (passed - failed > kResolutionS) {
-        const double mid = 0.5 * (failed + passed);
-        (blend_allowed(k, mid) ? passed : failed) = mid;
+    if (!(at - checked < horizon)) {
+      check = blend_check(k, at);
+      if (check.allowed) {
+        double passed = at;
+        while (passed - failed > kResolutionS) {
+          const double mid = 0.5 * (failed + passed);
+          (blend_check(k, mid).allowed ? passed : failed) = mid;
+        }
+        return passed;
       }
-      return passed;
+      checked = at;
+      horizon = failing_for(check);
     }
     failed = at;
     if (at >= duration) return duration;

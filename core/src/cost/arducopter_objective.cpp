@@ -59,7 +59,8 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
     const double h = speeds[j] * d.head<2>().norm() / length;
     if (h > 0 && h != last) wm.speed_commands[j] = last = h;
   }
-  const autopilot::TargetTimeline timeline(wm, limits_);
+  thread_local autopilot::TargetTimeline timeline;
+  timeline.reset(wm, limits_);
   const auto& legs = timeline.legs();
   out.time_s = timeline.end();
 
@@ -96,8 +97,8 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
   // each piece of the timeline where the same legs are under way; where one
   // leg flies alone its direction is located once and its cruise, at one
   // speed, needs one evaluation.
-  std::vector<double> events;
-  events.reserve(2 * legs.size());
+  thread_local std::vector<double> events;
+  events.clear();
   for (const auto& leg : legs) {
     events.push_back(leg.start);
     events.push_back(leg.end());

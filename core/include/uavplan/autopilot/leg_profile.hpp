@@ -39,6 +39,8 @@ class LegProfile {
   /// From rest to rest over `length` metres. Non-positive limits or length
   /// leave the leg empty.
   LegProfile(double length, const LegLimits& limits);
+  /// The same, in place (the planner's inner loop rebuilds its legs).
+  void reset(double length, const LegLimits& limits);
 
   [[nodiscard]] bool empty() const { return !built_; }
   [[nodiscard]] double length() const { return length_; }
@@ -57,6 +59,10 @@ class LegProfile {
   [[nodiscard]] double cruise_end() const { return decel_start(); }
   /// The fastest the leg flies (0 for an empty one).
   [[nodiscard]] double peak_speed() const;
+  /// The largest |jerk|, |acceleration| and |speed| anywhere on the leg:
+  /// each is extreme at a phase's end (the jerk at a ramp's), so these
+  /// bound how fast the state can change (TargetTimeline's blend search).
+  [[nodiscard]] LegState peak_magnitudes(double& jerk) const;
 
   /// A new speed limit from time `now` on (DO_CHANGE_SPEED): the rest of
   /// the leg is re-planned as ArduCopter re-plans it, keeping what has been

@@ -5,6 +5,7 @@
 // WaypointNavigator, solved rather than stepped through), the target the
 // sum of the legs under way. It leaves out what the airframe adds (lag,
 // overshoot, the target's clock slowing); fly() has all of it.
+#include <array>
 #include <vector>
 
 #include "uavplan/autopilot/leg_profile.hpp"
@@ -22,9 +23,12 @@ struct TimedLeg {
 
 class TargetTimeline {
  public:
+  TargetTimeline() = default;
   /// Holds in the mission are not modelled here (a hold stops the vehicle:
   /// the leg after it starts from rest when the hold ends).
   TargetTimeline(const WaypointMission& mission, const NavigationLimits& limits);
+  /// The same, in place: the planner's inner loop keeps one per thread.
+  void reset(const WaypointMission& mission, const NavigationLimits& limits);
 
   [[nodiscard]] const std::vector<TimedLeg>& legs() const { return legs_; }
   /// When the target comes to rest at the goal.
@@ -36,7 +40,15 @@ class TargetTimeline {
   // The leg k's elapsed time at which leg k+1 starts (its profile's
   // duration when the blend never begins).
   [[nodiscard]] double blend_start(std::size_t k) const;
-  [[nodiscard]] bool blend_allowed(std::size_t k, double elapsed) const;
+  struct BlendCheck {
+    bool allowed = false;
+    /// Each test's value less its limit (position, speed, horizontal and
+    /// vertical acceleration): the test passes below 0.
+    std::array<double, 4> excess{};
+  };
+  [[nodiscard]] BlendCheck blend_check(std::size_t k, double elapsed) const;
+  /// Bounds on how fast each excess changes with the elapsed time.
+  [[nodiscard]] std::array<double, 4> blend_rates(std::size_t k) const;
 
   std::vector<TimedLeg> legs_;
   std::vector<double> accel_z_;
