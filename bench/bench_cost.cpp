@@ -1,6 +1,8 @@
 // Cost evaluations per second on the orchard mission (N = 10, 29 trees).
 #include <benchmark/benchmark.h>
 
+#include <time.h>
+
 #include "bench_fixture.hpp"
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/cost/paper_energy.hpp"
@@ -22,6 +24,36 @@ void evaluations(benchmark::State& state, bool near_converged, bench::Energy ene
   std::size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(problem.evaluate(xs[i++ % xs.size()].data()));
   state.counters["evals/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+
+// Issue 26's speed target as one figure of one run: each iteration scores
+// the same 1024 paths under `autopilot: arducopter` and under `trapezoid`,
+// timing each; `ratio` is the first's time over the second's (target <= 3).
+void arducopter_over_trapezoid(benchmark::State& state, bool near_converged) {
+  const mission::Mission arducopter = bench::orchard(bench::Energy::momentum);
+  const mission::Mission trapezoid = bench::orchard(bench::Energy::trapezoid);
+  const cost::CostModel cost_a(arducopter), cost_t(trapezoid);
+  const planning::PathProblem problem_a(arducopter, cost_a, 10), problem_t(trapezoid, cost_t, 10);
+  const auto xs = bench::decision_vectors(problem_a, near_converged);
+  // This thread's CPU time, as the benchmark's own CPU column: the machine is shared.
+  const auto cpu_s = [] {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  };
+  double time_a = 0, time_t = 0;
+  for (auto _ : state) {
+    const double t0 = cpu_s();
+    for (const auto& x : xs) benchmark::DoNotOptimize(problem_a.evaluate(x.data()));
+    const double t1 = cpu_s();
+    for (const auto& x : xs) benchmark::DoNotOptimize(problem_t.evaluate(x.data()));
+    time_a += t1 - t0;
+    time_t += cpu_s() - t1;
+  }
+  const double evals = static_cast<double>(state.iterations() * xs.size());
+  state.counters["arducopter_us"] = 1e6 * time_a / evals;
+  state.counters["trapezoid_us"] = 1e6 * time_t / evals;
+  state.counters["ratio"] = time_a / time_t;
 }
 
 // The spec's energy loop sample by sample, for the ratio against the closed form.
@@ -69,6 +101,8 @@ void breakdowns(benchmark::State& state, bench::Energy energy_model) {
 BENCHMARK_CAPTURE(breakdowns, arducopter, bench::Energy::momentum)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(breakdowns, trapezoid, bench::Energy::trapezoid)->Unit(benchmark::kMillisecond);
 
+BENCHMARK_CAPTURE(arducopter_over_trapezoid, random_paths, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(arducopter_over_trapezoid, near_converged, true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(evaluations, random_paths, false, bench::Energy::paper);
 BENCHMARK_CAPTURE(evaluations, near_converged, true, bench::Energy::paper);
 BENCHMARK_CAPTURE(evaluations, momentum_random_paths, false, bench::Energy::momentum);

@@ -12,6 +12,7 @@ add_executable(uavplan_unit_tests
   unit/test_mission_doc.cpp
   unit/test_clearance.cpp
   unit/test_flight_checks.cpp
+  unit/test_target_timeline.cpp
   unit/test_flight_repair.cpp
   unit/test_routes.cpp
   unit/test_optimizers.cpp

@@ -35,6 +35,18 @@ void sin_cos_0_pi(double w, double& sn, double& cs) {
   cs = -s;
 }
 
+// cos(w) alone, the same series as sin_cos_0_pi's.
+double cos_0_pi(double w) {
+  const double x = w - kPi / 2, x2 = x * x;
+  const double s =
+      x * (1 + x2 * (-1.0 / 6 +
+                     x2 * (1.0 / 120 +
+                           x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 +
+                                                     x2 * (-1.0 / 39916800 + x2 * (1.0 / 6227020800.0 +
+                                                                                   x2 * (-1.0 / 1307674368000.0))))))));
+  return -s;
+}
+
 bool valid_times(double jerk, double ramp, double up, double accel, double down) {
   for (double x : {jerk, ramp, up, accel, down})
     if (!std::isfinite(x) || x < 0) return false;
@@ -314,12 +326,35 @@ LegState LegProfile::evaluate(std::size_t i, double t) const {
               0.5 * j * (tau * tau * tau / 6 + sign * k * k * tau - sign * k * k * k * sn)};
 }
 
-LegState LegProfile::at(double t) const {
-  if (!built_) return {};
-  // The first phase not yet over at t, searched from the last one found.
+// The first phase not yet over at t, searched from the last one found.
+std::size_t LegProfile::phase_at(double t) const {
   std::size_t i = hint_ < kPhases && (hint_ == 0 || !(t < phases_[hint_ - 1].end_time)) ? hint_ : 0;
   while (i < kPhases && !(t < phases_[i].end_time)) ++i;
   hint_ = i;
+  return i;
+}
+
+double LegProfile::speed_at(double t) const {
+  if (!built_) return 0;
+  const std::size_t i = phase_at(t);
+  if (i == 0 || i == kPhases) {
+    const Phase& p = phases_[i == 0 ? 0 : kPhases - 1];
+    return p.end.speed + p.end.accel * (t - p.end_time);
+  }
+  const Phase& prev = phases_[i - 1];
+  const Phase& p = phases_[i];
+  const LegState s = prev.end;
+  const double tau = t - prev.end_time, d = p.end_time - prev.end_time, j = p.jerk;
+  if (p.shape == Shape::polynomial) return s.speed + s.accel * tau + 0.5 * j * tau * tau;
+  if (!(d > 0)) return s.speed;
+  const double k = d / kPi, sign = p.shape == Shape::rise ? -1.0 : 1.0;
+  const double cs = cos_0_pi(tau / k);
+  return s.speed + s.accel * tau + 0.5 * j * (0.5 * tau * tau - sign * k * k * (cs - 1));
+}
+
+LegState LegProfile::at(double t) const {
+  if (!built_) return {};
+  const std::size_t i = phase_at(t);
   LegState s;
   if (i == 0 || i == kPhases) {
     const Phase& p = phases_[i == 0 ? 0 : kPhases - 1];

@@ -70,8 +70,9 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
     for (std::size_t i = (k > 0 ? k - 1 : 0); i < std::min(legs.size(), k + 2); ++i) {
       const auto& leg = legs[i];
       if (leg.profile.empty()) continue;
-      const double dist =
-          t <= leg.start ? 0.0 : leg.profile.at(std::min(t - leg.start, leg.profile.duration())).distance;
+      const double dist = t <= leg.start                            ? 0.0
+                          : t - leg.start >= leg.profile.duration() ? leg.profile.end_distance()
+                                                                    : leg.profile.at(t - leg.start).distance;
       if (i < k) q += leg.unit * (dist - leg.profile.length());
       if (i >= k) q += leg.unit * dist;
     }
@@ -107,10 +108,10 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
   const PowerTable& table = *power_;
   const PowerTable::Direction still = table.locate(Vec3::UnitX());
   auto ground = [&](const Vec3& v) { return Vec3(v.x() / to_autopilot_.x(), v.y() / to_autopilot_.y(), v.z()); };
+  const double hover_w = table.cruise_power_w(still, 0);
   auto power = [&](const Vec3& v) {
     const Vec3 g = ground(v);
-    const double s = g.norm();
-    return s > 1e-9 ? table.cruise_power_w(table.locate(g / s), s) : table.cruise_power_w(still, 0);
+    return g.squaredNorm() > 1e-18 ? table.cruise_power_w(g) : hover_w;
   };
   std::size_t first_leg = 0;
   for (std::size_t e = 0; e + 1 < events.size(); ++e) {
@@ -125,9 +126,13 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
       const Vec3 g = ground(leg.unit);
       const PowerTable::Direction along = table.locate(g / g.norm());
       const double scale = g.norm();
+      // In still air the airspeed's parts are the speed's times fixed ones.
+      const bool calm = table.wind().isZero();
+      const double along_h = along.d.head<2>().norm(), along_z = along.d.z();
       auto single = [&](double t) {
-        const double s = leg.profile.at(t - leg.start).speed * scale;
-        return s > 1e-9 ? table.cruise_power_w(along, s) : table.cruise_power_w(still, 0);
+        const double s = leg.profile.speed_at(t - leg.start) * scale;
+        if (!(s > 1e-9)) return hover_w;
+        return calm ? table.airspeed_power_w(s * along_h, s * along_z) : table.cruise_power_w(along, s);
       };
       // The cruise at one speed, the ramps either side by quadrature.
       const double c0 = std::clamp(leg.start + leg.profile.accel_end(), a, b);
@@ -148,7 +153,7 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
       const double t = mid + half * kNodes[i];
       Vec3 v = Vec3::Zero();
       for (std::size_t k = first_leg; k < legs.size() && legs[k].start < t; ++k)
-        if (t < legs[k].end()) v += legs[k].unit * legs[k].profile.at(t - legs[k].start).speed;
+        if (t < legs[k].end()) v += legs[k].unit * legs[k].profile.speed_at(t - legs[k].start);
       sum += kWeights[i] * power(v);
     }
     out.energy_j += half * sum;

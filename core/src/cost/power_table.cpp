@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <mutex>
 #include <tuple>
 
@@ -57,7 +58,9 @@ std::array<double, 4> hermite(double t) {
 // (`per_step` = 1 / step).
 std::pair<std::size_t, double> cell_of(double x, double lo, double per_step, std::size_t nodes) {
   const double f = std::clamp((x - lo) * per_step, 0.0, static_cast<double>(nodes - 1));
-  const std::size_t k = std::min(static_cast<std::size_t>(f), nodes - 2);
+  // Through a signed integer (f >= 0): one instruction, where the unsigned
+  // conversion branches.
+  const std::size_t k = std::min(static_cast<std::size_t>(static_cast<std::int64_t>(f)), nodes - 2);
   return {k, f - static_cast<double>(k)};
 }
 
@@ -153,10 +156,14 @@ PowerTable::Direction PowerTable::locate(const Vec3& d) const {
   return out;
 }
 
-double PowerTable::cruise_power_w(const Direction& d, double s) const {
-  const Vec3 u = s * d.d - wind_;
-  const auto [i, t] = cell_of(std::sqrt(u.x() * u.x() + u.y() * u.y()), 0, 1 / kCruiseStep, horizontal_nodes_);
-  const auto [k, tz] = cell_of(u.z(), vertical_min_, 1 / kVerticalStep, vertical_nodes_);
+double PowerTable::cruise_power_w(const Vec3& v) const {
+  const Vec3 u = v - wind_;
+  return airspeed_power_w(std::sqrt(u.x() * u.x() + u.y() * u.y()), u.z());
+}
+
+double PowerTable::airspeed_power_w(double horizontal, double vertical) const {
+  const auto [i, t] = cell_of(horizontal, 0, 1 / kCruiseStep, horizontal_nodes_);
+  const auto [k, tz] = cell_of(vertical, vertical_min_, 1 / kVerticalStep, vertical_nodes_);
   const auto h = hermite(t);
   const auto row = [&](std::size_t kk) {
     const std::size_t a = i * vertical_nodes_ + kk, b = a + vertical_nodes_;

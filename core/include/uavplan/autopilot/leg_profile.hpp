@@ -5,6 +5,7 @@
 // along the leg against time, from rest to rest, with a block of phases
 // that accelerates, a block that changes speed (DO_CHANGE_SPEED mid-leg), a
 // cruise and a block that decelerates.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 
@@ -48,6 +49,10 @@ class LegProfile {
 
   /// The state at time t (seconds from the leg's start).
   [[nodiscard]] LegState at(double t) const;
+  /// at(t).speed alone, for less (the objective's energy quadrature).
+  [[nodiscard]] double speed_at(double t) const;
+  /// at(t).distance for t at or after duration(): where the leg ends.
+  [[nodiscard]] double end_distance() const { return built_ ? std::max(0.0, phases_[kDecelEnd].end.distance) : 0.0; }
 
   // Inline: the navigator asks them several times a control step.
   /// When it comes to rest at the end.
@@ -97,6 +102,7 @@ class LegProfile {
   void build_from_rest();
   void extend_cruise_to(double distance);
   [[nodiscard]] LegState evaluate(std::size_t phase, double t) const;
+  [[nodiscard]] std::size_t phase_at(double t) const;
 
   std::array<Phase, kPhases> phases_{};
   mutable std::size_t hint_ = 0;  ///< the phase the last at() found: time mostly moves on

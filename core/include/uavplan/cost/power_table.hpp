@@ -38,7 +38,13 @@ class PowerTable {
   };
   [[nodiscard]] Direction locate(const Vec3& d) const;
 
-  [[nodiscard]] double cruise_power_w(const Direction& d, double s) const;
+  [[nodiscard]] double cruise_power_w(const Direction& d, double s) const { return cruise_power_w(s * d.d); }
+  /// The same at ground velocity v (any direction; no locate() needed).
+  [[nodiscard]] double cruise_power_w(const Vec3& v) const;
+  /// The same at an airspeed of horizontal part `horizontal` (>= 0) and
+  /// vertical part `vertical`.
+  [[nodiscard]] double airspeed_power_w(double horizontal, double vertical) const;
+  [[nodiscard]] const Vec3& wind() const { return wind_; }
   /// Energy of a ramp from s0 to s1 (either way).
   [[nodiscard]] double ramp_energy_j(const Direction& d, double s0, double s1) const;
   /// The cruise speed of least energy per metre in the speed range.

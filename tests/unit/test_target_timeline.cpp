@@ -1,0 +1,142 @@
+// The closed-form navigation target (autopilot::TargetTimeline, LegProfile)
+// that the optimiser's objective flies: its fast paths against the plain
+// computations they replace.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "uavplan/autopilot/target_timeline.hpp"
+
+using namespace uavplan;
+using autopilot::LegProfile;
+using autopilot::NavigationLimits;
+using autopilot::TargetTimeline;
+
+namespace {
+
+NavigationLimits limits(double speed_xy, double jerk) {
+  NavigationLimits l;
+  l.speed_xy = speed_xy;
+  l.jerk = jerk;
+  l.snap = 2 * jerk / 0.15;  // a jerk ramp as ATC_INPUT_TC = 0.15 s makes it
+  return l;
+}
+
+// Random missions with steep climbs and descents (the vertical limits bind
+// at their corners) and short legs (the blend may never begin).
+autopilot::WaypointMission random_mission(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> xy(-30, 30), z(1, 25), u(0, 1);
+  autopilot::WaypointMission m;
+  const int n = 3 + static_cast<int>(u(rng) * 10);
+  m.points.emplace_back(0, 0, 2);
+  for (int i = 1; i < n; ++i) {
+    const Vec3 last = m.points.back();
+    m.points.push_back(u(rng) < 0.2 ? last + Vec3(u(rng), u(rng), 0.5 * u(rng)) : Vec3(xy(rng), xy(rng), z(rng)));
+  }
+  m.speed_commands.assign(m.points.size() - 1, std::nullopt);
+  for (auto& c : m.speed_commands)
+    if (u(rng) < 0.3) c = 1 + 9 * u(rng);
+  return m;
+}
+
+// The blend search as it was first written: every 0.05 s scan point tested,
+// then bisection to ArduCopter's loop period.
+std::vector<double> starts_by_full_scan(const TargetTimeline& t, const NavigationLimits& lim) {
+  const auto& legs = t.legs();
+  auto allowed = [&](std::size_t k, double elapsed) {
+    const auto &a = legs[k], &b = legs[k + 1];
+    const double half = 0.5 * (a.profile.duration() - elapsed);
+    const auto sa = a.profile.at(elapsed + half), sb = b.profile.at(half);
+    const Vec3 p = a.unit * sa.distance - a.unit * a.profile.length() + b.unit * sb.distance;
+    const Vec3 v = a.unit * sa.speed + b.unit * sb.speed;
+    const Vec3 acc = a.unit * sa.accel + b.unit * sb.accel;
+    return p.norm() < lim.wp_radius && v.norm() < std::min(a.profile.limits().speed, b.profile.limits().speed) &&
+           acc.head<2>().norm() < lim.accel_corner * (1 + 1e-5) && std::abs(acc.z()) < lim.accel_z * (1 + 1e-5);
+  };
+  auto blend_start = [&](std::size_t k) {
+    const auto &a = legs[k], &b = legs[k + 1];
+    const double duration = a.profile.duration();
+    if (a.profile.empty() || b.profile.empty()) return duration;
+    const double lo = std::max(a.profile.decel_start(), duration - b.profile.accel_end());
+    if (lo >= duration) return duration;
+    if (allowed(k, lo)) return lo;
+    double failed = lo;
+    for (double e = lo + 0.05;; e += 0.05) {
+      const double at = std::min(e, duration);
+      if (allowed(k, at)) {
+        double passed = at;
+        while (passed - failed > 0.0025) {
+          const double mid = 0.5 * (failed + passed);
+          (allowed(k, mid) ? passed : failed) = mid;
+        }
+        return passed;
+      }
+      failed = at;
+      if (at >= duration) return duration;
+    }
+  };
+  std::vector<double> starts(legs.size(), 0.0);
+  for (std::size_t k = 0; k + 1 < legs.size(); ++k) starts[k + 1] = starts[k] + blend_start(k);
+  return starts;
+}
+
+}  // namespace
+
+// The search skips scan points it can prove fail; it must find the same
+// start as testing them all, to the bit.
+TEST(AutopilotTimeline, BlendSearchSkipsOnlyPointsThatFail) {
+  std::mt19937_64 rng(26);
+  std::size_t blends = 0, late = 0;
+  for (const NavigationLimits& lim : {limits(10, 1), limits(3, 1), limits(6, 5)})
+    for (int trial = 0; trial < 300; ++trial) {
+      const auto m = random_mission(rng);
+      TargetTimeline t;
+      t.reset(m, lim);
+      const auto expected = starts_by_full_scan(t, lim);
+      for (std::size_t k = 1; k < t.legs().size(); ++k) {
+        ASSERT_EQ(t.legs()[k].start, expected[k]) << "trial " << trial << " leg " << k;
+        const auto& prev = t.legs()[k - 1];
+        ++blends;
+        if (t.legs()[k].start > prev.start + std::max(prev.profile.decel_start(), 0.0) + 0.05) ++late;
+      }
+    }
+  EXPECT_GT(late, blends / 10) << "the missions must make the search scan";
+}
+
+// Rebuilding in place leaves nothing of the mission before.
+TEST(AutopilotTimeline, ResetEqualsAFreshTimeline) {
+  std::mt19937_64 rng(7);
+  TargetTimeline reused;
+  for (int trial = 0; trial < 100; ++trial) {
+    const auto m = random_mission(rng);
+    reused.reset(m, limits(8, 1));
+    const TargetTimeline fresh(m, limits(8, 1));
+    ASSERT_EQ(reused.legs().size(), fresh.legs().size());
+    for (double t = 0; t < fresh.end() + 1; t += 0.37) {
+      const auto a = reused.at(t), b = fresh.at(t);
+      ASSERT_EQ(a.position, b.position);
+      ASSERT_EQ(a.velocity, b.velocity);
+    }
+  }
+}
+
+TEST(AutopilotLegProfile, SpeedAtAndEndDistanceAreAtsOwn) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    autopilot::LegLimits l;
+    l.jerk = 0.5 + 4 * u(rng);
+    l.snap = 2 * l.jerk / 0.15;
+    l.accel = 0.5 + 3 * u(rng);
+    l.speed = 0.5 + 12 * u(rng);
+    const LegProfile p(0.2 + 80 * u(rng), l);
+    const LegProfile q = p;  // its own search hint
+    for (double t = -0.1; t < p.duration() + 0.5; t += 0.013) ASSERT_EQ(p.speed_at(t), q.at(t).speed) << t;
+    EXPECT_EQ(p.end_distance(), q.at(p.duration()).distance);
+    EXPECT_EQ(p.end_distance(), q.at(p.duration() + 3).distance);
+  }
+  EXPECT_EQ(LegProfile().speed_at(1), 0);
+  EXPECT_EQ(LegProfile().end_distance(), 0);
+}
