@@ -15,36 +15,34 @@ constexpr double kZero = 1.1920929e-07;
 
 // sin and cos of w in [0, pi] (a ramp's phase), as Taylor series about pi/2
 // to the 15th order: within 1e-11 of libm's and several times faster; the
-// profile evaluates them for every leg at every control step.
-void sin_cos_0_pi(double w, double& sn, double& cs) {
-  const double x = w - kPi / 2, x2 = x * x;
-  // cos(x) and sin(x) for |x| <= pi/2; sin(w) = cos(x), cos(w) = -sin(x).
-  const double c =
-      1 +
-      x2 * (-1.0 / 2 +
-            x2 * (1.0 / 24 +
-                  x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600 +
-                                                                                      x2 * (-1.0 / 87178291200.0)))))));
-  const double s =
-      x * (1 + x2 * (-1.0 / 6 +
-                     x2 * (1.0 / 120 +
-                           x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 +
-                                                     x2 * (-1.0 / 39916800 + x2 * (1.0 / 6227020800.0 +
+// profile evaluates them for every leg at every control step. With
+// x = w - pi/2 (|x| <= pi/2): sin(w) = cos(x), cos(w) = -sin(x).
+double series_sin(double x, double x2) {
+  return x * (1 + x2 * (-1.0 / 6 +
+                        x2 * (1.0 / 120 +
+                              x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800 +
+                                                                             x2 * (1.0 / 6227020800.0 +
                                                                                    x2 * (-1.0 / 1307674368000.0))))))));
-  sn = c;
-  cs = -s;
 }
 
-// cos(w) alone, the same series as sin_cos_0_pi's.
-double cos_0_pi(double w) {
+double series_cos(double x2) {
+  return 1 + x2 * (-1.0 / 2 +
+                   x2 * (1.0 / 24 +
+                         x2 * (-1.0 / 720 +
+                               x2 * (1.0 / 40320 +
+                                     x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200.0)))))));
+}
+
+void sin_cos_0_pi(double w, double& sn, double& cs) {
   const double x = w - kPi / 2, x2 = x * x;
-  const double s =
-      x * (1 + x2 * (-1.0 / 6 +
-                     x2 * (1.0 / 120 +
-                           x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 +
-                                                     x2 * (-1.0 / 39916800 + x2 * (1.0 / 6227020800.0 +
-                                                                                   x2 * (-1.0 / 1307674368000.0))))))));
-  return -s;
+  sn = series_cos(x2);
+  cs = -series_sin(x, x2);
+}
+
+// cos(w) alone (the speed needs no sine).
+double cos_0_pi(double w) {
+  const double x = w - kPi / 2;
+  return -series_sin(x, x * x);
 }
 
 bool valid_times(double jerk, double ramp, double up, double accel, double down) {
