@@ -12,6 +12,7 @@ add_library(uavplan_core
   src/mission/yaml_reader.cpp
   src/mission/area_reader.cpp
   src/mission/world_reader.cpp
+  src/mission/legs_reader.cpp
   src/mission/vehicle_reader.cpp
   src/mission/planner_reader.cpp
   src/mission/mission_limits.cpp
@@ -44,6 +45,8 @@ add_library(uavplan_core
   src/island/mailbox_channel.cpp
   src/island/island.cpp
   src/island/archipelago.cpp
+  src/planning/tour_order.cpp
+  src/planning/mission_legs.cpp
   src/planning/path_problem.cpp
   src/planning/planner.cpp
   src/planning/selection.cpp

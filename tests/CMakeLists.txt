@@ -18,6 +18,7 @@ add_executable(uavplan_unit_tests
   unit/test_islands.cpp
   unit/test_planning.cpp
   unit/test_prisms.cpp
+  unit/test_mission_legs.cpp
   unit/test_geodata.cpp
   unit/test_vehicle_mission.cpp
 )

@@ -44,7 +44,9 @@ std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& 
       out.push_back(
           {"collision_free", "segment " + std::to_string(segment_of(at->segment)) + " comes " +
                                  format("%.2f m", -at->clearance_m) + " inside the safety radius of " +
-                                 (at->prism ? "building '" : "obstacle '") +
+                                 (!at->prism                            ? "obstacle '"
+                                  : m.world.prisms[at->obstacle].no_fly ? "no-fly zone '"
+                                                                        : "building '") +
                                  (at->prism ? m.world.prisms[at->obstacle].id : m.world.obstacles[at->obstacle].id) +
                                  "' at " + mission::describe_position(m, at->where)});
     else

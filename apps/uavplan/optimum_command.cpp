@@ -34,6 +34,7 @@
 #include "uavplan/planning/comparison.hpp"
 #include "uavplan/planning/energy_optimum.hpp"
 #include "uavplan/planning/flight_repair.hpp"
+#include "uavplan/planning/mission_legs.hpp"
 #include "uavplan/planning/planner.hpp"
 #include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/presets.hpp"
@@ -75,6 +76,11 @@ int run_optimum(const PlanArgs& args) {
     m = load_identified(args.mission, id);
   } catch (const mission::MissionError& e) {
     std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
+    return kBadInput;
+  }
+  if (planning::has_legs(m)) {
+    std::fprintf(stderr, "uavplan: optimum takes a mission of one leg for now (this one visits %zu points)\n",
+                 m.visits.points.size());
     return kBadInput;
   }
   planning::RouteOptions exact;

@@ -33,6 +33,7 @@
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/comparison.hpp"
 #include "uavplan/planning/energy_optimum.hpp"
+#include "uavplan/planning/mission_legs.hpp"
 #include "uavplan/planning/planner.hpp"
 #include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/presets.hpp"
@@ -163,6 +164,7 @@ int run_plan(const PlanArgs& args) {
     std::fprintf(stderr, "uavplan: %s\n", io::printable(why).c_str());
     return kBadInput;
   }
+  if (planning::has_legs(m)) return plan_mission_legs(args, m);
   if (m.planner.algorithm.empty() && args.via != "dds") {
     std::fprintf(stderr, "uavplan: --algorithm default needs --via dds (the pool keeps the default)\n");
     return kBadInput;

@@ -185,25 +185,31 @@ void print_comparison(const planning::Comparison& c) {
 
 // The files `plan` owns in its out folder: each plan removes the ones it
 // does not write again, and nothing else.
-const std::set<std::string> kOwnedOutputs{"result.json",
-                                          "comparison.json",
-                                          "mission.waypoints",
-                                          "mission.UNSAFE-NOT-FLYABLE.waypoints",
-                                          "mission.param",
-                                          "mission.plan",
-                                          "mission.kml",
-                                          "report.html",
-                                          "mission-field.geojson",
-                                          "mission-trees.geojson",
-                                          "mission-path.geojson",
-                                          "mission-waypoints.geojson",
-                                          "mission-buildings.geojson",
-                                          "top-view.png",
-                                          "top-view.svg",
-                                          "altitude.png",
-                                          "altitude.svg",
-                                          "power.png",
-                                          "power.svg"};
+const std::set<std::string> kOwnedOutputs = [] {
+  std::set<std::string> owned{"result.json",
+                              "comparison.json",
+                              "mission.waypoints",
+                              "mission.UNSAFE-NOT-FLYABLE.waypoints",
+                              "mission.param",
+                              "mission.plan",
+                              "mission.kml",
+                              "report.html",
+                              "mission-field.geojson",
+                              "mission-trees.geojson",
+                              "mission-path.geojson",
+                              "mission-waypoints.geojson",
+                              "mission-buildings.geojson",
+                              "top-view.png",
+                              "top-view.svg",
+                              "altitude.png",
+                              "altitude.svg",
+                              "power.png",
+                              "power.svg"};
+  // A mission of several legs: a file per sortie (plan_legs.cpp).
+  for (std::size_t k = 1; k <= mission::limits::kMaxVisitPoints + 1; ++k)
+    for (const char* ext : {".waypoints", ".plan"}) owned.insert("mission-" + std::to_string(k) + ext);
+  return owned;
+}();
 
 const std::set<std::string>& owned_outputs() { return kOwnedOutputs; }
 

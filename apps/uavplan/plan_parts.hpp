@@ -70,6 +70,9 @@ std::optional<std::string> best_speed_line(const mission::Mission& m, const plan
 int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning::PlanResult& result,
                        std::optional<planning::Comparison>& comparison, int comparison_failed, const RunIdentity& id);
 
+/// A mission of several legs (visit points): planned, written, summarised (plan_legs.cpp).
+int plan_mission_legs(const PlanArgs& args, const mission::Mission& m);
+
 /// A plan through the DDS pool (plan_via_dds.cpp); `m` gets the pool's choice of planner.
 int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult& result,
                  std::optional<planning::Comparison>& comparison, std::string& planned_by);

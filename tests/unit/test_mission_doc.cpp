@@ -40,6 +40,9 @@ vehicle:
 weights: {range: 1}
 planner: {particles: 10, iterations: 5, islands: 1, migration: {interval: 5}, params: {}}
 task_samples_per_segment: 4
+visit: {order: best, hold_s: 1, points: [{id: v1, tree: t1, side_deg: 90, standoff_m: 1, agl_m: 2}]}
+no_fly: [{id: z1, corners: [[47.37, 8.5405], [47.37, 8.5406], [47.3701, 8.5406]], margin_m: 1}]
+sorties: none
 )";
 const char* kEnu = R"(
 name: doc-probe

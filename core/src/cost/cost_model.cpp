@@ -388,9 +388,10 @@ double CostModel::total(const Vec3* p, std::size_t n, const double* speeds) cons
   return j + p_energy_ * energy / energy_.e_max_j();
 }
 
-std::optional<FlownPath> CostModel::flown(const Path& path, const std::vector<double>& speeds) const {
+std::optional<FlownPath> CostModel::flown(const Path& path, const std::vector<double>& speeds,
+                                          const std::vector<double>& holds_s) const {
   if (!arducopter_) return std::nullopt;
-  return arducopter_->fly(path, energy_.fly(path, speeds).speeds_mps, samples_per_segment_);
+  return arducopter_->fly(path, energy_.fly(path, speeds).speeds_mps, samples_per_segment_, holds_s);
 }
 
 // Every term and check on the flight ArduCopter makes of the file

@@ -85,7 +85,7 @@ std::string to_qgc_plan(const mission::Mission& m, const Path& path) {
 }
 
 std::string to_qgc_plan(const mission::Mission& m, const Path& path, const std::vector<double>& speeds_mps,
-                        const std::vector<double>& leg_time_s) {
+                        const std::vector<double>& leg_time_s, const WaypointFileOptions& options) {
   const auto& geo = frame_of(m);
   if (path.size() < 2) throw std::invalid_argument("a path needs a start and a goal");
   const double home_alt = home_amsl(m, path);
@@ -107,9 +107,10 @@ std::string to_qgc_plan(const mission::Mission& m, const Path& path, const std::
     const auto g = geo.to_geodetic(path[i]);
     // Param 2, the acceptance radius, is the one the path was merged for:
     // PX4 takes it over NAV_ACC_RAD; ArduCopter ignores it.
+    const double hold = i < options.holds_s.size() ? std::round(options.holds_s[i]) : 0.0;  // whole seconds
     items.push_back(
         simple_item(id++, kNavWaypoint, kFrameRelativeAlt,
-                    {0, m.vehicle.acceptance_radius_m, 0, NAN, g.lat_deg, g.lon_deg, g.alt_amsl_m - home_alt}));
+                    {hold, m.vehicle.acceptance_radius_m, 0, NAN, g.lat_deg, g.lon_deg, g.alt_amsl_m - home_alt}));
   }
   const auto goal = geo.to_geodetic(path.back());
   items.push_back(simple_item(id, kNavLand, kFrameRelativeAlt, {0, 0, 0, NAN, goal.lat_deg, goal.lon_deg, 0}));

@@ -1,5 +1,6 @@
 #include "uavplan/io/mission_planner_wpl.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
@@ -31,6 +32,11 @@ std::string to_qgc_wpl(const mission::Mission& mission, const Path& path) {
 }
 
 std::string to_qgc_wpl(const mission::Mission& mission, const Path& path, const std::vector<double>& speeds_mps) {
+  return to_qgc_wpl(mission, path, speeds_mps, {});
+}
+
+std::string to_qgc_wpl(const mission::Mission& mission, const Path& path, const std::vector<double>& speeds_mps,
+                       const WaypointFileOptions& options) {
   if (!mission.geo) throw std::invalid_argument("a Mission Planner file needs a geodetic mission");
   if (path.size() < 2) throw std::invalid_argument("a path needs a start and a goal");
   const auto& geo = *mission.geo;
@@ -51,7 +57,8 @@ std::string to_qgc_wpl(const mission::Mission& mission, const Path& path, const 
   for (std::size_t i = 1; i < path.size(); ++i) {
     if (const auto& h = commands[i - 1]) row(out, index++, 0, kFrameRelativeAlt, kDoChangeSpeed, 0, 0, 0, 1, *h, -1);
     const auto g = geo.to_geodetic(path[i]);
-    row(out, index++, 0, kFrameRelativeAlt, kNavWaypoint, g.lat_deg, g.lon_deg, g.alt_amsl_m - home_amsl);
+    const double hold = i < options.holds_s.size() ? std::round(options.holds_s[i]) : 0.0;  // whole seconds
+    row(out, index++, 0, kFrameRelativeAlt, kNavWaypoint, g.lat_deg, g.lon_deg, g.alt_amsl_m - home_amsl, hold);
   }
   const auto goal = geo.to_geodetic(path.back());
   row(out, index, 0, kFrameRelativeAlt, kNavLand, goal.lat_deg, goal.lon_deg, 0.0);

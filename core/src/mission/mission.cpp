@@ -17,6 +17,8 @@ Vec3 Wind::velocity() const {
 const char* to_string(EnergyModelKind model) { return model == EnergyModelKind::paper ? "paper" : "momentum"; }
 const char* to_string(Autopilot autopilot) { return autopilot == Autopilot::trapezoid ? "trapezoid" : "arducopter"; }
 
+const char* to_string(VisitOrder order) { return order == VisitOrder::best ? "best" : "given"; }
+
 std::string describe_position(const Mission& m, const Vec3& p) {
   std::ostringstream where;
   if (m.frame == Frame::geodetic && m.geo) {

@@ -147,7 +147,12 @@ void check_mission(const Mission& m) {
   check_limits(m);
   const auto& area = m.world.area;
   const double r_safe = m.vehicle.safety_radius_m;
-  for (const auto& [key, p] : {std::pair{"start", m.start}, std::pair{"goal", m.goal}}) {
+  // Start, goal and every visit point: inside the area, clear of trees,
+  // buildings and no-fly zones (a leg must be able to end there).
+  std::vector<std::pair<std::string, Vec3>> points{{"start", m.start}, {"goal", m.goal}};
+  for (std::size_t i = 0; i < m.visits.points.size(); ++i)
+    points.emplace_back("visit.points[" + std::to_string(i) + "]", m.visits.points[i].position);
+  for (const auto& [key, p] : points) {
     const bool start = key[0] == 's';
     const ErrorKind out = start ? ErrorKind::start_outside : ErrorKind::goal_outside;
     const std::string where = describe_position(m, p);
@@ -171,15 +176,25 @@ void check_mission(const Mission& m) {
                    " m, r + r_safe, from its centre, under its top): no path can keep clear of it there; move it out",
                occupied);
     }
-    for (const world::Prism& b : m.world.prisms)
-      if (world::footprint_distance(b.footprint, p.head<2>(), p.head<2>()) <= r_safe && p.z() < b.top_z())
+    for (const world::Prism& b : m.world.prisms) {
+      const double keep = r_safe + b.buffer_m;
+      if (world::footprint_distance(b.footprint, p.head<2>(), p.head<2>()) > keep || p.z() >= b.top_z()) continue;
+      if (b.no_fly)
         refuse(key,
-               where + " is within the safety radius (" + io::number_text(r_safe) + " m) of building '" + b.id +
-                   "', under its roof: no path can keep clear of it there; move it out",
+               where + " is inside no-fly zone '" + b.id + "' or its margin (" + io::number_text(keep) +
+                   " m): no flight may go there; move it out or the zone away",
                occupied);
+      refuse(key,
+             where + " is within the safety radius (" + io::number_text(r_safe) + " m) of building '" + b.id +
+                 "', under its roof: no path can keep clear of it there; move it out",
+             occupied);
+    }
   }
-  if ((m.goal - m.start).norm() < 0.01)
-    refuse("goal", describe_position(m, m.goal) + " is the start: a path from a point to itself is nothing to plan");
+  if (m.round_trip && m.visits.points.empty())
+    refuse("goal", "is start (a round trip) but the mission visits no points: add visit.points");
+  if (!m.round_trip && (m.goal - m.start).norm() < 0.01)
+    refuse("goal", describe_position(m, m.goal) + " is the start: a path from a point to itself is nothing to plan" +
+                       " (for a round trip, say goal: start and the points to visit)");
 }
 
 void validate_mission(const Mission& m, const std::string& origin) {

@@ -17,9 +17,10 @@ namespace {
 using namespace reading;
 
 Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesystem::path& base_dir) {
-  r.expect_map(root, "",
-               Reader::keys("", {"name", "frame", "area", "terrain", "start", "goal", "altitude_band_m", "obstacles",
-                                 "obstacles_from", "vehicle", "wind", "weights", "planner"}));
+  r.expect_map(
+      root, "",
+      Reader::keys("", {"name", "frame", "area", "terrain", "start", "goal", "altitude_band_m", "obstacles",
+                        "obstacles_from", "vehicle", "wind", "weights", "planner", "visit", "no_fly", "sorties"}));
   Mission m;
   Context c{r, base_dir, Frame::enu, std::nullopt, 0.0};
   r.optional(root, "", "name", [&](const auto& n, const auto& p) { m.name = r.text(n, p); });
@@ -33,7 +34,8 @@ Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesys
   m.geo = c.geo;
   read_terrain(c, root, m);
   m.start = read_endpoint(c, root, "start", m);
-  m.goal = read_endpoint(c, root, "goal", m);
+  m.round_trip = read_round_trip(r, root);
+  m.goal = m.round_trip ? m.start : read_endpoint(c, root, "goal", m);
   r.optional(root, "", "altitude_band_m", [&](const YAML::Node& n, const std::string& p) {
     const auto band = r.numbers(n, p, 2);  // its range: check_mission's
     m.band = {band[0], band[1]};
@@ -41,6 +43,11 @@ Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesys
   read_obstacles(c, root, m);
   read_obstacle_files(c, root, m);
   read_vehicle(r, root, m);
+  // After the vehicle: a zone's margin and a point beside a tree count from r_safe.
+  read_no_fly(c, root, m);
+  m.world.settle_obstacles_on_terrain();
+  read_visits(c, root, m);
+  read_sorties(r, root, m);
   read_wind(r, root, m);
   read_weights(r, root, m);
   read_planner(r, root, m);

@@ -136,12 +136,9 @@ void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
 // One building of the obstacles list: {id, corners: [[lat, lon], ...] (or
 // polygon_m: [[x, y], ...] in an enu mission), height_m, severity}
 // (docs/prisms.md). Returns its id.
-std::string read_prism(const Context& c, const YAML::Node& node, const std::string& p, std::size_t i, Mission& m) {
+geometry::Polygon read_footprint(const Context& c, const YAML::Node& node, const std::string& p, const char* key) {
   const Reader& r = c.r;
-  const char* key = c.frame == Frame::geodetic ? "corners" : "polygon_m";
-  r.expect_map(node, p, {"id", key, "height_m", "severity"});
-  world::Prism prism;
-  prism.id = node["id"] ? r.text(node["id"], p + ".id") : "obstacle-" + std::to_string(i + 1);
+  geometry::Polygon footprint;
   const YAML::Node corners = r.required(node, p, key);
   const std::string at = p + "." + key;
   if (!corners.IsSequence() || corners.size() < 3 || corners.size() > limits::kMaxPolygonVertices)
@@ -154,16 +151,25 @@ std::string read_prism(const Context& c, const YAML::Node& node, const std::stri
         r.fail(corners[k], corner, "expected [lat, lon] in degrees");
       if (!(c.geo->distance_m(v[0], v[1]) <= limits::kMaxGeodeticDistanceM))
         r.fail(corners[k], corner, "is more than 141 km from the area");
-      prism.footprint.push_back(c.geo->to_enu(v[0], v[1]));
+      footprint.push_back(c.geo->to_enu(v[0], v[1]));
     } else {
-      prism.footprint.emplace_back(v[0], v[1]);
+      footprint.emplace_back(v[0], v[1]);
     }
-    if (!parameter("obstacles[].x").range.contains(prism.footprint.back().x()) ||
-        !parameter("obstacles[].y").range.contains(prism.footprint.back().y()))
+    if (!parameter("obstacles[].x").range.contains(footprint.back().x()) ||
+        !parameter("obstacles[].y").range.contains(footprint.back().y()))
       r.fail(corners[k], corner, "is more than 100 km from the area");
   }
-  if (const auto why = geometry::simple_polygon_problem(prism.footprint)) r.fail(corners, at, *why);
-  prism.footprint = world::normalized_footprint(std::move(prism.footprint));
+  if (const auto why = geometry::simple_polygon_problem(footprint)) r.fail(corners, at, *why);
+  return world::normalized_footprint(std::move(footprint));
+}
+
+std::string read_prism(const Context& c, const YAML::Node& node, const std::string& p, std::size_t i, Mission& m) {
+  const Reader& r = c.r;
+  const char* key = c.frame == Frame::geodetic ? "corners" : "polygon_m";
+  r.expect_map(node, p, {"id", key, "height_m", "severity"});
+  world::Prism prism;
+  prism.id = node["id"] ? r.text(node["id"], p + ".id") : "obstacle-" + std::to_string(i + 1);
+  prism.footprint = read_footprint(c, node, p, key);
   prism.height = r.value(r.required(node, p, "height_m"), p + ".height_m", parameter("obstacles[].height_m"));
   r.optional(node, p, "severity", [&](const YAML::Node& n, const std::string& q) {
     prism.severity = r.value(n, q, parameter("obstacles[].severity"));

@@ -163,6 +163,15 @@ Vec2 read_position(const Context& c, const YAML::Node& node, const std::string& 
 Vec3 read_endpoint(const Context& c, const YAML::Node& root, const char* key, const Mission& m);
 void read_obstacles(const Context& c, const YAML::Node& root, Mission& m);
 void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m);
+/// A polygon's corners under `key` ([lat, lon] or [x, y]), checked simple,
+/// counter-clockwise.
+geometry::Polygon read_footprint(const Context& c, const YAML::Node& node, const std::string& p, const char* key);
+// The sections of several legs (legs_reader.cpp).
+/// `goal: start`: true (a round trip); a goal mapping: false.
+bool read_round_trip(const Reader& r, const YAML::Node& root);
+void read_visits(const Context& c, const YAML::Node& root, Mission& m);
+void read_no_fly(const Context& c, const YAML::Node& root, Mission& m);
+void read_sorties(const Reader& r, const YAML::Node& root, Mission& m);
 void read_vehicle(const Reader& r, const YAML::Node& root, Mission& m);
 void read_wind(const Reader& r, const YAML::Node& root, Mission& m);
 void read_weights(const Reader& r, const YAML::Node& root, Mission& m);

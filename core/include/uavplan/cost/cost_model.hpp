@@ -68,7 +68,8 @@ class CostModel {
 
   /// The flight ArduCopter makes of `path` at `speeds` (as breakdown()
   /// takes them); nullopt unless the vehicle's autopilot is arducopter.
-  [[nodiscard]] std::optional<FlownPath> flown(const Path& path, const std::vector<double>& speeds = {}) const;
+  [[nodiscard]] std::optional<FlownPath> flown(const Path& path, const std::vector<double>& speeds = {},
+                                               const std::vector<double>& holds_s = {}) const;
   /// ArduCopter's flight of `path` at `speeds` (one per segment, before the
   /// caps) in the closed form the optimiser uses: its time and energy.
   /// Only where flies_arducopter().

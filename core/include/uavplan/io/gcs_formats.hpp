@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "uavplan/io/mission_planner_wpl.hpp"
 #include "uavplan/mission/mission.hpp"
 
 namespace uavplan::io {
@@ -22,8 +23,9 @@ std::string xml_escape(const std::string& text);
 /// `speeds_mps` and `leg_time_s` as in CostBreakdown: the DO_CHANGE_SPEED
 /// items (speed_commands.hpp), cruiseSpeed (the first), and each leg's time
 /// under the plan's "uavplan" key.
+/// `options`: holds and the end, as in mission.waypoints (mission_planner_wpl.hpp).
 std::string to_qgc_plan(const mission::Mission& mission, const Path& path, const std::vector<double>& speeds_mps,
-                        const std::vector<double>& leg_time_s);
+                        const std::vector<double>& leg_time_s, const WaypointFileOptions& options = {});
 /// The same at the mission's cruise speed.
 std::string to_qgc_plan(const mission::Mission& mission, const Path& path);
 

@@ -39,8 +39,8 @@ struct GisFile {
 /// output (KML, GeoJSON, the report, the plots).
 std::string waypoint_name(std::size_t i, std::size_t count);
 
-/// The four GeoJSON layers, and mission-buildings.geojson when there are prisms. Throws std::invalid_argument for a mission
-/// without a geodetic reference.
+/// The four GeoJSON layers, and mission-buildings.geojson when there are prisms. Throws std::invalid_argument for a
+/// mission without a geodetic reference.
 std::vector<GisFile> to_geojson_layers(const mission::Mission& mission, const Path& path);
 
 /// mission.kml. Throws std::invalid_argument for a mission without a

@@ -15,6 +15,17 @@ namespace uavplan::io {
 /// after the caps (CostBreakdown::speeds_mps).
 /// Needs a geodetic mission (throws std::invalid_argument otherwise).
 std::string to_qgc_wpl(const mission::Mission& mission, const Path& path, const std::vector<double>& speeds_mps);
+
+/// How a file of several legs flies (planning/mission_legs.hpp): a hold at
+/// each point (seconds, one per point or empty; > 0 stops the vehicle
+/// there: NAV_WAYPOINT's param 1, whole seconds). A flight that comes back
+/// to where it began ends with LAND too, not RTL: RTL first climbs to
+/// RTL_ALT (or its cone's height above home), out of an orchard's band.
+struct WaypointFileOptions {
+  std::vector<double> holds_s;
+};
+std::string to_qgc_wpl(const mission::Mission& mission, const Path& path, const std::vector<double>& speeds_mps,
+                       const WaypointFileOptions& options);
 /// The same at the mission's cruise speed.
 std::string to_qgc_wpl(const mission::Mission& mission, const Path& path);
 

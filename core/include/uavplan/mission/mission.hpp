@@ -124,6 +124,32 @@ struct PlannerSettings {
 
 enum class Frame { geodetic, enu };
 
+/// A point the mission passes between start and goal (mission-file.md,
+/// "Missions of several legs"): ENU, z above the datum like start and goal.
+struct VisitPoint {
+  std::string id;
+  Vec3 position = Vec3::Zero();
+};
+
+/// The order the visit points are flown in: as listed, or the one of least
+/// total J (planning/tour_order.hpp).
+enum class VisitOrder { given, best };
+
+/// Whether a mission longer than one battery is split into flights from
+/// the start and back to it (`sorties: auto`) or refused as one flight.
+enum class Sorties { one, automatic };
+
+const char* to_string(VisitOrder order);
+
+struct Visits {
+  VisitOrder order = VisitOrder::given;
+  std::vector<VisitPoint> points;
+  /// Seconds the vehicle holds at each point: a hold makes ArduCopter stop
+  /// there (a pass-through waypoint is cut like any corner), so each leg is
+  /// flown from rest to rest as it was planned.
+  double hold_s = 1;
+};
+
 struct Mission {
   std::string name;
   Frame frame = Frame::enu;
@@ -131,6 +157,9 @@ struct Mission {
   world::World world;
   Vec3 start;
   Vec3 goal;
+  Visits visits;            ///< points between start and goal; none: a mission of one leg
+  bool round_trip = false;  ///< `goal: start`: back to where it began (the goal is the start)
+  Sorties sorties = Sorties::one;
   AltitudeBand band;
   Vehicle vehicle;
   Wind wind;

@@ -19,6 +19,14 @@ class Termination {
   Termination() : cancel_(std::make_shared<std::atomic<bool>>(false)) {}
   explicit Termination(Clock::time_point deadline) : Termination() { deadline_ = deadline; }
 
+  /// The same cancel flag with another deadline (a leg of a mission of
+  /// several: each leg its own time, one cancel for all).
+  [[nodiscard]] Termination with_deadline(Clock::time_point deadline) const {
+    Termination t = *this;
+    t.deadline_ = deadline;
+    return t;
+  }
+
   void cancel() const { cancel_->store(true, std::memory_order_relaxed); }
   [[nodiscard]] bool canceled() const { return cancel_->load(std::memory_order_relaxed); }
   [[nodiscard]] bool deadline_passed() const { return Clock::now() >= deadline_; }

@@ -25,6 +25,9 @@ struct Prism {
   /// Extra clearance the planner keeps (the planning margin); 0 in every
   /// mission as loaded: it widens the prism the way the margin widens a tree.
   double buffer_m = 0;
+  /// A no-fly zone (mission-file.md `no_fly`): no top within any band, its
+  /// margin kept as buffer_m (the margin less r_safe), named as a zone.
+  bool no_fly = false;
 
   [[nodiscard]] double top_z() const { return base_z + height; }
 };

@@ -1,0 +1,80 @@
+#pragma once
+// A mission of several legs (mission-file.md, "Missions of several legs"):
+// visit points between start and goal, in the order given or the one of
+// least total J, each leg planned as a mission of its own (plan_mission:
+// the same cost, checks and gate), split into sorties from the start and
+// back when one battery does not suffice. Each sortie is then checked
+// whole, as ArduCopter flies its file (holds at the points, the end).
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "uavplan/cost/cost_breakdown.hpp"
+#include "uavplan/mission/mission.hpp"
+#include "uavplan/optim/termination.hpp"
+#include "uavplan/planning/planner.hpp"
+#include "uavplan/planning/tour_order.hpp"
+
+namespace uavplan::planning {
+
+/// Whether the mission has more than one leg (visit points).
+[[nodiscard]] inline bool has_legs(const mission::Mission& m) { return !m.visits.points.empty(); }
+
+/// The nodes of the tour: 0 the start, 1..n the visit points, n + 1 the goal.
+[[nodiscard]] std::vector<Vec3> tour_nodes(const mission::Mission& m);
+/// A node's name in messages and outputs: "start", a visit point's id, "goal".
+[[nodiscard]] std::string node_name(const mission::Mission& m, std::size_t node);
+
+/// The mission of one leg: `m` from `from` to `to`, no visits.
+[[nodiscard]] mission::Mission leg_mission(const mission::Mission& m, const Vec3& from, const Vec3& to);
+
+/// A leg's cost as the order is chosen: J (the legs' J summed is what
+/// `order: best` minimises) and energy (for the sorties).
+struct LegEstimate {
+  double J = 0;
+  double energy_J = 0;
+};
+/// Every leg's estimate from the reference routes (their length and the
+/// energy of flying them; +inf where no route exists). Up to
+/// kRoutedOrderMaxPoints points every pair is routed; beyond, the pairs are
+/// estimated from their straight distance at the routed pairs' J per metre.
+inline constexpr std::size_t kRoutedOrderMaxPoints = 30;
+[[nodiscard]] std::vector<std::vector<LegEstimate>> estimate_legs(const mission::Mission& m, double energy_weight);
+
+struct LegPlan {
+  std::size_t from = 0, to = 0;  ///< tour nodes
+  PlanResult result;
+};
+
+struct Sortie {
+  std::vector<std::size_t> legs;  ///< indices into MissionPlan::legs, in flying order
+  Path path;                      ///< the legs joined: the file's waypoints
+  std::vector<double> speeds;     ///< per segment
+  std::vector<double> holds_s;    ///< per point: the visit points' hold
+  std::vector<bool> stops;        ///< per point: the vehicle at rest there
+  bool returns_to_start = false;  ///< ends where it began (RTL)
+  /// The whole flight, as ArduCopter flies the file (cost::breakdown_with_stops).
+  cost::CostBreakdown flight;
+  /// Per visit point of the sortie: how far the flown track passes from it.
+  std::vector<double> visit_miss_m;
+};
+
+struct MissionPlan {
+  TourOrder order;  ///< the visit nodes, in flying order; cost: the estimates'
+  std::vector<LegPlan> legs;
+  std::vector<Sortie> sorties;
+  double J_total = 0;  ///< the legs' J summed
+  double length_m = 0, energy_J = 0, flight_time_s = 0;
+  std::size_t evaluations = 0;
+  double wall_time_s = 0;
+  bool flyable = false;  ///< every sortie's flight flyable
+};
+
+/// Plans the mission's legs, each with the mission's deadline of its own
+/// (`termination`'s cancel stops them all). `progress(leg, legs, t, best)`.
+using LegProgressFn = std::function<void(std::size_t, std::size_t, int, double)>;
+[[nodiscard]] MissionPlan plan_legs(const mission::Mission& m, const PlanOptions& options,
+                                    const optim::Termination& termination, const LegProgressFn& progress = {});
+
+}  // namespace uavplan::planning

@@ -1,0 +1,269 @@
+#include "uavplan/planning/mission_legs.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <utility>
+
+#include "uavplan/cost/cost_model.hpp"
+#include "uavplan/cost/held_flight.hpp"
+#include "uavplan/planning/reference_routes.hpp"
+
+namespace uavplan::planning {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/// A visit point counts as reached when the flown track passes this close
+/// (issue 30: every visit point a waypoint the vehicle reaches).
+constexpr double kVisitReachM = 0.5;
+
+double energy_weight(const mission::Mission& m, const PlanOptions& options) {
+  return options.energy_ignored ? 0.0 : m.weights.energy;
+}
+
+LegEstimate routed_estimate(const mission::Mission& m, const Vec3& from, const Vec3& to, double weight) {
+  const mission::Mission leg = leg_mission(m, from, to);
+  RouteOptions o;
+  o.count = 1;
+  const auto routes = reference_routes(leg, o);
+  if (routes.empty()) return {kInf, kInf};
+  const cost::CostModel cost(leg, weight);
+  const auto b = cost.breakdown(routes.front().polyline);
+  // The route's length and energy: its J_safe is the route's corner cuts,
+  // which planning the leg removes.
+  return {b.J_range + weight * b.J_energy, b.energy_J};
+}
+
+// The legs planned so far, by (from, to): a leg the order or the sorties
+// ask for again is not planned twice.
+class LegPlanner {
+ public:
+  LegPlanner(const mission::Mission& m, const PlanOptions& options, const optim::Termination& termination,
+             const LegProgressFn& progress, std::size_t expected)
+      : m_(m), options_(options), termination_(termination), progress_(progress), expected_(expected) {}
+
+  const PlanResult& plan(std::size_t from, std::size_t to) {
+    const auto key = std::pair(from, to);
+    if (auto it = planned_.find(key); it != planned_.end()) return it->second;
+    const auto nodes = tour_nodes(m_);
+    const mission::Mission leg = leg_mission(m_, nodes[from], nodes[to]);
+    const auto deadline =
+        optim::Termination::Clock::now() + std::chrono::duration_cast<optim::Termination::Clock::duration>(
+                                               std::chrono::duration<double>(m_.planner.deadline_s));
+    const std::size_t index = planned_.size();
+    PlanResult r = plan_mission(leg, options_, termination_.with_deadline(deadline), [&](int t, double best) {
+      if (progress_) progress_(index, std::max(expected_, index + 1), t, best);
+    });
+    return planned_.emplace(key, std::move(r)).first->second;
+  }
+  [[nodiscard]] bool has(std::size_t from, std::size_t to) const { return planned_.count({from, to}) != 0; }
+
+ private:
+  const mission::Mission& m_;
+  PlanOptions options_;
+  optim::Termination termination_;
+  LegProgressFn progress_;
+  std::size_t expected_;
+  std::map<std::pair<std::size_t, std::size_t>, PlanResult> planned_;
+};
+
+// The tour's legs as planned: 0 -> visits... -> goal.
+double planned_total(LegPlanner& legs, const std::vector<std::size_t>& visits, std::size_t goal) {
+  double total = 0;
+  std::size_t at = 0;
+  for (const std::size_t v : visits) total += legs.plan(at, v).cost.J_total, at = v;
+  return total + legs.plan(at, goal).cost.J_total;
+}
+
+// The flights: one (every leg in order), or, with `sorties: auto`, as many
+// as the battery needs, each from the start and back to it (the last to the
+// goal). A point is added to the flight while the flight, that point's leg,
+// its hold and the estimated way back fit in the battery above its reserve.
+std::vector<std::vector<std::pair<std::size_t, std::size_t>>> split_sorties(
+    const mission::Mission& m, const std::vector<std::size_t>& visits, LegPlanner& legs,
+    const std::vector<std::vector<LegEstimate>>& estimates, double hover_w, double usable) {
+  const std::size_t goal = m.visits.points.size() + 1;
+  std::vector<std::vector<std::pair<std::size_t, std::size_t>>> flights(1);
+  if (m.sorties != mission::Sorties::automatic) {
+    std::size_t at = 0;
+    for (const std::size_t v : visits) flights.back().emplace_back(at, v), at = v;
+    flights.back().emplace_back(at, goal);
+    return flights;
+  }
+  const double hold_j = m.visits.hold_s * hover_w;
+  std::size_t at = 0;
+  double used = 0;
+  for (const std::size_t v : visits) {
+    const double way_back = estimates.empty() ? 0.0 : estimates[v][0].energy_J;
+    const double leg = legs.plan(at, v).cost.energy_J;
+    if (at != 0 && used + leg + hold_j + way_back > usable) {
+      flights.back().emplace_back(at, 0);  // home, and out again
+      flights.emplace_back();
+      at = 0, used = 0;
+    }
+    used += legs.plan(at, v).cost.energy_J + hold_j;
+    flights.back().emplace_back(at, v);
+    at = v;
+  }
+  flights.back().emplace_back(at, goal);
+  return flights;
+}
+
+// Joins a flight's legs into one file's path and checks it whole, as
+// ArduCopter flies it: at rest and holding at each visit point.
+Sortie assemble(const mission::Mission& m, const std::vector<std::size_t>& leg_indices,
+                const std::vector<LegPlan>& plans, double weight) {
+  Sortie s;
+  s.legs = leg_indices;
+  for (std::size_t k = 0; k < leg_indices.size(); ++k) {
+    const PlanResult& r = plans[leg_indices[k]].result;
+    const std::vector<double>& speeds = r.cost.speeds_mps.size() + 1 == r.path.size() ? r.cost.speeds_mps : r.speeds;
+    const std::size_t first = s.path.empty() ? 0 : 1;  // a joint once
+    for (std::size_t i = first; i < r.path.size(); ++i) {
+      s.path.push_back(r.path[i]);
+      s.holds_s.push_back(0.0);
+      s.stops.push_back(i == 0 || i + 1 == r.path.size());
+    }
+    if (k + 1 < leg_indices.size() && plans[leg_indices[k]].to != 0) s.holds_s.back() = m.visits.hold_s;
+    for (std::size_t i = 0; i + 1 < r.path.size(); ++i)
+      s.speeds.push_back(i < speeds.size() ? speeds[i] : m.vehicle.cruise_speed_mps);
+  }
+  s.returns_to_start = (s.path.back() - m.start).norm() < 1e-6;
+  const mission::Mission flight = leg_mission(m, s.path.front(), s.path.back());
+  const cost::CostModel cost(flight, weight);
+  s.flight = cost::breakdown_with_stops(flight, cost, s.path, s.speeds, s.stops, s.holds_s);
+  const auto flown = cost.flown(s.path, s.speeds, s.holds_s);
+  for (std::size_t i = 1; i + 1 < s.path.size(); ++i) {
+    if (!(s.holds_s[i] > 0)) continue;  // a leg's own waypoint, not a visit point
+    double miss = 0;
+    if (flown) {
+      miss = kInf;
+      for (const Vec3& q : flown->track) miss = std::min(miss, (q - s.path[i]).norm());
+    }
+    s.visit_miss_m.push_back(miss);
+  }
+  return s;
+}
+
+}  // namespace
+
+std::vector<Vec3> tour_nodes(const mission::Mission& m) {
+  std::vector<Vec3> nodes{m.start};
+  for (const auto& v : m.visits.points) nodes.push_back(v.position);
+  nodes.push_back(m.goal);
+  return nodes;
+}
+
+std::string node_name(const mission::Mission& m, std::size_t node) {
+  if (node == 0) return "start";
+  if (node <= m.visits.points.size()) return m.visits.points[node - 1].id;
+  return m.round_trip ? "start" : "goal";
+}
+
+mission::Mission leg_mission(const mission::Mission& m, const Vec3& from, const Vec3& to) {
+  mission::Mission leg = m;
+  leg.start = from;
+  leg.goal = to;
+  leg.visits.points.clear();
+  leg.round_trip = false;
+  leg.sorties = mission::Sorties::one;
+  return leg;
+}
+
+std::vector<std::vector<LegEstimate>> estimate_legs(const mission::Mission& m, double weight) {
+  const auto nodes = tour_nodes(m);
+  const std::size_t count = nodes.size(), goal = count - 1;
+  std::vector<std::vector<LegEstimate>> out(count, std::vector<LegEstimate>(count, {kInf, kInf}));
+  for (std::size_t i = 0; i < count; ++i) out[i][i] = {0, 0};
+  const bool every_pair = m.visits.points.size() <= kRoutedOrderMaxPoints;
+  double j_per_m = 0, e_per_m = 0, routed_m = 0;
+  for (std::size_t i = 0; i < goal; ++i)
+    for (std::size_t j = 0; j < count; ++j) {
+      if (i == j || (j == goal && i == 0 && m.round_trip)) continue;
+      if (!every_pair && i != 0) continue;  // from the start only: the rates for the rest
+      out[i][j] = routed_estimate(m, nodes[i], nodes[j], weight);
+      const double d = (nodes[j] - nodes[i]).norm();
+      if (std::isfinite(out[i][j].J)) j_per_m += out[i][j].J, e_per_m += out[i][j].energy_J, routed_m += d;
+    }
+  if (!every_pair && routed_m > 0)
+    for (std::size_t i = 1; i < goal; ++i)
+      for (std::size_t j = 0; j < count; ++j)
+        if (i != j) {
+          const double d = (nodes[j] - nodes[i]).norm();
+          out[i][j] = {d * j_per_m / routed_m, d * e_per_m / routed_m};
+        }
+  return out;
+}
+
+MissionPlan plan_legs(const mission::Mission& m, const PlanOptions& options, const optim::Termination& termination,
+                      const LegProgressFn& progress) {
+  const auto began = std::chrono::steady_clock::now();
+  const double weight = energy_weight(m, options);
+  const std::size_t n = m.visits.points.size(), goal = n + 1;
+  const bool best = m.visits.order == mission::VisitOrder::best;
+  std::vector<std::vector<LegEstimate>> estimates;
+  if (best || m.sorties == mission::Sorties::automatic) estimates = estimate_legs(m, weight);
+  LegCostMatrix matrix(n + 2, std::vector<double>(n + 2, 0.0));
+  for (std::size_t i = 0; i < estimates.size(); ++i)
+    for (std::size_t j = 0; j < estimates.size(); ++j) matrix[i][j] = estimates[i][j].J;
+
+  MissionPlan plan;
+  plan.order = best ? best_order(matrix) : given_order(matrix);
+  LegPlanner legs(m, options, termination, progress, n + 1);
+  if (best) {
+    // Refined by the legs actually planned: where they cost other than
+    // estimated, the best order on the planned costs may differ; its legs
+    // are planned too and the cheaper tour, as planned, is kept.
+    const double first = planned_total(legs, plan.order.visits, goal);
+    LegCostMatrix refined = matrix;
+    for (std::size_t i = 0; i <= n; ++i)
+      for (std::size_t j = 1; j <= goal; ++j)
+        if (legs.has(i, j)) refined[i][j] = legs.plan(i, j).cost.J_total;
+    TourOrder again = best_order(refined);
+    if (again.visits != plan.order.visits && planned_total(legs, again.visits, goal) < first) plan.order = again;
+  }
+  const double hover_w = cost::hover_power_w(m, cost::CostModel(m, weight).energy());
+  const auto& battery = m.vehicle.energy;
+  const double usable = (1 - battery.reserve) * battery.e_max_j;
+  // The split rests on estimates of the way home; a sortie whose flight, as
+  // flown, needs more than the battery gives is split again with the budget
+  // lowered by its excess (a few rounds: the legs are planned once each).
+  double budget = usable;
+  for (int round = 0; round < 8; ++round) {
+    plan.legs.clear();
+    plan.sorties.clear();
+    for (const auto& flight : split_sorties(m, plan.order.visits, legs, estimates, hover_w, budget)) {
+      std::vector<std::size_t> indices;
+      for (const auto& [from, to] : flight) {
+        plan.legs.push_back({from, to, legs.plan(from, to)});
+        indices.push_back(plan.legs.size() - 1);
+      }
+      plan.sorties.push_back(assemble(m, indices, plan.legs, weight));
+    }
+    double excess = 0;
+    for (const auto& s : plan.sorties)
+      if (s.legs.size() > 2) excess = std::max(excess, s.flight.energy_J - usable);  // more than out and back
+    if (m.sorties != mission::Sorties::automatic || excess <= 0) break;
+    budget -= excess + 0.01 * usable;
+  }
+  plan.flyable = !plan.sorties.empty();
+  for (const auto& leg : plan.legs) {
+    plan.J_total += leg.result.cost.J_total;
+    plan.evaluations += leg.result.evaluations;
+    plan.flyable = plan.flyable && leg.result.cost.flyable;
+  }
+  for (const auto& s : plan.sorties) {
+    plan.length_m += s.flight.length_m;
+    plan.energy_J += s.flight.energy_J;
+    plan.flight_time_s += s.flight.flight_time_s;
+    plan.flyable = plan.flyable && s.flight.flyable;
+    for (const double miss : s.visit_miss_m) plan.flyable = plan.flyable && miss <= kVisitReachM;
+  }
+  plan.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+  return plan;
+}
+
+}  // namespace uavplan::planning

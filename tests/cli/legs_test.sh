@@ -1,0 +1,102 @@
+#!/usr/bin/env bash
+# Missions of several legs (issue 30), as a user runs them: the orchard
+# inspection example planned from another folder, its files read back and
+# scored as ArduCopter flies them; a round trip of one point; a battery too
+# small for one flight split into sorties; a path through a no-fly zone.
+# Usage: legs_test.sh UAVPLAN EXAMPLES CASE
+set -euo pipefail
+uavplan=$1 examples=$2 case=$3
+. "$(dirname "$0")/cli_lib.sh"
+
+case $case in
+orchard-inspection)
+  # Smaller swarms than the example's: the same rules, a CI-sized run.
+  expect_exit 0 "$uavplan" plan "$examples/orchard-inspection.yaml" --particles 40 --iterations 40 --islands 2 --out insp
+  grep -q "order best (exact)" out || fail "the 12 points' order is not the exact best: $(head -3 out)"
+  [ -f insp/mission.waypoints ] && [ -f insp/mission.plan ] && [ -f insp/mission.param ] || fail "no vehicle files: $(ls insp)"
+  python3 - insp/result.json "$examples/orchard-inspection.yaml" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["flyable"], "not flyable"
+assert len(r["order"]) == 12 and len(set(r["order"])) == 12, f"not every point once: {r['order']}"
+assert r["order_exact"], "order not exact"
+[s] = r["sorties"]
+assert s["returns_to_start"] and s["flyable"], s
+assert len(s["visit_miss_m"]) == 12 and max(s["visit_miss_m"]) <= 0.5, f"a point missed: {s['visit_miss_m']}"
+assert s["min_clearance_m"] > 0, "inside a tree's or the house's margin"
+assert len(r["legs"]) == 13 and all(l["flyable"] for l in r["legs"]), "a leg not flyable"
+PY
+  # Each visit point is a waypoint with a hold (ArduCopter stops there); the file ends with LAND at home.
+  holds=$(awk -F'\t' '$4 == 16 && $5 == 1' insp/mission.waypoints | wc -l)
+  [ "$holds" -eq 12 ] || fail "$holds held waypoints, expected 12"
+  tail -1 insp/mission.waypoints | awk -F'\t' '$4 != 21 {exit 1}' || fail "the file does not end with LAND"
+  # The file as written, scored as ArduCopter flies it: flyable, and no part in the house's margin.
+  expect_exit 0 "$uavplan" evaluate "$examples/orchard-inspection.yaml" insp/mission.waypoints
+  python3 -c "import json,sys; d=json.load(open('out')); assert d['flyable'], d" || fail "evaluate: $(head -c 400 out)"
+  ;;
+round-trip-and-no-fly)
+  cat > trip.yaml <<'YAML'
+name: trip
+frame: enu
+area: {size_m: [60, 40], height_m: 20}
+start: {x: 5, y: 20, agl_m: 2}
+goal: start
+visit: {points: [{id: far, x: 55, y: 20, agl_m: 2}]}
+no_fly:
+  - {id: house, polygon_m: [[25, 5], [35, 5], [35, 35], [25, 35]], margin_m: 2}
+planner: {particles: 30, iterations: 40, islands: 1}
+YAML
+  expect_exit 0 "$uavplan" plan trip.yaml --out trip
+  python3 - trip/result.json <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["flyable"] and r["round_trip"], r["flyable"]
+[s] = r["sorties"]
+assert s["min_clearance_m"] > 0, f"in the house's margin: {s['min_clearance_m']}"
+for leg in r["legs"]:
+    assert leg["flyable"], leg["from"]
+    # Round the house: every waypoint at least its 2 m margin from the footprint x [25, 35], y [5, 35].
+    for x, y, z in leg["waypoints_enu"]:
+        dx, dy = max(25 - x, 0, x - 35), max(5 - y, 0, y - 35)
+        assert (dx * dx + dy * dy) ** 0.5 >= 2 - 1e-6, f"waypoint {x:.2f}, {y:.2f} in the house's margin"
+PY
+  # A round trip of nothing, and a point in the zone: refused, naming the key.
+  sed '/^visit:/d' trip.yaml > empty.yaml
+  expect_exit 2 "$uavplan" plan empty.yaml --out e
+  grep -q "goal" err || fail "no key named: $(cat err)"
+  sed 's/x: 55, y: 20/x: 30, y: 20/' trip.yaml > inside.yaml
+  expect_exit 2 "$uavplan" plan inside.yaml --out i
+  grep -q "visit.points\[0\].*no-fly zone 'house'" err || fail "not named: $(cat err)"
+  [ ! -e i/result.json ] || fail "a result for a refused mission"
+  ;;
+sorties-keep-the-reserve)
+  cat > far.yaml <<'YAML'
+name: far
+frame: enu
+area: {size_m: [60, 40], height_m: 20}
+start: {x: 5, y: 5, agl_m: 2}
+goal: start
+visit:
+  points:
+    - {id: a, x: 55, y: 35, agl_m: 2}
+    - {id: b, x: 55, y: 5, agl_m: 2}
+    - {id: c, x: 5, y: 35, agl_m: 2}
+vehicle: {energy: {e_max_j: 17000, reserve: 0.2}}
+planner: {particles: 30, iterations: 30, islands: 1}
+YAML
+  expect_exit 3 "$uavplan" plan far.yaml --out one
+  grep -q "over the battery's reserve (sorties: auto splits it)" err || fail "no reason given: $(cat err)"
+  echo "sorties: auto" >> far.yaml
+  expect_exit 0 "$uavplan" plan far.yaml --out split
+  python3 - split/result.json <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["flyable"] and len(r["sorties"]) >= 2, len(r["sorties"])
+for s in r["sorties"]:
+    assert s["within_battery"] and s["energy_J"] <= 0.8 * 17000, s["energy_J"]
+    assert s["returns_to_start"], s
+PY
+  ;;
+*) fail "unknown case $case" ;;
+esac
+echo "ok: $case"
