@@ -27,6 +27,8 @@ add_library(uavplan_core
   src/island/archipelago.cpp
   src/planning/path_problem.cpp
   src/planning/planner.cpp
+  src/planning/global_planner.cpp
+  src/planning/swarm_plan.cpp
   src/planning/selection.cpp
   src/planning/rrtstar.cpp
   src/planning/reference_routes.cpp

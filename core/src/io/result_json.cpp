@@ -58,7 +58,8 @@ nlohmann::json plan_result_to_json(const mission::Mission& mission, const planni
   j["best_island"] = r.best_island;
   j["energy_ignored"] = r.energy_ignored;
   j["battery_margin_J"] = mission.vehicle.energy.e_max_j - r.cost.energy_J;
-  j["stop_reason"] = optim::to_string(r.stop);
+  j["stop_reason"] = r.islands_answered.empty() ? optim::to_string(r.stop) : "partial";
+  if (!r.islands_answered.empty()) j["islands_answered"] = r.islands_answered;
   j["evaluations"] = r.evaluations;
   j["wall_time_s"] = r.wall_time_s;
   j["migration_wait_ms_per_epoch"] = r.migration_wait_ms_per_epoch;

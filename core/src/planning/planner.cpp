@@ -5,15 +5,9 @@
 #include <random>
 #include <stdexcept>
 
-#include "uavplan/cost/cost_model.hpp"
-#include "uavplan/mission/limits.hpp"
-#include "uavplan/optim/registry.hpp"
-#include "uavplan/planning/flight_repair.hpp"
-#include "uavplan/planning/path_problem.hpp"
+#include "uavplan/planning/global_planner.hpp"
 #include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/reference_routes.hpp"
-#include "uavplan/planning/rrtstar.hpp"
-#include "uavplan/planning/selection.hpp"
 
 namespace uavplan::planning {
 
@@ -83,79 +77,9 @@ island::MigrationPolicy migration_policy(const mission::PlannerSettings& planner
 
 bool is_sampling_planner(const std::string& a) { return a == kRrtStar || a == kInformedRrtStar || a == kBitStar; }
 
-namespace {
-
-PlanResult plan_with_rrtstar(const mission::Mission& mission, const PlanOptions& options,
-                             const optim::Termination& termination) {
-  const auto& ps = mission.planner;
-  RrtStarOptions o;
-  o.planner = ps.algorithm == kBitStar           ? SamplingPlanner::bit_star
-              : ps.algorithm == kInformedRrtStar ? SamplingPlanner::informed_rrt_star
-                                                 : SamplingPlanner::rrt_star;
-  o.seed = ps.seed;
-  for (const auto& [key, value] : ps.params) {
-    if (key == "budget_s" && value > 0 && value <= mission::limits::kMaxDeadlineS)
-      o.budget_s = value;
-    else if (key == "range_m" && value >= 0)
-      o.range_m = value;
-    else if (key == "max_iterations" && value >= 0 && value == std::floor(value))
-      o.max_iterations = static_cast<std::uint64_t>(value);
-    else
-      throw std::invalid_argument("rrtstar: unknown or bad option '" + key +
-                                  "' (known: budget_s in (0, 86400], range_m >= 0, max_iterations >= 0 whole)");
-  }
-  const auto rrt = plan_rrtstar(mission, o, options.energy_ignored ? 0.0 : mission.weights.energy, termination);
-  PlanResult r;
-  r.algorithm = ps.algorithm;
-  r.seed = ps.seed;
-  r.islands = 1;
-  r.energy_ignored = options.energy_ignored;
-  r.wall_time_s = rrt.planning_time_s;
-  // A first solution only for a path found: comparison.hpp reads "none" from it.
-  r.time_to_first_solution_s = rrt.solved ? rrt.time_to_first_solution_s : -1;
-  r.stop = termination.check();
-  if (rrt.solved) {
-    const cost::CostModel cost(mission, options.energy_ignored ? 0.0 : mission.weights.energy);
-    ScoredPath tree_path{0, rrt.path, rrt.cost, rrt.speeds};
-    const ScoredPath flown = as_flown(mission, cost, tree_path);
-    r.path = flown.path;
-    r.speeds = flown.speeds;
-    r.cost = flown.cost;
-    r.merged_waypoints = flown.merged_waypoints;
-  } else {  // no path: report the straight line, scored, as infeasible
-    r.path = {mission.start, mission.goal};
-    r.cost = cost::CostModel(mission, options.energy_ignored ? 0.0 : mission.weights.energy).breakdown(r.path);
-    r.cost.feasible = false;
-  }
-  return r;
-}
-
-}  // namespace
-
-namespace {
-PlanResult plan_swarm(const mission::Mission& mission, const PlanOptions& options,
-                      const optim::Termination& termination, const optim::ProgressFn& progress);
-}  // namespace
-
 PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& options,
                         const optim::Termination& termination, const optim::ProgressFn& progress) {
-  if (is_sampling_planner(mission.planner.algorithm)) return plan_with_rrtstar(mission, options, termination);
-  PlanResult first = plan_swarm(mission, options, termination, progress);
-  if (planning_margin_m(mission) <= 0 || termination.check() != optim::StopReason::completed) return first;
-  const bool unflyable = !first.cost.flyable;
-  if (!unflyable && !margin_cost_too_high(mission, first.cost.length_m)) return first;
-  // The margin closed the only way, or led the search round a detour that
-  // costs more than the margin may: again at the hard radius, in what is
-  // left of the deadline.
-  PlanResult hard = plan_swarm(without_margin(mission), options, termination, progress);
-  hard.margin_dropped = true;
-  const std::vector<ScoredPath> both{{0, first.path, first.cost, first.speeds}, {1, hard.path, hard.cost, hard.speeds}};
-  const bool keep = unflyable ? select_best(both) == 0 : keep_margin_result(first.cost, hard.cost);
-  PlanResult& kept = keep ? first : hard;
-  const PlanResult& other = keep ? hard : first;
-  kept.wall_time_s += other.wall_time_s;
-  kept.evaluations += other.evaluations;
-  return kept;
+  return make_planner(mission.planner.algorithm)->plan(mission, options, termination, progress);
 }
 
 mission::Mission without_margin(const mission::Mission& mission) {
@@ -163,64 +87,5 @@ mission::Mission without_margin(const mission::Mission& mission) {
   m.planner.params["margin"] = 0;
   return m;
 }
-
-namespace {
-PlanResult plan_swarm(const mission::Mission& mission, const PlanOptions& options,
-                      const optim::Termination& termination, const optim::ProgressFn& progress) {
-  const auto& ps = mission.planner;
-  const auto algorithm = optim::find_algorithm(ps.algorithm);
-  if (!algorithm) throw std::invalid_argument("unknown algorithm '" + ps.algorithm + "'");
-
-  const double weight = options.energy_ignored ? 0.0 : mission.weights.energy;
-  const cost::CostModel cost(mission, weight);
-  // The swarm searches with the planning margin (planning_margin.hpp); every
-  // path is scored and picked in the real world.
-  const SearchedMission searched = searched_mission(mission, needs_routes(mission));
-  const cost::CostModel search_cost(searched.mission, weight);
-  // The reference routes once: for `waypoints: auto`, the seeds, and to
-  // tell at once when no path can exist.
-  std::vector<ReferenceRoute> routes;
-  if (needs_routes(mission)) {
-    routes = searched.routes;
-    if (routes.empty())
-      if (const auto why = no_route_reason(mission)) throw NoRouteError(*why);
-  }
-  const int waypoints = resolved_waypoints(mission, &routes);
-  const PathProblem problem(searched.mission, search_cost, waypoints);
-  const optim::SwarmSettings settings = swarm_settings(searched.mission, waypoints, &routes);
-  const island::MigrationPolicy policy = migration_policy(ps);
-
-  const auto began = std::chrono::steady_clock::now();
-  const auto run = island::run_archipelago(ps.islands, *algorithm, problem, settings, policy, termination, progress);
-  PlanResult r;
-  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
-  r.algorithm = ps.algorithm;
-  r.seed = ps.seed;
-  r.islands = ps.islands;
-  r.energy_ignored = options.energy_ignored;
-  // Every island's best is scored in full (the exact clearance included) and the result
-  // picked by the rule the energy estimator uses too.
-  std::vector<ScoredPath> scored;
-  for (const auto& island : run.islands)
-    scored.push_back(score_island_best(cost, island.index, problem.to_path(island.run.best.x.data())));
-  const ScoredPath best = finish_plan(mission, cost, scored);
-  r.best_island = best.island;
-  r.path = best.path;
-  r.speeds = best.speeds;
-  r.cost = best.cost;
-  r.merged_waypoints = best.merged_waypoints;
-  r.convergence = run.convergence;
-  r.evaluations = run.evaluations;
-  double wait_ms = 0;
-  int epochs = 0;
-  for (const auto& island : run.islands) {
-    wait_ms += std::chrono::duration<double, std::milli>(island.stats.wait_time).count();
-    epochs += island.stats.epochs;
-  }
-  r.migration_wait_ms_per_epoch = epochs > 0 ? wait_ms / epochs : 0.0;
-  r.stop = run.stop;
-  return r;
-}
-}  // namespace
 
 }  // namespace uavplan::planning

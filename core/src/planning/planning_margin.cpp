@@ -26,32 +26,38 @@ double room_beside_ends(const mission::Mission& m, const world::Cylinder& c) {
   return std::max(0.0, room);
 }
 
-mission::Mission widened(const mission::Mission& mission, double margin) {
+double shortest(const std::vector<ReferenceRoute>& routes) {
+  return routes.empty() ? std::numeric_limits<double>::infinity() : routes.front().length_2d_m;
+}
+
+SearchedMission with_margin(const mission::Mission& mission, double margin, std::vector<ReferenceRoute> routes,
+                            std::optional<std::vector<ReferenceRoute>> hard) {
+  if (routes.empty() && hard) routes = *hard;
+  return {widened_mission(mission, margin), margin, std::move(routes), std::move(hard)};
+}
+
+}  // namespace
+
+mission::Mission widened_mission(const mission::Mission& mission, double margin) {
   mission::Mission searched = mission;
   if (margin <= 0) return searched;
   for (auto& tree : searched.world.obstacles) tree.radius += std::min(margin, room_beside_ends(mission, tree));
   return searched;
 }
 
-double shortest(const std::vector<ReferenceRoute>& routes) {
-  return routes.empty() ? std::numeric_limits<double>::infinity() : routes.front().length_2d_m;
-}
-
-SearchedMission with_margin(const mission::Mission& mission, double margin, std::vector<ReferenceRoute> routes,
-                            const std::vector<ReferenceRoute>& fallback) {
-  return {widened(mission, margin), margin, routes.empty() ? fallback : std::move(routes)};
-}
-
-}  // namespace
-
 SearchedMission searched_mission(const mission::Mission& mission, bool with_routes) {
   const double asked = planning_margin_m(mission);
-  if (asked <= 0) return {mission, 0.0, with_routes ? reference_routes(mission) : std::vector<ReferenceRoute>{}};
-  std::vector<ReferenceRoute> wide = reference_routes(widened(mission, asked));
+  if (asked <= 0) {
+    if (!with_routes) return {mission, 0.0, {}, std::nullopt};
+    auto routes = reference_routes(mission);
+    return {mission, 0.0, routes, routes};
+  }
+  std::vector<ReferenceRoute> wide = reference_routes(widened_mission(mission, asked));
   // No route at the hard radius is shorter than the straight line: a wide
   // route within the budget of it needs no other (the large maps' case).
   const double straight = (mission.goal - mission.start).head<2>().norm();
-  if (shortest(wide) <= (1 + kMarginRouteBudget) * straight) return with_margin(mission, asked, std::move(wide), {});
+  if (shortest(wide) <= (1 + kMarginRouteBudget) * straight)
+    return with_margin(mission, asked, std::move(wide), std::nullopt);
   const std::vector<ReferenceRoute> hard = reference_routes(mission);
   const double limit = (1 + kMarginRouteBudget) * shortest(hard);
   if (hard.empty() || shortest(wide) <= limit) return with_margin(mission, asked, std::move(wide), hard);
@@ -61,7 +67,7 @@ SearchedMission searched_mission(const mission::Mission& mission, bool with_rout
   std::vector<ReferenceRoute> kept = hard;
   while (hi - lo > 0.01) {
     const double mid = 0.5 * (lo + hi);
-    auto routes = reference_routes(widened(mission, mid));
+    auto routes = reference_routes(widened_mission(mission, mid));
     if (shortest(routes) <= limit)
       lo = mid, kept = std::move(routes);
     else
@@ -70,13 +76,14 @@ SearchedMission searched_mission(const mission::Mission& mission, bool with_rout
   return with_margin(mission, lo, std::move(kept), hard);
 }
 
-bool margin_cost_too_high(const mission::Mission& mission, double flown_length_m) {
+bool margin_cost_too_high(const mission::Mission& mission, double flown_length_m,
+                          const std::vector<ReferenceRoute>* hard_routes) {
   if (planning_margin_m(mission) <= 0) return false;
   const double allowed = 1 + 2 * kMarginRouteBudget;
   // No route is shorter than the straight line: within the allowance of it,
   // no route needs computing (the large maps' case).
   if (flown_length_m <= allowed * (mission.goal - mission.start).norm()) return false;
-  return flown_length_m > allowed * shortest(reference_routes(mission));
+  return flown_length_m > allowed * shortest(hard_routes ? *hard_routes : reference_routes(mission));
 }
 
 bool keep_margin_result(const cost::CostBreakdown& with_margin, const cost::CostBreakdown& hard) {

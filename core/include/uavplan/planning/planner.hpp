@@ -33,6 +33,9 @@ struct PlanResult {
   double migration_wait_ms_per_epoch = 0;  ///< mean time an island waited for migrants
   double time_to_first_solution_s = -1;    ///< RRT* only; -1 otherwise
   optim::StopReason stop = optim::StopReason::completed;
+  /// Through the pool, when not every island assigned answered (a member
+  /// went silent): the islands the result is from. Empty otherwise.
+  std::vector<int> islands_answered;
 };
 
 /// The swarm settings and migration policy a mission's planner section asks
@@ -78,13 +81,13 @@ bool is_sampling_planner(const std::string& algorithm);
 /// `mission` with the planning margin off (planner option margin = 0).
 mission::Mission without_margin(const mission::Mission& mission);
 
-/// A swarm plan that is not flyable with the planning margin
-/// (planning_margin.hpp), or that the margin led round a detour
-/// (margin_cost_too_high), is planned again at the hard radius, in what is
-/// left of the deadline, and the better of the two returned
-/// (keep_margin_result; `margin_dropped` says when it is the second).
-/// Unknown algorithm names, bad params: std::invalid_argument. "rrtstar"
-/// runs OMPL's RRT* for `params.budget_s` seconds (default 1).
+/// Plans with the planner planner.algorithm names (global_planner.hpp). A
+/// swarm plan that is not flyable with the planning margin, or that the
+/// margin led round a detour, is planned again at the hard radius, in what
+/// is left of the deadline, and the better of the two returned
+/// (swarm_plan.hpp; `margin_dropped` says when it is the second). Unknown
+/// algorithm names, bad params: std::invalid_argument. "rrtstar" runs OMPL's
+/// RRT* for `params.budget_s` seconds (default 1).
 PlanResult plan_mission(const mission::Mission& mission, const PlanOptions& options,
                         const optim::Termination& termination, const optim::ProgressFn& progress = {});
 

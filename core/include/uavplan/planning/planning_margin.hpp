@@ -11,6 +11,7 @@
 // route at most kMarginRouteBudget longer than at the hard radius. Where the
 // whole margin costs more (a slalom of narrow gates: 22 %), the swarm keeps
 // the widest margin that costs no more, to 1 cm.
+#include <optional>
 #include <vector>
 
 #include "uavplan/cost/cost_model.hpp"
@@ -31,7 +32,14 @@ struct SearchedMission {
   mission::Mission mission;            ///< the trees wider by margin_m (less where start or goal lies beside one)
   double margin_m = 0;                 ///< the margin kept: asked for, or less where it costs over the budget
   std::vector<ReferenceRoute> routes;  ///< the seeding routes: of `mission`, else of the real world
+  /// The routes at the hard radius, when choosing the margin needed them
+  /// (margin_cost_too_high and the hard round take them from here).
+  std::optional<std::vector<ReferenceRoute>> hard_routes;
 };
+
+/// `mission` with its trees wider by `margin_m` (less beside start or goal):
+/// what searched_mission searches once it has chosen the margin.
+mission::Mission widened_mission(const mission::Mission& mission, double margin_m);
 
 /// The mission the swarm searches, with its seeding routes when
 /// `with_routes` (they are computed anyway when a margin is asked for).
@@ -42,7 +50,10 @@ SearchedMission searched_mission(const mission::Mission& mission, bool with_rout
 /// may make it: over (1 + 2 kMarginRouteBudget) x the shortest route at the
 /// hard radius (the wider trees led the swarm round a detour). The caller
 /// then plans again at the hard radius, and keep_margin_result decides.
-bool margin_cost_too_high(const mission::Mission& mission, double flown_length_m);
+/// `hard_routes`: the mission's routes at the hard radius, if known (else
+/// computed here when the length needs them).
+bool margin_cost_too_high(const mission::Mission& mission, double flown_length_m,
+                          const std::vector<ReferenceRoute>* hard_routes = nullptr);
 
 /// Of a plan with the margin and one at the hard radius: the margin's, unless
 /// it is not flyable where the other is, or the other's J is lower by more
