@@ -21,6 +21,7 @@ add_library(uavplan_dds STATIC
   common/dds_node.cpp
   common/convert.cpp
   common/validation.cpp
+  common/world_store.cpp
   common/service_main.cpp
   common/planning_client.cpp
   common/security_check.cpp)
@@ -38,7 +39,8 @@ add_executable(uavplan-planner planner/main.cpp planner/pool_member.cpp planner/
 target_link_libraries(uavplan-planner PRIVATE uavplan_dds)
 uavplan_set_warnings(uavplan-planner)
 
-add_executable(uavplan-energy-estimator energy_estimator/main.cpp energy_estimator/estimator.cpp)
+add_executable(uavplan-energy-estimator energy_estimator/main.cpp energy_estimator/estimator.cpp
+  energy_estimator/admission.cpp energy_estimator/admission_queue.cpp energy_estimator/rounds.cpp)
 target_link_libraries(uavplan-energy-estimator PRIVATE uavplan_dds)
 uavplan_set_warnings(uavplan-energy-estimator)
 

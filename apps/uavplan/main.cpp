@@ -66,7 +66,8 @@ std::string nearest_command(const std::string& typed, const std::vector<std::str
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   using namespace uavplan::cli;
   remember_command_line(argc, argv);
   CLI::App app{"uavplan: energy-aware quadcopter path planning (GEPSO)"};
@@ -120,3 +121,8 @@ int main(int argc, char** argv) {
   }
   return kBadInput;
 }
+}  // namespace
+
+// exit_process: a command that planned through the pool leaves DDS without a
+// goodbye (services/common/dds_node.hpp says why).
+int main(int argc, char** argv) { uavplan::dds::exit_process(run(argc, argv)); }

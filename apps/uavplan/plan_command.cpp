@@ -33,10 +33,8 @@
 #include "uavplan/planning/comparison.hpp"
 #include "uavplan/planning/energy_optimum.hpp"
 #include "uavplan/planning/planner.hpp"
-#include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/presets.hpp"
 #include "uavplan/planning/reference_routes.hpp"
-#include "uavplan/planning/selection.hpp"
 #include "uavplan/planning/speed_choice.hpp"
 #include "uavplan/planning/waypoint_acceptance.hpp"
 
@@ -108,16 +106,8 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
     } catch (const std::invalid_argument& e) {
       throw mission::MissionError(std::string("--preset: ") + e.what());
     }
-  // waypoints: auto goes to the pool as a number; in this process plan_mission resolves it.
-  // A request that leaves the planner to the pool is counted as the default
-  // preset counts it (its planning margin bends the routes), so that it
-  // equals in-process planning when the pool's default is that preset.
-  if (m.planner.waypoints == 0 && a.via == "dds") {
-    mission::Mission counted = m;
-    if (counted.planner.algorithm.empty())
-      counted.planner = planning::with_preset(counted.planner, planning::kDefaultPreset, false);
-    m.planner.waypoints = planning::resolved_waypoints(counted);
-  }
+  // waypoints: auto stays 0 (auto) on the wire too: the estimator resolves
+  // it from the routes it computes once for the request.
   if (m.planner.migration.migrants >= m.planner.particles) m.planner.migration.migrants = m.planner.particles - 1;
   if (const auto why = mission::planner_budget_problem(m.planner)) throw mission::MissionError("planner: " + *why);
 }
@@ -151,8 +141,9 @@ int run_plan(const PlanArgs& args) {
   }
 
   // No swarm can find what does not exist: say so at once (plan_mission
-  // finds out itself when it computes the routes anyway).
-  if (!planning::is_sampling_planner(m.planner.algorithm) && (args.via == "dds" || !planning::needs_routes(m)))
+  // finds out itself when it computes the routes anyway, and through the
+  // pool the estimator does, once for the request).
+  if (!planning::is_sampling_planner(m.planner.algorithm) && args.via != "dds" && !planning::needs_routes(m))
     if (const auto why = planning::no_route_reason(m)) {
       std::fprintf(stderr, "uavplan: %s\n", why->c_str());
       return kNoFeasiblePath;
@@ -165,28 +156,9 @@ int run_plan(const PlanArgs& args) {
   int comparison_failed = kSuccess;  // the plan stands; the exit code says the comparison did not
   try {
     if (args.via == "dds") {
-      int code = plan_via_dds(args, m, result, comparison, id.planned_by);
+      // The planning margin's fallback is the estimator's (one round trip).
+      const int code = plan_via_dds(args, m, result, comparison, id.planned_by);
       if (code != kSuccess && result.path.empty()) return code;
-      const bool unflyable = !result.cost.flyable;
-      if (planning::planning_margin_m(m) > 0 &&
-          (unflyable || planning::margin_cost_too_high(m, result.cost.length_m))) {
-        // As in one process: again at the hard radius; the better result
-        // (plan_mission's rule).
-        planning::PlanResult hard;
-        std::optional<planning::Comparison> hard_comparison;
-        mission::Mission hard_mission = planning::without_margin(m);
-        const int hard_code = plan_via_dds(args, hard_mission, hard, hard_comparison, id.planned_by);
-        const std::vector<planning::ScoredPath> both{{0, result.path, result.cost, result.speeds},
-                                                     {1, hard.path, hard.cost, hard.speeds}};
-        const bool keep =
-            unflyable ? planning::select_best(both) == 0 : planning::keep_margin_result(result.cost, hard.cost);
-        if (!hard.path.empty() && !keep) {
-          result = std::move(hard);
-          result.margin_dropped = true;
-          comparison = std::move(hard_comparison);
-          code = hard_code;
-        }
-      }
       comparison_failed = code;
     } else {
       ProgressBar bar(m.planner.algorithm, m.planner.iterations);
@@ -262,6 +234,10 @@ Action add_plan_command(CLI::App& app) {
   cmd->add_option("--deadline", args->deadline_s,
                   "Planning deadline in seconds (default: the mission's planner.deadline_s)")
       ->check(CLI::Range(0.001, 86400.0));
+  cmd->add_option("--queue-wait", args->max_queue_s,
+                  "With --via dds: the longest the request may wait in the estimator's queue before the deadline "
+                  "starts (default: the estimator's bound); then it is answered BUSY")
+      ->check(CLI::Range(0.0, 3600.0));
   cmd->add_option("--requests", args->requests, "With --via dds: send N requests at once (seeds seed..seed+N-1)")
       ->check(CLI::Range(1, 100));
   return [args] { return with_json_summary(*args, run_plan(*args)); };

@@ -35,6 +35,7 @@ struct PlanArgs {
   bool force_unsafe = false;
   bool json = false;  // a machine-readable summary on stdout instead of the text
   std::optional<double> deadline_s;
+  double max_queue_s = 0;  // with --via dds: the longest the request may wait for admission (0: the estimator's)
 };
 
 /// Set by SIGINT: a plan through the pool is canceled.

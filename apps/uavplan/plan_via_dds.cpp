@@ -36,10 +36,7 @@
 #include "uavplan/planning/energy_optimum.hpp"
 #include "uavplan/planning/landing_check.hpp"
 #include "uavplan/planning/planner.hpp"
-#include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/presets.hpp"
-#include "uavplan/planning/reference_routes.hpp"
-#include "uavplan/planning/selection.hpp"
 #include "uavplan/planning/speed_choice.hpp"
 #include "uavplan/planning/waypoint_acceptance.hpp"
 
@@ -74,6 +71,24 @@ int exit_code_for(msg::ErrorCode code) {
     default:
       return kSystemError;  // NO_WORLD, NO_PLANNERS, TIMEOUT
   }
+}
+
+// Where the request stands in the estimator's queue, as it changes (stderr).
+void say_queue_status(const msg::PlanStatus& s, bool json) {
+  if (json) return;
+  if (s.state() == msg::REQUEST_QUEUED)
+    std::fprintf(stderr, "uavplan: queued: position %u of %u (up to %.0f s more)\n", s.position(), s.queued(),
+                 s.queue_left_s());
+  else if (s.state() == msg::REQUEST_ADMITTED)
+    std::fprintf(stderr, "uavplan: admitted: %u island(s), deadline %.1f s\n", s.islands(), s.deadline_s());
+}
+
+// "2 of 4 islands answered (0, 1)": a partial answer's islands.
+std::string islands_answered(const msg::PlanResult& r) {
+  std::string list;
+  for (const auto island : r.answered_islands()) list += (list.empty() ? "" : ", ") + std::to_string(island);
+  return std::to_string(r.answered_islands().size()) + " of " + std::to_string(r.islands_assigned()) +
+         " islands answered (" + list + ")";
 }
 
 // The comparator's report as a core Comparison; nullopt (said why) when it
@@ -112,7 +127,7 @@ std::optional<planning::Comparison> await_comparison(dds::PoolClient& client, co
 // The energy-ignored twin of a plan through the pool; nullopt (said why) if
 // the pool gave none.
 std::optional<planning::PlanResult> plan_energy_ignored_via_dds(dds::PoolClient& client, const mission::Mission& m) {
-  const auto twin = client.plan(m, {true, false}, {}, g_cancel).result;
+  const auto twin = client.plan(m, {true, false, 0}, {}, g_cancel).result;
   if (twin.code() != msg::NONE && twin.code() != msg::NO_VALID_PATH) {
     std::fprintf(stderr, "uavplan: the energy-ignored plan: %s: %s\n", dds::to_string(twin.code()),
                  str(twin.message()).c_str());
@@ -159,12 +174,21 @@ int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult
     });
   const auto sent = std::chrono::steady_clock::now();
   const auto outcome = client.plan(
-      m, {args.energy_ignored, args.compare}, [&](int t, int, double best) { bar.update(t, best); }, g_cancel);
+      m, {args.energy_ignored, args.compare, args.max_queue_s}, [&](int t, int, double best) { bar.update(t, best); },
+      g_cancel, [&](const msg::PlanStatus& s) { say_queue_status(s, args.json); });
   if (canceller.joinable()) canceller.join();
   bar.finish();
   const auto& r = outcome.result;
+  if (!outcome.world_note.empty())
+    std::fprintf(stderr, "uavplan: planned in the world model's world (v%llu), not the mission's: %s\n",
+                 static_cast<unsigned long long>(outcome.world_version), io::printable(outcome.world_note).c_str());
+  // No path at all (no route exists): nothing to re-check or write.
+  if (r.code() == msg::NO_VALID_PATH && r.waypoints().empty()) {
+    std::fprintf(stderr, "uavplan: %s\n", io::printable(str(r.message())).c_str());
+    return kNoFeasiblePath;
+  }
   if (r.code() != msg::NONE && r.code() != msg::NO_VALID_PATH) {
-    std::fprintf(stderr, "uavplan: %s: %s\n", dds::to_string(r.code()), str(r.message()).c_str());
+    std::fprintf(stderr, "uavplan: %s: %s\n", dds::to_string(r.code()), io::printable(str(r.message())).c_str());
     if (r.code() == msg::CANCELED)
       std::fprintf(stderr, "uavplan: canceled %.0f ms after the request\n",
                    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count() -
@@ -183,10 +207,17 @@ int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult
     result = {};  // nothing of it is kept
     return kSystemError;
   }
+  if (client.stray_results() > 0)
+    std::fprintf(stderr,
+                 "uavplan: %d result(s) for this client answered no request it sent, or one twice (a participant on "
+                 "domain %d that is not the energy estimator answers requests?)\n",
+                 client.stray_results(), args.node.domain);
   record_pool_choice(r, m);
-  char served[320];
-  std::snprintf(served, sizeof served, "%s island %u (world v%llu%s)", str(r.member_id()).c_str(), r.island(),
-                static_cast<unsigned long long>(outcome.world_version), outcome.pushed_world ? ", pushed" : "");
+  char served[400];
+  std::snprintf(served, sizeof served, "%s island %u (world v%llu%s)%s%s", str(r.member_id()).c_str(), r.island(),
+                static_cast<unsigned long long>(outcome.world_version), outcome.pushed_world ? ", pushed" : "",
+                str(r.stop_reason()) == "partial" ? ", partial: " : "",
+                str(r.stop_reason()) == "partial" ? islands_answered(r).c_str() : "");
   planned_by = std::string("the planner pool over DDS (domain ") + std::to_string(args.node.domain) + "): " + served;
   if (!args.json) std::printf("served by   %s\n", served);
   if (args.compare) {
@@ -209,7 +240,8 @@ int plan_many_via_dds(const PlanArgs& args, const mission::Mission& m) {
     threads.emplace_back([&, i] {
       mission::Mission mi = m;
       mi.planner.seed += static_cast<std::uint64_t>(i);
-      outcomes[static_cast<std::size_t>(i)] = client.plan(mi, {args.energy_ignored, false}, {}, never);
+      outcomes[static_cast<std::size_t>(i)] =
+          client.plan(mi, {args.energy_ignored, false, args.max_queue_s}, {}, never);
     });
   for (auto& t : threads) t.join();
   int worst = kSuccess, answered = 0;

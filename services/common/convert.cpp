@@ -202,26 +202,50 @@ msg::PlanRequest request_from_mission(const mission::Mission& m, const std::stri
   w.task(m.weights.task);
   w.energy(m.weights.energy);
   r.weights(w);
+  r.planner(planner_to_msg(m.planner));
+  r.deadline_s(m.planner.deadline_s);
+  r.energy_ignored(energy_ignored);
+  r.islands(static_cast<uint32_t>(std::max(0, m.planner.islands)));
+  return r;
+}
+
+msg::PlannerConfig planner_to_msg(const mission::PlannerSettings& s) {
   msg::PlannerConfig p;
-  p.preset(m.planner.preset);
-  p.algorithm(m.planner.algorithm);
-  p.waypoints(static_cast<uint32_t>(m.planner.waypoints));
-  p.particles(static_cast<uint32_t>(m.planner.particles));
-  p.iterations(static_cast<uint32_t>(m.planner.iterations));
-  p.seed(m.planner.seed);
-  p.migration_interval(static_cast<uint32_t>(m.planner.migration.interval));
-  p.migrants(static_cast<uint32_t>(m.planner.migration.migrants));
-  p.migration_timeout_ms(static_cast<uint32_t>(m.planner.migration.timeout_ms));
-  for (const auto& [name, value] : m.planner.params) {
+  p.preset(s.preset);
+  p.algorithm(s.algorithm);
+  p.waypoints(static_cast<uint32_t>(s.waypoints));
+  p.particles(static_cast<uint32_t>(s.particles));
+  p.iterations(static_cast<uint32_t>(s.iterations));
+  p.seed(s.seed);
+  p.migration_interval(static_cast<uint32_t>(s.migration.interval));
+  p.migrants(static_cast<uint32_t>(s.migration.migrants));
+  p.migration_timeout_ms(static_cast<uint32_t>(s.migration.timeout_ms));
+  for (const auto& [name, value] : s.params) {
     msg::Param param;
     param.name(name);
     param.value(value);
     p.params().push_back(param);
   }
-  r.planner(p);
-  r.deadline_s(m.planner.deadline_s);
-  r.energy_ignored(energy_ignored);
+  return p;
+}
+
+msg::SeedRoute route_to_msg(const planning::ReferenceRoute& route) {
+  msg::SeedRoute r;
+  for (const Vec3& p : route.polyline) r.polyline().push_back(point(p));
   return r;
+}
+
+planning::ReferenceRoute route_from_msg(const msg::SeedRoute& r) {
+  planning::ReferenceRoute route;
+  for (const auto& p : r.polyline()) route.polyline.push_back(point(p));
+  return route;
+}
+
+std::string bounded(const std::string& text, std::size_t max_bytes) {
+  if (text.size() <= max_bytes) return text;
+  std::size_t cut = max_bytes >= 3 ? max_bytes - 3 : 0;
+  while (cut > 0 && (static_cast<unsigned char>(text[cut]) & 0xC0) == 0x80) --cut;  // not inside a UTF-8 sequence
+  return text.substr(0, cut) + std::string("...").substr(0, max_bytes - cut);
 }
 
 mission::Mission mission_from_request(const msg::PlanRequest& r, const msg::WorldData& world, int islands) {
@@ -322,6 +346,9 @@ planning::PlanResult plan_result_from_msg(const msg::PlanResult& r) {
   p.wall_time_s = r.wall_time_s();
   p.migration_wait_ms_per_epoch = r.migration_wait_ms_per_epoch();
   p.stop = optim::stop_reason_from_string(str(r.stop_reason()));
+  p.margin_dropped = r.margin_dropped();
+  if (str(r.stop_reason()) == "partial")
+    for (const auto island : r.answered_islands()) p.islands_answered.push_back(static_cast<int>(island));
   return p;
 }
 
@@ -373,6 +400,8 @@ const char* to_string(msg::ErrorCode code) {
       return "NO_VALID_PATH";
     case msg::CANCELED:
       return "CANCELED";
+    case msg::BUSY:
+      return "BUSY";
   }
   return "UNKNOWN";
 }

@@ -23,6 +23,15 @@ void world_from_msg(const msg::WorldData& world, mission::Mission& into);
 
 msg::PlanRequest request_from_mission(const mission::Mission& mission, const std::string& request_id,
                                       const std::string& client_id, bool energy_ignored);
+/// The planner section of a request (what request_from_mission sends).
+msg::PlannerConfig planner_to_msg(const mission::PlannerSettings& planner);
+/// A reference route's polyline on the wire (PlanAssignment.routes), and back.
+msg::SeedRoute route_to_msg(const planning::ReferenceRoute& route);
+planning::ReferenceRoute route_from_msg(const msg::SeedRoute& route);
+/// `text` cut to at most `max_bytes` (on a UTF-8 boundary, "..." at the end)
+/// for a string<N> field, which Fast DDS would cut silently.
+std::string bounded(const std::string& text, std::size_t max_bytes);
+
 /// A mission from a request and the world it runs in; `islands` total.
 mission::Mission mission_from_request(const msg::PlanRequest& request, const msg::WorldData& world, int islands);
 

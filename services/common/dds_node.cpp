@@ -3,6 +3,8 @@
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <thread>
@@ -30,13 +32,9 @@ void load_profile_once(const std::string& profile) {
 }
 }  // namespace
 
-Node::Node(const NodeOptions& options) : domain_(options.domain) {
+Node::Node(const NodeOptions& options) : options_(options), domain_(options.domain) {
   if (options.domain < 0 || options.domain > 232) throw DdsConfigError("--domain must be in 0..232");
   load_profile_once(options.profile);
-  auto* factory = fdds::DomainParticipantFactory::get_instance();
-  // PARTICIPANT_QOS_DEFAULT is what makes the profile apply: copying the
-  // factory default QoS first would silently ignore it.
-  const auto domain = static_cast<fdds::DomainId_t>(options.domain);
   // The profile's properties, checked first: Fast DDS would only say
   // "cannot create participant" for a bad security file.
   eprosima::fastrtps::ParticipantAttributes attributes;
@@ -49,29 +47,65 @@ Node::Node(const NodeOptions& options) : domain_(options.domain) {
   secured_ = has_security(attributes.rtps.properties);
   watch_.log = options.log_security_events;
   watch_.name = options.name;
-  // The listener only for discovery and authentication: StatusMask::none()
-  // leaves every data callback with the readers' own listeners.
-  participant_ =
-      options.participant_profile.empty()
+  current_ = join();
+  // A stall of 3/4 of the lease: the peers may drop this participant (its
+  // last announcement can be half a second older than the stall).
+  const auto& lease = current_.participant->get_qos().wire_protocol().builtin.discovery_config.leaseDuration;
+  if (lease != eprosima::fastrtps::c_TimeInfinite && lease.seconds > 0)
+    stall_limit_ = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(0.75 * (lease.seconds + lease.nanosec * 1e-9)));
+  if (stall_limit_ > std::chrono::steady_clock::duration::zero())
+    watchdog_ = std::thread([this] { watch_for_stalls(); });
+}
+
+Node::Participant Node::join() {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  const auto domain = static_cast<fdds::DomainId_t>(options_.domain);
+  Participant p;
+  // PARTICIPANT_QOS_DEFAULT is what makes the profile apply: copying the
+  // factory default QoS first would silently ignore it. The listener only
+  // for discovery and authentication: StatusMask::none() leaves every data
+  // callback with the readers' own listeners.
+  p.participant =
+      options_.participant_profile.empty()
           ? factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT, &watch_, fdds::StatusMask::none())
-          : factory->create_participant_with_profile(domain, options.participant_profile, &watch_,
+          : factory->create_participant_with_profile(domain, options_.participant_profile, &watch_,
                                                      fdds::StatusMask::none());
-  if (!participant_)
-    throw DdsError("cannot create a DDS participant on domain " + std::to_string(options.domain) + " from " +
-                   options.profile +
-                   (options.participant_profile.empty() ? "" : " (profile " + options.participant_profile + ")") +
+  if (!p.participant)
+    throw DdsError("cannot create a DDS participant on domain " + std::to_string(options_.domain) + " from " +
+                   options_.profile +
+                   (options_.participant_profile.empty() ? "" : " (profile " + options_.participant_profile + ")") +
                    ": Fast DDS's own log line above says why (an address not on this host, a port in use, "
                    "or a security file)");
-  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  if (!publisher_ || !subscriber_) throw DdsError("cannot create a publisher or subscriber");
+  p.publisher = p.participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  p.subscriber = p.participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!p.publisher || !p.subscriber) throw DdsError("cannot create a publisher or subscriber");
+  for (auto& [name, type] : types_) type.register_type(p.participant);
+  return p;
 }
 
 void Node::ParticipantWatch::on_participant_discovery(fdds::DomainParticipant*,
                                                       eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
   using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-  if (info.status == Status::DISCOVERED_PARTICIPANT) ++seen;
-  if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) --seen;
+  std::ostringstream guid;
+  guid << info.info.m_guid;
+  std::lock_guard lock(mutex);
+  if (info.status == Status::DISCOVERED_PARTICIPANT) {
+    ++seen;
+    // An identity token in its announcement: it authenticates (DDS Security).
+    if (!info.info.identity_token_.class_id().empty() && secured_guids.insert(guid.str()).second) ++secured;
+  }
+  if (info.status == Status::REMOVED_PARTICIPANT || info.status == Status::DROPPED_PARTICIPANT) {
+    --seen;
+    if (secured_guids.erase(guid.str())) --secured;
+  }
+}
+
+void Node::ParticipantWatch::reset() {
+  std::lock_guard lock(mutex);
+  seen = 0;
+  secured = 0;
+  secured_guids.clear();
 }
 
 void Node::ParticipantWatch::onParticipantAuthentication(
@@ -88,21 +122,102 @@ void Node::ParticipantWatch::onParticipantAuthentication(
 }
 
 Node::~Node() {
-  if (!participant_) return;
-  participant_->delete_contained_entities();
-  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  stop_ = true;
+  if (watchdog_.joinable()) watchdog_.join();
+  if (!current_.participant) return;
+  // No listener of ours runs after this: set_listener waits for a callback
+  // in progress, and deleting a reader for its own. The participant stays,
+  // without endpoints, until exit_process.
+  current_.participant->set_listener(nullptr);
+  current_.participant->delete_contained_entities();
+}
+
+void Node::on_rejoin(std::function<void()> republish) {
+  std::lock_guard lock(mutex_);
+  rejoin_hooks_.push_back(std::move(republish));
+}
+
+bool Node::write(detail::WriterSlot* slot, void* sample) {
+  std::shared_lock lock(swap_);
+  return slot->writer->write(sample);
+}
+
+int Node::matched(detail::WriterSlot* slot) {
+  std::shared_lock lock(swap_);
+  fdds::PublicationMatchedStatus status;
+  slot->writer->get_publication_matched_status(status);
+  return status.current_count;
+}
+
+void Node::watch_for_stalls() {
+  auto last = std::chrono::steady_clock::now();
+  while (!stop_) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const auto now = std::chrono::steady_clock::now();
+    const auto gap = now - last;
+    last = now;
+    if (gap > stall_limit_ && !stop_) {
+      rejoin(gap);
+      last = std::chrono::steady_clock::now();
+    }
+  }
+}
+
+void Node::rejoin(std::chrono::steady_clock::duration stalled) {
+  spdlog::warn(
+      "'{}' did not run for {} ms, most of its DDS lease: its peers may have dropped it; joining the domain again as "
+      "a new participant",
+      options_.name, std::chrono::duration_cast<std::chrono::milliseconds>(stalled).count());
+  Participant old;
+  std::vector<fdds::DataWriter*> old_writers;
+  std::vector<std::function<void()>> hooks;
+  try {
+    std::lock_guard lock(mutex_);
+    old = current_;
+    // The old readers go first (their callbacks finish; none starts), so
+    // that a sample is never handled twice by both; what the peers sent
+    // meanwhile comes again from their TRANSIENT_LOCAL histories.
+    old.participant->set_listener(nullptr);
+    std::vector<fdds::DataReader*> readers;
+    old.subscriber->get_datareaders(readers);
+    for (auto* r : readers) old.subscriber->delete_datareader(r);
+    watch_.reset();
+    current_ = join();
+    for (const auto& slot : readers_) create_reader(current_, slot);
+    std::vector<fdds::DataWriter*> fresh;
+    for (const auto& slot : writers_) fresh.push_back(create_writer(current_, *slot));
+    {
+      std::unique_lock swap(swap_);  // no write is under way on an old writer after this
+      for (std::size_t i = 0; i < writers_.size(); ++i) {
+        old_writers.push_back(writers_[i]->writer);
+        writers_[i]->writer = fresh[i];
+      }
+    }
+    for (auto* w : old_writers) old.publisher->delete_datawriter(w);
+    parked_.push_back(old.participant);
+    hooks = rejoin_hooks_;
+  } catch (const std::exception& e) {
+    spdlog::error("'{}' could not join the domain again: {}", options_.name, e.what());
+    return;
+  }
+  ++rejoins_;
+  for (const auto& hook : hooks) hook();
+}
+
+void exit_process(int code) {
+  std::fflush(nullptr);
+  std::_Exit(code);
 }
 
 std::string Node::refusal_hint(const std::string& verb) const {
   return secured_ ? ": DDS access control refused it (this identity's permissions do not let it " + verb + " it)" : "";
 }
 
-fdds::Topic* Node::topic(const std::string& name, const std::string& type) {
-  std::lock_guard lock(mutex_);
-  if (auto it = topics_.find(name); it != topics_.end()) return it->second;
-  fdds::Topic* t = participant_->create_topic(name, type, fdds::TOPIC_QOS_DEFAULT);
+fdds::Topic* Node::topic(Participant& p, const std::string& name, const std::string& type) {
+  if (auto it = p.topics.find(name); it != p.topics.end()) return it->second;
+  fdds::Topic* t = p.participant->create_topic(name, type, fdds::TOPIC_QOS_DEFAULT);
   if (!t) throw DdsError("cannot create topic " + name + refusal_hint("use"));
-  topics_[name] = t;
+  p.topics[name] = t;
   return t;
 }
 
@@ -119,21 +234,36 @@ void apply(Qos& q, const TopicQos& qos) {
 }
 }  // namespace
 
-fdds::DataWriter* Node::create_writer(const std::string& name, const std::string& type, const TopicQos& qos) {
+fdds::DataWriter* Node::create_writer(Participant& p, const detail::WriterSlot& slot) {
   fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
-  apply(q, qos);
-  q.publish_mode().kind = qos.large ? fdds::ASYNCHRONOUS_PUBLISH_MODE : fdds::SYNCHRONOUS_PUBLISH_MODE;
-  fdds::DataWriter* w = publisher_->create_datawriter(topic(name, type), q);
-  if (!w) throw DdsError("cannot create a writer on " + name + refusal_hint("publish"));
+  apply(q, slot.qos);
+  q.publish_mode().kind = slot.qos.large ? fdds::ASYNCHRONOUS_PUBLISH_MODE : fdds::SYNCHRONOUS_PUBLISH_MODE;
+  fdds::DataWriter* w = p.publisher->create_datawriter(topic(p, slot.topic, slot.type), q);
+  if (!w) throw DdsError("cannot create a writer on " + slot.topic + refusal_hint("publish"));
   return w;
 }
 
-void Node::create_reader(const std::string& name, const std::string& type, const TopicQos& qos,
-                         fdds::DataReaderListener* listener) {
+void Node::create_reader(Participant& p, const ReaderSlot& slot) {
   fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
-  apply(q, qos);
-  if (!subscriber_->create_datareader(topic(name, type), q, listener))
-    throw DdsError("cannot create a reader on " + name + refusal_hint("subscribe to"));
+  apply(q, slot.qos);
+  if (!p.subscriber->create_datareader(topic(p, slot.topic, slot.type), q, slot.listener))
+    throw DdsError("cannot create a reader on " + slot.topic + refusal_hint("subscribe to"));
+}
+
+detail::WriterSlot* Node::add_writer(const std::string& topic, const std::string& type, const TopicQos& qos) {
+  std::lock_guard lock(mutex_);
+  auto slot = std::make_unique<detail::WriterSlot>(detail::WriterSlot{topic, type, qos, nullptr});
+  slot->writer = create_writer(current_, *slot);
+  writers_.push_back(std::move(slot));
+  return writers_.back().get();
+}
+
+void Node::add_reader(const std::string& topic, const std::string& type, const TopicQos& qos,
+                      fdds::DataReaderListener* listener) {
+  std::lock_guard lock(mutex_);
+  ReaderSlot slot{topic, type, qos, listener};
+  create_reader(current_, slot);
+  readers_.push_back(std::move(slot));
 }
 
 }  // namespace uavplan::dds

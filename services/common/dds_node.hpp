@@ -23,8 +23,12 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
+#include <shared_mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace uavplan::dds {
 
@@ -68,22 +72,33 @@ class DdsConfigError : public DdsError {
   using DdsError::DdsError;
 };
 
+class Node;
+
+namespace detail {
+/// One writer of a Node. The Fast DDS writer behind it is replaced when the
+/// node joins the domain again (Node: "after a stall"); Writer<T> handles
+/// keep pointing here.
+struct WriterSlot {
+  std::string topic;
+  std::string type;
+  TopicQos qos;
+  fdds::DataWriter* writer = nullptr;
+};
+}  // namespace detail
+
 template <class T>
 class Writer {
  public:
-  explicit Writer(fdds::DataWriter* writer) : writer_(writer) {}
+  Writer(Node& node, detail::WriterSlot* slot) : node_(&node), slot_(slot) {}
   /// Publishes; false when Fast DDS refused the sample.
-  bool write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
-  [[nodiscard]] int matched() const {
-    fdds::PublicationMatchedStatus status;
-    writer_->get_publication_matched_status(status);
-    return status.current_count;
-  }
+  bool write(const T& sample);
+  [[nodiscard]] int matched() const;
   /// Waits until at least `count` readers matched; false on timeout.
   bool wait_for_readers(int count, std::chrono::milliseconds timeout) const;
 
  private:
-  fdds::DataWriter* writer_;
+  Node* node_;
+  detail::WriterSlot* slot_;
 };
 
 /// Calls `on_sample(sample, info)` on Fast DDS's listener thread for each
@@ -105,6 +120,20 @@ class Reader final : public fdds::DataReaderListener {
   Handler handler_;
 };
 
+/// A participant of this process is never deleted while the process runs:
+/// ~Node deletes its readers and writers and leaves the participant to
+/// `exit_process`, which ends the process without a DDS goodbye. Its peers
+/// then drop it when its lease (3 s) expires.
+///
+/// Why: Debian's Fast DDS 2.9.1 aborts a peer (PDP.cpp:1140,
+/// check_remote_participant_liveliness) when a participant's goodbye (the
+/// SPDP dispose that deleting it sends) is processed while that peer's lease
+/// timer for it has already fired: the removal clears and pools the proxy
+/// (ParticipantProxyData::clear keeps should_check_lease_duration), and the
+/// timer callback, waiting on the PDP mutex, then finds its GUID unknown.
+/// The wait grows with discovery traffic, so 16+ clients coming and going
+/// hit it. A peer dropped by lease is removed by that same timer thread,
+/// which cannot race with itself (docs/results.md, "Churn").
 class Node {
  public:
   explicit Node(const NodeOptions& options);
@@ -114,15 +143,20 @@ class Node {
 
   template <class T, class PubSubType>
   Writer<T> writer(const std::string& topic, const TopicQos& qos) {
-    return Writer<T>(create_writer(topic, register_type<PubSubType>(), qos));
+    return Writer<T>(*this, add_writer(topic, register_type<PubSubType>(), qos));
   }
 
   template <class T, class PubSubType>
   void reader(const std::string& topic, const TopicQos& qos, typename Reader<T>::Handler handler) {
     auto listener = std::make_unique<Reader<T>>(std::move(handler));
-    create_reader(topic, register_type<PubSubType>(), qos, listener.get());
+    add_reader(topic, register_type<PubSubType>(), qos, listener.get());
     listeners_.push_back(std::move(listener));
   }
+
+  /// Called after the node joined the domain again (after a stall): what the
+  /// owner publishes latched (a world, the default planner) goes out again,
+  /// the new writers' histories being empty.
+  void on_rejoin(std::function<void()> republish);
 
   [[nodiscard]] int domain() const { return domain_; }
   /// Other participants discovered on the domain now (SPDP: even those
@@ -130,25 +164,61 @@ class Node {
   [[nodiscard]] int participants_seen() const { return watch_.seen.load(); }
   /// Participants DDS Security refused since this one started.
   [[nodiscard]] int participants_refused() const { return watch_.refused.load(); }
+  /// Of participants_seen, those that announce a DDS Security identity: a
+  /// participant without security never hears from them.
+  [[nodiscard]] int secured_participants_seen() const { return watch_.secured.load(); }
+  /// This participant runs DDS Security (its profile says so).
+  [[nodiscard]] bool secured() const { return secured_; }
+  /// How often this node joined the domain again after a stall.
+  [[nodiscard]] int rejoins() const { return rejoins_.load(); }
+
+  // For Writer<T>: the writer behind `slot`, shared-locked against a rejoin.
+  bool write(detail::WriterSlot* slot, void* sample);
+  int matched(detail::WriterSlot* slot);
 
  private:
+  struct Participant {
+    fdds::DomainParticipant* participant = nullptr;
+    fdds::Publisher* publisher = nullptr;
+    fdds::Subscriber* subscriber = nullptr;
+    std::map<std::string, fdds::Topic*> topics;
+  };
+  struct ReaderSlot {
+    std::string topic;
+    std::string type;
+    TopicQos qos;
+    fdds::DataReaderListener* listener = nullptr;
+  };
+
   template <class PubSubType>
   std::string register_type() {
     fdds::TypeSupport type(new PubSubType());
     const std::string name = type.get_type_name();
     std::lock_guard lock(mutex_);
     if (!types_.count(name)) {
-      type.register_type(participant_);
+      type.register_type(current_.participant);
       types_[name] = type;
     }
     return name;
   }
-  fdds::Topic* topic(const std::string& name, const std::string& type);
+  /// A participant from the options' profile, with its publisher and
+  /// subscriber, and the types registered so far.
+  Participant join();
+  fdds::Topic* topic(Participant& p, const std::string& name, const std::string& type);
   /// Why an entity may have been refused, for the error ("" without security).
   [[nodiscard]] std::string refusal_hint(const std::string& verb) const;
-  fdds::DataWriter* create_writer(const std::string& topic, const std::string& type, const TopicQos& qos);
-  void create_reader(const std::string& topic, const std::string& type, const TopicQos& qos,
-                     fdds::DataReaderListener* listener);
+  detail::WriterSlot* add_writer(const std::string& topic, const std::string& type, const TopicQos& qos);
+  void add_reader(const std::string& topic, const std::string& type, const TopicQos& qos,
+                  fdds::DataReaderListener* listener);
+  fdds::DataWriter* create_writer(Participant& p, const detail::WriterSlot& slot);
+  void create_reader(Participant& p, const ReaderSlot& slot);
+  /// After a stall longer than the lease, the peers dropped this participant
+  /// while it kept its proxies of them: Fast DDS 2.9 then never sends its
+  /// endpoints to them again (the ones they had acknowledged before), and the
+  /// two never match. So the node joins again as a new participant, with
+  /// every reader and writer, and parks the old one (no goodbye: see above).
+  void rejoin(std::chrono::steady_clock::duration stalled);
+  void watch_for_stalls();
 
   // Counts what discovery and authentication report; logs refusals.
   struct ParticipantWatch final : fdds::DomainParticipantListener {
@@ -156,22 +226,48 @@ class Node {
                                   eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
     void onParticipantAuthentication(fdds::DomainParticipant*,
                                      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
-    std::atomic<int> seen{0}, refused{0};
+    void reset();
+    std::atomic<int> seen{0}, refused{0}, secured{0};
+    std::mutex mutex;
+    std::set<std::string> secured_guids;  ///< the seen that announce an identity token
     bool log = false;
     std::string name;
   };
 
+  NodeOptions options_;
   int domain_;
   ParticipantWatch watch_;
   bool secured_ = false;  ///< DDS Security on: a refused entity is access control's doing
-  fdds::DomainParticipant* participant_ = nullptr;
-  fdds::Publisher* publisher_ = nullptr;
-  fdds::Subscriber* subscriber_ = nullptr;
-  std::mutex mutex_;
+  std::mutex mutex_;      ///< types_, slots, hooks
+  Participant current_;
+  std::vector<fdds::DomainParticipant*> parked_;  ///< left by rejoins, without endpoints, until the process ends
   std::map<std::string, fdds::TypeSupport> types_;
-  std::map<std::string, fdds::Topic*> topics_;
+  std::vector<std::unique_ptr<detail::WriterSlot>> writers_;
+  std::vector<ReaderSlot> readers_;
   std::vector<std::unique_ptr<fdds::DataReaderListener>> listeners_;
+  std::vector<std::function<void()>> rejoin_hooks_;
+  std::shared_mutex swap_;  ///< shared by writes, unique while a rejoin swaps the writers
+  std::atomic<int> rejoins_{0};
+  std::chrono::steady_clock::duration stall_limit_{};  ///< a stall past it makes the node rejoin (0: never)
+  std::atomic<bool> stop_{false};
+  std::thread watchdog_;
 };
+
+/// Ends the process with `code` without deleting its participants (no DDS
+/// goodbye: see Node). Flushes stdio first. Every program that made a Node
+/// ends through here, never by returning from main (static destructors
+/// would delete the participants).
+[[noreturn]] void exit_process(int code);
+
+template <class T>
+bool Writer<T>::write(const T& sample) {
+  return node_->write(slot_, const_cast<T*>(&sample));
+}
+
+template <class T>
+int Writer<T>::matched() const {
+  return node_->matched(slot_);
+}
 
 template <class T>
 bool Writer<T>::wait_for_readers(int count, std::chrono::milliseconds timeout) const {

@@ -1,14 +1,17 @@
 #include "planning_client.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "convert.hpp"
 #include "service_main.hpp"
+#include "world_store.hpp"
 
 namespace uavplan::dds {
 
 namespace t = topics;
+using Clock = std::chrono::steady_clock;
 
 namespace {
 std::string random_client_id() {
@@ -20,6 +23,17 @@ std::string random_client_id() {
 }
 // A heartbeat (sender's wall clock, ms) within the last 2 s: the sender is up.
 bool fresh(std::uint64_t heartbeat_ms) { return heartbeat_ms + 2000 >= now_ms(); }
+Clock::duration duration_s(double s) {
+  return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
+}
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// With nothing else on the domain, no estimator is coming: say so soon.
+constexpr auto kAloneWait = std::chrono::seconds(6);
+// With other participants on it, discovery may be in progress: under the
+// load of dozens of clients starting at once on two cores it took 10 s and
+// more here. Wait up to this long for the estimator.
+constexpr auto kDiscoveryWait = std::chrono::seconds(30);
 }  // namespace
 
 PoolClient::PoolClient(const NodeOptions& options)
@@ -37,9 +51,14 @@ PoolClient::PoolClient(const NodeOptions& options)
     apply(into);
     changed_.notify_all();
   };
-  node_.reader<msg::WorldSnapshot, msg::WorldSnapshotPubSubType>(
-      t::kWorld.name, t::kWorld.qos,
-      [=, this](const msg::WorldSnapshot& w, const auto&) { keep(world_, [&](auto& v) { v = w; }); });
+  node_.reader<msg::WorldSnapshot, msg::WorldSnapshotPubSubType>(t::kWorld.name, t::kWorld.qos,
+                                                                 [=, this](const msg::WorldSnapshot& w, const auto&) {
+                                                                   keep(worlds_, [&](auto& m) {
+                                                                     m[w.version()] = w;
+                                                                     while (m.size() > 2 * msg::MAX_WORLDS)
+                                                                       m.erase(m.begin());
+                                                                   });
+                                                                 });
   node_.reader<msg::SetWorldReply, msg::SetWorldReplyPubSubType>(
       t::kSetWorldReply.name, t::kSetWorldReply.qos, [=, this](const msg::SetWorldReply& r, const auto&) {
         if (str(r.client_id()) == client_id_) keep(set_replies_, [&](auto& m) { m[str(r.request_id())] = r; });
@@ -49,22 +68,33 @@ PoolClient::PoolClient(const NodeOptions& options)
         if (r.client_id() == client_id_) keep(clearance_replies_, [&](auto& m) { m[str(r.request_id())] = r; });
       });
   node_.reader<msg::PlanResult, msg::PlanResultPubSubType>(
-      t::kPlanResult.name, t::kPlanResult.qos, [=, this](const msg::PlanResult& r, const auto&) {
-        if (str(r.client_id()) == client_id_) keep(results_, [&](auto& m) { m.emplace(str(r.request_id()), r); });
-      });
+      t::kPlanResult.name, t::kPlanResult.qos, [this](const msg::PlanResult& r, const auto&) { on_result(r); });
+  node_.reader<msg::PlanStatus, msg::PlanStatusPubSubType>(t::kPlanStatus.name, t::kPlanStatus.qos,
+                                                           [=, this](const msg::PlanStatus& s, const auto&) {
+                                                             if (str(s.client_id()) == client_id_)
+                                                               keep(statuses_, [&](auto& m) {
+                                                                 if (sent_.count(str(s.request_id())))
+                                                                   m[str(s.request_id())] = s;
+                                                               });
+                                                           });
   node_.reader<msg::IslandFeedback, msg::IslandFeedbackPubSubType>(
       t::kFeedback.name, t::kFeedback.qos, [=, this](const msg::IslandFeedback& f, const auto&) {
         if (str(f.client_id()) == client_id_)
-          keep(feedback_, [&](auto& m) { m[str(f.request_id())][f.island()] = {f.iteration(), f.best_cost()}; });
+          keep(feedback_, [&](auto& m) {
+            if (sent_.count(str(f.request_id()))) m[str(f.request_id())][f.island()] = {f.iteration(), f.best_cost()};
+          });
       });
   node_.reader<msg::PlannerStatus, msg::PlannerStatusPubSubType>(
       t::kPoolStatus.name, t::kPoolStatus.qos, [=, this](const msg::PlannerStatus& s, const auto&) {
         keep(planners_, [&](auto& m) { m[str(s.member_id())] = s; });
       });
-  node_.reader<msg::ServiceStatus, msg::ServiceStatusPubSubType>(
-      t::kServiceStatus.name, t::kServiceStatus.qos, [=, this](const msg::ServiceStatus& s, const auto&) {
-        keep(services_, [&](auto& m) { m[str(s.instance())] = s; });
-      });
+  node_.reader<msg::ServiceStatus, msg::ServiceStatusPubSubType>(t::kServiceStatus.name, t::kServiceStatus.qos,
+                                                                 [=, this](const msg::ServiceStatus& s, const auto&) {
+                                                                   keep(services_, [&](auto& m) {
+                                                                     m[str(s.instance())] = s;
+                                                                     heard_[str(s.instance())] = Clock::now();
+                                                                   });
+                                                                 });
   node_.reader<msg::ComparisonReport, msg::ComparisonReportPubSubType>(
       t::kComparison.name, t::kComparison.qos, [=, this](const msg::ComparisonReport& r, const auto&) {
         if (str(r.client_id()) == client_id_) keep(comparisons_, [&](auto& m) { m[str(r.request_id())] = r; });
@@ -74,61 +104,118 @@ PoolClient::PoolClient(const NodeOptions& options)
       [=, this](const msg::DefaultPlanner& d, const auto&) { keep(default_, [&](auto& v) { v = d; }); });
 }
 
+void PoolClient::on_result(const msg::PlanResult& r) {
+  if (str(r.client_id()) != client_id_) return;
+  std::lock_guard lock(mutex_);
+  const std::string id = str(r.request_id());
+  // Only the first answer to a request this client sent is its result: any
+  // other (a request it never sent, a second answer) is counted, not taken.
+  if (!sent_.count(id) || received_.count(id)) {
+    ++stray_results_;
+    return;
+  }
+  received_.insert(id);
+  if (abandoned_.count(id)) return;  // it came after this client gave up on it: nobody waits for it
+  results_.emplace(id, r);
+  changed_.notify_all();
+}
+
 std::string PoolClient::next_request_id() { return client_id_ + "-" + std::to_string(++counter_); }
 
-std::uint64_t PoolClient::ensure_world(const msg::WorldData& world, bool& pushed) {
-  // A world model that is up has its latched snapshot with us within a
-  // discovery round; wait that long for it.
+std::uint64_t PoolClient::ensure_world(const msg::WorldData& world, bool& pushed, std::string& note) {
+  const std::uint64_t mine = world_version(world);
+  // A world model that is up has its latched snapshots with us within a
+  // discovery round; wait that long for ours among them.
   {
     std::unique_lock lock(mutex_);
-    changed_.wait_for(lock, std::chrono::seconds(2), [&] { return world_.has_value(); });
-    if (world_ && same_world(world_->world(), world)) return world_->version();
+    changed_.wait_for(lock, std::chrono::seconds(2), [&] { return worlds_.count(mine) > 0; });
+    // Ours is served, and the world model owns no other world of this
+    // field (then its word decides, below): plan in ours, nothing pushed.
+    const bool owned_other = std::any_of(worlds_.begin(), worlds_.end(), [&](const auto& w) {
+      return w.second.owned() && w.first != mine && w.second.world().name() == world.name();
+    });
+    if (worlds_.count(mine) && !owned_other) return mine;
   }
   const auto reply = push_world(world, std::chrono::seconds(5));
-  if (reply.code() == msg::TIMEOUT) return 0;  // no world model: the estimator will say NO_WORLD
-  pushed = true;
+  if (reply.code() == msg::TIMEOUT) return mine;  // no world model: the estimator will say NO_WORLD
   if (reply.code() != msg::NONE)
     throw std::invalid_argument("the world model refused the mission's world: " + str(reply.message()));
-  // Requests name the version, so wait until the estimator can know it too.
-  std::unique_lock lock(mutex_);
-  changed_.wait_for(lock, std::chrono::seconds(2), [&] { return world_ && world_->version() >= reply.version(); });
+  pushed = reply.version() == mine;
+  if (reply.version() != mine) note = str(reply.message());
   return reply.version();
+}
+
+std::string PoolClient::wait_for_estimator() {
+  const auto began = Clock::now();
+  // The estimator's own heartbeat, not just any reader of the request topic
+  // (the comparator reads it too): a request written before the estimator
+  // runs is one it would drop as older than itself.
+  while (true) {
+    const bool up = wait_for_service("energy-estimator", std::chrono::milliseconds(250));
+    if (up && requests_.wait_for_readers(1, std::chrono::milliseconds(250))) {
+      // Both readers of requests (estimator, comparator) may be up: with the
+      // estimator's heartbeat here, its reader is matched or about to be.
+      return "";
+    }
+    const auto waited = Clock::now() - began;
+    const int others = node_.participants_seen();
+    // Secured participants never talk to one without security: no use waiting for discovery.
+    const int secured = node_.secured() ? 0 : node_.secured_participants_seen();
+    if (secured > 0 && waited >= kAloneWait)
+      return "no energy estimator answers on this domain: " + std::to_string(others) +
+             " other participant(s) are on it, and " + std::to_string(secured) +
+             " of them use DDS Security: this client needs an identity of theirs (deploy/render-profile --security "
+             "DIR --identity NAME)";
+    if ((others == 0 && waited >= kAloneWait) || waited >= kDiscoveryWait) {
+      std::lock_guard lock(mutex_);
+      std::string heard;
+      for (const auto& [instance, s] : services_)
+        if (fresh(s.heartbeat())) heard += (heard.empty() ? "" : ", ") + str(s.service());
+      if (!planners_.empty()) heard += (heard.empty() ? "" : ", ") + std::to_string(planners_.size()) + " planner(s)";
+      const std::string after = std::to_string(static_cast<int>(seconds(waited))) + " s";
+      if (others == 0) return "no energy estimator is running on this domain (no other participant in " + after + ")";
+      if (up)
+        return "the energy estimator is up, but its request reader had not matched this client after " + after +
+               " (discovery still in progress?)";
+      if (!heard.empty())
+        return "no energy estimator is running on this domain (heard in " + after + ": " + heard + ")";
+      return std::to_string(others) + " other participant(s) are on this domain, but none of their data reached " +
+             "this client in " + after + " (discovery still in progress?)";
+    }
+  }
 }
 
 PlanOutcome PoolClient::plan(const mission::Mission& mission, const RequestOptions& options,
                              const std::function<void(int, int, double)>& progress, const std::atomic<bool>& cancel,
-                             std::chrono::milliseconds slack) {
+                             const QueueFn& queued, std::chrono::milliseconds slack) {
   PlanOutcome out;
-  out.world_version = ensure_world(world_to_msg(mission), out.pushed_world);
+  out.world_version = ensure_world(world_to_msg(mission), out.pushed_world, out.world_note);
   msg::PlanRequest request = request_from_mission(mission, next_request_id(), client_id_, options.energy_ignored);
   request.world_version(out.world_version);
   request.compare(options.compare);
-  const auto wait =
-      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::duration<double>(mission.planner.deadline_s));
-  out.result = send(request, wait + slack, progress, cancel);
+  request.max_queue_s(options.max_queue_s);
+  out.result = send(request, progress, cancel, queued, slack);
   return out;
 }
 
-msg::PlanResult PoolClient::send(const msg::PlanRequest& request, std::chrono::milliseconds timeout,
-                                 const std::function<void(int, int, double)>& progress,
-                                 const std::atomic<bool>& cancel) {
+double PoolClient::estimator_silence_s() const {
+  double silence = INFINITY;
+  for (const auto& [instance, s] : services_)
+    if (str(s.service()) == "energy-estimator")
+      silence = std::min(silence, seconds(Clock::now() - heard_.at(instance)));
+  return silence;
+}
+
+msg::PlanResult PoolClient::send(const msg::PlanRequest& request, const std::function<void(int, int, double)>& progress,
+                                 const std::atomic<bool>& cancel, const QueueFn& queued,
+                                 std::chrono::milliseconds slack) {
   const std::string id = str(request.request_id());
   msg::PlanResult timed_out;
   timed_out.request_id(id);
   timed_out.client_id(client_id_);
   timed_out.code(msg::TIMEOUT);
-  // The estimator's own heartbeat, not just any reader of the request topic
-  // (the comparator reads it too): a request written before the estimator
-  // runs is one it would drop as older than itself. 6 s covers an estimator
-  // started with the client, and its discovery.
-  if (!wait_for_service("energy-estimator", std::chrono::seconds(6)) ||
-      !requests_.wait_for_readers(1, std::chrono::seconds(3))) {
-    const int others = node_.participants_seen();
-    timed_out.message(others == 0 ? std::string("no energy estimator is running on this domain (no heartbeat for 6 s)")
-                                  : "no energy estimator answers on this domain, though " + std::to_string(others) +
-                                        " other participant(s) are on it: if they use DDS Security, this client "
-                                        "needs an identity of theirs (deploy/render-profile --security DIR "
-                                        "--identity NAME)");
+  if (const std::string why = wait_for_estimator(); !why.empty()) {
+    timed_out.message(why);
     return timed_out;
   }
   {
@@ -137,13 +224,35 @@ msg::PlanResult PoolClient::send(const msg::PlanRequest& request, std::chrono::m
   }
   requests_.write(request);
 
-  const auto give_up = std::chrono::steady_clock::now() + timeout;
+  // How long to wait: the deadline (it counts from admission) and the slack;
+  // while the estimator says the request is queued, the time it may wait more.
+  const double deadline_s = std::isfinite(request.deadline_s()) ? std::clamp(request.deadline_s(), 0.0, 86400.0) : 0.0;
+  const auto sent_at = Clock::now();
+  auto give_up = sent_at + duration_s(deadline_s) + slack;
   const int iterations = static_cast<int>(request.planner().iterations());
   bool cancel_sent = false;
+  std::optional<msg::PlanStatus> last_status;
+  auto last_status_at = sent_at;
   std::unique_lock lock(mutex_);
   while (!results_.count(id)) {
-    if (std::chrono::steady_clock::now() >= give_up) {
-      timed_out.message("no result before the deadline");
+    if (Clock::now() >= give_up) {
+      const double silence = estimator_silence_s();
+      std::string why = "no result " + std::to_string(static_cast<int>(seconds(Clock::now() - sent_at))) +
+                        " s after the request went out";
+      if (last_status && last_status->state() == msg::REQUEST_QUEUED)
+        why += "; the estimator last said it was queued (position " + std::to_string(last_status->position()) + ")";
+      else if (last_status)
+        why += "; the estimator admitted it " +
+               std::to_string(static_cast<int>(seconds(Clock::now() - last_status_at))) + " s ago with a " +
+               std::to_string(static_cast<int>(deadline_s)) + " s deadline";
+      if (silence > 3)
+        why += std::isinf(silence) ? "; no estimator heartbeat since"
+                                   : "; the estimator has not been heard from for " +
+                                         std::to_string(static_cast<int>(silence)) + " s (stalled, or stopped)";
+      timed_out.message(why);
+      abandoned_.insert(id);
+      statuses_.erase(id);
+      feedback_.erase(id);
       return timed_out;
     }
     if (cancel && !cancel_sent) {
@@ -156,6 +265,21 @@ msg::PlanResult PoolClient::send(const msg::PlanRequest& request, std::chrono::m
       cancel_sent = true;
     }
     changed_.wait_for(lock, std::chrono::milliseconds(50));
+    if (auto s = statuses_.find(id); s != statuses_.end()) {
+      const msg::PlanStatus status = s->second;
+      statuses_.erase(s);
+      const bool changed = !last_status || last_status->state() != status.state() ||
+                           last_status->position() != status.position() || last_status->queued() != status.queued();
+      last_status = status;
+      last_status_at = Clock::now();
+      give_up = Clock::now() + slack + duration_s(status.deadline_s()) +
+                (status.state() == msg::REQUEST_QUEUED ? duration_s(status.queue_left_s()) : Clock::duration{});
+      if (changed && queued) {
+        lock.unlock();
+        queued(status);
+        lock.lock();
+      }
+    }
     if (progress && feedback_.count(id)) {
       std::uint32_t slowest = UINT32_MAX;
       double best = INFINITY;
@@ -169,7 +293,10 @@ msg::PlanResult PoolClient::send(const msg::PlanRequest& request, std::chrono::m
     }
   }
   feedback_.erase(id);
-  return results_.at(id);
+  statuses_.erase(id);
+  const msg::PlanResult result = results_.at(id);
+  results_.erase(id);
+  return result;
 }
 
 template <class Reply, class Request>
@@ -187,15 +314,18 @@ Reply PoolClient::ask(Writer<Request>& writer, Request request, const std::map<s
   return reply;
 }
 
-msg::SetWorldReply PoolClient::push_world(const msg::WorldData& world, std::chrono::milliseconds timeout) {
+msg::SetWorldReply PoolClient::push_world(const msg::WorldData& world, std::chrono::milliseconds timeout, bool owner) {
   msg::SetWorld request;
   request.world(world);
+  request.owner(owner);
   return ask(set_world_, std::move(request), set_replies_, timeout);
 }
 
-msg::ClearanceReply PoolClient::clearance(const Path& path, double safety_radius_m, std::chrono::milliseconds timeout) {
+msg::ClearanceReply PoolClient::clearance(const Path& path, double safety_radius_m, std::chrono::milliseconds timeout,
+                                          std::uint64_t world_version) {
   msg::ClearanceRequest request;
   request.safety_radius_m(safety_radius_m);
+  request.world_version(world_version);
   for (const Vec3& p : path) {
     msg::Point3 q;
     q.x(p.x());

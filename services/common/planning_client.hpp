@@ -1,7 +1,8 @@
 #pragma once
-// The GCS client's side of the system: push the mission's world when it
-// differs from the served one, send a plan request, follow its feedback,
-// cancel it, and wait (never without a deadline) for its one result.
+// The GCS client's side of the system: name the mission's world by its
+// content (pushing it when it is not served), send a plan request, follow
+// its place in the estimator's queue and its islands' feedback, cancel it,
+// and wait (never without a bound) for its one result.
 #include <atomic>
 #include <condition_variable>
 #include <functional>
@@ -21,13 +22,20 @@ struct PlanOutcome {
   msg::PlanResult result;  ///< code NONE / NO_VALID_PATH carry a path
   std::uint64_t world_version = 0;
   bool pushed_world = false;
+  /// Set when the world model planned in its own world of the field, not the
+  /// mission's copy: what differs (the world model's reply).
+  std::string world_note;
 };
 
 /// What a request asks for besides the mission.
 struct RequestOptions {
   bool energy_ignored = false;  ///< plan with p_energy = 0
   bool compare = false;         ///< ask the comparator for an RRT* comparison
+  double max_queue_s = 0;       ///< the longest it may wait for admission (0: the estimator's bound)
 };
+
+/// Where a request stands (the estimator's PlanStatus): called when it changes.
+using QueueFn = std::function<void(const msg::PlanStatus&)>;
 
 struct PoolView {
   std::vector<msg::PlannerStatus> planners;
@@ -40,17 +48,21 @@ class PoolClient {
   explicit PoolClient(const NodeOptions& options);
 
   /// Plans `mission` through the running services. `progress(iteration,
-  /// iterations, best)` follows the slowest island. Raising `cancel` sends a
-  /// cancel and waits for its CANCELED. Gives a TIMEOUT result (code set
-  /// here) when nothing answers by the request deadline plus `slack`.
+  /// iterations, best)` follows the slowest island; `queued` the request's
+  /// place in the estimator's queue. Raising `cancel` sends a cancel and
+  /// waits for its CANCELED. Gives a TIMEOUT result (code set here, the
+  /// message says what was last heard) when nothing answers in time: the
+  /// deadline plus `slack` after admission, the queue bound the estimator
+  /// gave before it.
   PlanOutcome plan(const mission::Mission& mission, const RequestOptions& options,
                    const std::function<void(int, int, double)>& progress, const std::atomic<bool>& cancel,
-                   std::chrono::milliseconds slack = std::chrono::seconds(5));
+                   const QueueFn& queued = {}, std::chrono::milliseconds slack = std::chrono::seconds(5));
 
   /// Sends `request` as it is (tests send malformed ones) and waits for its
-  /// result until `timeout`; a TIMEOUT result (code set here) if none came.
-  msg::PlanResult send(const msg::PlanRequest& request, std::chrono::milliseconds timeout,
-                       const std::function<void(int, int, double)>& progress, const std::atomic<bool>& cancel);
+  /// result, as plan does; a TIMEOUT result (code set here) if none came.
+  msg::PlanResult send(const msg::PlanRequest& request, const std::function<void(int, int, double)>& progress,
+                       const std::atomic<bool>& cancel, const QueueFn& queued = {},
+                       std::chrono::milliseconds slack = std::chrono::seconds(5));
 
   /// Waits up to `timeout` for the comparator's report on `request_id`.
   std::optional<msg::ComparisonReport> comparison(const std::string& request_id, std::chrono::milliseconds timeout);
@@ -59,16 +71,19 @@ class PoolClient {
   /// heartbeats within `timeout`.
   bool wait_for_service(const std::string& service, std::chrono::milliseconds timeout);
 
-  /// Results this client received for a request id it never sent, or twice.
+  /// Results addressed to this client for a request id it never sent, or a
+  /// second one for a request: each is counted, and never returned.
   [[nodiscard]] int stray_results() const { return stray_results_.load(); }
 
-  /// Asks the world model to serve `world`; the reply (code set here to
-  /// TIMEOUT when none came).
-  msg::SetWorldReply push_world(const msg::WorldData& world, std::chrono::milliseconds timeout);
+  /// Asks the world model to serve `world` (`owner`: as the operator's
+  /// update of its own); the reply (code set here to TIMEOUT when none came).
+  msg::SetWorldReply push_world(const msg::WorldData& world, std::chrono::milliseconds timeout, bool owner = false);
 
-  /// Asks the world model for the exact (closed-form) clearance of `path`; the reply
-  /// (code set here to TIMEOUT when none came).
-  msg::ClearanceReply clearance(const Path& path, double safety_radius_m, std::chrono::milliseconds timeout);
+  /// Asks the world model for the exact (closed-form) clearance of `path` in
+  /// world `world_version` (0: its own); the reply (code set here to TIMEOUT
+  /// when none came).
+  msg::ClearanceReply clearance(const Path& path, double safety_radius_m, std::chrono::milliseconds timeout,
+                                std::uint64_t world_version = 0);
 
   /// What is alive: listens for heartbeats for `listen`.
   PoolView view(std::chrono::milliseconds listen);
@@ -80,27 +95,39 @@ class PoolClient {
   [[nodiscard]] const std::string& client_id() const { return client_id_; }
 
  private:
-  std::uint64_t ensure_world(const msg::WorldData& world, bool& pushed);
+  /// The version to plan `world` in: its own when served (else pushed), or
+  /// the world model's own for the field (then `note` says what differs).
+  std::uint64_t ensure_world(const msg::WorldData& world, bool& pushed, std::string& note);
+  /// Waits until the estimator can take a request: its heartbeat, and its
+  /// reader matched. Empty when it can; else why not, in words.
+  std::string wait_for_estimator();
   /// Writes `request` with a fresh id and waits until `replies` has that id:
   /// the request/reply pattern of the world-set and clearance topics.
   template <class Reply, class Request>
   Reply ask(Writer<Request>& writer, Request request, const std::map<std::string, Reply>& replies,
             std::chrono::milliseconds timeout);
   std::string next_request_id();
+  void on_result(const msg::PlanResult& result);
+  /// Seconds since the estimator's last heartbeat (infinity: never heard). Mutex held.
+  [[nodiscard]] double estimator_silence_s() const;
 
   std::string client_id_;
   std::atomic<int> counter_{0};
   std::atomic<int> stray_results_{0};
-  std::set<std::string> sent_;
   std::mutex mutex_;
   std::condition_variable changed_;
-  std::optional<msg::WorldSnapshot> world_;
+  std::set<std::string> sent_;       ///< plan requests written, awaiting a result
+  std::set<std::string> received_;   ///< plan requests answered
+  std::set<std::string> abandoned_;  ///< plan requests given up on (TIMEOUT here): a late answer is not stray
+  std::map<std::uint64_t, msg::WorldSnapshot> worlds_;
   std::map<std::string, msg::SetWorldReply> set_replies_;
   std::map<std::string, msg::PlanResult> results_;
+  std::map<std::string, msg::PlanStatus> statuses_;
   std::map<std::string, std::map<std::uint32_t, std::pair<std::uint32_t, double>>>
       feedback_;  // request -> island -> (it, best)
   std::map<std::string, msg::PlannerStatus> planners_;
   std::map<std::string, msg::ServiceStatus> services_;
+  std::map<std::string, std::chrono::steady_clock::time_point> heard_;  ///< service instance -> when
   std::optional<msg::DefaultPlanner> default_;
   Node node_;
   Writer<msg::SetWorld> set_world_;

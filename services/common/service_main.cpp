@@ -37,17 +37,19 @@ void sleep_unless_stopped(std::chrono::milliseconds period) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
 }
 
-int serve(const std::string& what, const NodeOptions& options, const std::function<void()>& body) {
+void serve(const std::string& what, const NodeOptions& options, const std::function<void()>& body) {
   install_stop_handlers();
+  int code = 0;
   try {
     spdlog::info("{} '{}' starting on domain {}", what, options.name, options.domain);
     body();
     spdlog::info("{} stopping", what);
-    return 0;
   } catch (const std::exception& e) {
     spdlog::error("{}: {}", what, e.what());
-    return 2;
+    code = 2;
   }
+  spdlog::default_logger()->flush();
+  exit_process(code);
 }
 
 std::string default_instance_name(const std::string& service) {

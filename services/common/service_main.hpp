@@ -22,8 +22,9 @@ bool stop_requested();
 void sleep_unless_stopped(std::chrono::milliseconds period);
 
 /// Installs the stop handlers, runs `body` (build the service, serve until a
-/// stop), logs what ends it; the process exit code: 0, or 2 on an exception.
-int serve(const std::string& what, const NodeOptions& options, const std::function<void()>& body);
+/// stop), logs what ends it, and ends the process (exit_process: no DDS
+/// goodbye) with 0, or 2 on an exception.
+[[noreturn]] void serve(const std::string& what, const NodeOptions& options, const std::function<void()>& body);
 
 /// hostname:pid, a default instance name unique on a GCS network.
 std::string default_instance_name(const std::string& service);

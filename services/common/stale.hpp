@@ -5,12 +5,27 @@
 // whose deadline has passed, is history, not a command.
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include <string>
+
 #include "service_main.hpp"
 
 namespace uavplan::dds {
 
 inline std::uint64_t source_ms(const fdds::SampleInfo& info) {
   return static_cast<std::uint64_t>(info.source_timestamp.seconds()) * 1000 + info.source_timestamp.nanosec() / 1000000;
+}
+
+/// Who sent a sample: its writer's DDS participant (the GUID prefix, as hex).
+/// Every request of one client process has the same, whatever ids it puts
+/// in the sample: the estimator's per-client quota counts by it.
+inline std::string sender_identity(const fdds::SampleInfo& info) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string id;
+  for (const auto octet : info.sample_identity.writer_guid().guidPrefix.value) {
+    id += kHex[(octet >> 4) & 0xf];
+    id += kHex[octet & 0xf];
+  }
+  return id;
 }
 
 class StaleFilter {

@@ -2,6 +2,7 @@
 // Every topic of the system with its QoS, in one place (docs/topics.md is the
 // table of this file, with the reasons).
 #include "dds_node.hpp"
+#include "uavplan.h"
 
 namespace uavplan::dds::topics {
 
@@ -10,8 +11,9 @@ struct Spec {
   TopicQos qos;
 };
 
-// Latched state: late joiners must see the current value at once.
-inline constexpr Spec kWorld{"uavplan/world", {true, true, 1, true}};
+// Latched state: late joiners must see the current value at once (the
+// worlds: every one served, up to MAX_WORLDS).
+inline constexpr Spec kWorld{"uavplan/world", {true, true, static_cast<int>(msg::MAX_WORLDS), true}};
 inline constexpr Spec kDefaultPlanner{"uavplan/pool/default", {true, true, 1}};
 
 // Commands and their replies. TRANSIENT_LOCAL so that a sample written just
@@ -34,6 +36,8 @@ inline constexpr Spec kComparison{"uavplan/compare/report", {true, true, 256, tr
 inline constexpr Spec kMigrants{"uavplan/plan/migrants", {true, false, 1024}};
 // Progress: the newest value is all that matters.
 inline constexpr Spec kFeedback{"uavplan/plan/feedback", {false, false, 64}};
+// Where a queued request stands, about once a second: a lost one is followed by the next.
+inline constexpr Spec kPlanStatus{"uavplan/plan/status", {false, false, 64}};
 // Heartbeats (every 250 ms); a member silent for 1.5 s counts as gone.
 inline constexpr Spec kPoolStatus{"uavplan/pool/status", {false, false, 8}};
 inline constexpr Spec kServiceStatus{"uavplan/service/status", {false, false, 8}};

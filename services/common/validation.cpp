@@ -100,7 +100,7 @@ std::optional<Rejection> check_request(const msg::PlanRequest& r) {
   if (!non_negative(w.range()) || !non_negative(w.safe()) || !non_negative(w.task()) || !non_negative(w.energy()))
     return invalid("weights: expected finite, non-negative values");
   const auto& p = r.planner();
-  if (p.waypoints() < 1 || p.waypoints() > msg::MAX_WAYPOINTS) return invalid("planner.waypoints: expected 1..64");
+  if (p.waypoints() > msg::MAX_WAYPOINTS) return invalid("planner.waypoints: expected 0 (auto) or 1..64");
   if (p.particles() < 2 || p.particles() > msg::MAX_PARTICLES) return invalid("planner.particles: expected 2..10000");
   if (p.iterations() < 1 || p.iterations() > msg::MAX_ITERATIONS)
     return invalid("planner.iterations: expected 1..1000000");
@@ -114,6 +114,21 @@ std::optional<Rejection> check_request(const msg::PlanRequest& r) {
       return invalid("planner.params: '" + str(param.name()) + "' is not a finite number");
   if (!positive(r.deadline_s()) || r.deadline_s() > 86400)
     return invalid("deadline_s: expected a positive number of seconds (<= 86400)");
+  return std::nullopt;
+}
+
+std::optional<Rejection> check_assignment(const msg::PlanAssignment& a) {
+  if (auto bad = check_request(a.request())) return bad;
+  if (a.request().planner().waypoints() < 1) return invalid("assignment: the estimator resolves the waypoints");
+  if (auto bad = check_world(a.world())) return bad;
+  if (!non_negative(a.margin_m()) || a.margin_m() > 1000) return invalid("assignment: margin_m out of range");
+  if (a.routes().size() > 16) return invalid("assignment: more than 16 seeding routes");
+  for (const auto& route : a.routes()) {
+    if (route.polyline().size() < 2 || route.polyline().size() > msg::MAX_PATH_POINTS)
+      return invalid("assignment: a seeding route needs 2..4096 points");
+    for (const auto& q : route.polyline())
+      if (!finite(q.x()) || !finite(q.y()) || !finite(q.z())) return invalid("assignment: a route point is not finite");
+  }
   return std::nullopt;
 }
 

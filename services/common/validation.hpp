@@ -17,6 +17,8 @@ struct Rejection {
 std::optional<Rejection> check_world(const msg::WorldData& world);
 /// Everything about a request that does not need the world.
 std::optional<Rejection> check_request(const msg::PlanRequest& request);
+/// A pool member's assignment: its request, its world, its prepared routes.
+std::optional<Rejection> check_assignment(const msg::PlanAssignment& assignment);
 /// Start and goal against the world: START_OUTSIDE_MAP ... GOAL_OCCUPIED.
 std::optional<Rejection> check_endpoints(const msg::PlanRequest& request, const msg::WorldData& world);
 std::optional<Rejection> check_migrants(const msg::MigrantBatch& batch, std::size_t dimension, std::size_t islands);

@@ -14,8 +14,6 @@ namespace {
 // How long a compared request may wait for the pool's result (beyond its
 // own deadline) and for the world it names.
 constexpr auto kResultSlack = std::chrono::seconds(10);
-// Worlds kept by version: requests name the one they were planned in.
-constexpr std::size_t kWorldsKept = 4;
 constexpr std::size_t kEarlyResultsKept = 256;
 }  // namespace
 
@@ -50,10 +48,10 @@ Comparator::~Comparator() {
 
 void Comparator::on_world(const msg::WorldSnapshot& w) {
   if (dds::check_world(w.world())) return spdlog::warn("ignoring an invalid world snapshot");
+  if (dds::world_version(w.world()) != w.version())
+    return spdlog::warn("ignoring a world whose version is not its content");
   std::lock_guard lock(mutex_);
-  worlds_[w.version()] = w.world();
-  newest_world_ = std::max(newest_world_, w.version());
-  while (worlds_.size() > kWorldsKept) worlds_.erase(worlds_.begin());
+  worlds_.put(w);
   promote_ready();
 }
 
@@ -103,23 +101,22 @@ void Comparator::on_cancel(const msg::CancelRequest& c) {
   // A canceled request's result is CANCELED: promote_ready reports it.
 }
 
-const msg::WorldData* Comparator::world_for(const msg::PlanRequest& r) const {
-  const auto it = worlds_.find(r.world_version() == 0 ? newest_world_ : r.world_version());
-  return it == worlds_.end() ? nullptr : &it->second;
+std::shared_ptr<const msg::WorldSnapshot> Comparator::world_for(const msg::PlanRequest& r) {
+  return worlds_.find(r.world_version());
 }
 
 void Comparator::promote_ready() {
   const auto now = Clock::now();
   for (auto it = waiting_.begin(); it != waiting_.end();) {
     const Job& job = it->second;
-    const msg::WorldData* world = world_for(job.request);
+    const auto world = world_for(job.request);
     if (job.pool && job.pool->code() != msg::NONE && job.pool->code() != msg::NO_VALID_PATH) {
       // Nothing to compare with: say why, in the pool's own terms.
       report(job.request, job.pool->code(),
              "the pool answered " + std::string(dds::to_string(job.pool->code())) + ": " + str(job.pool->message()) +
                  "; nothing to compare");
     } else if (job.pool && world) {
-      queue_.emplace_back(job, *world);
+      queue_.emplace_back(job, world->world());
       queued_.notify_one();
     } else if (now >= job.expires) {
       report(job.request, job.pool ? msg::NO_WORLD : msg::TIMEOUT,

@@ -21,6 +21,7 @@
 #include "uavplan.h"
 #include "uavplan/optim/termination.hpp"
 #include "uavplanPubSubTypes.h"
+#include "world_store.hpp"
 
 namespace uavplan::comparator {
 
@@ -54,8 +55,8 @@ class Comparator {
   /// Moves waiting jobs whose pool result and world are here to the queue;
   /// reports those that waited too long. Mutex held.
   void promote_ready();
-  const msg::WorldData* world_for(const msg::PlanRequest& request) const;  // mutex held
-  void work();                                                             // the RRT* thread
+  std::shared_ptr<const msg::WorldSnapshot> world_for(const msg::PlanRequest& request);  // mutex held
+  void work();                                                                           // the RRT* thread
   void compare(const Job& job, const msg::WorldData& world, const optim::Termination& termination);
   /// A report on `request` with `code` and nothing else filled in.
   static msg::ComparisonReport report_for(const msg::PlanRequest& request, msg::ErrorCode code);
@@ -67,8 +68,7 @@ class Comparator {
   dds::StaleFilter stale_;
   std::mutex mutex_;
   std::condition_variable queued_;
-  std::map<std::uint64_t, msg::WorldData> worlds_;  ///< the last few served, by version
-  std::uint64_t newest_world_ = 0;
+  dds::WorldStore worlds_{2 * msg::MAX_WORLDS};           ///< the worlds served, by version (their content)
   std::map<std::string, Job> waiting_;                    ///< for the pool's result or the world
   std::map<std::string, msg::PlanResult> early_results_;  ///< results whose request we have not seen yet
   std::deque<std::pair<Job, msg::WorldData>> queue_;

@@ -12,5 +12,5 @@ int main(int argc, char** argv) {
   app.add_option("--budget", options.budget_s, "RRT*'s wall-clock budget in s (default: the wall time the pool took)")
       ->check(CLI::Range(1e-3, 3600.0));
   CLI11_PARSE(app, argc, argv);
-  return dds::serve("comparator", node, [&] { uavplan::comparator::Comparator(node, options).run(); });
+  dds::serve("comparator", node, [&] { uavplan::comparator::Comparator(node, options).run(); });
 }

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   options.participant_profile = "uavplan_discovery_server_" + std::to_string(server_id);
-  return dds::serve("discovery server", options, [&] {
+  dds::serve("discovery server", options, [&] {
     dds::Node node(options);
     dds::ServiceHeartbeat heartbeat(node, options.name, "discovery-server");
     while (!dds::stop_requested()) {

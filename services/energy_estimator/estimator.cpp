@@ -1,38 +1,51 @@
 #include "estimator.hpp"
 
-#include "uavplan/mission/mission_loader.hpp"
-
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
 
 #include "convert.hpp"
-#include "uavplan/cost/cost_model.hpp"
-#include "uavplan/io/result_json.hpp"
-#include "uavplan/island/archipelago.hpp"
-#include "uavplan/optim/registry.hpp"
-#include "uavplan/planning/path_problem.hpp"
 #include "uavplan/planning/presets.hpp"
-#include "uavplan/planning/selection.hpp"
-#include "validation.hpp"
 
 namespace uavplan::estimator {
 
 namespace t = dds::topics;
 
-Estimator::Estimator(const dds::NodeOptions& options, std::string state_file, std::string default_planner)
-    : options_(options),
-      state_file_(std::move(state_file)),
-      default_planner_name_(std::move(default_planner)),
-      node_(options),
+namespace {
+// After a world model is killed and restarted, discovering the new one can
+// take a lease duration (3 s) and then some: measured up to ~6 s here. A
+// request naming a world not here yet waits that long for it.
+constexpr auto kWorldCatchUp = std::chrono::seconds(9);
+// Just after this estimator starts (or thaws), the planners' heartbeats may
+// not have reached it yet: discovery takes up to an announcement period or two.
+constexpr auto kDiscoveryGrace = std::chrono::seconds(3);
+// An answered id is remembered this long past the most its request could
+// have waited: a replay of it after that is dropped as stale on arrival.
+constexpr auto kReplaySlack = std::chrono::seconds(30);
+constexpr auto kStatusPeriod = std::chrono::seconds(1);
+
+template <class Rep, class Period>
+double seconds(std::chrono::duration<Rep, Period> d) {
+  return std::chrono::duration<double>(d).count();
+}
+std::chrono::steady_clock::duration duration_s(double s) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
+}
+}  // namespace
+
+Estimator::Estimator(const dds::NodeOptions& node, EstimatorOptions options)
+    : node_options_(node),
+      options_(std::move(options)),
+      queue_(options_.queue),
+      default_planner_name_(options_.default_planner),
+      node_(node),
       assignments_(node_.writer<msg::PlanAssignment, msg::PlanAssignmentPubSubType>(t::kPlanAssignment.name,
                                                                                     t::kPlanAssignment.qos)),
       results_(node_.writer<msg::PlanResult, msg::PlanResultPubSubType>(t::kPlanResult.name, t::kPlanResult.qos)),
+      statuses_(node_.writer<msg::PlanStatus, msg::PlanStatusPubSubType>(t::kPlanStatus.name, t::kPlanStatus.qos)),
       default_planner_(node_.writer<msg::DefaultPlanner, msg::DefaultPlannerPubSubType>(t::kDefaultPlanner.name,
                                                                                         t::kDefaultPlanner.qos)),
-      heartbeat_(node_, options.name, "energy-estimator") {
+      heartbeat_(node_, node.name, "energy-estimator") {
   if (!planning::is_planner_name(default_planner_name_))
     throw std::invalid_argument("--default-planner: '" + default_planner_name_ +
                                 "' is neither a registered algorithm nor a preset (" + planning::preset_names() + ")");
@@ -40,15 +53,17 @@ Estimator::Estimator(const dds::NodeOptions& options, std::string state_file, st
   msg::DefaultPlanner initial;
   initial.algorithm(default_planner_name_);
   default_planner_.write(initial);
+  node_.on_rejoin([this] {  // the latched default, again from the new participant
+    std::lock_guard lock(mutex_);
+    msg::DefaultPlanner d;
+    d.algorithm(default_planner_name_);
+    d.version(default_version_);
+    default_planner_.write(d);
+  });
+  // Routes and scoring, off the DDS threads: two, one per core.
+  for (int i = 0; i < 2; ++i) workers_.emplace_back([this] { work(); });
   node_.reader<msg::WorldSnapshot, msg::WorldSnapshotPubSubType>(
-      t::kWorld.name, t::kWorld.qos, [this](const msg::WorldSnapshot& w, const auto&) {
-        if (dds::check_world(w.world())) return spdlog::warn("ignoring an invalid world snapshot");
-        std::lock_guard lock(mutex_);
-        if (!world_ || world_->version() != w.version())
-          spdlog::info("world '{}' version {} ({} obstacles)", str(w.world().name()), w.version(),
-                       w.world().obstacles().size());
-        world_ = w;
-      });
+      t::kWorld.name, t::kWorld.qos, [this](const msg::WorldSnapshot& w, const auto&) { on_world(w); });
   node_.reader<msg::PlannerStatus, msg::PlannerStatusPubSubType>(
       t::kPoolStatus.name, t::kPoolStatus.qos, [this](const msg::PlannerStatus& s, const auto&) { on_status(s); });
   node_.reader<msg::IslandCandidate, msg::IslandCandidatePubSubType>(
@@ -64,6 +79,27 @@ Estimator::Estimator(const dds::NodeOptions& options, std::string state_file, st
       [this](const msg::PlanRequest& r, const auto& info) { on_request(r, info); });
 }
 
+Estimator::~Estimator() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  task_ready_.notify_all();
+  for (auto& w : workers_) w.join();
+}
+
+void Estimator::on_world(const msg::WorldSnapshot& w) {
+  if (dds::check_world(w.world())) return spdlog::warn("ignoring an invalid world snapshot");
+  if (dds::world_version(w.world()) != w.version())
+    return spdlog::warn("ignoring world snapshot v{}: its content has another version", w.version());
+  std::lock_guard lock(mutex_);
+  if (!worlds_.find(w.version()))
+    spdlog::info("world '{}' v{} ({} obstacles{})", str(w.world().name()), w.version(), w.world().obstacles().size(),
+                 w.owned() ? ", the world model's own" : "");
+  worlds_.put(w);
+  settle_world_waits(Clock::now());
+}
+
 void Estimator::on_status(const msg::PlannerStatus& s) {
   if (str(s.member_id()).empty() || s.islands() < 1 || s.islands() > 64) return;
   std::lock_guard lock(mutex_);
@@ -73,92 +109,203 @@ void Estimator::on_status(const msg::PlannerStatus& s) {
   m.last_seen = Clock::now();
 }
 
-std::optional<std::pair<msg::ErrorCode, std::string>> Estimator::admit(msg::PlanRequest& r) {
-  if (const auto bad = dds::check_request(r)) return std::pair{bad->code, bad->message};
-  apply_default_planner(r);
-  if (!optim::find_algorithm(str(r.planner().algorithm())))
-    return std::pair{msg::INVALID_PLANNER, "unknown algorithm or preset '" + str(r.planner().algorithm()) + "'"};
-  // Options are the algorithm's to judge.
-  try {
-    std::map<std::string, double> params;
-    for (const auto& p : r.planner().params()) params[str(p.name())] = p.value();
-    optim::find_algorithm(str(r.planner().algorithm()))->check_params(params);
-  } catch (const std::invalid_argument& e) {
-    return std::pair{msg::INVALID_PLANNER, e.what()};
-  }
-  if (!world_) return std::pair{msg::NO_WORLD, "no world is served (start uavplan-world-model, or push one)"};
-  if (r.world_version() != 0 && r.world_version() != world_->version())
-    return std::pair{msg::INVALID_REQUEST, "world version " + std::to_string(r.world_version()) +
-                                               " is not the one served (" + std::to_string(world_->version()) + ")"};
-  if (const auto bad = dds::check_endpoints(r, world_->world())) return std::pair{bad->code, bad->message};
-  // The mission file's limits hold for requests too: nothing a sample can
-  // carry overflows a sample count or a memory budget downstream.
-  try {
-    mission::validate_mission(dds::mission_from_request(r, world_->world(), 1), "request");
-  } catch (const std::exception& e) {
-    return std::pair{msg::INVALID_REQUEST, std::string(e.what())};
-  }
-  return std::nullopt;
-}
-
 void Estimator::on_request(const msg::PlanRequest& request, const dds::fdds::SampleInfo& info) {
-  // A replayed request whose deadline has passed is history; a deadline of 0
-  // (or less) is no history but a bad request, and gets its error.
-  if (stale_.before_start(info) || (request.deadline_s() > 0 && dds::StaleFilter::expired(info, request.deadline_s())))
+  if (stale_.before_start(info)) return;  // history replayed to us: not a request to this estimator
+  const auto now = Clock::now();
+  const double queue_s = request.max_queue_s() > 0 && request.max_queue_s() < seconds(options_.queue.max_wait)
+                             ? request.max_queue_s()
+                             : seconds(options_.queue.max_wait);
+  // A request nobody can still be waiting for (its client gave up long ago)
+  // is history too; a deadline of 0 (or less) is a bad request, answered.
+  if (std::isfinite(queue_s + request.deadline_s()) && request.deadline_s() > 0 &&
+      dds::StaleFilter::expired(info, queue_s + request.deadline_s() + seconds(kReplaySlack)))
     return;
   msg::PlanRequest r = request;
   std::lock_guard lock(mutex_);
-  discount_own_pause(Clock::now());
+  discount_own_pause(now);
   const std::string id = str(r.request_id());
-  if (done_.count(id) || pending_.count(id) || held_.count(id)) return;  // each request is answered once
-  admit_and_assign(std::move(r));
-}
-
-namespace {
-// After a world model is killed and restarted, discovering the new one can
-// take a lease duration (3 s) and then some: measured up to ~6 s here.
-constexpr auto kWorldCatchUp = std::chrono::seconds(9);
-// Just after this estimator starts, the planners' heartbeats may not have
-// reached it yet: discovery takes up to an announcement period or two.
-constexpr auto kDiscoveryGrace = std::chrono::seconds(3);
-}  // namespace
-
-std::optional<std::chrono::steady_clock::duration> Estimator::hold_for(const msg::PlanRequest& r) const {
-  if (r.world_version() != 0 && (!world_ || r.world_version() > world_->version())) return kWorldCatchUp;
-  if (Clock::now() - started_ < kDiscoveryGrace && !any_live_member(algorithm_for(r))) return kDiscoveryGrace;
-  return std::nullopt;
-}
-
-std::string Estimator::planner_name_for(const msg::PlanRequest& r) const {
-  const std::string requested = str(r.planner().preset());  // a request may name a preset alone
-  return requested.empty() ? default_planner_name_ : requested;
-}
-
-std::string Estimator::algorithm_for(const msg::PlanRequest& r) const {
-  const std::string named = str(r.planner().algorithm());
-  if (!named.empty()) return named;
-  const std::string name = planner_name_for(r);
-  const planning::Preset* preset = planning::find_preset(name);
-  return preset ? preset->algorithm : name;
-}
-
-void Estimator::apply_default_planner(msg::PlanRequest& r) const {
-  if (!str(r.planner().algorithm()).empty()) return;
-  const std::string name = planner_name_for(r);
-  if (!planning::find_preset(name)) return r.planner().algorithm(name);
-  // The same merge as `uavplan plan --preset`: one answer in process and in the pool.
-  mission::PlannerSettings s;
-  for (const auto& p : r.planner().params()) s.params[str(p.name())] = p.value();
-  s = planning::with_preset(s, name, false);
-  r.planner().algorithm(s.algorithm);
-  r.planner().preset(s.preset);
-  r.planner().params().clear();
-  for (const auto& [key, value] : s.params) {
-    msg::Param p;
-    p.name(key);
-    p.value(value);
-    r.planner().params().push_back(p);
+  if (answered_.count(id) || requests_.count(id)) return;  // each request is answered once
+  if (const auto bad = check_alone(r)) return reject(r, bad->code, bad->message);
+  Request q;
+  q.request = r;
+  q.client = dds::sender_identity(info);
+  q.arrived = now;
+  q.world = worlds_.find(r.world_version());
+  if (q.world) {
+    if (const auto bad = check_in_world(r, q.world->world())) return reject(r, bad->code, bad->message);
+  } else {
+    q.world_wait_until = now + std::min<Clock::duration>(kWorldCatchUp, duration_s(r.deadline_s()));
   }
+  const auto verdict = queue_.push({id, q.client, now, now + duration_s(queue_s), q.world != nullptr});
+  if (verdict != AdmissionQueue::Verdict::queued) {
+    const std::string why =
+        verdict == AdmissionQueue::Verdict::queue_full
+            ? "the estimator's queue is full (" + std::to_string(queue_.size()) + " requests wait for islands)"
+            : "this client already has " + std::to_string(queue_.queued_by(q.client)) +
+                  " requests waiting, the most one client may (--max-per-client)";
+    return reject(r, msg::BUSY, why + ": send it again later", static_cast<std::uint32_t>(queue_.size()));
+  }
+  requests_.emplace(id, std::move(q));
+  admit_queued(now);
+  if (auto it = requests_.find(id); it != requests_.end() && it->second.stage == Stage::queued)
+    it->second.last_status = now - kStatusPeriod;  // the first status at once
+  send_queue_status(now);
+}
+
+void Estimator::on_candidate(const msg::IslandCandidate& c) {
+  std::lock_guard lock(mutex_);
+  const std::string job = str(c.request_id());
+  for (auto& [id, q] : requests_) {
+    if (q.stage != Stage::running || q.job != job) continue;
+    const int island = static_cast<int>(c.island());
+    const auto owner = q.awaited.find(island);
+    if (owner == q.awaited.end() || owner->second != str(c.member_id())) return;  // not ours, or late
+    q.awaited.erase(owner);
+    if (const auto bad = dds::check_candidate(c, static_cast<std::size_t>(3 * q.plan->mission.planner.waypoints)))
+      spdlog::warn("request {}: dropped candidate from {}: {}", id, str(c.member_id()), bad->message);
+    else
+      q.candidates[island] = c;
+    if (q.awaited.empty()) score(id);
+    return;
+  }
+}
+
+void Estimator::on_cancel(const msg::CancelRequest& cancel) {
+  std::lock_guard lock(mutex_);
+  const auto it = requests_.find(str(cancel.request_id()));
+  if (it == requests_.end() || str(it->second.request.client_id()) != str(cancel.client_id())) return;
+  reject(it->first, msg::CANCELED, "canceled by the client");  // the planners stop on the cancel themselves
+}
+
+// ----------------------------------------------------------- the queue and the islands
+
+int Estimator::capacity(const std::string& algorithm, Clock::time_point now) const {
+  int n = 0;
+  for (const auto& [id, m] : members_)
+    if (m.live(now) && m.algorithms.count(algorithm)) n += static_cast<int>(m.islands);
+  return n;
+}
+
+int Estimator::free_islands(const std::string& algorithm, Clock::time_point now) const {
+  int n = 0;
+  for (const auto& [id, m] : members_)
+    if (m.live(now) && m.algorithms.count(algorithm)) n += std::max(0, static_cast<int>(m.islands) - m.busy);
+  return n;
+}
+
+void Estimator::hold_islands(Request& q, Clock::time_point now) {
+  const std::string algorithm = str(q.request.planner().algorithm());
+  int left = q.islands;
+  for (auto& [id, m] : members_) {  // sorted by id: every run numbers the ring the same way
+    if (left == 0) break;
+    if (!m.live(now) || !m.algorithms.count(algorithm)) continue;
+    const int take = std::min(left, std::max(0, static_cast<int>(m.islands) - m.busy));
+    if (take == 0) continue;
+    m.busy += take;
+    q.slots[id] += take;
+    left -= take;
+  }
+  q.islands -= left;
+}
+
+void Estimator::release_islands(Request& q) {
+  for (const auto& [id, n] : q.slots)
+    if (auto m = members_.find(id); m != members_.end()) m->second.busy = std::max(0, m->second.busy - n);
+  q.slots.clear();
+  q.islands = 0;
+}
+
+void Estimator::admit_queued(Clock::time_point now) {
+  // The islands a request gets: what it asks for (0: all the pool has), at
+  // most the pool's size, and it waits until that many are free.
+  const auto wanted = [&](const Request& q) {
+    const int pool = capacity(str(q.request.planner().algorithm()), now);
+    return q.request.islands() == 0 ? pool : std::min(static_cast<int>(q.request.islands()), pool);
+  };
+  while (auto e = queue_.pop([&](const AdmissionQueue::Entry& entry) {
+    const Request& q = requests_.at(entry.id);
+    const int want = wanted(q);
+    return want > 0 && free_islands(str(q.request.planner().algorithm()), now) >= want;
+  })) {
+    Request& q = requests_.at(e->id);
+    q.stage = Stage::preparing;
+    q.admitted = now;
+    q.deadline = now + duration_s(q.request.deadline_s());
+    q.islands = wanted(q);
+    hold_islands(q, now);
+    msg::PlanStatus s;
+    s.request_id(e->id);
+    s.client_id(str(q.request.client_id()));
+    s.state(msg::REQUEST_ADMITTED);
+    s.queued(static_cast<std::uint32_t>(queue_.size()));
+    s.deadline_s(q.request.deadline_s());
+    s.islands(static_cast<std::uint32_t>(q.islands));
+    statuses_.write(s);
+    spdlog::info("request {} from {}: admitted after {:.2f} s with {} islands ({} still queued)", e->id,
+                 str(q.request.client_id()), seconds(now - q.arrived), q.islands, queue_.size());
+    prepare(e->id, false);
+  }
+}
+
+void Estimator::settle_world_waits(Clock::time_point now) {
+  std::vector<std::pair<std::string, dds::Rejection>> refused;
+  for (auto& [id, q] : requests_) {
+    if (q.stage != Stage::queued || q.world) continue;
+    q.world = worlds_.find(q.request.world_version());
+    if (q.world) {
+      if (auto bad = check_in_world(q.request, q.world->world()))
+        refused.emplace_back(id, *bad);
+      else
+        queue_.set_ready(id, true);
+    } else if (now >= q.world_wait_until) {
+      refused.emplace_back(id, dds::Rejection{msg::NO_WORLD, "the world the request names (v" +
+                                                                 std::to_string(q.request.world_version()) +
+                                                                 ") never reached the estimator: is "
+                                                                 "uavplan-world-model running?"});
+    }
+  }
+  for (const auto& [id, why] : refused) reject(id, why.code, why.message);
+}
+
+void Estimator::send_queue_status(Clock::time_point now) {
+  const auto order = queue_.in_order();
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    Request& q = requests_.at(order[i]->id);
+    if (now - q.last_status < kStatusPeriod) continue;
+    q.last_status = now;
+    msg::PlanStatus s;
+    s.request_id(order[i]->id);
+    s.client_id(str(q.request.client_id()));
+    s.state(msg::REQUEST_QUEUED);
+    s.position(static_cast<std::uint32_t>(i + 1));
+    s.queued(static_cast<std::uint32_t>(queue_.size()));
+    s.queue_left_s(std::max(0.0, seconds(order[i]->give_up - now)));
+    s.deadline_s(q.request.deadline_s());
+    statuses_.write(s);
+  }
+}
+
+void Estimator::drop_lost_members(Clock::time_point now) {
+  std::vector<std::string> complete;
+  for (auto& [id, q] : requests_) {
+    if (q.stage != Stage::running) continue;
+    // A member gone silent will not send its islands: stop waiting for them.
+    for (auto it = q.awaited.begin(); it != q.awaited.end();) {
+      const auto m = members_.find(it->second);
+      if (m != members_.end() && m->second.live(now)) {
+        ++it;
+        continue;
+      }
+      spdlog::warn("request {}: {} silent for {} ms: no longer waiting for its island {}", id, it->second,
+                   m == members_.end()
+                       ? -1
+                       : std::chrono::duration_cast<std::chrono::milliseconds>(now - m->second.last_seen).count(),
+                   it->first);
+      it = q.awaited.erase(it);
+    }
+    if (q.awaited.empty() || now >= q.deadline) complete.push_back(id);
+  }
+  for (const auto& id : complete) score(id);
 }
 
 void Estimator::discount_own_pause(Clock::time_point now) {
@@ -173,224 +320,121 @@ void Estimator::discount_own_pause(Clock::time_point now) {
   started_ = now;
 }
 
-bool Estimator::any_live_member(const std::string& algorithm) const {
-  const auto now = Clock::now();
-  return std::any_of(members_.begin(), members_.end(),
-                     [&](const auto& m) { return m.second.live(now) && m.second.algorithms.count(algorithm) > 0; });
-}
-
-void Estimator::admit_and_assign(msg::PlanRequest r) {
-  const std::string id = str(r.request_id());
-  if (const auto hold = hold_for(r)) {
-    const auto [held, first_time] = held_.try_emplace(id, r, Clock::now());
-    const auto limit = std::min<Clock::duration>(
-        *hold, std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(r.deadline_s())));
-    if (Clock::now() - held->second.second < limit) return;  // sweep() tries again
-  }
-  held_.erase(id);
-  if (const auto bad = admit(r)) return reject(r, bad->first, bad->second);
-  assign(r);
-}
-
-void Estimator::assign(const msg::PlanRequest& r) {
-  const auto now = Clock::now();
-  msg::PlanAssignment a;
-  a.request_id(str(r.request_id()));
-  a.request(r);
-  a.world_version(world_->version());
-  a.world(world_->world());
-  Pending p;
-  uint32_t next = 0;
-  for (const auto& [id, m] : members_) {  // sorted by id: every run numbers the ring the same way
-    if (!m.live(now) || !m.algorithms.count(str(r.planner().algorithm()))) continue;
-    msg::PoolMember pm;
-    pm.member_id(id);
-    pm.first_island(next);
-    pm.islands(m.islands);
-    a.members().push_back(pm);
-    for (uint32_t i = 0; i < m.islands; ++i) p.island_owner[static_cast<int>(next + i)] = id;
-    next += m.islands;
-  }
-  if (a.members().empty())
-    return reject(r, msg::NO_PLANNERS, "no live planner runs '" + str(r.planner().algorithm()) + "'");
-  a.total_islands(next);
-  p.request = r;
-  p.mission = dds::mission_from_request(r, world_->world(), static_cast<int>(next));
-  p.started = now;
-  p.deadline = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(r.deadline_s()));
-  pending_[str(r.request_id())] = std::move(p);
-  assignments_.write(a);
-  spdlog::info("request {} from {}: {} islands on {} member(s)", str(r.request_id()), str(r.client_id()), next,
-               a.members().size());
-}
-
-void Estimator::on_candidate(const msg::IslandCandidate& c) {
-  std::lock_guard lock(mutex_);
-  auto it = pending_.find(str(c.request_id()));
-  if (it == pending_.end()) return;
-  auto& p = it->second;
-  const auto owner = p.island_owner.find(static_cast<int>(c.island()));
-  if (owner == p.island_owner.end() || owner->second != str(c.member_id())) return;
-  if (const auto bad = dds::check_candidate(c, static_cast<std::size_t>(3 * p.mission.planner.waypoints))) {
-    spdlog::warn("request {}: dropped candidate from {}: {}", str(c.request_id()), str(c.member_id()), bad->message);
-    p.island_owner.erase(owner);
-  } else {
-    p.candidates[static_cast<int>(c.island())] = c;
-  }
-  if (p.candidates.size() == p.island_owner.size()) finish(str(c.request_id()));
-}
-
-void Estimator::on_cancel(const msg::CancelRequest& cancel) {
-  std::lock_guard lock(mutex_);
-  auto it = pending_.find(str(cancel.request_id()));
-  if (it == pending_.end() || str(it->second.request.client_id()) != str(cancel.client_id())) return;
-  const msg::PlanRequest r = it->second.request;
-  pending_.erase(it);
-  reject(r, msg::CANCELED, "canceled by the client");
-}
-
-void Estimator::reject(const msg::PlanRequest& r, msg::ErrorCode code, const std::string& message) {
-  msg::PlanResult result;
-  result.request_id(str(r.request_id()));
-  result.client_id(str(r.client_id()));
-  result.code(code);
-  result.message(message);
-  result.algorithm(str(r.planner().algorithm()));
-  result.preset(str(r.planner().preset()));
-  result.seed(r.planner().seed());
-  done_.insert(str(r.request_id()));
-  results_.write(result);
-  spdlog::info("request {}: {} ({})", str(r.request_id()), dds::to_string(code), message);
-}
-
-void Estimator::finish(const std::string& request_id) {
-  auto node = pending_.extract(request_id);
-  Pending& p = node.mapped();
-  if (p.candidates.empty()) return reject(p.request, msg::TIMEOUT, "no island answered before the deadline");
-
-  const bool ignored = p.request.energy_ignored();
-  const cost::CostModel cost(p.mission, ignored ? 0.0 : p.mission.weights.energy);
-  const planning::PathProblem problem(p.mission, cost, p.mission.planner.waypoints);
-  std::vector<planning::ScoredPath> scored;
-  std::vector<island::IslandResult> runs;
-  for (const auto& [island, c] : p.candidates) {
-    scored.push_back(planning::score_island_best(cost, island, problem.to_path(c.x().data())));
-    island::IslandResult run;
-    run.index = island;
-    run.run.convergence = c.convergence();
-    run.run.evaluations = c.evaluations();
-    run.run.best = {c.x(), c.cost()};
-    runs.push_back(std::move(run));
-  }
-  // The same finishing steps as in-process planning, so that both give one answer.
-  const auto best = planning::finish_plan(p.mission, cost, scored);
-  const auto combined = island::combine_islands(std::move(runs));
-  const auto& chosen = p.candidates.at(best.island);
-
-  msg::PlanResult result;
-  result.request_id(str(p.request.request_id()));
-  result.client_id(str(p.request.client_id()));
-  result.code(best.cost.feasible ? msg::NONE : msg::NO_VALID_PATH);
-  result.message(best.cost.feasible ? "" : "no island found a feasible path");
-  result.cost(dds::breakdown_to_msg(best.cost));
-  result.battery_margin_j(p.mission.vehicle.energy.e_max_j - best.cost.energy_J);
-  for (const Vec3& q : best.path) {
-    msg::Point3 m;
-    m.x(q.x());
-    m.y(q.y());
-    m.z(q.z());
-    result.waypoints().push_back(m);
-  }
-  result.speeds(best.speeds);
-  result.convergence(combined.convergence);
-  result.evaluations(combined.evaluations);
-  result.wall_time_s(std::chrono::duration<double>(Clock::now() - p.started).count());
-  result.algorithm(p.mission.planner.algorithm);
-  result.preset(p.mission.planner.preset);
-  result.seed(p.mission.planner.seed);
-  result.islands(static_cast<uint32_t>(p.candidates.size()));
-  result.member_id(str(chosen.member_id()));
-  result.island(static_cast<uint32_t>(best.island));
-  std::string stop = "completed";
-  for (const auto& [island, c] : p.candidates)
-    if (str(c.stop_reason()) != "completed") stop = str(c.stop_reason());
-  if (p.candidates.size() < p.island_owner.size() && stop == "completed") stop = "partial";
-  result.stop_reason(stop);
-  double wait_ms = 0;
-  std::uint64_t epochs = 0;
-  for (const auto& [island, c] : p.candidates) {
-    wait_ms += c.migration_wait_ms();
-    epochs += c.migration_epochs();
-  }
-  result.migration_wait_ms_per_epoch(epochs > 0 ? wait_ms / static_cast<double>(epochs) : 0.0);
-  done_.insert(str(p.request.request_id()));
-  results_.write(result);
-  spdlog::info("request {}: {} J_total {:.3f} from {} island {} ({} of {} islands)", str(p.request.request_id()),
-               dds::to_string(result.code()), best.cost.J_total, str(chosen.member_id()), best.island,
-               p.candidates.size(), p.island_owner.size());
-}
-
-void Estimator::on_set_default(const msg::SetDefaultPlanner& r, const dds::fdds::SampleInfo& info) {
-  if (stale_.before_start(info)) return;
-  if (!planning::is_planner_name(str(r.algorithm())))
-    return spdlog::warn("set-default-planner: '{}' is neither an algorithm nor a preset", str(r.algorithm()));
-  std::lock_guard lock(mutex_);
-  default_planner_name_ = str(r.algorithm());
-  msg::DefaultPlanner d;
-  d.algorithm(default_planner_name_);
-  d.version(++default_version_);
-  default_planner_.write(d);
-  spdlog::info("default planner is now {}", default_planner_name_);
-  save_default_planner();
-}
-
-void Estimator::restore_default_planner() {
-  if (state_file_.empty() || !std::filesystem::exists(state_file_)) return;
-  std::string name;
-  std::ifstream(state_file_) >> name;
-  if (!planning::is_planner_name(name))
-    return spdlog::warn("{}: '{}' is neither an algorithm nor a preset; the default planner stays {}", state_file_,
-                        name, default_planner_name_);
-  default_planner_name_ = name;
-  spdlog::info("default planner {} (kept in {})", name, state_file_);
-}
-
-void Estimator::save_default_planner() const {
-  if (state_file_.empty()) return;
-  try {  // the new default holds either way; only its surviving a restart is lost
-    io::write_file_atomically(state_file_, default_planner_name_ + "\n");
-  } catch (const std::exception& e) {
-    spdlog::warn("the default planner will not survive a restart: {}", e.what());
-  }
-}
-
 void Estimator::sweep() {
   std::lock_guard lock(mutex_);
   const auto now = Clock::now();
   discount_own_pause(now);
-  std::vector<std::string> ready;
-  for (auto& [id, p] : pending_) {
-    // A member gone silent will not send its islands: stop waiting for them.
-    for (auto it = p.island_owner.begin(); it != p.island_owner.end();) {
-      const auto m = members_.find(it->second);
-      const bool gone = m == members_.end() || !m->second.live(now);
-      if (!gone || p.candidates.count(it->first)) {
-        ++it;
-        continue;
-      }
-      spdlog::warn("request {}: {} silent for {} ms: no longer waiting for its island {}", id, it->second,
-                   m == members_.end()
-                       ? -1
-                       : std::chrono::duration_cast<std::chrono::milliseconds>(now - m->second.last_seen).count(),
-                   it->first);
-      it = p.island_owner.erase(it);
-    }
-    if (p.candidates.size() == p.island_owner.size() || now >= p.deadline) ready.push_back(id);
+  drop_lost_members(now);
+  settle_world_waits(now);
+  for (const auto& e : queue_.expire(now))
+    reject(e.id, msg::BUSY,
+           "waited " + std::to_string(static_cast<int>(seconds(now - e.arrived))) +
+               " s in the queue and was not admitted: the pool is busy; send it again later");
+  if (now - started_ >= kDiscoveryGrace) {
+    std::vector<std::string> unserved;
+    for (const auto* e : queue_.in_order())
+      if (capacity(str(requests_.at(e->id).request.planner().algorithm()), now) == 0) unserved.push_back(e->id);
+    for (const auto& id : unserved)
+      reject(id, msg::NO_PLANNERS,
+             "no live planner runs '" + str(requests_.at(id).request.planner().algorithm()) + "'");
   }
-  for (const auto& id : ready) finish(id);
-  std::vector<msg::PlanRequest> held;
-  for (const auto& [id, waiting] : held_) held.push_back(waiting.first);
-  for (auto& r : held) admit_and_assign(std::move(r));
+  // Routes still being computed at the deadline: the worker's plan will find the request answered.
+  std::vector<std::string> late;
+  for (const auto& [id, q] : requests_)
+    if (q.stage == Stage::preparing && now >= q.deadline) late.push_back(id);
+  for (const auto& id : late) {
+    if (const auto& first = requests_.at(id).first) {
+      answer(id, *first, false);  // the hard round's routes came too late: the margin's result stands
+      continue;
+    }
+    reject(id, msg::TIMEOUT, "preparing the request (its reference routes) took longer than its deadline");
+  }
+  admit_queued(now);
+  send_queue_status(now);
+  for (auto it = answered_.begin(); it != answered_.end();)
+    it = it->second <= now ? answered_.erase(it) : std::next(it);
+}
+
+// ----------------------------------------------------------------- answers
+
+void Estimator::remember_answered(const msg::PlanRequest& r) {
+  answered_[str(r.request_id())] = Clock::now() + options_.queue.max_wait + duration_s(r.deadline_s()) + kReplaySlack;
+}
+
+void Estimator::reject(const msg::PlanRequest& r, msg::ErrorCode code, const std::string& message,
+                       std::uint32_t queued) {
+  msg::PlanResult result;
+  result.request_id(str(r.request_id()));
+  result.client_id(str(r.client_id()));
+  result.code(code);
+  result.message(dds::bounded(message, 511));
+  result.algorithm(str(r.planner().algorithm()));
+  result.preset(str(r.planner().preset()));
+  result.seed(r.planner().seed());
+  result.queued(queued);
+  if (std::isfinite(r.deadline_s()) && r.deadline_s() > 0) remember_answered(r);
+  results_.write(result);
+  spdlog::info("request {}: {} ({})", str(r.request_id()), dds::to_string(code), message);
+}
+
+void Estimator::reject(const std::string& id, msg::ErrorCode code, const std::string& message) {
+  const auto it = requests_.find(id);
+  if (it == requests_.end()) return;
+  Request q = std::move(it->second);
+  requests_.erase(it);
+  queue_.remove(id);
+  release_islands(q);
+  reject(q.request, code, message, static_cast<std::uint32_t>(queue_.size()));
+}
+
+void Estimator::answer(const std::string& id, Round round, bool margin_dropped) {
+  const auto it = requests_.find(id);
+  if (it == requests_.end()) return;
+  Request q = std::move(it->second);
+  requests_.erase(it);
+  release_islands(q);
+  const auto& mission = q.plan->mission;
+  const auto& best = round.best;
+  msg::PlanResult result;
+  result.request_id(id);
+  result.client_id(str(q.request.client_id()));
+  result.code(best.cost.feasible ? msg::NONE : msg::NO_VALID_PATH);
+  std::string message = best.cost.feasible ? "" : "no island found a feasible path";
+  if (round.stop_reason == "partial")
+    message += std::string(message.empty() ? "" : "; ") + "partial: " + std::to_string(round.answered.size()) + " of " +
+               std::to_string(round.assigned) + " islands answered";
+  result.message(dds::bounded(message, 511));
+  result.cost(dds::breakdown_to_msg(best.cost));
+  result.battery_margin_j(mission.vehicle.energy.e_max_j - best.cost.energy_J);
+  for (const Vec3& p : best.path) {
+    msg::Point3 m;
+    m.x(p.x());
+    m.y(p.y());
+    m.z(p.z());
+    result.waypoints().push_back(m);
+  }
+  result.speeds(best.speeds);
+  result.convergence(round.convergence);
+  result.evaluations(round.evaluations);
+  result.wall_time_s(round.wall_s);
+  result.algorithm(mission.planner.algorithm);
+  result.preset(mission.planner.preset);
+  result.seed(mission.planner.seed);
+  result.islands(static_cast<std::uint32_t>(round.answered.size()));
+  result.member_id(round.member);
+  result.island(static_cast<std::uint32_t>(best.island));
+  result.stop_reason(round.stop_reason);
+  result.migration_wait_ms_per_epoch(round.migration_wait_ms_per_epoch);
+  result.answered_islands(round.answered);
+  result.islands_assigned(round.assigned);
+  result.world_version(q.world->version());
+  result.queue_wait_s(seconds(q.admitted - q.arrived));
+  result.margin_dropped(margin_dropped);
+  remember_answered(q.request);
+  results_.write(result);
+  spdlog::info("request {}: {} J_total {:.3f} from {} island {} ({} of {} islands{})", id,
+               dds::to_string(result.code()), best.cost.J_total, round.member, best.island, round.answered.size(),
+               round.assigned, margin_dropped ? ", at the hard radius" : "");
 }
 
 void Estimator::run() {
@@ -401,7 +445,8 @@ void Estimator::run() {
       std::string detail;
       {
         std::lock_guard lock(mutex_);
-        detail = std::to_string(pending_.size()) + " request(s) in flight, default planner " + default_planner_name_;
+        detail = std::to_string(requests_.size() - queue_.size()) + " request(s) in flight, " +
+                 std::to_string(queue_.size()) + " queued, default planner " + default_planner_name_;
       }
       heartbeat_.beat(detail);
       next_heartbeat += t::kHeartbeatPeriod;

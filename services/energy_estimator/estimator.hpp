@@ -1,30 +1,50 @@
 #pragma once
-// uavplan-energy-estimator: takes plan requests, checks them against the
-// served world and the live pool, assigns islands to pool members, scores
-// every candidate the islands send (cost model in full, exact closed-form clearance,
-// battery margin) and publishes exactly one result per request.
+// uavplan-energy-estimator: the pool's planner server (Nav2's). It takes
+// plan requests, checks them (the one place where errors become codes:
+// admission.cpp), queues what the pool cannot run yet (admission_queue.hpp),
+// admits each request with its share of the islands, prepares its plan once
+// (routes, margin: planning/swarm_plan.hpp), assigns the islands to pool
+// members, scores every candidate they send and publishes exactly one result
+// per request: a plan, or a typed error (BUSY when the queue is full).
+#include <condition_variable>
+#include <deque>
+#include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <set>
+#include <thread>
 
+#include "admission_queue.hpp"
 #include "service_heartbeat.hpp"
 #include "stale.hpp"
 #include "topics.hpp"
 #include "uavplan.h"
-#include "uavplan/mission/mission.hpp"
+#include "uavplan/planning/swarm_plan.hpp"
 #include "uavplanPubSubTypes.h"
+#include "validation.hpp"
+#include "world_store.hpp"
 
 namespace uavplan::estimator {
 
+struct EstimatorOptions {
+  /// Where the default planner is kept across restarts (empty: not kept;
+  /// every start begins with `default_planner`).
+  std::string state_file;
+  /// An algorithm or a preset, for requests that name no algorithm, unless
+  /// `state_file` holds another.
+  std::string default_planner;
+  QueueLimits queue;
+};
+
 class Estimator {
  public:
-  /// `state_file`: where the default planner is kept across restarts
-  /// (empty: not kept; every start begins with `default_planner`).
-  /// `default_planner`: an algorithm or a preset, for requests that name no
-  /// algorithm, unless `state_file` holds another.
-  Estimator(const dds::NodeOptions& options, std::string state_file, std::string default_planner);
-  /// Watches deadlines and members, heartbeats, until a stop is requested.
+  Estimator(const dds::NodeOptions& node, EstimatorOptions options);
+  ~Estimator();
+  Estimator(const Estimator&) = delete;
+  Estimator& operator=(const Estimator&) = delete;
+  /// Watches deadlines, members and the queue, heartbeats, until a stop is requested.
   void run();
 
  private:
@@ -33,71 +53,118 @@ class Estimator {
     std::uint32_t islands = 0;
     std::set<std::string> algorithms;
     Clock::time_point last_seen;
+    int busy = 0;  ///< islands of admitted requests on it
     /// Heard from within kMemberTimeout of `now`.
     [[nodiscard]] bool live(Clock::time_point now) const { return now - last_seen <= dds::topics::kMemberTimeout; }
   };
-  struct Pending {
-    msg::PlanRequest request;
-    mission::Mission mission;
-    std::map<int, std::string> island_owner;  // island -> member expected to send it
+  enum class Stage { queued, preparing, running, scoring };
+  /// What one round of islands gave: the result it would make.
+  struct Round {
+    planning::ScoredPath best;
+    std::vector<double> convergence;
+    std::uint64_t evaluations = 0;
+    std::string stop_reason;
+    std::vector<std::uint32_t> answered;
+    std::uint32_t assigned = 0;
+    std::string member;  ///< of the best island
+    double wall_s = 0;
+    double migration_wait_ms_per_epoch = 0;
+  };
+  /// A request from its arrival to its one answer.
+  struct Request {
+    msg::PlanRequest request;  ///< the pool's default planner applied
+    std::string client;        ///< the identity the quota counts (the sender's DDS participant)
+    Stage stage = Stage::queued;
+    Clock::time_point arrived, admitted, deadline;
+    Clock::time_point world_wait_until;  ///< queued for a world not yet here: NO_WORLD then
+    std::shared_ptr<const msg::WorldSnapshot> world;
+    std::map<std::string, int> slots;                 ///< member -> islands held for it
+    int islands = 0;                                  ///< held in all
+    std::shared_ptr<const planning::SwarmPlan> plan;  ///< the round running
+    std::string job;                                  ///< that round's job id (assignments, candidates, migrants)
+    int round = 0;                                    ///< 1: with the planning margin; 2: at the hard radius
+    Clock::time_point round_started;
+    std::map<int, std::string> awaited;  ///< island -> member, for islands whose candidate has not come
+    std::map<int, std::string> owner;    ///< every island of the round -> its member
     std::map<int, msg::IslandCandidate> candidates;
-    Clock::time_point started;
-    Clock::time_point deadline;
+    std::optional<Round> first;  ///< the margin round, while the hard one runs
+    Clock::time_point last_status;
   };
 
+  // DDS handlers (Fast DDS's listener threads).
   void on_request(const msg::PlanRequest& request, const dds::fdds::SampleInfo& info);
   void on_candidate(const msg::IslandCandidate& candidate);
   void on_cancel(const msg::CancelRequest& cancel);
   void on_status(const msg::PlannerStatus& status);
+  void on_world(const msg::WorldSnapshot& snapshot);
   void on_set_default(const msg::SetDefaultPlanner& request, const dds::fdds::SampleInfo& info);
 
-  /// The check, in the order of the error codes; nullopt = accepted.
-  std::optional<std::pair<msg::ErrorCode, std::string>> admit(msg::PlanRequest& request);
-  void assign(const msg::PlanRequest& request);
-  void finish(const std::string& request_id);  // mutex held
-  void reject(const msg::PlanRequest& request, msg::ErrorCode code, const std::string& message);
-  void sweep();                                     // deadlines, lost members, held requests
-  void admit_and_assign(msg::PlanRequest request);  // mutex held
-  /// How long `request` may be held for what we have not seen yet; nullopt: not held. Mutex held.
-  [[nodiscard]] std::optional<Clock::duration> hold_for(const msg::PlanRequest& request) const;
-  [[nodiscard]] bool any_live_member(const std::string& algorithm) const;  // mutex held
-  /// Members' silence counts in this estimator's own running time: after it
-  /// was itself stopped (SIGSTOP, a stalled host) for longer than
-  /// kMemberTimeout, their heartbeats are still queued, and the first request
-  /// after it would find every planner "silent". Mutex held.
-  void discount_own_pause(Clock::time_point now);
-  /// The preset or algorithm a request that names no algorithm gets: the
-  /// preset it names, or the pool's default. Mutex held.
+  // admission.cpp: every check, in the order of the error codes (mutex held).
+  /// What does not need the world: the request, the planner, its options.
+  std::optional<dds::Rejection> check_alone(msg::PlanRequest& request) const;
+  /// What needs it: the endpoints and the mission file's limits.
+  std::optional<dds::Rejection> check_in_world(const msg::PlanRequest& request, const msg::WorldData& world) const;
+  /// The Rejection a core exception means (NoRouteError: NO_VALID_PATH, ...).
+  static dds::Rejection rejection_for(const std::exception_ptr& error);
+  void apply_default_planner(msg::PlanRequest& r) const;
   [[nodiscard]] std::string planner_name_for(const msg::PlanRequest& request) const;
-  /// The algorithm `request` runs: the one it names, or the pool's default's.
-  [[nodiscard]] std::string algorithm_for(const msg::PlanRequest& request) const;  // mutex held
-  /// A request that names no algorithm gets the pool's default planner: an
-  /// algorithm, or a preset (its algorithm, and its options under the
-  /// request's own). Mutex held.
-  void apply_default_planner(msg::PlanRequest& request) const;
+  [[nodiscard]] std::string algorithm_for(const msg::PlanRequest& request) const;
   void restore_default_planner();
-  void save_default_planner() const;  // mutex held
+  void save_default_planner() const;
 
-  dds::NodeOptions options_;
-  std::string state_file_;
+  // The queue and the islands (mutex held).
+  void sweep();
+  void drop_lost_members(Clock::time_point now);
+  void settle_world_waits(Clock::time_point now);
+  void admit_queued(Clock::time_point now);
+  void send_queue_status(Clock::time_point now);
+  [[nodiscard]] int free_islands(const std::string& algorithm, Clock::time_point now) const;
+  [[nodiscard]] int capacity(const std::string& algorithm, Clock::time_point now) const;
+  /// Holds `request`'s islands on the live members with free ones.
+  void hold_islands(Request& request, Clock::time_point now);
+  void release_islands(Request& request);
+  void discount_own_pause(Clock::time_point now);
+
+  // rounds.cpp: preparing, assigning and scoring a round; workers run the
+  // heavy part without the mutex.
+  void prepare(const std::string& id, bool hard);
+  void assign(Request& request, std::shared_ptr<const planning::SwarmPlan> plan);  // mutex held
+  void score(const std::string& id);                                               // mutex held
+  void finish_round(const std::string& id, const std::string& job, Round round);
+  void run_on_worker(std::function<void()> task);
+  void work();
+
+  // Answers (mutex held): each erases the request and remembers its id.
+  void answer(const std::string& id, Round round, bool margin_dropped);  // a copy: it may be the request's own
+  void reject(const msg::PlanRequest& request, msg::ErrorCode code, const std::string& message,
+              std::uint32_t queued = 0);
+  void reject(const std::string& id, msg::ErrorCode code, const std::string& message);
+  void remember_answered(const msg::PlanRequest& request);
+
+  dds::NodeOptions node_options_;
+  EstimatorOptions options_;
   dds::StaleFilter stale_;
   std::mutex mutex_;
-  std::optional<msg::WorldSnapshot> world_;
+  dds::WorldStore worlds_{2 * msg::MAX_WORLDS};
   std::map<std::string, Member> members_;
-  std::map<std::string, Pending> pending_;
-  std::set<std::string> done_;  // every request answered, so that each gets one result
-  // Requests held for what this estimator has not seen yet (hold_for):
-  // a world newer than ours (the client saw the snapshot first), or, just
-  // after start, any planner. With the time each was first held.
-  std::map<std::string, std::pair<msg::PlanRequest, Clock::time_point>> held_;
+  std::map<std::string, Request> requests_;  ///< every request not answered yet
+  AdmissionQueue queue_;
+  /// Answered request ids, until a replay of them would be stale anyway.
+  std::map<std::string, Clock::time_point> answered_;
+  std::uint64_t jobs_ = 0;
   Clock::time_point started_ = Clock::now();     // or the end of a pause (discount_own_pause)
   Clock::time_point last_awake_ = Clock::now();  // discount_own_pause
-  /// An algorithm or a preset name (planning/presets.hpp).
   std::string default_planner_name_;
   std::uint64_t default_version_ = 0;
+  // Workers for route preparation and scoring.
+  std::deque<std::function<void()>> tasks_;
+  std::condition_variable task_ready_;
+  bool stopping_ = false;
+  std::vector<std::thread> workers_;
   dds::Node node_;
   dds::Writer<msg::PlanAssignment> assignments_;
   dds::Writer<msg::PlanResult> results_;
+  dds::Writer<msg::PlanStatus> statuses_;
   dds::Writer<msg::DefaultPlanner> default_planner_;
   dds::ServiceHeartbeat heartbeat_;
 };

@@ -11,5 +11,5 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  return dds::serve("planner", options.node, [&] { uavplan::planner::PoolMember(options).run(); });
+  dds::serve("planner", options.node, [&] { uavplan::planner::PoolMember(options).run(); });
 }

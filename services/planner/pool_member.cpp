@@ -6,27 +6,22 @@
 #include <thread>
 
 #include "convert.hpp"
-#include "uavplan/cost/cost_model.hpp"
 #include "uavplan/island/island.hpp"
 #include "uavplan/optim/registry.hpp"
-#include "uavplan/planning/path_problem.hpp"
-#include "uavplan/planning/planner.hpp"
-#include "uavplan/planning/planning_margin.hpp"
+#include "uavplan/planning/swarm_plan.hpp"
 #include "validation.hpp"
 
 namespace uavplan::planner {
 
 namespace t = dds::topics;
 
-// Everything one request needs while its islands run here.
+// Everything one round of a request needs while its islands run here.
 struct PoolMember::Job {
-  std::string request_id;
+  std::string job_id;      // the estimator's: assignments, migrants and candidates carry it
+  std::string request_id;  // the client's: feedback and cancels carry it
   std::string client_id;
-  mission::Mission mission;
-  std::unique_ptr<cost::CostModel> cost;
-  std::unique_ptr<planning::PathProblem> problem;
-  optim::SwarmSettings settings;  // once per job: the seeding routes are the same for every island
-  std::shared_ptr<const optim::Algorithm> algorithm;
+  std::unique_ptr<planning::SwarmPlan> plan;
+  std::unique_ptr<planning::SwarmSearch> search;  // shared by the islands: the seeds are the same for each
   std::unique_ptr<DdsMigrationChannel> channel;
   optim::Termination termination;
   int total_islands = 0;
@@ -68,29 +63,25 @@ void PoolMember::on_assignment(const msg::PlanAssignment& assignment, const dds:
 
 void PoolMember::start_job(const msg::PlanAssignment& assignment, const msg::PoolMember& me) {
   const auto& request = assignment.request();
-  if (const auto bad = dds::check_request(request)) throw std::invalid_argument(bad->message);
-  if (const auto bad = dds::check_world(assignment.world())) throw std::invalid_argument(bad->message);
+  if (const auto bad = dds::check_assignment(assignment)) throw std::invalid_argument(bad->message);
   const int total = static_cast<int>(assignment.total_islands());
   if (total < 1 || me.first_island() + me.islands() > assignment.total_islands())
     throw std::invalid_argument("island range outside the ring");
 
   auto job = std::make_shared<Job>();
+  job->job_id = str(assignment.request_id());
   job->request_id = str(request.request_id());
   job->client_id = str(request.client_id());
-  job->mission = dds::mission_from_request(request, assignment.world(), total);
-  job->algorithm = optim::find_algorithm(job->mission.planner.algorithm);
-  if (!job->algorithm) throw std::invalid_argument("unknown algorithm " + job->mission.planner.algorithm);
-  // The swarm searches with the planning margin, seeded as in one process;
-  // the estimator scores in the real world.
-  const auto searched = planning::searched_mission(job->mission, planning::needs_routes(job->mission));
-  job->cost = std::make_unique<cost::CostModel>(searched.mission,
-                                                request.energy_ignored() ? 0.0 : searched.mission.weights.energy);
-  job->problem = std::make_unique<planning::PathProblem>(searched.mission, *job->cost, job->mission.planner.waypoints);
-  const auto routes = planning::needs_routes(job->mission) ? searched.routes : std::vector<planning::ReferenceRoute>{};
-  job->settings = planning::swarm_settings(searched.mission, job->problem->waypoints(), &routes);
+  // The plan the estimator prepared: its routes and margin, none computed here.
+  std::vector<planning::ReferenceRoute> routes;
+  for (const auto& r : assignment.routes()) routes.push_back(dds::route_from_msg(r));
+  job->plan = std::make_unique<planning::SwarmPlan>(
+      planning::swarm_plan_from(dds::mission_from_request(request, assignment.world(), total), assignment.margin_m(),
+                                std::move(routes), request.energy_ignored()));
+  job->search = std::make_unique<planning::SwarmSearch>(*job->plan);
   std::set<int> local;
   for (uint32_t i = 0; i < me.islands(); ++i) local.insert(static_cast<int>(me.first_island() + i));
-  job->channel = std::make_unique<DdsMigrationChannel>(job->request_id, local, migrants_);
+  job->channel = std::make_unique<DdsMigrationChannel>(job->job_id, local, migrants_);
   // Islands stop a little before the request's deadline, so that their
   // candidates reach the estimator before it gives up on them.
   const double margin = std::min(0.5, 0.1 * request.deadline_s());
@@ -101,23 +92,31 @@ void PoolMember::start_job(const msg::PlanAssignment& assignment, const msg::Poo
   job->islands_left = static_cast<int>(local.size());
   {
     std::lock_guard lock(mutex_);
-    if (!seen_.insert(job->request_id).second) return;  // history replayed: already ran
-    jobs_[job->request_id] = job;
+    // History replayed, or a request canceled before its assignment came: not run.
+    if (seen_.count(job->job_id) || seen_.count(job->request_id)) return;
+    remember(job->job_id, request.deadline_s());
+    jobs_[job->job_id] = job;
     running_islands_ += job->islands_left;
     // Migrants that arrived before the assignment did.
-    if (auto early = early_migrants_.extract(job->request_id))
+    if (auto early = early_migrants_.extract(job->job_id))
       for (const auto& b : early.mapped()) job->channel->deliver(b);
   }
-  spdlog::info("request {}: islands {}..{} of {} ({}, {} x {})", job->request_id, me.first_island(),
-               me.first_island() + me.islands() - 1, total, job->mission.planner.algorithm,
-               job->mission.planner.particles, job->mission.planner.iterations);
+  const auto& ps = job->plan->mission.planner;
+  spdlog::info("request {}: islands {}..{} of {} ({}, {} x {}, job {})", job->request_id, me.first_island(),
+               me.first_island() + me.islands() - 1, total, ps.algorithm, ps.particles, ps.iterations, job->job_id);
   for (int island : local) std::thread([this, job, island] { run_island(job, island); }).detach();
 }
 
+void PoolMember::remember(const std::string& id, double deadline_s) {
+  // A replayed assignment is stale once its deadline has passed (on_assignment drops it): no longer needed then.
+  seen_[id] = std::chrono::steady_clock::now() + std::chrono::seconds(60) +
+              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                  std::chrono::duration<double>(std::min(deadline_s, 86400.0)));
+}
+
 void PoolMember::run_island(const std::shared_ptr<Job>& job, int index) {
-  const auto& ps = job->mission.planner;
-  const optim::SwarmSettings& settings = job->settings;
-  const island::MigrationPolicy policy = planning::migration_policy(ps);
+  const auto& ps = job->plan->mission.planner;
+  const auto& search = *job->search;
   msg::IslandFeedback feedback;
   feedback.request_id(job->request_id);
   feedback.client_id(job->client_id);
@@ -126,21 +125,21 @@ void PoolMember::run_island(const std::shared_ptr<Job>& job, int index) {
   feedback.iterations(static_cast<uint32_t>(ps.iterations));
   auto last_feedback = std::chrono::steady_clock::time_point{};
   msg::IslandCandidate candidate;
-  candidate.request_id(job->request_id);
+  candidate.request_id(job->job_id);
   candidate.member_id(options_.node.name);
   candidate.island(static_cast<uint32_t>(index));
   try {
-    const auto result =
-        island::run_island(index, island::RingTopology{job->total_islands}, *job->algorithm, *job->problem, settings,
-                           policy, *job->channel, job->termination, [&](int it, double best) {
-                             // 20 Hz is plenty for a progress bar; the last iteration always goes.
-                             const auto now = std::chrono::steady_clock::now();
-                             if (it < ps.iterations && now - last_feedback < std::chrono::milliseconds(50)) return;
-                             last_feedback = now;
-                             feedback.iteration(static_cast<uint32_t>(it));
-                             feedback.best_cost(best);
-                             feedback_.write(feedback);
-                           });
+    const auto result = island::run_island(
+        index, island::RingTopology{job->total_islands}, search.algorithm(), search.problem(), search.settings(),
+        search.policy(), *job->channel, job->termination, [&](int it, double best) {
+          // 20 Hz is plenty for a progress bar; the last iteration always goes.
+          const auto now = std::chrono::steady_clock::now();
+          if (it < ps.iterations && now - last_feedback < std::chrono::milliseconds(50)) return;
+          last_feedback = now;
+          feedback.iteration(static_cast<uint32_t>(it));
+          feedback.best_cost(best);
+          feedback_.write(feedback);
+        });
     candidate.x(result.run.best.x);
     candidate.cost(result.run.best.cost);
     candidate.evaluations(result.run.evaluations);
@@ -161,25 +160,27 @@ void PoolMember::run_island(const std::shared_ptr<Job>& job, int index) {
 
 void PoolMember::finish_island(const std::shared_ptr<Job>& job) {
   std::lock_guard lock(mutex_);
-  if (--job->islands_left == 0) jobs_.erase(job->request_id);
+  if (--job->islands_left == 0) jobs_.erase(job->job_id);
   if (--running_islands_ == 0) idle_.notify_all();
 }
 
 void PoolMember::on_cancel(const msg::CancelRequest& cancel) {
+  const std::string id = str(cancel.request_id());
   std::lock_guard lock(mutex_);
-  if (auto it = jobs_.find(str(cancel.request_id())); it != jobs_.end()) {
-    it->second->termination.cancel();
-    spdlog::info("request {}: canceled", str(cancel.request_id()));
-  }
-  seen_.insert(str(cancel.request_id()));  // an assignment after its cancel never starts
+  for (auto& [job_id, job] : jobs_)
+    if (job->request_id == id && job->client_id == str(cancel.client_id())) {
+      job->termination.cancel();
+      spdlog::info("request {}: canceled (job {})", id, job_id);
+    }
+  remember(id, 0);  // an assignment after its cancel never starts
 }
 
 void PoolMember::on_migrants(const msg::MigrantBatch& batch) {
   std::lock_guard lock(mutex_);
   if (auto it = jobs_.find(str(batch.request_id())); it != jobs_.end()) {
     const auto& job = *it->second;
-    if (const auto bad =
-            dds::check_migrants(batch, job.problem->dimension(), static_cast<std::size_t>(job.total_islands))) {
+    if (const auto bad = dds::check_migrants(batch, job.search->problem().dimension(),
+                                             static_cast<std::size_t>(job.total_islands))) {
       spdlog::warn("request {}: dropped migrants: {}", str(batch.request_id()), bad->message);
       return;
     }
@@ -203,7 +204,11 @@ void PoolMember::run() {
     {
       std::lock_guard lock(mutex_);
       status.active_requests(static_cast<uint32_t>(jobs_.size()));
-      if (++ticks % 240 == 0) early_migrants_.clear();  // once a minute: what never got an assignment
+      if (++ticks % 240 == 0) {  // once a minute: what never got an assignment, what cannot come again
+        early_migrants_.clear();
+        const auto now = std::chrono::steady_clock::now();
+        for (auto it = seen_.begin(); it != seen_.end();) it = it->second <= now ? seen_.erase(it) : std::next(it);
+      }
     }
     status.heartbeat(dds::now_ms());
     const auto before = std::chrono::steady_clock::now();

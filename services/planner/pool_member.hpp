@@ -36,6 +36,7 @@ class PoolMember {
   void on_cancel(const msg::CancelRequest& cancel);
   void on_migrants(const msg::MigrantBatch& batch);
   void start_job(const msg::PlanAssignment& assignment, const msg::PoolMember& me);
+  void remember(const std::string& id, double deadline_s);  // mutex held
   void run_island(const std::shared_ptr<Job>& job, int island);
   void finish_island(const std::shared_ptr<Job>& job);
 
@@ -43,9 +44,11 @@ class PoolMember {
   dds::StaleFilter stale_;
   std::mutex mutex_;
   std::condition_variable idle_;
-  std::map<std::string, std::shared_ptr<Job>> jobs_;
-  std::map<std::string, std::vector<msg::MigrantBatch>> early_migrants_;  // for requests not started yet
-  std::set<std::string> seen_;                                            // requests already taken
+  std::map<std::string, std::shared_ptr<Job>> jobs_;                      // by job id (the estimator's)
+  std::map<std::string, std::vector<msg::MigrantBatch>> early_migrants_;  // for jobs not started yet
+  /// Jobs already taken (and canceled requests), until a replay of their
+  /// assignment would be stale anyway.
+  std::map<std::string, std::chrono::steady_clock::time_point> seen_;
   int running_islands_ = 0;
   dds::Node node_;
   dds::Writer<msg::PlannerStatus> status_;

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   app.add_option("--world", world_file,
                  "Mission file whose world to serve at start (else: none until a client sets one)");
   CLI11_PARSE(app, argc, argv);
-  return dds::serve("world model", options, [&] {
+  dds::serve("world model", options, [&] {
     std::optional<uavplan::msg::WorldData> initial;
     if (!world_file.empty()) initial = dds::world_to_msg(uavplan::mission::load_mission_file(world_file));
     uavplan::world_model::WorldModel(options, std::move(initial)).run();

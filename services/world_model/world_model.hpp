@@ -1,7 +1,16 @@
 #pragma once
-// uavplan-world-model: holds the world and serves it as a latched, versioned
-// snapshot; replaces it on request; answers clearance queries with FCL,
-// cross-checked against the closed form.
+// uavplan-world-model: holds the worlds (fields) and serves them as latched
+// snapshots, each versioned by its content (world_store.hpp); answers
+// clearance queries with FCL, cross-checked against the closed form.
+//
+// Who owns a world (docs/architecture.md, "Worlds"): the world model owns
+// the worlds it is given, from its --world file or an operator's update
+// (`uavplan set-world`); a client's push adds the client's world beside them
+// and never replaces one the world model owns. A push of a field the world
+// model owns (the same name) with other content is answered with the owned
+// version: the plan uses the world model's world, and the client is told.
+#include <deque>
+#include <list>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -23,20 +32,35 @@ class WorldModel {
   void run();
 
  private:
-  void publish(msg::WorldData world, const std::string& source);
+  struct World {
+    msg::WorldSnapshot snapshot;
+    mission::Mission mission;  ///< the world part, for clearance
+  };
+
   void on_set_world(const msg::SetWorld& request, const dds::fdds::SampleInfo& info);
   void on_clearance(const msg::ClearanceRequest& request, const dds::fdds::SampleInfo& info);
-  // The FCL scene of the served world for this safety radius, built once
-  // per world version and radius (a broadphase tree over every tree).
-  const world::FclClearance& fcl_scene(double safety_radius_m);
+  /// What a push of `world` (by an operator when `owner`) makes of the served
+  /// worlds; the reply's code, message and version. Mutex held.
+  msg::SetWorldReply take(const msg::WorldData& world, bool owner, const std::string& source);
+  /// Serves `world` (a new version): kept, the least recently pushed
+  /// client world given up beyond MAX_WORLDS, and published. Mutex held.
+  void serve(msg::WorldData world, std::uint64_t version, bool owned, const std::string& source);
+  /// Publishes `w` again when it is no longer in the topic's history (what a
+  /// late joiner is replayed). Mutex held.
+  void keep_in_history(const World& w);
+  World* find(std::uint64_t version);  // 0: the newest owned; mutex held
+  // The FCL scene of `w` for this safety radius, built once per world and
+  // radius (a broadphase tree over every tree). Mutex held.
+  const world::FclClearance& fcl_scene(const World& w, double safety_radius_m);
 
   dds::NodeOptions options_;
   dds::StaleFilter stale_;
   std::mutex mutex_;
-  std::optional<msg::WorldSnapshot> current_;
-  std::optional<mission::Mission> current_mission_;  // the world part, for clearance
+  std::list<World> worlds_;            ///< most recently pushed first; at most MAX_WORLDS
+  std::uint64_t newest_owned_ = 0;     ///< what a request or query naming version 0 gets
+  std::deque<std::uint64_t> history_;  ///< versions in the topic's history, newest last
   std::unique_ptr<world::FclClearance> fcl_;
-  unsigned long long fcl_version_ = 0;
+  std::uint64_t fcl_version_ = 0;
   double fcl_radius_ = -1;
   dds::Node node_;
   dds::Writer<msg::WorldSnapshot> snapshots_;

@@ -14,7 +14,8 @@
 
 using namespace uavplan;
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   CLI::App app{"request_probe"};
   uavplan::dds::NodeOptions node;
   node.profile = UAVPLAN_DEFAULT_PROFILE;
@@ -144,9 +145,9 @@ int main(int argc, char** argv) {
   const std::atomic<bool> never{false};
   // An empty id can never be matched to its answer: the service must just
   // stay up, which the test checks afterwards.
-  const auto timeout = which == "empty-id" ? std::chrono::seconds(1) : std::chrono::seconds(15);
+  const auto slack = which == "empty-id" ? std::chrono::seconds(1) : std::chrono::seconds(5);
   r.compare(compare);
-  const auto result = client.send(r, timeout, {}, never);
+  const auto result = client.send(r, {}, never, {}, slack);
   if (!compare) {
     std::printf("%s\n", uavplan::dds::to_string(result.code()));
     return 0;
@@ -156,3 +157,7 @@ int main(int argc, char** argv) {
               report ? uavplan::dds::to_string(report->code()) : "no-report");
   return 0;
 }
+}  // namespace
+
+// exit_process: no DDS goodbye (dds_node.hpp says why).
+int main(int argc, char** argv) { uavplan::dds::exit_process(run(argc, argv)); }

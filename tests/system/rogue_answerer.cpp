@@ -56,7 +56,8 @@ msg::PlanResult forged_answer(const msg::PlanRequest& r, const std::string& mode
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   CLI::App app{"rogue_answerer"};
   uavplan::dds::NodeOptions options;
   options.profile = UAVPLAN_DEFAULT_PROFILE;
@@ -82,3 +83,7 @@ int main(int argc, char** argv) {
   while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   return 0;
 }
+}  // namespace
+
+// exit_process: no DDS goodbye (dds_node.hpp says why).
+int main(int argc, char** argv) { uavplan::dds::exit_process(run(argc, argv)); }

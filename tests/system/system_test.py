@@ -253,10 +253,14 @@ def kill_planner_mid_request(s):
     # islands when its heartbeats stopped, and answered with all it still
     # waited for.
     s.wait_log("estimator", r"planner-2 silent for -?\d+ ms: no longer waiting for its island", count=2)
-    s.wait_log("estimator", r"from planner-1 island \d+ \(2 of 2 islands\)")
+    s.wait_log("estimator", r"from planner-1 island \d+ \(2 of 4 islands\)")
     r = result(out_dir)
     check(r["islands"] == 2, f"expected the 2 islands of planner-1, got {r['islands']}")
     check(r["best_island"] in (0, 1), f"best island {r['best_island']} was planner-2's")
+    # Issue 27: labelled partial, with the islands that answered.
+    check(r["stop_reason"] == "partial" and r["islands_answered"] == [0, 1],
+          f"a partial answer not labelled so: {r['stop_reason']} {r.get('islands_answered')}")
+    check("partial: 2 of 4 islands answered (0, 1)" in stdout, f"the client does not say it is partial: {stdout}")
     print(f"result in {elapsed:.2f} s from {r['islands']} islands ({r['stop_reason']})", flush=True)
 
 
@@ -384,7 +388,7 @@ def frozen_mid_request(s):
     for the silent member and answers TIMEOUT, exit 4. Each thawed (SIGCONT), the system serves the next plan.
     Liveness checks: the times are printed, never asserted."""
     full_system(s, planners=1, islands=2)
-    for frozen, why in (("estimator", "TIMEOUT: no result before the deadline"),
+    for frozen, why in (("estimator", "has not been heard from for"),
                         ("planner-1", "TIMEOUT: no island answered")):
         out_dir = os.path.join(s.dir, "frozen-" + frozen)
         seen = len(re.findall(r"request \S+: islands", s.log("planner-1")))
