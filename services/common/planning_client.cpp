@@ -198,6 +198,42 @@ PlanOutcome PoolClient::plan(const mission::Mission& mission, const RequestOptio
   return out;
 }
 
+msg::PlanRequest PoolClient::request_for(const mission::Mission& mission, const RequestOptions& options) {
+  bool pushed = false;
+  std::string note;
+  msg::PlanRequest request = request_from_mission(mission, next_request_id(), client_id_, options.energy_ignored);
+  request.world_version(ensure_world(world_to_msg(mission), pushed, note));
+  request.compare(options.compare);
+  request.max_queue_s(options.max_queue_s);
+  return request;
+}
+
+bool PoolClient::submit(const msg::PlanRequest& request, std::string& why) {
+  if (requests_.matched() == 0 || !wait_for_service("energy-estimator", std::chrono::milliseconds(0))) {
+    why = wait_for_estimator();
+    if (!why.empty()) return false;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    sent_.insert(str(request.request_id()));
+  }
+  return requests_.write(request) || (why = "Fast DDS refused the sample", false);
+}
+
+std::map<std::string, msg::PlanResult> PoolClient::collect(const std::set<std::string>& ids, Clock::time_point until) {
+  std::unique_lock lock(mutex_);
+  changed_.wait_until(lock, until, [&] {
+    return std::any_of(ids.begin(), ids.end(), [&](const auto& id) { return results_.count(id) > 0; });
+  });
+  std::map<std::string, msg::PlanResult> got;
+  for (const auto& id : ids)
+    if (auto it = results_.find(id); it != results_.end()) {
+      got.emplace(id, std::move(it->second));
+      results_.erase(it);
+    }
+  return got;
+}
+
 double PoolClient::estimator_silence_s() const {
   double silence = INFINITY;
   for (const auto& [instance, s] : services_)

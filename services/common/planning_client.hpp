@@ -64,6 +64,17 @@ class PoolClient {
                        const std::atomic<bool>& cancel, const QueueFn& queued = {},
                        std::chrono::milliseconds slack = std::chrono::seconds(5));
 
+  /// A request for `mission` with a fresh id, naming the world to plan in
+  /// (pushed when it is not served): what plan sends.
+  msg::PlanRequest request_for(const mission::Mission& mission, const RequestOptions& options);
+  /// Writes `request` and returns at once (a load of many requests): false,
+  /// with `why`, when no estimator can take it.
+  bool submit(const msg::PlanRequest& request, std::string& why);
+  /// The results of submitted requests among `ids` that are here: waits
+  /// until one is, or `until`. Each is taken once.
+  std::map<std::string, msg::PlanResult> collect(const std::set<std::string>& ids,
+                                                 std::chrono::steady_clock::time_point until);
+
   /// Waits up to `timeout` for the comparator's report on `request_id`.
   std::optional<msg::ComparisonReport> comparison(const std::string& request_id, std::chrono::milliseconds timeout);
 

@@ -25,8 +25,12 @@ inline constexpr Spec kClearanceRequest{"uavplan/clearance/request", {true, true
 inline constexpr Spec kClearanceReply{"uavplan/clearance/reply", {true, true, 64}};
 inline constexpr Spec kPlanRequest{"uavplan/plan/request", {true, true, 256}};
 inline constexpr Spec kPlanCancel{"uavplan/plan/cancel", {true, true, 256}};
-inline constexpr Spec kPlanAssignment{"uavplan/plan/assignment", {true, true, 256, true}};
-inline constexpr Spec kPlanCandidate{"uavplan/plan/candidate", {true, true, 1024, true}};
+// Assignments and candidates are taken at once; the depth only covers what
+// a stalled or rejoining peer has still to acknowledge (an admitted request
+// holds at most a member's islands). Fast DDS preallocates every slot of
+// a history, so these depths are what a service's memory grows to.
+inline constexpr Spec kPlanAssignment{"uavplan/plan/assignment", {true, true, 64, true}};
+inline constexpr Spec kPlanCandidate{"uavplan/plan/candidate", {true, true, 128, true}};
 inline constexpr Spec kPlanResult{"uavplan/plan/result", {true, true, 256, true}};
 inline constexpr Spec kSetDefaultPlanner{"uavplan/pool/set_default", {true, true, 16}};
 inline constexpr Spec kComparison{"uavplan/compare/report", {true, true, 256, true}};

@@ -3,6 +3,9 @@
 add_executable(request_probe request_probe.cpp)
 target_link_libraries(request_probe PRIVATE uavplan_dds)
 uavplan_set_warnings(request_probe)
+add_executable(load_client load_client.cpp)
+target_link_libraries(load_client PRIVATE uavplan_dds)
+uavplan_set_warnings(load_client)
 add_executable(rogue_answerer rogue_answerer.cpp)
 target_link_libraries(rogue_answerer PRIVATE uavplan_dds)
 uavplan_set_warnings(rogue_answerer)
@@ -11,7 +14,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 foreach(case same-result-as-in-process kill-planner-mid-request late-planner-and-no-planners world-model-restart-and-no-world
              concurrent-clients bad-requests cancel swap-planners comparator-end-to-end multi-host late-estimator
              discovery-servers large-world security kill-world-model-mid-push forged-result ctrl-c
-             compare-without-a-report frozen-mid-request)
+             compare-without-a-report frozen-mid-request stray-results)
   add_test(NAME system.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/system_test.py --bin $<TARGET_FILE_DIR:uavplan>
                    --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml
@@ -31,3 +34,12 @@ add_test(NAME system.kill-planner-mid-request-shm
                  --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback.xml
                  kill-planner-mid-request)
 set_tests_properties(system.kill-planner-mid-request-shm PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)
+
+# Load (issue 27): counts and correctness asserted, times printed (load_test.py).
+foreach(case sixteen-clients flood estimator-stall churn memory)
+  add_test(NAME system.load.${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/load_test.py --bin $<TARGET_FILE_DIR:uavplan>
+                   --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml
+                   ${case})
+  set_tests_properties(system.load.${case} PROPERTIES TIMEOUT 300 LABELS system RUN_SERIAL TRUE)
+endforeach()

@@ -2,12 +2,18 @@
 // the forged result system.forged-result sends. It answers every request it
 // sees, before the real estimator can, with a path the client's own mission
 // refuses, and claims it is flyable. Written against the topics alone, as an
-// attacker on the plain profile would.
+// attacker on the plain profile would. `--mode stray` (system.stray-results)
+// answers a request id the client never sent, and repeats the estimator's
+// answers: what the client must count as stray, never take.
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <deque>
+#include <mutex>
+#include <set>
+#include <string>
 #include <thread>
 
 #include "dds_node.hpp"
@@ -65,22 +71,45 @@ int run(int argc, char** argv) {
   std::string mode = "through-trees";
   app.add_option("--domain", options.domain);
   app.add_option("--profile", options.profile);
-  app.add_option("--mode", mode)->check(CLI::IsMember({"through-trees", "elsewhere"}));
+  app.add_option("--mode", mode)->check(CLI::IsMember({"through-trees", "elsewhere", "stray"}));
   CLI11_PARSE(app, argc, argv);
 
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);
   uavplan::dds::Node node(options);
   auto results = node.writer<msg::PlanResult, msg::PlanResultPubSubType>(t::kPlanResult.name, t::kPlanResult.qos);
-  node.reader<msg::PlanRequest, msg::PlanRequestPubSubType>(t::kPlanRequest.name, t::kPlanRequest.qos,
-                                                            [&](const msg::PlanRequest& r, const auto&) {
-                                                              results.write(forged_answer(r, mode));
-                                                              std::printf("answered %s\n", r.request_id().c_str());
-                                                              std::fflush(stdout);
-                                                            });
+  // Answers go out from this thread, not from a reader's callback (a write
+  // to a topic this participant reads would come back into it).
+  std::mutex mutex;
+  std::deque<std::pair<msg::PlanResult, std::string>> outbox;
+  node.reader<msg::PlanRequest, msg::PlanRequestPubSubType>(
+      t::kPlanRequest.name, t::kPlanRequest.qos, [&](const msg::PlanRequest& r, const auto&) {
+        msg::PlanResult answer = forged_answer(r, mode);
+        if (mode == "stray") answer.request_id(r.request_id().to_string() + "-never-sent");
+        std::lock_guard lock(mutex);
+        outbox.emplace_back(answer, "answered " + r.request_id().to_string());
+      });
+  // The estimator's answers, once more each.
+  std::set<std::string> repeated;
+  if (mode == "stray")
+    node.reader<msg::PlanResult, msg::PlanResultPubSubType>(
+        t::kPlanResult.name, t::kPlanResult.qos, [&](const msg::PlanResult& r, const auto&) {
+          std::lock_guard lock(mutex);
+          if (r.member_id().to_string() == "rogue-answerer" || !repeated.insert(r.request_id().to_string()).second)
+            return;
+          outbox.emplace_back(r, "repeated " + r.request_id().to_string());
+        });
   std::printf("rogue ready\n");
   std::fflush(stdout);
-  while (!g_stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  while (!g_stop.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::lock_guard lock(mutex);
+    for (; !outbox.empty(); outbox.pop_front()) {
+      results.write(outbox.front().first);
+      std::printf("%s\n", outbox.front().second.c_str());
+      std::fflush(stdout);
+    }
+  }
   return 0;
 }
 }  // namespace

@@ -545,7 +545,7 @@ WRITERS = {
     "uavplan/pool/set_default": {"gcs"}, "uavplan/clearance/request": {"gcs"},
     "uavplan/world": {"world-model"}, "uavplan/world/set_reply": {"world-model"},
     "uavplan/clearance/reply": {"world-model"},
-    "uavplan/plan/assignment": {"estimator"}, "uavplan/plan/result": {"estimator"},
+    "uavplan/plan/assignment": {"estimator"}, "uavplan/plan/result": {"estimator"}, "uavplan/plan/status": {"estimator"},
     "uavplan/pool/default": {"estimator"},
     "uavplan/compare/report": {"comparator"},
     "uavplan/plan/migrants": {"planner"}, "uavplan/plan/candidate": {"planner"}, "uavplan/plan/feedback": {"planner"},
@@ -738,7 +738,7 @@ def security(s):
     check(out.returncode == 4 and "no energy estimator" in out.stderr,
           f"a participant without credentials got an answer: {out.returncode} {out.stderr}")
     print(f"no credentials: {out.stderr.strip().splitlines()[-1]}", flush=True)
-    check("participant(s) are on it: if they use DDS Security" in out.stderr,
+    check(re.search(r"participant\(s\) are on it, and \d+ of them use DDS Security", out.stderr),
           f"a client without credentials is not told why: {out.stderr}")
     refused = [n for n in ("world-model", "estimator", "planner-1") if "refused participant" in s.log(n)]
     print(f"logged the refusal: {refused}", flush=True)
@@ -943,6 +943,31 @@ def forged_result(s):
     check(out.returncode == 0 and os.path.exists(os.path.join(out_dir, "mission.waypoints")),
           f"the system stopped serving after the forgery: {out.returncode} {out.stderr}")
     check(all(s.alive(n) for n in ("world-model", "estimator", "planner-1")), "a service died")
+
+
+def stray_results(s):
+    """Issue 32: results addressed to a client for a request it never sent, or a second answer to one it did,
+    are counted (never taken): `plan --requests` says how many and exits 4. A rogue participant sends both
+    kinds; without it, none are counted."""
+    s.world_model(orchard())
+    s.estimator()
+    s.planner("planner-1", 1)
+    s.wait_planners(1)
+    # One island, 3,000 iterations: the three requests run one after the other, a few tenths of a second each,
+    # so the rogue's answers to the first come while the client still waits for the last.
+    small = ["--particles", "20", "--iterations", "3000", "--waypoints", "6", "--islands", "1"]
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--requests", "3", *small, "--out", os.path.join(s.dir, "clean"))
+    check(out.returncode == 0 and "requests 3, answered 3, stray or duplicate results 0" in out.stdout,
+          f"strays without a rogue: {out.returncode} {out.stdout} {out.stderr}")
+    s.start("rogue", [f"{args.bin}/rogue_answerer", "--mode", "stray"])
+    s.wait_log("rogue", "rogue ready")
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--requests", "3", *small, "--out", os.path.join(s.dir, "rogue"))
+    print(out.stdout.strip().splitlines()[-1], flush=True)
+    strays = re.search(r"requests 3, answered 3, stray or duplicate results (\d+)", out.stdout)
+    check(strays and int(strays.group(1)) >= 3, f"the stray results were not counted: {out.stdout} {out.stderr}")
+    check(out.returncode == 4, f"a client that got stray results exits 4: {out.returncode}")
+    for i in range(3):
+        check(result(os.path.join(s.dir, "rogue", f"request-{i}"))["algorithm"] == "gepso", f"request {i}: no plan")
 
 
 def read_pty(fd, until, timeout):

@@ -1,0 +1,180 @@
+#!/usr/bin/env python3
+"""Load tests (issue 27): the system under a GCS network's load, on loopback,
+each case on its own random DDS domain (system_test.py's System). Counts
+and correctness are asserted; times are printed, never asserted: the
+machine's two cores are shared.
+
+usage: load_test.py --bin DIR --examples DIR --profile FILE CASE"""
+import argparse, json, os, re, shutil, signal, subprocess, sys, time
+
+import system_test as st
+from system_test import System, check, fail, full_system, orchard, result
+
+SMALL = ["--particles", "20", "--iterations", "20", "--waypoints", "6", "--islands", "1"]
+
+
+def load_client(s, *argv):
+    """load_client on s's domain (argv: its options), started; its stdout is the summary."""
+    return subprocess.Popen(s.command([f"{st.args.bin}/load_client", orchard(), *argv]), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def summary(p, timeout, what):
+    out, err = st.finish(p, timeout, what)
+    lines = [l for l in out.splitlines() if l.startswith("{")]
+    check(lines, f"{what}: no summary: {out} {err}")
+    return json.loads(lines[-1]), p.returncode
+
+
+def no_aborts(s):
+    for name, p in s.procs.items():
+        check(p.poll() is None, f"{name} died: {p.returncode}")
+        check("Assertion" not in s.log(name), f"{name} asserted: {s.log(name)[-500:]}")
+
+
+def sixteen_clients(s):
+    """16 `uavplan plan --via dds` at once (16 participants) on 2 planners: each answered once, and each
+    answer the plan in-process planning makes of the same mission, seed and island count."""
+    full_system(s, planners=2, islands=1)
+    t0 = time.monotonic()
+    clients = [s.uavplan_async("plan", orchard(), "--via", "dds", *SMALL, "--seed", str(c + 1), "--out",
+                               os.path.join(s.dir, f"dds-{c}")) for c in range(16)]
+    outs = [st.finish(p, 180, f"client {c}") for c, p in enumerate(clients)]
+    print(f"16 clients answered in {time.monotonic() - t0:.1f} s", flush=True)
+    for c, (p, (out, err)) in enumerate(zip(clients, outs)):
+        check(p.returncode == 0, f"client {c}: exit {p.returncode}: {err}")
+        check("answered no request it sent" not in err, f"client {c}: stray results: {err}")
+    for c in range(16):
+        local = os.path.join(s.dir, f"local-{c}")
+        out = s.uavplan("plan", orchard(), *SMALL, "--seed", str(c + 1), "--out", local, dds=False)
+        check(out.returncode == 0, f"in process {c}: {out.stderr}")
+        a, b = result(os.path.join(s.dir, f"dds-{c}")), result(local)
+        for key in ("waypoints_enu", "J_total", "flyable"):
+            check(a[key] == b[key], f"client {c}: {key} differs: pool {a[key]} vs in process {b[key]}")
+    no_aborts(s)
+
+
+def flood(s):
+    """One client floods 500 requests in 10 s; each is answered exactly once (a plan or BUSY), and a
+    normal client that plans meanwhile is served within its deadline."""
+    full_system(s, planners=2, islands=1)
+    t0 = time.monotonic()
+    # 30,000 iterations: a plan takes about 0.6 s of an island, far longer than the 20 ms between two
+    # requests, so the queue fills.
+    flooder = load_client(s, "--count", "500", "--over", "10", "--iterations", "30000", "--deadline", "10",
+                          "--queue-wait", "5")
+    time.sleep(3)
+    normal = os.path.join(s.dir, "normal")
+    t1 = time.monotonic()
+    out = s.uavplan("plan", orchard(), "--via", "dds", *SMALL, "--out", normal, timeout=120)
+    print(f"the normal client: exit {out.returncode} in {time.monotonic() - t1:.1f} s during the flood", flush=True)
+    check(out.returncode == 0, f"the normal client was not served: {out.returncode} {out.stderr}")
+    check(result(normal)["stop_reason"] == "completed", f"not within its deadline: {result(normal)['stop_reason']}")
+    got, code = summary(flooder, 300, "the flood")
+    print(f"flood: {got} ({time.monotonic() - t0:.1f} s)", flush=True)
+    check(got["sent"] == 500 and got["answered"] == 500 and got["unanswered"] == 0 and got["stray_or_duplicate"] == 0,
+          f"not every request answered exactly once: {got}")
+    check(set(got["codes"]) <= {"NONE", "NO_VALID_PATH", "BUSY"}, f"answers other than a plan or BUSY: {got}")
+    check(got["codes"].get("BUSY", 0) > 0, f"a flood of 500 in 10 s on 2 islands was never told BUSY: {got}")
+    check(code == 0, f"load_client exit {code}")
+    no_aborts(s)
+
+
+def estimator_stall(s):
+    """The estimator stopped (SIGSTOP) for 10 s while requests come in: every request is answered exactly
+    once, and the system serves again within the DDS lease (3 s) and a second of the estimator's thaw."""
+    full_system(s, planners=2, islands=1)
+    traffic = load_client(s, "--count", "60", "--over", "15", "--deadline", "10")
+    time.sleep(3)
+    s.procs["estimator"].send_signal(signal.SIGSTOP)
+    time.sleep(10)
+    s.procs["estimator"].send_signal(signal.SIGCONT)
+    thawed = time.monotonic()
+    time.sleep(4)  # the lease and a second
+    after = os.path.join(s.dir, "after")
+    out = s.uavplan("plan", orchard(), "--via", "dds", *SMALL, "--out", after, timeout=120)
+    print(f"a plan 4 s after the thaw: exit {out.returncode}, answered {time.monotonic() - thawed:.1f} s after "
+          f"the thaw", flush=True)
+    check(out.returncode == 0, f"not served after the thaw: {out.returncode} {out.stderr}")
+    got, code = summary(traffic, 300, "the traffic")
+    print(f"traffic through the stall: {got}", flush=True)
+    check(got["sent"] == 60 and got["unanswered"] == 0 and got["stray_or_duplicate"] == 0 and code == 0,
+          f"not every request answered exactly once: {got}")
+    no_aborts(s)
+
+
+def churn(s):
+    """48 client participants at once, each one request, coming and going (Fast DDS 2.9.1 used to abort at
+    PDP.cpp:1140): every one answered exactly once, no process dies."""
+    full_system(s, planners=2, islands=1)
+    t0 = time.monotonic()
+    clients = [load_client(s, "--count", "1", "--seed", str(c + 1)) for c in range(48)]
+    codes = {}
+    for c, p in enumerate(clients):
+        got, code = summary(p, 300, f"client {c}")
+        check(code == 0 and got["answered"] == 1, f"client {c}: {got}")
+        for k, n in got["codes"].items():
+            codes[k] = codes.get(k, 0) + n
+    print(f"48 clients: {codes} in {time.monotonic() - t0:.1f} s", flush=True)
+    no_aborts(s)
+
+
+def rss_kb(pid):
+    with open(f"/proc/{pid}/status") as f:
+        return int(re.search(r"VmRSS:\s+(\d+) kB", f.read()).group(1))
+
+
+def memory(s):
+    """1,000 plans one after the other: the services' memory is flat (what grows per plan is bounded)."""
+    full_system(s, planners=2, islands=1)
+    names = ("world-model", "estimator", "planner-1", "planner-2")
+    p = subprocess.Popen(s.command([f"{st.args.bin}/load_client", orchard(), "--count", "1000", "--sequential",
+                                    "--particles", "10", "--iterations", "5", "--waypoints", "4"]),
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    samples = {}
+    t0 = time.monotonic()
+    for line in p.stderr:
+        m = re.match(r"done (\d+)", line)
+        if m:
+            samples[int(m.group(1))] = {n: rss_kb(s.procs[n].pid) for n in names}
+    got, code = summary(p, 600, "1,000 plans")
+    print(f"1,000 plans in {time.monotonic() - t0:.1f} s: {got['codes']}", flush=True)
+    check(code == 0 and got["answered"] == 1000, f"not every plan answered once: {got}")
+    for n in names:
+        series = [samples[k][n] for k in sorted(samples)]
+        print(f"{n}: RSS kB at 100..1000 plans: {series}", flush=True)
+        # Histories fill (KEEP_LAST depths) in the first few hundred plans; after that, flat: the last 500
+        # plans may add what allocator noise does, not 9 KB a plan (4.5 MB).
+        growth = samples[1000][n] - samples[500][n]
+        check(growth < 1024, f"{n} grew {growth} kB over the last 500 plans")
+    no_aborts(s)
+
+
+CASES = {"sixteen-clients": sixteen_clients, "flood": flood, "estimator-stall": estimator_stall, "churn": churn,
+         "memory": memory}
+
+
+def main():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--bin", required=True)
+    parser.add_argument("--examples", required=True)
+    parser.add_argument("--profile", required=True)
+    parser.add_argument("case", choices=sorted(CASES))
+    st.args = parser.parse_args()
+    s = System()
+    try:
+        CASES[st.args.case](s)
+    except AssertionError as e:
+        print(f"FAIL: {e}", flush=True)
+        for name in s.procs:
+            print(f"--- {name}.log (tail)\n" + "\n".join(s.log(name).splitlines()[-15:]), flush=True)
+        s.stop()
+        return 1
+    s.stop()
+    shutil.rmtree(s.dir, ignore_errors=True)
+    print(f"ok: {st.args.case}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
