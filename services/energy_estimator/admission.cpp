@@ -7,6 +7,7 @@
 
 #include "convert.hpp"
 #include "estimator.hpp"
+#include "uavplan/error.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/optim/registry.hpp"
@@ -43,14 +44,34 @@ std::optional<dds::Rejection> Estimator::check_in_world(const msg::PlanRequest& 
   return std::nullopt;
 }
 
+namespace {
+msg::ErrorCode code_for(ErrorKind kind) {
+  switch (kind) {
+    case ErrorKind::invalid_input:
+      return msg::INVALID_REQUEST;
+    case ErrorKind::start_outside:
+      return msg::START_OUTSIDE_MAP;
+    case ErrorKind::goal_outside:
+      return msg::GOAL_OUTSIDE_MAP;
+    case ErrorKind::start_occupied:
+      return msg::START_OCCUPIED;
+    case ErrorKind::goal_occupied:
+      return msg::GOAL_OCCUPIED;
+    case ErrorKind::invalid_planner:
+      return msg::INVALID_PLANNER;
+    case ErrorKind::no_route:
+      return msg::NO_VALID_PATH;
+  }
+  return msg::INVALID_REQUEST;
+}
+}  // namespace
+
 dds::Rejection Estimator::rejection_for(const std::exception_ptr& error) {
   try {
     std::rethrow_exception(error);
-  } catch (const planning::NoRouteError& e) {
-    return {msg::NO_VALID_PATH, e.what()};
-  } catch (const mission::MissionError& e) {
-    return {msg::INVALID_REQUEST, e.what()};
-  } catch (const std::invalid_argument& e) {  // an algorithm's options, seeding options
+  } catch (const Error& e) {  // core's one error shape: its kind says the code
+    return {code_for(e.kind()), e.what()};
+  } catch (const std::invalid_argument& e) {  // an algorithm's options (optim/), a seeding option
     return {msg::INVALID_PLANNER, e.what()};
   } catch (const std::bad_alloc&) {
     return {msg::INVALID_REQUEST, "the request needs more memory than this estimator has"};

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "convert.hpp"
+#include "uavplan/mission/limits.hpp"
 #include "uavplan/planning/presets.hpp"
 
 namespace uavplan::estimator {
@@ -101,7 +102,7 @@ void Estimator::on_world(const msg::WorldSnapshot& w) {
 }
 
 void Estimator::on_status(const msg::PlannerStatus& s) {
-  if (str(s.member_id()).empty() || s.islands() < 1 || s.islands() > 64) return;
+  if (str(s.member_id()).empty() || s.islands() < 1 || s.islands() > mission::limits::kMaxIslandsPerMember) return;
   std::lock_guard lock(mutex_);
   auto& m = members_[str(s.member_id())];
   m.islands = s.islands();
@@ -402,7 +403,8 @@ void Estimator::answer(const std::string& id, Round round, bool margin_dropped) 
   std::string message = best.cost.feasible ? "" : "no island found a feasible path";
   if (round.stop_reason == "partial")
     message += std::string(message.empty() ? "" : "; ") + "partial: " + std::to_string(round.answered.size()) + " of " +
-               std::to_string(round.assigned) + " islands answered";
+               std::to_string(round.assigned) + " islands answered" +
+               (round.stopped_by.empty() ? "" : ", stopped by the " + round.stopped_by);
   result.message(dds::bounded(message, 511));
   result.cost(dds::breakdown_to_msg(best.cost));
   result.battery_margin_j(mission.vehicle.energy.e_max_j - best.cost.energy_J);

@@ -64,6 +64,7 @@ class Estimator {
     std::vector<double> convergence;
     std::uint64_t evaluations = 0;
     std::string stop_reason;
+    std::string stopped_by;  ///< partial: what else stopped the islands that answered (deadline, canceled)
     std::vector<std::uint32_t> answered;
     std::uint32_t assigned = 0;
     std::string member;  ///< of the best island

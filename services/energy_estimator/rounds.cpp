@@ -146,7 +146,11 @@ void Estimator::score(const std::string& id) {
             wait_ms += c.migration_wait_ms();
             epochs += c.migration_epochs();
           }
-          if (candidates.size() < owner.size() && round.stop_reason == "completed") round.stop_reason = "partial";
+          // Partial above all: the answer is not what the request's islands would make (the message says the rest).
+          if (candidates.size() < owner.size()) {
+            round.stopped_by = round.stop_reason == "completed" ? "" : round.stop_reason;
+            round.stop_reason = "partial";
+          }
           round.migration_wait_ms_per_epoch = epochs > 0 ? wait_ms / static_cast<double>(epochs) : 0.0;
           const auto combined = island::combine_islands(std::move(runs));
           round.convergence = combined.convergence;

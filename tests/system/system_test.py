@@ -505,7 +505,9 @@ def discovery_servers(s):
         s.planner("planner-3", 1, host="compute2")  # joins while only the backup serves
         time.sleep(4.0)  # past the 3 s lease: what the primary's death would break is broken by now
         s.wait_planners(3, timeout=20, host="gcs")
-        out = s.uavplan("plan", orchard(), "--via", "dds", "--out", os.path.join(s.dir, "backup"), host="gcs")
+        # 5 islands: a request gets what it asks for (issue 27), and planner-3's is the fifth.
+        out = s.uavplan("plan", orchard(), "--via", "dds", "--islands", "5", "--out", os.path.join(s.dir, "backup"),
+                        host="gcs")
         check(out.returncode == 0 and result(os.path.join(s.dir, "backup"))["islands"] == 5,
               f"with the primary dead: {out.returncode} {out.stderr}")
         print("primary killed: the backup kept 3 planners (5 islands) together", flush=True)
@@ -514,7 +516,8 @@ def discovery_servers(s):
         s.kill("discovery-1")
         time.sleep(4.0)
         s.wait_planners(3, timeout=20, host="gcs")
-        out = s.uavplan("plan", orchard(), "--via", "dds", "--out", os.path.join(s.dir, "restart"), host="gcs")
+        out = s.uavplan("plan", orchard(), "--via", "dds", "--islands", "5", "--out", os.path.join(s.dir, "restart"),
+                        host="gcs")
         check(out.returncode == 0 and result(os.path.join(s.dir, "restart"))["islands"] == 5,
               f"after the primary's restart and the backup's death: {out.returncode} {out.stderr}")
         print("primary restarted, backup killed: the pool is whole", flush=True)
