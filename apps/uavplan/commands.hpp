@@ -19,6 +19,7 @@ Action add_evaluate_command(CLI::App& app);
 Action add_world_command(CLI::App& app);
 Action add_status_command(CLI::App& app);
 Action add_set_default_planner_command(CLI::App& app);
+Action add_set_world_command(CLI::App& app);
 Action add_launch_command(CLI::App& app);
 Action add_bench_command(CLI::App& app);
 Action add_energy_bench_command(CLI::App& app);

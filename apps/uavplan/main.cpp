@@ -79,6 +79,7 @@ int run(int argc, char** argv) {
   actions["world"] = add_world_command(app);
   actions["status"] = add_status_command(app);
   actions["set-default-planner"] = add_set_default_planner_command(app);
+  actions["set-world"] = add_set_world_command(app);
   actions["launch"] = add_launch_command(app);
   actions["bench"] = add_bench_command(app);
   actions["bench-energy"] = add_energy_bench_command(app);

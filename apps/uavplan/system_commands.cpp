@@ -1,4 +1,5 @@
-// `uavplan status` and `uavplan set-default-planner`: the pool as a GCS sees it.
+// `uavplan status`, `uavplan set-default-planner` and `uavplan set-world`:
+// the running system as a GCS operator sees it.
 #include <cstdio>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -7,6 +8,8 @@
 
 #include "commands.hpp"
 #include "planning_client.hpp"
+#include "uavplan/io/printable.hpp"
+#include "uavplan/mission/mission_loader.hpp"
 
 namespace uavplan::cli {
 
@@ -19,6 +22,7 @@ struct SystemArgs {
   double wait_s = 0;
   bool json = false;  // status: one JSON object on stdout
   std::string algorithm;
+  std::string mission;  // set-world: the mission file whose world to serve
 };
 
 void add_node_flags(CLI::App* cmd, SystemArgs& a) {
@@ -90,7 +94,41 @@ int run_set_default(const SystemArgs& a) {
   return kSuccess;
 }
 
+// The operator's update of a field the world model serves as its own
+// (docs/architecture.md, "Worlds"): replaces the world model's world of that
+// name, and every later plan of the field is planned in it.
+int run_set_world(const SystemArgs& a) {
+  const auto m = mission::load_mission_file(a.mission);
+  dds::PoolClient client(a.node);
+  const auto reply = client.push_world(dds::world_to_msg(m), std::chrono::seconds(10), true);
+  if (reply.code() == msg::TIMEOUT) {
+    std::fprintf(stderr, "uavplan: no world model answered on domain %d\n", a.node.domain);
+    return kSystemError;
+  }
+  if (reply.code() != msg::NONE) {
+    std::fprintf(stderr, "uavplan: the world model refused the world: %s: %s\n", dds::to_string(reply.code()),
+                 io::printable(str(reply.message())).c_str());
+    return reply.code() == msg::BUSY ? kSystemError : kBadInput;
+  }
+  std::printf("world '%s' v%llu is the world model's own (%zu obstacles): plans of the field use it\n",
+              io::printable(m.name).c_str(), static_cast<unsigned long long>(reply.version()),
+              m.world.obstacles.size());
+  return kSuccess;
+}
+
 }  // namespace
+
+Action add_set_world_command(CLI::App& app) {
+  auto a = std::make_shared<SystemArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "set-world",
+      "Make a mission file's world the world model's own for its field (the operator's update): plans of the "
+      "field use it, and clients' copies do not replace it");
+  add_node_flags(cmd, *a);
+  cmd->add_option("MISSION", a->mission, "Mission file (YAML) whose world (area, terrain, obstacles) to serve")
+      ->required();
+  return [a] { return exit_code_of([&] { return run_set_world(*a); }); };
+}
 
 Action add_status_command(CLI::App& app) {
   auto a = std::make_shared<SystemArgs>();

@@ -43,3 +43,12 @@ foreach(case sixteen-clients flood estimator-stall churn memory)
                    ${case})
   set_tests_properties(system.load.${case} PROPERTIES TIMEOUT 300 LABELS system RUN_SERIAL TRUE)
 endforeach()
+
+# Worlds by content and who owns them (worlds_test.py).
+foreach(case by-content owned-not-replaced)
+  add_test(NAME system.worlds.${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/worlds_test.py --bin $<TARGET_FILE_DIR:uavplan>
+                   --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml
+                   ${case})
+  set_tests_properties(system.worlds.${case} PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)
+endforeach()

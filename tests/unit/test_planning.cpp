@@ -13,6 +13,8 @@
 #include "uavplan/planning/path_problem.hpp"
 #include "uavplan/planning/planner.hpp"
 #include "uavplan/planning/planning_margin.hpp"
+#include "uavplan/planning/presets.hpp"
+#include "uavplan/planning/swarm_plan.hpp"
 #include "uavplan/planning/waypoint_acceptance.hpp"
 
 using namespace uavplan;
@@ -440,4 +442,43 @@ TEST(PlanningMargin, NoneAskedIsTheMissionItself) {
   EXPECT_EQ(searched.margin_m, 0.0);
   EXPECT_EQ(searched.mission.world.obstacles[0].radius, 1.0);
   EXPECT_TRUE(searched.routes.empty());
+}
+
+// Issue 32: the routes are computed once per request (by the estimator) and
+// a pool member rebuilds the plan from what the assignment carries: the
+// margin kept and the seeding routes' polylines. Its search must be the one
+// in-process planning runs, or the pool's result is another plan.
+TEST(SwarmPlan, AMemberRebuildsThePreparedPlanWithoutComputingRoutes) {
+  auto m = orchard();
+  m.planner = planning::with_preset(m.planner, planning::kDefaultPreset, true);  // margin and seeds on
+  m.planner.waypoints = 0;                                                       // auto
+  const auto prepared = planning::prepare_swarm(m, false);
+  ASSERT_GT(prepared.mission.planner.waypoints, 0);
+  ASSERT_FALSE(prepared.seeds.empty());
+  std::vector<planning::ReferenceRoute> wire;  // only the polylines cross DDS
+  for (const auto& r : prepared.seeds) wire.push_back({0, r.polyline, true, 0});
+  const auto rebuilt = planning::swarm_plan_from(prepared.mission, prepared.searched.margin_m, wire, false);
+  const planning::SwarmSearch local(prepared), member(rebuilt);
+  EXPECT_EQ(local.settings().seeds, member.settings().seeds);
+  EXPECT_EQ(local.problem().lower(), member.problem().lower());
+  EXPECT_EQ(local.problem().upper(), member.problem().upper());
+  ASSERT_EQ(prepared.searched.mission.world.obstacles.size(), rebuilt.searched.mission.world.obstacles.size());
+  for (std::size_t i = 0; i < rebuilt.searched.mission.world.obstacles.size(); ++i)
+    EXPECT_EQ(prepared.searched.mission.world.obstacles[i].radius, rebuilt.searched.mission.world.obstacles[i].radius);
+  const auto x = local.problem().initial_guess();
+  EXPECT_EQ(local.problem().evaluate(x.data()), member.problem().evaluate(x.data()));
+}
+
+TEST(SwarmPlan, TheMarginFallbackIsOneRule) {
+  auto m = orchard();
+  m.planner = planning::with_preset(m.planner, planning::kDefaultPreset, true);
+  const auto plan = planning::prepare_swarm(m, false);
+  cost::CostBreakdown unflyable;
+  unflyable.flyable = false;
+  EXPECT_TRUE(planning::needs_hard_round(plan, unflyable));
+  const auto hard = planning::hard_round(plan);
+  EXPECT_EQ(hard.searched.margin_m, 0);
+  EXPECT_EQ(planning::planning_margin_m(hard.mission), 0);
+  // Without a margin asked for, there is no second round at all.
+  EXPECT_FALSE(planning::needs_hard_round(hard, unflyable));
 }
