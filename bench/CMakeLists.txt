@@ -19,3 +19,12 @@ target_link_libraries(uavplan_fcl_study PRIVATE uavplan::core fcl)
 target_include_directories(uavplan_fcl_study PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)  # clearance_segments.hpp
 target_compile_definitions(uavplan_fcl_study PRIVATE UAVPLAN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
 uavplan_set_warnings(uavplan_fcl_study)
+
+# The pool under load: throughput and latency against clients and planners
+# (issue 27). Starts the services and tests/system/load_client processes.
+add_executable(uavplan_bench_load bench_load.cpp)
+target_link_libraries(uavplan_bench_load PRIVATE nlohmann_json::nlohmann_json benchmark::benchmark_main)
+target_compile_definitions(uavplan_bench_load PRIVATE UAVPLAN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples"
+  UAVPLAN_DEFAULT_PROFILE="${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml")
+add_dependencies(uavplan_bench_load load_client uavplan uavplan-world-model uavplan-energy-estimator uavplan-planner)
+uavplan_set_warnings(uavplan_bench_load)

@@ -16,6 +16,7 @@
 
 #include "convert.hpp"
 #include "planning_client.hpp"
+#include "service_main.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/planning/presets.hpp"
 
@@ -72,10 +73,12 @@ int run(int argc, char** argv) {
   std::vector<double> latency_s;
   std::string why;
   const auto began = Clock::now();
+  std::uint64_t first_sent_ms = 0, last_answer_ms = 0;  // wall clock: comparable across clients
   const auto take = [&](const std::map<std::string, msg::PlanResult>& got) {
     for (const auto& [id, r] : got) {
       answers.emplace(id, r);
       latency_s.push_back(std::chrono::duration<double>(Clock::now() - sent.at(id)).count());
+      last_answer_ms = dds::now_ms();
     }
   };
   for (int i = 0; i < count; ++i) {
@@ -87,6 +90,7 @@ int run(int argc, char** argv) {
           began + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(over_s * i / count)));
     if (!client.submit(request, why)) break;
     sent[id] = Clock::now();
+    if (first_sent_ms == 0) first_sent_ms = dds::now_ms();
     if (sequential) take(client.collect({id}, Clock::now() + std::chrono::seconds(static_cast<int>(wait_s))));
     // The answers that came meanwhile, timed now.
     std::set<std::string> open;
@@ -124,6 +128,9 @@ int run(int argc, char** argv) {
                               {"total_s", total_s},
                               {"latency_p50_s", quantile(latency_s, 0.5)},
                               {"latency_p95_s", quantile(latency_s, 0.95)},
+                              {"latencies_s", latency_s},
+                              {"first_sent_ms", first_sent_ms},
+                              {"last_answer_ms", last_answer_ms},
                               {"error", why}};
   std::printf("%s\n", out.dump().c_str());
   const bool once = static_cast<int>(sent.size()) == count && waiting.empty() && client.stray_results() == 0;
