@@ -36,23 +36,26 @@ constexpr auto kAloneWait = std::chrono::seconds(6);
 constexpr auto kDiscoveryWait = std::chrono::seconds(30);
 }  // namespace
 
+template <class Into, class Apply>
+void PoolClient::keep(Into& into, Apply&& apply) {
+  std::lock_guard lock(mutex_);
+  apply(into);
+  changed_.notify_all();
+}
+
 PoolClient::PoolClient(const NodeOptions& options)
     : client_id_(random_client_id()),
       node_(options),
       set_world_(node_.writer<msg::SetWorld, msg::SetWorldPubSubType>(t::kSetWorld.name, t::kSetWorld.qos)),
       requests_(node_.writer<msg::PlanRequest, msg::PlanRequestPubSubType>(t::kPlanRequest.name, t::kPlanRequest.qos)),
-      cancels_(node_.writer<msg::CancelRequest, msg::CancelRequestPubSubType>(t::kPlanCancel.name, t::kPlanCancel.qos)),
-      set_default_(node_.writer<msg::SetDefaultPlanner, msg::SetDefaultPlannerPubSubType>(t::kSetDefaultPlanner.name,
-                                                                                          t::kSetDefaultPlanner.qos)),
-      clearance_requests_(node_.writer<msg::ClearanceRequest, msg::ClearanceRequestPubSubType>(
-          t::kClearanceRequest.name, t::kClearanceRequest.qos)) {
-  const auto keep = [this](auto& into, auto&& apply) {
-    std::lock_guard lock(mutex_);
-    apply(into);
-    changed_.notify_all();
-  };
+      cancels_(
+          node_.writer<msg::CancelRequest, msg::CancelRequestPubSubType>(t::kPlanCancel.name, t::kPlanCancel.qos)) {
+  // What every plan needs; the rest (the pool's members and default, the
+  // comparator's reports, clearance queries) only when asked for: every
+  // endpoint of a client is announced to every participant of the domain,
+  // and dozens of clients starting at once make that the load.
   node_.reader<msg::WorldSnapshot, msg::WorldSnapshotPubSubType>(t::kWorld.name, t::kWorld.qos,
-                                                                 [=, this](const msg::WorldSnapshot& w, const auto&) {
+                                                                 [this](const msg::WorldSnapshot& w, const auto&) {
                                                                    keep(worlds_, [&](auto& m) {
                                                                      m[w.version()] = w;
                                                                      while (m.size() > 2 * msg::MAX_WORLDS)
@@ -60,17 +63,13 @@ PoolClient::PoolClient(const NodeOptions& options)
                                                                    });
                                                                  });
   node_.reader<msg::SetWorldReply, msg::SetWorldReplyPubSubType>(
-      t::kSetWorldReply.name, t::kSetWorldReply.qos, [=, this](const msg::SetWorldReply& r, const auto&) {
+      t::kSetWorldReply.name, t::kSetWorldReply.qos, [this](const msg::SetWorldReply& r, const auto&) {
         if (str(r.client_id()) == client_id_) keep(set_replies_, [&](auto& m) { m[str(r.request_id())] = r; });
-      });
-  node_.reader<msg::ClearanceReply, msg::ClearanceReplyPubSubType>(
-      t::kClearanceReply.name, t::kClearanceReply.qos, [=, this](const msg::ClearanceReply& r, const auto&) {
-        if (r.client_id() == client_id_) keep(clearance_replies_, [&](auto& m) { m[str(r.request_id())] = r; });
       });
   node_.reader<msg::PlanResult, msg::PlanResultPubSubType>(
       t::kPlanResult.name, t::kPlanResult.qos, [this](const msg::PlanResult& r, const auto&) { on_result(r); });
   node_.reader<msg::PlanStatus, msg::PlanStatusPubSubType>(t::kPlanStatus.name, t::kPlanStatus.qos,
-                                                           [=, this](const msg::PlanStatus& s, const auto&) {
+                                                           [this](const msg::PlanStatus& s, const auto&) {
                                                              if (str(s.client_id()) == client_id_)
                                                                keep(statuses_, [&](auto& m) {
                                                                  if (sent_.count(str(s.request_id())))
@@ -78,30 +77,40 @@ PoolClient::PoolClient(const NodeOptions& options)
                                                                });
                                                            });
   node_.reader<msg::IslandFeedback, msg::IslandFeedbackPubSubType>(
-      t::kFeedback.name, t::kFeedback.qos, [=, this](const msg::IslandFeedback& f, const auto&) {
+      t::kFeedback.name, t::kFeedback.qos, [this](const msg::IslandFeedback& f, const auto&) {
         if (str(f.client_id()) == client_id_)
           keep(feedback_, [&](auto& m) {
             if (sent_.count(str(f.request_id()))) m[str(f.request_id())][f.island()] = {f.iteration(), f.best_cost()};
           });
       });
-  node_.reader<msg::PlannerStatus, msg::PlannerStatusPubSubType>(
-      t::kPoolStatus.name, t::kPoolStatus.qos, [=, this](const msg::PlannerStatus& s, const auto&) {
-        keep(planners_, [&](auto& m) { m[str(s.member_id())] = s; });
-      });
   node_.reader<msg::ServiceStatus, msg::ServiceStatusPubSubType>(t::kServiceStatus.name, t::kServiceStatus.qos,
-                                                                 [=, this](const msg::ServiceStatus& s, const auto&) {
+                                                                 [this](const msg::ServiceStatus& s, const auto&) {
                                                                    keep(services_, [&](auto& m) {
                                                                      m[str(s.instance())] = s;
                                                                      heard_[str(s.instance())] = Clock::now();
                                                                    });
                                                                  });
-  node_.reader<msg::ComparisonReport, msg::ComparisonReportPubSubType>(
-      t::kComparison.name, t::kComparison.qos, [=, this](const msg::ComparisonReport& r, const auto&) {
-        if (str(r.client_id()) == client_id_) keep(comparisons_, [&](auto& m) { m[str(r.request_id())] = r; });
-      });
-  node_.reader<msg::DefaultPlanner, msg::DefaultPlannerPubSubType>(
-      t::kDefaultPlanner.name, t::kDefaultPlanner.qos,
-      [=, this](const msg::DefaultPlanner& d, const auto&) { keep(default_, [&](auto& v) { v = d; }); });
+}
+
+void PoolClient::watch_pool() {
+  std::call_once(pool_watched_, [this] {
+    node_.reader<msg::PlannerStatus, msg::PlannerStatusPubSubType>(
+        t::kPoolStatus.name, t::kPoolStatus.qos, [this](const msg::PlannerStatus& s, const auto&) {
+          keep(planners_, [&](auto& m) { m[str(s.member_id())] = s; });
+        });
+    node_.reader<msg::DefaultPlanner, msg::DefaultPlannerPubSubType>(
+        t::kDefaultPlanner.name, t::kDefaultPlanner.qos,
+        [this](const msg::DefaultPlanner& d, const auto&) { keep(default_, [&](auto& v) { v = d; }); });
+  });
+}
+
+void PoolClient::watch_comparisons() {
+  std::call_once(comparisons_watched_, [this] {
+    node_.reader<msg::ComparisonReport, msg::ComparisonReportPubSubType>(
+        t::kComparison.name, t::kComparison.qos, [this](const msg::ComparisonReport& r, const auto&) {
+          if (str(r.client_id()) == client_id_) keep(comparisons_, [&](auto& m) { m[str(r.request_id())] = r; });
+        });
+  });
 }
 
 void PoolClient::on_result(const msg::PlanResult& r) {
@@ -171,7 +180,6 @@ std::string PoolClient::wait_for_estimator() {
       std::string heard;
       for (const auto& [instance, s] : services_)
         if (fresh(s.heartbeat())) heard += (heard.empty() ? "" : ", ") + str(s.service());
-      if (!planners_.empty()) heard += (heard.empty() ? "" : ", ") + std::to_string(planners_.size()) + " planner(s)";
       const std::string after = std::to_string(static_cast<int>(seconds(waited))) + " s";
       if (others == 0) return "no energy estimator is running on this domain (no other participant in " + after + ")";
       if (up)
@@ -194,6 +202,7 @@ PlanOutcome PoolClient::plan(const mission::Mission& mission, const RequestOptio
   request.world_version(out.world_version);
   request.compare(options.compare);
   request.max_queue_s(options.max_queue_s);
+  if (options.compare) watch_comparisons();
   out.result = send(request, progress, cancel, queued, slack);
   return out;
 }
@@ -360,6 +369,14 @@ msg::SetWorldReply PoolClient::push_world(const msg::WorldData& world, std::chro
 msg::ClearanceReply PoolClient::clearance(const Path& path, double safety_radius_m, std::chrono::milliseconds timeout,
                                           std::uint64_t world_version) {
   msg::ClearanceRequest request;
+  std::call_once(clearance_watched_, [this] {
+    node_.reader<msg::ClearanceReply, msg::ClearanceReplyPubSubType>(
+        t::kClearanceReply.name, t::kClearanceReply.qos, [this](const msg::ClearanceReply& r, const auto&) {
+          if (r.client_id() == client_id_) keep(clearance_replies_, [&](auto& m) { m[str(r.request_id())] = r; });
+        });
+    clearance_requests_.emplace(node_.writer<msg::ClearanceRequest, msg::ClearanceRequestPubSubType>(
+        t::kClearanceRequest.name, t::kClearanceRequest.qos));
+  });
   request.safety_radius_m(safety_radius_m);
   request.world_version(world_version);
   for (const Vec3& p : path) {
@@ -369,10 +386,11 @@ msg::ClearanceReply PoolClient::clearance(const Path& path, double safety_radius
     q.z(p.z());
     request.path().push_back(q);
   }
-  return ask(clearance_requests_, std::move(request), clearance_replies_, timeout);
+  return ask(*clearance_requests_, std::move(request), clearance_replies_, timeout);
 }
 
 PoolView PoolClient::view(std::chrono::milliseconds listen) {
+  watch_pool();
   std::this_thread::sleep_for(listen);
   std::lock_guard lock(mutex_);
   PoolView v;
@@ -386,6 +404,7 @@ PoolView PoolClient::view(std::chrono::milliseconds listen) {
 
 std::optional<msg::ComparisonReport> PoolClient::comparison(const std::string& request_id,
                                                             std::chrono::milliseconds timeout) {
+  watch_comparisons();
   std::unique_lock lock(mutex_);
   if (!changed_.wait_for(lock, timeout, [&] { return comparisons_.count(request_id) > 0; })) return std::nullopt;
   return comparisons_.at(request_id);
@@ -401,11 +420,16 @@ bool PoolClient::wait_for_service(const std::string& service, std::chrono::milli
 }
 
 bool PoolClient::set_default_planner(const std::string& algorithm, std::chrono::milliseconds timeout) {
-  if (!set_default_.wait_for_readers(1, std::chrono::seconds(3))) return false;
+  watch_pool();
+  std::call_once(set_default_made_, [this] {
+    set_default_.emplace(node_.writer<msg::SetDefaultPlanner, msg::SetDefaultPlannerPubSubType>(
+        t::kSetDefaultPlanner.name, t::kSetDefaultPlanner.qos));
+  });
+  if (!set_default_->wait_for_readers(1, std::chrono::seconds(3))) return false;
   msg::SetDefaultPlanner r;
   r.request_id(next_request_id());
   r.algorithm(algorithm);
-  set_default_.write(r);
+  set_default_->write(r);
   std::unique_lock lock(mutex_);
   return changed_.wait_for(
       lock, timeout, [&] { return default_ && str(default_->algorithm()) == algorithm && default_->version() > 0; });

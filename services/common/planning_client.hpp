@@ -119,6 +119,12 @@ class PoolClient {
             std::chrono::milliseconds timeout);
   std::string next_request_id();
   void on_result(const msg::PlanResult& result);
+  /// Under the mutex: `apply(into)`, then wake the waiters.
+  template <class Into, class Apply>
+  void keep(Into& into, Apply&& apply);
+  /// Readers made on first use (see the constructor).
+  void watch_pool();
+  void watch_comparisons();
   /// Seconds since the estimator's last heartbeat (infinity: never heard). Mutex held.
   [[nodiscard]] double estimator_silence_s() const;
 
@@ -144,8 +150,9 @@ class PoolClient {
   Writer<msg::SetWorld> set_world_;
   Writer<msg::PlanRequest> requests_;
   Writer<msg::CancelRequest> cancels_;
-  Writer<msg::SetDefaultPlanner> set_default_;
-  Writer<msg::ClearanceRequest> clearance_requests_;
+  std::once_flag pool_watched_, comparisons_watched_, clearance_watched_, set_default_made_;
+  std::optional<Writer<msg::SetDefaultPlanner>> set_default_;
+  std::optional<Writer<msg::ClearanceRequest>> clearance_requests_;
   std::map<std::string, msg::ClearanceReply> clearance_replies_;
   std::map<std::string, msg::ComparisonReport> comparisons_;
 };

@@ -42,11 +42,14 @@ inline constexpr Spec kMigrants{"uavplan/plan/migrants", {true, false, 1024}};
 inline constexpr Spec kFeedback{"uavplan/plan/feedback", {false, false, 64}};
 // Where a queued request stands, about once a second: a lost one is followed by the next.
 inline constexpr Spec kPlanStatus{"uavplan/plan/status", {false, false, 64}};
-// Heartbeats (every 250 ms); a member silent for 1.5 s counts as gone.
+// Heartbeats (every 250 ms); a member silent for 3 s, the DDS lease, counts
+// as gone. (1.5 s was too little: with dozens of clients discovering at once
+// on two cores, a planner's heartbeat write took up to 0.5 s, and whole
+// pools were given up on.)
 inline constexpr Spec kPoolStatus{"uavplan/pool/status", {false, false, 8}};
 inline constexpr Spec kServiceStatus{"uavplan/service/status", {false, false, 8}};
 
 inline constexpr auto kHeartbeatPeriod = std::chrono::milliseconds(250);
-inline constexpr auto kMemberTimeout = std::chrono::milliseconds(1500);
+inline constexpr auto kMemberTimeout = std::chrono::milliseconds(3000);
 
 }  // namespace uavplan::dds::topics

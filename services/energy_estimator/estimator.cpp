@@ -302,6 +302,7 @@ void Estimator::drop_lost_members(Clock::time_point now) {
                        ? -1
                        : std::chrono::duration_cast<std::chrono::milliseconds>(now - m->second.last_seen).count(),
                    it->first);
+      q.lost.insert(it->second);
       it = q.awaited.erase(it);
     }
     if (q.awaited.empty() || now >= q.deadline) complete.push_back(id);
@@ -331,14 +332,19 @@ void Estimator::sweep() {
     reject(e.id, msg::BUSY,
            "waited " + std::to_string(static_cast<int>(seconds(now - e.arrived))) +
                " s in the queue and was not admitted: the pool is busy; send it again later");
-  if (now - started_ >= kDiscoveryGrace) {
-    std::vector<std::string> unserved;
-    for (const auto* e : queue_.in_order())
-      if (capacity(str(requests_.at(e->id).request.planner().algorithm()), now) == 0) unserved.push_back(e->id);
-    for (const auto& id : unserved)
-      reject(id, msg::NO_PLANNERS,
-             "no live planner runs '" + str(requests_.at(id).request.planner().algorithm()) + "'");
+  // NO_PLANNERS only when no planner for it has been heard for a while: a
+  // heartbeat late under a heavy load is no pool gone.
+  for (const auto& [id, m] : members_)
+    if (m.live(now))
+      for (const auto& algorithm : m.algorithms) capacity_seen_[algorithm] = now;
+  std::vector<std::string> unserved;
+  for (const auto* e : queue_.in_order()) {
+    const auto seen = capacity_seen_.find(str(requests_.at(e->id).request.planner().algorithm()));
+    const auto since = std::max(started_, seen == capacity_seen_.end() ? started_ : seen->second);
+    if (now - since >= kDiscoveryGrace) unserved.push_back(e->id);
   }
+  for (const auto& id : unserved)
+    reject(id, msg::NO_PLANNERS, "no live planner runs '" + str(requests_.at(id).request.planner().algorithm()) + "'");
   // Routes still being computed at the deadline: the worker's plan will find the request answered.
   std::vector<std::string> late;
   for (const auto& [id, q] : requests_)

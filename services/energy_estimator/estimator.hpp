@@ -88,6 +88,7 @@ class Estimator {
     std::map<int, std::string> awaited;  ///< island -> member, for islands whose candidate has not come
     std::map<int, std::string> owner;    ///< every island of the round -> its member
     std::map<int, msg::IslandCandidate> candidates;
+    std::set<std::string> lost;  ///< members given up on in this round (silent past kMemberTimeout)
     std::optional<Round> first;  ///< the margin round, while the hard one runs
     Clock::time_point last_status;
   };
@@ -153,6 +154,8 @@ class Estimator {
   /// Answered request ids, until a replay of them would be stale anyway.
   std::map<std::string, Clock::time_point> answered_;
   std::uint64_t jobs_ = 0;
+  /// When a live planner last ran each algorithm (NO_PLANNERS after kDiscoveryGrace without).
+  std::map<std::string, Clock::time_point> capacity_seen_;
   Clock::time_point started_ = Clock::now();     // or the end of a pause (discount_own_pause)
   Clock::time_point last_awake_ = Clock::now();  // discount_own_pause
   std::string default_planner_name_;

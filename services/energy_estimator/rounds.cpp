@@ -89,6 +89,7 @@ void Estimator::assign(Request& q, std::shared_ptr<const planning::SwarmPlan> pl
   q.awaited.clear();
   q.owner.clear();
   q.candidates.clear();
+  q.lost.clear();
   std::uint32_t next = 0;
   for (const auto& [member, count] : q.slots) {  // sorted by id: every run numbers the ring the same way
     const auto m = members_.find(member);
@@ -119,56 +120,60 @@ void Estimator::assign(Request& q, std::shared_ptr<const planning::SwarmPlan> pl
 void Estimator::score(const std::string& id) {
   Request& q = requests_.at(id);
   q.stage = Stage::scoring;
-  run_on_worker(
-      [this, id, job = q.job, plan = q.plan, candidates = q.candidates, owner = q.owner, started = q.round_started] {
-        Round round;
-        round.assigned = static_cast<std::uint32_t>(owner.size());
-        round.wall_s = std::chrono::duration<double>(Clock::now() - started).count();
-        std::optional<dds::Rejection> failed;
-        if (candidates.empty()) {
-          failed = dds::Rejection{msg::TIMEOUT, "no island answered before the deadline"};
-        } else {
-          std::vector<planning::IslandBest> bests;
-          std::vector<island::IslandResult> runs;
-          round.stop_reason = "completed";
-          double wait_ms = 0;
-          std::uint64_t epochs = 0;
-          for (const auto& [island, c] : candidates) {
-            bests.emplace_back(island, c.x());
-            island::IslandResult run;
-            run.index = island;
-            run.run.convergence = c.convergence();
-            run.run.evaluations = c.evaluations();
-            run.run.best = {c.x(), c.cost()};
-            runs.push_back(std::move(run));
-            round.answered.push_back(static_cast<std::uint32_t>(island));
-            if (str(c.stop_reason()) != "completed") round.stop_reason = str(c.stop_reason());
-            wait_ms += c.migration_wait_ms();
-            epochs += c.migration_epochs();
-          }
-          // Partial above all: the answer is not what the request's islands would make (the message says the rest).
-          if (candidates.size() < owner.size()) {
-            round.stopped_by = round.stop_reason == "completed" ? "" : round.stop_reason;
-            round.stop_reason = "partial";
-          }
-          round.migration_wait_ms_per_epoch = epochs > 0 ? wait_ms / static_cast<double>(epochs) : 0.0;
-          const auto combined = island::combine_islands(std::move(runs));
-          round.convergence = combined.convergence;
-          round.evaluations = combined.evaluations;
-          try {
-            round.best = planning::finish_swarm(*plan, bests);
-            round.member = str(candidates.at(round.best.island).member_id());
-          } catch (...) {
-            failed = rejection_for(std::current_exception());
-          }
-        }
-        std::lock_guard lock(mutex_);
-        const auto it = requests_.find(id);
-        if (it == requests_.end() || it->second.job != job) return;
-        if (failed && it->second.first) return answer(id, *it->second.first, false);
-        if (failed) return reject(id, failed->code, failed->message);
-        finish_round(id, job, std::move(round));
-      });
+  run_on_worker([this, id, job = q.job, plan = q.plan, candidates = q.candidates, owner = q.owner,
+                 started = q.round_started, lost = q.lost] {
+    Round round;
+    round.assigned = static_cast<std::uint32_t>(owner.size());
+    round.wall_s = std::chrono::duration<double>(Clock::now() - started).count();
+    std::optional<dds::Rejection> failed;
+    if (candidates.empty() && !lost.empty()) {
+      std::string names;
+      for (const auto& m : lost) names += (names.empty() ? "" : ", ") + m;
+      failed = dds::Rejection{msg::NO_PLANNERS, "every planner running its islands went silent (" + names + ")"};
+    } else if (candidates.empty()) {
+      failed = dds::Rejection{msg::TIMEOUT, "no island answered before the deadline"};
+    } else {
+      std::vector<planning::IslandBest> bests;
+      std::vector<island::IslandResult> runs;
+      round.stop_reason = "completed";
+      double wait_ms = 0;
+      std::uint64_t epochs = 0;
+      for (const auto& [island, c] : candidates) {
+        bests.emplace_back(island, c.x());
+        island::IslandResult run;
+        run.index = island;
+        run.run.convergence = c.convergence();
+        run.run.evaluations = c.evaluations();
+        run.run.best = {c.x(), c.cost()};
+        runs.push_back(std::move(run));
+        round.answered.push_back(static_cast<std::uint32_t>(island));
+        if (str(c.stop_reason()) != "completed") round.stop_reason = str(c.stop_reason());
+        wait_ms += c.migration_wait_ms();
+        epochs += c.migration_epochs();
+      }
+      // Partial above all: the answer is not what the request's islands would make (the message says the rest).
+      if (candidates.size() < owner.size()) {
+        round.stopped_by = round.stop_reason == "completed" ? "" : round.stop_reason;
+        round.stop_reason = "partial";
+      }
+      round.migration_wait_ms_per_epoch = epochs > 0 ? wait_ms / static_cast<double>(epochs) : 0.0;
+      const auto combined = island::combine_islands(std::move(runs));
+      round.convergence = combined.convergence;
+      round.evaluations = combined.evaluations;
+      try {
+        round.best = planning::finish_swarm(*plan, bests);
+        round.member = str(candidates.at(round.best.island).member_id());
+      } catch (...) {
+        failed = rejection_for(std::current_exception());
+      }
+    }
+    std::lock_guard lock(mutex_);
+    const auto it = requests_.find(id);
+    if (it == requests_.end() || it->second.job != job) return;
+    if (failed && it->second.first) return answer(id, *it->second.first, false);
+    if (failed) return reject(id, failed->code, failed->message);
+    finish_round(id, job, std::move(round));
+  });
 }
 
 void Estimator::finish_round(const std::string& id, const std::string&, Round round) {

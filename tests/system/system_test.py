@@ -389,7 +389,8 @@ def frozen_mid_request(s):
     Liveness checks: the times are printed, never asserted."""
     full_system(s, planners=1, islands=2)
     for frozen, why in (("estimator", "has not been heard from for"),
-                        ("planner-1", "TIMEOUT: no island answered")):
+                        ("planner-1", r"NO_PLANNERS: every planner running its islands went silent|"
+                                      r"TIMEOUT: no island answered before the deadline")):
         out_dir = os.path.join(s.dir, "frozen-" + frozen)
         seen = len(re.findall(r"request \S+: islands", s.log("planner-1")))
         client = s.uavplan_async("plan", orchard(), "--via", "dds", "--iterations", "1000000", "--deadline", "3",
@@ -404,7 +405,7 @@ def frozen_mid_request(s):
         print(f"{frozen} frozen: the client gave up {time.monotonic() - t0:.1f} s later (deadline 3 s): "
               f"{stderr.strip().splitlines()[-1:]}", flush=True)
         check(client.returncode == 4, f"{frozen} frozen: expected exit 4: {client.returncode} {stderr}")
-        check(why in stderr, f"{frozen} frozen: no message that says why: {stderr}")
+        check(re.search(why, stderr), f"{frozen} frozen: no message that says why: {stderr}")
         check(not os.path.exists(os.path.join(out_dir, "result.json")), f"{frozen} frozen: files without a result")
         check(s.alive("estimator") and s.alive("planner-1"), "a service died")
         s.wait_planners(1)
@@ -1026,7 +1027,7 @@ def late_planner_and_no_planners(s):
     check(result(out_dir)["islands"] == 3, f"the late planner did not take part: {result(out_dir)['islands']} islands")
     s.kill("planner-1")
     s.kill("planner-late")
-    time.sleep(2.0)  # heartbeats stop; members count as gone after 1.5 s
+    time.sleep(3.5)  # heartbeats stop; members count as gone after 3 s
     t0 = time.monotonic()
     out = s.uavplan("plan", orchard(), "--via", "dds", "--out", out_dir)
     elapsed = time.monotonic() - t0
