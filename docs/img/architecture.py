@@ -59,12 +59,13 @@ def main():
     s += line([(160, 255), (160, 90), (480, 90)]) + label(172, 82, "world/set, clearance/request")
     s += line([(480, 120), (190, 120), (190, 255)]) + label(202, 140, "world/set_reply, clearance/reply")
     # the latched world: estimator, comparator (and the client)
-    s += line([(605, 146), (605, 280)]) + label(615, 220, "world (latched)")
+    s += line([(605, 146), (605, 280)]) + label(615, 220, "worlds (latched, by content)")
     s += line([(730, 103), (800, 103), (800, 613), (730, 613)]) + label(810, 560, "world")
     # the client and the estimator
     s += line([(210, 305), (480, 305)]) + label(222, 297, "plan/request, plan/cancel,")
     s += label(222, 322, "pool/set_default")
-    s += line([(480, 360), (210, 360)]) + label(222, 352, "plan/result, pool/default")
+    s += line([(480, 360), (210, 360)]) + label(222, 352, "plan/result, plan/status,")
+    s += label(222, 377, "pool/default")
     # the estimator and the pool
     s += line([(730, 300), (950, 232)]) + label(770, 262, "plan/assignment")
     s += line([(950, 332), (730, 332)]) + label(760, 325, "plan/candidate")

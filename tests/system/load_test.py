@@ -5,10 +5,10 @@ and correctness are asserted; times are printed, never asserted: the
 machine's two cores are shared.
 
 usage: load_test.py --bin DIR --examples DIR --profile FILE CASE"""
-import argparse, json, os, re, shutil, signal, subprocess, sys, time
+import json, os, re, signal, subprocess, sys, time
 
 import system_test as st
-from system_test import System, check, fail, full_system, orchard, result
+from system_test import check, full_system, orchard, result
 
 SMALL = ["--particles", "20", "--iterations", "20", "--waypoints", "6", "--islands", "1"]
 
@@ -154,27 +154,5 @@ CASES = {"sixteen-clients": sixteen_clients, "flood": flood, "estimator-stall": 
          "memory": memory}
 
 
-def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--bin", required=True)
-    parser.add_argument("--examples", required=True)
-    parser.add_argument("--profile", required=True)
-    parser.add_argument("case", choices=sorted(CASES))
-    st.args = parser.parse_args()
-    s = System()
-    try:
-        CASES[st.args.case](s)
-    except AssertionError as e:
-        print(f"FAIL: {e}", flush=True)
-        for name in s.procs:
-            print(f"--- {name}.log (tail)\n" + "\n".join(s.log(name).splitlines()[-15:]), flush=True)
-        s.stop()
-        return 1
-    s.stop()
-    shutil.rmtree(s.dir, ignore_errors=True)
-    print(f"ok: {st.args.case}")
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(st.main(CASES))

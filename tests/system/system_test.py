@@ -1248,8 +1248,11 @@ CASES = {name.replace("_", "-"): fn for name, fn in list(globals().items())
          if callable(fn) and fn.__module__ == "__main__" and name not in HELPERS}
 
 
-def main():
+def main(cases=None):
+    """Runs the command line's case of `cases` (default: this file's) on a fresh System; the exit code.
+    load_test.py and worlds_test.py run theirs through here too."""
     global args
+    cases = cases or CASES
     parser = argparse.ArgumentParser()
     parser.add_argument("--bin", required=True)
     parser.add_argument("--examples", required=True)
@@ -1258,11 +1261,11 @@ def main():
     parser.add_argument("--lan-profile", help="deploy/fastdds/lan.xml (multi-host)")
     parser.add_argument("--discovery-profile", help="deploy/fastdds/discovery-server.xml (discovery-servers)")
     parser.add_argument("--make-security", help="deploy/security/make-security (security)")
-    parser.add_argument("case", choices=sorted(CASES))
+    parser.add_argument("case", choices=sorted(cases))
     args = parser.parse_args()
     s = System()
     try:
-        CASES[args.case](s)
+        cases[args.case](s)
     except AssertionError as e:
         print(f"FAIL: {e}", flush=True)
         for name in s.procs:

@@ -6,10 +6,10 @@ model owns (its file, an operator's update) is not replaced by a client's
 copy: plans of the field use it (docs/architecture.md, "Worlds").
 
 usage: worlds_test.py --bin DIR --examples DIR --profile FILE CASE"""
-import argparse, json, math, os, re, shutil, sys
+import math, os, re, sys
 
 import system_test as st
-from system_test import System, check, orchard, result
+from system_test import check, orchard, result
 
 SMALL = ["--particles", "20", "--iterations", "20", "--islands", "1"]
 
@@ -118,27 +118,5 @@ def segment_distance(p, a, b):
 CASES = {"by-content": by_content, "owned-not-replaced": owned_not_replaced}
 
 
-def main():
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--bin", required=True)
-    parser.add_argument("--examples", required=True)
-    parser.add_argument("--profile", required=True)
-    parser.add_argument("case", choices=sorted(CASES))
-    st.args = parser.parse_args()
-    s = System()
-    try:
-        CASES[st.args.case](s)
-    except AssertionError as e:
-        print(f"FAIL: {e}", flush=True)
-        for name in s.procs:
-            print(f"--- {name}.log (tail)\n" + "\n".join(s.log(name).splitlines()[-15:]), flush=True)
-        s.stop()
-        return 1
-    s.stop()
-    shutil.rmtree(s.dir, ignore_errors=True)
-    print(f"ok: {st.args.case}")
-    return 0
-
-
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(st.main(CASES))
