@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "security_check.hpp"
+#include "service_main.hpp"
 
 namespace uavplan::dds {
 
@@ -121,9 +122,13 @@ void Node::ParticipantWatch::onParticipantAuthentication(
       name, guid.str());
 }
 
-Node::~Node() {
+void Node::stop_watching() {
   stop_ = true;
   if (watchdog_.joinable()) watchdog_.join();
+}
+
+Node::~Node() {
+  stop_watching();
   if (!current_.participant) return;
   // No listener of ours runs after this: set_listener waits for a callback
   // in progress, and deleting a reader for its own. The participant stays,
@@ -181,6 +186,7 @@ void Node::rejoin(std::chrono::steady_clock::duration stalled) {
     std::vector<fdds::DataReader*> readers;
     old.subscriber->get_datareaders(readers);
     for (auto* r : readers) old.subscriber->delete_datareader(r);
+    rejoined_ms_ = now_ms();  // every sample the old readers took was written before this
     watch_.reset();
     current_ = join();
     for (const auto& slot : readers_) create_reader(current_, slot);

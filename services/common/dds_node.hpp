@@ -157,6 +157,9 @@ class Node {
   /// owner publishes latched (a world, the default planner) goes out again,
   /// the new writers' histories being empty.
   void on_rejoin(std::function<void()> republish);
+  /// No more rejoins (nor their hooks) from here on: the owner calls it
+  /// first thing in its destructor, before the writers its hooks use go.
+  void stop_watching();
 
   [[nodiscard]] int domain() const { return domain_; }
   /// Other participants discovered on the domain now (SPDP: even those
@@ -171,6 +174,10 @@ class Node {
   [[nodiscard]] bool secured() const { return secured_; }
   /// How often this node joined the domain again after a stall.
   [[nodiscard]] int rejoins() const { return rejoins_.load(); }
+  /// When (wall clock, ms) the last rejoin made this node's readers (0:
+  /// never rejoined). A sample written before it that a reader gets is the
+  /// writer's history replayed to the new reader: it may have come before.
+  [[nodiscard]] std::uint64_t rejoined_ms() const { return rejoined_ms_.load(); }
 
   // For Writer<T>: the writer behind `slot`, shared-locked against a rejoin.
   bool write(detail::WriterSlot* slot, void* sample);
@@ -248,6 +255,7 @@ class Node {
   std::vector<std::function<void()>> rejoin_hooks_;
   std::shared_mutex swap_;  ///< shared by writes, unique while a rejoin swaps the writers
   std::atomic<int> rejoins_{0};
+  std::atomic<std::uint64_t> rejoined_ms_{0};
   std::chrono::steady_clock::duration stall_limit_{};  ///< a stall past it makes the node rejoin (0: never)
   std::atomic<bool> stop_{false};
   std::thread watchdog_;

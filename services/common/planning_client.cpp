@@ -6,6 +6,7 @@
 
 #include "convert.hpp"
 #include "service_main.hpp"
+#include "stale.hpp"
 #include "world_store.hpp"
 
 namespace uavplan::dds {
@@ -54,6 +55,18 @@ PoolClient::PoolClient(const NodeOptions& options)
   // comparator's reports, clearance queries) only when asked for: every
   // endpoint of a client is announced to every participant of the domain,
   // and dozens of clients starting at once make that the load.
+  //
+  // Joined again after a stall, the new request writer has none of what
+  // the old one had not delivered: the requests still waiting go out again
+  // (the estimator answers an id once).
+  node_.on_rejoin([this] {
+    std::vector<msg::PlanRequest> again;
+    {
+      std::lock_guard lock(mutex_);
+      for (const auto& [id, r] : unanswered_) again.push_back(r);
+    }
+    for (const auto& r : again) requests_.write(r);
+  });
   node_.reader<msg::WorldSnapshot, msg::WorldSnapshotPubSubType>(t::kWorld.name, t::kWorld.qos,
                                                                  [this](const msg::WorldSnapshot& w, const auto&) {
                                                                    keep(worlds_, [&](auto& m) {
@@ -67,7 +80,8 @@ PoolClient::PoolClient(const NodeOptions& options)
         if (str(r.client_id()) == client_id_) keep(set_replies_, [&](auto& m) { m[str(r.request_id())] = r; });
       });
   node_.reader<msg::PlanResult, msg::PlanResultPubSubType>(
-      t::kPlanResult.name, t::kPlanResult.qos, [this](const msg::PlanResult& r, const auto&) { on_result(r); });
+      t::kPlanResult.name, t::kPlanResult.qos,
+      [this](const msg::PlanResult& r, const auto& info) { on_result(r, info); });
   node_.reader<msg::PlanStatus, msg::PlanStatusPubSubType>(t::kPlanStatus.name, t::kPlanStatus.qos,
                                                            [this](const msg::PlanStatus& s, const auto&) {
                                                              if (str(s.client_id()) == client_id_)
@@ -113,17 +127,21 @@ void PoolClient::watch_comparisons() {
   });
 }
 
-void PoolClient::on_result(const msg::PlanResult& r) {
+void PoolClient::on_result(const msg::PlanResult& r, const fdds::SampleInfo& info) {
   if (str(r.client_id()) != client_id_) return;
   std::lock_guard lock(mutex_);
   const std::string id = str(r.request_id());
   // Only the first answer to a request this client sent is its result: any
   // other (a request it never sent, a second answer) is counted, not taken.
+  // After a rejoin the estimator's history comes again to the new reader:
+  // an answer written before it that was taken then is no second answer.
+  if (received_.count(id) && source_ms(info) < node_.rejoined_ms()) return;
   if (!sent_.count(id) || received_.count(id)) {
     ++stray_results_;
     return;
   }
   received_.insert(id);
+  unanswered_.erase(id);
   if (abandoned_.count(id)) return;  // it came after this client gave up on it: nobody waits for it
   results_.emplace(id, r);
   changed_.notify_all();
@@ -225,6 +243,7 @@ bool PoolClient::submit(const msg::PlanRequest& request, std::string& why) {
   {
     std::lock_guard lock(mutex_);
     sent_.insert(str(request.request_id()));
+    unanswered_[str(request.request_id())] = request;
   }
   return requests_.write(request) || (why = "Fast DDS refused the sample", false);
 }
@@ -266,6 +285,7 @@ msg::PlanResult PoolClient::send(const msg::PlanRequest& request, const std::fun
   {
     std::lock_guard lock(mutex_);
     sent_.insert(id);
+    unanswered_[id] = request;
   }
   requests_.write(request);
 
@@ -296,6 +316,7 @@ msg::PlanResult PoolClient::send(const msg::PlanRequest& request, const std::fun
                                          std::to_string(static_cast<int>(silence)) + " s (stalled, or stopped)";
       timed_out.message(why);
       abandoned_.insert(id);
+      unanswered_.erase(id);
       statuses_.erase(id);
       feedback_.erase(id);
       return timed_out;

@@ -46,6 +46,9 @@ struct PoolView {
 class PoolClient {
  public:
   explicit PoolClient(const NodeOptions& options);
+  ~PoolClient() { node_.stop_watching(); }
+  PoolClient(const PoolClient&) = delete;
+  PoolClient& operator=(const PoolClient&) = delete;
 
   /// Plans `mission` through the running services. `progress(iteration,
   /// iterations, best)` follows the slowest island; `queued` the request's
@@ -118,7 +121,7 @@ class PoolClient {
   Reply ask(Writer<Request>& writer, Request request, const std::map<std::string, Reply>& replies,
             std::chrono::milliseconds timeout);
   std::string next_request_id();
-  void on_result(const msg::PlanResult& result);
+  void on_result(const msg::PlanResult& result, const fdds::SampleInfo& info);
   /// Under the mutex: `apply(into)`, then wake the waiters.
   template <class Into, class Apply>
   void keep(Into& into, Apply&& apply);
@@ -136,6 +139,7 @@ class PoolClient {
   std::set<std::string> sent_;       ///< plan requests written, awaiting a result
   std::set<std::string> received_;   ///< plan requests answered
   std::set<std::string> abandoned_;  ///< plan requests given up on (TIMEOUT here): a late answer is not stray
+  std::map<std::string, msg::PlanRequest> unanswered_;  ///< sent and not answered: written again after a rejoin
   std::map<std::uint64_t, msg::WorldSnapshot> worlds_;
   std::map<std::string, msg::SetWorldReply> set_replies_;
   std::map<std::string, msg::PlanResult> results_;

@@ -81,6 +81,7 @@ Estimator::Estimator(const dds::NodeOptions& node, EstimatorOptions options)
 }
 
 Estimator::~Estimator() {
+  node_.stop_watching();
   {
     std::lock_guard lock(mutex_);
     stopping_ = true;

@@ -28,6 +28,9 @@ namespace uavplan::world_model {
 class WorldModel {
  public:
   WorldModel(const dds::NodeOptions& options, std::optional<msg::WorldData> initial);
+  ~WorldModel() { node_.stop_watching(); }  // its rejoin hook uses the writers
+  WorldModel(const WorldModel&) = delete;
+  WorldModel& operator=(const WorldModel&) = delete;
   /// Heartbeats until a stop is requested.
   void run();
 

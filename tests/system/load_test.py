@@ -103,6 +103,26 @@ def estimator_stall(s):
     no_aborts(s)
 
 
+def client_stall(s):
+    """A client stopped (SIGSTOP) for 5 s, past the DDS lease, while its requests run: it joins the domain
+    again when it thaws, and gets every answer exactly once: those written while it was away come from the
+    estimator's history, none it already had is counted as a stray, and requests the estimator never got
+    are sent again."""
+    full_system(s, planners=2, islands=1)
+    traffic = load_client(s, "--count", "30", "--over", "6", "--deadline", "10")
+    time.sleep(2)
+    traffic.send_signal(signal.SIGSTOP)
+    time.sleep(5)
+    traffic.send_signal(signal.SIGCONT)
+    got, code = summary(traffic, 120, "the stalled client")
+    print(f"a client stalled 5 s: {got['codes']}, {got['stray_or_duplicate']} stray, {got['total_s']:.1f} s",
+          flush=True)
+    check(got["sent"] == 30 and got["answered"] == 30 and got["unanswered"] == 0 and got["stray_or_duplicate"] == 0
+          and code == 0, f"not every request answered exactly once: {got}")
+    check(set(got["codes"]) <= {"NONE", "NO_VALID_PATH"}, f"answers other than a plan: {got['codes']}")
+    no_aborts(s)
+
+
 def churn(s):
     """48 client participants at once, each one request, coming and going (Fast DDS 2.9.1 used to abort at
     PDP.cpp:1140): every one answered exactly once, no process dies."""
@@ -150,7 +170,8 @@ def memory(s):
     no_aborts(s)
 
 
-CASES = {"sixteen-clients": sixteen_clients, "flood": flood, "estimator-stall": estimator_stall, "churn": churn,
+CASES = {"sixteen-clients": sixteen_clients, "flood": flood, "estimator-stall": estimator_stall,
+         "client-stall": client_stall, "churn": churn,
          "memory": memory}
 
 
