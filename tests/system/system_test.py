@@ -385,8 +385,10 @@ def frozen_mid_request(s):
     """docs/architecture.md: a client never waits past the request deadline plus 5 s. Once a `--deadline 3`
     request is out, the energy estimator is frozen (SIGSTOP): no result ever comes, and the client gives up
     with TIMEOUT, exit 4, writing nothing. Then every planner is frozen instead: the estimator stops waiting
-    for the silent member and answers TIMEOUT, exit 4. Each thawed (SIGCONT), the system serves the next plan.
-    Liveness checks: the times are printed, never asserted."""
+    for the silent member and answers TIMEOUT, exit 4. Each thawed (SIGCONT), the system serves again within
+    the DDS lease and a second (issue 27, Recovery): the first plan, sent then, is answered with every island.
+    (Fast DDS never re-sent the endpoints of a peer dropped by lease: NO_PLANNERS after the thaw, every
+    try, until each Node joined again after its own stall.)"""
     full_system(s, planners=1, islands=2)
     for frozen, why in (("estimator", "has not been heard from for"),
                         ("planner-1", r"NO_PLANNERS: every planner running its islands went silent|"
@@ -402,25 +404,23 @@ def frozen_mid_request(s):
             stdout, stderr = finish(client, 60, f"plan --deadline 3 with the {frozen} frozen")
         finally:
             s.procs[frozen].send_signal(signal.SIGCONT)
+            thawed = time.monotonic()
         print(f"{frozen} frozen: the client gave up {time.monotonic() - t0:.1f} s later (deadline 3 s): "
               f"{stderr.strip().splitlines()[-1:]}", flush=True)
         check(client.returncode == 4, f"{frozen} frozen: expected exit 4: {client.returncode} {stderr}")
         check(re.search(why, stderr), f"{frozen} frozen: no message that says why: {stderr}")
         check(not os.path.exists(os.path.join(out_dir, "result.json")), f"{frozen} frozen: files without a result")
         check(s.alive("estimator") and s.alive("planner-1"), "a service died")
-        s.wait_planners(1)
         # Frozen for longer than the profile's 3 s lease, the process was
-        # dropped by its peers' discovery and is found again after it thaws:
-        # the system serves again within a few tries (a liveness check).
-        after = os.path.join(s.dir, "after-" + frozen)
-        for attempt in range(1, 4):
-            out = s.uavplan("plan", orchard(), "--via", "dds", "--out", after)
-            if out.returncode == 0 and result(after)["islands"] == 2:
-                break
-            print(f"after the {frozen} thawed, plan {attempt}: {out.returncode} {out.stderr.strip()}", flush=True)
-            time.sleep(2.0)
+        # dropped by its peers and joins again as a new participant.
+        s.wait_planners(1)
+        time.sleep(max(0.0, thawed + 4.0 - time.monotonic()))  # the lease and a second
+        after, sent = os.path.join(s.dir, "after-" + frozen), time.monotonic() - thawed
+        out = s.uavplan("plan", orchard(), "--via", "dds", "--out", after)
+        print(f"after the {frozen} thawed: a plan sent {sent:.1f} s later, exit {out.returncode} "
+              f"{time.monotonic() - thawed:.1f} s after the thaw", flush=True)
         check(out.returncode == 0 and result(after)["islands"] == 2,
-              f"after the {frozen} thawed, 3 plans: {out.returncode} {out.stderr}")
+              f"not served 4 s after the {frozen} thawed: {out.returncode} {out.stderr}")
 
 
 def multi_host(s):
