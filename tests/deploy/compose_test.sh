@@ -125,9 +125,11 @@ python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['islands']
   "$out/kill/result.json" || fail "expected the 2 islands of the surviving planner"
 say "planner container killed mid-request: answered from the other's 2 islands"
 
-# 3. Scaled to 3 planners: 6 islands, the same result as 6 in process.
+# 3. Scaled to 3 planners: 6 islands, the same result as 6 in process. A
+#    request gets the islands it asks for (the orchard's 4 by default), at
+#    most the pool's: this one asks for the 6 the scaled pool has.
 "${compose[@]}" up -d --scale planner=3 "${services[@]}" >/dev/null 2>&1 || fail "up --scale planner=3"
-gcs_plan scaled 3 >"$work/scaled.log" 2>&1 || { cat "$work/scaled.log" >&2; fail "plan with 3 planners"; }
+gcs_plan scaled 3 --islands 6 >"$work/scaled.log" 2>&1 || { cat "$work/scaled.log" >&2; fail "plan with 3 planners"; }
 same_as_in_process "$out/scaled" 6
 say "scaled to 3 planners"
 
