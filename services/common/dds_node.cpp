@@ -154,6 +154,15 @@ int Node::matched(detail::WriterSlot* slot) {
   return status.current_count;
 }
 
+int Node::writers_matched(const std::string& topic) {
+  std::lock_guard lock(mutex_);  // against a rejoin replacing the readers
+  fdds::DataReader* reader = current_.subscriber->lookup_datareader(topic);
+  if (!reader) return 0;
+  fdds::SubscriptionMatchedStatus status;
+  reader->get_subscription_matched_status(status);
+  return status.current_count;
+}
+
 void Node::watch_for_stalls() {
   auto last = std::chrono::steady_clock::now();
   while (!stop_) {

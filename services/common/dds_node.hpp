@@ -179,6 +179,9 @@ class Node {
   /// writer's history replayed to the new reader: it may have come before.
   [[nodiscard]] std::uint64_t rejoined_ms() const { return rejoined_ms_.load(); }
 
+  /// Writers matched by this node's reader of `topic` now (0 without one).
+  [[nodiscard]] int writers_matched(const std::string& topic);
+
   // For Writer<T>: the writer behind `slot`, shared-locked against a rejoin.
   bool write(detail::WriterSlot* slot, void* sample);
   int matched(detail::WriterSlot* slot);

@@ -179,7 +179,12 @@ std::string PoolClient::wait_for_estimator() {
   // runs is one it would drop as older than itself.
   while (true) {
     const bool up = wait_for_service("energy-estimator", std::chrono::milliseconds(250));
-    if (up && requests_.wait_for_readers(1, std::chrono::milliseconds(250))) {
+    // Discovery matches each pair of endpoints on its own: with dozens of
+    // clients starting at once, the estimator's result writer can reach this
+    // client's reader many seconds after its request reader matched, and a
+    // request sent then is answered where this client cannot hear it yet.
+    const bool answers_reach_us = node_.writers_matched(t::kPlanResult.name) > 0;
+    if (up && answers_reach_us && requests_.wait_for_readers(1, std::chrono::milliseconds(250))) {
       // Both readers of requests (estimator, comparator) may be up: with the
       // estimator's heartbeat here, its reader is matched or about to be.
       return "";
@@ -200,6 +205,9 @@ std::string PoolClient::wait_for_estimator() {
         if (fresh(s.heartbeat())) heard += (heard.empty() ? "" : ", ") + str(s.service());
       const std::string after = std::to_string(static_cast<int>(seconds(waited))) + " s";
       if (others == 0) return "no energy estimator is running on this domain (no other participant in " + after + ")";
+      if (up && !answers_reach_us)
+        return "the energy estimator is up, but its answers had not reached this client after " + after +
+               " (its result writer not matched yet: discovery still in progress?)";
       if (up)
         return "the energy estimator is up, but its request reader had not matched this client after " + after +
                " (discovery still in progress?)";
