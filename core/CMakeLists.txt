@@ -49,6 +49,8 @@ add_library(uavplan_core
   src/planning/mission_legs.cpp
   src/planning/path_problem.cpp
   src/planning/planner.cpp
+  src/planning/global_planner.cpp
+  src/planning/swarm_plan.cpp
   src/planning/selection.cpp
   src/planning/rrtstar.cpp
   src/planning/reference_routes.cpp

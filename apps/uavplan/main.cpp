@@ -139,7 +139,8 @@ int with_stdout_checked(int code, bool stdout_closed) {
   return uavplan::cli::kSystemError;
 }
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   using namespace uavplan::cli;
   const bool stdout_closed = occupy_closed_streams();
   std::signal(SIGPIPE, SIG_IGN);  // a closed pipe is a write error said below, not a silent death
@@ -153,6 +154,7 @@ int main(int argc, char** argv) {
   actions["world"] = add_world_command(app);
   actions["status"] = add_status_command(app);
   actions["set-default-planner"] = add_set_default_planner_command(app);
+  actions["set-world"] = add_set_world_command(app);
   actions["launch"] = add_launch_command(app);
   actions["bench"] = add_bench_command(app);
   actions["bench-energy"] = add_energy_bench_command(app);
@@ -197,3 +199,8 @@ int main(int argc, char** argv) {
   }
   return kBadInput;
 }
+}  // namespace
+
+// exit_process: a command that planned through the pool leaves DDS without a
+// goodbye (services/common/dds_node.hpp says why).
+int main(int argc, char** argv) { uavplan::dds::exit_process(run(argc, argv)); }

@@ -35,10 +35,8 @@
 #include "uavplan/planning/energy_optimum.hpp"
 #include "uavplan/planning/mission_legs.hpp"
 #include "uavplan/planning/planner.hpp"
-#include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/presets.hpp"
 #include "uavplan/planning/reference_routes.hpp"
-#include "uavplan/planning/selection.hpp"
 #include "uavplan/planning/speed_choice.hpp"
 #include "uavplan/planning/waypoint_acceptance.hpp"
 
@@ -99,15 +97,6 @@ void apply_param(const std::string& text, mission::Mission& m) {
   m.planner.params[text.substr(0, eq)] = value;
 }
 
-// `waypoints: auto` as the routes of `m` count it (plan_mission's rule).
-void count_waypoints_for_pool(mission::Mission& m) {
-  mission::Mission counted = m;
-  counted.planner.waypoints = 0;
-  if (counted.planner.algorithm.empty())
-    counted.planner = planning::with_preset(counted.planner, planning::kDefaultPreset, false);
-  m.planner.waypoints = planning::resolved_waypoints(counted);
-}
-
 void apply_overrides(const PlanArgs& a, mission::Mission& m) {
   // "default": leave the choice to the pool's latched default planner.
   if (a.algorithm) {
@@ -137,11 +126,8 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
     } catch (const std::invalid_argument& e) {
       throw mission::MissionError(std::string("--preset: ") + e.what());
     }
-  // waypoints: auto goes to the pool as a number; in this process plan_mission resolves it.
-  // A request that leaves the planner to the pool is counted as the default
-  // preset counts it (its planning margin bends the routes), so that it
-  // equals in-process planning when the pool's default is that preset.
-  if (m.planner.waypoints == 0 && a.via == "dds") count_waypoints_for_pool(m);
+  // waypoints: auto stays 0 (auto) on the wire too: the estimator resolves
+  // it from the routes it computes once for the request.
   if (m.planner.migration.migrants >= m.planner.particles) m.planner.migration.migrants = m.planner.particles - 1;
   mission::check_planner_budget(m.planner);
 }
@@ -149,10 +135,8 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
 int run_plan(const PlanArgs& args) {
   mission::Mission m;
   RunIdentity id;
-  bool auto_waypoints = false;
   try {
     m = load_identified(args.mission, id);
-    auto_waypoints = m.planner.waypoints == 0 && !args.waypoints;
     apply_overrides(args, m);
   } catch (const mission::MissionError& e) {
     std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
@@ -194,8 +178,9 @@ int run_plan(const PlanArgs& args) {
   }
 
   // No swarm can find what does not exist: say so at once (plan_mission
-  // finds out itself when it computes the routes anyway).
-  if (!planning::is_sampling_planner(m.planner.algorithm) && (args.via == "dds" || !planning::needs_routes(m)))
+  // finds out itself when it computes the routes anyway, and through the
+  // pool the estimator does, once for the request).
+  if (!planning::is_sampling_planner(m.planner.algorithm) && args.via != "dds" && !planning::needs_routes(m))
     if (const auto why = planning::no_route_reason(m)) {
       std::fprintf(stderr, "uavplan: %s\n", why->c_str());
       return kNoFeasiblePath;
@@ -208,30 +193,9 @@ int run_plan(const PlanArgs& args) {
   int comparison_failed = kSuccess;  // the plan stands; the exit code says the comparison did not
   try {
     if (args.via == "dds") {
-      int code = plan_via_dds(args, m, result, comparison, id.planned_by);
+      // The planning margin's fallback is the estimator's (one round trip).
+      const int code = plan_via_dds(args, m, result, comparison, id.planned_by);
       if (code != kSuccess && result.path.empty()) return code;
-      const bool unflyable = !result.cost.flyable;
-      if (planning::planning_margin_m(m) > 0 &&
-          (unflyable || planning::margin_cost_too_high(m, result.cost.length_m))) {
-        // As in one process: again at the hard radius; the better result
-        // (plan_mission's rule).
-        planning::PlanResult hard;
-        std::optional<planning::Comparison> hard_comparison;
-        mission::Mission hard_mission = planning::without_margin(m);
-        // In one process the hard radius's routes count `auto` again: so here.
-        if (auto_waypoints) count_waypoints_for_pool(hard_mission);
-        const int hard_code = plan_via_dds(args, hard_mission, hard, hard_comparison, id.planned_by);
-        const std::vector<planning::ScoredPath> both{{0, result.path, result.cost, result.speeds},
-                                                     {1, hard.path, hard.cost, hard.speeds}};
-        const bool keep =
-            unflyable ? planning::select_best(both) == 0 : planning::keep_margin_result(result.cost, hard.cost);
-        if (!hard.path.empty() && !keep) {
-          result = std::move(hard);
-          result.margin_dropped = true;
-          comparison = std::move(hard_comparison);
-          code = hard_code;
-        }
-      }
       comparison_failed = code;
     } else {
       ProgressBar bar(m.planner.algorithm, m.planner.iterations);
@@ -308,6 +272,10 @@ Action add_plan_command(CLI::App& app) {
   cmd->add_option("--deadline", args->deadline_s,
                   "Planning deadline in seconds (default: the mission's planner.deadline_s)")
       ->check(mission_range<double>("planner.deadline_s"));
+  cmd->add_option("--queue-wait", args->max_queue_s,
+                  "With --via dds: the longest the request may wait in the estimator's queue before the deadline "
+                  "starts (default: the estimator's bound); then it is answered BUSY")
+      ->check(CLI::Range(0.0, 3600.0));
   cmd->add_option("--requests", args->requests, "With --via dds: send N requests at once (seeds seed..seed+N-1)")
       ->check(CLI::Range(1, 100));
   return [args] { return with_json_summary(*args, run_plan(*args)); };

@@ -104,8 +104,10 @@ std::optional<Rejection> check_request(const msg::PlanRequest& r) {
   if (r.vehicle().energy().model() != msg::ENERGY_MOMENTUM && r.vehicle().energy().model() != msg::ENERGY_PAPER)
     return invalid("vehicle.energy.model: expected momentum or paper");
   const auto& p = r.planner();
-  // `auto` is the client's to resolve (it has the routes): a request names N.
-  if (p.waypoints() < 1) return invalid("planner.waypoints: expected 1..64, resolved by the client");
+  // `auto` (0) is the estimator's to resolve: it computes the routes once for the request.
+  if (r.islands() > mission::parameter("planner.islands").range.hi)
+    return invalid("islands: expected 0 (all the pool has) or up to the mission file's planner.islands");
+  if (!(r.max_queue_s() >= 0 && r.max_queue_s() <= 86400)) return invalid("max_queue_s: expected 0..86400 s");
   if (p.params().size() > msg::MAX_PARAMS) return invalid("planner.params: more than 32");
   for (const auto& param : p.params())
     if (str(param.name()).empty() || !finite(param.value()))
@@ -117,6 +119,21 @@ std::optional<Rejection> check_request(const msg::PlanRequest& r) {
     mission::check_settings_limits(mission_from_request(r, msg::WorldData{}, 1));
   } catch (const mission::MissionError& e) {
     return invalid(e.what());
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> check_assignment(const msg::PlanAssignment& a) {
+  if (auto bad = check_request(a.request())) return bad;
+  if (a.request().planner().waypoints() < 1) return invalid("assignment: the estimator resolves the waypoints");
+  if (auto bad = check_world(a.world())) return bad;
+  if (!non_negative(a.margin_m()) || a.margin_m() > 1000) return invalid("assignment: margin_m out of range");
+  if (a.routes().size() > 16) return invalid("assignment: more than 16 seeding routes");
+  for (const auto& route : a.routes()) {
+    if (route.polyline().size() < 2 || route.polyline().size() > msg::MAX_PATH_POINTS)
+      return invalid("assignment: a seeding route needs 2..4096 points");
+    for (const auto& q : route.polyline())
+      if (!finite(q.x()) || !finite(q.y()) || !finite(q.z())) return invalid("assignment: a route point is not finite");
   }
   return std::nullopt;
 }

@@ -12,5 +12,5 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, uavplan::mission::limits::kMaxIslandsPerMember))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);
-  return dds::serve("planner", options.node, [&] { uavplan::planner::PoolMember(options).run(); });
+  dds::serve("planner", options.node, [&] { uavplan::planner::PoolMember(options).run(); });
 }

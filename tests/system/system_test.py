@@ -253,10 +253,14 @@ def kill_planner_mid_request(s):
     # islands when its heartbeats stopped, and answered with all it still
     # waited for.
     s.wait_log("estimator", r"planner-2 silent for -?\d+ ms: no longer waiting for its island", count=2)
-    s.wait_log("estimator", r"from planner-1 island \d+ \(2 of 2 islands\)")
+    s.wait_log("estimator", r"from planner-1 island \d+ \(2 of 4 islands\)")
     r = result(out_dir)
     check(r["islands"] == 2, f"expected the 2 islands of planner-1, got {r['islands']}")
     check(r["best_island"] in (0, 1), f"best island {r['best_island']} was planner-2's")
+    # Issue 27: labelled partial, with the islands that answered.
+    check(r["stop_reason"] == "partial" and r["islands_answered"] == [0, 1],
+          f"a partial answer not labelled so: {r['stop_reason']} {r.get('islands_answered')}")
+    check("partial: 2 of 4 islands answered (0, 1)" in stdout, f"the client does not say it is partial: {stdout}")
     print(f"result in {elapsed:.2f} s from {r['islands']} islands ({r['stop_reason']})", flush=True)
 
 
@@ -381,11 +385,14 @@ def frozen_mid_request(s):
     """docs/architecture.md: a client never waits past the request deadline plus 5 s. Once a `--deadline 3`
     request is out, the energy estimator is frozen (SIGSTOP): no result ever comes, and the client gives up
     with TIMEOUT, exit 4, writing nothing. Then every planner is frozen instead: the estimator stops waiting
-    for the silent member and answers TIMEOUT, exit 4. Each thawed (SIGCONT), the system serves the next plan.
-    Liveness checks: the times are printed, never asserted."""
+    for the silent member and answers TIMEOUT, exit 4. Each thawed (SIGCONT), the system serves again within
+    the DDS lease and a second (issue 27, Recovery): the first plan, sent then, is answered with every island.
+    (Fast DDS never re-sent the endpoints of a peer dropped by lease: NO_PLANNERS after the thaw, every
+    try, until each Node joined again after its own stall.)"""
     full_system(s, planners=1, islands=2)
-    for frozen, why in (("estimator", "TIMEOUT: no result before the deadline"),
-                        ("planner-1", "TIMEOUT: no island answered")):
+    for frozen, why in (("estimator", "has not been heard from for"),
+                        ("planner-1", r"NO_PLANNERS: every planner running its islands went silent|"
+                                      r"TIMEOUT: no island answered before the deadline")):
         out_dir = os.path.join(s.dir, "frozen-" + frozen)
         seen = len(re.findall(r"request \S+: islands", s.log("planner-1")))
         client = s.uavplan_async("plan", orchard(), "--via", "dds", "--iterations", "1000000", "--deadline", "3",
@@ -397,25 +404,23 @@ def frozen_mid_request(s):
             stdout, stderr = finish(client, 60, f"plan --deadline 3 with the {frozen} frozen")
         finally:
             s.procs[frozen].send_signal(signal.SIGCONT)
+            thawed = time.monotonic()
         print(f"{frozen} frozen: the client gave up {time.monotonic() - t0:.1f} s later (deadline 3 s): "
               f"{stderr.strip().splitlines()[-1:]}", flush=True)
         check(client.returncode == 4, f"{frozen} frozen: expected exit 4: {client.returncode} {stderr}")
-        check(why in stderr, f"{frozen} frozen: no message that says why: {stderr}")
+        check(re.search(why, stderr), f"{frozen} frozen: no message that says why: {stderr}")
         check(not os.path.exists(os.path.join(out_dir, "result.json")), f"{frozen} frozen: files without a result")
         check(s.alive("estimator") and s.alive("planner-1"), "a service died")
-        s.wait_planners(1)
         # Frozen for longer than the profile's 3 s lease, the process was
-        # dropped by its peers' discovery and is found again after it thaws:
-        # the system serves again within a few tries (a liveness check).
-        after = os.path.join(s.dir, "after-" + frozen)
-        for attempt in range(1, 4):
-            out = s.uavplan("plan", orchard(), "--via", "dds", "--out", after)
-            if out.returncode == 0 and result(after)["islands"] == 2:
-                break
-            print(f"after the {frozen} thawed, plan {attempt}: {out.returncode} {out.stderr.strip()}", flush=True)
-            time.sleep(2.0)
+        # dropped by its peers and joins again as a new participant.
+        s.wait_planners(1)
+        time.sleep(max(0.0, thawed + 4.0 - time.monotonic()))  # the lease and a second
+        after, sent = os.path.join(s.dir, "after-" + frozen), time.monotonic() - thawed
+        out = s.uavplan("plan", orchard(), "--via", "dds", "--out", after)
+        print(f"after the {frozen} thawed: a plan sent {sent:.1f} s later, exit {out.returncode} "
+              f"{time.monotonic() - thawed:.1f} s after the thaw", flush=True)
         check(out.returncode == 0 and result(after)["islands"] == 2,
-              f"after the {frozen} thawed, 3 plans: {out.returncode} {out.stderr}")
+              f"not served 4 s after the {frozen} thawed: {out.returncode} {out.stderr}")
 
 
 def multi_host(s):
@@ -501,7 +506,9 @@ def discovery_servers(s):
         s.planner("planner-3", 1, host="compute2")  # joins while only the backup serves
         time.sleep(4.0)  # past the 3 s lease: what the primary's death would break is broken by now
         s.wait_planners(3, timeout=20, host="gcs")
-        out = s.uavplan("plan", orchard(), "--via", "dds", "--out", os.path.join(s.dir, "backup"), host="gcs")
+        # 5 islands: a request gets what it asks for (issue 27), and planner-3's is the fifth.
+        out = s.uavplan("plan", orchard(), "--via", "dds", "--islands", "5", "--out", os.path.join(s.dir, "backup"),
+                        host="gcs")
         check(out.returncode == 0 and result(os.path.join(s.dir, "backup"))["islands"] == 5,
               f"with the primary dead: {out.returncode} {out.stderr}")
         print("primary killed: the backup kept 3 planners (5 islands) together", flush=True)
@@ -510,7 +517,8 @@ def discovery_servers(s):
         s.kill("discovery-1")
         time.sleep(4.0)
         s.wait_planners(3, timeout=20, host="gcs")
-        out = s.uavplan("plan", orchard(), "--via", "dds", "--out", os.path.join(s.dir, "restart"), host="gcs")
+        out = s.uavplan("plan", orchard(), "--via", "dds", "--islands", "5", "--out", os.path.join(s.dir, "restart"),
+                        host="gcs")
         check(out.returncode == 0 and result(os.path.join(s.dir, "restart"))["islands"] == 5,
               f"after the primary's restart and the backup's death: {out.returncode} {out.stderr}")
         print("primary restarted, backup killed: the pool is whole", flush=True)
@@ -541,7 +549,7 @@ WRITERS = {
     "uavplan/pool/set_default": {"gcs"}, "uavplan/clearance/request": {"gcs"},
     "uavplan/world": {"world-model"}, "uavplan/world/set_reply": {"world-model"},
     "uavplan/clearance/reply": {"world-model"},
-    "uavplan/plan/assignment": {"estimator"}, "uavplan/plan/result": {"estimator"},
+    "uavplan/plan/assignment": {"estimator"}, "uavplan/plan/result": {"estimator"}, "uavplan/plan/status": {"estimator"},
     "uavplan/pool/default": {"estimator"},
     "uavplan/compare/report": {"comparator"},
     "uavplan/plan/migrants": {"planner"}, "uavplan/plan/candidate": {"planner"}, "uavplan/plan/feedback": {"planner"},
@@ -734,7 +742,7 @@ def security(s):
     check(out.returncode == 4 and "no energy estimator" in out.stderr,
           f"a participant without credentials got an answer: {out.returncode} {out.stderr}")
     print(f"no credentials: {out.stderr.strip().splitlines()[-1]}", flush=True)
-    check("participant(s) are on it: if they use DDS Security" in out.stderr,
+    check(re.search(r"participant\(s\) are on it, and \d+ of them use DDS Security", out.stderr),
           f"a client without credentials is not told why: {out.stderr}")
     refused = [n for n in ("world-model", "estimator", "planner-1") if "refused participant" in s.log(n)]
     print(f"logged the refusal: {refused}", flush=True)
@@ -941,6 +949,31 @@ def forged_result(s):
     check(all(s.alive(n) for n in ("world-model", "estimator", "planner-1")), "a service died")
 
 
+def stray_results(s):
+    """Issue 32: results addressed to a client for a request it never sent, or a second answer to one it did,
+    are counted (never taken): `plan --requests` says how many and exits 4. A rogue participant sends both
+    kinds; without it, none are counted."""
+    s.world_model(orchard())
+    s.estimator()
+    s.planner("planner-1", 1)
+    s.wait_planners(1)
+    # One island, 3,000 iterations: the three requests run one after the other, a few tenths of a second each,
+    # so the rogue's answers to the first come while the client still waits for the last.
+    small = ["--particles", "20", "--iterations", "3000", "--waypoints", "6", "--islands", "1"]
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--requests", "3", *small, "--out", os.path.join(s.dir, "clean"))
+    check(out.returncode == 0 and "requests 3, answered 3, stray or duplicate results 0" in out.stdout,
+          f"strays without a rogue: {out.returncode} {out.stdout} {out.stderr}")
+    s.start("rogue", [f"{args.bin}/rogue_answerer", "--mode", "stray"])
+    s.wait_log("rogue", "rogue ready")
+    out = s.uavplan("plan", orchard(), "--via", "dds", "--requests", "3", *small, "--out", os.path.join(s.dir, "rogue"))
+    print(out.stdout.strip().splitlines()[-1], flush=True)
+    strays = re.search(r"requests 3, answered 3, stray or duplicate results (\d+)", out.stdout)
+    check(strays and int(strays.group(1)) >= 3, f"the stray results were not counted: {out.stdout} {out.stderr}")
+    check(out.returncode == 4, f"a client that got stray results exits 4: {out.returncode}")
+    for i in range(3):
+        check(result(os.path.join(s.dir, "rogue", f"request-{i}"))["algorithm"] == "gepso", f"request {i}: no plan")
+
+
 def read_pty(fd, until, timeout):
     """What the terminal `fd` shows until `until` (bytes) is in it, EOF, or timeout seconds."""
     seen, deadline = b"", time.monotonic() + timeout
@@ -994,7 +1027,7 @@ def late_planner_and_no_planners(s):
     check(result(out_dir)["islands"] == 3, f"the late planner did not take part: {result(out_dir)['islands']} islands")
     s.kill("planner-1")
     s.kill("planner-late")
-    time.sleep(2.0)  # heartbeats stop; members count as gone after 1.5 s
+    time.sleep(3.5)  # heartbeats stop; members count as gone after 3 s
     t0 = time.monotonic()
     out = s.uavplan("plan", orchard(), "--via", "dds", "--out", out_dir)
     elapsed = time.monotonic() - t0
@@ -1215,8 +1248,11 @@ CASES = {name.replace("_", "-"): fn for name, fn in list(globals().items())
          if callable(fn) and fn.__module__ == "__main__" and name not in HELPERS}
 
 
-def main():
+def main(cases=None):
+    """Runs the command line's case of `cases` (default: this file's) on a fresh System; the exit code.
+    load_test.py and worlds_test.py run theirs through here too."""
     global args
+    cases = cases or CASES
     parser = argparse.ArgumentParser()
     parser.add_argument("--bin", required=True)
     parser.add_argument("--examples", required=True)
@@ -1225,11 +1261,11 @@ def main():
     parser.add_argument("--lan-profile", help="deploy/fastdds/lan.xml (multi-host)")
     parser.add_argument("--discovery-profile", help="deploy/fastdds/discovery-server.xml (discovery-servers)")
     parser.add_argument("--make-security", help="deploy/security/make-security (security)")
-    parser.add_argument("case", choices=sorted(CASES))
+    parser.add_argument("case", choices=sorted(cases))
     args = parser.parse_args()
     s = System()
     try:
-        CASES[args.case](s)
+        cases[args.case](s)
     except AssertionError as e:
         print(f"FAIL: {e}", flush=True)
         for name in s.procs:
