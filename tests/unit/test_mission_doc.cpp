@@ -242,3 +242,19 @@ TEST(MissionFileDoc, EveryRangeIsTheParameterTables) {
         << key << ": docs/mission-file.md says '" << row->second << "', the table " << mission::range_text(p);
   }
 }
+
+// The text keys (obstacles_from.columns, .decimal) too: their limits column
+// is the text table's.
+TEST(MissionFileDoc, EveryTextKeyIsTheTextTables) {
+  const auto limits = documented_limits();
+  for (const auto& p : mission::kTextParameters) {
+    const std::string key(p.key);
+    const auto row = limits.find(key);
+    if (row == limits.end()) {
+      ADD_FAILURE() << key << " is in the text parameter table, not in docs/mission-file.md";
+      continue;
+    }
+    EXPECT_NE(row->second.find(std::string(p.limits)), std::string::npos)
+        << key << ": docs/mission-file.md says '" << row->second << "', the table " << p.limits;
+  }
+}

@@ -182,27 +182,49 @@ constexpr Attribute kRadiusNames[] = {{"radius_m", 1},     {"radius", 1},     {"
 constexpr Attribute kHeightNames[] = {{"height_m", 1}, {"height", 1}, {"h", 1}, {"elevation", 1}};
 constexpr Attribute kSeverityNames[] = {{"severity", 1}};
 
-// The cell as a number: a numeric field as it is, a text field only if all
-// of it is one plain number ("2,5" and "7.5 m" are errors naming the cell,
-// never 2 and 7.5).
-std::optional<double> number_field(OGRFeature& f, std::span<const Attribute> names, const std::string& where) {
+// A cell's text as one plain number, or nullopt. With a decimal comma
+// ("2,5", a German spreadsheet's) a point is refused: "1.234,5" has a
+// thousands separator, and "1.234" would be read a thousand times wrong.
+std::optional<double> plain_number(std::string text, bool decimal_comma) {
+  if (decimal_comma) {
+    if (text.find('.') != std::string::npos) return std::nullopt;
+    if (const auto comma = text.find(','); comma != std::string::npos) text[comma] = '.';
+  }
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  const double v = std::strtod(begin, &end);
+  while (end && (*end == ' ' || *end == '\t')) ++end;
+  if (end == begin || !end || *end != '\0') return std::nullopt;
+  return v;
+}
+
+// The cell of field `i` as a number: a numeric field as it is, a text field
+// only if all of it is one plain number ("2,5" and "7.5 m" are errors naming
+// the cell, never 2 and 7.5).
+double cell_number(OGRFeature& f, int i, const std::string& where, bool decimal_comma, const char* unit = "metres") {
+  const OGRFieldType type = f.GetDefnRef()->GetFieldDefn(i)->GetType();
+  if (type == OFTReal || type == OFTInteger || type == OFTInteger64) return f.GetFieldAsDouble(i);
+  const std::string text = f.GetFieldAsString(i);
+  if (const auto v = plain_number(text, decimal_comma)) return *v;
+  throw std::runtime_error(where + ": " + io::printable(f.GetDefnRef()->GetFieldDefn(i)->GetNameRef()) + " '" +
+                           io::printable(text.substr(0, 40)) + "' is not a number (" + unit + ", with a decimal " +
+                           (decimal_comma ? "comma" : "point") + " and no unit)");
+}
+
+// The first of `names` (case-insensitively) set in the feature, as a
+// number; `column` (obstacles_from.columns), when given, is the only name.
+std::optional<double> number_field(OGRFeature& f, std::span<const Attribute> names, const std::string& column,
+                                   double column_scale, const std::string& where, bool decimal_comma) {
+  if (!column.empty()) {
+    const int i = f.GetFieldIndex(column.c_str());
+    if (i < 0 || !f.IsFieldSetAndNotNull(i)) return std::nullopt;
+    return column_scale * cell_number(f, i, where, decimal_comma);
+  }
   OGRFeatureDefn* defn = f.GetDefnRef();
   for (const Attribute& a : names)
-    for (int i = 0; i < defn->GetFieldCount(); ++i) {
-      if (!EQUAL(defn->GetFieldDefn(i)->GetNameRef(), a.name) || !f.IsFieldSetAndNotNull(i)) continue;
-      const OGRFieldType type = defn->GetFieldDefn(i)->GetType();
-      if (type == OFTReal || type == OFTInteger || type == OFTInteger64) return a.scale * f.GetFieldAsDouble(i);
-      const std::string text = f.GetFieldAsString(i);
-      const char* begin = text.c_str();
-      char* end = nullptr;
-      const double v = std::strtod(begin, &end);
-      while (end && (*end == ' ' || *end == '\t')) ++end;
-      if (end == begin || !end || *end != '\0')
-        throw std::runtime_error(where + ": " + io::printable(defn->GetFieldDefn(i)->GetNameRef()) + " '" +
-                                 io::printable(text.substr(0, 40)) +
-                                 "' is not a number (metres, with a decimal point and no unit)");
-      return a.scale * v;
-    }
+    for (int i = 0; i < defn->GetFieldCount(); ++i)
+      if (EQUAL(defn->GetFieldDefn(i)->GetNameRef(), a.name) && f.IsFieldSetAndNotNull(i))
+        return a.scale * cell_number(f, i, where, decimal_comma);
   return std::nullopt;
 }
 
@@ -211,6 +233,34 @@ std::string text_field(OGRFeature& f, std::initializer_list<const char*> names) 
     if (const int i = f.GetFieldIndex(n); i >= 0 && f.IsFieldSetAndNotNull(i))
       return io::printable(f.GetFieldAsString(i));  // ids reach the terminal
   return {};
+}
+
+// The columns obstacles_from.columns names, each one the layer has: a
+// misspelt header is an error naming the key and the header, with the
+// headers the file has (never a silent fall-back to the defaults).
+void check_columns(const ObstacleColumns& columns, OGRLayer& layer, bool csv, const std::string& shown) {
+  OGRFeatureDefn* defn = layer.GetLayerDefn();
+  const std::pair<const char*, const std::string*> named[] = {{"id", &columns.id},
+                                                              {"radius_m", &columns.radius_m},
+                                                              {"diameter_m", &columns.diameter_m},
+                                                              {"height_m", &columns.height_m},
+                                                              {"lat", &columns.lat},
+                                                              {"lon", &columns.lon}};
+  for (const auto& [key, header] : named) {
+    if (header->empty()) continue;
+    const std::string at = std::string("columns.") + key;
+    if (!csv && (std::string(key) == "lat" || std::string(key) == "lon"))
+      throw ColumnError(at, shown +
+                                ": only a CSV has position columns; this file's features carry their own "
+                                "geometry");
+    if (defn->GetFieldIndex(header->c_str()) >= 0) continue;
+    std::string headers;
+    for (int i = 0; i < defn->GetFieldCount() && i < 20; ++i)
+      headers += std::string(i ? ", " : "") + "'" + io::printable(defn->GetFieldDefn(i)->GetNameRef()) + "'";
+    throw ColumnError(at, shown + ": layer " + io::printable(layer.GetName()) + " has no column '" +
+                              io::printable(header->substr(0, 64)) +
+                              "' (its columns: " + (headers.empty() ? "none" : headers) + ")");
+  }
 }
 
 // GDAL's AAIGrid driver keeps the first of a header key given twice, where
@@ -351,6 +401,26 @@ geometry::Polygon footprint_of(const Part& part, OGRCoordinateTransformation* to
   return world::normalized_footprint(std::move(ring));
 }
 
+// A CSV row's position from its own lat/lon columns (a mapping's, or the
+// default names), read with the file's decimal mark: GDAL's own reading of
+// "50,08" as a coordinate would be 50.
+Part position_cells(OGRFeature& f, const ObstacleColumns& columns, const std::string& where, bool decimal_comma) {
+  const auto cell = [&](const std::string& column, std::initializer_list<const char*> names, const char* what) {
+    std::vector<const char*> tried;
+    if (!column.empty())
+      tried.push_back(column.c_str());
+    else
+      tried.assign(names);
+    for (const char* n : tried)
+      if (const int i = f.GetFieldIndex(n); i >= 0 && f.IsFieldSetAndNotNull(i))
+        return cell_number(f, i, where, decimal_comma, "degrees");
+    throw std::runtime_error(where + ": no " + what + " (a CSV needs a lat and a lon column, or columns.lat/lon)");
+  };
+  const double lat = cell(columns.lat, {"lat", "latitude", "y"}, "latitude");
+  const double lon = cell(columns.lon, {"lon", "longitude", "lng", "long", "x"}, "longitude");
+  return {false, {{lon, lat}}};
+}
+
 // Google Earth names every new pin "Untitled Placemark": an id given before
 // gets the next free " (k)", so that each obstacle keeps one of its own.
 class IdBook {
@@ -381,8 +451,14 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
   const std::string shown = io::printable(source.file);
   const std::string ext = std::filesystem::path(source.file).extension().string();
   const bool csv = ext == ".csv" || ext == ".CSV";
+  // A CSV whose positions are mapped, or written with decimal commas, is
+  // read as a table: its lat/lon cells are read here, with its decimal mark.
+  const ObstacleColumns& columns = source.columns;
+  const bool own_positions = csv && (source.decimal_comma || !columns.lat.empty() || !columns.lon.empty());
   std::vector<std::string> options_text;
-  if (csv)
+  if (own_positions)
+    options_text = {"KEEP_GEOM_COLUMNS=YES"};
+  else if (csv)
     options_text = {"X_POSSIBLE_NAMES=lon,Lon,LON,longitude,Longitude,LONGITUDE,lng,Lng,LNG,long,Long,LONG,x,X",
                     "Y_POSSIBLE_NAMES=lat,Lat,LAT,latitude,Latitude,LATITUDE,y,Y", "KEEP_GEOM_COLUMNS=NO"};
   std::vector<char*> options;
@@ -423,28 +499,41 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
         fail(source.file,
              std::string("layer ") + io::printable(layer->GetName()) + ": its CRS cannot be turned into WGS84");
     }
+    check_columns(columns, *layer, csv, shown);
     layer->ResetReading();
     for (auto& feature : *layer) {
       const std::string where =
           shown + ": layer " + io::printable(layer->GetName()) + ", feature " + std::to_string(feature->GetFID());
-      const OGRGeometry* g = feature->GetGeometryRef();
-      if (!g || g->IsEmpty())
-        throw std::runtime_error(where + ": no geometry" +
-                                 (table_of_positions ? " (a CSV needs a lon, longitude, lng, long or x column and a "
-                                                       "lat, latitude or y column)"
-                                                     : ""));
       std::vector<Part> parts;
-      take_apart(*g, where, parts);
+      if (own_positions) {
+        parts.push_back(position_cells(*feature, columns, where, source.decimal_comma));
+      } else {
+        const OGRGeometry* g = feature->GetGeometryRef();
+        if (!g || g->IsEmpty())
+          throw std::runtime_error(where + ": no geometry" +
+                                   (table_of_positions ? " (a CSV needs a lon, longitude, lng, long or x column and a "
+                                                         "lat, latitude or y column)"
+                                                       : ""));
+        take_apart(*g, where, parts);
+      }
       if (parts.empty()) throw std::runtime_error(where + ": no geometry (every part of it is empty)");
-      const auto radius = number_field(*feature, kRadiusNames, where);
-      const auto height = number_field(*feature, kHeightNames, where);
-      const double severity = number_field(*feature, kSeverityNames, where).value_or(source.severity);
-      std::string base = text_field(*feature, {"id", "name", "Name"});
+      const bool comma = source.decimal_comma;
+      const auto radius = columns.diameter_m.empty()
+                              ? number_field(*feature, kRadiusNames, columns.radius_m, 1, where, comma)
+                              : number_field(*feature, kRadiusNames, columns.diameter_m, 0.5, where, comma);
+      const auto height = number_field(*feature, kHeightNames, columns.height_m, 1, where, comma);
+      const double severity = number_field(*feature, kSeverityNames, "", 1, where, comma).value_or(source.severity);
+      std::string base = columns.id.empty() ? text_field(*feature, {"id", "name", "Name"})
+                                            : text_field(*feature, {columns.id.c_str()});
       if (base.empty())
         base = std::filesystem::path(source.file).stem().string() + "-" +
                std::to_string(out.cylinders.size() + out.prisms.size() + 1);
       if (!height && !source.height_m)
-        throw std::runtime_error(where + ": no height_m attribute (or height, h, elevation) and no default height_m");
+        throw std::runtime_error(where +
+                                 (columns.height_m.empty()
+                                      ? ": no height_m attribute (or height, h, elevation)"
+                                      : ": its '" + io::printable(columns.height_m) + "' cell is empty") +
+                                 " and no default height_m");
       for (std::size_t k = 0; k < parts.size(); ++k) {
         const Part& part = parts[k];
         // One obstacle per part; a feature of several parts names each.
@@ -462,8 +551,12 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
           out.prisms.push_back(std::move(p));
         } else {
           if (!radius && !source.radius_m)
-            throw std::runtime_error(where + ": no radius_m attribute (or radius, r, diameter_m, diameter, d) and " +
-                                     "no default radius_m");
+            throw std::runtime_error(
+                where +
+                (columns.radius_m.empty() && columns.diameter_m.empty()
+                     ? ": no radius_m attribute (or radius, r, diameter_m, diameter, d)"
+                     : ": its '" + io::printable(columns.radius_m + columns.diameter_m) + "' cell is empty") +
+                " and no default radius_m");
           world::Cylinder c;
           c.id = id;
           c.center = to_frame(part.xy[0].first, part.xy[0].second, to_wgs84.get(), frame, where);

@@ -23,12 +23,13 @@ void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
     std::filesystem::path file = r.text(terrain["dem"], "terrain.dem");
     if (file.is_relative()) file = c.base_dir / file;
     m.input_files.push_back(file.string());
+    world::ElevationGrid grid;
     try {
-      m.world.terrain =
-          world::Terrain::grid(geodata::read_dem(file.string(), *c.geo, m.world.area, limits::kMaxTerrainCells));
+      grid = geodata::read_dem(file.string(), *c.geo, m.world.area, limits::kMaxTerrainCells);
     } catch (const std::exception& e) {
       r.fail(terrain["dem"], "terrain.dem", e.what());
     }
+    m.world.terrain = world::Terrain::grid(std::move(grid));
     return;
   }
   if (terrain["flat_m"]) {
@@ -82,7 +83,42 @@ Vec3 read_endpoint(const Context& c, const YAML::Node& root, const char* key, co
   return {xy.x(), xy.y(), m.world.terrain.height_at(xy.x(), xy.y()) + agl};
 }
 
-// obstacles_from: one {file, radius_m, height_m, severity} or a list of them.
+// A text key of the table (kTextParameters): a name within its length, or one of its words.
+std::string text_value(const Reader& r, const YAML::Node& node, const std::string& path, const TextParameter& p) {
+  const std::string v = r.text(node, path);
+  if (p.max_bytes == 0) {
+    for (const auto word : p.words)
+      if (!word.empty() && v == word) return v;
+    r.fail(node, path, "expected " + std::string(p.limits) + ", got '" + Reader::shown(v) + "'");
+  }
+  if (v.empty() || v.size() > p.max_bytes) r.fail(node, path, "expected " + std::string(p.limits));
+  return v;
+}
+
+// obstacles_from.columns: the headers a spreadsheet gives its trees' id,
+// radius or diameter, height and position (any of them; the others keep
+// the default names). Read before the file, so that a key is checked first.
+geodata::ObstacleColumns read_columns(const Reader& r, const YAML::Node& node, const std::string& path) {
+  geodata::ObstacleColumns columns;
+  const std::pair<const char*, std::string*> keys[] = {{"id", &columns.id},
+                                                       {"radius_m", &columns.radius_m},
+                                                       {"diameter_m", &columns.diameter_m},
+                                                       {"height_m", &columns.height_m},
+                                                       {"lat", &columns.lat},
+                                                       {"lon", &columns.lon}};
+  std::vector<std::string> allowed;
+  for (const auto& [key, into] : keys) allowed.emplace_back(key);
+  r.expect_map(node, path, allowed);
+  for (const auto& [key, into] : keys)
+    r.optional(node, path, key, [&, into = into, key = key](const YAML::Node& n, const std::string& p) {
+      *into = text_value(r, n, p, text_parameter(std::string("obstacles_from.columns.") + key));
+    });
+  if (!columns.radius_m.empty() && !columns.diameter_m.empty())
+    r.fail(node["diameter_m"], path + ".diameter_m", "give radius_m or diameter_m, not both");
+  return columns;
+}
+
+// obstacles_from: one {file, columns, decimal, radius_m, height_m, severity} or a list of them.
 void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
   const Reader& r = c.r;
   const YAML::Node from = root["obstacles_from"];
@@ -98,8 +134,13 @@ void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
   for (const auto& o : m.world.obstacles) ids.insert(o.id);
   for (const auto& o : m.world.prisms) ids.insert(o.id);
   for (const auto& [node, path] : sources) {
-    r.expect_map(node, path, {"file", "radius_m", "height_m", "severity", "allow_empty"});
+    r.expect_map(node, path, {"file", "columns", "decimal", "radius_m", "height_m", "severity", "allow_empty"});
     geodata::ObstacleSource source;
+    r.optional(node, path, "columns",
+               [&](const YAML::Node& n, const std::string& p) { source.columns = read_columns(r, n, p); });
+    r.optional(node, path, "decimal", [&](const YAML::Node& n, const std::string& p) {
+      source.decimal_comma = text_value(r, n, p, text_parameter("obstacles_from.decimal")) == "comma";
+    });
     std::filesystem::path file = r.text(r.required(node, path, "file"), path + ".file");
     if (file.is_relative()) file = c.base_dir / file;
     source.file = file.string();
@@ -117,6 +158,9 @@ void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
     try {
       found = geodata::read_obstacles(source, *c.geo,
                                       limits::kMaxObstacles - m.world.obstacles.size() - m.world.prisms.size());
+    } catch (const geodata::ColumnError& e) {
+      const std::string key = e.key.substr(e.key.find('.') + 1);
+      r.fail(node["columns"][key] ? node["columns"][key] : node, path + "." + e.key, e.what());
     } catch (const std::exception& e) {
       r.fail(node, path, e.what());
     }

@@ -2,6 +2,7 @@
 // Field data in, through GDAL/OGR: obstacles from a vector file and terrain
 // from a DEM, in any CRS GDAL knows, brought into the mission's ENU frame.
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -19,8 +20,28 @@ namespace uavplan::geodata {
 /// MultiGeometry) give one obstacle per part. Per feature the attributes
 /// `radius_m`, `height_m`, `severity` and `id` (else `name`/`Name`) are
 /// used; the defaults fill in what a feature lacks.
+///
+/// A spreadsheet's own headers ("Crown diameter (m)", "Tree") are mapped by
+/// `columns` (obstacles_from.columns); a German export (semicolons, decimal
+/// commas) is read with `decimal_comma`.
+struct ObstacleColumns {
+  std::string id, radius_m, diameter_m, height_m, lat, lon;  ///< header names; empty: the defaults
+  [[nodiscard]] bool any() const {
+    return !id.empty() || !radius_m.empty() || !diameter_m.empty() || !height_m.empty() || !lat.empty() || !lon.empty();
+  }
+};
+
+/// A column named in obstacles_from.columns that the file does not have
+/// (or cannot have): `key` is the mission key (`columns.height_m`).
+struct ColumnError : std::runtime_error {
+  ColumnError(std::string k, const std::string& what) : std::runtime_error(what), key(std::move(k)) {}
+  std::string key;
+};
+
 struct ObstacleSource {
   std::string file;
+  ObstacleColumns columns;
+  bool decimal_comma = false;      ///< numbers as "2,5" (and semicolons between cells)
   std::optional<double> radius_m;  ///< default radius
   std::optional<double> height_m;  ///< default height
   double severity = 1;

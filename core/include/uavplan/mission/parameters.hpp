@@ -218,6 +218,37 @@ inline constexpr std::array kParameters{
 
 using table::kParameters;
 
+/// A key that takes text rather than a number: a name (a spreadsheet's
+/// header) of at most `max_bytes`, or one of `words`. Declared here like the
+/// numbers, so that the reader and docs/mission-file.md's limits column
+/// (checked by a test) say the same.
+struct TextParameter {
+  std::string_view key;
+  std::string_view limits;    ///< the limits column of docs/mission-file.md
+  std::size_t max_bytes = 0;  ///< a name's longest; 0 for a word
+  std::array<std::string_view, 2> words{};
+};
+namespace table {
+inline constexpr std::string_view kHeaderLimit = "a header of the file, at most 64 bytes";
+inline constexpr std::array kTextParameters{
+    TextParameter{"obstacles_from.columns.id", kHeaderLimit, 64},
+    TextParameter{"obstacles_from.columns.radius_m", kHeaderLimit, 64},
+    TextParameter{"obstacles_from.columns.diameter_m", kHeaderLimit, 64},
+    TextParameter{"obstacles_from.columns.height_m", kHeaderLimit, 64},
+    TextParameter{"obstacles_from.columns.lat", kHeaderLimit, 64},
+    TextParameter{"obstacles_from.columns.lon", kHeaderLimit, 64},
+    TextParameter{"obstacles_from.decimal", "point or comma", 0, {"point", "comma"}},
+};
+}  // namespace table
+using table::kTextParameters;
+
+/// The text table's entry for `key` (a compile error in a constant expression when absent).
+constexpr const TextParameter& text_parameter(std::string_view key) {
+  for (const auto& p : kTextParameters)
+    if (p.key == key) return p;
+  throw std::invalid_argument("no mission text parameter " + std::string(key));
+}
+
 /// The table's entry for `key`; in a constant expression, a key not in the
 /// table is a compile error.
 constexpr const Parameter& parameter(std::string_view key) {

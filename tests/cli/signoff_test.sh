@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# What an operator signs off (issue 31): a farmer's spreadsheet read as it
+# is exported, load-time errors that name the key, a report and result.json
+# that hold every check, one clearance vocabulary, GIS files that keep their
+# heights. Missions of its own near 50.08 N 8.24 E, run from a folder of its own.
+# Usage: signoff_test.sh UAVPLAN EXAMPLES CASE
+set -euo pipefail
+uavplan=$1 examples=$2 case=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+expect_exit() {  # expect_exit CODE CMD...: runs CMD, checks its exit code, keeps stdout/stderr in out/err
+  local want=$1; shift
+  set +e; "$@" >out 2>err; local got=$?; set -e
+  [ "$got" -eq "$want" ] || fail "exit $got, expected $want: $* ($(head -c 600 err))"
+}
+json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"; }
+
+# A Rheingau orchard row: 60 x 40 m, flat at 110 m, three trees across the
+# straight line; the trees from `sheet` (a CSV the caller writes).
+orchard() {  # orchard FILE.yaml [extra obstacles_from lines...]
+  local out=$1; shift
+  {
+    cat <<'YAML'
+name: rheingau-row
+frame: geodetic
+area:
+  corners: [[50.0800, 8.2400], [50.08036, 8.24084]]
+  ref_alt_m: 110
+  height_m: 30
+terrain: {flat_m: 110}
+start: {lat: 50.08018, lon: 8.24005, agl_m: 2.0}
+goal: {lat: 50.08018, lon: 8.24079, agl_m: 2.0}
+altitude_band_m: [0.5, 4.0]
+YAML
+    echo "obstacles_from:"
+    for line in "$@"; do echo "  $line"; done
+    cat <<'YAML'
+vehicle: {safety_radius_m: 0.5, energy: {model: momentum, e_max_j: 277000, reserve: 0.2}}
+planner: {algorithm: gepso, waypoints: 6, particles: 30, iterations: 40, seed: 1, islands: 1}
+YAML
+  } > "$out"
+}
+# The farmer's export: German Excel, semicolons and decimal commas.
+german_sheet() {
+  printf 'Tree;Crown diameter (m);Height (m);Breite;L\xc3\xa4nge\n' > trees.csv
+  printf 'T01;3,2;6,5;50,08018;8,24030\nT02;2,8;5,5;50,08022;8,24045\nT03;3,0;7,0;50,08014;8,24060\n' >> trees.csv
+}
+
+case $case in
+field-columns)
+  german_sheet
+  orchard m.yaml "file: trees.csv" "decimal: comma" \
+    "columns: {id: Tree, diameter_m: \"Crown diameter (m)\", height_m: \"Height (m)\", lat: Breite, lon: \"L$(printf '\xc3\xa4')nge\"}"
+  expect_exit 0 "$uavplan" world m.yaml
+  python3 - out <<'PY'
+import json, sys
+obs = {o["id"]: o for o in json.load(open(sys.argv[1]))["obstacles"]}
+assert sorted(obs) == ["T01", "T02", "T03"], sorted(obs)
+assert (obs["T01"]["radius_m"], obs["T01"]["height_m"]) == (1.6, 6.5), obs["T01"]
+assert (obs["T02"]["radius_m"], obs["T03"]["height_m"]) == (1.4, 7.0), (obs["T02"], obs["T03"])
+# 8,24030 read as 8.2403, not as 8 (GDAL's own reading of a decimal comma): ~21 m east of the corner.
+assert 20 < obs["T01"]["x"] < 23 and 19 < obs["T01"]["y"] < 21, obs["T01"]
+PY
+  # The plan's messages and files name the farmer's trees.
+  expect_exit 0 "$uavplan" plan m.yaml --out o
+  [ "$(grep -o '"T0[123]"' o/mission-trees.geojson | sort -u | wc -l)" = 3 ] || fail "mission-trees.geojson does not name T01..T03"
+  ! grep -q "trees-[0-9]" out o/*.json o/*.geojson o/report.html || fail "a tree is still called trees-N"
+  # A misspelt header: the key and the header named, with the headers the file has.
+  orchard bad.yaml "file: trees.csv" "decimal: comma" "columns: {id: Tree, height_m: \"Hight (m)\", diameter_m: \"Crown diameter (m)\"}"
+  expect_exit 2 "$uavplan" world bad.yaml
+  grep -q "bad.yaml:[0-9]*: obstacles_from.columns.height_m: .*has no column 'Hight (m)' (its columns: 'Tree', 'Crown diameter (m)', 'Height (m)'" err ||
+    fail "a bad header: $(cat err)"
+  orchard both.yaml "file: trees.csv" "decimal: comma" "columns: {radius_m: Tree, diameter_m: Tree}"
+  expect_exit 2 "$uavplan" world both.yaml
+  grep -q "obstacles_from.columns.diameter_m: give radius_m or diameter_m, not both" err || fail "both: $(cat err)"
+  orchard word.yaml "file: trees.csv" "decimal: komma"
+  expect_exit 2 "$uavplan" world word.yaml
+  grep -q "obstacles_from.decimal: expected point or comma, got 'komma'" err || fail "decimal word: $(cat err)"
+  # Without decimal: comma the German file is still refused, naming the cell.
+  orchard plain.yaml "file: trees.csv" "columns: {id: Tree, diameter_m: \"Crown diameter (m)\", height_m: \"Height (m)\", lat: Breite, lon: \"L$(printf '\xc3\xa4')nge\"}"
+  expect_exit 2 "$uavplan" world plain.yaml
+  grep -q "feature 1: Breite '50,08018' is not a number (degrees, with a decimal point and no unit)" err || fail "no decimal comma: $(cat err)"
+  # With it, a point (a thousands separator?) is an error naming the cell.
+  sed -i 's/T02;2,8/T02;2.8/' trees.csv
+  expect_exit 2 "$uavplan" world m.yaml
+  grep -q "'2.8' is not a number (metres, with a decimal comma and no unit)" err || fail "a point with decimal: comma: $(cat err)"
+  ;;
+*)
+  fail "unknown case $case"
+  ;;
+esac
+echo ok
