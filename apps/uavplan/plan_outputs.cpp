@@ -74,6 +74,7 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
   for (char& ch : name)
     if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) ch = '?';  // no terminal control from a file
   std::printf("mission     %s\n", name.c_str());
+  for (const auto& note : m.notes) std::printf("note        %s\n", io::printable(note).c_str());
   if (planning::is_sampling_planner(r.algorithm))
     std::printf("planner     %s (OMPL), first solution after %.3f s, seed %llu%s\n", r.algorithm.c_str(),
                 r.time_to_first_solution_s, static_cast<unsigned long long>(r.seed),

@@ -63,13 +63,14 @@ outputs-documented)
   done
   ;;
 unflyable-gets-plots)
-  # A plan that is not flyable (out of the altitude band) still gets its
+  # A plan that is not flyable (over its battery) still gets its
   # plots, result.json and report.html, and no vehicle file.
-  sed 's/^start: {\(.*\)agl_m: 2.0}/start: {\1agl_m: 10.0}/' "$examples/orchard.yaml" > band.yaml
+  # (Over the battery: a start out of the band is refused at load, naming start.agl_m.)
+  sed 's/e_max_j: 277000/e_max_j: 3000/' "$examples/orchard.yaml" > band.yaml
   expect_exit 3 "$uavplan" plan band.yaml --iterations 20 --out out
   for f in top-view altitude power; do [ -s "out/$f.png" ] && [ -s "out/$f.svg" ] || fail "no $f plot"; done
   [ -s out/result.json ] && [ -s out/report.html ] && [ ! -e out/mission.waypoints ] || fail "files"
-  grep -q "within_band" out/report.html || fail "report.html does not say why"
+  grep -q "within_battery</b>: the flight uses" out/report.html || fail "report.html does not say why"
   ;;
 rel-home-heights)
   # The heights of mission.waypoints (frame 3: above home) are the report's

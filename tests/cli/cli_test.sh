@@ -216,7 +216,8 @@ plan-infeasible-exits-3)
 unflyable-writes-no-vehicle-file)
   # Missions made to fail each flight check: no vehicle file, result.json says why, exit 3.
   o="$examples/orchard.yaml"
-  sed 's/^start: {\(.*\)agl_m: 2.0}/start: {\1agl_m: 10.0}/' "$o" > "$work/band.yaml"               # out of the band
+  # (A start out of the band is refused at load now, naming start.agl_m: the battery fails here.)
+  sed 's/e_max_j: 277000/e_max_j: 3000/' "$o" > "$work/band.yaml"                                   # over the battery
   # An earlier flyable plan's outputs in the folder, and the user's own
   # things beside them: a note, a plot-data folder, a folder named like an
   # output. The stale outputs go; the user's never do (issue 18).
@@ -235,7 +236,7 @@ unflyable-writes-no-vehicle-file)
     expect_exit 3 "$uavplan" plan "$work/$m.yaml" --iterations 20 --out "$work/u"
     [ "$(cat "$work/u/mission.waypoints/inside")" = mine ] || fail "$m: removed a user folder named mission.waypoints"
     [ "$(json "$work/o/result.json" "d['flyable']")" = False ] || fail "$m: result.json says flyable"
-    grep -q "not flyable: within_band: segment 0 at (lat" "$work/err" || fail "$m: stderr does not say which check failed where"
+    grep -q "not flyable: within_battery: the flight uses" "$work/err" || fail "$m: stderr does not say which check failed"
   done
   expect_exit 3 "$uavplan" plan "$work/band.yaml" --iterations 20 --out "$work/o" --force-unsafe
   [ -s "$work/o/mission.UNSAFE-NOT-FLYABLE.waypoints" ] && [ ! -e "$work/o/mission.waypoints" ] || fail "--force-unsafe"
@@ -605,15 +606,27 @@ PY
   for t in J_range J_safe J_task J_area "energy term" J_total; do grep -q "<td>$t</td>" "$work/o/report.html" || fail "no $t row"; done
   [ "$(grep -c '<tr><td>W[0-9]*</td>' "$work/o/report.html")" -eq "$(json "$work/o/result.json" "len(d['waypoints_enu']) - 2")" ] ||
     fail "the waypoint table has not a row per waypoint"
-  # The worst violation, not the first: the path climbs out of the band to a
-  # goal 10 m up, 6 m over the 4 m band (where it first leaves it, barely).
-  sed 's/^goal:  {\(.*\)agl_m: 2.0}/goal:  {\1agl_m: 10.0}/' "$examples/orchard.yaml" > "$work/band.yaml"
-  grep -q "agl_m: 10.0" "$work/band.yaml" || fail "the test mission was not made"
-  expect_exit 3 "$uavplan" plan "$work/band.yaml" --iterations 20 --out "$work/u"
-  # (The flight comes to rest a centimetre or two short of the goal's height.)
-  worst=$(grep -o "within_band: segment [0-9]* at .* is \(5\.9[5-9]\|6\.00\) m above z_max" "$work/err" | grep -o "[0-9.]* m above z_max") ||
-    fail "not the worst: $(cat "$work/err")"
-  grep -qF "$worst" "$work/u/report.html" || fail "report.html lacks the worst violation ($worst)"
+  # The worst violation, not the first: a path that climbs out of the band
+  # to 10 m above the ground halfway, 6 m over the 4 m band (where it first
+  # leaves it, barely). (A goal out of the band is refused at load now,
+  # naming goal.agl_m: so a path given to evaluate.)
+  python3 - "$work/o/result.json" > "$work/climb.csv" <<'PY'
+import json, sys
+w = json.load(open(sys.argv[1]))["waypoints_enu"]
+a, b = w[0], w[-1]
+print(f"{a[0]},{a[1]},{a[2]}")
+print(f"{(a[0] + b[0]) / 2},{(a[1] + b[1]) / 2},{(a[2] + b[2]) / 2 + 8}")
+print(f"{b[0]},{b[1]},{b[2]}")
+PY
+  expect_exit 3 "$uavplan" evaluate "$examples/orchard.yaml" "$work/climb.csv"
+  # (ArduCopter's blend rounds the apex: the worst is the flight's highest point, 5.6 m over.)
+  worst=$(json "$work/out" "'%.2f' % (d['highest_agl_m'] - 4)")
+  grep -q "within_band: segment 0 at .* is $worst m above z_max" "$work/err" && [ "${worst%%.*}" -ge 5 ] ||
+    fail "not the worst ($worst m): $(cat "$work/err")"
+  # The report names what failed, where: a battery too small for the plan.
+  sed 's/e_max_j: 277000/e_max_j: 3000/' "$examples/orchard.yaml" > "$work/battery.yaml"
+  expect_exit 3 "$uavplan" plan "$work/battery.yaml" --iterations 20 --out "$work/u"
+  grep -q "within_battery</b>: the flight uses" "$work/u/report.html" || fail "report.html lacks the battery problem"
   # optimum's lines agree: the clearance it reports is the one the checks measured.
   expect_exit 0 "$uavplan" optimum "$examples/orchard.yaml" --out "$work/opt"
   said=$(sed -n 's/.*so its clearance is \([0-9.]*\) m$/\1/p' "$work/out")

@@ -88,6 +88,24 @@ PY
   expect_exit 2 "$uavplan" world m.yaml
   grep -q "'2.8' is not a number (metres, with a decimal comma and no unit)" err || fail "a point with decimal: comma: $(cat err)"
   ;;
+load-time-keys)
+  # A DEM and no area.ref_alt_m: the frame's zero is the DEM's ground at the
+  # origin, and the summary says so (it failed "z = 121.17 m outside [0, 30]").
+  cp "$examples/orchard-geodata.yaml" "$examples/orchard-trees.kml" .
+  gdal_translate -q -scale 0 100 200 300 "$examples/orchard-dem.tif" orchard-dem.tif  # the field 200 m higher
+  sed -i '/ref_alt_m:/d' orchard-geodata.yaml
+  expect_exit 0 "$uavplan" plan orchard-geodata.yaml --iterations 20 --islands 1 --out o
+  grep -q "^note        area.ref_alt_m not given: [0-9.]* m AMSL, the DEM's ground at the area's south-west corner" out ||
+    fail "no note of the ref_alt_m taken: $(head -3 out)"
+  [ "$(json o/result.json "d['flyable']")" = True ] || fail "the plan with ref_alt_m from the DEM is not flyable"
+  # A band above the start height: refused at load, naming start.agl_m at its line, before any planning.
+  orchard band.yaml "file: trees.csv" "decimal: comma" "columns: {id: Tree, diameter_m: \"Crown diameter (m)\", height_m: \"Height (m)\", lat: Breite, lon: \"L$(printf '\xc3\xa4')nge\"}"
+  german_sheet
+  sed -i 's/altitude_band_m: \[0.5, 4.0\]/altitude_band_m: [3.0, 6.0]/' band.yaml
+  expect_exit 2 "$uavplan" plan band.yaml --out b
+  grep -q "band.yaml:8: start.agl_m: is 2 m above the terrain, outside altitude_band_m \[3, 6\]" err || fail "band: $(cat err)"
+  [ ! -e b ] || fail "a refused mission wrote b/"
+  ;;
 *)
   fail "unknown case $case"
   ;;

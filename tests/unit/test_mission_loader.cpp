@@ -100,7 +100,19 @@ TEST(MissionLoader, StartInsideAnObstacle) {
                {"start", "inside the safety circle of obstacle 'a'"});
   // Above the top it is fine.
   EXPECT_NO_THROW(mission::load_mission_text(
-      replace(kEnu, "x: 2.0, y: 2.0, agl_m: 2.0", "x: 13.0, y: 11.0, agl_m: 7.0"), "m.yaml"));
+      replace(kEnu, "x: 2.0, y: 2.0, agl_m: 2.0", "x: 13.0, y: 11.0, agl_m: 7.0") + "altitude_band_m: [0.5, 8]\n",
+      "m.yaml"));
+}
+
+// A start or goal outside the band is refused at load, at its agl_m's line
+// (issue 31: it planned, then failed within_band without naming the key).
+TEST(MissionLoader, StartAndGoalHeightsAgainstTheBand) {
+  expect_error(kEnu + "altitude_band_m: [3.0, 6.0]\n",
+               {"m.yaml:5: start.agl_m: is 2 m above the terrain, outside altitude_band_m [3, 6]"});
+  expect_error(replace(kEnu, "x: 38.0, y: 28.0, agl_m: 2.0", "x: 38.0, y: 28.0, agl_m: 5.0"),
+               {"goal.agl_m", "is 5 m above the terrain, outside altitude_band_m [0.5, 4]", "the flight ends there"});
+  // On the band's edge is within it, as within_band counts it.
+  EXPECT_NO_THROW(mission::load_mission_text(kEnu + "altitude_band_m: [2.0, 4.0]\n", "m.yaml"));
 }
 
 TEST(MissionLoader, NegativeOrNonFiniteNumbers) {

@@ -73,6 +73,7 @@ void read_area(Context& c, const YAML::Node& root, Mission& m) {
     r.expect_map(area, "area", {"size_m", "polygon_m", "origin", "ref_alt_m", "height_m"});
   r.optional(area, "area", "ref_alt_m", [&](const YAML::Node& n, const std::string& p) {
     c.ref_alt = r.value(n, p, parameter("area.ref_alt_m"));
+    c.ref_alt_given = true;
   });
   r.required(area, "area", "height_m");
   r.read_numbers(area, "area", m);

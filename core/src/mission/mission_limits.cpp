@@ -159,6 +159,18 @@ void check_mission(const Mission& m) {
           << io::number_text(area.height_m) << "] (area.height_m, from ref_alt_m)";
       refuse(key, msg.str(), out);
     }
+    // The flight starts and ends at these heights: outside the band, no
+    // path could be within_band, which the plan found only after planning
+    // (issue 31). Said at the key that moves them.
+    if (const double agl = p.z() - m.world.terrain.height_at(p.x(), p.y());
+        !(agl >= m.band.min_m && agl <= m.band.max_m)) {
+      std::ostringstream msg;
+      msg << "is " << io::number_text(std::round(agl * 1000) / 1000)
+          << " m above the terrain, outside altitude_band_m [" << io::number_text(m.band.min_m) << ", "
+          << io::number_text(m.band.max_m) << "]: the flight " << (start ? "starts" : "ends")
+          << " there, so no path could stay within the band; give a " << key << ".agl_m in the band, or widen it";
+      refuse(std::string(key) + ".agl_m", msg.str(), out);
+    }
     // On the safety circle counts too: every check wants clearance > 0, so
     // no path could end there (issue 28: accepted, then "no route exists").
     const ErrorKind occupied = start ? ErrorKind::start_occupied : ErrorKind::goal_occupied;

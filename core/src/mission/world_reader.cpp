@@ -10,6 +10,24 @@
 
 namespace uavplan::mission::reading {
 
+namespace {
+
+// A DEM without area.ref_alt_m: the frame's zero is the ground at the
+// origin (the area's south-west corner), as the DEM gives it, and the
+// summary says so. (Its zero at sea level put a field at 121 m out of its
+// 30 m box, with no hint, issue 31.)
+void take_ref_alt_from(Context& c, world::ElevationGrid& grid, Mission& m) {
+  const double ground = world::Terrain::grid(grid).height_at(0, 0);  // ENU z with ref_alt 0: AMSL
+  for (double& z : grid.z) z -= ground;
+  c.ref_alt = ground;
+  c.geo.emplace(c.geo->origin_lat_deg(), c.geo->origin_lon_deg(), ground);
+  m.geo = c.geo;
+  m.notes.push_back("area.ref_alt_m not given: " + io::number_text(std::round(ground * 100) / 100) +
+                    " m AMSL, the DEM's ground at the area's south-west corner");
+}
+
+}  // namespace
+
 void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
   const Reader& r = c.r;
   m.world.terrain = world::Terrain::flat(0);  // default: flat at ref_alt_m
@@ -29,6 +47,7 @@ void read_terrain(Context& c, const YAML::Node& root, Mission& m) {
     } catch (const std::exception& e) {
       r.fail(terrain["dem"], "terrain.dem", e.what());
     }
+    if (!c.ref_alt_given) take_ref_alt_from(c, grid, m);
     m.world.terrain = world::Terrain::grid(std::move(grid));
     return;
   }

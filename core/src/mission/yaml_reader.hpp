@@ -148,6 +148,7 @@ struct Context {
   Frame frame = Frame::enu;
   std::optional<geodesy::LocalFrame> geo;
   double ref_alt = 0;
+  bool ref_alt_given = false;  ///< area.ref_alt_m is in the file (else a DEM may give it)
 };
 
 /// Refuses a text of more than limits::kMaxYamlNodes values before it is

@@ -139,6 +139,9 @@ struct Mission {
   /// The files the mission was read from besides its own (terrain grid or
   /// DEM, obstacles_from), as opened: outputs must never replace them.
   std::vector<std::string> input_files;
+  /// What the loader took that the file did not say (area.ref_alt_m from
+  /// the DEM): said in the summary and result.json's warnings.
+  std::vector<std::string> notes;
 };
 
 /// A position as the user wrote it: lat/lon and height above the terrain
