@@ -102,6 +102,10 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
   std::printf("length      %.2f m, flight time %s, energy %s J (%s %% of the battery), min clearance %s\n", c.length_m,
               figure(c.flight_time_s, "%.1f s").c_str(), figure(c.energy_J, "%.0f").c_str(),
               figure(c.battery_percent, "%.2f").c_str(), figure(c.min_clearance_m, "%.2f m").c_str());
+  const auto signoff = io::sign_off_figures(m, c);
+  std::printf("flight      %s s in all: %s\n", figure(signoff.total_time_s, "%.1f").c_str(),
+              signoff.time_includes.c_str());
+  std::printf("wind        %s\n", signoff.wind.c_str());
   std::printf("search      %zu evaluations in %.3f s\n", r.evaluations, r.wall_time_s);
   const std::string vehicle = vehicle_file
                                   ? ", " + io::printable(out_dir) + "/" + *vehicle_file +
@@ -310,9 +314,9 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
   try {
     OutputStage stage(args.out);
     stage.protect(run_inputs(args, m));
-    stage.write(
-        "result.json",
-        io::plan_result_to_json(m, result).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    stage.write("result.json", io::plan_result_to_json(m, result, warnings, problems)
+                                       .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                                   "\n");
     if (vehicle_file) {
       stage.write(*vehicle_file, io::to_qgc_wpl(m, result.path, result.cost.speeds_mps));
       // The plan is right only for the parameters it assumed: they go with it.

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "uavplan/io/gcs_formats.hpp"
+#include "uavplan/io/result_json.hpp"
 #include "uavplan/optim/termination.hpp"
 #include "waypoint_table.hpp"
 
@@ -142,6 +143,13 @@ std::string checks_table(const ReportInputs& in) {
              "every 0.25 m sample is " + fixed(m.band.min_m, "%.2f") + " to " + fixed(m.band.max_m, "%.2f m") +
                  " above the terrain")
     << check("inside_area", c.inside_area, "every segment lies inside the field")
+    << check("within_limits", c.within_limits,
+             "the flight stays within vehicle.airspeed_max_mps (" + fixed(m.vehicle.airspeed_max_mps, "%.1f m/s") +
+                 ") and comes to rest at the goal; airspeed at most " + fixed(c.max_airspeed_mps, "%.2f m/s"))
+    << check("within_battery", c.within_battery,
+             "the flight's energy leaves the reserve (" + fixed(100 * m.vehicle.energy.reserve, "%.0f %%") +
+                 " of the battery) untouched; margin to it " +
+                 fixed(io::sign_off_figures(m, c).battery_margin_to_reserve_J, "%.0f J"))
     << check("flyable", c.flyable, "all of the above: what a vehicle may be given") << "</table>\n";
   return h.str();
 }
@@ -198,9 +206,9 @@ std::string speed_rows(const ReportInputs& in) {
                 fixed(m.vehicle.airspeed_max_mps, "%.1f") + ")";
     h << row("speeds", speeds);
   }
-  if (m.wind.speed_mps > 0)
-    h << row("wind", fixed(m.wind.speed_mps, "%.1f m/s") + " from " + fixed(m.wind.from_deg, "%.0f") +
-                         " deg (the arrow on the top view)");
+  h << row("wind", m.wind.speed_mps > 0 ? fixed(m.wind.speed_mps, "%.1f m/s") + " from " +
+                                              fixed(m.wind.from_deg, "%.0f") + " deg (the arrow on the top view)"
+                                        : std::string("calm assumed (no wind in the mission)"));
   if (in.speed_note) h << row("best speed", xml_escape(*in.speed_note));
   return h.str();
 }
@@ -297,27 +305,41 @@ std::string render_report_html(const ReportInputs& in) {
     for (const auto& f : in.findings) h << "<li><b>" << f.check << "</b>: " << xml_escape(f.where) << "</li>\n";
     h << "</ul>\n";
   }
-  if (!in.warnings.empty()) {
+  if (!in.warnings.empty() || !m.notes.empty()) {
     h << "<h2>Warnings</h2>\n<ul>\n";
     for (const auto& w : in.warnings) h << "<li>" << xml_escape(w) << "</li>\n";
+    for (const auto& n : m.notes) h << "<li>note: " << xml_escape(n) << "</li>\n";
     h << "</ul>\n";
   }
   h << "<h2>What was planned</h2>\n" << identity_table(in);
+  const auto signoff = io::sign_off_figures(m, c);
   h << "<h2>Result</h2>\n<table class=\"kv\">\n"
-    << row("length", fixed(c.length_m, "%.2f m")) << row("flight time", fixed(c.flight_time_s, "%.1f s"))
+    << row("length", fixed(c.length_m, "%.2f m"))
+    << row("flight time", fixed(signoff.total_time_s, "%.1f s") + " in all: " + xml_escape(signoff.time_includes) +
+                              " (the path alone " + fixed(c.flight_time_s, "%.1f s") + ")")
+    << row("height above ground", fixed(c.lowest_agl_m, "%.2f") + " to " + fixed(c.highest_agl_m, "%.2f m") +
+                                      " along the path as flown (0.25 m samples; the band is " +
+                                      fixed(m.band.min_m, "%.2f") + " to " + fixed(m.band.max_m, "%.2f m") + ")")
     << row("energy", fixed(c.energy_J, "%.0f J") + " (" + fixed(c.battery_percent, "%.2f") + " % of the battery, " +
                          mission::to_string(c.energy_model) + " model)")
     << row("battery at landing", fixed(100 - c.battery_percent, "%.1f %%") + " left; the reserve is " +
                                      fixed(100 * in.mission.vehicle.energy.reserve, "%.0f %%") +
                                      (c.within_battery ? "" : ": <b class=\"bad\">under the reserve</b>"))
-    << speed_rows(in) << row("min clearance", fixed(c.min_clearance_m, "%.2f m") + " beyond the safety radius")
-    << "</table>\n";
-  h << "<h2>Cost (J_total and every term)</h2>\n" << cost_table(in);
+    << row("battery margin", fixed(signoff.battery_margin_to_reserve_J, "%.0f J") + " to the reserve") << speed_rows(in)
+    << row("min clearance", fixed(c.min_clearance_m, "%.2f m") + " beyond the safety radius") << "</table>\n";
   h << "<h2>Flight checks</h2>\n" << checks_table(in);
   h << "<h2>Waypoints</h2>\n" << waypoint_table_html(in);
   h << "<h2>Plots</h2>\n" << plots_html(in);
   h << "<h2>Files</h2>\n" << files_html(in);
-  h << "<h2>Sign-off</h2>\n<table class=\"signoff\">\n<tr><th>checked by</th><td></td></tr>\n"
+  // What the planner minimised: for whoever tunes it, not what is flown.
+  h << "<details><summary><b>Cost (J_total and every term)</b>: what the planner minimised</summary>\n"
+    << cost_table(in) << "</details>\n";
+  h << "<h2>Sign-off</h2>\n<p>Checked on the flight "
+    << (c.autopilot == mission::Autopilot::arducopter ? "ArduCopter 4.x makes of the file" : "profile of the path")
+    << ": collision_free, feasible, above_terrain, within_band, inside_area, within_limits and within_battery "
+       "(above), with the vehicle parameters under What was planned; the wind assumed: "
+    << xml_escape(io::sign_off_figures(m, c).wind)
+    << ".</p>\n<table class=\"signoff\">\n<tr><th>checked by</th><td></td></tr>\n"
        "<tr><th>signature</th><td></td></tr>\n<tr><th>date</th><td></td></tr>\n</table>\n</body></html>\n";
   return h.str();
 }

@@ -106,6 +106,42 @@ load-time-keys)
   grep -q "band.yaml:8: start.agl_m: is 2 m above the terrain, outside altitude_band_m \[3, 6\]" err || fail "band: $(cat err)"
   [ ! -e b ] || fail "a refused mission wrote b/"
   ;;
+report-signoff)
+  # A 5 kJ battery: every other check passes, within_battery says no, in
+  # the report's rows, result.json's problems and the terminal alike.
+  german_sheet
+  cols="columns: {id: Tree, diameter_m: \"Crown diameter (m)\", height_m: \"Height (m)\", lat: Breite, lon: \"L$(printf '\xc3\xa4')nge\"}"
+  orchard small.yaml "file: trees.csv" "decimal: comma" "$cols"
+  sed -i 's/e_max_j: 277000/e_max_j: 5000/; s/safety_radius_m: 0.5,/safety_radius_m: 0.5, warn_clearance_m: 5,/' small.yaml
+  expect_exit 3 "$uavplan" plan small.yaml --out o
+  python3 - o/result.json out <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+out = open(sys.argv[2]).read().splitlines()
+assert d["within_battery"] is False and d["within_limits"] is True and d["collision_free"] is True, d
+printed = [l[len("NOT FLYABLE "):] for l in out if l.startswith("NOT FLYABLE ")]
+assert d["problems"] == printed and any(p.startswith("within_battery: ") for p in printed), (d["problems"], printed)
+warned = [l[len("warning     "):] for l in out if l.startswith("warning     ")]
+assert d["warnings"] == warned and len(warned) == 1 and "warn_clearance_m" in warned[0], (d["warnings"], warned)
+# The margin to the reserve, beside the old margin to an empty battery.
+assert abs(d["battery_margin_to_reserve_J"] - (5000 * 0.8 - d["energy_J"])) < 1e-6 < -d["battery_margin_to_reserve_J"], d
+assert abs(d["battery_margin_J"] - (5000 - d["energy_J"])) < 1e-6, d
+assert d["wind"].startswith("calm assumed"), d["wind"]
+assert d["total_flight_time_s"] > d["flight_time_s"] + 2 and "take-off" in d["total_flight_time_includes"], d
+assert 0 < d["lowest_agl_m"] <= d["highest_agl_m"], d
+PY
+  for want in 'within_limits</td><td class="ok"' 'within_battery</td><td class="bad"' '<th>wind</th><td>calm assumed' \
+              '<th>battery margin</th><td>-[0-9]* J to the reserve' '<th>height above ground</th><td>[0-9.]* to [0-9.]* m along the path' \
+              '<th>flight time</th><td>[0-9.]* s in all: take-off to 2 m' '<summary><b>Cost (J_total'; do
+    grep -q "$want" o/report.html || fail "report.html has no $want"
+  done
+  grep -q "^wind        calm assumed" out && grep -q "^flight      [0-9.]* s in all: take-off" out || fail "summary: $(cat out)"
+  # In wind, the wind assumed is said.
+  orchard windy.yaml "file: trees.csv" "decimal: comma" "$cols"
+  echo "wind: {speed_mps: 3, from_deg: 270}" >> windy.yaml
+  expect_exit 0 "$uavplan" plan windy.yaml --out w
+  [ "$(json w/result.json "d['wind']")" = "3 m/s from 270 deg" ] || fail "wind: $(json w/result.json "d['wind']")"
+  ;;
 *)
   fail "unknown case $case"
   ;;

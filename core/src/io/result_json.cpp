@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include <stdexcept>
 
 #include "uavplan/io/autopilot_params.hpp"
+#include "uavplan/io/number_text.hpp"
 
 namespace uavplan::io {
 
@@ -40,8 +42,8 @@ nlohmann::json breakdown_to_json(const cost::CostBreakdown& b) {
                       {"within_battery", b.within_battery},
                       {"flyable", b.flyable},
                       {"min_clearance_m", number(b.min_clearance_m)},
-          {"lowest_agl_m", number(b.lowest_agl_m)},
-          {"highest_agl_m", number(b.highest_agl_m)},
+                      {"lowest_agl_m", number(b.lowest_agl_m)},
+                      {"highest_agl_m", number(b.highest_agl_m)},
                       {"flight_time_s", number(b.flight_time_s)},
                       {"battery_percent", number(b.battery_percent)},
                       {"max_airspeed_mps", number(b.max_airspeed_mps)},
@@ -59,8 +61,55 @@ nlohmann::json breakdown_to_json(const cost::CostBreakdown& b) {
   return j;
 }
 
-nlohmann::json plan_result_to_json(const mission::Mission& mission, const planning::PlanResult& r) {
+namespace {
+// A vertical move of `h` metres from rest to rest at most `v` m/s with
+// acceleration `a`: a trapezoid, or a triangle when it is short.
+double vertical_time_s(double h, double v, double a) {
+  if (!(h > 0) || !(v > 0) || !(a > 0)) return 0;
+  return h < v * v / a ? 2 * std::sqrt(h / a) : h / v + v / a;
+}
+// ArduCopter's LAND at its defaults: LAND_SPEED 50 cm/s below LAND_ALT_LOW
+// (10 m), WPNAV_SPEED_DN above it.
+constexpr double kLandSpeedMps = 0.5;
+constexpr double kLandAltLowM = 10;
+}  // namespace
+
+SignOffFigures sign_off_figures(const mission::Mission& m, const cost::CostBreakdown& b) {
+  SignOffFigures f;
+  const auto& e = m.vehicle.energy;
+  f.battery_margin_to_reserve_J = e.e_max_j * (1 - e.reserve) - b.energy_J;
+  if (m.wind.speed_mps > 0)
+    f.wind = number_text(m.wind.speed_mps) + " m/s from " + number_text(m.wind.from_deg) + " deg";
+  else
+    f.wind = "calm assumed (no wind in the mission)";
+  const auto agl = [&](const Vec3& p) { return p.z() - m.world.terrain.height_at(p.x(), p.y()); };
+  const bool arducopter = b.autopilot == mission::Autopilot::arducopter;
+  const double a_z = arducopter ? m.vehicle.accel_z_max_mps2 : m.vehicle.accel_max_mps2;
+  f.takeoff_s = vertical_time_s(agl(m.start), m.vehicle.climb_max_mps, a_z);
+  const double landing_h = agl(m.goal), high = std::max(0.0, landing_h - kLandAltLowM);
+  f.landing_s =
+      vertical_time_s(high, m.vehicle.descent_max_mps, a_z) + std::min(landing_h, kLandAltLowM) / kLandSpeedMps;
+  f.total_time_s = f.takeoff_s + b.flight_time_s + f.landing_s;
+  f.time_includes = "take-off to " + number_text(std::round(agl(m.start) * 100) / 100) + " m (climb_max_mps), " +
+                    "the path as " + (arducopter ? "ArduCopter flies it" : "the profile flies it") + ", LAND from " +
+                    number_text(std::round(landing_h * 100) / 100) +
+                    " m (LAND_SPEED 0.5 m/s below 10 m); not arming, spool-up or disarming";
+  return f;
+}
+
+nlohmann::json plan_result_to_json(const mission::Mission& mission, const planning::PlanResult& r,
+                                   const std::vector<std::string>& warnings, const std::vector<std::string>& problems) {
   nlohmann::json j = breakdown_to_json(r.cost);
+  const SignOffFigures s = sign_off_figures(mission, r.cost);
+  j["warnings"] = warnings;
+  j["problems"] = problems;
+  j["notes"] = mission.notes;
+  j["battery_margin_to_reserve_J"] = number(s.battery_margin_to_reserve_J);
+  j["wind"] = s.wind;
+  j["takeoff_time_s"] = number(s.takeoff_s);
+  j["landing_time_s"] = number(s.landing_s);
+  j["total_flight_time_s"] = number(s.total_time_s);
+  j["total_flight_time_includes"] = s.time_includes;
   j["mission"] = mission.name;
   j["preset"] = mission.planner.preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(mission.planner.preset);
   j["algorithm"] = r.algorithm;
