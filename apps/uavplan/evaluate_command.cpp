@@ -138,7 +138,14 @@ int run_evaluate(const EvaluateArgs& args) {
     j["battery_margin_J"] = m.vehicle.energy.e_max_j - b.energy_J;
     const auto problems = flyability_problems(m, path, b);
     j["problems"] = problems;
-    auto warnings = flight_warnings(m, path, b);
+    auto warnings = flight_warnings(m, path, b, false);  // a path given: no margin was planned
+    if (const auto o = closest_obstacle(m, path, b)) {
+      j["closest_obstacle"] = {{"id", o->id},
+                               {"kind", o->building ? "building" : "tree"},
+                               {"surface_distance_m", o->surface_m},
+                               {"margin_beyond_r_plus_r_safe_m", o->margin_m},
+                               {"leg", LegNames{}.leg(o->segment, path.size())}};
+    }
     if (f.vehicle) {
       // What was read, so that a reader can see what was scored.
       double held = 0;

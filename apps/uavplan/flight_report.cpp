@@ -8,6 +8,8 @@
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/cost/energy_model.hpp"
 #include "uavplan/cost/flight_checks.hpp"
+#include "uavplan/io/gis_layers.hpp"
+#include "uavplan/io/mission_planner_wpl.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/world/clearance.hpp"
@@ -24,29 +26,83 @@ std::string format(const char* fmt, double v) {
 
 }  // namespace
 
-std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c) {
+std::string LegNames::leg(std::size_t segment, std::size_t points) const {
+  const std::string from = io::waypoint_name(segment, points), to = io::waypoint_name(segment + 1, points);
+  std::string text = "the leg " + from + " -> " + to;
+  if (segment + 1 < items.size())
+    text += " (items " + std::to_string(items[segment]) + " -> " + std::to_string(items[segment + 1]) +
+            " of mission.waypoints)";
+  return text;
+}
+
+LegNames plan_leg_names(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c) {
+  if (!m.geo || path.size() < 2) return {};
+  return {io::mission_item_numbers(path, c.speeds_mps)};
+}
+
+namespace {
+
+// The flight every check is taken on (ArduCopter's track, its points
+// carrying the path's segment they fly), else the path.
+struct Track {
+  std::optional<cost::FlownPath> flown;
+  const Path* path;
+  [[nodiscard]] const Path& points() const { return flown ? flown->track : *path; }
+  [[nodiscard]] std::size_t segment_of(std::size_t i) const {
+    return flown ? flown->track_segment[std::min(i, flown->track_segment.size() - 1)] : i;
+  }
+};
+Track track_of(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c) {
+  return {cost::CostModel(m).flown(path, c.speeds_mps), &path};
+}
+
+std::optional<ClosestObstacle> closest_on(const mission::Mission& m, const Track& t) {
+  const world::ClearanceChecker checker(m.world, m.vehicle.safety_radius_m);
+  const auto at = checker.closest_approach(t.points());
+  if (!at || (at->prism ? at->obstacle >= m.world.prisms.size() : at->obstacle >= m.world.obstacles.size()))
+    return std::nullopt;
+  ClosestObstacle o;
+  o.building = at->prism;
+  o.id = at->prism ? m.world.prisms[at->obstacle].id : m.world.obstacles[at->obstacle].id;
+  o.radius_m = at->prism ? 0.0 : m.world.obstacles[at->obstacle].radius;
+  o.margin_m = at->clearance_m;
+  o.surface_m = at->clearance_m + m.vehicle.safety_radius_m;
+  o.segment = t.segment_of(at->segment);
+  return o;
+}
+
+}  // namespace
+
+std::optional<ClosestObstacle> closest_obstacle(const mission::Mission& m, const Path& path,
+                                                const cost::CostBreakdown& c) {
+  return closest_on(m, track_of(m, path, c));
+}
+
+std::string clearance_text(const mission::Mission& m, const ClosestObstacle& o, const LegNames& names,
+                           std::size_t points) {
+  const std::string what = (o.building ? "building '" : "tree '") + o.id + "'";
+  const std::string surface = o.building ? "its walls" : "its trunk surface";
+  const std::string r_safe = format("%.2f m", m.vehicle.safety_radius_m);
+  std::string text = what + ": ";
+  text += o.surface_m < 0 ? format("%.2f m", -o.surface_m) + " inside " + surface
+                          : format("%.2f m", o.surface_m) + " from " + surface;
+  text += ", " + format("%.2f m", std::abs(o.margin_m)) + (o.margin_m < 0 ? " inside" : " beyond") +
+          (o.building ? " r_safe (" + r_safe + ")"
+                      : " r + r_safe (" + format("%.2f", o.radius_m) + " + " + r_safe + " from its centre)");
+  return text + ", on " + names.leg(o.segment, points);
+}
+
+std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c,
+                                         const LegNames& names) {
   std::vector<CheckFinding> out;
   if (c.flyable) return out;
-  // Where the checks failed: on the flight ArduCopter makes of the file
-  // (its track's points carry the path's segment they fly), else the path.
-  const cost::CostModel model(m);
-  const std::optional<cost::FlownPath> flown = model.flown(path, c.speeds_mps);
-  const Path& track = flown ? flown->track : path;
-  auto segment_of = [&](std::size_t i) {
-    return flown ? flown->track_segment[std::min(i, flown->track_segment.size() - 1)] : i;
-  };
+  const Track t = track_of(m, path, c);
+  const auto& flown = t.flown;
+  const Path& track = t.points();
+  const auto segment_of = [&](std::size_t i) { return t.segment_of(i); };
   if (!c.collision_free) {
-    const world::ClearanceChecker checker(m.world, m.vehicle.safety_radius_m);
-    const auto at = checker.closest_approach(track);
-    const bool known =
-        at && (at->prism ? at->obstacle < m.world.prisms.size() : at->obstacle < m.world.obstacles.size());
-    if (known)
-      out.push_back(
-          {"collision_free", "segment " + std::to_string(segment_of(at->segment)) + " comes " +
-                                 format("%.2f m", -at->clearance_m) + " inside the safety radius of " +
-                                 (at->prism ? "building '" : "obstacle '") +
-                                 (at->prism ? m.world.prisms[at->obstacle].id : m.world.obstacles[at->obstacle].id) +
-                                 "' at " + mission::describe_position(m, at->where)});
+    if (const auto o = closest_on(m, t))
+      out.push_back({"collision_free", clearance_text(m, *o, names, path.size())});
     else
       out.push_back({"collision_free", "the path is not clear of the obstacles"});
   }
@@ -54,8 +110,8 @@ std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& 
     out.push_back(
         {"feasible", "J_safe = " + format("%.3f", c.J_safe) + " (a segment crosses an obstacle's r + r_safe)"});
   for (const auto& v : cost::check_flight(m, track).violations)
-    out.push_back({v.check, "segment " + std::to_string(segment_of(v.segment)) + " at " +
-                                mission::describe_position(m, v.where) + " is " + v.detail});
+    out.push_back({v.check, "on " + names.leg(segment_of(v.segment), path.size()) + ", at " +
+                                mission::describe_position(m, v.where) + ", is " + v.detail});
   if (!c.within_limits || !c.within_battery) {
     const cost::EnergyModel energy(m.vehicle, m.wind);
     const bool momentum = energy.kind() == mission::EnergyModelKind::momentum;
@@ -67,7 +123,7 @@ std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& 
                                       : "the vehicle does not come to rest at the goal as ArduCopter flies the file"});
     } else if (!c.within_limits && momentum) {
       const auto flight = energy.fly(path, c.speeds_mps);
-      out.push_back({"within_limits", "segment " + std::to_string(flight.max_airspeed_segment) + " flies at " +
+      out.push_back({"within_limits", "on " + names.leg(flight.max_airspeed_segment, path.size()) + " it flies at " +
                                           format("%.2f m/s", flight.max_airspeed_mps) +
                                           " airspeed, over vehicle.airspeed_max_mps (" +
                                           format("%.2f m/s", m.vehicle.airspeed_max_mps) + ")"});
@@ -83,27 +139,35 @@ std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& 
   return out;
 }
 
-std::vector<std::string> flyability_problems(const mission::Mission& m, const Path& path,
-                                             const cost::CostBreakdown& c) {
+std::vector<std::string> flyability_problems(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c,
+                                             const LegNames& names) {
   std::vector<std::string> out;
-  for (const auto& f : check_findings(m, path, c)) out.push_back(f.check + ": " + f.where);
+  for (const auto& f : check_findings(m, path, c, names)) out.push_back(f.check + ": " + f.where);
   return out;
 }
 
-std::vector<std::string> flight_warnings(const mission::Mission& m, const Path&, const cost::CostBreakdown& c) {
+std::vector<std::string> flight_warnings(const mission::Mission& m, const Path&, const cost::CostBreakdown& c,
+                                         bool margin_kept) {
   // ArduCopter's corner cuts are in the flight every check is taken on
   // (cost-model.md 4f): no separate advice on WPNAV_RADIUS.
-  return flight_warnings(m, c);
+  return flight_warnings(m, c, margin_kept);
 }
 
-std::vector<std::string> flight_warnings(const mission::Mission& m, const cost::CostBreakdown& c) {
+std::vector<std::string> flight_warnings(const mission::Mission& m, const cost::CostBreakdown& c, bool margin_kept) {
   std::vector<std::string> out;
   if (c.min_clearance_m > 0 && c.min_clearance_m < m.vehicle.warn_clearance_m)
-    out.push_back("clearance " + format("%.2f m", c.min_clearance_m) + " beyond the safety radius is under " +
-                  "vehicle.warn_clearance_m (" + format("%.2f m", m.vehicle.warn_clearance_m) +
-                  "): the planner keeps that margin where it makes the route at most " +
-                  format("%.2g %%", 100 * planning::kMarginRouteBudget) + " longer, and found no wider way here");
+    out.push_back("clearance " + format("%.2f m", c.min_clearance_m) + " beyond r + r_safe is under " +
+                  "vehicle.warn_clearance_m (" + format("%.2f m", m.vehicle.warn_clearance_m) + ")" +
+                  (margin_kept ? ": the planner keeps that margin where it makes the route at most " +
+                                     format("%.2g %%", 100 * planning::kMarginRouteBudget) +
+                                     " longer, and found no wider way here"
+                               : ""));
   return out;
+}
+
+bool planned_with_margin(const mission::Mission& m, const planning::PlanResult& r) {
+  return !planning::is_sampling_planner(r.algorithm) && r.algorithm != "optimum" && !r.margin_dropped &&
+         planning::planning_margin_m(m) > 0;
 }
 
 }  // namespace uavplan::cli

@@ -1,11 +1,13 @@
 #pragma once
 // What a person needs before a path goes to a vehicle: which flight check
 // failed and where, in the mission's own frame, and the warnings.
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "uavplan/cost/cost_breakdown.hpp"
 #include "uavplan/mission/mission.hpp"
+#include "uavplan/planning/planner.hpp"
 
 namespace uavplan::cli {
 
@@ -16,17 +18,51 @@ struct CheckFinding {
   std::string where;  ///< the segment, the position (lat/lon for a geodetic mission) and by how much
 };
 
-/// One finding per failed check, its worst place. Empty when flyable.
-std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c);
+/// How the legs of a path are named: "the leg W2 -> W3", and for a plan's
+/// vehicle file the item numbers the GCS lists ("items 4 -> 6 of
+/// mission.waypoints"); never the cost model's segment index.
+struct LegNames {
+  std::vector<int> items;  ///< per path point, its mission.waypoints item; empty: no vehicle file
+  [[nodiscard]] std::string leg(std::size_t segment, std::size_t points) const;
+};
+/// A plan's names: the items of the vehicle file it writes (geodetic missions).
+LegNames plan_leg_names(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c);
 
-/// The findings as lines: "within_band: segment 3 at (...) is 6.00 m above z_max ...".
-std::vector<std::string> flyability_problems(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c);
+/// The obstacle the flight comes closest to, in the one clearance
+/// vocabulary: the distance to its surface (a tree's trunk cylinder of
+/// radius r, a building's walls) and the margin beyond r + r_safe.
+struct ClosestObstacle {
+  std::string id;
+  bool building = false;
+  double radius_m = 0;   ///< r (0 for a building)
+  double surface_m = 0;  ///< from the path to its surface (< 0: through it)
+  double margin_m = 0;   ///< surface_m - r_safe: beyond r + r_safe (< 0: inside the safety radius)
+  std::size_t segment = 0;
+};
+std::optional<ClosestObstacle> closest_obstacle(const mission::Mission& m, const Path& path,
+                                                const cost::CostBreakdown& c);
+/// "tree 'T02': 1.65 m from its trunk surface, 1.15 m beyond r + r_safe (1.40 + 0.50 m), on the leg W2 -> W3 ..."
+std::string clearance_text(const mission::Mission& m, const ClosestObstacle& o, const LegNames& names,
+                           std::size_t points);
+
+/// One finding per failed check, its worst place. Empty when flyable.
+std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c,
+                                         const LegNames& names = {});
+
+/// The findings as lines: "within_band: on the leg W2 -> W3 at (...) is 6.00 m above z_max ...".
+std::vector<std::string> flyability_problems(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c,
+                                             const LegNames& names = {});
 
 /// Warnings that do not stop a flight: a clearance under
-/// vehicle.warn_clearance_m.
-std::vector<std::string> flight_warnings(const mission::Mission& m, const cost::CostBreakdown& c);
-/// The same, and a corner the autopilot would cut into a tree's margin
-/// (WPNAV_RADIUS), with the largest radius that keeps clear.
-std::vector<std::string> flight_warnings(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c);
+/// vehicle.warn_clearance_m. `margin_kept`: the planner searched with that
+/// margin (a swarm with option margin, not RRT*, not a path given to
+/// evaluate), and only then is that said.
+std::vector<std::string> flight_warnings(const mission::Mission& m, const cost::CostBreakdown& c, bool margin_kept);
+std::vector<std::string> flight_warnings(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c,
+                                         bool margin_kept);
+/// Whether the plan's search kept the planning margin: a swarm with option
+/// margin on that was not planned again at the hard radius (RRT*, the
+/// optimum and a path given to evaluate keep none).
+bool planned_with_margin(const mission::Mission& m, const planning::PlanResult& r);
 
 }  // namespace uavplan::cli

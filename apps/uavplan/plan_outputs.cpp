@@ -99,9 +99,10 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
     std::snprintf(text, sizeof text, fmt, v);
     return std::isfinite(v) ? std::string(text) : std::string("-");
   };
-  std::printf("length      %.2f m, flight time %s, energy %s J (%s %% of the battery), min clearance %s\n", c.length_m,
-              figure(c.flight_time_s, "%.1f s").c_str(), figure(c.energy_J, "%.0f").c_str(),
-              figure(c.battery_percent, "%.2f").c_str(), figure(c.min_clearance_m, "%.2f m").c_str());
+  std::printf(
+      "length      %.2f m, flight time %s, energy %s J (%s %% of the battery), min clearance %s beyond r + r_safe\n",
+      c.length_m, figure(c.flight_time_s, "%.1f s").c_str(), figure(c.energy_J, "%.0f").c_str(),
+      figure(c.battery_percent, "%.2f").c_str(), figure(c.min_clearance_m, "%.2f m").c_str());
   const auto signoff = io::sign_off_figures(m, c);
   std::printf("flight      %s s in all: %s\n", figure(signoff.total_time_s, "%.1f").c_str(),
               signoff.time_includes.c_str());
@@ -224,8 +225,9 @@ namespace {
 void print_outcome(const PlanArgs& args, const mission::Mission& m, const planning::PlanResult& result,
                    const std::optional<std::string>& vehicle_file, int merged, const std::vector<std::string>& problems,
                    const std::optional<planning::Comparison>& comparison, const std::vector<PlotFailure>& plot_failures,
-                   const std::vector<std::string>& warnings) {
+                   const std::vector<std::string>& warnings, const std::optional<std::string>& clearance) {
   print_summary(m, result, args.out, vehicle_file);
+  if (clearance) std::printf("closest     %s\n", io::printable(*clearance).c_str());
   if (const auto line = best_speed_line(m, result)) std::printf("speed       %s\n", line->c_str());
   if (merged > 0)
     std::printf("merged      %d waypoint(s) inside vehicle.acceptance_radius_m (%.2f m) of their neighbour\n", merged,
@@ -241,6 +243,18 @@ void print_outcome(const PlanArgs& args, const mission::Mission& m, const planni
     std::printf("plots       %s/top-view, altitude, power (.png, .svg)\n", io::printable(args.out).c_str());
   std::printf("report      %s/report.html (summary, checks, plots, files: read it before you fly)\n",
               io::printable(args.out).c_str());
+}
+
+// result.json's closest obstacle, in the one clearance vocabulary.
+nlohmann::json closest_json(nlohmann::json j, const std::optional<ClosestObstacle>& o,
+                            const std::optional<std::string>& text) {
+  if (!o) return j;
+  j["closest_obstacle"] = {{"id", o->id},
+                           {"kind", o->building ? "building" : "tree"},
+                           {"surface_distance_m", o->surface_m},
+                           {"margin_beyond_r_plus_r_safe_m", o->margin_m},
+                           {"text", text.value_or("")}};
+  return j;
 }
 
 // The summary for --json: one object on stdout, for scripts.
@@ -302,10 +316,14 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
   const int merged = result.merged_waypoints;
   const bool flyable = result.cost.flyable;
   // Checked once, for the summary, result's report and --json alike.
-  const auto findings = check_findings(m, result.path, result.cost);
+  const LegNames legs = plan_leg_names(m, result.path, result.cost);
+  const auto findings = check_findings(m, result.path, result.cost, legs);
   std::vector<std::string> problems;
   for (const auto& f : findings) problems.push_back(f.check + ": " + f.where);
-  const auto warnings = flight_warnings(m, result.path, result.cost);
+  const auto warnings = flight_warnings(m, result.path, result.cost, planned_with_margin(m, result));
+  const auto closest = closest_obstacle(m, result.path, result.cost);
+  const std::optional<std::string> clearance =
+      closest ? std::optional(clearance_text(m, *closest, legs, result.path.size())) : std::nullopt;
   std::optional<std::string> vehicle_file;
   if (m.geo && (flyable || args.force_unsafe))
     vehicle_file = flyable ? "mission.waypoints" : "mission.UNSAFE-NOT-FLYABLE.waypoints";
@@ -314,7 +332,7 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
   try {
     OutputStage stage(args.out);
     stage.protect(run_inputs(args, m));
-    stage.write("result.json", io::plan_result_to_json(m, result, warnings, problems)
+    stage.write("result.json", closest_json(io::plan_result_to_json(m, result, warnings, problems), closest, clearance)
                                        .dump(2, ' ', false, nlohmann::json::error_handler_t::replace) +
                                    "\n");
     if (vehicle_file) {
@@ -354,7 +372,8 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
                                                    stage.dir(),
                                                    vehicle_file,
                                                    merged,
-                                                   best_speed_line(m, result)}));
+                                                   best_speed_line(m, result),
+                                                   clearance}));
     stage.commit(kOwnedOutputs);
     g_outputs_committed = true;
   } catch (const std::exception& e) {
@@ -382,7 +401,7 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
     std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     g_json_printed = true;
   } else {
-    print_outcome(args, m, result, vehicle_file, merged, problems, comparison, plot_failures, warnings);
+    print_outcome(args, m, result, vehicle_file, merged, problems, comparison, plot_failures, warnings, clearance);
   }
   return code;
 }

@@ -225,11 +225,13 @@ int plan_many_via_dds(const PlanArgs& args, const mission::Mission& m) {
       const std::string dir = args.out + "/request-" + std::to_string(i);
       std::filesystem::create_directories(dir);
       const planning::PlanResult plan = dds::plan_result_from_msg(r);
-      io::write_file_atomically(dir + "/result.json",
-                                io::plan_result_to_json(mi, plan, flight_warnings(mi, plan.path, plan.cost),
-                                                        flyability_problems(mi, plan.path, plan.cost))
-                                        .dump(2) +
-                                    "\n");
+      io::write_file_atomically(
+          dir + "/result.json",
+          io::plan_result_to_json(
+              mi, plan, flight_warnings(mi, plan.path, plan.cost, planned_with_margin(mi, plan)),
+              flyability_problems(mi, plan.path, plan.cost, plan_leg_names(mi, plan.path, plan.cost)))
+                  .dump(2) +
+              "\n");
     }
   }
   std::printf("requests %d, answered %d, stray or duplicate results %d\n", args.requests, answered,

@@ -326,7 +326,9 @@ std::string render_report_html(const ReportInputs& in) {
                                      fixed(100 * in.mission.vehicle.energy.reserve, "%.0f %%") +
                                      (c.within_battery ? "" : ": <b class=\"bad\">under the reserve</b>"))
     << row("battery margin", fixed(signoff.battery_margin_to_reserve_J, "%.0f J") + " to the reserve") << speed_rows(in)
-    << row("min clearance", fixed(c.min_clearance_m, "%.2f m") + " beyond the safety radius") << "</table>\n";
+    << row("min clearance", fixed(c.min_clearance_m, "%.2f m") + " beyond r + r_safe" +
+                                (in.clearance ? "; closest " + xml_escape(*in.clearance) : std::string()))
+    << "</table>\n";
   h << "<h2>Flight checks</h2>\n" << checks_table(in);
   h << "<h2>Waypoints</h2>\n" << waypoint_table_html(in);
   h << "<h2>Plots</h2>\n" << plots_html(in);

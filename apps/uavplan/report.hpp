@@ -28,6 +28,7 @@ struct ReportInputs {
   std::optional<std::string> vehicle_file;  ///< the .waypoints written, if any
   int merged_waypoints = 0;                 ///< closer than vehicle.wp_radius_m, merged before writing
   std::optional<std::string> speed_note;    ///< what the best single speed would save, for a fixed-speed plan
+  std::optional<std::string> clearance;     ///< the closest obstacle, named (clearance_text)
 };
 
 std::string render_report_html(const ReportInputs& in);

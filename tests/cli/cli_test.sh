@@ -486,7 +486,7 @@ gcs-formats-read-back)
   # A path through a tree: exit 3, with where.
   printf '2,2,2\n12,10,2\n38,28,2\n' > "$work/tree.csv"
   expect_exit 3 "$uavplan" evaluate "$data/vectors/small-enu.yaml" "$work/tree.csv"
-  grep -q "not flyable: collision_free: segment" "$work/err" || fail "no collision reason"
+  grep -q "not flyable: collision_free: tree 'a': .* inside its trunk surface, .* on the leg start -> W1" "$work/err" || fail "no collision reason: $(cat "$work/err")"
   ;;
 field-data-in)
   # Trees from KML (and the same trees as GeoJSON, GeoPackage and CSV, made by ogr2ogr), terrain from a
@@ -621,7 +621,7 @@ PY
   expect_exit 3 "$uavplan" evaluate "$examples/orchard.yaml" "$work/climb.csv"
   # (ArduCopter's blend rounds the apex: the worst is the flight's highest point, 5.6 m over.)
   worst=$(json "$work/out" "'%.2f' % (d['highest_agl_m'] - 4)")
-  grep -q "within_band: segment 0 at .* is $worst m above z_max" "$work/err" && [ "${worst%%.*}" -ge 5 ] ||
+  grep -q "within_band: on the leg start -> W1, at .* is $worst m above z_max" "$work/err" && [ "${worst%%.*}" -ge 5 ] ||
     fail "not the worst ($worst m): $(cat "$work/err")"
   # The report names what failed, where: a battery too small for the plan.
   sed 's/e_max_j: 277000/e_max_j: 3000/' "$examples/orchard.yaml" > "$work/battery.yaml"

@@ -142,6 +142,57 @@ PY
   expect_exit 0 "$uavplan" plan windy.yaml --out w
   [ "$(json w/result.json "d['wind']")" = "3 m/s from 270 deg" ] || fail "wind: $(json w/result.json "d['wind']")"
   ;;
+clearance-vocabulary)
+  # One vocabulary: the closest tree by its id, the distance to its trunk
+  # surface and the margin beyond r + r_safe, on a leg named by waypoint and
+  # by the item numbers the GCS lists; never "segment N".
+  german_sheet
+  cols="columns: {id: Tree, diameter_m: \"Crown diameter (m)\", height_m: \"Height (m)\", lat: Breite, lon: \"L$(printf '\xc3\xa4')nge\"}"
+  orchard m.yaml "file: trees.csv" "decimal: comma" "$cols"
+  sed -i 's/safety_radius_m: 0.5,/safety_radius_m: 0.5, warn_clearance_m: 5,/' m.yaml
+  expect_exit 0 "$uavplan" plan m.yaml --out o
+  python3 - o/result.json out o/mission.waypoints o/report.html <<'PY'
+import json, re, sys
+d = json.load(open(sys.argv[1]))
+out = open(sys.argv[2]).read()
+rows = [l.split("\t") for l in open(sys.argv[3]).read().splitlines()[1:]]
+line = re.search(r"^closest     tree '(T0[123])': ([0-9.]+) m from its trunk surface, ([0-9.]+) m beyond r \+ r_safe "
+                 r"\(([0-9.]+) \+ 0\.50 m from its centre\), on the leg (\w+) -> (\w+) \(items (\d+) -> (\d+) of mission.waypoints\)$",
+                 out, re.M)
+assert line, out
+tree, surface, margin, r, w_from, w_to, i_from, i_to = line.groups()
+c = d["closest_obstacle"]
+assert c["id"] == tree and c["kind"] == "tree", c
+assert abs(c["surface_distance_m"] - c["margin_beyond_r_plus_r_safe_m"] - 0.5) < 1e-9, c
+assert abs(c["margin_beyond_r_plus_r_safe_m"] - d["min_clearance_m"]) < 1e-9, (c, d["min_clearance_m"])
+assert f"{c['surface_distance_m']:.2f}" == surface and f"{c['margin_beyond_r_plus_r_safe_m']:.2f}" == margin, c
+# The items are the NAV_WAYPOINTs (16) of those waypoints, as the GCS lists them.
+names = ["start"] + [f"W{k}" for k in range(1, len(d["waypoints_geodetic"]) - 1)] + ["goal"]
+for w, item in ((w_from, int(i_from)), (w_to, int(i_to))):
+    row = rows[item]
+    assert int(row[0]) == item and row[3] in ("16", "22"), row
+    lat, lon, _ = d["waypoints_geodetic"][names.index(w)]
+    assert abs(float(row[8]) - lat) < 1e-8 and abs(float(row[9]) - lon) < 1e-8, (w, row, lat, lon)
+assert f"closest tree &apos;{tree}&apos;: {surface} m from its trunk surface" in open(sys.argv[4]).read(), "report.html"
+PY
+  grep -q "^warning     .*: the planner keeps that margin" out || fail "gepso kept a margin and did not say so: $(grep warning out)"
+  # RRT* keeps no margin, and evaluate plans none: neither says it does.
+  expect_exit 0 "$uavplan" plan m.yaml --algorithm rrtstar --out r
+  grep -q "^warning     clearance .* beyond r + r_safe is under vehicle.warn_clearance_m" out || fail "rrtstar: no warning: $(cat out)"
+  ! grep -q "keeps that margin" out r/result.json r/report.html || fail "rrtstar says the planner keeps a margin"
+  expect_exit 0 "$uavplan" evaluate m.yaml o/mission.waypoints
+  ! grep -q "keeps that margin" out || fail "evaluate says the planner keeps a margin"
+  # Through a trunk: "inside its trunk surface", the tree by its id, no segment index.
+  python3 - o/result.json > straight.csv <<'PY'
+import json, sys
+w = json.load(open(sys.argv[1]))["waypoints_enu"]
+print(f"{w[0][0]},{w[0][1]},{w[0][2]}\n{w[-1][0]},{w[-1][1]},{w[-1][2]}")
+PY
+  expect_exit 3 "$uavplan" evaluate m.yaml straight.csv
+  grep -q "not flyable: collision_free: tree 'T01': [0-9.]* m inside its trunk surface, [0-9.]* m inside r + r_safe (1.60 + 0.50 m from its centre), on the leg start -> goal" err ||
+    fail "through T01: $(cat err)"
+  ! grep -q "segment [0-9]" err out || fail "a segment index: $(cat err)"
+  ;;
 *)
   fail "unknown case $case"
   ;;

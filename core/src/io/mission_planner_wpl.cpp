@@ -26,6 +26,19 @@ void row(std::string& out, int index, int current, int frame, int command, doubl
 
 }  // namespace
 
+std::vector<int> mission_item_numbers(const Path& path, const std::vector<double>& speeds_mps) {
+  std::vector<int> items;
+  if (path.empty()) return items;
+  int index = 1;  // 0 is home; the take-off flies to the start
+  items.push_back(index++);
+  const auto commands = speed_commands(path, speeds_mps);  // as to_qgc_wpl interleaves them
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    if (commands[i - 1]) ++index;
+    items.push_back(index++);
+  }
+  return items;
+}
+
 std::string to_qgc_wpl(const mission::Mission& mission, const Path& path) {
   return to_qgc_wpl(mission, path, cost::EnergyModel(mission.vehicle, mission.wind).fly(path).speeds_mps);
 }

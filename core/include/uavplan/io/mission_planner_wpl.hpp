@@ -18,4 +18,10 @@ std::string to_qgc_wpl(const mission::Mission& mission, const Path& path, const 
 /// The same at the mission's cruise speed.
 std::string to_qgc_wpl(const mission::Mission& mission, const Path& path);
 
+/// The item number Mission Planner and QGroundControl show for each point of
+/// the path in the file to_qgc_wpl writes: the start is the NAV_TAKEOFF
+/// (1), each later point its NAV_WAYPOINT, counted past the DO_CHANGE_SPEED
+/// items before it. So a message can name "item 5", as the GCS lists it.
+std::vector<int> mission_item_numbers(const Path& path, const std::vector<double>& speeds_mps);
+
 }  // namespace uavplan::io
