@@ -38,7 +38,7 @@ add_test(NAME claims.main-job COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/claims_test.sh
 set_tests_properties(claims.main-job PROPERTIES TIMEOUT 300 LABELS system RUN_SERIAL TRUE)
 
 # What an operator signs off (issue 31): field data, load-time keys, the report's checks.
-foreach(case field-columns load-time-keys report-signoff clearance-vocabulary)
+foreach(case field-columns load-time-keys report-signoff clearance-vocabulary gis-files)
   add_test(NAME cli.signoff-${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signoff_test.sh $<TARGET_FILE:uavplan> ${CMAKE_SOURCE_DIR}/examples ${case})
 endforeach()

@@ -193,6 +193,34 @@ PY
     fail "through T01: $(cat err)"
   ! grep -q "segment [0-9]" err out || fail "a segment index: $(cat err)"
   ;;
+gis-files)
+  # GPX by ogr2ogr from mission-waypoints.geojson, as a GIS user makes it:
+  # no error per field, and every waypoint keeps its height (<ele>, AMSL).
+  german_sheet
+  orchard m.yaml "file: trees.csv" "decimal: comma" "columns: {id: Tree, diameter_m: \"Crown diameter (m)\", height_m: \"Height (m)\", lat: Breite, lon: \"L$(printf '\xc3\xa4')nge\"}"
+  expect_exit 0 "$uavplan" plan m.yaml --out o
+  ogr2ogr -f GPX w.gpx o/mission-waypoints.geojson 2> gpx.err || fail "ogr2ogr: $(cat gpx.err)"
+  [ ! -s gpx.err ] || fail "ogr2ogr -f GPX complained: $(head -3 gpx.err)"
+  python3 - w.gpx o/result.json <<'PY'
+import json, sys, xml.etree.ElementTree as ET
+ns = {"g": "http://www.topografix.com/GPX/1/1"}
+wpts = ET.parse(sys.argv[1]).getroot().findall("g:wpt", ns)
+want = json.load(open(sys.argv[2]))["waypoints_geodetic"]
+assert len(wpts) == len(want), (len(wpts), len(want))
+for w, (lat, lon, alt) in zip(wpts, want):
+    ele = w.find("g:ele", ns)
+    assert ele is not None, "a waypoint without <ele>"
+    assert abs(float(ele.text) - alt) < 1e-6 and abs(float(w.get("lat")) - lat) < 1e-9, (ele.text, alt)
+    assert "m above the ground" in w.find("g:desc", ns).text
+PY
+  # The README's "your own mission" commands: each plan into a folder of its own.
+  readme=$(dirname "$examples")/README.md
+  outs=$(sed -n '/^## Your own mission/,/^## /p' "$readme" | grep '^build/bin/uavplan plan ' | grep -o -- '--out [^ ]*' || true)
+  plans=$(sed -n '/^## Your own mission/,/^## /p' "$readme" | grep -c '^build/bin/uavplan plan ')
+  [ "$plans" -ge 2 ] && [ "$(echo "$outs" | sort -u | grep -c .)" -eq "$plans" ] ||
+    fail "README: $plans plan commands under 'Your own mission', $(echo "$outs" | sort -u | grep -c .) distinct --out"
+  [ "$(wc -l < "$readme")" -le 200 ] || fail "README.md is over 200 lines"
+  ;;
 *)
   fail "unknown case $case"
   ;;

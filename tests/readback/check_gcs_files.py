@@ -97,7 +97,8 @@ def main(out_dir, schema):
     same("mission-path.geojson (ogrinfo)", ogr_linestring(path("mission-path.geojson")), want)
     same("mission-waypoints.geojson (ogrinfo)", ogr_points(path("mission-waypoints.geojson")), want)
     waypoints = json.load(open(path("mission-waypoints.geojson")))["features"]
-    agl = [f["properties"]["agl_m"] for f in waypoints]
+    # (GPX's fields only, so that ogr2ogr -f GPX keeps them: the height above the ground is in desc.)
+    agl = [float(f["properties"]["desc"].split(" m above the ground")[0]) for f in waypoints]
     trees = json.load(open(path("mission-trees.geojson")))["features"]
     for name in LAYERS:
         converts(path(name), [("GPX", "out.gpx"), ("ESRI Shapefile", "shp"), ("GPKG", "out.gpkg")])

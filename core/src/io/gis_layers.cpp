@@ -116,11 +116,20 @@ std::vector<GisFile> to_geojson_layers(const mission::Mission& m, const Path& pa
     const Vec3& p = path[i];
     if (i > 0) length += (p - path[i - 1]).norm();
     line.push_back(lla(p));
-    points.push_back(feature({{"name", waypoint_name(i, path.size())},
-                              {"index", i},
-                              {"agl_m", p.z() - terrain.height_at(p.x(), p.y())},
-                              {"home_rel_m", p.z() - home},
-                              {"dist_m", length}},
+    // Only fields GPX has (ogr2ogr -f GPX refused every other one, with an
+    // error each, and wrote no <ele>): ele is the Point Z, metres AMSL; the
+    // heights above the ground and home and the distance are in desc.
+    const double agl = p.z() - terrain.height_at(p.x(), p.y());
+    char desc[160];
+    std::snprintf(desc, sizeof desc, "%.3f m above the ground, %.3f m above home, %.2f m along the path", agl,
+                  p.z() - home, length);
+    const std::string name = waypoint_name(i, path.size());
+    points.push_back(feature({{"name", name},
+                              {"ele", geo.to_geodetic(p).alt_amsl_m},
+                              {"desc", desc},
+                              {"type", i == 0                 ? "start"
+                                       : i + 1 == path.size() ? "goal"
+                                                              : "waypoint"}},
                              "Point", lla(p)));
   }
   const nlohmann::json route =
