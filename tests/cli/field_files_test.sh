@@ -5,16 +5,7 @@
 # Usage: field_files_test.sh UAVPLAN EXAMPLES CASE
 set -euo pipefail
 uavplan=$1 examples=$2 case=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-
-fail() { echo "FAIL: $*" >&2; exit 1; }
-expect_exit() {  # expect_exit CODE CMD...: runs CMD, checks its exit code, keeps stdout/stderr in out/err
-  local want=$1; shift
-  set +e; "$@" >out 2>err; local got=$?; set -e
-  [ "$got" -eq "$want" ] || fail "exit $got, expected $want: $* ($(head -c 600 err))"
-}
+. "$(dirname "$0")/cli_lib.sh"
 json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"; }
 geodata() { cp "$examples/orchard-geodata.yaml" "$examples/orchard-trees.kml" "$examples/orchard-dem.tif" .; }
 

@@ -6,16 +6,8 @@
 # Usage: signoff_test.sh UAVPLAN EXAMPLES CASE
 set -euo pipefail
 uavplan=$1 examples=$2 case=$3
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
 
-fail() { echo "FAIL: $*" >&2; exit 1; }
-expect_exit() {  # expect_exit CODE CMD...: runs CMD, checks its exit code, keeps stdout/stderr in out/err
-  local want=$1; shift
-  set +e; "$@" >out 2>err; local got=$?; set -e
-  [ "$got" -eq "$want" ] || fail "exit $got, expected $want: $* ($(head -c 600 err))"
-}
+. "$(dirname "$0")/cli_lib.sh"
 json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"; }
 
 # A Rheingau orchard row: 60 x 40 m, flat at 110 m, three trees across the
@@ -43,7 +35,10 @@ planner: {algorithm: gepso, waypoints: 6, particles: 30, iterations: 40, seed: 1
 YAML
   } > "$out"
 }
-# The farmer's export: German Excel, semicolons and decimal commas.
+# The farmer's export: German Excel, semicolons and decimal commas, and the
+# mission that maps its headers.
+farmer_columns="columns: {id: Tree, diameter_m: \"Crown diameter (m)\", height_m: \"Height (m)\", lat: Breite, lon: \"L$(printf '\xc3\xa4')nge\"}"
+farm() { german_sheet; orchard "$1" "file: trees.csv" "decimal: comma" "$farmer_columns"; }
 german_sheet() {
   printf 'Tree;Crown diameter (m);Height (m);Breite;L\xc3\xa4nge\n' > trees.csv
   printf 'T01;3,2;6,5;50,08018;8,24030\nT02;2,8;5,5;50,08022;8,24045\nT03;3,0;7,0;50,08014;8,24060\n' >> trees.csv
@@ -51,9 +46,7 @@ german_sheet() {
 
 case $case in
 field-columns)
-  german_sheet
-  orchard m.yaml "file: trees.csv" "decimal: comma" \
-    "columns: {id: Tree, diameter_m: \"Crown diameter (m)\", height_m: \"Height (m)\", lat: Breite, lon: \"L$(printf '\xc3\xa4')nge\"}"
+  farm m.yaml
   expect_exit 0 "$uavplan" world m.yaml
   python3 - out <<'PY'
 import json, sys
@@ -80,7 +73,7 @@ PY
   expect_exit 2 "$uavplan" world word.yaml
   grep -q "obstacles_from.decimal: expected point or comma, got 'komma'" err || fail "decimal word: $(cat err)"
   # Without decimal: comma the German file is still refused, naming the cell.
-  orchard plain.yaml "file: trees.csv" "columns: {id: Tree, diameter_m: \"Crown diameter (m)\", height_m: \"Height (m)\", lat: Breite, lon: \"L$(printf '\xc3\xa4')nge\"}"
+  orchard plain.yaml "file: trees.csv" "$farmer_columns"
   expect_exit 2 "$uavplan" world plain.yaml
   grep -q "feature 1: Breite '50,08018' is not a number (degrees, with a decimal point and no unit)" err || fail "no decimal comma: $(cat err)"
   # With it, a point (a thousands separator?) is an error naming the cell.
@@ -99,8 +92,7 @@ load-time-keys)
     fail "no note of the ref_alt_m taken: $(head -3 out)"
   [ "$(json o/result.json "d['flyable']")" = True ] || fail "the plan with ref_alt_m from the DEM is not flyable"
   # A band above the start height: refused at load, naming start.agl_m at its line, before any planning.
-  orchard band.yaml "file: trees.csv" "decimal: comma" "columns: {id: Tree, diameter_m: \"Crown diameter (m)\", height_m: \"Height (m)\", lat: Breite, lon: \"L$(printf '\xc3\xa4')nge\"}"
-  german_sheet
+  farm band.yaml
   sed -i 's/altitude_band_m: \[0.5, 4.0\]/altitude_band_m: [3.0, 6.0]/' band.yaml
   expect_exit 2 "$uavplan" plan band.yaml --out b
   grep -q "band.yaml:8: start.agl_m: is 2 m above the terrain, outside altitude_band_m \[3, 6\]" err || fail "band: $(cat err)"
@@ -109,9 +101,7 @@ load-time-keys)
 report-signoff)
   # A 5 kJ battery: every other check passes, within_battery says no, in
   # the report's rows, result.json's problems and the terminal alike.
-  german_sheet
-  cols="columns: {id: Tree, diameter_m: \"Crown diameter (m)\", height_m: \"Height (m)\", lat: Breite, lon: \"L$(printf '\xc3\xa4')nge\"}"
-  orchard small.yaml "file: trees.csv" "decimal: comma" "$cols"
+  farm small.yaml
   sed -i 's/e_max_j: 277000/e_max_j: 5000/; s/safety_radius_m: 0.5,/safety_radius_m: 0.5, warn_clearance_m: 5,/' small.yaml
   expect_exit 3 "$uavplan" plan small.yaml --out o
   python3 - o/result.json out <<'PY'
@@ -137,7 +127,7 @@ PY
   done
   grep -q "^wind        calm assumed" out && grep -q "^flight      [0-9.]* s in all: take-off" out || fail "summary: $(cat out)"
   # In wind, the wind assumed is said.
-  orchard windy.yaml "file: trees.csv" "decimal: comma" "$cols"
+  farm windy.yaml
   echo "wind: {speed_mps: 3, from_deg: 270}" >> windy.yaml
   expect_exit 0 "$uavplan" plan windy.yaml --out w
   [ "$(json w/result.json "d['wind']")" = "3 m/s from 270 deg" ] || fail "wind: $(json w/result.json "d['wind']")"
@@ -146,9 +136,7 @@ clearance-vocabulary)
   # One vocabulary: the closest tree by its id, the distance to its trunk
   # surface and the margin beyond r + r_safe, on a leg named by waypoint and
   # by the item numbers the GCS lists; never "segment N".
-  german_sheet
-  cols="columns: {id: Tree, diameter_m: \"Crown diameter (m)\", height_m: \"Height (m)\", lat: Breite, lon: \"L$(printf '\xc3\xa4')nge\"}"
-  orchard m.yaml "file: trees.csv" "decimal: comma" "$cols"
+  farm m.yaml
   sed -i 's/safety_radius_m: 0.5,/safety_radius_m: 0.5, warn_clearance_m: 5,/' m.yaml
   expect_exit 0 "$uavplan" plan m.yaml --out o
   python3 - o/result.json out o/mission.waypoints o/report.html <<'PY'
@@ -196,8 +184,7 @@ PY
 gis-files)
   # GPX by ogr2ogr from mission-waypoints.geojson, as a GIS user makes it:
   # no error per field, and every waypoint keeps its height (<ele>, AMSL).
-  german_sheet
-  orchard m.yaml "file: trees.csv" "decimal: comma" "columns: {id: Tree, diameter_m: \"Crown diameter (m)\", height_m: \"Height (m)\", lat: Breite, lon: \"L$(printf '\xc3\xa4')nge\"}"
+  farm m.yaml
   expect_exit 0 "$uavplan" plan m.yaml --out o
   ogr2ogr -f GPX w.gpx o/mission-waypoints.geojson 2> gpx.err || fail "ogr2ogr: $(cat gpx.err)"
   [ ! -s gpx.err ] || fail "ogr2ogr -f GPX complained: $(head -3 gpx.err)"
