@@ -42,3 +42,9 @@ foreach(case orchard-inspection round-trip-and-no-fly sorties-keep-the-reserve)
   add_test(NAME cli.legs-${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/legs_test.sh $<TARGET_FILE:uavplan> ${CMAKE_SOURCE_DIR}/examples ${case})
 endforeach()
+
+# What an operator signs off (issue 31): field data, load-time keys, the report's checks.
+foreach(case field-columns load-time-keys report-signoff clearance-vocabulary gis-files)
+  add_test(NAME cli.signoff-${case}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signoff_test.sh $<TARGET_FILE:uavplan> ${CMAKE_SOURCE_DIR}/examples ${case})
+endforeach()
