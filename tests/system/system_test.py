@@ -15,8 +15,10 @@ args = None
 class System:
     """Processes of one test run, all on one random domain."""
 
-    def __init__(self):
-        self.domain = random.SystemRandom().randint(10, 230)
+    def __init__(self, avoid=()):
+        # `avoid`: the domains of systems still running in the same test (a
+        # second system on the first one's domain would see its traffic).
+        self.domain = random.SystemRandom().choice([d for d in range(10, 231) if d not in avoid])
         self.dir = tempfile.mkdtemp(prefix=f"uavplan-d{self.domain}-")
         self.procs = {}
         # process name -> Fast DDS profile, when each has its own (DDS Security); per
@@ -903,7 +905,7 @@ def security(s):
     text, n = re.subn(r"(?m)^name: .*$", f"name: {marker}", open(orchard()).read(), count=1)
     check(n == 1, f"{orchard()} has no top-level name")
     open(mission, "w").write(text)
-    s2 = System()
+    s2 = System(avoid={s.domain})
     try:
         full_system(s2, planners=1, islands=1)
         clear = sniffed_plan(s2, mission, "wire-plain")
@@ -1060,7 +1062,7 @@ def world_model_restart_and_no_world(s):
     out = s.uavplan("plan", orchard(), "--via", "dds", "--seed", "2", "--out", out_dir)
     check(out.returncode == 0, f"after the restart: {out.returncode} {out.stderr}")
     # A system that never had a world model.
-    s2 = System()
+    s2 = System(avoid={s.domain})
     try:
         s2.estimator()
         s2.planner("planner-1", 1)
