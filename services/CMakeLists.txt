@@ -35,7 +35,8 @@ add_executable(uavplan-world-model world_model/main.cpp world_model/world_model.
 target_link_libraries(uavplan-world-model PRIVATE uavplan_dds)
 uavplan_set_warnings(uavplan-world-model)
 
-add_executable(uavplan-planner planner/main.cpp planner/pool_member.cpp planner/dds_migration_channel.cpp)
+add_executable(uavplan-planner planner/main.cpp planner/pool_member.cpp planner/island_workers.cpp
+               planner/dds_migration_channel.cpp)
 target_link_libraries(uavplan-planner PRIVATE uavplan_dds)
 uavplan_set_warnings(uavplan-planner)
 

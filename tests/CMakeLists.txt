@@ -37,9 +37,12 @@ gtest_discover_tests(uavplan_unit_tests DISCOVERY_TIMEOUT 60)
 
 # The services' adapters, without DDS traffic.
 add_executable(uavplan_service_tests services/test_convert.cpp services/test_limits_walk.cpp
-  services/test_admission_queue.cpp services/test_world_store.cpp
-  ${CMAKE_SOURCE_DIR}/services/energy_estimator/admission_queue.cpp)
-target_include_directories(uavplan_service_tests PRIVATE ${CMAKE_SOURCE_DIR}/services/energy_estimator)
+  services/test_admission_queue.cpp services/test_world_store.cpp services/test_recent_ids.cpp
+  services/test_island_workers.cpp
+  ${CMAKE_SOURCE_DIR}/services/energy_estimator/admission_queue.cpp
+  ${CMAKE_SOURCE_DIR}/services/planner/island_workers.cpp)
+target_include_directories(uavplan_service_tests PRIVATE ${CMAKE_SOURCE_DIR}/services/energy_estimator
+  ${CMAKE_SOURCE_DIR}/services/planner)
 target_link_libraries(uavplan_service_tests PRIVATE uavplan_dds yaml-cpp GTest::gtest_main)
 target_compile_definitions(uavplan_service_tests PRIVATE UAVPLAN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
 uavplan_set_warnings(uavplan_service_tests)

@@ -126,7 +126,7 @@ void Estimator::on_request(const msg::PlanRequest& request, const dds::fdds::Sam
   std::lock_guard lock(mutex_);
   discount_own_pause(now);
   const std::string id = str(r.request_id());
-  if (answered_.count(id) || requests_.count(id)) return;  // each request is answered once
+  if (answered_.contains(id) || requests_.count(id)) return;  // each request is answered once
   if (const auto bad = check_alone(r)) return reject(r, bad->code, bad->message);
   Request q;
   q.request = r;
@@ -359,14 +359,14 @@ void Estimator::sweep() {
   }
   admit_queued(now);
   send_queue_status(now);
-  for (auto it = answered_.begin(); it != answered_.end();)
-    it = it->second <= now ? answered_.erase(it) : std::next(it);
+  answered_.forget_expired(now);
 }
 
 // ----------------------------------------------------------------- answers
 
 void Estimator::remember_answered(const msg::PlanRequest& r) {
-  answered_[str(r.request_id())] = Clock::now() + options_.queue.max_wait + duration_s(r.deadline_s()) + kReplaySlack;
+  answered_.remember(str(r.request_id()),
+                     Clock::now() + options_.queue.max_wait + duration_s(r.deadline_s()) + kReplaySlack);
 }
 
 void Estimator::reject(const msg::PlanRequest& r, msg::ErrorCode code, const std::string& message,

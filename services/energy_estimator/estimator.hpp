@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "admission_queue.hpp"
+#include "recent_ids.hpp"
 #include "service_heartbeat.hpp"
 #include "stale.hpp"
 #include "topics.hpp"
@@ -152,7 +153,7 @@ class Estimator {
   std::map<std::string, Request> requests_;  ///< every request not answered yet
   AdmissionQueue queue_;
   /// Answered request ids, until a replay of them would be stale anyway.
-  std::map<std::string, Clock::time_point> answered_;
+  dds::RecentIds answered_{65536};
   std::uint64_t jobs_ = 0;
   /// When a live planner last ran each algorithm (NO_PLANNERS after kDiscoveryGrace without).
   std::map<std::string, Clock::time_point> capacity_seen_;

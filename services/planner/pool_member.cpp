@@ -3,8 +3,6 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
-#include <thread>
-
 #include "convert.hpp"
 #include "uavplan/island/island.hpp"
 #include "uavplan/optim/registry.hpp"
@@ -35,7 +33,9 @@ PoolMember::PoolMember(const MemberOptions& options)
       migrants_(node_.writer<msg::MigrantBatch, msg::MigrantBatchPubSubType>(t::kMigrants.name, t::kMigrants.qos)),
       feedback_(node_.writer<msg::IslandFeedback, msg::IslandFeedbackPubSubType>(t::kFeedback.name, t::kFeedback.qos)),
       candidates_(node_.writer<msg::IslandCandidate, msg::IslandCandidatePubSubType>(t::kPlanCandidate.name,
-                                                                                     t::kPlanCandidate.qos)) {
+                                                                                     t::kPlanCandidate.qos)),
+      // Twice the islands it offers: one request's islands may still be ending as the next one's begin.
+      workers_(2 * static_cast<std::size_t>(options.islands), 4 * static_cast<std::size_t>(options.islands)) {
   node_.reader<msg::MigrantBatch, msg::MigrantBatchPubSubType>(
       t::kMigrants.name, t::kMigrants.qos, [this](const msg::MigrantBatch& b, const auto&) { on_migrants(b); });
   node_.reader<msg::CancelRequest, msg::CancelRequestPubSubType>(
@@ -93,25 +93,32 @@ void PoolMember::start_job(const msg::PlanAssignment& assignment, const msg::Poo
   {
     std::lock_guard lock(mutex_);
     // History replayed, or a request canceled before its assignment came: not run.
-    if (seen_.count(job->job_id) || seen_.count(job->request_id)) return;
+    if (seen_.contains(job->job_id) || seen_.contains(job->request_id)) return;
     remember(job->job_id, request.deadline_s());
     jobs_[job->job_id] = job;
     running_islands_ += job->islands_left;
     // Migrants that arrived before the assignment did.
-    if (auto early = early_migrants_.extract(job->job_id))
+    if (auto early = early_migrants_.extract(job->job_id)) {
+      early_migrants_count_ -= early.mapped().size();
       for (const auto& b : early.mapped()) job->channel->deliver(b);
+    }
   }
   const auto& ps = job->plan->mission.planner;
   spdlog::info("request {}: islands {}..{} of {} ({}, {} x {}, job {})", job->request_id, me.first_island(),
                me.first_island() + me.islands() - 1, total, ps.algorithm, ps.particles, ps.iterations, job->job_id);
-  for (int island : local) std::thread([this, job, island] { run_island(job, island); }).detach();
+  for (int island : local)
+    if (!workers_.submit([this, job, island] { run_island(job, island); })) {
+      spdlog::error("request {}: island {} not run: {} threads busy and the queue full", job->request_id, island,
+                    workers_.threads());
+      finish_island(job);
+    }
 }
 
 void PoolMember::remember(const std::string& id, double deadline_s) {
   // A replayed assignment is stale once its deadline has passed (on_assignment drops it): no longer needed then.
-  seen_[id] = std::chrono::steady_clock::now() + std::chrono::seconds(60) +
-              std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                  std::chrono::duration<double>(std::min(deadline_s, 86400.0)));
+  seen_.remember(id, std::chrono::steady_clock::now() + std::chrono::seconds(60) +
+                         std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(std::min(deadline_s, 86400.0))));
 }
 
 void PoolMember::run_island(const std::shared_ptr<Job>& job, int index) {
@@ -153,6 +160,9 @@ void PoolMember::run_island(const std::shared_ptr<Job>& job, int index) {
   } catch (const std::exception& e) {
     spdlog::error("request {}: island {} failed: {}", job->request_id, index, e.what());
     candidate.stop_reason("error");
+  } catch (...) {
+    spdlog::error("request {}: island {} failed", job->request_id, index);
+    candidate.stop_reason("error");
   }
   if (!candidate.x().empty()) candidates_.write(candidate);
   finish_island(job);
@@ -185,9 +195,9 @@ void PoolMember::on_migrants(const msg::MigrantBatch& batch) {
       return;
     }
     job.channel->deliver(batch);
-  } else if (!seen_.count(str(batch.request_id())) && early_migrants_.size() < 64) {
-    auto& early = early_migrants_[str(batch.request_id())];
-    if (early.size() < 1024) early.push_back(batch);
+  } else if (!seen_.contains(str(batch.request_id())) && early_migrants_count_ < kMaxEarlyMigrantBatches) {
+    early_migrants_[str(batch.request_id())].push_back(batch);
+    ++early_migrants_count_;
   }
 }
 
@@ -206,8 +216,8 @@ void PoolMember::run() {
       status.active_requests(static_cast<uint32_t>(jobs_.size()));
       if (++ticks % 240 == 0) {  // once a minute: what never got an assignment, what cannot come again
         early_migrants_.clear();
-        const auto now = std::chrono::steady_clock::now();
-        for (auto it = seen_.begin(); it != seen_.end();) it = it->second <= now ? seen_.erase(it) : std::next(it);
+        early_migrants_count_ = 0;
+        seen_.forget_expired(std::chrono::steady_clock::now());
       }
     }
     status.heartbeat(dds::now_ms());

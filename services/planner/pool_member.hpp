@@ -10,6 +10,8 @@
 #include <mutex>
 
 #include "dds_migration_channel.hpp"
+#include "island_workers.hpp"
+#include "recent_ids.hpp"
 #include "stale.hpp"
 #include "topics.hpp"
 #include "uavplan.h"
@@ -44,17 +46,22 @@ class PoolMember {
   dds::StaleFilter stale_;
   std::mutex mutex_;
   std::condition_variable idle_;
-  std::map<std::string, std::shared_ptr<Job>> jobs_;                      // by job id (the estimator's)
-  std::map<std::string, std::vector<msg::MigrantBatch>> early_migrants_;  // for jobs not started yet
+  std::map<std::string, std::shared_ptr<Job>> jobs_;  // by job id (the estimator's)
+  /// Migrants for jobs not started yet; at most this many batches in all
+  /// (a batch may be large: a flood of ids must not grow the process).
+  static constexpr std::size_t kMaxEarlyMigrantBatches = 256;
+  std::map<std::string, std::vector<msg::MigrantBatch>> early_migrants_;
+  std::size_t early_migrants_count_ = 0;
   /// Jobs already taken (and canceled requests), until a replay of their
   /// assignment would be stale anyway.
-  std::map<std::string, std::chrono::steady_clock::time_point> seen_;
+  dds::RecentIds seen_{65536};
   int running_islands_ = 0;
   dds::Node node_;
   dds::Writer<msg::PlannerStatus> status_;
   dds::Writer<msg::MigrantBatch> migrants_;
   dds::Writer<msg::IslandFeedback> feedback_;
   dds::Writer<msg::IslandCandidate> candidates_;
+  IslandWorkers workers_;  // last: its threads use everything above
 };
 
 }  // namespace uavplan::planner

@@ -163,12 +163,12 @@ def memory(s):
     for n in names:
         series = [samples[k][n] for k in sorted(samples)]
         print(f"{n}: RSS kB at 100..2000 plans: {series}", flush=True)
-        # Histories fill (KEEP_LAST depths) in the first few hundred plans, and a planner's allocator and
-        # thread stacks settle by ~1,400 (ArduCopter's flight model's per-thread buffers: measured flat from
-        # there to 4,000); after that, flat: the last 500 plans may add what allocator noise does, not 9 KB a
-        # plan (4.5 MB).
-        growth = samples[2000][n] - samples[1500][n]
-        check(growth < 1024, f"{n} grew {growth} kB over the last 500 plans")
+        # Histories fill (KEEP_LAST depths) in the first few hundred plans; after that what grows is the ids
+        # kept against replays (~100-200 B a plan, dds::RecentIds, for a minute and more, bounded). The
+        # planner used to grow 2 kB a plan (1.6 MB over these 1,500): those ids, allocated among each job's
+        # buffers, pinned the heap between them.
+        growth = samples[2000][n] - samples[500][n]
+        check(growth < 768, f"{n} grew {growth} kB over plans 500..2000")
     no_aborts(s)
 
 
