@@ -31,6 +31,7 @@ add_library(uavplan_core
   src/cost/arducopter_objective.cpp
   src/cost/flight_checks.cpp
   src/geometry/polygon.cpp
+  src/geometry/centre_grid.cpp
   src/optim/particle_swarm.cpp
   src/optim/gepso.cpp
   src/optim/pso.cpp

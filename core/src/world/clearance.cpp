@@ -55,13 +55,18 @@ std::pair<double, double> minimise_convex(F&& f) {
 
 std::pair<double, double> closest_on_segment(const Cylinder& c, const Vec3& a, const Vec3& b) {
   const Vec3 d = b - a;
+  // The common case in closed form: a segment between the cylinder's base
+  // and top planes whose horizontal distance to the axis stays >= radius.
+  // There the distance is the horizontal one alone (the vertical part is
+  // zero all along), minimised where the 2-D segment comes nearest the axis.
+  if (std::min(a.z(), b.z()) >= c.base_z && std::max(a.z(), b.z()) <= c.top_z()) {
+    const Vec2 d2 = d.head<2>(), to = c.center - a.head<2>();
+    const double len2 = d2.squaredNorm();
+    const double t = len2 > 0 ? std::clamp(to.dot(d2) / len2, 0.0, 1.0) : 0.0;
+    const double dr = (a.head<2>() + t * d2 - c.center).norm() - c.radius;
+    if (dr >= 0) return {t, dr};
+  }
   return minimise_convex([&](double t) { return signed_distance(c, a + t * d); });
-}
-
-long cell_index(double v, double origin, double size, long count) {
-  const double i = std::floor((v - origin) / size);
-  if (!(i >= 0)) return 0;  // also NaN
-  return i >= static_cast<double>(count - 1) ? count - 1 : static_cast<long>(i);
 }
 
 }  // namespace
@@ -70,50 +75,29 @@ double segment_signed_distance(const Cylinder& c, const Vec3& a, const Vec3& b) 
   return closest_on_segment(c, a, b).second;
 }
 
-ClearanceChecker::ClearanceChecker(const World& world, double safety_radius_m)
-    : cylinders_(world.obstacles), safety_radius_(safety_radius_m) {
-  if (cylinders_.empty()) return;
-  double x_hi = -std::numeric_limits<double>::infinity(), y_hi = x_hi;
-  x0_ = y0_ = std::numeric_limits<double>::infinity();
-  for (const Cylinder& c : cylinders_) {
-    max_radius_ = std::max(max_radius_, c.radius);
-    x0_ = std::min(x0_, c.center.x());
-    y0_ = std::min(y0_, c.center.y());
-    x_hi = std::max(x_hi, c.center.x());
-    y_hi = std::max(y_hi, c.center.y());
-  }
-  // About one obstacle a cell, never cells smaller than an obstacle's reach,
-  // and never more cells than 4 per obstacle.
-  const double n = static_cast<double>(cylinders_.size());
-  const double extent = std::max({x_hi - x0_, y_hi - y0_, 1e-9});
-  cell_ = std::max({2 * (max_radius_ + safety_radius_), extent / std::sqrt(n), 1e-6});
-  cols_ = std::min<long>(static_cast<long>((x_hi - x0_) / cell_) + 1, static_cast<long>(2 * n) + 1);
-  rows_ = std::min<long>(static_cast<long>((y_hi - y0_) / cell_) + 1, static_cast<long>(2 * n) + 1);
-  cell_ = std::max({cell_, (x_hi - x0_) / static_cast<double>(cols_), (y_hi - y0_) / static_cast<double>(rows_)});
-  cells_.resize(static_cast<std::size_t>(cols_ * rows_));
-  for (std::size_t k = 0; k < cylinders_.size(); ++k) {
-    const long i = cell_index(cylinders_[k].center.x(), x0_, cell_, cols_);
-    const long j = cell_index(cylinders_[k].center.y(), y0_, cell_, rows_);
-    cells_[static_cast<std::size_t>(j * cols_ + i)].push_back(k);
-  }
+namespace {
+std::vector<Vec2> centres(const std::vector<Cylinder>& cylinders) {
+  std::vector<Vec2> out;
+  out.reserve(cylinders.size());
+  for (const Cylinder& c : cylinders) out.push_back(c.center);
+  return out;
 }
+double max_radius(const std::vector<Cylinder>& cylinders) {
+  double r = 0;
+  for (const Cylinder& c : cylinders) r = std::max(r, c.radius);
+  return r;
+}
+}  // namespace
+
+ClearanceChecker::ClearanceChecker(const World& world, double safety_radius_m)
+    : cylinders_(world.obstacles),
+      safety_radius_(safety_radius_m),
+      max_radius_(max_radius(cylinders_)),
+      grid_(centres(cylinders_), 2 * (max_radius_ + safety_radius_)) {}
 
 template <class Visit>
 void ClearanceChecker::for_each_near(const Vec3& a, const Vec3& b, double reach, Visit&& visit) const {
-  if (cylinders_.empty()) return;
-  const double x_lo = std::min(a.x(), b.x()) - reach, x_hi = std::max(a.x(), b.x()) + reach;
-  const double y_lo = std::min(a.y(), b.y()) - reach, y_hi = std::max(a.y(), b.y()) + reach;
-  const double gx_hi = x0_ + static_cast<double>(cols_) * cell_, gy_hi = y0_ + static_cast<double>(rows_) * cell_;
-  if (x_hi < x0_ || y_hi < y0_ || x_lo > gx_hi || y_lo > gy_hi) return;  // also NaN
-  const long i0 = cell_index(x_lo, x0_, cell_, cols_), i1 = cell_index(x_hi, x0_, cell_, cols_);
-  const long j0 = cell_index(y_lo, y0_, cell_, rows_), j1 = cell_index(y_hi, y0_, cell_, rows_);
-  for (long j = j0; j <= j1; ++j)
-    for (long i = i0; i <= i1; ++i)
-      for (std::size_t k : cells_[static_cast<std::size_t>(j * cols_ + i)]) {
-        const Cylinder& c = cylinders_[k];
-        if (c.center.x() < x_lo || c.center.x() > x_hi || c.center.y() < y_lo || c.center.y() > y_hi) continue;
-        if (!visit(k)) return;
-      }
+  grid_.each_near(a.head<2>(), b.head<2>(), reach, visit);
 }
 
 bool ClearanceChecker::collision_free(const Path& path) const {

@@ -13,6 +13,7 @@
 #include <optional>
 #include <vector>
 
+#include "uavplan/geometry/centre_grid.hpp"
 #include "uavplan/geometry/vec.hpp"
 #include "uavplan/world/world.hpp"
 
@@ -46,18 +47,15 @@ class ClearanceChecker {
 
  private:
   // Calls visit(k) for every obstacle whose centre lies within `reach` of the
-  // segment's horizontal bounding box (a uniform grid over the centres).
+  // segment's horizontal projection (and maybe a few more), until visit
+  // returns false.
   template <class Visit>
   void for_each_near(const Vec3& a, const Vec3& b, double reach, Visit&& visit) const;
 
   std::vector<Cylinder> cylinders_;
   double safety_radius_ = 0;
   double max_radius_ = 0;
-  // Grid of obstacle indices by centre: cell (i, j) covers
-  // [x0 + i s, x0 + (i+1) s) x [y0 + j s, ...).
-  double x0_ = 0, y0_ = 0, cell_ = 1;
-  long cols_ = 0, rows_ = 0;
-  std::vector<std::vector<std::size_t>> cells_;
+  geometry::CentreGrid grid_;  ///< obstacle indices by centre
 };
 
 }  // namespace uavplan::world
