@@ -47,6 +47,9 @@ add_library(uavplan_core
   src/planning/selection.cpp
   src/planning/rrtstar.cpp
   src/planning/reference_routes.cpp
+  src/planning/tangent_graph.cpp
+  src/planning/route_polyline.cpp
+  src/planning/route_lifting.cpp
   src/planning/presets.cpp
   src/planning/flight_repair.cpp
   src/planning/waypoint_acceptance.cpp

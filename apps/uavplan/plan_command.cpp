@@ -241,7 +241,9 @@ Action add_plan_command(CLI::App& app) {
   cmd->add_option("--particles", args->particles, "Particles per island")
       ->check(mission_range<int>("planner.particles"));
   cmd->add_option("--iterations", args->iterations, "Iterations")->check(mission_range<int>("planner.iterations"));
-  cmd->add_option("--waypoints", args->waypoints, "Inner waypoints N, 1..64, or 0 for auto (from the reference routes)")
+  cmd->add_option("--waypoints", args->waypoints,
+                  "Inner waypoints N (" + mission::expected_text(mission::parameter("planner.waypoints")) +
+                      "), or 0 for auto (from the reference routes)")
       ->check(mission_range<int>("planner.waypoints"));
   cmd->add_option("--param", args->params, "Algorithm option NAME=VALUE (repeatable), e.g. refine_evals=2000");
   cmd->add_flag("--energy-ignored", args->energy_ignored, "Plan with p_energy = 0 (energy still reported)");

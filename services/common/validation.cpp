@@ -105,7 +105,9 @@ std::optional<Rejection> check_request(const msg::PlanRequest& r) {
     return invalid("vehicle.energy.model: expected momentum or paper");
   const auto& p = r.planner();
   // `auto` is the client's to resolve (it has the routes): a request names N.
-  if (p.waypoints() < 1) return invalid("planner.waypoints: expected 1..64, resolved by the client");
+  if (p.waypoints() < 1)
+    return invalid("planner.waypoints: expected " + mission::expected_text(mission::parameter("planner.waypoints")) +
+                   ", resolved by the client");
   if (p.params().size() > msg::MAX_PARAMS) return invalid("planner.params: more than 32");
   for (const auto& param : p.params())
     if (str(param.name()).empty() || !finite(param.value()))

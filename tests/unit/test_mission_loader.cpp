@@ -111,10 +111,10 @@ TEST(MissionLoader, NegativeOrNonFiniteNumbers) {
 }
 
 TEST(MissionLoader, WaypointsOutsideOneToSixtyFour) {
-  expect_error(kEnu + "planner: {waypoints: 0}\n", {"planner.waypoints", "1..64"});
-  expect_error(kEnu + "planner: {waypoints: 65}\n", {"planner.waypoints", "1..64"});
+  expect_error(kEnu + "planner: {waypoints: 0}\n", {"planner.waypoints", "1..500"});
+  expect_error(kEnu + "planner: {waypoints: 501}\n", {"planner.waypoints", "1..500"});
   expect_error(kEnu + "planner: {waypoints: 2.5}\n", {"planner.waypoints", "integer"});
-  EXPECT_EQ(mission::load_mission_text(kEnu + "planner: {waypoints: 64}\n", "m.yaml").planner.waypoints, 64);
+  EXPECT_EQ(mission::load_mission_text(kEnu + "planner: {waypoints: 500}\n", "m.yaml").planner.waypoints, 500);
 }
 
 TEST(MissionLoader, ParticlesOutsideTwoToTenThousand) {

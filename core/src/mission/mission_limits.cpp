@@ -56,7 +56,9 @@ void check_cross_key_rules(const Mission& m) {
 void check_planner_budget(const PlannerSettings& s) {
   if (const auto& p = parameter("planner.islands"); !p.accepts(s.islands))
     refuse("planner.islands", "expected " + expected_text(p));
-  const double bytes = limits::swarm_bytes(s.islands, s.particles, s.waypoints > 0 ? s.waypoints : 64);
+  // `auto` (0) takes at most what fits (limits::max_waypoints), and never
+  // fewer than 3: that much must fit.
+  const double bytes = limits::swarm_bytes(s.islands, s.particles, s.waypoints > 0 ? s.waypoints : 3);
   if (bytes > limits::kMaxSwarmBytes) {
     std::ostringstream msg;
     msg << s.islands << " islands x " << s.particles << " particles x " << s.waypoints << " waypoints need about "

@@ -7,7 +7,9 @@
 namespace uavplan::planning {
 
 namespace {
-constexpr std::size_t kStackPoints = 66;  // 64 waypoints (the mission limit) + start + goal
+// Paths up to 64 waypoints (the common case) on the stack, longer ones (up
+// to mission::limits::kMaxWaypoints) on the heap.
+constexpr std::size_t kStackPoints = 66;
 }
 
 PathProblem::PathProblem(const mission::Mission& mission, const cost::CostModel& cost, int waypoints)

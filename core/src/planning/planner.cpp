@@ -73,7 +73,9 @@ std::vector<ReferenceRoute> seeding_routes(const mission::Mission& mission) {
 
 int resolved_waypoints(const mission::Mission& mission, const std::vector<ReferenceRoute>* routes) {
   if (mission.planner.waypoints > 0) return mission.planner.waypoints;
-  return waypoints_for(routes ? *routes : seeding_routes(mission)).value_or(10);
+  // At most what the swarms may allocate, known before they are.
+  const int most = mission::limits::max_waypoints(mission.planner.islands, mission.planner.particles);
+  return waypoints_for(routes ? *routes : seeding_routes(mission), most).value_or(std::min(10, std::max(3, most)));
 }
 
 island::MigrationPolicy migration_policy(const mission::PlannerSettings& planner) {

@@ -42,26 +42,35 @@ SearchedMission with_margin(const mission::Mission& mission, double margin, std:
   return {widened(mission, margin), margin, routes.empty() ? fallback : std::move(routes)};
 }
 
+bool past(const RouteOptions& o) { return o.deadline && std::chrono::steady_clock::now() >= *o.deadline; }
+
 }  // namespace
 
 SearchedMission searched_mission(const mission::Mission& mission, bool with_routes) {
+  // Routes round thousands of trees take up to a second a set: they may use
+  // kRouteShare of the deadline, and the search has the rest. Past it the
+  // bisection below keeps the widest margin it has found within the budget.
+  RouteOptions o;
+  o.deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(kRouteShare * mission.planner.deadline_s));
   const double asked = planning_margin_m(mission);
-  if (asked <= 0) return {mission, 0.0, with_routes ? reference_routes(mission) : std::vector<ReferenceRoute>{}};
-  std::vector<ReferenceRoute> wide = reference_routes(widened(mission, asked));
+  if (asked <= 0) return {mission, 0.0, with_routes ? reference_routes(mission, o) : std::vector<ReferenceRoute>{}};
+  std::vector<ReferenceRoute> wide = reference_routes(widened(mission, asked), o);
   // No route at the hard radius is shorter than the straight line: a wide
   // route within the budget of it needs no other (the large maps' case).
   const double straight = (mission.goal - mission.start).head<2>().norm();
   if (shortest(wide) <= (1 + kMarginRouteBudget) * straight) return with_margin(mission, asked, std::move(wide), {});
-  const std::vector<ReferenceRoute> hard = reference_routes(mission);
+  const std::vector<ReferenceRoute> hard = reference_routes(mission, o);
   const double limit = (1 + kMarginRouteBudget) * shortest(hard);
   if (hard.empty() || shortest(wide) <= limit) return with_margin(mission, asked, std::move(wide), hard);
   // The widest margin within the budget: the shortest route grows with the
   // margin (wider trees only take ways away), so bisect, to 1 cm.
   double lo = 0, hi = asked;
   std::vector<ReferenceRoute> kept = hard;
-  while (hi - lo > 0.01) {
+  while (hi - lo > 0.01 && !past(o)) {
     const double mid = 0.5 * (lo + hi);
-    auto routes = reference_routes(widened(mission, mid));
+    auto routes = reference_routes(widened(mission, mid), o);
     if (shortest(routes) <= limit)
       lo = mid, kept = std::move(routes);
     else

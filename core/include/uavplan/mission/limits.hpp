@@ -50,6 +50,11 @@ inline constexpr std::size_t kMaxDemWindowCells = 16u << 20;      ///< cells of 
 inline constexpr std::size_t kMaxYamlNodes = 1'000'000;  ///< values in one mission file (about 90,000 inline trees)
 inline constexpr std::size_t kMaxJsonDepth = 64;         ///< nesting in result.json or a .plan
 inline constexpr std::size_t kMaxJsonNodes = 6'000'000;  ///< values in one JSON file (10^6 points and more)
+/// Inner waypoints of a plan (planner.waypoints, and `auto`'s most).
+/// ArduCopter keeps a mission in 15-byte items: about 700 on a board's
+/// common 16 kB storage (AP_Mission, without an SD card), so 500 leave room
+/// for home, takeoff, land and the speed commands between them.
+inline constexpr int kMaxWaypoints = 500;
 /// What the swarms of one plan may allocate: islands x particles x
 /// dimension x 8 bytes x (position, velocity, personal best and spare).
 inline constexpr double kMaxSwarmBytes = 2.0 * (1u << 30);
@@ -62,6 +67,14 @@ inline constexpr std::size_t kMaxObstacleIdBytes = 64;  ///< an obstacle's id
 /// The swarm memory a planner section asks for, in bytes.
 inline double swarm_bytes(int islands, int particles, int waypoints) {
   return static_cast<double>(islands) * particles * (3.0 * waypoints) * 8.0 * 5.0;
+}
+
+/// The most waypoints a swarm of `islands` x `particles` may have: within
+/// kMaxSwarmBytes and kMaxWaypoints (0 when not even one fits).
+inline int max_waypoints(int islands, int particles) {
+  const double per_waypoint = swarm_bytes(islands, particles, 1);
+  const double fit = per_waypoint > 0 ? kMaxSwarmBytes / per_waypoint : kMaxWaypoints;
+  return fit >= kMaxWaypoints ? kMaxWaypoints : static_cast<int>(fit);
 }
 
 }  // namespace uavplan::mission::limits

@@ -201,7 +201,7 @@ inline constexpr std::array kParameters{
   real("weights.safe", "", kWeight, field<&M::weights, &Weights::safe>),
   real("weights.task", "", kWeight, field<&M::weights, &Weights::task>),
   real("weights.energy", "", kWeight, field<&M::weights, &Weights::energy>),
-  Parameter{"planner.waypoints", "", closed(1, 64), true, field<&M::planner, &P::waypoints>, Model::any, "auto", 0},
+  Parameter{"planner.waypoints", "", closed(1, L::kMaxWaypoints), true, field<&M::planner, &P::waypoints>, Model::any, "auto", 0},
   count("planner.particles", 2, 10'000, field<&M::planner, &P::particles>),
   count("planner.iterations", 1, 1'000'000, field<&M::planner, &P::iterations>),
   count("planner.seed", 0, kMaxSeed, field<&M::planner, &P::seed>),

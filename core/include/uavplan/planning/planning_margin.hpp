@@ -22,6 +22,11 @@ namespace uavplan::planning {
 /// What the margin may cost: the shortest route this much longer (0.6 %).
 inline constexpr double kMarginRouteBudget = 0.006;
 
+/// The share of planner.deadline_s the routes (and the margin's
+/// bisection) may take before the search; on a map of thousands of trees a
+/// set of routes takes up to a second.
+inline constexpr double kRouteShare = 0.3;
+
 /// The margin asked for: `vehicle.warn_clearance_m` when the planner
 /// option `margin` is 1 (the default preset), else 0.
 double planning_margin_m(const mission::Mission& mission);

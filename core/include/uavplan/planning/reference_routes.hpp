@@ -10,8 +10,11 @@
 // trees on other sides (other homotopy classes, where the map has them).
 //
 // Large maps: with more than `full_graph_limit` circles each circle is only
-// joined to its nearest neighbours, which keeps the graph linear in size;
-// the route is then near-optimal rather than exact (`exact` says which).
+// joined to the `neighbours` nearest circles it sees (a free bitangent to
+// each), which keeps the graph linear in size; the route is then
+// near-optimal rather than exact (`exact` says which), and refined in the
+// exact graph of a corridor round it where that has few enough circles.
+#include <chrono>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -22,10 +25,17 @@
 namespace uavplan::planning {
 
 struct RouteOptions {
-  int count = 3;                        ///< routes wanted
-  double margin_m = 0.05;               ///< beyond r + r_safe
+  int count = 3;  ///< routes wanted
+  /// Beyond r + r_safe: by default the search's tracking allowance
+  /// (cost::CostModel::kTrackingAllowanceM) and 5 cm, so that a route
+  /// seeds the swarm free of the trees its objective keeps off.
+  double margin_m = 0.2;
   std::size_t full_graph_limit = 1500;  ///< circles up to which every pair is joined
-  int neighbours = 8;                   ///< on larger maps: bitangents to this many nearest circles
+  int neighbours = 8;                   ///< on larger maps: bitangents to this many circles in sight (per octant: 1)
+  /// Past it, a large map's route is not refined further (nor are more
+  /// routes looked for): the route found so far stands. The exact graph
+  /// ignores it, and so does the search that proves no route exists.
+  std::optional<std::chrono::steady_clock::time_point> deadline;
   /// Height above the terrain the route is flown at, for which trees block
   /// (height + r_safe above it). Default: the higher of start and goal.
   std::optional<double> flight_agl_m;
@@ -56,7 +66,9 @@ std::vector<double> route_to_decision(const ReferenceRoute& route, int waypoints
 std::optional<std::string> no_route_reason(const mission::Mission& mission);
 
 /// For `waypoints: auto` (the default): the corners of the shortest route
-/// and two more (at least 3, at most 64); nullopt when there is no route.
-std::optional<int> waypoints_for(const std::vector<ReferenceRoute>& routes);
+/// and two more: at least 3, at most `most` (the swarm's memory bound,
+/// mission::limits::max_waypoints) and kMaxWaypoints; nullopt when there is
+/// no route.
+std::optional<int> waypoints_for(const std::vector<ReferenceRoute>& routes, int most);
 
 }  // namespace uavplan::planning
