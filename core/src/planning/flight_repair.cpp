@@ -96,52 +96,83 @@ bool push_segment(Path& path, std::size_t j, const Vec3& where, const Vec3& away
   return true;
 }
 
-// Pushes the inner ends of the segment whose flight comes closest to a tree
-// out of its safety radius by the overlap plus 1 cm, away from the trunk
-// (or up, where it passes over the top), a few passes at most. The swarm
-// searches with the planning margin, so in a gap narrower than the margin
-// it settles where the wider trees overlap least, which may be a few cm
-// inside the real radius; and ArduCopter's blend cuts a corner inwards.
+// The part of the track flown on each path segment (its points, and the
+// first of the next segment's, so that the pieces join).
+std::vector<Path> track_by_segment(const CheckedTrack& t, std::size_t segments) {
+  std::vector<Path> pieces(segments);
+  if (segments == 0 || t.segment.empty()) return pieces;
+  const auto flown_on = [&](std::size_t i) {
+    return std::min(t.segment[std::min(i, t.segment.size() - 1)], segments - 1);
+  };
+  for (std::size_t i = 0; i < t.track.size(); ++i) {
+    const std::size_t j = flown_on(i);
+    pieces[j].push_back(t.track[i]);
+    if (i > 0 && flown_on(i - 1) != j) pieces[flown_on(i - 1)].push_back(t.track[i]);  // where the next one starts
+  }
+  return pieces;
+}
+
+// Pushes the inner ends of each segment whose flight enters a tree's safety
+// radius out by the overlap plus 1 cm, away from the trunk (or up, where
+// it passes over the top), every such segment in one pass, a few passes at
+// most (a long corridor has dozens). The swarm searches with the planning
+// margin, so in a gap narrower than the margin it settles where the wider
+// trees overlap least, which may be a few cm inside the real radius; and
+// ArduCopter's blend cuts a corner inwards.
 Path push_out_of_trees(const mission::Mission& m, const cost::CostModel& cost, Path path) {
   for (int pass = 0; pass < 16; ++pass) {
     const CheckedTrack t = checked_track(cost, path);
-    const auto near = cost.clearance().closest_approach(t.track);
-    if (!near || near->clearance_m >= 0) break;
-    const auto& tree = m.world.obstacles[near->obstacle];
-    Vec3 away(near->where.x() - tree.center.x(), near->where.y() - tree.center.y(), 0);
-    if (near->where.z() >= tree.top_z() || away.norm() < 1e-9)
-      away = Vec3::UnitZ();
-    else
-      away.normalize();
-    const std::size_t j = t.segment[std::min(near->segment, t.segment.size() - 1)];
-    if (!push_segment(path, j, near->where, away, -near->clearance_m)) break;
+    const auto pieces = track_by_segment(t, path.size() - 1);
+    Path next = path;
+    bool pushed = false;
+    for (std::size_t j = 0; j < pieces.size(); ++j) {
+      if (pieces[j].empty()) continue;
+      const auto near = cost.clearance().closest_approach(pieces[j]);
+      if (!near || !(near->clearance_m < 0)) continue;
+      const auto& tree = m.world.obstacles[near->obstacle];
+      Vec3 away(near->where.x() - tree.center.x(), near->where.y() - tree.center.y(), 0);
+      if (near->where.z() >= tree.top_z() || away.norm() < 1e-9)
+        away = Vec3::UnitZ();
+      else
+        away.normalize();
+      pushed |= push_segment(next, j, near->where, away, -near->clearance_m);
+    }
+    if (!pushed) break;
+    path = std::move(next);
   }
   return path;
 }
 
-// Where the flight leaves a polygon field (at a reflex corner ArduCopter's
-// blend cuts across the outside), moves the ends of that segment inwards by
-// the excess plus 1 cm, a few passes at most.
+// Where the flight leaves the field (at a reflex corner ArduCopter's blend
+// cuts across the outside; along an edge a route hugs, by millimetres),
+// moves the ends of each such segment inwards by the excess plus 1 cm, a
+// few passes at most.
 Path push_into_area(const mission::Mission& m, const cost::CostModel& cost, Path path) {
-  const auto& polygon = m.world.area.polygon;
-  if (!m.world.area.is_polygon()) return path;
+  const geometry::Polygon outline = m.world.area.outline();
   for (int pass = 0; pass < 16; ++pass) {
     const CheckedTrack t = checked_track(cost, path);
-    // The flight checks' exact segment test: its worst point and how far out.
-    const auto checks = cost::check_flight(m, t.track);
-    const auto v = std::find_if(checks.violations.begin(), checks.violations.end(),
-                                [](const cost::FlightViolation& x) { return x.check == "inside_area"; });
-    if (v == checks.violations.end()) break;
-    // Inwards: down the distance's gradient at the worst point.
-    const Vec2 q = v->where.head<2>();
-    constexpr double h = 1e-4;
-    const auto out = [&](const Vec2& x) { return geometry::distance_outside(polygon, x); };
-    const Vec2 grad((out(q + Vec2(h, 0)) - out(q - Vec2(h, 0))) / (2 * h),
-                    (out(q + Vec2(0, h)) - out(q - Vec2(0, h))) / (2 * h));
-    if (!(grad.norm() > 1e-9)) break;
-    const Vec3 inwards(-grad.x() / grad.norm(), -grad.y() / grad.norm(), 0);
-    const std::size_t seg = std::min(v->segment, t.segment.size() - 1);
-    if (!push_segment(path, t.segment[seg], v->where, inwards, v->by_m)) break;
+    const auto pieces = track_by_segment(t, path.size() - 1);
+    Path next = path;
+    bool pushed = false;
+    for (std::size_t j = 0; j < pieces.size(); ++j) {
+      if (pieces[j].empty()) continue;
+      // The flight checks' exact segment test: its worst point and how far out.
+      const auto checks = cost::check_flight(m, pieces[j]);
+      const auto v = std::find_if(checks.violations.begin(), checks.violations.end(),
+                                  [](const cost::FlightViolation& x) { return x.check == "inside_area"; });
+      if (v == checks.violations.end()) continue;
+      // Inwards: down the distance's gradient at the worst point.
+      const Vec2 q = v->where.head<2>();
+      constexpr double h = 1e-4;
+      const auto out = [&](const Vec2& x) { return geometry::distance_outside(outline, x); };
+      const Vec2 grad((out(q + Vec2(h, 0)) - out(q - Vec2(h, 0))) / (2 * h),
+                      (out(q + Vec2(0, h)) - out(q - Vec2(0, h))) / (2 * h));
+      if (!(grad.norm() > 1e-9)) continue;
+      const Vec3 inwards(-grad.x() / grad.norm(), -grad.y() / grad.norm(), 0);
+      pushed |= push_segment(next, j, v->where, inwards, v->by_m);
+    }
+    if (!pushed) break;
+    path = std::move(next);
   }
   return path;
 }
