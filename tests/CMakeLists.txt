@@ -11,6 +11,7 @@ add_executable(uavplan_unit_tests
   unit/test_file_readers.cpp
   unit/test_mission_doc.cpp
   unit/test_clearance.cpp
+  unit/test_centre_grid.cpp
   unit/test_flight_checks.cpp
   unit/test_flight_repair.cpp
   unit/test_routes.cpp

@@ -6,6 +6,7 @@
 
 #include "mission_fixture.hpp"
 #include "uavplan/cost/cost_model.hpp"
+#include "uavplan/planning/flight_repair.hpp"
 #include "uavplan/planning/planner.hpp"
 #include "uavplan/planning/presets.hpp"
 #include "uavplan/planning/reference_routes.hpp"
@@ -232,4 +233,73 @@ TEST(Routes, ATreeInsideABiggerOneChangesNothing) {
   ASSERT_EQ(b.size(), 1u);
   EXPECT_GE(b[0].length_2d_m, a[0].length_2d_m - 1e-9);
   EXPECT_GE(route_clearance(both, b[0].polyline), -1e-6);
+}
+
+namespace {
+void set_polygon(mission::Mission& m, const geometry::Polygon& corners) {
+  m.world.area.polygon = corners;
+  m.world.area.x_min_m = m.world.area.y_min_m = INFINITY;
+  m.world.area.x_max_m = m.world.area.y_max_m = -INFINITY;
+  for (const Vec2& q : corners) {
+    m.world.area.x_min_m = std::min(m.world.area.x_min_m, q.x());
+    m.world.area.y_min_m = std::min(m.world.area.y_min_m, q.y());
+    m.world.area.x_max_m = std::max(m.world.area.x_max_m, q.x());
+    m.world.area.y_max_m = std::max(m.world.area.y_max_m, q.y());
+  }
+}
+
+// 12 rows of 25 trees (r 1.3 m, 4.4 m apart in a row, rows 5 m apart), the
+// start south-west of every tree and the goal north-east of all, the whole
+// block and its field turned by `degrees` about the field's centre.
+mission::Mission orchard_block(double degrees) {
+  auto m = test::flat_mission();
+  const double w = 24 * 4.4 + 20, d = 11 * 5.0 + 20;
+  const double c = std::cos(degrees * M_PI / 180), s = std::sin(degrees * M_PI / 180);
+  const Vec2 mid(w / 2, d / 2);
+  const auto turn = [&](double x, double y) {
+    if (degrees == 0) return Vec2(x, y);
+    const Vec2 q(x - mid.x(), y - mid.y());
+    return Vec2(mid.x() + c * q.x() - s * q.y(), mid.y() + s * q.x() + c * q.y());
+  };
+  m.world.area.x_max_m = w, m.world.area.y_max_m = d;
+  if (degrees != 0) set_polygon(m, {turn(0, 0), turn(w, 0), turn(w, d), turn(0, d)});
+  for (int j = 0; j < 12; ++j)
+    for (int i = 0; i < 25; ++i) {
+      const Vec2 t = turn(10 + 4.4 * i, 10 + 5.0 * j);
+      test::add_cylinder(m, t.x(), t.y(), 1.3, 6);
+    }
+  const Vec2 a = turn(3, 3), b = turn(w - 3, d - 3);
+  m.start = {a.x(), a.y(), 2};
+  m.goal = {b.x(), b.y(), 2};
+  m.vehicle.warn_clearance_m = 0;
+  return m;
+}
+}  // namespace
+
+// Issue 29: from south-west of every tree the neighbour search never saw
+// the nearest tree's cell, so `optimum` printed a route through it as exact
+// (1.1 % short) and wrote a path into it; turned 37 degrees, the path
+// touched a tree. On this block the old walk routed 143.14 m, 1.4 m
+// through a tree, for the true 143.50 m. The route must keep out of every tree (so its length is
+// that of a real way: never below the true optimum), and the path written
+// as `optimum` writes it, with the warning margin off, must be flyable.
+TEST(Routes, AnOrchardBlockFromSouthWestOfEveryTreeIsRoutedClearOfAll) {
+  for (double degrees : {0.0, 37.0}) {
+    const auto m = orchard_block(degrees);
+    const auto best = planning::reference_routes(m, exact());
+    ASSERT_EQ(best.size(), 1u) << degrees;
+    EXPECT_TRUE(best[0].exact);
+    EXPECT_GE(route_clearance(m, best[0].polyline), -1e-6) << degrees;
+    EXPECT_GT(best[0].length_2d_m, (m.goal - m.start).head<2>().norm()) << degrees;
+    auto near = exact();
+    near.margin_m = 0.01;  // as `uavplan optimum` writes it with warn_clearance_m: 0
+    const auto flown = planning::reference_routes(m, near);
+    ASSERT_EQ(flown.size(), 1u) << degrees;
+    EXPECT_GE(route_clearance(m, flown[0].polyline), 0.0) << degrees;
+    const cost::CostModel scoring(m, 0.0);
+    planning::ScoredPath path{0, flown[0].polyline, scoring.breakdown(flown[0].polyline), {}, 0};
+    if (!path.cost.flyable) path = planning::repair_clearance(m, scoring, path);
+    EXPECT_TRUE(path.cost.flyable) << degrees << ": min clearance " << path.cost.min_clearance_m;
+    EXPECT_GE(path.cost.min_clearance_m, 0.0) << degrees;
+  }
 }
