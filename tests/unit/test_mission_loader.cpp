@@ -110,7 +110,7 @@ TEST(MissionLoader, NegativeOrNonFiniteNumbers) {
   expect_error(replace(kEnu, "height_m: 6.0", "height_m: tall"), {"obstacles[0].height_m", "expected a number"});
 }
 
-TEST(MissionLoader, WaypointsOutsideOneToSixtyFour) {
+TEST(MissionLoader, WaypointsOutsideOneToTheirLimit) {
   expect_error(kEnu + "planner: {waypoints: 0}\n", {"planner.waypoints", "1..500"});
   expect_error(kEnu + "planner: {waypoints: 501}\n", {"planner.waypoints", "1..500"});
   expect_error(kEnu + "planner: {waypoints: 2.5}\n", {"planner.waypoints", "integer"});

@@ -1,18 +1,22 @@
 // Planning the paper's orchard mission in process, and the files it writes.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "mission_fixture.hpp"
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/io/mission_planner_wpl.hpp"
 #include "uavplan/io/result_json.hpp"
+#include "uavplan/mission/limits.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/planning/comparison.hpp"
 #include "uavplan/planning/landing_check.hpp"
 #include "uavplan/planning/path_problem.hpp"
 #include "uavplan/planning/planner.hpp"
 #include "uavplan/planning/planning_margin.hpp"
+#include "uavplan/planning/presets.hpp"
+#include "uavplan/planning/reference_routes.hpp"
 #include "uavplan/planning/waypoint_acceptance.hpp"
 
 using namespace uavplan;
@@ -451,4 +455,50 @@ TEST(PlanningMargin, NoneAskedIsTheMissionItself) {
   EXPECT_EQ(searched.margin_m, 0.0);
   EXPECT_EQ(searched.mission.world.obstacles[0].radius, 1.0);
   EXPECT_TRUE(searched.routes.empty());
+}
+
+// Issue 29: a 2.5 km corridor of 4,000 trees needed more than the old 64
+// waypoints, and its reference routes took all but one swarm of the 10 s
+// deadline. Here an 800 m x 35 m stretch, 1,280 trees, on a 3 s deadline:
+// the routes within their share of it, `auto` following the route past 64
+// waypoints, the search given the rest, and the file flyable. (The full
+// size is bench/bench_planning.cpp's plan_corridor.)
+TEST(Planning, ALongCorridorGetsTheWaypointsItsRouteNeedsAndTimeToSearch) {
+  auto m = test::corridor_mission(800, 1280, 35, 30);
+  m.planner = planning::with_preset(m.planner, planning::kDefaultPreset, false);
+  m.planner.islands = 2;
+  m.planner.deadline_s = 3;
+  m.planner.waypoints = 0;  // auto
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto searched = planning::searched_mission(m, true);
+  const double routes_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_FALSE(searched.routes.empty());
+#ifndef UAVPLAN_SANITIZED_BUILD  // (there every step is several times slower)
+  EXPECT_LT(routes_s, planning::kRouteShare * m.planner.deadline_s + 0.5);  // + one stage past the share
+#endif
+  const int waypoints = planning::resolved_waypoints(m, &searched.routes);
+  EXPECT_EQ(waypoints, static_cast<int>(searched.routes.front().polyline.size()));  // the corners and two more
+  EXPECT_GT(waypoints, 64);
+  const auto r = planning::plan_mission(
+      m, {true},
+      optim::Termination(optim::Termination::Clock::now() +
+                         std::chrono::milliseconds(static_cast<long>(1000 * m.planner.deadline_s))));
+  EXPECT_TRUE(r.cost.flyable) << "min clearance " << r.cost.min_clearance_m;
+  // More than the first swarm's evaluations: the search had time to run.
+  EXPECT_GT(r.evaluations, static_cast<std::size_t>(4 * m.planner.islands * m.planner.particles));
+}
+
+// The waypoint bound follows the mission: what the swarms may allocate for
+// its islands x particles, and kMaxWaypoints, checked before allocation.
+TEST(Planning, AutoWaypointsStayWithinWhatTheSwarmsMayAllocate) {
+  using mission::limits::max_waypoints;
+  EXPECT_EQ(max_waypoints(1, 100), mission::limits::kMaxWaypoints);
+  const int most = max_waypoints(256, 10'000);
+  EXPECT_GE(most, 3);
+  EXPECT_LE(mission::limits::swarm_bytes(256, 10'000, most), mission::limits::kMaxSwarmBytes);
+  EXPECT_GT(mission::limits::swarm_bytes(256, 10'000, most + 1), mission::limits::kMaxSwarmBytes);
+  planning::ReferenceRoute route;
+  for (int k = 0; k < 700; ++k) route.polyline.push_back({1.0 * k, k % 2 == 0 ? 0.0 : 1.0, 2});
+  EXPECT_EQ(planning::waypoints_for({route}, 10'000), mission::limits::kMaxWaypoints);
+  EXPECT_EQ(planning::waypoints_for({route}, most), most);
 }

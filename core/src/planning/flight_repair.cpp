@@ -196,8 +196,14 @@ bool keep_if_better(const cost::CostModel& cost, Path path, ScoredPath& best) {
 
 ScoredPath repair_clearance(const mission::Mission& m, const cost::CostModel& cost, ScoredPath best) {
   if (best.path.size() < 3) return best;
-  if (!best.cost.collision_free) keep_if_better(cost, push_out_of_trees(m, cost, best.path), best);
-  if (!best.cost.inside_area) keep_if_better(cost, push_into_area(m, cost, best.path), best);
+  // Out of the trees, then into the field, by turns: beside a tree whose
+  // r + r_safe reaches past the field's edge (a narrow corridor's), each
+  // push can undo the other, and the first alone is never kept.
+  Path path = best.path;
+  for (int round = 0; round < 4 && !(best.cost.collision_free && best.cost.inside_area); ++round) {
+    path = push_into_area(m, cost, push_out_of_trees(m, cost, std::move(path)));
+    keep_if_better(cost, path, best);
+  }
   return best;
 }
 
