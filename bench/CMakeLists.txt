@@ -4,6 +4,7 @@ target_link_libraries(uavplan_bench PRIVATE uavplan::core benchmark::benchmark_m
 target_compile_definitions(uavplan_bench PRIVATE UAVPLAN_EXAMPLES="${CMAKE_SOURCE_DIR}/examples"
   UAVPLAN_BIN_DIR="$<TARGET_FILE_DIR:uavplan>")
 add_dependencies(uavplan_bench uavplan)  # bench_cli.cpp runs the command itself
+target_include_directories(uavplan_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/unit)  # mission_fixture.hpp: the corridor
 uavplan_set_warnings(uavplan_bench)
 
 # Through the DDS services (it starts them itself, on a random loopback domain).

@@ -2,11 +2,16 @@
 // 4-island archipelago (on this 2-core machine: 4 threads on 2 cores).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+
 #include "bench_fixture.hpp"
+#include "mission_fixture.hpp"
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/island/archipelago.hpp"
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/planner.hpp"
+#include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/presets.hpp"
 #include "uavplan/planning/reference_routes.hpp"
 
@@ -104,16 +109,19 @@ mission::Mission forest(int trees) {
 
 void plan_forest(benchmark::State& state) {
   const auto m = forest(static_cast<int>(state.range(0)));
-  double j = 0;
+  double j = 0, slowest_s = 0;
   bool flyable = false;
   for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
     const auto r = planning::plan_mission(
         m, {true}, optim::Termination(optim::Termination::Clock::now() + std::chrono::seconds(60)));
+    slowest_s = std::max(slowest_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     j = r.cost.J_total;
     flyable = r.cost.flyable;
   }
   state.counters["J_total"] = j;
   state.counters["flyable"] = flyable;
+  state.counters["of_2s_target"] = slowest_s / 2.0;  // issue 29: 10,000 trees in at most 2 s on one core
 }
 
 void routes_forest(benchmark::State& state) {
@@ -127,3 +135,38 @@ void routes_forest(benchmark::State& state) {
 
 BENCHMARK(plan_forest)->Arg(2000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(routes_forest)->Arg(2000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// Issue 29's long mission: a 2.5 km x 35 m corridor of 4,000 trees, the
+// default preset and deadline (10 s), `auto` waypoints. Counters: the
+// route's waypoints, the share of the deadline the routes took (at most
+// planning::kRouteShare and one stage), and of the whole plan.
+namespace {
+
+void plan_corridor(benchmark::State& state) {
+  auto m = test::corridor_mission(2500, 4000, 35, 30);
+  m.planner = planning::with_preset(m.planner, planning::kDefaultPreset, false);
+  m.planner.waypoints = 0;
+  double routes_s = 0, plan_s = 0;
+  planning::PlanResult r;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto searched = planning::searched_mission(m, true);
+    routes_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    benchmark::DoNotOptimize(searched.routes.size());
+    const auto t1 = std::chrono::steady_clock::now();
+    r = planning::plan_mission(
+        m, {true},
+        optim::Termination(optim::Termination::Clock::now() +
+                           std::chrono::milliseconds(static_cast<long>(1000 * m.planner.deadline_s))));
+    plan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  }
+  state.counters["flyable"] = r.cost.flyable;
+  state.counters["waypoints"] = static_cast<double>(r.path.size()) - 2;
+  state.counters["routes_of_deadline"] = routes_s / m.planner.deadline_s;
+  state.counters["plan_of_deadline"] = plan_s / m.planner.deadline_s;
+  state.counters["J_total"] = r.cost.J_total;
+}
+
+}  // namespace
+
+BENCHMARK(plan_corridor)->Unit(benchmark::kMillisecond)->Iterations(1);
