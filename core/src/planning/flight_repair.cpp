@@ -72,12 +72,23 @@ struct CheckedTrack {
   Path track;
   std::vector<std::size_t> segment;
 };
-CheckedTrack checked_track(const cost::CostModel& cost, const Path& path) {
-  if (auto flown = cost.flown(path, planned_speeds(cost, path)))
-    return {std::move(flown->track), std::move(flown->track_segment)};
+CheckedTrack as_track(const Path& path) {
   CheckedTrack t{path, {}};
   for (std::size_t i = 0; i < path.size(); ++i) t.segment.push_back(i);
   return t;
+}
+CheckedTrack checked_track(const cost::CostModel& cost, const Path& path) {
+  if (auto flown = cost.flown(path, planned_speeds(cost, path)))
+    return {std::move(flown->track), std::move(flown->track_segment)};
+  return as_track(path);
+}
+
+// Whether the path's own straight segments keep out of every tree's
+// safety radius and inside the field (not only the track ArduCopter flies
+// of them).
+bool segments_clear(const mission::Mission& m, const cost::CostModel& cost, const Path& path) {
+  const auto near = cost.clearance().closest_approach(path);
+  return (!near || !(near->clearance_m < 0)) && cost::check_flight(m, path).inside_area;
 }
 
 // Moves the inner ends of path segment j by `step` along `away`; one end
@@ -112,69 +123,67 @@ std::vector<Path> track_by_segment(const CheckedTrack& t, std::size_t segments) 
   return pieces;
 }
 
-// Pushes the inner ends of each segment whose flight enters a tree's safety
-// radius out by the overlap plus 1 cm, away from the trunk (or up, where
-// it passes over the top), every such segment in one pass, a few passes at
-// most (a long corridor has dozens). The swarm searches with the planning
-// margin, so in a gap narrower than the margin it settles where the wider
-// trees overlap least, which may be a few cm inside the real radius; and
-// ArduCopter's blend cuts a corner inwards.
-Path push_out_of_trees(const mission::Mission& m, const cost::CostModel& cost, Path path) {
+// Passes (16 at most) over the path: each segment whose piece of the track
+// (ArduCopter's flight of the path; with `own_segments`, the segment
+// itself) offends is moved by push(next, j, piece), which says whether it
+// moved anything; every such segment in one pass (a long corridor has
+// dozens).
+template <class Push>
+Path push_segments(const cost::CostModel& cost, Path path, bool own_segments, Push&& push) {
   for (int pass = 0; pass < 16; ++pass) {
-    const CheckedTrack t = checked_track(cost, path);
+    const CheckedTrack t = own_segments ? as_track(path) : checked_track(cost, path);
     const auto pieces = track_by_segment(t, path.size() - 1);
     Path next = path;
     bool pushed = false;
-    for (std::size_t j = 0; j < pieces.size(); ++j) {
-      if (pieces[j].empty()) continue;
-      const auto near = cost.clearance().closest_approach(pieces[j]);
-      if (!near || !(near->clearance_m < 0)) continue;
-      const auto& tree = m.world.obstacles[near->obstacle];
-      Vec3 away(near->where.x() - tree.center.x(), near->where.y() - tree.center.y(), 0);
-      if (near->where.z() >= tree.top_z() || away.norm() < 1e-9)
-        away = Vec3::UnitZ();
-      else
-        away.normalize();
-      pushed |= push_segment(next, j, near->where, away, -near->clearance_m);
-    }
+    for (std::size_t j = 0; j < pieces.size(); ++j)
+      if (!pieces[j].empty()) pushed |= push(next, j, pieces[j]);
     if (!pushed) break;
     path = std::move(next);
   }
   return path;
 }
 
+// Pushes the inner ends of each segment whose flight enters a tree's safety
+// radius out by the overlap plus 1 cm, away from the trunk (or up, where it
+// passes over the top). The swarm searches with the planning margin, so in
+// a gap narrower than the margin it settles where the wider trees overlap
+// least, which may be a few cm inside the real radius; and ArduCopter's
+// blend cuts a corner inwards.
+Path push_out_of_trees(const mission::Mission& m, const cost::CostModel& cost, Path path, bool own_segments = false) {
+  return push_segments(cost, std::move(path), own_segments, [&](Path& next, std::size_t j, const Path& piece) {
+    const auto near = cost.clearance().closest_approach(piece);
+    if (!near || !(near->clearance_m < 0)) return false;
+    const auto& tree = m.world.obstacles[near->obstacle];
+    Vec3 away(near->where.x() - tree.center.x(), near->where.y() - tree.center.y(), 0);
+    if (near->where.z() >= tree.top_z() || away.norm() < 1e-9)
+      away = Vec3::UnitZ();
+    else
+      away.normalize();
+    return push_segment(next, j, near->where, away, -near->clearance_m);
+  });
+}
+
 // Where the flight leaves the field (at a reflex corner ArduCopter's blend
 // cuts across the outside; along an edge a route hugs, by millimetres),
-// moves the ends of each such segment inwards by the excess plus 1 cm, a
-// few passes at most.
-Path push_into_area(const mission::Mission& m, const cost::CostModel& cost, Path path) {
+// moves the ends of each such segment inwards by the excess plus 1 cm.
+Path push_into_area(const mission::Mission& m, const cost::CostModel& cost, Path path, bool own_segments = false) {
   const geometry::Polygon outline = m.world.area.outline();
-  for (int pass = 0; pass < 16; ++pass) {
-    const CheckedTrack t = checked_track(cost, path);
-    const auto pieces = track_by_segment(t, path.size() - 1);
-    Path next = path;
-    bool pushed = false;
-    for (std::size_t j = 0; j < pieces.size(); ++j) {
-      if (pieces[j].empty()) continue;
-      // The flight checks' exact segment test: its worst point and how far out.
-      const auto checks = cost::check_flight(m, pieces[j]);
-      const auto v = std::find_if(checks.violations.begin(), checks.violations.end(),
-                                  [](const cost::FlightViolation& x) { return x.check == "inside_area"; });
-      if (v == checks.violations.end()) continue;
-      // Inwards: down the distance's gradient at the worst point.
-      const Vec2 q = v->where.head<2>();
-      constexpr double h = 1e-4;
-      const auto out = [&](const Vec2& x) { return geometry::distance_outside(outline, x); };
-      const Vec2 grad((out(q + Vec2(h, 0)) - out(q - Vec2(h, 0))) / (2 * h),
-                      (out(q + Vec2(0, h)) - out(q - Vec2(0, h))) / (2 * h));
-      if (!(grad.norm() > 1e-9)) continue;
-      const Vec3 inwards(-grad.x() / grad.norm(), -grad.y() / grad.norm(), 0);
-      pushed |= push_segment(next, j, v->where, inwards, v->by_m);
-    }
-    if (!pushed) break;
-    path = std::move(next);
-  }
-  return path;
+  return push_segments(cost, std::move(path), own_segments, [&](Path& next, std::size_t j, const Path& piece) {
+    // The flight checks' exact segment test: its worst point and how far out.
+    const auto checks = cost::check_flight(m, piece);
+    const auto v = std::find_if(checks.violations.begin(), checks.violations.end(),
+                                [](const cost::FlightViolation& x) { return x.check == "inside_area"; });
+    if (v == checks.violations.end()) return false;
+    // Inwards: down the distance's gradient at the worst point.
+    const Vec2 q = v->where.head<2>();
+    constexpr double h = 1e-4;
+    const auto out = [&](const Vec2& x) { return geometry::distance_outside(outline, x); };
+    const Vec2 grad((out(q + Vec2(h, 0)) - out(q - Vec2(h, 0))) / (2 * h),
+                    (out(q + Vec2(0, h)) - out(q - Vec2(0, h))) / (2 * h));
+    if (!(grad.norm() > 1e-9)) return false;
+    const Vec3 inwards(-grad.x() / grad.norm(), -grad.y() / grad.norm(), 0);
+    return push_segment(next, j, v->where, inwards, v->by_m);
+  });
 }
 
 // `path` scored at its planned speeds, kept over `best` when it is better by
@@ -203,6 +212,20 @@ ScoredPath repair_clearance(const mission::Mission& m, const cost::CostModel& co
   for (int round = 0; round < 4 && !(best.cost.collision_free && best.cost.inside_area); ++round) {
     path = push_into_area(m, cost, push_out_of_trees(m, cost, std::move(path)));
     keep_if_better(cost, path, best);
+  }
+  // The file's own segments too: the swarm can put a corner inside a trunk
+  // (or outside the field) where ArduCopter's blend turns before reaching
+  // it (seen on a 2.5 km corridor: a 17 m spike back into a tree). Another
+  // WPNAV_RADIUS would fly into it: pushed out, if the flight stays
+  // flyable.
+  if (best.cost.flyable && !segments_clear(m, cost, best.path)) {
+    Path pushed = best.path;
+    for (int round = 0; round < 4 && !segments_clear(m, cost, pushed); ++round)
+      pushed = push_into_area(m, cost, push_out_of_trees(m, cost, std::move(pushed), true), true);
+    const auto speeds = planned_speeds(cost, pushed);
+    const auto c = cost.breakdown(pushed, speeds);
+    if (c.flyable && segments_clear(m, cost, pushed))
+      best = {best.island, std::move(pushed), c, speeds, best.merged_waypoints};
   }
   return best;
 }
