@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <queue>
 #include <tuple>
 
@@ -49,16 +50,12 @@ bool covers_circle(std::vector<std::pair<double, double>>& arcs, double gap = 1e
 }
 
 std::vector<Vec2> centres(const std::vector<Circle>& circles) {
-  std::vector<Vec2> out;
-  out.reserve(circles.size());
-  for (const Circle& c : circles) out.push_back(c.c);
-  return out;
+  return geometry::centres_of(circles, [](const Circle& c) { return c.c; });
 }
 
 double max_radius(const std::vector<Circle>& circles) {
-  double r = 0;
-  for (const Circle& c : circles) r = std::max(r, c.r);
-  return r;
+  return std::accumulate(circles.begin(), circles.end(), 0.0,
+                         [](double r, const Circle& c) { return std::max(r, c.r); });
 }
 
 // The half width of the arc of circle k that circle j covers (they overlap).

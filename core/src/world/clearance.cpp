@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 namespace uavplan::world {
 
@@ -76,16 +77,9 @@ double segment_signed_distance(const Cylinder& c, const Vec3& a, const Vec3& b) 
 }
 
 namespace {
-std::vector<Vec2> centres(const std::vector<Cylinder>& cylinders) {
-  std::vector<Vec2> out;
-  out.reserve(cylinders.size());
-  for (const Cylinder& c : cylinders) out.push_back(c.center);
-  return out;
-}
 double max_radius(const std::vector<Cylinder>& cylinders) {
-  double r = 0;
-  for (const Cylinder& c : cylinders) r = std::max(r, c.radius);
-  return r;
+  return std::accumulate(cylinders.begin(), cylinders.end(), 0.0,
+                         [](double r, const Cylinder& c) { return std::max(r, c.radius); });
 }
 }  // namespace
 
@@ -93,7 +87,8 @@ ClearanceChecker::ClearanceChecker(const World& world, double safety_radius_m)
     : cylinders_(world.obstacles),
       safety_radius_(safety_radius_m),
       max_radius_(max_radius(cylinders_)),
-      grid_(centres(cylinders_), 2 * (max_radius_ + safety_radius_)) {}
+      grid_(geometry::centres_of(cylinders_, [](const Cylinder& c) { return c.center; }),
+            2 * (max_radius_ + safety_radius_)) {}
 
 template <class Visit>
 void ClearanceChecker::for_each_near(const Vec3& a, const Vec3& b, double reach, Visit&& visit) const {

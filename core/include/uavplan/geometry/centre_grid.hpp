@@ -22,6 +22,15 @@
 
 namespace uavplan::geometry {
 
+/// proj(item) for each of `items`, in order: the points of a grid over them.
+template <class Item, class Proj>
+std::vector<Vec2> centres_of(const std::vector<Item>& items, Proj&& proj) {
+  std::vector<Vec2> out;
+  out.reserve(items.size());
+  for (const Item& item : items) out.push_back(proj(item));
+  return out;
+}
+
 class CentreGrid {
  public:
   CentreGrid() = default;
