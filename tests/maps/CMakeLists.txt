@@ -6,4 +6,4 @@
 add_test(NAME maps.fresh-classes-flyable
          COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/quality-sweep --fresh --seeds 2 --map-seed 3 --fail-unflyable
                  --uavplan $<TARGET_FILE:uavplan>)
-set_tests_properties(maps.fresh-classes-flyable PROPERTIES TIMEOUT 600)
+set_tests_properties(maps.fresh-classes-flyable PROPERTIES TIMEOUT 900)  # 11 classes, the corridor ~40 s

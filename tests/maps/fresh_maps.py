@@ -2,8 +2,10 @@
 """Geodetic map classes for the quality sweep that no planner option was tuned
 on (issue 15): a concave L-shaped field, a slalom of staggered rows, low
 shrubs among tall trees, start and goal each beside a tree, a long strip, a
-pentagon field at 60.7 N, a ridge with trees on its slopes, and a U-shaped
-trap across the straight line. Each map's place, jitter and trees come from
+pentagon field at 60.7 N, a ridge with trees on its slopes, a U-shaped
+trap across the straight line, a 12 x 25 orchard block (and the same
+turned 37 degrees) entered from south-west of every tree, and a 2.5 km
+corridor of 4,000 trees (issue 29). Each map's place, jitter and trees come from
 a seed, so a new seed is a map nobody has seen.
 
 Each class returns (mission text, files beside it, trees in ENU metres, the
@@ -154,9 +156,52 @@ def u_trap(rng, frame):
     return [(0, 0), (w, 0), (w, d), (0, d)], start, goal, trees
 
 
+def _turned(points, angle_deg, about):
+    c, s = math.cos(math.radians(angle_deg)), math.sin(math.radians(angle_deg))
+    return [(about[0] + c * (x - about[0]) - s * (y - about[1]), about[1] + s * (x - about[0]) + c * (y - about[1]))
+            for x, y in points]
+
+
+def orchard_block(rng, frame, angle_deg=0.0):
+    """12 rows of 25 trees, the start south-west of every tree and the goal
+    north-east of all (issue 29: the neighbour search skipped the start's
+    cells there), the whole block turned by angle_deg in a field turned
+    with it."""
+    row_gap, tree_gap = rng.uniform(5.5, 7.0), rng.uniform(4.4, 5.2)
+    w, d = 24 * tree_gap + 20, 11 * row_gap + 20
+    trees = [(10 + i * tree_gap + rng.uniform(-0.2, 0.2), 10 + j * row_gap + rng.uniform(-0.2, 0.2),
+              rng.uniform(1.0, 1.4), rng.uniform(5, 8)) for j in range(12) for i in range(25)]
+    start, goal = (rng.uniform(2, 6), rng.uniform(2, 6)), (w - rng.uniform(2, 6), d - rng.uniform(2, 6))
+    poly = [(0, 0), (w, 0), (w, d), (0, d)]
+    if angle_deg:
+        about = (w / 2, d / 2)
+        poly = _turned(poly, angle_deg, about)
+        start, goal = _turned([start, goal], angle_deg, about)
+        trees = [(x, y, r, h) for (x, y), (_, _, r, h) in zip(_turned([t[:2] for t in trees], angle_deg, about), trees)]
+    return poly, start, goal, trees
+
+
+def orchard_block_turned(rng, frame):
+    return orchard_block(rng, frame, 37.0)
+
+
+def corridor(rng, frame, length=2500.0, count=4000, d=40.0):
+    """A long corridor `d` m wide, `count` trees scattered in it (issue 29:
+    2.5 km and 4,000 trees needed 72 straight pieces and 172 arcs)."""
+    start, goal = (3, rng.uniform(0.25 * d, 0.75 * d)), (length - 3, rng.uniform(0.25 * d, 0.75 * d))
+    trees = []
+    while len(trees) < count:
+        x, y, r = rng.uniform(8, length - 8), rng.uniform(2, d - 2), rng.uniform(0.9, 1.5)
+        if _clear_of([start, goal], x, y, r, 2.0):
+            trees.append((x, y, r, rng.uniform(5, 9)))
+    return [(0, 0), (length, 0), (length, d), (0, d)], start, goal, trees
+
+
 CLASSES = {"L-shaped field": l_field, "7-gate slalom": slalom, "shrubs and tall trees": mixed,
            "start and goal beside trees": beside, "1 km strip": strip, "pentagon at 60.7 N": pentagon,
-           "ridge with trees": ridge, "U-shaped trap": u_trap}
+           "ridge with trees": ridge, "U-shaped trap": u_trap,
+           "orchard block 12x25": orchard_block, "orchard block turned 37 deg": orchard_block_turned,
+           "2.5 km corridor (4,000 trees)": corridor}
 
 
 def make_frame(name, seed):

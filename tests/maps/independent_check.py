@@ -46,6 +46,17 @@ def check(out_dir, frame, world):
         return (lon - frame.lon0) * frame.m_lon, (lat - frame.lat0) * frame.m_lat
 
     pts = [(*to_enu(g[0], g[1]), g[2]) for g in geo]
+    # Trees by 10 m cells (or wider, for wide trees): a 2.5 km corridor of
+    # 4,000 trees is checked in seconds, not by every tree at every sample.
+    cell = max([10.0] + [t[2] + 5 for t in world["trees"]])
+    grid = {}
+    for t in world["trees"]:
+        grid.setdefault((math.floor(t[0] / cell), math.floor(t[1] / cell)), []).append(t)
+
+    def near(x, y):
+        i, j = math.floor(x / cell), math.floor(y / cell)
+        return [t for di in (-1, 0, 1) for dj in (-1, 0, 1) for t in grid.get((i + di, j + dj), ())]
+
     least = math.inf
     zmin, zmax = world["band"]
     for j in range(len(pts) - 1):
@@ -60,7 +71,7 @@ def check(out_dir, frame, world):
             if not inside(world["polygon"], p[0], p[1]) and edge_distance(world["polygon"], p[0], p[1]) > TOL:
                 problems.append(f"segment {j}: outside the field at ({p[0]:.2f}, {p[1]:.2f})")
                 break
-            for (tx, ty, tr, th) in world["trees"]:
+            for (tx, ty, tr, th) in near(p[0], p[1]):
                 if abs(p[0] - tx) > tr + 5 or abs(p[1] - ty) > tr + 5:
                     continue
                 top = world["height"](tx, ty) + th
