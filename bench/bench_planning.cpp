@@ -136,14 +136,14 @@ void routes_forest(benchmark::State& state) {
 BENCHMARK(plan_forest)->Arg(2000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(routes_forest)->Arg(2000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-// Issue 29's long mission: a 2.5 km x 35 m corridor of 4,000 trees, the
+// Issue 29's long mission: a 2.5 km x 40 m corridor of 4,000 trees, the
 // default preset and deadline (10 s), `auto` waypoints. Counters: the
 // route's waypoints, the share of the deadline the routes took (at most
 // planning::kRouteShare and one stage), and of the whole plan.
 namespace {
 
 void plan_corridor(benchmark::State& state) {
-  auto m = test::corridor_mission(2500, 4000, 35, 30);
+  auto m = test::corridor_mission(2500, 4000, 40, 30);
   m.planner = planning::with_preset(m.planner, planning::kDefaultPreset, false);
   m.planner.waypoints = 0;
   double routes_s = 0, plan_s = 0;
@@ -161,6 +161,9 @@ void plan_corridor(benchmark::State& state) {
     plan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   }
   state.counters["flyable"] = r.cost.flyable;
+  state.counters["battery_pct"] = r.cost.battery_percent;
+  state.counters["clear_m"] = r.cost.min_clearance_m;
+  state.counters["inside_area"] = r.cost.inside_area;
   state.counters["waypoints"] = static_cast<double>(r.path.size()) - 2;
   state.counters["routes_of_deadline"] = routes_s / m.planner.deadline_s;
   state.counters["plan_of_deadline"] = plan_s / m.planner.deadline_s;
