@@ -10,7 +10,7 @@ namespace {
 // Paths up to 64 waypoints (the common case) on the stack, longer ones (up
 // to mission::limits::kMaxWaypoints) on the heap.
 constexpr std::size_t kStackPoints = 66;
-}
+}  // namespace
 
 PathProblem::PathProblem(const mission::Mission& mission, const cost::CostModel& cost, int waypoints)
     : cost_(&cost),
