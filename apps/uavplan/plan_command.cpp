@@ -46,10 +46,28 @@ namespace uavplan::cli {
 std::atomic<bool> g_cancel{false};
 
 // --json: a run that ended before its outputs (bad input, no route, a
-// system error) still prints one object, with the exit code; why is on stderr.
+// system error) still prints one object, with the exit code; why is on
+// stderr. And the earlier run's outputs are set aside (plan_parts.hpp).
 int with_json_summary(const PlanArgs& args, int code) {
-  if (args.json && !g_json_printed)
-    std::printf("%s\n", nlohmann::json{{"exit_code", code}, {"outputs_written", false}}.dump(2).c_str());
+  std::set<std::string> retired;
+  if (!g_outputs_committed) try {
+      retired = retire_outputs(args.out);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
+    }
+  // Said on stdout: an error is stderr's one line.
+  if (!retired.empty() && !args.json) {
+    std::string names;
+    for (const auto& n : retired) names += (names.empty() ? "" : ", ") + n;
+    std::printf("retired     this run wrote no files: the earlier plan's in %s (%s) are set aside in %s\n",
+                io::printable(args.out).c_str(), io::printable(names).c_str(),
+                io::printable(args.out + "/.uavplan-retired").c_str());
+  }
+  if (args.json && !g_json_printed) {
+    nlohmann::json j{{"exit_code", code}, {"outputs_written", false}};
+    j["retired"] = retired;
+    std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+  }
   return code;
 }
 extern "C" void on_interrupt(int) { g_cancel.store(true); }
@@ -78,6 +96,15 @@ void apply_param(const std::string& text, mission::Mission& m) {
   if (used != text.size() - eq - 1 || !std::isfinite(value))
     throw mission::MissionError("--param " + text + ": expected NAME=NUMBER");
   m.planner.params[text.substr(0, eq)] = value;
+}
+
+// `waypoints: auto` as the routes of `m` count it (plan_mission's rule).
+void count_waypoints_for_pool(mission::Mission& m) {
+  mission::Mission counted = m;
+  counted.planner.waypoints = 0;
+  if (counted.planner.algorithm.empty())
+    counted.planner = planning::with_preset(counted.planner, planning::kDefaultPreset, false);
+  m.planner.waypoints = planning::resolved_waypoints(counted);
 }
 
 void apply_overrides(const PlanArgs& a, mission::Mission& m) {
@@ -113,12 +140,7 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
   // A request that leaves the planner to the pool is counted as the default
   // preset counts it (its planning margin bends the routes), so that it
   // equals in-process planning when the pool's default is that preset.
-  if (m.planner.waypoints == 0 && a.via == "dds") {
-    mission::Mission counted = m;
-    if (counted.planner.algorithm.empty())
-      counted.planner = planning::with_preset(counted.planner, planning::kDefaultPreset, false);
-    m.planner.waypoints = planning::resolved_waypoints(counted);
-  }
+  if (m.planner.waypoints == 0 && a.via == "dds") count_waypoints_for_pool(m);
   if (m.planner.migration.migrants >= m.planner.particles) m.planner.migration.migrants = m.planner.particles - 1;
   mission::check_planner_budget(m.planner);
 }
@@ -126,15 +148,33 @@ void apply_overrides(const PlanArgs& a, mission::Mission& m) {
 int run_plan(const PlanArgs& args) {
   mission::Mission m;
   RunIdentity id;
+  bool auto_waypoints = false;
   try {
     m = load_identified(args.mission, id);
+    auto_waypoints = m.planner.waypoints == 0 && !args.waypoints;
     apply_overrides(args, m);
   } catch (const mission::MissionError& e) {
     std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
     return kBadInput;
   }
+  // No output may replace an input (issue 28: --out . beside a tree survey
+  // named mission.kml): said before any planning.
+  if (const std::string why = input_among_outputs(args.out, owned_outputs(), run_inputs(args, m)); !why.empty()) {
+    std::fprintf(stderr, "uavplan: %s\n", io::printable(why).c_str());
+    return kBadInput;
+  }
   if (m.planner.algorithm.empty() && args.via != "dds") {
     std::fprintf(stderr, "uavplan: --algorithm default needs --via dds (the pool keeps the default)\n");
+    return kBadInput;
+  }
+  if (args.via == "dds" && !m.world.prisms.empty()) {
+    // The IDL's world holds cylinders only: through the services the
+    // buildings would be missing from the search (the client's own check
+    // would then refuse every result). Said, not attempted.
+    std::fprintf(stderr,
+                 "uavplan: the mission has %zu building(s) (polygon obstacles, e.g. '%s'): the DDS world carries "
+                 "cylinders only for now; plan it in this process (--via local)\n",
+                 m.world.prisms.size(), m.world.prisms.front().id.substr(0, 64).c_str());
     return kBadInput;
   }
   if (planning::is_sampling_planner(m.planner.algorithm) && args.via == "dds") {
@@ -176,6 +216,8 @@ int run_plan(const PlanArgs& args) {
         planning::PlanResult hard;
         std::optional<planning::Comparison> hard_comparison;
         mission::Mission hard_mission = planning::without_margin(m);
+        // In one process the hard radius's routes count `auto` again: so here.
+        if (auto_waypoints) count_waypoints_for_pool(hard_mission);
         const int hard_code = plan_via_dds(args, hard_mission, hard, hard_comparison, id.planned_by);
         const std::vector<planning::ScoredPath> both{{0, result.path, result.cost, result.speeds},
                                                      {1, hard.path, hard.cost, hard.speeds}};

@@ -44,6 +44,7 @@ autopilot::ArduCopterParams params_from(const nlohmann::json& v) {
   p.nav.wp_radius = std::max(0.05, param(v, "WPNAV_RADIUS", 200) / 100);
   p.angle_max_deg = param(v, "ANGLE_MAX", 3000) / 100;
   p.input_tc_s = param(v, "ATC_INPUT_TC", 0.15);
+  p.land_speed_mps = param(v, "LAND_SPEED", 50) / 100;
   return p;
 }
 
@@ -178,17 +179,18 @@ Flight load_flight(const std::string& folder) {
   f.params = params_from(values);
   const double wind = param(values, "SIM_WIND_SPD", 0), from = param(values, "SIM_WIND_DIR", 180);
   if (wind > 0) {
-    double height = 0;
-    for (const Vec3& p : f.mission.points) height += p.z() / static_cast<double>(f.mission.points.size());
-    const double scale = param(values, "SIM_WIND_T", 0) == 0 ? std::sqrt(std::max(height, 0.0) / 60) : 1.0;
+    // SIM_WIND_DIR is where the wind blows from; SIM_WIND_T 0 (the default)
+    // weakens it as sqrt(h / SIM_WIND_T_ALT) below SIM_WIND_T_ALT (60 m).
     const double rad = from * M_PI / 180;
-    f.wind = -wind * scale * Vec3(std::sin(rad), std::cos(rad), 0);
+    f.wind = -wind * Vec3(std::sin(rad), std::cos(rad), 0);
+    if (param(values, "SIM_WIND_T", 0) == 0) f.wind_sqrt_below_m = param(values, "SIM_WIND_T_ALT", 60);
   }
   const nlohmann::json legs = nlohmann::json::parse(read_text(dir / "legs.json"));
   f.total_time_s = legs.at("total_time_s").get<double>();
   for (const auto& w : legs.at("waypoints")) {
     f.waypoint_times_s.push_back(w.at("t_closest_s").get<double>());
     f.waypoint_closest_m.push_back(w.at("closest_3d_m").get<double>());
+    f.waypoint_reached_s.push_back(w.at("t_reached_ardupilot_s").get<double>());
   }
   std::istringstream csv(read_text(dir / "flown.csv"));
   std::string line;
@@ -206,20 +208,51 @@ Flight load_flight(const std::string& folder) {
   return f;
 }
 
-autopilot::Airframe sitl_airframe() {
+double isa_density(double altitude_amsl_m) {
+  // The 1976 standard atmosphere's troposphere (AP_Baro's, which SITL uses).
+  return 1.225 * std::pow(1 - 0.0065 * altitude_amsl_m / 288.15, 4.2559);
+}
+
+autopilot::Airframe sitl_airframe(double flight_altitude_amsl_m) {
+  // SITL's default multicopter model (libraries/SITL/SIM_Frame.h, Model):
+  // 3 kg; drag measured as a steady 45-degree lean at 15.08 m/s at 593 m
+  // AMSL; rotor discs 0.385 m^2 in all, momentum drag coefficient 0.2;
+  // hover at 12.09 V x 29.3 A.
+  constexpr double mass = 3.0, g = 9.80665, ref_speed = 15.08, ref_angle = M_PI / 4, ref_alt = 593;
+  constexpr double disc_area = 0.385, mdrag_coef = 0.2, hover_power = 12.09 * 29.3, motors = 4;
+  const double rho_ref = isa_density(ref_alt), rho = isa_density(flight_altitude_amsl_m);
+  // SIM_Frame::init: the lean's drag, less the rotors' momentum drag, is the body's.
+  const double drag_force = mass * g * std::tan(ref_angle);
+  const double ref_thrust = mass * g / std::cos(ref_angle);
+  const double momentum =
+      std::cos(ref_angle) * mdrag_coef * ref_speed * std::cos(ref_angle) * std::sqrt(ref_thrust * rho_ref * disc_area);
   autopilot::Airframe a;
-  a.mass_kg = 3.0;
-  a.air_density = 1.225;
-  a.drag_area_m2 = 0.126;
-  a.rotor_drag_ns_per_m = 0.784;
-  a.tilt_lag_s = 0.15;
-  a.lift_lag_s = 0.1;
+  a.mass_kg = mass;
+  a.air_density = rho;
+  a.drag_area_m2 = (drag_force - momentum) / (0.5 * rho_ref * ref_speed * ref_speed);
+  // SIM_Motor: each rotor's drag coef sqrt(rho A_i) sqrt(T_i) u; at hover all
+  // four carry T / 4.
+  const double hover = mass * g;
+  a.rotor_drag_ns_per_m = motors * mdrag_coef * std::sqrt(rho * disc_area / motors) * std::sqrt(hover / motors);
+  const double outflow = 2 * hover_power / hover;
+  a.inflow_area_m2 = hover / (0.5 * rho_ref * outflow * outflow);
+  a.tilt_lag_s = 0.03;
+  // Calibrated on the corpus (docs/autopilot-model.md): the best fit lies
+  // between 0.04 and 0.055 s.
+  a.position_lag_s = 0.05;
   a.home_height_m = 0.07;
   return a;
 }
 
+autopilot::Airframe sitl_airframe(const Flight& flight) {
+  return sitl_airframe(flight.home_alt + (flight.mission.points.empty() ? 0.0 : flight.mission.points.front().z()));
+}
+
 Comparison compare(const Flight& flight, const autopilot::Airframe& airframe) {
-  const autopilot::FlownTrajectory flown = autopilot::fly(flight.mission, flight.params, airframe, flight.wind);
+  autopilot::FlyOptions options;
+  options.wind_sqrt_below_m = flight.wind_sqrt_below_m;
+  const autopilot::FlownTrajectory flown =
+      autopilot::fly(flight.mission, flight.params, airframe, flight.wind, options);
   const autopilot::AutopilotFrame frame(flight.home_lat, flight.home_lon);
   const geodesy::LocalFrame enu(flight.home_lat, flight.home_lon, flight.home_alt);
   std::vector<double> mt;
@@ -263,6 +296,9 @@ Comparison compare(const Flight& flight, const autopilot::Airframe& airframe) {
     c.at_t = at_other;
   }
   c.vertical_m = std::max(c.vertical_m, v2);
+  c.model_reached_s = flown.reached_s;
+  c.model_t = std::move(mt);
+  c.model_track = std::move(mp);
   return c;
 }
 

@@ -23,11 +23,13 @@ struct Flight {
   autopilot::WaypointMission mission;  ///< in the autopilot's frame about home
   std::vector<Vec3> waypoints_enu;     ///< the mission's points in home's ENU (legs.json)
   autopilot::ArduCopterParams params;
-  Vec3 wind = Vec3::Zero();  ///< the air's ENU velocity at flight height
+  Vec3 wind = Vec3::Zero();      ///< the air's ENU velocity (at SIM_WIND_T_ALT and above)
+  double wind_sqrt_below_m = 0;  ///< FlyOptions::wind_sqrt_below_m
   std::vector<FlownPoint> flown;
   double total_time_s = 0;
   std::vector<double> waypoint_times_s;    ///< t_closest_s per NAV_WAYPOINT
   std::vector<double> waypoint_closest_m;  ///< closest_3d_m per NAV_WAYPOINT
+  std::vector<double> waypoint_reached_s;  ///< t_reached_ardupilot_s per NAV_WAYPOINT
 };
 
 /// The folders given by UAVPLAN_FLIGHTS (colon-separated; each a flight or
@@ -37,8 +39,14 @@ std::vector<std::string> flight_folders(const std::string& default_root);
 /// Reads one flight folder. Throws std::runtime_error naming what is wrong.
 Flight load_flight(const std::string& folder);
 
-/// The SITL copter's airframe (`--model +`): 3 kg, its drag, its lags.
-autopilot::Airframe sitl_airframe();
+/// The air's density (kg/m^3) in the standard atmosphere.
+double isa_density(double altitude_amsl_m);
+
+/// The SITL copter's airframe (`--model +`) flying at that altitude: 3 kg,
+/// its drag, its lags.
+autopilot::Airframe sitl_airframe(double flight_altitude_amsl_m);
+/// The same at the flight's take-off altitude.
+autopilot::Airframe sitl_airframe(const Flight& flight);
 
 struct Comparison {
   double model_time_s = 0, flown_time_s = 0;
@@ -48,6 +56,9 @@ struct Comparison {
   double at_t = 0;                          ///< where (flown clock) the horizontal worst is
   bool windy = false;
   std::vector<double> model_waypoint_times_s, model_closest_m;  ///< per NAV_WAYPOINT
+  std::vector<double> model_reached_s;                          ///< when the model counted each waypoint reached
+  std::vector<double> model_t;                                  ///< the model's track: times from leaving the start
+  std::vector<Vec3> model_track;                                ///< and positions in home's ENU, up above home
 };
 
 /// Flies the flight's file with the model and compares.

@@ -105,6 +105,26 @@ void check_world_limits(const world::World& w) {
   }
 }
 
+void check_prism_limits(const world::World& w) {
+  namespace L = limits;
+  if (w.obstacles.size() + w.prisms.size() > L::kMaxObstacles) refuse("obstacles", "more than 100000");
+  const auto& height = parameter("obstacles[].height_m").range;
+  const auto& severity = parameter("obstacles[].severity").range;
+  const auto& x = parameter("obstacles[].x").range;
+  const auto& y = parameter("obstacles[].y").range;
+  for (const auto& p : w.prisms) {
+    const std::string named = "building '" + p.id.substr(0, 64) + "': ";
+    if (p.footprint.size() > L::kMaxPolygonVertices) refuse("obstacles", named + "more than 1024 corners");
+    if (!height.contains(p.height) || !severity.contains(p.severity) || outside(p.buffer_m, 0, L::kMaxSafetyRadiusM) ||
+        std::any_of(p.footprint.begin(), p.footprint.end(),
+                    [&](const Vec2& v) { return !x.contains(v.x()) || !y.contains(v.y()); }))
+      refuse("obstacles", named + "height, severity or a corner outside its range");
+    if (const auto why = geometry::simple_polygon_problem(p.footprint)) refuse("obstacles", named + *why);
+    if (p.id.size() > L::kMaxObstacleIdBytes)
+      refuse("obstacles", named + "expected an id of at most 64 bytes, got " + std::to_string(p.id.size()));
+  }
+}
+
 void check_settings_limits(const Mission& m) {
   for (const Parameter& p : kParameters) {
     if (!p.field.valid() || p.parent() == "area") continue;  // the world's are check_world_limits'
@@ -121,6 +141,7 @@ void check_settings_limits(const Mission& m) {
 
 void check_limits(const Mission& m) {
   check_world_limits(m.world);
+  check_prism_limits(m.world);
   check_settings_limits(m);
 }
 
@@ -140,15 +161,27 @@ void check_mission(const Mission& m) {
           << io::number_text(area.height_m) << "] (area.height_m, from ref_alt_m)";
       refuse(key, msg.str(), out);
     }
+    // On the safety circle counts too: every check wants clearance > 0, so
+    // no path could end there (issue 28: accepted, then "no route exists").
+    const ErrorKind occupied = start ? ErrorKind::start_occupied : ErrorKind::goal_occupied;
     for (const world::Cylinder& c : m.world.obstacles) {
       const double d = (p.head<2>() - c.center).norm();
-      if (d < c.radius + r_safe && p.z() < c.top_z())
+      if (d <= c.radius + r_safe && p.z() < c.top_z())
         refuse(key,
-               where + " is inside obstacle '" + c.id + "' (within " + io::number_text(c.radius + r_safe) +
-                   " m of its centre and under its top)",
-               start ? ErrorKind::start_occupied : ErrorKind::goal_occupied);
+               where + (d < c.radius + r_safe ? " is inside" : " is exactly on") + " the safety circle of obstacle '" +
+                   c.id + "' (" + io::number_text(c.radius + r_safe) +
+                   " m, r + r_safe, from its centre, under its top): no path can keep clear of it there; move it out",
+               occupied);
     }
+    for (const world::Prism& b : m.world.prisms)
+      if (world::footprint_distance(b.footprint, p.head<2>(), p.head<2>()) <= r_safe && p.z() < b.top_z())
+        refuse(key,
+               where + " is within the safety radius (" + io::number_text(r_safe) + " m) of building '" + b.id +
+                   "', under its roof: no path can keep clear of it there; move it out",
+               occupied);
   }
+  if ((m.goal - m.start).norm() < 0.01)
+    refuse("goal", describe_position(m, m.goal) + " is the start: a path from a point to itself is nothing to plan");
 }
 
 void validate_mission(const Mission& m, const std::string& origin) {

@@ -123,6 +123,31 @@ std::vector<Path> track_by_segment(const CheckedTrack& t, std::size_t segments) 
   return pieces;
 }
 
+// Which way out of the obstacle a closest approach is pushed: away from
+// the trunk, or from the nearest point of a building's footprint (out of
+// it when the point is inside); up where it passes over the top.
+Vec3 away_from(const mission::Mission& m, const world::ClosestApproach& near) {
+  Vec3 away = Vec3::UnitZ();
+  if (near.prism) {
+    const auto& b = m.world.prisms[near.obstacle];
+    const Vec2 at = near.where.head<2>();
+    Vec2 nearest = b.footprint.front();
+    for (std::size_t i = 0, n = b.footprint.size(); i < n; ++i) {
+      const Vec2 &p = b.footprint[i], &q = b.footprint[(i + 1) % n];
+      const double u =
+          (q - p).squaredNorm() > 0 ? std::clamp((at - p).dot(q - p) / (q - p).squaredNorm(), 0.0, 1.0) : 0.0;
+      if ((p + u * (q - p) - at).norm() < (nearest - at).norm()) nearest = p + u * (q - p);
+    }
+    const Vec2 out = geometry::contains(b.footprint, at) ? Vec2(nearest - at) : Vec2(at - nearest);
+    if (near.where.z() < b.top_z() && out.norm() > 1e-9) away = Vec3(out.x(), out.y(), 0).normalized();
+  } else {
+    const auto& tree = m.world.obstacles[near.obstacle];
+    const Vec3 from(near.where.x() - tree.center.x(), near.where.y() - tree.center.y(), 0);
+    if (near.where.z() < tree.top_z() && from.norm() >= 1e-9) away = from.normalized();
+  }
+  return away;
+}
+
 // Passes (16 at most) over the path: each segment whose piece of the track
 // (ArduCopter's flight of the path; with `own_segments`, the segment
 // itself) offends is moved by push(next, j, piece), which says whether it
@@ -143,9 +168,9 @@ Path push_segments(const cost::CostModel& cost, Path path, bool own_segments, Pu
   return path;
 }
 
-// Pushes the inner ends of each segment whose flight enters a tree's safety
-// radius out by the overlap plus 1 cm, away from the trunk (or up, where it
-// passes over the top). The swarm searches with the planning margin, so in
+// Pushes the inner ends of each segment whose flight enters a tree's (or a
+// building's) safety radius out by the overlap plus 1 cm, away from it (or
+// up, where it passes over the top). The swarm searches with the planning margin, so in
 // a gap narrower than the margin it settles where the wider trees overlap
 // least, which may be a few cm inside the real radius; and ArduCopter's
 // blend cuts a corner inwards.
@@ -153,13 +178,7 @@ Path push_out_of_trees(const mission::Mission& m, const cost::CostModel& cost, P
   return push_segments(cost, std::move(path), own_segments, [&](Path& next, std::size_t j, const Path& piece) {
     const auto near = cost.clearance().closest_approach(piece);
     if (!near || !(near->clearance_m < 0)) return false;
-    const auto& tree = m.world.obstacles[near->obstacle];
-    Vec3 away(near->where.x() - tree.center.x(), near->where.y() - tree.center.y(), 0);
-    if (near->where.z() >= tree.top_z() || away.norm() < 1e-9)
-      away = Vec3::UnitZ();
-    else
-      away.normalize();
-    return push_segment(next, j, near->where, away, -near->clearance_m);
+    return push_segment(next, j, near->where, away_from(m, *near), -near->clearance_m);
   });
 }
 

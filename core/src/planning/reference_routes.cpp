@@ -135,8 +135,9 @@ std::optional<std::string> no_route_reason(const mission::Mission& m) {
   o.margin_m = 0;
   o.flight_agl_m = m.band.max_m;  // trees lower than the band's top can be flown over
   if (!reference_routes(m, o).empty()) return std::nullopt;
-  return "no route exists: the obstacles that rise above the altitude band (r + r_safe around each) and the "
-         "area's edge separate the start from the goal";
+  return std::string("no route exists: the obstacles that rise above the altitude band (r + r_safe around each") +
+         (m.world.prisms.empty() ? "" : " tree, r_safe around each building") +
+         ") and the area's edge separate the start from the goal";
 }
 
 std::optional<int> waypoints_for(const std::vector<ReferenceRoute>& routes, int most) {

@@ -9,12 +9,19 @@
 #include <queue>
 #include <tuple>
 
+#include "uavplan/world/prism.hpp"
+
 namespace uavplan::planning::detail {
 
 namespace {
 
 constexpr double kTwoPi = 2 * M_PI;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// A building's corner circle is at least this wide (r_safe may be 0), and
+// its footprint is cleared to this much less than its reach (rounding of
+// the tangent points, which lie on the widened outline itself).
+constexpr double kMinPrismReachM = 1e-3;
+constexpr double kPrismTolerance = 1e-7;
 
 double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
@@ -111,10 +118,11 @@ TangentGraph::TangentGraph(const mission::Mission& m, const RouteOptions& o, con
                            double corridor_m)
     : area_(m.world.area.outline()),
       circles_(visible_circles(blocking_circles(m, o))),
-      max_r_(max_radius(circles_)),
-      grid_(centres(circles_), 2 * max_r_),
       start_(m.start.head<2>()),
       goal_(m.goal.head<2>()) {
+  add_prisms(m, o);
+  max_r_ = max_radius(circles_);
+  grid_ = geometry::CentreGrid(centres(circles_), 2 * max_r_);
   active_.assign(circles_.size(), corridor == nullptr);
   if (corridor)
     for (std::size_t i = 0; i + 1 < corridor->size(); ++i)
@@ -193,10 +201,64 @@ bool TangentGraph::clear(const Vec2& a, const Vec2& b, int skip1, int skip2, dou
     if (static_cast<int>(k) == skip1 || static_cast<int>(k) == skip2) return true;
     const Circle& c = circles_[k];
     const double t = len2 > 0 ? std::clamp((c.c - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    if (vertex_of_[k] >= 0) return true;  // a building's corner: its footprint decides (below)
     const double reach = std::max(0.0, c.r - shrink - 1e-9);
     return (a + t * ab - c.c).squaredNorm() >= reach * reach;
   });
-  return free && geometry::segment_inside(area_, a, b);
+  return free && clear_of_prisms(a, b, shrink) && geometry::segment_inside(area_, a, b);
+}
+
+// Every blocking building's footprint at least its reach (r_safe +
+// margin) from the segment, less `shrink`; exact (world::footprint_distance).
+bool TangentGraph::clear_of_prisms(const Vec2& a, const Vec2& b, double shrink) const {
+  for (const auto& p : prisms_) {
+    const double need = p.reach - shrink - kPrismTolerance;
+    if (std::max(a.x(), b.x()) < p.lo.x() - need || std::min(a.x(), b.x()) > p.hi.x() + need ||
+        std::max(a.y(), b.y()) < p.lo.y() - need || std::min(a.y(), b.y()) > p.hi.y() + need)
+      continue;
+    if (world::footprint_distance(p.footprint, a, b) < need) return false;
+  }
+  return true;
+}
+
+// A building is a polygon obstacle: its footprint widened by its reach R
+// (r_safe + margin) is the union of the footprint, a band of width R along
+// each edge and a disk of radius R at each corner. A shortest way round it
+// bends only on the disks of its convex corners, within each corner's
+// normal cone (elsewhere the disk lies inside the widened footprint): so
+// each convex corner is a circle of the graph with the rest of its rim
+// blocked, and every edge and node is checked against the footprints
+// exactly. Reflex corners get no circle. The graph stays exact (the
+// widened footprint's outline is made of those arcs and of the bitangents
+// of neighbouring corners, which are the offset edges).
+void TangentGraph::add_prisms(const mission::Mission& m, const RouteOptions& o) {
+  const double r_safe = m.vehicle.safety_radius_m;
+  const auto agl = [&](const Vec3& p) { return p.z() - m.world.terrain.height_at(p.x(), p.y()); };
+  const double route_agl = o.flight_agl_m.value_or(std::max(agl(m.start), agl(m.goal)));
+  vertex_of_.assign(circles_.size(), -1);
+  cone_.assign(circles_.size(), {0.0, 0.0});  // a tree's rim: nothing blocked of its own
+  for (const auto& b : m.world.prisms) {
+    double ground = INFINITY;
+    for (const Vec2& v : b.footprint) ground = std::min(ground, m.world.terrain.height_at(v.x(), v.y()));
+    const double reach = std::max(r_safe + b.buffer_m + o.margin_m, kMinPrismReachM);
+    if (!(b.top_z() + reach - ground > route_agl)) continue;  // flown over
+    const auto [lo, hi] = geometry::bounding_box(b.footprint);
+    prisms_.push_back({b.footprint, reach, lo, hi});
+    const auto& f = b.footprint;  // counter-clockwise
+    for (std::size_t i = 0, n = f.size(); i < n; ++i) {
+      const Vec2 &prev = f[(i + n - 1) % n], &v = f[i], &next = f[(i + 1) % n];
+      const Vec2 in = (v - prev).normalized(), out = (next - v).normalized();
+      if (in.x() * out.y() - in.y() * out.x() <= 0) continue;  // reflex or straight: no bend here
+      // The normal cone: from the outward normal of the edge in to that of
+      // the edge out (counter-clockwise); its complement is blocked.
+      const double from = std::atan2(-in.x(), in.y()), to = std::atan2(-out.x(), out.y());
+      double width = to - from;
+      if (width < 0) width += kTwoPi;
+      circles_.push_back({v, reach});
+      vertex_of_.push_back(static_cast<int>(prisms_.size()) - 1);
+      cone_.push_back({from + 0.5 * width + M_PI, M_PI - 0.5 * width - 1e-9});
+    }
+  }
 }
 
 // A point of circle k at angle t: free of the other circles (its blocked
@@ -204,6 +266,7 @@ bool TangentGraph::clear(const Vec2& a, const Vec2& b, int skip1, int skip2, dou
 bool TangentGraph::on_circle_free(int k, double t) const {
   for (const auto& [centre, half] : blocked_[static_cast<std::size_t>(k)])
     if (angular_distance(t, centre) < half) return false;
+  if (near_prism_[static_cast<std::size_t>(k)] && !point_clear_of_prisms(on(k, t))) return false;
   return !near_edge_[static_cast<std::size_t>(k)] || geometry::contains(area_, on(k, t));
 }
 
@@ -213,6 +276,7 @@ bool TangentGraph::on_circle_free(int k, double t) const {
 void TangentGraph::find_overlaps() {
   blocked_.assign(circles_.size(), {});
   near_edge_.assign(circles_.size(), false);
+  near_prism_.assign(circles_.size(), false);
   for (std::size_t k = 0; k < circles_.size(); ++k) {
     const Circle& ck = circles_[k];
     grid_.each_near(ck.c, ck.c, ck.r + max_r_, [&](std::size_t j) {
@@ -235,6 +299,9 @@ void TangentGraph::find_overlaps() {
     for (std::size_t e = 0; e < area_.size() && !near_edge_[k]; ++e)
       near_edge_[k] = segment_distance(ck.c, area_[e], area_[(e + 1) % area_.size()]) <= ck.r;
     if (!near_edge_[k] && !geometry::contains(area_, ck.c)) near_edge_[k] = true;  // outside: check each point
+    if (cone_[k].second > 0) blocked_[k].push_back(cone_[k]);  // a building's corner: only its cone is free
+    for (const auto& p : prisms_)
+      if (!near_prism_[k] && world::footprint_distance(p.footprint, ck.c, ck.c) < ck.r + p.reach) near_prism_[k] = true;
   }
 }
 
@@ -247,10 +314,14 @@ bool TangentGraph::arc_free(int k, double ta, double span) const {
     const double gap = rel <= span ? 0.0 : std::min(rel - span, kTwoPi - rel);
     if (gap < half) return false;
   }
-  if (!near_edge_[static_cast<std::size_t>(k)]) return true;
+  const auto kk = static_cast<std::size_t>(k);
+  if (!near_edge_[kk] && !near_prism_[kk]) return true;
   const int samples = std::max(2, static_cast<int>(std::ceil(span / 0.05)));
-  for (int s = 1; s < samples; ++s)
-    if (!geometry::contains(area_, on(k, ta + span * s / samples))) return false;
+  for (int s = 1; s < samples; ++s) {
+    const Vec2 q = on(k, ta + span * s / samples);
+    if ((near_edge_[kk] && !geometry::contains(area_, q)) || (near_prism_[kk] && !point_clear_of_prisms(q)))
+      return false;
+  }
   return true;
 }
 
@@ -371,9 +442,9 @@ void TangentGraph::join_circles(int i, std::size_t neighbours) {
 void TangentGraph::add_field_corners(std::size_t neighbours) {
   std::vector<int> corners;
   for (const Vec2& q : geometry::reflex_corners(area_, kReflexCornerInsetM)) {
-    if (!geometry::contains(area_, q) ||
+    if (!geometry::contains(area_, q) || !point_clear_of_prisms(q) ||
         !grid_.each_near(q, q, max_r_, [&](std::size_t k) { return (q - circles_[k].c).norm() >= circles_[k].r; }))
-      continue;  // inside a tree's margin: no way passes here
+      continue;  // inside a tree's or a building's margin: no way passes here
     pos_.push_back(q);
     const int id = static_cast<int>(pos_.size()) - 1;
     for (int other : {0, 1})

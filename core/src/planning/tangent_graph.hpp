@@ -2,7 +2,8 @@
 // The tangent visibility graph of reference_routes.hpp: nodes are the start,
 // the goal, a concave field's reflex corners and the tangent points of every
 // free tangent and bitangent; edges are those segments and the arcs between
-// neighbouring tangent points on each circle. Internal to planning.
+// neighbouring tangent points on each circle (a tree's, or a building's
+// convex corner's). Internal to planning.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -75,6 +76,9 @@ class TangentGraph {
   };
 
   bool clear(const Vec2& a, const Vec2& b, int skip1, int skip2, double shrink = 0) const;
+  bool clear_of_prisms(const Vec2& a, const Vec2& b, double shrink = 0) const;
+  bool point_clear_of_prisms(const Vec2& q) const { return clear_of_prisms(q, q); }
+  void add_prisms(const mission::Mission& m, const RouteOptions& o);
   bool on_circle_free(int k, double t) const;
   void find_overlaps();
   bool arc_free(int k, double ta, double span) const;
@@ -109,6 +113,16 @@ class TangentGraph {
   std::vector<std::vector<std::pair<double, int>>> angles_;
   std::vector<std::vector<std::pair<double, double>>> blocked_;
   std::vector<bool> near_edge_;
+  // The buildings that block, each footprint with its reach and box.
+  struct PrismShape {
+    geometry::Polygon footprint;
+    double reach;
+    Vec2 lo, hi;
+  };
+  std::vector<PrismShape> prisms_;
+  std::vector<int> vertex_of_;                   // per circle: the building whose corner it is, or -1
+  std::vector<std::pair<double, double>> cone_;  // per circle: the blocked rest of a corner's rim
+  std::vector<bool> near_prism_;                 // per circle: a building's widened footprint reaches it
   mutable std::vector<std::pair<int, int>> route_;
 };
 

@@ -47,9 +47,13 @@ class LegProfile {
   /// The state at time t (seconds from the leg's start).
   [[nodiscard]] LegState at(double t) const;
 
-  [[nodiscard]] double duration() const;     ///< when it comes to rest at the end
-  [[nodiscard]] double accel_end() const;    ///< when the acceleration block ends
-  [[nodiscard]] double decel_start() const;  ///< when the deceleration block starts
+  // Inline: the navigator asks them several times a control step.
+  /// When it comes to rest at the end.
+  [[nodiscard]] double duration() const { return built_ ? phases_[kDecelEnd].end_time : 0.0; }
+  /// When the acceleration block ends.
+  [[nodiscard]] double accel_end() const { return built_ ? phases_[kAccelEnd].end_time : 0.0; }
+  /// When the deceleration block starts.
+  [[nodiscard]] double decel_start() const { return built_ ? phases_[kCruise].end_time : 0.0; }
   [[nodiscard]] double cruise_end() const { return decel_start(); }
   /// The fastest the leg flies (0 for an empty one).
   [[nodiscard]] double peak_speed() const;
@@ -89,6 +93,7 @@ class LegProfile {
   [[nodiscard]] LegState evaluate(std::size_t phase, double t) const;
 
   std::array<Phase, kPhases> phases_{};
+  mutable std::size_t hint_ = 0;  ///< the phase the last at() found: time mostly moves on
   LegLimits limits_;
   double length_ = 0;
   bool built_ = false;

@@ -45,10 +45,15 @@ class ArduCopterModel {
   /// `path` (nullopt: unchanged), from the segments' speeds after 4c's
   /// climb and descent caps (`capped`, one per segment): what the vehicle
   /// file holds (io::speed_commands).
-  [[nodiscard]] autopilot::WaypointMission waypoint_mission(const Path& path, const std::vector<double>& capped) const;
+  /// `holds_s`: seconds hovered at each point (one per point, or empty); a
+  /// hold > 0 stops the vehicle there (as a waypoint's hold does).
+  [[nodiscard]] autopilot::WaypointMission waypoint_mission(const Path& path, const std::vector<double>& capped,
+                                                            const std::vector<double>& holds_s = {}) const;
 
-  /// Flies `path` at `capped` (one speed per segment, after the caps).
-  [[nodiscard]] FlownPath fly(const Path& path, const std::vector<double>& capped, int samples_per_segment) const;
+  /// Flies `path` at `capped` (one speed per segment, after the caps),
+  /// hovering `holds_s` (one per point, or empty) where the file holds.
+  [[nodiscard]] FlownPath fly(const Path& path, const std::vector<double>& capped, int samples_per_segment,
+                              const std::vector<double>& holds_s = {}) const;
 
   [[nodiscard]] const autopilot::ArduCopterParams& params() const { return params_; }
   [[nodiscard]] const autopilot::Airframe& airframe_model() const { return airframe_; }

@@ -8,6 +8,7 @@
 #include "uavplan/cost/arducopter_objective.hpp"
 #include "uavplan/cost/cost_breakdown.hpp"
 #include "uavplan/cost/energy_model.hpp"
+#include "uavplan/cost/prism_safety.hpp"
 #include "uavplan/geometry/bucketed_keys.hpp"
 #include "uavplan/mission/mission.hpp"
 #include "uavplan/world/clearance.hpp"
@@ -59,8 +60,11 @@ class CostModel {
   /// Every result field: the cost terms, the exact clearance and the
   /// flight checks of section 7, for the path flown at `speeds` (empty:
   /// the cruise speed). Wrong count, or speeds with the paper model:
-  /// std::invalid_argument.
-  [[nodiscard]] CostBreakdown breakdown(const Path& path, const std::vector<double>& speeds = {}) const;
+  /// std::invalid_argument. `holds_s` (one per point, or empty): seconds
+  /// the vehicle hovers at each point, at rest; only ArduCopter's flight
+  /// takes them (cost::breakdown_with_stops flies the others).
+  [[nodiscard]] CostBreakdown breakdown(const Path& path, const std::vector<double>& speeds = {},
+                                        const std::vector<double>& holds_s = {}) const;
 
   /// The flight ArduCopter makes of `path` at `speeds` (as breakdown()
   /// takes them); nullopt unless the vehicle's autopilot is arducopter.
@@ -94,7 +98,8 @@ class CostModel {
   void for_each_monitoring_point(const Vec3* p, std::size_t n, Visit&& visit) const;
   [[nodiscard]] double task_at(const std::vector<Vec3>& points) const;
   [[nodiscard]] double area_at(const std::vector<Vec3>& points) const;
-  [[nodiscard]] CostBreakdown flown_breakdown(const Path& path, const std::vector<double>& speeds) const;
+  [[nodiscard]] CostBreakdown flown_breakdown(const Path& path, const std::vector<double>& speeds,
+                                              const std::vector<double>& holds_s) const;
 
   // Obstacles as structure-of-arrays sorted by centre x: a segment looks
   // only at the contiguous x-range it can reach.
@@ -120,6 +125,7 @@ class CostModel {
   EnergyModel energy_;
   world::ClearanceChecker clearance_;
   ObstacleTable obstacles_;
+  PrismSafety prisms_;  // the buildings' part of J_safe (prism_safety.hpp)
   double p_energy_;
   std::shared_ptr<const ArduCopterModel> arducopter_;                // set for autopilot: arducopter (momentum model)
   std::shared_ptr<const ArduCopterObjective> arducopter_objective_;  // its closed-form target, for objective()
