@@ -111,11 +111,11 @@ TEST(MissionLoader, NegativeOrNonFiniteNumbers) {
   expect_error(replace(kEnu, "height_m: 6.0", "height_m: tall"), {"obstacles[0].height_m", "expected a number"});
 }
 
-TEST(MissionLoader, WaypointsOutsideOneToSixtyFour) {
-  expect_error(kEnu + "planner: {waypoints: 0}\n", {"planner.waypoints", "1..64"});
-  expect_error(kEnu + "planner: {waypoints: 65}\n", {"planner.waypoints", "1..64"});
+TEST(MissionLoader, WaypointsOutsideOneToTheirLimit) {
+  expect_error(kEnu + "planner: {waypoints: 0}\n", {"planner.waypoints", "1..500"});
+  expect_error(kEnu + "planner: {waypoints: 501}\n", {"planner.waypoints", "1..500"});
   expect_error(kEnu + "planner: {waypoints: 2.5}\n", {"planner.waypoints", "integer"});
-  EXPECT_EQ(mission::load_mission_text(kEnu + "planner: {waypoints: 64}\n", "m.yaml").planner.waypoints, 64);
+  EXPECT_EQ(mission::load_mission_text(kEnu + "planner: {waypoints: 500}\n", "m.yaml").planner.waypoints, 500);
 }
 
 TEST(MissionLoader, ParticlesOutsideTwoToTenThousand) {

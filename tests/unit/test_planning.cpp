@@ -1,12 +1,16 @@
 // Planning the paper's orchard mission in process, and the files it writes.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
+#include <chrono>
 #include <cmath>
 
 #include "mission_fixture.hpp"
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/io/mission_planner_wpl.hpp"
 #include "uavplan/io/result_json.hpp"
+#include "uavplan/mission/limits.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/planning/comparison.hpp"
 #include "uavplan/planning/landing_check.hpp"
@@ -14,6 +18,7 @@
 #include "uavplan/planning/planner.hpp"
 #include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/presets.hpp"
+#include "uavplan/planning/reference_routes.hpp"
 #include "uavplan/planning/swarm_plan.hpp"
 #include "uavplan/planning/waypoint_acceptance.hpp"
 
@@ -492,4 +497,51 @@ TEST(SwarmPlan, TheMarginFallbackIsOneRule) {
   EXPECT_EQ(planning::planning_margin_m(hard.mission), 0);
   // Without a margin asked for, there is no second round at all.
   EXPECT_FALSE(planning::needs_hard_round(hard, unflyable));
+}
+
+// Issue 29: a 2.5 km corridor of 4,000 trees needed more than the old 64
+// waypoints, and its reference routes took all but one swarm of the 10 s
+// deadline. Here an 800 m x 35 m stretch, 1,280 trees, on a 3 s deadline:
+// the routes within their share of it, `auto` following the route past 64
+// waypoints, the search given the rest, and the file flyable. (The full
+// size is bench/bench_planning.cpp's plan_corridor.)
+TEST(Planning, ALongCorridorGetsTheWaypointsItsRouteNeedsAndTimeToSearch) {
+  auto m = test::corridor_mission(800, 1280, 35, 30);
+  m.planner = planning::with_preset(m.planner, planning::kDefaultPreset, false);
+  m.planner.islands = 2;
+  m.planner.deadline_s = 3;
+  m.planner.waypoints = 0;  // auto
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto searched = planning::searched_mission(m, true);
+  const double routes_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_FALSE(searched.routes.empty());
+  // (Their time against kRouteShare of the deadline is the benchmark's, plan_corridor: no timed assertion.)
+  std::printf("corridor routes in %.2f s of a %.1f s deadline\n", routes_s, m.planner.deadline_s);
+  const int waypoints = planning::resolved_waypoints(m, &searched.routes);
+  EXPECT_EQ(waypoints, static_cast<int>(searched.routes.front().polyline.size()));  // the corners and two more
+  EXPECT_GT(waypoints, 64);
+#ifndef UAVPLAN_SANITIZED_BUILD  // there every step is several times slower: 3 s is one swarm
+  const auto r = planning::plan_mission(
+      m, {true},
+      optim::Termination(optim::Termination::Clock::now() +
+                         std::chrono::milliseconds(static_cast<long>(1000 * m.planner.deadline_s))));
+  EXPECT_TRUE(r.cost.flyable) << "min clearance " << r.cost.min_clearance_m;
+  // More than the first swarm's evaluations: the search had time to run.
+  EXPECT_GT(r.evaluations, static_cast<std::size_t>(4 * m.planner.islands * m.planner.particles));
+#endif
+}
+
+// The waypoint bound follows the mission: what the swarms may allocate for
+// its islands x particles, and kMaxWaypoints, checked before allocation.
+TEST(Planning, AutoWaypointsStayWithinWhatTheSwarmsMayAllocate) {
+  using mission::limits::max_waypoints;
+  EXPECT_EQ(max_waypoints(1, 100), mission::limits::kMaxWaypoints);
+  const int most = max_waypoints(256, 10'000);
+  EXPECT_GE(most, 3);
+  EXPECT_LE(mission::limits::swarm_bytes(256, 10'000, most), mission::limits::kMaxSwarmBytes);
+  EXPECT_GT(mission::limits::swarm_bytes(256, 10'000, most + 1), mission::limits::kMaxSwarmBytes);
+  planning::ReferenceRoute route;
+  for (int k = 0; k < 700; ++k) route.polyline.push_back({1.0 * k, k % 2 == 0 ? 0.0 : 1.0, 2});
+  EXPECT_EQ(planning::waypoints_for({route}, 10'000), mission::limits::kMaxWaypoints);
+  EXPECT_EQ(planning::waypoints_for({route}, most), most);
 }
