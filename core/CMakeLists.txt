@@ -35,6 +35,7 @@ add_library(uavplan_core
   src/cost/held_flight.cpp
   src/cost/flight_checks.cpp
   src/geometry/polygon.cpp
+  src/geometry/centre_grid.cpp
   src/optim/particle_swarm.cpp
   src/optim/gepso.cpp
   src/optim/pso.cpp
@@ -54,6 +55,9 @@ add_library(uavplan_core
   src/planning/selection.cpp
   src/planning/rrtstar.cpp
   src/planning/reference_routes.cpp
+  src/planning/tangent_graph.cpp
+  src/planning/route_polyline.cpp
+  src/planning/route_lifting.cpp
   src/planning/presets.cpp
   src/planning/flight_repair.cpp
   src/planning/waypoint_acceptance.cpp
