@@ -78,7 +78,9 @@ add_library(uavplan_core
   src/io/printable.cpp
   src/io/number_text.cpp
   src/io/json_reader.cpp
-  src/geodata/geodata.cpp
+  src/geodata/gdal_access.cpp
+  src/geodata/obstacles_reader.cpp
+  src/geodata/dem_reader.cpp
 )
 add_library(uavplan::core ALIAS uavplan_core)
 target_include_directories(uavplan_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,0 +1,390 @@
+#include "uavplan/geodata/geodata.hpp"
+
+#include <cpl_conv.h>
+#include <cpl_error.h>
+#include <gdal_priv.h>
+#include <ogr_spatialref.h>
+#include <ogrsf_frmts.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <span>
+#include <stdexcept>
+
+#include "gdal_access.hpp"
+#include "uavplan/io/number_text.hpp"
+#include "uavplan/io/printable.hpp"
+#include "uavplan/mission/limits.hpp"
+#include "uavplan/mission/parameters.hpp"
+
+namespace uavplan::geodata {
+
+namespace {
+
+// The attribute names read, case-insensitively, in this order (issue 17:
+// a spreadsheet's `radius`/`height` columns were ignored for the defaults).
+// A diameter is halved.
+struct Attribute {
+  const char* name;
+  double scale;
+};
+constexpr Attribute kRadiusNames[] = {{"radius_m", 1},     {"radius", 1},     {"r", 1},
+                                      {"diameter_m", 0.5}, {"diameter", 0.5}, {"d", 0.5}};
+constexpr Attribute kHeightNames[] = {{"height_m", 1}, {"height", 1}, {"h", 1}, {"elevation", 1}};
+constexpr Attribute kSeverityNames[] = {{"severity", 1}};
+
+// A cell's text as one plain number, or nullopt. With a decimal comma
+// ("2,5", a German spreadsheet's) a point is refused: "1.234,5" has a
+// thousands separator, and "1.234" would be read a thousand times wrong.
+std::optional<double> plain_number(std::string text, bool decimal_comma) {
+  if (decimal_comma) {
+    if (text.find('.') != std::string::npos) return std::nullopt;
+    if (const auto comma = text.find(','); comma != std::string::npos) text[comma] = '.';
+  }
+  const char* begin = text.c_str();
+  char* end = nullptr;
+  const double v = std::strtod(begin, &end);
+  while (end && (*end == ' ' || *end == '\t')) ++end;
+  if (end == begin || !end || *end != '\0') return std::nullopt;
+  return v;
+}
+
+// The cell of field `i` as a number: a numeric field as it is, a text field
+// only if all of it is one plain number ("2,5" and "7.5 m" are errors naming
+// the cell, never 2 and 7.5).
+double cell_number(OGRFeature& f, int i, const std::string& where, bool decimal_comma, const char* unit = "metres") {
+  const OGRFieldType type = f.GetDefnRef()->GetFieldDefn(i)->GetType();
+  if (type == OFTReal || type == OFTInteger || type == OFTInteger64) return f.GetFieldAsDouble(i);
+  const std::string text = f.GetFieldAsString(i);
+  if (const auto v = plain_number(text, decimal_comma)) return *v;
+  throw std::runtime_error(where + ": " + io::printable(f.GetDefnRef()->GetFieldDefn(i)->GetNameRef()) + " '" +
+                           io::printable(text.substr(0, 40)) + "' is not a number (" + unit + ", with a decimal " +
+                           (decimal_comma ? "comma" : "point") + " and no unit)");
+}
+
+// The first of `names` (case-insensitively) set in the feature, as a
+// number; `column` (obstacles_from.columns), when given, is the only name.
+std::optional<double> number_field(OGRFeature& f, std::span<const Attribute> names, const std::string& column,
+                                   double column_scale, const std::string& where, bool decimal_comma) {
+  if (!column.empty()) {
+    const int i = f.GetFieldIndex(column.c_str());
+    if (i < 0 || !f.IsFieldSetAndNotNull(i)) return std::nullopt;
+    return column_scale * cell_number(f, i, where, decimal_comma);
+  }
+  OGRFeatureDefn* defn = f.GetDefnRef();
+  for (const Attribute& a : names)
+    for (int i = 0; i < defn->GetFieldCount(); ++i)
+      if (EQUAL(defn->GetFieldDefn(i)->GetNameRef(), a.name) && f.IsFieldSetAndNotNull(i))
+        return a.scale * cell_number(f, i, where, decimal_comma);
+  return std::nullopt;
+}
+
+std::string text_field(OGRFeature& f, std::initializer_list<const char*> names) {
+  for (const char* n : names)
+    if (const int i = f.GetFieldIndex(n); i >= 0 && f.IsFieldSetAndNotNull(i))
+      return io::printable(f.GetFieldAsString(i));  // ids reach the terminal
+  return {};
+}
+
+// The columns obstacles_from.columns names, each one the layer has: a
+// misspelt header is an error naming the key and the header, with the
+// headers the file has (never a silent fall-back to the defaults).
+void check_columns(const ObstacleColumns& columns, OGRLayer& layer, bool csv, const std::string& shown) {
+  OGRFeatureDefn* defn = layer.GetLayerDefn();
+  const std::pair<const char*, const std::string*> named[] = {{"id", &columns.id},
+                                                              {"radius_m", &columns.radius_m},
+                                                              {"diameter_m", &columns.diameter_m},
+                                                              {"height_m", &columns.height_m},
+                                                              {"lat", &columns.lat},
+                                                              {"lon", &columns.lon}};
+  for (const auto& [key, header] : named) {
+    if (header->empty()) continue;
+    const std::string at = std::string("columns.") + key;
+    if (!csv && (std::string(key) == "lat" || std::string(key) == "lon"))
+      throw ColumnError(at, shown +
+                                ": only a CSV has position columns; this file's features carry their own "
+                                "geometry");
+    if (defn->GetFieldIndex(header->c_str()) >= 0) continue;
+    std::string headers;
+    for (int i = 0; i < defn->GetFieldCount() && i < 20; ++i)
+      headers += std::string(i ? ", " : "") + "'" + io::printable(defn->GetFieldDefn(i)->GetNameRef()) + "'";
+    throw ColumnError(at, shown + ": layer " + io::printable(layer.GetName()) + " has no column '" +
+                              io::printable(header->substr(0, 64)) +
+                              "' (its columns: " + (headers.empty() ? "none" : headers) + ")");
+  }
+}
+
+// One part of a feature: a point (a tree) or a polygon's outer ring (a
+// building), in the layer's CRS.
+struct Part {
+  bool polygon = false;
+  std::vector<std::pair<double, double>> xy;  // one point, or the ring's vertices
+};
+
+// The points and polygons of a geometry, multi-part ones and collections
+// (KML MultiGeometry) taken apart: one part each (issue 28: six trees in a
+// MultiPoint were one tree at their centroid). Curves are linearised. A line
+// is refused: it is neither a tree nor a building.
+void take_apart(const OGRGeometry& g, const std::string& where, std::vector<Part>& out, int depth = 0) {
+  if (depth > 8) throw std::runtime_error(where + ": geometry collections nested more than 8 deep");
+  if (out.size() > mission::limits::kMaxObstacles)
+    throw std::runtime_error(where + ": more than " + std::to_string(mission::limits::kMaxObstacles) + " parts");
+  if (g.hasCurveGeometry()) {
+    const std::unique_ptr<OGRGeometry> linear(g.getLinearGeometry());
+    if (!linear) throw std::runtime_error(where + ": a curve GDAL cannot linearise");
+    take_apart(*linear, where, out, depth + 1);
+    return;
+  }
+  switch (wkbFlatten(g.getGeometryType())) {
+    case wkbPoint: {
+      const OGRPoint& p = *g.toPoint();
+      if (!p.IsEmpty()) out.push_back({false, {{p.getX(), p.getY()}}});
+      return;
+    }
+    case wkbPolygon: {
+      const OGRLinearRing* ring = g.toPolygon()->getExteriorRing();
+      if (!ring || ring->IsEmpty()) return;
+      if (ring->getNumPoints() > static_cast<int>(mission::limits::kMaxPolygonVertices) + 1)
+        throw std::runtime_error(where + ": a polygon of " + std::to_string(ring->getNumPoints()) +
+                                 " vertices; at most " + std::to_string(mission::limits::kMaxPolygonVertices) +
+                                 " (simplify it, e.g. ogr2ogr -simplify 0.1)");
+      Part part{true, {}};
+      for (int i = 0; i < ring->getNumPoints(); ++i) part.xy.emplace_back(ring->getX(i), ring->getY(i));
+      out.push_back(std::move(part));
+      return;
+    }
+    case wkbMultiPoint:
+    case wkbMultiPolygon:
+    case wkbGeometryCollection:
+      for (const OGRGeometry* sub : *g.toGeometryCollection())
+        if (sub) take_apart(*sub, where, out, depth + 1);
+      return;
+    case wkbLineString:
+    case wkbMultiLineString:
+      throw std::runtime_error(where +
+                               ": is a line; give trees as points and buildings or hedges as polygons "
+                               "(their outline)");
+    default:
+      throw std::runtime_error(where + ": a " + std::string(OGRGeometryTypeToName(g.getGeometryType())) +
+                               "; expected points (trees) or polygons (buildings)");
+  }
+}
+
+// A position in lon/lat within the local frame's reach, or an error naming `where`.
+Vec2 to_frame(double x, double y, OGRCoordinateTransformation* to_wgs84, const geodesy::LocalFrame& frame,
+              const std::string& where) {
+  if (to_wgs84 && !to_wgs84->Transform(1, &x, &y)) throw std::runtime_error(where + ": cannot be transformed to WGS84");
+  if (!std::isfinite(x) || !std::isfinite(y) || std::abs(y) > 90 || std::abs(x) > 180)
+    throw std::runtime_error(where + ": expected a position in lon/lat (got " + io::number_text(x) + ", " +
+                             io::number_text(y) + ")");
+  if (const double d = frame.distance_m(y, x); !(d <= mission::limits::kMaxGeodeticDistanceM))
+    throw std::runtime_error(where + ": is " + io::number_text(std::round(d / 100) / 10) +
+                             " km from the area's south-west corner (at most 141 km: farther, the local frame "
+                             "would not hold)");
+  return frame.to_enu(y, x);
+}
+
+// A polygon part as a footprint in the frame: closing and repeated
+// vertices dropped, counter-clockwise, simple.
+geometry::Polygon footprint_of(const Part& part, OGRCoordinateTransformation* to_wgs84,
+                               const geodesy::LocalFrame& frame, const std::string& where) {
+  geometry::Polygon ring;
+  for (const auto& [x, y] : part.xy) {
+    const Vec2 v = to_frame(x, y, to_wgs84, frame, where);
+    if (ring.empty() || (v - ring.back()).norm() > 1e-6) ring.push_back(v);
+  }
+  while (ring.size() > 1 && (ring.front() - ring.back()).norm() <= 1e-6) ring.pop_back();
+  if (const auto why = geometry::simple_polygon_problem(ring))
+    throw std::runtime_error(where + ": the polygon is not a simple outline: " + *why);
+  return world::normalized_footprint(std::move(ring));
+}
+
+// A CSV row's position from its own lat/lon columns (a mapping's, or the
+// default names), read with the file's decimal mark: GDAL's own reading of
+// "50,08" as a coordinate would be 50.
+Part position_cells(OGRFeature& f, const ObstacleColumns& columns, const std::string& where, bool decimal_comma) {
+  const auto cell = [&](const std::string& column, std::initializer_list<const char*> names, const char* what) {
+    std::vector<const char*> tried;
+    if (!column.empty())
+      tried.push_back(column.c_str());
+    else
+      tried.assign(names);
+    for (const char* n : tried)
+      if (const int i = f.GetFieldIndex(n); i >= 0 && f.IsFieldSetAndNotNull(i))
+        return cell_number(f, i, where, decimal_comma, "degrees");
+    throw std::runtime_error(where + ": no " + what + " (a CSV needs a lat and a lon column, or columns.lat/lon)");
+  };
+  const double lat = cell(columns.lat, {"lat", "latitude", "y"}, "latitude");
+  const double lon = cell(columns.lon, {"lon", "longitude", "lng", "long", "x"}, "longitude");
+  return {false, {{lon, lat}}};
+}
+
+// Google Earth names every new pin "Untitled Placemark": an id given before
+// gets the next free " (k)", so that each obstacle keeps one of its own.
+class IdBook {
+ public:
+  std::string claim(std::string id) {
+    if (ids_.count(id)) {
+      int& k = next_number_[id];  // where the search for a free number goes on
+      const std::string base = id;
+      for (k = std::max(k, 2); ids_.count(base + " (" + std::to_string(k) + ")"); ++k) {
+      }
+      id = base + " (" + std::to_string(k++) + ")";
+    }
+    ids_.insert(id);
+    return id;
+  }
+
+ private:
+  std::set<std::string> ids_;
+  std::map<std::string, int> next_number_;  // "Untitled Placemark" -> the next " (k)" to try
+};
+
+}  // namespace
+
+Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame& frame, std::size_t max_obstacles) {
+  init_gdal();
+  const ReadDeadline deadline(source.file);
+  const std::string file = local_file(source.file);
+  const std::string shown = io::printable(source.file);
+  const std::string ext = std::filesystem::path(source.file).extension().string();
+  const bool csv = ext == ".csv" || ext == ".CSV";
+  // A CSV whose positions are mapped, or written with decimal commas, is
+  // read as a table: its lat/lon cells are read here, with its decimal mark.
+  const ObstacleColumns& columns = source.columns;
+  const bool own_positions = csv && (source.decimal_comma || !columns.lat.empty() || !columns.lon.empty());
+  std::vector<std::string> options_text;
+  if (own_positions)
+    options_text = {"KEEP_GEOM_COLUMNS=YES"};
+  else if (csv)
+    options_text = {"X_POSSIBLE_NAMES=lon,Lon,LON,longitude,Longitude,LONGITUDE,lng,Lng,LNG,long,Long,LONG,x,X",
+                    "Y_POSSIBLE_NAMES=lat,Lat,LAT,latitude,Latitude,LATITUDE,y,Y", "KEEP_GEOM_COLUMNS=NO"};
+  std::vector<char*> options;
+  for (auto& o : options_text) options.push_back(o.data());
+  options.push_back(nullptr);
+  CPLErrorReset();
+  Dataset ds(static_cast<GDALDataset*>(
+      GDALOpenEx(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, kVectorDrivers, options.data(), nullptr)));
+  if (!ds) fail(source.file, "not a vector file uavplan reads (CSV, GeoJSON, KML, GeoPackage)");
+  refuse_views(*ds, source.file);
+  const std::string driver = ds->GetDriver() ? ds->GetDriver()->GetDescription() : "";
+  const bool table_of_positions = driver == "CSV";
+
+  using mission::parameter, mission::interval_text;
+  const auto& r_range = parameter("obstacles[].radius_m").range;
+  const auto& h_range = parameter("obstacles[].height_m").range;
+  const auto& s_range = parameter("obstacles[].severity").range;
+  const OGRSpatialReference target = wgs84();
+  Obstacles out;
+  IdBook ids;
+  std::size_t spatial_layers = 0;
+  for (OGRLayer* layer : ds->GetLayers()) {
+    // A GeoPackage holds other tables beside its layers (QGIS keeps its
+    // styles in layer_styles): a table without geometry is no layer of
+    // obstacles. A CSV without position columns is one, and says so below.
+    if (!table_of_positions && layer->GetGeomType() == wkbNone) continue;
+    ++spatial_layers;
+    const OGRSpatialReference* crs = layer->GetSpatialRef();
+    std::unique_ptr<OGRCoordinateTransformation> to_wgs84;
+    // Already WGS84 (KML always, most GeoJSON): no transformation, which
+    // PROJ might otherwise route through a datum shift of centimetres.
+    const char* ignore_axes[] = {"IGNORE_DATA_AXIS_TO_SRS_AXIS_MAPPING=YES", "CRITERION=EQUIVALENT", nullptr};
+    if (crs && !crs->IsSame(&target, ignore_axes)) {
+      OGRSpatialReference from(*crs);
+      from.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+      to_wgs84.reset(OGRCreateCoordinateTransformation(&from, &target));
+      if (!to_wgs84)
+        fail(source.file,
+             std::string("layer ") + io::printable(layer->GetName()) + ": its CRS cannot be turned into WGS84");
+    }
+    check_columns(columns, *layer, csv, shown);
+    layer->ResetReading();
+    for (auto& feature : *layer) {
+      const std::string where =
+          shown + ": layer " + io::printable(layer->GetName()) + ", feature " + std::to_string(feature->GetFID());
+      std::vector<Part> parts;
+      if (own_positions) {
+        parts.push_back(position_cells(*feature, columns, where, source.decimal_comma));
+      } else {
+        const OGRGeometry* g = feature->GetGeometryRef();
+        if (!g || g->IsEmpty())
+          throw std::runtime_error(where + ": no geometry" +
+                                   (table_of_positions ? " (a CSV needs a lon, longitude, lng, long or x column and a "
+                                                         "lat, latitude or y column)"
+                                                       : ""));
+        take_apart(*g, where, parts);
+      }
+      if (parts.empty()) throw std::runtime_error(where + ": no geometry (every part of it is empty)");
+      const bool comma = source.decimal_comma;
+      const auto radius = columns.diameter_m.empty()
+                              ? number_field(*feature, kRadiusNames, columns.radius_m, 1, where, comma)
+                              : number_field(*feature, kRadiusNames, columns.diameter_m, 0.5, where, comma);
+      const auto height = number_field(*feature, kHeightNames, columns.height_m, 1, where, comma);
+      const double severity = number_field(*feature, kSeverityNames, "", 1, where, comma).value_or(source.severity);
+      std::string base = columns.id.empty() ? text_field(*feature, {"id", "name", "Name"})
+                                            : text_field(*feature, {columns.id.c_str()});
+      if (base.empty())
+        base = std::filesystem::path(source.file).stem().string() + "-" +
+               std::to_string(out.cylinders.size() + out.prisms.size() + 1);
+      if (!height && !source.height_m)
+        throw std::runtime_error(where +
+                                 (columns.height_m.empty()
+                                      ? ": no height_m attribute (or height, h, elevation)"
+                                      : ": its '" + io::printable(columns.height_m) + "' cell is empty") +
+                                 " and no default height_m");
+      for (std::size_t k = 0; k < parts.size(); ++k) {
+        const Part& part = parts[k];
+        // One obstacle per part; a feature of several parts names each.
+        const std::string id = ids.claim(parts.size() == 1 ? base : base + " (part " + std::to_string(k + 1) + ")");
+        const std::string named = where + " ('" + id.substr(0, 64) + "')";
+        if (part.polygon) {
+          world::Prism p;
+          p.id = id;
+          p.footprint = footprint_of(part, to_wgs84.get(), frame, named);
+          p.height = height.value_or(source.height_m.value_or(0));
+          p.severity = severity;
+          if (!h_range.contains(p.height) || !s_range.contains(p.severity))
+            throw std::runtime_error(named + ": expected height_m in " + interval_text(h_range) + ", severity in " +
+                                     interval_text(s_range));
+          out.prisms.push_back(std::move(p));
+        } else {
+          if (!radius && !source.radius_m)
+            throw std::runtime_error(
+                where +
+                (columns.radius_m.empty() && columns.diameter_m.empty()
+                     ? ": no radius_m attribute (or radius, r, diameter_m, diameter, d)"
+                     : ": its '" + io::printable(columns.radius_m + columns.diameter_m) + "' cell is empty") +
+                " and no default radius_m");
+          world::Cylinder c;
+          c.id = id;
+          c.center = to_frame(part.xy[0].first, part.xy[0].second, to_wgs84.get(), frame, where);
+          c.radius = radius.value_or(source.radius_m.value_or(0));
+          c.height = height.value_or(source.height_m.value_or(0));
+          c.severity = severity;
+          if (!r_range.contains(c.radius) || !h_range.contains(c.height) || !s_range.contains(c.severity))
+            throw std::runtime_error(named + ": expected radius_m in " + interval_text(r_range) + ", height_m in " +
+                                     interval_text(h_range) + ", severity in " + interval_text(s_range));
+          out.cylinders.push_back(std::move(c));
+        }
+        if (out.cylinders.size() + out.prisms.size() > max_obstacles)
+          throw std::runtime_error(shown + ": more than " + std::to_string(max_obstacles) + " obstacles");
+      }
+    }
+  }
+  if (spatial_layers == 0 && !source.allow_empty)
+    throw std::runtime_error(shown + ": no layer with geometry (only tables: " + driver +
+                             "); say allow_empty: true if the field has no obstacles");
+  // A source that yields nothing is far likelier a broken file than an empty
+  // field: planning as if there were no trees would be wrong.
+  if (out.cylinders.empty() && out.prisms.empty() && !source.allow_empty)
+    throw std::runtime_error(shown + ": no features (say allow_empty: true if the field has no obstacles)");
+  return out;
+}
+
+}  // namespace uavplan::geodata
