@@ -394,6 +394,14 @@ std::optional<FlownPath> CostModel::flown(const Path& path, const std::vector<do
   return arducopter_->fly(path, energy_.fly(path, speeds).speeds_mps, samples_per_segment_, holds_s);
 }
 
+void CostModel::settle_verdict(CostBreakdown& b) const {
+  b.J_energy = b.energy_J / energy_.e_max_j();
+  b.J_total = b.J_range + b.J_safe + b.J_task + b.J_area + p_energy_ * b.J_energy;
+  b.battery_percent = 100 * b.energy_J / energy_.e_max_j();
+  b.within_battery = b.energy_J <= (1 - energy_.reserve()) * energy_.e_max_j();
+  b.flyable = b.feasible && b.above_terrain && b.within_band && b.inside_area && b.within_limits && b.within_battery;
+}
+
 // Every term and check on the flight ArduCopter makes of the file
 // (cost-model.md 4f): J_range on the flown length, J_safe and the
 // clearance on the flown track, J_task and J_area at S points per segment
@@ -411,8 +419,6 @@ CostBreakdown CostModel::flown_breakdown(const Path& path, const std::vector<dou
   b.J_task = task_at(f.monitoring);
   b.J_area = area_at(f.monitoring);
   b.energy_J = f.energy_j;
-  b.J_energy = b.energy_J / energy_.e_max_j();
-  b.J_total = b.J_range + b.J_safe + b.J_task + b.J_area + p_energy_ * b.J_energy;
   b.min_clearance_m = clearance_.min_clearance_m(f.track);
   b.collision_free = b.min_clearance_m > 0;
   b.feasible = b.J_safe == 0 && std::isfinite(b.J_task) && b.collision_free;
@@ -424,10 +430,8 @@ CostBreakdown CostModel::flown_breakdown(const Path& path, const std::vector<dou
   b.inside_area = checks.inside_area;
   b.max_airspeed_mps = f.max_airspeed_mps;
   b.within_limits = f.completed && f.max_airspeed_mps <= energy_.momentum()->airspeed_limit() + 1e-9;
-  b.within_battery = b.energy_J <= (1 - energy_.reserve()) * energy_.e_max_j();
-  b.flyable = b.feasible && b.above_terrain && b.within_band && b.inside_area && b.within_limits && b.within_battery;
+  settle_verdict(b);
   b.flight_time_s = f.duration_s;
-  b.battery_percent = 100 * b.energy_J / energy_.e_max_j();
   b.energy_model = energy_.kind();
   b.autopilot = mission::Autopilot::arducopter;
   b.speeds_mps = commanded.speeds_mps;
@@ -455,8 +459,6 @@ CostBreakdown CostModel::breakdown(const Path& path, const std::vector<double>& 
   b.J_task = task(p, n);
   b.J_area = area(p, n);
   b.energy_J = flight.energy_j;
-  b.J_energy = b.energy_J / energy_.e_max_j();
-  b.J_total = b.J_range + b.J_safe + b.J_task + b.J_area + p_energy_ * b.J_energy;
   b.min_clearance_m = clearance_.min_clearance_m(path);
   b.collision_free = b.min_clearance_m > 0;
   b.feasible = b.J_safe == 0 && std::isfinite(b.J_task) && b.collision_free;
@@ -467,10 +469,8 @@ CostBreakdown CostModel::breakdown(const Path& path, const std::vector<double>& 
   b.within_band = checks.within_band;
   b.inside_area = checks.inside_area;
   b.within_limits = flight.within_limits;
-  b.within_battery = b.energy_J <= (1 - energy_.reserve()) * energy_.e_max_j();
-  b.flyable = b.feasible && b.above_terrain && b.within_band && b.inside_area && b.within_limits && b.within_battery;
+  settle_verdict(b);
   b.flight_time_s = flight.time_s;
-  b.battery_percent = 100 * b.energy_J / energy_.e_max_j();
   b.max_airspeed_mps = flight.max_airspeed_mps;
   b.energy_model = energy_.kind();
   b.speeds_mps = flight.speeds_mps;

@@ -11,15 +11,6 @@ namespace {
 // hold of a millisecond (a millijoule of hover).
 constexpr double kStopHoldS = 1e-3;
 
-void battery_and_verdict(const CostModel& cost, CostBreakdown& b) {
-  const EnergyModel& energy = cost.energy();
-  b.J_energy = b.energy_J / energy.e_max_j();
-  b.J_total = b.J_range + b.J_safe + b.J_task + b.J_area + cost.energy_weight() * b.J_energy;
-  b.battery_percent = 100 * b.energy_J / energy.e_max_j();
-  b.within_battery = b.energy_J <= (1 - energy.reserve()) * energy.e_max_j();
-  b.flyable = b.feasible && b.above_terrain && b.within_band && b.inside_area && b.within_limits && b.within_battery;
-}
-
 // The flight ArduCopter makes of it (cost-model.md 4f), holding and stopping
 // where the file says; a hold at the take-off point is hover before the
 // flight starts.
@@ -33,7 +24,7 @@ CostBreakdown arducopter_with_stops(const mission::Mission& mission, const CostM
   const double before = std::max(0.0, hold_s.front());
   b.flight_time_s += before;
   b.energy_J += before * hover_power_w(mission, cost.energy());
-  battery_and_verdict(cost, b);
+  cost.settle_verdict(b);
   return b;
 }
 
@@ -83,7 +74,7 @@ CostBreakdown breakdown_with_stops(const mission::Mission& mission, const CostMo
   b.flight_time_s = time;
   b.within_limits = within_limits;
   b.max_airspeed_mps = max_airspeed;
-  battery_and_verdict(cost, b);
+  cost.settle_verdict(b);
   if (flown_speeds.size() + 1 == path.size()) b.speeds_mps = flown_speeds;
   if (leg_times.size() + 1 == path.size()) b.leg_time_s = leg_times;
   return b;

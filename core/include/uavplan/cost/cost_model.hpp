@@ -88,6 +88,11 @@ class CostModel {
   [[nodiscard]] const EnergyModel& energy() const { return energy_; }
   [[nodiscard]] double energy_weight() const { return p_energy_; }
 
+  /// The fields that follow from the others, set in this one place: J_energy
+  /// and J_total from the terms and energy_J, the battery figures, and
+  /// `flyable` from every check (cost-model.md section 7).
+  void settle_verdict(CostBreakdown& b) const;
+
  private:
   struct ObstacleTable;
   static double segment_cost(const ObstacleTable& obstacles, const Vec3& a, const Vec3& b, std::size_t k);
