@@ -12,11 +12,15 @@ double cross(const Vec2& o, const Vec2& a, const Vec2& b) {
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
-double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+Vec2 nearest_on_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
   const double len2 = ab.squaredNorm();
   const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
+  return a + t * ab;
+}
+
+double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
+  return (nearest_on_segment(p, a, b) - p).norm();
 }
 
 bool on_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
@@ -115,6 +119,15 @@ double distance_outside(const Polygon& polygon, const Vec2& p) {
   for (std::size_t i = 0, n = polygon.size(); i < n; ++i)
     best = std::min(best, distance_to_segment(p, polygon[i], polygon[(i + 1) % n]));
   return best;
+}
+
+Vec2 nearest_on_boundary(const Polygon& polygon, const Vec2& p) {
+  Vec2 nearest = polygon.front();
+  for (std::size_t i = 0, n = polygon.size(); i < n; ++i) {
+    const Vec2 q = nearest_on_segment(p, polygon[i], polygon[(i + 1) % n]);
+    if ((q - p).squaredNorm() < (nearest - p).squaredNorm()) nearest = q;
+  }
+  return nearest;
 }
 
 bool segment_inside(const Polygon& polygon, const Vec2& a, const Vec2& b, Vec2* outside) {

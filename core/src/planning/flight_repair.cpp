@@ -131,13 +131,7 @@ Vec3 away_from(const mission::Mission& m, const world::ClosestApproach& near) {
   if (near.prism) {
     const auto& b = m.world.prisms[near.obstacle];
     const Vec2 at = near.where.head<2>();
-    Vec2 nearest = b.footprint.front();
-    for (std::size_t i = 0, n = b.footprint.size(); i < n; ++i) {
-      const Vec2 &p = b.footprint[i], &q = b.footprint[(i + 1) % n];
-      const double u =
-          (q - p).squaredNorm() > 0 ? std::clamp((at - p).dot(q - p) / (q - p).squaredNorm(), 0.0, 1.0) : 0.0;
-      if ((p + u * (q - p) - at).norm() < (nearest - at).norm()) nearest = p + u * (q - p);
-    }
+    const Vec2 nearest = geometry::nearest_on_boundary(b.footprint, at);
     const Vec2 out = geometry::contains(b.footprint, at) ? Vec2(nearest - at) : Vec2(at - nearest);
     if (near.where.z() < b.top_z() && out.norm() > 1e-9) away = Vec3(out.x(), out.y(), 0).normalized();
   } else {

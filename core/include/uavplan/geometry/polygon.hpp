@@ -34,6 +34,9 @@ using Polygon = std::vector<Vec2>;
 /// Horizontal distance from `p` to the polygon: 0 inside or on it.
 [[nodiscard]] double distance_outside(const Polygon& polygon, const Vec2& p);
 
+/// The point of the polygon's boundary nearest `p` (inside or out). Not empty.
+[[nodiscard]] Vec2 nearest_on_boundary(const Polygon& polygon, const Vec2& p);
+
 /// Whether the whole closed segment a -> b lies in the closed polygon:
 /// exact, not sampled. When it does not, `*outside` (if given) gets a point
 /// of the segment that is outside.
