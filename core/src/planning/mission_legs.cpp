@@ -20,6 +20,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// (issue 30: every visit point a waypoint the vehicle reaches).
 constexpr double kVisitReachM = 0.5;
 
+double point_to_segment_m(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
 double energy_weight(const mission::Mission& m, const PlanOptions& options) {
   return options.energy_ignored ? 0.0 : m.weights.energy;
 }
@@ -135,16 +142,29 @@ Sortie assemble(const mission::Mission& m, const std::vector<std::size_t>& leg_i
   const mission::Mission flight = leg_mission(m, s.path.front(), s.path.back());
   const cost::CostModel cost(flight, weight);
   s.flight = cost::breakdown_with_stops(flight, cost, s.path, s.speeds, s.stops, s.holds_s);
-  const auto flown = cost.flown(s.path, s.speeds, s.holds_s);
-  for (std::size_t i = 1; i + 1 < s.path.size(); ++i) {
-    if (!(s.holds_s[i] > 0)) continue;  // a leg's own waypoint, not a visit point
-    double miss = 0;
-    if (flown) {
-      miss = kInf;
-      for (const Vec3& q : flown->track) miss = std::min(miss, (q - s.path[i]).norm());
+  // How close the flight comes to each waypoint while it flies the
+  // segments that end and begin there, on the track's points and on the
+  // track's edge that passes it (the track is decimated: a short segment
+  // may have no point of its own). One pass; a later leg's pass near a
+  // visit point does not count as reaching it.
+  std::vector<double> miss(s.path.size(), 0.0);
+  if (const auto flown = cost.flown(s.path, s.speeds, s.holds_s)) {
+    std::fill(miss.begin(), miss.end(), kInf);
+    const auto& track = flown->track;
+    const auto& segment = flown->track_segment;
+    const auto near = [&](std::size_t i, double d) {
+      if (i < miss.size()) miss[i] = std::min(miss[i], d);
+    };
+    for (std::size_t k = 0; k < track.size(); ++k) {
+      near(segment[k], (track[k] - s.path[segment[k]]).norm());
+      near(segment[k] + 1, (track[k] - s.path[segment[k] + 1]).norm());
+      if (k + 1 < track.size())
+        for (std::size_t i = segment[k] + 1; i <= segment[k + 1] && i < miss.size(); ++i)
+          near(i, point_to_segment_m(s.path[i], track[k], track[k + 1]));
     }
-    s.visit_miss_m.push_back(miss);
   }
+  for (std::size_t i = 1; i + 1 < s.path.size(); ++i)
+    if (s.holds_s[i] > 0) s.visit_miss_m.push_back(miss[i]);  // holds mark the visit points, not a leg's own waypoints
   return s;
 }
 
