@@ -86,6 +86,8 @@ planner: {particles: 30, iterations: 30, islands: 1}
 YAML
   expect_exit 3 "$uavplan" plan far.yaml --out one
   grep -q "over the battery's reserve (sorties: auto splits it)" err || fail "no reason given: $(cat err)"
+  # Rule 1: not flyable, so no file a vehicle could fly (and no sortie of it).
+  ! ls one/*.waypoints one/*.plan >/dev/null 2>&1 || fail "a vehicle file for an unflyable mission: $(ls one)"
   echo "sorties: auto" >> far.yaml
   expect_exit 0 "$uavplan" plan far.yaml --out split
   python3 - split/result.json <<'PY'
