@@ -103,10 +103,17 @@ int run(int argc, char** argv) {
   std::fflush(stdout);
   while (!g_stop.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    std::lock_guard lock(mutex);
-    for (; !outbox.empty(); outbox.pop_front()) {
-      results.write(outbox.front().first);
-      std::printf("%s\n", outbox.front().second.c_str());
+    // Written with the lock released: the write comes back into this
+    // participant's own results reader, whose callback takes the lock (held
+    // across the write, the two deadlocked: system.stray-results under load).
+    std::deque<std::pair<msg::PlanResult, std::string>> sending;
+    {
+      std::lock_guard lock(mutex);
+      sending.swap(outbox);
+    }
+    for (const auto& [answer, line] : sending) {
+      results.write(answer);
+      std::printf("%s\n", line.c_str());
       std::fflush(stdout);
     }
   }

@@ -966,7 +966,12 @@ def stray_results(s):
     check(out.returncode == 0 and "requests 3, answered 3, stray or duplicate results 0" in out.stdout,
           f"strays without a rogue: {out.returncode} {out.stdout} {out.stderr}")
     s.start("rogue", [f"{args.bin}/rogue_answerer", "--mode", "stray"])
-    s.wait_log("rogue", "rogue ready")
+    # Matched with the estimator: it repeats the clean run's answers from the results' history. Under CI's
+    # load (ctest -j2, a docker build beside it) that took seconds, and a client gone by then saw no rogue.
+    s.wait_log("rogue", "repeated", timeout=60)
+    # Longer requests (about a second each) than the clean run's: the new client and the rogue discover
+    # each other while it still waits.
+    small[small.index("--iterations") + 1] = "10000"
     out = s.uavplan("plan", orchard(), "--via", "dds", "--requests", "3", *small, "--out", os.path.join(s.dir, "rogue"))
     print(out.stdout.strip().splitlines()[-1], flush=True)
     strays = re.search(r"requests 3, answered 3, stray or duplicate results (\d+)", out.stdout)
