@@ -1,5 +1,5 @@
 # System tests: real service processes on loopback, each test on its own
-# random domain id (system_test.py).
+# random domain id (system_harness.py).
 add_executable(request_probe request_probe.cpp)
 target_link_libraries(request_probe PRIVATE uavplan_dds)
 uavplan_set_warnings(request_probe)
@@ -11,26 +11,33 @@ target_link_libraries(rogue_answerer PRIVATE uavplan_dds)
 uavplan_set_warnings(rogue_answerer)
 
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-foreach(case same-result-as-in-process kill-planner-mid-request late-planner-and-no-planners world-model-restart-and-no-world
-             concurrent-clients bad-requests cancel swap-planners comparator-end-to-end multi-host late-estimator
-             discovery-servers large-world security kill-world-model-mid-push forged-result ctrl-c
-             compare-without-a-report frozen-mid-request stray-results)
-  add_test(NAME system.${case}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/system_test.py --bin $<TARGET_FILE_DIR:uavplan>
-                   --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml
-                   --render-profile ${CMAKE_SOURCE_DIR}/deploy/render-profile
-                   --lan-profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/lan.xml
-                   --discovery-profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/discovery-server.xml
-                   --make-security ${CMAKE_SOURCE_DIR}/deploy/security/make-security ${case})
-  set_tests_properties(system.${case} PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)
-endforeach()
+# system.<case> for each case of one of the test files (each runs its cases
+# through system_harness.py).
+function(uavplan_system_cases file)
+  foreach(case ${ARGN})
+    add_test(NAME system.${case}
+             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/${file} --bin $<TARGET_FILE_DIR:uavplan>
+                     --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml
+                     --render-profile ${CMAKE_SOURCE_DIR}/deploy/render-profile
+                     --lan-profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/lan.xml
+                     --discovery-profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/discovery-server.xml
+                     --make-security ${CMAKE_SOURCE_DIR}/deploy/security/make-security ${case})
+    set_tests_properties(system.${case} PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)
+  endforeach()
+endfunction()
+uavplan_system_cases(system_test.py same-result-as-in-process large-world comparator-end-to-end
+                     compare-without-a-report multi-host discovery-servers forged-result stray-results
+                     concurrent-clients bad-requests cancel swap-planners)
+uavplan_system_cases(faults_test.py kill-planner-mid-request frozen-mid-request ctrl-c late-planner-and-no-planners
+                     late-estimator world-model-restart-and-no-world kill-world-model-mid-push)
+uavplan_system_cases(security_test.py security)
 
 # The same kill -9 over loopback.xml (UDP + shared memory), the profile
 # docs/deployment.md offers beside the default: docs/results.md, "kill -9 and
 # shared memory", saw it fail once in 200+ runs (a write blocked behind the
 # dead peer's port); 3 of 3 passed when this test was added.
 add_test(NAME system.kill-planner-mid-request-shm
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/system_test.py --bin $<TARGET_FILE_DIR:uavplan>
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.py --bin $<TARGET_FILE_DIR:uavplan>
                  --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback.xml
                  kill-planner-mid-request)
 set_tests_properties(system.kill-planner-mid-request-shm PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)

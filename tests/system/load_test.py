@@ -1,14 +1,14 @@
 #!/usr/bin/env python3
 """Load tests (issue 27): the system under a GCS network's load, on loopback,
-each case on its own random DDS domain (system_test.py's System). Counts
+each case on its own random DDS domain (system_harness.py's System). Counts
 and correctness are asserted; times are printed, never asserted: the
 machine's two cores are shared.
 
 usage: load_test.py --bin DIR --examples DIR --profile FILE CASE"""
 import json, os, re, signal, subprocess, sys, time
 
-import system_test as st
-from system_test import check, full_system, orchard, result
+import system_harness as st
+from system_harness import check, full_system, orchard, result
 
 SMALL = ["--particles", "20", "--iterations", "20", "--waypoints", "6", "--islands", "1"]
 

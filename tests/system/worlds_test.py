@@ -8,8 +8,8 @@ copy: plans of the field use it (docs/architecture.md, "Worlds").
 usage: worlds_test.py --bin DIR --examples DIR --profile FILE CASE"""
 import math, os, re, sys
 
-import system_test as st
-from system_test import check, orchard, result
+import system_harness as st
+from system_harness import check, orchard, result
 
 SMALL = ["--particles", "20", "--iterations", "20", "--islands", "1"]
 
