@@ -127,21 +127,37 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
 // For a plan flown at one fixed speed (the momentum model, no speed range):
 // what the best single speed would save, e.g. "at 12.5 m/s this path would
 // use 57 % less energy". Nothing when the planner chose the speeds.
+//
+// Advice is only given at a speed the vehicle can stop from within the
+// margin the path keeps beyond r + r_safe, braking at WPNAV_ACCEL
+// (v = sqrt(2 a d)), and at which the path, as flown, still passes every
+// check: 12.5 m/s advised at 2 m among trees is advice no one flies (issue 31).
 std::optional<std::string> best_speed_line(const mission::Mission& m, const planning::PlanResult& r) {
   if (m.vehicle.speed_range || r.path.size() < 2 || m.vehicle.energy.model != mission::EnergyModelKind::momentum)
     return std::nullopt;
-  const auto best = planning::best_single_speed(cost::CostModel(m), r.path);
+  const cost::CostModel cost(m);
+  const auto best = planning::best_single_speed(cost, r.path);
   if (!best || !(r.cost.energy_J > 0)) return std::nullopt;
-  const double saving = 100 * (1 - best->energy_j / r.cost.energy_J);
+  const double margin_m = r.cost.min_clearance_m;
+  const double stop_mps = std::sqrt(2 * m.vehicle.accel_max_mps2 * std::max(0.0, margin_m));
+  const bool capped = best->speed_mps > stop_mps;
+  const double speed = capped ? std::floor(stop_mps * 10) / 10 : best->speed_mps;
+  const auto flown = cost.breakdown(r.path, std::vector<double>(r.path.size() - 1, speed));
+  if (!flown.flyable) return std::nullopt;
+  const double saving = 100 * (1 - flown.energy_J / r.cost.energy_J);
   if (saving < 0.5) return std::nullopt;
-  char text[256];
+  char text[320];
+  const std::string why = capped
+                              ? " (the fastest it stops from within the " +
+                                    io::number_text(std::round(margin_m * 10) / 10) + " m it keeps beyond r + r_safe)"
+                              : "";
   std::snprintf(text, sizeof text,
                 m.vehicle.autopilot == mission::Autopilot::arducopter
-                    ? "flown at %.1f m/s; commanded %.1f m/s this path would use %.0f %% less energy as ArduCopter "
+                    ? "flown at %.1f m/s; commanded %.1f m/s%s this path would use %.0f %% less energy as ArduCopter "
                       "flies it (vehicle.speed_range_mps lets the planner choose)"
-                    : "flown at %.1f m/s; at %.1f m/s this path would use %.0f %% less energy "
+                    : "flown at %.1f m/s; at %.1f m/s%s this path would use %.0f %% less energy "
                       "(vehicle.speed_range_mps lets the planner choose)",
-                m.vehicle.cruise_speed_mps, best->speed_mps, saving);
+                m.vehicle.cruise_speed_mps, speed, why.c_str(), saving);
   return std::string(text);
 }
 

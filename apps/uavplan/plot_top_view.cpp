@@ -9,12 +9,15 @@
 
 #include "gnuplot.hpp"
 #include "plot_scripts.hpp"
+#include "uavplan/io/printable.hpp"
 
 namespace uavplan::cli::plot {
 
 namespace {
 
-constexpr double kMinCirclePixels = 3;  // a tree's margin, in pixels of radius, to be drawn as a circle
+constexpr double kMinCirclePixels = 3;      // a tree's margin, in pixels of radius, to be drawn as a circle
+constexpr std::size_t kMaxNamedTrees = 80;  // more: the names would hide the field
+constexpr double kSameLabelPx = 9;          // waypoints this close (pixels) share one label
 
 // Pixel layout of the canvas (PNG pixels; the SVG has the same numbers).
 constexpr int kWidth = 1000, kMinWidth = 640;
@@ -167,36 +170,51 @@ std::string scale_and_north(const View& v) {
 std::string wind_arrow(const mission::Mission& m, const View& v) {
   if (!(m.wind.speed_mps > 0)) return "";
   const Vec3 w = m.wind.velocity() / m.wind.speed_mps;
-  const double cx = v.x_hi - 80 * v.mpp, cy = v.y_lo + 26 * v.mpp, half = 16 * v.mpp;
+  const std::string text = num(m.wind.speed_mps) + " m/s from " + num(m.wind.from_deg) + " deg";
+  // Its label's right edge 18 px left of the north arrow's 'N' (issue 31: it sat over it).
+  const double label_half_px = 4.4 * static_cast<double>(text.size()) + 3;
+  const double cx = v.x_hi - (22 + 18 + label_half_px) * v.mpp, cy = v.y_lo + 26 * v.mpp, half = 16 * v.mpp;
   std::ostringstream s;
   s << "set arrow 2 from " << num(cx - half * w.x()) << "," << num(cy - half * w.y()) << " to "
     << num(cx + half * w.x()) << "," << num(cy + half * w.y())
     << " head filled size screen 0.012,25 lw 3 lc rgb '#1565c0' front\n"
-    << "set label 4 " << gnuplot_quote(num(m.wind.speed_mps) + " m/s from " + num(m.wind.from_deg) + " deg") << " at "
-    << num(cx) << "," << num(v.y_lo + 50 * v.mpp) << " center front tc rgb '#1565c0' noenhanced\n";
+    << "set label 4 " << gnuplot_quote(text) << " at " << num(cx) << "," << num(v.y_lo + 50 * v.mpp)
+    << " center front tc rgb '#1565c0' noenhanced\n";
   return s.str();
 }
 
 // Labels for the plan's waypoints (1 .. N) and for start and goal, each at
 // the first of a ring of places around its point that overlaps no other
-// label, no segment of the plan and no tree's margin.
-std::string waypoint_labels(const mission::Mission& m, const Path& path, const View& v) {
-  std::vector<Box> taken;
+// label (`taken`: the trees' names), no segment of the plan and no tree's
+// margin.
+std::string waypoint_labels(const mission::Mission& m, const Path& path, const View& v, std::vector<Box> taken) {
   const double r_safe = m.vehicle.safety_radius_m;
+  const auto name = [&](std::size_t i) {
+    return i == 0 ? std::string("start") : i + 1 == path.size() ? std::string("goal") : std::to_string(i);
+  };
   std::ostringstream out;
-  for (std::size_t i = 0; i < path.size(); ++i) {
-    const std::string text = i == 0 ? "start" : i + 1 == path.size() ? "goal" : std::to_string(i);
-    const Vec2 p = path[i].head<2>();
+  // Waypoints within a few pixels of the first of their run share one label
+  // ("2-4", "10, goal"): labels of their own stacked up as "3 2 4" (issue 31).
+  for (std::size_t first = 0; first < path.size();) {
+    std::size_t last = first;
+    while (last + 1 < path.size() && (path[last + 1] - path[first]).head<2>().norm() < kSameLabelPx * v.mpp) ++last;
+    const std::string text = last == first       ? name(first)
+                             : last == first + 1 ? name(first) + ", " + name(last)
+                                                 : name(first) + "-" + name(last);
+    Vec2 p = Vec2::Zero();
+    for (std::size_t i = first; i <= last; ++i) p += path[i].head<2>();
+    p /= static_cast<double>(last - first + 1);
+    const std::size_t i = first;
     const double hw = (3.2 * static_cast<double>(text.size()) + 3) * v.mpp, hh = 7 * v.mpp;
     // First choice: away from the corner (the outward bisector), else across the path.
     Vec2 out_dir(0, 1);
     Vec2 sum = Vec2::Zero();
-    if (i > 0) sum += (path[i - 1].head<2>() - p).normalized();
-    if (i + 1 < path.size()) sum += (path[i + 1].head<2>() - p).normalized();
+    if (first > 0) sum += (path[first - 1].head<2>() - p).normalized();
+    if (last + 1 < path.size()) sum += (path[last + 1].head<2>() - p).normalized();
     if (sum.norm() > 1e-6)
       out_dir = -sum.normalized();
     else if (path.size() > 1) {
-      const Vec2 d = (path[std::min(i + 1, path.size() - 1)] - path[i == 0 ? 0 : i - 1]).head<2>().normalized();
+      const Vec2 d = (path[std::min(last + 1, path.size() - 1)] - path[i == 0 ? 0 : i - 1]).head<2>().normalized();
       out_dir = {-d.y(), d.x()};
     }
     Box best{p.x(), p.y() + 12 * v.mpp, hw, hh};
@@ -220,7 +238,28 @@ std::string waypoint_labels(const mission::Mission& m, const Path& path, const V
         if (score < 1) break;
       }
     taken.push_back(best);
-    out << num(best.cx) << " " << num(best.cy) << " " << text << "\n";
+    out << num(best.cx) << " " << num(best.cy) << " \"" << text << "\"\n";
+    first = last + 1;
+  }
+  return out.str();
+}
+
+// The trees' ids (the names every message uses) below each tree, where
+// there are few enough to read and they are drawn as circles; their boxes
+// go to `boxes` so that no waypoint label lands on one. As data for
+// gnuplot's labels, each quoted, its quotes and backslashes dropped.
+std::string tree_names(const mission::Mission& m, const View& v, bool circles, std::vector<Box>& boxes) {
+  if (!circles || m.world.obstacles.size() > kMaxNamedTrees) return "";
+  std::ostringstream out;
+  for (const auto& c : m.world.obstacles) {
+    std::string name;
+    for (const char ch : io::printable(c.id.substr(0, 24)))
+      if (ch != '"' && ch != '\\') name += ch;
+    if (name.empty()) continue;
+    const double hw = (2.8 * static_cast<double>(name.size()) + 2) * v.mpp, hh = 5 * v.mpp;
+    const Box b{c.center.x(), c.center.y() - (c.radius + m.vehicle.safety_radius_m) - hh - 2 * v.mpp, hw, hh};
+    boxes.push_back(b);
+    out << num(b.cx) << " " << num(b.cy) << " \"" << name << "\"\n";
   }
   return out.str();
 }
@@ -299,7 +338,13 @@ Script top_view(const std::string& dir, const mission::Mission& m, const std::ve
     for (const Vec3& p : paths[i].path) xy << num(p.x()) << " " << num(p.y()) << "\n";
     write_plot_data(dir, "path" + std::to_string(i) + ".dat", xy.str());
   }
-  write_plot_data(dir, "labels.dat", paths.empty() ? "" : waypoint_labels(m, paths.front().path, v));
+  double largest = 0;
+  for (const auto& c : m.world.obstacles) largest = std::max(largest, c.radius + r_safe);
+  const bool circles = largest >= kMinCirclePixels * v.mpp;
+  std::vector<Box> named;
+  const std::string names = tree_names(m, v, circles, named);
+  if (!names.empty()) write_plot_data(dir, "tree-names.dat", names);
+  write_plot_data(dir, "labels.dat", paths.empty() ? "" : waypoint_labels(m, paths.front().path, v, named));
   if (hill) write_plot_data(dir, "terrain.dat", terrain_image(m, v));
 
   std::ostringstream s;
@@ -328,13 +373,11 @@ Script top_view(const std::string& dir, const mission::Mission& m, const std::ve
   // radius, dots. (A circle is a polyline in gnuplot's SVG, some 2.8 kB
   // each: 3,000 trees on a 1 km field made a 17 MB SVG, a 17 MB report and
   // half of a plan's time; 20,000 trees a 114 MB page.)
-  double largest = 0;
-  for (const auto& c : m.world.obstacles) largest = std::max(largest, c.radius + r_safe);
   std::vector<std::string> layers;
   if (hill) layers.push_back("'terrain.dat' using 1:2:3 with image notitle");
   layers.push_back("'area.dat' with lines lw 2 lc rgb '#424242' title 'field'");
   if (!m.world.obstacles.empty()) {
-    if (largest >= kMinCirclePixels * v.mpp)
+    if (circles)
       layers.push_back(
           "'trees.dat' using 1:2:3 with circles fill solid 0.75 noborder lc rgb '#2e7d32' title 'trees', "
           "'trees.dat' using 1:2:4 with circles fill empty lc rgb '#43a047' dt 2 title 'safety margin (r + r_{safe})'");
@@ -350,6 +393,8 @@ Script top_view(const std::string& dir, const mission::Mission& m, const std::ve
                                               : "'path" + std::to_string(i) + ".dat' with linespoints lw " +
                                                     (i ? "1.5" : "2.5") + " pt 7 ps 0.7 lc rgb '" + colour(i) +
                                                     "' title " + gnuplot_quote(paths[i].label) + " noenhanced");
+  if (!names.empty())
+    layers.push_back("'tree-names.dat' using 1:2:3 with labels font ',7' tc rgb '#1b5e20' noenhanced notitle");
   layers.push_back("'marks.dat' using 1:2 with points pt 5 ps 1.4 lc rgb 'black' title 'start, goal'");
   if (!paths.empty())
     layers.push_back("'labels.dat' using 1:2:3 with labels font ',9' tc rgb '" + colour(0) + "' notitle");

@@ -2,7 +2,7 @@
 foreach(case plan-writes-outputs plan-compare-writes-comparison plan-enu-has-no-waypoints-file plan-terrain-grid plan-infeasible-exits-3
              bad-input-exits-2-and-keeps-output evaluate-matches-the-spec
              bench-writes-every-file unflyable-writes-no-vehicle-file no-code-from-data hostile-files
-             gcs-formats-read-back field-data-in report-renders launch-takes-a-preset plot-failure-is-said cli-surface
+             gcs-formats-read-back field-data-in top-view-labels speed-hint-stops-within-the-margin report-renders launch-takes-a-preset plot-failure-is-said cli-surface
              flown-corner-is-checked acceptance-radius optimum-bounds-a-concave-field hostile-geodata terrain-grid-duplicate-keys enu-origin-vehicle-files
              compare-when-rrtstar-finds-no-path)
   add_test(NAME cli.${case}

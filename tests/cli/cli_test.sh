@@ -551,6 +551,59 @@ PY
   expect_exit 2 "$uavplan" world "$work/nodefault.yaml"
   grep -q "orchard-trees.kml: layer .*: no radius_m attribute .or radius, r, diameter_m, diameter, d. and no default radius_m" "$work/err" || fail "$(cat "$work/err")"
   ;;
+top-view-labels)
+  # Issue 31: the top view's labels overlapped ("4 2 3", the wind over the north arrow) and the trees had
+  # no names. Read back from the SVG: every tree named by its id, and no two texts in the field overlap
+  # (boxes from the font size, 0.62 em a character, as DejaVu Sans sets digits and lower case).
+  cp "$examples/orchard.yaml" "$work/w.yaml"
+  printf 'wind: {speed_mps: 4.5, from_deg: 225}\n' >> "$work/w.yaml"
+  expect_exit 0 "$uavplan" plan "$work/w.yaml" --out "$work/o"
+  python3 - "$work/o/top-view.svg" <<'PY'
+import re, sys
+svg = open(sys.argv[1]).read()
+texts = []
+for m in re.finditer(r'<g transform="translate\(([-\d.]+),([-\d.]+)\)"[^>]*font-size="([\d.]+)"[^>]*>\s*<text>(.*?)</text>', svg, re.S):
+    x, y, size, body = float(m[1]), float(m[2]), float(m[3]), re.sub(r"<[^>]+>", "", m[4]).strip()
+    if body:
+        texts.append((x, y, size, body))
+names = {t[3] for t in texts}
+for i in range(1, 30):
+    assert f"tree-{i:02d}" in names, f"tree-{i:02d} not named"
+assert "4.5 m/s from 225 deg" in names and "N" in names, sorted(names)
+# The field and the strip below it: the labels uavplan places (tick labels and the key are gnuplot's).
+field = [t for t in texts if re.fullmatch(r"tree-\d\d|start|goal|\d+|\d+, goal|\d+-\d+|N|.* m/s from .* deg", t[3])]
+boxes = [(x, y, 0.31 * size * len(body), 0.5 * size, body) for x, y, size, body in field]
+for i, a in enumerate(boxes):
+    for b in boxes[i + 1:]:
+        assert not (abs(a[0] - b[0]) < a[2] + b[2] and abs(a[1] - b[1]) < a[3] + b[3]), f"'{a[4]}' overlaps '{b[4]}'"
+print(f"{len(field)} labels, none overlapping")
+PY
+  ;;
+speed-hint-stops-within-the-margin)
+  # Issue 31: "at 12.5 m/s this path would use 58 % less energy" was advised for a path 2 m above ground
+  # that passes 1.2 m from trees. A speed is advised only if the vehicle stops from it within the margin
+  # the path keeps (WPNAV_ACCEL 2.5 m/s^2: v <= sqrt(2 a d)); in an open field the best speed stands.
+  sed 's/^  safety_radius_m: 0.5/  safety_radius_m: 0.5\n  autopilot: trapezoid/' "$examples/orchard.yaml" > "$work/trees.yaml"
+  python3 - "$work/trees.yaml" "$work/open.yaml" <<'PY'
+import re, sys
+s = open(sys.argv[1]).read()
+open(sys.argv[2], "w").write(re.sub(r"obstacles:\n(\s+- \{.*\}\n)+", "obstacles: []\n", s))
+PY
+  for m in trees open; do
+    expect_exit 0 "$uavplan" plan "$work/$m.yaml" --out "$work/$m"
+    python3 - "$work/out" "$work/$m/result.json" "$m" <<'PY'
+import json, math, re, sys
+out, r, kind = open(sys.argv[1]).read(), json.load(open(sys.argv[2])), sys.argv[3]
+line = re.search(r"^speed +flown at [\d.]+ m/s; at ([\d.]+) m/s", out, re.M)
+if kind == "open":
+    assert line and float(line[1]) > 10, f"no best speed in an open field: {out}"
+else:
+    stop = math.sqrt(2 * 2.5 * r["min_clearance_m"])
+    assert not line or float(line[1]) <= stop, f"advised {line[1]} m/s; it stops within {r['min_clearance_m']:.2f} m only below {stop:.1f}"
+print(kind, line[0] if line else "no speed advised")
+PY
+  done
+  ;;
 report-renders)
   # report.html: self-contained (no script, no external resource), and headless Chromium renders it.
   expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --out "$work/o"
