@@ -6,3 +6,10 @@ add_test(NAME docs.claims
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_claims.py --ctest ${CMAKE_CTEST_COMMAND}
                  --ctest-dir ${CMAKE_BINARY_DIR} --bench-dir $<TARGET_FILE_DIR:uavplan> --claims ${CMAKE_SOURCE_DIR}/docs/claims.md)
 set_tests_properties(docs.claims PROPERTIES TIMEOUT 60 LABELS docs)
+
+# docs/bench-orchard.md is bench's own table (scripts/bench-orchard writes it):
+# the figures that do not depend on the machine must be what bench prints.
+add_test(NAME docs.bench-orchard
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench_doc.py --uavplan $<TARGET_FILE:uavplan>
+                 --root ${CMAKE_SOURCE_DIR})
+set_tests_properties(docs.bench-orchard PROPERTIES TIMEOUT 300 LABELS docs)
