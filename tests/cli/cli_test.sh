@@ -633,6 +633,39 @@ raw = zlib.decompress(idat)
 assert len(set(raw[: len(raw) // 3])) > 50, "the screenshot is (nearly) blank"
 print(f"report.png {w}x{h}, {len(data)} bytes")
 PY
+  # Each section laid out by the browser: a page beside it (a script of the test's, never the report's)
+  # measures the rendered report in a frame; --dump-dom prints what it found.
+  cat > "$work/o/probe.html" <<'HTML'
+<html><body><iframe id="f" src="report.html" style="width:1100px;height:2400px"></iframe><pre id="out">none</pre>
+<script>
+document.getElementById('f').onload = () => {
+  const d = document.getElementById('f').contentDocument;
+  const box = e => { const b = e.getBoundingClientRect(); return [Math.round(b.width), Math.round(b.height)]; };
+  document.getElementById('out').textContent = JSON.stringify({
+    sections: [...d.querySelectorAll('h2')].map(h => [h.textContent, box(h)]),
+    plots: [...d.querySelectorAll('svg')].map(box), tables: [...d.querySelectorAll('table')].map(box)});
+};
+</script></body></html>
+HTML
+  timeout 120 unshare --net -- chromium --headless=new --no-sandbox --disable-gpu --no-first-run --disable-extensions \
+    --disable-background-networking --disable-component-update --disable-sync --disable-default-apps \
+    --allow-file-access-from-files --virtual-time-budget=5000 --user-data-dir="$work/chrome2" \
+    --dump-dom "file://$work/o/probe.html" > "$work/dom.html" 2>/dev/null || fail "chromium --dump-dom failed"
+  rm -f "$work/o/probe.html"
+  python3 - "$work/dom.html" <<'PY'
+import html, json, re, sys
+found = re.search(r'<pre id="out">([^<]*)</pre>', open(sys.argv[1]).read())
+assert found and found[1] != "none", "the probe saw no report"
+r = json.loads(html.unescape(found[1]))
+names = [s[0] for s in r["sections"]]
+for want in ("What was planned", "Result", "Flight checks", "Waypoints", "Plots", "Files", "Sign-off"):
+    assert want in names, f"no section '{want}': {names}"
+for name, (w, h) in r["sections"]:
+    assert w > 300 and h > 10, f"section '{name}' not laid out: {w}x{h}"
+assert len(r["plots"]) >= 3 and all(w >= 400 and h >= 200 for w, h in r["plots"]), f"plots: {r['plots']}"
+assert len(r["tables"]) >= 4 and all(w > 100 and h > 40 for w, h in r["tables"]), f"tables: {r['tables']}"
+print(f"{len(names)} sections, {len(r['plots'])} plots, {len(r['tables'])} tables laid out")
+PY
   ;;
 cli-surface)
   expect_exit 0 "$uavplan" --version
