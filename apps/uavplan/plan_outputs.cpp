@@ -165,7 +165,7 @@ namespace {
 
 // The plan, its energy-ignored twin and RRT* side by side, as `uavplan plan
 // --compare` prints them.
-void print_comparison(const planning::Comparison& c) {
+void print_comparison(const mission::Mission& m, const planning::Comparison& c) {
   std::vector<const planning::PlanResult*> sides{&c.planned};
   if (c.energy_ignored) sides.push_back(&*c.energy_ignored);
   sides.push_back(&c.baseline);
@@ -201,6 +201,7 @@ void print_comparison(const planning::Comparison& c) {
   }
   std::printf("            (J_total: the cost model %s)\n",
               c.planned.energy_ignored ? "with p_energy = 0, as planned" : "in full, energy term included");
+  if (const auto note = planning::clearance_note(m, c)) std::printf("clearance   %s\n", note->c_str());
 }
 
 }  // namespace
@@ -257,7 +258,7 @@ void print_outcome(const PlanArgs& args, const mission::Mission& m, const planni
   for (const auto& w : warnings) std::printf("warning     %s\n", w.c_str());
   for (const auto& p : problems) std::printf("NOT FLYABLE %s\n", p.c_str());
   if (comparison) {
-    print_comparison(*comparison);
+    print_comparison(m, *comparison);
     std::printf("wrote       %s/comparison.json\n", io::printable(args.out).c_str());
   }
   for (const auto& f : plot_failures) std::printf("PLOT FAILED %s: %s\n", f.plot.c_str(), f.reason.c_str());

@@ -45,6 +45,18 @@ plan-compare-writes-comparison)
   [ "$(json "$c" "abs(d['energy_saving_percent'] - 100 * (1 - d['planned']['energy_J'] / d['energy_ignored']['energy_J'])) < 1e-9")" = True ] ||
     fail "energy saving"
   grep -q "^energy      the plan uses" "$work/out" || fail "no energy line"
+  # Issue 31: a lower J for RRT* says when it comes with less clearance than the plan keeps.
+  python3 - "$c" "$work/out" <<'PY'
+import json, sys
+c, out = json.load(open(sys.argv[1])), open(sys.argv[2]).read()
+p, b = c["planned"], c["baseline"]
+closer = b["J_total"] < p["J_total"] and b["min_clearance_m"] < p["min_clearance_m"] - 0.01
+note = c["clearance_note"]
+assert (note is not None) == closer, (note, p["J_total"], b["J_total"], p["min_clearance_m"], b["min_clearance_m"])
+if note:
+    assert "beyond r + r_safe" in note and f"clearance   {note}" in out, (note, out[-600:])
+print("clearance note:", note)
+PY
   ;;
 compare-when-rrtstar-finds-no-path)
   # --compare where RRT* gets no path: tests/data/maze-9-walls.yaml, nine

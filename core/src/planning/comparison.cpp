@@ -4,7 +4,9 @@
 #include <cmath>
 
 #include "uavplan/cost/cost_model.hpp"
+#include "uavplan/io/number_text.hpp"
 #include "uavplan/io/result_json.hpp"
+#include "uavplan/planning/planning_margin.hpp"
 
 namespace uavplan::planning {
 
@@ -76,6 +78,21 @@ nlohmann::json side(const PlanResult& r) {
 
 }  // namespace
 
+std::optional<std::string> clearance_note(const mission::Mission& mission, const Comparison& c) {
+  const auto& plan = c.planned.cost;
+  const auto& base = c.baseline.cost;
+  if (!baseline_found(c) || !(base.J_total < plan.J_total) || !std::isfinite(base.min_clearance_m) ||
+      !(base.min_clearance_m < plan.min_clearance_m - 0.01))
+    return std::nullopt;
+  const auto metres = [](double v) { return io::number_text(std::round(v * 100) / 100) + " m"; };
+  const double margin = c.planned.margin_dropped ? 0.0 : planning_margin_m(mission);
+  std::string note = c.baseline.algorithm + "'s lower J_total comes with less room: it passes " +
+                     metres(base.min_clearance_m) + " beyond r + r_safe, the plan " + metres(plan.min_clearance_m);
+  if (margin > 0)
+    note += " (the plan keeps a " + metres(margin) + " planning margin, " + c.baseline.algorithm + " none)";
+  return note;
+}
+
 nlohmann::json comparison_to_json(const mission::Mission& mission, const Comparison& c) {
   const double a = c.planned.cost.J_total, b = c.baseline.cost.J_total;
   nlohmann::json j;
@@ -90,6 +107,8 @@ nlohmann::json comparison_to_json(const mission::Mission& mission, const Compari
       a < b ? nlohmann::json(c.planned.algorithm) : (b < a ? nlohmann::json(c.baseline.algorithm) : nlohmann::json());
   j["J_total_ratio_baseline_to_planned"] =
       std::isfinite(a) && std::isfinite(b) && a > 0 ? nlohmann::json(b / a) : nlohmann::json();
+  const auto note = clearance_note(mission, c);
+  j["clearance_note"] = note ? nlohmann::json(*note) : nlohmann::json();
   if (c.energy_ignored) {
     j["energy_ignored"] = side(*c.energy_ignored);
     const double saving = energy_saving_percent(c);

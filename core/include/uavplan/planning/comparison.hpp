@@ -2,6 +2,8 @@
 // A plan against the RRT* baseline at equal wall time: what the comparator
 // service and `uavplan plan --compare` report.
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "uavplan/planning/planner.hpp"
 
@@ -47,11 +49,17 @@ void forget_unfound_path(PlanResult& result);
 Comparison compare_with_rrtstar(const mission::Mission& mission, const PlanResult& planned, double budget_s,
                                 const optim::Termination& termination = {});
 
+/// When the baseline's lower J_total comes with less clearance than the
+/// plan keeps: the sentence that says so (the terminal and comparison.json
+/// both print it); nullopt otherwise. A lower J alone reads as a better
+/// path where it may only pass closer to the trees (issue 31).
+std::optional<std::string> clearance_note(const mission::Mission& mission, const Comparison& comparison);
+
 /// comparison.json: both planners' J_total, length_m, energy_J, feasible,
 /// collision_free, min clearance, planning time and (RRT*) time to first
 /// solution, and per side whether it found a path (`found`); which has the
-/// lower J_total, and by how much; the energy-ignored plan and the energy
-/// saving when there is one.
+/// lower J_total, and by how much (with clearance_note); the energy-ignored
+/// plan and the energy saving when there is one.
 nlohmann::json comparison_to_json(const mission::Mission& mission, const Comparison& comparison);
 
 }  // namespace uavplan::planning
