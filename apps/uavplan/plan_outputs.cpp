@@ -169,6 +169,7 @@ void print_comparison(const mission::Mission& m, const planning::Comparison& c) 
   std::vector<const planning::PlanResult*> sides{&c.planned};
   if (c.energy_ignored) sides.push_back(&*c.energy_ignored);
   sides.push_back(&c.baseline);
+  if (c.baseline_with_margin) sides.push_back(&*c.baseline_with_margin);
   const auto row = [&](const char* name, auto&& cell) {
     std::printf("  %-20s", name);
     for (const auto* r : sides) std::printf(" %15s", cell(*r).c_str());
@@ -183,7 +184,12 @@ void print_comparison(const mission::Mission& m, const planning::Comparison& c) 
   const auto yes = [](bool v) { return std::string(v ? "yes" : "NO"); };
   std::printf("\ncomparison  RRT* with a %.3f s budget, seed %llu\n", c.budget_s,
               static_cast<unsigned long long>(c.planned.seed));
-  row("", [&](const auto& r) { return &r == &*c.energy_ignored ? std::string("energy-ignored") : r.algorithm; });
+  row("", [&](const auto& r) {
+    if (c.energy_ignored && &r == &*c.energy_ignored) return std::string("energy-ignored");
+    if (c.baseline_with_margin && &r == &*c.baseline_with_margin)
+      return r.algorithm + " +" + fixed(c.margin_m, 1) + " m";  // in the trees widened by the plan's margin
+    return r.algorithm;
+  });
   row("J_total", [&](const auto& r) { return fixed(r.cost.J_total, 4); });
   row("length_m", [&](const auto& r) { return fixed(r.cost.length_m, 2); });
   row("energy_J", [&](const auto& r) { return fixed(r.cost.energy_J, 0); });

@@ -107,7 +107,10 @@ std::optional<planning::Comparison> await_comparison(dds::PoolClient& client, co
                  str(report->message()).c_str());
     return std::nullopt;
   }
-  planning::Comparison c{planned, dds::plan_result_from_figures(report->baseline()), report->budget_s(), std::nullopt};
+  planning::Comparison c;
+  c.planned = planned;
+  c.baseline = dds::plan_result_from_figures(report->baseline());
+  c.budget_s = report->budget_s();
   c.baseline.seed = report->seed();
   c.baseline.energy_ignored = planned.energy_ignored;
   // RRT* found none: nothing to re-check. (A comparator that sends the
@@ -120,6 +123,22 @@ std::optional<planning::Comparison> await_comparison(dds::PoolClient& client, co
   if (!landed.disagreement.empty()) {
     say_it_does_not_hold("comparison: the baseline", str(report->comparator_id()), "", landed.disagreement);
     return std::nullopt;
+  }
+  // RRT* in the trees widened by the plan's margin: scored in the real
+  // world, so re-checked there like the other side.
+  c.margin_m = std::isfinite(report->margin_m()) ? std::max(0.0, report->margin_m()) : 0.0;
+  if (c.margin_m > 0) {
+    planning::PlanResult wide = dds::plan_result_from_figures(report->baseline_with_margin());
+    wide.seed = report->seed();
+    wide.energy_ignored = planned.energy_ignored;
+    if (!planning::sampler_found(wide)) {
+      planning::forget_unfound_path(wide);
+    } else if (const auto again = planning::recheck_landed(m, wide); !again.disagreement.empty()) {
+      say_it_does_not_hold("comparison: the baseline with the margin", str(report->comparator_id()), "",
+                           again.disagreement);
+      return std::nullopt;
+    }
+    c.baseline_with_margin = std::move(wide);
   }
   return c;
 }

@@ -160,6 +160,8 @@ void Comparator::compare(const Job& job, const msg::WorldData& world, const opti
     out.budget_s(budget);
     out.pool(dds::figures_to_msg(c.planned));
     out.baseline(dds::figures_to_msg(c.baseline));
+    out.margin_m(c.margin_m);
+    if (c.baseline_with_margin) out.baseline_with_margin(dds::figures_to_msg(*c.baseline_with_margin));
     if (planning::baseline_found(c))
       spdlog::info("request {}: {} J_total {:.3f} in {:.3f} s, rrtstar J_total {:.3f} (first solution {:.3f} s)",
                    str(r.request_id()), c.planned.algorithm, c.planned.cost.J_total, c.planned.wall_time_s,

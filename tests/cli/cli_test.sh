@@ -45,6 +45,16 @@ plan-compare-writes-comparison)
   [ "$(json "$c" "abs(d['energy_saving_percent'] - 100 * (1 - d['planned']['energy_J'] / d['energy_ignored']['energy_J'])) < 1e-9")" = True ] ||
     fail "energy saving"
   grep -q "^energy      the plan uses" "$work/out" || fail "no energy line"
+  # Issue 29: RRT* also plans in the trees widened by the margin the plan kept, scored in the real world.
+  python3 - "$c" "$work/out" <<'PY'
+import json, re, sys
+c, out = json.load(open(sys.argv[1])), open(sys.argv[2]).read()
+w, b = c["baseline_with_margin"], c["baseline"]
+assert 0 < c["margin_m"] <= 1 and w and w["found"] and w["feasible"], (c["margin_m"], w)
+assert w["min_clearance_m"] > b["min_clearance_m"], ("no more room with the margin", w["min_clearance_m"], b["min_clearance_m"])
+assert re.search(r"^  +rrtstar \+1\.0 m", out, re.M) or " rrtstar +" in out, out[-800:]
+print(f"RRT* {b['J_total']:.3f} at {b['min_clearance_m']:.2f} m; with the margin {w['J_total']:.3f} at {w['min_clearance_m']:.2f} m")
+PY
   # Issue 31: a lower J for RRT* says when it comes with less clearance than the plan keeps.
   python3 - "$c" "$work/out" <<'PY'
 import json, sys
@@ -107,7 +117,11 @@ assert b["feasible"] is False and b["collision_free"] is False and b["flyable"] 
 assert c["planned"]["feasible"] is True and c["lower_cost"] == "gepso", (c["planned"]["feasible"], c["lower_cost"])
 assert c["J_total_ratio_baseline_to_planned"] is None, c["J_total_ratio_baseline_to_planned"]
 rows = {l.split()[0]: l.split()[1:] for l in summary.splitlines() if l.startswith("  ") and l.split()}
-assert rows["feasible"] == ["yes", "yes", "NO"] and rows["first"][-1] == "-", (rows["feasible"], rows["first"])
+# With the margin the plan kept RRT* plans again in the wider trees (a fourth column): no path either.
+w = c["baseline_with_margin"]
+assert w is None or (w["found"] is False and w["J_total"] is None and w["waypoints_enu"] == []), w
+want = ["yes", "yes", "NO"] + (["NO"] if w else [])
+assert rows["feasible"] == want and rows["first"][-1] == "-", (rows["feasible"], rows["first"])
 assert rows["J_total"][-1] == rows["length_m"][-1] == rows["energy_J"][-1] == "-", (rows["J_total"], rows["length_m"])
 print(f"RRT* found no path in {c['budget_s'] * 1000:.1f} ms; the plan threads all 9 gaps, {r['length_m']:.2f} m")
 PY

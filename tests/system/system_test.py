@@ -85,6 +85,12 @@ def comparator_end_to_end(s):
     check(b["waypoints_enu"][0] == r["waypoints_enu"][0] and b["waypoints_enu"][-1] == r["waypoints_enu"][-1],
           "RRT* did not plan from the same start to the same goal")
     check(c["seed"] == 4 and c["lower_cost"] in ("gepso", "rrtstar"), f"seed or winner: {c}")
+    # Issue 29: RRT* again in the trees widened by the margin the plan kept, scored in the real world and
+    # re-checked where it landed (rule 4).
+    w = c["baseline_with_margin"]
+    check(c["margin_m"] > 0 and w is not None and w["found"] and w["collision_free"], f"RRT* with the margin: {c}")
+    check(w["min_clearance_m"] > b["min_clearance_m"], f"the margin kept no more room: {w} vs {b}")
+    check(re.search(r"rrtstar \+[\d.]+ m", out.stdout), f"no column for RRT* with the margin: {out.stdout}")
     e = c["energy_ignored"]  # the same request, energy-ignored, through the pool
     check(e["feasible"] is not None and isinstance(c["energy_saving_percent"], float), f"energy-ignored side: {e}")
     print(f"gepso {c['planned']['J_total']:.3f} vs rrtstar {b['J_total']:.3f} at {c['budget_s']:.3f} s", flush=True)

@@ -23,14 +23,28 @@ Comparison compare_with_rrtstar(const mission::Mission& mission, const PlanResul
   m.planner.algorithm = kRrtStar;
   m.planner.seed = planned.seed;
   m.planner.params = {{"budget_s", budget_s}};
-  Comparison c{planned, plan_mission(m, {planned.energy_ignored}, termination), budget_s, std::nullopt};
+  Comparison c;
+  c.planned = planned;
+  c.baseline = plan_mission(m, {planned.energy_ignored}, termination);
+  c.budget_s = budget_s;
   if (!baseline_found(c)) forget_unfound_path(c.baseline);
+  // The margin the plan kept (the same choice planning made: deterministic), unless it planned again without.
+  c.margin_m = planned.margin_dropped ? 0.0 : searched_mission(mission, false).margin_m;
+  if (c.margin_m > 0 && !termination.canceled()) {
+    PlanResult wide = plan_mission(widened_mission(m, c.margin_m), {planned.energy_ignored}, termination);
+    if (sampler_found(wide))
+      wide.cost = cost::CostModel(mission, planned.energy_ignored ? 0.0 : mission.weights.energy)
+                      .breakdown(wide.path, wide.speeds);
+    else
+      forget_unfound_path(wide);
+    c.baseline_with_margin = std::move(wide);
+  }
   return c;
 }
 
-bool baseline_found(const Comparison& c) {
-  return c.baseline.time_to_first_solution_s >= 0 && c.baseline.path.size() >= 2;
-}
+bool sampler_found(const PlanResult& r) { return r.time_to_first_solution_s >= 0 && r.path.size() >= 2; }
+
+bool baseline_found(const Comparison& c) { return sampler_found(c.baseline); }
 
 void forget_unfound_path(PlanResult& result) {
   cost::CostBreakdown none;  // every check false
@@ -78,18 +92,21 @@ nlohmann::json side(const PlanResult& r) {
 
 }  // namespace
 
-std::optional<std::string> clearance_note(const mission::Mission& mission, const Comparison& c) {
+std::optional<std::string> clearance_note(const mission::Mission&, const Comparison& c) {
   const auto& plan = c.planned.cost;
   const auto& base = c.baseline.cost;
   if (!baseline_found(c) || !(base.J_total < plan.J_total) || !std::isfinite(base.min_clearance_m) ||
       !(base.min_clearance_m < plan.min_clearance_m - 0.01))
     return std::nullopt;
   const auto metres = [](double v) { return io::number_text(std::round(v * 100) / 100) + " m"; };
-  const double margin = c.planned.margin_dropped ? 0.0 : planning_margin_m(mission);
+  const double margin = c.margin_m;
   std::string note = c.baseline.algorithm + "'s lower J_total comes with less room: it passes " +
                      metres(base.min_clearance_m) + " beyond r + r_safe, the plan " + metres(plan.min_clearance_m);
   if (margin > 0)
     note += " (the plan keeps a " + metres(margin) + " planning margin, " + c.baseline.algorithm + " none)";
+  if (c.baseline_with_margin && sampler_found(*c.baseline_with_margin))
+    note += "; with the same margin " + c.baseline.algorithm + " reaches J_total " +
+            io::number_text(std::round(c.baseline_with_margin->cost.J_total * 1000) / 1000);
   return note;
 }
 
@@ -107,6 +124,8 @@ nlohmann::json comparison_to_json(const mission::Mission& mission, const Compari
       a < b ? nlohmann::json(c.planned.algorithm) : (b < a ? nlohmann::json(c.baseline.algorithm) : nlohmann::json());
   j["J_total_ratio_baseline_to_planned"] =
       std::isfinite(a) && std::isfinite(b) && a > 0 ? nlohmann::json(b / a) : nlohmann::json();
+  j["margin_m"] = c.margin_m;
+  j["baseline_with_margin"] = c.baseline_with_margin ? side(*c.baseline_with_margin) : nlohmann::json();
   const auto note = clearance_note(mission, c);
   j["clearance_note"] = note ? nlohmann::json(*note) : nlohmann::json();
   if (c.energy_ignored) {

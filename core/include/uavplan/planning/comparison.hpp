@@ -16,6 +16,12 @@ struct Comparison {
   /// The same planner, settings and seed as `planned` with p_energy = 0,
   /// when `planned` is energy-aware: the paper's energy comparison.
   std::optional<PlanResult> energy_ignored;
+  /// The planning margin `planned` kept (planning_margin.hpp); 0: none.
+  double margin_m = 0;
+  /// RRT* again, at the same budget, in the world the plan searched (the
+  /// trees wider by margin_m) and scored in the real one: like for like in
+  /// clearance (issue 29). Only where margin_m > 0.
+  std::optional<PlanResult> baseline_with_margin;
 };
 
 /// Plans `mission` as `planned` was, but with p_energy = 0, and scores the
@@ -35,6 +41,7 @@ double baseline_budget(const mission::Mission& mission, const PlanResult& planne
 
 /// Whether RRT* found a path in its budget: a first solution, and a path.
 bool baseline_found(const Comparison& comparison);
+bool sampler_found(const PlanResult& result);
 
 /// `result` as a planner that found no path: no path and no speeds,
 /// J_total infinite (so that any plan costs less), every other figure NaN
@@ -44,8 +51,10 @@ bool baseline_found(const Comparison& comparison);
 void forget_unfound_path(PlanResult& result);
 
 /// Runs RRT* on `mission` for `budget_s` with `planned`'s seed and energy
-/// weighting, so that the two differ only in the planner. When RRT* finds
-/// no path the baseline has none (forget_unfound_path).
+/// weighting, so that the two differ only in the planner; and where the
+/// plan kept a planning margin, once more with the trees wider by it
+/// (baseline_with_margin). When RRT* finds no path a side has none
+/// (forget_unfound_path).
 Comparison compare_with_rrtstar(const mission::Mission& mission, const PlanResult& planned, double budget_s,
                                 const optim::Termination& termination = {});
 
