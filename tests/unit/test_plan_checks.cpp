@@ -22,6 +22,7 @@
 #include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/presets.hpp"
 #include "uavplan/planning/reference_routes.hpp"
+#include "uavplan/planning/selection.hpp"
 #include "uavplan/planning/swarm_plan.hpp"
 #include "uavplan/planning/waypoint_acceptance.hpp"
 
@@ -252,3 +253,34 @@ TEST(SwarmPlan, TheMarginFallbackIsOneRule) {
 // the routes within their share of it, `auto` following the route past 64
 // waypoints, the search given the rest, and the file flyable. (The full
 // size is bench/bench_planning.cpp's plan_corridor.)
+
+TEST(DropNeedlessWaypoints, AZigZagInTheOpenLosesTheWaypointsArduCopterSlowsAt) {
+  auto m = orchard();
+  m.world.obstacles.clear();  // an open field: the straight line is flyable
+  m.planner.params["prune_waypoints"] = 1;
+  const cost::CostModel cost(m);
+  // A zig-zag of 1.5 m either side of the straight line: each corner a slow-down, none needed.
+  const Vec3 along = m.goal - m.start, across = Vec3(-along.y(), along.x(), 0).normalized();
+  Path line{m.start};
+  for (int k = 1; k <= 3; ++k) line.push_back(m.start + along * (k / 4.0) + across * (k % 2 ? 1.5 : -1.5));
+  line.push_back(m.goal);
+  const auto before = planning::score_island_best(cost, 0, line);
+  ASSERT_TRUE(before.cost.flyable);
+  const auto after = planning::drop_needless_waypoints(m, cost, before);
+  EXPECT_EQ(after.path.size(), 2u);
+  EXPECT_LT(after.cost.J_total, before.cost.J_total);
+  EXPECT_LT(after.cost.flight_time_s, before.cost.flight_time_s);  // no slowing down at each one
+  m.planner.params["prune_waypoints"] = 0;
+  EXPECT_EQ(planning::drop_needless_waypoints(m, cost, before).path.size(), line.size());
+}
+
+TEST(DropNeedlessWaypoints, KeepsTheWaypointsThatKeepTheMarginFromTheTrees) {
+  auto m = orchard();
+  const auto r = planning::plan_mission(m, {}, {});
+  ASSERT_TRUE(r.cost.flyable);
+  const cost::CostModel cost(m);
+  const auto pruned = planning::drop_needless_waypoints(m, cost, planning::score_island_best(cost, 0, r.path));
+  EXPECT_TRUE(pruned.cost.flyable);
+  EXPECT_GE(pruned.cost.min_clearance_m, std::min(r.cost.min_clearance_m, planning::planning_margin_m(m)));
+  EXPECT_GT(pruned.path.size(), 2u);  // the straight line runs through a tree in every row
+}

@@ -14,7 +14,9 @@ const std::vector<Preset>& presets() {
   // straight line, vrand_decay damps GEPSO's random-velocity term so that
   // the swarm can settle; margin keeps vehicle.warn_clearance_m beyond
   // r + r_safe where the map allows it (planning_margin.hpp); refine_evals
-  // polishes each island's best by compass search (the slalom: 1.0101 -> 1.0083).
+  // polishes each island's best by compass search (the slalom: 1.0101 -> 1.0083);
+  // prune_waypoints drops the waypoints the flight does not need (ArduCopter
+  // slows at each: selection.hpp).
   static const std::vector<Preset> all{
       {kDefaultPreset,
        "gepso",
@@ -23,7 +25,8 @@ const std::vector<Preset>& presets() {
         {"vrand_decay", 1},
         {"repair_band", 1},
         {"margin", 1},
-        {"refine_evals", 1500}},
+        {"refine_evals", 1500},
+        {"prune_waypoints", 1}},
        "GEPSO seeded with the reference routes of the tangent visibility graph, the rest of the swarm around "
        "the straight line, v_rand damped: the best configuration measured"},
       {"paper", "gepso", {}, "the paper's GEPSO exactly: Table 1, box-uniform initialisation"}};

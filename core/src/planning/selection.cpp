@@ -1,9 +1,11 @@
 #include "uavplan/planning/selection.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <tuple>
 
 #include "uavplan/planning/flight_repair.hpp"
+#include "uavplan/planning/planning_margin.hpp"
 #include "uavplan/planning/speed_choice.hpp"
 #include "uavplan/planning/waypoint_acceptance.hpp"
 
@@ -29,12 +31,46 @@ ScoredPath as_flown(const mission::Mission& mission, const cost::CostModel& cost
   return ways[select_best(ways)];
 }
 
+ScoredPath drop_needless_waypoints(const mission::Mission& mission, const cost::CostModel& cost, ScoredPath best) {
+  const auto it = mission.planner.params.find("prune_waypoints");
+  if (it == mission.planner.params.end() || it->second == 0 || !best.cost.flyable) return best;
+  // Never closer to the trees than the path is, or than the margin asked for where the path keeps more.
+  const double floor_m = std::min(best.cost.min_clearance_m, planning_margin_m(mission));
+  for (std::size_t round = 0; best.path.size() > 2 && round < kMaxPrunedWaypoints; ++round) {
+    // The removals the optimiser's own objective says are cheaper, cheapest first; the first that
+    // passes every check, with as much room, in the full flight model is taken.
+    std::vector<std::pair<double, std::size_t>> cheaper;
+    const double now = cost.objective(best.path.data(), best.path.size());
+    for (std::size_t i = 1; i + 1 < best.path.size(); ++i) {
+      Path p = best.path;
+      p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));
+      if (const double j = cost.objective(p.data(), p.size()); j < now) cheaper.emplace_back(j, i);
+    }
+    std::sort(cheaper.begin(), cheaper.end());
+    bool dropped = false;
+    for (const auto& [j, i] : cheaper) {
+      Path p = best.path;
+      p.erase(p.begin() + static_cast<std::ptrdiff_t>(i));
+      ScoredPath c = score_island_best(cost, best.island, std::move(p));
+      if (c.cost.flyable && c.cost.min_clearance_m >= floor_m && c.cost.J_total < best.cost.J_total) {
+        c.merged_waypoints = best.merged_waypoints;
+        best = std::move(c);
+        dropped = true;
+        break;
+      }
+    }
+    if (!dropped) break;
+  }
+  return best;
+}
+
 ScoredPath finish_plan(const mission::Mission& mission, const cost::CostModel& cost,
                        const std::vector<ScoredPath>& islands) {
   std::vector<ScoredPath> flown;
   flown.reserve(islands.size());
   for (const auto& s : islands) flown.push_back(as_flown(mission, cost, s));
-  ScoredPath best = repair_for_flight(mission, cost, flown[select_best(flown)]);
+  ScoredPath best = drop_needless_waypoints(mission, cost, flown[select_best(flown)]);
+  best = repair_for_flight(mission, cost, std::move(best));
   if (!best.speeds.empty()) {
     best.speeds = optimise_speeds(cost, best.path, best.speeds);
     best.cost = cost.breakdown(best.path, best.speeds);

@@ -31,8 +31,19 @@ std::size_t select_best(const std::vector<ScoredPath>& paths);
 /// select_best prefers; `s` itself when nothing is merged.
 ScoredPath as_flown(const mission::Mission& mission, const cost::CostModel& cost, const ScoredPath& s);
 
+/// At most this many waypoints drop_needless_waypoints removes from one path.
+inline constexpr std::size_t kMaxPrunedWaypoints = 64;
+
+/// `best` without the waypoints it does not need, with the planner option
+/// `prune_waypoints` (the default preset): ArduCopter slows at every
+/// waypoint (cost-model.md 4f), so a waypoint whose removal lowers J_total
+/// while the path stays flyable, and no closer to the trees than it is (or
+/// than the planning margin, where it keeps more), goes; one at a time, the
+/// cheapest first, until none does. `best` unchanged otherwise.
+ScoredPath drop_needless_waypoints(const mission::Mission& mission, const cost::CostModel& cost, ScoredPath best);
+
 /// The result of a plan from its islands' scored bests: each as flown, the best of them,
-/// its band repaired where the mission asks for it (flight_repair.hpp), and
+/// needless waypoints dropped, its band repaired where the mission asks for it (flight_repair.hpp), and
 /// its speeds optimised (speed_choice.hpp). The same steps in this process
 /// and in the energy estimator, so that both give the same answer.
 ScoredPath finish_plan(const mission::Mission& mission, const cost::CostModel& cost,
