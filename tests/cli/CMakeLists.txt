@@ -1,14 +1,20 @@
-# Command-line tests: real runs of the uavplan binary.
-foreach(case plan-writes-outputs plan-compare-writes-comparison plan-enu-has-no-waypoints-file plan-terrain-grid plan-infeasible-exits-3
-             bad-input-exits-2-and-keeps-output evaluate-matches-the-spec
-             bench-writes-every-file unflyable-writes-no-vehicle-file no-code-from-data hostile-files
-             gcs-formats-read-back field-data-in top-view-labels speed-hint-stops-within-the-margin report-renders launch-takes-a-preset plot-failure-is-said cli-surface
-             flown-corner-is-checked acceptance-radius optimum-bounds-a-concave-field hostile-geodata terrain-grid-duplicate-keys enu-origin-vehicle-files
-             compare-when-rrtstar-finds-no-path)
-  add_test(NAME cli.${case}
-           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:uavplan> ${CMAKE_SOURCE_DIR}/examples
-                   ${CMAKE_SOURCE_DIR}/tests/data ${case})
-endforeach()
+# Command-line tests: real runs of the uavplan binary; cli.<case> for each
+# case of one of the scripts (each takes UAVPLAN EXAMPLES DATA CASE).
+function(uavplan_cli_cases script)
+  foreach(case ${ARGN})
+    add_test(NAME cli.${case}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${script} $<TARGET_FILE:uavplan> ${CMAKE_SOURCE_DIR}/examples
+                     ${CMAKE_SOURCE_DIR}/tests/data ${case})
+  endforeach()
+endfunction()
+uavplan_cli_cases(cli_test.sh plan-writes-outputs plan-enu-has-no-waypoints-file plan-terrain-grid plan-infeasible-exits-3
+                  bad-input-exits-2-and-keeps-output evaluate-matches-the-spec bench-writes-every-file
+                  unflyable-writes-no-vehicle-file gcs-formats-read-back field-data-in launch-takes-a-preset cli-surface
+                  flown-corner-is-checked acceptance-radius optimum-bounds-a-concave-field terrain-grid-duplicate-keys
+                  enu-origin-vehicle-files)
+uavplan_cli_cases(compare_test.sh plan-compare-writes-comparison compare-when-rrtstar-finds-no-path)
+uavplan_cli_cases(report_test.sh top-view-labels speed-hint-stops-within-the-margin report-renders plot-failure-is-said)
+uavplan_cli_cases(hostile_test.sh no-code-from-data hostile-files hostile-geodata)
 
 # Field data as GIS tools write it, vehicle files as ArduCopter flies them,
 # outputs that stay one set (issue 28).

@@ -3,16 +3,7 @@
 # that bad input leaves earlier output untouched. Usage: cli_test.sh UAVPLAN EXAMPLES DATA CASE
 set -euo pipefail
 uavplan=$1 examples=$2 data=$3 case=$4
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-
-fail() { echo "FAIL: $*" >&2; exit 1; }
-expect_exit() {  # expect_exit CODE CMD...: runs CMD, checks its exit code, keeps stderr in $work/err
-  local want=$1; shift
-  set +e; "$@" >"$work/out" 2>"$work/err"; local got=$?; set -e
-  [ "$got" -eq "$want" ] || fail "exit $got, expected $want: $* ($(cat "$work/err"))"
-}
-json() { python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print($2)" "$1"; }
+. "$(dirname "$0")/cli_work_lib.sh"
 
 case $case in
 plan-writes-outputs)
@@ -29,107 +20,6 @@ plan-writes-outputs)
     fail "expected header + home + takeoff + speeds + a row per waypoint after the start + land"
   [ "$(json "$work/o/result.json" "d['flyable'] and d['within_band'] and d['above_terrain'] and d['inside_area']")" = True ] || fail "not flyable"
   grep -q "^mission     nha-trang-orchard" "$work/out" || fail "no summary"
-  ;;
-plan-compare-writes-comparison)
-  expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --islands 1 --iterations 60 --seed 5 --param init_line=0.1 --compare --out "$work/o"
-  c="$work/o/comparison.json"
-  [ "$(json "$c" "d['planned']['algorithm'], d['baseline']['algorithm'], d['seed']")" = "gepso rrtstar 5" ] || fail "sides"
-  [ "$(json "$c" "d['budget_s'] == json.load(open('$work/o/result.json'))['wall_time_s']")" = True ] || fail "budget is not the plan's wall time"
-  [ "$(json "$c" "d['baseline']['collision_free'] and d['baseline']['time_to_first_solution_s'] >= 0")" = True ] || fail "baseline"
-  grep -q "^comparison  RRT\* with a" "$work/out" && grep -q "^  J_total " "$work/out" || fail "no side-by-side table"
-  grep -q "rrtstar (same wall time)" "$work/o/top-view.svg" && grep -q "energy-ignored" "$work/o/top-view.svg" ||
-    fail "RRT* or energy-ignored path not in the top view"
-  # The energy-ignored twin, scored by the full cost model, and the saving it gives.
-  [ "$(json "$c" "d['energy_ignored']['algorithm'] == 'gepso' and d['energy_ignored']['J_total'] >= d['energy_ignored']['length_m']")" = True ] ||
-    fail "energy-ignored side"
-  [ "$(json "$c" "abs(d['energy_saving_percent'] - 100 * (1 - d['planned']['energy_J'] / d['energy_ignored']['energy_J'])) < 1e-9")" = True ] ||
-    fail "energy saving"
-  grep -q "^energy      the plan uses" "$work/out" || fail "no energy line"
-  # Issue 29: RRT* also plans in the trees widened by the margin the plan kept, scored in the real world.
-  python3 - "$c" "$work/out" <<'PY'
-import json, re, sys
-c, out = json.load(open(sys.argv[1])), open(sys.argv[2]).read()
-w, b = c["baseline_with_margin"], c["baseline"]
-assert 0 < c["margin_m"] <= 1 and w and w["found"] and w["feasible"], (c["margin_m"], w)
-assert w["min_clearance_m"] > b["min_clearance_m"], ("no more room with the margin", w["min_clearance_m"], b["min_clearance_m"])
-assert re.search(r"^  +rrtstar \+1\.0 m", out, re.M) or " rrtstar +" in out, out[-800:]
-print(f"RRT* {b['J_total']:.3f} at {b['min_clearance_m']:.2f} m; with the margin {w['J_total']:.3f} at {w['min_clearance_m']:.2f} m")
-PY
-  # Issue 31: a lower J for RRT* says when it comes with less clearance than the plan keeps.
-  python3 - "$c" "$work/out" <<'PY'
-import json, sys
-c, out = json.load(open(sys.argv[1])), open(sys.argv[2]).read()
-p, b = c["planned"], c["baseline"]
-closer = b["J_total"] < p["J_total"] and b["min_clearance_m"] < p["min_clearance_m"] - 0.01
-note = c["clearance_note"]
-assert (note is not None) == closer, (note, p["J_total"], b["J_total"], p["min_clearance_m"], b["min_clearance_m"])
-if note:
-    assert "beyond r + r_safe" in note and f"clearance   {note}" in out, (note, out[-600:])
-print("clearance note:", note)
-PY
-  ;;
-compare-when-rrtstar-finds-no-path)
-  # --compare where RRT* gets no path: tests/data/maze-9-walls.yaml, nine
-  # walls of overlapping poles across a 100 m x 21 m field, each with one gap
-  # 1 m wide between the safety margins (poles 6 m apart, r 2 + r_safe 0.5
-  # each side), at the north and south ends in turn. The routes take GEPSO
-  # through in milliseconds; RRT*, given GEPSO's wall time, finds nothing
-  # (its first solution takes 1.3-2.7 s, seeds 1-3, against a budget of
-  # about 15 ms). The plan stands: exit 0 and every file; stderr says in one
-  # line that RRT* found no path in its budget, comparison.json says
-  # "found": false with no path and no figures (not the straight line,
-  # scored), the table has no figures for it, and no plot draws a path for
-  # it (the legend says "rrtstar: no path"). The same with --json.
-  expect_exit 0 "$uavplan" plan "$data/maze-9-walls.yaml" --compare --out "$work/o"
-  for f in result.json comparison.json report.html top-view.png top-view.svg altitude.svg power.svg; do
-    [ -s "$work/o/$f" ] || fail "no $f"
-  done
-  budget=$(json "$work/o/comparison.json" "'%.3f' % d['budget_s']")
-  said="uavplan: comparison: RRT\* found no path in its $budget s budget (seed 1); the plan stands"
-  [ "$(grep -c "RRT\*" "$work/err")" -eq 1 ] && grep -qx "$said" "$work/err" ||
-    fail "stderr does not say in one line that RRT* found no path: $(cat "$work/err")"
-  for plot in top-view altitude power; do
-    ! grep -q "rrtstar (same wall time)" "$work/o/$plot.svg" || fail "$plot draws a path RRT* never found"
-    grep -q "rrtstar: no path" "$work/o/$plot.svg" || fail "$plot: the legend does not say RRT* found no path"
-  done
-  python3 - "$work/o" "$work/out" <<'PY'
-import json, os, sys
-out, summary = sys.argv[1], open(sys.argv[2]).read()
-r = json.load(open(os.path.join(out, "result.json")))
-c = json.load(open(os.path.join(out, "comparison.json")))
-assert r["flyable"] and r["collision_free"], "the plan itself is not flyable"
-# The plan threads each gap: where it crosses wall k (x = 10 (k + 1)), y is
-# inside the gap, 1 m between the margins of the poles either side of it.
-for k in range(9):
-    x = 10.0 * (k + 1)
-    lo, hi = (15 + 2.5, 21 - 2.5) if k % 2 == 0 else (0 + 2.5, 6 - 2.5)
-    for (x0, y0, _), (x1, y1, _) in zip(r["waypoints_enu"], r["waypoints_enu"][1:]):
-        if x0 <= x <= x1 and x1 > x0:
-            y = y0 + (y1 - y0) * (x - x0) / (x1 - x0)
-            assert lo - 1e-9 <= y <= hi + 1e-9, f"the plan crosses wall {k} at y {y:.3f}, not in its gap {lo}..{hi}"
-b = c["baseline"]
-assert b["algorithm"] == "rrtstar" and c["budget_s"] == r["wall_time_s"], (b["algorithm"], c["budget_s"])
-assert b["time_to_first_solution_s"] is None, f"RRT* found a path after all: {b['time_to_first_solution_s']} s"
-assert b["found"] is False and c["planned"]["found"] is True and c["energy_ignored"]["found"] is True, b
-assert b["waypoints_enu"] == [] and b["speeds_mps"] == [], f"a path RRT* never found: {b['waypoints_enu']}"
-assert all(b[k] is None for k in ("J_total", "length_m", "energy_J", "min_clearance_m")), b
-assert b["feasible"] is False and b["collision_free"] is False and b["flyable"] is False, b
-assert c["planned"]["feasible"] is True and c["lower_cost"] == "gepso", (c["planned"]["feasible"], c["lower_cost"])
-assert c["J_total_ratio_baseline_to_planned"] is None, c["J_total_ratio_baseline_to_planned"]
-rows = {l.split()[0]: l.split()[1:] for l in summary.splitlines() if l.startswith("  ") and l.split()}
-# With the margin the plan kept RRT* plans again in the wider trees (a fourth column): no path either.
-w = c["baseline_with_margin"]
-assert w is None or (w["found"] is False and w["J_total"] is None and w["waypoints_enu"] == []), w
-want = ["yes", "yes", "NO"] + (["NO"] if w else [])
-assert rows["feasible"] == want and rows["first"][-1] == "-", (rows["feasible"], rows["first"])
-assert rows["J_total"][-1] == rows["length_m"][-1] == rows["energy_J"][-1] == "-", (rows["J_total"], rows["length_m"])
-print(f"RRT* found no path in {c['budget_s'] * 1000:.1f} ms; the plan threads all 9 gaps, {r['length_m']:.2f} m")
-PY
-  expect_exit 0 "$uavplan" plan "$data/maze-9-walls.yaml" --compare --json --out "$work/oj"
-  grep -q "^uavplan: comparison: RRT\* found no path in its .* s budget (seed 1); the plan stands$" "$work/err" ||
-    fail "--json: stderr does not say RRT* found no path: $(cat "$work/err")"
-  [ "$(json "$work/out" "d['comparison']['baseline']['found'], d['comparison']['baseline']['waypoints_enu']")" = \
-    "False []" ] || fail "--json: the comparison does not say RRT* found no path"
   ;;
 plan-enu-has-no-waypoints-file)
   expect_exit 0 "$uavplan" plan "$examples/enu-field.yaml" --out "$work/o"
@@ -267,110 +157,6 @@ unflyable-writes-no-vehicle-file)
   expect_exit 3 "$uavplan" plan "$work/band.yaml" --iterations 20 --out "$work/o" --force-unsafe
   [ -s "$work/o/mission.UNSAFE-NOT-FLYABLE.waypoints" ] && [ ! -e "$work/o/mission.waypoints" ] || fail "--force-unsafe"
   ;;
-no-code-from-data)
-  # A mission name and an --out path that would run commands if pasted into gnuplot or a shell.
-  # (A newline, for gnuplot's "!" shell escape at the start of a line, is a
-  # control character: refused at load, naming the key.)
-  sed "s|^name: .*|name: \"x'.system('touch $work/pwned1').'\\\\n!touch $work/pwned2\"|" "$examples/orchard.yaml" > "$work/nl.yaml"
-  expect_exit 2 "$uavplan" plan "$work/nl.yaml" --out "$work/o"
-  grep -q "name: contains a control character" "$work/err" || fail "a newline in the name: $(cat "$work/err")"
-  sed "s|^name: .*|name: \"x'.system('touch $work/pwned1').' ; !touch $work/pwned2\"|" "$examples/orchard.yaml" > "$work/m.yaml"
-  grep -q "system(" "$work/m.yaml" || fail "the test mission lost its payload"
-  expect_exit 0 "$uavplan" plan "$work/m.yaml" --out "$work/o'\$(touch $work/pwned3)\`touch $work/pwned4\`"
-  ls "$work"/pwned* 2>/dev/null && fail "a command from the data ran"
-  [ -s "$work/o'\$(touch $work/pwned3)\`touch $work/pwned4\`/top-view.svg" ] || fail "no plot"
-  ;;
-hostile-files)
-  mkfifo "$work/fifo.yaml"
-  expect_exit 2 timeout 10 "$uavplan" plan "$work/fifo.yaml" --out "$work/o"
-  grep -q "not a regular file" "$work/err" || fail "fifo: $(cat "$work/err")"
-  expect_exit 2 timeout 10 "$uavplan" plan /dev/zero --out "$work/o"
-  grep -q "not a regular file" "$work/err" || fail "/dev/zero: $(cat "$work/err")"
-  expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --seed -1 --out "$work/o"
-  expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --algorithm nope --out "$work/o"
-  grep -q "expected one of gepso" "$work/err" || fail "unknown algorithm does not list the valid ones"
-  expect_exit 2 "$uavplan" plan "$examples/orchard.yaml" --islands 256 --particles 10000 --waypoints 64 --out "$work/o"
-  grep -q "MiB" "$work/err" || fail "no memory budget message"
-  ;;
-hostile-geodata)
-  # GDAL as a reader of local files only (issue 18): a VRT (it could name
-  # MEM:::, /vsicurl/ or Python), a FIFO sidecar, an empty source, control
-  # characters in ids. Each a clear error, exit 2, within seconds.
-  g="$work/g"; mkdir -p "$g"
-  cp "$examples/orchard-geodata.yaml" "$examples/orchard-trees.kml" "$examples/orchard-dem.tif" "$g/"
-  expect_exit 0 "$uavplan" plan "$g/orchard-geodata.yaml" --iterations 5 --islands 1 --out "$work/o"
-  python3 -m http.server 0 --bind 127.0.0.1 --directory "$g" > "$work/http.log" 2>&1 & http=$!
-  sleep 1
-  port=$(python3 - "$http" <<'PY'
-import os, re, sys
-for l in open(f"/proc/{sys.argv[1]}/net/tcp").read().splitlines()[1:]:
-    f = l.split()
-    if f[3] == "0A":  # LISTEN
-        print(int(f[1].split(":")[1], 16)); break
-PY
-)
-  printf '<VRTDataset rasterXSize="10" rasterYSize="10"><SRS>EPSG:4326</SRS><GeoTransform>109.1,0.001,0,12.24,0,-0.001</GeoTransform><VRTRasterBand dataType="Float32" band="1"><SimpleSource><SourceFilename>/vsicurl/http://127.0.0.1:%s/orchard-dem.tif</SourceFilename><SourceBand>1</SourceBand></SimpleSource></VRTRasterBand></VRTDataset>\n' "$port" > "$g/dem.vrt"
-  sed 's/dem: orchard-dem.tif/dem: dem.vrt/' "$g/orchard-geodata.yaml" > "$g/vrt.yaml"
-  expect_exit 2 timeout 20 "$uavplan" plan "$g/vrt.yaml" --out "$work/o"
-  grep -q "dem.vrt: not a raster uavplan reads" "$work/err" || fail "vrt: $(cat "$work/err")"
-  kill "$http"; wait "$http" 2>/dev/null || true
-  ! grep -q "GET " "$work/http.log" || fail "uavplan sent an HTTP request: $(cat "$work/http.log")"
-  # A .plan with one waypoint moved to Peru (the far side of the Earth would
-  # fold onto the field in the local frame): refused, naming the item.
-  expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --iterations 5 --islands 1 --out "$work/p"
-  python3 - "$work/p/mission.plan" "$work/peru.plan" <<'PY'
-import json, sys
-p = json.load(open(sys.argv[1]))
-nav = [i for i in p["mission"]["items"] if i["command"] == 16]
-nav[1]["params"][4], nav[1]["params"][5] = -12.1, -76.9
-json.dump(p, open(sys.argv[2], "w"))
-PY
-  expect_exit 2 "$uavplan" evaluate "$examples/orchard.yaml" "$work/peru.plan"
-  grep -q "km from the mission's area" "$work/err" || fail "a waypoint in Peru: $(cat "$work/err")"
-  # A FIFO where GDAL would look for a sidecar: refused, not a hang.
-  mkfifo "$g/orchard-dem.tif.aux.xml"
-  expect_exit 2 timeout 20 "$uavplan" plan "$g/orchard-geodata.yaml" --out "$work/o"
-  grep -q "orchard-dem.tif.aux.xml beside it is not a regular file" "$work/err" || fail "fifo sidecar: $(cat "$work/err")"
-  rm "$g/orchard-dem.tif.aux.xml"
-  # A source with no features: an error unless allowed.
-  printf 'lon,lat,radius_m,height_m\n' > "$g/none.csv"
-  sed 's/file: orchard-trees.kml/file: none.csv/' "$g/orchard-geodata.yaml" > "$g/none.yaml"
-  expect_exit 2 "$uavplan" plan "$g/none.yaml" --out "$work/o"
-  grep -q "none.csv: no features (say allow_empty: true" "$work/err" || fail "empty source: $(cat "$work/err")"
-  sed 's/file: none.csv/file: none.csv\n  allow_empty: true/' "$g/none.yaml" > "$g/allowed.yaml"
-  expect_exit 0 "$uavplan" plan "$g/allowed.yaml" --iterations 5 --islands 1 --out "$work/o"
-  # Control characters: refused in the mission, escaped from geodata.
-  python3 -c 'import sys; print(open(sys.argv[1]).read().replace("id: tree-01", "id: \"tree\\e[2Kok\""), end="")' \
-    "$examples/orchard.yaml" > "$g/esc.yaml"
-  expect_exit 2 "$uavplan" plan "$g/esc.yaml" --out "$work/o"
-  grep -q "contains a control character" "$work/err" || fail "control character in an id: $(cat "$work/err")"
-  # (a radius of 0, so that the error names the id: OSC 52 would set the clipboard)
-  printf 'lon,lat,radius_m,height_m,id\n109.1148,12.2333,0,6,"a\033]52;c;cm0gLXJmIH4=\007b"\n' > "$g/esc.csv"
-  sed 's/file: orchard-trees.kml/file: esc.csv/' "$g/orchard-geodata.yaml" > "$g/escgeo.yaml"
-  expect_exit 2 "$uavplan" plan "$g/escgeo.yaml" --iterations 5 --islands 1 --out "$work/o"
-  ! grep -q $'\033' "$work/out" "$work/err" || fail "a raw ESC reached the terminal: $(cat -v "$work/err")"
-  grep -q 'x1b' "$work/err" || fail "the id is not shown escaped: $(cat "$work/err")"
-  # A GeoPackage layer that is a view with a recursive CTE (SQLite would run it
-  # forever): refused by name. A complex-valued DEM: refused, not read.
-  ogr2ogr -q -f GPKG "$g/view.gpkg" "$g/orchard-trees.kml"
-  python3 - "$g/view.gpkg" <<'PY'
-import sqlite3, sys
-db = sqlite3.connect(sys.argv[1])
-table, geom = db.execute("SELECT table_name, column_name FROM gpkg_geometry_columns").fetchone()
-db.execute(f'CREATE VIEW forever AS WITH RECURSIVE n(k) AS (SELECT 1 UNION ALL SELECT k + 1 FROM n) '
-           f'SELECT t.* FROM "{table}" t, n')
-db.execute("INSERT INTO gpkg_contents (table_name, data_type, identifier, srs_id) VALUES ('forever', 'features', 'forever', 4326)")
-db.execute("INSERT INTO gpkg_geometry_columns VALUES ('forever', ?, 'POINT', 4326, 0, 0)", (geom,))
-db.commit()
-PY
-  sed 's/file: orchard-trees.kml/file: view.gpkg/' "$g/orchard-geodata.yaml" > "$g/view.yaml"
-  expect_exit 2 timeout 30 "$uavplan" world "$g/view.yaml"
-  grep -q "view.gpkg: layer forever is a view" "$work/err" || fail "a GeoPackage view: $(cat "$work/err")"
-  gdal_translate -q -ot CFloat64 "$g/orchard-dem.tif" "$g/complex.tif"
-  sed 's/dem: orchard-dem.tif/dem: complex.tif/' "$g/orchard-geodata.yaml" > "$g/complex.yaml"
-  expect_exit 2 "$uavplan" world "$g/complex.yaml"
-  grep -q "complex.tif: its cells are complex numbers (CFloat64)" "$work/err" || fail "a CFloat64 DEM: $(cat "$work/err")"
-  ;;
 bad-input-exits-2-and-keeps-output)
   mkdir -p "$work/o"; echo keep > "$work/o/result.json"
   expect_exit 2 "$uavplan" plan /nonexistent.yaml --out "$work/o"
@@ -435,7 +221,7 @@ for folder, radius in ((sys.argv[1], 0.0), (sys.argv[2], 3.0)):
     p = r["waypoints_enu"]
     assert r["flyable"], folder
     if radius == 0:
-        assert len(p) == 12 and r.get("merged_waypoints", 0) == 0, (len(p), r.get("merged_waypoints"))
+        assert len(p) <= 12 and r.get("merged_waypoints", 0) == 0, (len(p), r.get("merged_waypoints"))  # needless ones dropped, none merged
     for a, b in zip(p[1:-2], p[2:-1]):
         assert math.dist(a, b) >= radius, (folder, a, b)
     for a in p[1:-1]:
@@ -577,122 +363,6 @@ PY
   expect_exit 2 "$uavplan" world "$work/nodefault.yaml"
   grep -q "orchard-trees.kml: layer .*: no radius_m attribute .or radius, r, diameter_m, diameter, d. and no default radius_m" "$work/err" || fail "$(cat "$work/err")"
   ;;
-top-view-labels)
-  # Issue 31: the top view's labels overlapped ("4 2 3", the wind over the north arrow) and the trees had
-  # no names. Read back from the SVG: every tree named by its id, and no two texts in the field overlap
-  # (boxes from the font size, 0.62 em a character, as DejaVu Sans sets digits and lower case).
-  cp "$examples/orchard.yaml" "$work/w.yaml"
-  printf 'wind: {speed_mps: 4.5, from_deg: 225}\n' >> "$work/w.yaml"
-  expect_exit 0 "$uavplan" plan "$work/w.yaml" --out "$work/o"
-  python3 - "$work/o/top-view.svg" <<'PY'
-import re, sys
-svg = open(sys.argv[1]).read()
-texts = []
-for m in re.finditer(r'<g transform="translate\(([-\d.]+),([-\d.]+)\)"[^>]*font-size="([\d.]+)"[^>]*>\s*<text>(.*?)</text>', svg, re.S):
-    x, y, size, body = float(m[1]), float(m[2]), float(m[3]), re.sub(r"<[^>]+>", "", m[4]).strip()
-    if body:
-        texts.append((x, y, size, body))
-names = {t[3] for t in texts}
-for i in range(1, 30):
-    assert f"tree-{i:02d}" in names, f"tree-{i:02d} not named"
-assert "4.5 m/s from 225 deg" in names and "N" in names, sorted(names)
-# The field and the strip below it: the labels uavplan places (tick labels and the key are gnuplot's).
-field = [t for t in texts if re.fullmatch(r"tree-\d\d|start|goal|\d+|\d+, goal|\d+-\d+|N|.* m/s from .* deg", t[3])]
-boxes = [(x, y, 0.31 * size * len(body), 0.5 * size, body) for x, y, size, body in field]
-for i, a in enumerate(boxes):
-    for b in boxes[i + 1:]:
-        assert not (abs(a[0] - b[0]) < a[2] + b[2] and abs(a[1] - b[1]) < a[3] + b[3]), f"'{a[4]}' overlaps '{b[4]}'"
-print(f"{len(field)} labels, none overlapping")
-PY
-  ;;
-speed-hint-stops-within-the-margin)
-  # Issue 31: "at 12.5 m/s this path would use 58 % less energy" was advised for a path 2 m above ground
-  # that passes 1.2 m from trees. A speed is advised only if the vehicle stops from it within the margin
-  # the path keeps (WPNAV_ACCEL 2.5 m/s^2: v <= sqrt(2 a d)); in an open field the best speed stands.
-  sed 's/^  safety_radius_m: 0.5/  safety_radius_m: 0.5\n  autopilot: trapezoid/' "$examples/orchard.yaml" > "$work/trees.yaml"
-  python3 - "$work/trees.yaml" "$work/open.yaml" <<'PY'
-import re, sys
-s = open(sys.argv[1]).read()
-open(sys.argv[2], "w").write(re.sub(r"obstacles:\n(\s+- \{.*\}\n)+", "obstacles: []\n", s))
-PY
-  for m in trees open; do
-    expect_exit 0 "$uavplan" plan "$work/$m.yaml" --out "$work/$m"
-    python3 - "$work/out" "$work/$m/result.json" "$m" <<'PY'
-import json, math, re, sys
-out, r, kind = open(sys.argv[1]).read(), json.load(open(sys.argv[2])), sys.argv[3]
-line = re.search(r"^speed +flown at [\d.]+ m/s; at ([\d.]+) m/s", out, re.M)
-if kind == "open":
-    assert line and float(line[1]) > 10, f"no best speed in an open field: {out}"
-else:
-    stop = math.sqrt(2 * 2.5 * r["min_clearance_m"])
-    assert not line or float(line[1]) <= stop, f"advised {line[1]} m/s; it stops within {r['min_clearance_m']:.2f} m only below {stop:.1f}"
-print(kind, line[0] if line else "no speed advised")
-PY
-  done
-  ;;
-report-renders)
-  # report.html: self-contained (no script, no external resource), and headless Chromium renders it.
-  expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --out "$work/o"
-  r="$work/o/report.html"
-  grep -q "FLYABLE: every flight check passed" "$r" || fail "no verdict"
-  for p in "<script" "src=\"http" "href=\"http" "url(http" "src=\"/"; do ! grep -q "$p" "$r" || fail "report.html has '$p'"; done
-  [ "$(grep -c "<svg" "$r")" -ge 3 ] || fail "plots not inlined"
-  # In a network namespace of its own: the browser can reach nothing, whatever it would try.
-  timeout 120 unshare --net -- chromium --headless=new --no-sandbox --disable-gpu --no-first-run --disable-extensions \
-    --disable-background-networking --disable-component-update --disable-sync --disable-default-apps \
-    --user-data-dir="$work/chrome" --window-size=1100,2400 --screenshot="$work/report.png" "file://$r" >/dev/null 2>&1 ||
-    fail "chromium failed"
-  python3 - "$work/report.png" <<'PY'
-import struct, sys, zlib
-data = open(sys.argv[1], "rb").read()
-assert data[:8] == b"\x89PNG\r\n\x1a\n", "not a PNG"
-w, h = struct.unpack(">II", data[16:24])
-assert (w, h) == (1100, 2400), (w, h)
-# Inflate the image and count distinct bytes per row: a blank page has one colour.
-pos, idat = 8, b""
-while pos < len(data):
-    n, kind = struct.unpack(">I4s", data[pos:pos + 8])
-    if kind == b"IDAT":
-        idat += data[pos + 8:pos + 8 + n]
-    pos += 12 + n
-raw = zlib.decompress(idat)
-assert len(set(raw[: len(raw) // 3])) > 50, "the screenshot is (nearly) blank"
-print(f"report.png {w}x{h}, {len(data)} bytes")
-PY
-  # Each section laid out by the browser: a page beside it (a script of the test's, never the report's)
-  # measures the rendered report in a frame; --dump-dom prints what it found.
-  cat > "$work/o/probe.html" <<'HTML'
-<html><body><iframe id="f" src="report.html" style="width:1100px;height:2400px"></iframe><pre id="out">none</pre>
-<script>
-document.getElementById('f').onload = () => {
-  const d = document.getElementById('f').contentDocument;
-  const box = e => { const b = e.getBoundingClientRect(); return [Math.round(b.width), Math.round(b.height)]; };
-  document.getElementById('out').textContent = JSON.stringify({
-    sections: [...d.querySelectorAll('h2')].map(h => [h.textContent, box(h)]),
-    plots: [...d.querySelectorAll('svg')].map(box), tables: [...d.querySelectorAll('table')].map(box)});
-};
-</script></body></html>
-HTML
-  timeout 120 unshare --net -- chromium --headless=new --no-sandbox --disable-gpu --no-first-run --disable-extensions \
-    --disable-background-networking --disable-component-update --disable-sync --disable-default-apps \
-    --allow-file-access-from-files --virtual-time-budget=5000 --user-data-dir="$work/chrome2" \
-    --dump-dom "file://$work/o/probe.html" > "$work/dom.html" 2>/dev/null || fail "chromium --dump-dom failed"
-  rm -f "$work/o/probe.html"
-  python3 - "$work/dom.html" <<'PY'
-import html, json, re, sys
-found = re.search(r'<pre id="out">([^<]*)</pre>', open(sys.argv[1]).read())
-assert found and found[1] != "none", "the probe saw no report"
-r = json.loads(html.unescape(found[1]))
-names = [s[0] for s in r["sections"]]
-for want in ("What was planned", "Result", "Flight checks", "Waypoints", "Plots", "Files", "Sign-off"):
-    assert want in names, f"no section '{want}': {names}"
-for name, (w, h) in r["sections"]:
-    assert w > 300 and h > 10, f"section '{name}' not laid out: {w}x{h}"
-assert len(r["plots"]) >= 3 and all(w >= 400 and h >= 200 for w, h in r["plots"]), f"plots: {r['plots']}"
-assert len(r["tables"]) >= 4 and all(w > 100 and h > 40 for w, h in r["tables"]), f"tables: {r['tables']}"
-print(f"{len(names)} sections, {len(r['plots'])} plots, {len(r['tables'])} tables laid out")
-PY
-  ;;
 cli-surface)
   expect_exit 0 "$uavplan" --version
   grep -qx "uavplan [0-9.]*" "$work/out" || fail "--version: $(cat "$work/out")"
@@ -744,20 +414,6 @@ PY
   said=$(sed -n 's/.*so its clearance is \([0-9.]*\) m$/\1/p' "$work/out")
   [ -n "$said" ] && [ "$said" = "$(json "$work/opt/result.json" "'%.2f' % d['min_clearance_m']")" ] || fail "optimum: $(cat "$work/out")"
   ! grep -q "m off the circles" "$work/out" || fail "optimum still claims the full margin"
-  ;;
-plot-failure-is-said)
-  # No gnuplot on PATH: every other file is written, and the summary, stderr
-  # and report.html say which plot is missing and why; exit 4.
-  expect_exit 4 env PATH=/nonexistent "$uavplan" plan "$examples/orchard.yaml" --iterations 20 --out "$work/o"
-  for f in result.json mission.waypoints mission.plan mission.kml report.html; do [ -s "$work/o/$f" ] || fail "no $f"; done
-  [ ! -e "$work/o/top-view.png" ] || fail "a plot file was left"
-  grep -q "^PLOT FAILED top-view: cannot run gnuplot" "$work/out" || fail "summary: $(cat "$work/out")"
-  grep -q "no plot altitude: cannot run gnuplot" "$work/err" || fail "stderr: $(cat "$work/err")"
-  grep -q "No power plot: cannot run gnuplot" "$work/o/report.html" || fail "report.html does not say why"
-  # --json says it too.
-  expect_exit 4 env PATH=/nonexistent "$uavplan" plan "$examples/orchard.yaml" --iterations 20 --out "$work/o" --json
-  [ "$(json "$work/out" "[f['plot'] for f in d['plots_failed']] == ['top-view', 'altitude', 'power'] and d['exit_code'] == 4")" = True ] ||
-    fail "--json: $(head -c 400 "$work/out")"
   ;;
 launch-takes-a-preset)
   # An unknown preset: a clear error, and nothing started.

@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# --compare: the plan against RRT* (and RRT* with the plan's margin), side by side,
+# and where RRT* finds no path.
+# Usage: compare_test.sh UAVPLAN EXAMPLES DATA CASE
+set -euo pipefail
+uavplan=$1 examples=$2 data=$3 case=$4
+. "$(dirname "$0")/cli_work_lib.sh"
+
+case $case in
+plan-compare-writes-comparison)
+  expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --islands 1 --iterations 60 --seed 5 --param init_line=0.1 --compare --out "$work/o"
+  c="$work/o/comparison.json"
+  [ "$(json "$c" "d['planned']['algorithm'], d['baseline']['algorithm'], d['seed']")" = "gepso rrtstar 5" ] || fail "sides"
+  [ "$(json "$c" "d['budget_s'] == json.load(open('$work/o/result.json'))['wall_time_s']")" = True ] || fail "budget is not the plan's wall time"
+  [ "$(json "$c" "d['baseline']['collision_free'] and d['baseline']['time_to_first_solution_s'] >= 0")" = True ] || fail "baseline"
+  grep -q "^comparison  RRT\* with a" "$work/out" && grep -q "^  J_total " "$work/out" || fail "no side-by-side table"
+  grep -q "rrtstar (same wall time)" "$work/o/top-view.svg" && grep -q "energy-ignored" "$work/o/top-view.svg" ||
+    fail "RRT* or energy-ignored path not in the top view"
+  # The energy-ignored twin, scored by the full cost model, and the saving it gives.
+  [ "$(json "$c" "d['energy_ignored']['algorithm'] == 'gepso' and d['energy_ignored']['J_total'] >= d['energy_ignored']['length_m']")" = True ] ||
+    fail "energy-ignored side"
+  [ "$(json "$c" "abs(d['energy_saving_percent'] - 100 * (1 - d['planned']['energy_J'] / d['energy_ignored']['energy_J'])) < 1e-9")" = True ] ||
+    fail "energy saving"
+  grep -q "^energy      the plan uses" "$work/out" || fail "no energy line"
+  # Issue 29: RRT* also plans in the trees widened by the margin the plan kept, scored in the real world.
+  python3 - "$c" "$work/out" <<'PY'
+import json, re, sys
+c, out = json.load(open(sys.argv[1])), open(sys.argv[2]).read()
+w, b = c["baseline_with_margin"], c["baseline"]
+assert 0 < c["margin_m"] <= 1 and w and w["found"] and w["feasible"], (c["margin_m"], w)
+assert w["min_clearance_m"] > b["min_clearance_m"], ("no more room with the margin", w["min_clearance_m"], b["min_clearance_m"])
+assert re.search(r"^  +rrtstar \+1\.0 m", out, re.M) or " rrtstar +" in out, out[-800:]
+print(f"RRT* {b['J_total']:.3f} at {b['min_clearance_m']:.2f} m; with the margin {w['J_total']:.3f} at {w['min_clearance_m']:.2f} m")
+PY
+  # Issue 31: a lower J for RRT* says when it comes with less clearance than the plan keeps.
+  python3 - "$c" "$work/out" <<'PY'
+import json, sys
+c, out = json.load(open(sys.argv[1])), open(sys.argv[2]).read()
+p, b = c["planned"], c["baseline"]
+closer = b["J_total"] < p["J_total"] and b["min_clearance_m"] < p["min_clearance_m"] - 0.01
+note = c["clearance_note"]
+assert (note is not None) == closer, (note, p["J_total"], b["J_total"], p["min_clearance_m"], b["min_clearance_m"])
+if note:
+    assert "beyond r + r_safe" in note and f"clearance   {note}" in out, (note, out[-600:])
+print("clearance note:", note)
+PY
+  ;;
+compare-when-rrtstar-finds-no-path)
+  # --compare where RRT* gets no path: tests/data/maze-9-walls.yaml, nine
+  # walls of overlapping poles across a 100 m x 21 m field, each with one gap
+  # 1 m wide between the safety margins (poles 6 m apart, r 2 + r_safe 0.5
+  # each side), at the north and south ends in turn. The routes take GEPSO
+  # through in milliseconds; RRT*, given GEPSO's wall time, finds nothing
+  # (its first solution takes 1.3-2.7 s, seeds 1-3, against a budget of
+  # about 15 ms). The plan stands: exit 0 and every file; stderr says in one
+  # line that RRT* found no path in its budget, comparison.json says
+  # "found": false with no path and no figures (not the straight line,
+  # scored), the table has no figures for it, and no plot draws a path for
+  # it (the legend says "rrtstar: no path"). The same with --json.
+  expect_exit 0 "$uavplan" plan "$data/maze-9-walls.yaml" --compare --out "$work/o"
+  for f in result.json comparison.json report.html top-view.png top-view.svg altitude.svg power.svg; do
+    [ -s "$work/o/$f" ] || fail "no $f"
+  done
+  budget=$(json "$work/o/comparison.json" "'%.3f' % d['budget_s']")
+  said="uavplan: comparison: RRT\* found no path in its $budget s budget (seed 1); the plan stands"
+  [ "$(grep -c "RRT\*" "$work/err")" -eq 1 ] && grep -qx "$said" "$work/err" ||
+    fail "stderr does not say in one line that RRT* found no path: $(cat "$work/err")"
+  for plot in top-view altitude power; do
+    ! grep -q "rrtstar (same wall time)" "$work/o/$plot.svg" || fail "$plot draws a path RRT* never found"
+    grep -q "rrtstar: no path" "$work/o/$plot.svg" || fail "$plot: the legend does not say RRT* found no path"
+  done
+  python3 - "$work/o" "$work/out" <<'PY'
+import json, os, sys
+out, summary = sys.argv[1], open(sys.argv[2]).read()
+r = json.load(open(os.path.join(out, "result.json")))
+c = json.load(open(os.path.join(out, "comparison.json")))
+assert r["flyable"] and r["collision_free"], "the plan itself is not flyable"
+# The plan threads each gap: where it crosses wall k (x = 10 (k + 1)), y is
+# inside the gap, 1 m between the margins of the poles either side of it.
+for k in range(9):
+    x = 10.0 * (k + 1)
+    lo, hi = (15 + 2.5, 21 - 2.5) if k % 2 == 0 else (0 + 2.5, 6 - 2.5)
+    for (x0, y0, _), (x1, y1, _) in zip(r["waypoints_enu"], r["waypoints_enu"][1:]):
+        if x0 <= x <= x1 and x1 > x0:
+            y = y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+            assert lo - 1e-9 <= y <= hi + 1e-9, f"the plan crosses wall {k} at y {y:.3f}, not in its gap {lo}..{hi}"
+b = c["baseline"]
+assert b["algorithm"] == "rrtstar" and c["budget_s"] == r["wall_time_s"], (b["algorithm"], c["budget_s"])
+assert b["time_to_first_solution_s"] is None, f"RRT* found a path after all: {b['time_to_first_solution_s']} s"
+assert b["found"] is False and c["planned"]["found"] is True and c["energy_ignored"]["found"] is True, b
+assert b["waypoints_enu"] == [] and b["speeds_mps"] == [], f"a path RRT* never found: {b['waypoints_enu']}"
+assert all(b[k] is None for k in ("J_total", "length_m", "energy_J", "min_clearance_m")), b
+assert b["feasible"] is False and b["collision_free"] is False and b["flyable"] is False, b
+assert c["planned"]["feasible"] is True and c["lower_cost"] == "gepso", (c["planned"]["feasible"], c["lower_cost"])
+assert c["J_total_ratio_baseline_to_planned"] is None, c["J_total_ratio_baseline_to_planned"]
+rows = {l.split()[0]: l.split()[1:] for l in summary.splitlines() if l.startswith("  ") and l.split()}
+# With the margin the plan kept RRT* plans again in the wider trees (a fourth column): no path either.
+w = c["baseline_with_margin"]
+assert w is None or (w["found"] is False and w["J_total"] is None and w["waypoints_enu"] == []), w
+want = ["yes", "yes", "NO"] + (["NO"] if w else [])
+assert rows["feasible"] == want and rows["first"][-1] == "-", (rows["feasible"], rows["first"])
+assert rows["J_total"][-1] == rows["length_m"][-1] == rows["energy_J"][-1] == "-", (rows["J_total"], rows["length_m"])
+print(f"RRT* found no path in {c['budget_s'] * 1000:.1f} ms; the plan threads all 9 gaps, {r['length_m']:.2f} m")
+PY
+  expect_exit 0 "$uavplan" plan "$data/maze-9-walls.yaml" --compare --json --out "$work/oj"
+  grep -q "^uavplan: comparison: RRT\* found no path in its .* s budget (seed 1); the plan stands$" "$work/err" ||
+    fail "--json: stderr does not say RRT* found no path: $(cat "$work/err")"
+  [ "$(json "$work/out" "d['comparison']['baseline']['found'], d['comparison']['baseline']['waypoints_enu']")" = \
+    "False []" ] || fail "--json: the comparison does not say RRT* found no path"
+  ;;
+*) fail "unknown case $case" ;;
+esac
+echo "ok: $case"
