@@ -69,6 +69,45 @@ PY
   grep -q "visit.points\[0\].*no-fly zone 'house'" err || fail "not named: $(cat err)"
   [ ! -e i/result.json ] || fail "a result for a refused mission"
   ;;
+no-fly-from-geodata)
+  # The house of round-trip-and-no-fly drawn in a GIS instead: a GeoJSON polygon in lon/lat around
+  # x 25..35, y 5..35 m of an ENU field at 50.08 N 8.24 E (1 m = 1/111,320 deg north, 1/71,400 east).
+  python3 - <<'PY'
+import json
+lon = lambda x: 8.24 + x / 71400.0
+lat = lambda y: 50.08 + y / 111320.0
+ring = [[lon(x), lat(y)] for x, y in ((25, 5), (35, 5), (35, 35), (25, 35), (25, 5))]
+json.dump({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {"name": "house"},
+           "geometry": {"type": "Polygon", "coordinates": [ring]}}]}, open("zones.geojson", "w"))
+json.dump({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {"name": "pear"},
+           "geometry": {"type": "Point", "coordinates": [lon(30), lat(20)]}}]}, open("tree.geojson", "w"))
+PY
+  cat > gis.yaml <<'YAML'
+name: gis-zones
+frame: enu
+area: {size_m: [60, 40], height_m: 20, origin: {lat: 50.08, lon: 8.24}}
+start: {x: 5, y: 20, agl_m: 2}
+goal: start
+visit: {points: [{id: far, x: 55, y: 20, agl_m: 2}]}
+no_fly_from: {file: zones.geojson, margin_m: 2}
+planner: {particles: 30, iterations: 40, islands: 1}
+YAML
+  expect_exit 0 "$uavplan" plan gis.yaml --out gis
+  python3 - gis/result.json <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["flyable"], "not flyable"
+for leg in r["legs"]:
+    for x, y, z in leg["waypoints_enu"]:
+        dx, dy = max(25 - x, 0, x - 35), max(5 - y, 0, y - 35)
+        assert (dx * dx + dy * dy) ** 0.5 >= 2 - 0.05, f"waypoint {x:.2f}, {y:.2f} in the house's margin"
+PY
+  # A point is a tree, not a zone: refused, naming the key and the feature.
+  sed 's/zones.geojson/tree.geojson/' gis.yaml > point.yaml
+  expect_exit 2 "$uavplan" plan point.yaml --out p
+  grep -q "no_fly_from.file.*'pear' is a point" err || fail "a point taken as a zone: $(cat err)"
+  [ ! -e p/result.json ] || fail "a result for a refused mission"
+  ;;
 sorties-keep-the-reserve)
   cat > far.yaml <<'YAML'
 name: far

@@ -3,9 +3,13 @@
 // makes a point or a zone impossible (outside the area, inside a tree or a
 // zone) is check_mission's, at every point alike.
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <set>
+#include <utility>
+#include <vector>
 
+#include "uavplan/geodata/geodata.hpp"
 #include "uavplan/mission/limits.hpp"
 #include "yaml_reader.hpp"
 
@@ -110,6 +114,59 @@ void read_no_fly(const Context& c, const YAML::Node& root, Mission& m) {
     // The checks keep r_safe from every obstacle; a zone's margin beyond it.
     zone.buffer_m = std::max(0.0, margin - m.vehicle.safety_radius_m);
     m.world.prisms.push_back(std::move(zone));
+  }
+}
+
+// no_fly_from: one {file, margin_m} or a list of them: zones drawn in a GIS
+// (GeoJSON, KML, GeoPackage, a CSV with WKT), read through the same GDAL
+// allow-list as obstacles_from's buildings. Polygons only: a point is a
+// tree, and says so.
+void read_no_fly_files(const Context& c, const YAML::Node& root, Mission& m) {
+  const Reader& r = c.r;
+  const YAML::Node from = root["no_fly_from"];
+  if (!from) return;
+  if (!c.geo) r.fail(from, "no_fly_from", "needs a geodetic mission (or area.origin)");
+  std::vector<std::pair<YAML::Node, std::string>> sources;
+  if (from.IsSequence())
+    for (std::size_t i = 0; i < from.size(); ++i)
+      sources.emplace_back(from[i], "no_fly_from[" + std::to_string(i) + "]");
+  else
+    sources.emplace_back(from, "no_fly_from");
+  std::set<std::string> ids;
+  std::size_t zones = 0;
+  for (const auto& o : m.world.obstacles) ids.insert(o.id);
+  for (const auto& o : m.world.prisms) ids.insert(o.id), zones += o.no_fly ? 1 : 0;
+  for (const auto& [node, path] : sources) {
+    r.expect_map(node, path, {"file", "margin_m"});
+    geodata::ObstacleSource source;
+    std::filesystem::path file = r.text(r.required(node, path, "file"), path + ".file");
+    if (file.is_relative()) file = c.base_dir / file;
+    source.file = file.string();
+    source.radius_m = 1.0;  // a point comes through as a tree, refused below by name
+    source.height_m = 1.0;  // replaced: a zone has no top
+    m.input_files.push_back(source.file);
+    double margin = 0;
+    r.optional(node, path, "margin_m", [&](const YAML::Node& n, const std::string& q) {
+      margin = r.value(n, q, parameter("no_fly[].margin_m"));
+    });
+    geodata::Obstacles found;
+    try {
+      found = geodata::read_obstacles(source, *c.geo, limits::kMaxNoFlyZones - zones);
+    } catch (const std::exception& e) {
+      r.fail(node, path, e.what());
+    }
+    if (!found.cylinders.empty())
+      r.fail(node, path + ".file",
+             "'" + found.cylinders.front().id.substr(0, 64) +
+                 "' is a point: no-fly zones are polygons (trees belong in obstacles_from)");
+    for (auto& zone : found.prisms) {
+      if (!ids.insert(zone.id).second) r.fail(node, path, "id '" + zone.id.substr(0, 64) + "' is used twice");
+      zone.height = limits::kMaxHeightM;  // no top: the zone holds at every height of the band
+      zone.no_fly = true;
+      zone.buffer_m = std::max(0.0, margin - m.vehicle.safety_radius_m);  // as no_fly's: beyond r_safe
+      m.world.prisms.push_back(std::move(zone));
+      ++zones;
+    }
   }
 }
 

@@ -17,10 +17,10 @@ namespace {
 using namespace reading;
 
 Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesystem::path& base_dir) {
-  r.expect_map(
-      root, "",
-      Reader::keys("", {"name", "frame", "area", "terrain", "start", "goal", "altitude_band_m", "obstacles",
-                        "obstacles_from", "vehicle", "wind", "weights", "planner", "visit", "no_fly", "sorties"}));
+  r.expect_map(root, "",
+               Reader::keys("", {"name", "frame", "area", "terrain", "start", "goal", "altitude_band_m", "obstacles",
+                                 "obstacles_from", "vehicle", "wind", "weights", "planner", "visit", "no_fly",
+                                 "no_fly_from", "sorties"}));
   Mission m;
   Context c{r, base_dir, Frame::enu, std::nullopt, 0.0};
   r.optional(root, "", "name", [&](const auto& n, const auto& p) { m.name = r.text(n, p); });
@@ -45,6 +45,7 @@ Mission read_mission(const YAML::Node& root, const Reader& r, const std::filesys
   read_vehicle(r, root, m);
   // After the vehicle: a zone's margin and a point beside a tree count from r_safe.
   read_no_fly(c, root, m);
+  read_no_fly_files(c, root, m);
   m.world.settle_obstacles_on_terrain();
   read_visits(c, root, m);
   read_sorties(r, root, m);

@@ -172,6 +172,7 @@ geometry::Polygon read_footprint(const Context& c, const YAML::Node& node, const
 bool read_round_trip(const Reader& r, const YAML::Node& root);
 void read_visits(const Context& c, const YAML::Node& root, Mission& m);
 void read_no_fly(const Context& c, const YAML::Node& root, Mission& m);
+void read_no_fly_files(const Context& c, const YAML::Node& root, Mission& m);
 void read_sorties(const Reader& r, const YAML::Node& root, Mission& m);
 void read_vehicle(const Reader& r, const YAML::Node& root, Mission& m);
 void read_wind(const Reader& r, const YAML::Node& root, Mission& m);
