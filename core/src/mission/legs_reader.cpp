@@ -123,15 +123,8 @@ void read_no_fly(const Context& c, const YAML::Node& root, Mission& m) {
 // tree, and says so.
 void read_no_fly_files(const Context& c, const YAML::Node& root, Mission& m) {
   const Reader& r = c.r;
-  const YAML::Node from = root["no_fly_from"];
-  if (!from) return;
-  if (!c.geo) r.fail(from, "no_fly_from", "needs a geodetic mission (or area.origin)");
-  std::vector<std::pair<YAML::Node, std::string>> sources;
-  if (from.IsSequence())
-    for (std::size_t i = 0; i < from.size(); ++i)
-      sources.emplace_back(from[i], "no_fly_from[" + std::to_string(i) + "]");
-  else
-    sources.emplace_back(from, "no_fly_from");
+  const auto sources = geodata_sources(c, root, "no_fly_from");
+  if (sources.empty()) return;
   std::set<std::string> ids;
   std::size_t zones = 0;
   for (const auto& o : m.world.obstacles) ids.insert(o.id);

@@ -140,15 +140,8 @@ geodata::ObstacleColumns read_columns(const Reader& r, const YAML::Node& node, c
 // obstacles_from: one {file, columns, decimal, radius_m, height_m, severity} or a list of them.
 void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
   const Reader& r = c.r;
-  const YAML::Node from = root["obstacles_from"];
-  if (!from) return;
-  if (!c.geo) r.fail(from, "obstacles_from", "needs a geodetic mission (or area.origin)");
-  std::vector<std::pair<YAML::Node, std::string>> sources;
-  if (from.IsSequence())
-    for (std::size_t i = 0; i < from.size(); ++i)
-      sources.emplace_back(from[i], "obstacles_from[" + std::to_string(i) + "]");
-  else
-    sources.emplace_back(from, "obstacles_from");
+  const auto sources = geodata_sources(c, root, "obstacles_from");
+  if (sources.empty()) return;
   std::set<std::string> ids;
   for (const auto& o : m.world.obstacles) ids.insert(o.id);
   for (const auto& o : m.world.prisms) ids.insert(o.id);

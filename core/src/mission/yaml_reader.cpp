@@ -54,4 +54,17 @@ void check_node_budget(const std::string& yaml_text, const std::string& origin) 
   }
 }
 
+std::vector<std::pair<YAML::Node, std::string>> geodata_sources(const Context& c, const YAML::Node& root,
+                                                                const std::string& key) {
+  const YAML::Node from = root[key];
+  std::vector<std::pair<YAML::Node, std::string>> sources;
+  if (!from) return sources;
+  if (!c.geo) c.r.fail(from, key, "needs a geodetic mission (or area.origin)");
+  if (from.IsSequence())
+    for (std::size_t i = 0; i < from.size(); ++i) sources.emplace_back(from[i], key + "[" + std::to_string(i) + "]");
+  else
+    sources.emplace_back(from, key);
+  return sources;
+}
+
 }  // namespace uavplan::mission::reading

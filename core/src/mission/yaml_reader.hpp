@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "uavplan/io/printable.hpp"
@@ -174,6 +175,11 @@ void read_visits(const Context& c, const YAML::Node& root, Mission& m);
 void read_no_fly(const Context& c, const YAML::Node& root, Mission& m);
 void read_no_fly_files(const Context& c, const YAML::Node& root, Mission& m);
 void read_sorties(const Reader& r, const YAML::Node& root, Mission& m);
+/// The geodata sources under `root[key]` (one mapping, or a list of them),
+/// each with the path its messages name ("key" or "key[i]"). Geodata needs
+/// a place on Earth: without one, an error naming the key.
+std::vector<std::pair<YAML::Node, std::string>> geodata_sources(const Context& c, const YAML::Node& root,
+                                                                const std::string& key);
 void read_vehicle(const Reader& r, const YAML::Node& root, Mission& m);
 void read_wind(const Reader& r, const YAML::Node& root, Mission& m);
 void read_weights(const Reader& r, const YAML::Node& root, Mission& m);
