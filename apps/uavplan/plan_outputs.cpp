@@ -51,9 +51,15 @@ bool g_outputs_committed = false;
 namespace {
 
 // "8", or "auto: 12" for `waypoints: auto` (the count the routes gave).
+// "10 waypoints searched, 2 flown" where the result has fewer than the
+// search (merged, or dropped by prune_waypoints): the report and the files
+// hold the flown ones (a newcomer read "10" against the report's 2).
 std::string waypoint_count_text(const mission::Mission& m, const planning::PlanResult& r) {
-  if (m.planner.waypoints > 0) return std::to_string(m.planner.waypoints);
-  return "auto: " + std::to_string(r.path.size() >= 2 ? r.path.size() - 2 : 0);
+  const std::size_t flown = r.path.size() >= 2 ? r.path.size() - 2 : 0;
+  if (m.planner.waypoints <= 0) return "auto: " + std::to_string(flown) + " waypoints";
+  const auto searched = static_cast<std::size_t>(m.planner.waypoints);
+  return std::to_string(searched) + " waypoints" +
+         (flown < searched ? " searched, " + std::to_string(flown) + " flown" : "");
 }
 
 // " (init_line=0.1, seed_routes=0.1)" or "".
@@ -82,7 +88,7 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
   else if (r.algorithm == "optimum")
     std::printf("planner     optimum (tangent visibility graph), energy ignored\n");
   else
-    std::printf("planner     %s%s%s, %d island(s) x %d particles x %d iterations, %s waypoints, seed %llu%s\n",
+    std::printf("planner     %s%s%s, %d island(s) x %d particles x %d iterations, %s, seed %llu%s\n",
                 m.planner.preset.empty() ? "" : ("preset " + m.planner.preset + ": ").c_str(), r.algorithm.c_str(),
                 params_text(m.planner.params).c_str(), r.islands, m.planner.particles, m.planner.iterations,
                 waypoint_count_text(m, r).c_str(), static_cast<unsigned long long>(r.seed),
@@ -193,6 +199,8 @@ void print_comparison(const mission::Mission& m, const planning::Comparison& c) 
   row("J_total", [&](const auto& r) { return fixed(r.cost.J_total, 4); });
   row("length_m", [&](const auto& r) { return fixed(r.cost.length_m, 2); });
   row("energy_J", [&](const auto& r) { return fixed(r.cost.energy_J, 0); });
+  row("flight time (s)", [&](const auto& r) { return fixed(r.cost.flight_time_s, 1); });  // what the energy follows
+  row("flyable", [&](const auto& r) { return yes(r.cost.flyable); });
   row("feasible", [&](const auto& r) { return yes(r.cost.feasible); });
   row("collision_free", [&](const auto& r) { return yes(r.cost.collision_free); });
   row("min clearance (m)", [&](const auto& r) { return fixed(r.cost.min_clearance_m, 2); });

@@ -347,7 +347,7 @@ PY
   for f in comma.csv unit.csv; do
     sed "s|file: orchard-trees.kml|file: $f|" "$examples/orchard-geodata.yaml" > "$work/m-$f.yaml"
     expect_exit 2 "$uavplan" world "$work/m-$f.yaml"
-    grep -q "$f: layer .*: .* is not a number (metres, with a decimal point and no unit)" "$work/err" || fail "$f: $(cat "$work/err")"
+    grep -q "$f: layer .*: .* is not a number (metres, with a decimal point and no unit" "$work/err" || fail "$f: $(cat "$work/err")"
   done
   # Google Earth pins all named "Untitled Placemark": each keeps an id of its own.
   python3 - "$examples/orchard-trees.kml" "$work/untitled.kml" <<'PY'
@@ -361,7 +361,7 @@ PY
   sed 's/<Data name="radius_m"><value>1.4<\/value><\/Data>//' "$examples/orchard-trees.kml" > "$work/orchard-trees.kml"
   sed '/^  radius_m: 1.5/d' "$examples/orchard-geodata.yaml" > "$work/nodefault.yaml"
   expect_exit 2 "$uavplan" world "$work/nodefault.yaml"
-  grep -q "orchard-trees.kml: layer .*: no radius_m attribute .or radius, r, diameter_m, diameter, d. and no default radius_m" "$work/err" || fail "$(cat "$work/err")"
+  grep -q "orchard-trees.kml: layer .*: no radius_m attribute .or radius, r, diameter_m, diameter, d; its columns: .*: name one with columns.radius_m or diameter_m. and no default radius_m" "$work/err" || fail "$(cat "$work/err")"
   ;;
 cli-surface)
   expect_exit 0 "$uavplan" --version

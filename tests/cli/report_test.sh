@@ -67,6 +67,17 @@ report-renders)
   grep -q "FLYABLE: every flight check passed" "$r" || fail "no verdict"
   for p in "<script" "src=\"http" "href=\"http" "url(http" "src=\"/"; do ! grep -q "$p" "$r" || fail "report.html has '$p'"; done
   [ "$(grep -c "<svg" "$r")" -ge 3 ] || fail "plots not inlined"
+  # A newcomer's reads (issue 31): the waypoint table's times are the flight's (they summed 4c's trapezoid:
+  # 20.8 s against 22.4 s), mission.param says how to load it, and the terminal says how many waypoints fly.
+  python3 - "$r" "$work/o/result.json" "$work/out" <<'PY'
+import json, re, sys
+page, r, out = open(sys.argv[1]).read(), json.load(open(sys.argv[2])), open(sys.argv[3]).read()
+goal = re.search(r"<td>goal</td>(?:<td[^>]*>[^<]*</td>)*?<td class=\"num\">([\d.]+)</td></tr>", page)
+assert goal and abs(float(goal[1]) - r["flight_time_s"]) < 0.06, (goal and goal[1], r["flight_time_s"])
+assert re.search(r"mission\.param</a></td><td>load on the vehicle BEFORE the mission", page), "mission.param: no use"
+n = len(r["waypoints_enu"]) - 2
+assert re.search(rf"10 waypoints searched, {n} flown" if n < 10 else r"10 waypoints,", out), out[:400]
+PY
   # In a network namespace of its own: the browser can reach nothing, whatever it would try.
   timeout 120 unshare --net -- chromium --headless=new --no-sandbox --disable-gpu --no-first-run --disable-extensions \
     --disable-background-networking --disable-component-update --disable-sync --disable-default-apps \

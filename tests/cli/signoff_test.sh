@@ -75,7 +75,7 @@ PY
   # Without decimal: comma the German file is still refused, naming the cell.
   orchard plain.yaml "file: trees.csv" "$farmer_columns"
   expect_exit 2 "$uavplan" world plain.yaml
-  grep -q "feature 1: Breite '50,08018' is not a number (degrees, with a decimal point and no unit)" err || fail "no decimal comma: $(cat err)"
+  grep -q "feature 1: Breite '50,08018' is not a number (degrees, with a decimal point and no unit; a decimal comma: say decimal: comma in obstacles_from)" err || fail "no decimal comma: $(cat err)"
   # With it, a point (a thousands separator?) is an error naming the cell.
   sed -i 's/T02;2,8/T02;2.8/' trees.csv
   expect_exit 2 "$uavplan" world m.yaml

@@ -63,9 +63,21 @@ double cell_number(OGRFeature& f, int i, const std::string& where, bool decimal_
   if (type == OFTReal || type == OFTInteger || type == OFTInteger64) return f.GetFieldAsDouble(i);
   const std::string text = f.GetFieldAsString(i);
   if (const auto v = plain_number(text, decimal_comma)) return *v;
+  // A German spreadsheet's "3,0": the key that reads it (issue 31: the message did not say).
+  const std::string hint =
+      !decimal_comma && plain_number(text, true) ? "; a decimal comma: say decimal: comma in obstacles_from" : "";
   throw std::runtime_error(where + ": " + io::printable(f.GetDefnRef()->GetFieldDefn(i)->GetNameRef()) + " '" +
                            io::printable(text.substr(0, 40)) + "' is not a number (" + unit + ", with a decimal " +
-                           (decimal_comma ? "comma" : "point") + " and no unit)");
+                           (decimal_comma ? "comma" : "point") + " and no unit" + hint + ")");
+}
+
+// A layer's column names, quoted, the first 20: what an error about a
+// column points the user to.
+std::string column_names(OGRFeatureDefn& defn) {
+  std::string headers;
+  for (int i = 0; i < defn.GetFieldCount() && i < 20; ++i)
+    headers += std::string(i ? ", " : "") + "'" + io::printable(defn.GetFieldDefn(i)->GetNameRef()) + "'";
+  return headers.empty() ? "none" : headers;
 }
 
 // The first of `names` (case-insensitively) set in the feature, as a
@@ -111,12 +123,8 @@ void check_columns(const ObstacleColumns& columns, OGRLayer& layer, bool csv, co
                                 ": only a CSV has position columns; this file's features carry their own "
                                 "geometry");
     if (defn->GetFieldIndex(header->c_str()) >= 0) continue;
-    std::string headers;
-    for (int i = 0; i < defn->GetFieldCount() && i < 20; ++i)
-      headers += std::string(i ? ", " : "") + "'" + io::printable(defn->GetFieldDefn(i)->GetNameRef()) + "'";
     throw ColumnError(at, shown + ": layer " + io::printable(layer.GetName()) + " has no column '" +
-                              io::printable(header->substr(0, 64)) +
-                              "' (its columns: " + (headers.empty() ? "none" : headers) + ")");
+                              io::printable(header->substr(0, 64)) + "' (its columns: " + column_names(*defn) + ")");
   }
 }
 
@@ -335,7 +343,8 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
       if (!height && !source.height_m)
         throw std::runtime_error(where +
                                  (columns.height_m.empty()
-                                      ? ": no height_m attribute (or height, h, elevation)"
+                                      ? ": no height_m attribute (or height, h, elevation; its columns: " +
+                                            column_names(*layer->GetLayerDefn()) + ": name one with columns.height_m)"
                                       : ": its '" + io::printable(columns.height_m) + "' cell is empty") +
                                  " and no default height_m");
       for (std::size_t k = 0; k < parts.size(); ++k) {
@@ -358,7 +367,8 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
             throw std::runtime_error(
                 where +
                 (columns.radius_m.empty() && columns.diameter_m.empty()
-                     ? ": no radius_m attribute (or radius, r, diameter_m, diameter, d)"
+                     ? ": no radius_m attribute (or radius, r, diameter_m, diameter, d; its columns: " +
+                           column_names(*layer->GetLayerDefn()) + ": name one with columns.radius_m or diameter_m)"
                      : ": its '" + io::printable(columns.radius_m + columns.diameter_m) + "' cell is empty") +
                 " and no default radius_m");
           world::Cylinder c;
