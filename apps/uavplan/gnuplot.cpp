@@ -8,11 +8,13 @@
 
 #include <chrono>
 #include <cstring>
+
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <stdexcept>
 #include <thread>
+#include "uavplan/io/printable.hpp"
 
 namespace uavplan::cli {
 
@@ -73,6 +75,13 @@ std::optional<std::string> run_gnuplot(const std::string& cwd, const std::string
 }
 
 }  // namespace
+
+std::string data_text(const std::string& text, std::size_t max_bytes) {
+  std::string out = "\"";
+  for (const char ch : io::printable(text.substr(0, max_bytes)))
+    if (ch != '"' && ch != '\\') out += ch;
+  return out + "\"";
+}
 
 std::string gnuplot_quote(const std::string& text) {
   std::string out = "'";

@@ -26,6 +26,9 @@ void render_with_gnuplot(const std::string& dir, const std::string& name, const 
 /// `text` as a gnuplot single-quoted string literal: quotes doubled, control
 /// characters (which would end the command) replaced, cut to 200 bytes.
 std::string gnuplot_quote(const std::string& text);
+/// `text` as one quoted column of a data file (a label's text): printable,
+/// its quotes and backslashes dropped, at most `max_bytes` of it.
+std::string data_text(const std::string& text, std::size_t max_bytes = 24);
 
 /// Writes DIR/plot-data/NAME; throws std::runtime_error when it cannot.
 void write_plot_data(const std::string& dir, const std::string& name, const std::string& content);

@@ -9,6 +9,7 @@
 
 #include "gnuplot.hpp"
 #include "plot_scripts.hpp"
+#include "uavplan/cost/cost_model.hpp"
 #include "uavplan/cost/energy_model.hpp"
 #include "uavplan/world/prism.hpp"
 #include "waypoint_table.hpp"
@@ -42,13 +43,15 @@ double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
 // "beside" it: a stem at the closest approach (x base 0 height gap),
 // labelled with the gap.
 template <class Gap>
-void obstacle_shape(Gap&& gap, double nearest, double r_safe, double lo, double hi,
+void obstacle_shape(Gap&& gap, const std::string& id, double nearest, double r_safe, double lo, double hi,
                     const std::vector<std::pair<double, Vec3>>& samples, std::ostream& under, std::ostream& beside) {
   if (nearest >= r_safe) {
     double closest_s = 0, closest = std::numeric_limits<double>::infinity();
     for (const auto& [s, p] : samples)
       if (const double d = gap(p); d < closest) closest = d, closest_s = s;
-    beside << num(closest_s) << " " << num(lo) << " 0 " << num(hi - lo) << " " << fixed(nearest, "%.1f") << "\n";
+    // Named as every message names it, with its margin beyond r + r_safe (the terminal's figure).
+    beside << num(closest_s) << " " << num(lo) << " 0 " << num(hi - lo) << " "
+           << data_text(id + " " + fixed(nearest - r_safe, "%.2f"), 40) << "\n";
     return;
   }
   double s0 = NAN, s1 = NAN;
@@ -80,7 +83,7 @@ void tree_shapes(const mission::Mission& m, const Path& path, const std::vector<
       nearest = std::min(nearest, distance_to_segment(c.center, path[j].head<2>(), path[j + 1].head<2>()));
     if (nearest - c.radius > kBesideM) continue;
     top = std::max(top, c.top_z() + offset);
-    obstacle_shape([&](const Vec3& p) { return (p.head<2>() - c.center).norm() - c.radius; }, nearest - c.radius,
+    obstacle_shape([&](const Vec3& p) { return (p.head<2>() - c.center).norm() - c.radius; }, c.id, nearest - c.radius,
                    r_safe, c.base_z + offset, c.top_z() + offset, samples, u, b);
   }
   for (const auto& w : m.world.prisms) {
@@ -90,7 +93,7 @@ void tree_shapes(const mission::Mission& m, const Path& path, const std::vector<
     if (nearest > kBesideM) continue;
     top = std::max(top, w.top_z() + offset);
     obstacle_shape([&](const Vec3& p) { return world::footprint_distance(w.footprint, p.head<2>(), p.head<2>()); },
-                   nearest, r_safe, w.base_z + offset, w.top_z() + offset, samples, u, b);
+                   w.id, nearest, r_safe, w.base_z + offset, w.top_z() + offset, samples, u, b);
   }
   under = u.str();
   beside = b.str();
@@ -117,7 +120,9 @@ Script altitude(const std::string& dir, const mission::Mission& m, const std::ve
     }
     write_plot_data(dir, "profile.dat", profile.str());
     std::string under, beside;
-    tree_shapes(m, plan, samples, offset, under, beside, hi);
+    // Gaps measured on the track ArduCopter flies, as the terminal's and the report's are (the corners cut).
+    const auto flown = cost::CostModel(m).flown(plan, paths.front().speeds);
+    tree_shapes(m, flown ? flown->track : plan, samples, offset, under, beside, hi);
     layers.push_back("'profile.dat' using 1:2 with filledcurves x1 lc rgb '#bcaaa4' title 'terrain'");
     layers.push_back(
         "'profile.dat' using 1:3:4 with filledcurves fs transparent solid 0.22 noborder lc rgb '#1e88e5' title "
@@ -127,7 +132,7 @@ Script altitude(const std::string& dir, const mission::Mission& m, const std::ve
       write_plot_data(dir, "trees-beside.dat", beside);
       layers.push_back(
           "'trees-beside.dat' using 1:2:3:4 with vectors nohead lw 4 lc rgb '#81c784' title 'trees within " +
-          fixed(kBesideM, "%g") + " m beside the path, trunk to top (label: the gap, m)'");
+          fixed(kBesideM, "%g") + " m beside the path, trunk to top (label: the tree, m beyond r + r_{safe})'");
       layers.push_back("'trees-beside.dat' using 1:($2 + $4) with points pt 9 ps 1.3 lc rgb '#2e7d32' notitle");
       layers.push_back(
           "'trees-beside.dat' using 1:($2 + $4):5 with labels offset 0,0.9 font ',9' tc rgb '#2e7d32' notitle");

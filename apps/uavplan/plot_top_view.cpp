@@ -252,14 +252,12 @@ std::string tree_names(const mission::Mission& m, const View& v, bool circles, s
   if (!circles || m.world.obstacles.size() > kMaxNamedTrees) return "";
   std::ostringstream out;
   for (const auto& c : m.world.obstacles) {
-    std::string name;
-    for (const char ch : io::printable(c.id.substr(0, 24)))
-      if (ch != '"' && ch != '\\') name += ch;
-    if (name.empty()) continue;
-    const double hw = (2.8 * static_cast<double>(name.size()) + 2) * v.mpp, hh = 5 * v.mpp;
+    const std::string name = data_text(c.id);
+    if (name.size() <= 2) continue;
+    const double hw = (2.8 * static_cast<double>(name.size() - 2) + 2) * v.mpp, hh = 5 * v.mpp;
     const Box b{c.center.x(), c.center.y() - (c.radius + m.vehicle.safety_radius_m) - hh - 2 * v.mpp, hw, hh};
     boxes.push_back(b);
-    out << num(b.cx) << " " << num(b.cy) << " \"" << name << "\"\n";
+    out << num(b.cx) << " " << num(b.cy) << " " << name << "\n";
   }
   return out.str();
 }
