@@ -325,7 +325,9 @@ std::string render_report_html(const ReportInputs& in) {
                                       fixed(m.band.min_m, "%.2f") + " to " + fixed(m.band.max_m, "%.2f m") + ")")
     << row("energy", fixed(c.energy_J, "%.0f J") + " (" + fixed(c.battery_percent, "%.2f") + " % of the battery, " +
                          mission::to_string(c.energy_model) + " model)")
-    << row("battery at landing", fixed(100 - c.battery_percent, "%.1f %%") + " left; the reserve is " +
+    << row("battery at landing", fixed(signoff.battery_left_percent, "%.1f %%") +
+                                     " left after take-off, the path and " + "landing (those two at hover power, " +
+                                     fixed(signoff.takeoff_landing_J, "%.0f J") + "); the reserve is " +
                                      fixed(100 * in.mission.vehicle.energy.reserve, "%.0f %%") +
                                      (c.within_battery ? "" : ": <b class=\"bad\">under the reserve</b>"))
     << row("battery margin", fixed(signoff.battery_margin_to_reserve_J, "%.0f J") + " to the reserve") << speed_rows(in)

@@ -115,6 +115,8 @@ warned = [l[len("warning     "):] for l in out if l.startswith("warning     ")]
 assert d["warnings"] == warned and len(warned) == 1 and "warn_clearance_m" in warned[0], (d["warnings"], warned)
 # The margin to the reserve, beside the old margin to an empty battery.
 assert abs(d["battery_margin_to_reserve_J"] - (5000 * 0.8 - d["energy_J"])) < 1e-6 < -d["battery_margin_to_reserve_J"], d
+# The battery at landing counts take-off and landing too (a newcomer read the path's alone as it).
+assert d["takeoff_landing_J"] > 0 and abs(d["battery_left_percent"] - 100 * (1 - (d["energy_J"] + d["takeoff_landing_J"]) / 5000)) < 1e-9, d
 assert abs(d["battery_margin_J"] - (5000 - d["energy_J"])) < 1e-6, d
 assert d["wind"].startswith("calm assumed"), d["wind"]
 assert d["total_flight_time_s"] > d["flight_time_s"] + 2 and "take-off" in d["total_flight_time_includes"], d

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "uavplan/cost/energy_model.hpp"
+#include "uavplan/cost/held_flight.hpp"
 #include "uavplan/io/autopilot_params.hpp"
 #include "uavplan/io/number_text.hpp"
 
@@ -90,6 +92,9 @@ SignOffFigures sign_off_figures(const mission::Mission& m, const cost::CostBreak
   f.landing_s =
       vertical_time_s(high, m.vehicle.descent_max_mps, a_z) + std::min(landing_h, kLandAltLowM) / kLandSpeedMps;
   f.total_time_s = f.takeoff_s + b.flight_time_s + f.landing_s;
+  // A newcomer read "98.3 % left" as the battery at landing: it was the path's energy alone.
+  f.takeoff_landing_J = cost::hover_power_w(m, cost::EnergyModel(m.vehicle, m.wind)) * (f.takeoff_s + f.landing_s);
+  f.battery_left_percent = 100 * (1 - (b.energy_J + f.takeoff_landing_J) / e.e_max_j);
   f.time_includes = "take-off to " + number_text(std::round(agl(m.start) * 100) / 100) + " m (climb_max_mps), " +
                     "the path as " + (arducopter ? "ArduCopter flies it" : "the profile flies it") + ", LAND from " +
                     number_text(std::round(landing_h * 100) / 100) +
@@ -108,6 +113,8 @@ nlohmann::json plan_result_to_json(const mission::Mission& mission, const planni
   j["wind"] = s.wind;
   j["takeoff_time_s"] = number(s.takeoff_s);
   j["landing_time_s"] = number(s.landing_s);
+  j["takeoff_landing_J"] = number(s.takeoff_landing_J);
+  j["battery_left_percent"] = number(s.battery_left_percent);
   j["total_flight_time_s"] = number(s.total_time_s);
   j["total_flight_time_includes"] = s.time_includes;
   j["mission"] = mission.name;

@@ -16,7 +16,11 @@ struct SignOffFigures {
   double takeoff_s = 0;                    ///< the climb from the ground to the start height
   double landing_s = 0;                    ///< the LAND from the goal height to the ground
   double total_time_s = 0;                 ///< take-off + the path as flown + landing
-  std::string time_includes;               ///< what total_time_s counts, in words
+  /// Take-off and landing at hover power (a floor: the climb draws more):
+  /// what the battery spends beyond energy_J, which is the path's alone.
+  double takeoff_landing_J = 0;
+  double battery_left_percent = 0;  ///< after take-off, the path and landing
+  std::string time_includes;        ///< what total_time_s counts, in words
 };
 SignOffFigures sign_off_figures(const mission::Mission& mission, const cost::CostBreakdown& b);
 
