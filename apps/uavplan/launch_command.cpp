@@ -87,11 +87,6 @@ void stop_all(std::vector<Child>& children) {
 
 int run_launch(const LaunchArgs& a) {
   if (!std::filesystem::exists(a.profile)) throw std::invalid_argument("--profile " + a.profile + " does not exist");
-  if (!a.world.empty())
-    if (const auto m = mission::load_mission_file(a.world); !m.world.prisms.empty())
-      throw std::invalid_argument("--world " + a.world +
-                                  ": the mission has buildings (polygon obstacles): the DDS "
-                                  "world carries cylinders only for now; plan it with uavplan plan in this process");
   std::filesystem::create_directories(a.log_dir);
   std::filesystem::create_directories(a.state_dir);
   const std::string default_planner_file = a.state_dir + "/default-planner";

@@ -153,16 +153,6 @@ int run_plan(const PlanArgs& args) {
     std::fprintf(stderr, "uavplan: --algorithm default needs --via dds (the pool keeps the default)\n");
     return kBadInput;
   }
-  if (args.via == "dds" && !m.world.prisms.empty()) {
-    // The IDL's world holds cylinders only: through the services the
-    // buildings would be missing from the search (the client's own check
-    // would then refuse every result). Said, not attempted.
-    std::fprintf(stderr,
-                 "uavplan: the mission has %zu building(s) (polygon obstacles, e.g. '%s'): the DDS world carries "
-                 "cylinders only for now; plan it in this process (--via local)\n",
-                 m.world.prisms.size(), m.world.prisms.front().id.substr(0, 64).c_str());
-    return kBadInput;
-  }
   if (planning::is_sampling_planner(m.planner.algorithm) && args.via == "dds") {
     std::fprintf(stderr, "uavplan: rrtstar runs in this process (or in the comparator), not in the planner pool\n");
     return kBadInput;

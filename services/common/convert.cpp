@@ -50,6 +50,22 @@ msg::WorldData world_to_msg(const mission::Mission& m) {
     o.severity(c.severity);
     w.obstacles().push_back(o);
   }
+  for (const auto& b : m.world.prisms) {
+    msg::PrismData p;
+    p.id(b.id);
+    for (const Vec2& v : b.footprint) {
+      msg::Point2 q;
+      q.x(v.x());
+      q.y(v.y());
+      p.footprint().push_back(q);
+    }
+    p.height_m(b.height);
+    p.severity(b.severity);
+    p.buffer_m(b.buffer_m);
+    p.no_fly(b.no_fly);
+    w.prisms().push_back(std::move(p));
+  }
+
   return w;
 }
 
@@ -91,6 +107,18 @@ void world_from_msg(const msg::WorldData& w, mission::Mission& m) {
     c.height = o.height_m();
     c.severity = o.severity();
     m.world.obstacles.push_back(c);
+  }
+  m.world.prisms.clear();
+  for (const auto& p : w.prisms()) {
+    world::Prism b;
+    b.id = str(p.id());
+    for (const auto& v : p.footprint()) b.footprint.emplace_back(v.x(), v.y());
+    b.footprint = world::normalized_footprint(std::move(b.footprint));
+    b.height = p.height_m();
+    b.severity = p.severity();
+    b.buffer_m = p.buffer_m();
+    b.no_fly = p.no_fly();
+    m.world.prisms.push_back(std::move(b));
   }
   m.world.settle_obstacles_on_terrain();
 }

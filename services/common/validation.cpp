@@ -83,6 +83,20 @@ std::optional<Rejection> check_world(const msg::WorldData& w) {
       return invalid("world.obstacles[" + str(o.id()) +
                      "]: expected finite x, y, positive radius and height, severity >= 0");
   }
+  if (w.obstacles().size() + w.prisms().size() > msg::MAX_OBSTACLES)
+    return invalid("world: " + std::to_string(w.prisms().size()) + " buildings and no-fly zones beside " +
+                   std::to_string(w.obstacles().size()) + " obstacles, more than " +
+                   std::to_string(msg::MAX_OBSTACLES) + " in all");
+  for (const auto& p : w.prisms()) {
+    if (str(p.id()).empty() || !ids.insert(str(p.id())).second || !io::is_printable(str(p.id())))
+      return invalid("world.prisms: id '" + io::printable(str(p.id())) + "' is empty, used twice or not printable");
+    if (p.footprint().size() < msg::MIN_POLYGON_VERTICES || p.footprint().size() > msg::MAX_POLYGON_VERTICES)
+      return invalid("world.prisms[" + str(p.id()) + "]: expected 3 to MAX_POLYGON_VERTICES corners");
+    for (const auto& v : p.footprint())
+      if (!finite(v.x()) || !finite(v.y())) return invalid("world.prisms[" + str(p.id()) + "]: a corner is not finite");
+    if (!positive(p.height_m()) || !non_negative(p.severity()) || !non_negative(p.buffer_m()))
+      return invalid("world.prisms[" + str(p.id()) + "]: expected positive height, severity and buffer >= 0");
+  }
   // Then the mission file's physical limits, on the world as the core sees it.
   mission::Mission m;
   world_from_msg(w, m);

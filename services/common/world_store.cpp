@@ -57,6 +57,11 @@ std::string world_difference(const msg::WorldData& served, const msg::WorldData&
   a.obstacles().clear();
   b.obstacles().clear();
   if (!(a.terrain() == b.terrain())) parts.push_back("the terrain differs");
+  if (!(a.prisms() == b.prisms()))
+    parts.push_back(std::to_string(served.prisms().size()) + " buildings and no-fly zones served, " +
+                    std::to_string(copy.prisms().size()) + " in the copy, not the same");
+  a.prisms().clear();
+  b.prisms().clear();
   a.terrain(msg::TerrainData{});
   b.terrain(msg::TerrainData{});
   if (!(a == b)) parts.push_back("the area differs");

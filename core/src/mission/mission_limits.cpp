@@ -68,6 +68,8 @@ void check_planner_budget(const PlannerSettings& s) {
   }
 }
 
+void check_prism_limits(const world::World& w);
+
 void check_world_limits(const world::World& w) {
   namespace L = limits;
   const auto& a = w.area;
@@ -103,6 +105,7 @@ void check_world_limits(const world::World& w) {
       refuse("obstacles", "obstacle '" + c.id.substr(0, 64) + "...': expected an id of at most 64 bytes, got " +
                               std::to_string(c.id.size()));
   }
+  check_prism_limits(w);
 }
 
 void check_prism_limits(const world::World& w) {
@@ -141,7 +144,6 @@ void check_settings_limits(const Mission& m) {
 
 void check_limits(const Mission& m) {
   check_world_limits(m.world);
-  check_prism_limits(m.world);
   check_settings_limits(m);
 }
 

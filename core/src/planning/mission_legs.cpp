@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <stdexcept>
 #include <utility>
 
 #include "uavplan/cost/cost_model.hpp"
@@ -45,40 +46,51 @@ LegEstimate routed_estimate(const mission::Mission& m, const Vec3& from, const V
 }
 
 // The legs planned so far, by (from, to): a leg the order or the sorties
-// ask for again is not planned twice.
+// ask for again is not planned twice. Legs asked for together are planned
+// in one batch (through the pool: at once, across its planners).
 class LegPlanner {
  public:
-  LegPlanner(const mission::Mission& m, const PlanOptions& options, const optim::Termination& termination,
-             const LegProgressFn& progress, std::size_t expected)
-      : m_(m), options_(options), termination_(termination), progress_(progress), expected_(expected) {}
+  LegPlanner(const mission::Mission& m, const LegBatchFn& batch) : m_(m), batch_(batch) {}
 
-  const PlanResult& plan(std::size_t from, std::size_t to) {
-    const auto key = std::pair(from, to);
-    if (auto it = planned_.find(key); it != planned_.end()) return it->second;
+  /// Plans those of `legs` not planned yet, in one batch.
+  void ensure(const std::vector<std::pair<std::size_t, std::size_t>>& legs) {
+    std::vector<std::pair<std::size_t, std::size_t>> wanted;
+    for (const auto& key : legs)
+      if (!planned_.count(key) && std::find(wanted.begin(), wanted.end(), key) == wanted.end()) wanted.push_back(key);
+    if (wanted.empty()) return;
     const auto nodes = tour_nodes(m_);
-    const mission::Mission leg = leg_mission(m_, nodes[from], nodes[to]);
-    const auto deadline =
-        optim::Termination::Clock::now() + std::chrono::duration_cast<optim::Termination::Clock::duration>(
-                                               std::chrono::duration<double>(m_.planner.deadline_s));
-    const std::size_t index = planned_.size();
-    PlanResult r = plan_mission(leg, options_, termination_.with_deadline(deadline), [&](int t, double best) {
-      if (progress_) progress_(index, std::max(expected_, index + 1), t, best);
-    });
-    return planned_.emplace(key, std::move(r)).first->second;
+    std::vector<LegRequest> requests;
+    for (const auto& [from, to] : wanted)
+      requests.push_back({from, to, planned_.size() + requests.size(), node_name(m_, from) + " -> " + node_name(m_, to),
+                          leg_mission(m_, nodes[from], nodes[to])});
+    std::vector<PlanResult> results = batch_(requests);
+    if (results.size() != requests.size()) throw std::logic_error("the leg planner answered another number of legs");
+    for (std::size_t i = 0; i < wanted.size(); ++i) planned_.emplace(wanted[i], std::move(results[i]));
+  }
+  const PlanResult& plan(std::size_t from, std::size_t to) {
+    ensure({{from, to}});
+    return planned_.at({from, to});
   }
   [[nodiscard]] bool has(std::size_t from, std::size_t to) const { return planned_.count({from, to}) != 0; }
 
  private:
   const mission::Mission& m_;
-  PlanOptions options_;
-  optim::Termination termination_;
-  LegProgressFn progress_;
-  std::size_t expected_;
+  const LegBatchFn& batch_;
   std::map<std::pair<std::size_t, std::size_t>, PlanResult> planned_;
 };
 
+// The legs of the tour 0 -> visits... -> goal.
+std::vector<std::pair<std::size_t, std::size_t>> tour_legs(const std::vector<std::size_t>& visits, std::size_t goal) {
+  std::vector<std::pair<std::size_t, std::size_t>> legs;
+  std::size_t at = 0;
+  for (const std::size_t v : visits) legs.emplace_back(at, v), at = v;
+  legs.emplace_back(at, goal);
+  return legs;
+}
+
 // The tour's legs as planned: 0 -> visits... -> goal.
 double planned_total(LegPlanner& legs, const std::vector<std::size_t>& visits, std::size_t goal) {
+  legs.ensure(tour_legs(visits, goal));
   double total = 0;
   std::size_t at = 0;
   for (const std::size_t v : visits) total += legs.plan(at, v).cost.J_total, at = v;
@@ -218,8 +230,29 @@ std::vector<std::vector<LegEstimate>> estimate_legs(const mission::Mission& m, d
   return out;
 }
 
+LegBatchFn plan_legs_here(const PlanOptions& options, const optim::Termination& termination,
+                          const LegProgressFn& progress, std::size_t expected) {
+  return [options, termination, progress, expected](const std::vector<LegRequest>& legs) {
+    std::vector<PlanResult> out;
+    for (const auto& leg : legs) {
+      // Each leg gets the mission's deadline of its own, from its start.
+      const auto deadline =
+          optim::Termination::Clock::now() + std::chrono::duration_cast<optim::Termination::Clock::duration>(
+                                                 std::chrono::duration<double>(leg.mission.planner.deadline_s));
+      out.push_back(plan_mission(leg.mission, options, termination.with_deadline(deadline), [&](int t, double best) {
+        if (progress) progress(leg.index, std::max(expected, leg.index + 1), t, best);
+      }));
+    }
+    return out;
+  };
+}
+
 MissionPlan plan_legs(const mission::Mission& m, const PlanOptions& options, const optim::Termination& termination,
                       const LegProgressFn& progress) {
+  return plan_legs(m, options, plan_legs_here(options, termination, progress, m.visits.points.size() + 1));
+}
+
+MissionPlan plan_legs(const mission::Mission& m, const PlanOptions& options, const LegBatchFn& batch) {
   const auto began = std::chrono::steady_clock::now();
   const double weight = energy_weight(m, options);
   const std::size_t n = m.visits.points.size(), goal = n + 1;
@@ -232,7 +265,8 @@ MissionPlan plan_legs(const mission::Mission& m, const PlanOptions& options, con
 
   MissionPlan plan;
   plan.order = best ? best_order(matrix) : given_order(matrix);
-  LegPlanner legs(m, options, termination, progress, n + 1);
+  LegPlanner legs(m, batch);
+  legs.ensure(tour_legs(plan.order.visits, goal));
   if (best) {
     // Refined by the legs actually planned: where they cost other than
     // estimated, the best order on the planned costs may differ; its legs
@@ -255,7 +289,9 @@ MissionPlan plan_legs(const mission::Mission& m, const PlanOptions& options, con
   for (int round = 0; round < 8; ++round) {
     plan.legs.clear();
     plan.sorties.clear();
-    for (const auto& flight : split_sorties(m, plan.order.visits, legs, estimates, hover_w, budget)) {
+    const auto flights = split_sorties(m, plan.order.visits, legs, estimates, hover_w, budget);
+    for (const auto& flight : flights) legs.ensure(flight);  // the ways home and out again, at once
+    for (const auto& flight : flights) {
       std::vector<std::size_t> indices;
       for (const auto& [from, to] : flight) {
         plan.legs.push_back({from, to, legs.plan(from, to)});

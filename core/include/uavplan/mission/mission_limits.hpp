@@ -16,7 +16,8 @@ namespace uavplan::mission {
 /// A planner section that asks for more islands or swarm memory than one
 /// plan may use (limits.hpp).
 void check_planner_budget(const PlannerSettings& planner);
-/// A world built in code (a DDS sample) with a number outside its range.
+/// A world built in code (a DDS sample) with a number outside its range
+/// (its buildings and no-fly zones included).
 void check_world_limits(const world::World& w);
 /// The rest of the mission's numbers (parameters.hpp) and the rules that
 /// span keys: the vehicle, wind, weights, band and planner, what a DDS plan

@@ -71,9 +71,32 @@ struct MissionPlan {
   bool flyable = false;  ///< every sortie's flight flyable
 };
 
-/// Plans the mission's legs, each with the mission's deadline of its own
-/// (`termination`'s cancel stops them all). `progress(leg, legs, t, best)`.
+/// One leg to plan: tour nodes `from` -> `to`, its mission (leg_mission),
+/// and its number in the order the legs were asked for (0, 1, ...).
+struct LegRequest {
+  std::size_t from = 0, to = 0;
+  std::size_t index = 0;
+  std::string name;  ///< "start -> tree-05", for messages
+  mission::Mission mission;
+};
+/// Plans a batch of legs and gives their results in the same order. The
+/// order, the sorties and the checks do not depend on where the legs are
+/// planned: in this process one after another (plan_legs_here), or through
+/// the planner pool, all at once (the GCS client's fan-out).
+using LegBatchFn = std::function<std::vector<PlanResult>(const std::vector<LegRequest>&)>;
+
+/// `progress(leg, legs, t, best)`: leg `leg` (LegRequest::index) of about `legs`.
 using LegProgressFn = std::function<void(std::size_t, std::size_t, int, double)>;
+/// Legs planned in this process, each with the mission's deadline of its own
+/// (`termination`'s cancel stops them all); `expected`: the legs the tour has.
+[[nodiscard]] LegBatchFn plan_legs_here(const PlanOptions& options, const optim::Termination& termination,
+                                        const LegProgressFn& progress, std::size_t expected);
+
+/// Plans the mission's legs with `batch`: first every leg of the order the
+/// estimates choose, at once; then, for `order: best`, the legs of the order
+/// the planned costs choose; then the ways home of the sorties.
+[[nodiscard]] MissionPlan plan_legs(const mission::Mission& m, const PlanOptions& options, const LegBatchFn& batch);
+/// plan_legs with the legs planned in this process (plan_legs_here).
 [[nodiscard]] MissionPlan plan_legs(const mission::Mission& m, const PlanOptions& options,
                                     const optim::Termination& termination, const LegProgressFn& progress = {});
 

@@ -1,0 +1,75 @@
+#!/usr/bin/env python3
+"""System tests of missions of several legs through the services (issue 30):
+the orchard inspection through the pool equals it in process for one seed,
+and a planner killed mid-mission costs only its legs, which are sent again.
+Run through system_harness.main.
+
+usage: legs_test.py --bin DIR --examples DIR --profile FILE CASE"""
+import os, re, sys, time
+
+from system_harness import main, check, finish, full_system, result
+
+
+def visited_and_clear(r, what):
+    """Every visit point reached, the mission flyable, nothing in the house's zone."""
+    check(r["flyable"], f"{what}: not flyable")
+    check(len(r["order"]) == 12, f"{what}: {len(r['order'])} points in the order, expected 12")
+    for s in r["sorties"]:
+        check(all(m <= 0.5 for m in s["visit_miss_m"]), f"{what}: a visit point missed: {s['visit_miss_m']}")
+    for leg in r["legs"]:
+        check(leg["flyable"] and leg["inside_area"], f"{what}: leg {leg['from']} -> {leg['to']} not flyable")
+
+
+def legs_same_as_in_process(s):
+    from system_harness import args
+    mission = os.path.join(args.examples, "orchard-inspection.yaml")
+    full_system(s, planners=2, islands=2)
+    dds_out, local_out = os.path.join(s.dir, "dds"), os.path.join(s.dir, "local")
+    t0 = time.monotonic()
+    out = s.uavplan("plan", mission, "--via", "dds", "--seed", "4", "--out", dds_out, timeout=170)
+    print(f"through the services: {time.monotonic() - t0:.2f} s", flush=True)
+    check(out.returncode == 0, f"plan --via dds: {out.returncode} {out.stderr[-2000:]}")
+    check("legs from planner-" in out.stdout, f"no 'served by' line: {out.stdout}")
+    check(re.search(r"leg 1 \(start -> \S+\): J [0-9.]+ by planner-\d island \d", out.stderr),
+          f"no per-leg line on stderr: {out.stderr[-1500:]}")
+    out = s.uavplan("plan", mission, "--seed", "4", "--out", local_out, dds=False, timeout=170)
+    check(out.returncode == 0, f"plan local: {out.returncode} {out.stderr[-2000:]}")
+    a, b = result(dds_out), result(local_out)
+    check(a["order"] == b["order"], f"order differs: dds {a['order']} vs local {b['order']}")
+    check(len(a["legs"]) == len(b["legs"]), "a different number of legs")
+    for la, lb in zip(a["legs"], b["legs"]):
+        for key in ("from", "to", "waypoints_enu", "J_total", "flyable"):
+            check(la[key] == lb[key], f"leg {la['from']} -> {la['to']}: {key} differs: dds {la[key]} vs {lb[key]}")
+    check(a["J_total"] == b["J_total"], f"J_total differs: {a['J_total']} vs {b['J_total']}")
+    visited_and_clear(a, "through the services")
+    for name in ("mission.waypoints", "mission.plan", "mission.param"):
+        check(os.path.exists(os.path.join(dds_out, name)), f"no {name} through the services")
+    print(f"{len(a['legs'])} legs, J_total {a['J_total']:.3f}, the same in process", flush=True)
+
+
+def legs_planner_killed(s):
+    from system_harness import args
+    mission = os.path.join(args.examples, "orchard-inspection.yaml")
+    full_system(s, planners=2, islands=2)
+    out_dir = os.path.join(s.dir, "out")
+    t0 = time.monotonic()
+    # One island a leg: two legs in flight, one on each planner. Iterations
+    # enough that planner-2 is busy with a leg when it dies.
+    client = s.uavplan_async("plan", mission, "--via", "dds", "--islands", "1", "--iterations", "400", "--seed", "2",
+                             "--out", out_dir)
+    s.wait_log("planner-2", r"request \S+: islands", count=2)
+    time.sleep(0.3)
+    s.kill("planner-2")
+    stdout, stderr = finish(client, 170, "a mission with a planner killed")
+    print(f"mission done {time.monotonic() - t0:.2f} s after the start", flush=True)
+    check(client.returncode == 0, f"client exit {client.returncode}: {stderr[-2000:]}")
+    check(re.search(r"\d+ sent again", stdout), f"no leg was sent again after planner-2 died: {stdout}")
+    r = result(out_dir)
+    visited_and_clear(r, "with planner-2 killed")
+    check(os.path.exists(os.path.join(out_dir, "mission.waypoints")), "no mission.waypoints")
+    check(s.alive("planner-1") and s.alive("estimator"), "a service died")
+    print(stdout.strip().splitlines()[0] if stdout.strip() else "", flush=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main({"legs-same-as-in-process": legs_same_as_in_process, "legs-planner-killed": legs_planner_killed}))
