@@ -60,6 +60,18 @@ class System {
   }
   [[nodiscard]] bool ready() const { return ready_; }
 
+  /// `uavplan plan MISSION --via dds ARGS...` into a folder of its own: its
+  /// exit code and wall time.
+  int plan(const std::string& mission, std::vector<std::string> options, double& wall_s) {
+    std::vector<std::string> argv{(bin_dir() / "uavplan").string(), "plan", mission, "--via", "dds", "--out",
+                                  (dir_ / "plan").string()};
+    argv.insert(argv.end(), options.begin(), options.end());
+    const auto began = Clock::now();
+    const int code = uavplan::bench::run(with_dds(std::move(argv)), (dir_ / "plan.log").string());
+    wall_s = std::chrono::duration<double>(Clock::now() - began).count();
+    return code;
+  }
+
   /// `clients` load clients at once, each its requests one after the other;
   /// their summaries (nullopt for a client that failed).
   std::vector<nlohmann::json> load(int clients, int requests, int workload, double& wall_s) {
@@ -154,7 +166,37 @@ void pool_under_load(benchmark::State& state) {
   }
 }
 
+// Issue 30: the orchard inspection (12 points, 13 legs, a round trip) through
+// the pool on 1, 2 and 4 planners of one island, the legs one island each
+// (400 iterations, about 1 s of a core): as many legs in flight as planners. Its wall time, and as a ratio of the
+// 1-planner run's (the configurations run in this order in one process).
+void mission_legs(benchmark::State& state) {
+  static double one_planner_s = 0;
+  const int planners = static_cast<int>(state.range(0));
+  System system(planners);
+  if (!system.ready()) return state.SkipWithError("the planners did not come up");
+  for (auto _ : state) {
+    double wall = 0;
+    const int code = system.plan(std::string(UAVPLAN_EXAMPLES) + "/orchard-inspection.yaml",
+                                 {"--islands", "1", "--iterations", "400", "--seed", "1"}, wall);
+    if (code != 0) return state.SkipWithError("the mission did not plan");
+    state.SetIterationTime(wall);
+    if (planners == 1) one_planner_s = wall;
+    state.counters["wall_s"] = wall;
+    state.counters["x_one_planner"] = one_planner_s > 0 ? wall / one_planner_s : 0;
+  }
+}
+
 }  // namespace
+
+BENCHMARK(mission_legs)
+    ->Name("pool/legs/planners")
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kSecond);
 
 // planners x clients, CPU-bound requests.
 BENCHMARK(pool_under_load)

@@ -96,8 +96,9 @@ planning::LegBatchFn legs_via_dds(dds::PoolClient& client, const PlanArgs& args,
     std::vector<int> codes(legs.size(), kSuccess);
     LegBoard board(isatty(fileno(stderr)) != 0 && !args.json);
     std::atomic<std::size_t> next{0};
+    std::atomic<bool> failed{false};  // a leg got no plan: the mission has none, send no more
     const auto work = [&] {
-      for (std::size_t k; (k = next.fetch_add(1)) < legs.size() && !g_cancel.load();) {
+      for (std::size_t k; !failed.load() && !g_cancel.load() && (k = next.fetch_add(1)) < legs.size();) {
         const auto& leg = legs[k];
         msg::PlanResult r;
         int attempt = 0;
@@ -116,11 +117,13 @@ planning::LegBatchFn legs_via_dds(dds::PoolClient& client, const PlanArgs& args,
         if (r.code() != msg::NONE && r.code() != msg::NO_VALID_PATH) {
           codes[k] = exit_code_of_leg(r.code());
           failures[k] = name + ": " + dds::to_string(r.code()) + ": " + io::printable(str(r.message()));
+          failed.store(true);
           continue;
         }
         if (r.waypoints().empty()) {
           codes[k] = kNoFeasiblePath;
           failures[k] = name + ": " + io::printable(str(r.message()));
+          failed.store(true);
           continue;
         }
         planning::PlanResult p = dds::plan_result_from_msg(r);
@@ -129,6 +132,7 @@ planning::LegBatchFn legs_via_dds(dds::PoolClient& client, const PlanArgs& args,
           codes[k] = kSystemError;
           failures[k] = name + " from '" + io::printable(str(r.member_id())) +
                         "' does not hold against this mission: " + landed.disagreement;
+          failed.store(true);
           continue;
         }
         char line[240];

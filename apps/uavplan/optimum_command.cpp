@@ -78,11 +78,7 @@ int run_optimum(const PlanArgs& args) {
     std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
     return kBadInput;
   }
-  if (planning::has_legs(m)) {
-    std::fprintf(stderr, "uavplan: optimum takes a mission of one leg for now (this one visits %zu points)\n",
-                 m.visits.points.size());
-    return kBadInput;
-  }
+  if (planning::has_legs(m)) return run_optimum_legs(args, m);
   planning::RouteOptions exact;
   exact.count = 1;
   exact.margin_m = 0;

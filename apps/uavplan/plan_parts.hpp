@@ -71,6 +71,9 @@ std::optional<std::string> best_speed_line(const mission::Mission& m, const plan
 int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning::PlanResult& result,
                        std::optional<planning::Comparison>& comparison, int comparison_failed, const RunIdentity& id);
 
+/// `optimum` for a mission of several legs: the exact shortest tour (optimum_legs.cpp).
+int run_optimum_legs(const PlanArgs& args, const mission::Mission& m);
+
 /// A mission of several legs (visit points): planned, written, summarised (plan_legs.cpp).
 int plan_mission_legs(const PlanArgs& args, const mission::Mission& m);
 

@@ -34,6 +34,52 @@ PY
   expect_exit 0 "$uavplan" evaluate "$examples/orchard-inspection.yaml" insp/mission.waypoints
   python3 -c "import json,sys; d=json.load(open('out')); assert d['flyable'], d" || fail "evaluate: $(head -c 400 out)"
   ;;
+optimum-tour)
+  # `optimum` of several legs: on an open field (no obstacles) every exact leg is the straight line,
+  # so the exact best tour is the shortest of all orders, found here by trying each.
+  cat > open.yaml <<'YAML'
+name: open
+frame: enu
+area: {size_m: [80, 60], height_m: 20}
+start: {x: 5, y: 5, agl_m: 2}
+goal: {x: 75, y: 55, agl_m: 2}
+visit:
+  order: best
+  points:
+    - {id: a, x: 60, y: 10, agl_m: 2}
+    - {id: b, x: 20, y: 50, agl_m: 2}
+    - {id: c, x: 40, y: 30, agl_m: 2}
+    - {id: d, x: 10, y: 30, agl_m: 2}
+    - {id: e, x: 70, y: 35, agl_m: 2}
+YAML
+  expect_exit 0 "$uavplan" optimum open.yaml --out opt
+  grep -q "exact best order" out || fail "not the exact best order: $(cat out)"
+  python3 - opt/result.json <<'PY'
+import itertools, json, math, sys
+r = json.load(open(sys.argv[1]))
+pts = {"a": (60, 10), "b": (20, 50), "c": (40, 30), "d": (10, 30), "e": (70, 35)}
+def tour(order):
+    path = [(5, 5)] + [pts[p] for p in order] + [(75, 55)]
+    return sum(math.dist(p, q) for p, q in zip(path, path[1:]))
+best = min(itertools.permutations(pts), key=tour)
+assert abs(r["optimum_m"] - tour(best)) < 1e-6, f"optimum {r['optimum_m']} vs brute force {tour(best)}"
+assert r["order"] == list(best), f"order {r['order']} vs {best}"
+assert r["order_exact"] and r["legs_exact"] and len(r["legs"]) == 6, r
+PY
+  # The inspection example: its energy-ignored plan within 2 % of the exact tour (issue 30).
+  expect_exit 0 "$uavplan" optimum "$examples/orchard-inspection.yaml" --out ref
+  expect_exit 0 "$uavplan" plan "$examples/orchard-inspection.yaml" --energy-ignored --particles 40 --iterations 40 \
+    --islands 2 --out ei
+  python3 - ref/result.json ei/result.json <<'PY'
+import json, sys
+ref, plan = (json.load(open(p)) for p in sys.argv[1:])
+assert ref["order_exact"] and len(ref["legs"]) == 13, ref["order_exact"]
+ratio = plan["J_total"] / ref["length_3d_at_least_m"]
+print(f"energy-ignored J {plan['J_total']:.3f} / exact tour {ref['length_3d_at_least_m']:.3f} = {ratio:.4f}")
+assert 1 <= ratio <= 1.02, f"{ratio:.4f} of the exact tour"
+PY
+  [ ! -e ref/mission.waypoints ] || fail "optimum of several legs wrote a vehicle file"
+  ;;
 round-trip-and-no-fly)
   cat > trip.yaml <<'YAML'
 name: trip
