@@ -148,7 +148,7 @@ int run_plan(const PlanArgs& args) {
     std::fprintf(stderr, "uavplan: %s\n", io::printable(why).c_str());
     return kBadInput;
   }
-  if (planning::has_legs(m)) return plan_mission_legs(args, m);
+  if (planning::has_legs(m)) return plan_mission_legs(args, m, id);
   if (m.planner.algorithm.empty() && args.via != "dds") {
     std::fprintf(stderr, "uavplan: --algorithm default needs --via dds (the pool keeps the default)\n");
     return kBadInput;

@@ -243,8 +243,12 @@ const std::set<std::string> kOwnedOutputs = [] {
                               "power.png",
                               "power.svg"};
   // A mission of several legs: a file per sortie (plan_legs.cpp).
-  for (std::size_t k = 1; k <= mission::limits::kMaxVisitPoints + 1; ++k)
-    for (const char* ext : {".waypoints", ".plan"}) owned.insert("mission-" + std::to_string(k) + ext);
+  for (std::size_t k = 1; k <= mission::limits::kMaxVisitPoints + 1; ++k) {
+    const std::string sortie = "mission-" + std::to_string(k);
+    for (const char* ext : {".waypoints", ".plan", ".kml", "-field.geojson", "-trees.geojson", "-path.geojson",
+                            "-waypoints.geojson", "-buildings.geojson"})
+      owned.insert(sortie + ext);
+  }
   return owned;
 }();
 

@@ -15,6 +15,7 @@
 #include "run_identity.hpp"
 #include "uavplan/mission/mission.hpp"
 #include "uavplan/planning/comparison.hpp"
+#include "uavplan/planning/mission_legs.hpp"
 #include "uavplan/planning/planner.hpp"
 
 namespace uavplan::cli {
@@ -74,8 +75,11 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
 /// `optimum` for a mission of several legs: the exact shortest tour (optimum_legs.cpp).
 int run_optimum_legs(const PlanArgs& args, const mission::Mission& m);
 
-/// A mission of several legs (visit points): planned, written, summarised (plan_legs.cpp).
-int plan_mission_legs(const PlanArgs& args, const mission::Mission& m);
+/// A mission of several legs (visit points): planned (plan_legs.cpp),
+/// written and summarised (legs_outputs.cpp); `id` gets who planned it.
+int plan_mission_legs(const PlanArgs& args, const mission::Mission& m, RunIdentity& id);
+int write_legs_outputs(const PlanArgs& args, const mission::Mission& m, const planning::MissionPlan& plan,
+                       const RunIdentity& id);
 
 /// A plan through the DDS pool (plan_via_dds.cpp); `m` gets the pool's choice of planner.
 int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult& result,

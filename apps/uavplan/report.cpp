@@ -30,6 +30,8 @@ std::string row(const std::string& name, const std::string& value) {
   return "<tr><th>" + name + "</th><td>" + value + "</td></tr>\n";
 }
 
+}  // namespace
+
 // An SVG written by gnuplot, inlined (it is ours, but is escaped nowhere
 // else: only its <svg> element on is kept, and no <script> can be in it).
 std::string inline_svg(const std::string& file) {
@@ -42,6 +44,8 @@ std::string inline_svg(const std::string& file) {
   if (at == std::string::npos || svg.find("<script") != std::string::npos) return "";
   return svg.substr(at);
 }
+
+namespace {
 
 std::string params_text(const std::map<std::string, double>& params) {
   std::string out;
@@ -264,7 +268,9 @@ std::string files_html(const ReportInputs& in) {
   return h.str();
 }
 
-constexpr const char* kStyle =
+}  // namespace
+
+const char* const kReportStyle =
     "body{font-family:'DejaVu Sans',Arial,sans-serif;margin:2em auto;max-width:1060px;color:#222;padding:0 1em;"
     "line-height:1.35}"
     "h1{font-size:1.6em;margin-bottom:0.1em}h2{font-size:1.2em;border-bottom:2px solid #e0e0e0;padding-bottom:3px;"
@@ -283,15 +289,13 @@ constexpr const char* kStyle =
     "@media print{body{margin:0;max-width:none}h2{page-break-after:avoid}figure,table{page-break-inside:avoid}"
     "a{color:inherit;text-decoration:none}}";
 
-}  // namespace
-
 std::string render_report_html(const ReportInputs& in) {
   const auto& m = in.mission;
   const auto& c = in.result.cost;
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>uavplan report: "
     << xml_escape(m.name) << "</title>\n<style>\n"
-    << kStyle << "\n</style></head><body>\n";
+    << kReportStyle << "\n</style></head><body>\n";
   h << "<h1>Flight plan: " << xml_escape(m.name) << "</h1>\n<p class=\"sub\">" << xml_escape(in.identity.version)
     << " &middot; " << xml_escape(in.identity.generated_utc) << " UTC</p>\n";
   h << "<p class=\"verdict ";

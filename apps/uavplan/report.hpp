@@ -33,4 +33,9 @@ struct ReportInputs {
 
 std::string render_report_html(const ReportInputs& in);
 
+/// The reports' one style sheet (A4 print included).
+extern const char* const kReportStyle;
+/// `file`'s <svg> element, for inlining; empty when unreadable or scripted.
+std::string inline_svg(const std::string& file);
+
 }  // namespace uavplan::cli

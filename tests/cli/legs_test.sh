@@ -26,6 +26,14 @@ assert len(s["visit_miss_m"]) == 12 and max(s["visit_miss_m"]) <= 0.5, f"a point
 assert s["min_clearance_m"] > 0, "inside a tree's or the house's margin"
 assert len(r["legs"]) == 13 and all(l["flyable"] for l in r["legs"]), "a leg not flyable"
 PY
+  # report.html: the order, a row per leg, the sortie's battery; KML and GeoJSON beside the files.
+  for f in report.html mission.kml mission-path.geojson mission-buildings.geojson top-view.svg; do
+    [ -s "insp/$f" ] || fail "no $f: $(ls insp)"
+  done
+  grep -q "the exact best order" insp/report.html || fail "report.html does not say how the order was chosen"
+  rows=$(sed -n '/<h2>Legs/,/<h2>Plots/p' insp/report.html | grep -c '<tr><td class="num">')
+  [ "$rows" -eq 13 ] || fail "report.html: $rows leg rows, expected 13"
+  grep -q "battery left at landing" insp/report.html || fail "report.html: no battery left per sortie"
   # Each visit point is a waypoint with a hold (ArduCopter stops there); the file ends with LAND at home.
   holds=$(awk -F'\t' '$4 == 16 && $5 == 1' insp/mission.waypoints | wc -l)
   [ "$holds" -eq 12 ] || fail "$holds held waypoints, expected 12"
@@ -183,6 +191,19 @@ for s in r["sorties"]:
     assert s["within_battery"] and s["energy_J"] <= 0.8 * 17000, s["energy_J"]
     assert s["returns_to_start"], s
 PY
+  # On Earth (area.origin): every sortie's vehicle, GCS and GIS files under its own name, and one
+  # report with a row per sortie.
+  sed 's/height_m: 20}/height_m: 20, origin: {lat: 47.37, lon: 8.54}}/' far.yaml > geo.yaml
+  expect_exit 0 "$uavplan" plan geo.yaml --out geo
+  n=$(python3 -c "import json; print(len(json.load(open('geo/result.json'))['sorties']))")
+  for k in $(seq 1 "$n"); do
+    for f in mission-$k.waypoints mission-$k.plan mission-$k.kml mission-$k-path.geojson mission-$k-waypoints.geojson; do
+      [ -s "geo/$f" ] || fail "no $f for sortie $k of $n: $(ls geo)"
+    done
+  done
+  [ ! -e geo/mission.waypoints ] && [ ! -e geo/mission.kml ] || fail "a one-sortie file beside $n sorties"
+  rows=$(sed -n '/<h2>Sorties/,/<h2>Legs/p' geo/report.html | grep -c '<tr><td class="num">')
+  [ "$rows" -eq "$n" ] || fail "report.html: $rows sortie rows for $n sorties"
   ;;
 *) fail "unknown case $case" ;;
 esac
