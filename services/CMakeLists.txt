@@ -20,6 +20,8 @@ set_target_properties(uavplan_msgs PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_library(uavplan_dds STATIC
   common/dds_node.cpp
   common/convert.cpp
+  common/convert_mission.cpp
+  common/mission_client.cpp
   common/validation.cpp
   common/world_store.cpp
   common/service_main.cpp
@@ -41,7 +43,8 @@ target_link_libraries(uavplan-planner PRIVATE uavplan_dds)
 uavplan_set_warnings(uavplan-planner)
 
 add_executable(uavplan-energy-estimator energy_estimator/main.cpp energy_estimator/estimator.cpp
-  energy_estimator/admission.cpp energy_estimator/admission_queue.cpp energy_estimator/rounds.cpp)
+  energy_estimator/admission.cpp energy_estimator/admission_queue.cpp energy_estimator/rounds.cpp
+  energy_estimator/missions.cpp)
 target_link_libraries(uavplan-energy-estimator PRIVATE uavplan_dds)
 uavplan_set_warnings(uavplan-energy-estimator)
 

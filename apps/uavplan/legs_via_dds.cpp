@@ -1,36 +1,36 @@
-// The legs of a mission planned through the planner pool (issue 30): the
-// legs of a batch go out at once, each as a request of one leg, as many in
-// flight as the pool's islands hold; the estimator spreads them over its
-// planners like any requests. A leg that comes back without all its
-// islands (a planner lost mid-leg), or NO_PLANNERS, TIMEOUT or BUSY, is sent
-// again; every leg's path is re-checked here (rule 4) before the order, the
-// sorties and the files rest on it.
+// A mission of several legs through the planner pool (issue 30): one
+// MissionRequest to the estimator, which chooses the order, fans the legs
+// out across the pool's planners and plans again a leg lost with its
+// planner. Its answer carries every leg it had planned: each is re-checked
+// here against this process's own mission (rule 4), and the order and the
+// sorties are rebuilt from them by the same code as in one process, so that
+// the estimator's choice is checked too and the files are this process's.
 #include "legs_via_dds.hpp"
 
 #include <unistd.h>
 
-#include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
-#include <mutex>
+#include <map>
+#include <set>
 #include <thread>
 
+#include "commands.hpp"
 #include "convert.hpp"
+#include "planning_client.hpp"
 #include "uavplan/io/printable.hpp"
 #include "uavplan/planning/landing_check.hpp"
+#include "validation.hpp"
 
 namespace uavplan::cli {
 
 namespace {
 
-/// Codes after which a leg is worth sending again: nothing about the leg
-/// itself was wrong, the pool was (a planner lost, the queue full).
-bool worth_again(const msg::PlanResult& r) {
-  return r.code() == msg::NO_PLANNERS || r.code() == msg::TIMEOUT || r.code() == msg::BUSY ||
-         (r.code() == msg::NONE && str(r.stop_reason()) == "partial");
-}
-
-int exit_code_of_leg(msg::ErrorCode code) {
+int exit_code_for(msg::ErrorCode code) {
   switch (code) {
+    case msg::NONE:
+      return kSuccess;
     case msg::NO_VALID_PATH:
       return kNoFeasiblePath;
     case msg::CANCELED:
@@ -45,119 +45,113 @@ int exit_code_of_leg(msg::ErrorCode code) {
   }
 }
 
-// The legs in flight, for the progress line: leg -> (iteration, iterations).
-class LegBoard {
+// A leg the rebuilt plan asks for that the estimator's answer lacks.
+struct MissingLeg : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The estimator's progress: a line per leg planned (stderr), and on a
+// terminal the legs in flight.
+class LegLines {
  public:
-  explicit LegBoard(bool tty) : tty_(tty) {}
-  void running(std::size_t leg, int t, int of) {
-    std::lock_guard lock(mutex_);
-    at_[leg] = {t, of};
-    draw();
-  }
-  void done(std::size_t leg, const std::string& line) {
-    std::lock_guard lock(mutex_);
-    at_.erase(leg);
-    ++done_;
+  LegLines(const mission::Mission& m, bool tty) : m_(m), tty_(tty) {}
+  void operator()(const msg::MissionProgress& p) {
+    const std::string leg = "leg " + std::to_string(p.leg() + 1) + " (" +
+                            io::printable(planning::node_name(m_, p.from_node())) + " -> " +
+                            io::printable(planning::node_name(m_, p.to_node())) + ")";
     if (tty_) std::fprintf(stderr, "\r%78s\r", "");
-    std::fprintf(stderr, "%s\n", line.c_str());
-    draw();
+    if (p.planned())
+      std::fprintf(stderr, "uavplan: %s: J %.3f by %s (%u planned)\n", leg.c_str(), p.J_total(),
+                   io::printable(str(p.member_id())).c_str(), p.legs_planned());
+    else if (tty_)
+      std::fprintf(stderr, "%-78.78s",
+                   ("legs: " + std::to_string(p.legs_planned()) + " planned, " + std::to_string(p.legs_in_flight()) +
+                    " in flight, sent " + leg)
+                       .c_str());
   }
-  void clear() const {
+  ~LegLines() {
     if (tty_) std::fprintf(stderr, "\r%78s\r", "");
   }
 
  private:
-  void draw() const {
-    if (!tty_) return;
-    std::string line = "legs: " + std::to_string(done_) + " planned";
-    for (const auto& [leg, it] : at_)
-      line += ", leg " + std::to_string(leg + 1) + " " + std::to_string(it.first) + "/" + std::to_string(it.second);
-    std::fprintf(stderr, "\r%-78.78s", line.c_str());
-  }
+  const mission::Mission& m_;
   bool tty_;
-  std::mutex mutex_;
-  std::map<std::size_t, std::pair<int, int>> at_;
-  std::size_t done_ = 0;
 };
 
 }  // namespace
 
-std::size_t legs_in_flight(dds::PoolClient& client, int leg_islands) {
-  int pool = 0;
-  for (const auto& p : client.view(std::chrono::milliseconds(600)).planners) pool += static_cast<int>(p.islands());
-  if (pool <= 0 || leg_islands <= 0) return 1;
-  return static_cast<std::size_t>(std::max(1, pool / std::min(pool, leg_islands)));
-}
-
-planning::LegBatchFn legs_via_dds(dds::PoolClient& client, const PlanArgs& args, LegFanout& fanout) {
-  return [&client, &args, &fanout](const std::vector<planning::LegRequest>& legs) {
-    std::vector<planning::PlanResult> results(legs.size());
-    std::vector<std::string> failures(legs.size());
-    std::vector<int> codes(legs.size(), kSuccess);
-    LegBoard board(isatty(fileno(stderr)) != 0 && !args.json);
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> failed{false};  // a leg got no plan: the mission has none, send no more
-    const auto work = [&] {
-      for (std::size_t k; !failed.load() && !g_cancel.load() && (k = next.fetch_add(1)) < legs.size();) {
-        const auto& leg = legs[k];
-        msg::PlanResult r;
-        int attempt = 0;
-        for (; attempt < kLegAttempts; ++attempt) {
-          r = client
-                  .plan(
-                      leg.mission, {args.energy_ignored, false, args.max_queue_s},
-                      [&](int t, int of, double) { board.running(leg.index, t, of); }, g_cancel)
-                  .result;
-          // The last attempt's partial answer is a plan all the same.
-          if (!worth_again(r) || (attempt + 1 == kLegAttempts && r.code() == msg::NONE)) break;
-          std::lock_guard lock(fanout.mutex);
-          ++fanout.sent_again;
-        }
-        const std::string name = "leg " + std::to_string(leg.index + 1) + " (" + leg.name + ")";
-        if (r.code() != msg::NONE && r.code() != msg::NO_VALID_PATH) {
-          codes[k] = exit_code_of_leg(r.code());
-          failures[k] = name + ": " + dds::to_string(r.code()) + ": " + io::printable(str(r.message()));
-          failed.store(true);
-          continue;
-        }
-        if (r.waypoints().empty()) {
-          codes[k] = kNoFeasiblePath;
-          failures[k] = name + ": " + io::printable(str(r.message()));
-          failed.store(true);
-          continue;
-        }
-        planning::PlanResult p = dds::plan_result_from_msg(r);
-        p.energy_ignored = args.energy_ignored;
-        if (const auto landed = planning::recheck_landed(leg.mission, p); !landed.disagreement.empty()) {
-          codes[k] = kSystemError;
-          failures[k] = name + " from '" + io::printable(str(r.member_id())) +
-                        "' does not hold against this mission: " + landed.disagreement;
-          failed.store(true);
-          continue;
-        }
-        char line[240];
-        std::snprintf(line, sizeof line, "uavplan: %s: J %.3f by %s island %u%s%s", name.c_str(), p.cost.J_total,
-                      io::printable(str(r.member_id())).c_str(), r.island(),
-                      attempt > 0 ? (", sent " + std::to_string(attempt + 1) + " times").c_str() : "",
-                      str(r.stop_reason()) == "partial" ? ", partial" : "");
-        board.done(leg.index, line);
-        {
-          std::lock_guard lock(fanout.mutex);
-          fanout.members.insert(str(r.member_id()));
-        }
-        results[k] = std::move(p);
-      }
-    };
-    const std::size_t threads = std::min(legs.size(), std::max<std::size_t>(1, fanout.in_flight));
-    std::vector<std::thread> pool;
-    for (std::size_t i = 0; i < threads; ++i) pool.emplace_back(work);
-    for (auto& t : pool) t.join();
-    board.clear();
-    if (g_cancel.load()) throw LegFailure(kCanceled, "canceled: the legs in flight were canceled, no file written");
-    for (std::size_t k = 0; k < legs.size(); ++k)
-      if (codes[k] != kSuccess) throw LegFailure(codes[k], failures[k]);
-    return results;
+std::optional<planning::MissionPlan> plan_legs_through_pool(const PlanArgs& args, const mission::Mission& m, int& code,
+                                                            std::string& planned_by) {
+  dds::PoolClient client(args.node);
+  std::signal(SIGINT, on_interrupt);  // Ctrl-C cancels the mission rather than killing the client
+  std::thread canceller;
+  if (args.cancel_after_ms > 0)
+    canceller = std::thread([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(args.cancel_after_ms));
+      g_cancel.store(true);
+    });
+  std::uint64_t world_version = 0;
+  msg::MissionResult r;
+  {
+    LegLines lines(m, isatty(fileno(stderr)) != 0 && !args.json);
+    r = client.plan_mission(m, {args.energy_ignored, false, args.max_queue_s}, std::ref(lines), g_cancel,
+                            world_version);
+  }
+  if (canceller.joinable()) canceller.join();
+  if (r.code() != msg::NONE) {
+    std::fprintf(stderr, "uavplan: %s: %s\n", dds::to_string(r.code()), io::printable(str(r.message())).c_str());
+    code = exit_code_for(r.code());
+    return std::nullopt;
+  }
+  const auto refuse = [&](const std::string& why) {
+    std::fprintf(stderr,
+                 "uavplan: the mission's answer does not hold against this mission: %s; no file is written (a "
+                 "participant on domain %d that is not a uavplan service may be answering)\n",
+                 io::printable(why).c_str(), args.node.domain);
+    code = kSystemError;
+    return std::nullopt;
   };
+  if (const auto bad = dds::check_mission_result(r, m.visits.points.size())) return refuse(bad->message);
+  // Rule 4: every leg re-checked here, in this process's own world.
+  const auto nodes = planning::tour_nodes(m);
+  std::map<std::pair<std::size_t, std::size_t>, planning::PlanResult> legs;
+  std::set<std::string> members;
+  for (const auto& leg : r.legs()) {
+    planning::PlanResult p = dds::plan_result_from_msg(leg.result());
+    p.energy_ignored = args.energy_ignored;
+    const auto from = leg.from_node(), to = leg.to_node();
+    if (const auto landed = planning::recheck_landed(planning::leg_mission(m, nodes[from], nodes[to]), p);
+        !landed.disagreement.empty())
+      return refuse("leg " + planning::node_name(m, from) + " -> " + planning::node_name(m, to) + " from '" +
+                    str(leg.result().member_id()) + "': " + landed.disagreement);
+    members.insert(str(leg.result().member_id()));
+    legs[{from, to}] = std::move(p);
+  }
+  std::optional<planning::MissionPlan> plan;
+  try {  // the order and the sorties, as in one process, on the legs as checked
+    plan = planning::plan_legs(m, {args.energy_ignored}, [&](const std::vector<planning::LegRequest>& asked) {
+      std::vector<planning::PlanResult> out;
+      for (const auto& leg : asked) {
+        const auto it = legs.find({leg.from, leg.to});
+        if (it == legs.end()) throw MissingLeg("it lacks leg " + leg.name + ", which the order asks for");
+        out.push_back(it->second);
+      }
+      return out;
+    });
+  } catch (const MissingLeg& e) {
+    return refuse(e.what());
+  }
+  std::vector<std::uint32_t> order(plan->order.visits.begin(), plan->order.visits.end());
+  if (order != std::vector<std::uint32_t>(r.order().begin(), r.order().end()))
+    return refuse("its order is not the one its legs make");
+  std::string names;
+  for (const auto& name : members) names += (names.empty() ? "" : ", ") + io::printable(name);
+  planned_by = "the planner pool over DDS (domain " + std::to_string(args.node.domain) + ", world v" +
+               std::to_string(world_version) + "): one mission request, " + std::to_string(r.legs().size()) +
+               " legs planned by " + names +
+               (r.legs_sent_again() > 0 ? ", " + std::to_string(r.legs_sent_again()) + " sent again" : "");
+  if (!args.json) std::printf("served by   %s\n", planned_by.c_str());
+  return plan;
 }
 
 }  // namespace uavplan::cli

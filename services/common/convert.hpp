@@ -35,6 +35,14 @@ std::string bounded(const std::string& text, std::size_t max_bytes);
 /// A mission from a request and the world it runs in; `islands` total.
 mission::Mission mission_from_request(const msg::PlanRequest& request, const msg::WorldData& world, int islands);
 
+/// A mission of several legs as one request: `plan` (request_from_mission's,
+/// naming the world) and the mission's points, order, round trip, sorties.
+msg::MissionRequest mission_request_from(const mission::Mission& mission, const msg::PlanRequest& plan);
+/// The mission of a MissionRequest in `world` (mission_from_request and the points).
+mission::Mission mission_from_mission_request(const msg::MissionRequest& request, const msg::WorldData& world);
+msg::Point3 point_to_msg(const Vec3& p);
+Vec3 point_from_msg(const msg::Point3& p);
+
 /// vehicle: of the mission file, the energy model's keys included.
 msg::VehicleData vehicle_to_msg(const mission::Vehicle& vehicle);
 mission::Vehicle vehicle_from_msg(const msg::VehicleData& vehicle);

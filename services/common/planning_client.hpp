@@ -78,6 +78,16 @@ class PoolClient {
   std::map<std::string, msg::PlanResult> collect(const std::set<std::string>& ids,
                                                  std::chrono::steady_clock::time_point until);
 
+  /// Plans a mission of several legs through the estimator, as one
+  /// MissionRequest (the estimator fans its legs out; mission_client.cpp).
+  /// `progress` gets each leg sent and planned; raising `cancel` cancels the
+  /// mission, every leg of it. A TIMEOUT result (code set here) when no word
+  /// of it came for a leg's deadline, the queue's bound and `slack`.
+  msg::MissionResult plan_mission(const mission::Mission& mission, const RequestOptions& options,
+                                  const std::function<void(const msg::MissionProgress&)>& progress,
+                                  const std::atomic<bool>& cancel, std::uint64_t& world_version,
+                                  std::chrono::milliseconds slack = std::chrono::seconds(35));
+
   /// Waits up to `timeout` for the comparator's report on `request_id`.
   std::optional<msg::ComparisonReport> comparison(const std::string& request_id, std::chrono::milliseconds timeout);
 
@@ -128,6 +138,7 @@ class PoolClient {
   /// Readers made on first use (see the constructor).
   void watch_pool();
   void watch_comparisons();
+  void watch_missions();
   /// Seconds since the estimator's last heartbeat (infinity: never heard). Mutex held.
   [[nodiscard]] double estimator_silence_s() const;
 
@@ -159,6 +170,11 @@ class PoolClient {
   std::optional<Writer<msg::ClearanceRequest>> clearance_requests_;
   std::map<std::string, msg::ClearanceReply> clearance_replies_;
   std::map<std::string, msg::ComparisonReport> comparisons_;
+  std::once_flag missions_watched_;
+  std::optional<Writer<msg::MissionRequest>> mission_requests_;
+  std::set<std::string> missions_sent_;
+  std::map<std::string, msg::MissionResult> mission_results_;
+  std::map<std::string, std::vector<msg::MissionProgress>> mission_progress_;  ///< not yet passed on
 };
 
 }  // namespace uavplan::dds

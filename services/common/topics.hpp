@@ -34,6 +34,8 @@ inline constexpr Spec kPlanCandidate{"uavplan/plan/candidate", {true, true, 128,
 inline constexpr Spec kPlanResult{"uavplan/plan/result", {true, true, 256, true}};
 inline constexpr Spec kSetDefaultPlanner{"uavplan/pool/set_default", {true, true, 16}};
 inline constexpr Spec kComparison{"uavplan/compare/report", {true, true, 256, true}};
+inline constexpr Spec kMissionRequest{"uavplan/mission/request", {true, true, 64, true}};
+inline constexpr Spec kMissionResult{"uavplan/mission/result", {true, true, 64, true}};
 
 // The migration ring: both ends are matched long before a request runs, and
 // a lost batch is what migration_timeout is for.
@@ -42,6 +44,8 @@ inline constexpr Spec kMigrants{"uavplan/plan/migrants", {true, false, 1024}};
 inline constexpr Spec kFeedback{"uavplan/plan/feedback", {false, false, 64}};
 // Where a queued request stands, about once a second: a lost one is followed by the next.
 inline constexpr Spec kPlanStatus{"uavplan/plan/status", {false, false, 64}};
+// Each leg of a mission sent and planned: the client's progress line.
+inline constexpr Spec kMissionProgress{"uavplan/mission/progress", {false, false, 64}};
 // Heartbeats (every 250 ms); a member silent for 3 s, the DDS lease, counts
 // as gone. (1.5 s was too little: with dozens of clients discovering at once
 // on two cores, a planner's heartbeat write took up to 0.5 s, and whole

@@ -187,6 +187,38 @@ std::optional<Rejection> check_endpoints(const msg::PlanRequest& r, const msg::W
   return std::nullopt;
 }
 
+static_assert(msg::MAX_VISIT_POINTS == mission::limits::kMaxVisitPoints);
+
+std::optional<Rejection> check_mission_request(const msg::MissionRequest& r) {
+  if (r.visits().empty() || r.visits().size() > msg::MAX_VISIT_POINTS)
+    return invalid("mission: expected 1 to MAX_VISIT_POINTS visit points, got " + std::to_string(r.visits().size()));
+  if (r.order() != msg::ORDER_GIVEN && r.order() != msg::ORDER_BEST) return invalid("mission: unknown order");
+  if (r.sorties() != msg::SORTIES_ONE && r.sorties() != msg::SORTIES_AUTO) return invalid("mission: unknown sorties");
+  if (!mission::parameter("visit.hold_s").range.contains(r.hold_s()))
+    return invalid("mission: hold_s outside " + mission::expected_text(mission::parameter("visit.hold_s")));
+  const auto& x = mission::parameter("visit.points[].x").range;
+  const auto& y = mission::parameter("visit.points[].y").range;
+  std::set<std::string> ids;
+  for (const auto& v : r.visits()) {
+    const std::string id = str(v.id());
+    if (id.empty() || !ids.insert(id).second || !io::is_printable(id))
+      return invalid("mission.visits: id '" + io::printable(id) + "' is empty, used twice or not printable");
+    if (!x.contains(v.position().x()) || !y.contains(v.position().y()) || !std::isfinite(v.position().z()))
+      return invalid("mission.visits[" + id + "]: a position not finite or more than 100 km out");
+  }
+  return std::nullopt;
+}
+
+std::optional<Rejection> check_mission_result(const msg::MissionResult& r, std::size_t points) {
+  const std::size_t nodes = points + 2;
+  if (r.legs().size() > nodes * nodes) return invalid("mission result: more legs than the tour has pairs");
+  if (r.order().size() > points) return invalid("mission result: more points in the order than the mission has");
+  for (const auto& leg : r.legs())
+    if (leg.from_node() >= nodes || leg.to_node() >= nodes || leg.from_node() == leg.to_node())
+      return invalid("mission result: a leg between nodes the mission does not have");
+  return std::nullopt;
+}
+
 std::optional<Rejection> check_migrants(const msg::MigrantBatch& b, std::size_t dimension, std::size_t islands) {
   if (b.to_island() >= islands || b.from_island() >= islands) return invalid("migrants: island index out of range");
   if (b.migrants().size() > msg::MAX_MIGRANTS) return invalid("migrants: more than 256");

@@ -21,6 +21,10 @@ std::optional<Rejection> check_request(const msg::PlanRequest& request);
 std::optional<Rejection> check_assignment(const msg::PlanAssignment& assignment);
 /// Start and goal against the world: START_OUTSIDE_MAP ... GOAL_OCCUPIED.
 std::optional<Rejection> check_endpoints(const msg::PlanRequest& request, const msg::WorldData& world);
+/// A mission's own part (its points, order, hold) beside check_request of its plan.
+std::optional<Rejection> check_mission_request(const msg::MissionRequest& request);
+/// A mission's answer, as the client takes it: its legs' nodes in range.
+std::optional<Rejection> check_mission_result(const msg::MissionResult& result, std::size_t points);
 std::optional<Rejection> check_migrants(const msg::MigrantBatch& batch, std::size_t dimension, std::size_t islands);
 std::optional<Rejection> check_candidate(const msg::IslandCandidate& candidate, std::size_t dimension);
 

@@ -46,6 +46,12 @@ Estimator::Estimator(const dds::NodeOptions& node, EstimatorOptions options)
       statuses_(node_.writer<msg::PlanStatus, msg::PlanStatusPubSubType>(t::kPlanStatus.name, t::kPlanStatus.qos)),
       default_planner_(node_.writer<msg::DefaultPlanner, msg::DefaultPlannerPubSubType>(t::kDefaultPlanner.name,
                                                                                         t::kDefaultPlanner.qos)),
+      mission_results_(node_.writer<msg::MissionResult, msg::MissionResultPubSubType>(t::kMissionResult.name,
+                                                                                      t::kMissionResult.qos)),
+      mission_progress_(node_.writer<msg::MissionProgress, msg::MissionProgressPubSubType>(t::kMissionProgress.name,
+                                                                                           t::kMissionProgress.qos)),
+      leg_cancels_(
+          node_.writer<msg::CancelRequest, msg::CancelRequestPubSubType>(t::kPlanCancel.name, t::kPlanCancel.qos)),
       heartbeat_(node_, node.name, "energy-estimator") {
   if (!planning::is_planner_name(default_planner_name_))
     throw std::invalid_argument("--default-planner: '" + default_planner_name_ +
@@ -78,15 +84,22 @@ Estimator::Estimator(const dds::NodeOptions& node, EstimatorOptions options)
   node_.reader<msg::PlanRequest, msg::PlanRequestPubSubType>(
       t::kPlanRequest.name, t::kPlanRequest.qos,
       [this](const msg::PlanRequest& r, const auto& info) { on_request(r, info); });
+  node_.reader<msg::MissionRequest, msg::MissionRequestPubSubType>(
+      t::kMissionRequest.name, t::kMissionRequest.qos,
+      [this](const msg::MissionRequest& r, const auto& info) { on_mission(r, info); });
 }
 
 Estimator::~Estimator() {
   node_.stop_watching();
+  std::map<std::string, std::shared_ptr<MissionRun>> missions;
   {
     std::lock_guard lock(mutex_);
     stopping_ = true;
+    missions = missions_;
   }
   task_ready_.notify_all();
+  leg_answered_.notify_all();
+  stop_missions(missions);
   for (auto& w : workers_) w.join();
 }
 
@@ -122,15 +135,18 @@ void Estimator::on_request(const msg::PlanRequest& request, const dds::fdds::Sam
   if (std::isfinite(queue_s + request.deadline_s()) && request.deadline_s() > 0 &&
       dds::StaleFilter::expired(info, queue_s + request.deadline_s() + seconds(kReplaySlack)))
     return;
-  msg::PlanRequest r = request;
   std::lock_guard lock(mutex_);
   discount_own_pause(now);
+  accept(request, dds::sender_identity(info), now, queue_s);
+}
+
+void Estimator::accept(msg::PlanRequest r, const std::string& client, Clock::time_point now, double queue_s) {
   const std::string id = str(r.request_id());
-  if (answered_.contains(id) || requests_.count(id)) return;  // each request is answered once
+  if (answered_.contains(id) || requests_.count(id) || missions_.count(id)) return;  // each request is answered once
   if (const auto bad = check_alone(r)) return reject(r, bad->code, bad->message);
   Request q;
   q.request = r;
-  q.client = dds::sender_identity(info);
+  q.client = client;
   q.arrived = now;
   q.world = worlds_.find(r.world_version());
   if (q.world) {
@@ -174,6 +190,8 @@ void Estimator::on_candidate(const msg::IslandCandidate& c) {
 
 void Estimator::on_cancel(const msg::CancelRequest& cancel) {
   std::lock_guard lock(mutex_);
+  if (missions_.count(str(cancel.request_id())))
+    return cancel_mission(str(cancel.request_id()), str(cancel.client_id()));
   const auto it = requests_.find(str(cancel.request_id()));
   if (it == requests_.end() || str(it->second.request.client_id()) != str(cancel.client_id())) return;
   reject(it->first, msg::CANCELED, "canceled by the client");  // the planners stop on the cancel themselves
@@ -360,6 +378,7 @@ void Estimator::sweep() {
   admit_queued(now);
   send_queue_status(now);
   answered_.forget_expired(now);
+  join_finished_missions();
 }
 
 // ----------------------------------------------------------------- answers
@@ -381,7 +400,7 @@ void Estimator::reject(const msg::PlanRequest& r, msg::ErrorCode code, const std
   result.seed(r.planner().seed());
   result.queued(queued);
   if (std::isfinite(r.deadline_s()) && r.deadline_s() > 0) remember_answered(r);
-  results_.write(result);
+  publish(result);
   spdlog::info("request {}: {} ({})", str(r.request_id()), dds::to_string(code), message);
 }
 
@@ -440,10 +459,20 @@ void Estimator::answer(const std::string& id, Round round, bool margin_dropped) 
   result.queue_wait_s(seconds(q.admitted - q.arrived));
   result.margin_dropped(margin_dropped);
   remember_answered(q.request);
-  results_.write(result);
+  publish(result);
   spdlog::info("request {}: {} J_total {:.3f} from {} island {} ({} of {} islands{})", id,
                dds::to_string(result.code()), best.cost.J_total, round.member, best.island, round.answered.size(),
                round.assigned, margin_dropped ? ", at the hard radius" : "");
+}
+
+void Estimator::publish(const msg::PlanResult& result) {
+  if (const auto leg = leg_results_.find(str(result.request_id())); leg != leg_results_.end()) {
+    leg->second(result);  // a mission's leg: its mission takes it, no client waits for it
+    leg_results_.erase(leg);
+    leg_answered_.notify_all();
+    return;
+  }
+  results_.write(result);
 }
 
 void Estimator::run() {

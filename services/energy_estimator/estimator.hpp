@@ -22,6 +22,7 @@
 #include "stale.hpp"
 #include "topics.hpp"
 #include "uavplan.h"
+#include "uavplan/planning/mission_legs.hpp"
 #include "uavplan/planning/swarm_plan.hpp"
 #include "uavplanPubSubTypes.h"
 #include "validation.hpp"
@@ -94,13 +95,33 @@ class Estimator {
     Clock::time_point last_status;
   };
 
+  /// A mission of several legs in flight (missions.cpp): its thread plans
+  /// the legs as requests of this estimator's own.
+  struct MissionRun;
+
   // DDS handlers (Fast DDS's listener threads).
   void on_request(const msg::PlanRequest& request, const dds::fdds::SampleInfo& info);
+  void on_mission(const msg::MissionRequest& request, const dds::fdds::SampleInfo& info);
   void on_candidate(const msg::IslandCandidate& candidate);
   void on_cancel(const msg::CancelRequest& cancel);
   void on_status(const msg::PlannerStatus& status);
   void on_world(const msg::WorldSnapshot& snapshot);
   void on_set_default(const msg::SetDefaultPlanner& request, const dds::fdds::SampleInfo& info);
+
+  /// Takes a request into the queue, or answers it at once (mutex held):
+  /// a client's, or a mission's leg (`client` the mission's sender).
+  void accept(msg::PlanRequest r, const std::string& client, Clock::time_point now, double queue_s);
+  /// A result leaves: to the leg's mission when it is one, else on DDS (mutex held).
+  void publish(const msg::PlanResult& result);
+
+  // missions.cpp: the order, the legs fanned out, the result (a thread per mission).
+  void run_mission(const std::shared_ptr<MissionRun>& run);
+  std::vector<planning::PlanResult> plan_legs_in_pool(MissionRun& run, const std::vector<planning::LegRequest>& legs);
+  void finish_mission(MissionRun& run, msg::MissionResult result);
+  void cancel_mission(const std::string& id, const std::string& client);  // mutex held
+  void join_finished_missions();                                          // mutex held
+  /// Cancels `missions` and waits for their threads (mutex not held).
+  void stop_missions(const std::map<std::string, std::shared_ptr<MissionRun>>& missions);
 
   // admission.cpp: every check, in the order of the error codes (mutex held).
   /// What does not need the world: the request, the planner, its options.
@@ -161,6 +182,10 @@ class Estimator {
   Clock::time_point last_awake_ = Clock::now();  // discount_own_pause
   std::string default_planner_name_;
   std::uint64_t default_version_ = 0;
+  std::map<std::string, std::shared_ptr<MissionRun>> missions_;  ///< by the mission's request id
+  /// A mission's legs in flight: leg request id -> where its result goes.
+  std::map<std::string, std::function<void(const msg::PlanResult&)>> leg_results_;
+  std::condition_variable leg_answered_;
   // Workers for route preparation and scoring.
   std::deque<std::function<void()>> tasks_;
   std::condition_variable task_ready_;
@@ -171,6 +196,9 @@ class Estimator {
   dds::Writer<msg::PlanResult> results_;
   dds::Writer<msg::PlanStatus> statuses_;
   dds::Writer<msg::DefaultPlanner> default_planner_;
+  dds::Writer<msg::MissionResult> mission_results_;
+  dds::Writer<msg::MissionProgress> mission_progress_;
+  dds::Writer<msg::CancelRequest> leg_cancels_;  ///< the planners stop a mission's canceled legs
   dds::ServiceHeartbeat heartbeat_;
 };
 

@@ -31,7 +31,7 @@ uavplan_system_cases(system_test.py same-result-as-in-process large-world compar
 uavplan_system_cases(faults_test.py kill-planner-mid-request frozen-mid-request ctrl-c late-planner-and-no-planners
                      late-estimator world-model-restart-and-no-world kill-world-model-mid-push)
 uavplan_system_cases(security_test.py security)
-uavplan_system_cases(legs_test.py legs-same-as-in-process legs-planner-killed)
+uavplan_system_cases(legs_test.py legs-same-as-in-process legs-planner-killed legs-cancel)
 
 # The same kill -9 over loopback.xml (UDP + shared memory), the profile
 # docs/deployment.md offers beside the default: docs/results.md, "kill -9 and

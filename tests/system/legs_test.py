@@ -29,9 +29,12 @@ def legs_same_as_in_process(s):
     out = s.uavplan("plan", mission, "--via", "dds", "--seed", "4", "--out", dds_out, timeout=170)
     print(f"through the services: {time.monotonic() - t0:.2f} s", flush=True)
     check(out.returncode == 0, f"plan --via dds: {out.returncode} {out.stderr[-2000:]}")
-    check("legs from planner-" in out.stdout, f"no 'served by' line: {out.stdout}")
-    check(re.search(r"leg 1 \(start -> \S+\): J [0-9.]+ by planner-\d island \d", out.stderr),
+    check(re.search(r"one mission request, \d+ legs planned by planner-", out.stdout), f"no 'served by' line: {out.stdout}")
+    check(re.search(r"leg 1 \(start -> \S+\): J [0-9.]+ by planner-\d \(\d+ planned\)", out.stderr),
           f"no per-leg line on stderr: {out.stderr[-1500:]}")
+    # One request for the mission: the estimator fanned its legs out.
+    s.wait_log("estimator", r"mission \S+: NONE \(\d+ legs planned")
+    check(len(re.findall(r"request leg-\d+-of-", s.log("estimator"))) >= 13, "the estimator planned no legs of its own")
     out = s.uavplan("plan", mission, "--seed", "4", "--out", local_out, dds=False, timeout=170)
     check(out.returncode == 0, f"plan local: {out.returncode} {out.stderr[-2000:]}")
     a, b = result(dds_out), result(local_out)
@@ -71,5 +74,28 @@ def legs_planner_killed(s):
     print(stdout.strip().splitlines()[0] if stdout.strip() else "", flush=True)
 
 
+def legs_cancel(s):
+    """One cancel for the mission cancels every leg in flight: the estimator answers the mission CANCELED,
+    the planners stop its legs, nothing is written, and the pool plans the next mission."""
+    from system_harness import args
+    mission = os.path.join(args.examples, "orchard-inspection.yaml")
+    full_system(s, planners=2, islands=2)
+    t0 = time.monotonic()
+    out = s.uavplan("plan", mission, "--via", "dds", "--islands", "1", "--iterations", "100000", "--cancel-after-ms",
+                    "4000", "--out", os.path.join(s.dir, "out"), timeout=120)
+    print(f"canceled mission answered {time.monotonic() - t0:.2f} s after the start", flush=True)
+    check(out.returncode == 5 and "CANCELED" in out.stderr, f"expected CANCELED (5): {out.returncode} {out.stderr}")
+    check(not os.path.exists(os.path.join(s.dir, "out", "result.json")), "a result for a canceled mission")
+    s.wait_log("estimator", r"mission \S+: CANCELED")
+    check(re.search(r"request leg-\S+: CANCELED \(its mission was canceled\)", s.log("estimator")),
+          "the estimator did not cancel the legs in flight")
+    s.wait_log("planner-1", r"request leg-\S+: canceled")
+    check(s.alive("planner-1") and s.alive("planner-2") and s.alive("estimator"), "a service died")
+    out = s.uavplan("plan", mission, "--via", "dds", "--particles", "30", "--iterations", "20", "--out",
+                    os.path.join(s.dir, "after"), timeout=120)
+    check(out.returncode == 0, f"a mission after the cancel: {out.returncode} {out.stderr[-1500:]}")
+
+
 if __name__ == "__main__":
-    sys.exit(main({"legs-same-as-in-process": legs_same_as_in_process, "legs-planner-killed": legs_planner_killed}))
+    sys.exit(main({"legs-same-as-in-process": legs_same_as_in_process, "legs-planner-killed": legs_planner_killed,
+                   "legs-cancel": legs_cancel}))
