@@ -100,6 +100,7 @@ void Estimator::run_mission(const std::shared_ptr<MissionRun>& run) {
         throw MissionFailure{msg::NO_WORLD, "the world the mission names never reached the estimator"};
       if (!world) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
+    if (!world) throw MissionFailure{msg::CANCELED, "canceled by the client"};
     const mission::Mission m = dds::mission_from_mission_request(run->request, world->world());
     const auto done = planning::plan_legs(m, {plan.energy_ignored()},
                                           [&](const auto& legs) { return plan_legs_in_pool(*run, legs); });

@@ -27,7 +27,9 @@ def secure_profile(s, directory, identity, name=None):
 # Who may publish each topic: docs/security.md ("Permissions follow the
 # roles"), by role. Every topic of services/common/topics.hpp has a row.
 WRITERS = {
-    "uavplan/world/set": {"gcs"}, "uavplan/plan/request": {"gcs"}, "uavplan/plan/cancel": {"gcs"},
+    "uavplan/world/set": {"gcs"}, "uavplan/plan/request": {"gcs"}, "uavplan/plan/cancel": {"gcs", "estimator"},
+    "uavplan/mission/request": {"gcs"}, "uavplan/mission/result": {"estimator"},
+    "uavplan/mission/progress": {"estimator"},
     "uavplan/pool/set_default": {"gcs"}, "uavplan/clearance/request": {"gcs"},
     "uavplan/world": {"world-model"}, "uavplan/world/set_reply": {"world-model"},
     "uavplan/clearance/reply": {"world-model"},

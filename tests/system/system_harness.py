@@ -38,6 +38,10 @@ class System:
         return prefix + argv + (self.common(host, profile) if dds else [])
 
     def start(self, name, argv, host=None):
+        # A name started again (a restart) while its first process still runs: the first is kept under
+        # another key, so that stop() ends it too and no service outlives its test.
+        if name in self.procs and self.procs[name].poll() is None:
+            self.procs[f"{name}#{len(self.procs)}"] = self.procs.pop(name)
         log = open(os.path.join(self.dir, name + ".log"), "w")
         self.procs[name] = subprocess.Popen(self.command(argv, host, profile=self.identity.get(name)), stdout=log,
                                             stderr=subprocess.STDOUT)
@@ -97,7 +101,8 @@ class System:
                 fail(f"{name} did not stop on SIGTERM")
 
     def log(self, name):
-        return open(os.path.join(self.dir, name + ".log")).read()
+        # A restarted name's first process is kept as "name#N": one log file for both (start opened it anew).
+        return open(os.path.join(self.dir, name.split("#")[0] + ".log")).read()
 
     def wait_log(self, name, pattern, timeout=15, count=1):
         """Waits until the log of `name` matches `pattern` (a regex) `count` times."""
