@@ -66,6 +66,7 @@ add_library(uavplan_core
   src/planning/speed_choice.cpp
   src/planning/energy_optimum.cpp
   src/planning/comparison.cpp
+  src/planning/comparison_json.cpp
   src/io/result_json.cpp
   src/io/mission_planner_wpl.cpp
   src/io/gcs_formats.cpp

@@ -21,6 +21,7 @@ add_library(uavplan_dds STATIC
   common/dds_node.cpp
   common/convert.cpp
   common/validation.cpp
+  common/landed_comparison.cpp
   common/world_store.cpp
   common/service_main.cpp
   common/planning_client.cpp

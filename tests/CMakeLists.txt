@@ -19,6 +19,7 @@ add_executable(uavplan_unit_tests
   unit/test_optimizers.cpp
   unit/test_islands.cpp
   unit/test_planning.cpp
+  unit/test_comparison.cpp
   unit/test_plan_checks.cpp
   unit/test_prisms.cpp
   unit/test_mission_legs.cpp
@@ -40,7 +41,7 @@ gtest_discover_tests(uavplan_unit_tests DISCOVERY_TIMEOUT 60)
 # The services' adapters, without DDS traffic.
 add_executable(uavplan_service_tests services/test_convert.cpp services/test_limits_walk.cpp
   services/test_admission_queue.cpp services/test_world_store.cpp services/test_recent_ids.cpp
-  services/test_island_workers.cpp
+  services/test_island_workers.cpp services/test_comparison_report.cpp
   ${CMAKE_SOURCE_DIR}/services/energy_estimator/admission_queue.cpp
   ${CMAKE_SOURCE_DIR}/services/planner/island_workers.cpp)
 target_include_directories(uavplan_service_tests PRIVATE ${CMAKE_SOURCE_DIR}/services/energy_estimator

@@ -206,7 +206,7 @@ int run_plan(const PlanArgs& args) {
                                       [&](int t, double best) { bar.update(t, best); });
       bar.finish();
       if (args.compare) {
-        comparison = planning::compare_with_rrtstar(m, result, planning::baseline_budget(m, result, std::nullopt));
+        comparison = planning::compare_with_baselines(m, result, planning::baseline_budget(m, result, std::nullopt));
         if (!args.energy_ignored) comparison->energy_ignored = planning::plan_energy_ignored_twin(m, termination);
       }
     }
@@ -265,8 +265,9 @@ Action add_plan_command(CLI::App& app) {
   cmd->add_option("--profile", args->node.profile, "Fast DDS XML profile (with --via dds)")->capture_default_str();
   cmd->add_option("--cancel-after-ms", args->cancel_after_ms, "Cancel the request after this many ms (for tests)");
   cmd->add_flag("--compare", args->compare,
-                "Also run OMPL RRT* at the same wall time (with --via dds: by uavplan-comparator) and the "
-                "same plan energy-ignored; prints them side by side and writes comparison.json");
+                "Also run OMPL RRT*, informed RRT* and BIT* at the same wall time each, in the world and with the "
+                "plan's margin (with --via dds: by uavplan-comparator), and the same plan energy-ignored; prints "
+                "them side by side and writes comparison.json");
   cmd->add_flag("--force-unsafe", args->force_unsafe,
                 "Write the vehicle file even for a path that is not flyable, as mission.UNSAFE-NOT-FLYABLE.waypoints");
   cmd->add_flag("--json", args->json,

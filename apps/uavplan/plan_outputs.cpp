@@ -169,52 +169,47 @@ std::optional<std::string> best_speed_line(const mission::Mission& m, const plan
 
 namespace {
 
-// The plan, its energy-ignored twin and RRT* side by side, as `uavplan plan
-// --compare` prints them.
+// The plan, its energy-ignored twin and each OMPL planner (in the world and
+// with the plan's margin), a row each, as `uavplan plan --compare` prints
+// them.
 void print_comparison(const mission::Mission& m, const planning::Comparison& c) {
-  std::vector<const planning::PlanResult*> sides{&c.planned};
-  if (c.energy_ignored) sides.push_back(&*c.energy_ignored);
-  sides.push_back(&c.baseline);
-  if (c.baseline_with_margin) sides.push_back(&*c.baseline_with_margin);
-  const auto row = [&](const char* name, auto&& cell) {
-    std::printf("  %-20s", name);
-    for (const auto* r : sides) std::printf(" %15s", cell(*r).c_str());
-    std::printf("\n");
-  };
-  // A side with no path (RRT* found none) has no figures: "-", not NaN.
+  std::vector<std::pair<std::string, const planning::PlanResult*>> sides{{c.planned.algorithm, &c.planned}};
+  if (c.energy_ignored) sides.emplace_back("energy-ignored", &*c.energy_ignored);
+  // A name a word: "bitstar +1.0m", in the trees widened by the plan's margin.
+  char margin[32];
+  std::snprintf(margin, sizeof margin, " +%.1fm", c.margin_m);
+  for (const auto& b : c.baselines) {
+    sides.emplace_back(b.world.algorithm, &b.world);
+    if (b.with_margin) sides.emplace_back(b.world.algorithm + margin, &*b.with_margin);
+  }
+  // A side with no path (the planner found none) has no figures: "-", not NaN.
   const auto fixed = [](double v, int digits) {
     char text[32];
     std::snprintf(text, sizeof text, "%.*f", digits, v);
     return std::isfinite(v) ? std::string(text) : std::string("-");
   };
-  const auto yes = [](bool v) { return std::string(v ? "yes" : "NO"); };
-  std::printf("\ncomparison  RRT* with a %.3f s budget, seed %llu\n", c.budget_s,
+  const auto yes = [](bool v) { return v ? "yes" : "NO"; };
+  std::printf("\ncomparison  OMPL planners with a %.3f s budget each, seed %llu", c.budget_s,
               static_cast<unsigned long long>(c.planned.seed));
-  row("", [&](const auto& r) {
-    if (c.energy_ignored && &r == &*c.energy_ignored) return std::string("energy-ignored");
-    if (c.baseline_with_margin && &r == &*c.baseline_with_margin)
-      return r.algorithm + " +" + fixed(c.margin_m, 1) + " m";  // in the trees widened by the plan's margin
-    return r.algorithm;
-  });
-  row("J_total", [&](const auto& r) { return fixed(r.cost.J_total, 4); });
-  row("length_m", [&](const auto& r) { return fixed(r.cost.length_m, 2); });
-  row("energy_J", [&](const auto& r) { return fixed(r.cost.energy_J, 0); });
-  row("flight time (s)", [&](const auto& r) { return fixed(r.cost.flight_time_s, 1); });  // what the energy follows
-  row("flyable", [&](const auto& r) { return yes(r.cost.flyable); });
-  row("feasible", [&](const auto& r) { return yes(r.cost.feasible); });
-  row("collision_free", [&](const auto& r) { return yes(r.cost.collision_free); });
-  row("min clearance (m)", [&](const auto& r) { return fixed(r.cost.min_clearance_m, 2); });
-  row("planning time (s)", [&](const auto& r) { return fixed(r.wall_time_s, 3); });
-  row("first solution (s)", [&](const auto& r) {
-    return r.time_to_first_solution_s >= 0 ? fixed(r.time_to_first_solution_s, 4) : std::string("-");
-  });
+  if (c.margin_m > 0) std::printf("; +%.1fm: in the trees widened by the plan's margin", c.margin_m);
+  std::printf("\n  %-22s %9s %8s %8s %8s %7s %8s %9s %7s %6s %7s\n", "side", "J_total", "length_m", "energy_J",
+              "flight_s", "flyable", "feasible", "coll_free", "clear_m", "time_s", "first_s");
+  for (const auto& [name, r] : sides)
+    std::printf("  %-22s %9s %8s %8s %8s %7s %8s %9s %7s %6s %7s\n", name.c_str(), fixed(r->cost.J_total, 4).c_str(),
+                fixed(r->cost.length_m, 2).c_str(), fixed(r->cost.energy_J, 0).c_str(),
+                fixed(r->cost.flight_time_s, 1).c_str(), yes(r->cost.flyable), yes(r->cost.feasible),
+                yes(r->cost.collision_free), fixed(r->cost.min_clearance_m, 2).c_str(),
+                fixed(r->wall_time_s, 3).c_str(),
+                r->time_to_first_solution_s >= 0 ? fixed(r->time_to_first_solution_s, 4).c_str() : "-");
   if (c.energy_ignored) {
     const double saving = planning::energy_saving_percent(c);
     std::printf("energy      the plan uses %.2f %% %s energy than the energy-ignored plan\n", std::abs(saving),
                 saving >= 0 ? "less" : "more");
   }
-  std::printf("            (J_total: the cost model %s)\n",
-              c.planned.energy_ignored ? "with p_energy = 0, as planned" : "in full, energy term included");
+  std::printf(
+      "            (J_total: the cost model %s; clear_m: the closest pass beyond r + r_safe, in the real "
+      "world)\n",
+      c.planned.energy_ignored ? "with p_energy = 0, as planned" : "in full, energy term included");
   if (const auto note = planning::clearance_note(m, c)) std::printf("clearance   %s\n", note->c_str());
 }
 
@@ -395,7 +390,7 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
       plotted.push_back({"energy-ignored", comparison->energy_ignored->path, comparison->energy_ignored->speeds});
     if (comparison)  // a legend entry alone where RRT* found no path
       plotted.push_back({planning::baseline_found(*comparison) ? "rrtstar (same wall time)" : "rrtstar: no path",
-                         comparison->baseline.path, comparison->baseline.speeds});
+                         comparison->rrtstar().path, comparison->rrtstar().speeds});
     plot_failures = write_path_plots(stage.dir(), m, plotted);
     files = stage.names();
     files.insert("report.html");
@@ -410,7 +405,8 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
                                                    vehicle_file,
                                                    merged,
                                                    best_speed_line(m, result),
-                                                   clearance}));
+                                                   clearance,
+                                                   comparison ? &*comparison : nullptr}));
     stage.commit(kOwnedOutputs);
     g_outputs_committed = true;
   } catch (const std::exception& e) {
@@ -420,9 +416,9 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
   for (const auto& p : problems) std::fprintf(stderr, "uavplan: not flyable: %s\n", p.c_str());
   // In process or through the comparator alike: the plan stands, but a
   // comparison with nothing on one side must not pass for one.
-  if (comparison && !planning::baseline_found(*comparison))
-    std::fprintf(stderr, "uavplan: comparison: RRT* found no path in its %.3f s budget (seed %llu); the plan stands\n",
-                 comparison->budget_s, static_cast<unsigned long long>(comparison->baseline.seed));
+  if (comparison)
+    if (const auto none = planning::unfound_note(*comparison))
+      std::fprintf(stderr, "uavplan: comparison: %s; the plan stands\n", none->c_str());
   if (!flyable && m.geo && !args.force_unsafe)
     std::fprintf(stderr, "uavplan: no vehicle file written (--force-unsafe writes one under a name that says so)\n");
   for (const auto& f : plot_failures)

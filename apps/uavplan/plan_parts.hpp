@@ -32,7 +32,7 @@ struct PlanArgs {
   dds::NodeOptions node;
   int cancel_after_ms = 0;  // tests: cancel the request this long after sending it
   int requests = 1;         // with --via dds: this many at once, seeds seed .. seed + N - 1
-  bool compare = false;     // RRT* at the same wall time: comparison.json
+  bool compare = false;     // the OMPL planners at the same wall time: comparison.json
   bool force_unsafe = false;
   bool json = false;  // a machine-readable summary on stdout instead of the text
   std::optional<double> deadline_s;

@@ -16,6 +16,7 @@
 #include "commands.hpp"
 #include "convert.hpp"
 #include "flight_report.hpp"
+#include "landed_comparison.hpp"
 #include "output_stage.hpp"
 #include "plan_parts.hpp"
 #include "planning_client.hpp"
@@ -95,7 +96,11 @@ std::string islands_answered(const msg::PlanResult& r) {
 // has none for us.
 std::optional<planning::Comparison> await_comparison(dds::PoolClient& client, const msg::PlanResult& r,
                                                      const mission::Mission& m, const planning::PlanResult& planned) {
-  const auto wait = std::chrono::duration<double>(m.planner.deadline_s) + std::chrono::seconds(15);
+  // The pool's answer and then each OMPL run at up to the pool's time, one
+  // after another on a comparator of one core (--jobs 1), and slack.
+  const auto wait =
+      std::chrono::duration<double>(m.planner.deadline_s * (1 + 2 * planning::kBaselineAlgorithms.size())) +
+      std::chrono::seconds(15);
   const auto report =
       client.comparison(str(r.request_id()), std::chrono::duration_cast<std::chrono::milliseconds>(wait));
   if (!report) {
@@ -107,40 +112,11 @@ std::optional<planning::Comparison> await_comparison(dds::PoolClient& client, co
                  str(report->message()).c_str());
     return std::nullopt;
   }
-  planning::Comparison c;
-  c.planned = planned;
-  c.baseline = dds::plan_result_from_figures(report->baseline());
-  c.budget_s = report->budget_s();
-  c.baseline.seed = report->seed();
-  c.baseline.energy_ignored = planned.energy_ignored;
-  // RRT* found none: nothing to re-check. (A comparator that sends the
-  // straight line it scored, with no first solution, says the same.)
-  if (!planning::baseline_found(c)) {
-    planning::forget_unfound_path(c.baseline);
-    return c;
-  }
-  const auto landed = planning::recheck_landed(m, c.baseline);
-  if (!landed.disagreement.empty()) {
-    say_it_does_not_hold("comparison: the baseline", str(report->comparator_id()), "", landed.disagreement);
-    return std::nullopt;
-  }
-  // RRT* in the trees widened by the plan's margin: scored in the real
-  // world, so re-checked there like the other side.
-  c.margin_m = std::isfinite(report->margin_m()) ? std::max(0.0, report->margin_m()) : 0.0;
-  if (c.margin_m > 0) {
-    planning::PlanResult wide = dds::plan_result_from_figures(report->baseline_with_margin());
-    wide.seed = report->seed();
-    wide.energy_ignored = planned.energy_ignored;
-    if (!planning::sampler_found(wide)) {
-      planning::forget_unfound_path(wide);
-    } else if (const auto again = planning::recheck_landed(m, wide); !again.disagreement.empty()) {
-      say_it_does_not_hold("comparison: the baseline with the margin", str(report->comparator_id()), "",
-                           again.disagreement);
-      return std::nullopt;
-    }
-    c.baseline_with_margin = std::move(wide);
-  }
-  return c;
+  // Every OMPL path in it re-checked against this mission (landed_comparison.hpp).
+  auto landed = dds::land_comparison(*report, m, planned);
+  if (!landed.comparison)
+    say_it_does_not_hold(("comparison: " + landed.side).c_str(), str(report->comparator_id()), "", landed.disagreement);
+  return std::move(landed.comparison);
 }
 
 // The energy-ignored twin of a plan through the pool; nullopt (said why) if

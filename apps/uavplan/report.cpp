@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "report_comparison.hpp"
 #include "uavplan/io/gcs_formats.hpp"
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/optim/termination.hpp"
@@ -336,6 +337,7 @@ std::string render_report_html(const ReportInputs& in) {
     << "</table>\n";
   h << "<h2>Flight checks</h2>\n" << checks_table(in);
   h << "<h2>Waypoints</h2>\n" << waypoint_table_html(in);
+  if (in.comparison) h << comparison_html(m, *in.comparison);
   h << "<h2>Plots</h2>\n" << plots_html(in);
   h << "<h2>Files</h2>\n" << files_html(in);
   // What the planner minimised: for whoever tunes it, not what is flown.

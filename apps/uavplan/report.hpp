@@ -12,6 +12,7 @@
 #include "plots.hpp"
 #include "run_identity.hpp"
 #include "uavplan/mission/mission.hpp"
+#include "uavplan/planning/comparison.hpp"
 #include "uavplan/planning/planner.hpp"
 
 namespace uavplan::cli {
@@ -24,11 +25,12 @@ struct ReportInputs {
   std::vector<std::string> warnings;
   std::vector<std::string> files;  ///< names in the out folder
   std::vector<PlotFailure> plot_failures;
-  std::string plots_dir;                    ///< where top-view.svg etc. are
-  std::optional<std::string> vehicle_file;  ///< the .waypoints written, if any
-  int merged_waypoints = 0;                 ///< closer than vehicle.wp_radius_m, merged before writing
-  std::optional<std::string> speed_note;    ///< what the best single speed would save, for a fixed-speed plan
-  std::optional<std::string> clearance;     ///< the closest obstacle, named (clearance_text)
+  std::string plots_dir;                             ///< where top-view.svg etc. are
+  std::optional<std::string> vehicle_file;           ///< the .waypoints written, if any
+  int merged_waypoints = 0;                          ///< closer than vehicle.wp_radius_m, merged before writing
+  std::optional<std::string> speed_note;             ///< what the best single speed would save, for a fixed-speed plan
+  std::optional<std::string> clearance;              ///< the closest obstacle, named (clearance_text)
+  const planning::Comparison* comparison = nullptr;  ///< --compare's, for its section; null: none
 };
 
 std::string render_report_html(const ReportInputs& in);

@@ -1,5 +1,7 @@
 #include "convert.hpp"
 
+#include <stdexcept>
+
 #include <algorithm>
 #include <cstring>
 
@@ -395,6 +397,38 @@ planning::PlanResult plan_result_from_figures(const msg::PlannerFigures& f) {
   for (const auto& q : f.waypoints()) r.path.push_back(point(q));
   r.speeds = f.speeds();
   return r;
+}
+
+namespace {
+// The field, const or not.
+template <class Report>
+auto& figures_field(Report& r, std::size_t baseline, bool widened) {
+  switch (baseline) {
+    case 0:
+      return widened ? r.baseline_with_margin() : r.baseline();
+    case 1:
+      return widened ? r.informed_rrtstar_with_margin() : r.informed_rrtstar();
+    case 2:
+      return widened ? r.bitstar_with_margin() : r.bitstar();
+    default:
+      throw std::out_of_range("no comparison report field for baseline " + std::to_string(baseline));
+  }
+}
+}  // namespace
+
+msg::PlannerFigures& baseline_figures(msg::ComparisonReport& r, std::size_t baseline, bool widened) {
+  return figures_field(r, baseline, widened);
+}
+
+const msg::PlannerFigures& baseline_figures(const msg::ComparisonReport& r, std::size_t baseline, bool widened) {
+  return figures_field(r, baseline, widened);
+}
+
+void baselines_to_report(const planning::Comparison& c, msg::ComparisonReport& out) {
+  for (std::size_t b = 0; b < c.baselines.size() && b < planning::kBaselineAlgorithms.size(); ++b) {
+    baseline_figures(out, b, false) = figures_to_msg(c.baselines[b].world);
+    if (c.baselines[b].with_margin) baseline_figures(out, b, true) = figures_to_msg(*c.baselines[b].with_margin);
+  }
 }
 
 const char* to_string(msg::ErrorCode code) {

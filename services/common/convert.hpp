@@ -3,6 +3,7 @@
 #include "uavplan.h"
 #include "uavplan/cost/cost_breakdown.hpp"
 #include "uavplan/mission/mission.hpp"
+#include "uavplan/planning/comparison.hpp"
 #include "uavplan/planning/planner.hpp"
 
 namespace uavplan {
@@ -50,6 +51,14 @@ planning::PlanResult plan_result_from_msg(const msg::PlanResult& r);
 /// times, path).
 msg::PlannerFigures figures_to_msg(const planning::PlanResult& r);
 planning::PlanResult plan_result_from_figures(const msg::PlannerFigures& f);
+
+/// The report's field for planning::kBaselineAlgorithms[baseline] (0 RRT*,
+/// 1 informed RRT*, 2 BIT*), in the world or in the trees widened by the
+/// margin (`widened`): `baseline`, `baseline_with_margin`, `informed_rrtstar`...
+msg::PlannerFigures& baseline_figures(msg::ComparisonReport& report, std::size_t baseline, bool widened);
+const msg::PlannerFigures& baseline_figures(const msg::ComparisonReport& report, std::size_t baseline, bool widened);
+/// Every OMPL side of `comparison` into `report`'s fields.
+void baselines_to_report(const planning::Comparison& comparison, msg::ComparisonReport& report);
 
 const char* to_string(msg::ErrorCode code);
 /// True when two worlds are the same to the last bit (then nothing is pushed).

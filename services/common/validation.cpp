@@ -189,4 +189,27 @@ std::optional<Rejection> check_candidate(const msg::IslandCandidate& c, std::siz
   return std::nullopt;
 }
 
+std::optional<Rejection> check_comparison_report(const msg::ComparisonReport& r) {
+  if (!positive(r.budget_s()) || r.budget_s() > mission::limits::kMaxDeadlineS)
+    return invalid("comparison: the budget must be in (0, 86400] s");
+  if (!non_negative(r.margin_m())) return invalid("comparison: the margin must be finite and not negative");
+  for (std::size_t b = 0; b < planning::kBaselineAlgorithms.size(); ++b)
+    for (const bool widened : {false, true}) {
+      const msg::PlannerFigures& f = baseline_figures(r, b, widened);
+      const std::string algorithm = str(f.algorithm()), expected = planning::kBaselineAlgorithms[b];
+      // Informed RRT* and BIT* may be absent (an older comparator); RRT* in the world never.
+      const bool absent = algorithm.empty() && f.waypoints().empty() && (b > 0 || widened);
+      if (!absent && algorithm != expected)
+        return invalid("comparison: the " + expected + (widened ? " with the margin" : "") + " side says '" +
+                       io::printable(algorithm) + "'");
+      if (!f.speeds().empty() && f.speeds().size() + 1 != f.waypoints().size())
+        return invalid("comparison: the " + expected + " side has " + std::to_string(f.speeds().size()) +
+                       " speeds for " + std::to_string(f.waypoints().size()) + " waypoints");
+      for (const auto& p : f.waypoints())
+        if (!finite(p.x()) || !finite(p.y()) || !finite(p.z()))
+          return invalid("comparison: the " + expected + " side has a non-finite waypoint");
+    }
+  return std::nullopt;
+}
+
 }  // namespace uavplan::dds

@@ -23,5 +23,9 @@ std::optional<Rejection> check_assignment(const msg::PlanAssignment& assignment)
 std::optional<Rejection> check_endpoints(const msg::PlanRequest& request, const msg::WorldData& world);
 std::optional<Rejection> check_migrants(const msg::MigrantBatch& batch, std::size_t dimension, std::size_t islands);
 std::optional<Rejection> check_candidate(const msg::IslandCandidate& candidate, std::size_t dimension);
+/// A comparator's report (code NONE) before its paths are re-checked: a
+/// budget and margin in range, each side the planner its field names (the
+/// sides a comparator does not run empty), speeds that fit the waypoints.
+std::optional<Rejection> check_comparison_report(const msg::ComparisonReport& report);
 
 }  // namespace uavplan::dds

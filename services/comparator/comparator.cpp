@@ -1,5 +1,6 @@
 #include "comparator.hpp"
 
+#include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
 #include "convert.hpp"
@@ -154,21 +155,22 @@ void Comparator::compare(const Job& job, const msg::WorldData& world, const opti
     planning::PlanResult planned = dds::plan_result_from_msg(*job.pool);
     planned.energy_ignored = r.energy_ignored();
     const double budget = planning::baseline_budget(m, planned, options_.budget_s);
-    const auto c = planning::compare_with_rrtstar(m, planned, budget, termination);
-    if (termination.canceled()) return report(r, msg::CANCELED, "canceled while RRT* ran");
+    const auto c = planning::compare_with_baselines(m, planned, budget, termination, options_.workers);
+    if (termination.canceled()) return report(r, msg::CANCELED, "canceled while the OMPL planners ran");
     msg::ComparisonReport out = report_for(r, msg::NONE);
     out.budget_s(budget);
     out.pool(dds::figures_to_msg(c.planned));
-    out.baseline(dds::figures_to_msg(c.baseline));
     out.margin_m(c.margin_m);
-    if (c.baseline_with_margin) out.baseline_with_margin(dds::figures_to_msg(*c.baseline_with_margin));
-    if (planning::baseline_found(c))
-      spdlog::info("request {}: {} J_total {:.3f} in {:.3f} s, rrtstar J_total {:.3f} (first solution {:.3f} s)",
-                   str(r.request_id()), c.planned.algorithm, c.planned.cost.J_total, c.planned.wall_time_s,
-                   c.baseline.cost.J_total, c.baseline.time_to_first_solution_s);
-    else  // the report carries no waypoints for it: the client says so
-      spdlog::info("request {}: {} J_total {:.3f} in {:.3f} s, rrtstar found no path in its {:.3f} s budget",
-                   str(r.request_id()), c.planned.algorithm, c.planned.cost.J_total, c.planned.wall_time_s, budget);
+    dds::baselines_to_report(c, out);
+    std::string sides;
+    for (const auto& b : c.baselines)
+      sides += planning::sampler_found(b.world)
+                   ? fmt::format(", {} J_total {:.3f} (first solution {:.3f} s)", b.world.algorithm,
+                                 b.world.cost.J_total, b.world.time_to_first_solution_s)
+                   : fmt::format(", {} found no path", b.world.algorithm);
+    // Without waypoints for a side, the client says it found none.
+    spdlog::info("request {}: {} J_total {:.3f} in {:.3f} s, a {:.3f} s budget each{}", str(r.request_id()),
+                 c.planned.algorithm, c.planned.cost.J_total, c.planned.wall_time_s, budget, sides);
     publish(std::move(out));
   } catch (const std::exception& e) {  // a request we could not plan must not stop the service
     report(r, msg::INVALID_REQUEST, e.what());
@@ -204,7 +206,8 @@ void Comparator::run() {
       std::lock_guard lock(mutex_);
       promote_ready();
       detail = std::to_string(compared_.load()) + " report(s), " + std::to_string(waiting_.size() + queue_.size()) +
-               " waiting" + (running_.empty() ? "" : ", RRT* on " + running_) + (options_.always ? ", --always" : "");
+               " waiting" + (running_.empty() ? "" : ", OMPL planners on " + running_) +
+               (options_.always ? ", --always" : "");
     }
     heartbeat_.beat(detail);
     dds::sleep_unless_stopped(t::kHeartbeatPeriod);

@@ -1,12 +1,15 @@
 #pragma once
 // uavplan-comparator: for each request that asks for a comparison (every
-// request with --always), waits for the pool's result, runs OMPL RRT* on the
-// same mission with the wall time the pool took (or --budget), scores it with
-// the same cost model, and publishes one ComparisonReport.
+// request with --always), waits for the pool's result, runs OMPL RRT*,
+// informed RRT* and BIT* on the same mission with the wall time the pool took
+// (or --budget) each, in the world and in the trees widened by the pool's
+// planning margin, scores them with the same cost model, and publishes one
+// ComparisonReport.
 //
 // It waits for the result rather than racing the pool: then the budget is
-// the pool's real wall time, and RRT* does not take CPU from the islands of
-// a pool member on the same host.
+// the pool's real wall time, and the OMPL runs do not take CPU from the
+// islands of a pool member on the same host. They share --jobs threads (one
+// per core by default), each run a thread for its whole budget.
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -27,7 +30,8 @@ namespace uavplan::comparator {
 
 struct ComparatorOptions {
   bool always = false;             ///< compare every request, asked or not
-  std::optional<double> budget_s;  ///< RRT*'s budget; default: the pool's wall time
+  std::optional<double> budget_s;  ///< each OMPL run's budget; default: the pool's wall time
+  unsigned workers = 0;            ///< threads for the OMPL runs; 0: one per core
 };
 
 class Comparator {

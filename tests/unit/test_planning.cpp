@@ -13,7 +13,6 @@
 #include "uavplan/io/result_json.hpp"
 #include "uavplan/mission/limits.hpp"
 #include "uavplan/mission/mission_loader.hpp"
-#include "uavplan/planning/comparison.hpp"
 #include "uavplan/planning/landing_check.hpp"
 #include "uavplan/planning/path_problem.hpp"
 #include "uavplan/planning/planner.hpp"
@@ -191,80 +190,6 @@ TEST(RrtStar, OneSeedRepeatsInOneProcessAndAnotherDoesNot) {
   EXPECT_EQ(a.path, again.path);
   EXPECT_EQ(a.cost.J_total, again.cost.J_total);
   EXPECT_NE(a.path, b.path);
-}
-
-TEST(Comparison, BudgetIsThePlansWallTimeUnlessGivenAndNeverPastTheDeadline) {
-  const auto m = orchard();
-  planning::PlanResult planned;
-  planned.wall_time_s = 0.25;
-  EXPECT_DOUBLE_EQ(planning::baseline_budget(m, planned, std::nullopt), 0.25);
-  EXPECT_DOUBLE_EQ(planning::baseline_budget(m, planned, 2.0), 2.0);
-  EXPECT_DOUBLE_EQ(planning::baseline_budget(m, planned, 1e9), m.planner.deadline_s);
-  planned.wall_time_s = 0;
-  EXPECT_DOUBLE_EQ(planning::baseline_budget(m, planned, std::nullopt), 1e-3);
-}
-
-TEST(Comparison, RrtStarRunsWithThePlansSeedAndWeightingAndTheJsonSaysWhoWon) {
-  auto m = orchard();
-  m.planner.islands = 1;
-  m.planner.params = {{"init_line", 0.1}};
-  m.planner.seed = 3;
-  const auto planned = planning::plan_mission(m, {true}, {});
-  // A generous budget (RRT*'s first orchard solution takes about 1 ms): the
-  // comparison takes no iteration cap, only a wall-clock budget.
-  const auto c = planning::compare_with_rrtstar(m, planned, 1.0);
-  EXPECT_EQ(c.baseline.algorithm, "rrtstar");
-  EXPECT_EQ(c.baseline.seed, 3u);
-  EXPECT_TRUE(c.baseline.energy_ignored);
-  EXPECT_TRUE(c.baseline.cost.collision_free);
-  EXPECT_DOUBLE_EQ(c.baseline.cost.J_total, cost::CostModel(m, 0.0).total(c.baseline.path));
-  const auto j = planning::comparison_to_json(m, c);
-  EXPECT_EQ(j["budget_s"].get<double>(), 1.0);
-  EXPECT_EQ(j["planned"]["J_total"].get<double>(), planned.cost.J_total);
-  const bool planned_lower = planned.cost.J_total < c.baseline.cost.J_total;
-  EXPECT_EQ(j["lower_cost"].get<std::string>(), planned_lower ? "gepso" : "rrtstar");
-  EXPECT_DOUBLE_EQ(j["J_total_ratio_baseline_to_planned"].get<double>(),
-                   c.baseline.cost.J_total / planned.cost.J_total);
-}
-
-TEST(Comparison, RrtStarThatFindsNoPathHasNoneAndNoFigures) {
-  // The maze's nine walls take RRT* 1.3-2.7 s to its first solution: in
-  // 10 ms it finds none. It reported the straight line through the walls,
-  // scored, which the plot drew as RRT*'s path.
-  const auto m = mission::load_mission_file(std::string(UAVPLAN_TEST_DATA) + "/maze-9-walls.yaml");
-  planning::PlanResult planned;
-  planned.algorithm = "gepso";
-  planned.path = {m.start, m.goal};
-  planned.cost = cost::CostModel(m).breakdown(planned.path);
-  const auto c = planning::compare_with_rrtstar(m, planned, 0.01);
-  EXPECT_FALSE(planning::baseline_found(c));
-  EXPECT_TRUE(c.baseline.path.empty());
-  EXPECT_TRUE(c.baseline.speeds.empty());
-  EXPECT_FALSE(c.baseline.cost.feasible || c.baseline.cost.collision_free || c.baseline.cost.flyable);
-  const auto j = planning::comparison_to_json(m, c);
-  EXPECT_FALSE(j["baseline"]["found"].get<bool>());
-  EXPECT_TRUE(j["planned"]["found"].get<bool>());
-  EXPECT_TRUE(j["baseline"]["waypoints_enu"].empty());
-  EXPECT_TRUE(j["baseline"]["J_total"].is_null() && j["baseline"]["length_m"].is_null());
-  EXPECT_TRUE(j["baseline"]["time_to_first_solution_s"].is_null());
-  // Any plan costs less than none.
-  EXPECT_EQ(j["lower_cost"].get<std::string>(), "gepso");
-  EXPECT_TRUE(j["J_total_ratio_baseline_to_planned"].is_null());
-}
-
-TEST(Comparison, TheEnergyIgnoredTwinIsScoredInFullAndGivesTheSaving) {
-  auto m = orchard();
-  m.planner.islands = 1;
-  m.planner.params = {{"init_line", 0.1}, {"vrand_decay", 1}};
-  planning::Comparison c;
-  c.planned = planning::plan_mission(m, {}, {});
-  EXPECT_TRUE(std::isnan(planning::energy_saving_percent(c)));  // nothing to compare with yet
-  c.energy_ignored = planning::plan_energy_ignored_twin(m);
-  EXPECT_TRUE(c.energy_ignored->energy_ignored);
-  EXPECT_DOUBLE_EQ(c.energy_ignored->cost.J_total, cost::CostModel(m).total(c.energy_ignored->path));
-  const double e_aware = c.planned.cost.energy_J, e_ignored = c.energy_ignored->cost.energy_J;
-  EXPECT_DOUBLE_EQ(planning::energy_saving_percent(c), 100 * (e_ignored - e_aware) / e_ignored);
-  EXPECT_EQ(planning::comparison_to_json(m, c)["energy_ignored"]["energy_J"].get<double>(), e_ignored);
 }
 
 TEST(Planning, ALongCorridorGetsTheWaypointsItsRouteNeedsAndTimeToSearch) {
