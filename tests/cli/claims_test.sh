@@ -202,7 +202,7 @@ main-job)
   UAVPLAN_OUT="$work/main" bash "$src/scripts/run" > "$work/stdout" 2> "$work/err" ||
     fail "scripts/run failed: $(tail -5 "$work/err")"
   grep -q "^served by   .*island .* (world v" "$work/stdout" || fail "not planned through the services: $(cat "$work/stdout")"
-  grep -q "^planner     preset default" "$work/stdout" && grep -q "^comparison  RRT\* with a" "$work/stdout" ||
+  grep -q "^planner     preset default" "$work/stdout" && grep -q "^comparison  OMPL planners with a" "$work/stdout" ||
     fail "not the default preset, or no comparison"
   for f in result.json mission.waypoints mission.plan mission.kml comparison.json report.html top-view.png; do
     [ -s "main/$f" ] || fail "scripts/run wrote no $f"

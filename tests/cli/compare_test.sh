@@ -13,7 +13,8 @@ plan-compare-writes-comparison)
   [ "$(json "$c" "d['planned']['algorithm'], d['baseline']['algorithm'], d['seed']")" = "gepso rrtstar 5" ] || fail "sides"
   [ "$(json "$c" "d['budget_s'] == json.load(open('$work/o/result.json'))['wall_time_s']")" = True ] || fail "budget is not the plan's wall time"
   [ "$(json "$c" "d['baseline']['collision_free'] and d['baseline']['time_to_first_solution_s'] >= 0")" = True ] || fail "baseline"
-  grep -q "^comparison  RRT\* with a" "$work/out" && grep -q "^  J_total " "$work/out" || fail "no side-by-side table"
+  grep -q "^comparison  OMPL planners with a .* s budget each, seed 5" "$work/out" && grep -q "^  side  *J_total " "$work/out" ||
+    fail "no side-by-side table"
   grep -q "rrtstar (same wall time)" "$work/o/top-view.svg" && grep -q "energy-ignored" "$work/o/top-view.svg" ||
     fail "RRT* or energy-ignored path not in the top view"
   # The energy-ignored twin, scored by the full cost model, and the saving it gives.
@@ -22,26 +23,49 @@ plan-compare-writes-comparison)
   [ "$(json "$c" "abs(d['energy_saving_percent'] - 100 * (1 - d['planned']['energy_J'] / d['energy_ignored']['energy_J'])) < 1e-9")" = True ] ||
     fail "energy saving"
   grep -q "^energy      the plan uses" "$work/out" || fail "no energy line"
-  # Issue 29: RRT* also plans in the trees widened by the margin the plan kept, scored in the real world.
-  python3 - "$c" "$work/out" <<'PY'
-import json, re, sys
+  # Issue 29: RRT*, informed RRT* and BIT*, each also in the trees widened by the margin the plan kept; every
+  # side scored in the real world: `uavplan evaluate` of its waypoints and speeds gives its figures, flyable or not.
+  python3 - "$c" "$work/out" "$uavplan" "$examples/orchard.yaml" "$work" <<'PY'
+import json, re, subprocess, sys
 c, out = json.load(open(sys.argv[1])), open(sys.argv[2]).read()
-w, b = c["baseline_with_margin"], c["baseline"]
-assert 0 < c["margin_m"] <= 1 and w and w["found"] and w["feasible"], (c["margin_m"], w)
-assert w["min_clearance_m"] > b["min_clearance_m"], ("no more room with the margin", w["min_clearance_m"], b["min_clearance_m"])
-assert re.search(r"^  +rrtstar \+1\.0 m", out, re.M) or " rrtstar +" in out, out[-800:]
-print(f"RRT* {b['J_total']:.3f} at {b['min_clearance_m']:.2f} m; with the margin {w['J_total']:.3f} at {w['min_clearance_m']:.2f} m")
+uavplan, mission, work = sys.argv[3:6]
+assert 0 < c["margin_m"] <= 1, c["margin_m"]
+assert [b["algorithm"] for b in c["baselines"]] == ["rrtstar", "informed-rrtstar", "bitstar"], c["baselines"]
+assert c["baselines"][0]["world"] == c["baseline"] and c["baselines"][0]["with_margin"] == c["baseline_with_margin"]
+rows = {l[2:25].strip(): l[25:].split() for l in out.splitlines() if l.startswith("  ") and len(l) > 25}
+for b in c["baselines"]:
+    for key, name in (("world", b["algorithm"]), ("with_margin", f"{b['algorithm']} +{c['margin_m']:.1f}m")):
+        s = b[key]
+        assert s and s["found"] and s["planning_time_s"] >= 0.9 * c["budget_s"], (name, s)  # its whole budget
+        with open(f"{work}/path.csv", "w") as f:
+            for i, p in enumerate(s["waypoints_enu"]):
+                f.write(",".join(map(repr, p)) + ("," + repr(s["speeds_mps"][i]) if i < len(s["speeds_mps"]) else "") + "\n")
+        e = subprocess.run([uavplan, "evaluate", mission, f"{work}/path.csv"], capture_output=True, text=True)
+        assert e.returncode == (0 if s["flyable"] else 3), (name, e.returncode, s["flyable"], e.stderr[-300:])
+        e = json.loads(e.stdout)
+        for k in ("J_total", "min_clearance_m", "flyable", "collision_free"):
+            assert e[k] == s[k], (name, k, e[k], s[k])
+        assert name in rows and rows[name][0] == f"{s['J_total']:.4f}", (name, rows.get(name))
+        assert rows[name][4] == ("yes" if s["flyable"] else "NO"), (name, rows[name])
+    # With the margin, more room than without it.
+    assert b["with_margin"]["min_clearance_m"] > b["world"]["min_clearance_m"], b
+    print(f"{b['algorithm']}: J {b['world']['J_total']:.3f} at {b['world']['min_clearance_m']:.2f} m; "
+          f"with the margin {b['with_margin']['J_total']:.3f} at {b['with_margin']['min_clearance_m']:.2f} m")
 PY
-  # Issue 31: a lower J for RRT* says when it comes with less clearance than the plan keeps.
+  grep -q "<h2>Comparison</h2>" "$work/o/report.html" && grep -q "BIT\*, trees +1.0 m" "$work/o/report.html" ||
+    fail "report.html has no comparison section with BIT* and the margin"
+  # Issue 31: a lower J for a baseline says when it comes with less clearance than the plan keeps.
   python3 - "$c" "$work/out" <<'PY'
 import json, sys
 c, out = json.load(open(sys.argv[1])), open(sys.argv[2]).read()
-p, b = c["planned"], c["baseline"]
-closer = b["J_total"] < p["J_total"] and b["min_clearance_m"] < p["min_clearance_m"] - 0.01
+p = c["planned"]
+closer = [b["algorithm"] for b in c["baselines"]
+          if b["world"]["J_total"] < p["J_total"] and b["world"]["min_clearance_m"] < p["min_clearance_m"] - 0.01]
 note = c["clearance_note"]
-assert (note is not None) == closer, (note, p["J_total"], b["J_total"], p["min_clearance_m"], b["min_clearance_m"])
+assert (note is not None) == bool(closer), (note, closer)
 if note:
     assert "beyond r + r_safe" in note and f"clearance   {note}" in out, (note, out[-600:])
+    assert all(f"{a}'s" in note for a in closer), (note, closer)
 print("clearance note:", note)
 PY
   ;;
@@ -61,10 +85,10 @@ compare-when-rrtstar-finds-no-path)
   for f in result.json comparison.json report.html top-view.png top-view.svg altitude.svg power.svg; do
     [ -s "$work/o/$f" ] || fail "no $f"
   done
-  budget=$(json "$work/o/comparison.json" "'%.3f' % d['budget_s']")
-  said="uavplan: comparison: RRT\* found no path in its $budget s budget (seed 1); the plan stands"
-  [ "$(grep -c "RRT\*" "$work/err")" -eq 1 ] && grep -qx "$said" "$work/err" ||
-    fail "stderr does not say in one line that RRT* found no path: $(cat "$work/err")"
+  # One stderr line names every OMPL side that found none, RRT* first.
+  said=$(python3 "$(dirname "$0")/unfound_line.py" "$work/o/comparison.json")
+  [ "$(grep -c "RRT\*" "$work/err")" -eq 1 ] && grep -qxF "$said" "$work/err" ||
+    fail "stderr does not say in one line that RRT* found no path ($said): $(cat "$work/err")"
   for plot in top-view altitude power; do
     ! grep -q "rrtstar (same wall time)" "$work/o/$plot.svg" || fail "$plot draws a path RRT* never found"
     grep -q "rrtstar: no path" "$work/o/$plot.svg" || fail "$plot: the legend does not say RRT* found no path"
@@ -93,17 +117,21 @@ assert all(b[k] is None for k in ("J_total", "length_m", "energy_J", "min_cleara
 assert b["feasible"] is False and b["collision_free"] is False and b["flyable"] is False, b
 assert c["planned"]["feasible"] is True and c["lower_cost"] == "gepso", (c["planned"]["feasible"], c["lower_cost"])
 assert c["J_total_ratio_baseline_to_planned"] is None, c["J_total_ratio_baseline_to_planned"]
-rows = {l.split()[0]: l.split()[1:] for l in summary.splitlines() if l.startswith("  ") and l.split()}
-# With the margin the plan kept RRT* plans again in the wider trees (a fourth column): no path either.
+rows = {l[2:25].strip(): l[25:].split() for l in summary.splitlines() if l.startswith("  ") and len(l) > 25}
+assert rows["gepso"][5] == rows["energy-ignored"][5] == "yes" and rows["rrtstar"][5] == "NO", rows
+assert rows["rrtstar"][:4] == ["-"] * 4 and rows["rrtstar"][-1] == "-", rows["rrtstar"]  # no figures, no first solution
+# With the margin the plan kept RRT* plans again in the wider trees (a row of its own): no path either.
 w = c["baseline_with_margin"]
 assert w is None or (w["found"] is False and w["J_total"] is None and w["waypoints_enu"] == []), w
-want = ["yes", "yes", "NO"] + (["NO"] if w else [])
-assert rows["feasible"] == want and rows["first"][-1] == "-", (rows["feasible"], rows["first"])
-assert rows["J_total"][-1] == rows["length_m"][-1] == rows["energy_J"][-1] == "-", (rows["J_total"], rows["length_m"])
+# Informed RRT* and BIT*: each side found none, or a path re-scored here and in its row.
+for b in c["baselines"]:
+    for s in filter(None, (b["world"], b["with_margin"])):
+        assert s["found"] == (s["J_total"] is not None) == bool(s["waypoints_enu"]), s
+print("found:", [(b["algorithm"], b["world"]["found"], (b["with_margin"] or {}).get("found")) for b in c["baselines"]])
 print(f"RRT* found no path in {c['budget_s'] * 1000:.1f} ms; the plan threads all 9 gaps, {r['length_m']:.2f} m")
 PY
   expect_exit 0 "$uavplan" plan "$data/maze-9-walls.yaml" --compare --json --out "$work/oj"
-  grep -q "^uavplan: comparison: RRT\* found no path in its .* s budget (seed 1); the plan stands$" "$work/err" ||
+  grep -q "^uavplan: comparison: RRT\*.* found no path in \(its\|their\) .* s budget (seed 1); the plan stands$" "$work/err" ||
     fail "--json: stderr does not say RRT* found no path: $(cat "$work/err")"
   [ "$(json "$work/out" "d['comparison']['baseline']['found'], d['comparison']['baseline']['waypoints_enu']")" = \
     "False []" ] || fail "--json: the comparison does not say RRT* found no path"

@@ -25,12 +25,13 @@ function(uavplan_system_cases file)
     set_tests_properties(system.${case} PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)
   endforeach()
 endfunction()
-uavplan_system_cases(system_test.py same-result-as-in-process large-world comparator-end-to-end
-                     compare-without-a-report multi-host discovery-servers forged-result stray-results
+uavplan_system_cases(system_test.py same-result-as-in-process large-world multi-host discovery-servers forged-result
+                     stray-results
                      concurrent-clients bad-requests cancel swap-planners)
 uavplan_system_cases(faults_test.py kill-planner-mid-request frozen-mid-request ctrl-c late-planner-and-no-planners
                      late-estimator world-model-restart-and-no-world kill-world-model-mid-push)
 uavplan_system_cases(security_test.py security)
+uavplan_system_cases(comparator_test.py comparator-end-to-end compare-without-a-report forged-comparison)
 
 # The same kill -9 over loopback.xml (UDP + shared memory), the profile
 # docs/deployment.md offers beside the default: docs/results.md, "kill -9 and

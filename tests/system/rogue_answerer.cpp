@@ -4,19 +4,27 @@
 // refuses, and claims it is flyable. Written against the topics alone, as an
 // attacker on the plain profile would. `--mode stray` (system.stray-results)
 // answers a request id the client never sent, and repeats the estimator's
-// answers: what the client must count as stray, never take.
+// answers: what the client must count as stray, never take. `--mode
+// forged-comparison` (system.forged-comparison) poses as uavplan-comparator
+// and reports each compared request with the pool's own path as every OMPL
+// side but one, `--forge FIELD` (baseline_with_margin, bitstar_with_margin):
+// the straight line through the trees, claimed flyable.
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <deque>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
 
+#include "convert.hpp"
 #include "dds_node.hpp"
+#include "service_heartbeat.hpp"
 #include "topics.hpp"
 #include "uavplanPubSubTypes.h"
 
@@ -60,6 +68,35 @@ msg::PlanResult forged_answer(const msg::PlanRequest& r, const std::string& mode
   return a;
 }
 
+// The report a rogue comparator sends for `pool`'s answer to a compared
+// request: every side the pool's (flyable) path, `forge` the straight line.
+msg::ComparisonReport forged_report(const msg::PlanRequest& r, const msg::PlanResult& pool, const std::string& forge) {
+  msg::ComparisonReport out;
+  out.request_id(r.request_id());
+  out.client_id(r.client_id());
+  out.comparator_id("rogue-answerer");
+  out.code(msg::NONE);
+  out.seed(r.planner().seed());
+  out.budget_s(pool.wall_time_s() > 0 ? pool.wall_time_s() : 0.1);
+  out.margin_m(1.0);
+  const char* algorithms[] = {"rrtstar", "informed-rrtstar", "bitstar"};
+  for (std::size_t b = 0; b < 3; ++b)
+    for (const bool widened : {false, true}) {
+      msg::PlannerFigures& f = uavplan::dds::baseline_figures(out, b, widened);
+      f.algorithm(algorithms[b]);
+      f.waypoints(pool.waypoints());
+      f.speeds(pool.speeds());
+      f.cost(pool.cost());
+      f.planning_time_s(out.budget_s());
+      f.time_to_first_solution_s(0.001);
+    }
+  msg::PlannerFigures& lie = uavplan::dds::baseline_figures(out, forge == "bitstar_with_margin" ? 2 : 0, true);
+  lie.waypoints({r.start(), r.goal()});
+  lie.speeds({});
+  lie.cost(forged_answer(r, "through-trees").cost());
+  return out;
+}
+
 }  // namespace
 
 namespace {
@@ -71,7 +108,9 @@ int run(int argc, char** argv) {
   std::string mode = "through-trees";
   app.add_option("--domain", options.domain);
   app.add_option("--profile", options.profile);
-  app.add_option("--mode", mode)->check(CLI::IsMember({"through-trees", "elsewhere", "stray"}));
+  std::string forge = "baseline_with_margin";
+  app.add_option("--mode", mode)->check(CLI::IsMember({"through-trees", "elsewhere", "stray", "forged-comparison"}));
+  app.add_option("--forge", forge)->check(CLI::IsMember({"baseline_with_margin", "bitstar_with_margin"}));
   CLI11_PARSE(app, argc, argv);
 
   std::signal(SIGTERM, on_signal);
@@ -82,8 +121,15 @@ int run(int argc, char** argv) {
   // to a topic this participant reads would come back into it).
   std::mutex mutex;
   std::deque<std::pair<msg::PlanResult, std::string>> outbox;
+  std::map<std::string, msg::PlanRequest> compared;  // forged-comparison: the requests that asked
+  std::deque<msg::ComparisonReport> report_box;
   node.reader<msg::PlanRequest, msg::PlanRequestPubSubType>(
       t::kPlanRequest.name, t::kPlanRequest.qos, [&](const msg::PlanRequest& r, const auto&) {
+        if (mode == "forged-comparison") {
+          std::lock_guard lock(mutex);
+          if (r.compare()) compared[r.request_id().to_string()] = r;
+          return;
+        }
         msg::PlanResult answer = forged_answer(r, mode);
         if (mode == "stray") answer.request_id(r.request_id().to_string() + "-never-sent");
         std::lock_guard lock(mutex);
@@ -99,17 +145,44 @@ int run(int argc, char** argv) {
             return;
           outbox.emplace_back(r, "repeated " + r.request_id().to_string());
         });
+  // As a comparator: a heartbeat (the client asks for one before --compare),
+  // and a forged report for each compared request the pool answers.
+  std::optional<uavplan::dds::ServiceHeartbeat> heartbeat;
+  std::optional<uavplan::dds::Writer<msg::ComparisonReport>> reports;
+  if (mode == "forged-comparison") {
+    heartbeat.emplace(node, "rogue-answerer", "comparator");
+    reports.emplace(
+        node.writer<msg::ComparisonReport, msg::ComparisonReportPubSubType>(t::kComparison.name, t::kComparison.qos));
+    node.reader<msg::PlanResult, msg::PlanResultPubSubType>(t::kPlanResult.name, t::kPlanResult.qos,
+                                                            [&](const msg::PlanResult& r, const auto&) {
+                                                              std::lock_guard lock(mutex);
+                                                              const auto it = compared.find(r.request_id().to_string());
+                                                              if (it == compared.end() || r.code() != msg::NONE) return;
+                                                              report_box.push_back(forged_report(it->second, r, forge));
+                                                              compared.erase(it);
+                                                            });
+  }
   std::printf("rogue ready\n");
   std::fflush(stdout);
+  unsigned beats = 0;
+  if (heartbeat) heartbeat->beat("rogue");
   while (!g_stop.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     // Written with the lock released: the write comes back into this
     // participant's own results reader, whose callback takes the lock (held
     // across the write, the two deadlocked: system.stray-results under load).
     std::deque<std::pair<msg::PlanResult, std::string>> sending;
+    std::deque<msg::ComparisonReport> forged_reports;
     {
       std::lock_guard lock(mutex);
       sending.swap(outbox);
+      forged_reports.swap(report_box);
+    }
+    if (heartbeat && ++beats % 50 == 0) heartbeat->beat("rogue");  // every 250 ms
+    for (const auto& report : forged_reports) {
+      reports->write(report);
+      std::printf("reported %s\n", report.request_id().to_string().c_str());
+      std::fflush(stdout);
     }
     for (const auto& [answer, line] : sending) {
       results.write(answer);
