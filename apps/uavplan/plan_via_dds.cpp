@@ -97,12 +97,16 @@ std::string islands_answered(const msg::PlanResult& r) {
 std::optional<planning::Comparison> await_comparison(dds::PoolClient& client, const msg::PlanResult& r,
                                                      const mission::Mission& m, const planning::PlanResult& planned) {
   // The pool's answer and then each OMPL run at up to the pool's time, one
-  // after another on a comparator of one core (--jobs 1), and slack.
+  // after another on a comparator of one core (--jobs 1), and slack; but no
+  // longer than a comparator is heard: with none left no report will come.
   const auto wait =
       std::chrono::duration<double>(m.planner.deadline_s * (1 + 2 * planning::kBaselineAlgorithms.size())) +
       std::chrono::seconds(15);
-  const auto report =
-      client.comparison(str(r.request_id()), std::chrono::duration_cast<std::chrono::milliseconds>(wait));
+  const auto until = std::chrono::steady_clock::now() + wait;
+  std::optional<msg::ComparisonReport> report;
+  while (!(report = client.comparison(str(r.request_id()), std::chrono::milliseconds(500))) &&
+         std::chrono::steady_clock::now() < until && client.wait_for_service("comparator", std::chrono::seconds(1))) {
+  }
   if (!report) {
     std::fprintf(stderr, "uavplan: no comparison report came (is uavplan-comparator still running?)\n");
     return std::nullopt;
