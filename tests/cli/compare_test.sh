@@ -52,8 +52,18 @@ for b in c["baselines"]:
     print(f"{b['algorithm']}: J {b['world']['J_total']:.3f} at {b['world']['min_clearance_m']:.2f} m; "
           f"with the margin {b['with_margin']['J_total']:.3f} at {b['with_margin']['min_clearance_m']:.2f} m")
 PY
-  grep -q "<h2>Comparison</h2>" "$work/o/report.html" && grep -q "BIT\*, trees +1.0 m" "$work/o/report.html" ||
-    fail "report.html has no comparison section with BIT* and the margin"
+  # report.html: a row a side, each J_total as comparison.json has it.
+  python3 - "$c" "$work/o/report.html" <<'PY'
+import json, re, sys
+c, page = json.load(open(sys.argv[1])), open(sys.argv[2]).read()
+assert "<h2>Comparison</h2>" in page, "report.html has no comparison section"
+rows = dict(re.findall(r'<tr><td>([^<]+)</td><td class="num">([\d.]+)</td>', page))
+names = {"rrtstar": "RRT*", "informed-rrtstar": "informed RRT*", "bitstar": "BIT*"}
+for b in c["baselines"]:
+    for name, s in ((names[b["algorithm"]], b["world"]), (f"{names[b['algorithm']]}, trees +{c['margin_m']:.1f} m", b["with_margin"])):
+        assert rows.get(name) == f"{s['J_total']:.4f}", (name, rows.get(name), s["J_total"])
+assert rows.get("gepso (the plan)") == f"{c['planned']['J_total']:.4f}", rows
+PY
   # Issue 31: a lower J for a baseline says when it comes with less clearance than the plan keeps.
   python3 - "$c" "$work/out" <<'PY'
 import json, sys
