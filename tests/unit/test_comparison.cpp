@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <string>
+#include <thread>
 
 #include "planning_fixture.hpp"
 #include "uavplan/cost/cost_model.hpp"
@@ -115,6 +118,33 @@ TEST(Comparison, OneWorkerOrTwoGiveEveryRunItsBudget) {
       EXPECT_GE(b.world.wall_time_s, 0.05 * 0.9) << b.world.algorithm;
     }
   }
+}
+
+TEST(Comparison, RrtStarRepeatsPerSeedWhileTheOtherOmplRunsShareTheCores) {
+  // Its RNGs are seeded per call (rrtstar.cpp): informed RRT* and BIT* on
+  // other threads, drawing from OMPL's process-wide generator, change
+  // nothing in it. At a fixed iteration count, as `plan --algorithm
+  // rrtstar --param max_iterations=N` repeats.
+  auto m = orchard();
+  const auto run = [&](const char* algorithm, std::map<std::string, double> params) {
+    auto mm = m;
+    mm.planner.algorithm = algorithm;
+    mm.planner.seed = 7;
+    mm.planner.params = std::move(params);
+    return planning::plan_mission(mm, {}, {});
+  };
+  const std::map<std::string, double> fixed{{"budget_s", 60}, {"max_iterations", 3000}};
+  const auto alone = run(planning::kRrtStar, fixed);
+  planning::PlanResult informed, bit;
+  std::thread a([&] { informed = run(planning::kInformedRrtStar, {{"budget_s", 0.2}}); });
+  std::thread b([&] { bit = run(planning::kBitStar, {{"budget_s", 0.2}}); });
+  const auto beside = run(planning::kRrtStar, fixed);
+  a.join();
+  b.join();
+  ASSERT_TRUE(planning::sampler_found(alone));
+  EXPECT_EQ(beside.path, alone.path);
+  EXPECT_EQ(beside.cost.J_total, alone.cost.J_total);
+  EXPECT_TRUE(planning::sampler_found(informed) && planning::sampler_found(bit));
 }
 
 TEST(Comparison, AnOmplPlannerThatFindsNoPathHasNoneAndNoFigures) {
