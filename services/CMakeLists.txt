@@ -23,6 +23,7 @@ add_library(uavplan_dds STATIC
   common/convert_mission.cpp
   common/mission_client.cpp
   common/validation.cpp
+  common/landed_comparison.cpp
   common/world_store.cpp
   common/service_main.cpp
   common/planning_client.cpp

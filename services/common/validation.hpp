@@ -27,5 +27,9 @@ std::optional<Rejection> check_mission_request(const msg::MissionRequest& reques
 std::optional<Rejection> check_mission_result(const msg::MissionResult& result, std::size_t points);
 std::optional<Rejection> check_migrants(const msg::MigrantBatch& batch, std::size_t dimension, std::size_t islands);
 std::optional<Rejection> check_candidate(const msg::IslandCandidate& candidate, std::size_t dimension);
+/// A comparator's report (code NONE) before its paths are re-checked: a
+/// budget and margin in range, each side the planner its field names (the
+/// sides a comparator does not run empty), speeds that fit the waypoints.
+std::optional<Rejection> check_comparison_report(const msg::ComparisonReport& report);
 
 }  // namespace uavplan::dds
