@@ -13,36 +13,10 @@ constexpr double kPi = std::numbers::pi;
 // a leg's direction within that of vertical is flown as vertical.
 constexpr double kZero = 1.1920929e-07;
 
-// sin and cos of w in [0, pi] (a ramp's phase), as Taylor series about pi/2
-// to the 15th order: within 1e-11 of libm's and several times faster; the
-// profile evaluates them for every leg at every control step. With
-// x = w - pi/2 (|x| <= pi/2): sin(w) = cos(x), cos(w) = -sin(x).
-double series_sin(double x, double x2) {
-  return x * (1 + x2 * (-1.0 / 6 +
-                        x2 * (1.0 / 120 +
-                              x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800 +
-                                                                             x2 * (1.0 / 6227020800.0 +
-                                                                                   x2 * (-1.0 / 1307674368000.0))))))));
-}
-
-double series_cos(double x2) {
-  return 1 + x2 * (-1.0 / 2 +
-                   x2 * (1.0 / 24 +
-                         x2 * (-1.0 / 720 +
-                               x2 * (1.0 / 40320 +
-                                     x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200.0)))))));
-}
-
 void sin_cos_0_pi(double w, double& sn, double& cs) {
   const double x = w - kPi / 2, x2 = x * x;
-  sn = series_cos(x2);
-  cs = -series_sin(x, x2);
-}
-
-// cos(w) alone (the speed needs no sine).
-double cos_0_pi(double w) {
-  const double x = w - kPi / 2;
-  return -series_sin(x, x * x);
+  sn = detail::series_cos(x2);
+  cs = -detail::series_sin(x, x2);
 }
 
 bool valid_times(double jerk, double ramp, double up, double accel, double down) {
@@ -71,16 +45,24 @@ double accel_for_distance(double jerk, double ramp, double v0, double distance) 
 
 }  // namespace
 
-double directional_limit(double horizontal, double vertical, double xy_max, double up_max, double down_max) {
-  if (!(xy_max > 0) || !(up_max > 0) || !(down_max > 0)) return 0;
+LegSlope leg_slope(double horizontal, double vertical) {
   const double length = std::hypot(horizontal, vertical);
-  if (!(length > 0)) return 0;
-  const double h = std::abs(horizontal) / length, v = vertical / length;
+  if (!(length > 0)) return {};
+  return {std::abs(horizontal) / length, vertical / length, true};
+}
+
+double directional_limit(const LegSlope& d, double xy_max, double up_max, double down_max) {
+  if (!(xy_max > 0) || !(up_max > 0) || !(down_max > 0) || !d.valid) return 0;
+  const double h = d.horizontal, v = d.vertical;
   if (h < kZero) return v > 0 ? up_max : down_max;
   if (std::abs(v) < kZero) return xy_max / h;
   const double slope = v / h;
   if (slope > 0) return slope < up_max / xy_max ? xy_max / h : up_max / std::abs(v);
   return -slope < down_max / xy_max ? xy_max / h : down_max / std::abs(v);
+}
+
+double directional_limit(double horizontal, double vertical, double xy_max, double up_max, double down_max) {
+  return directional_limit(leg_slope(horizontal, vertical), xy_max, up_max, down_max);
 }
 
 LegProfile::LegProfile(double length, const LegLimits& limits) { reset(length, limits); }
@@ -322,32 +304,6 @@ LegState LegProfile::evaluate(std::size_t i, double t) const {
           s.speed + s.accel * tau + 0.5 * j * (0.5 * tau * tau - sign * k * k * (cs - 1)),
           s.distance + s.speed * tau + 0.5 * s.accel * tau * tau +
               0.5 * j * (tau * tau * tau / 6 + sign * k * k * tau - sign * k * k * k * sn)};
-}
-
-// The first phase not yet over at t, searched from the last one found.
-std::size_t LegProfile::phase_at(double t) const {
-  std::size_t i = hint_ < kPhases && (hint_ == 0 || !(t < phases_[hint_ - 1].end_time)) ? hint_ : 0;
-  while (i < kPhases && !(t < phases_[i].end_time)) ++i;
-  hint_ = i;
-  return i;
-}
-
-double LegProfile::speed_at(double t) const {
-  if (!built_) return 0;
-  const std::size_t i = phase_at(t);
-  if (i == 0 || i == kPhases) {
-    const Phase& p = phases_[i == 0 ? 0 : kPhases - 1];
-    return p.end.speed + p.end.accel * (t - p.end_time);
-  }
-  const Phase& prev = phases_[i - 1];
-  const Phase& p = phases_[i];
-  const LegState s = prev.end;
-  const double tau = t - prev.end_time, d = p.end_time - prev.end_time, j = p.jerk;
-  if (p.shape == Shape::polynomial) return s.speed + s.accel * tau + 0.5 * j * tau * tau;
-  if (!(d > 0)) return s.speed;
-  const double k = d / kPi, sign = p.shape == Shape::rise ? -1.0 : 1.0;
-  const double cs = cos_0_pi(tau / k);
-  return s.speed + s.accel * tau + 0.5 * j * (0.5 * tau * tau - sign * k * k * (cs - 1));
 }
 
 LegState LegProfile::at(double t) const {

@@ -39,8 +39,9 @@ void TargetTimeline::reset(const WaypointMission& mission, const NavigationLimit
       const double h = delta.head<2>().norm(), v = delta.z();
       l.snap = limits.snap;
       l.jerk = limits.jerk;
-      l.speed = directional_limit(h, v, speed, limits.speed_up, limits.speed_down);
-      l.accel = directional_limit(h, v, limits.accel_xy, limits.accel_z, limits.accel_z);
+      const LegSlope slope = leg_slope(h, v);
+      l.speed = directional_limit(slope, speed, limits.speed_up, limits.speed_down);
+      l.accel = directional_limit(slope, limits.accel_xy, limits.accel_z, limits.accel_z);
     }
     leg.profile.reset(length, l);
     const double hold = k < mission.holds_s.size() ? mission.holds_s[k] : 0.0;

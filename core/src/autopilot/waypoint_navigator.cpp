@@ -44,8 +44,9 @@ WaypointNavigator::Leg WaypointNavigator::make_leg(std::size_t k) const {
   LegLimits l;
   l.snap = limits_.snap;
   l.jerk = limits_.jerk;
-  l.speed = directional_limit(horizontal, vertical, speed_xy_, limits_.speed_up, limits_.speed_down);
-  l.accel = directional_limit(horizontal, vertical, limits_.accel_xy, limits_.accel_z, limits_.accel_z);
+  const LegSlope slope = leg_slope(horizontal, vertical);
+  l.speed = directional_limit(slope, speed_xy_, limits_.speed_up, limits_.speed_down);
+  l.accel = directional_limit(slope, limits_.accel_xy, limits_.accel_z, limits_.accel_z);
   leg.profile = LegProfile(length, l);
   leg.accel_z = limits_.accel_z;
   return leg;

@@ -34,6 +34,7 @@ ArduCopterObjective::ArduCopterObjective(const mission::Mission& mission, std::s
   const Vec3 o = map.to_autopilot(mission.start);
   to_autopilot_ = {(map.to_autopilot(mission.start + Vec3::UnitX()) - o).head<2>().norm(),
                    (map.to_autopilot(mission.start + Vec3::UnitY()) - o).head<2>().norm()};
+  hover_w_ = power_->cruise_power_w(Vec3::Zero());
 }
 
 ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t n, const double* speeds,
@@ -98,17 +99,22 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
   // each piece of the timeline where the same legs are under way; where one
   // leg flies alone its direction is located once and its cruise, at one
   // speed, needs one evaluation.
-  thread_local std::vector<double> events;
-  events.clear();
-  for (const auto& leg : legs) {
-    events.push_back(leg.start);
-    events.push_back(leg.end());
+  // The legs' starts and ends each come in order (a leg blends into the
+  // next no earlier than that one can end after it): merged, not sorted.
+  thread_local std::vector<double> starts, ends, events;
+  starts.resize(legs.size());
+  ends.resize(legs.size());
+  events.resize(2 * legs.size());
+  for (std::size_t k = 0; k < legs.size(); ++k) starts[k] = legs[k].start, ends[k] = legs[k].end();
+  if (std::is_sorted(ends.begin(), ends.end())) {
+    std::merge(starts.begin(), starts.end(), ends.begin(), ends.end(), events.begin());
+  } else {
+    std::copy(ends.begin(), ends.end(), std::copy(starts.begin(), starts.end(), events.begin()));
+    std::sort(events.begin(), events.end());
   }
-  std::sort(events.begin(), events.end());
   const PowerTable& table = *power_;
-  const PowerTable::Direction still = table.locate(Vec3::UnitX());
   auto ground = [&](const Vec3& v) { return Vec3(v.x() / to_autopilot_.x(), v.y() / to_autopilot_.y(), v.z()); };
-  const double hover_w = table.cruise_power_w(still, 0);
+  const double hover_w = hover_w_;
   auto power = [&](const Vec3& v) {
     const Vec3 g = ground(v);
     return g.squaredNorm() > 1e-18 ? table.cruise_power_w(g) : hover_w;
@@ -124,15 +130,15 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
     if (active == 1) {
       const auto& leg = legs[only];
       const Vec3 g = ground(leg.unit);
-      const PowerTable::Direction along = table.locate(g / g.norm());
+      const Vec3 along = g / g.norm();
       const double scale = g.norm();
       // In still air the airspeed's parts are the speed's times fixed ones.
       const bool calm = table.wind().isZero();
-      const double along_h = along.d.head<2>().norm(), along_z = along.d.z();
+      const double along_h = along.head<2>().norm(), along_z = along.z();
       auto single = [&](double t) {
         const double s = leg.profile.speed_at(t - leg.start) * scale;
         if (!(s > 1e-9)) return hover_w;
-        return calm ? table.airspeed_power_w(s * along_h, s * along_z) : table.cruise_power_w(along, s);
+        return calm ? table.airspeed_power_w(s * along_h, s * along_z) : table.cruise_power_w(s * along);
       };
       // The cruise at one speed, the ramps either side by quadrature.
       const double c0 = std::clamp(leg.start + leg.profile.accel_end(), a, b);

@@ -48,21 +48,8 @@ double least_energy_per_metre(const MomentumFlight& flight, const Vec3& d, doubl
   return best;
 }
 
-// Cubic Hermite basis at t in [0, 1]: h00, h10, h01, h11.
-std::array<double, 4> hermite(double t) {
-  const double t2 = t * t, t3 = t2 * t;
-  return {2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, -2 * t3 + 3 * t2, t3 - t2};
-}
-
-// Index and fraction of x on a grid lo, lo + step, ... with `nodes` nodes
-// (`per_step` = 1 / step).
-std::pair<std::size_t, double> cell_of(double x, double lo, double per_step, std::size_t nodes) {
-  const double f = std::clamp((x - lo) * per_step, 0.0, static_cast<double>(nodes - 1));
-  // Through a signed integer (f >= 0): one instruction, where the unsigned
-  // conversion branches.
-  const std::size_t k = std::min(static_cast<std::size_t>(static_cast<std::int64_t>(f)), nodes - 2);
-  return {k, f - static_cast<double>(k)};
-}
+using detail::cell_of;
+using detail::hermite;
 
 }  // namespace
 
@@ -79,6 +66,8 @@ void PowerTable::build_cruise(const MomentumFlight& flight, double max_speed) {
   horizontal_step_ = kCruiseStep;
   horizontal_nodes_ = static_cast<std::size_t>(std::ceil((max_speed + wind_.norm()) / kCruiseStep)) + 2;
   vertical_step_ = kVerticalStep;
+  horizontal_per_step_ = 1 / kCruiseStep;
+  vertical_per_step_ = 1 / kVerticalStep;
   vertical_min_ = -flight.descent_max();
   vertical_nodes_ = static_cast<std::size_t>(std::ceil((flight.climb_max() - vertical_min_) / kVerticalStep)) + 2;
   cruise_.assign(horizontal_nodes_ * vertical_nodes_, 0.0);
@@ -154,23 +143,6 @@ PowerTable::Direction PowerTable::locate(const Vec3& d) const {
   out.weight[2] = tz * (1 - tc), out.weight[3] = tz * tc;
   out.count = 4;
   return out;
-}
-
-double PowerTable::cruise_power_w(const Vec3& v) const {
-  const Vec3 u = v - wind_;
-  return airspeed_power_w(std::sqrt(u.x() * u.x() + u.y() * u.y()), u.z());
-}
-
-double PowerTable::airspeed_power_w(double horizontal, double vertical) const {
-  const auto [i, t] = cell_of(horizontal, 0, 1 / kCruiseStep, horizontal_nodes_);
-  const auto [k, tz] = cell_of(vertical, vertical_min_, 1 / kVerticalStep, vertical_nodes_);
-  const auto h = hermite(t);
-  const auto row = [&](std::size_t kk) {
-    const std::size_t a = i * vertical_nodes_ + kk, b = a + vertical_nodes_;
-    return h[0] * cruise_[a] + h[1] * horizontal_step_ * cruise_slope_[a] + h[2] * cruise_[b] +
-           h[3] * horizontal_step_ * cruise_slope_[b];
-  };
-  return (1 - tz) * row(k) + tz * row(k + 1);
 }
 
 double PowerTable::ramp_integral(const Direction& d, int table, double s) const {

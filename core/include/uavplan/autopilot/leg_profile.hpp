@@ -8,8 +8,48 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <numbers>
 
 namespace uavplan::autopilot {
+
+namespace detail {
+
+// sin and cos of w in [0, pi] (a ramp's phase), as Taylor series about pi/2
+// to the 15th order: within 1e-11 of libm's and several times faster; the
+// profile evaluates them for every leg at every control step. With
+// x = w - pi/2 (|x| <= pi/2): sin(w) = cos(x), cos(w) = -sin(x).
+inline double series_sin(double x, double x2) {
+  return x * (1 + x2 * (-1.0 / 6 +
+                        x2 * (1.0 / 120 +
+                              x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800 +
+                                                                             x2 * (1.0 / 6227020800.0 +
+                                                                                   x2 * (-1.0 / 1307674368000.0))))))));
+}
+
+inline double series_cos(double x2) {
+  return 1 + x2 * (-1.0 / 2 +
+                   x2 * (1.0 / 24 +
+                         x2 * (-1.0 / 720 +
+                               x2 * (1.0 / 40320 +
+                                     x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200.0)))))));
+}
+
+// cos(w) alone (the speed needs no sine).
+inline double cos_0_pi(double w) {
+  const double x = w - std::numbers::pi / 2;
+  return -series_sin(x, x * x);
+}
+
+}  // namespace detail
+
+/// A leg's direction as the parts of a unit vector: horizontal (>= 0) and
+/// vertical; not valid for a leg of no length.
+struct LegSlope {
+  double horizontal = 0;
+  double vertical = 0;
+  bool valid = false;
+};
+[[nodiscard]] LegSlope leg_slope(double horizontal, double vertical);
 
 /// The largest value along a direction with horizontal part `horizontal`
 /// and vertical part `vertical` (any length) whose horizontal component is
@@ -17,6 +57,9 @@ namespace uavplan::autopilot {
 /// `down_max` (descending): how ArduCopter turns its horizontal, climb and
 /// descent limits into one limit along a sloped leg.
 double directional_limit(double horizontal, double vertical, double xy_max, double up_max, double down_max);
+/// The same for a slope leg_slope() made (a leg's speed and acceleration
+/// limits share it).
+double directional_limit(const LegSlope& slope, double xy_max, double up_max, double down_max);
 
 /// Kinematic limits along one leg.
 struct LegLimits {
@@ -49,8 +92,25 @@ class LegProfile {
 
   /// The state at time t (seconds from the leg's start).
   [[nodiscard]] LegState at(double t) const;
-  /// at(t).speed alone, for less (the objective's energy quadrature).
-  [[nodiscard]] double speed_at(double t) const;
+  /// at(t).speed alone, for less (the objective's energy quadrature, which
+  /// asks it at every node: inline).
+  [[nodiscard]] double speed_at(double t) const {
+    if (!built_) return 0;
+    const std::size_t i = phase_at(t);
+    if (i == 0 || i == kPhases) {
+      const Phase& p = phases_[i == 0 ? 0 : kPhases - 1];
+      return p.end.speed + p.end.accel * (t - p.end_time);
+    }
+    const Phase& prev = phases_[i - 1];
+    const Phase& p = phases_[i];
+    const LegState s = prev.end;
+    const double tau = t - prev.end_time, d = p.end_time - prev.end_time, j = p.jerk;
+    if (p.shape == Shape::polynomial) return s.speed + s.accel * tau + 0.5 * j * tau * tau;
+    if (!(d > 0)) return s.speed;
+    const double k = d / std::numbers::pi, sign = p.shape == Shape::rise ? -1.0 : 1.0;
+    const double cs = detail::cos_0_pi(tau / k);
+    return s.speed + s.accel * tau + 0.5 * j * (0.5 * tau * tau - sign * k * k * (cs - 1));
+  }
   /// at(t).distance for t at or after duration(): where the leg ends.
   [[nodiscard]] double end_distance() const { return built_ ? std::max(0.0, phases_[kDecelEnd].end.distance) : 0.0; }
 
@@ -102,7 +162,18 @@ class LegProfile {
   void build_from_rest();
   void extend_cruise_to(double distance);
   [[nodiscard]] LegState evaluate(std::size_t phase, double t) const;
-  [[nodiscard]] std::size_t phase_at(double t) const;
+  // The first phase not yet over at t, searched from the last one found:
+  // forward as time moves on, backward where it went back (the blend
+  // search's probes and the track's corners go both ways). The phases' end
+  // times never decrease, so either way finds the one a scan from the start
+  // would.
+  [[nodiscard]] std::size_t phase_at(double t) const {
+    std::size_t i = hint_ < kPhases ? hint_ : kPhases;
+    while (i > 0 && t < phases_[i - 1].end_time) --i;
+    while (i < kPhases && !(t < phases_[i].end_time)) ++i;
+    hint_ = i;
+    return i;
+  }
 
   std::array<Phase, kPhases> phases_{};
   mutable std::size_t hint_ = 0;  ///< the phase the last at() found: time mostly moves on

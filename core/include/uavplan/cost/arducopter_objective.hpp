@@ -36,6 +36,7 @@ class ArduCopterObjective {
   double home_ground_ = 0;
   Vec2 to_autopilot_ = Vec2::Ones();  ///< autopilot metres per ENU metre, east and north, near home
   Vec3 wind_ = Vec3::Zero();
+  double hover_w_ = 0;  ///< the cruise power at rest over the ground
 };
 
 }  // namespace uavplan::cost

@@ -16,13 +16,38 @@
 //   costs |H(s1) - H(s0)| / a: cubic Hermite in s (the slope is the power
 //   itself), bilinear across directions.
 // Measured against the exact model in the tests.
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "uavplan/cost/flight_profile.hpp"
 
 namespace uavplan::cost {
+
+namespace detail {
+
+/// Cubic Hermite basis at t in [0, 1]: h00, h10, h01, h11.
+inline std::array<double, 4> hermite(double t) {
+  const double t2 = t * t, t3 = t2 * t;
+  return {2 * t3 - 3 * t2 + 1, t3 - 2 * t2 + t, -2 * t3 + 3 * t2, t3 - t2};
+}
+
+/// Index and fraction of x on a grid lo, lo + step, ... with `nodes` nodes
+/// (`per_step` = 1 / step).
+inline std::pair<std::size_t, double> cell_of(double x, double lo, double per_step, std::size_t nodes) {
+  const double f = std::clamp((x - lo) * per_step, 0.0, static_cast<double>(nodes - 1));
+  // Through a signed integer (f >= 0): one instruction, where the unsigned
+  // conversion branches.
+  const std::size_t k = std::min(static_cast<std::size_t>(static_cast<std::int64_t>(f)), nodes - 2);
+  return {k, f - static_cast<double>(k)};
+}
+
+}  // namespace detail
 
 class PowerTable {
  public:
@@ -40,10 +65,24 @@ class PowerTable {
 
   [[nodiscard]] double cruise_power_w(const Direction& d, double s) const { return cruise_power_w(s * d.d); }
   /// The same at ground velocity v (any direction; no locate() needed).
-  [[nodiscard]] double cruise_power_w(const Vec3& v) const;
+  [[nodiscard]] double cruise_power_w(const Vec3& v) const {
+    const Vec3 u = v - wind_;
+    return airspeed_power_w(std::sqrt(u.x() * u.x() + u.y() * u.y()), u.z());
+  }
   /// The same at an airspeed of horizontal part `horizontal` (>= 0) and
   /// vertical part `vertical`.
-  [[nodiscard]] double airspeed_power_w(double horizontal, double vertical) const;
+  /// Inline: the objective's energy quadrature asks it at every node.
+  [[nodiscard]] double airspeed_power_w(double horizontal, double vertical) const {
+    const auto [i, t] = detail::cell_of(horizontal, 0, horizontal_per_step_, horizontal_nodes_);
+    const auto [k, tz] = detail::cell_of(vertical, vertical_min_, vertical_per_step_, vertical_nodes_);
+    const auto h = detail::hermite(t);
+    const auto row = [&](std::size_t kk) {
+      const std::size_t a = i * vertical_nodes_ + kk, b = a + vertical_nodes_;
+      return h[0] * cruise_[a] + h[1] * horizontal_step_ * cruise_slope_[a] + h[2] * cruise_[b] +
+             h[3] * horizontal_step_ * cruise_slope_[b];
+    };
+    return (1 - tz) * row(k) + tz * row(k + 1);
+  }
   [[nodiscard]] const Vec3& wind() const { return wind_; }
   /// Energy of a ramp from s0 to s1 (either way).
   [[nodiscard]] double ramp_energy_j(const Direction& d, double s0, double s1) const;
@@ -63,6 +102,7 @@ class PowerTable {
   Vec3 wind_;
   // Cruise: Q over |u_h| (rows) and u_z (columns).
   double horizontal_step_, vertical_step_, vertical_min_;
+  double horizontal_per_step_, vertical_per_step_;  // 1 / step, exact: the steps are powers of 2
   std::size_t horizontal_nodes_, vertical_nodes_;
   std::vector<double> cruise_, cruise_slope_;
   // Ramps: per direction node, table 0 accelerating, 1 decelerating, per speed.
