@@ -54,6 +54,7 @@ void arducopter_over_trapezoid(benchmark::State& state, bool near_converged) {
   state.counters["arducopter_us"] = 1e6 * time_a / evals;
   state.counters["trapezoid_us"] = 1e6 * time_t / evals;
   state.counters["ratio"] = time_a / time_t;
+  state.SetLabel(time_a <= 3 * time_t ? "target ratio <= 3: met" : "target ratio <= 3: NOT met");
 }
 
 // The spec's energy loop sample by sample, for the ratio against the closed form.

@@ -122,7 +122,7 @@ TEST(AutopilotTimeline, ResetEqualsAFreshTimeline) {
   }
 }
 
-TEST(AutopilotLegProfile, SpeedAtAndEndDistanceAreAtsOwn) {
+TEST(AutopilotLegProfile, SpeedAtDistanceAtAndEndDistanceAreAtsOwn) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
   for (int trial = 0; trial < 200; ++trial) {
@@ -133,10 +133,14 @@ TEST(AutopilotLegProfile, SpeedAtAndEndDistanceAreAtsOwn) {
     l.speed = 0.5 + 12 * u(rng);
     const LegProfile p(0.2 + 80 * u(rng), l);
     const LegProfile q = p;  // its own search hint
-    for (double t = -0.1; t < p.duration() + 0.5; t += 0.013) ASSERT_EQ(p.speed_at(t), q.at(t).speed) << t;
+    for (double t = -0.1; t < p.duration() + 0.5; t += 0.013) {
+      ASSERT_EQ(p.speed_at(t), q.at(t).speed) << t;
+      ASSERT_EQ(p.distance_at(t), q.at(t).distance) << t;
+    }
     EXPECT_EQ(p.end_distance(), q.at(p.duration()).distance);
     EXPECT_EQ(p.end_distance(), q.at(p.duration() + 3).distance);
   }
   EXPECT_EQ(LegProfile().speed_at(1), 0);
+  EXPECT_EQ(LegProfile().distance_at(1), 0);
   EXPECT_EQ(LegProfile().end_distance(), 0);
 }

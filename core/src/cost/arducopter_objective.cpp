@@ -73,7 +73,7 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
       if (leg.profile.empty()) continue;
       const double dist = t <= leg.start                            ? 0.0
                           : t - leg.start >= leg.profile.duration() ? leg.profile.end_distance()
-                                                                    : leg.profile.at(t - leg.start).distance;
+                                                                    : leg.profile.distance_at(t - leg.start);
       if (i < k) q += leg.unit * (dist - leg.profile.length());
       if (i >= k) q += leg.unit * dist;
     }

@@ -111,6 +111,30 @@ class LegProfile {
     const double cs = detail::cos_0_pi(tau / k);
     return s.speed + s.accel * tau + 0.5 * j * (0.5 * tau * tau - sign * k * k * (cs - 1));
   }
+  /// at(t).distance alone (the objective's track corners).
+  [[nodiscard]] double distance_at(double t) const {
+    if (!built_) return 0;
+    const std::size_t i = phase_at(t);
+    if (i == 0 || i == kPhases) {
+      const Phase& p = phases_[i == 0 ? 0 : kPhases - 1];
+      const double tau = t - p.end_time;
+      return std::max(0.0, p.end.distance + p.end.speed * tau + 0.5 * p.end.accel * tau * tau);
+    }
+    const Phase& prev = phases_[i - 1];
+    const Phase& p = phases_[i];
+    const LegState s = prev.end;
+    const double tau = t - prev.end_time, d = p.end_time - prev.end_time, j = p.jerk;
+    double distance = s.distance;
+    if (p.shape == Shape::polynomial) {
+      distance = s.distance + s.speed * tau + 0.5 * s.accel * tau * tau + j * tau * tau * tau / 6;
+    } else if (d > 0) {
+      const double k = d / std::numbers::pi, sign = p.shape == Shape::rise ? -1.0 : 1.0;
+      const double x = tau / k - std::numbers::pi / 2, sn = detail::series_cos(x * x);
+      distance = s.distance + s.speed * tau + 0.5 * s.accel * tau * tau +
+                 0.5 * j * (tau * tau * tau / 6 + sign * k * k * tau - sign * k * k * k * sn);
+    }
+    return std::max(0.0, distance);
+  }
   /// at(t).distance for t at or after duration(): where the leg ends.
   [[nodiscard]] double end_distance() const { return built_ ? std::max(0.0, phases_[kDecelEnd].end.distance) : 0.0; }
 
