@@ -186,17 +186,28 @@ class LegProfile {
   void build_from_rest();
   void extend_cruise_to(double distance);
   [[nodiscard]] LegState evaluate(std::size_t phase, double t) const;
-  // The first phase not yet over at t, searched from the last one found:
-  // forward as time moves on, backward where it went back (the blend
-  // search's probes and the track's corners go both ways). The phases' end
-  // times never decrease, so either way finds the one a scan from the start
-  // would.
+  // The first phase not yet over at t: the one found last or the next
+  // (time mostly moves on), else by bisection (the blend search's probes
+  // and the track's corners jump both ways). The phases' end times never
+  // decrease, so this is the one a scan from the start would find.
   [[nodiscard]] std::size_t phase_at(double t) const {
-    std::size_t i = hint_ < kPhases ? hint_ : kPhases;
-    while (i > 0 && t < phases_[i - 1].end_time) --i;
-    while (i < kPhases && !(t < phases_[i].end_time)) ++i;
-    hint_ = i;
-    return i;
+    const std::size_t h = hint_;
+    if (h < kPhases && t < phases_[h].end_time) {
+      if (h == 0 || !(t < phases_[h - 1].end_time)) return h;
+    } else if (h + 1 < kPhases && t < phases_[h + 1].end_time) {
+      if (!(t < phases_[h].end_time)) return hint_ = h + 1;
+    }
+    std::size_t first = 0, count = kPhases;
+    while (count > 0) {
+      const std::size_t half = count / 2;
+      if (t < phases_[first + half].end_time) {
+        count = half;
+      } else {
+        first += half + 1;
+        count -= half + 1;
+      }
+    }
+    return hint_ = first;
   }
 
   std::array<Phase, kPhases> phases_{};
