@@ -190,7 +190,8 @@ void LegProfile::build_from_rest() {
   std::size_t i = 1;
   append_block(i, b, false);
   phases_[kAccelEnd].end.accel = 0;
-  while (i <= kChangeEnd) append(i, Shape::polynomial, 0, 0);
+  fill_from(kAccelEnd + 1, kChangeEnd, kAccelEnd);  // no change of speed: what appending empty phases makes
+  i = kChangeEnd + 1;
   const LegState top = phases_[kChangeEnd].end;
   append(i, Shape::polynomial, top.speed > 0 ? std::max(0.0, (length_ - 2 * top.distance) / top.speed) : 0.0, 0);
   append_block(i, b, true);
