@@ -13,11 +13,27 @@ namespace uavplan::cost {
 
 namespace {
 
-// Four-point Gauss-Legendre on [-1, 1].
-constexpr std::array<double, 4> kNodes = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
-                                          0.8611363115940526};
-constexpr std::array<double, 4> kWeights = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                                            0.3478548451374538};
+// Gauss-Legendre rules on [-1, 1]. Where two legs are under way the speed
+// is the length of their velocities' sum, which dips through the corner:
+// four points. A leg alone accelerates or decelerates along one direction,
+// its speed smooth (jerk ramped as a raised cosine): three points, within
+// 1e-4 of four on the energy (docs/autopilot-model.md, section 8).
+template <std::size_t N>
+struct GaussLegendre {
+  std::array<double, N> x, w;
+};
+constexpr GaussLegendre<4> kBlend = {{-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526},
+                                     {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538}};
+constexpr GaussLegendre<3> kRamp = {{-0.7745966692414834, 0.0, 0.7745966692414834}, {5.0 / 9, 8.0 / 9, 5.0 / 9}};
+
+// The integral of f over [x0, x1] by `rule`.
+template <std::size_t N, class F>
+double integrate(const GaussLegendre<N>& rule, double x0, double x1, F&& f) {
+  const double half = 0.5 * (x1 - x0), mid = 0.5 * (x0 + x1);
+  double sum = 0;
+  for (std::size_t i = 0; i < N; ++i) sum += rule.w[i] * f(mid + half * rule.x[i]);
+  return half * sum;
+}
 
 }  // namespace
 
@@ -145,24 +161,17 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
       const double c1 = std::clamp(leg.start + leg.profile.decel_start(), a, b);
       for (const auto& [x0, x1] : {std::pair{a, c0}, std::pair{c1, b}}) {
         if (!(x1 > x0)) continue;
-        const double half = 0.5 * (x1 - x0), mid = 0.5 * (x0 + x1);
-        double sum = 0;
-        for (std::size_t i = 0; i < kNodes.size(); ++i) sum += kWeights[i] * single(mid + half * kNodes[i]);
-        out.energy_j += half * sum;
+        out.energy_j += integrate(kRamp, x0, x1, single);
       }
       if (c1 > c0) out.energy_j += (c1 - c0) * single(0.5 * (c0 + c1));
       continue;
     }
-    const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
-    double sum = 0;
-    for (std::size_t i = 0; i < kNodes.size(); ++i) {
-      const double t = mid + half * kNodes[i];
+    out.energy_j += integrate(kBlend, a, b, [&](double t) {
       Vec3 v = Vec3::Zero();
       for (std::size_t k = first_leg; k < legs.size() && legs[k].start < t; ++k)
         if (t < legs[k].end()) v += legs[k].unit * legs[k].profile.speed_at(t - legs[k].start);
-      sum += kWeights[i] * power(v);
-    }
-    out.energy_j += half * sum;
+      return power(v);
+    });
   }
   return out;
 }
