@@ -105,6 +105,32 @@ TEST(AutopilotTimeline, BlendSearchSkipsOnlyPointsThatFail) {
   EXPECT_GT(late, blends / 10) << "the missions must make the search scan";
 }
 
+// The blend's midpoint the search measured is where the two legs are half
+// way between the next leg's start and this one's end (the objective's
+// middle corner point reads it instead of evaluating the legs again).
+TEST(AutopilotTimeline, BlendMidpointIsTheLegsAtTheBlendsMiddle) {
+  std::mt19937_64 rng(11);
+  std::size_t blended = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const auto m = random_mission(rng);
+    TargetTimeline t;
+    t.reset(m, limits(6, 2));
+    const auto& legs = t.legs();
+    for (std::size_t k = 0; k + 1 < legs.size(); ++k) {
+      const auto& mid = t.blend_midpoint(k);
+      if (!(legs[k].end() > legs[k + 1].start)) {
+        EXPECT_EQ(mid.distance, 0.0);
+        continue;
+      }
+      ++blended;
+      const double at = 0.5 * (legs[k + 1].start + legs[k].end());
+      EXPECT_NEAR(mid.distance, legs[k].profile.distance_at(at - legs[k].start), 1e-9) << trial << " " << k;
+      EXPECT_NEAR(mid.next_distance, legs[k + 1].profile.distance_at(at - legs[k + 1].start), 1e-9) << trial;
+    }
+  }
+  EXPECT_GT(blended, 100u);
+}
+
 // Rebuilding in place leaves nothing of the mission before.
 TEST(AutopilotTimeline, ResetEqualsAFreshTimeline) {
   std::mt19937_64 rng(7);

@@ -22,6 +22,7 @@ void TargetTimeline::reset(const WaypointMission& mission, const NavigationLimit
   const std::size_t n = mission.points.size() < 2 ? 0 : mission.points.size() - 1;
   double speed = limits.speed_xy;
   legs_.resize(n);
+  midpoints_.assign(n, {});
   fast_.resize(n);
   accel_z_.assign(n, limits.accel_z);
   for (std::size_t k = 0; k < n; ++k) {
@@ -65,6 +66,7 @@ TargetTimeline::BlendCheck TargetTimeline::blend_check(std::size_t k, double ela
   const double accel_z = std::min(accel_z_[k], accel_z_[k + 1]) * (1 + kLimitTolerance);
   const double accel_corner = limits_.accel_corner * (1 + kLimitTolerance);
   BlendCheck out;
+  out.midpoint = {sa.distance, sb.distance};
   out.excess = {p.norm() - limits_.wp_radius, v.norm() - speed_min, acc.head<2>().norm() - accel_corner,
                 std::abs(acc.z()) - accel_z};
   out.allowed = p.norm() < limits_.wp_radius && v.norm() < speed_min && acc.head<2>().norm() < accel_corner &&
@@ -95,7 +97,10 @@ double TargetTimeline::blend_start(std::size_t k) const {
   const double lo = std::max(a.profile.decel_start(), duration - b.profile.accel_end());
   if (lo >= duration) return duration;
   BlendCheck check = blend_check(k, lo);
-  if (check.allowed) return lo;
+  if (check.allowed) {
+    midpoints_[k] = check.midpoint;
+    return lo;
+  }
   const std::array<double, 4> rates = blend_rates(k);
   // How long after `checked` a test is sure to fail still.
   auto failing_for = [&](const BlendCheck& c) {
@@ -114,10 +119,14 @@ double TargetTimeline::blend_start(std::size_t k) const {
       check = blend_check(k, at);
       if (check.allowed) {
         double passed = at;
+        BlendMidpoint midpoint = check.midpoint;
         while (passed - failed > kResolutionS) {
           const double mid = 0.5 * (failed + passed);
-          (blend_check(k, mid).allowed ? passed : failed) = mid;
+          const BlendCheck c = blend_check(k, mid);
+          if (c.allowed) midpoint = c.midpoint;
+          (c.allowed ? passed : failed) = mid;
         }
+        midpoints_[k] = midpoint;
         return passed;
       }
       checked = at;

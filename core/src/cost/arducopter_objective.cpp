@@ -81,13 +81,15 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
   const auto& legs = timeline.legs();
   out.time_s = timeline.end();
 
-  // The target's position at t from the legs that can be under way then.
-  auto position = [&](std::size_t k, double t) {
+  // The target's position at t from the legs that can be under way then;
+  // `known` (when set) holds legs k's and k+1's distances at t.
+  auto position = [&](std::size_t k, double t, const autopilot::TargetTimeline::BlendMidpoint* known = nullptr) {
     Vec3 q = legs[k].origin;
     for (std::size_t i = (k > 0 ? k - 1 : 0); i < std::min(legs.size(), k + 2); ++i) {
       const auto& leg = legs[i];
       if (leg.profile.empty()) continue;
-      const double dist = t <= leg.start                            ? 0.0
+      const double dist = known && i >= k                           ? (i == k ? known->distance : known->next_distance)
+                          : t <= leg.start                          ? 0.0
                           : t - leg.start >= leg.profile.duration() ? leg.profile.end_distance()
                                                                     : leg.profile.distance_at(t - leg.start);
       if (i < k) q += leg.unit * (dist - leg.profile.length());
@@ -102,7 +104,7 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
     const double begin = legs[k + 1].start, end = legs[k].end();
     if (end > begin) {  // a blended corner: where it begins, its middle, where it ends
       track.push_back(to_enu(position(k, begin)));
-      track.push_back(to_enu(position(k, 0.5 * (begin + end))));
+      track.push_back(to_enu(position(k, 0.5 * (begin + end), &timeline.blend_midpoint(k))));
       track.push_back(to_enu(position(k + 1, end)));
     } else {
       track.push_back(p[k + 1]);

@@ -35,6 +35,15 @@ class TargetTimeline {
   [[nodiscard]] double end() const { return legs_.empty() ? 0.0 : legs_.back().end(); }
   /// The target (position, velocity, acceleration) at time t.
   [[nodiscard]] NavigationTarget at(double t) const;
+  /// Where legs k and k+1 are along their lengths at the middle of their
+  /// blend, half way between legs[k+1].start and legs[k].end(): the blend
+  /// search's passing check measured them there. Zeros when they do not
+  /// blend.
+  struct BlendMidpoint {
+    double distance = 0;       ///< along leg k
+    double next_distance = 0;  ///< along leg k+1
+  };
+  [[nodiscard]] const BlendMidpoint& blend_midpoint(std::size_t k) const { return midpoints_[k]; }
 
  private:
   // The leg k's elapsed time at which leg k+1 starts (its profile's
@@ -42,6 +51,7 @@ class TargetTimeline {
   [[nodiscard]] double blend_start(std::size_t k) const;
   struct BlendCheck {
     bool allowed = false;
+    BlendMidpoint midpoint;
     /// Each test's value less its limit (position, speed, horizontal and
     /// vertical acceleration): the test passes below 0.
     std::array<double, 4> excess{};
@@ -51,6 +61,7 @@ class TargetTimeline {
   [[nodiscard]] std::array<double, 4> blend_rates(std::size_t k) const;
 
   std::vector<TimedLeg> legs_;
+  mutable std::vector<BlendMidpoint> midpoints_;  // written by blend_start()
   std::vector<double> accel_z_;
   std::vector<bool> fast_;
   NavigationLimits limits_;
