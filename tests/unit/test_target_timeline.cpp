@@ -170,3 +170,28 @@ TEST(AutopilotLegProfile, SpeedAtDistanceAtAndEndDistanceAreAtsOwn) {
   EXPECT_EQ(LegProfile().distance_at(1), 0);
   EXPECT_EQ(LegProfile().end_distance(), 0);
 }
+
+// From rest to rest the deceleration is the acceleration run backwards
+// (build_from_rest() mirrors the block rather than appending it): speed,
+// acceleration and distance to go at time T - t are those at t.
+TEST(AutopilotLegProfile, DecelerationIsTheAccelerationRunBackwards) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    autopilot::LegLimits l;
+    l.jerk = 0.5 + 4 * u(rng);
+    l.snap = 2 * l.jerk / (0.05 + 0.3 * u(rng));
+    l.accel = 0.5 + 3 * u(rng);
+    l.speed = 0.5 + 12 * u(rng);
+    const double length = 0.2 + 80 * u(rng);
+    const LegProfile p(length, l);
+    const double end = p.duration();
+    EXPECT_NEAR(p.end_distance(), length, 1e-9 * length);
+    for (double t = 0; t <= end; t += 0.011) {
+      const auto a = p.at(t), b = p.at(end - t);
+      ASSERT_NEAR(a.speed, b.speed, 1e-9) << trial << " " << t;
+      ASSERT_NEAR(a.accel, -b.accel, 1e-9) << trial << " " << t;
+      ASSERT_NEAR(a.distance, length - b.distance, 1e-9 * length) << trial << " " << t;
+    }
+  }
+}

@@ -184,6 +184,26 @@ void LegProfile::fill_from(std::size_t first, std::size_t last, std::size_t sour
     phases_[i] = {Shape::polynomial, 0, s.end_time, {0, s.end.speed, s.end.distance}};
 }
 
+// From rest to rest the deceleration is the acceleration run backwards
+// (the same block, solve_block(0, speed, length / 2)): phase 16 + m is
+// phase 7 - m reversed, a ramp's rise a fall; it ends where phase 6 - m
+// ends, with the acceleration's sign turned, its distance the cruise's end
+// plus what the acceleration covers after it. Equal to appending the block
+// but for rounding, for a third of the cost.
+void LegProfile::mirror_accel_block() {
+  const Phase& cruise = phases_[kCruise];
+  const Phase& top = phases_[kAccelEnd];
+  for (std::size_t m = 0; m < kAccelEnd; ++m) {
+    const Phase& src = phases_[kAccelEnd - m];
+    const Phase& before = phases_[kAccelEnd - 1 - m];
+    Phase& dst = phases_[kCruise + 1 + m];
+    dst.shape = src.shape == Shape::rise ? Shape::fall : src.shape == Shape::fall ? Shape::rise : Shape::polynomial;
+    dst.jerk = src.jerk;
+    dst.end_time = cruise.end_time + (top.end_time - before.end_time);
+    dst.end = {-before.end.accel, before.end.speed, cruise.end.distance + (top.end.distance - before.end.distance)};
+  }
+}
+
 void LegProfile::build_from_rest() {
   phases_[0] = {};  // every later phase is written below
   const Block b = solve_block(0, limits_.speed, length_ / 2);
@@ -194,7 +214,7 @@ void LegProfile::build_from_rest() {
   i = kChangeEnd + 1;
   const LegState top = phases_[kChangeEnd].end;
   append(i, Shape::polynomial, top.speed > 0 ? std::max(0.0, (length_ - 2 * top.distance) / top.speed) : 0.0, 0);
-  append_block(i, b, true);
+  mirror_accel_block();
   phases_[kDecelEnd].end.accel = 0;
   phases_[kDecelEnd].end.speed = 0;
   built_ = true;

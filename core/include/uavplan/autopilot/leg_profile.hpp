@@ -183,6 +183,7 @@ class LegProfile {
   void append_block(std::size_t& i, const Block& b, bool decelerate);
   void append_reversed_block(std::size_t& i, const Block& b);
   void fill_from(std::size_t first, std::size_t last, std::size_t source);
+  void mirror_accel_block();
   void build_from_rest();
   void extend_cruise_to(double distance);
   [[nodiscard]] LegState evaluate(std::size_t phase, double t) const;
