@@ -82,6 +82,18 @@ std::vector<double> starts_by_full_scan(const TargetTimeline& t, const Navigatio
   return starts;
 }
 
+// A leg's limits drawn at random; the jerk's ramp 0.15 s or (random_ramp)
+// anywhere in 0.05-0.35 s.
+autopilot::LegLimits random_leg_limits(std::mt19937_64& rng, bool random_ramp) {
+  std::uniform_real_distribution<double> u(0, 1);
+  autopilot::LegLimits l;
+  l.jerk = 0.5 + 4 * u(rng);
+  l.snap = 2 * l.jerk / (random_ramp ? 0.05 + 0.3 * u(rng) : 0.15);
+  l.accel = 0.5 + 3 * u(rng);
+  l.speed = 0.5 + 12 * u(rng);
+  return l;
+}
+
 }  // namespace
 
 // The search skips scan points it can prove fail; it must find the same
@@ -152,11 +164,7 @@ TEST(AutopilotLegProfile, SpeedAtDistanceAtAndEndDistanceAreAtsOwn) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
   for (int trial = 0; trial < 200; ++trial) {
-    autopilot::LegLimits l;
-    l.jerk = 0.5 + 4 * u(rng);
-    l.snap = 2 * l.jerk / 0.15;
-    l.accel = 0.5 + 3 * u(rng);
-    l.speed = 0.5 + 12 * u(rng);
+    const autopilot::LegLimits l = random_leg_limits(rng, false);
     const LegProfile p(0.2 + 80 * u(rng), l);
     const LegProfile q = p;  // its own search hint
     for (double t = -0.1; t < p.duration() + 0.5; t += 0.013) {
@@ -178,11 +186,7 @@ TEST(AutopilotLegProfile, DecelerationIsTheAccelerationRunBackwards) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0, 1);
   for (int trial = 0; trial < 200; ++trial) {
-    autopilot::LegLimits l;
-    l.jerk = 0.5 + 4 * u(rng);
-    l.snap = 2 * l.jerk / (0.05 + 0.3 * u(rng));
-    l.accel = 0.5 + 3 * u(rng);
-    l.speed = 0.5 + 12 * u(rng);
+    const autopilot::LegLimits l = random_leg_limits(rng, true);
     const double length = 0.2 + 80 * u(rng);
     const LegProfile p(length, l);
     const double end = p.duration();
