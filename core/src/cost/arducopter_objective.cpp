@@ -17,13 +17,17 @@ namespace {
 // is the length of their velocities' sum, which dips through the corner:
 // four points. A leg alone accelerates or decelerates along one direction,
 // its speed smooth (jerk ramped as a raised cosine): three points, within
-// 1e-4 of four on the energy (docs/autopilot-model.md, section 8).
+// 1e-4 of four on the energy; two on a piece of ramp shorter than
+// kShortRampS (what is left of a ramp beside a blend), which changes no
+// energy by more than 3e-6 more (docs/autopilot-model.md, section 8).
 template <std::size_t N>
 struct GaussLegendre {
   std::array<double, N> x, w;
 };
 constexpr GaussLegendre<4> kBlend = {{-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526},
                                      {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538}};
+constexpr GaussLegendre<2> kShortRamp = {{-0.5773502691896257, 0.5773502691896257}, {1.0, 1.0}};
+constexpr double kShortRampS = 1.0;
 constexpr GaussLegendre<3> kRamp = {{-0.7745966692414834, 0.0, 0.7745966692414834}, {5.0 / 9, 8.0 / 9, 5.0 / 9}};
 
 // The integral of f over [x0, x1] by `rule`.
@@ -163,7 +167,8 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
       const double c1 = std::clamp(leg.start + leg.profile.decel_start(), a, b);
       for (const auto& [x0, x1] : {std::pair{a, c0}, std::pair{c1, b}}) {
         if (!(x1 > x0)) continue;
-        out.energy_j += integrate(kRamp, x0, x1, single);
+        out.energy_j +=
+            x1 - x0 < kShortRampS ? integrate(kShortRamp, x0, x1, single) : integrate(kRamp, x0, x1, single);
       }
       if (c1 > c0) out.energy_j += (c1 - c0) * single(0.5 * (c0 + c1));
       continue;
