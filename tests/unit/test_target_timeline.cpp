@@ -82,6 +82,18 @@ std::vector<double> starts_by_full_scan(const TargetTimeline& t, const Navigatio
   return starts;
 }
 
+// A leg's limits drawn at random; the jerk's ramp 0.15 s or (random_ramp)
+// anywhere in 0.05-0.35 s.
+autopilot::LegLimits random_leg_limits(std::mt19937_64& rng, bool random_ramp) {
+  std::uniform_real_distribution<double> u(0, 1);
+  autopilot::LegLimits l;
+  l.jerk = 0.5 + 4 * u(rng);
+  l.snap = 2 * l.jerk / (random_ramp ? 0.05 + 0.3 * u(rng) : 0.15);
+  l.accel = 0.5 + 3 * u(rng);
+  l.speed = 0.5 + 12 * u(rng);
+  return l;
+}
+
 }  // namespace
 
 // The search skips scan points it can prove fail; it must find the same
@@ -105,6 +117,32 @@ TEST(AutopilotTimeline, BlendSearchSkipsOnlyPointsThatFail) {
   EXPECT_GT(late, blends / 10) << "the missions must make the search scan";
 }
 
+// The blend's midpoint the search measured is where the two legs are half
+// way between the next leg's start and this one's end (the objective's
+// middle corner point reads it instead of evaluating the legs again).
+TEST(AutopilotTimeline, BlendMidpointIsTheLegsAtTheBlendsMiddle) {
+  std::mt19937_64 rng(11);
+  std::size_t blended = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const auto m = random_mission(rng);
+    TargetTimeline t;
+    t.reset(m, limits(6, 2));
+    const auto& legs = t.legs();
+    for (std::size_t k = 0; k + 1 < legs.size(); ++k) {
+      const auto& mid = t.blend_midpoint(k);
+      if (!(legs[k].end() > legs[k + 1].start)) {
+        EXPECT_EQ(mid.distance, 0.0);
+        continue;
+      }
+      ++blended;
+      const double at = 0.5 * (legs[k + 1].start + legs[k].end());
+      EXPECT_NEAR(mid.distance, legs[k].profile.distance_at(at - legs[k].start), 1e-9) << trial << " " << k;
+      EXPECT_NEAR(mid.next_distance, legs[k + 1].profile.distance_at(at - legs[k + 1].start), 1e-9) << trial;
+    }
+  }
+  EXPECT_GT(blended, 100u);
+}
+
 // Rebuilding in place leaves nothing of the mission before.
 TEST(AutopilotTimeline, ResetEqualsAFreshTimeline) {
   std::mt19937_64 rng(7);
@@ -122,21 +160,42 @@ TEST(AutopilotTimeline, ResetEqualsAFreshTimeline) {
   }
 }
 
-TEST(AutopilotLegProfile, SpeedAtAndEndDistanceAreAtsOwn) {
+TEST(AutopilotLegProfile, SpeedAtDistanceAtAndEndDistanceAreAtsOwn) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
   for (int trial = 0; trial < 200; ++trial) {
-    autopilot::LegLimits l;
-    l.jerk = 0.5 + 4 * u(rng);
-    l.snap = 2 * l.jerk / 0.15;
-    l.accel = 0.5 + 3 * u(rng);
-    l.speed = 0.5 + 12 * u(rng);
+    const autopilot::LegLimits l = random_leg_limits(rng, false);
     const LegProfile p(0.2 + 80 * u(rng), l);
     const LegProfile q = p;  // its own search hint
-    for (double t = -0.1; t < p.duration() + 0.5; t += 0.013) ASSERT_EQ(p.speed_at(t), q.at(t).speed) << t;
+    for (double t = -0.1; t < p.duration() + 0.5; t += 0.013) {
+      ASSERT_EQ(p.speed_at(t), q.at(t).speed) << t;
+      ASSERT_EQ(p.distance_at(t), q.at(t).distance) << t;
+    }
     EXPECT_EQ(p.end_distance(), q.at(p.duration()).distance);
     EXPECT_EQ(p.end_distance(), q.at(p.duration() + 3).distance);
   }
   EXPECT_EQ(LegProfile().speed_at(1), 0);
+  EXPECT_EQ(LegProfile().distance_at(1), 0);
   EXPECT_EQ(LegProfile().end_distance(), 0);
+}
+
+// From rest to rest the deceleration is the acceleration run backwards
+// (build_from_rest() mirrors the block rather than appending it): speed,
+// acceleration and distance to go at time T - t are those at t.
+TEST(AutopilotLegProfile, DecelerationIsTheAccelerationRunBackwards) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    const autopilot::LegLimits l = random_leg_limits(rng, true);
+    const double length = 0.2 + 80 * u(rng);
+    const LegProfile p(length, l);
+    const double end = p.duration();
+    EXPECT_NEAR(p.end_distance(), length, 1e-9 * length);
+    for (double t = 0; t <= end; t += 0.011) {
+      const auto a = p.at(t), b = p.at(end - t);
+      ASSERT_NEAR(a.speed, b.speed, 1e-9) << trial << " " << t;
+      ASSERT_NEAR(a.accel, -b.accel, 1e-9) << trial << " " << t;
+      ASSERT_NEAR(a.distance, length - b.distance, 1e-9 * length) << trial << " " << t;
+    }
+  }
 }

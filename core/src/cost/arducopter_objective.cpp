@@ -13,11 +13,31 @@ namespace uavplan::cost {
 
 namespace {
 
-// Four-point Gauss-Legendre on [-1, 1].
-constexpr std::array<double, 4> kNodes = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
-                                          0.8611363115940526};
-constexpr std::array<double, 4> kWeights = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                                            0.3478548451374538};
+// Gauss-Legendre rules on [-1, 1]. Where two legs are under way the speed
+// is the length of their velocities' sum, which dips through the corner:
+// four points. A leg alone accelerates or decelerates along one direction,
+// its speed smooth (jerk ramped as a raised cosine): three points, within
+// 1e-4 of four on the energy; two on a piece of ramp shorter than
+// kShortRampS (what is left of a ramp beside a blend), which changes no
+// energy by more than 3e-6 more (docs/autopilot-model.md, section 8).
+template <std::size_t N>
+struct GaussLegendre {
+  std::array<double, N> x, w;
+};
+constexpr GaussLegendre<4> kBlend = {{-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526},
+                                     {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538}};
+constexpr GaussLegendre<2> kShortRamp = {{-0.5773502691896257, 0.5773502691896257}, {1.0, 1.0}};
+constexpr double kShortRampS = 1.0;
+constexpr GaussLegendre<3> kRamp = {{-0.7745966692414834, 0.0, 0.7745966692414834}, {5.0 / 9, 8.0 / 9, 5.0 / 9}};
+
+// The integral of f over [x0, x1] by `rule`.
+template <std::size_t N, class F>
+double integrate(const GaussLegendre<N>& rule, double x0, double x1, F&& f) {
+  const double half = 0.5 * (x1 - x0), mid = 0.5 * (x0 + x1);
+  double sum = 0;
+  for (std::size_t i = 0; i < N; ++i) sum += rule.w[i] * f(mid + half * rule.x[i]);
+  return half * sum;
+}
 
 }  // namespace
 
@@ -34,6 +54,7 @@ ArduCopterObjective::ArduCopterObjective(const mission::Mission& mission, std::s
   const Vec3 o = map.to_autopilot(mission.start);
   to_autopilot_ = {(map.to_autopilot(mission.start + Vec3::UnitX()) - o).head<2>().norm(),
                    (map.to_autopilot(mission.start + Vec3::UnitY()) - o).head<2>().norm()};
+  hover_w_ = power_->cruise_power_w(Vec3::Zero());
 }
 
 ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t n, const double* speeds,
@@ -64,15 +85,17 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
   const auto& legs = timeline.legs();
   out.time_s = timeline.end();
 
-  // The target's position at t from the legs that can be under way then.
-  auto position = [&](std::size_t k, double t) {
+  // The target's position at t from the legs that can be under way then;
+  // `known` (when set) holds legs k's and k+1's distances at t.
+  auto position = [&](std::size_t k, double t, const autopilot::TargetTimeline::BlendMidpoint* known = nullptr) {
     Vec3 q = legs[k].origin;
     for (std::size_t i = (k > 0 ? k - 1 : 0); i < std::min(legs.size(), k + 2); ++i) {
       const auto& leg = legs[i];
       if (leg.profile.empty()) continue;
-      const double dist = t <= leg.start                            ? 0.0
+      const double dist = known && i >= k                           ? (i == k ? known->distance : known->next_distance)
+                          : t <= leg.start                          ? 0.0
                           : t - leg.start >= leg.profile.duration() ? leg.profile.end_distance()
-                                                                    : leg.profile.at(t - leg.start).distance;
+                                                                    : leg.profile.distance_at(t - leg.start);
       if (i < k) q += leg.unit * (dist - leg.profile.length());
       if (i >= k) q += leg.unit * dist;
     }
@@ -85,7 +108,7 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
     const double begin = legs[k + 1].start, end = legs[k].end();
     if (end > begin) {  // a blended corner: where it begins, its middle, where it ends
       track.push_back(to_enu(position(k, begin)));
-      track.push_back(to_enu(position(k, 0.5 * (begin + end))));
+      track.push_back(to_enu(position(k, 0.5 * (begin + end), &timeline.blend_midpoint(k))));
       track.push_back(to_enu(position(k + 1, end)));
     } else {
       track.push_back(p[k + 1]);
@@ -98,17 +121,22 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
   // each piece of the timeline where the same legs are under way; where one
   // leg flies alone its direction is located once and its cruise, at one
   // speed, needs one evaluation.
-  thread_local std::vector<double> events;
-  events.clear();
-  for (const auto& leg : legs) {
-    events.push_back(leg.start);
-    events.push_back(leg.end());
+  // The legs' starts and ends each come in order (a leg blends into the
+  // next no earlier than that one can end after it): merged, not sorted.
+  thread_local std::vector<double> starts, ends, events;
+  starts.resize(legs.size());
+  ends.resize(legs.size());
+  events.resize(2 * legs.size());
+  for (std::size_t k = 0; k < legs.size(); ++k) starts[k] = legs[k].start, ends[k] = legs[k].end();
+  if (std::is_sorted(ends.begin(), ends.end())) {
+    std::merge(starts.begin(), starts.end(), ends.begin(), ends.end(), events.begin());
+  } else {
+    std::copy(ends.begin(), ends.end(), std::copy(starts.begin(), starts.end(), events.begin()));
+    std::sort(events.begin(), events.end());
   }
-  std::sort(events.begin(), events.end());
   const PowerTable& table = *power_;
-  const PowerTable::Direction still = table.locate(Vec3::UnitX());
   auto ground = [&](const Vec3& v) { return Vec3(v.x() / to_autopilot_.x(), v.y() / to_autopilot_.y(), v.z()); };
-  const double hover_w = table.cruise_power_w(still, 0);
+  const double hover_w = hover_w_;
   auto power = [&](const Vec3& v) {
     const Vec3 g = ground(v);
     return g.squaredNorm() > 1e-18 ? table.cruise_power_w(g) : hover_w;
@@ -124,39 +152,33 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
     if (active == 1) {
       const auto& leg = legs[only];
       const Vec3 g = ground(leg.unit);
-      const PowerTable::Direction along = table.locate(g / g.norm());
+      const Vec3 along = g / g.norm();
       const double scale = g.norm();
       // In still air the airspeed's parts are the speed's times fixed ones.
       const bool calm = table.wind().isZero();
-      const double along_h = along.d.head<2>().norm(), along_z = along.d.z();
+      const double along_h = along.head<2>().norm(), along_z = along.z();
       auto single = [&](double t) {
         const double s = leg.profile.speed_at(t - leg.start) * scale;
         if (!(s > 1e-9)) return hover_w;
-        return calm ? table.airspeed_power_w(s * along_h, s * along_z) : table.cruise_power_w(along, s);
+        return calm ? table.airspeed_power_w(s * along_h, s * along_z) : table.cruise_power_w(s * along);
       };
       // The cruise at one speed, the ramps either side by quadrature.
       const double c0 = std::clamp(leg.start + leg.profile.accel_end(), a, b);
       const double c1 = std::clamp(leg.start + leg.profile.decel_start(), a, b);
       for (const auto& [x0, x1] : {std::pair{a, c0}, std::pair{c1, b}}) {
         if (!(x1 > x0)) continue;
-        const double half = 0.5 * (x1 - x0), mid = 0.5 * (x0 + x1);
-        double sum = 0;
-        for (std::size_t i = 0; i < kNodes.size(); ++i) sum += kWeights[i] * single(mid + half * kNodes[i]);
-        out.energy_j += half * sum;
+        out.energy_j +=
+            x1 - x0 < kShortRampS ? integrate(kShortRamp, x0, x1, single) : integrate(kRamp, x0, x1, single);
       }
       if (c1 > c0) out.energy_j += (c1 - c0) * single(0.5 * (c0 + c1));
       continue;
     }
-    const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
-    double sum = 0;
-    for (std::size_t i = 0; i < kNodes.size(); ++i) {
-      const double t = mid + half * kNodes[i];
+    out.energy_j += integrate(kBlend, a, b, [&](double t) {
       Vec3 v = Vec3::Zero();
       for (std::size_t k = first_leg; k < legs.size() && legs[k].start < t; ++k)
         if (t < legs[k].end()) v += legs[k].unit * legs[k].profile.speed_at(t - legs[k].start);
-      sum += kWeights[i] * power(v);
-    }
-    out.energy_j += half * sum;
+      return power(v);
+    });
   }
   return out;
 }
