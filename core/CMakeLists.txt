@@ -60,6 +60,7 @@ add_library(uavplan_core
   src/planning/route_lifting.cpp
   src/planning/presets.cpp
   src/planning/flight_repair.cpp
+  src/planning/route_polish.cpp
   src/planning/waypoint_acceptance.cpp
   src/planning/landing_check.cpp
   src/planning/planning_margin.cpp

@@ -1,9 +1,11 @@
 #include "uavplan/planning/swarm_plan.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/planner.hpp"
+#include "uavplan/planning/route_polish.hpp"
 
 namespace uavplan::planning {
 
@@ -77,6 +79,12 @@ ScoredPath finish_swarm(const SwarmPlan& plan, const std::vector<IslandBest>& be
     if (x.size() != problem.dimension()) throw std::invalid_argument("finish_swarm: a best of the wrong dimension");
     scored.push_back(score_island_best(cost, island, problem.to_path(x.data())));
   }
+  // The shortest routes flown as they are, where they beat the swarm
+  // (route_polish.hpp): kept as far out as the planning margin this plan
+  // kept, and never closer than kRouteCandidateClearanceM.
+  const double floor_m = std::max(kRouteCandidateClearanceM, plan.searched.margin_m);
+  for (auto& c : route_candidates(plan.mission, cost, static_cast<int>(bests.size()), floor_m))
+    scored.push_back(std::move(c));
   return finish_plan(plan.mission, cost, scored);
 }
 

@@ -1,0 +1,34 @@
+#pragma once
+// The tangent routes themselves as candidates for the result (issue 29).
+// The swarm's objective keeps kTrackingAllowanceM (0.15 m) beyond r + r_safe
+// on a coarse polyline of its flight, which on a map that wraps many trees
+// (an orchard block threaded diagonally, a slalom's gate ends) costs more
+// than 1 % over the exact optimum, and its seeds (corners on the circles)
+// start inside that allowance: the swarm drifts to a longer way. Here the
+// shortest route of the real world, at a few distances beyond r + r_safe,
+// is flown by the full ArduCopter model, its segments pushed out where the
+// flight comes closer than `floor_m`, and taken when it is flyable, keeps
+// `floor_m` and costs less than the swarm's best.
+#include "uavplan/cost/cost_model.hpp"
+#include "uavplan/mission/mission.hpp"
+#include "uavplan/planning/selection.hpp"
+
+namespace uavplan::planning {
+
+/// The least clearance beyond r + r_safe a route candidate's flight keeps:
+/// the ArduCopter model's mean worst gap to the SITL flights
+/// (docs/autopilot-model.md: 0.103 m over 30 flights).
+inline constexpr double kRouteCandidateClearanceM = 0.10;
+
+/// Maps with more trees than this get no route candidates (their routes take
+/// up to a second a set, and the corridor method is only near-optimal).
+inline constexpr std::size_t kRouteCandidateTreeLimit = 1500;
+
+/// The shortest routes of `mission` (the real world) as flown candidates
+/// whose flight keeps at least `floor_m` beyond r + r_safe, scored by
+/// `cost`, each labelled `island`. Empty when the mission asks for no
+/// reference routes (planner option seed_routes = 0) or none keeps the floor.
+std::vector<ScoredPath> route_candidates(const mission::Mission& mission, const cost::CostModel& cost, int island,
+                                         double floor_m);
+
+}  // namespace uavplan::planning
