@@ -20,6 +20,7 @@ add_executable(uavplan_unit_tests
   unit/test_islands.cpp
   unit/test_planning.cpp
   unit/test_plan_checks.cpp
+  unit/test_route_polish.cpp
   unit/test_prisms.cpp
   unit/test_mission_legs.cpp
   unit/test_geodata.cpp

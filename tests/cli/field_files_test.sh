@@ -138,8 +138,8 @@ PY
   expect_exit 0 "$uavplan" world terrain-hill.yaml
   ;;
 evaluate-reads-what-arducopter-flies)
-  # A file of many waypoints to edit (needless ones kept: this is about what evaluate reads).
-  expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --iterations 30 --islands 1 --param prune_waypoints=0 --out p
+  # A file of many waypoints to edit (needless ones kept, no route offered: this is about what evaluate reads).
+  expect_exit 0 "$uavplan" plan "$examples/orchard.yaml" --iterations 30 --islands 1 --param prune_waypoints=0 --param route_candidates=0 --out p
   python3 - p/mission.waypoints <<'PY'
 import sys
 rows = [r.split("\t") for r in open(sys.argv[1]).read().splitlines()[1:]]

@@ -136,7 +136,7 @@ double take_param(const std::map<std::string, double>& params, const std::string
 
 bool is_seeding_option(const std::string& name) {
   return name == "seed_routes" || name == "seed_jitter_m" || name == "repair_band" || name == "margin" ||
-         name == "prune_waypoints";
+         name == "prune_waypoints" || name == "route_candidates";
 }
 
 void reject_unknown_params(const std::map<std::string, double>& params, std::initializer_list<const char*> known,
@@ -144,16 +144,17 @@ void reject_unknown_params(const std::map<std::string, double>& params, std::ini
   for (const auto& [key, value] : params) {
     if (is_seeding_option(key)) {  // every algorithm takes them: the planning layer seeds it
       if (!(value >= 0 && value <= (key == "seed_jitter_m" ? 100.0 : 1.0)))
-        throw std::invalid_argument(algorithm + ": option '" + key + "' out of range (seed_routes: 0..1, " +
-                                    "seed_jitter_m: 0..100, repair_band, margin and prune_waypoints: 0 or 1)");
+        throw std::invalid_argument(
+            algorithm + ": option '" + key + "' out of range (seed_routes: 0..1, " +
+            "seed_jitter_m: 0..100, repair_band, margin, prune_waypoints and route_candidates: 0 or 1)");
       continue;
     }
     if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; })) {
       std::string list;
       for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
-      throw std::invalid_argument(algorithm + ": unknown option '" + key + "' (known: " + list +
-                                  (list.empty() ? "" : ", ") +
-                                  "seed_routes, seed_jitter_m, repair_band, margin, prune_waypoints)");
+      throw std::invalid_argument(
+          algorithm + ": unknown option '" + key + "' (known: " + list + (list.empty() ? "" : ", ") +
+          "seed_routes, seed_jitter_m, repair_band, margin, prune_waypoints, route_candidates)");
     }
     if (!std::isfinite(value)) throw std::invalid_argument(algorithm + ": option '" + key + "' is not finite");
   }

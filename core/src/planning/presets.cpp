@@ -16,7 +16,9 @@ const std::vector<Preset>& presets() {
   // r + r_safe where the map allows it (planning_margin.hpp); refine_evals
   // polishes each island's best by compass search (the slalom: 1.0101 -> 1.0083);
   // prune_waypoints drops the waypoints the flight does not need (ArduCopter
-  // slows at each: selection.hpp).
+  // slows at each: selection.hpp); route_candidates offers the shortest
+  // tangent route, flown, beside the islands' bests (route_polish.hpp: the
+  // orchard block 1.0345 -> 1.0098 x the optimum).
   static const std::vector<Preset> all{
       {kDefaultPreset,
        "gepso",
@@ -26,7 +28,8 @@ const std::vector<Preset>& presets() {
         {"repair_band", 1},
         {"margin", 1},
         {"refine_evals", 1500},
-        {"prune_waypoints", 1}},
+        {"prune_waypoints", 1},
+        {"route_candidates", 1}},
        "GEPSO seeded with the reference routes of the tangent visibility graph, the rest of the swarm around "
        "the straight line, v_rand damped: the best configuration measured"},
       {"paper", "gepso", {}, "the paper's GEPSO exactly: Table 1, box-uniform initialisation"}};

@@ -7,9 +7,9 @@ namespace uavplan::planning {
 
 namespace {
 
-bool asks_for_routes(const mission::Mission& m) {
-  const auto it = m.planner.params.find("seed_routes");
-  return it != m.planner.params.end() && it->second > 0;
+bool asks_for_candidates(const mission::Mission& m) {
+  const auto it = m.planner.params.find("route_candidates");
+  return it != m.planner.params.end() && it->second != 0;
 }
 
 }  // namespace
@@ -17,7 +17,7 @@ bool asks_for_routes(const mission::Mission& m) {
 std::vector<ScoredPath> route_candidates(const mission::Mission& mission, const cost::CostModel& cost, int island,
                                          double floor_m) {
   std::vector<ScoredPath> out;
-  if (!asks_for_routes(mission) || mission.world.obstacles.size() > kRouteCandidateTreeLimit) return out;
+  if (!asks_for_candidates(mission) || mission.world.obstacles.size() > kRouteCandidateTreeLimit) return out;
   // The flight is pushed out of trees wider by the floor: repair_clearance
   // in a world whose safety radius is r_safe + floor_m.
   mission::Mission kept = mission;

@@ -81,10 +81,13 @@ ScoredPath finish_swarm(const SwarmPlan& plan, const std::vector<IslandBest>& be
   }
   // The shortest routes flown as they are, where they beat the swarm
   // (route_polish.hpp): kept as far out as the planning margin this plan
-  // kept, and never closer than kRouteCandidateClearanceM.
-  const double floor_m = std::max(kRouteCandidateClearanceM, plan.searched.margin_m);
-  for (auto& c : route_candidates(plan.mission, cost, static_cast<int>(bests.size()), floor_m))
-    scored.push_back(std::move(c));
+  // kept, and never closer than kRouteCandidateClearanceM; not in the hard
+  // round, whose swarm the margin's result is weighed against.
+  if (!plan.is_hard_round) {
+    const double floor_m = std::max(kRouteCandidateClearanceM, plan.searched.margin_m);
+    for (auto& c : route_candidates(plan.mission, cost, static_cast<int>(bests.size()), floor_m))
+      scored.push_back(std::move(c));
+  }
   return finish_plan(plan.mission, cost, scored);
 }
 
@@ -97,7 +100,9 @@ bool needs_hard_round(const SwarmPlan& plan, const cost::CostBreakdown& first) {
 SwarmPlan hard_round(const SwarmPlan& plan) {
   mission::Mission m = without_margin(plan.mission);
   m.planner.waypoints = plan.waypoints_asked;
-  return prepare(m, plan.energy_ignored, plan.searched.hard_routes);
+  SwarmPlan hard = prepare(m, plan.energy_ignored, plan.searched.hard_routes);
+  hard.is_hard_round = true;
+  return hard;
 }
 
 bool keep_first_round(const ScoredPath& first, const ScoredPath& hard) {

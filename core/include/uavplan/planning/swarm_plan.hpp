@@ -26,6 +26,10 @@ struct SwarmPlan {
   std::vector<ReferenceRoute> seeds;  ///< the routes the swarm is seeded from (empty: the options ask for none)
   bool energy_ignored = false;        ///< p_energy = 0 (E_total still reported)
   int waypoints_asked = 0;            ///< the mission's planner.waypoints (0: auto), for the hard round
+  /// The hard round after a round with the margin: it gets no route
+  /// candidates (route_polish.hpp), so that keep_first_round weighs the
+  /// margin against the swarm at the hard radius, as without them.
+  bool is_hard_round = false;
   [[nodiscard]] double energy_weight() const { return energy_ignored ? 0.0 : mission.weights.energy; }
 };
 
