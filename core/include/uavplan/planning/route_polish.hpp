@@ -7,8 +7,10 @@
 // start inside that allowance: the swarm drifts to a longer way. Here the
 // shortest route of the real world, at a few distances beyond r + r_safe,
 // is flown by the full ArduCopter model, its segments pushed out where the
-// flight comes closer than `floor_m`, and taken when it is flyable, keeps
-// `floor_m` and costs less than the swarm's best.
+// flight comes closer than `floor_m`; the best of those has its corners
+// pulled toward their neighbours' middle while the flight keeps the floor;
+// and each is taken when it is flyable, keeps `floor_m` and costs less than
+// the swarm's best.
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/mission/mission.hpp"
 #include "uavplan/planning/selection.hpp"
