@@ -82,11 +82,13 @@ ScoredPath finish_swarm(const SwarmPlan& plan, const std::vector<IslandBest>& be
   // The shortest routes flown as they are, where they beat the swarm
   // (route_polish.hpp): kept as far out as the planning margin this plan
   // kept, and never closer than kRouteCandidateClearanceM; not in the hard
-  // round, whose swarm the margin's result is weighed against.
+  // round, whose swarm the margin's result is weighed against. Each is
+  // labelled with the best island's index, which it stands in for (the
+  // estimator credits that island's member).
   if (!plan.is_hard_round) {
     const double floor_m = std::max(kRouteCandidateClearanceM, plan.searched.margin_m);
-    for (auto& c : route_candidates(plan.mission, cost, static_cast<int>(bests.size()), floor_m))
-      scored.push_back(std::move(c));
+    const int island = scored[select_best(scored)].island;
+    for (auto& c : route_candidates(plan.mission, cost, island, floor_m)) scored.push_back(std::move(c));
   }
   return finish_plan(plan.mission, cost, scored);
 }

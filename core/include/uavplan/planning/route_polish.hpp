@@ -28,7 +28,8 @@ inline constexpr std::size_t kRouteCandidateTreeLimit = 1500;
 
 /// The shortest routes of `mission` (the real world) as flown candidates
 /// whose flight keeps at least `floor_m` beyond r + r_safe, scored by
-/// `cost`, each labelled `island`. Empty unless the planner option
+/// `cost`, each labelled `island` (finish_swarm: the best island's, which
+/// it stands in for). Empty unless the planner option
 /// `route_candidates` is 1 (the default preset), or when none keeps the floor.
 std::vector<ScoredPath> route_candidates(const mission::Mission& mission, const cost::CostModel& cost, int island,
                                          double floor_m);
