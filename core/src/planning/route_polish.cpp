@@ -10,11 +10,11 @@ namespace uavplan::planning {
 namespace {
 
 // Pulls each corner toward the middle of its neighbours (string pulling),
-// in steps of 8, 4 and 2 cm, where the flight stays flyable, keeps the
+// in steps of 6 and 2 cm, where the flight stays flyable, keeps the
 // floor and costs less: the route's corners lie outside the arcs, and
 // ArduCopter's blends cut them by more or less than the floor needs.
 ScoredPath pulled_taut(const cost::CostModel& cost, ScoredPath best, double floor_m) {
-  for (const double step : {0.08, 0.04, 0.02}) {
+  for (const double step : {0.06, 0.02}) {
     for (std::size_t i = 1; i + 1 < best.path.size(); ++i) {
       Vec3 toward = 0.5 * (best.path[i - 1] + best.path[i + 1]) - best.path[i];
       toward.z() = 0;
@@ -46,7 +46,7 @@ std::vector<ScoredPath> route_candidates(const mission::Mission& mission, const 
   mission::Mission kept = mission;
   kept.vehicle.safety_radius_m += floor_m;
   const cost::CostModel kept_cost(kept, cost.energy_weight());
-  for (const double beyond : {floor_m, floor_m + 0.05, floor_m + 0.1, floor_m + 0.15, floor_m + 0.2, floor_m + 0.3}) {
+  for (const double beyond : {floor_m, floor_m + 0.05, floor_m + 0.1, floor_m + 0.2}) {
     RouteOptions o;
     o.count = 1;
     o.margin_m = beyond;
