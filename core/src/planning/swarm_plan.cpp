@@ -1,9 +1,11 @@
 #include "uavplan/planning/swarm_plan.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "uavplan/optim/registry.hpp"
 #include "uavplan/planning/planner.hpp"
+#include "uavplan/planning/route_polish.hpp"
 
 namespace uavplan::planning {
 
@@ -77,6 +79,17 @@ ScoredPath finish_swarm(const SwarmPlan& plan, const std::vector<IslandBest>& be
     if (x.size() != problem.dimension()) throw std::invalid_argument("finish_swarm: a best of the wrong dimension");
     scored.push_back(score_island_best(cost, island, problem.to_path(x.data())));
   }
+  // The shortest routes flown as they are, where they beat the swarm
+  // (route_polish.hpp): kept as far out as the planning margin this plan
+  // kept, and never closer than kRouteCandidateClearanceM; not in the hard
+  // round, whose swarm the margin's result is weighed against. Each is
+  // labelled with the best island's index, which it stands in for (the
+  // estimator credits that island's member).
+  if (!plan.is_hard_round) {
+    const double floor_m = std::max(kRouteCandidateClearanceM, plan.searched.margin_m);
+    const int island = scored[select_best(scored)].island;
+    for (auto& c : route_candidates(plan.mission, cost, island, floor_m)) scored.push_back(std::move(c));
+  }
   return finish_plan(plan.mission, cost, scored);
 }
 
@@ -89,7 +102,9 @@ bool needs_hard_round(const SwarmPlan& plan, const cost::CostBreakdown& first) {
 SwarmPlan hard_round(const SwarmPlan& plan) {
   mission::Mission m = without_margin(plan.mission);
   m.planner.waypoints = plan.waypoints_asked;
-  return prepare(m, plan.energy_ignored, plan.searched.hard_routes);
+  SwarmPlan hard = prepare(m, plan.energy_ignored, plan.searched.hard_routes);
+  hard.is_hard_round = true;
+  return hard;
 }
 
 bool keep_first_round(const ScoredPath& first, const ScoredPath& hard) {
