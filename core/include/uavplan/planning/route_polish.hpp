@@ -18,9 +18,12 @@
 namespace uavplan::planning {
 
 /// The least clearance beyond r + r_safe a route candidate's flight keeps:
-/// the ArduCopter model's mean worst gap to the SITL flights
-/// (docs/autopilot-model.md: 0.103 m over 30 flights).
-inline constexpr double kRouteCandidateClearanceM = 0.10;
+/// the search's own tracking allowance. Not the model's mean worst gap to the
+/// SITL flights (0.103 m): SITL tracked the path to 0.07-0.16 m p95 across
+/// track, and a plan whose real flight enters r + r_safe breaks rule 1
+/// (0.10 m met the 1.01 quality bar on slaloms and orchard blocks; 0.15 m
+/// trades about half a percent of length for that room).
+inline constexpr double kRouteCandidateClearanceM = cost::CostModel::kTrackingAllowanceM;
 
 /// Maps with more trees than this get no route candidates (their routes take
 /// up to a second a set, and the corridor method is only near-optimal).
