@@ -19,16 +19,8 @@ namespace {
 
 using io::xml_escape;
 
-std::string fixed(double v, const char* fmt) {
-  if (!std::isfinite(v)) return "-";
-  char text[96];
-  std::snprintf(text, sizeof text, fmt, v);
-  return text;
-}
-
-std::string row(const std::string& name, const std::string& value) {
-  return "<tr><th>" + name + "</th><td>" + value + "</td></tr>\n";
-}
+std::string fixed(double v, const char* fmt) { return report_fixed(v, fmt); }
+std::string row(const std::string& name, const std::string& value) { return report_row(name, value); }
 
 std::string verdict(bool good) { return good ? "<span class=\"ok\">yes</span>" : "<span class=\"bad\">NO</span>"; }
 

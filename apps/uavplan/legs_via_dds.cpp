@@ -27,24 +27,6 @@ namespace uavplan::cli {
 
 namespace {
 
-int exit_code_for(msg::ErrorCode code) {
-  switch (code) {
-    case msg::NONE:
-      return kSuccess;
-    case msg::NO_VALID_PATH:
-      return kNoFeasiblePath;
-    case msg::CANCELED:
-      return kCanceled;
-    case msg::NO_PLANNERS:
-    case msg::NO_WORLD:
-    case msg::TIMEOUT:
-    case msg::BUSY:
-      return kSystemError;
-    default:
-      return kBadInput;
-  }
-}
-
 // A leg the rebuilt plan asks for that the estimator's answer lacks.
 struct MissingLeg : std::runtime_error {
   using std::runtime_error::runtime_error;

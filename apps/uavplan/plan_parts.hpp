@@ -81,6 +81,9 @@ int plan_mission_legs(const PlanArgs& args, const mission::Mission& m, RunIdenti
 int write_legs_outputs(const PlanArgs& args, const mission::Mission& m, const planning::MissionPlan& plan,
                        const RunIdentity& id);
 
+/// The exit code a request's error code means (plan_via_dds.cpp): the one mapping.
+int exit_code_for(msg::ErrorCode code);
+
 /// A plan through the DDS pool (plan_via_dds.cpp); `m` gets the pool's choice of planner.
 int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult& result,
                  std::optional<planning::Comparison>& comparison, std::string& planned_by);

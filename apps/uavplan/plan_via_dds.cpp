@@ -53,27 +53,6 @@ void say_it_does_not_hold(const char* what, const std::string& sender, const std
                io::printable(sender).c_str(), where.c_str(), why.c_str());
 }
 
-// The exit code a request's error code means to the caller.
-int exit_code_for(msg::ErrorCode code) {
-  switch (code) {
-    case msg::NONE:
-      return kSuccess;
-    case msg::NO_VALID_PATH:
-      return kNoFeasiblePath;
-    case msg::INVALID_REQUEST:
-    case msg::START_OUTSIDE_MAP:
-    case msg::GOAL_OUTSIDE_MAP:
-    case msg::START_OCCUPIED:
-    case msg::GOAL_OCCUPIED:
-    case msg::INVALID_PLANNER:
-      return kBadInput;
-    case msg::CANCELED:
-      return kCanceled;
-    default:
-      return kSystemError;  // NO_WORLD, NO_PLANNERS, TIMEOUT
-  }
-}
-
 // Where the request stands in the estimator's queue, as it changes (stderr).
 void say_queue_status(const msg::PlanStatus& s, bool json) {
   if (json) return;
@@ -152,6 +131,27 @@ void record_pool_choice(const msg::PlanResult& r, mission::Mission& m) {
 }
 
 }  // namespace
+
+// The exit code a request's error code means to the caller (the one mapping).
+int exit_code_for(msg::ErrorCode code) {
+  switch (code) {
+    case msg::NONE:
+      return kSuccess;
+    case msg::NO_VALID_PATH:
+      return kNoFeasiblePath;
+    case msg::INVALID_REQUEST:
+    case msg::START_OUTSIDE_MAP:
+    case msg::GOAL_OUTSIDE_MAP:
+    case msg::START_OCCUPIED:
+    case msg::GOAL_OCCUPIED:
+    case msg::INVALID_PLANNER:
+      return kBadInput;
+    case msg::CANCELED:
+      return kCanceled;
+    default:
+      return kSystemError;  // NO_WORLD, NO_PLANNERS, TIMEOUT
+  }
+}
 
 // Plans through the running services; fills `result` when a path came back,
 // and `comparison` when --compare got one.

@@ -16,20 +16,23 @@
 
 namespace uavplan::cli {
 
-namespace {
-
-using io::xml_escape;
-
-std::string fixed(double v, const char* fmt) {
+std::string report_fixed(double v, const char* fmt) {
   if (!std::isfinite(v)) return "-";
   char text[96];
   std::snprintf(text, sizeof text, fmt, v);
   return text;
 }
 
-std::string row(const std::string& name, const std::string& value) {
+std::string report_row(const std::string& name, const std::string& value) {
   return "<tr><th>" + name + "</th><td>" + value + "</td></tr>\n";
 }
+
+namespace {
+
+using io::xml_escape;
+
+std::string fixed(double v, const char* fmt) { return report_fixed(v, fmt); }
+std::string row(const std::string& name, const std::string& value) { return report_row(name, value); }
 
 }  // namespace
 

@@ -35,6 +35,11 @@ struct ReportInputs {
 
 std::string render_report_html(const ReportInputs& in);
 
+/// `v` printed with `fmt` ("-" when not finite), and a two-cell table row:
+/// what every report's tables are made of.
+std::string report_fixed(double v, const char* fmt);
+std::string report_row(const std::string& name, const std::string& value);
+
 /// The reports' one style sheet (A4 print included).
 extern const char* const kReportStyle;
 /// `file`'s <svg> element, for inlining; empty when unreadable or scripted.

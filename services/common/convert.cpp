@@ -215,15 +215,18 @@ mission::Vehicle vehicle_from_msg(const msg::VehicleData& d) {
   return v;
 }
 
-namespace {
-msg::Point3 point(const Vec3& p) {
+msg::Point3 point_to_msg(const Vec3& p) {
   msg::Point3 q;
   q.x(p.x());
   q.y(p.y());
   q.z(p.z());
   return q;
 }
-Vec3 point(const msg::Point3& p) { return {p.x(), p.y(), p.z()}; }
+Vec3 point_from_msg(const msg::Point3& p) { return {p.x(), p.y(), p.z()}; }
+
+namespace {
+msg::Point3 point(const Vec3& p) { return point_to_msg(p); }
+Vec3 point(const msg::Point3& p) { return point_from_msg(p); }
 }  // namespace
 
 msg::PlanRequest request_from_mission(const mission::Mission& m, const std::string& request_id,

@@ -3,26 +3,13 @@
 
 namespace uavplan::dds {
 
-namespace {
-msg::Point3 to_msg(const Vec3& p) {
-  msg::Point3 q;
-  q.x(p.x());
-  q.y(p.y());
-  q.z(p.z());
-  return q;
-}
-}  // namespace
-
-msg::Point3 point_to_msg(const Vec3& p) { return to_msg(p); }
-Vec3 point_from_msg(const msg::Point3& p) { return {p.x(), p.y(), p.z()}; }
-
 msg::MissionRequest mission_request_from(const mission::Mission& m, const msg::PlanRequest& plan) {
   msg::MissionRequest r;
   r.plan(plan);
   for (const auto& v : m.visits.points) {
     msg::VisitData d;
     d.id(v.id);
-    d.position(to_msg(v.position));
+    d.position(point_to_msg(v.position));
     r.visits().push_back(d);
   }
   r.order(m.visits.order == mission::VisitOrder::best ? msg::ORDER_BEST : msg::ORDER_GIVEN);

@@ -81,11 +81,8 @@ msg::MissionResult PoolClient::plan_mission(const mission::Mission& mission, con
       return timed_out;
     }
     if (cancel && !cancel_sent) {
-      msg::CancelRequest c;
-      c.request_id(id);
-      c.client_id(client_id_);
       lock.unlock();
-      cancels_.write(c);
+      send_cancel(id);
       lock.lock();
       cancel_sent = true;
     }

@@ -330,11 +330,8 @@ msg::PlanResult PoolClient::send(const msg::PlanRequest& request, const std::fun
       return timed_out;
     }
     if (cancel && !cancel_sent) {
-      msg::CancelRequest c;
-      c.request_id(id);
-      c.client_id(client_id_);
       lock.unlock();
-      cancels_.write(c);
+      send_cancel(id);
       lock.lock();
       cancel_sent = true;
     }
@@ -371,6 +368,13 @@ msg::PlanResult PoolClient::send(const msg::PlanRequest& request, const std::fun
   const msg::PlanResult result = results_.at(id);
   results_.erase(id);
   return result;
+}
+
+void PoolClient::send_cancel(const std::string& request_id) {
+  msg::CancelRequest c;
+  c.request_id(request_id);
+  c.client_id(client_id_);
+  cancels_.write(c);
 }
 
 template <class Reply, class Request>

@@ -131,6 +131,8 @@ class PoolClient {
   Reply ask(Writer<Request>& writer, Request request, const std::map<std::string, Reply>& replies,
             std::chrono::milliseconds timeout);
   std::string next_request_id();
+  /// Writes this client's cancel of `request_id` (mutex not held).
+  void send_cancel(const std::string& request_id);
   void on_result(const msg::PlanResult& result, const fdds::SampleInfo& info);
   /// Under the mutex: `apply(into)`, then wake the waiters.
   template <class Into, class Apply>
