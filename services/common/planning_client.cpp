@@ -412,13 +412,7 @@ msg::ClearanceReply PoolClient::clearance(const Path& path, double safety_radius
   });
   request.safety_radius_m(safety_radius_m);
   request.world_version(world_version);
-  for (const Vec3& p : path) {
-    msg::Point3 q;
-    q.x(p.x());
-    q.y(p.y());
-    q.z(p.z());
-    request.path().push_back(q);
-  }
+  for (const Vec3& p : path) request.path().push_back(point_to_msg(p));
   return ask(*clearance_requests_, std::move(request), clearance_replies_, timeout);
 }
 

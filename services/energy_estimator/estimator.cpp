@@ -434,13 +434,7 @@ void Estimator::answer(const std::string& id, Round round, bool margin_dropped) 
   result.message(dds::bounded(message, 511));
   result.cost(dds::breakdown_to_msg(best.cost));
   result.battery_margin_j(mission.vehicle.energy.e_max_j - best.cost.energy_J);
-  for (const Vec3& p : best.path) {
-    msg::Point3 m;
-    m.x(p.x());
-    m.y(p.y());
-    m.z(p.z());
-    result.waypoints().push_back(m);
-  }
+  for (const Vec3& p : best.path) result.waypoints().push_back(dds::point_to_msg(p));
   result.speeds(best.speeds);
   result.convergence(round.convergence);
   result.evaluations(round.evaluations);
