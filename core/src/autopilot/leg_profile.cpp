@@ -25,6 +25,12 @@ bool valid_times(double jerk, double ramp, double up, double accel, double down)
   return true;
 }
 
+// The distance two full pulses to acceleration `a` and back cover, no hold
+// at it: the left side of accel_for_distance()'s equation.
+double pulses_distance(double jerk, double ramp, double v0, double a) {
+  return ((a / (jerk * jerk) + 2 * ramp / jerk) * a + ramp * ramp + 2 * v0 / jerk) * a + 2 * v0 * ramp;
+}
+
 // The acceleration that reaches `distance` with full pulses and no hold at
 // it: the root A > 0 of A^3/J^2 + 2 t A^2/J + (t^2 + 2 v0/J) A + 2 v0 t = d.
 double accel_for_distance(double jerk, double ramp, double v0, double distance) {
@@ -46,7 +52,8 @@ double accel_for_distance(double jerk, double ramp, double v0, double distance) 
 }  // namespace
 
 LegSlope leg_slope(double horizontal, double vertical) {
-  const double length = std::hypot(horizontal, vertical);
+  // Leg lengths are far from overflow: no need for hypot's care (and cost).
+  const double length = std::sqrt(horizontal * horizontal + vertical * vertical);
   if (!(length > 0)) return {};
   return {std::abs(horizontal) / length, vertical / length, true};
 }
@@ -123,7 +130,11 @@ LegProfile::Block LegProfile::solve_block(double v0, double v1, double distance)
                        2 * v0 * ramp + accel * ramp * ramp;
     if (no_hold) {
       const double by_speed = jerk * (-ramp + std::sqrt(ramp * ramp + 4 * (v1 - v0) / jerk)) / 2;
-      accel = std::min({accel, by_speed, accel_for_distance(jerk, ramp, v0, distance)});
+      accel = std::min(accel, by_speed);
+      // The distance binds only if the pulses at `accel` overrun it (the
+      // root's equation is increasing): most legs skip the Newton search.
+      if (pulses_distance(jerk, ramp, v0, accel) > distance)
+        accel = std::min(accel, accel_for_distance(jerk, ramp, v0, distance));
     }
     out.hold_up = out.hold_down = accel / jerk - ramp;
     if (!no_hold) out.hold_accel = accel_hold(accel, jerk);
