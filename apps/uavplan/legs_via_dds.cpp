@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -38,6 +39,7 @@ class LegLines {
  public:
   LegLines(const mission::Mission& m, bool tty) : m_(m), tty_(tty) {}
   void operator()(const msg::MissionProgress& p) {
+    heard_ = true;
     const std::string leg = "leg " + std::to_string(p.leg() + 1) + " (" +
                             io::printable(planning::node_name(m_, p.from_node())) + " -> " +
                             io::printable(planning::node_name(m_, p.to_node())) + ")";
@@ -54,11 +56,18 @@ class LegLines {
   ~LegLines() {
     if (tty_) std::fprintf(stderr, "\r%78s\r", "");
   }
+  /// Whether the estimator said anything of a leg (the mission was taken).
+  [[nodiscard]] bool heard() const { return heard_; }
 
  private:
   const mission::Mission& m_;
   bool tty_;
+  bool heard_ = false;
 };
+
+// How long a mission waits for the estimator's turn when --queue-wait does
+// not say: the estimator's default bound for a request's wait in its queue.
+constexpr double kMissionTurnWaitS = 30;
 
 }  // namespace
 
@@ -76,8 +85,23 @@ std::optional<planning::MissionPlan> plan_legs_through_pool(const PlanArgs& args
   msg::MissionResult r;
   {
     LegLines lines(m, isatty(fileno(stderr)) != 0 && !args.json);
-    r = client.plan_mission(m, {args.energy_ignored, false, args.max_queue_s}, std::ref(lines), g_cancel,
-                            world_version);
+    // An estimator at its bound of missions answers BUSY at once ("send it
+    // again later"): sent again, as long as a request of one leg would wait
+    // in its queue (--queue-wait, else the estimator's default), so that a
+    // GCS among many gets its turn rather than an error.
+    const auto began = std::chrono::steady_clock::now();
+    const double budget_s = args.max_queue_s > 0 ? args.max_queue_s : kMissionTurnWaitS;
+    for (double pause_s = 0.5;; pause_s = std::min(2 * pause_s, 4.0)) {
+      r = client.plan_mission(m, {args.energy_ignored, false, args.max_queue_s}, std::ref(lines), g_cancel,
+                              world_version);
+      const double waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+      if (r.code() != msg::BUSY || lines.heard() || g_cancel || waited_s + pause_s > budget_s) break;
+      std::fprintf(stderr, "uavplan: %s; sending it again in %.1f s (waited %.0f of %.0f s)\n",
+                   io::printable(str(r.message())).c_str(), pause_s, waited_s, budget_s);
+      for (auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(pause_s);
+           !g_cancel && std::chrono::steady_clock::now() < until;)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
   }
   if (canceller.joinable()) canceller.join();
   if (r.code() != msg::NONE) {

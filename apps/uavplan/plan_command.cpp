@@ -267,7 +267,8 @@ Action add_plan_command(CLI::App& app) {
       ->check(mission_range<double>("planner.deadline_s"));
   cmd->add_option("--queue-wait", args->max_queue_s,
                   "With --via dds: the longest the request may wait in the estimator's queue before the deadline "
-                  "starts (default: the estimator's bound); then it is answered BUSY")
+                  "starts (default: the estimator's bound); then it is answered BUSY. A mission of several legs "
+                  "is sent again while the estimator is at its bound of missions, this long (default 30 s)")
       ->check(CLI::Range(0.0, 3600.0));
   cmd->add_option("--requests", args->requests, "With --via dds: send N requests at once (seeds seed..seed+N-1)")
       ->check(CLI::Range(1, 100));

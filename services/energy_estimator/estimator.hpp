@@ -38,6 +38,9 @@ struct EstimatorOptions {
   /// `state_file` holds another.
   std::string default_planner;
   QueueLimits queue;
+  /// Missions of several legs planned at once (a thread each); beyond it a
+  /// mission is answered BUSY at once and the client sends it again.
+  std::size_t max_missions = 8;
 };
 
 class Estimator {

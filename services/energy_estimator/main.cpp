@@ -23,6 +23,10 @@ int main(int argc, char** argv) {
                  "Requests one client (DDS participant) may have waiting; beyond it its requests are answered BUSY")
       ->check(CLI::Range(1, 4096))
       ->capture_default_str();
+  app.add_option("--max-missions", options.max_missions,
+                 "Missions of several legs planned at once (a thread each); beyond it a mission is answered BUSY")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   double max_wait_s = 30;
   app.add_option("--max-queue-wait", max_wait_s,
                  "Seconds a request may wait for admission (a request may ask for less); then it is answered BUSY")

@@ -3,7 +3,7 @@
 // process), sends each batch of legs into its own queue as requests of one
 // leg, as many at once as the pool's islands hold, plans again a leg lost
 // with its planner, and answers one MissionResult with every leg planned.
-// Each mission runs on a thread of its own (at most kMaxMissions): the
+// Each mission runs on a thread of its own (at most max_missions): the
 // order's reference routes are long work, and the legs' waits are long.
 #include <spdlog/spdlog.h>
 
@@ -16,7 +16,6 @@ namespace uavplan::estimator {
 
 namespace {
 
-constexpr std::size_t kMaxMissions = 8;
 /// How often a leg is sent before its last answer stands.
 constexpr int kLegAttempts = 3;
 constexpr auto kWorldCatchUp = std::chrono::seconds(9);
@@ -67,9 +66,9 @@ void Estimator::on_mission(const msg::MissionRequest& request, const dds::fdds::
   if (auto bad = dds::check_mission_request(r)) return refuse(bad->code, bad->message);
   if (auto bad = check_alone(r.plan())) return refuse(bad->code, bad->message);
   join_finished_missions();
-  if (missions_.size() >= kMaxMissions)
-    return refuse(msg::BUSY, "the estimator plans " + std::to_string(missions_.size()) +
-                                 " missions already, the most at once: send it again later");
+  if (missions_.size() >= options_.max_missions)
+    return refuse(msg::BUSY, "the estimator plans its most missions at once (" + std::to_string(missions_.size()) +
+                                 ", --max-missions): send it again later");
   auto run = std::make_shared<MissionRun>();
   run->request = r;
   run->client = dds::sender_identity(info);

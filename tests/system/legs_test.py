@@ -7,7 +7,7 @@ Run through system_harness.main.
 usage: legs_test.py --bin DIR --examples DIR --profile FILE CASE"""
 import os, re, sys, time
 
-from system_harness import main, check, finish, full_system, result
+from system_harness import main, check, finish, full_system, orchard, result
 
 
 def visited_and_clear(r, what):
@@ -96,6 +96,32 @@ def legs_cancel(s):
     check(out.returncode == 0, f"a mission after the cancel: {out.returncode} {out.stderr[-1500:]}")
 
 
+def legs_wait_for_turn(s):
+    """An estimator at its bound of missions answers BUSY at once; the client sends the mission again while its
+    queue wait lasts, so two GCS at once, with room for one mission, both get their plan."""
+    from system_harness import args
+    mission = os.path.join(args.examples, "orchard-inspection.yaml")
+    s.world_model(orchard())
+    s.estimator("--max-missions", "1")
+    s.planner("planner-1", 2)
+    s.wait_planners(1)
+    small = ("--particles", "30", "--iterations", "20", "--seed", "3")
+    first = s.uavplan_async("plan", mission, "--via", "dds", "--particles", "30", "--iterations", "300", "--out",
+                            os.path.join(s.dir, "first"))
+    s.wait_log("estimator", r"mission \S+ from")
+    second = s.uavplan_async("plan", mission, "--via", "dds", *small, "--queue-wait", "120", "--out",
+                             os.path.join(s.dir, "second"))
+    out1, err1 = finish(first, 170, "the first mission")
+    out2, err2 = finish(second, 170, "the mission that waited for its turn")
+    check(first.returncode == 0, f"first mission: {first.returncode} {err1[-1500:]}")
+    check(second.returncode == 0, f"second mission: {second.returncode} {err2[-1500:]}")
+    check(re.search(r"its most missions at once \(1, --max-missions\)", s.log("estimator")), "the estimator never said BUSY")
+    check("sending it again in" in err2, f"the second client did not wait for its turn: {err2[-1500:]}")
+    for name in ("first", "second"):
+        check(os.path.exists(os.path.join(s.dir, name, "mission.waypoints")), f"no mission.waypoints for {name}")
+    check(s.alive("estimator") and s.alive("planner-1"), "a service died")
+
+
 if __name__ == "__main__":
     sys.exit(main({"legs-same-as-in-process": legs_same_as_in_process, "legs-planner-killed": legs_planner_killed,
-                   "legs-cancel": legs_cancel}))
+                   "legs-cancel": legs_cancel, "legs-wait-for-turn": legs_wait_for_turn}))
