@@ -244,6 +244,16 @@ unclear-cases-say-why)
   expect_exit 2 "$uavplan" plan same.yaml --out g
   grep -q "is the start: a path from a point to itself is nothing to plan" err || fail "start = goal: $(cat err)"
   [ ! -e g/mission.waypoints ] || fail "start = goal wrote a vehicle file"
+  # A visit point listed twice, or at the start: a leg from a point to itself (it ended the planner by SIGFPE).
+  i="$examples/orchard-inspection.yaml"
+  sed 's/^\(    - {id: inspect-02, tree: tree-02, side_deg: 90, standoff_m: 1.0, agl_m: 2.5}\)$/\1\n    - {id: again, tree: tree-02, side_deg: 90, standoff_m: 1.0, agl_m: 2.5}/' "$i" > twice.yaml
+  expect_exit 2 "$uavplan" plan twice.yaml --out tw
+  grep -q "visit.points\[1\]: 'again' .* is where visit.points\[0\] (inspect-02) is: list each point once" err ||
+    fail "a point twice: $(cat err)"
+  sed 's/^\(  points:\)$/\1\n    - {id: home, lat: 12.233194, lon: 109.114557, agl_m: 2.0}/' "$i" > at-start.yaml
+  expect_exit 2 "$uavplan" plan at-start.yaml --out st
+  grep -q "visit.points\[0\]: 'home' .* is the start: every flight begins there" err || fail "a point at the start: $(cat err)"
+  [ ! -e tw/mission.waypoints ] && [ ! -e st/mission.waypoints ] || fail "a point from itself wrote a vehicle file"
   # 5,000 points that leave the area by 99 km: refused at once, saying why.
   expect_exit 0 "$uavplan" plan "$o" --iterations 5 --islands 1 --out p
   python3 - p/result.json <<'PY'

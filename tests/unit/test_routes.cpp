@@ -303,3 +303,16 @@ TEST(Routes, AnOrchardBlockFromSouthWestOfEveryTreeIsRoutedClearOfAll) {
     EXPECT_GE(path.cost.min_clearance_m, 0.0) << degrees;
   }
 }
+
+// A route from a point to itself (one vertex, or none) has no segment to
+// spread waypoints over: every waypoint where the route is, not a division
+// by zero (a visit point listed twice ended the planner by SIGFPE).
+TEST(RouteToDecision, ARouteOfOnePointPutsEveryWaypointThere) {
+  planning::ReferenceRoute route;
+  route.polyline = {Vec3(3, 4, 2)};
+  const std::vector<double> x = planning::route_to_decision(route, 4);
+  ASSERT_EQ(x.size(), 12u);
+  for (std::size_t i = 0; i < x.size(); i += 3) EXPECT_EQ(Vec3(x[i], x[i + 1], x[i + 2]), Vec3(3, 4, 2));
+  route.polyline.clear();
+  EXPECT_EQ(planning::route_to_decision(route, 2).size(), 6u);
+}

@@ -9,6 +9,7 @@
 #include "uavplan/cost/momentum_power.hpp"
 #include "uavplan/geometry/polygon.hpp"
 #include "uavplan/io/number_text.hpp"
+#include "uavplan/io/printable.hpp"
 #include "uavplan/mission/limits.hpp"
 #include "uavplan/mission/mission_loader.hpp"
 #include "uavplan/mission/parameters.hpp"
@@ -147,6 +148,33 @@ void check_limits(const Mission& m) {
   check_settings_limits(m);
 }
 
+namespace {
+// A visit point where the start, the goal or another visit point already
+// is would make a leg from a point to itself: each place is listed once.
+void check_visits_apart(const Mission& m) {
+  constexpr double kSamePlaceM = 0.01;
+  const auto& v = m.visits.points;
+  const auto named = [&](std::size_t i) {
+    return "visit.points[" + std::to_string(i) + "]" + (v[i].id.empty() ? "" : " (" + io::printable(v[i].id) + ")");
+  };
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const std::string key = "visit.points[" + std::to_string(i) + "]";
+    // Built by appending: GCC 12 warns (-Wrestrict, falsely) on the chained +.
+    std::string where;
+    if (!v[i].id.empty()) where.append("'").append(io::printable(v[i].id)).append("' ");
+    where += describe_position(m, v[i].position);
+    if ((v[i].position - m.start).norm() < kSamePlaceM)
+      refuse(key, where + " is the start: every flight begins there; leave it out of visit.points");
+    if (!m.round_trip && (v[i].position - m.goal).norm() < kSamePlaceM)
+      refuse(key, where + " is the goal: the mission ends there; leave it out of visit.points");
+    for (std::size_t j = 0; j < i; ++j)
+      if ((v[i].position - v[j].position).norm() < kSamePlaceM)
+        refuse(key, where + " is where " + named(j) +
+                        " is: list each point once (visit.hold_s sets how long the vehicle stays)");
+  }
+}
+}  // namespace
+
 void check_mission(const Mission& m) {
   check_limits(m);
   const auto& area = m.world.area;
@@ -208,6 +236,7 @@ void check_mission(const Mission& m) {
   }
   if (m.round_trip && m.visits.points.empty())
     refuse("goal", "is start (a round trip) but the mission visits no points: add visit.points");
+  check_visits_apart(m);
   if (!m.round_trip && (m.goal - m.start).norm() < 0.01)
     refuse("goal", describe_position(m, m.goal) + " is the start: a path from a point to itself is nothing to plan" +
                        " (for a round trip, say goal: start and the points to visit)");

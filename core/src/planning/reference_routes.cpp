@@ -93,7 +93,11 @@ std::vector<double> route_to_decision(const ReferenceRoute& route, int waypoints
   const auto n = static_cast<std::size_t>(waypoints);
   std::vector<Vec3> inner;
   const std::size_t corners = p.size() >= 2 ? p.size() - 2 : 0;
-  if (corners <= n) {
+  if (p.size() < 2) {
+    // No segment to spread points over (a route from a point to itself):
+    // every waypoint where the route is, rather than a division by zero.
+    inner.assign(n, p.empty() ? Vec3::Zero() : p.front());
+  } else if (corners <= n) {
     // Keep every corner; spread the n - corners extra points over the
     // segments by length (largest remainder).
     std::vector<double> len(p.size() - 1);
