@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "flight_report.hpp"
 #include "legs_report.hpp"
 #include "output_stage.hpp"
 #include "plan_parts.hpp"
@@ -22,6 +23,22 @@
 namespace uavplan::cli {
 
 namespace {
+
+// A leg's failed checks (each at its worst place) and its warnings, as the
+// summary of a mission of one leg says them: checked in the leg's own
+// mission, so its waypoints are named as they are in its file.
+struct LegFindings {
+  std::vector<std::string> problems, warnings;
+};
+LegFindings leg_findings(const mission::Mission& m, const planning::MissionPlan& plan, std::size_t i) {
+  const auto nodes = planning::tour_nodes(m);
+  const auto& leg = plan.legs[i];
+  const mission::Mission lm = planning::leg_mission(m, nodes[leg.from], nodes[leg.to]);
+  const Path& path = leg.result.path;
+  const cost::CostBreakdown& c = leg.result.cost;
+  return {flyability_problems(lm, path, c, plan_leg_names(lm, path, c)),
+          flight_warnings(lm, path, c, planned_with_margin(lm, leg.result))};
+}
 
 std::string sortie_file(std::size_t k, std::size_t sorties, const char* ext) {
   return sorties == 1 ? std::string("mission.") + ext : "mission-" + std::to_string(k + 1) + "." + ext;
@@ -49,7 +66,9 @@ nlohmann::json plan_to_json(const mission::Mission& m, const planning::MissionPl
   for (std::size_t s = 0; s < plan.sorties.size(); ++s)
     for (const std::size_t i : plan.sorties[s].legs) {
       const auto& leg = plan.legs[i];
-      nlohmann::json l = io::plan_result_to_json(planning::leg_mission(m, nodes[leg.from], nodes[leg.to]), leg.result);
+      const LegFindings found = leg_findings(m, plan, i);
+      nlohmann::json l = io::plan_result_to_json(planning::leg_mission(m, nodes[leg.from], nodes[leg.to]), leg.result,
+                                                 found.warnings, found.problems);
       l["from"] = planning::node_name(m, leg.from);
       l["to"] = planning::node_name(m, leg.to);
       l["sortie"] = s + 1;
@@ -113,7 +132,9 @@ std::vector<std::string> problems_of(const mission::Mission& m, const planning::
       std::snprintf(line, sizeof line, "leg %zu (%s -> %s)", i + 1,
                     io::printable(planning::node_name(m, plan.legs[i].from)).c_str(),
                     io::printable(planning::node_name(m, plan.legs[i].to)).c_str());
-      out.emplace_back(line);
+      const auto found = leg_findings(m, plan, i).problems;
+      if (found.empty()) out.emplace_back(line);
+      for (const auto& f : found) out.push_back(std::string(line) + ": " + f);
     }
   for (std::size_t s = 0; s < plan.sorties.size(); ++s) {
     const auto& sortie = plan.sorties[s];
@@ -202,6 +223,11 @@ int write_legs_outputs(const PlanArgs& args, const mission::Mission& m, const pl
     return kBadInput;
   }
   print_plan(m, plan, args.out, vehicle_files);
+  for (std::size_t i = 0; i < plan.legs.size(); ++i)
+    for (const auto& w : leg_findings(m, plan, i).warnings)
+      std::printf("warning     leg %zu (%s -> %s): %s\n", i + 1,
+                  io::printable(planning::node_name(m, plan.legs[i].from)).c_str(),
+                  io::printable(planning::node_name(m, plan.legs[i].to)).c_str(), w.c_str());
   for (const auto& f : plot_failures)
     std::fprintf(stderr, "uavplan: no plot %s: %s\n", f.plot.c_str(), f.reason.c_str());
   if (!plan.flyable) {
