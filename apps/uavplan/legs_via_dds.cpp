@@ -18,6 +18,7 @@
 
 #include "commands.hpp"
 #include "convert.hpp"
+#include "flight_report.hpp"
 #include "planning_client.hpp"
 #include "uavplan/io/printable.hpp"
 #include "uavplan/planning/landing_check.hpp"
@@ -102,10 +103,15 @@ std::optional<planning::MissionPlan> plan_legs_through_pool(const PlanArgs& args
     planning::PlanResult p = dds::plan_result_from_msg(leg.result());
     p.energy_ignored = args.energy_ignored;
     const auto from = leg.from_node(), to = leg.to_node();
-    if (const auto landed = planning::recheck_landed(planning::leg_mission(m, nodes[from], nodes[to]), p);
-        !landed.disagreement.empty())
+    const mission::Mission leg_mission = planning::leg_mission(m, nodes[from], nodes[to]);
+    if (const auto landed = planning::recheck_landed(leg_mission, p); !landed.disagreement.empty()) {
+      // What fails, and where: the checks this process's own flight of the leg fails.
+      std::string why = landed.disagreement;
+      if (landed.scored_as_sent)
+        for (const auto& problem : flyability_problems(leg_mission, p.path, p.cost)) why += "; " + problem;
       return refuse("leg " + planning::node_name(m, from) + " -> " + planning::node_name(m, to) + " from '" +
-                    str(leg.result().member_id()) + "': " + landed.disagreement);
+                    str(leg.result().member_id()) + "': " + why);
+    }
     members.insert(str(leg.result().member_id()));
     legs[{from, to}] = std::move(p);
   }

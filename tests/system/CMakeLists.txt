@@ -31,7 +31,7 @@ uavplan_system_cases(system_test.py same-result-as-in-process large-world multi-
 uavplan_system_cases(faults_test.py kill-planner-mid-request frozen-mid-request ctrl-c late-planner-and-no-planners
                      late-estimator world-model-restart-and-no-world kill-world-model-mid-push)
 uavplan_system_cases(security_test.py security)
-uavplan_system_cases(legs_test.py legs-same-as-in-process legs-planner-killed legs-cancel)
+uavplan_system_cases(legs_test.py legs-same-as-in-process legs-planner-killed legs-cancel legs-forged-result)
 uavplan_system_cases(comparator_test.py comparator-end-to-end compare-without-a-report forged-comparison)
 
 # The same kill -9 over loopback.xml (UDP + shared memory), the profile

@@ -1,13 +1,28 @@
 #!/usr/bin/env python3
 """System tests of missions of several legs through the services (issue 30):
 the orchard inspection through the pool equals it in process for one seed,
-and a planner killed mid-mission costs only its legs, which are sent again.
-Run through system_harness.main.
+a planner killed mid-mission costs only its legs, which are sent again, one
+cancel cancels every leg, and a forged mission result is refused. Run
+through system_harness.main.
 
 usage: legs_test.py --bin DIR --examples DIR --profile FILE CASE"""
-import os, re, sys, time
+import os, re, signal, sys, time
 
 from system_harness import main, check, finish, full_system, result
+
+# Legs that plan in well under a second each (one island).
+QUICK = ["--particles", "30", "--iterations", "20", "--islands", "1"]
+
+
+def inspection(s, points):
+    """examples/orchard-inspection.yaml with its first `points` visit points only, in the test's folder."""
+    from system_harness import args
+    lines = open(os.path.join(args.examples, "orchard-inspection.yaml")).read().splitlines()
+    first = next(i for i, l in enumerate(lines) if l.strip() == "points:") + 1
+    rest = next(i for i, l in enumerate(lines) if l.startswith("no_fly:"))
+    path = os.path.join(s.dir, f"inspection-{points}.yaml")
+    open(path, "w").write("\n".join(lines[:first + points] + lines[rest:]) + "\n")
+    return path
 
 
 def visited_and_clear(r, what):
@@ -96,6 +111,49 @@ def legs_cancel(s):
     check(out.returncode == 0, f"a mission after the cancel: {out.returncode} {out.stderr[-1500:]}")
 
 
+def vehicle_files(out_dir):
+    return [n for n in (os.listdir(out_dir) if os.path.isdir(out_dir) else []) if n.endswith((".waypoints", ".plan"))]
+
+
+def legs_forged_result(s):
+    """Rule 4 for missions of several legs: a participant that is not an energy estimator keeps the
+    estimator's honest answer to one mission and answers the next requests of the same mission with it at
+    once, forged: a leg through a tree, a leg out of the area (both still marked flyable), then every leg as
+    planned in an order they do not make. The client re-checks each leg and rebuilds the order: it refuses
+    each answer (exit 4, what is wrong named), writes no vehicle file, and the system keeps serving."""
+    from system_harness import args
+    mission = inspection(s, 3)
+    full_system(s, planners=1, islands=2)
+    s.start("rogue", [f"{args.bin}/rogue_answerer", "--mode", "mission-replay", "--forge-mission", "tree", "outside",
+                      "order"])
+    s.wait_log("rogue", "rogue ready")
+    plan = ["plan", mission, "--via", "dds", "--seed", "3", *QUICK]
+    t0 = time.monotonic()
+    out = s.uavplan(*plan, "--out", os.path.join(s.dir, "honest"), timeout=120)
+    check(out.returncode == 0, f"the honest mission: {out.returncode} {out.stderr[-1500:]}")
+    s.wait_log("rogue", "kept the mission result")
+    for kind, why in (("tree", r"leg \S+ -> \S+ from 'rogue-answerer': it was sent as flyable, and is not against "
+                               r"this mission; collision_free: tree 'tree-01'"),
+                      ("outside", r"leg \S+ -> \S+ from 'rogue-answerer': it was sent as flyable, and is not "
+                                  r"against this mission;.* inside_area: "),
+                      ("order", r"its order is not the one its legs make")):
+        out_dir = os.path.join(s.dir, "forged-" + kind)
+        out = s.uavplan(*plan, "--out", out_dir, timeout=120)
+        s.wait_log("rogue", f"forged {kind} for ")
+        check(out.returncode == 4 and re.search("the mission's answer does not hold against this mission: " + why,
+                                                out.stderr) and "no file is written" in out.stderr,
+              f"{kind}: a forged mission result was taken: exit {out.returncode} {out.stderr[-1500:]}")
+        check(not vehicle_files(out_dir), f"{kind}: vehicle files for a forged mission: {vehicle_files(out_dir)}")
+        print(f"{kind}: refused: {out.stderr.strip().splitlines()[-1]}", flush=True)
+    s.kill("rogue", signal.SIGTERM)
+    out_dir = os.path.join(s.dir, "after")
+    out = s.uavplan(*plan, "--out", out_dir, timeout=120)
+    check(out.returncode == 0 and "mission.waypoints" in vehicle_files(out_dir),
+          f"the system stopped serving after the forgeries: {out.returncode} {out.stderr[-1500:]}")
+    check(all(s.alive(n) for n in ("world-model", "estimator", "planner-1")), "a service died")
+    print(f"{time.monotonic() - t0:.1f} s from the honest mission to the last", flush=True)
+
+
 if __name__ == "__main__":
     sys.exit(main({"legs-same-as-in-process": legs_same_as_in_process, "legs-planner-killed": legs_planner_killed,
-                   "legs-cancel": legs_cancel}))
+                   "legs-cancel": legs_cancel, "legs-forged-result": legs_forged_result}))

@@ -8,8 +8,16 @@
 // forged-comparison` (system.forged-comparison) poses as uavplan-comparator
 // and reports each compared request with the pool's own path as every OMPL
 // side but one, `--forge FIELD` (baseline_with_margin, bitstar_with_margin):
-// the straight line through the trees, claimed flyable.
+// the straight line through the trees, claimed flyable. `--mode
+// mission-replay` (system.legs-forged-result) keeps the first mission
+// result it sees (the estimator's, for an honest client) and answers every
+// mission request after it at once with that result, re-addressed and
+// forged as `--forge-mission` says, one kind per request in turn (the last
+// repeating): `tree` (the first leg through the world's first tree), `outside`
+// (the first leg out of the area and back), `order` (every leg as planned,
+// the order reversed). The legs stay marked flyable.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -21,6 +29,7 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "convert.hpp"
 #include "dds_node.hpp"
@@ -97,6 +106,38 @@ msg::ComparisonReport forged_report(const msg::PlanRequest& r, const msg::PlanRe
   return out;
 }
 
+// The world a mission forgery draws on: the first tree's centre and the
+// area's west edge.
+struct WorldFacts {
+  double tree_x = 0, tree_y = 0, x_min = 0;
+  bool has_tree = false;
+};
+
+// `honest`, re-addressed to `request` and forged as `kind` says.
+msg::MissionResult forged_mission(const msg::MissionResult& honest, const msg::MissionRequest& request,
+                                  const std::string& kind, const WorldFacts& world) {
+  msg::MissionResult out = honest;
+  out.request_id(request.plan().request_id());
+  out.client_id(request.plan().client_id());
+  if (kind == "order") {
+    std::reverse(out.order().begin(), out.order().end());
+    return out;
+  }
+  msg::PlanResult& leg = out.legs().front().result();
+  const msg::Point3 from = leg.waypoints().front(), to = leg.waypoints().back();
+  msg::Point3 detour = from;
+  if (kind == "tree") {
+    detour.x(world.tree_x);
+    detour.y(world.tree_y);
+  } else {
+    detour.x(world.x_min - 20);
+  }
+  leg.waypoints({from, detour, to});
+  leg.speeds({});
+  leg.member_id("rogue-answerer");
+  return out;
+}
+
 }  // namespace
 
 namespace {
@@ -109,8 +150,11 @@ int run(int argc, char** argv) {
   app.add_option("--domain", options.domain);
   app.add_option("--profile", options.profile);
   std::string forge = "baseline_with_margin";
-  app.add_option("--mode", mode)->check(CLI::IsMember({"through-trees", "elsewhere", "stray", "forged-comparison"}));
+  app.add_option("--mode", mode)
+      ->check(CLI::IsMember({"through-trees", "elsewhere", "stray", "forged-comparison", "mission-replay"}));
   app.add_option("--forge", forge)->check(CLI::IsMember({"baseline_with_margin", "bitstar_with_margin"}));
+  std::vector<std::string> mission_forgeries{"tree"};
+  app.add_option("--forge-mission", mission_forgeries)->check(CLI::IsMember({"tree", "outside", "order"}));
   CLI11_PARSE(app, argc, argv);
 
   std::signal(SIGTERM, on_signal);
@@ -162,6 +206,38 @@ int run(int argc, char** argv) {
                                                               compared.erase(it);
                                                             });
   }
+  // mission-replay: the honest result kept, the world's facts, the forged answers to send.
+  std::optional<uavplan::dds::Writer<msg::MissionResult>> mission_results;
+  std::optional<msg::MissionResult> honest;
+  WorldFacts world;
+  std::size_t forged = 0;
+  std::deque<std::pair<msg::MissionResult, std::string>> mission_box;
+  if (mode == "mission-replay") {
+    mission_results.emplace(
+        node.writer<msg::MissionResult, msg::MissionResultPubSubType>(t::kMissionResult.name, t::kMissionResult.qos));
+    node.reader<msg::WorldSnapshot, msg::WorldSnapshotPubSubType>(
+        t::kWorld.name, t::kWorld.qos, [&](const msg::WorldSnapshot& w, const auto&) {
+          std::lock_guard lock(mutex);
+          if (world.has_tree || w.world().obstacles().empty()) return;
+          world = {w.world().obstacles()[0].x(), w.world().obstacles()[0].y(), w.world().x_min_m(), true};
+        });
+    node.reader<msg::MissionResult, msg::MissionResultPubSubType>(
+        t::kMissionResult.name, t::kMissionResult.qos, [&](const msg::MissionResult& r, const auto&) {
+          std::lock_guard lock(mutex);
+          if (honest || r.code() != msg::NONE || r.legs().empty()) return;
+          honest = r;
+          std::printf("kept the mission result of %s\n", r.request_id().to_string().c_str());
+          std::fflush(stdout);
+        });
+    node.reader<msg::MissionRequest, msg::MissionRequestPubSubType>(
+        t::kMissionRequest.name, t::kMissionRequest.qos, [&](const msg::MissionRequest& r, const auto&) {
+          std::lock_guard lock(mutex);
+          if (!honest || !world.has_tree || r.plan().request_id() == honest->request_id()) return;
+          const std::string kind = mission_forgeries[std::min(forged++, mission_forgeries.size() - 1)];
+          mission_box.emplace_back(forged_mission(*honest, r, kind, world),
+                                   "forged " + kind + " for " + r.plan().request_id().to_string());
+        });
+  }
   std::printf("rogue ready\n");
   std::fflush(stdout);
   unsigned beats = 0;
@@ -173,15 +249,22 @@ int run(int argc, char** argv) {
     // across the write, the two deadlocked: system.stray-results under load).
     std::deque<std::pair<msg::PlanResult, std::string>> sending;
     std::deque<msg::ComparisonReport> forged_reports;
+    std::deque<std::pair<msg::MissionResult, std::string>> forged_missions;
     {
       std::lock_guard lock(mutex);
       sending.swap(outbox);
       forged_reports.swap(report_box);
+      forged_missions.swap(mission_box);
     }
     if (heartbeat && ++beats % 50 == 0) heartbeat->beat("rogue");  // every 250 ms
     for (const auto& report : forged_reports) {
       reports->write(report);
       std::printf("reported %s\n", report.request_id().to_string().c_str());
+      std::fflush(stdout);
+    }
+    for (const auto& [answer, line] : forged_missions) {
+      mission_results->write(answer);
+      std::printf("%s\n", line.c_str());
       std::fflush(stdout);
     }
     for (const auto& [answer, line] : sending) {

@@ -87,6 +87,7 @@ TEST(LandingCheck, AForgedFlyableVerdictIsReplacedByThisProcesssOwn) {
   EXPECT_FALSE(forged.cost.flyable);
   EXPECT_FALSE(forged.cost.collision_free);
   EXPECT_NE(check.disagreement.find("sent as flyable"), std::string::npos) << check.disagreement;
+  EXPECT_TRUE(check.scored_as_sent);  // a flight check fails: the client names it
 }
 
 TEST(LandingCheck, AnHonestVerdictHolds) {
@@ -113,6 +114,7 @@ TEST(LandingCheck, APathThatIsNotTheMissionsIsNotFlyable) {
   EXPECT_FALSE(check.flyable);
   EXPECT_NE(check.disagreement.find("starts 5.000 m from the mission's start"), std::string::npos)
       << check.disagreement;
+  EXPECT_FALSE(check.scored_as_sent);  // no flight check failed: the ends did
 
   planning::PlanResult wrong_goal;
   wrong_goal.path = {m.start, m.goal - Vec3(0, 1, 0)};
@@ -131,6 +133,7 @@ TEST(LandingCheck, MalformedPathsAndSpeedsAreRefusedNotScored) {
     const auto check = planning::recheck_landed(m, r);
     EXPECT_FALSE(r.cost.flyable);
     EXPECT_FALSE(check.disagreement.empty());
+    EXPECT_FALSE(check.scored_as_sent);
   }
   for (const std::vector<double>& speeds : {std::vector<double>{3}, std::vector<double>{3, NAN},
                                             std::vector<double>{3, -1}, std::vector<double>{3, 3, 3}}) {
@@ -141,6 +144,7 @@ TEST(LandingCheck, MalformedPathsAndSpeedsAreRefusedNotScored) {
     const auto check = planning::recheck_landed(m, r);
     EXPECT_FALSE(r.cost.flyable) << speeds.size();
     EXPECT_FALSE(check.disagreement.empty());
+    EXPECT_FALSE(check.scored_as_sent);
   }
 }
 

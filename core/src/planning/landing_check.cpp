@@ -76,6 +76,7 @@ LandingCheck recheck_landed(const mission::Mission& m, PlanResult& r) {
   if (!why) why = misplaced_ends(m, r.path, kLandedEndToleranceM);
   if (why) r.cost.flyable = false;
   check.flyable = r.cost.flyable;
+  check.scored_as_sent = !why;
   if (why)
     check.disagreement = *why;
   else if (check.claimed_flyable && !check.flyable)

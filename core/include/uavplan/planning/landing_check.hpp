@@ -15,6 +15,9 @@ namespace uavplan::planning {
 struct LandingCheck {
   bool claimed_flyable = false;  ///< what the sender said
   bool flyable = false;          ///< what this process says
+  /// The path was scored as sent (scorable, its ends in place, its speeds
+  /// flyable): `flyable` false then means one of the flight checks fails.
+  bool scored_as_sent = false;
   /// Why the two differ, or why the path cannot be scored at all; empty
   /// when the sender's verdict holds.
   std::string disagreement;
