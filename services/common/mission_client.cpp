@@ -23,7 +23,9 @@ void PoolClient::watch_missions() {
           if (str(r.client_id()) != client_id_) return;
           {
             std::lock_guard lock(mutex_);
-            if (missions_sent_.count(str(r.request_id()))) mission_results_.emplace(str(r.request_id()), r);
+            const std::string id = str(r.request_id());
+            if (missions_collected_.count(id) || (missions_sent_.count(id) && !mission_results_.emplace(id, r).second))
+              ++stray_results_;
           }
           changed_.notify_all();
         });
@@ -41,6 +43,35 @@ void PoolClient::watch_missions() {
   });
 }
 
+bool PoolClient::submit_mission(const msg::MissionRequest& request, std::string& why, std::chrono::milliseconds slack) {
+  watch_missions();
+  if (mission_requests_->matched() == 0 || !wait_for_service("energy-estimator", std::chrono::milliseconds(0))) {
+    why = wait_for_estimator();
+    if (!why.empty()) return false;
+    if (!mission_requests_->wait_for_readers(1, slack)) {
+      why = "the estimator does not read missions (an older version?)";
+      return false;
+    }
+  }
+  {
+    std::lock_guard lock(mutex_);
+    missions_sent_.insert(str(request.plan().request_id()));
+  }
+  return mission_requests_->write(request) || (why = "Fast DDS refused the sample", false);
+}
+
+std::map<std::string, msg::MissionResult> PoolClient::collect_missions(const std::set<std::string>& ids,
+                                                                       Clock::time_point until) {
+  std::unique_lock lock(mutex_);
+  auto got = take_ready(lock, mission_results_, ids, until);
+  for (const auto& [id, result] : got) {
+    mission_progress_.erase(id);
+    missions_sent_.erase(id);
+    missions_collected_.insert(id);
+  }
+  return got;
+}
+
 msg::MissionResult PoolClient::plan_mission(const mission::Mission& mission, const RequestOptions& options,
                                             const std::function<void(const msg::MissionProgress&)>& progress,
                                             const std::atomic<bool>& cancel, std::uint64_t& world_version,
@@ -54,15 +85,10 @@ msg::MissionResult PoolClient::plan_mission(const mission::Mission& mission, con
   timed_out.request_id(id);
   timed_out.client_id(client_id_);
   timed_out.code(msg::TIMEOUT);
-  if (std::string why = wait_for_estimator(); !why.empty() || !mission_requests_->wait_for_readers(1, slack)) {
-    timed_out.message(why.empty() ? "the estimator does not read missions (an older version?)" : why);
+  if (std::string why; !submit_mission(request, why, slack)) {
+    timed_out.message(why);
     return timed_out;
   }
-  {
-    std::lock_guard lock(mutex_);
-    missions_sent_.insert(id);
-  }
-  mission_requests_->write(request);
   // A leg's time at most: its wait in the queue and its deadline; the
   // estimator says something (a leg sent, a leg planned) at least that often.
   const double deadline_s = std::isfinite(plan.deadline_s()) ? std::clamp(plan.deadline_s(), 0.0, 86400.0) : 0.0;

@@ -258,16 +258,7 @@ bool PoolClient::submit(const msg::PlanRequest& request, std::string& why) {
 
 std::map<std::string, msg::PlanResult> PoolClient::collect(const std::set<std::string>& ids, Clock::time_point until) {
   std::unique_lock lock(mutex_);
-  changed_.wait_until(lock, until, [&] {
-    return std::any_of(ids.begin(), ids.end(), [&](const auto& id) { return results_.count(id) > 0; });
-  });
-  std::map<std::string, msg::PlanResult> got;
-  for (const auto& id : ids)
-    if (auto it = results_.find(id); it != results_.end()) {
-      got.emplace(id, std::move(it->second));
-      results_.erase(it);
-    }
-  return got;
+  return take_ready(lock, results_, ids, until);
 }
 
 double PoolClient::estimator_silence_s() const {

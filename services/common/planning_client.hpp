@@ -3,6 +3,7 @@
 // content (pushing it when it is not served), send a plan request, follow
 // its place in the estimator's queue and its islands' feedback, cancel it,
 // and wait (never without a bound) for its one result.
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <functional>
@@ -88,6 +89,16 @@ class PoolClient {
                                   const std::atomic<bool>& cancel, std::uint64_t& world_version,
                                   std::chrono::milliseconds slack = std::chrono::seconds(35));
 
+  /// Writes a mission request and returns at once (a load of many
+  /// missions): false, with `why`, when no estimator reads missions.
+  bool submit_mission(const msg::MissionRequest& request, std::string& why,
+                      std::chrono::milliseconds slack = std::chrono::seconds(35));
+  /// The results of submitted missions among `ids` that are here: waits
+  /// until one is, or `until`. Each is taken once; a second answer to a
+  /// mission counts in stray_results.
+  std::map<std::string, msg::MissionResult> collect_missions(const std::set<std::string>& ids,
+                                                             std::chrono::steady_clock::time_point until);
+
   /// Waits up to `timeout` for the comparator's report on `request_id`.
   std::optional<msg::ComparisonReport> comparison(const std::string& request_id, std::chrono::milliseconds timeout);
 
@@ -134,6 +145,23 @@ class PoolClient {
   /// Writes this client's cancel of `request_id` (mutex not held).
   void send_cancel(const std::string& request_id);
   void on_result(const msg::PlanResult& result, const fdds::SampleInfo& info);
+  /// With `lock` (of the mutex) held: waits until `ready` has one of `ids`,
+  /// or `until`, and takes those it has out of it.
+  template <class Result>
+  std::map<std::string, Result> take_ready(std::unique_lock<std::mutex>& lock, std::map<std::string, Result>& ready,
+                                           const std::set<std::string>& ids,
+                                           std::chrono::steady_clock::time_point until) {
+    changed_.wait_until(lock, until, [&] {
+      return std::any_of(ids.begin(), ids.end(), [&](const auto& id) { return ready.count(id) > 0; });
+    });
+    std::map<std::string, Result> got;
+    for (const auto& id : ids)
+      if (auto it = ready.find(id); it != ready.end()) {
+        got.emplace(id, std::move(it->second));
+        ready.erase(it);
+      }
+    return got;
+  }
   /// Under the mutex: `apply(into)`, then wake the waiters.
   template <class Into, class Apply>
   void keep(Into& into, Apply&& apply);
@@ -175,6 +203,7 @@ class PoolClient {
   std::once_flag missions_watched_;
   std::optional<Writer<msg::MissionRequest>> mission_requests_;
   std::set<std::string> missions_sent_;
+  std::set<std::string> missions_collected_;  ///< answered and taken by collect_missions
   std::map<std::string, msg::MissionResult> mission_results_;
   std::map<std::string, std::vector<msg::MissionProgress>> mission_progress_;  ///< not yet passed on
 };

@@ -5,7 +5,8 @@
 // every answer and prints one JSON object: how many requests were answered
 // once, how many never, how many results were stray or duplicate, the codes,
 // and the latencies. Exit 0 when every request was answered exactly once.
-// Used by system_test.py (the load cases) and by scripts/bench-load.
+// `--missions`: mission requests (the mission's visit points) instead.
+// Used by load_test.py and by scripts/bench-load.
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -40,13 +41,14 @@ int run(int argc, char** argv) {
   int count = 1, particles = 20, iterations = 20, waypoints = 6, islands = 1;
   double over_s = 0, deadline_s = 10, wait_s = 120, queue_s = 0;
   std::uint64_t seed = 1;
-  bool sequential = false;
+  bool sequential = false, missions = false;
   app.add_option("--domain", node.domain);
   app.add_option("--profile", node.profile);
   app.add_option("MISSION", mission_file)->required();
   app.add_option("--count", count)->check(CLI::Range(1, 100000));
   app.add_option("--over", over_s, "Seconds over which the requests go out");
   app.add_flag("--sequential", sequential, "One request after the other's answer");
+  app.add_flag("--missions", missions, "Mission requests (of the mission's visit points), not plan requests");
   app.add_option("--particles", particles);
   app.add_option("--iterations", iterations);
   app.add_option("--waypoints", waypoints);
@@ -69,12 +71,22 @@ int run(int argc, char** argv) {
   if (m.planner.migration.migrants >= particles) m.planner.migration.migrants = particles - 1;
   dds::PoolClient client(node);
   std::map<std::string, Clock::time_point> sent;
-  std::map<std::string, msg::PlanResult> answers;
+  using Answer = std::pair<msg::ErrorCode, std::string>;  // code, message
+  std::map<std::string, Answer> answers;
   std::vector<double> latency_s;
   std::string why;
   const auto began = Clock::now();
   std::uint64_t first_sent_ms = 0, last_answer_ms = 0;  // wall clock: comparable across clients
-  const auto take = [&](const std::map<std::string, msg::PlanResult>& got) {
+  // Plan or mission results of `ids` that are here, waiting until one is or `until`.
+  const auto collect = [&](const std::set<std::string>& ids, Clock::time_point until) {
+    std::map<std::string, Answer> got;
+    if (missions)
+      for (const auto& [id, r] : client.collect_missions(ids, until)) got[id] = {r.code(), str(r.message())};
+    else
+      for (const auto& [id, r] : client.collect(ids, until)) got[id] = {r.code(), str(r.message())};
+    return got;
+  };
+  const auto take = [&](const std::map<std::string, Answer>& got) {
     for (const auto& [id, r] : got) {
       answers.emplace(id, r);
       latency_s.push_back(std::chrono::duration<double>(Clock::now() - sent.at(id)).count());
@@ -88,15 +100,16 @@ int run(int argc, char** argv) {
     if (over_s > 0)
       std::this_thread::sleep_until(
           began + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(over_s * i / count)));
-    if (!client.submit(request, why)) break;
+    if (!(missions ? client.submit_mission(dds::mission_request_from(m, request), why) : client.submit(request, why)))
+      break;
     sent[id] = Clock::now();
     if (first_sent_ms == 0) first_sent_ms = dds::now_ms();
-    if (sequential) take(client.collect({id}, Clock::now() + std::chrono::seconds(static_cast<int>(wait_s))));
+    if (sequential) take(collect({id}, Clock::now() + std::chrono::seconds(static_cast<int>(wait_s))));
     // The answers that came meanwhile, timed now.
     std::set<std::string> open;
     for (const auto& [sent_id, at] : sent)
       if (!answers.count(sent_id)) open.insert(sent_id);
-    if (!sequential && !open.empty()) take(client.collect(open, Clock::now()));
+    if (!sequential && !open.empty()) take(collect(open, Clock::now()));
     if (sequential && (i + 1) % 100 == 0) {
       std::fprintf(stderr, "done %d\n", i + 1);
       std::fflush(stderr);
@@ -109,14 +122,18 @@ int run(int argc, char** argv) {
   // Each answer is timed when it is taken: collect them as they come.
   const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(wait_s));
   while (!waiting.empty() && Clock::now() < until) {
-    const auto got = client.collect(waiting, std::min(until, Clock::now() + std::chrono::milliseconds(100)));
+    const auto got = collect(waiting, std::min(until, Clock::now() + std::chrono::milliseconds(100)));
     take(got);
     for (const auto& [id, r] : got) waiting.erase(id);
   }
   // A second answer that comes late is a duplicate all the same: give it time to come.
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   std::map<std::string, int> codes;
-  for (const auto& [id, r] : answers) ++codes[dds::to_string(r.code())];
+  std::set<std::string> busy_why;  // what the BUSY answers said, each once
+  for (const auto& [id, r] : answers) {
+    ++codes[dds::to_string(r.first)];
+    if (r.first == msg::BUSY) busy_why.insert(r.second);
+  }
   const double total_s = std::chrono::duration<double>(Clock::now() - began).count();
   const nlohmann::json out = {{"sent", sent.size()},
                               {"wanted", count},
@@ -124,6 +141,7 @@ int run(int argc, char** argv) {
                               {"unanswered", waiting.size()},
                               {"stray_or_duplicate", client.stray_results()},
                               {"codes", codes},
+                              {"busy_why", busy_why},
                               {"send_s", send_s},
                               {"total_s", total_s},
                               {"latency_p50_s", quantile(latency_s, 0.5)},

@@ -13,10 +13,11 @@ from system_harness import check, full_system, orchard, result
 SMALL = ["--particles", "20", "--iterations", "20", "--waypoints", "6", "--islands", "1"]
 
 
-def load_client(s, *argv):
-    """load_client on s's domain (argv: its options), started; its stdout is the summary."""
-    return subprocess.Popen(s.command([f"{st.args.bin}/load_client", orchard(), *argv]), stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+def load_client(s, *argv, mission=None):
+    """load_client on s's domain (argv: its options) for `mission` (the orchard's), started; its stdout is the
+    summary."""
+    return subprocess.Popen(s.command([f"{st.args.bin}/load_client", mission or orchard(), *argv]),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
 def summary(p, timeout, what):
@@ -139,9 +140,10 @@ def churn(s):
     no_aborts(s)
 
 
-def rss_kb(pid):
+def rss_kb(pid, field="VmRSS"):
+    """A process's resident memory (or another /proc status field in kB, e.g. VmSize: what it has mapped)."""
     with open(f"/proc/{pid}/status") as f:
-        return int(re.search(r"VmRSS:\s+(\d+) kB", f.read()).group(1))
+        return int(re.search(field + r":\s+(\d+) kB", f.read()).group(1))
 
 
 def memory(s):
@@ -172,9 +174,49 @@ def memory(s):
     no_aborts(s)
 
 
+def mission_flood(s):
+    """The estimator's bound of 8 missions at once (missions.cpp, kMaxMissions), flooded: 40 mission requests
+    from one client at once, three times over. Each is answered exactly once (none dropped, none left
+    waiting): a plan, or BUSY, saying the bound, for those beyond it; the estimator's memory does not grow
+    from flood to flood; a mission planned normally afterwards is served; no process dies."""
+    from legs_test import inspection
+    mission = inspection(s, 2)
+    full_system(s, planners=2, islands=1)
+    floods, rss, mapped = 5, [], []
+    t0 = time.monotonic()
+    for f in range(floods):
+        flooder = load_client(s, "--missions", "--count", "40", *SMALL, "--wait", "60", mission=mission)
+        got, code = summary(flooder, 120, f"mission flood {f + 1}")
+        rss.append(rss_kb(s.procs["estimator"].pid))
+        mapped.append(rss_kb(s.procs["estimator"].pid, "VmSize"))
+        print(f"flood {f + 1}: {got['codes']} in {got['total_s']:.1f} s, estimator RSS {rss[-1]} kB, mapped "
+              f"{mapped[-1]} kB", flush=True)
+        check(got["sent"] == 40 and got["answered"] == 40 and got["unanswered"] == 0
+              and got["stray_or_duplicate"] == 0 and code == 0, f"flood {f + 1}: not every mission answered once: {got}")
+        check(set(got["codes"]) <= {"NONE", "BUSY"}, f"flood {f + 1}: answers other than a plan or BUSY: {got}")
+        # All 40 arrive within milliseconds, long before a mission of legs can end: 8 planned, the rest BUSY.
+        check(got["codes"].get("NONE", 0) >= 8 and got["codes"].get("BUSY", 0) >= 24,
+              f"flood {f + 1}: not 8 missions planned and the rest told BUSY: {got['codes']}")
+        check(all("plans 8 missions already" in why for why in got["busy_why"]),
+              f"flood {f + 1}: BUSY for another reason than the bound: {got['busy_why']}")
+        no_aborts(s)
+    # The first flood fills the histories and the heap; what a later one adds must be next to nothing
+    # (measured: 0.1-0.5 MB resident, nothing mapped). A mission thread never joined keeps its 8 MB stack
+    # mapped and ~30 kB of it resident: 64 MB mapped a flood. The slack is two late malloc arenas (64 MB
+    # each, reserved).
+    check(rss[-1] - rss[1] < 2048, f"the estimator grew {rss[-1] - rss[1]} kB from flood 2 to flood {floods}: {rss}")
+    check(mapped[-1] - mapped[1] < 160 * 1024,
+          f"the estimator mapped {mapped[-1] - mapped[1]} kB more from flood 2 to flood {floods}: {mapped}")
+    out = s.uavplan("plan", mission, "--via", "dds", *SMALL, "--out", os.path.join(s.dir, "after"), timeout=120)
+    check(out.returncode == 0 and os.path.exists(os.path.join(s.dir, "after", "mission.waypoints")),
+          f"no mission served after the floods: {out.returncode} {out.stderr[-1500:]}")
+    no_aborts(s)
+    print(f"{floods} floods and a mission in {time.monotonic() - t0:.1f} s", flush=True)
+
+
 CASES = {"sixteen-clients": sixteen_clients, "flood": flood, "estimator-stall": estimator_stall,
          "client-stall": client_stall, "churn": churn,
-         "memory": memory}
+         "memory": memory, "mission-flood": mission_flood}
 
 
 if __name__ == "__main__":
