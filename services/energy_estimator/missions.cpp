@@ -199,7 +199,14 @@ std::vector<planning::PlanResult> Estimator::plan_legs_in_pool(MissionRun& run,
     const int pool = capacity(str(plan.planner().algorithm()), Clock::now());
     const int want = plan.islands() == 0 ? pool : std::min(static_cast<int>(plan.islands()), pool);
     const std::size_t window = static_cast<std::size_t>(std::max(1, want > 0 ? pool / want : 1));
-    while (!waiting.empty() && flying.size() < window) {
+    // Legs go into the queue only while it has room for them: the legs of the client's other missions
+    // fill its share too (--max-per-client), and a leg refused BUSY for that, three times in a row, failed
+    // a mission already admitted. Those wait here, and go as the pool takes the others.
+    const auto room = [&] {
+      return queue_.size() < queue_.limits().max_queued &&
+             queue_.queued_by(run.client) < queue_.limits().max_per_client;
+    };
+    while (!waiting.empty() && flying.size() < window && room()) {
       send(waiting.front());
       waiting.pop_front();
     }

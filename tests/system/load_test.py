@@ -181,7 +181,14 @@ def mission_flood(s):
     from flood to flood; a mission planned normally afterwards is served; no process dies."""
     from legs_test import inspection
     mission = inspection(s, 2)
-    full_system(s, planners=2, islands=1)
+    # A share of 4 waiting requests a client (32 by default) on 4 islands: the 8 missions' legs (3 a batch,
+    # up to 4 in flight each) overflow it, as 8 missions of 12 points do the default share on 16 islands.
+    # Those legs wait in their missions; sent into the queue they came back BUSY and failed their missions.
+    s.world_model(orchard())
+    s.estimator("--max-per-client", "4")
+    s.planner("planner-1", 2)
+    s.planner("planner-2", 2)
+    s.wait_planners(2)
     floods, rss, mapped = 5, [], []
     t0 = time.monotonic()
     for f in range(floods):
