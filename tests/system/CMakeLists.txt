@@ -31,7 +31,8 @@ uavplan_system_cases(system_test.py same-result-as-in-process large-world multi-
 uavplan_system_cases(faults_test.py kill-planner-mid-request frozen-mid-request ctrl-c late-planner-and-no-planners
                      late-estimator world-model-restart-and-no-world kill-world-model-mid-push)
 uavplan_system_cases(security_test.py security)
-uavplan_system_cases(legs_test.py legs-same-as-in-process legs-planner-killed legs-cancel legs-wait-for-turn)
+uavplan_system_cases(legs_test.py legs-same-as-in-process legs-planner-killed legs-cancel legs-wait-for-turn
+                     legs-forged-result)
 uavplan_system_cases(comparator_test.py comparator-end-to-end compare-without-a-report forged-comparison)
 
 # The same kill -9 over loopback.xml (UDP + shared memory), the profile
@@ -45,7 +46,7 @@ add_test(NAME system.kill-planner-mid-request-shm
 set_tests_properties(system.kill-planner-mid-request-shm PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)
 
 # Load (issue 27): counts and correctness asserted, times printed (load_test.py).
-foreach(case sixteen-clients flood estimator-stall client-stall churn memory)
+foreach(case sixteen-clients flood estimator-stall client-stall churn memory mission-flood)
   add_test(NAME system.load.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/load_test.py --bin $<TARGET_FILE_DIR:uavplan>
                    --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml
