@@ -11,6 +11,7 @@
 
 #include "convert.hpp"
 #include "estimator.hpp"
+#include "uavplan/mission/mission_limits.hpp"
 
 namespace uavplan::estimator {
 
@@ -101,6 +102,9 @@ void Estimator::run_mission(const std::shared_ptr<MissionRun>& run) {
     }
     if (!world) throw MissionFailure{msg::CANCELED, "canceled by the client"};
     const mission::Mission m = dds::mission_from_mission_request(run->request, world->world());
+    // The mission file's rules hold for a mission from DDS too, before any
+    // leg is planned: visit points in the area, clear of the trees, apart.
+    mission::validate_mission(m, "mission request");
     const auto done = planning::plan_legs(m, {plan.energy_ignored()},
                                           [&](const auto& legs) { return plan_legs_in_pool(*run, legs); });
     result.code(msg::NONE);

@@ -46,7 +46,7 @@ add_test(NAME system.kill-planner-mid-request-shm
 set_tests_properties(system.kill-planner-mid-request-shm PROPERTIES TIMEOUT 180 LABELS system RUN_SERIAL TRUE)
 
 # Load (issue 27): counts and correctness asserted, times printed (load_test.py).
-foreach(case sixteen-clients flood estimator-stall client-stall churn memory mission-flood)
+foreach(case sixteen-clients flood estimator-stall client-stall churn memory mission-flood mission-refused-whole)
   add_test(NAME system.load.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/load_test.py --bin $<TARGET_FILE_DIR:uavplan>
                    --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback-udp.xml

@@ -41,7 +41,7 @@ int run(int argc, char** argv) {
   int count = 1, particles = 20, iterations = 20, waypoints = 6, islands = 1;
   double over_s = 0, deadline_s = 10, wait_s = 120, queue_s = 0;
   std::uint64_t seed = 1;
-  bool sequential = false, missions = false;
+  bool sequential = false, missions = false, repeat_first_visit = false;
   app.add_option("--domain", node.domain);
   app.add_option("--profile", node.profile);
   app.add_option("MISSION", mission_file)->required();
@@ -49,6 +49,8 @@ int run(int argc, char** argv) {
   app.add_option("--over", over_s, "Seconds over which the requests go out");
   app.add_flag("--sequential", sequential, "One request after the other's answer");
   app.add_flag("--missions", missions, "Mission requests (of the mission's visit points), not plan requests");
+  app.add_flag("--repeat-first-visit", repeat_first_visit,
+               "With --missions: the first visit point once more under another id (what a file may not say)");
   app.add_option("--particles", particles);
   app.add_option("--iterations", iterations);
   app.add_option("--waypoints", waypoints);
@@ -100,8 +102,16 @@ int run(int argc, char** argv) {
     if (over_s > 0)
       std::this_thread::sleep_until(
           began + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(over_s * i / count)));
-    if (!(missions ? client.submit_mission(dds::mission_request_from(m, request), why) : client.submit(request, why)))
-      break;
+    msg::MissionRequest mission_request;
+    if (missions) {
+      mission_request = dds::mission_request_from(m, request);
+      if (repeat_first_visit && !mission_request.visits().empty()) {
+        msg::VisitData again = mission_request.visits().front();
+        again.id(str(again.id()) + "-again");
+        mission_request.visits().push_back(again);
+      }
+    }
+    if (!(missions ? client.submit_mission(mission_request, why) : client.submit(request, why))) break;
     sent[id] = Clock::now();
     if (first_sent_ms == 0) first_sent_ms = dds::now_ms();
     if (sequential) take(collect({id}, Clock::now() + std::chrono::seconds(static_cast<int>(wait_s))));
@@ -129,10 +139,13 @@ int run(int argc, char** argv) {
   // A second answer that comes late is a duplicate all the same: give it time to come.
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   std::map<std::string, int> codes;
-  std::set<std::string> busy_why;  // what the BUSY answers said, each once
+  std::set<std::string> busy_why, other_why;  // what the BUSY and the other refusals said, each once
   for (const auto& [id, r] : answers) {
     ++codes[dds::to_string(r.first)];
-    if (r.first == msg::BUSY) busy_why.insert(r.second);
+    if (r.first == msg::BUSY)
+      busy_why.insert(r.second);
+    else if (r.first != msg::NONE)
+      other_why.insert(r.second);
   }
   const double total_s = std::chrono::duration<double>(Clock::now() - began).count();
   const nlohmann::json out = {{"sent", sent.size()},
@@ -142,6 +155,7 @@ int run(int argc, char** argv) {
                               {"stray_or_duplicate", client.stray_results()},
                               {"codes", codes},
                               {"busy_why", busy_why},
+                              {"other_why", other_why},
                               {"send_s", send_s},
                               {"total_s", total_s},
                               {"latency_p50_s", quantile(latency_s, 0.5)},

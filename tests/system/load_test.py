@@ -221,9 +221,26 @@ def mission_flood(s):
     print(f"{floods} floods and a mission in {time.monotonic() - t0:.1f} s", flush=True)
 
 
+def mission_refused_whole(s):
+    """A mission from DDS that a mission file could not say (its first visit point twice) is refused by the
+    mission file's own rules before any leg is planned: INVALID_REQUEST naming the repeated point, no leg
+    request, the estimator serving on."""
+    from legs_test import inspection
+    mission = inspection(s, 2)
+    full_system(s, planners=1, islands=1)
+    got, code = summary(load_client(s, "--missions", "--repeat-first-visit", "--count", "1", *SMALL, "--wait", "30",
+                                    mission=mission), 60, "a mission with a point twice")
+    check(got["answered"] == 1 and got["codes"] == {"INVALID_REQUEST": 1}, f"not refused as invalid: {got}")
+    check(any("is where visit.points[0]" in why for why in got["other_why"]), f"the refusal does not say why: {got}")
+    check("request leg-" not in s.log("estimator"), "the estimator planned legs of a mission it refuses")
+    out = s.uavplan("plan", mission, "--via", "dds", *SMALL, "--out", os.path.join(s.dir, "after"), timeout=120)
+    check(out.returncode == 0, f"no mission served after the refusal: {out.returncode} {out.stderr[-1500:]}")
+    no_aborts(s)
+
+
 CASES = {"sixteen-clients": sixteen_clients, "flood": flood, "estimator-stall": estimator_stall,
          "client-stall": client_stall, "churn": churn,
-         "memory": memory, "mission-flood": mission_flood}
+         "memory": memory, "mission-flood": mission_flood, "mission-refused-whole": mission_refused_whole}
 
 
 if __name__ == "__main__":
