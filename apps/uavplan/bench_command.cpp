@@ -199,7 +199,7 @@ void plot_paths(const std::string& dir, const mission::Mission& m, const std::ve
        {std::pair{"GEPSO+options", "GEPSO+options, energy-aware"},
         std::pair{"GEPSO+options (energy-ignored)", "GEPSO+options, energy-ignored"}, std::pair{"RRT*", "RRT*"}})
     for (const Run* r : runs_of(runs, label))
-      if (r->seed == 1 && r->result.path.size() >= 2) paths.push_back({title, r->result.path, r->result.speeds});
+      if (r->seed == 1 && r->result.path.size() >= 2) paths.push_back({title, r->result.path, r->result.speeds, {}});
   for (const auto& failure : write_path_plots(dir, m, paths))
     std::fprintf(stderr, "uavplan: warning: plot %s: %s\n", failure.plot.c_str(), failure.reason.c_str());
 }

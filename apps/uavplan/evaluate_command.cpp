@@ -6,10 +6,12 @@
 
 #include "commands.hpp"
 #include "flight_report.hpp"
+#include "legs_checks.hpp"
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/cost/held_flight.hpp"
 #include "uavplan/io/autopilot_params.hpp"
 #include "uavplan/io/gcs_formats.hpp"
+#include "uavplan/io/json_reader.hpp"
 #include "uavplan/io/number_text.hpp"
 #include "uavplan/io/path_file.hpp"
 #include "uavplan/io/printable.hpp"
@@ -19,7 +21,9 @@
 #include "uavplan/mission/limits.hpp"
 #include "uavplan/mission/mission_limits.hpp"
 #include "uavplan/mission/mission_loader.hpp"
+#include "uavplan/mission/parameters.hpp"
 #include "uavplan/planning/landing_check.hpp"
+#include "uavplan/planning/mission_legs.hpp"
 
 namespace uavplan::cli {
 
@@ -52,8 +56,7 @@ struct Flight {
 // The path and the speeds it is flown at (cost-model.md 4e): a CSV's fourth
 // column, a momentum result.json's speeds_mps, a vehicle file's
 // DO_CHANGE_SPEED commands (horizontal speeds); none: the cruise speed.
-Flight read_any_path(const mission::Mission& m, const std::string& file) {
-  const std::string text = io::without_bom(mission::read_regular_file(file, mission::limits::kMaxMissionFileBytes));
+Flight read_any_path(const mission::Mission& m, const std::string& file, const std::string& text) {
   const bool paper = m.vehicle.energy.model == mission::EnergyModelKind::paper;
   if (!is_vehicle_file(text)) {
     auto p = io::parse_path_with_speeds(file, text);
@@ -117,6 +120,125 @@ void check_work(const mission::Mission& m, const std::string& file, const Path& 
                              " km (and at most 1e8 energy samples of the paper model)");
 }
 
+// The figures, problems and closest obstacle of a scored flight, every
+// failed check at its worst place named in `names`; `problems` gets them.
+nlohmann::json scored_json(const mission::Mission& m, const Path& path, const cost::CostBreakdown& b,
+                           const LegNames& names, const std::vector<double>& holds_s,
+                           std::vector<std::string>& problems) {
+  nlohmann::json j = io::breakdown_to_json(b);
+  j["battery_margin_J"] = m.vehicle.energy.e_max_j - b.energy_J;
+  for (const auto& f : check_findings(m, path, b, names, holds_s)) problems.push_back(f.check + ": " + f.where);
+  j["problems"] = problems;
+  if (const auto o = closest_obstacle(m, path, b)) {
+    j["closest_obstacle"] = {{"id", o->id},
+                             {"kind", o->building ? "building" : "tree"},
+                             {"surface_distance_m", o->surface_m},
+                             {"margin_beyond_r_plus_r_safe_m", o->margin_m},
+                             {"leg", names.leg(o->segment, path.size())}};
+  }
+  return j;
+}
+
+// One per point of `o[key]`: numbers in `range`, or booleans.
+std::vector<double> numbers_of(const nlohmann::json& o, const char* key, std::size_t points, const std::string& where,
+                               const mission::Range& range) {
+  const auto it = o.find(key);
+  if (it == o.end() || !it->is_array() || it->size() != points)
+    throw std::runtime_error(where + ": " + key + ": expected one number per waypoint (" + std::to_string(points) +
+                             ")");
+  std::vector<double> out;
+  for (const auto& v : *it) {
+    if (!v.is_number() || !range.contains(v.get<double>()))
+      throw std::runtime_error(where + ": " + key + "[" + std::to_string(out.size()) + "]: expected a number in " +
+                               io::number_text(range.lo) + " .. " + io::number_text(range.hi));
+    out.push_back(v.get<double>());
+  }
+  return out;
+}
+std::vector<bool> flags_of(const nlohmann::json& o, const char* key, std::size_t points, const std::string& where) {
+  const auto it = o.find(key);
+  if (it == o.end() || !it->is_array() || it->size() != points)
+    throw std::runtime_error(where + ": " + key + ": expected true or false per waypoint (" + std::to_string(points) +
+                             ")");
+  std::vector<bool> out;
+  for (const auto& v : *it) {
+    if (!v.is_boolean()) throw std::runtime_error(where + ": " + key + ": expected true or false per waypoint");
+    out.push_back(v.get<bool>());
+  }
+  return out;
+}
+
+// A result.json of several legs: each sortie's file as ArduCopter flies it
+// (its waypoints, at rest and holding where the file says), as `evaluate`
+// scores that sortie's mission-N.waypoints, from the mission's start to its
+// goal or back to the start.
+ExitCode evaluate_sorties(const mission::Mission& m, const EvaluateArgs& args, const nlohmann::json& result) {
+  const std::string file = io::printable(args.path);
+  const auto& sorties = result["sorties"];
+  if (!sorties.is_array() || sorties.empty() || sorties.size() > mission::limits::kMaxVisitPoints + 1)
+    throw std::runtime_error(file + ": sorties: expected the list of a plan's sorties");
+  nlohmann::json out{{"sorties", nlohmann::json::array()}};
+  std::vector<std::string> problems, warnings;
+  bool flyable = true;
+  double energy = 0, time = 0;
+  for (std::size_t k = 0; k < sorties.size(); ++k) {
+    const auto& o = sorties[k];
+    const std::string where = file + ": sorties[" + std::to_string(k) + "]";
+    if (!o.is_object() || !o.contains("waypoints_enu"))
+      throw std::runtime_error(where +
+                               ": no waypoints_enu (a result.json of an older uavplan): evaluate the "
+                               "sortie's file, mission-N.waypoints, instead");
+    // The path and its speeds read as a result.json of one leg is read.
+    nlohmann::json part{{"waypoints_enu", o["waypoints_enu"]}};
+    if (o.contains("commanded_speeds_mps")) part["speeds_mps"] = o["commanded_speeds_mps"];
+    if (o.contains("energy_model")) part["energy_model"] = o["energy_model"];
+    auto flown = io::parse_path_with_speeds(where, part.dump());
+    if (m.vehicle.energy.model == mission::EnergyModelKind::paper) flown.speeds.clear();  // the cruise speed only
+    const Path& path = flown.path;
+    const auto holds = numbers_of(o, "holds_s", path.size(), where, mission::parameter("visit.hold_s").range);
+    const auto stops = flags_of(o, "stops", path.size(), where);
+    const bool home = (path.back() - m.start).norm() <= kEndToleranceM;
+    if ((path.front() - m.start).norm() > kEndToleranceM || (!home && (path.back() - m.goal).norm() > kEndToleranceM))
+      throw std::runtime_error(where + ": a sortie flies from the mission's start " +
+                               mission::describe_position(m, m.start) + " to its goal or back to the start; this one " +
+                               "flies from " + mission::describe_position(m, path.front()) + " to " +
+                               mission::describe_position(m, path.back()));
+    check_work(m, where, path);
+    const mission::Mission flight = planning::leg_mission(m, path.front(), path.back());
+    const cost::CostModel cost(flight, args.energy_ignored ? 0.0 : m.weights.energy);
+    const auto b = cost::breakdown_with_stops(flight, cost, path, flown.speeds, stops, holds);
+    const std::string name = sortie_file(k, sorties.size(), "waypoints");
+    std::vector<std::string> found;
+    nlohmann::json j = scored_json(flight, path, b, sortie_names(m, path, flown.speeds, name), holds, found);
+    j["file"] = name;
+    const auto said = flight_warnings(flight, path, b, false);
+    j["warnings"] = said;
+    for (const auto& p : found) problems.push_back("sortie " + std::to_string(k + 1) + ": " + p);
+    for (const auto& w : said) warnings.push_back("sortie " + std::to_string(k + 1) + ": " + w);
+    flyable = flyable && b.flyable;
+    energy += b.energy_J;
+    time += b.flight_time_s;
+    out["sorties"].push_back(std::move(j));
+  }
+  out["flyable"] = flyable;
+  out["energy_J"] = energy;
+  out["flight_time_s"] = time;
+  out["problems"] = problems;
+  out["warnings"] = warnings;
+  std::printf("%s\n", out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+  for (const auto& p : problems) std::fprintf(stderr, "uavplan: not flyable: %s\n", io::printable(p).c_str());
+  return flyable ? kSuccess : kNoFeasiblePath;
+}
+
+// Whether `text` is a result.json of several legs (it lists sorties).
+std::optional<nlohmann::json> sorties_result(const std::string& file, const std::string& text) {
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos || text[first] != '{') return std::nullopt;
+  nlohmann::json j = io::parse_json(io::printable(file), text);
+  if (!j.is_object() || !j.contains("sorties") || j.contains("waypoints_enu")) return std::nullopt;
+  return j;
+}
+
 int run_evaluate(const EvaluateArgs& args) {
   return exit_code_of([&] {
     mission::Mission m = mission::load_mission_file(args.mission);
@@ -126,7 +248,10 @@ int run_evaluate(const EvaluateArgs& args) {
       io::apply_arducopter_parameters(text, args.params, m.vehicle);
       mission::validate_mission(m, args.params);
     }
-    const Flight f = read_any_path(m, args.path);
+    const std::string text =
+        io::without_bom(mission::read_regular_file(args.path, mission::limits::kMaxMissionFileBytes));
+    if (const auto sorties = sorties_result(args.path, text)) return evaluate_sorties(m, args, *sorties);
+    const Flight f = read_any_path(m, args.path, text);
     const Path& path = f.flown.path;
     check_ends(m, args.path, f);
     check_work(m, args.path, path);
@@ -134,18 +259,9 @@ int run_evaluate(const EvaluateArgs& args) {
     const auto b = f.vehicle
                        ? cost::breakdown_with_stops(m, cost, path, f.flown.speeds, f.vehicle->stop, f.vehicle->hold_s)
                        : cost.breakdown(path, f.flown.speeds);
-    nlohmann::json j = io::breakdown_to_json(b);
-    j["battery_margin_J"] = m.vehicle.energy.e_max_j - b.energy_J;
-    const auto problems = flyability_problems(m, path, b);
-    j["problems"] = problems;
+    std::vector<std::string> problems;
+    nlohmann::json j = scored_json(m, path, b, LegNames{}, {}, problems);
     auto warnings = flight_warnings(m, path, b, false);  // a path given: no margin was planned
-    if (const auto o = closest_obstacle(m, path, b)) {
-      j["closest_obstacle"] = {{"id", o->id},
-                               {"kind", o->building ? "building" : "tree"},
-                               {"surface_distance_m", o->surface_m},
-                               {"margin_beyond_r_plus_r_safe_m", o->margin_m},
-                               {"leg", LegNames{}.leg(o->segment, path.size())}};
-    }
     if (f.vehicle) {
       // What was read, so that a reader can see what was scored.
       double held = 0;

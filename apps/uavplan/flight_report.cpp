@@ -27,11 +27,11 @@ std::string format(const char* fmt, double v) {
 }  // namespace
 
 std::string LegNames::leg(std::size_t segment, std::size_t points) const {
-  const std::string from = io::waypoint_name(segment, points), to = io::waypoint_name(segment + 1, points);
+  const std::size_t at = first + segment, named = file_points > 0 ? file_points : points;
+  const std::string from = io::waypoint_name(at, named), to = io::waypoint_name(at + 1, named);
   std::string text = "the leg " + from + " -> " + to;
-  if (segment + 1 < items.size())
-    text += " (items " + std::to_string(items[segment]) + " -> " + std::to_string(items[segment + 1]) +
-            " of mission.waypoints)";
+  if (at + 1 < items.size())
+    text += " (items " + std::to_string(items[at]) + " -> " + std::to_string(items[at + 1]) + " of " + file + ")";
   return text;
 }
 
@@ -52,8 +52,9 @@ struct Track {
     return flown ? flown->track_segment[std::min(i, flown->track_segment.size() - 1)] : i;
   }
 };
-Track track_of(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c) {
-  return {cost::CostModel(m).flown(path, c.speeds_mps), &path};
+Track track_of(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c,
+               const std::vector<double>& holds_s = {}) {
+  return {cost::CostModel(m).flown(path, c.speeds_mps, holds_s), &path};
 }
 
 std::optional<ClosestObstacle> closest_on(const mission::Mission& m, const Track& t) {
@@ -94,10 +95,10 @@ std::string clearance_text(const mission::Mission& m, const ClosestObstacle& o, 
 }
 
 std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c,
-                                         const LegNames& names) {
+                                         const LegNames& names, const std::vector<double>& holds_s) {
   std::vector<CheckFinding> out;
   if (c.flyable) return out;
-  const Track t = track_of(m, path, c);
+  const Track t = track_of(m, path, c, holds_s);
   const auto& flown = t.flown;
   const Path& track = t.points();
   const auto segment_of = [&](std::size_t i) { return t.segment_of(i); };

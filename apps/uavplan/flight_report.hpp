@@ -20,9 +20,14 @@ struct CheckFinding {
 
 /// How the legs of a path are named: "the leg W2 -> W3", and for a plan's
 /// vehicle file the item numbers the GCS lists ("items 4 -> 6 of
-/// mission.waypoints"); never the cost model's segment index.
+/// mission.waypoints"); never the cost model's segment index. A path that
+/// is part of a longer file (a leg of a sortie) is named as that file's
+/// waypoints and items: its point 0 is the file's point `first`.
 struct LegNames {
-  std::vector<int> items;  ///< per path point, its mission.waypoints item; empty: no vehicle file
+  std::vector<int> items;  ///< per point of the file's path, its item; empty: no vehicle file
+  std::string file = "mission.waypoints";
+  std::size_t first = 0;        ///< the path's first point in the file's path
+  std::size_t file_points = 0;  ///< points of the file's path; 0: the path's own
   [[nodiscard]] std::string leg(std::size_t segment, std::size_t points) const;
 };
 /// A plan's names: the items of the vehicle file it writes (geodetic missions).
@@ -47,8 +52,10 @@ std::string clearance_text(const mission::Mission& m, const ClosestObstacle& o, 
                            std::size_t points);
 
 /// One finding per failed check, its worst place. Empty when flyable.
+/// `holds_s` (one per point, or empty): where the flight hovers, as the
+/// breakdown `c` was taken (a sortie's visit points).
 std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c,
-                                         const LegNames& names = {});
+                                         const LegNames& names = {}, const std::vector<double>& holds_s = {});
 
 /// The findings as lines: "within_band: on the leg W2 -> W3 at (...) is 6.00 m above z_max ...".
 std::vector<std::string> flyability_problems(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c,

@@ -3,11 +3,13 @@
 // vehicle files (.waypoints, .plan), KML and GeoJSON; mission.param; the
 // plots with every sortie and report.html; and the summary.
 #include <cstdio>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "flight_report.hpp"
+#include "legs_checks.hpp"
 #include "legs_report.hpp"
 #include "output_stage.hpp"
 #include "plan_parts.hpp"
@@ -24,24 +26,10 @@ namespace uavplan::cli {
 
 namespace {
 
-// A leg's failed checks (each at its worst place) and its warnings, as the
-// summary of a mission of one leg says them: checked in the leg's own
-// mission, so its waypoints are named as they are in its file.
-struct LegFindings {
-  std::vector<std::string> problems, warnings;
-};
-LegFindings leg_findings(const mission::Mission& m, const planning::MissionPlan& plan, std::size_t i) {
-  const auto nodes = planning::tour_nodes(m);
-  const auto& leg = plan.legs[i];
-  const mission::Mission lm = planning::leg_mission(m, nodes[leg.from], nodes[leg.to]);
-  const Path& path = leg.result.path;
-  const cost::CostBreakdown& c = leg.result.cost;
-  return {flyability_problems(lm, path, c, plan_leg_names(lm, path, c)),
-          flight_warnings(lm, path, c, planned_with_margin(lm, leg.result))};
-}
-
-std::string sortie_file(std::size_t k, std::size_t sorties, const char* ext) {
-  return sorties == 1 ? std::string("mission.") + ext : "mission-" + std::to_string(k + 1) + "." + ext;
+std::vector<std::string> lines(const std::vector<CheckFinding>& findings) {
+  std::vector<std::string> out;
+  for (const auto& f : findings) out.push_back(f.check + ": " + f.where);
+  return out;
 }
 
 nlohmann::json plan_to_json(const mission::Mission& m, const planning::MissionPlan& plan) {
@@ -64,11 +52,11 @@ nlohmann::json plan_to_json(const mission::Mission& m, const planning::MissionPl
   j["legs"] = nlohmann::json::array();
   const auto nodes = planning::tour_nodes(m);
   for (std::size_t s = 0; s < plan.sorties.size(); ++s)
-    for (const std::size_t i : plan.sorties[s].legs) {
-      const auto& leg = plan.legs[i];
-      const LegFindings found = leg_findings(m, plan, i);
+    for (std::size_t k = 0; k < plan.sorties[s].legs.size(); ++k) {
+      const auto& leg = plan.legs[plan.sorties[s].legs[k]];
+      const LegFindings found = leg_findings(m, plan, s, k);
       nlohmann::json l = io::plan_result_to_json(planning::leg_mission(m, nodes[leg.from], nodes[leg.to]), leg.result,
-                                                 found.warnings, found.problems);
+                                                 found.warnings, lines(found.problems));
       l["from"] = planning::node_name(m, leg.from);
       l["to"] = planning::node_name(m, leg.to);
       l["sortie"] = s + 1;
@@ -78,7 +66,16 @@ nlohmann::json plan_to_json(const mission::Mission& m, const planning::MissionPl
   for (std::size_t s = 0; s < plan.sorties.size(); ++s) {
     const auto& sortie = plan.sorties[s];
     nlohmann::json o = io::breakdown_to_json(sortie.flight);
-    o["file"] = sortie_file(s, plan.sorties.size(), "waypoints");
+    const std::string file = sortie_file(s, plan.sorties.size(), "waypoints");
+    o["file"] = file;
+    o["problems"] = lines(sortie_findings(m, sortie, sortie_names(m, sortie.path, sortie.speeds, file)));
+    // What the file flies, for `evaluate` of this result.json: its
+    // waypoints, and where the vehicle is at rest and holds.
+    o["waypoints_enu"] = nlohmann::json::array();
+    for (const Vec3& p : sortie.path) o["waypoints_enu"].push_back({p.x(), p.y(), p.z()});
+    o["commanded_speeds_mps"] = sortie.speeds;
+    o["holds_s"] = sortie.holds_s;
+    o["stops"] = sortie.stops;
     o["returns_to_start"] = sortie.returns_to_start;
     o["visit_miss_m"] = sortie.visit_miss_m;
     o["battery_left_J"] = m.vehicle.energy.e_max_j - sortie.flight.energy_J;
@@ -123,40 +120,6 @@ void print_plan(const mission::Mission& m, const planning::MissionPlan& plan, co
                             : " (no vehicle file: an ENU mission without area.origin)");
 }
 
-// Why the mission is not flyable, each as the terminal says it.
-std::vector<std::string> problems_of(const mission::Mission& m, const planning::MissionPlan& plan) {
-  std::vector<std::string> out;
-  char line[300];
-  for (std::size_t i = 0; i < plan.legs.size(); ++i)
-    if (!plan.legs[i].result.cost.flyable) {
-      std::snprintf(line, sizeof line, "leg %zu (%s -> %s)", i + 1,
-                    io::printable(planning::node_name(m, plan.legs[i].from)).c_str(),
-                    io::printable(planning::node_name(m, plan.legs[i].to)).c_str());
-      const auto found = leg_findings(m, plan, i).problems;
-      if (found.empty()) out.emplace_back(line);
-      for (const auto& f : found) out.push_back(std::string(line) + ": " + f);
-    }
-  for (std::size_t s = 0; s < plan.sorties.size(); ++s) {
-    const auto& sortie = plan.sorties[s];
-    if (!sortie.flight.flyable) {
-      std::snprintf(line, sizeof line, "sortie %zu: not flyable as flown", s + 1);
-      out.emplace_back(line);
-    }
-    if (!sortie.flight.within_battery) {
-      std::snprintf(line, sizeof line, "sortie %zu needs %.0f J, over the battery's reserve%s", s + 1,
-                    sortie.flight.energy_J,
-                    m.sorties == mission::Sorties::automatic ? "" : " (sorties: auto splits it)");
-      out.emplace_back(line);
-    }
-    for (const double miss : sortie.visit_miss_m)
-      if (miss > 0.5) {
-        std::snprintf(line, sizeof line, "sortie %zu passes a visit point %.2f m off", s + 1, miss);
-        out.emplace_back(line);
-      }
-  }
-  return out;
-}
-
 // A sortie's GeoJSON layer under its own name: mission-path.geojson is
 // mission-2-path.geojson for the second of several.
 std::string sortie_layer(const std::string& name, std::size_t k, std::size_t sorties) {
@@ -187,32 +150,60 @@ std::vector<std::string> write_sortie_files(OutputStage& stage, const mission::M
   return vehicle_files;
 }
 
+// --json: the run, result.json's figures (every leg's and sortie's checks),
+// the problems and warnings, one object.
+nlohmann::json legs_outcome_json(const PlanArgs& args, const mission::Mission& m, const planning::MissionPlan& plan,
+                                 const RunIdentity& id, const std::vector<std::string>& vehicle_files,
+                                 const std::set<std::string>& files, const std::vector<PlotFailure>& plot_failures,
+                                 const std::vector<MissionProblem>& problems) {
+  nlohmann::json j = run_json(args, m, id, files, plot_failures);
+  j.update(plan_to_json(m, plan));
+  j["algorithm"] = m.planner.algorithm;
+  j["seed"] = m.planner.seed;
+  j["energy_ignored"] = args.energy_ignored;
+  j["vehicle_files"] = vehicle_files;
+  nlohmann::json listed = nlohmann::json::array();
+  for (const auto& p : problems)
+    listed.push_back({{"check", p.check},
+                      {"where", p.where},
+                      {"sortie", p.sortie},
+                      {"leg", p.leg ? nlohmann::json(*p.leg) : nlohmann::json(nullptr)},
+                      {"text", p.text()}});
+  j["problems"] = listed;
+  j["warnings"] = mission_warnings(m, plan);
+  return j;
+}
+
 }  // namespace
 
 int write_legs_outputs(const PlanArgs& args, const mission::Mission& m, const planning::MissionPlan& plan,
                        const RunIdentity& id) {
   const bool vehicle_files = plan.flyable && m.geo.has_value();
-  const auto problems = problems_of(m, plan);
+  const auto problems = mission_problems(m, plan);
+  std::vector<std::string> problem_lines;
+  for (const auto& p : problems) problem_lines.push_back(p.text());
   std::vector<PlotFailure> plot_failures;
+  std::vector<std::string> written;
+  std::set<std::string> files;
   try {
     OutputStage stage(args.out);
     stage.protect(run_inputs(args, m));
     stage.write("result.json",
                 plan_to_json(m, plan).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-    std::vector<std::string> written;
     if (vehicle_files) written = write_sortie_files(stage, m, plan);
     std::vector<PlottedPath> plotted;
     for (std::size_t s = 0; s < plan.sorties.size(); ++s)
-      plotted.push_back({"sortie " + std::to_string(s + 1), plan.sorties[s].path, plan.sorties[s].speeds});
+      plotted.push_back(
+          {"sortie " + std::to_string(s + 1), plan.sorties[s].path, plan.sorties[s].speeds, plan.sorties[s].holds_s});
     if (!plotted.empty()) plot_failures = write_path_plots(stage.dir(), m, plotted);
-    auto files = stage.names();
+    files = stage.names();
     files.insert("report.html");
     stage.write("report.html", render_legs_report_html({m,
                                                         plan,
                                                         id,
                                                         args.energy_ignored,
                                                         written,
-                                                        problems,
+                                                        problem_lines,
                                                         {files.begin(), files.end()},
                                                         plot_failures,
                                                         stage.dir()}));
@@ -222,20 +213,21 @@ int write_legs_outputs(const PlanArgs& args, const mission::Mission& m, const pl
     std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
     return kBadInput;
   }
-  print_plan(m, plan, args.out, vehicle_files);
-  for (std::size_t i = 0; i < plan.legs.size(); ++i)
-    for (const auto& w : leg_findings(m, plan, i).warnings)
-      std::printf("warning     leg %zu (%s -> %s): %s\n", i + 1,
-                  io::printable(planning::node_name(m, plan.legs[i].from)).c_str(),
-                  io::printable(planning::node_name(m, plan.legs[i].to)).c_str(), w.c_str());
   for (const auto& f : plot_failures)
     std::fprintf(stderr, "uavplan: no plot %s: %s\n", f.plot.c_str(), f.reason.c_str());
+  int code = plot_failures.empty() ? kSuccess : kSystemError;
   if (!plan.flyable) {
-    for (const auto& p : problems) std::fprintf(stderr, "uavplan: not flyable: %s\n", p.c_str());
+    for (const auto& p : problem_lines) std::fprintf(stderr, "uavplan: not flyable: %s\n", p.c_str());
     std::fprintf(stderr, "uavplan: no vehicle file written\n");
-    return kNoFeasiblePath;
+    code = kNoFeasiblePath;
   }
-  return plot_failures.empty() ? kSuccess : kSystemError;
+  if (args.json) {
+    print_json_outcome(legs_outcome_json(args, m, plan, id, written, files, plot_failures, problems), code);
+  } else {
+    print_plan(m, plan, args.out, vehicle_files);
+    for (const auto& w : mission_warnings(m, plan)) std::printf("warning     %s\n", w.c_str());
+  }
+  return code;
 }
 
 }  // namespace uavplan::cli

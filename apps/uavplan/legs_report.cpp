@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "legs_checks.hpp"
 #include "report.hpp"
 #include "uavplan/io/gcs_formats.hpp"
 #include "uavplan/io/printable.hpp"
@@ -124,6 +125,27 @@ std::string legs_html(const LegsReportInputs& in) {
   return h.str();
 }
 
+// Each sortie's file as the single-leg report shows a plan's: its flight
+// checks, as flown with the holds, and its waypoints with the altitude
+// relative to home that the GCS shows.
+std::string sortie_sections(const LegsReportInputs& in) {
+  std::ostringstream h;
+  const std::size_t count = in.plan.sorties.size();
+  for (std::size_t s = 0; s < count; ++s) {
+    const auto& sortie = in.plan.sorties[s];
+    const std::string file = sortie_file(s, count, "waypoints");
+    const std::string stem = file.substr(0, file.rfind('.'));
+    const mission::Mission flight = sortie_mission(in.mission, sortie);
+    const auto findings =
+        sortie_findings(in.mission, sortie, sortie_names(in.mission, sortie.path, sortie.speeds, file));
+    h << "<h2>Sortie " << s + 1 << ": " << xml_escape(file) << (s < in.vehicle_files.size() ? "" : " (not written)")
+      << "</h2>\n<h3>Flight checks</h3>\n"
+      << checks_table_html(flight, sortie.flight, findings) << "<h3>Waypoints</h3>\n"
+      << waypoint_table_html(flight, sortie.path, sortie.speeds, stem, sortie.holds_s);
+  }
+  return h.str();
+}
+
 std::string plots_html(const LegsReportInputs& in) {
   static const std::pair<const char*, const char*> plots[] = {
       {"top-view",
@@ -175,10 +197,9 @@ std::string render_legs_report_html(const LegsReportInputs& in) {
   h << "<h2>Order</h2>\n" << order_html(in);
   h << "<h2>Sorties</h2>\n" << sorties_html(in);
   h << "<h2>Legs</h2>\n" << legs_html(in);
+  h << sortie_sections(in);
   h << "<h2>Plots</h2>\n" << plots_html(in);
-  h << "<h2>Files</h2>\n<ul>\n";
-  for (const auto& f : in.files) h << "<li><a href=\"" << xml_escape(f) << "\">" << xml_escape(f) << "</a></li>\n";
-  h << "</ul>\n";
+  h << "<h2>Files</h2>\n" << files_table_html(in.files);
   h << "<h2>Sign-off</h2>\n<p>Checked on the flight "
     << (m.vehicle.autopilot == mission::Autopilot::arducopter
             ? "ArduCopter 4.x makes of each sortie's file (mission.param: the parameters the vehicle must have)"

@@ -300,16 +300,8 @@ nlohmann::json outcome_json(const PlanArgs& args, const mission::Mission& m, con
                             const std::vector<PlotFailure>& plot_failures,
                             const std::optional<planning::Comparison>& comparison,
                             const std::vector<std::string>& warnings) {
-  nlohmann::json j;
-  j["uavplan"] = id.version;
-  j["mission"] = m.name;
-  j["mission_file"] = io::printable(id.mission_file);  // paths need not be UTF-8: escaped, as on the terminal
-  j["mission_sha256"] = id.mission_sha256;
-  j["planned_by"] = id.planned_by;
-  j["out"] = io::printable(args.out);
-  j["preset"] = m.planner.preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(m.planner.preset);
+  nlohmann::json j = run_json(args, m, id, files, plot_failures);
   j["algorithm"] = result.algorithm;
-  j["params"] = m.planner.params;
   j["seed"] = result.seed;
   j["energy_ignored"] = result.energy_ignored;
   j["cost"] = io::breakdown_to_json(result.cost);
@@ -320,15 +312,36 @@ nlohmann::json outcome_json(const PlanArgs& args, const mission::Mission& m, con
   j["warnings"] = warnings;
   j["merged_waypoints"] = merged;
   j["vehicle_file"] = vehicle_file ? nlohmann::json(*vehicle_file) : nlohmann::json(nullptr);
-  j["files"] = files;
-  nlohmann::json failed = nlohmann::json::array();
-  for (const auto& f : plot_failures) failed.push_back({{"plot", f.plot}, {"reason", f.reason}});
-  j["plots_failed"] = failed;
   if (comparison) j["comparison"] = planning::comparison_to_json(m, *comparison);
   return j;
 }
 
 }  // namespace
+
+nlohmann::json run_json(const PlanArgs& args, const mission::Mission& m, const RunIdentity& id,
+                        const std::set<std::string>& files, const std::vector<PlotFailure>& plot_failures) {
+  nlohmann::json j;
+  j["uavplan"] = id.version;
+  j["mission"] = m.name;
+  j["mission_file"] = io::printable(id.mission_file);  // paths need not be UTF-8: escaped, as on the terminal
+  j["mission_sha256"] = id.mission_sha256;
+  j["planned_by"] = id.planned_by;
+  j["out"] = io::printable(args.out);
+  j["preset"] = m.planner.preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(m.planner.preset);
+  j["params"] = m.planner.params;
+  j["files"] = files;
+  nlohmann::json failed = nlohmann::json::array();
+  for (const auto& f : plot_failures) failed.push_back({{"plot", f.plot}, {"reason", f.reason}});
+  j["plots_failed"] = failed;
+  return j;
+}
+
+void print_json_outcome(nlohmann::json j, int code) {
+  j["exit_code"] = code;
+  j["outputs_written"] = true;
+  std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
+  g_json_printed = true;
+}
 
 // Writes result.json, the vehicle file (only for a flyable path, unless
 // --force-unsafe), the GCS and GIS formats (flyable only), comparison.json,
@@ -389,12 +402,14 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
               "\n");
     const std::string plan_label =
         result.algorithm.empty() ? "planned path" : "planned path (" + result.algorithm + ")";
-    std::vector<PlottedPath> plotted{{plan_label, result.path, result.speeds}};
+    std::vector<PlottedPath> plotted{{plan_label, result.path, result.speeds, {}}};
     if (comparison && comparison->energy_ignored)
-      plotted.push_back({"energy-ignored", comparison->energy_ignored->path, comparison->energy_ignored->speeds});
+      plotted.push_back({"energy-ignored", comparison->energy_ignored->path, comparison->energy_ignored->speeds, {}});
     if (comparison)  // a legend entry alone where RRT* found no path
       plotted.push_back({planning::baseline_found(*comparison) ? "rrtstar (same wall time)" : "rrtstar: no path",
-                         comparison->rrtstar().path, comparison->rrtstar().speeds});
+                         comparison->rrtstar().path,
+                         comparison->rrtstar().speeds,
+                         {}});
     plot_failures = write_path_plots(stage.dir(), m, plotted);
     files = stage.names();
     files.insert("report.html");
@@ -431,12 +446,9 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
   if (code == kSuccess && comparison_failed != kSuccess) code = comparison_failed;
   if (code == kSuccess && !plot_failures.empty()) code = kSystemError;
   if (args.json) {
-    auto j =
-        outcome_json(args, m, result, id, vehicle_file, merged, findings, files, plot_failures, comparison, warnings);
-    j["exit_code"] = code;
-    j["outputs_written"] = true;
-    std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
-    g_json_printed = true;
+    print_json_outcome(
+        outcome_json(args, m, result, id, vehicle_file, merged, findings, files, plot_failures, comparison, warnings),
+        code);
   } else {
     print_outcome(args, m, result, vehicle_file, merged, problems, comparison, plot_failures, warnings, clearance);
   }

@@ -11,7 +11,10 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "planning_client.hpp"
+#include "plots.hpp"
 #include "run_identity.hpp"
 #include "uavplan/mission/mission.hpp"
 #include "uavplan/planning/comparison.hpp"
@@ -54,6 +57,13 @@ extern bool g_outputs_committed;
 /// in --out aside (output_stage.hpp retire_outputs), so that no vehicle file
 /// of another plan stands beside this failure (issue 28).
 int with_json_summary(const PlanArgs& args, int code);
+
+/// --json: what every summary object says of the run (who planned what
+/// from which file, the files written, the plots that failed), and the
+/// object printed as the one line of stdout, with the exit code.
+nlohmann::json run_json(const PlanArgs& args, const mission::Mission& m, const RunIdentity& id,
+                        const std::set<std::string>& files, const std::vector<PlotFailure>& plot_failures);
+void print_json_outcome(nlohmann::json j, int code);
 
 /// The files `plan` and `optimum` own in their out folder.
 const std::set<std::string>& owned_outputs();

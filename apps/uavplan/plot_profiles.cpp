@@ -196,6 +196,39 @@ Script altitude(const std::string& dir, const mission::Mission& m, const std::ve
   return {s.str(), {1000, 520}};
 }
 
+// The power and the battery used over the flight every figure is of: as
+// ArduCopter flies the file (cost-model.md 4f), holds included, by default;
+// else the profile of 4c (at each phase's end) or the paper model's (at each
+// waypoint). The plot drew 4c's for every flight: a sortie's ended near 81 s
+// and 43 % where its row said 126.3 s and 68.8 % (the holds, the stops).
+namespace {
+
+struct DrawnFlight {
+  std::vector<std::pair<double, double>> power, battery;  // (t, W), (t, J so far)
+};
+DrawnFlight drawn_flight(const mission::Mission& m, const cost::EnergyModel& energy, const PlottedPath& p) {
+  DrawnFlight d;
+  const auto flown = cost::CostModel(m).flown(p.path, p.speeds, p.holds_s);
+  if (!flown || flown->power_t.size() < 2) {
+    d.power = energy.power_profile(p.path, p.speeds, kMaxPlotPoints);
+    d.battery = energy.battery_profile(p.path, p.speeds, kMaxPlotPoints);
+    return d;
+  }
+  const auto& t = flown->power_t;
+  const auto& w = flown->power_w;
+  const std::size_t stride = std::max<std::size_t>(1, t.size() / kMaxPlotPoints);
+  double used = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (i > 0) used += 0.5 * (w[i] + w[i - 1]) * (t[i] - t[i - 1]);
+    if (i % stride != 0 && i + 1 != t.size()) continue;
+    d.power.emplace_back(t[i], w[i]);
+    d.battery.emplace_back(t[i], used);
+  }
+  return d;
+}
+
+}  // namespace
+
 Script power(const std::string& dir, const mission::Mission& m, const std::vector<PlottedPath>& paths) {
   const cost::EnergyModel energy(m.vehicle, m.wind);
   std::vector<double> watts;
@@ -212,15 +245,15 @@ Script power(const std::string& dir, const mission::Mission& m, const std::vecto
     std::ostringstream power, battery;
     battery << "0 0\n";
     std::pair<double, double> peak{0, -1};
-    for (const auto& [t, w] : energy.power_profile(path, paths[i].speeds, kMaxPlotPoints)) {
+    const auto drawn = drawn_flight(m, energy, paths[i]);
+    for (const auto& [t, w] : drawn.power) {
       power << num(t) << " " << num(w) << "\n";
       watts.push_back(w);
       if (w > peak.second) peak = {t, w};
       t_end = std::max(t_end, t);
     }
     peaks.push_back(peak);
-    // The battery used so far, at each phase's end (momentum) or waypoint (paper).
-    for (const auto& [t, joules] : energy.battery_profile(path, paths[i].speeds, kMaxPlotPoints)) {
+    for (const auto& [t, joules] : drawn.battery) {
       const double percent = 100 * joules / energy.e_max_j();
       battery << num(t) << " " << num(percent) << "\n";
       battery_top = std::max(battery_top, percent);
@@ -255,7 +288,8 @@ Script power(const std::string& dir, const mission::Mission& m, const std::vecto
   }
   if (!paths.empty()) {
     std::vector<double> at;
-    for (const auto& row : waypoint_table(m, paths.front().path, paths.front().speeds)) at.push_back(row.time_s);
+    for (const auto& row : waypoint_table(m, paths.front().path, paths.front().speeds, paths.front().holds_s))
+      at.push_back(row.time_s);
     extra << waypoint_axis(std::max(t_end, at.back()), at);
   }
   std::ostringstream s;

@@ -14,8 +14,9 @@ namespace uavplan::cli {
 
 struct PlottedPath {
   std::string label;
-  Path path;                   ///< fewer than 2 points: a key entry alone (a planner that found no path)
-  std::vector<double> speeds;  ///< per segment; empty: the cruise speed
+  Path path;                    ///< fewer than 2 points: a key entry alone (a planner that found no path)
+  std::vector<double> speeds;   ///< per segment; empty: the cruise speed
+  std::vector<double> holds_s;  ///< per point: seconds hovered there (a sortie's visit points); empty: none
 };
 
 /// A plot that could not be drawn, and why.

@@ -128,11 +128,12 @@ std::string cost_table(const ReportInputs& in) {
   return h.str();
 }
 
-std::string checks_table(const ReportInputs& in) {
-  const auto& m = in.mission;
-  const auto& c = in.result.cost;
+}  // namespace
+
+std::string checks_table_html(const mission::Mission& m, const cost::CostBreakdown& c,
+                              const std::vector<CheckFinding>& findings) {
   std::map<std::string, std::string> worst;
-  for (const auto& f : in.findings) worst[f.check] += (worst[f.check].empty() ? "" : "; ") + f.where;
+  for (const auto& f : findings) worst[f.check] += (worst[f.check].empty() ? "" : "; ") + f.where;
   const auto check = [&](const char* name, bool ok, const std::string& meaning) {
     std::string w = worst.count(name) ? xml_escape(worst[name]) : ok ? "" : "(see the problems below)";
     return std::string("<tr><td>") + name + "</td><td class=\"" + (ok ? "ok\">&#10004; yes" : "bad\">&#10008; NO") +
@@ -164,9 +165,9 @@ std::string checks_table(const ReportInputs& in) {
 
 // One row per waypoint: where, the three altitudes, and the leg to it at
 // its speed.
-std::string waypoint_table_html(const ReportInputs& in) {
-  const auto& m = in.mission;
-  const auto rows = waypoint_table(m, in.result.path, in.result.speeds);
+std::string waypoint_table_html(const mission::Mission& m, const Path& path, const std::vector<double>& speeds,
+                                const std::string& stem, const std::vector<double>& holds_s) {
+  const auto rows = waypoint_table(m, path, speeds, holds_s);
   std::ostringstream h;
   h << "<table class=\"wp\">\n<tr><th>#</th>"
     << (m.geo ? "<th>lat</th><th>lon</th><th>AMSL (m)</th>" : "<th>x (m)</th><th>y (m)</th><th>z (m)</th>")
@@ -192,10 +193,14 @@ std::string waypoint_table_html(const ReportInputs& in) {
       << "</td></tr>\n";
   }
   h << "</table>\n<p class=\"note\">AGL: above the terrain under the waypoint. rel. home: above the ground at the "
-       "start, as mission.waypoints and mission.plan give it (frame 3). Between waypoints the vehicle flies the "
-       "straight segment the flight checks sampled.</p>\n";
+       "start, as "
+    << xml_escape(stem) << ".waypoints and " << xml_escape(stem)
+    << ".plan give it (frame 3). Between waypoints the vehicle flies the straight segment the flight checks "
+       "sampled.</p>\n";
   return h.str();
 }
+
+namespace {
 
 // The speeds flown and, in wind, the wind; for a plan at one fixed speed
 // what the best speed would save.
@@ -246,7 +251,9 @@ std::string plots_html(const ReportInputs& in) {
   return h.str();
 }
 
-std::string files_html(const ReportInputs& in) {
+// What opens `f`: a file of one plan by its name, a sortie's
+// (mission-2.plan) as the plan's file of its kind.
+std::string file_use(const std::string& f) {
   static const std::map<std::string, std::string> what{
       {"result.json", "every figure of this page, machine-readable"},
       {"mission.waypoints", "ArduPilot Mission Planner: Plan &rsaquo; Load WP File"},
@@ -258,10 +265,25 @@ std::string files_html(const ReportInputs& in) {
        "&rsaquo; Load from file; QGroundControl: Parameters &rsaquo; Tools &rsaquo; Load from file"},
       {"comparison.json", "the plan, its energy-ignored twin and RRT* side by side"},
       {"report.html", "this page"}};
+  if (what.count(f)) return what.at(f);
+  const std::string prefix = "mission-";
+  const auto dot = f.find('.');
+  if (f.rfind(prefix, 0) == 0 && dot != std::string::npos && dot > prefix.size() &&
+      f.find_first_not_of("0123456789", prefix.size()) == dot) {
+    const auto kind = what.find("mission" + f.substr(dot));
+    if (kind != what.end() && kind->first != "mission.param")
+      return kind->second + " (sortie " + f.substr(prefix.size(), dot - prefix.size()) + ")";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string files_table_html(const std::vector<std::string>& files) {
   std::ostringstream h;
   h << "<table>\n<tr><th>file</th><th>open it with</th></tr>\n";
-  for (const auto& f : in.files) {
-    std::string use = what.count(f) ? what.at(f) : "";
+  for (const auto& f : files) {
+    std::string use = file_use(f);
     if (use.empty() && f.size() > 8 && f.compare(f.size() - 8, 8, ".geojson") == 0) use = "QGIS, ogr2ogr: one layer";
     if (use.empty() &&
         (f.size() > 4 && (f.compare(f.size() - 4, 4, ".png") == 0 || f.compare(f.size() - 4, 4, ".svg") == 0)))
@@ -271,8 +293,6 @@ std::string files_html(const ReportInputs& in) {
   h << "</table>\n";
   return h.str();
 }
-
-}  // namespace
 
 const char* const kReportStyle =
     "body{font-family:'DejaVu Sans',Arial,sans-serif;margin:2em auto;max-width:1060px;color:#222;padding:0 1em;"
@@ -342,11 +362,11 @@ std::string render_report_html(const ReportInputs& in) {
     << row("min clearance", fixed(c.min_clearance_m, "%.2f m") + " beyond r + r_safe" +
                                 (in.clearance ? "; closest " + xml_escape(*in.clearance) : std::string()))
     << "</table>\n";
-  h << "<h2>Flight checks</h2>\n" << checks_table(in);
-  h << "<h2>Waypoints</h2>\n" << waypoint_table_html(in);
+  h << "<h2>Flight checks</h2>\n" << checks_table_html(m, c, in.findings);
+  h << "<h2>Waypoints</h2>\n" << waypoint_table_html(m, in.result.path, in.result.speeds, "mission");
   if (in.comparison) h << comparison_html(m, *in.comparison);
   h << "<h2>Plots</h2>\n" << plots_html(in);
-  h << "<h2>Files</h2>\n" << files_html(in);
+  h << "<h2>Files</h2>\n" << files_table_html(in.files);
   // What the planner minimised: for whoever tunes it, not what is flown.
   h << "<details><summary><b>Cost (J_total and every term)</b>: what the planner minimised</summary>\n"
     << cost_table(in) << "</details>\n";

@@ -40,6 +40,17 @@ std::string render_report_html(const ReportInputs& in);
 std::string report_fixed(double v, const char* fmt);
 std::string report_row(const std::string& name, const std::string& value);
 
+/// The sections a report of several sorties shares with a plan's: the
+/// flight checks of breakdown `c` with each failed one's worst place; the
+/// waypoints of `path` with their three altitudes (`stem`: the vehicle
+/// files' name, "mission" or "mission-2"; `holds_s`: the seconds hovered at
+/// each point); the files, each with what opens it.
+std::string checks_table_html(const mission::Mission& m, const cost::CostBreakdown& c,
+                              const std::vector<CheckFinding>& findings);
+std::string waypoint_table_html(const mission::Mission& m, const Path& path, const std::vector<double>& speeds,
+                                const std::string& stem, const std::vector<double>& holds_s = {});
+std::string files_table_html(const std::vector<std::string>& files);
+
 /// The reports' one style sheet (A4 print included).
 extern const char* const kReportStyle;
 /// `file`'s <svg> element, for inlining; empty when unreadable or scripted.

@@ -5,14 +5,14 @@
 
 namespace uavplan::cli {
 
-std::vector<WaypointRow> waypoint_table(const mission::Mission& m, const Path& path,
-                                        const std::vector<double>& speeds) {
+std::vector<WaypointRow> waypoint_table(const mission::Mission& m, const Path& path, const std::vector<double>& speeds,
+                                        const std::vector<double>& holds_s) {
   std::vector<WaypointRow> rows;
   if (path.size() < 2) return rows;
   // The times of the flight every other figure is of (ArduCopter's, by
   // default): the table summed 4c's trapezoid legs, 20.8 s against the
   // terminal's 22.4 s (issue 31, a newcomer's read).
-  const auto flight = cost::CostModel(m).breakdown(path, speeds);
+  const auto flight = cost::CostModel(m).breakdown(path, speeds, holds_s);
   const auto& terrain = m.world.terrain;
   const double home_ground = terrain.height_at(path.front().x(), path.front().y());
   for (std::size_t i = 0; i < path.size(); ++i) {

@@ -27,7 +27,10 @@ struct WaypointRow {
 /// gives them; empty: the cruise speed): each leg's speed after the climb
 /// and descent caps, and its time from the flight profile (cost-model.md 4c;
 /// length / speed under the paper model).
+/// `holds_s` (one per point, or empty): the seconds hovered at each point
+/// (a sortie's visit points), in the times that follow it.
 std::vector<WaypointRow> waypoint_table(const mission::Mission& mission, const Path& path,
-                                        const std::vector<double>& speeds = {});
+                                        const std::vector<double>& speeds = {},
+                                        const std::vector<double>& holds_s = {});
 
 }  // namespace uavplan::cli

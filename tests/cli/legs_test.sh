@@ -205,6 +205,114 @@ PY
   rows=$(sed -n '/<h2>Sorties/,/<h2>Legs/p' geo/report.html | grep -c '<tr><td class="num">')
   [ "$rows" -eq "$n" ] || fail "report.html: $rows sortie rows for $n sorties"
   ;;
+outputs-of-sorties)
+  # What a single-leg plan gives, for several legs (a newcomer's field missions): --json one object,
+  # evaluate of result.json, report.html's checks, waypoints and files per sortie, problems named
+  # in the sortie's file, and the power plot ending where the sortie's flight does.
+  cat > two.yaml <<'YAML'
+name: two sorties
+frame: enu
+area: {size_m: [60, 40], height_m: 20, origin: {lat: 47.37, lon: 8.54}}
+start: {x: 5, y: 5, agl_m: 2}
+goal: start
+visit:
+  hold_s: 2
+  points:
+    - {id: a, x: 55, y: 35, agl_m: 2}
+    - {id: b, x: 55, y: 5, agl_m: 2}
+    - {id: c, x: 5, y: 35, agl_m: 2}
+sorties: auto
+vehicle: {energy: {e_max_j: 17000, reserve: 0.2}}
+planner: {particles: 30, iterations: 30, islands: 1}
+YAML
+  expect_exit 0 "$uavplan" plan two.yaml --out two --json
+  python3 - out two <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))  # one object, nothing else on stdout
+assert j["exit_code"] == 0 and j["outputs_written"] and j["flyable"], j.get("exit_code")
+n = len(j["sorties"])
+assert n >= 2 and j["vehicle_files"] == [f"mission-{k}.waypoints" for k in range(1, n + 1)], j["vehicle_files"]
+assert set(j["vehicle_files"]) <= set(j["files"]) and "report.html" in j["files"], j["files"]
+assert all("within_band" in s and s["problems"] == [] for s in j["sorties"]), "no checks per sortie"
+assert all("within_band" in l and "problems" in l for l in j["legs"]), "no checks per leg"
+assert j["problems"] == [] and isinstance(j["warnings"], list)
+PY
+  # evaluate takes the result.json: every sortie, as its file mission-N.waypoints is scored.
+  expect_exit 0 "$uavplan" evaluate two.yaml two/result.json
+  cp out eval-result.json
+  n=$(python3 -c "import json; print(len(json.load(open('two/result.json'))['sorties']))")
+  for k in $(seq 1 "$n"); do
+    expect_exit 0 "$uavplan" evaluate two.yaml "two/mission-$k.waypoints"
+    python3 - eval-result.json out "$k" <<'PY'
+import json, sys
+whole, one, k = json.load(open(sys.argv[1])), json.load(open(sys.argv[2])), int(sys.argv[3])
+s = whole["sorties"][k - 1]
+assert whole["flyable"] and s["flyable"] and s["file"] == f"mission-{k}.waypoints", s.get("file")
+for key in ("energy_J", "flight_time_s"):
+    assert abs(s[key] - one[key]) <= 1e-3 * one[key], f"sortie {k} {key}: {s[key]} vs the file's {one[key]}"
+PY
+  done
+  # report.html: per sortie its flight checks and waypoints (rel. home), and what opens each file.
+  for k in $(seq 1 "$n"); do
+    sed -n "/<h2>Sortie $k: mission-$k.waypoints/,/<h2>/p" two/report.html > sortie.html
+    grep -q "<h3>Flight checks</h3>" sortie.html && grep -q "within_battery" sortie.html || fail "report: no checks of sortie $k"
+    grep -q "rel. home (m)" sortie.html || fail "report: no waypoint table of sortie $k"
+    grep -q "mission-$k.waypoints and mission-$k.plan give it" sortie.html || fail "report: sortie $k's table names no file"
+  done
+  grep -q "<td><a href=\"mission-2.waypoints\">mission-2.waypoints</a></td><td>ArduPilot Mission Planner" two/report.html ||
+    fail "report: the files list says nothing opens mission-2.waypoints"
+  # The power plot is of the flights the sorties' rows give: its time axis reaches the longest one
+  # (holds and stops included), as the axis's ticks say.
+  python3 - two/result.json two/power.svg <<'PY'
+import json, re, sys
+longest = max(s["flight_time_s"] for s in json.load(open(sys.argv[1]))["sorties"])
+ticks = [float(t) for t in re.findall(r">\s*(-?[0-9.]+)</tspan>", open(sys.argv[2]).read())]
+runs, run = [], []
+for t in ticks:
+    if run and t <= run[-1]:
+        runs.append(run); run = []
+    run.append(t)
+runs.append(run)
+axis = [r for r in runs if len(r) >= 3 and r[-1] <= longest < r[-1] + 2 * (r[1] - r[0])]
+assert axis, f"no axis reaches the longest sortie's {longest:.1f} s: {runs}"
+PY
+  # A ridge higher than the area across the field: the second leg of the sortie cannot fly. Its
+  # problems name the sortie's file and its waypoints there, past the first leg's.
+  python3 - <<'PY'
+rows = [" ".join("40.0" if 28 <= 2 * c <= 32 else "0.0" for c in range(32)) for r in range(22)]
+open("ridge.asc", "w").write("ncols 32\nnrows 22\nxllcorner 0\nyllcorner 0\ncellsize 2.0\n" + "\n".join(rows) + "\n")
+PY
+  cat > ridge.yaml <<'YAML'
+name: ridge
+frame: enu
+area: {size_m: [60, 40], height_m: 20, origin: {lat: 47.37, lon: 8.54}}
+terrain: {grid: ridge.asc}
+start: {x: 5, y: 5, agl_m: 2}
+goal: start
+visit:
+  order: given
+  points:
+    - {id: near, x: 20, y: 35, agl_m: 2}
+    - {id: far, x: 50, y: 20, agl_m: 2}
+planner: {particles: 20, iterations: 20, islands: 1, deadline_s: 5}
+YAML
+  expect_exit 3 "$uavplan" plan ridge.yaml --out ridge --json
+  python3 - out ridge/result.json <<'PY'
+import json, re, sys
+j, r = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
+assert j["exit_code"] == 3 and not j["flyable"] and j["vehicle_files"] == [], j["exit_code"]
+legs = [l for l in r["legs"] if l["sortie"] == 1]
+first = len(legs[0]["waypoints_enu"]) - 1  # the second leg starts at this point of mission.waypoints
+named = [p for p in j["problems"] if p["leg"] == 2 and "items" in p["where"]]
+assert named, f"no problem of leg 2 names items: {j['problems']}"
+for p in named:
+    m = re.search(r"the leg (\w+) -> (\w+) \(items (\d+) -> (\d+) of (\S+)\)", p["where"])
+    assert m and m.group(5) == "mission.waypoints", p["where"]
+    w = int(m.group(2)[1:]) if m.group(2).startswith("W") else len(r["sorties"][0]["waypoints_enu"]) - 1
+    assert first < w <= first + len(legs[1]["waypoints_enu"]) - 1, f"W{w} is not on leg 2 ({first}+): {p['where']}"
+    assert int(m.group(4)) > w, f"item {m.group(4)} for W{w}: {p['where']}"
+PY
+  ;;
 *) fail "unknown case $case" ;;
 esac
 echo "ok: $case"

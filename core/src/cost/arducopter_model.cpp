@@ -158,6 +158,8 @@ FlownPath ArduCopterModel::fly(const Path& path, const std::vector<double>& capp
     if (s.t >= 0 && s.t <= out.duration_s) out.max_airspeed_mps = std::max(out.max_airspeed_mps, (v - wind_).norm());
   }
   out.energy_j = integrate(t, watts, out.duration_s);
+  for (std::size_t i = 0; i < n; ++i)
+    if (t[i] >= 0 && t[i] <= out.duration_s) out.power_t.push_back(t[i]), out.power_w.push_back(watts[i]);
 
   // The track within [0, duration], ends interpolated.
   auto at_time = [&](double x) {

@@ -22,6 +22,7 @@ struct FlownPath {
   std::vector<Vec3> monitoring;            ///< S points per segment of the path, along the flight, then the end
   std::vector<double> waypoint_times_s;    ///< per vertex of the path: its closest approach (start 0)
   std::vector<double> segment_peak_mps;    ///< per segment: the fastest the flight goes while flying it
+  std::vector<double> power_t, power_w;    ///< the power drawn, sampled within [0, duration_s] (for plots)
   double duration_s = 0;                   ///< flight_time_s
   double energy_j = 0;                     ///< 4c's power integrated over the flight
   double length_m = 0;                     ///< of the track
