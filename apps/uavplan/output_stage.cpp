@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -37,8 +38,13 @@ void remove_abandoned_stages(const std::string& out) {
 
 OutputStage::OutputStage(std::string out_dir) : out_(std::move(out_dir)) {
   std::error_code ec;
+  // A file there is the user's: never replaced by a folder, nor written into.
+  if (fs::exists(out_, ec) && !fs::is_directory(out_, ec))
+    throw std::runtime_error(
+        "--out " + out_ + ": is a file, not a folder (uavplan writes a folder of files there); choose another --out");
   fs::create_directories(out_, ec);
-  if (ec || !fs::is_directory(out_)) throw std::runtime_error("--out " + out_ + ": cannot create the folder");
+  if (ec || !fs::is_directory(out_))
+    throw std::runtime_error("--out " + out_ + ": cannot create the folder" + (ec ? " (" + ec.message() + ")" : ""));
   remove_abandoned_stages(out_);
   // A name no other run can have, even one with the same pid in another
   // container or on another host writing to the same folder.
@@ -73,23 +79,48 @@ constexpr const char* kLock = ".uavplan-lock";
 constexpr const char* kRetired = ".uavplan-retired";
 
 // OUT's lock, held while a set of outputs moves in or out: flock on a file
-// of its own that stays (removing it would let two runs lock two files).
+// of its own, which the run that created it removes while it holds it (a
+// file the user owns is never removed, nor one an older run left). A run
+// that waited on a file so removed locks the one at the path instead, so
+// that two runs never hold two locks of one folder.
 class FolderLock {
  public:
-  explicit FolderLock(const std::string& out) {
-    fd_ = ::open((out + "/" + kLock).c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
-    if (fd_ < 0)
-      throw std::runtime_error("--out " + out + ": cannot create its lock " + kLock + " (" + std::strerror(errno) +
-                               ")");
-    while (::flock(fd_, LOCK_EX) != 0)
-      if (errno != EINTR) throw std::runtime_error("--out " + out + ": cannot lock it (" + std::strerror(errno) + ")");
+  explicit FolderLock(const std::string& out) : path_(out + "/" + kLock) {
+    for (;;) {
+      created_ = true;
+      fd_ = ::open(path_.c_str(), O_RDONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW, 0644);
+      if (fd_ < 0 && errno == EEXIST) {
+        created_ = false;
+        fd_ = ::open(path_.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
+        if (fd_ < 0 && errno == ENOENT) continue;  // removed just now by the run that made it
+      }
+      if (fd_ < 0)
+        throw std::runtime_error("--out " + out + ": cannot create its lock " + kLock + " (" + std::strerror(errno) +
+                                 ")");
+      while (::flock(fd_, LOCK_EX) != 0)
+        if (errno != EINTR) {
+          ::close(fd_);
+          throw std::runtime_error("--out " + out + ": cannot lock it (" + std::strerror(errno) + ")");
+        }
+      struct stat held {
+      }, at_path{};
+      if (::fstat(fd_, &held) == 0 && ::lstat(path_.c_str(), &at_path) == 0 && held.st_dev == at_path.st_dev &&
+          held.st_ino == at_path.st_ino)
+        return;
+      ::close(fd_);  // its maker removed it while this run waited: lock the folder's current one
+    }
   }
-  ~FolderLock() { ::close(fd_); }
+  ~FolderLock() {
+    if (created_) ::unlink(path_.c_str());  // while still held: a waiting run then locks afresh
+    ::close(fd_);
+  }
   FolderLock(const FolderLock&) = delete;
   FolderLock& operator=(const FolderLock&) = delete;
 
  private:
+  std::string path_;
   int fd_ = -1;
+  bool created_ = false;
 };
 
 // The names the last commit into `out` wrote (empty if it left no list, or

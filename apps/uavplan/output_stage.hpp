@@ -4,7 +4,8 @@
 // this command owns removed from the out folder and the new ones renamed into
 // place. A failure before that leaves the previous outputs whole; no file is
 // ever half-written or left empty. Commits into one folder take its lock
-// (OUT/.uavplan-lock), so that two runs never leave a mixed set (issue 28);
+// (OUT/.uavplan-lock, removed by the run that made it), so that two runs
+// never leave a mixed set (issue 28);
 // a target that is an input of the run, or a file uavplan did not write,
 // is never replaced.
 #include <set>

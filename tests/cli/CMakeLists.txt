@@ -54,3 +54,9 @@ foreach(case field-columns load-time-keys report-signoff clearance-vocabulary gi
   add_test(NAME cli.signoff-${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/signoff_test.sh $<TARGET_FILE:uavplan> ${CMAKE_SOURCE_DIR}/examples ${case})
 endforeach()
+
+# A newcomer's field day (polish5): no-fly zones as zones, no "-nan", refused folders left clean, far obstacles said.
+foreach(case refused-out-leaves-nothing)
+  add_test(NAME cli.field-${case}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/field_messages_test.sh $<TARGET_FILE:uavplan> ${case})
+endforeach()
