@@ -82,6 +82,7 @@ add_library(uavplan_core
   src/io/json_reader.cpp
   src/geodata/gdal_access.cpp
   src/geodata/obstacles_reader.cpp
+  src/geodata/csv_lines.cpp
   src/geodata/dem_reader.cpp
 )
 add_library(uavplan::core ALIAS uavplan_core)

@@ -148,7 +148,13 @@ int run_plan(const PlanArgs& args) {
     std::fprintf(stderr, "uavplan: %s\n", io::printable(why).c_str());
     return kBadInput;
   }
-  if (planning::has_legs(m)) return plan_mission_legs(args, m, id);
+  if (planning::has_legs(m)) {
+    // The loader's notes (an obstacle far outside the area, ref_alt_m from
+    // the DEM), as the summary of one leg prints them; said before planning.
+    if (!args.json)
+      for (const auto& note : m.notes) std::printf("note        %s\n", io::printable(note).c_str());
+    return plan_mission_legs(args, m, id);
+  }
   if (m.planner.algorithm.empty() && args.via != "dds") {
     std::fprintf(stderr, "uavplan: --algorithm default needs --via dds (the pool keeps the default)\n");
     return kBadInput;

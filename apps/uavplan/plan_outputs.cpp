@@ -98,13 +98,16 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
               c.above_terrain ? "above terrain" : "BELOW TERRAIN", c.within_band ? "within band" : "OUT OF BAND",
               c.inside_area ? "inside area" : "OUTSIDE AREA", c.within_limits ? "within limits" : "OVER THE LIMITS",
               c.within_battery ? "within battery" : "OVER THE BATTERY", optim::to_string(r.stop));
-  std::printf("J_total     %.4f  (range %.3f + safe %.3f + task %.3f + area %.3f + energy %.3f)\n", c.J_total,
-              c.J_range, c.J_safe, c.J_task, c.J_area, c.J_total - c.J_range - c.J_safe - c.J_task - c.J_area);
   const auto figure = [](double v, const char* fmt) {
     char text[48];
     std::snprintf(text, sizeof text, fmt, v);
     return std::isfinite(v) ? std::string(text) : std::string("-");
   };
+  // The energy term as the cost model adds it (and report.html shows it):
+  // J_total less the others was inf - inf, "-nan", when J_task is infinite.
+  const double energy_term = (r.energy_ignored ? 0.0 : m.weights.energy) * c.J_energy;
+  std::printf("J_total     %.4f  (range %.3f + safe %.3f + task %.3f + area %.3f + energy %s)\n", c.J_total, c.J_range,
+              c.J_safe, c.J_task, c.J_area, figure(energy_term, "%.3f").c_str());
   std::printf(
       "length      %.2f m, flight time %s, energy %s J (%s %% of the battery), min clearance %s beyond r + r_safe\n",
       c.length_m, figure(c.flight_time_s, "%.1f s").c_str(), figure(c.energy_J, "%.0f").c_str(),

@@ -347,7 +347,7 @@ PY
   for f in comma.csv unit.csv; do
     sed "s|file: orchard-trees.kml|file: $f|" "$examples/orchard-geodata.yaml" > "$work/m-$f.yaml"
     expect_exit 2 "$uavplan" world "$work/m-$f.yaml"
-    grep -q "$f: layer .*: .* is not a number (metres, with a decimal point and no unit" "$work/err" || fail "$f: $(cat "$work/err")"
+    grep -q "$f: line 2: .* is not a number (metres, with a decimal point and no unit" "$work/err" || fail "$f: $(cat "$work/err")"
   done
   # Google Earth pins all named "Untitled Placemark": each keeps an id of its own.
   python3 - "$examples/orchard-trees.kml" "$work/untitled.kml" <<'PY'

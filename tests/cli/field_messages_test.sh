@@ -23,6 +23,28 @@ YAML
 }
 
 case $case in
+not-flyable-summary-has-no-nan)
+  # Ground 12 m high all over but for a pad at each end, the box 10 m high, band 1-4 m: the one waypoint
+  # is underground (J_task infinite), and the summary's energy term was "inf - inf" = -nan.
+  python3 - <<'PY'
+rows = [" ".join("12" if 4 <= i <= 27 else "0" for i in range(32)) for j in range(12)]
+open("wall.asc", "w").write("ncols 32\nnrows 12\nxllcorner -1\nyllcorner -1\ncellsize 1\n" + "\n".join(rows) + "\n")
+PY
+  cat > wall.yaml <<'YAML'
+name: wall
+frame: enu
+area: {size_m: [30, 10], height_m: 10}
+terrain: {grid: wall.asc}
+start: {x: 1, y: 5, agl_m: 2}
+goal: {x: 29, y: 5, agl_m: 2}
+altitude_band_m: [1, 4]
+planner: {particles: 10, iterations: 2, islands: 1, waypoints: 1}
+YAML
+  expect_exit 3 "$uavplan" plan wall.yaml --out o
+  grep -q "^J_total .*task inf" out || fail "J_task is not infinite (the case tests nothing): $(grep J_total out)"
+  ! grep -qi "nan" out || fail "a NaN in the summary: $(grep -i nan out)"
+  grep -q "energy [0-9]" out || fail "no energy term: $(grep J_total out)"
+  ;;
 refused-out-leaves-nothing)
   # A file of the user's where an output goes: refused, and no lock of uavplan's left beside it.
   field > z.yaml
@@ -39,6 +61,15 @@ refused-out-leaves-nothing)
   expect_exit 2 "$uavplan" plan z.yaml --out notes.txt
   grep -q -- "--out notes.txt: is a file, not a folder" err || fail "a file as --out: $(cat err)"
   [ "$(cat notes.txt)" = notes ] || fail "the file was changed"
+  ;;
+far-obstacles-are-said)
+  # A tree 1 km east of the field (a typo in a survey): planned, with a note naming it.
+  field > z.yaml
+  printf 'obstacles:\n  - {id: pear-far, x: 1060, y: 20, radius_m: 1, height_m: 5}\n  - {id: pear, x: 40, y: 35, radius_m: 1, height_m: 5}\n' >> z.yaml
+  expect_exit 0 "$uavplan" plan z.yaml --out o
+  grep -q "^note .*1 obstacle lies wholly outside the area ('pear-far')" out || fail "not said: $(cat out)"
+  python3 -c "import json; n = json.load(open('o/result.json'))['notes']; assert any('pear-far' in x for x in n), n"
+  grep -q "pear-far" o/report.html || fail "not in the report"
   ;;
 *)
   fail "unknown case $case"

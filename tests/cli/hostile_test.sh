@@ -52,7 +52,7 @@ PY
   printf '<VRTDataset rasterXSize="10" rasterYSize="10"><SRS>EPSG:4326</SRS><GeoTransform>109.1,0.001,0,12.24,0,-0.001</GeoTransform><VRTRasterBand dataType="Float32" band="1"><SimpleSource><SourceFilename>/vsicurl/http://127.0.0.1:%s/orchard-dem.tif</SourceFilename><SourceBand>1</SourceBand></SimpleSource></VRTRasterBand></VRTDataset>\n' "$port" > "$g/dem.vrt"
   sed 's/dem: orchard-dem.tif/dem: dem.vrt/' "$g/orchard-geodata.yaml" > "$g/vrt.yaml"
   expect_exit 2 timeout 20 "$uavplan" plan "$g/vrt.yaml" --out "$work/o"
-  grep -q "dem.vrt: not a raster uavplan reads" "$work/err" || fail "vrt: $(cat "$work/err")"
+  grep -q "dem.vrt: a GDAL virtual raster (VRT), refused on purpose: a VRT can open other files" "$work/err" || fail "vrt: $(cat "$work/err")"
   kill "$http"; wait "$http" 2>/dev/null || true
   ! grep -q "GET " "$work/http.log" || fail "uavplan sent an HTTP request: $(cat "$work/http.log")"
   # A .plan with one waypoint moved to Peru (the far side of the Earth would

@@ -75,11 +75,12 @@ PY
   # Without decimal: comma the German file is still refused, naming the cell.
   orchard plain.yaml "file: trees.csv" "$farmer_columns"
   expect_exit 2 "$uavplan" world plain.yaml
-  grep -q "feature 1: Breite '50,08018' is not a number (degrees, with a decimal point and no unit; a decimal comma: say decimal: comma in obstacles_from)" err || fail "no decimal comma: $(cat err)"
+  grep -q "trees.csv: line 2 ('T01'): Breite '50,08018' is not a number (degrees, with a decimal point and no unit; a decimal comma: say decimal: comma in obstacles_from)" err || fail "no decimal comma: $(cat err)"
   # With it, a point (a thousands separator?) is an error naming the cell.
   sed -i 's/T02;2,8/T02;2.8/' trees.csv
   expect_exit 2 "$uavplan" world m.yaml
-  grep -q "'2.8' is not a number (metres, with a decimal comma and no unit)" err || fail "a point with decimal: comma: $(cat err)"
+  # Named by its line as a spreadsheet counts it (the header is line 1) and its id, not GDAL's feature number.
+  grep -q "trees.csv: line 3 ('T02'): Crown diameter (m) '2.8' is not a number (metres, with a decimal comma and no unit)" err || fail "a point with decimal: comma: $(cat err)"
   ;;
 load-time-keys)
   # A DEM and no area.ref_alt_m: the frame's zero is the DEM's ground at the

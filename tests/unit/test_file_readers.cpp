@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "error_text.hpp"
 #include "uavplan/io/json_reader.hpp"
 #include "uavplan/io/number_text.hpp"
 #include "uavplan/io/path_file.hpp"
@@ -12,18 +13,7 @@
 
 using namespace uavplan;
 
-namespace {
-// The message `fn` throws as std::runtime_error, or "" if it throws none.
-template <class F>
-std::string error_of(F&& fn) {
-  try {
-    fn();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
-}  // namespace
+using test::error_of;
 
 TEST(NumberText, PrintsTheShortestTextThatReadsBackTheSame) {
   EXPECT_EQ(io::number_text(50000.9), "50000.9");
@@ -125,4 +115,31 @@ TEST(MissionLoader, NumbersInMessagesAreTheUsersOwn) {
       "goal: {x: 5, y: 5, agl_m: 2}\n";
   const auto e = error_of([&] { (void)mission::load_mission_text(text, "wide.yaml"); });
   EXPECT_NE(e.find("50000.9"), std::string::npos) << e;
+}
+
+TEST(MissionLoader, ComputedHeightsInMessagesAreToTheMillimetre) {
+  // The goal's z is the ground (0.1 m) plus agl_m 20.3: 20.400000000000002 in a double, printed whole.
+  const std::string text =
+      "name: high\nframe: enu\narea: {size_m: [40, 30], height_m: 20}\nterrain: {flat_m: 0.1}\n"
+      "start: {x: 1, y: 1, agl_m: 2}\ngoal: {x: 5, y: 5, agl_m: 20.3}\n";
+  const auto e = error_of([&] { (void)mission::load_mission_text(text, "high.yaml"); });
+  EXPECT_NE(e.find("is at z = 20.4 m, outside"), std::string::npos) << e;
+  EXPECT_EQ(io::metres_text(41.959092088488), "41.959");
+  EXPECT_EQ(io::metres_text(-0.0001), "0");
+  EXPECT_EQ(io::metres_text(2), "2");
+}
+
+TEST(MissionLoader, ObstaclesWhollyOutsideTheAreaAreNotedNotRefused) {
+  // A tree across the edge is in the field; a tree and a shed 1 km off are not.
+  const std::string text =
+      "name: far\nframe: enu\narea: {size_m: [40, 30], height_m: 20}\nstart: {x: 2, y: 2, agl_m: 2}\n"
+      "goal: {x: 38, y: 28, agl_m: 2}\nobstacles:\n"
+      "  - {id: edge, x: 41, y: 15, radius_m: 2, height_m: 5}\n"
+      "  - {id: far-tree, x: 1040, y: 15, radius_m: 2, height_m: 5}\n"
+      "  - {id: far-shed, polygon_m: [[1000, 0], [1004, 0], [1004, 4], [1000, 4]], height_m: 3}\n";
+  const auto m = mission::load_mission_text(text, "far.yaml");
+  ASSERT_EQ(m.notes.size(), 1u);
+  EXPECT_NE(m.notes[0].find("2 obstacles lie wholly outside the area ('far-tree', 'far-shed')"), std::string::npos)
+      << m.notes[0];
+  EXPECT_TRUE(mission::load_mission_text(text.substr(0, text.find("  - {id: far-tree")), "near.yaml").notes.empty());
 }

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "error_text.hpp"
 #include "uavplan/geodata/geodata.hpp"
 
 namespace uavplan {
@@ -219,6 +220,42 @@ TEST_F(Geodata, ADemCoversTheAreaByItsPixelsFootprints) {
     EXPECT_NE(std::string(e.what()).find("the DEM's pixels do not cover the area's box"), std::string::npos)
         << e.what();
   }
+}
+
+using test::error_of;
+
+TEST_F(Geodata, ACsvRowIsNamedByItsLineAsASpreadsheetCountsItAndItsId) {
+  // Header = line 1; an empty line (GDAL skips it: no feature) and a quoted
+  // cell over two lines before the bad row: GDAL's feature 3 is on line 6.
+  geodata::ObstacleSource source;
+  source.file = write("rows.csv",
+                      "id,lat,lon,radius_m,height_m\r\n"
+                      "a,12.2332,109.1146,1,4\r\n"
+                      "\r\n"
+                      "\"b\nnote\",12.2333,109.1147,1,4\r\n"
+                      "c,12.2334,109.1148,1,four\r\n");
+  auto e = error_of([&] { (void)geodata::read_obstacles(source, frame_, 1000); });
+  EXPECT_NE(e.find("rows.csv: line 6 ('c'): height_m 'four' is not a number"), std::string::npos) << e;
+  // No id: the line alone.
+  source.file = write("anonymous.csv", "lat,lon,radius_m,height_m\n12.2332,109.1146,1,4\n12.2333,109.1147,x,4\n");
+  e = error_of([&] { (void)geodata::read_obstacles(source, frame_, 1000); });
+  EXPECT_NE(e.find("anonymous.csv: line 3: radius_m 'x' is not a number"), std::string::npos) << e;
+}
+
+TEST_F(Geodata, AVrtDemIsRefusedSayingWhyAndWhatIsRead) {
+  const std::string tif = dem("under.tif", 2, 41.5, GDT_Float32, "");
+  const std::string vrt = write("dem.vrt",
+                                "<VRTDataset rasterXSize=\"60\" rasterYSize=\"45\">\n"
+                                "  <VRTRasterBand dataType=\"Float32\" band=\"1\">\n"
+                                "    <SimpleSource><SourceFilename>" +
+                                    tif +
+                                    "</SourceFilename></SimpleSource>\n"
+                                    "  </VRTRasterBand>\n</VRTDataset>\n");
+  const auto e = error_of([&] { (void)geodata::read_dem(vrt, frame_, box(77, 50), 100000); });
+  EXPECT_NE(e.find("a GDAL virtual raster (VRT), refused on purpose: a VRT can open other files"), std::string::npos)
+      << e;
+  EXPECT_NE(e.find("GeoTIFF"), std::string::npos) << e;
+  EXPECT_NE(e.find("gdal_translate"), std::string::npos) << e;
 }
 
 }  // namespace

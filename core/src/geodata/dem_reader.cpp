@@ -130,7 +130,10 @@ world::ElevationGrid read_dem(const std::string& file, const geodesy::LocalFrame
   check_esri_ascii_header(local, file);
   Dataset ds(static_cast<GDALDataset*>(
       GDALOpenEx(local.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, kRasterDrivers, nullptr, nullptr)));
-  if (!ds) fail(file, "not a raster uavplan reads (GeoTIFF, SRTM .hgt, ESRI ASCII grid)");
+  if (!ds) {
+    refuse_virtual(local, file, GDAL_OF_RASTER);
+    fail(file, "not a raster uavplan reads (it reads GeoTIFF, SRTM .hgt and ESRI ASCII grids)");
+  }
   double gt[6];
   if (ds->GetGeoTransform(gt) != CE_None || gt[2] != 0 || gt[4] != 0)
     fail(file, "expected a north-up georeferenced raster");

@@ -50,6 +50,22 @@ void init_gdal() {
                            (gdal.empty() ? "" : " (GDAL: " + io::printable(gdal) + ")"));
 }
 
+void refuse_virtual(const std::string& local, const std::string& file, unsigned kind) {
+  // Identified only by the drivers named (their Identify reads the first
+  // bytes GDAL already holds): the VRT drivers are never used to open.
+  const char* const virtual_drivers[] = {"VRT", "OGR_VRT", nullptr};
+  GDALDriverH driver = GDALIdentifyDriverEx(local.c_str(), kind, virtual_drivers, nullptr);
+  if (!driver) return;
+  const bool raster = std::string(GDALGetDescription(driver)) == "VRT";
+  throw std::runtime_error(
+      io::printable(file) + ": a GDAL virtual " + (raster ? "raster" : "vector layer") +
+      " (VRT), refused on purpose: a VRT can open other files (any path, a URL, a database) in uavplan's name; " +
+      (raster ? "uavplan reads GeoTIFF, SRTM .hgt and ESRI ASCII grids: gdal_translate " + io::printable(file) +
+                    " dem.tif makes a GeoTIFF of it"
+              : "uavplan reads CSV, GeoJSON, KML and GeoPackage: ogr2ogr -f GPKG obstacles.gpkg " +
+                    io::printable(file) + " makes a GeoPackage of it"));
+}
+
 // The absolute path GDAL is given: a regular file, not a /vsi path, and
 // absolute, so that no driver reads it as a connection string
 // ("MEM:::...", "GPKG:file:table"). Every file beside it that GDAL could

@@ -37,6 +37,12 @@ struct GdalClose {
 };
 using Dataset = std::unique_ptr<GDALDataset, GdalClose>;
 
+/// When the allow-list opened nothing: refuses a GDAL virtual dataset (a
+/// VRT raster or an OGR VRT) saying that it is refused on purpose, what is
+/// read instead and how to convert it; returns for any other file.
+/// `kind` is GDAL_OF_RASTER or GDAL_OF_VECTOR.
+void refuse_virtual(const std::string& local, const std::string& file, unsigned kind);
+
 /// Refuses a GeoPackage whose layers are views.
 void refuse_views(GDALDataset& ds, const std::string& file);
 

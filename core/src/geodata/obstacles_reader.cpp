@@ -17,6 +17,7 @@
 #include <span>
 #include <stdexcept>
 
+#include "csv_lines.hpp"
 #include "gdal_access.hpp"
 #include "uavplan/io/number_text.hpp"
 #include "uavplan/io/printable.hpp"
@@ -279,10 +280,16 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
   CPLErrorReset();
   Dataset ds(static_cast<GDALDataset*>(
       GDALOpenEx(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, kVectorDrivers, options.data(), nullptr)));
-  if (!ds) fail(source.file, "not a vector file uavplan reads (CSV, GeoJSON, KML, GeoPackage)");
+  if (!ds) {
+    refuse_virtual(file, source.file, GDAL_OF_VECTOR);
+    fail(source.file, "not a vector file uavplan reads (it reads CSV, GeoJSON, KML and GeoPackage)");
+  }
   refuse_views(*ds, source.file);
   const std::string driver = ds->GetDriver() ? ds->GetDriver()->GetDescription() : "";
   const bool table_of_positions = driver == "CSV";
+  // The line of each row, for the errors that name one.
+  const std::vector<std::size_t> csv_lines =
+      table_of_positions ? csv_record_lines(file, mission::limits::kMaxObstacles + 1) : std::vector<std::size_t>{};
 
   using mission::parameter, mission::interval_text;
   const auto& r_range = parameter("obstacles[].radius_m").range;
@@ -314,8 +321,17 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
     check_columns(columns, *layer, csv, shown);
     layer->ResetReading();
     for (auto& feature : *layer) {
-      const std::string where =
-          shown + ": layer " + io::printable(layer->GetName()) + ", feature " + std::to_string(feature->GetFID());
+      // Named as the user finds it: a CSV row by its line (header = line 1),
+      // any other feature by its layer and number; and by its id, if it has one.
+      const GIntBig fid = feature->GetFID();
+      const bool counted = table_of_positions && fid >= 1 && static_cast<std::size_t>(fid) <= csv_lines.size();
+      const std::string at =
+          shown + ": " +
+          (counted ? "line " + std::to_string(csv_lines[static_cast<std::size_t>(fid) - 1])
+                   : "layer " + io::printable(layer->GetName()) + ", feature " + std::to_string(fid));
+      std::string base = columns.id.empty() ? text_field(*feature, {"id", "name", "Name"})
+                                            : text_field(*feature, {columns.id.c_str()});
+      const std::string where = base.empty() ? at : at + " ('" + base.substr(0, 64) + "')";
       std::vector<Part> parts;
       if (own_positions) {
         parts.push_back(position_cells(*feature, columns, where, source.decimal_comma));
@@ -335,8 +351,7 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
                               : number_field(*feature, kRadiusNames, columns.diameter_m, 0.5, where, comma);
       const auto height = number_field(*feature, kHeightNames, columns.height_m, 1, where, comma);
       const double severity = number_field(*feature, kSeverityNames, "", 1, where, comma).value_or(source.severity);
-      std::string base = columns.id.empty() ? text_field(*feature, {"id", "name", "Name"})
-                                            : text_field(*feature, {columns.id.c_str()});
+      const bool given_id = !base.empty();
       if (base.empty())
         base = std::filesystem::path(source.file).stem().string() + "-" +
                std::to_string(out.cylinders.size() + out.prisms.size() + 1);
@@ -351,7 +366,8 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
         const Part& part = parts[k];
         // One obstacle per part; a feature of several parts names each.
         const std::string id = ids.claim(parts.size() == 1 ? base : base + " (part " + std::to_string(k + 1) + ")");
-        const std::string named = where + " ('" + id.substr(0, 64) + "')";
+        const std::string named =
+            given_id && parts.size() == 1 && id == base ? where : at + " ('" + id.substr(0, 64) + "')";
         if (part.polygon) {
           world::Prism p;
           p.id = id;

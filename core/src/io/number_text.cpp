@@ -25,4 +25,9 @@ std::string number_text(double v) {
   return text;
 }
 
+std::string metres_text(double metres) {
+  if (!std::isfinite(metres)) return number_text(metres);
+  return number_text(std::round(metres * 1000) / 1000 + 0.0);  // + 0.0: -0 is 0
+}
+
 }  // namespace uavplan::io

@@ -192,7 +192,7 @@ void check_mission(const Mission& m) {
       refuse(key, where + " is outside the area" + (area.is_polygon() ? " polygon" : ""), out);
     if (p.z() < 0 || p.z() > area.height_m) {
       std::ostringstream msg;
-      msg << where << " is at z = " << io::number_text(p.z()) << " m, outside the box's altitude range [0, "
+      msg << where << " is at z = " << io::metres_text(p.z()) << " m, outside the box's altitude range [0, "
           << io::number_text(area.height_m) << "] (area.height_m, from ref_alt_m)";
       refuse(key, msg.str(), out);
     }
@@ -202,10 +202,10 @@ void check_mission(const Mission& m) {
     if (const double agl = p.z() - m.world.terrain.height_at(p.x(), p.y());
         !(agl >= m.band.min_m && agl <= m.band.max_m)) {
       std::ostringstream msg;
-      msg << "is " << io::number_text(std::round(agl * 1000) / 1000)
-          << " m above the terrain, outside altitude_band_m [" << io::number_text(m.band.min_m) << ", "
-          << io::number_text(m.band.max_m) << "]: the flight " << (start ? "starts" : "ends")
-          << " there, so no path could stay within the band; give a " << key << ".agl_m in the band, or widen it";
+      msg << "is " << io::metres_text(agl) << " m above the terrain, outside altitude_band_m ["
+          << io::number_text(m.band.min_m) << ", " << io::number_text(m.band.max_m) << "]: the flight "
+          << (start ? "starts" : "ends") << " there, so no path could stay within the band; give a " << key
+          << ".agl_m in the band, or widen it";
       refuse(std::string(key) + ".agl_m", msg.str(), out);
     }
     // On the safety circle counts too: every check wants clearance > 0, so

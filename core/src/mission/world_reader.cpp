@@ -5,6 +5,7 @@
 #include "uavplan/geodata/geodata.hpp"
 #include "uavplan/geometry/polygon.hpp"
 #include "uavplan/io/number_text.hpp"
+#include "uavplan/io/printable.hpp"
 #include "uavplan/mission/limits.hpp"
 #include "yaml_reader.hpp"
 
@@ -137,8 +138,40 @@ geodata::ObstacleColumns read_columns(const Reader& r, const YAML::Node& node, c
   return columns;
 }
 
+namespace {
+
+// Trees and buildings wholly outside the area are in no flight's way; so
+// many of them in a file is likelier a mistake (another field's survey,
+// lat and lon swapped, a tree typed 1 km off) than a fact: said in a note
+// (the summary, result.json, the report), never refused.
+void note_obstacles_outside(Mission& m) {
+  const auto& area = m.world.area;
+  const geometry::Polygon outline = area.outline();
+  std::vector<std::string> outside;
+  for (const auto& c : m.world.obstacles)
+    if (geometry::distance_outside(outline, c.center) > c.radius) outside.push_back(c.id);
+  for (const auto& b : m.world.prisms) {
+    if (b.no_fly || area.contains_xy(b.footprint[0].x(), b.footprint[0].y()) ||
+        geometry::contains(b.footprint, outline[0]))
+      continue;
+    bool meets = false;
+    for (std::size_t i = 0; i < outline.size() && !meets; ++i)
+      meets = world::footprint_distance(b.footprint, outline[i], outline[(i + 1) % outline.size()]) == 0;
+    if (!meets) outside.push_back(b.id);
+  }
+  if (outside.empty()) return;
+  std::string ids;
+  for (std::size_t i = 0; i < outside.size() && i < 3; ++i)
+    ids += (i ? ", '" : "'") + io::printable(outside[i].substr(0, 64)) + "'";
+  if (outside.size() > 3) ids += " and " + std::to_string(outside.size() - 3) + " more";
+  m.notes.push_back(std::to_string(outside.size()) + (outside.size() == 1 ? " obstacle lies" : " obstacles lie") +
+                    " wholly outside the area (" + ids + "): no flight comes near, so " +
+                    (outside.size() == 1 ? "it changes" : "they change") +
+                    " nothing; is the position right (lat and lon swapped, another field's file)?");
+}
+
 // obstacles_from: one {file, columns, decimal, radius_m, height_m, severity} or a list of them.
-void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
+void read_obstacle_sources(const Context& c, const YAML::Node& root, Mission& m) {
   const Reader& r = c.r;
   const auto sources = geodata_sources(c, root, "obstacles_from");
   if (sources.empty()) return;
@@ -187,6 +220,13 @@ void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
     }
   }
   m.world.settle_obstacles_on_terrain();
+}
+
+}  // namespace
+
+void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m) {
+  read_obstacle_sources(c, root, m);
+  note_obstacles_outside(m);  // the listed obstacles and those of the files
 }
 
 // One building of the obstacles list: {id, corners: [[lat, lon], ...] (or

@@ -164,6 +164,8 @@ void read_terrain(Context& c, const YAML::Node& root, Mission& m);
 Vec2 read_position(const Context& c, const YAML::Node& node, const std::string& path);
 Vec3 read_endpoint(const Context& c, const YAML::Node& root, const char* key, const Mission& m);
 void read_obstacles(const Context& c, const YAML::Node& root, Mission& m);
+/// obstacles_from; then a note (Mission::notes) naming the obstacles, listed
+/// or read, that lie wholly outside the area.
 void read_obstacle_files(const Context& c, const YAML::Node& root, Mission& m);
 /// A polygon's corners under `key` ([lat, lon] or [x, y]), checked simple,
 /// counter-clockwise.

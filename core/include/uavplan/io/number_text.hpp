@@ -10,4 +10,9 @@ namespace uavplan::io {
 /// `v`; "nan", "inf" and "-inf" for the non-finite.
 [[nodiscard]] std::string number_text(double v);
 
+/// A length in metres that uavplan computed (a height from the terrain and
+/// agl_m), not one the user wrote: number_text of it to the millimetre, so
+/// that a message says 41.959, not 41.959092088488 ("0", never "-0").
+[[nodiscard]] std::string metres_text(double metres);
+
 }  // namespace uavplan::io

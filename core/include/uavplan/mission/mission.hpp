@@ -169,7 +169,8 @@ struct Mission {
   /// DEM, obstacles_from), as opened: outputs must never replace them.
   std::vector<std::string> input_files;
   /// What the loader took that the file did not say (area.ref_alt_m from
-  /// the DEM): said in the summary and result.json's warnings.
+  /// the DEM), and what it doubts (obstacles wholly outside the area): said
+  /// in the summary, the report and result.json's notes.
   std::vector<std::string> notes;
 };
 
