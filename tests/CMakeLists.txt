@@ -26,6 +26,7 @@ add_executable(uavplan_unit_tests
   unit/test_mission_legs.cpp
   unit/test_geodata.cpp
   unit/test_vehicle_mission.cpp
+  unit/test_gis_outputs.cpp
 )
 target_link_libraries(uavplan_unit_tests PRIVATE uavplan::core fcl yaml-cpp GDAL::GDAL GTest::gtest_main)  # FCL: cross-checks; GDAL: fixtures
 if(UAVPLAN_SANITIZE)

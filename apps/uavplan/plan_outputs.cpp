@@ -234,6 +234,7 @@ const std::set<std::string> kOwnedOutputs = [] {
                               "mission-path.geojson",
                               "mission-waypoints.geojson",
                               "mission-buildings.geojson",
+                              "mission-no-fly.geojson",
                               "top-view.png",
                               "top-view.svg",
                               "altitude.png",
@@ -244,7 +245,7 @@ const std::set<std::string> kOwnedOutputs = [] {
   for (std::size_t k = 1; k <= mission::limits::kMaxVisitPoints + 1; ++k) {
     const std::string sortie = "mission-" + std::to_string(k);
     for (const char* ext : {".waypoints", ".plan", ".kml", "-field.geojson", "-trees.geojson", "-path.geojson",
-                            "-waypoints.geojson", "-buildings.geojson"})
+                            "-waypoints.geojson", "-buildings.geojson", "-no-fly.geojson"})
       owned.insert(sortie + ext);
   }
   return owned;

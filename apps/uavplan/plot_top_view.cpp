@@ -9,6 +9,7 @@
 
 #include "gnuplot.hpp"
 #include "plot_scripts.hpp"
+#include "uavplan/geometry/polygon.hpp"
 #include "uavplan/io/printable.hpp"
 
 namespace uavplan::cli::plot {
@@ -18,6 +19,8 @@ namespace {
 constexpr double kMinCirclePixels = 3;      // a tree's margin, in pixels of radius, to be drawn as a circle
 constexpr std::size_t kMaxNamedTrees = 80;  // more: the names would hide the field
 constexpr double kSameLabelPx = 9;          // waypoints this close (pixels) share one label
+// What a no-fly zone's dashed outline is: the margin the planner keeps (margin_m, never under r_safe).
+constexpr const char* kZoneMarginTitle = "no-fly margin (kept by the planner)";
 
 // Pixel layout of the canvas (PNG pixels; the SVG has the same numbers).
 constexpr int kWidth = 1000, kMinWidth = 640;
@@ -284,7 +287,12 @@ Script top_view(const std::string& dir, const mission::Mission& m, const std::ve
   const double r_safe = m.vehicle.safety_radius_m;
   const bool hill = !m.world.terrain.is_flat();
   std::vector<std::string> key{"field", "trees", "safety margin (r + r_{safe})", "start, goal"};
-  if (!m.world.prisms.empty()) key.insert(key.begin() + 3, {"buildings", "building safety margin (r_{safe})"});
+  const bool any_building =
+      std::any_of(m.world.prisms.begin(), m.world.prisms.end(), [](const auto& b) { return !b.no_fly; });
+  const bool any_zone =
+      std::any_of(m.world.prisms.begin(), m.world.prisms.end(), [](const auto& b) { return b.no_fly; });
+  if (any_zone) key.insert(key.begin() + 3, {"no-fly zones", kZoneMarginTitle});
+  if (any_building) key.insert(key.begin() + 3, {"buildings", "building safety margin (r_{safe})"});
   for (const auto& p : paths) key.push_back(p.label.substr(0, 200));
   const View v = layout(m, paths, key);
 
@@ -297,37 +305,29 @@ Script top_view(const std::string& dir, const mission::Mission& m, const std::ve
   outline << num(polygon.front().x()) << " " << num(polygon.front().y()) << "\n";
   marks << num(m.start.x()) << " " << num(m.start.y()) << "\n" << num(m.goal.x()) << " " << num(m.goal.y()) << "\n";
   write_plot_data(dir, "trees.dat", trees.str().empty() ? "0 0 0 0\n" : trees.str());
-  // Buildings: each footprint a closed ring, and its safety outline (the
-  // footprint widened by r_safe: offset edges, arcs round convex corners).
-  std::ostringstream buildings, margins;
+  // Buildings and no-fly zones: each footprint a closed ring, and the
+  // outline the planner keeps clear (the footprint widened by r_safe, a
+  // zone's by its margin_m: what the checks keep, offset edges and arcs).
+  std::ostringstream buildings, margins, zones, zone_margins;
   for (const auto& b : m.world.prisms) {
+    std::ostringstream& shape = b.no_fly ? zones : buildings;
+    std::ostringstream& keep = b.no_fly ? zone_margins : margins;
     const auto& f = b.footprint;
     for (std::size_t i = 0; i <= f.size(); ++i)
-      buildings << num(f[i % f.size()].x()) << " " << num(f[i % f.size()].y()) << "\n";
-    buildings << "\n";
-    std::vector<Vec2> ring;
-    for (std::size_t i = 0, n = f.size(); i < n; ++i) {
-      const Vec2 in = (f[i] - f[(i + n - 1) % n]).normalized(), out = (f[(i + 1) % n] - f[i]).normalized();
-      const double from = std::atan2(-in.x(), in.y());
-      double to = std::atan2(-out.x(), out.y());
-      if (in.x() * out.y() - in.y() * out.x() > 0) {
-        if (to < from) to += 2 * M_PI;
-      } else {
-        to = from;  // reflex: the offset edges meet inside, draw them straight
-      }
-      for (int k = 0; k <= 8; ++k) {
-        const double a = from + (to - from) * k / 8;
-        ring.push_back(f[i] + r_safe * Vec2(std::cos(a), std::sin(a)));
-      }
-      ring.push_back(f[i] + r_safe * Vec2(out.y(), -out.x()));
-    }
+      shape << num(f[i % f.size()].x()) << " " << num(f[i % f.size()].y()) << "\n";
+    shape << "\n";
+    const auto ring = geometry::widened_outline(f, r_safe + b.buffer_m);
     for (std::size_t i = 0; i <= ring.size(); ++i)
-      margins << num(ring[i % ring.size()].x()) << " " << num(ring[i % ring.size()].y()) << "\n";
-    margins << "\n";
+      keep << num(ring[i % ring.size()].x()) << " " << num(ring[i % ring.size()].y()) << "\n";
+    keep << "\n";
   }
-  if (!m.world.prisms.empty()) {
+  if (!buildings.str().empty()) {
     write_plot_data(dir, "buildings.dat", buildings.str());
     write_plot_data(dir, "building-margins.dat", margins.str());
+  }
+  if (!zones.str().empty()) {
+    write_plot_data(dir, "no-fly.dat", zones.str());
+    write_plot_data(dir, "no-fly-margins.dat", zone_margins.str());
   }
   write_plot_data(dir, "area.dat", outline.str());
   write_plot_data(dir, "marks.dat", marks.str());
@@ -382,10 +382,15 @@ Script top_view(const std::string& dir, const mission::Mission& m, const std::ve
     else
       layers.push_back("'trees.dat' using 1:2 with points pt 7 ps 0.15 lc rgb '#2e7d32' title 'trees (dots)'");
   }
-  if (!m.world.prisms.empty())
+  if (any_building)
     layers.push_back(
         "'buildings.dat' with filledcurves closed fill solid 0.6 noborder lc rgb '#8d6e63' title 'buildings', "
         "'building-margins.dat' with lines dt 2 lc rgb '#6d4c41' title 'building safety margin (r_{safe})'");
+  if (any_zone)
+    layers.push_back(
+        "'no-fly.dat' with filledcurves closed fill pattern 4 lc rgb '#c62828' title 'no-fly zones', "
+        "'no-fly-margins.dat' with lines dt 2 lc rgb '#c62828' title '" +
+        std::string(kZoneMarginTitle) + "'");
   for (std::size_t i = 0; i < paths.size(); ++i)
     layers.push_back(paths[i].path.size() < 2 ? legend_only(i, paths[i].label)
                                               : "'path" + std::to_string(i) + ".dat' with linespoints lw " +

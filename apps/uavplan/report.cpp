@@ -252,7 +252,7 @@ std::string files_html(const ReportInputs& in) {
       {"mission.waypoints", "ArduPilot Mission Planner: Plan &rsaquo; Load WP File"},
       {"mission.UNSAFE-NOT-FLYABLE.waypoints", "written by --force-unsafe for a path that is NOT flyable"},
       {"mission.plan", "QGroundControl: Plan &rsaquo; Open (mission, geofence)"},
-      {"mission.kml", "Google Earth: path, waypoints, trees and buildings (extruded), field"},
+      {"mission.kml", "Google Earth: path, waypoints, trees and buildings (extruded), no-fly zones, field"},
       {"mission.param",
        "load on the vehicle BEFORE the mission: Mission Planner: Config &rsaquo; Full Parameter List "
        "&rsaquo; Load from file; QGroundControl: Parameters &rsaquo; Tools &rsaquo; Load from file"},

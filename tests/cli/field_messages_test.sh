@@ -23,6 +23,44 @@ YAML
 }
 
 case $case in
+no-fly-zones-as-zones)
+  field > z.yaml
+  expect_exit 0 "$uavplan" plan z.yaml --out o
+  [ -s o/mission-no-fly.geojson ] || fail "no mission-no-fly.geojson: $(ls o)"
+  [ ! -e o/mission-buildings.geojson ] || fail "the zone written as a building"
+  python3 - o/mission-no-fly.geojson <<'PY'
+import json, sys
+[f] = json.load(open(sys.argv[1]))["features"]
+p = f["properties"]
+assert p["name"] == "plot" and p["kind"] == "no-fly zone" and p["margin_m"] == 2, p
+assert "top_amsl_m" not in p and "height_m" not in p, p
+PY
+  grep -q "<Folder><name>No-fly zones</name>" o/mission.kml || fail "no No-fly zones folder in the KML"
+  ! grep -q "kept r_safe = 0.5 m away" o/mission.kml || fail "the zone kept r_safe away in the KML"
+  # The top view: the zone under its own name, its dashed outline the 2 m margin (not r_safe's 0.5 m),
+  # measured in the SVG against the zone's own 10 m width.
+  python3 - o/top-view.svg <<'PY'
+import re, sys
+svg = open(sys.argv[1]).read()
+assert "building safety margin" not in svg, "the zone drawn as a building"
+def box(title):
+    """The x extent, in pixels, of the widest path or polygon drawn under a key entry (not its key sample)."""
+    g = re.search(r"<title>" + re.escape(title) + r"</title>(.*?)(<g id=\"gnuplot_plot_|$)", svg, re.S)
+    assert g, f"no '{title}' in the top view"
+    extents = []
+    for shape in re.findall(r"(?:d|points) ?= ?'([^']*)'", g[1]):
+        xs = [float(x) for x in re.findall(r"([-\d.]+),[-\d.]+", shape)]
+        if xs:
+            extents.append((max(xs) - min(xs), min(xs), max(xs)))
+    assert extents, f"nothing drawn under '{title}'"
+    return max(extents)[1:]
+z, mg = box("no-fly zones"), box("no-fly margin (kept by the planner)")
+px_per_m = (z[1] - z[0]) / 10
+margin = ((mg[1] - mg[0]) - (z[1] - z[0])) / 2 / px_per_m
+assert abs(margin - 2) < 0.25, f"the zone's outline drawn {margin:.2f} m out, expected its 2 m margin"
+print(f"no-fly margin drawn {margin:.2f} m out")
+PY
+  ;;
 not-flyable-summary-has-no-nan)
   # Ground 12 m high all over but for a pad at each end, the box 10 m high, band 1-4 m: the one waypoint
   # is underground (J_task infinite), and the summary's energy term was "inf - inf" = -nan.

@@ -27,7 +27,7 @@ assert s["min_clearance_m"] > 0, "inside a tree's or the house's margin"
 assert len(r["legs"]) == 13 and all(l["flyable"] for l in r["legs"]), "a leg not flyable"
 PY
   # report.html: the order, a row per leg, the sortie's battery; KML and GeoJSON beside the files.
-  for f in report.html mission.kml mission-path.geojson mission-buildings.geojson top-view.svg; do
+  for f in report.html mission.kml mission-path.geojson mission-no-fly.geojson top-view.svg; do
     [ -s "insp/$f" ] || fail "no $f: $(ls insp)"
   done
   grep -q "the exact best order" insp/report.html || fail "report.html does not say how the order was chosen"

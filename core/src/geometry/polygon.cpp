@@ -165,4 +165,24 @@ bool segment_inside(const Polygon& polygon, const Vec2& a, const Vec2& b, Vec2* 
   return true;
 }
 
+std::vector<Vec2> widened_outline(const Polygon& f, double distance, int arc_steps) {
+  std::vector<Vec2> ring;
+  for (std::size_t i = 0, n = f.size(); i < n; ++i) {
+    const Vec2 in = (f[i] - f[(i + n - 1) % n]).normalized(), out = (f[(i + 1) % n] - f[i]).normalized();
+    const double from = std::atan2(-in.x(), in.y());
+    double to = std::atan2(-out.x(), out.y());
+    if (in.x() * out.y() - in.y() * out.x() > 0) {
+      if (to < from) to += 2 * M_PI;
+    } else {
+      to = from;  // reflex: the offset edges meet inside, drawn straight
+    }
+    for (int k = 0; k <= arc_steps; ++k) {
+      const double a = from + (to - from) * k / arc_steps;
+      ring.push_back(f[i] + distance * Vec2(std::cos(a), std::sin(a)));
+    }
+    ring.push_back(f[i] + distance * Vec2(out.y(), -out.x()));
+  }
+  return ring;
+}
+
 }  // namespace uavplan::geometry

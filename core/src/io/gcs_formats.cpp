@@ -135,6 +135,9 @@ std::string to_qgc_plan(const mission::Mission& m, const Path& path, const std::
   }
   // Each building the path passes beside fenced at its footprint, as a tree
   // at its radius; one the path flies over gets none (fences have no top).
+  // A no-fly zone is fenced at its polygon, the line no flight may cross:
+  // its margin (margin_m) stays inside the fence as room for tracking error,
+  // as r_safe does round a tree.
   nlohmann::json polygons = nlohmann::json::array();
   polygons.push_back({{"inclusion", true}, {"polygon", fence_polygon}, {"version", 1}});
   for (const auto& b : m.world.prisms) {

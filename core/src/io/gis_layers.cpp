@@ -7,7 +7,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "uavplan/geometry/polygon.hpp"
 #include "uavplan/io/gcs_formats.hpp"
+#include "uavplan/io/number_text.hpp"
 
 namespace uavplan::io {
 
@@ -47,6 +49,10 @@ nlohmann::json feature(nlohmann::json properties, const char* type, nlohmann::js
           {"properties", std::move(properties)},
           {"geometry", {{"type", type}, {"coordinates", std::move(coordinates)}}}};
 }
+
+// How far the planner keeps from a building or a no-fly zone: r_safe, and
+// a zone's margin_m where it is larger (Prism::buffer_m).
+double kept_from(const mission::Mission& m, const world::Prism& b) { return m.vehicle.safety_radius_m + b.buffer_m; }
 
 std::string dump(const nlohmann::json& j) { return j.dump(1) + "\n"; }
 
@@ -94,19 +100,28 @@ std::vector<GisFile> to_geojson_layers(const mission::Mission& m, const Path& pa
                             "Point", lla(base)));
   }
 
-  // Buildings (prisms): the footprint on the terrain, a closed ring.
-  nlohmann::json buildings = nlohmann::json::array();
+  // Buildings (prisms) and no-fly zones: the footprint on the terrain, a
+  // closed ring. A zone has no top and no height: its margin instead, the
+  // one the planner keeps (margin_m, at least r_safe).
+  nlohmann::json buildings = nlohmann::json::array(), zones = nlohmann::json::array();
   for (const auto& b : m.world.prisms) {
     nlohmann::json ring_lla = nlohmann::json::array();
     for (std::size_t i = 0; i <= b.footprint.size(); ++i)
       ring_lla.push_back(lla(ground(b.footprint[i % b.footprint.size()])));
+    nlohmann::json polygon = nlohmann::json::array({std::move(ring_lla)});
+    if (b.no_fly) {
+      zones.push_back(feature({{"name", b.id}, {"kind", "no-fly zone"}, {"margin_m", kept_from(m, b)}}, "Polygon",
+                              std::move(polygon)));
+      continue;
+    }
     buildings.push_back(
         feature({{"name", b.id},
+                 {"kind", "building"},
                  {"height_m", b.height},
-                 {"r_safe_m", m.vehicle.safety_radius_m},
+                 {"r_safe_m", kept_from(m, b)},
                  {"top_amsl_m", geo.to_geodetic({b.footprint[0].x(), b.footprint[0].y(), b.top_z()}).alt_amsl_m},
                  {"severity", b.severity}},
-                "Polygon", nlohmann::json::array({std::move(ring_lla)})));
+                "Polygon", std::move(polygon)));
   }
 
   nlohmann::json line = nlohmann::json::array(), points = nlohmann::json::array();
@@ -138,8 +153,9 @@ std::vector<GisFile> to_geojson_layers(const mission::Mission& m, const Path& pa
                               {"mission-trees.geojson", dump(collection("trees", std::move(trees)))},
                               {"mission-path.geojson", dump(route)},
                               {"mission-waypoints.geojson", dump(collection("waypoints", std::move(points)))}};
-  if (!m.world.prisms.empty())
+  if (!buildings.empty())
     layers.push_back({"mission-buildings.geojson", dump(collection("buildings", std::move(buildings)))});
+  if (!zones.empty()) layers.push_back({"mission-no-fly.geojson", dump(collection("no-fly zones", std::move(zones)))});
   return layers;
 }
 
@@ -158,6 +174,8 @@ std::string to_kml(const mission::Mission& m, const Path& path) {
        "<PolyStyle><color>c02e7d32</color></PolyStyle></Style>\n"
     << "<Style id=\"margin\"><LineStyle><color>ff3838e5</color><width>1</width></LineStyle>"
        "<PolyStyle><color>303838e5</color></PolyStyle></Style>\n"
+    << "<Style id=\"no-fly\"><LineStyle><color>ff2828c6</color><width>2</width></LineStyle>"
+       "<PolyStyle><color>602828c6</color></PolyStyle></Style>\n"
     << "<Style id=\"waypoint\"><IconStyle><scale>0.7</scale></IconStyle></Style>\n";
 
   // Everything at heights above the terrain, as planned: Google Earth puts
@@ -190,22 +208,47 @@ std::string to_kml(const mission::Mission& m, const Path& path) {
       << " m</description><styleUrl>#margin</styleUrl><LineString><extrude>1</extrude>"
       << "<altitudeMode>relativeToGround</altitudeMode><coordinates>" << ring_at(c.center, c.radius + r_safe, c.height)
       << "</coordinates></LineString></Placemark>\n";
+  // The no-fly zones' margins beside the trees' (LineStrings, on the ground: a zone has no top).
+  for (const auto& b : m.world.prisms) {
+    if (!b.no_fly) continue;
+    k << "<Placemark><name>" << xml_escape(b.id) << " margin</name><description>kept " << number_text(kept_from(m, b))
+      << " m away (margin_m)</description><styleUrl>#no-fly</styleUrl><LineString><tessellate>1</tessellate>"
+      << "<altitudeMode>clampToGround</altitudeMode><coordinates>";
+    const auto kept = geometry::widened_outline(b.footprint, kept_from(m, b));
+    for (std::size_t i = 0; i <= kept.size(); ++i)
+      k << kml_point(geo.to_geodetic({kept[i % kept.size()].x(), kept[i % kept.size()].y(), 0}), 0) << " ";
+    k << "</coordinates></LineString></Placemark>\n";
+  }
   k << "</Folder>\n";
-  if (!m.world.prisms.empty()) {
-    // Each building a polygon at its height, extruded to the ground: a prism.
-    k << "<Folder><name>buildings</name>\n";
+  const auto folder = [&](bool no_fly, const char* name) {
+    bool any = false;
     for (const auto& b : m.world.prisms) {
-      k << "<Placemark><name>" << xml_escape(b.id) << "</name><description>height " << b.height
-        << " m, kept r_safe = " << r_safe << " m away</description><styleUrl>#tree</styleUrl><Polygon><extrude>1"
-        << "</extrude><altitudeMode>relativeToGround</altitudeMode><outerBoundaryIs><LinearRing><coordinates>";
+      if (b.no_fly != no_fly) continue;
+      if (!any) k << "<Folder><name>" << name << "</name>\n";
+      any = true;
+      k << "<Placemark><name>" << xml_escape(b.id) << "</name><description>";
+      if (no_fly)
+        k << "no-fly zone: no flight enters it, kept " << number_text(kept_from(m, b)) << " m away (margin_m)"
+          << "</description><styleUrl>#no-fly</styleUrl><Polygon><tessellate>1</tessellate>"
+          << "<altitudeMode>clampToGround</altitudeMode>";
+      else
+        k << "height " << b.height << " m, kept r_safe = " << number_text(kept_from(m, b)) << " m away"
+          << "</description><styleUrl>#tree</styleUrl><Polygon><extrude>1</extrude>"
+          << "<altitudeMode>relativeToGround</altitudeMode>";
+      k << "<outerBoundaryIs><LinearRing><coordinates>";
       for (std::size_t i = 0; i <= b.footprint.size(); ++i) {
         const Vec2& v = b.footprint[i % b.footprint.size()];
-        k << kml_point(geo.to_geodetic({v.x(), v.y(), 0}), b.top_z() - terrain.height_at(v.x(), v.y())) << " ";
+        const double height = no_fly ? 0 : b.top_z() - terrain.height_at(v.x(), v.y());
+        k << kml_point(geo.to_geodetic({v.x(), v.y(), 0}), height) << " ";
       }
       k << "</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>\n";
     }
-    k << "</Folder>\n";
-  }
+    if (any) k << "</Folder>\n";
+  };
+  // Each building a polygon at its height, extruded to the ground: a prism.
+  folder(false, "buildings");
+  // Each no-fly zone its outline on the ground: it has no top.
+  folder(true, "No-fly zones");
 
   k << "<Folder><name>path</name>\n<Placemark><name>path</name><styleUrl>#path</styleUrl><LineString>"
        "<extrude>1</extrude><altitudeMode>relativeToGround</altitudeMode><coordinates>\n";

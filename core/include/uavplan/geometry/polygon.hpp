@@ -42,4 +42,11 @@ using Polygon = std::vector<Vec2>;
 /// of the segment that is outside.
 [[nodiscard]] bool segment_inside(const Polygon& polygon, const Vec2& a, const Vec2& b, Vec2* outside = nullptr);
 
+/// The outline of a counter-clockwise polygon widened by `distance` (the
+/// points `distance` away from it): each edge moved out, an arc of
+/// `arc_steps` pieces round each convex corner, the offset edges meeting
+/// straight at a reflex one. As drawn in the outputs, open (no repeated
+/// closing vertex).
+[[nodiscard]] std::vector<Vec2> widened_outline(const Polygon& polygon, double distance, int arc_steps = 8);
+
 }  // namespace uavplan::geometry

@@ -12,16 +12,20 @@
 //   trees      Point (base; radius, height)   mission-trees.geojson
 //   path       LineString Z                   mission-path.geojson
 //   waypoints  Point Z                        mission-waypoints.geojson
-//   buildings  Polygon (footprint; height)    mission-buildings.geojson (with prisms)
+//   buildings  Polygon (footprint; height)    mission-buildings.geojson (with buildings)
+//   no-fly     Polygon (zone; margin_m)       mission-no-fly.geojson (with no-fly zones)
 //
 // GeoJSON (RFC 7946) is lon, lat, metres AMSL. The KML is for Google Earth:
 // the path and waypoints `relativeToGround` at their planned height above
 // the terrain (so they sit right on Google Earth's terrain whatever the
 // mission's ref_alt_m), each tree a ring at its height, extruded into a
 // cylinder, with its safety ring (r + r_safe) around it, each building its
-// footprint at its top, extruded into a prism; its folders field, trees,
-// margins (LineStrings), buildings (Polygons), path (LineString) and
-// waypoints (Points).
+// footprint at its top, extruded into a prism, each no-fly zone its
+// outline on the ground (it has no top) with the margin the planner keeps
+// (margin_m, at least r_safe) among the margins; its folders field, trees,
+// margins (LineStrings), buildings and No-fly zones (Polygons), path
+// (LineString) and waypoints (Points). A `kind` property (building,
+// no-fly zone) says what each polygon is.
 // Attribute names have at most 10 characters (Shapefile's limit).
 #include <string>
 #include <vector>
@@ -39,7 +43,8 @@ struct GisFile {
 /// output (KML, GeoJSON, the report, the plots).
 std::string waypoint_name(std::size_t i, std::size_t count);
 
-/// The four GeoJSON layers, and mission-buildings.geojson when there are prisms. Throws std::invalid_argument for a
+/// The four GeoJSON layers, mission-buildings.geojson when there are buildings and mission-no-fly.geojson when
+/// there are no-fly zones. Throws std::invalid_argument for a
 /// mission without a geodetic reference.
 std::vector<GisFile> to_geojson_layers(const mission::Mission& mission, const Path& path);
 
