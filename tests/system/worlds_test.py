@@ -73,7 +73,8 @@ def by_content(s):
 def owned_not_replaced(s):
     """A world model restarted with a changed orchard (a tree on the route) is not overwritten by the next
     client's copy: the plan is made in the changed world, and the client says so. An operator's update
-    (`uavplan set-world`) is what replaces it."""
+    (`uavplan set-world`) is what replaces it; a path planned in it that does not hold in the client's copy is
+    refused, naming that cause."""
     st.full_system(s, planners=2, islands=1)
     before = os.path.join(s.dir, "before")
     check(s.uavplan("plan", orchard(), "--via", "dds", *SMALL, "--out", before).returncode == 0, "first plan")
@@ -105,6 +106,15 @@ def owned_not_replaced(s):
     out = s.uavplan("plan", orchard(), "--via", "dds", *SMALL, "--out", os.path.join(s.dir, "updated"))
     check(out.returncode == 0 and "planned in the world model's world" not in out.stderr,
           f"after the operator's update: {out.returncode} {out.stderr}")
+    # The other way round: the client's copy has tree-new on the route, the world model's own does not. The path
+    # planned in the served world goes through it and is refused here (rule 4), naming the mismatched world as
+    # the cause, not a rogue participant.
+    out = s.uavplan("plan", changed, "--via", "dds", *SMALL, "--out", os.path.join(s.dir, "mismatch"))
+    print(out.stderr.strip().splitlines()[-1:], flush=True)
+    check(out.returncode == 4 and "does not hold against this mission" in out.stderr, f"{out.returncode} {out.stderr}")
+    check("uavplan set-world" in out.stderr and "not a uavplan service" not in out.stderr,
+          f"the mismatched world is not named as the cause: {out.stderr}")
+    check(not os.path.exists(os.path.join(s.dir, "mismatch", "mission.waypoints")), "a vehicle file was written")
 
 
 def segment_distance(p, a, b):
