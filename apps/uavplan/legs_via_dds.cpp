@@ -82,7 +82,7 @@ std::optional<planning::MissionPlan> plan_legs_through_pool(const PlanArgs& args
       std::this_thread::sleep_for(std::chrono::milliseconds(args.cancel_after_ms));
       g_cancel.store(true);
     });
-  std::uint64_t world_version = 0;
+  dds::WorldPlannedIn world;
   msg::MissionResult r;
   {
     LegLines lines(m, isatty(fileno(stderr)) != 0 && !args.json);
@@ -93,8 +93,7 @@ std::optional<planning::MissionPlan> plan_legs_through_pool(const PlanArgs& args
     const auto began = std::chrono::steady_clock::now();
     const double budget_s = args.max_queue_s > 0 ? args.max_queue_s : kMissionTurnWaitS;
     for (double pause_s = 0.5;; pause_s = std::min(2 * pause_s, 4.0)) {
-      r = client.plan_mission(m, {args.energy_ignored, false, args.max_queue_s}, std::ref(lines), g_cancel,
-                              world_version);
+      r = client.plan_mission(m, {args.energy_ignored, false, args.max_queue_s}, std::ref(lines), g_cancel, world);
       const double waited_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
       if (r.code() != msg::BUSY || lines.heard() || g_cancel || waited_s + pause_s > budget_s) break;
       std::fprintf(stderr, "uavplan: %s; sending it again in %.1f s (waited %.0f of %.0f s)\n",
@@ -105,6 +104,9 @@ std::optional<planning::MissionPlan> plan_legs_through_pool(const PlanArgs& args
     }
   }
   if (canceller.joinable()) canceller.join();
+  if (!world.note.empty())
+    std::fprintf(stderr, "uavplan: planned in the world model's world (v%llu), not the mission's: %s\n",
+                 static_cast<unsigned long long>(world.version), io::printable(world.note).c_str());
   if (r.code() != msg::NONE) {
     std::fprintf(stderr, "uavplan: %s: %s\n", dds::to_string(r.code()), io::printable(str(r.message())).c_str());
     code = exit_code_for(r.code());
@@ -112,9 +114,8 @@ std::optional<planning::MissionPlan> plan_legs_through_pool(const PlanArgs& args
   }
   const auto refuse = [&](const std::string& why) {
     std::fprintf(stderr,
-                 "uavplan: the mission's answer does not hold against this mission: %s; no file is written (a "
-                 "participant on domain %d that is not a uavplan service may be answering)\n",
-                 io::printable(why).c_str(), args.node.domain);
+                 "uavplan: the mission's answer does not hold against this mission: %s; no file is written %s\n",
+                 io::printable(why).c_str(), likely_cause(args, world.note).c_str());
     code = kSystemError;
     return std::nullopt;
   };
@@ -159,7 +160,7 @@ std::optional<planning::MissionPlan> plan_legs_through_pool(const PlanArgs& args
   std::string names;
   for (const auto& name : members) names += (names.empty() ? "" : ", ") + io::printable(name);
   planned_by = "the planner pool over DDS (domain " + std::to_string(args.node.domain) + ", world v" +
-               std::to_string(world_version) + "): one mission request, " + std::to_string(r.legs().size()) +
+               std::to_string(world.version) + "): one mission request, " + std::to_string(r.legs().size()) +
                " legs planned by " + names +
                (r.legs_sent_again() > 0 ? ", " + std::to_string(r.legs_sent_again()) + " sent again" : "");
   if (!args.json) std::printf("served by   %s\n", planned_by.c_str());

@@ -93,6 +93,10 @@ int write_legs_outputs(const PlanArgs& args, const mission::Mission& m, const pl
 
 /// The exit code a request's error code means (plan_via_dds.cpp): the one mapping.
 int exit_code_for(msg::ErrorCode code);
+/// Why an answer from the services may not hold against this mission, the
+/// likely cause first: `world_note` (the world model serves another world of
+/// the mission's name), else a participant that is not a uavplan service.
+std::string likely_cause(const PlanArgs& args, const std::string& world_note);
 
 /// A plan through the DDS pool (plan_via_dds.cpp); `m` gets the pool's choice of planner.
 int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult& result,

@@ -153,6 +153,18 @@ int exit_code_for(msg::ErrorCode code) {
   }
 }
 
+std::string likely_cause(const PlanArgs& args, const std::string& world_note) {
+  // A path planned in the world model's world of this name (said before)
+  // need not hold in this mission's. Only where no such difference explains
+  // it, someone else's answer may.
+  if (!world_note.empty())
+    return "(it was planned in the world model's world of this name, which differs from this mission's: make this "
+           "mission's world the world model's own with `uavplan set-world " +
+           io::printable(args.mission) + "`, or give the mission another name)";
+  return "(a participant on domain " + std::to_string(args.node.domain) +
+         " that is not a uavplan service may be answering requests)";
+}
+
 // Plans through the running services; fills `result` when a path came back,
 // and `comparison` when --compare got one.
 int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult& result,
@@ -199,16 +211,7 @@ int plan_via_dds(const PlanArgs& args, mission::Mission& m, planning::PlanResult
   // Rule 4: the verdict that decides the vehicle file is this process's own.
   const auto landed = planning::recheck_landed(m, result);
   if (!landed.disagreement.empty()) {
-    // The likely cause first: a path planned in the world model's world of
-    // this name (said above) need not hold in this mission's. Only where no
-    // such difference explains it, someone else's answer may.
-    const std::string cause =
-        outcome.world_note.empty()
-            ? "(a participant on domain " + std::to_string(args.node.domain) +
-                  " that is not a uavplan service may be answering requests)"
-            : "(it was planned in the world model's world of this name, which differs from this mission's: make "
-              "this mission's world the world model's own with `uavplan set-world " +
-                  io::printable(args.mission) + "`, or give the mission another name)";
+    const std::string cause = likely_cause(args, outcome.world_note);
     say_it_does_not_hold("the result", str(r.member_id()), " (island " + std::to_string(r.island()) + ")",
                          landed.disagreement + "; no file is written " + cause);
     result = {};  // nothing of it is kept

@@ -74,11 +74,11 @@ std::map<std::string, msg::MissionResult> PoolClient::collect_missions(const std
 
 msg::MissionResult PoolClient::plan_mission(const mission::Mission& mission, const RequestOptions& options,
                                             const std::function<void(const msg::MissionProgress&)>& progress,
-                                            const std::atomic<bool>& cancel, std::uint64_t& world_version,
+                                            const std::atomic<bool>& cancel, WorldPlannedIn& world,
                                             std::chrono::milliseconds slack) {
   watch_missions();
-  const msg::PlanRequest plan = request_for(mission, options);
-  world_version = plan.world_version();
+  const msg::PlanRequest plan = request_for(mission, options, &world.note);
+  world.version = plan.world_version();
   const msg::MissionRequest request = mission_request_from(mission, plan);
   const std::string id = str(plan.request_id());
   msg::MissionResult timed_out;

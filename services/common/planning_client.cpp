@@ -233,11 +233,13 @@ PlanOutcome PoolClient::plan(const mission::Mission& mission, const RequestOptio
   return out;
 }
 
-msg::PlanRequest PoolClient::request_for(const mission::Mission& mission, const RequestOptions& options) {
+msg::PlanRequest PoolClient::request_for(const mission::Mission& mission, const RequestOptions& options,
+                                         std::string* world_note) {
   bool pushed = false;
   std::string note;
   msg::PlanRequest request = request_from_mission(mission, next_request_id(), client_id_, options.energy_ignored);
   request.world_version(ensure_world(world_to_msg(mission), pushed, note));
+  if (world_note) *world_note = note;
   request.compare(options.compare);
   request.max_queue_s(options.max_queue_s);
   return request;

@@ -38,6 +38,14 @@ struct RequestOptions {
 /// Where a request stands (the estimator's PlanStatus): called when it changes.
 using QueueFn = std::function<void(const msg::PlanStatus&)>;
 
+/// The world a request names: its version, and why it is not the
+/// mission's own when it is not (the world model serves another world of
+/// the mission's name), else "".
+struct WorldPlannedIn {
+  std::uint64_t version = 0;
+  std::string note;
+};
+
 struct PoolView {
   std::vector<msg::PlannerStatus> planners;
   std::vector<msg::ServiceStatus> services;
@@ -70,7 +78,10 @@ class PoolClient {
 
   /// A request for `mission` with a fresh id, naming the world to plan in
   /// (pushed when it is not served): what plan sends.
-  msg::PlanRequest request_for(const mission::Mission& mission, const RequestOptions& options);
+  /// `world_note` (when given) receives why the world planned in is not the
+  /// mission's own (the world model serves another of its name), else "".
+  msg::PlanRequest request_for(const mission::Mission& mission, const RequestOptions& options,
+                               std::string* world_note = nullptr);
   /// Writes `request` and returns at once (a load of many requests): false,
   /// with `why`, when no estimator can take it.
   bool submit(const msg::PlanRequest& request, std::string& why);
@@ -86,7 +97,7 @@ class PoolClient {
   /// of it came for a leg's deadline, the queue's bound and `slack`.
   msg::MissionResult plan_mission(const mission::Mission& mission, const RequestOptions& options,
                                   const std::function<void(const msg::MissionProgress&)>& progress,
-                                  const std::atomic<bool>& cancel, std::uint64_t& world_version,
+                                  const std::atomic<bool>& cancel, WorldPlannedIn& world,
                                   std::chrono::milliseconds slack = std::chrono::seconds(35));
 
   /// Writes a mission request and returns at once (a load of many

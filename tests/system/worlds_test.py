@@ -106,6 +106,11 @@ def owned_not_replaced(s):
     out = s.uavplan("plan", orchard(), "--via", "dds", *SMALL, "--out", os.path.join(s.dir, "updated"))
     check(out.returncode == 0 and "planned in the world model's world" not in out.stderr,
           f"after the operator's update: {out.returncode} {out.stderr}")
+    # A copy never served (the pool keeps worlds by content, and the changed one above is still in the world
+    # model's history): a tree on the route again, under another id.
+    text = text.replace("id: tree-new,", "id: tree-on-route,")
+    changed = os.path.join(s.dir, "orchard-changed-again.yaml")
+    open(changed, "w").write(text)
     # The other way round: the client's copy has tree-new on the route, the world model's own does not. The path
     # planned in the served world goes through it and is refused here (rule 4), naming the mismatched world as
     # the cause, not a rogue participant.
@@ -115,6 +120,21 @@ def owned_not_replaced(s):
     check("uavplan set-world" in out.stderr and "not a uavplan service" not in out.stderr,
           f"the mismatched world is not named as the cause: {out.stderr}")
     check(not os.path.exists(os.path.join(s.dir, "mismatch", "mission.waypoints")), "a vehicle file was written")
+    # The same for a mission of several legs: out to the goal as a visit point and back. Its legs are seeded
+    # apart from the single plan and may pass beside the tree: then they hold, and only the note is said.
+    legs = os.path.join(s.dir, "orchard-changed-legs.yaml")
+    open(legs, "w").write(re.sub(r"^goal: +(\{.*\})$", lambda g: "goal: start", text, flags=re.M) +
+                          "visit:\n  points:\n    - {id: far-end, lat: 12.233411, lon: 109.115187, agl_m: 2.0}\n")
+    out = s.uavplan("plan", legs, "--via", "dds", *SMALL, "--out", os.path.join(s.dir, "mismatch-legs"), timeout=120)
+    print(out.stderr.strip().splitlines()[-1:], flush=True)
+    check("planned in the world model's world" in out.stderr, f"legs: the world planned in is not said: {out.stderr}")
+    if out.returncode != 0:
+        check(out.returncode == 4 and "does not hold against this mission" in out.stderr, f"legs: {out.returncode} "
+              f"{out.stderr}")
+        check("uavplan set-world" in out.stderr and "not a uavplan service" not in out.stderr,
+              f"legs: the mismatched world is not named as the cause: {out.stderr}")
+        check(not os.path.exists(os.path.join(s.dir, "mismatch-legs", "mission.waypoints")), "a vehicle file")
+    print(f"legs in the mismatched world: exit {out.returncode}", flush=True)
 
 
 def segment_distance(p, a, b):
