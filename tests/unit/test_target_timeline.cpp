@@ -199,3 +199,57 @@ TEST(AutopilotLegProfile, DecelerationIsTheAccelerationRunBackwards) {
     }
   }
 }
+
+// The blend search and the track's corners read the legs through these:
+// accelerating_at() is at() itself (a shorter search), decelerating_at()
+// at() from the end by the mirror, also after a change of speed has broken
+// the mirror (then it asks at()).
+TEST(AutopilotLegProfile, AcceleratingAndDeceleratingAtAreAtFromEitherEnd) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    const autopilot::LegLimits l = random_leg_limits(rng, trial % 2 == 0);
+    LegProfile p(0.2 + 80 * u(rng), l);
+    if (trial % 3 == 0) p.change_speed(0.5 * l.speed, 0.3 * p.duration());
+    const LegProfile q = p;
+    for (double t = 0; t <= p.accel_end(); t += 0.007) {
+      const auto a = p.accelerating_at(t), b = q.at(t);
+      ASSERT_EQ(a.speed, b.speed) << trial << " " << t;
+      ASSERT_EQ(a.accel, b.accel) << trial << " " << t;
+      ASSERT_EQ(a.distance, b.distance) << trial << " " << t;
+      ASSERT_EQ(p.accelerating_distance_at(t), b.distance) << trial << " " << t;
+      if (t > p.duration() - p.decel_start()) continue;  // beyond the deceleration
+      const auto c = p.decelerating_at(t), d = q.at(p.duration() - t);
+      ASSERT_NEAR(c.speed, d.speed, 1e-9) << trial << " " << t;
+      ASSERT_NEAR(c.accel, d.accel, 1e-9) << trial << " " << t;
+      ASSERT_NEAR(c.distance, d.distance, 1e-9 * p.length()) << trial << " " << t;
+    }
+  }
+}
+
+// The blend search skips and infers probes from these bounds: no state of
+// the leg exceeds them, and they are reached.
+TEST(AutopilotLegProfile, PeakMagnitudesBoundEveryStateAndAreReached) {
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> u(0, 1);
+  for (int trial = 0; trial < 200; ++trial) {
+    const autopilot::LegLimits l = random_leg_limits(rng, trial % 2 == 0);
+    LegProfile p(0.2 + 80 * u(rng), l);
+    if (trial % 3 == 0) p.change_speed(0.5 * l.speed, 0.3 * p.duration());
+    double jerk = 0;
+    const auto peak = p.peak_magnitudes(jerk);
+    EXPECT_LE(jerk, l.jerk * (1 + 1e-12));
+    autopilot::LegState seen;
+    for (double t = 0; t <= p.duration() + 0.1; t += 0.001) {
+      const auto s = p.at(t);
+      ASSERT_LE(std::abs(s.accel), peak.accel * (1 + 1e-12) + 1e-12) << trial << " " << t;
+      ASSERT_LE(std::abs(s.speed), peak.speed * (1 + 1e-12) + 1e-12) << trial << " " << t;
+      ASSERT_LE(s.distance, peak.distance * (1 + 1e-12) + 1e-12) << trial << " " << t;
+      seen = {std::max(seen.accel, std::abs(s.accel)), std::max(seen.speed, s.speed),
+              std::max(seen.distance, s.distance)};
+    }
+    EXPECT_NEAR(seen.accel, peak.accel, 1e-3 * peak.accel + 1e-9) << trial;
+    EXPECT_NEAR(seen.speed, peak.speed, 1e-3 * peak.speed + 1e-9) << trial;
+    EXPECT_NEAR(seen.distance, peak.distance, 1e-6 * peak.distance) << trial;
+  }
+}

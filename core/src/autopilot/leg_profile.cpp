@@ -27,15 +27,16 @@ bool valid_times(double jerk, double ramp, double up, double accel, double down)
 
 // The distance two full pulses to acceleration `a` and back cover, no hold
 // at it: the left side of accel_for_distance()'s equation.
-double pulses_distance(double jerk, double ramp, double v0, double a) {
-  return ((a / (jerk * jerk) + 2 * ramp / jerk) * a + ramp * ramp + 2 * v0 / jerk) * a + 2 * v0 * ramp;
+// (`per_jerk` is 1 / jerk: the profile's build multiplies rather than divides.)
+double pulses_distance(double per_jerk, double ramp, double v0, double a) {
+  return ((a * per_jerk * per_jerk + 2 * ramp * per_jerk) * a + ramp * ramp + 2 * v0 * per_jerk) * a + 2 * v0 * ramp;
 }
 
 // The acceleration that reaches `distance` with full pulses and no hold at
 // it: the root A > 0 of A^3/J^2 + 2 t A^2/J + (t^2 + 2 v0/J) A + 2 v0 t = d.
-double accel_for_distance(double jerk, double ramp, double v0, double distance) {
+double accel_for_distance(double per_jerk, double ramp, double v0, double distance) {
   // f is increasing and convex on A > 0, so Newton from above falls to the root.
-  const double c3 = 1 / (jerk * jerk), c2 = 2 * ramp / jerk, c1 = ramp * ramp + 2 * v0 / jerk,
+  const double c3 = per_jerk * per_jerk, c2 = 2 * ramp * per_jerk, c1 = ramp * ramp + 2 * v0 * per_jerk,
                c0 = 2 * v0 * ramp - distance;
   if (c0 >= 0) return 0;
   // Each term alone reaching -c0 bounds the root from above.
@@ -53,19 +54,27 @@ double accel_for_distance(double jerk, double ramp, double v0, double distance) 
 
 LegSlope leg_slope(double horizontal, double vertical) {
   // Leg lengths are far from overflow: no need for hypot's care (and cost).
-  const double length = std::sqrt(horizontal * horizontal + vertical * vertical);
+  return leg_slope(horizontal, vertical, std::sqrt(horizontal * horizontal + vertical * vertical));
+}
+
+LegSlope leg_slope(double horizontal, double vertical, double length) {
   if (!(length > 0)) return {};
-  return {std::abs(horizontal) / length, vertical / length, true};
+  const double per_length = 1 / length;
+  LegSlope out{std::abs(horizontal) * per_length, vertical * per_length, true};
+  if (out.horizontal > 0) out.per_horizontal = 1 / out.horizontal;
+  if (out.vertical != 0) out.per_vertical = 1 / std::abs(out.vertical);
+  return out;
 }
 
 double directional_limit(const LegSlope& d, double xy_max, double up_max, double down_max) {
   if (!(xy_max > 0) || !(up_max > 0) || !(down_max > 0) || !d.valid) return 0;
   const double h = d.horizontal, v = d.vertical;
   if (h < kZero) return v > 0 ? up_max : down_max;
-  if (std::abs(v) < kZero) return xy_max / h;
-  const double slope = v / h;
-  if (slope > 0) return slope < up_max / xy_max ? xy_max / h : up_max / std::abs(v);
-  return -slope < down_max / xy_max ? xy_max / h : down_max / std::abs(v);
+  if (std::abs(v) < kZero) return xy_max * d.per_horizontal;
+  // The slope |v| / h against the vertical limit's over the horizontal's,
+  // both sides times h * xy_max (> 0).
+  const double vertical_max = v > 0 ? up_max : down_max;
+  return std::abs(v) * xy_max < vertical_max * h ? xy_max * d.per_horizontal : vertical_max * d.per_vertical;
 }
 
 double directional_limit(double horizontal, double vertical, double xy_max, double up_max, double down_max) {
@@ -79,6 +88,8 @@ void LegProfile::reset(double length, const LegLimits& limits) {
   length_ = length;
   hint_ = 0;
   built_ = false;
+  mirrored_ = false;
+  complete_ = true;
   if (!(length > 0) || !(limits.snap > 0) || !(limits.jerk > 0) || !(limits.accel > 0) || !(limits.speed > 0)) {
     length_ = 0;
     return;
@@ -96,7 +107,9 @@ LegProfile::Block LegProfile::solve_block(double v0, double v1, double distance)
   double jerk = limits_.jerk, accel = limits_.accel;
   if (!(snap > 0) || !(jerk > 0) || !(accel > 0) || !(v1 > 0) || !(distance > 0) || v0 >= v1) return none;
   double ramp = jerk * kPi / (2 * snap);
-  const double reach = std::min({accel, (v1 - v0) / (2 * ramp), (distance - 4 * v0 * ramp) / (4 * ramp * ramp)});
+  const double per_ramp = 1 / ramp;
+  const double reach =
+      std::min({accel, 0.5 * (v1 - v0) * per_ramp, 0.25 * (distance - 4 * v0 * ramp) * per_ramp * per_ramp});
   if (!(reach > 0)) return none;
 
   // The hold at the acceleration that the speed or the distance still allows.
@@ -124,19 +137,20 @@ LegProfile::Block LegProfile::solve_block(double v0, double v1, double distance)
     if (!(v1 <= v0 + 2 * accel * ramp || distance <= 4 * v0 * ramp + 4 * accel * ramp * ramp))
       out.hold_accel = accel_hold(accel, jerk);
   } else {
+    const double per_jerk = 1 / jerk;
     const bool no_hold =
-        v1 < v0 + accel * ramp + accel * accel / jerk ||
-        distance < (accel * accel * accel + accel * jerk * (2 * v0 + 2 * accel * ramp)) / (jerk * jerk) +
+        v1 < v0 + accel * ramp + accel * accel * per_jerk ||
+        distance < (accel * accel * accel + accel * jerk * (2 * v0 + 2 * accel * ramp)) * per_jerk * per_jerk +
                        2 * v0 * ramp + accel * ramp * ramp;
     if (no_hold) {
-      const double by_speed = jerk * (-ramp + std::sqrt(ramp * ramp + 4 * (v1 - v0) / jerk)) / 2;
+      const double by_speed = 0.5 * jerk * (-ramp + std::sqrt(ramp * ramp + 4 * (v1 - v0) * per_jerk));
       accel = std::min(accel, by_speed);
       // The distance binds only if the pulses at `accel` overrun it (the
       // root's equation is increasing): most legs skip the Newton search.
-      if (pulses_distance(jerk, ramp, v0, accel) > distance)
-        accel = std::min(accel, accel_for_distance(jerk, ramp, v0, distance));
+      if (pulses_distance(per_jerk, ramp, v0, accel) > distance)
+        accel = std::min(accel, accel_for_distance(per_jerk, ramp, v0, distance));
     }
-    out.hold_up = out.hold_down = accel / jerk - ramp;
+    out.hold_up = out.hold_down = accel * per_jerk - ramp;
     if (!no_hold) out.hold_accel = accel_hold(accel, jerk);
   }
   out.jerk = jerk;
@@ -151,6 +165,7 @@ void LegProfile::append(std::size_t& i, Shape shape, double duration, double jer
   const LegState s = prev.end;
   p.shape = shape;
   p.jerk = jerk;
+  p.per_k = 0;
   if (!(duration > 0)) {
     p.shape = Shape::polynomial;
     p.jerk = shape == Shape::polynomial ? jerk : 0.0;
@@ -163,14 +178,16 @@ void LegProfile::append(std::size_t& i, Shape shape, double duration, double jer
   switch (shape) {
     case Shape::polynomial:
       p.end = {s.accel + jerk * t, s.speed + s.accel * t + 0.5 * jerk * t * t,
-               s.distance + s.speed * t + 0.5 * s.accel * t * t + jerk * t * t * t / 6};
+               s.distance + s.speed * t + 0.5 * s.accel * t * t + jerk * t * t * t * detail::kSixth};
       break;
     case Shape::rise:
     case Shape::fall: {
       // At the ramp's end sin(pi) = 0 and cos(pi) = -1 (see evaluate()).
-      const double sign = shape == Shape::rise ? -1.0 : 1.0, k2 = (t / kPi) * (t / kPi);
-      p.end = {s.accel + 0.5 * jerk * t, s.speed + s.accel * t + 0.5 * jerk * (0.5 * t * t + sign * 2 * k2),
-               s.distance + s.speed * t + 0.5 * s.accel * t * t + 0.5 * jerk * (t * t * t / 6 + sign * k2 * t)};
+      const double sign = shape == Shape::rise ? -1.0 : 1.0, k = t * detail::kInvPi, k2 = k * k;
+      p.per_k = kPi / t;
+      p.end = {
+          s.accel + 0.5 * jerk * t, s.speed + s.accel * t + 0.5 * jerk * (0.5 * t * t + sign * 2 * k2),
+          s.distance + s.speed * t + 0.5 * s.accel * t * t + 0.5 * jerk * (t * t * t * detail::kSixth + sign * k2 * t)};
       break;
     }
   }
@@ -210,25 +227,48 @@ void LegProfile::mirror_accel_block() {
     Phase& dst = phases_[kCruise + 1 + m];
     dst.shape = src.shape == Shape::rise ? Shape::fall : src.shape == Shape::fall ? Shape::rise : Shape::polynomial;
     dst.jerk = src.jerk;
+    dst.per_k = src.per_k;  // the same duration
     dst.end_time = cruise.end_time + (top.end_time - before.end_time);
     dst.end = {-before.end.accel, before.end.speed, cruise.end.distance + (top.end.distance - before.end.distance)};
   }
 }
 
+// Only the acceleration, the cruise and the end are written: a mirrored
+// leg is read through its acceleration (speed_at(), at(), ...), and
+// complete_mirror() writes the phases between when a change of speed
+// needs them (the planner's inner loop builds legs far more often).
 void LegProfile::build_from_rest() {
-  phases_[0] = {};  // every later phase is written below
+  phases_[0] = {};
   const Block b = solve_block(0, limits_.speed, length_ / 2);
   std::size_t i = 1;
   append_block(i, b, false);
-  phases_[kAccelEnd].end.accel = 0;
+  Phase& top = phases_[kAccelEnd];
+  top.end.accel = 0;
+  // The cruise, as appending it after the empty speed change would.
+  const double cruise = top.end.speed > 0 ? std::max(0.0, (length_ - 2 * top.end.distance) / top.end.speed) : 0.0;
+  phases_[kCruise] = {Shape::polynomial, 0, top.end_time + cruise, {0, top.end.speed, top.end.distance}};
+  if (cruise > 0) phases_[kCruise].end.distance += top.end.speed * cruise;
+  // The end, where mirror_accel_block() puts it.
+  const Phase& first = phases_[1];
+  Phase& end = phases_[kDecelEnd];
+  end.shape = first.shape == Shape::rise ? Shape::fall : first.shape == Shape::fall ? Shape::rise : Shape::polynomial;
+  end.jerk = first.jerk;
+  end.per_k = first.per_k;
+  end.end_time = phases_[kCruise].end_time + top.end_time;
+  end.end = {0, 0, phases_[kCruise].end.distance + top.end.distance};
+  built_ = true;
+  mirrored_ = true;
+  complete_ = false;
+}
+
+void LegProfile::complete_mirror() {
+  if (!built_ || complete_) return;
+  complete_ = true;
+  if (!mirrored_) return;
   fill_from(kAccelEnd + 1, kChangeEnd, kAccelEnd);  // no change of speed: what appending empty phases makes
-  i = kChangeEnd + 1;
-  const LegState top = phases_[kChangeEnd].end;
-  append(i, Shape::polynomial, top.speed > 0 ? std::max(0.0, (length_ - 2 * top.distance) / top.speed) : 0.0, 0);
   mirror_accel_block();
   phases_[kDecelEnd].end.accel = 0;
   phases_[kDecelEnd].end.speed = 0;
-  built_ = true;
 }
 
 void LegProfile::extend_cruise_to(double distance) {
@@ -245,6 +285,8 @@ void LegProfile::change_speed(double speed, double now) {
   if (!built_ || !(speed > 0) || std::abs(speed - limits_.speed) <= kZero * std::max(1.0, speed)) return;
   limits_.speed = speed;
   if (now >= phases_[kCruise].end_time) return;  // already braking for the end
+  complete_mirror();                             // what follows reads and rewrites every phase
+  mirrored_ = false;                             // build_from_rest() below sets it again
   const double end_distance = phases_[kDecelEnd].end.distance;
   double end_speed = std::min(speed, phases_[kDecelEnd].end.speed);
   if (now <= 0) {
@@ -325,21 +367,31 @@ LegState LegProfile::evaluate(std::size_t i, double t) const {
   const double tau = t - prev.end_time, d = p.end_time - prev.end_time, j = p.jerk;
   if (p.shape == Shape::polynomial)
     return {s.accel + j * tau, s.speed + s.accel * tau + 0.5 * j * tau * tau,
-            s.distance + s.speed * tau + 0.5 * s.accel * tau * tau + j * tau * tau * tau / 6};
+            s.distance + s.speed * tau + 0.5 * s.accel * tau * tau + j * tau * tau * tau * detail::kSixth};
   if (!(d > 0)) return s;
   // Jerk (j/2)(1 - cos(pi tau / d)) rising from 0 to j, or (j/2)(1 + cos)
   // falling from j to 0; integrated three times.
-  const double k = d / kPi, w = tau / k, sign = p.shape == Shape::rise ? -1.0 : 1.0;
+  const double k = d * detail::kInvPi, w = tau * p.per_k, sign = p.shape == Shape::rise ? -1.0 : 1.0;
   double sn, cs;
   sin_cos_0_pi(w, sn, cs);
   return {s.accel + 0.5 * j * (tau + sign * k * sn),
           s.speed + s.accel * tau + 0.5 * j * (0.5 * tau * tau - sign * k * k * (cs - 1)),
           s.distance + s.speed * tau + 0.5 * s.accel * tau * tau +
-              0.5 * j * (tau * tau * tau / 6 + sign * k * k * tau - sign * k * k * k * sn)};
+              0.5 * j * (tau * tau * tau * detail::kSixth + sign * k * k * tau - sign * k * k * k * sn)};
 }
 
 LegState LegProfile::at(double t) const {
   if (!built_) return {};
+  if (mirrored_) {  // the deceleration read as the acceleration backwards
+    bool back = false;
+    const double x = into_acceleration(t, back);
+    if (!(x > 0)) return {0, 0, back ? end_distance() : 0.0};
+    const std::size_t i = accel_phase_at(x);
+    if (i > kAccelEnd) return {0, phases_[kAccelEnd].end.speed, cruise_distance_at(t)};
+    const LegState s = evaluate(i, x);
+    return back ? LegState{-s.accel, s.speed, std::max(0.0, phases_[kDecelEnd].end.distance - s.distance)}
+                : LegState{s.accel, s.speed, std::max(0.0, s.distance)};
+  }
   const std::size_t i = phase_at(t);
   LegState s;
   if (i == 0 || i == kPhases) {
@@ -354,23 +406,53 @@ LegState LegProfile::at(double t) const {
   return s;
 }
 
+// Only a leg built from rest starts its acceleration at phase 1 from time 0
+// (a change of speed may move the start): others ask at().
+LegState LegProfile::accelerating_at(double t) const {
+  if (!mirrored_ || !(t > 0)) return at(t);
+  const std::size_t i = accel_phase_at(t);
+  if (i > kAccelEnd) return at(t);
+  LegState s = evaluate(i, t);
+  s.distance = std::max(0.0, s.distance);
+  return s;
+}
+
+double LegProfile::accelerating_distance_at(double t) const {
+  if (!mirrored_ || !(t > 0)) return at(t).distance;
+  const std::size_t i = accel_phase_at(t);
+  if (i > kAccelEnd) return at(t).distance;
+  return std::max(0.0, distance_in(i, t));
+}
+
+LegState LegProfile::decelerating_at(double t) const {
+  if (!mirrored_) return at(duration() - t);
+  const LegState s = accelerating_at(t);
+  return {-s.accel, s.speed, std::max(0.0, end_distance() - s.distance)};
+}
+
 LegState LegProfile::peak_magnitudes(double& jerk) const {
   LegState peak;
   jerk = 0;
-  if (built_)
-    for (const Phase& p : phases_) {
-      jerk = std::max(jerk, std::abs(p.jerk));
-      peak.accel = std::max(peak.accel, std::abs(p.end.accel));
-      peak.speed = std::max(peak.speed, std::abs(p.end.speed));
-      peak.distance = std::max(peak.distance, std::abs(p.end.distance));
-    }
+  if (!built_) return peak;
+  // Mirrored, the deceleration repeats the acceleration's magnitudes; the
+  // cruise holds the speed the acceleration ends at.
+  const std::size_t last = mirrored_ ? kAccelEnd : kPhases - 1;
+  for (std::size_t i = 0; i <= last; ++i) {
+    const Phase& p = phases_[i];
+    jerk = std::max(jerk, std::abs(p.jerk));
+    peak.accel = std::max(peak.accel, std::abs(p.end.accel));
+    peak.speed = std::max(peak.speed, std::abs(p.end.speed));
+    peak.distance = std::max(peak.distance, std::abs(p.end.distance));
+  }
+  if (mirrored_) peak.distance = std::max(peak.distance, std::abs(phases_[kDecelEnd].end.distance));
   return peak;
 }
 
 double LegProfile::peak_speed() const {
   double peak = 0;
-  if (built_)
-    for (const Phase& p : phases_) peak = std::max(peak, p.end.speed);
+  if (built_)  // a mirrored leg is fastest where it stops accelerating
+    for (std::size_t i = 0; i <= (mirrored_ ? kAccelEnd : kPhases - 1); ++i)
+      peak = std::max(peak, phases_[i].end.speed);
   return peak;
 }
 

@@ -23,8 +23,6 @@ void TargetTimeline::reset(const WaypointMission& mission, const NavigationLimit
   double speed = limits.speed_xy;
   legs_.resize(n);
   midpoints_.assign(n, {});
-  fast_.resize(n);
-  accel_z_.assign(n, limits.accel_z);
   for (std::size_t k = 0; k < n; ++k) {
     if (k < mission.speed_commands.size() && mission.speed_commands[k] && *mission.speed_commands[k] > 0)
       speed = *mission.speed_commands[k];
@@ -36,34 +34,35 @@ void TargetTimeline::reset(const WaypointMission& mission, const NavigationLimit
     const double length = delta.norm();
     LegLimits l;
     if (length > 0) {
-      leg.unit = delta / length;
+      leg.unit = delta * (1 / length);
       const double h = delta.head<2>().norm(), v = delta.z();
       l.snap = limits.snap;
       l.jerk = limits.jerk;
-      const LegSlope slope = leg_slope(h, v);
+      const LegSlope slope = leg_slope(h, v, length);
       l.speed = directional_limit(slope, speed, limits.speed_up, limits.speed_down);
       l.accel = directional_limit(slope, limits.accel_xy, limits.accel_z, limits.accel_z);
     }
     leg.profile.reset(length, l);
-    const double hold = k < mission.holds_s.size() ? mission.holds_s[k] : 0.0;
-    fast_[k] = k + 1 < n && !(hold > 0);
   }
   for (std::size_t k = 0; k + 1 < n; ++k) {
+    // A hold stops the vehicle at the waypoint: no blend into the next leg.
     const double hold = k < mission.holds_s.size() ? std::max(0.0, mission.holds_s[k]) : 0.0;
-    legs_[k + 1].start = legs_[k].start + (fast_[k] ? blend_start(k) : legs_[k].profile.duration() + hold);
+    legs_[k + 1].start = legs_[k].start + (hold > 0 ? legs_[k].profile.duration() + hold : blend_start(k));
   }
 }
 
 TargetTimeline::BlendCheck TargetTimeline::blend_check(std::size_t k, double elapsed) const {
   const TimedLeg &a = legs_[k], &b = legs_[k + 1];
+  // Both legs at `half` from the blend's ends: within leg a's deceleration
+  // and leg b's acceleration (blend_start() begins no earlier).
   const double half = 0.5 * (a.profile.duration() - elapsed);
-  const LegState sa = a.profile.at(elapsed + half), sb = b.profile.at(half);
+  const LegState sa = a.profile.decelerating_at(half), sb = b.profile.accelerating_at(half);
   const Vec3 delta = a.unit * a.profile.length();
   const Vec3 p = a.unit * sa.distance - delta + b.unit * sb.distance;
   const Vec3 v = a.unit * sa.speed + b.unit * sb.speed;
   const Vec3 acc = a.unit * sa.accel + b.unit * sb.accel;
   const double speed_min = std::min(a.profile.limits().speed, b.profile.limits().speed);
-  const double accel_z = std::min(accel_z_[k], accel_z_[k + 1]) * (1 + kLimitTolerance);
+  const double accel_z = limits_.accel_z * (1 + kLimitTolerance);
   const double accel_corner = limits_.accel_corner * (1 + kLimitTolerance);
   BlendCheck out;
   out.midpoint = {sa.distance, sb.distance};
@@ -102,14 +101,23 @@ double TargetTimeline::blend_start(std::size_t k) const {
     return lo;
   }
   const std::array<double, 4> rates = blend_rates(k);
+  std::array<double, 4> per_rate{};  // multiplied, not divided: this is the inner loop
+  for (std::size_t i = 0; i < rates.size(); ++i) per_rate[i] = rates[i] > 0 ? 1 / rates[i] : 0.0;
   // How long after `checked` a test is sure to fail still.
   auto failing_for = [&](const BlendCheck& c) {
     double horizon = 0;
     for (std::size_t i = 0; i < rates.size(); ++i) {
       const double margin = c.excess[i] - kSkipSlack;
       if (!(margin > 0)) continue;
-      horizon = std::max(horizon, rates[i] > 0 ? margin / rates[i] : std::numeric_limits<double>::infinity());
+      horizon = std::max(horizon, rates[i] > 0 ? margin * per_rate[i] : std::numeric_limits<double>::infinity());
     }
+    return horizon;
+  };
+  // And how long before a passing check every test is sure to pass still.
+  auto passing_for = [&](const BlendCheck& c) {
+    double horizon = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < rates.size(); ++i)
+      if (rates[i] > 0) horizon = std::min(horizon, std::max(0.0, -c.excess[i] - kSkipSlack) * per_rate[i]);
     return horizon;
   };
   double failed = lo, checked = lo, horizon = failing_for(check);
@@ -118,15 +126,30 @@ double TargetTimeline::blend_start(std::size_t k) const {
     if (!(at - checked < horizon)) {
       check = blend_check(k, at);
       if (check.allowed) {
-        double passed = at;
+        // Bisection between the last failing and the first passing scan
+        // point; a probe the bounds decide (fails after a failing check,
+        // passes before a passing one) is not evaluated.
+        double passed = at, measured = at, pass_from = at - passing_for(check);
         BlendMidpoint midpoint = check.midpoint;
         while (passed - failed > kResolutionS) {
           const double mid = 0.5 * (failed + passed);
-          const BlendCheck c = blend_check(k, mid);
-          if (c.allowed) midpoint = c.midpoint;
-          (c.allowed ? passed : failed) = mid;
+          if (mid - checked < horizon) {
+            failed = mid;
+          } else if (mid > pass_from) {
+            passed = mid;
+          } else {
+            const BlendCheck c = blend_check(k, mid);
+            if (c.allowed) {
+              passed = measured = mid;
+              midpoint = c.midpoint;
+              pass_from = mid - passing_for(c);
+            } else {
+              failed = checked = mid;
+              horizon = failing_for(c);
+            }
+          }
         }
-        midpoints_[k] = midpoint;
+        midpoints_[k] = measured == passed ? midpoint : blend_check(k, passed).midpoint;
         return passed;
       }
       checked = at;

@@ -54,6 +54,7 @@ ArduCopterObjective::ArduCopterObjective(const mission::Mission& mission, std::s
   const Vec3 o = map.to_autopilot(mission.start);
   to_autopilot_ = {(map.to_autopilot(mission.start + Vec3::UnitX()) - o).head<2>().norm(),
                    (map.to_autopilot(mission.start + Vec3::UnitY()) - o).head<2>().norm()};
+  to_enu_ = to_autopilot_.cwiseInverse();
   hover_w_ = power_->cruise_power_w(Vec3::Zero());
 }
 
@@ -85,31 +86,21 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
   const auto& legs = timeline.legs();
   out.time_s = timeline.end();
 
-  // The target's position at t from the legs that can be under way then;
-  // `known` (when set) holds legs k's and k+1's distances at t.
-  auto position = [&](std::size_t k, double t, const autopilot::TargetTimeline::BlendMidpoint* known = nullptr) {
-    Vec3 q = legs[k].origin;
-    for (std::size_t i = (k > 0 ? k - 1 : 0); i < std::min(legs.size(), k + 2); ++i) {
-      const auto& leg = legs[i];
-      if (leg.profile.empty()) continue;
-      const double dist = known && i >= k                           ? (i == k ? known->distance : known->next_distance)
-                          : t <= leg.start                          ? 0.0
-                          : t - leg.start >= leg.profile.duration() ? leg.profile.end_distance()
-                                                                    : leg.profile.distance_at(t - leg.start);
-      if (i < k) q += leg.unit * (dist - leg.profile.length());
-      if (i >= k) q += leg.unit * dist;
-    }
-    return q;
-  };
   auto to_enu = [&](const Vec3& a) {
-    return Vec3(home_.x() + a.x() / to_autopilot_.x(), home_.y() + a.y() / to_autopilot_.y(), a.z() + home_ground_);
+    return Vec3(home_.x() + a.x() * to_enu_.x(), home_.y() + a.y() * to_enu_.y(), a.z() + home_ground_);
   };
+  // A blended corner: where it begins, its middle, where it ends. It lasts
+  // `tau`, leg k's last tau seconds and leg k+1's first, when no other leg
+  // is under way (leg k-1 ends before leg k decelerates, leg k+2 starts
+  // after leg k+1 accelerates).
   for (std::size_t k = 0; k + 1 < legs.size(); ++k) {
-    const double begin = legs[k + 1].start, end = legs[k].end();
-    if (end > begin) {  // a blended corner: where it begins, its middle, where it ends
-      track.push_back(to_enu(position(k, begin)));
-      track.push_back(to_enu(position(k, 0.5 * (begin + end), &timeline.blend_midpoint(k))));
-      track.push_back(to_enu(position(k + 1, end)));
+    const autopilot::TimedLeg &a = legs[k], &b = legs[k + 1];
+    const double tau = a.end() - b.start;
+    if (tau > 0) {
+      const autopilot::TargetTimeline::BlendMidpoint& mid = timeline.blend_midpoint(k);
+      track.push_back(to_enu(a.origin + a.unit * a.profile.decelerating_at(tau).distance));
+      track.push_back(to_enu(a.origin + a.unit * mid.distance + b.unit * mid.next_distance));
+      track.push_back(to_enu(b.origin + b.unit * b.profile.accelerating_distance_at(tau)));
     } else {
       track.push_back(p[k + 1]);
     }
@@ -121,62 +112,83 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
   // each piece of the timeline where the same legs are under way; where one
   // leg flies alone its direction is located once and its cruise, at one
   // speed, needs one evaluation.
-  // The legs' starts and ends each come in order (a leg blends into the
-  // next no earlier than that one can end after it): merged, not sorted.
-  thread_local std::vector<double> starts, ends, events;
-  starts.resize(legs.size());
-  ends.resize(legs.size());
-  events.resize(2 * legs.size());
-  for (std::size_t k = 0; k < legs.size(); ++k) starts[k] = legs[k].start, ends[k] = legs[k].end();
-  if (std::is_sorted(ends.begin(), ends.end())) {
-    std::merge(starts.begin(), starts.end(), ends.begin(), ends.end(), events.begin());
-  } else {
-    std::copy(ends.begin(), ends.end(), std::copy(starts.begin(), starts.end(), events.begin()));
-    std::sort(events.begin(), events.end());
-  }
   const PowerTable& table = *power_;
-  auto ground = [&](const Vec3& v) { return Vec3(v.x() / to_autopilot_.x(), v.y() / to_autopilot_.y(), v.z()); };
+  auto ground = [&](const Vec3& v) { return Vec3(v.x() * to_enu_.x(), v.y() * to_enu_.y(), v.z()); };
   const double hover_w = hover_w_;
   auto power = [&](const Vec3& v) {
     const Vec3 g = ground(v);
     return g.squaredNorm() > 1e-18 ? table.cruise_power_w(g) : hover_w;
   };
-  std::size_t first_leg = 0;
+  // One leg under way over [a, b].
+  auto alone = [&](const autopilot::TimedLeg& leg, double a, double b) {
+    const Vec3 g = ground(leg.unit);
+    const Vec3 along = g / g.norm();
+    const double scale = g.norm();
+    // In still air the airspeed's parts are the speed's times fixed ones.
+    const bool calm = table.wind().isZero();
+    const double along_h = along.head<2>().norm(), along_z = along.z();
+    auto single = [&](double t) {
+      const double s = leg.profile.speed_at(t - leg.start) * scale;
+      if (!(s > 1e-9)) return hover_w;
+      return calm ? table.airspeed_power_w(s * along_h, s * along_z) : table.cruise_power_w(s * along);
+    };
+    // The cruise at one speed, the ramps either side by quadrature.
+    const double c0 = std::clamp(leg.start + leg.profile.accel_end(), a, b);
+    const double c1 = std::clamp(leg.start + leg.profile.decel_start(), a, b);
+    double energy = 0;
+    for (const auto& [x0, x1] : {std::pair{a, c0}, std::pair{c1, b}}) {
+      if (!(x1 > x0)) continue;
+      energy += x1 - x0 < kShortRampS ? integrate(kShortRamp, x0, x1, single) : integrate(kRamp, x0, x1, single);
+    }
+    if (c1 > c0) energy += (c1 - c0) * single(0.5 * (c0 + c1));
+    return energy;
+  };
+  // A corner: the two legs' velocities add.
+  auto blend = [&](const autopilot::TimedLeg& l0, const autopilot::TimedLeg& l1, double a, double b) {
+    return integrate(kBlend, a, b, [&](double t) {
+      return power(l0.unit * l0.profile.speed_at(t - l0.start) + l1.unit * l1.profile.speed_at(t - l1.start));
+    });
+  };
+  // The blend rule keeps at most two legs under way (leg k-1 ends before
+  // leg k decelerates, leg k+1 starts no earlier): the pieces in order are
+  // each leg alone, then the corner to the next, a blend or a hover while
+  // the vehicle holds.
+  bool two_at_most = true;
+  for (std::size_t k = 1; k + 1 < legs.size(); ++k)
+    two_at_most = two_at_most && legs[k - 1].end() <= legs[k + 1].start && legs[k - 1].end() <= legs[k].end();
+  if (two_at_most) {
+    for (std::size_t k = 0; k < legs.size(); ++k) {
+      const autopilot::TimedLeg& leg = legs[k];
+      const double a = k > 0 ? std::max(leg.start, legs[k - 1].end()) : leg.start;
+      const double b = k + 1 < legs.size() ? std::min(leg.end(), legs[k + 1].start) : leg.end();
+      if (!leg.profile.empty() && b > a) out.energy_j += alone(leg, a, b);
+      if (k + 1 == legs.size()) break;
+      const autopilot::TimedLeg& next = legs[k + 1];
+      if (next.start < leg.end()) out.energy_j += blend(leg, next, next.start, leg.end());
+      if (next.start > leg.end()) out.energy_j += (next.start - leg.end()) * hover_w;
+    }
+    return out;
+  }
+  // Otherwise (not the timeline's rule: kept for safety) the pieces between
+  // every start and end, in order.
+  thread_local std::vector<double> events;
+  events.clear();
+  for (const auto& leg : legs) events.push_back(leg.start), events.push_back(leg.end());
+  std::sort(events.begin(), events.end());
   for (std::size_t e = 0; e + 1 < events.size(); ++e) {
     const double a = events[e], b = events[e + 1];
     if (!(b > a)) continue;
-    while (first_leg < legs.size() && legs[first_leg].end() <= a) ++first_leg;
     std::size_t active = 0, only = 0;
-    for (std::size_t k = first_leg; k < legs.size() && legs[k].start < b; ++k)
-      if (legs[k].end() > a && !legs[k].profile.empty()) ++active, only = k;
+    for (std::size_t k = 0; k < legs.size(); ++k)
+      if (legs[k].start < b && legs[k].end() > a && !legs[k].profile.empty()) ++active, only = k;
     if (active == 1) {
-      const auto& leg = legs[only];
-      const Vec3 g = ground(leg.unit);
-      const Vec3 along = g / g.norm();
-      const double scale = g.norm();
-      // In still air the airspeed's parts are the speed's times fixed ones.
-      const bool calm = table.wind().isZero();
-      const double along_h = along.head<2>().norm(), along_z = along.z();
-      auto single = [&](double t) {
-        const double s = leg.profile.speed_at(t - leg.start) * scale;
-        if (!(s > 1e-9)) return hover_w;
-        return calm ? table.airspeed_power_w(s * along_h, s * along_z) : table.cruise_power_w(s * along);
-      };
-      // The cruise at one speed, the ramps either side by quadrature.
-      const double c0 = std::clamp(leg.start + leg.profile.accel_end(), a, b);
-      const double c1 = std::clamp(leg.start + leg.profile.decel_start(), a, b);
-      for (const auto& [x0, x1] : {std::pair{a, c0}, std::pair{c1, b}}) {
-        if (!(x1 > x0)) continue;
-        out.energy_j +=
-            x1 - x0 < kShortRampS ? integrate(kShortRamp, x0, x1, single) : integrate(kRamp, x0, x1, single);
-      }
-      if (c1 > c0) out.energy_j += (c1 - c0) * single(0.5 * (c0 + c1));
+      out.energy_j += alone(legs[only], a, b);
       continue;
     }
     out.energy_j += integrate(kBlend, a, b, [&](double t) {
       Vec3 v = Vec3::Zero();
-      for (std::size_t k = first_leg; k < legs.size() && legs[k].start < t; ++k)
-        if (t < legs[k].end()) v += legs[k].unit * legs[k].profile.speed_at(t - legs[k].start);
+      for (const auto& leg : legs)
+        if (leg.start < t && t < leg.end()) v += leg.unit * leg.profile.speed_at(t - leg.start);
       return power(v);
     });
   }

@@ -34,6 +34,11 @@ inline double series_cos(double x2) {
                                      x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200.0)))))));
 }
 
+// A ramp's phase runs at pi / duration: each ramp keeps that rate, so that
+// reading it multiplies (a division's latency is the inner loop's).
+inline constexpr double kInvPi = 1 / std::numbers::pi;
+inline constexpr double kSixth = 1.0 / 6;  // x / 6 is a division; x * kSixth is not
+
 // cos(w) alone (the speed needs no sine).
 inline double cos_0_pi(double w) {
   const double x = w - std::numbers::pi / 2;
@@ -48,8 +53,12 @@ struct LegSlope {
   double horizontal = 0;
   double vertical = 0;
   bool valid = false;
+  double per_horizontal = 0;  ///< 1 / horizontal (0 for a vertical leg): limits multiply by it
+  double per_vertical = 0;    ///< 1 / |vertical| (0 for a level leg)
 };
 [[nodiscard]] LegSlope leg_slope(double horizontal, double vertical);
+/// The same for a leg whose length (the hypotenuse) is known already.
+[[nodiscard]] LegSlope leg_slope(double horizontal, double vertical, double length);
 
 /// The largest value along a direction with horizontal part `horizontal`
 /// and vertical part `vertical` (any length) whose horizontal component is
@@ -96,45 +105,50 @@ class LegProfile {
   /// asks it at every node: inline).
   [[nodiscard]] double speed_at(double t) const {
     if (!built_) return 0;
+    if (mirrored_) {
+      bool back = false;
+      const double x = into_acceleration(t, back);
+      if (!(x > 0)) return 0;  // at rest before the start and after the end
+      const std::size_t i = accel_phase_at(x);
+      return i > kAccelEnd ? phases_[kAccelEnd].end.speed : speed_in(i, x);
+    }
     const std::size_t i = phase_at(t);
     if (i == 0 || i == kPhases) {
       const Phase& p = phases_[i == 0 ? 0 : kPhases - 1];
       return p.end.speed + p.end.accel * (t - p.end_time);
     }
-    const Phase& prev = phases_[i - 1];
-    const Phase& p = phases_[i];
-    const LegState s = prev.end;
-    const double tau = t - prev.end_time, d = p.end_time - prev.end_time, j = p.jerk;
-    if (p.shape == Shape::polynomial) return s.speed + s.accel * tau + 0.5 * j * tau * tau;
-    if (!(d > 0)) return s.speed;
-    const double k = d / std::numbers::pi, sign = p.shape == Shape::rise ? -1.0 : 1.0;
-    const double cs = detail::cos_0_pi(tau / k);
-    return s.speed + s.accel * tau + 0.5 * j * (0.5 * tau * tau - sign * k * k * (cs - 1));
+    return speed_in(i, t);
   }
   /// at(t).distance alone (the objective's track corners).
   [[nodiscard]] double distance_at(double t) const {
     if (!built_) return 0;
+    if (mirrored_) {
+      bool back = false;
+      const double x = into_acceleration(t, back);
+      if (!(x > 0)) return back ? end_distance() : 0.0;
+      const std::size_t i = accel_phase_at(x);
+      if (i > kAccelEnd) return cruise_distance_at(t);
+      const double d = distance_in(i, x);
+      return std::max(0.0, back ? phases_[kDecelEnd].end.distance - d : d);
+    }
     const std::size_t i = phase_at(t);
     if (i == 0 || i == kPhases) {
       const Phase& p = phases_[i == 0 ? 0 : kPhases - 1];
       const double tau = t - p.end_time;
       return std::max(0.0, p.end.distance + p.end.speed * tau + 0.5 * p.end.accel * tau * tau);
     }
-    const Phase& prev = phases_[i - 1];
-    const Phase& p = phases_[i];
-    const LegState s = prev.end;
-    const double tau = t - prev.end_time, d = p.end_time - prev.end_time, j = p.jerk;
-    double distance = s.distance;
-    if (p.shape == Shape::polynomial) {
-      distance = s.distance + s.speed * tau + 0.5 * s.accel * tau * tau + j * tau * tau * tau / 6;
-    } else if (d > 0) {
-      const double k = d / std::numbers::pi, sign = p.shape == Shape::rise ? -1.0 : 1.0;
-      const double x = tau / k - std::numbers::pi / 2, sn = detail::series_cos(x * x);
-      distance = s.distance + s.speed * tau + 0.5 * s.accel * tau * tau +
-                 0.5 * j * (tau * tau * tau / 6 + sign * k * k * tau - sign * k * k * k * sn);
-    }
-    return std::max(0.0, distance);
+    return std::max(0.0, distance_in(i, t));
   }
+  /// at(t) for t in [0, accel_end()], searching the acceleration's phases
+  /// alone (a blend lies within the next leg's acceleration).
+  [[nodiscard]] LegState accelerating_at(double t) const;
+  /// at(t).distance for the same t.
+  [[nodiscard]] double accelerating_distance_at(double t) const;
+  /// at(duration() - t) for t in [0, accel_end()]. A leg flown from rest
+  /// to rest decelerates as it accelerated, run backwards (mirror_accel_block),
+  /// so this is accelerating_at(t) mirrored (equal but for rounding): the
+  /// acceleration turned, the distance counted back from the end.
+  [[nodiscard]] LegState decelerating_at(double t) const;
   /// at(t).distance for t at or after duration(): where the leg ends.
   [[nodiscard]] double end_distance() const { return built_ ? std::max(0.0, phases_[kDecelEnd].end.distance) : 0.0; }
 
@@ -166,6 +180,7 @@ class LegProfile {
     double jerk = 0;  ///< constant jerk (polynomial), or the peak reached or left (rise, fall)
     double end_time = 0;
     LegState end;
+    double per_k = 0;  ///< a ramp's pi / duration (0 for a polynomial phase)
   };
   // The fixed layout: 0 the start, 1-7 acceleration, 8-14 speed change,
   // 15 cruise, 16-22 deceleration.
@@ -181,12 +196,65 @@ class LegProfile {
   void append(std::size_t& i, Shape shape, double duration, double jerk);
   void append_pulse(std::size_t& i, double ramp, double jerk, double hold);
   void append_block(std::size_t& i, const Block& b, bool decelerate);
-  void append_reversed_block(std::size_t& i, const Block& b);
   void fill_from(std::size_t first, std::size_t last, std::size_t source);
   void mirror_accel_block();
+  void complete_mirror();
   void build_from_rest();
   void extend_cruise_to(double distance);
   [[nodiscard]] LegState evaluate(std::size_t phase, double t) const;
+  // evaluate(i, t).speed and .distance alone, for a phase 1 to kPhases - 1.
+  [[nodiscard]] double speed_in(std::size_t i, double t) const {
+    const Phase& prev = phases_[i - 1];
+    const Phase& p = phases_[i];
+    const LegState s = prev.end;
+    const double tau = t - prev.end_time, d = p.end_time - prev.end_time, j = p.jerk;
+    if (p.shape == Shape::polynomial) return s.speed + s.accel * tau + 0.5 * j * tau * tau;
+    if (!(d > 0)) return s.speed;
+    const double k = d * detail::kInvPi, sign = p.shape == Shape::rise ? -1.0 : 1.0;
+    const double cs = detail::cos_0_pi(tau * p.per_k);
+    return s.speed + s.accel * tau + 0.5 * j * (0.5 * tau * tau - sign * k * k * (cs - 1));
+  }
+  [[nodiscard]] double distance_in(std::size_t i, double t) const {
+    const Phase& prev = phases_[i - 1];
+    const Phase& p = phases_[i];
+    const LegState s = prev.end;
+    const double tau = t - prev.end_time, d = p.end_time - prev.end_time, j = p.jerk;
+    if (p.shape == Shape::polynomial)
+      return s.distance + s.speed * tau + 0.5 * s.accel * tau * tau + j * tau * tau * tau * detail::kSixth;
+    if (!(d > 0)) return s.distance;
+    const double k = d * detail::kInvPi, sign = p.shape == Shape::rise ? -1.0 : 1.0;
+    const double x = tau * p.per_k - std::numbers::pi / 2, sn = detail::series_cos(x * x);
+    return s.distance + s.speed * tau + 0.5 * s.accel * tau * tau +
+           0.5 * j * (tau * tau * tau * detail::kSixth + sign * k * k * tau - sign * k * k * k * sn);
+  }
+  // A mirrored leg read from its acceleration: t itself, or in the
+  // deceleration (`back`) the time left to the end.
+  [[nodiscard]] double into_acceleration(double t, bool& back) const {
+    back = t > phases_[kCruise].end_time;
+    return back ? phases_[kDecelEnd].end_time - t : t;
+  }
+  // In the cruise, phase kCruise (its jerk and acceleration are 0).
+  [[nodiscard]] double cruise_distance_at(double t) const {
+    const Phase& top = phases_[kAccelEnd];  // what the empty speed change (8-14) holds
+    return std::max(0.0, top.end.distance + top.end.speed * (t - top.end_time));
+  }
+  // The first acceleration phase (1 to kAccelEnd) not over at t, or
+  // kAccelEnd + 1 at or after the acceleration's end.
+  [[nodiscard]] std::size_t accel_phase_at(double t) const { return first_not_over(1, kAccelEnd, t); }
+  // The first of `count` phases from `first` whose end is after t (their
+  // end times never decrease), or first + count: a bisection.
+  [[nodiscard]] std::size_t first_not_over(std::size_t first, std::size_t count, double t) const {
+    while (count > 0) {
+      const std::size_t half = count / 2;
+      if (t < phases_[first + half].end_time) {
+        count = half;
+      } else {
+        first += half + 1;
+        count -= half + 1;
+      }
+    }
+    return first;
+  }
   // The first phase not yet over at t: the one found last or the next
   // (time mostly moves on), else by bisection (the blend search's probes
   // and the track's corners jump both ways). The phases' end times never
@@ -198,17 +266,7 @@ class LegProfile {
     } else if (h + 1 < kPhases && t < phases_[h + 1].end_time) {
       if (!(t < phases_[h].end_time)) return hint_ = h + 1;
     }
-    std::size_t first = 0, count = kPhases;
-    while (count > 0) {
-      const std::size_t half = count / 2;
-      if (t < phases_[first + half].end_time) {
-        count = half;
-      } else {
-        first += half + 1;
-        count -= half + 1;
-      }
-    }
-    return hint_ = first;
+    return hint_ = first_not_over(0, kPhases, t);
   }
 
   std::array<Phase, kPhases> phases_{};
@@ -216,6 +274,8 @@ class LegProfile {
   LegLimits limits_;
   double length_ = 0;
   bool built_ = false;
+  bool mirrored_ = false;  ///< built from rest: the deceleration is the acceleration reversed
+  bool complete_ = true;   ///< every phase written (a mirrored leg writes 8-14 and 16-21 on demand)
 };
 
 }  // namespace uavplan::autopilot

@@ -62,8 +62,6 @@ class TargetTimeline {
 
   std::vector<TimedLeg> legs_;
   mutable std::vector<BlendMidpoint> midpoints_;  // written by blend_start()
-  std::vector<double> accel_z_;
-  std::vector<bool> fast_;
   NavigationLimits limits_;
 };
 

@@ -35,6 +35,7 @@ class ArduCopterObjective {
   Vec3 home_ = Vec3::Zero();
   double home_ground_ = 0;
   Vec2 to_autopilot_ = Vec2::Ones();  ///< autopilot metres per ENU metre, east and north, near home
+  Vec2 to_enu_ = Vec2::Ones();        ///< its inverse (the inner loop multiplies)
   Vec3 wind_ = Vec3::Zero();
   double hover_w_ = 0;  ///< the cruise power at rest over the ground
 };
