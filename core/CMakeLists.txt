@@ -33,6 +33,7 @@ add_library(uavplan_core
   src/cost/arducopter_objective.cpp
   src/cost/prism_safety.cpp
   src/cost/held_flight.cpp
+  src/cost/takeoff_landing.cpp
   src/cost/flight_checks.cpp
   src/geometry/polygon.cpp
   src/geometry/centre_grid.cpp

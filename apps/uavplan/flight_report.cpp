@@ -130,12 +130,17 @@ std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& 
                                           " airspeed, over vehicle.airspeed_max_mps (" +
                                           format("%.2f m/s", m.vehicle.airspeed_max_mps) + ")"});
     }
-    if (!c.within_battery)
-      out.push_back(
-          {"within_battery", "the flight uses " + format("%.0f J", c.energy_J) + " (" +
-                                 format("%.1f %%", c.battery_percent) + " of vehicle.energy.e_max_j), more than the " +
-                                 format("%.0f %%", 100 * (1 - m.vehicle.energy.reserve)) + " the reserve of " +
-                                 format("%.0f %%", 100 * m.vehicle.energy.reserve) + " leaves"});
+    if (!c.within_battery) {
+      const double used = c.energy_J + c.takeoff_landing_J;
+      const std::string vertical =
+          c.takeoff_landing_J > 0 ? " and its TAKEOFF and LAND " + format("%.0f J", c.takeoff_landing_J) : "";
+      out.push_back({"within_battery", "the flight uses " + format("%.0f J", c.energy_J) + vertical + " (" +
+                                           format("%.1f %%", 100 * used / m.vehicle.energy.e_max_j) +
+                                           " of vehicle.energy.e_max_j), more than the " +
+                                           format("%.0f %%", 100 * (1 - m.vehicle.energy.reserve)) +
+                                           " the reserve of " + format("%.0f %%", 100 * m.vehicle.energy.reserve) +
+                                           " leaves"});
+    }
   }
   if (out.empty()) out.push_back({"feasible", "J_task is not finite"});
   return out;

@@ -87,7 +87,9 @@ std::vector<MissionProblem> mission_problems(const mission::Mission& m, const pl
         out.push_back({subject, "flyable", "not flyable as flown", s + 1, {}});
     }
     if (!sortie.flight.within_battery) {
-      std::snprintf(line, sizeof line, "needs %.0f J, over the battery's reserve%s", sortie.flight.energy_J,
+      std::snprintf(line, sizeof line, "needs %.0f J%s, over the battery's reserve%s",
+                    sortie.flight.energy_J + sortie.flight.takeoff_landing_J,
+                    sortie.flight.takeoff_landing_J > 0 ? " with its TAKEOFF and LAND" : "",
                     m.sorties == mission::Sorties::automatic ? "" : " (sorties: auto splits it)");
       out.push_back({subject, "within_battery", line, s + 1, {}});
     }

@@ -115,6 +115,10 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
   const auto signoff = io::sign_off_figures(m, c);
   std::printf("flight      %s s in all: %s\n", figure(signoff.total_time_s, "%.1f").c_str(),
               signoff.time_includes.c_str());
+  std::printf("battery     %s %% left on landing (the path %s J, TAKEOFF and LAND %s J); the reserve is %s %%\n",
+              figure(signoff.battery_left_percent, "%.1f").c_str(), figure(c.energy_J, "%.0f").c_str(),
+              figure(signoff.takeoff_landing_J, "%.0f").c_str(),
+              figure(100 * m.vehicle.energy.reserve, "%.0f").c_str());
   std::printf("wind        %s\n", signoff.wind.c_str());
   std::printf("search      %zu evaluations in %.3f s\n", r.evaluations, r.wall_time_s);
   const std::string vehicle = vehicle_file
@@ -369,7 +373,11 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
   const int merged = result.merged_waypoints;
   const bool flyable = result.cost.flyable;
   // Checked once, for the summary, result's report and --json alike.
-  const LegNames legs = plan_leg_names(m, result.path, result.cost);
+  // Items name the vehicle file written: none for a path that is not
+  // flyable, unless --force-unsafe writes it under its own name.
+  LegNames legs = plan_leg_names(m, result.path, result.cost);
+  if (!flyable && !args.force_unsafe) legs.items.clear();
+  if (!flyable && args.force_unsafe) legs.file = "mission.UNSAFE-NOT-FLYABLE.waypoints";
   const auto findings = check_findings(m, result.path, result.cost, legs);
   std::vector<std::string> problems;
   for (const auto& f : findings) problems.push_back(f.check + ": " + f.where);

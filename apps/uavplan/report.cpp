@@ -156,7 +156,9 @@ std::string checks_table_html(const mission::Mission& m, const cost::CostBreakdo
              "the flight stays within vehicle.airspeed_max_mps (" + fixed(m.vehicle.airspeed_max_mps, "%.1f m/s") +
                  ") and comes to rest at the goal; airspeed at most " + fixed(c.max_airspeed_mps, "%.2f m/s"))
     << check("within_battery", c.within_battery,
-             "the flight's energy leaves the reserve (" + fixed(100 * m.vehicle.energy.reserve, "%.0f %%") +
+             std::string(c.takeoff_landing_J > 0 ? "the flight's energy with its TAKEOFF and LAND"
+                                                 : "the flight's energy") +
+                 " leaves the reserve (" + fixed(100 * m.vehicle.energy.reserve, "%.0f %%") +
                  " of the battery) untouched; margin to it " +
                  fixed(io::sign_off_figures(m, c).battery_margin_to_reserve_J, "%.0f J"))
     << check("flyable", c.flyable, "all of the above: what a vehicle may be given") << "</table>\n";

@@ -57,6 +57,11 @@ assert (obs["T02"]["radius_m"], obs["T03"]["height_m"]) == (1.4, 7.0), (obs["T02
 # 8,24030 read as 8.2403, not as 8 (GDAL's own reading of a decimal comma): ~21 m east of the corner.
 assert 20 < obs["T01"]["x"] < 23 and 19 < obs["T01"]["y"] < 21, obs["T01"]
 PY
+  # LibreOffice's formatted empty rows at the end (";;;;") are no trees, and no error.
+  cp trees.csv trees-sheet.csv && printf ';;;;\n;;;;\r\n' >> trees.csv
+  expect_exit 0 "$uavplan" world m.yaml
+  [ "$(python3 -c "import json,sys; print(len(json.load(open('out'))['obstacles']))")" = 3 ] || fail "blank rows: $(head -c 300 err)"
+  mv trees-sheet.csv trees.csv
   # The plan's messages and files name the farmer's trees.
   expect_exit 0 "$uavplan" plan m.yaml --out o
   [ "$(grep -o '"T0[123]"' o/mission-trees.geojson | sort -u | wc -l)" = 3 ] || fail "mission-trees.geojson does not name T01..T03"
@@ -105,6 +110,8 @@ report-signoff)
   farm small.yaml
   sed -i 's/e_max_j: 277000/e_max_j: 5000/; s/safety_radius_m: 0.5,/safety_radius_m: 0.5, warn_clearance_m: 5,/' small.yaml
   expect_exit 3 "$uavplan" plan small.yaml --out o
+  # No vehicle file was written: nothing names its items.
+  ! grep -q "of mission.waypoints" out err || fail "items of a file not written: $(grep 'of mission.waypoints' out err)"
   python3 - o/result.json out <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
@@ -114,8 +121,10 @@ printed = [l[len("NOT FLYABLE "):] for l in out if l.startswith("NOT FLYABLE ")]
 assert d["problems"] == printed and any(p.startswith("within_battery: ") for p in printed), (d["problems"], printed)
 warned = [l[len("warning     "):] for l in out if l.startswith("warning     ")]
 assert d["warnings"] == warned and len(warned) == 1 and "warn_clearance_m" in warned[0], (d["warnings"], warned)
-# The margin to the reserve, beside the old margin to an empty battery.
-assert abs(d["battery_margin_to_reserve_J"] - (5000 * 0.8 - d["energy_J"])) < 1e-6 < -d["battery_margin_to_reserve_J"], d
+# The margin to the reserve (what within_battery leaves: TAKEOFF and LAND count), beside the old
+# margin to an empty battery.
+assert abs(d["battery_margin_to_reserve_J"] - (5000 * 0.8 - d["energy_J"] - d["takeoff_landing_J"])) < 1e-6, d
+assert -d["battery_margin_to_reserve_J"] > 0, d
 # The battery at landing counts take-off and landing too (a newcomer read the path's alone as it).
 assert d["takeoff_landing_J"] > 0 and abs(d["battery_left_percent"] - 100 * (1 - (d["energy_J"] + d["takeoff_landing_J"]) / 5000)) < 1e-9, d
 assert abs(d["battery_margin_J"] - (5000 - d["energy_J"])) < 1e-6, d

@@ -115,3 +115,29 @@ TEST(FlightChecks, EachFailedCheckReportsItsWorstSample) {
       EXPECT_NEAR(w.by_m, 3.0, 1e-9);
     }
 }
+
+// The reserve is what is left on landing: under ArduCopter the file's
+// TAKEOFF and LAND draw on the battery too (a newcomer's plan was flyable
+// with 2.9 % left at landing against a 20 % reserve). 4c's profile keeps
+// cost-model.md 7's rule, the path alone, for the vectors.
+TEST(FlightChecks, UnderArduCopterTheBatteryCountsTakeoffAndLanding) {
+  auto m = test::flat_mission();
+  m.vehicle.autopilot = mission::Autopilot::arducopter;
+  const Path clear{{2, 2, 2}, {20, 5, 2}, {38, 28, 2}};
+  const auto full = cost::CostModel(m).breakdown(clear);
+  ASSERT_TRUE(full.within_battery);
+  ASSERT_GT(full.takeoff_landing_J, 0);
+  // A battery whose reserve the path alone leaves, but not with TAKEOFF and LAND.
+  auto small = m;
+  small.vehicle.energy.e_max_j = (full.energy_J + 0.5 * full.takeoff_landing_J) / (1 - small.vehicle.energy.reserve);
+  const auto tight = cost::CostModel(small).breakdown(clear);
+  EXPECT_NEAR(tight.energy_J, full.energy_J, 1e-9 * full.energy_J);
+  EXPECT_FALSE(tight.within_battery);
+  EXPECT_FALSE(tight.flyable);
+  auto trapezoid = small;
+  trapezoid.vehicle.autopilot = mission::Autopilot::trapezoid;
+  const auto path_alone = cost::CostModel(trapezoid).breakdown(clear);
+  EXPECT_EQ(path_alone.takeoff_landing_J, 0);
+  EXPECT_EQ(path_alone.within_battery,
+            path_alone.energy_J <= (1 - trapezoid.vehicle.energy.reserve) * trapezoid.vehicle.energy.e_max_j);
+}

@@ -11,6 +11,7 @@
 
 #include "uavplan/autopilot/target_timeline.hpp"
 #include "uavplan/cost/flight_checks.hpp"
+#include "uavplan/cost/takeoff_landing.hpp"
 
 namespace uavplan::cost {
 
@@ -155,6 +156,10 @@ CostModel::CostModel(const mission::Mission& mission, double energy_weight)
       prisms_(mission.world, mission.vehicle.safety_radius_m),
       p_energy_(energy_weight) {
   obstacles_ = obstacle_table(mission.world.obstacles, mission.vehicle.safety_radius_m);
+  // The reserve is what is left on landing: the file's TAKEOFF and LAND
+  // draw on the battery too (4c's profile, for the vectors, is the path alone).
+  if (mission.vehicle.autopilot == mission::Autopilot::arducopter)
+    takeoff_landing_j_ = takeoff_landing(mission, energy_).energy_j;
   if (mission.vehicle.autopilot == mission::Autopilot::arducopter && energy_.momentum()) {
     arducopter_ = std::make_shared<const ArduCopterModel>(mission);
     arducopter_objective_ = std::make_shared<const ArduCopterObjective>(mission, energy_.power_table());
@@ -398,7 +403,8 @@ void CostModel::settle_verdict(CostBreakdown& b) const {
   b.J_energy = b.energy_J / energy_.e_max_j();
   b.J_total = b.J_range + b.J_safe + b.J_task + b.J_area + p_energy_ * b.J_energy;
   b.battery_percent = 100 * b.energy_J / energy_.e_max_j();
-  b.within_battery = b.energy_J <= (1 - energy_.reserve()) * energy_.e_max_j();
+  b.takeoff_landing_J = takeoff_landing_j_;
+  b.within_battery = b.energy_J + b.takeoff_landing_J <= (1 - energy_.reserve()) * energy_.e_max_j();
   b.flyable = b.feasible && b.above_terrain && b.within_band && b.inside_area && b.within_limits && b.within_battery;
 }
 

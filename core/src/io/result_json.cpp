@@ -11,6 +11,7 @@
 
 #include "uavplan/cost/energy_model.hpp"
 #include "uavplan/cost/held_flight.hpp"
+#include "uavplan/cost/takeoff_landing.hpp"
 #include "uavplan/io/autopilot_params.hpp"
 #include "uavplan/io/number_text.hpp"
 
@@ -63,37 +64,24 @@ nlohmann::json breakdown_to_json(const cost::CostBreakdown& b) {
   return j;
 }
 
-namespace {
-// A vertical move of `h` metres from rest to rest at most `v` m/s with
-// acceleration `a`: a trapezoid, or a triangle when it is short.
-double vertical_time_s(double h, double v, double a) {
-  if (!(h > 0) || !(v > 0) || !(a > 0)) return 0;
-  return h < v * v / a ? 2 * std::sqrt(h / a) : h / v + v / a;
-}
-// ArduCopter's LAND at its defaults: LAND_SPEED 50 cm/s below LAND_ALT_LOW
-// (10 m), WPNAV_SPEED_DN above it.
-constexpr double kLandSpeedMps = 0.5;
-constexpr double kLandAltLowM = 10;
-}  // namespace
-
 SignOffFigures sign_off_figures(const mission::Mission& m, const cost::CostBreakdown& b) {
   SignOffFigures f;
   const auto& e = m.vehicle.energy;
-  f.battery_margin_to_reserve_J = e.e_max_j * (1 - e.reserve) - b.energy_J;
+  const cost::TakeoffLanding vertical = cost::takeoff_landing(m, cost::EnergyModel(m.vehicle, m.wind));
+  // What within_battery leaves: under arducopter it counts TAKEOFF and LAND (b.takeoff_landing_J).
+  f.battery_margin_to_reserve_J = e.e_max_j * (1 - e.reserve) - b.energy_J - b.takeoff_landing_J;
   if (m.wind.speed_mps > 0)
     f.wind = number_text(m.wind.speed_mps) + " m/s from " + number_text(m.wind.from_deg) + " deg";
   else
     f.wind = "calm assumed (no wind in the mission)";
   const auto agl = [&](const Vec3& p) { return p.z() - m.world.terrain.height_at(p.x(), p.y()); };
   const bool arducopter = b.autopilot == mission::Autopilot::arducopter;
-  const double a_z = arducopter ? m.vehicle.accel_z_max_mps2 : m.vehicle.accel_max_mps2;
-  f.takeoff_s = vertical_time_s(agl(m.start), m.vehicle.climb_max_mps, a_z);
-  const double landing_h = agl(m.goal), high = std::max(0.0, landing_h - kLandAltLowM);
-  f.landing_s =
-      vertical_time_s(high, m.vehicle.descent_max_mps, a_z) + std::min(landing_h, kLandAltLowM) / kLandSpeedMps;
+  const double landing_h = agl(m.goal);
+  f.takeoff_s = vertical.takeoff_s;
+  f.landing_s = vertical.landing_s;
   f.total_time_s = f.takeoff_s + b.flight_time_s + f.landing_s;
   // A newcomer read "98.3 % left" as the battery at landing: it was the path's energy alone.
-  f.takeoff_landing_J = cost::hover_power_w(m, cost::EnergyModel(m.vehicle, m.wind)) * (f.takeoff_s + f.landing_s);
+  f.takeoff_landing_J = vertical.energy_j;
   f.battery_left_percent = 100 * (1 - (b.energy_J + f.takeoff_landing_J) / e.e_max_j);
   f.time_includes = "take-off to " + number_text(std::round(agl(m.start) * 100) / 100) + " m (climb_max_mps), " +
                     "the path as " + (arducopter ? "ArduCopter flies it" : "the profile flies it") + ", LAND from " +

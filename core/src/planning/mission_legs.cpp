@@ -10,6 +10,7 @@
 
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/cost/held_flight.hpp"
+#include "uavplan/cost/takeoff_landing.hpp"
 #include "uavplan/planning/reference_routes.hpp"
 
 namespace uavplan::planning {
@@ -279,13 +280,20 @@ MissionPlan plan_legs(const mission::Mission& m, const PlanOptions& options, con
     TourOrder again = best_order(refined);
     if (again.visits != plan.order.visits && planned_total(legs, again.visits, goal) < first) plan.order = again;
   }
-  const double hover_w = cost::hover_power_w(m, cost::CostModel(m, weight).energy());
+  const cost::CostModel model(m, weight);
+  const cost::EnergyModel& energy = model.energy();
+  const double hover_w = cost::hover_power_w(m, energy);
   const auto& battery = m.vehicle.energy;
   const double usable = (1 - battery.reserve) * battery.e_max_j;
   // The split rests on estimates of the way home; a sortie whose flight, as
   // flown, needs more than the battery gives is split again with the budget
   // lowered by its excess (a few rounds: the legs are planned once each).
-  double budget = usable;
+  // Each sortie takes off at the start and lands there or at the goal.
+  const double vertical_j = m.vehicle.autopilot == mission::Autopilot::arducopter
+                                ? std::max(cost::takeoff_landing(m, energy).energy_j,
+                                           cost::takeoff_landing(m, energy, m.start, m.start).energy_j)
+                                : 0.0;
+  double budget = usable - vertical_j;
   for (int round = 0; round < 8; ++round) {
     plan.legs.clear();
     plan.sorties.clear();
@@ -299,9 +307,9 @@ MissionPlan plan_legs(const mission::Mission& m, const PlanOptions& options, con
       }
       plan.sorties.push_back(assemble(m, indices, plan.legs, weight));
     }
-    double excess = 0;
+    double excess = 0;  // what a sortie needs (its TAKEOFF and LAND too) beyond the battery's usable part
     for (const auto& s : plan.sorties)
-      if (s.legs.size() > 2) excess = std::max(excess, s.flight.energy_J - usable);  // more than out and back
+      if (s.legs.size() > 2) excess = std::max(excess, s.flight.energy_J + s.flight.takeoff_landing_J - usable);
     if (m.sorties != mission::Sorties::automatic || excess <= 0) break;
     budget -= excess + 0.01 * usable;
   }

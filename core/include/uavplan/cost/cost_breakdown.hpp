@@ -22,13 +22,16 @@ struct CostBreakdown {
   bool within_band = false;
   bool inside_area = false;
   bool within_limits = false;   ///< airspeed <= airspeed_max in every phase (momentum model)
-  bool within_battery = false;  ///< energy_J <= (1 - reserve) E_max
+  bool within_battery = false;  ///< energy_J + takeoff_landing_J <= (1 - reserve) E_max
   bool flyable = false;
-  double min_clearance_m = 0;   ///< +inf with no obstacles
-  double lowest_agl_m = 0;      ///< the least height above the terrain along the path as flown (0.25 m samples)
-  double highest_agl_m = 0;     ///< the greatest
-  double flight_time_s = 0;     ///< the profile's duration (paper model: length_m / V)
-  double battery_percent = 0;   ///< 100 energy_J / E_max
+  double min_clearance_m = 0;  ///< +inf with no obstacles
+  double lowest_agl_m = 0;     ///< the least height above the terrain along the path as flown (0.25 m samples)
+  double highest_agl_m = 0;    ///< the greatest
+  double flight_time_s = 0;    ///< the profile's duration (paper model: length_m / V)
+  double battery_percent = 0;  ///< 100 energy_J / E_max
+  /// J: the file's TAKEOFF and LAND at hover power (autopilot: arducopter;
+  /// 0 under trapezoid, whose within_battery is cost-model.md 7's path alone)
+  double takeoff_landing_J = 0;
   double max_airspeed_mps = 0;  ///< the largest airspeed of the profile (0 for the paper model)
   mission::EnergyModelKind energy_model = mission::EnergyModelKind::momentum;
   mission::Autopilot autopilot = mission::Autopilot::trapezoid;  ///< whose flight the figures are of (4f)

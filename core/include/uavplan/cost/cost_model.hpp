@@ -133,7 +133,8 @@ class CostModel {
   ObstacleTable obstacles_;
   PrismSafety prisms_;  // the buildings' part of J_safe (prism_safety.hpp)
   double p_energy_;
-  std::shared_ptr<const ArduCopterModel> arducopter_;                // set for autopilot: arducopter (momentum model)
+  double takeoff_landing_j_ = 0;                       // J: TAKEOFF to the start and LAND from the goal (arducopter)
+  std::shared_ptr<const ArduCopterModel> arducopter_;  // set for autopilot: arducopter (momentum model)
   std::shared_ptr<const ArduCopterObjective> arducopter_objective_;  // its closed-form target, for objective()
   std::shared_ptr<const ObstacleTable> objective_obstacles_;         // r_safe + kTrackingAllowanceM
   mission::AltitudeBand objective_band_;                             // the band less the allowance (where it fits)
