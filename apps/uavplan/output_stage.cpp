@@ -7,10 +7,13 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <stdexcept>
 
 namespace uavplan::cli {
@@ -123,17 +126,51 @@ class FolderLock {
   bool created_ = false;
 };
 
-// The names the last commit into `out` wrote (empty if it left no list, or
-// the list is not a regular file of sane size).
-std::set<std::string> last_written(const std::string& out) {
+// A file's content as the list records it: its size and FNV-1a hash, in
+// hex ("" when it cannot be read). A file uavplan wrote that the user has
+// changed since (Mission Planner saved over mission.waypoints) is the
+// user's: never replaced, removed or retired.
+std::string fingerprint(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  std::uint64_t hash = 14695981039346656037ull;
+  std::uintmax_t size = 0;
+  char buffer[65536];
+  while (in) {
+    in.read(buffer, sizeof buffer);
+    for (std::streamsize i = 0; i < in.gcount(); ++i)
+      hash = (hash ^ static_cast<unsigned char>(buffer[i])) * 1099511628211ull;
+    size += static_cast<std::uintmax_t>(in.gcount());
+  }
+  char text[48];
+  std::snprintf(text, sizeof text, "%ju:%016llx", size, static_cast<unsigned long long>(hash));
+  return text;
+}
+
+// What the last commit into `out` wrote: name and fingerprint, a line each
+// (a list of an older uavplan has names alone: those are taken as written).
+// Empty if it left no list, or the list is not a regular file of sane size.
+std::map<std::string, std::string> last_written(const std::string& out) {
   const std::string path = out + "/" + kManifest;
   std::error_code ec;
   if (fs::symlink_status(path, ec).type() != fs::file_type::regular || fs::file_size(path, ec) > 65536) return {};
   std::ifstream in(path);
-  std::set<std::string> names;
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty() && line.find('/') == std::string::npos) names.insert(line);
-  return names;
+  std::map<std::string, std::string> written;
+  for (std::string line; std::getline(in, line);) {
+    const auto tab = line.find('\t');
+    const std::string name = line.substr(0, tab);
+    if (!name.empty() && name.find('/') == std::string::npos)
+      written[name] = tab == std::string::npos ? "" : line.substr(tab + 1);
+  }
+  return written;
+}
+
+// Whether OUT/name is still what the last commit wrote there.
+bool still_as_written(const std::string& out, const std::map<std::string, std::string>& written,
+                      const std::string& name) {
+  const auto it = written.find(name);
+  if (it == written.end()) return false;
+  return it->second.empty() || fingerprint(out + "/" + name) == it->second;
 }
 }  // namespace
 
@@ -141,7 +178,7 @@ std::set<std::string> OutputStage::commit(const std::set<std::string>& owned) {
   std::set<std::string> staged = names();
   staged.erase(kManifest);
   const FolderLock lock(out_);
-  const std::set<std::string> before = last_written(out_);
+  const std::map<std::string, std::string> before = last_written(out_);
   // Every target must be replaceable before anything moves: no folder, no
   // input of this run, no file of the user's (one no commit of uavplan's wrote).
   if (const std::string why = input_among_outputs(out_, staged, inputs_); !why.empty())
@@ -155,9 +192,13 @@ std::set<std::string> OutputStage::commit(const std::set<std::string>& owned) {
       throw std::runtime_error("--out " + out_ + ": " + name +
                                " there is not a file uavplan wrote (.uavplan-outputs does not list it): move it or "
                                "choose another --out; nothing was replaced");
+    if (status.type() == fs::file_type::regular && !still_as_written(out_, before, name))
+      throw std::runtime_error("--out " + out_ + ": " + name +
+                               " there was changed since uavplan wrote it (edited or saved over): it is yours now; "
+                               "move it or choose another --out; nothing was replaced");
   }
   std::string manifest;
-  for (const auto& name : staged) manifest += name + "\n";
+  for (const auto& name : staged) manifest += name + "\t" + fingerprint(stage_ + "/" + name) + "\n";
   write(kManifest, manifest);
   std::error_code ec;
   for (const auto& name : staged) {
@@ -166,7 +207,8 @@ std::set<std::string> OutputStage::commit(const std::set<std::string>& owned) {
   }
   for (const auto& name : owned) {  // a stale output of the last plan, and only that
     const std::string path = out_ + "/" + name;
-    if (!staged.count(name) && before.count(name) && fs::symlink_status(path, ec).type() == fs::file_type::regular)
+    if (!staged.count(name) && still_as_written(out_, before, name) &&
+        fs::symlink_status(path, ec).type() == fs::file_type::regular)
       fs::remove(path, ec);
   }
   fs::rename(stage_ + "/" + kManifest, out_ + "/" + kManifest, ec);
@@ -192,13 +234,14 @@ std::set<std::string> retire_outputs(const std::string& out) {
   if (!fs::is_directory(out, ec) || fs::symlink_status(out + "/" + kManifest, ec).type() != fs::file_type::regular)
     return {};
   const FolderLock lock(out);
-  const std::set<std::string> listed = last_written(out);
+  const std::map<std::string, std::string> listed = last_written(out);
   std::string pattern = out + "/" + kRetired + "-XXXXXX";
   if (::mkdtemp(pattern.data()) == nullptr) return {};
   std::set<std::string> moved;
-  for (const auto& name : listed) {
+  for (const auto& entry : listed) {
+    const std::string& name = entry.first;
     const std::string path = out + "/" + name;
-    if (fs::symlink_status(path, ec).type() != fs::file_type::regular) continue;
+    if (fs::symlink_status(path, ec).type() != fs::file_type::regular || !still_as_written(out, listed, name)) continue;
     fs::rename(path, pattern + "/" + name, ec);
     if (!ec) moved.insert(name);
   }

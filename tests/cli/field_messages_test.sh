@@ -94,6 +94,18 @@ refused-out-leaves-nothing)
   # A committed run leaves its list, not its lock.
   expect_exit 0 "$uavplan" plan z.yaml --out ok
   [ ! -e ok/.uavplan-lock ] || fail "the lock left after a run"
+  # A file uavplan wrote and the user then changed (Mission Planner saved over it) is the user's:
+  # the next run refuses to replace it, and a run that writes nothing neither removes nor retires it.
+  printf 'QGC WPL 110\r\n' > ok/mission.waypoints
+  expect_exit 2 "$uavplan" plan z.yaml --out ok
+  grep -q "mission.waypoints there was changed since uavplan wrote it" err || fail "an edited file replaced: $(cat err)"
+  [ "$(cat ok/mission.waypoints)" = "$(printf 'QGC WPL 110\r')" ] || fail "the edited file was changed"
+  sed 's/vehicle: {safety_radius_m: 0.5}/vehicle: {safety_radius_m: 0.5, energy: {e_max_j: 500}}/' z.yaml > drained.yaml
+  grep -q "e_max_j: 500" drained.yaml || fail "the drained mission has no small battery"
+  expect_exit 3 "$uavplan" plan drained.yaml --out ok
+  [ -e ok/mission.waypoints ] && [ "$(head -c 11 ok/mission.waypoints)" = "QGC WPL 110" ] ||
+    fail "a run that wrote nothing removed or retired the edited file: $(ls -A ok)"
+  [ ! -e ok/mission.plan ] || fail "a stale output of the earlier plan left beside the failure"
   # --out naming a file: said to be a file, and the file untouched.
   echo notes > notes.txt
   expect_exit 2 "$uavplan" plan z.yaml --out notes.txt
