@@ -84,8 +84,9 @@ nlohmann::json plan_to_json(const mission::Mission& m, const planning::MissionPl
   return j;
 }
 
+// `unsafe`: the vehicle files --force-unsafe wrote for a plan that is not flyable.
 void print_plan(const mission::Mission& m, const planning::MissionPlan& plan, const std::string& out,
-                bool files_written) {
+                bool files_written, const std::vector<std::string>& unsafe) {
   std::printf("mission     %s: %zu points, order %s%s%s, %zu sortie(s)\n", io::printable(m.name).c_str(),
               m.visits.points.size(), mission::to_string(m.visits.order), plan.order.exact ? " (exact)" : "",
               m.round_trip ? ", round trip" : "", plan.sorties.size());
@@ -112,12 +113,16 @@ void print_plan(const mission::Mission& m, const planning::MissionPlan& plan, co
   std::printf("result      %s: J_total %.4f, %.2f m, %.1f s, %.0f J, %zu evaluations in %.2f s\n",
               plan.flyable ? "flyable" : "NOT flyable", plan.J_total, plan.length_m, plan.flight_time_s, plan.energy_J,
               plan.evaluations, plan.wall_time_s);
+  std::string unsafe_list;
+  for (const auto& f : unsafe) unsafe_list += ", " + f;
+  if (!unsafe.empty()) unsafe_list += " (NOT flyable, --force-unsafe: do not fly it)";
   std::printf("wrote       %s/result.json, report.html, plots%s\n", io::printable(out).c_str(),
-              files_written ? (plan.sorties.size() == 1
-                                   ? ", mission.waypoints, mission.plan, mission.param, mission.kml, GeoJSON layers"
-                                   : ", mission-N.waypoints, .plan, .kml and GeoJSON layers per sortie, mission.param")
-              : m.geo       ? " (no vehicle file: not flyable)"
-                            : " (no vehicle file: an ENU mission without area.origin)");
+              files_written     ? (plan.sorties.size() == 1
+                                       ? ", mission.waypoints, mission.plan, mission.param, mission.kml, GeoJSON layers"
+                                       : ", mission-N.waypoints, .plan, .kml and GeoJSON layers per sortie, mission.param")
+              : !unsafe.empty() ? unsafe_list.c_str()
+              : m.geo           ? " (no vehicle file: not flyable)"
+                                : " (no vehicle file: an ENU mission without area.origin)");
 }
 
 // A sortie's GeoJSON layer under its own name: mission-path.geojson is
@@ -129,16 +134,19 @@ std::string sortie_layer(const std::string& name, std::size_t k, std::size_t sor
 }
 
 // The vehicle, GCS and GIS files of every sortie; their names in order.
+// `unsafe` (--force-unsafe, a plan that is not flyable): the vehicle files
+// alone, under names that say so, never the GCS or GIS formats.
 std::vector<std::string> write_sortie_files(OutputStage& stage, const mission::Mission& m,
-                                            const planning::MissionPlan& plan) {
+                                            const planning::MissionPlan& plan, bool unsafe) {
   std::vector<std::string> vehicle_files;
   const std::size_t count = plan.sorties.size();
   for (std::size_t s = 0; s < count; ++s) {
     const auto& sortie = plan.sorties[s];
     const mission::Mission flight = planning::leg_mission(m, sortie.path.front(), sortie.path.back());
     const io::WaypointFileOptions options{sortie.holds_s};
-    vehicle_files.push_back(sortie_file(s, count, "waypoints"));
+    vehicle_files.push_back(sortie_file(s, count, unsafe ? "UNSAFE-NOT-FLYABLE.waypoints" : "waypoints"));
     stage.write(vehicle_files.back(), io::to_qgc_wpl(flight, sortie.path, sortie.speeds, options));
+    if (unsafe) continue;
     stage.write(sortie_file(s, count, "plan"),
                 io::to_qgc_plan(flight, sortie.path, sortie.speeds, sortie.flight.leg_time_s, options));
     stage.write(sortie_file(s, count, "kml"), io::to_kml(flight, sortie.path));
@@ -152,12 +160,15 @@ std::vector<std::string> write_sortie_files(OutputStage& stage, const mission::M
 
 // --json: the run, result.json's figures (every leg's and sortie's checks),
 // the problems and warnings, one object.
-nlohmann::json legs_outcome_json(const PlanArgs& args, const mission::Mission& m, const planning::MissionPlan& plan,
+// `result` is result.json's object and `warnings` mission_warnings(), both
+// made once by the caller (each checks every leg again).
+nlohmann::json legs_outcome_json(const PlanArgs& args, const mission::Mission& m, const nlohmann::json& result,
                                  const RunIdentity& id, const std::vector<std::string>& vehicle_files,
                                  const std::set<std::string>& files, const std::vector<PlotFailure>& plot_failures,
-                                 const std::vector<MissionProblem>& problems) {
+                                 const std::vector<MissionProblem>& problems,
+                                 const std::vector<std::string>& warnings) {
   nlohmann::json j = run_json(args, m, id, files, plot_failures);
-  j.update(plan_to_json(m, plan));
+  j.update(result);
   j["algorithm"] = m.planner.algorithm;
   j["seed"] = m.planner.seed;
   j["energy_ignored"] = args.energy_ignored;
@@ -170,7 +181,7 @@ nlohmann::json legs_outcome_json(const PlanArgs& args, const mission::Mission& m
                       {"leg", p.leg ? nlohmann::json(*p.leg) : nlohmann::json(nullptr)},
                       {"text", p.text()}});
   j["problems"] = listed;
-  j["warnings"] = mission_warnings(m, plan);
+  j["warnings"] = warnings;
   return j;
 }
 
@@ -179,7 +190,10 @@ nlohmann::json legs_outcome_json(const PlanArgs& args, const mission::Mission& m
 int write_legs_outputs(const PlanArgs& args, const mission::Mission& m, const planning::MissionPlan& plan,
                        const RunIdentity& id) {
   const bool vehicle_files = plan.flyable && m.geo.has_value();
+  const bool unsafe_files = !plan.flyable && args.force_unsafe && m.geo.has_value();
   const auto problems = mission_problems(m, plan);
+  const auto warnings = mission_warnings(m, plan);
+  const nlohmann::json result = plan_to_json(m, plan);
   std::vector<std::string> problem_lines;
   for (const auto& p : problems) problem_lines.push_back(p.text());
   std::vector<PlotFailure> plot_failures;
@@ -188,9 +202,8 @@ int write_legs_outputs(const PlanArgs& args, const mission::Mission& m, const pl
   try {
     OutputStage stage(args.out);
     stage.protect(run_inputs(args, m));
-    stage.write("result.json",
-                plan_to_json(m, plan).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
-    if (vehicle_files) written = write_sortie_files(stage, m, plan);
+    stage.write("result.json", result.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n");
+    if (vehicle_files || unsafe_files) written = write_sortie_files(stage, m, plan, unsafe_files);
     std::vector<PlottedPath> plotted;
     for (std::size_t s = 0; s < plan.sorties.size(); ++s)
       plotted.push_back(
@@ -218,14 +231,20 @@ int write_legs_outputs(const PlanArgs& args, const mission::Mission& m, const pl
   int code = plot_failures.empty() ? kSuccess : kSystemError;
   if (!plan.flyable) {
     for (const auto& p : problem_lines) std::fprintf(stderr, "uavplan: not flyable: %s\n", p.c_str());
-    std::fprintf(stderr, "uavplan: no vehicle file written\n");
+    if (unsafe_files)
+      for (const auto& f : written)
+        std::fprintf(stderr, "uavplan: wrote %s (--force-unsafe): NOT flyable, do not fly it\n", f.c_str());
+    else if (m.geo)
+      std::fprintf(stderr, "uavplan: no vehicle file written (--force-unsafe writes them under names that say so)\n");
+    else
+      std::fprintf(stderr, "uavplan: no vehicle file written\n");
     code = kNoFeasiblePath;
   }
   if (args.json) {
-    print_json_outcome(legs_outcome_json(args, m, plan, id, written, files, plot_failures, problems), code);
+    print_json_outcome(legs_outcome_json(args, m, result, id, written, files, plot_failures, problems, warnings), code);
   } else {
-    print_plan(m, plan, args.out, vehicle_files);
-    for (const auto& w : mission_warnings(m, plan)) std::printf("warning     %s\n", w.c_str());
+    print_plan(m, plan, args.out, vehicle_files, unsafe_files ? written : std::vector<std::string>{});
+    for (const auto& w : warnings) std::printf("warning     %s\n", w.c_str());
   }
   return code;
 }

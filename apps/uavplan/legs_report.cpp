@@ -185,6 +185,9 @@ std::string render_legs_report_html(const LegsReportInputs& in) {
     << " &middot; " << xml_escape(in.identity.generated_utc) << " UTC</p>\n";
   if (in.plan.flyable && !in.vehicle_files.empty())
     h << "<p class=\"verdict flyable\">&#10004; FLYABLE: every sortie passed every check as flown</p>\n";
+  else if (!in.plan.flyable && !in.vehicle_files.empty())
+    h << "<p class=\"verdict unsafe\">&#10008; NOT FLYABLE: the vehicle files --force-unsafe wrote must not be "
+         "flown</p>\n";
   else
     h << "<p class=\"verdict unsafe\">&#10008; " << (in.plan.flyable ? "NO VEHICLE FILE" : "NOT FLYABLE")
       << ": no file a vehicle could fly was written</p>\n";

@@ -8,6 +8,24 @@ set -euo pipefail
 uavplan=$1 examples=$2 case=$3
 . "$(dirname "$0")/cli_lib.sh"
 
+# Three points too far apart for one flight of a 17 kJ battery.
+far_mission() {
+  cat <<'YAML'
+name: far
+frame: enu
+area: {size_m: [60, 40], height_m: 20}
+start: {x: 5, y: 5, agl_m: 2}
+goal: start
+visit:
+  points:
+    - {id: a, x: 55, y: 35, agl_m: 2}
+    - {id: b, x: 55, y: 5, agl_m: 2}
+    - {id: c, x: 5, y: 35, agl_m: 2}
+vehicle: {energy: {e_max_j: 17000, reserve: 0.2}}
+planner: {particles: 30, iterations: 30, islands: 1}
+YAML
+}
+
 case $case in
 orchard-inspection)
   # Smaller swarms than the example's: the same rules, a CI-sized run.
@@ -163,20 +181,7 @@ PY
   [ ! -e p/result.json ] || fail "a result for a refused mission"
   ;;
 sorties-keep-the-reserve)
-  cat > far.yaml <<'YAML'
-name: far
-frame: enu
-area: {size_m: [60, 40], height_m: 20}
-start: {x: 5, y: 5, agl_m: 2}
-goal: start
-visit:
-  points:
-    - {id: a, x: 55, y: 35, agl_m: 2}
-    - {id: b, x: 55, y: 5, agl_m: 2}
-    - {id: c, x: 5, y: 35, agl_m: 2}
-vehicle: {energy: {e_max_j: 17000, reserve: 0.2}}
-planner: {particles: 30, iterations: 30, islands: 1}
-YAML
+  far_mission > far.yaml
   expect_exit 3 "$uavplan" plan far.yaml --out one
   grep -q "over the battery's reserve (sorties: auto splits it)" err || fail "no reason given: $(cat err)"
   # Rule 1: not flyable, so no file a vehicle could fly (and no sortie of it).
@@ -204,6 +209,26 @@ PY
   [ ! -e geo/mission.waypoints ] && [ ! -e geo/mission.kml ] || fail "a one-sortie file beside $n sorties"
   rows=$(sed -n '/<h2>Sorties/,/<h2>Legs/p' geo/report.html | grep -c '<tr><td class="num">')
   [ "$rows" -eq "$n" ] || fail "report.html: $rows sortie rows for $n sorties"
+  ;;
+force-unsafe-names-the-files)
+  # --force-unsafe for several legs does what it does for one: the vehicle file under a name that
+  # says so, nothing a GCS would open as a plan, and every message saying not to fly it.
+  far_mission | sed 's/height_m: 20}/height_m: 20, origin: {lat: 47.37, lon: 8.54}}/' > far.yaml
+  grep -q origin far.yaml || fail "far.yaml has no origin"
+  expect_exit 3 "$uavplan" plan far.yaml --out safe
+  ! ls safe/*.waypoints >/dev/null 2>&1 || fail "a vehicle file without --force-unsafe: $(ls safe)"
+  grep -q "force-unsafe writes them under names that say so" err || fail "no hint of --force-unsafe: $(cat err)"
+  expect_exit 3 "$uavplan" plan far.yaml --out unsafe --force-unsafe
+  [ -s unsafe/mission.UNSAFE-NOT-FLYABLE.waypoints ] || fail "--force-unsafe wrote no vehicle file: $(ls unsafe)"
+  [ -s unsafe/mission.param ] || fail "no mission.param beside it"
+  ! ls unsafe/mission.waypoints unsafe/*.plan unsafe/*.kml >/dev/null 2>&1 || fail "a GCS file of a NOT flyable plan: $(ls unsafe)"
+  grep -q "wrote mission.UNSAFE-NOT-FLYABLE.waypoints (--force-unsafe): NOT flyable, do not fly it" err ||
+    fail "stderr does not say it: $(cat err)"
+  grep -q "mission.UNSAFE-NOT-FLYABLE.waypoints (NOT flyable" out || fail "the summary does not say it: $(cat out)"
+  grep -q "must not be" unsafe/report.html || fail "report.html does not say it"
+  # The file is the plan: scored as flown, it fails the same check.
+  expect_exit 3 "$uavplan" evaluate far.yaml unsafe/mission.UNSAFE-NOT-FLYABLE.waypoints
+  grep -q "within_battery" out err || fail "evaluate does not name the failed check: $(cat out err)"
   ;;
 outputs-of-sorties)
   # What a single-leg plan gives, for several legs (a newcomer's field missions): --json one object,
