@@ -98,9 +98,12 @@ void check_ends(const mission::Mission& m, const std::string& file, const Flight
       throw std::runtime_error(io::printable(file) + ": " + *why);
     return;
   }
-  if (const auto why = planning::misplaced_ends(m, path, kEndToleranceM))
+  if (const auto why = planning::misplaced_ends(m, path, kEndToleranceM)) {
+    // Where the flight ends helps only when the end is what is misplaced.
+    const bool start_right = !planning::misplaced_ends(m, Path{path.front(), m.goal}, kEndToleranceM);
     throw std::runtime_error(io::printable(file) + ": " + *why +
-                             (f.vehicle ? " (the flight ends at " + f.vehicle->end_source + ")" : ""));
+                             (f.vehicle && start_right ? " (the flight ends at " + f.vehicle->end_source + ")" : ""));
+  }
 }
 
 // The paths evaluate scores in bounded time (issue 28: 5,000 points that

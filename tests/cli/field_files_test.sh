@@ -156,6 +156,7 @@ rs = copy(); rs.insert(len(rs) - 1, ["0", "0", "0", "177", str(waypoints[0]), "6
 rs = copy(); rs[waypoints[3]][4] = "3600"; save("hold.waypoints", rs)
 rs = copy(); rs.insert(waypoints[4], ["0", "0", "3", "20"] + ["0"] * 7 + ["1"]); save("rtl.waypoints", rs)
 rs = copy(); rs[1][8:10] = ["0", "0"]; save("takeoff.waypoints", rs)
+rs = copy(); rs[0][8] = "%.8f" % (float(rs[0][8]) + 0.00003); save("home-moved.waypoints", rs)  # Mission Planner's GPS home
 rs = copy()
 for c in ("201", "206", "183", "115", "2000"):  # ROI, camera, servo, yaw, capture: they move nothing
     rs.insert(waypoints[1], ["0", "0", "3", c, "1", "1", "0", "0", "12.2333", "109.1148", "0", "1"])
@@ -165,6 +166,8 @@ PY
   grep -q "spline.waypoints: line [0-9]*, item [0-9]* (NAV_SPLINE_WAYPOINT)" err || fail "spline: $(cat err)"
   expect_exit 2 "$uavplan" evaluate "$examples/orchard.yaml" land-on-tree.waypoints
   grep -q "from the mission's goal .* (the flight ends at line" err || fail "LAND moved: $(cat err)"
+  expect_exit 2 "$uavplan" evaluate "$examples/orchard.yaml" home-moved.waypoints
+  grep -q "start" err && ! grep -q "the flight ends at" err || fail "home moved: $(cat err)"
   expect_exit 3 "$uavplan" evaluate "$examples/orchard.yaml" jump.waypoints
   [ "$(json out "d['flown_points'] > 600 and d['flight_time_s'] > 60 * 20")" = True ] || fail "DO_JUMP not flown 60 times"
   expect_exit 3 "$uavplan" evaluate "$examples/orchard.yaml" hold.waypoints
@@ -239,6 +242,10 @@ unclear-cases-say-why)
   printf 'frame: enu\narea: {size_m: [40, 30], height_m: 20}\nstart: {x: 3, y: 15, agl_m: 2}\ngoal: {x: 37, y: 15, agl_m: 2}\nobstacles:\n  - {id: oak, x: 34.5, y: 15, radius_m: 2, height_m: 8}\n' > circle.yaml
   expect_exit 2 "$uavplan" plan circle.yaml --out c
   grep -q "goal: (37, 15, 2) is exactly on the safety circle of obstacle 'oak'" err || fail "on the circle: $(cat err)"
+  # A decimal comma in the mission (agl_m: 2,5 is agl_m: 2 and a key '5' to YAML): said so.
+  sed 's/^start: {x: 3, y: 15, agl_m: 2}/start: {x: 3, y: 15, agl_m: 2,5}/' circle.yaml > comma.yaml
+  expect_exit 2 "$uavplan" plan comma.yaml --out cm
+  grep -q "start.5: unknown key, .*(a decimal comma?" err || fail "a decimal comma: $(cat err)"
   # Start = goal: said, and no vehicle file.
   sed 's/^goal: .*/goal:  {lat: 12.233194, lon: 109.114557, agl_m: 2.0}/' "$o" > same.yaml
   expect_exit 2 "$uavplan" plan same.yaml --out g

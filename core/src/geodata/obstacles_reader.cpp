@@ -28,6 +28,16 @@ namespace uavplan::geodata {
 
 namespace {
 
+// Whether every cell of a row is empty or blank.
+bool every_cell_empty(const OGRFeature& feature) {
+  for (int i = 0; i < feature.GetFieldCount(); ++i) {
+    if (!feature.IsFieldSetAndNotNull(i)) continue;
+    const std::string cell = feature.GetFieldAsString(i);
+    if (cell.find_first_not_of(" \t") != std::string::npos) return false;
+  }
+  return true;
+}
+
 // The attribute names read, case-insensitively, in this order (issue 17:
 // a spreadsheet's `radius`/`height` columns were ignored for the defaults).
 // A diameter is halved.
@@ -321,6 +331,9 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
     check_columns(columns, *layer, csv, shown);
     layer->ResetReading();
     for (auto& feature : *layer) {
+      // A spreadsheet's formatted empty row (";;;;" at the end of a
+      // LibreOffice export) is no tree.
+      if (table_of_positions && every_cell_empty(*feature)) continue;
       // Named as the user finds it: a CSV row by its line (header = line 1),
       // any other feature by its layer and number; and by its id, if it has one.
       const GIntBig fid = feature->GetFID();

@@ -50,7 +50,11 @@ class Reader {
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string list;
         for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, join(path, key), "unknown key, expected one of: " + list);
+        // `agl_m: 2,0` in a flow mapping is agl_m: 2 and a key "0".
+        const bool digits = !key.empty() && key.find_first_not_of("0123456789") == std::string::npos;
+        fail(kv.first, join(path, key),
+             "unknown key, expected one of: " + list +
+                 (digits ? " (a decimal comma? YAML reads '2,5' as 2 and a key '5': write 2.5)" : ""));
       }
     }
   }
