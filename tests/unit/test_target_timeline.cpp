@@ -94,6 +94,16 @@ autopilot::LegLimits random_leg_limits(std::mt19937_64& rng, bool random_ramp) {
   return l;
 }
 
+// Trial `trial`'s leg: random limits and length, every third one slowed
+// part way (the mirror broken).
+LegProfile random_trial_leg(std::mt19937_64& rng, int trial) {
+  std::uniform_real_distribution<double> u(0, 1);
+  const autopilot::LegLimits l = random_leg_limits(rng, trial % 2 == 0);
+  LegProfile p(0.2 + 80 * u(rng), l);
+  if (trial % 3 == 0) p.change_speed(0.5 * l.speed, 0.3 * p.duration());
+  return p;
+}
+
 }  // namespace
 
 // The search skips scan points it can prove fail; it must find the same
@@ -206,11 +216,8 @@ TEST(AutopilotLegProfile, DecelerationIsTheAccelerationRunBackwards) {
 // the mirror (then it asks at()).
 TEST(AutopilotLegProfile, AcceleratingAndDeceleratingAtAreAtFromEitherEnd) {
   std::mt19937_64 rng(17);
-  std::uniform_real_distribution<double> u(0, 1);
   for (int trial = 0; trial < 200; ++trial) {
-    const autopilot::LegLimits l = random_leg_limits(rng, trial % 2 == 0);
-    LegProfile p(0.2 + 80 * u(rng), l);
-    if (trial % 3 == 0) p.change_speed(0.5 * l.speed, 0.3 * p.duration());
+    const LegProfile p = random_trial_leg(rng, trial);
     const LegProfile q = p;
     for (double t = 0; t <= p.accel_end(); t += 0.007) {
       const auto a = p.accelerating_at(t), b = q.at(t);
@@ -231,14 +238,11 @@ TEST(AutopilotLegProfile, AcceleratingAndDeceleratingAtAreAtFromEitherEnd) {
 // the leg exceeds them, and they are reached.
 TEST(AutopilotLegProfile, PeakMagnitudesBoundEveryStateAndAreReached) {
   std::mt19937_64 rng(19);
-  std::uniform_real_distribution<double> u(0, 1);
   for (int trial = 0; trial < 200; ++trial) {
-    const autopilot::LegLimits l = random_leg_limits(rng, trial % 2 == 0);
-    LegProfile p(0.2 + 80 * u(rng), l);
-    if (trial % 3 == 0) p.change_speed(0.5 * l.speed, 0.3 * p.duration());
+    const LegProfile p = random_trial_leg(rng, trial);
     double jerk = 0;
     const auto peak = p.peak_magnitudes(jerk);
-    EXPECT_LE(jerk, l.jerk * (1 + 1e-12));
+    EXPECT_LE(jerk, p.limits().jerk * (1 + 1e-12));
     autopilot::LegState seen;
     for (double t = 0; t <= p.duration() + 0.1; t += 0.001) {
       const auto s = p.at(t);
