@@ -230,6 +230,34 @@ force-unsafe-names-the-files)
   expect_exit 3 "$uavplan" evaluate far.yaml unsafe/mission.UNSAFE-NOT-FLYABLE.waypoints
   grep -q "within_battery" out err || fail "evaluate does not name the failed check: $(cat out err)"
   ;;
+auto-keeps-one-flight)
+  # sorties: auto splits a mission only where the rest of the tour does not fit: a newcomer's field
+  # mission that one flight does was split in two for the way home from a visit, 50 % more energy.
+  cat > near.yaml <<'YAML'
+name: near
+frame: enu
+area: {size_m: [60, 40], height_m: 20}
+start: {x: 5, y: 5, agl_m: 2}
+goal: {x: 55, y: 35, agl_m: 2}
+obstacles:
+  - {id: t1, x: 30, y: 20, radius_m: 1.5, height_m: 6}
+visit:
+  points:
+    - {id: a, x: 20, y: 30, agl_m: 2}
+    - {id: b, x: 50, y: 33, agl_m: 2}
+vehicle: {safety_radius_m: 0.5}
+planner: {particles: 30, iterations: 30, islands: 1}
+YAML
+  expect_exit 0 "$uavplan" plan near.yaml --out one
+  # A battery whose usable part is 10 % over the one flight with its TAKEOFF and LAND (at hover
+  # power: ~1.5 kJ here): well short of the way out to b and home again.
+  e_max=$(python3 -c "import json; d = json.load(open('one/result.json')); print(round(1.1 * (d['energy_J'] + 1600) / 0.8))")
+  sed "s/vehicle: {safety_radius_m: 0.5}/vehicle: {safety_radius_m: 0.5, energy: {e_max_j: $e_max, reserve: 0.2}}/" near.yaml > tight.yaml
+  echo "sorties: auto" >> tight.yaml
+  grep -q "e_max_j: $e_max" tight.yaml || fail "tight.yaml has no battery"
+  expect_exit 0 "$uavplan" plan tight.yaml --out auto
+  grep -q "^mission .*, 1 sortie(s)" out || fail "a mission one flight does was split: $(grep -E '^(mission|sortie)' out)"
+  ;;
 outputs-of-sorties)
   # What a single-leg plan gives, for several legs (a newcomer's field missions): --json one object,
   # evaluate of result.json, report.html's checks, waypoints and files per sortie, problems named

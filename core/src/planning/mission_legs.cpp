@@ -18,10 +18,6 @@ namespace uavplan::planning {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-/// A visit point counts as reached when the flown track passes this close
-/// (issue 30: every visit point a waypoint the vehicle reaches).
-constexpr double kVisitReachM = 0.5;
-
 double point_to_segment_m(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
   const double len2 = ab.squaredNorm();
@@ -114,9 +110,21 @@ std::vector<std::vector<std::pair<std::size_t, std::size_t>>> split_sorties(
     return flights;
   }
   const double hold_j = m.visits.hold_s * hover_w;
+  // What the tour needs from visit `i` on to the goal, on its planned legs
+  // (planned already: the tour in one flight is planned first). Where the
+  // rest fits, no way home is needed: a mission that fits one flight was
+  // split for the way home from a visit it never had to take.
+  std::vector<double> rest(visits.size() + 1, 0.0);
+  for (std::size_t i = visits.size(); i-- > 0;)
+    rest[i] = hold_j + legs.plan(visits[i], i + 1 < visits.size() ? visits[i + 1] : goal).cost.energy_J + rest[i + 1];
   std::size_t at = 0;
   double used = 0;
-  for (const std::size_t v : visits) {
+  for (std::size_t i = 0; i < visits.size(); ++i) {
+    const std::size_t v = visits[i];
+    if (used + legs.plan(at, v).cost.energy_J + rest[i] <= usable) {
+      for (; i < visits.size(); at = visits[i], ++i) flights.back().emplace_back(at, visits[i]);
+      break;
+    }
     const double way_back = estimates.empty() ? 0.0 : estimates[v][0].energy_J;
     const double leg = legs.plan(at, v).cost.energy_J;
     if (at != 0 && used + leg + hold_j + way_back > usable) {
@@ -194,6 +202,16 @@ std::string node_name(const mission::Mission& m, std::size_t node) {
   if (node == 0) return "start";
   if (node <= m.visits.points.size()) return m.visits.points[node - 1].id;
   return m.round_trip ? "start" : "goal";
+}
+
+std::vector<double> visit_waypoint_gaps_m(const mission::Mission& m, const Path& path) {
+  std::vector<double> gaps;
+  for (const auto& v : m.visits.points) {
+    double gap = kInf;
+    for (const Vec3& p : path) gap = std::min(gap, (p - v.position).norm());
+    gaps.push_back(gap);
+  }
+  return gaps;
 }
 
 mission::Mission leg_mission(const mission::Mission& m, const Vec3& from, const Vec3& to) {
