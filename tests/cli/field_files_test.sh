@@ -157,6 +157,7 @@ rs = copy(); rs[waypoints[3]][4] = "3600"; save("hold.waypoints", rs)
 rs = copy(); rs.insert(waypoints[4], ["0", "0", "3", "20"] + ["0"] * 7 + ["1"]); save("rtl.waypoints", rs)
 rs = copy(); rs[1][8:10] = ["0", "0"]; save("takeoff.waypoints", rs)
 rs = copy(); rs[0][8] = "%.8f" % (float(rs[0][8]) + 0.00003); save("home-moved.waypoints", rs)  # Mission Planner's GPS home
+rs = copy(); rs[0][10] = "%.2f" % (float(rs[0][10]) + 34.2); save("home-gps-alt.waypoints", rs)  # its GPS altitude
 rs = copy()
 for c in ("201", "206", "183", "115", "2000"):  # ROI, camera, servo, yaw, capture: they move nothing
     rs.insert(waypoints[1], ["0", "0", "3", c, "1", "1", "0", "0", "12.2333", "109.1148", "0", "1"])
@@ -168,6 +169,10 @@ PY
   grep -q "from the mission's goal .* (the flight ends at line" err || fail "LAND moved: $(cat err)"
   expect_exit 2 "$uavplan" evaluate "$examples/orchard.yaml" home-moved.waypoints
   grep -q "start" err && ! grep -q "the flight ends at" err || fail "home moved: $(cat err)"
+  # Home's altitude in the file moves nothing: ArduCopter measures from where it is armed.
+  expect_exit 0 "$uavplan" evaluate "$examples/orchard.yaml" home-gps-alt.waypoints
+  [ "$(json out "d['flyable'] and any(\"home's altitude in the file\" in w for w in d['warnings'])")" = True ] ||
+    fail "home's altitude: $(cat out err)"
   expect_exit 3 "$uavplan" evaluate "$examples/orchard.yaml" jump.waypoints
   [ "$(json out "d['flown_points'] > 600 and d['flight_time_s'] > 60 * 20")" = True ] || fail "DO_JUMP not flown 60 times"
   expect_exit 3 "$uavplan" evaluate "$examples/orchard.yaml" hold.waypoints

@@ -19,6 +19,10 @@ namespace {
 
 using namespace mavlink;
 
+// m: a file's home altitude further than this from the mission's ground
+// there is said (a GPS altitude, an ellipsoidal one, another datum).
+constexpr double kHomeAltitudeNoteM = 0.5;
+
 // One mission item, whatever file it came from.
 struct Item {
   std::string where;  // "line 9, item 7" or "mission.items[4]"
@@ -155,7 +159,18 @@ class Interpreter {
     if (!(geo_.distance_m(items.home.lat, items.home.lon) <= mission::limits::kMaxGeodeticDistanceM))
       throw std::runtime_error(printable(file) + ": the home position is over 141 km from the mission's area");
     home_xy_ = geo_.to_enu(items.home.lat, items.home.lon);
-    home_z_ = items.home.alt_amsl - geo_.ref_alt_m();
+    // ArduCopter sets home where it is armed, on the ground, and measures
+    // relative altitudes from there: the file's home altitude is what the
+    // GCS last knew (Mission Planner writes the vehicle's GPS altitude when
+    // connected) and moves nothing. Scored from the mission's ground.
+    home_z_ = m.world.terrain.height_at(home_xy_.x(), home_xy_.y());
+    const double file_z = items.home.alt_amsl - geo_.ref_alt_m();
+    if (std::isfinite(file_z) && std::abs(file_z - home_z_) > kHomeAltitudeNoteM)
+      out_.notes.push_back("home's altitude in the file (" + number_text(std::round(items.home.alt_amsl * 100) / 100) +
+                           " m AMSL) is not the mission's ground there (" +
+                           number_text(std::round((home_z_ + geo_.ref_alt_m()) * 100) / 100) +
+                           " m): ArduCopter measures relative altitudes from where it is armed, so they are "
+                           "scored from the ground at home");
   }
 
   VehicleMission run() {
