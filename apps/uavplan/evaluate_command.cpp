@@ -106,6 +106,46 @@ void check_ends(const mission::Mission& m, const std::string& file, const Flight
   }
 }
 
+// A sortie's file of a mission of several legs flies back to the start
+// (mission-1.waypoints of two): scored as that sortie, as `plan` scored it.
+mission::Mission scored_mission(const mission::Mission& m, const Flight& f) {
+  if (!planning::has_legs(m) || f.flown.path.empty()) return m;
+  const Vec3& end = f.flown.path.back();
+  // RETURN_TO_LAUNCH lands at home, on the ground: its place is what counts.
+  const bool rtl = f.vehicle && f.vehicle->end == io::MissionEnd::return_to_launch;
+  const auto gap = [&](const Vec3& to) { return rtl ? (end - to).head<2>().norm() : (end - to).norm(); };
+  if (gap(m.start) <= kEndToleranceM && gap(m.goal) > kEndToleranceM) return planning::leg_mission(m, m.start, m.start);
+  return m;
+}
+
+// Which visit points the path's waypoints still visit: a file edited by
+// hand may drop one, or move it, and fly safely past the job it was for.
+void add_visit_coverage(const mission::Mission& m, const Path& path, nlohmann::json& j,
+                        std::vector<std::string>& warnings) {
+  if (!planning::has_legs(m)) return;
+  const std::vector<double> gaps = planning::visit_waypoint_gaps_m(m, path);
+  std::vector<std::string> visited, missed;
+  std::string missed_text, visited_text;
+  for (std::size_t i = 0; i < gaps.size(); ++i) {
+    const std::string id = io::printable(m.visits.points[i].id);
+    if (gaps[i] <= planning::kVisitReachM) {
+      visited.push_back(id);
+      visited_text += (visited_text.empty() ? "'" : ", '") + id + "'";
+    } else {
+      missed.push_back(id);
+      missed_text +=
+          (missed_text.empty() ? "'" : ", '") + id + "' (" + io::number_text(std::round(gaps[i] * 100) / 100) + " m)";
+    }
+  }
+  j["visit_points_visited"] = visited;
+  j["visit_points_missed"] = missed;
+  if (!missed.empty())
+    warnings.push_back("no waypoint within " + io::number_text(planning::kVisitReachM) + " m of visit point(s) " +
+                       missed_text + " (the nearest's distance): not visited" +
+                       (visited.empty() ? "" : "; visited: " + visited_text) +
+                       " (a mission of several sorties visits the rest in its other files)");
+}
+
 // The paths evaluate scores in bounded time (issue 28: 5,000 points that
 // leave the area by 141 km took over 60 s). The flight checks sample every
 // 0.25 m and the paper model every V dt: a path far longer than any
@@ -184,6 +224,7 @@ ExitCode evaluate_sorties(const mission::Mission& m, const EvaluateArgs& args, c
   std::vector<std::string> problems, warnings;
   bool flyable = true;
   double energy = 0, time = 0;
+  Path every_point;  // every sortie's waypoints: which visit points the plan visits
   for (std::size_t k = 0; k < sorties.size(); ++k) {
     const auto& o = sorties[k];
     const std::string where = file + ": sorties[" + std::to_string(k) + "]";
@@ -198,6 +239,7 @@ ExitCode evaluate_sorties(const mission::Mission& m, const EvaluateArgs& args, c
     auto flown = io::parse_path_with_speeds(where, part.dump());
     if (m.vehicle.energy.model == mission::EnergyModelKind::paper) flown.speeds.clear();  // the cruise speed only
     const Path& path = flown.path;
+    every_point.insert(every_point.end(), path.begin(), path.end());
     const auto holds = numbers_of(o, "holds_s", path.size(), where, mission::parameter("visit.hold_s").range);
     const auto stops = flags_of(o, "stops", path.size(), where);
     const bool home = (path.back() - m.start).norm() <= kEndToleranceM;
@@ -223,6 +265,7 @@ ExitCode evaluate_sorties(const mission::Mission& m, const EvaluateArgs& args, c
     time += b.flight_time_s;
     out["sorties"].push_back(std::move(j));
   }
+  add_visit_coverage(m, every_point, out, warnings);
   out["flyable"] = flyable;
   out["energy_J"] = energy;
   out["flight_time_s"] = time;
@@ -256,15 +299,19 @@ int run_evaluate(const EvaluateArgs& args) {
     if (const auto sorties = sorties_result(args.path, text)) return evaluate_sorties(m, args, *sorties);
     const Flight f = read_any_path(m, args.path, text);
     const Path& path = f.flown.path;
-    check_ends(m, args.path, f);
-    check_work(m, args.path, path);
-    const cost::CostModel cost(m, args.energy_ignored ? 0.0 : m.weights.energy);
-    const auto b = f.vehicle
-                       ? cost::breakdown_with_stops(m, cost, path, f.flown.speeds, f.vehicle->stop, f.vehicle->hold_s)
-                       : cost.breakdown(path, f.flown.speeds);
+    const mission::Mission flight = scored_mission(m, f);
+    check_ends(flight, args.path, f);
+    check_work(flight, args.path, path);
+    const cost::CostModel cost(flight, args.energy_ignored ? 0.0 : m.weights.energy);
+    const auto b =
+        f.vehicle ? cost::breakdown_with_stops(flight, cost, path, f.flown.speeds, f.vehicle->stop, f.vehicle->hold_s)
+                  : cost.breakdown(path, f.flown.speeds);
     std::vector<std::string> problems;
-    nlohmann::json j = scored_json(m, path, b, LegNames{}, {}, problems);
-    auto warnings = flight_warnings(m, path, b, false);  // a path given: no margin was planned
+    nlohmann::json j = scored_json(flight, path, b, LegNames{}, {}, problems);
+    auto warnings = flight_warnings(flight, path, b, false);  // a path given: no margin was planned
+    add_visit_coverage(m, path, j, warnings);
+    if (flight.goal != m.goal)
+      warnings.push_back("scored as a sortie that flies back to the start (the mission's goal ends another sortie)");
     if (f.vehicle) {
       // What was read, so that a reader can see what was scored.
       double held = 0;

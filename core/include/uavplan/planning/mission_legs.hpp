@@ -26,6 +26,13 @@ namespace uavplan::planning {
 /// A node's name in messages and outputs: "start", a visit point's id, "goal".
 [[nodiscard]] std::string node_name(const mission::Mission& m, std::size_t node);
 
+/// m: a visit point counts as reached when the flown track passes this
+/// close (issue 30: every visit point a waypoint the vehicle reaches).
+inline constexpr double kVisitReachM = 0.5;
+/// Each visit point's distance to the nearest point of `path` (a file's
+/// waypoints): what a hand-edited file still visits.
+[[nodiscard]] std::vector<double> visit_waypoint_gaps_m(const mission::Mission& m, const Path& path);
+
 /// The mission of one leg: `m` from `from` to `to`, no visits.
 [[nodiscard]] mission::Mission leg_mission(const mission::Mission& m, const Vec3& from, const Vec3& to);
 
