@@ -223,8 +223,7 @@ int write_legs_outputs(const PlanArgs& args, const mission::Mission& m, const pl
     stage.commit(owned_outputs());
     g_outputs_committed = true;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
-    return kBadInput;
+    return outputs_not_written(e);
   }
   for (const auto& f : plot_failures)
     std::fprintf(stderr, "uavplan: no plot %s: %s\n", f.plot.c_str(), f.reason.c_str());

@@ -97,8 +97,7 @@ int run_optimum_legs(const PlanArgs& args, const mission::Mission& m) {
     stage.commit(owned_outputs());
     g_outputs_committed = true;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
-    return kBadInput;
+    return outputs_not_written(e);
   }
   if (args.json) {
     j["exit_code"] = kSuccess;

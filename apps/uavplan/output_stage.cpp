@@ -182,20 +182,20 @@ std::set<std::string> OutputStage::commit(const std::set<std::string>& owned) {
   // Every target must be replaceable before anything moves: no folder, no
   // input of this run, no file of the user's (one no commit of uavplan's wrote).
   if (const std::string why = input_among_outputs(out_, staged, inputs_); !why.empty())
-    throw std::runtime_error(why + "; nothing was replaced");
+    throw OutFolderRefused(why + "; nothing was replaced");
   for (const auto& name : staged) {
     const auto status = fs::symlink_status(out_ + "/" + name);
     if (fs::is_directory(status))
-      throw std::runtime_error("--out " + out_ + ": " + name + " is a folder; nothing was replaced");
+      throw OutFolderRefused("--out " + out_ + ": " + name + " is a folder; nothing was replaced");
     // (A symlink there is replaced, never written through, as ever.)
     if (status.type() == fs::file_type::regular && !before.count(name))
-      throw std::runtime_error("--out " + out_ + ": " + name +
-                               " there is not a file uavplan wrote (.uavplan-outputs does not list it): move it or "
-                               "choose another --out; nothing was replaced");
+      throw OutFolderRefused("--out " + out_ + ": " + name +
+                             " there is not a file uavplan wrote (.uavplan-outputs does not list it): move it or "
+                             "choose another --out; nothing was replaced");
     if (status.type() == fs::file_type::regular && !still_as_written(out_, before, name))
-      throw std::runtime_error("--out " + out_ + ": " + name +
-                               " there was changed since uavplan wrote it (edited or saved over): it is yours now; "
-                               "move it or choose another --out; nothing was replaced");
+      throw OutFolderRefused("--out " + out_ + ": " + name +
+                             " there was changed since uavplan wrote it (edited or saved over): it is yours now; "
+                             "move it or choose another --out; nothing was replaced");
   }
   std::string manifest;
   for (const auto& name : staged) manifest += name + "\t" + fingerprint(stage_ + "/" + name) + "\n";

@@ -9,10 +9,18 @@
 // a target that is an input of the run, or a file uavplan did not write,
 // is never replaced.
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace uavplan::cli {
+
+/// A commit refused for what OUT holds (a folder, an input of the run, a
+/// file uavplan did not write or the user changed): OUT was not touched,
+/// and a run ending on it leaves OUT as it was (no retiring).
+struct OutFolderRefused : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 class OutputStage {
  public:

@@ -49,7 +49,7 @@ std::atomic<bool> g_cancel{false};
 // stderr. And the earlier run's outputs are set aside (plan_parts.hpp).
 int with_json_summary(const PlanArgs& args, int code) {
   std::set<std::string> retired;
-  if (!g_outputs_committed) try {
+  if (!g_outputs_committed && !g_outputs_refused) try {
       retired = retire_outputs(args.out);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());

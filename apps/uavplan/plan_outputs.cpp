@@ -47,6 +47,13 @@ namespace uavplan::cli {
 
 bool g_json_printed = false;
 bool g_outputs_committed = false;
+bool g_outputs_refused = false;
+
+int outputs_not_written(const std::exception& e) {
+  g_outputs_refused = dynamic_cast<const OutFolderRefused*>(&e) != nullptr;
+  std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
+  return kBadInput;
+}
 
 namespace {
 
@@ -441,8 +448,7 @@ int write_plan_outputs(const PlanArgs& args, const mission::Mission& m, planning
     stage.commit(kOwnedOutputs);
     g_outputs_committed = true;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
-    return kBadInput;
+    return outputs_not_written(e);
   }
   for (const auto& p : problems) std::fprintf(stderr, "uavplan: not flyable: %s\n", p.c_str());
   // In process or through the comparator alike: the plan stands, but a

@@ -51,11 +51,16 @@ extern "C" void on_interrupt(int);
 extern bool g_json_printed;
 /// The outputs of this run are in --out (write_plan_outputs committed them).
 extern bool g_outputs_committed;
+/// This run's commit was refused for what --out holds: --out is left as it was.
+extern bool g_outputs_refused;
+/// A run's outputs not committed (`e` says why, on stderr): kBadInput.
+int outputs_not_written(const std::exception& e);
 
 /// The end of `plan` and `optimum`: a run that ended before its outputs
 /// still prints one object with --json, and sets the earlier run's outputs
 /// in --out aside (output_stage.hpp retire_outputs), so that no vehicle file
-/// of another plan stands beside this failure (issue 28).
+/// of another plan stands beside this failure (issue 28); but a commit
+/// refused for what --out holds leaves it as it was (it says nothing moved).
 int with_json_summary(const PlanArgs& args, int code);
 
 /// --json: what every summary object says of the run (who planned what

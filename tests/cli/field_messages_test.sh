@@ -100,6 +100,9 @@ refused-out-leaves-nothing)
   expect_exit 2 "$uavplan" plan z.yaml --out ok
   grep -q "mission.waypoints there was changed since uavplan wrote it" err || fail "an edited file replaced: $(cat err)"
   [ "$(cat ok/mission.waypoints)" = "$(printf 'QGC WPL 110\r')" ] || fail "the edited file was changed"
+  # Refused for what --out holds, the run leaves --out as it was: nothing set aside either.
+  [ -s ok/mission.plan ] && [ -s ok/result.json ] && [ ! -e ok/.uavplan-retired ] ||
+    fail "a refused run moved the earlier plan's files: $(ls -A ok)"
   sed 's/vehicle: {safety_radius_m: 0.5}/vehicle: {safety_radius_m: 0.5, energy: {e_max_j: 500}}/' z.yaml > drained.yaml
   grep -q "e_max_j: 500" drained.yaml || fail "the drained mission has no small battery"
   expect_exit 3 "$uavplan" plan drained.yaml --out ok
