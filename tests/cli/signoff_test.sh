@@ -62,6 +62,15 @@ PY
   expect_exit 0 "$uavplan" world m.yaml
   [ "$(python3 -c "import json,sys; print(len(json.load(open('out'))['obstacles']))")" = 3 ] || fail "blank rows: $(head -c 300 err)"
   mv trees-sheet.csv trees.csv
+  # A blank height cell takes obstacles_from.height_m; without that default it is named.
+  cp trees.csv trees-sheet.csv && sed -i 's/^T02;2,8;5,5;/T02;2,8;;/' trees.csv
+  orchard d.yaml "file: trees.csv" "decimal: comma" "$farmer_columns" "height_m: 4.5"
+  expect_exit 0 "$uavplan" world d.yaml
+  [ "$(python3 -c "import json; print({o['id']: o['height_m'] for o in json.load(open('out'))['obstacles']}['T02'])")" = 4.5 ] ||
+    fail "a blank height cell: $(head -c 300 out err)"
+  expect_exit 2 "$uavplan" world m.yaml
+  grep -q "line 3 ('T02'): its 'Height (m)' cell is empty and no default height_m" err || fail "no default: $(cat err)"
+  mv trees-sheet.csv trees.csv
   # The plan's messages and files name the farmer's trees.
   expect_exit 0 "$uavplan" plan m.yaml --out o
   [ "$(grep -o '"T0[123]"' o/mission-trees.geojson | sort -u | wc -l)" = 3 ] || fail "mission-trees.geojson does not name T01..T03"

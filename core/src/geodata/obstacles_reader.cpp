@@ -28,13 +28,17 @@ namespace uavplan::geodata {
 
 namespace {
 
+// Whether a cell is unset, null, or text of blanks only (a spreadsheet's
+// empty cell is an empty string to GDAL's CSV driver).
+bool cell_empty(const OGRFeature& feature, int i) {
+  if (!feature.IsFieldSetAndNotNull(i)) return true;
+  return std::string(feature.GetFieldAsString(i)).find_first_not_of(" \t") == std::string::npos;
+}
+
 // Whether every cell of a row is empty or blank.
 bool every_cell_empty(const OGRFeature& feature) {
-  for (int i = 0; i < feature.GetFieldCount(); ++i) {
-    if (!feature.IsFieldSetAndNotNull(i)) continue;
-    const std::string cell = feature.GetFieldAsString(i);
-    if (cell.find_first_not_of(" \t") != std::string::npos) return false;
-  }
+  for (int i = 0; i < feature.GetFieldCount(); ++i)
+    if (!cell_empty(feature, i)) return false;
   return true;
 }
 
@@ -97,13 +101,14 @@ std::optional<double> number_field(OGRFeature& f, std::span<const Attribute> nam
                                    double column_scale, const std::string& where, bool decimal_comma) {
   if (!column.empty()) {
     const int i = f.GetFieldIndex(column.c_str());
-    if (i < 0 || !f.IsFieldSetAndNotNull(i)) return std::nullopt;
+    // An empty cell is no value: the default (obstacles_from.height_m) applies.
+    if (i < 0 || cell_empty(f, i)) return std::nullopt;
     return column_scale * cell_number(f, i, where, decimal_comma);
   }
   OGRFeatureDefn* defn = f.GetDefnRef();
   for (const Attribute& a : names)
     for (int i = 0; i < defn->GetFieldCount(); ++i)
-      if (EQUAL(defn->GetFieldDefn(i)->GetNameRef(), a.name) && f.IsFieldSetAndNotNull(i))
+      if (EQUAL(defn->GetFieldDefn(i)->GetNameRef(), a.name) && !cell_empty(f, i))
         return a.scale * cell_number(f, i, where, decimal_comma);
   return std::nullopt;
 }
