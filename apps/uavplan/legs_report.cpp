@@ -36,7 +36,7 @@ std::string identity(const LegsReportInputs& in) {
   h << "<table class=\"kv\">\n"
     << row("program", xml_escape(id.version)) << row("generated", xml_escape(id.generated_utc) + " (UTC)")
     << row("mission file", "<code>" + xml_escape(io::printable(id.mission_file)) + "</code>")
-    << row("SHA-256", "<code class=\"hash\">" + xml_escape(id.mission_sha256) + "</code>")
+    << row("SHA-256", "<code class=\"hash\">" + xml_escape(id.mission_sha256) + "</code>") << input_rows(id)
     << row("command", "<code>" + xml_escape(id.command_line) + "</code>")
     << row("planner", xml_escape(m.planner.algorithm.empty() ? "the pool's default" : m.planner.algorithm) +
                           (m.planner.preset.empty() ? "" : " (preset " + xml_escape(m.planner.preset) + ")") +

@@ -76,7 +76,9 @@ extern "C" void on_interrupt(int) { g_cancel.store(true); }
 mission::Mission load_identified(const std::string& file, RunIdentity& id) {
   const std::string text = mission::read_regular_file(file, mission::limits::kMaxMissionFileBytes);
   id = identify_run(file, text);
-  return mission::load_mission_text(text, file);
+  mission::Mission m = mission::load_mission_text(text, file);
+  identify_inputs(id, m.input_files);
+  return m;
 }
 
 namespace {

@@ -340,6 +340,9 @@ nlohmann::json run_json(const PlanArgs& args, const mission::Mission& m, const R
   j["mission"] = m.name;
   j["mission_file"] = io::printable(id.mission_file);  // paths need not be UTF-8: escaped, as on the terminal
   j["mission_sha256"] = id.mission_sha256;
+  nlohmann::json inputs = nlohmann::json::object();
+  for (const auto& [file, hash] : id.inputs_sha256) inputs[io::printable(file)] = hash;
+  j["inputs_sha256"] = inputs;
   j["planned_by"] = id.planned_by;
   j["out"] = io::printable(args.out);
   j["preset"] = m.planner.preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(m.planner.preset);

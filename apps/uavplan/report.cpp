@@ -27,6 +27,14 @@ std::string report_row(const std::string& name, const std::string& value) {
   return "<tr><th>" + name + "</th><td>" + value + "</td></tr>\n";
 }
 
+std::string input_rows(const RunIdentity& id) {
+  std::string rows;
+  for (const auto& [file, hash] : id.inputs_sha256)
+    rows += report_row("input file", "<code>" + io::xml_escape(io::printable(file)) +
+                                         "</code> SHA-256 <code class=\"hash\">" + io::xml_escape(hash) + "</code>");
+  return rows;
+}
+
 namespace {
 
 using io::xml_escape;
@@ -66,7 +74,7 @@ std::string identity_table(const ReportInputs& in) {
   h << "<table class=\"kv\">\n"
     << row("program", xml_escape(id.version)) << row("generated", xml_escape(id.generated_utc) + " (UTC)")
     << row("mission file", "<code>" + xml_escape(io::printable(id.mission_file)) + "</code>")
-    << row("SHA-256", "<code class=\"hash\">" + xml_escape(id.mission_sha256) + "</code>")
+    << row("SHA-256", "<code class=\"hash\">" + xml_escape(id.mission_sha256) + "</code>") << input_rows(id)
     << row("command", "<code>" + xml_escape(id.command_line) + "</code>");
   std::string planner = xml_escape(r.algorithm);
   if (!s.preset.empty()) planner = "preset <b>" + xml_escape(s.preset) + "</b>: " + planner;

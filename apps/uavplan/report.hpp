@@ -39,6 +39,8 @@ std::string render_report_html(const ReportInputs& in);
 /// what every report's tables are made of.
 std::string report_fixed(double v, const char* fmt);
 std::string report_row(const std::string& name, const std::string& value);
+/// A row per file the mission read beside it, with its SHA-256.
+std::string input_rows(const RunIdentity& id);
 
 /// The sections a report of several sorties shares with a plan's: the
 /// flight checks of breakdown `c` with each failed one's worst place; the

@@ -5,11 +5,25 @@
 #include <array>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
+#include <memory>
 #include <stdexcept>
+#include <vector>
 
 namespace uavplan::cli {
 
 namespace {
+
+// The hex of a digest.
+std::string hex_of(const unsigned char* digest, unsigned int size) {
+  std::string hex;
+  char two[3];
+  for (unsigned int i = 0; i < size; ++i) {
+    std::snprintf(two, sizeof two, "%02x", digest[i]);
+    hex += two;
+  }
+  return hex;
+}
 
 std::string& stored_command_line() {
   static std::string line;
@@ -47,13 +61,36 @@ std::string sha256_hex(const std::string& bytes) {
   unsigned int size = 0;
   if (EVP_Digest(bytes.data(), bytes.size(), digest.data(), &size, EVP_sha256(), nullptr) != 1)
     throw std::runtime_error("SHA-256 failed");
-  std::string hex;
-  char two[3];
-  for (unsigned int i = 0; i < size; ++i) {
-    std::snprintf(two, sizeof two, "%02x", digest[i]);
-    hex += two;
+  return hex_of(digest.data(), size);
+}
+
+namespace {
+// A file's SHA-256 read in pieces (a DEM may be hundreds of MB), or empty.
+std::string file_sha256(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return {};
+  const std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
+  if (!ctx || EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) != 1) return {};
+  std::vector<char> buffer(1 << 16);
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    if (in.gcount() > 0 && EVP_DigestUpdate(ctx.get(), buffer.data(), static_cast<std::size_t>(in.gcount())) != 1)
+      return {};
   }
-  return hex;
+  if (in.bad()) return {};
+  std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};
+  unsigned int size = 0;
+  if (EVP_DigestFinal_ex(ctx.get(), digest.data(), &size) != 1) return {};
+  return hex_of(digest.data(), size);
+}
+}  // namespace
+
+void identify_inputs(RunIdentity& id, const std::vector<std::string>& files) {
+  id.inputs_sha256.clear();
+  for (const auto& f : files) {
+    const std::string hash = file_sha256(f);
+    id.inputs_sha256.emplace_back(f, hash.empty() ? "(could not be read again)" : hash);
+  }
 }
 
 RunIdentity identify_run(const std::string& mission_file, const std::string& mission_text) {

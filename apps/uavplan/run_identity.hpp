@@ -3,6 +3,8 @@
 // off and for --json: the program, when, the mission file and its hash, the
 // command line, and where the plan was computed.
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace uavplan::cli {
 
@@ -13,6 +15,10 @@ struct RunIdentity {
   std::string mission_sha256;  ///< of the bytes that were loaded
   std::string command_line;    ///< as typed, quoted for reading (never run)
   std::string planned_by;      ///< "this process", or the pool member, island and world version
+  /// Each file the mission read beside it (trees, DEM, zones): as the
+  /// mission names it, and its SHA-256 when the plan was made. A signed-off
+  /// report names the tree list it was planned around, not the YAML alone.
+  std::vector<std::pair<std::string, std::string>> inputs_sha256;
 };
 
 /// Keeps argv for command_line(); main calls it once.
@@ -24,5 +30,9 @@ RunIdentity identify_run(const std::string& mission_file, const std::string& mis
 
 /// Lower-case hex SHA-256 of `bytes`.
 std::string sha256_hex(const std::string& bytes);
+
+/// id.inputs_sha256 for `files` (each read whole; one that cannot be read
+/// says so in place of its hash).
+void identify_inputs(RunIdentity& id, const std::vector<std::string>& files);
 
 }  // namespace uavplan::cli

@@ -75,6 +75,12 @@ PY
   expect_exit 0 "$uavplan" plan m.yaml --out o
   [ "$(grep -o '"T0[123]"' o/mission-trees.geojson | sort -u | wc -l)" = 3 ] || fail "mission-trees.geojson does not name T01..T03"
   ! grep -q "trees-[0-9]" out o/*.json o/*.geojson o/report.html || fail "a tree is still called trees-N"
+  # The report a person signs names the tree list it was planned around, by its hash, not the YAML alone.
+  hash=$(sha256sum trees.csv | cut -d' ' -f1)
+  grep -q "trees.csv</code> SHA-256 <code class=\"hash\">$hash" o/report.html || fail "report.html: no hash of trees.csv"
+  expect_exit 0 "$uavplan" plan m.yaml --out oj --json
+  [ "$(json out "[v for k, v in d['inputs_sha256'].items() if k.endswith('trees.csv')]")" = "['$hash']" ] ||
+    fail "--json: no inputs_sha256 of trees.csv: $(head -c 300 out)"
   # A misspelt header: the key and the header named, with the headers the file has.
   orchard bad.yaml "file: trees.csv" "decimal: comma" "columns: {id: Tree, height_m: \"Hight (m)\", diameter_m: \"Crown diameter (m)\"}"
   expect_exit 2 "$uavplan" world bad.yaml
