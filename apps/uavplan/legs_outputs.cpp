@@ -206,8 +206,8 @@ int write_legs_outputs(const PlanArgs& args, const mission::Mission& m, const pl
     if (vehicle_files || unsafe_files) written = write_sortie_files(stage, m, plan, unsafe_files);
     std::vector<PlottedPath> plotted;
     for (std::size_t s = 0; s < plan.sorties.size(); ++s)
-      plotted.push_back(
-          {"sortie " + std::to_string(s + 1), plan.sorties[s].path, plan.sorties[s].speeds, plan.sorties[s].holds_s});
+      plotted.push_back({"sortie " + std::to_string(s + 1), plan.sorties[s].path, plan.sorties[s].speeds,
+                         plan.sorties[s].holds_s, s > 0});
     if (!plotted.empty()) plot_failures = write_path_plots(stage.dir(), m, plotted);
     files = stage.names();
     files.insert("report.html");

@@ -28,6 +28,12 @@ std::string fixed(double v, const char* fmt) {
   return text;
 }
 
+double path_length(const Path& path) {
+  double length = 0;
+  for (std::size_t j = 0; j + 1 < path.size(); ++j) length += (path[j + 1] - path[j]).norm();
+  return length;
+}
+
 double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 d = b - a;
   const double len2 = d.squaredNorm();
@@ -108,8 +114,23 @@ Script altitude(const std::string& dir, const mission::Mission& m, const std::ve
   std::vector<std::string> layers;
   std::ostringstream extra;
 
-  if (!paths.empty()) {
-    const Path& plan = paths.front().path;
+  // Sorties flown one after another are drawn so, each from where the one
+  // before ended, over the terrain of the whole: the terrain and band were
+  // the first sortie's alone, the second drawn over them as if 6 m high.
+  Path plan;
+  std::vector<double> plan_speeds, x0(paths.size(), 0.0);
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    if (i > 0 && !paths[i].follows) break;
+    const Path& p = paths[i].path;
+    if (p.size() < 2) continue;
+    x0[i] = path_length(plan);
+    if (!plan.empty() && (plan.back() - p.front()).norm() < 1e-9) plan.pop_back();  // the joint at home, once
+    plan.insert(plan.end(), p.begin(), p.end());
+    std::vector<double> v = paths[i].speeds;
+    v.resize(p.size() - 1, m.vehicle.cruise_speed_mps);
+    plan_speeds.insert(plan_speeds.end(), v.begin(), v.end());
+  }
+  if (plan.size() >= 2) {
     const auto samples = along(plan, kMaxPlotPoints);
     std::ostringstream profile;
     for (const auto& [s, p] : samples) {
@@ -121,7 +142,7 @@ Script altitude(const std::string& dir, const mission::Mission& m, const std::ve
     write_plot_data(dir, "profile.dat", profile.str());
     std::string under, beside;
     // Gaps measured on the track ArduCopter flies, as the terminal's and the report's are (the corners cut).
-    const auto flown = cost::CostModel(m).flown(plan, paths.front().speeds);
+    const auto flown = cost::CostModel(m).flown(plan, plan_speeds);
     tree_shapes(m, flown ? flown->track : plan, samples, offset, under, beside, hi);
     layers.push_back("'profile.dat' using 1:2 with filledcurves x1 lc rgb '#bcaaa4' title 'terrain'");
     layers.push_back(
@@ -144,7 +165,7 @@ Script altitude(const std::string& dir, const mission::Mission& m, const std::ve
           "'trees under the path (within r + r_{safe})'");
     }
     std::vector<double> at;
-    for (const auto& row : waypoint_table(m, plan, paths.front().speeds)) at.push_back(row.distance_m);
+    for (const auto& row : waypoint_table(m, plan, plan_speeds)) at.push_back(row.distance_m);
     extra << waypoint_axis(samples.back().first, at);
   }
   bool any_bad = false;
@@ -156,7 +177,8 @@ Script altitude(const std::string& dir, const mission::Mission& m, const std::ve
     std::ostringstream alt, bad;
     double worst = 0, length = 0;
     std::pair<double, double> worst_at{0, 0};
-    for (const auto& [s, p] : along(paths[i].path, kMaxPlotPoints)) {
+    for (const auto& [along_s, p] : along(paths[i].path, kMaxPlotPoints)) {
+      const double s = x0[i] + along_s;
       length = s;
       const double z = p.z() + offset, h = p.z() - terrain.height_at(p.x(), p.y());
       alt << num(s) << " " << num(z) << "\n";
@@ -186,7 +208,9 @@ Script altitude(const std::string& dir, const mission::Mission& m, const std::ve
   if (!std::isfinite(lo)) lo = 0, hi = 1;
   const double span = std::max(hi - lo, 1.0);
   std::ostringstream s;
-  s << "set title 'Altitude along the path, over the terrain under it'\n"
+  const bool sorties = paths.size() > 1 && paths[1].follows;
+  s << (sorties ? "set title 'Altitude along the sorties, one after another, over the terrain under them'\n"
+                : "set title 'Altitude along the path, over the terrain under it'\n")
     << "set xlabel 'distance along the path (m)'\nset ylabel '"
     << (m.geo ? "altitude (m AMSL)" : "altitude z (m, ENU frame)") << "'\n"
     << "set yrange [" << num(lo - 0.06 * span) << ":" << num(hi + 0.1 * span) << "]\n"

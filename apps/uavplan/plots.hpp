@@ -17,6 +17,9 @@ struct PlottedPath {
   Path path;                    ///< fewer than 2 points: a key entry alone (a planner that found no path)
   std::vector<double> speeds;   ///< per segment; empty: the cruise speed
   std::vector<double> holds_s;  ///< per point: seconds hovered there (a sortie's visit points); empty: none
+  /// A sortie flown after the paths before it (not an alternative to them):
+  /// the altitude plot draws it after them, over its own terrain.
+  bool follows = false;
 };
 
 /// A plot that could not be drawn, and why.

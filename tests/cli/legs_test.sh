@@ -315,10 +315,14 @@ PY
   grep -q "<td><a href=\"mission-2.waypoints\">mission-2.waypoints</a></td><td>ArduPilot Mission Planner" two/report.html ||
     fail "report: the files list says nothing opens mission-2.waypoints"
   # The power plot is of the flights the sorties' rows give: its time axis reaches the longest one
-  # (holds and stops included), as the axis's ticks say.
-  python3 - two/result.json two/power.svg <<'PY'
+  # (holds and stops included), as the axis's ticks say. The altitude plot draws the sorties one after
+  # another: its distance axis reaches their lengths added (it was the first sortie's alone).
+  for plot in power:max:flight_time_s altitude:sum:length_m; do
+  python3 - two/result.json "two/${plot%%:*}.svg" "${plot#*:}" <<'PY'
 import json, re, sys
-longest = max(s["flight_time_s"] for s in json.load(open(sys.argv[1]))["sorties"])
+how, key = sys.argv[3].split(":")
+values = [s[key] for s in json.load(open(sys.argv[1]))["sorties"]]
+longest = max(values) if how == "max" else sum(values)
 ticks = [float(t) for t in re.findall(r">\s*(-?[0-9.]+)</tspan>", open(sys.argv[2]).read())]
 runs, run = [], []
 for t in ticks:
@@ -327,8 +331,9 @@ for t in ticks:
     run.append(t)
 runs.append(run)
 axis = [r for r in runs if len(r) >= 3 and r[-1] <= longest < r[-1] + 2 * (r[1] - r[0])]
-assert axis, f"no axis reaches the longest sortie's {longest:.1f} s: {runs}"
+assert axis, f"{sys.argv[2]}: no axis reaches the sorties' {how} {key} {longest:.1f}: {runs}"
 PY
+  done
   # A ridge higher than the area across the field: the second leg of the sortie cannot fly. Its
   # problems name the sortie's file and its waypoints there, past the first leg's.
   python3 - <<'PY'
