@@ -118,6 +118,11 @@ TEST(MissionLegs, BadLegsAreRefusedNamingTheKey) {
   refused(with("goal: {x: 50, y: 30, agl_m: 2}\nvisit: {order: shortest, points: [{x: 50, y: 10, agl_m: 2}]}\n"),
           "visit.order");
   refused(with("goal: {x: 50, y: 30, agl_m: 2}\nsorties: many\n"), "sorties");
+  // Said at the point's own line (the list's first line was named), and as a visit, not an end.
+  refused(with("goal: {x: 50, y: 30, agl_m: 2}\nvisit:\n  points:\n    - {id: a, x: 20, y: 8, agl_m: 2}\n"
+               "    - {id: b, x: 40, y: 8, agl_m: 9}\n"),
+          "legs.yaml:14: visit.points[1].agl_m: is 9 m above the terrain, outside altitude_band_m [0.5, 4]: the "
+          "flight stops there");
 }
 
 TEST(MissionLegs, ThePathThroughANoFlyZoneIsNeverFlyable) {

@@ -204,8 +204,10 @@ void check_mission(const Mission& m) {
       std::ostringstream msg;
       msg << "is " << io::metres_text(agl) << " m above the terrain, outside altitude_band_m ["
           << io::number_text(m.band.min_m) << ", " << io::number_text(m.band.max_m) << "]: the flight "
-          << (start ? "starts" : "ends") << " there, so no path could stay within the band; give a " << key
-          << ".agl_m in the band, or widen it";
+          << (start           ? "starts"
+              : key == "goal" ? "ends"
+                              : "stops")
+          << " there, so no path could stay within the band; give a " << key << ".agl_m in the band, or widen it";
       refuse(std::string(key) + ".agl_m", msg.str(), out);
     }
     // On the safety circle counts too: every check wants clearance > 0, so

@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -63,9 +64,19 @@ YAML::Node deepest(const YAML::Node& root, const std::string& key) {
   node.reset(root);  // (assignment would write through)
   std::stringstream parts(key);
   for (std::string part; std::getline(parts, part, '.');) {
-    if (!node.IsMap() || !node[part]) break;
-    const YAML::Node child = node[part];
+    // "points[2]": the key, then the item of its list (a visit point's line,
+    // not the list's).
+    const auto bracket = part.find('[');
+    const std::string name = part.substr(0, bracket);
+    if (!node.IsMap() || !node[name]) break;
+    const YAML::Node child = node[name];
     node.reset(child);
+    if (bracket == std::string::npos) continue;
+    char* end = nullptr;
+    const unsigned long index = std::strtoul(part.c_str() + bracket + 1, &end, 10);
+    if (!node.IsSequence() || !end || *end != ']' || index >= node.size()) break;
+    const YAML::Node item = node[index];
+    node.reset(item);
   }
   return node;
 }
