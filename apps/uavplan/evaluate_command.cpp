@@ -342,7 +342,8 @@ Action add_evaluate_command(CLI::App& app) {
       "Score a path with the cost model and the flight checks; prints one JSON object (exit 3: not flyable)");
   cmd->add_option("MISSION", args->mission, "Mission file")->required();
   cmd->add_option("PATH", args->path,
-                  "CSV of x,y,z lines (ENU, start and goal included; a 4th column on every row but the goal's: "
+                  "CSV of x,y,z lines (or x;y;z with decimal commas; ENU, start and goal included; a 4th column on "
+                  "every row but the goal's: "
                   "that segment's speed in m/s; a first row x,y,z[,speed] is a header), a result.json, or a vehicle "
                   "file as a GCS saved it (Mission Planner .waypoints, QGroundControl .plan: every command "
                   "ArduCopter flies, holds, DO_JUMP loops, LAND and RTL; speeds from its DO_CHANGE_SPEED items; a "

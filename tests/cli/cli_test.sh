@@ -275,7 +275,7 @@ PY
   done
   printf 'x,y,z,speed\n2,2,2,3\n20,2,2,3\nx,y,z,speed\n38,6,2,3\n38,28,2\n' > "$work/h2.csv"
   expect_exit 2 "$uavplan" evaluate "$data/vectors/small-enu.yaml" "$work/h2.csv"
-  grep -qx "uavplan: .*h2.csv:4: expected numbers x,y,z or x,y,z,speed (a header row may name them)" "$work/err" ||
+  grep -qx "uavplan: .*h2.csv:4: expected numbers x,y,z or x,y,z,speed, or x;y;z with decimal commas (a header row may name them)" "$work/err" ||
     fail "a second header row: $(cat "$work/err")"
   ;;
 gcs-formats-read-back)

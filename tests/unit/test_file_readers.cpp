@@ -88,8 +88,18 @@ TEST(PathFile, AFirstRowThatNamesTheColumnsIsAHeader) {
   }
 }
 
+// A European spreadsheet's export: semicolons, decimal commas, a header.
+TEST(PathFile, SemicolonsAndDecimalCommasAreASpreadsheetsNumbers) {
+  const auto p = io::parse_path_with_speeds("p.csv", "x;y;z;speed\r\n2,5;2;2;3,5\r\n20;2,25;2\r\n");
+  ASSERT_EQ(p.path.size(), 2u);
+  EXPECT_EQ(p.path[0], Vec3(2.5, 2, 2));
+  EXPECT_EQ(p.path[1], Vec3(20, 2.25, 2));
+  EXPECT_EQ(p.speeds, std::vector<double>{3.5});
+}
+
 TEST(PathFile, ARowThatIsNotNumbersSaysNumbersAreExpected) {
-  const std::string expected = ": expected numbers x,y,z or x,y,z,speed (a header row may name them)";
+  const std::string expected =
+      ": expected numbers x,y,z or x,y,z,speed, or x;y;z with decimal commas (a header row may name them)";
   // Only the first row may be a header; a second one is a bad row.
   EXPECT_EQ(error_of([] { (void)io::parse_path_with_speeds("h.csv", "x,y,z\n2,2,2\nx,y,z\n20,2,2\n"); }),
             "h.csv:3" + expected);

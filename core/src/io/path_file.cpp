@@ -69,6 +69,12 @@ PathWithSpeeds read_csv(const std::string& file, const std::string& text) {
   for (int number = 1; std::getline(in, line); ++number) {
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    // A European spreadsheet's export separates by semicolons, its decimal
+    // separator the comma: "12,5;30;2,5" is 12.5, 30, 2.5.
+    if (line.find(';') != std::string::npos) {
+      std::replace(line.begin(), line.end(), ',', '.');
+      std::replace(line.begin(), line.end(), ';', ' ');
+    }
     std::replace(line.begin(), line.end(), ',', ' ');
     if (std::exchange(first_row, false) && is_header_row(line)) continue;
     std::istringstream fields(line);
@@ -76,7 +82,9 @@ PathWithSpeeds read_csv(const std::string& file, const std::string& text) {
     std::string extra;
     const std::string where = file + ":" + std::to_string(number);
     if (!(fields >> x >> y >> z) || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
-      throw std::runtime_error(where + ": expected numbers x,y,z or x,y,z,speed (a header row may name them)");
+      throw std::runtime_error(where +
+                               ": expected numbers x,y,z or x,y,z,speed, or x;y;z with decimal commas (a header "
+                               "row may name them)");
     const bool has_speed = static_cast<bool>(fields >> speed);
     if (!has_speed && !fields.eof()) throw std::runtime_error(where + ": the speed (4th column) is not a number");
     if (fields >> extra) throw std::runtime_error(where + ": expected at most 4 columns, x,y,z,speed");
