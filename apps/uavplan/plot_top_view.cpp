@@ -192,8 +192,14 @@ std::string wind_arrow(const mission::Mission& m, const View& v) {
 // margin.
 std::string waypoint_labels(const mission::Mission& m, const Path& path, const View& v, std::vector<Box> taken) {
   const double r_safe = m.vehicle.safety_radius_m;
+  // The end is "goal" where it is the mission's goal; a sortie that flies
+  // home ends at the start, labelled already (it said "goal" there).
+  const bool ends_home = path.size() > 1 && (path.back() - m.start).norm() < 1e-6 && (m.goal - m.start).norm() > 1e-6;
   const auto name = [&](std::size_t i) {
-    return i == 0 ? std::string("start") : i + 1 == path.size() ? std::string("goal") : std::to_string(i);
+    return i == 0                ? std::string("start")
+           : i + 1 < path.size() ? std::to_string(i)
+           : ends_home           ? std::string("back to start")
+                                 : std::string("goal");
   };
   std::ostringstream out;
   // Waypoints within a few pixels of the first of their run share one label
