@@ -130,6 +130,9 @@ Script altitude(const std::string& dir, const mission::Mission& m, const std::ve
     v.resize(p.size() - 1, m.vehicle.cruise_speed_mps);
     plan_speeds.insert(plan_speeds.end(), v.begin(), v.end());
   }
+  // No speeds given (the paper model flies the cruise speed only): none.
+  if (std::all_of(paths.begin(), paths.end(), [](const PlottedPath& p) { return p.speeds.empty(); }))
+    plan_speeds.clear();
   if (plan.size() >= 2) {
     const auto samples = along(plan, kMaxPlotPoints);
     std::ostringstream profile;
