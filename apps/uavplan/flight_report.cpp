@@ -118,11 +118,23 @@ std::vector<CheckFinding> check_findings(const mission::Mission& m, const Path& 
     const cost::EnergyModel energy(m.vehicle, m.wind);
     const bool momentum = energy.kind() == mission::EnergyModelKind::momentum;
     if (!c.within_limits && flown) {
-      out.push_back({"within_limits",
-                     flown->completed ? "the flight reaches " + format("%.2f m/s", c.max_airspeed_mps) +
-                                            " airspeed, over vehicle.airspeed_max_mps (" +
-                                            format("%.2f m/s", m.vehicle.airspeed_max_mps) + ")"
-                                      : "the vehicle does not come to rest at the goal as ArduCopter flies the file"});
+      const std::string over = format("%.2f m/s", c.max_airspeed_mps) + " airspeed, over vehicle.airspeed_max_mps (" +
+                               format("%.2f m/s", m.vehicle.airspeed_max_mps) + ")";
+      if (flown->completed) {
+        out.push_back({"within_limits", "the flight reaches " + over});
+      } else {
+        // Said first: a flight that never arrives (into a wind it cannot
+        // fly against) makes every other figure the drift's (20 km "outside
+        // the area" came first, and the wind went unnamed).
+        std::string why = "the vehicle does not come to rest at the goal as ArduCopter flies the file";
+        if (c.max_airspeed_mps > m.vehicle.airspeed_max_mps) why += " (it reaches " + over + ")";
+        if (m.wind.speed_mps > 0)
+          why += "; the wind, " + format("%.1f m/s", m.wind.speed_mps) + " from " +
+                 format("%.0f deg", m.wind.from_deg) +
+                 ", may be more than it can fly against (vehicle.tilt_max_deg, airspeed_max_mps): its other "
+                 "figures are of where the wind takes it";
+        out.insert(out.begin(), {"within_limits", why});
+      }
     } else if (!c.within_limits && momentum) {
       const auto flight = energy.fly(path, c.speeds_mps);
       out.push_back({"within_limits", "on " + names.leg(flight.max_airspeed_segment, path.size()) + " it flies at " +

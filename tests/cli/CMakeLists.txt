@@ -57,7 +57,8 @@ foreach(case field-columns load-time-keys report-signoff clearance-vocabulary gi
 endforeach()
 
 # A newcomer's field day (polish5): no-fly zones as zones, no "-nan", refused folders left clean, far obstacles said.
-foreach(case no-fly-zones-as-zones not-flyable-summary-has-no-nan refused-out-leaves-nothing far-obstacles-are-said)
+foreach(case no-fly-zones-as-zones not-flyable-summary-has-no-nan refused-out-leaves-nothing far-obstacles-are-said
+             wind-it-cannot-fly-against)
   add_test(NAME cli.field-${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/field_messages_test.sh $<TARGET_FILE:uavplan> ${case})
 endforeach()

@@ -83,6 +83,19 @@ YAML
   ! grep -qi "nan" out || fail "a NaN in the summary: $(grep -i nan out)"
   grep -q "energy [0-9]" out || fail "no energy term: $(grep J_total out)"
   ;;
+wind-it-cannot-fly-against)
+  # A gale across the field: the flight never arrives. The first problem says so and names the wind
+  # (the drift's "20 km outside the area" came first, and the wind went unnamed).
+  field | sed 's/^vehicle:/wind: {speed_mps: 25, from_deg: 90}\nvehicle:/' > gale.yaml
+  grep -q "speed_mps: 25" gale.yaml || fail "gale.yaml has no wind"
+  expect_exit 3 "$uavplan" plan gale.yaml --out g
+  first=$(grep -m1 "not flyable:" err)
+  case $first in
+    *"within_limits: the vehicle does not come to rest at the goal"*"the wind, 25.0 m/s from 90 deg, may be more than it can fly against"*) ;;
+    *) fail "the first problem is not the wind: $first" ;;
+  esac
+  [ ! -e g/mission.waypoints ] || fail "a vehicle file for a flight that never arrives"
+  ;;
 refused-out-leaves-nothing)
   # A file of the user's where an output goes: refused, and no lock of uavplan's left beside it.
   field > z.yaml
