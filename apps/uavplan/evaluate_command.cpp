@@ -288,11 +288,17 @@ std::optional<nlohmann::json> sorties_result(const std::string& file, const std:
 int run_evaluate(const EvaluateArgs& args) {
   return exit_code_of([&] {
     mission::Mission m = mission::load_mission_file(args.mission);
+    std::vector<std::string> param_warnings;
     if (!args.params.empty()) {
       // The flight depends on the autopilot's parameters: score it for the ones given.
       const std::string text = mission::read_regular_file(args.params, mission::limits::kMaxMissionFileBytes);
-      io::apply_arducopter_parameters(text, args.params, m.vehicle);
+      for (const auto& name : io::apply_arducopter_parameters(text, args.params, m.vehicle))
+        if (const std::string meant = io::misspelt_parameter(name); !meant.empty())
+          param_warnings.push_back(io::printable(args.params) + ": " + io::printable(name) +
+                                   " is not a parameter the model reads: " + meant +
+                                   " misspelt? (scored with the mission's " + meant + ")");
       mission::validate_mission(m, args.params);
+      for (const auto& w : param_warnings) std::fprintf(stderr, "uavplan: warning: %s\n", w.c_str());
     }
     const std::string text =
         io::without_bom(mission::read_regular_file(args.path, mission::limits::kMaxMissionFileBytes));
@@ -309,6 +315,11 @@ int run_evaluate(const EvaluateArgs& args) {
     std::vector<std::string> problems;
     nlohmann::json j = scored_json(flight, path, b, LegNames{}, {}, problems);
     auto warnings = flight_warnings(flight, path, b, false);  // a path given: no margin was planned
+    warnings.insert(warnings.end(), param_warnings.begin(), param_warnings.end());
+    // What the flight was scored for: the vehicle must have them (a file's own, or the mission's).
+    nlohmann::json parameters = nlohmann::json::object();
+    for (const auto& p : io::arducopter_parameters(flight.vehicle)) parameters[p.name] = p.value;
+    j["autopilot_parameters"] = parameters;
     add_visit_coverage(m, path, j, warnings);
     if (flight.goal != m.goal)
       warnings.push_back("scored as a sortie that flies back to the start (the mission's goal ends another sortie)");

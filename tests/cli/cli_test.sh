@@ -204,7 +204,15 @@ import json, sys
 e, r = json.load(open(sys.argv[1])), json.load(open(sys.argv[2]))
 assert e["flyable"] and e["min_clearance_m"] > 0, e
 assert abs(e["flight_time_s"] - r["flight_time_s"]) < 0.05, (e["flight_time_s"], r["flight_time_s"])
+# What it was scored for, as the file gives it.
+given = {l.split(",")[0]: float(l.split(",")[1]) for l in open(sys.argv[2].replace("result.json", "mission.param")) if "," in l and not l.startswith("#")}
+assert e["autopilot_parameters"] == given, (e["autopilot_parameters"], given)
 PY
+  # A misspelt parameter is said, with the one it likely is; the flight is the mission's for it.
+  { cat "$work/cplan/mission.param"; echo "WPNAV_RADUIS,1000"; } > "$work/typo.param"
+  expect_exit 0 "$uavplan" evaluate "$work/corner.yaml" "$work/cplan/mission.waypoints" --params "$work/typo.param"
+  grep -q "WPNAV_RADUIS is not a parameter the model reads: WPNAV_RADIUS misspelt?" "$work/err" ||
+    fail "a misspelt parameter is not said: $(cat "$work/err")"
   ;;
 acceptance-radius)
   # ArduCopter (the default) flies every waypoint: none is merged and the

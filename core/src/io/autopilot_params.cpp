@@ -51,7 +51,33 @@ std::string trim(const std::string& s) {
   return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
 }
 
+// Levenshtein distance, for names of a few dozen characters.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
 }  // namespace
+
+std::string misspelt_parameter(const std::string& name) {
+  constexpr std::size_t kMaxEdits = 2;
+  if (name.size() > 64) return {};
+  std::string best;
+  std::size_t best_distance = kMaxEdits + 1;
+  for (const Mapping& m : mappings())
+    if (const std::size_t d = edit_distance(name, m.name); d > 0 && d < best_distance) best = m.name, best_distance = d;
+  return best;
+}
 
 std::vector<AutopilotParameter> arducopter_parameters(const mission::Vehicle& vehicle) {
   std::vector<AutopilotParameter> out;

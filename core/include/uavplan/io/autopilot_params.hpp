@@ -35,4 +35,8 @@ std::string to_mission_planner_params(const mission::Mission& mission);
 std::vector<std::string> apply_arducopter_parameters(const std::string& text, const std::string& origin,
                                                      mission::Vehicle& vehicle);
 
+/// The parameter the model reads that an ignored `name` is most likely a
+/// misspelling of (within two edits: WPNAV_RADUIS is WPNAV_RADIUS), or "".
+std::string misspelt_parameter(const std::string& name);
+
 }  // namespace uavplan::io
