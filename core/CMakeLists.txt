@@ -80,6 +80,7 @@ add_library(uavplan_core
   src/io/autopilot_params.cpp
   src/io/printable.cpp
   src/io/number_text.cpp
+  src/io/edit_distance.cpp
   src/io/json_reader.cpp
   src/geodata/gdal_access.cpp
   src/geodata/obstacles_reader.cpp

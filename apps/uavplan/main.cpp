@@ -17,6 +17,7 @@
 #include "commands.hpp"
 #include "dds_node.hpp"
 #include "run_identity.hpp"
+#include "uavplan/io/edit_distance.hpp"
 #include "uavplan/io/printable.hpp"
 
 namespace {
@@ -43,29 +44,13 @@ int uavplan::cli::exit_code_of(const std::function<int()>& body) {
 
 namespace {
 
-// Levenshtein distance: how many edits make `a` into `b`.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 // The command a user meant: the nearest name, if it is near enough to be
 // a slip (or the word starts one); empty otherwise.
 std::string nearest_command(const std::string& typed, const std::vector<std::string>& names) {
   std::string best;
   std::size_t best_distance = SIZE_MAX;
   for (const auto& name : names) {
-    const std::size_t d = name.rfind(typed, 0) == 0 ? 1 : edit_distance(typed, name);
+    const std::size_t d = name.rfind(typed, 0) == 0 ? 1 : uavplan::io::edit_distance(typed, name);
     if (d < best_distance) best_distance = d, best = name;
   }
   return best_distance <= std::max<std::size_t>(2, typed.size() / 3) ? best : std::string();

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "uavplan/io/edit_distance.hpp"
 #include "uavplan/io/number_text.hpp"
 #include "uavplan/io/printable.hpp"
 #include "uavplan/mission/parameters.hpp"
@@ -49,22 +50,6 @@ const std::vector<Mapping>& mappings() {
 std::string trim(const std::string& s) {
   const auto a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
   return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
-}
-
-// Levenshtein distance, for names of a few dozen characters.
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
 }
 
 }  // namespace
