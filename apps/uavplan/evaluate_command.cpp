@@ -106,16 +106,32 @@ void check_ends(const mission::Mission& m, const std::string& file, const Flight
   }
 }
 
-// A sortie's file of a mission of several legs flies back to the start
-// (mission-1.waypoints of two): scored as that sortie, as `plan` scored it.
-mission::Mission scored_mission(const mission::Mission& m, const Flight& f) {
-  if (!planning::has_legs(m) || f.flown.path.empty()) return m;
+// The mission the file is scored on. ArduCopter takes off where it is
+// armed (the file's home) to the file's TAKEOFF altitude: a vehicle file
+// whose take-off is not the mission's start (the TAKEOFF altitude or home
+// edited) is scored from where it takes off, with a warning; a CSV path
+// must start at the start. A sortie's file of a mission of several legs
+// flies back to where it took off (mission-1.waypoints of two): scored as
+// that sortie, as `plan` scored it.
+mission::Mission scored_mission(const mission::Mission& m, const Flight& f, std::vector<std::string>& warnings) {
+  if (f.flown.path.empty()) return m;
+  mission::Mission out = m;
+  const Vec3& takeoff = f.flown.path.front();
+  if (const double moved = (takeoff - m.start).norm(); f.vehicle && moved > kEndToleranceM) {
+    out.start = takeoff;
+    warnings.push_back("the file takes off to " + mission::describe_position(m, takeoff) + ", " +
+                       io::number_text(std::round(moved * 100) / 100) + " m from the mission's start " +
+                       mission::describe_position(m, m.start) +
+                       " (its home or TAKEOFF altitude differs from the plan's): scored from where it takes off");
+  }
+  if (!planning::has_legs(m)) return out;
   const Vec3& end = f.flown.path.back();
   // RETURN_TO_LAUNCH lands at home, on the ground: its place is what counts.
   const bool rtl = f.vehicle && f.vehicle->end == io::MissionEnd::return_to_launch;
   const auto gap = [&](const Vec3& to) { return rtl ? (end - to).head<2>().norm() : (end - to).norm(); };
-  if (gap(m.start) <= kEndToleranceM && gap(m.goal) > kEndToleranceM) return planning::leg_mission(m, m.start, m.start);
-  return m;
+  if (gap(out.start) <= kEndToleranceM && gap(m.goal) > kEndToleranceM)
+    return planning::leg_mission(out, out.start, out.start);
+  return out;
 }
 
 // Which visit points the path's waypoints still visit: a file edited by
@@ -305,7 +321,8 @@ int run_evaluate(const EvaluateArgs& args) {
     if (const auto sorties = sorties_result(args.path, text)) return evaluate_sorties(m, args, *sorties);
     const Flight f = read_any_path(m, args.path, text);
     const Path& path = f.flown.path;
-    const mission::Mission flight = scored_mission(m, f);
+    std::vector<std::string> scoring_warnings;
+    const mission::Mission flight = scored_mission(m, f, scoring_warnings);
     check_ends(flight, args.path, f);
     check_work(flight, args.path, path);
     const cost::CostModel cost(flight, args.energy_ignored ? 0.0 : m.weights.energy);
@@ -315,6 +332,7 @@ int run_evaluate(const EvaluateArgs& args) {
     std::vector<std::string> problems;
     nlohmann::json j = scored_json(flight, path, b, LegNames{}, {}, problems);
     auto warnings = flight_warnings(flight, path, b, false);  // a path given: no margin was planned
+    warnings.insert(warnings.begin(), scoring_warnings.begin(), scoring_warnings.end());
     warnings.insert(warnings.end(), param_warnings.begin(), param_warnings.end());
     // What the flight was scored for: the vehicle must have them (a file's own, or the mission's).
     nlohmann::json parameters = nlohmann::json::object();

@@ -158,6 +158,8 @@ rs = copy(); rs.insert(waypoints[4], ["0", "0", "3", "20"] + ["0"] * 7 + ["1"]);
 rs = copy(); rs[1][8:10] = ["0", "0"]; save("takeoff.waypoints", rs)
 rs = copy(); rs[0][8] = "%.8f" % (float(rs[0][8]) + 0.00003); save("home-moved.waypoints", rs)  # Mission Planner's GPS home
 rs = copy(); rs[0][10] = "%.2f" % (float(rs[0][10]) + 34.2); save("home-gps-alt.waypoints", rs)  # its GPS altitude
+rs = copy(); rs[1][10] = "3.0000"; save("takeoff-3m.waypoints", rs)  # TAKEOFF raised by hand, still in the band
+rs = copy(); rs[1][10] = "9.0000"; save("takeoff-9m.waypoints", rs)  # above the band's 4 m
 rs = copy()
 for c in ("201", "206", "183", "115", "2000"):  # ROI, camera, servo, yaw, capture: they move nothing
     rs.insert(waypoints[1], ["0", "0", "3", c, "1", "1", "0", "0", "12.2333", "109.1148", "0", "1"])
@@ -167,8 +169,17 @@ PY
   grep -q "spline.waypoints: line [0-9]*, item [0-9]* (NAV_SPLINE_WAYPOINT)" err || fail "spline: $(cat err)"
   expect_exit 2 "$uavplan" evaluate "$examples/orchard.yaml" land-on-tree.waypoints
   grep -q "from the mission's goal .* (the flight ends at line" err || fail "LAND moved: $(cat err)"
-  expect_exit 2 "$uavplan" evaluate "$examples/orchard.yaml" home-moved.waypoints
-  grep -q "start" err && ! grep -q "the flight ends at" err || fail "home moved: $(cat err)"
+  # ArduCopter takes off where it is armed, to the file's TAKEOFF altitude:
+  # a home or TAKEOFF edited by hand is scored from there, and said (it was
+  # refused, exit 2, with no score).
+  expect_exit 0 "$uavplan" evaluate "$examples/orchard.yaml" home-moved.waypoints
+  [ "$(json out "any('3.32 m from the mission' in w and 'scored from where it takes off' in w for w in d['warnings'])")" = True ] ||
+    fail "home moved: $(cat out err)"
+  expect_exit 0 "$uavplan" evaluate "$examples/orchard.yaml" takeoff-3m.waypoints
+  [ "$(json out "d['flyable'] and 'takes off to (lat 12.233194, lon 109.114557, 3 m above' in d['warnings'][0]")" = True ] ||
+    fail "TAKEOFF at 3 m: $(cat out err)"
+  expect_exit 3 "$uavplan" evaluate "$examples/orchard.yaml" takeoff-9m.waypoints
+  grep -q "not flyable: within_band" err || fail "TAKEOFF above the band: $(cat err)"
   # Home's altitude in the file moves nothing: ArduCopter measures from where it is armed.
   expect_exit 0 "$uavplan" evaluate "$examples/orchard.yaml" home-gps-alt.waypoints
   [ "$(json out "d['flyable'] and any(\"home's altitude in the file\" in w for w in d['warnings'])")" = True ] ||
