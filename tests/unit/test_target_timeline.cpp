@@ -1,12 +1,13 @@
 // The closed-form navigation target (autopilot::TargetTimeline, LegProfile)
 // that the optimiser's objective flies: its fast paths against the plain
-// computations they replace.
+// computations they replace; and where the stepped flight gives up.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 
+#include "uavplan/autopilot/arducopter_flight.hpp"
 #include "uavplan/autopilot/target_timeline.hpp"
 
 using namespace uavplan;
@@ -256,4 +257,21 @@ TEST(AutopilotLegProfile, PeakMagnitudesBoundEveryStateAndAreReached) {
     EXPECT_NEAR(seen.speed, peak.speed, 1e-3 * peak.speed + 1e-9) << trial;
     EXPECT_NEAR(seen.distance, peak.distance, 1e-6 * peak.distance) << trial;
   }
+}
+
+// Into a gale it cannot fly against, the flight ends, not completed, soon
+// after the vehicle stops getting on, not at FlyOptions::max_time_s (7200 s
+// of flight simulated made a plan into 25 m/s take two minutes); a headwind
+// it can fly against still arrives.
+TEST(ArduCopterFlight, AGaleItCannotFlyAgainstEndsTheFlightSoon) {
+  autopilot::WaypointMission mission;
+  mission.points = {Vec3(0, 0, 2), Vec3(50, 0, 2)};
+  const autopilot::ArduCopterParams params;
+  const autopilot::Airframe airframe;
+  const autopilot::FlownTrajectory gale = autopilot::fly(mission, params, airframe, Vec3(-25, 0, 0));
+  EXPECT_FALSE(gale.completed);
+  EXPECT_LT(gale.duration_s, 300);
+  const autopilot::FlownTrajectory headwind = autopilot::fly(mission, params, airframe, Vec3(-6, 0, 0));
+  EXPECT_TRUE(headwind.completed);
+  EXPECT_GT(headwind.duration_s, autopilot::fly(mission, params, airframe, Vec3::Zero()).duration_s);
 }

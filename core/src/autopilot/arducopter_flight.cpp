@@ -350,6 +350,11 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
   const long sample_every = std::max(1, options.sample_every);
   long until_sample = sample_every;
   Vec3 estimate = pos;
+  // Into a wind it cannot fly against, ArduCopter holds the target back to
+  // the vehicle's progress for ever: a target's clock gaining under 1 s in
+  // 120 s of flight ends the flight (a gale's plan took two minutes).
+  constexpr double kStallClockS = 1, kStallWindowS = 120;
+  double clock = 0, stall_mark_clock = 0, stall_mark_t = 0;
   for (long step = 1; t < options.max_time_s; ++step) {
     past[oldest] = pos.head<2>();
     if (++oldest == past.size()) oldest = 0;
@@ -365,6 +370,11 @@ FlownTrajectory fly(const WaypointMission& mission, const ArduCopterParams& para
     }
     track_scale += (scale - track_scale) * track_gain;
     target = nav.advance(track_scale * dt, estimate, t);
+    clock += track_scale * dt;
+    if (clock - stall_mark_clock >= kStallClockS)
+      stall_mark_clock = clock, stall_mark_t = t;
+    else if (t - stall_mark_t > kStallWindowS)
+      break;  // not getting there: completed = false, as at max_time_s
     if (nav.done()) {
       // NAV_LAND: after a short leg to the land point, a descent at
       // LAND_SPEED reached within WPNAV_ACCEL_Z (it decides how close the

@@ -87,7 +87,7 @@ struct FlownTrajectory {
 struct FlyOptions {
   double control_rate_hz = 400;  ///< ArduCopter's main loop
   int sample_every = 4;          ///< store every n-th control step
-  double max_time_s = 7200;      ///< give up (completed = false) after this
+  double max_time_s = 7200;      ///< give up (completed = false) after this, or when the vehicle stops getting on
   double rest_speed_mps = 0.1;   ///< at rest below this speed, as the SITL corpus measures it
   /// > 0: the wind weakens below this height above home as sqrt(h / it)
   /// (ArduPilot SITL's SIM_WIND_T 0 profile, SIM_WIND_T_ALT); 0: uniform.
