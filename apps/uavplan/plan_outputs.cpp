@@ -347,6 +347,7 @@ nlohmann::json run_json(const PlanArgs& args, const mission::Mission& m, const R
   j["out"] = io::printable(args.out);
   j["preset"] = m.planner.preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(m.planner.preset);
   j["params"] = m.planner.params;
+  j["notes"] = m.notes;  // what the loader said of the inputs, as the summary prints it
   j["files"] = files;
   nlohmann::json failed = nlohmann::json::array();
   for (const auto& f : plot_failures) failed.push_back({{"plot", f.plot}, {"reason", f.reason}});

@@ -31,18 +31,22 @@ int run_world(const std::string& file) {
                         {"base_z", b.base_z},
                         {"severity", b.severity}});
     }
-    const nlohmann::json j = {
-        {"name", m.name},
-        {"area_size_m", {m.world.area.x_max_m, m.world.area.y_max_m, m.world.area.height_m}},
-        {"start", {m.start.x(), m.start.y(), m.start.z()}},
-        {"goal", {m.goal.x(), m.goal.y(), m.goal.z()}},
-        {"altitude_band_m", {m.band.min_m, m.band.max_m}},
-        {"safety_radius_m", m.vehicle.safety_radius_m},
-        {"terrain", m.world.terrain.is_flat()
-                        ? nlohmann::json{{"flat_z", m.world.terrain.flat_height()}}
-                        : nlohmann::json{{"grid_cells", m.world.terrain.elevation_grid().z.size()}}},
-        {"obstacles", obstacles},
-        {"prisms", prisms}};
+    nlohmann::json j = {{"name", m.name},
+                        {"area_size_m", {m.world.area.x_max_m, m.world.area.y_max_m, m.world.area.height_m}},
+                        {"start", {m.start.x(), m.start.y(), m.start.z()}},
+                        {"goal", {m.goal.x(), m.goal.y(), m.goal.z()}},
+                        {"altitude_band_m", {m.band.min_m, m.band.max_m}},
+                        {"safety_radius_m", m.vehicle.safety_radius_m},
+                        {"terrain", m.world.terrain.is_flat()
+                                        ? nlohmann::json{{"flat_z", m.world.terrain.flat_height()}}
+                                        : nlohmann::json{{"grid_cells", m.world.terrain.elevation_grid().z.size()}}},
+                        {"obstacles", obstacles},
+                        {"prisms", prisms}};
+    if (m.world.area.is_polygon()) {  // a field of three or more corners: area_size_m is its bounding box
+      nlohmann::json corners = nlohmann::json::array();
+      for (const Vec2& v : m.world.area.polygon) corners.push_back({v.x(), v.y()});
+      j["area_polygon"] = corners;
+    }
     std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     return kSuccess;
   });

@@ -19,7 +19,8 @@ uavplan_cli_cases(hostile_test.sh no-code-from-data hostile-files hostile-geodat
 # Field data as GIS tools write it, vehicle files as ArduCopter flies them,
 # outputs that stay one set (issue 28).
 foreach(case dem-units-and-scales multipart-and-buildings geopackage-and-text-as-written
-             evaluate-reads-what-arducopter-flies outputs-stay-one-set numbers-and-streams-as-meant unclear-cases-say-why)
+             evaluate-reads-what-arducopter-flies outputs-stay-one-set numbers-and-streams-as-meant unclear-cases-say-why
+             enu-csv-in-metres what-was-read-is-said)
   add_test(NAME cli.${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/field_files_test.sh $<TARGET_FILE:uavplan> ${CMAKE_SOURCE_DIR}/examples ${case})
 endforeach()

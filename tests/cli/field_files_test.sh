@@ -289,6 +289,47 @@ PY
   expect_exit 2 timeout 60 "$uavplan" evaluate "$o" far.csv
   grep -q "far.csv: the path is .* km long; uavplan scores paths of at most 10000 km" err || fail "far: $(cat err)"
   ;;
+enu-csv-in-metres)
+  # An ENU mission's trees as a CSV: x and y are metres from the origin, as
+  # the mission's own obstacles' are (they were read as lon/lat degrees,
+  # "4236.4 km from the area's south-west corner"); lon/lat columns stay degrees.
+  m='frame: enu\narea: {size_m: [60, 40], height_m: 20, origin: {lat: 48.1, lon: 11.5}}\nstart: {x: 3, y: 3, agl_m: 2}\ngoal: {x: 57, y: 37, agl_m: 2.5}\naltitude_band_m: [0.5, 4.0]\n'
+  printf "$m"'obstacles_from: {file: trees.csv}\n' > m.yaml
+  printf 'id,X,Y,radius_m,height_m\nm1,15,10,2,12\nm2,30.5,20,3,15\n' > trees.csv
+  printf "$m"'obstacles_from: {file: trees-de.csv, decimal: comma}\n' > de.yaml
+  printf 'id;x;y;radius_m;height_m\nm1;15;10;2;12\nm2;30,5;20;3;15\n' > trees-de.csv
+  printf "$m"'obstacles_from: {file: trees-ll.csv}\n' > ll.yaml
+  printf 'id,lon,lat,x,y,radius_m,height_m\nm1,11.5002,48.1001,0,0,2,12\n' > trees-ll.csv
+  for f in m de; do
+    expect_exit 0 "$uavplan" world $f.yaml
+    [ "$(json out "[(o['id'], o['x'], o['y']) for o in d['obstacles']] == [('m1', 15, 10), ('m2', 30.5, 20)]")" = True ] ||
+      fail "$f: x, y not read as metres: $(cat out)"
+  done
+  expect_exit 0 "$uavplan" world ll.yaml
+  [ "$(json out "abs(d['obstacles'][0]['x'] - 14.9) < 0.1 and abs(d['obstacles'][0]['y'] - 11.1) < 0.1")" = True ] ||
+    fail "lon/lat beside x/y: $(cat out)"
+  expect_exit 0 "$uavplan" plan m.yaml --iterations 10 --islands 1 --out p
+  ;;
+what-was-read-is-said)
+  # Trees whose radius or height cell is empty (a survey's gap) take obstacles_from's default, and a
+  # note names them (they were planned with it silently); a tree without the column at all is the
+  # documented default, and no note. A polygon field's corners are in `world`'s JSON.
+  printf 'id,lat,lon,radius_m,height_m\nT1,50.0801,8.2402,,8\nT2,50.0802,8.2405,1.5,\nT3,50.0803,8.2407,1.2,7\n' > gaps.csv
+  printf 'id,lat,lon\nT1,50.0801,8.2402\n' > nocols.csv
+  for f in gaps nocols; do
+    printf 'frame: geodetic\narea: {corners: [[50.08, 8.24], [50.0805, 8.2404], [50.0801, 8.2409]], height_m: 20}\nstart: {lat: 50.08005, lon: 8.2403, agl_m: 2}\ngoal: {lat: 50.0802, lon: 8.24055, agl_m: 2}\nobstacles_from: {file: %s.csv, radius_m: 1.0, height_m: 6.0}\n' $f > $f.yaml
+  done
+  expect_exit 0 "$uavplan" plan gaps.yaml --iterations 5 --islands 1 --out g --json
+  [ "$(json out "sum(n.startswith('gaps.csv: 1 of 3 obstacles has an empty ') for n in d['notes'])")" = 2 ] ||
+    fail "the empty cells are not said: $(json out "d['notes']")"
+  json out "d['notes']" | grep -q "empty radius_m cell ('T1'): planned with obstacles_from's radius_m (1 m)" || fail "T1: $(json out "d['notes']")"
+  json out "d['notes']" | grep -q "empty height_m cell ('T2'): planned with obstacles_from's height_m (6 m)" || fail "T2: $(json out "d['notes']")"
+  expect_exit 0 "$uavplan" plan nocols.yaml --iterations 5 --islands 1 --out n --json
+  [ "$(json out "[x for x in d['notes'] if 'empty' in x]")" = "[]" ] || fail "a note for no column: $(json out "d['notes']")"
+  expect_exit 0 "$uavplan" world gaps.yaml
+  [ "$(json out "len(d['area_polygon']) == 3 and d['area_polygon'][0] == [0.0, 0.0]")" = True ] ||
+    fail "world has no corners: $(head -c 300 out)"
+  ;;
 *) fail "unknown case $case" ;;
 esac
 echo "ok: $case"

@@ -113,6 +113,14 @@ std::optional<double> number_field(OGRFeature& f, std::span<const Attribute> nam
   return std::nullopt;
 }
 
+// Whether the layer has a column number_field() reads for `names`.
+bool has_number_column(OGRFeature& f, std::span<const Attribute> names, const std::string& column) {
+  if (!column.empty()) return f.GetFieldIndex(column.c_str()) >= 0;
+  for (const Attribute& a : names)
+    if (f.GetFieldIndex(a.name) >= 0) return true;
+  return false;
+}
+
 std::string text_field(OGRFeature& f, std::initializer_list<const char*> names) {
   for (const char* n : names)
     if (const int i = f.GetFieldIndex(n); i >= 0 && f.IsFieldSetAndNotNull(i))
@@ -149,6 +157,7 @@ void check_columns(const ObstacleColumns& columns, OGRLayer& layer, bool csv, co
 struct Part {
   bool polygon = false;
   std::vector<std::pair<double, double>> xy;  // one point, or the ring's vertices
+  bool enu = false;                           // a point in ENU metres (xy_metres), not in the layer's CRS
 };
 
 // The points and polygons of a geometry, multi-part ones and collections
@@ -249,6 +258,24 @@ Part position_cells(OGRFeature& f, const ObstacleColumns& columns, const std::st
   return {false, {{lon, lat}}};
 }
 
+bool has_degree_columns(OGRFeature& f) {
+  for (const char* name : {"lat", "latitude", "lon", "longitude", "lng", "long"})
+    if (f.GetFieldIndex(name) >= 0) return true;
+  return false;
+}
+
+// An ENU mission's CSV row without lon/lat: its x and y cells in metres, or
+// nothing when it has none.
+std::optional<Part> metre_cells(OGRFeature& f, const std::string& where, bool decimal_comma) {
+  const int ix = f.GetFieldIndex("x"), iy = f.GetFieldIndex("y");  // any case
+  if (ix < 0 || iy < 0) return std::nullopt;
+  const double x = cell_number(f, ix, where, decimal_comma), y = cell_number(f, iy, where, decimal_comma);
+  if (!(std::abs(x) <= mission::limits::kMaxCoordinateM) || !(std::abs(y) <= mission::limits::kMaxCoordinateM))
+    throw std::runtime_error(where + ": x, y (" + io::number_text(x) + ", " + io::number_text(y) +
+                             ") are metres from the ENU origin in an enu mission: at most 100 km");
+  return Part{false, {{x, y}}, true};
+}
+
 // Google Earth names every new pin "Untitled Placemark": an id given before
 // gets the next free " (k)", so that each obstacle keeps one of its own.
 class IdBook {
@@ -283,9 +310,15 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
   // read as a table: its lat/lon cells are read here, with its decimal mark.
   const ObstacleColumns& columns = source.columns;
   const bool own_positions = csv && (source.decimal_comma || !columns.lat.empty() || !columns.lon.empty());
+  // In an ENU mission x and y are metres: GDAL takes only lon/lat as the
+  // geometry, and a row without them is read from its x and y cells.
+  const bool metre_positions = csv && !own_positions && source.xy_metres;
   std::vector<std::string> options_text;
   if (own_positions)
     options_text = {"KEEP_GEOM_COLUMNS=YES"};
+  else if (metre_positions)
+    options_text = {"X_POSSIBLE_NAMES=lon,Lon,LON,longitude,Longitude,LONGITUDE,lng,Lng,LNG,long,Long,LONG",
+                    "Y_POSSIBLE_NAMES=lat,Lat,LAT,latitude,Latitude,LATITUDE", "KEEP_GEOM_COLUMNS=YES"};
   else if (csv)
     options_text = {"X_POSSIBLE_NAMES=lon,Lon,LON,longitude,Longitude,LONGITUDE,lng,Lng,LNG,long,Long,LONG,x,X",
                     "Y_POSSIBLE_NAMES=lat,Lat,LAT,latitude,Latitude,LATITUDE,y,Y", "KEEP_GEOM_COLUMNS=NO"};
@@ -352,15 +385,26 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
       const std::string where = base.empty() ? at : at + " ('" + base.substr(0, 64) + "')";
       std::vector<Part> parts;
       if (own_positions) {
-        parts.push_back(position_cells(*feature, columns, where, source.decimal_comma));
+        std::optional<Part> metres;
+        if (source.xy_metres && columns.lat.empty() && columns.lon.empty() && !has_degree_columns(*feature))
+          metres = metre_cells(*feature, where, source.decimal_comma);
+        parts.push_back(metres ? *metres : position_cells(*feature, columns, where, source.decimal_comma));
       } else {
         const OGRGeometry* g = feature->GetGeometryRef();
-        if (!g || g->IsEmpty())
-          throw std::runtime_error(where + ": no geometry" +
-                                   (table_of_positions ? " (a CSV needs a lon, longitude, lng, long or x column and a "
-                                                         "lat, latitude or y column)"
-                                                       : ""));
-        take_apart(*g, where, parts);
+        const bool none = !g || g->IsEmpty();
+        if (const auto metres =
+                none && metre_positions ? metre_cells(*feature, where, source.decimal_comma) : std::nullopt) {
+          parts.push_back(*metres);
+        } else if (none) {
+          throw std::runtime_error(
+              where + ": no geometry" +
+              (metre_positions ? " (a CSV needs x and y columns in metres, or lon and lat columns)"
+               : table_of_positions
+                   ? " (a CSV needs a lon, longitude, lng, long or x column and a lat, latitude or y column)"
+                   : ""));
+        } else {
+          take_apart(*g, where, parts);
+        }
       }
       if (parts.empty()) throw std::runtime_error(where + ": no geometry (every part of it is empty)");
       const bool comma = source.decimal_comma;
@@ -380,6 +424,11 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
                                             column_names(*layer->GetLayerDefn()) + ": name one with columns.height_m)"
                                       : ": its '" + io::printable(columns.height_m) + "' cell is empty") +
                                  " and no default height_m");
+      // A default taken for an empty cell of a column the layer has: named in a note.
+      const bool blank_height = !height && has_number_column(*feature, kHeightNames, columns.height_m);
+      const bool blank_radius =
+          !radius &&
+          has_number_column(*feature, kRadiusNames, columns.diameter_m.empty() ? columns.radius_m : columns.diameter_m);
       for (std::size_t k = 0; k < parts.size(); ++k) {
         const Part& part = parts[k];
         // One obstacle per part; a feature of several parts names each.
@@ -395,6 +444,7 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
           if (!h_range.contains(p.height) || !s_range.contains(p.severity))
             throw std::runtime_error(named + ": expected height_m in " + interval_text(h_range) + ", severity in " +
                                      interval_text(s_range));
+          if (blank_height) out.blank_height.push_back(p.id);
           out.prisms.push_back(std::move(p));
         } else {
           if (!radius && !source.radius_m)
@@ -407,13 +457,16 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
                 " and no default radius_m");
           world::Cylinder c;
           c.id = id;
-          c.center = to_frame(part.xy[0].first, part.xy[0].second, to_wgs84.get(), frame, where);
+          c.center = part.enu ? Vec2(part.xy[0].first, part.xy[0].second)
+                              : to_frame(part.xy[0].first, part.xy[0].second, to_wgs84.get(), frame, where);
           c.radius = radius.value_or(source.radius_m.value_or(0));
           c.height = height.value_or(source.height_m.value_or(0));
           c.severity = severity;
           if (!r_range.contains(c.radius) || !h_range.contains(c.height) || !s_range.contains(c.severity))
             throw std::runtime_error(named + ": expected radius_m in " + interval_text(r_range) + ", height_m in " +
                                      interval_text(h_range) + ", severity in " + interval_text(s_range));
+          if (blank_height) out.blank_height.push_back(c.id);
+          if (blank_radius) out.blank_radius.push_back(c.id);
           out.cylinders.push_back(std::move(c));
         }
         if (out.cylinders.size() + out.prisms.size() > max_obstacles)

@@ -1,6 +1,8 @@
 // The world beside the area: the terrain (flat, an ESRI grid, a DEM), the
 // start and goal above it, and the obstacles (listed, or from GIS files).
 #include <cmath>
+#include <filesystem>
+#include <optional>
 
 #include "uavplan/geodata/geodata.hpp"
 #include "uavplan/geometry/polygon.hpp"
@@ -170,6 +172,27 @@ void note_obstacles_outside(Mission& m) {
                     " nothing; is the position right (lat and lon swapped, another field's file)?");
 }
 
+// Obstacles that took the source's radius_m or height_m for an empty cell
+// (a tree the survey did not measure): planned with the default, and said.
+void note_blank_cells(Mission& m, const geodata::ObstacleSource& source, const geodata::Obstacles& found) {
+  const std::size_t count = found.cylinders.size() + found.prisms.size();
+  const auto note = [&](const std::vector<std::string>& blank, const char* key, const std::optional<double>& value) {
+    if (blank.empty() || !value) return;
+    std::string ids;
+    for (std::size_t i = 0; i < blank.size() && i < 3; ++i)
+      ids += (i ? ", '" : "'") + io::printable(blank[i].substr(0, 64)) + "'";
+    if (blank.size() > 3) ids += " and " + std::to_string(blank.size() - 3) + " more";
+    const bool one = blank.size() == 1;
+    m.notes.push_back(io::printable(std::filesystem::path(source.file).filename().string()) + ": " +
+                      std::to_string(blank.size()) + " of " + std::to_string(count) + " obstacles " +
+                      (one ? "has" : "have") + " an empty " + key + " cell (" + ids +
+                      "): planned with obstacles_from's " + key + " (" + io::number_text(*value) + " m); is that " +
+                      (one ? "its" : "their") + " size?");
+  };
+  note(found.blank_radius, "radius_m", source.radius_m);
+  note(found.blank_height, "height_m", source.height_m);
+}
+
 // obstacles_from: one {file, columns, decimal, radius_m, height_m, severity} or a list of them.
 void read_obstacle_sources(const Context& c, const YAML::Node& root, Mission& m) {
   const Reader& r = c.r;
@@ -181,6 +204,7 @@ void read_obstacle_sources(const Context& c, const YAML::Node& root, Mission& m)
   for (const auto& [node, path] : sources) {
     r.expect_map(node, path, {"file", "columns", "decimal", "radius_m", "height_m", "severity", "allow_empty"});
     geodata::ObstacleSource source;
+    source.xy_metres = c.frame == Frame::enu;
     r.optional(node, path, "columns",
                [&](const YAML::Node& n, const std::string& p) { source.columns = read_columns(r, n, p); });
     r.optional(node, path, "decimal", [&](const YAML::Node& n, const std::string& p) {
@@ -209,6 +233,7 @@ void read_obstacle_sources(const Context& c, const YAML::Node& root, Mission& m)
     } catch (const std::exception& e) {
       r.fail(node, path, e.what());
     }
+    note_blank_cells(m, source, found);
     for (auto& cyl : found.cylinders) {
       if (!ids.insert(cyl.id).second) r.fail(node, path, "obstacle id '" + cyl.id.substr(0, 64) + "' is used twice");
       m.world.obstacles.push_back(std::move(cyl));

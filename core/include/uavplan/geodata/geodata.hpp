@@ -46,12 +46,19 @@ struct ObstacleSource {
   std::optional<double> height_m;  ///< default height
   double severity = 1;
   bool allow_empty = false;  ///< a file with no features is an error unless the mission allows it
+  /// An ENU mission's: a CSV's x and y columns are metres east and north of
+  /// the origin, as its own obstacles' x and y are (lon/lat columns stay degrees).
+  bool xy_metres = false;
 };
 
 /// What one source holds.
 struct Obstacles {
   std::vector<world::Cylinder> cylinders;
   std::vector<world::Prism> prisms;
+  /// The ids of those whose radius or height cell (a column the layer has)
+  /// was empty or null, so that the source's default was taken: a survey's
+  /// gap, which the mission's notes name.
+  std::vector<std::string> blank_radius, blank_height;
 };
 
 /// Throws std::runtime_error naming the file, the feature and what is wrong.
