@@ -76,7 +76,7 @@ std::string order_html(const LegsReportInputs& in) {
 std::string sorties_html(const LegsReportInputs& in) {
   const auto& m = in.mission;
   std::ostringstream h;
-  h << "<table>\n<tr><th>sortie</th><th>file</th><th>legs</th><th>length</th><th>time (with take-off, "
+  h << "<table>\n<tr><th>sortie</th><th>file</th><th>legs</th><th>length flown</th><th>time (with take-off, "
        "landing)</th><th>energy</th><th>battery left at landing</th><th>min clearance</th><th>points "
        "reached</th><th>flyable as flown</th></tr>\n";
   for (std::size_t s = 0; s < in.plan.sorties.size(); ++s) {
@@ -102,7 +102,7 @@ std::string sorties_html(const LegsReportInputs& in) {
 
 std::string legs_html(const LegsReportInputs& in) {
   std::ostringstream h;
-  h << "<table>\n<tr><th>leg</th><th>sortie</th><th>from</th><th>to</th><th>length</th><th>time</th>"
+  h << "<table>\n<tr><th>leg</th><th>sortie</th><th>from</th><th>to</th><th>length flown</th><th>time</th>"
        "<th>energy</th><th>J</th><th>min clearance</th><th>flyable</th></tr>\n";
   std::size_t number = 0;
   for (std::size_t s = 0; s < in.plan.sorties.size(); ++s)

@@ -204,9 +204,12 @@ std::string waypoint_table_html(const mission::Mission& m, const Path& path, con
   }
   h << "</table>\n<p class=\"note\">AGL: above the terrain under the waypoint. rel. home: above the ground at the "
        "start, as "
-    << xml_escape(stem) << ".waypoints and " << xml_escape(stem)
-    << ".plan give it (frame 3). Between waypoints the vehicle flies the straight segment the flight checks "
-       "sampled.</p>\n";
+    << xml_escape(stem) << ".waypoints and " << xml_escape(stem) << ".plan give it (frame 3). "
+    << (m.vehicle.autopilot == mission::Autopilot::arducopter
+            ? "leg and distance: along the straight lines between waypoints; ArduCopter rounds each corner it "
+              "passes, and the flight checks sample the track it flies (its length: Result)."
+            : "Between waypoints the vehicle flies the straight segment the flight checks sampled.")
+    << "</p>\n";
   return h.str();
 }
 
@@ -355,7 +358,7 @@ std::string render_report_html(const ReportInputs& in) {
   h << "<h2>What was planned</h2>\n" << identity_table(in);
   const auto signoff = io::sign_off_figures(m, c);
   h << "<h2>Result</h2>\n<table class=\"kv\">\n"
-    << row("length", fixed(c.length_m, "%.2f m"))
+    << row("length", xml_escape(length_as_flown(in.result.path, c.length_m)))
     << row("flight time", fixed(signoff.total_time_s, "%.1f s") + " in all: " + xml_escape(signoff.time_includes) +
                               " (the path alone " + fixed(c.flight_time_s, "%.1f s") + ")")
     << row("height above ground", fixed(c.lowest_agl_m, "%.2f") + " to " + fixed(c.highest_agl_m, "%.2f m") +

@@ -40,7 +40,7 @@ std::string comparison_html(const mission::Mission& m, const planning::Compariso
     h << "; &ldquo;trees +" << margin
       << "&rdquo;: planned in the trees widened by the planning margin the plan kept, like for like in clearance";
   h << ". Clearance: the closest pass beyond r + r_safe.</p>\n"
-    << "<table>\n<tr><th>side</th><th>J_total</th><th>length (m)</th><th>energy (J)</th><th>flight (s)</th>"
+    << "<table>\n<tr><th>side</th><th>J_total</th><th>length flown (m)</th><th>energy (J)</th><th>flight (s)</th>"
        "<th>flyable</th><th>clearance (m)</th><th>planning (s)</th><th>first solution (s)</th></tr>\n";
   for (const auto& [name, r] : sides) {
     const bool found = r->path.size() >= 2;

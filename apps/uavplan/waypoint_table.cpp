@@ -1,5 +1,8 @@
 #include "waypoint_table.hpp"
 
+#include <cmath>
+#include <cstdio>
+
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/io/gis_layers.hpp"
 
@@ -34,6 +37,17 @@ std::vector<WaypointRow> waypoint_table(const mission::Mission& m, const Path& p
     rows.push_back(std::move(row));
   }
   return rows;
+}
+
+std::string length_as_flown(const Path& path, double flown_m) {
+  double straight = 0;
+  for (std::size_t j = 0; j + 1 < path.size(); ++j) straight += (path[j + 1] - path[j]).norm();
+  char text[96];
+  if (std::isfinite(flown_m) && std::abs(straight - flown_m) >= 0.01)
+    std::snprintf(text, sizeof text, "%.2f m as flown (%.2f m through the waypoints)", flown_m, straight);
+  else
+    std::snprintf(text, sizeof text, "%.2f m", flown_m);
+  return text;
 }
 
 }  // namespace uavplan::cli

@@ -33,4 +33,10 @@ std::vector<WaypointRow> waypoint_table(const mission::Mission& mission, const P
                                         const std::vector<double>& speeds = {},
                                         const std::vector<double>& holds_s = {});
 
+/// The path's length as the vehicle flies it, "73.28 m", and where rounding
+/// the corners makes that differ from the straight lines through the
+/// waypoints (the table's leg and distance columns, the GeoJSON path) by
+/// 1 cm or more, that one too: "73.28 m as flown (73.40 m through the waypoints)".
+std::string length_as_flown(const Path& path, double flown_m);
+
 }  // namespace uavplan::cli

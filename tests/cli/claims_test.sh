@@ -58,7 +58,7 @@ outputs-documented)
   grep -qi "sign-off\|signed off\|sign off" out/report.html || fail "report.html has no sign-off block"
   for field in "^planner +preset default: gepso" "^J_total +[0-9.]+ +\(range [0-9.]+ \+ safe [0-9.]+ \+ task [0-9.]+ \+ area [0-9.]+ \+ energy [0-9.]+\)" \
                "^result +flyable: feasible, collision-free, above terrain, within band, inside area, within limits, within battery" \
-               "^length +[0-9.]+ m, flight time [0-9.]+ s, energy [0-9]+ J .*min clearance [0-9.]+ m"; do
+               "^length +[0-9.]+ m( as flown \([0-9.]+ m through the waypoints\))?, flight time [0-9.]+ s, energy [0-9]+ J .*min clearance [0-9.]+ m"; do
     grep -qE "$field" "$work/stdout" || fail "the summary has no line /$field/: $(cat "$work/stdout")"
   done
   ;;

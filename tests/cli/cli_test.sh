@@ -20,6 +20,14 @@ plan-writes-outputs)
     fail "expected header + home + takeoff + speeds + a row per waypoint after the start + land"
   [ "$(json "$work/o/result.json" "d['flyable'] and d['within_band'] and d['above_terrain'] and d['inside_area']")" = True ] || fail "not flyable"
   grep -q "^mission     nha-trang-orchard" "$work/out" || fail "no summary"
+  # The length is the flown track's, and where it differs from the straight lines through the
+  # waypoints (the report's table, the GeoJSON path) both are given, labelled (two unlabelled
+  # figures for one path).
+  straight=$(json "$work/o/result.json" "'%.2f' % sum(sum((a - b) ** 2 for a, b in zip(p, q)) ** 0.5 for p, q in zip(d['waypoints_enu'], d['waypoints_enu'][1:]))")
+  flown=$(json "$work/o/result.json" "'%.2f' % d['length_m']")
+  # (The orchard's path turns around trees: ArduCopter rounds those corners.)
+  grep -q "^length      $flown m as flown ($straight m through the waypoints)" "$work/out" || fail "length unlabelled: $(grep ^length "$work/out")"
+  grep -q "$flown m as flown ($straight m through the waypoints)" "$work/o/report.html" || fail "report: length unlabelled"
   ;;
 plan-enu-has-no-waypoints-file)
   expect_exit 0 "$uavplan" plan "$examples/enu-field.yaml" --out "$work/o"
