@@ -8,6 +8,7 @@
 #include "commands.hpp"
 #include "legs_via_dds.hpp"
 #include "plan_parts.hpp"
+#include "uavplan/io/printable.hpp"
 #include "uavplan/planning/mission_legs.hpp"
 
 namespace uavplan::cli {
@@ -44,14 +45,19 @@ int plan_mission_legs(const PlanArgs& args, const mission::Mission& m, RunIdenti
     return kBadInput;
   }
   planning::MissionPlan plan;
-  if (args.via == "dds") {
-    int code = kSystemError;
-    auto through_pool = plan_legs_through_pool(args, m, code, id.planned_by);
-    if (!through_pool) return code;
-    plan = std::move(*through_pool);
-  } else {
-    plan = plan_legs_here(args, m);
-    id.planned_by = "this process, leg after leg";
+  try {
+    if (args.via == "dds") {
+      int code = kSystemError;
+      auto through_pool = plan_legs_through_pool(args, m, code, id.planned_by);
+      if (!through_pool) return code;
+      plan = std::move(*through_pool);
+    } else {
+      plan = plan_legs_here(args, m);
+      id.planned_by = "this process, leg after leg";
+    }
+  } catch (const planning::NoRouteError& e) {  // no sortie can fly: nothing is written
+    std::fprintf(stderr, "uavplan: %s\n", io::printable(e.what()).c_str());
+    return kNoFeasiblePath;
   }
   return write_legs_outputs(args, m, plan, id);
 }

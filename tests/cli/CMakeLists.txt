@@ -46,7 +46,7 @@ set_tests_properties(claims.main-job PROPERTIES TIMEOUT 300 LABELS system RUN_SE
 
 # Missions of several legs (issue 30).
 foreach(case orchard-inspection optimum-tour round-trip-and-no-fly no-fly-from-geodata sorties-keep-the-reserve
-             outputs-of-sorties force-unsafe-names-the-files auto-keeps-one-flight)
+             outputs-of-sorties force-unsafe-names-the-files auto-keeps-one-flight no-sortie-fits-the-battery)
   add_test(NAME cli.legs-${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/legs_test.sh $<TARGET_FILE:uavplan> ${CMAKE_SOURCE_DIR}/examples ${case})
 endforeach()

@@ -210,6 +210,18 @@ PY
   rows=$(sed -n '/<h2>Sorties/,/<h2>Legs/p' geo/report.html | grep -c '<tr><td class="num">')
   [ "$rows" -eq "$n" ] || fail "report.html: $rows sortie rows for $n sorties"
   ;;
+no-sortie-fits-the-battery)
+  # A battery too small for any visit point and back: said at once, naming the battery and the
+  # cheapest point (12 sorties were planned for 40 s and each listed as not flyable, none saying why).
+  sed 's/e_max_j: 277000/e_max_j: 3000/' "$examples/orchard-inspection.yaml" > small.yaml
+  grep -q "e_max_j: 3000" small.yaml || fail "small.yaml keeps its battery"
+  grep -q "^sorties: auto" small.yaml || echo "sorties: auto" >> small.yaml
+  expect_exit 3 timeout 20 "$uavplan" plan small.yaml --out s
+  grep -q "vehicle.energy.e_max_j: no sortie can fly: its 3000 J leave 2400 J above the 20 % reserve; the cheapest visit point, 'inspect-.*', needs about [0-9]* J" err ||
+    fail "the battery is not named: $(cat err)"
+  [ "$(grep -c 'not flyable' err)" -eq 0 ] || fail "every sortie listed: $(head -3 err)"
+  [ ! -e s ] || fail "outputs for a mission no sortie can fly: $(ls s)"
+  ;;
 force-unsafe-names-the-files)
   # --force-unsafe for several legs does what it does for one: the vehicle file under a name that
   # says so, nothing a GCS would open as a plan, and every message saying not to fly it.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -11,6 +12,7 @@
 #include "uavplan/cost/cost_model.hpp"
 #include "uavplan/cost/held_flight.hpp"
 #include "uavplan/cost/takeoff_landing.hpp"
+#include "uavplan/io/printable.hpp"
 #include "uavplan/planning/reference_routes.hpp"
 
 namespace uavplan::planning {
@@ -138,6 +140,35 @@ std::vector<std::vector<std::pair<std::size_t, std::size_t>>> split_sorties(
   }
   flights.back().emplace_back(at, goal);
   return flights;
+}
+
+// With `sorties: auto`, whether any visit point can be flown to and back
+// (or on to the goal) within the battery: when the cheapest is far beyond
+// it on the shortest routes' estimate, no sortie can fly, and planning
+// every leg first only to list each one as not flyable says nothing: said
+// at once (NoRouteError), naming the battery and the cheapest point.
+void check_some_sortie_fits(const mission::Mission& m, const std::vector<std::vector<LegEstimate>>& estimates,
+                            double hover_w, double usable, double vertical_j) {
+  constexpr double kSureBeyond = 1.25;  // the estimate's slack against the planned legs, and more
+  const std::size_t n = m.visits.points.size(), goal = n + 1;
+  if (m.sorties != mission::Sorties::automatic || estimates.size() != n + 2 || n == 0) return;
+  double cheapest = kInf;
+  std::size_t which = 0;
+  for (std::size_t v = 1; v <= n; ++v) {
+    const double need = estimates[0][v].energy_J + m.visits.hold_s * hover_w +
+                        std::min(estimates[v][0].energy_J, estimates[v][goal].energy_J) + vertical_j;
+    if (need < cheapest) cheapest = need, which = v;
+  }
+  if (!std::isfinite(cheapest) || cheapest <= kSureBeyond * usable) return;
+  const auto& battery = m.vehicle.energy;
+  char text[160];
+  std::snprintf(text, sizeof text, "%.0f J leave %.0f J above the %.0f %% reserve; the cheapest visit point, '",
+                battery.e_max_j, usable, 100 * battery.reserve);
+  char need[64];
+  std::snprintf(need, sizeof need, "%.0f J", cheapest);
+  throw NoRouteError("vehicle.energy.e_max_j: no sortie can fly: its " + std::string(text) +
+                     io::printable(m.visits.points[which - 1].id.substr(0, 64)) + "', needs about " + need +
+                     " to fly to and back with its hold, TAKEOFF and LAND (the shortest routes' estimate)");
 }
 
 // Joins a flight's legs into one file's path and checks it whole, as
@@ -282,6 +313,18 @@ MissionPlan plan_legs(const mission::Mission& m, const PlanOptions& options, con
   for (std::size_t i = 0; i < estimates.size(); ++i)
     for (std::size_t j = 0; j < estimates.size(); ++j) matrix[i][j] = estimates[i][j].J;
 
+  const cost::CostModel model(m, weight);
+  const cost::EnergyModel& energy = model.energy();
+  const double hover_w = cost::hover_power_w(m, energy);
+  const auto& battery = m.vehicle.energy;
+  const double usable = (1 - battery.reserve) * battery.e_max_j;
+  // Each sortie takes off at the start and lands there or at the goal.
+  const double vertical_j = m.vehicle.autopilot == mission::Autopilot::arducopter
+                                ? std::max(cost::takeoff_landing(m, energy).energy_j,
+                                           cost::takeoff_landing(m, energy, m.start, m.start).energy_j)
+                                : 0.0;
+  check_some_sortie_fits(m, estimates, hover_w, usable, vertical_j);
+
   MissionPlan plan;
   plan.order = best ? best_order(matrix) : given_order(matrix);
   LegPlanner legs(m, batch);
@@ -298,19 +341,9 @@ MissionPlan plan_legs(const mission::Mission& m, const PlanOptions& options, con
     TourOrder again = best_order(refined);
     if (again.visits != plan.order.visits && planned_total(legs, again.visits, goal) < first) plan.order = again;
   }
-  const cost::CostModel model(m, weight);
-  const cost::EnergyModel& energy = model.energy();
-  const double hover_w = cost::hover_power_w(m, energy);
-  const auto& battery = m.vehicle.energy;
-  const double usable = (1 - battery.reserve) * battery.e_max_j;
   // The split rests on estimates of the way home; a sortie whose flight, as
   // flown, needs more than the battery gives is split again with the budget
   // lowered by its excess (a few rounds: the legs are planned once each).
-  // Each sortie takes off at the start and lands there or at the goal.
-  const double vertical_j = m.vehicle.autopilot == mission::Autopilot::arducopter
-                                ? std::max(cost::takeoff_landing(m, energy).energy_j,
-                                           cost::takeoff_landing(m, energy, m.start, m.start).energy_j)
-                                : 0.0;
   double budget = usable - vertical_j;
   for (int round = 0; round < 8; ++round) {
     plan.legs.clear();
