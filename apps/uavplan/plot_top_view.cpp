@@ -186,12 +186,45 @@ std::string wind_arrow(const mission::Mission& m, const View& v) {
   return s.str();
 }
 
-// Labels for the plan's waypoints (1 .. N) and for start and goal, each at
-// the first of a ring of places around its point that overlaps no other
-// label (`taken`: the trees' names), no segment of the plan and no tree's
-// margin.
-std::string waypoint_labels(const mission::Mission& m, const Path& path, const View& v, std::vector<Box> taken) {
+// The place for a label of half-size hw x hh at `p`: the first of a ring
+// of places around it, `out_dir` first, that overlaps no other label
+// (`taken`), no segment of `path` and no tree's margin.
+Box label_place(const mission::Mission& m, const Path& path, const View& v, const std::vector<Box>& taken,
+                const Vec2& p, const Vec2& out_dir, double hw, double hh) {
   const double r_safe = m.vehicle.safety_radius_m;
+  Box best{p.x(), p.y() + 12 * v.mpp, hw, hh};
+  double best_score = 1e300;
+  for (const double gap : {6.0, 14.0, 24.0})
+    for (const int turn : {0, 1, -1, 2, -2, 3, -3, 4}) {
+      const double a = std::atan2(out_dir.y(), out_dir.x()) + turn * M_PI / 4;
+      const Vec2 d(std::cos(a), std::sin(a));
+      const double reach = std::abs(d.x()) * hw + std::abs(d.y()) * hh + gap * v.mpp;
+      const Box b{p.x() + reach * d.x(), p.y() + reach * d.y(), hw, hh};
+      double score = 0.01 * gap;  // near the point is better, all else equal
+      for (const Box& t : taken) score += b.overlaps(t) ? 100 : 0;
+      for (std::size_t j = 0; j + 1 < path.size(); ++j)
+        score += crosses(b, path[j].head<2>(), path[j + 1].head<2>()) ? 30 : 0;
+      if (b.cx - hw < v.x_lo || b.cx + hw > v.x_hi || b.cy - hh < v.field_y_lo || b.cy + hh > v.y_hi) score += 200;
+      for (const auto& c : m.world.obstacles)
+        if (std::abs(c.center.x() - b.cx) < hw + c.radius + r_safe &&
+            std::abs(c.center.y() - b.cy) < hh + c.radius + r_safe)
+          score += 2;
+      if (score < best_score) best_score = score, best = b;
+      if (score < 1) break;
+    }
+  return best;
+}
+
+double label_half_width(const std::string& text, const View& v) {
+  return (3.2 * static_cast<double>(text.size()) + 3) * v.mpp;
+}
+
+// Labels for the plan's waypoints (1 .. N) and for start and goal, each
+// where label_place() puts it (`taken`: the trees' names). `goal_too`: the
+// path is a sortie that flies home and a later one ends at the goal, which
+// gets its own label.
+std::string waypoint_labels(const mission::Mission& m, const Path& path, const View& v, std::vector<Box> taken,
+                            bool goal_too) {
   // The end is "goal" where it is the mission's goal; a sortie that flies
   // home ends at the start, labelled already (it said "goal" there).
   const bool ends_home = path.size() > 1 && (path.back() - m.start).norm() < 1e-6 && (m.goal - m.start).norm() > 1e-6;
@@ -214,7 +247,6 @@ std::string waypoint_labels(const mission::Mission& m, const Path& path, const V
     for (std::size_t i = first; i <= last; ++i) p += path[i].head<2>();
     p /= static_cast<double>(last - first + 1);
     const std::size_t i = first;
-    const double hw = (3.2 * static_cast<double>(text.size()) + 3) * v.mpp, hh = 7 * v.mpp;
     // First choice: away from the corner (the outward bisector), else across the path.
     Vec2 out_dir(0, 1);
     Vec2 sum = Vec2::Zero();
@@ -226,29 +258,15 @@ std::string waypoint_labels(const mission::Mission& m, const Path& path, const V
       const Vec2 d = (path[std::min(last + 1, path.size() - 1)] - path[i == 0 ? 0 : i - 1]).head<2>().normalized();
       out_dir = {-d.y(), d.x()};
     }
-    Box best{p.x(), p.y() + 12 * v.mpp, hw, hh};
-    double best_score = 1e300;
-    for (const double gap : {6.0, 14.0, 24.0})
-      for (const int turn : {0, 1, -1, 2, -2, 3, -3, 4}) {
-        const double a = std::atan2(out_dir.y(), out_dir.x()) + turn * M_PI / 4;
-        const Vec2 d(std::cos(a), std::sin(a));
-        const double reach = std::abs(d.x()) * hw + std::abs(d.y()) * hh + gap * v.mpp;
-        const Box b{p.x() + reach * d.x(), p.y() + reach * d.y(), hw, hh};
-        double score = 0.01 * gap;  // near the point is better, all else equal
-        for (const Box& t : taken) score += b.overlaps(t) ? 100 : 0;
-        for (std::size_t j = 0; j + 1 < path.size(); ++j)
-          score += crosses(b, path[j].head<2>(), path[j + 1].head<2>()) ? 30 : 0;
-        if (b.cx - hw < v.x_lo || b.cx + hw > v.x_hi || b.cy - hh < v.field_y_lo || b.cy + hh > v.y_hi) score += 200;
-        for (const auto& c : m.world.obstacles)
-          if (std::abs(c.center.x() - b.cx) < hw + c.radius + r_safe &&
-              std::abs(c.center.y() - b.cy) < hh + c.radius + r_safe)
-            score += 2;
-        if (score < best_score) best_score = score, best = b;
-        if (score < 1) break;
-      }
+    const Box best = label_place(m, path, v, taken, p, out_dir, label_half_width(text, v), 7 * v.mpp);
     taken.push_back(best);
     out << num(best.cx) << " " << num(best.cy) << " \"" << text << "\"\n";
     first = last + 1;
+  }
+  if (goal_too && ends_home) {
+    const Box goal =
+        label_place(m, path, v, taken, m.goal.head<2>(), Vec2(0, 1), label_half_width("goal", v), 7 * v.mpp);
+    out << num(goal.cx) << " " << num(goal.cy) << " \"goal\"\n";
   }
   return out.str();
 }
@@ -348,7 +366,11 @@ Script top_view(const std::string& dir, const mission::Mission& m, const std::ve
   std::vector<Box> named;
   const std::string names = tree_names(m, v, circles, named);
   if (!names.empty()) write_plot_data(dir, "tree-names.dat", names);
-  write_plot_data(dir, "labels.dat", paths.empty() ? "" : waypoint_labels(m, paths.front().path, v, named));
+  // A first sortie that flies home leaves the goal to a later one: labelled too.
+  const bool goal_later = std::any_of(paths.begin() + (paths.empty() ? 0 : 1), paths.end(), [&](const PlottedPath& p) {
+    return p.follows && !p.path.empty() && (p.path.back() - m.goal).norm() < 1e-6;
+  });
+  write_plot_data(dir, "labels.dat", paths.empty() ? "" : waypoint_labels(m, paths.front().path, v, named, goal_later));
   if (hill) write_plot_data(dir, "terrain.dat", terrain_image(m, v));
 
   std::ostringstream s;

@@ -196,6 +196,17 @@ for s in r["sorties"]:
     assert s["within_battery"] and s["energy_J"] <= 0.8 * 17000, s["energy_J"]
     assert s["returns_to_start"], s
 PY
+  # The top view labels the first sortie's return "back to start" and, where a later sortie ends
+  # there, the goal too (it had no label when the first sortie flew home).
+  sed 's/^goal: start$/goal: {x: 30, y: 20, agl_m: 2}/' far.yaml > away.yaml
+  grep -q "^goal: {x: 30" away.yaml || fail "away.yaml keeps goal: start"
+  expect_exit 0 "$uavplan" plan away.yaml --out away
+  python3 - away/top-view.svg <<'PY'
+import re, sys
+svg = open(sys.argv[1]).read()
+texts = {re.sub(r"<[^>]+>", "", t).strip() for t in re.findall(r"<text>(.*?)</text>", svg, re.S)}
+assert "back to start" in texts and "goal" in texts, sorted(texts)
+PY
   # On Earth (area.origin): every sortie's vehicle, GCS and GIS files under its own name, and one
   # report with a row per sortie.
   sed 's/height_m: 20}/height_m: 20, origin: {lat: 47.37, lon: 8.54}}/' far.yaml > geo.yaml
