@@ -79,6 +79,15 @@ Flight read_any_path(const mission::Mission& m, const std::string& file, const s
   return {std::move(p), std::move(v)};
 }
 
+bool returns_to_launch(const Flight& f) { return f.vehicle && f.vehicle->end == io::MissionEnd::return_to_launch; }
+
+// How far the flight ends from `to`: RETURN_TO_LAUNCH lands at home, on the
+// ground, so only its place counts; any other end in all three axes.
+double end_gap_m(const Flight& f, const Vec3& to) {
+  const Vec3& end = f.flown.path.back();
+  return returns_to_launch(f) ? (end - to).head<2>().norm() : (end - to).norm();
+}
+
 // The path must join the mission's start and goal: name the gap otherwise.
 // A file that returns to launch lands at home: its goal must be there.
 void check_ends(const mission::Mission& m, const std::string& file, const Flight& f) {
@@ -86,8 +95,8 @@ void check_ends(const mission::Mission& m, const std::string& file, const Flight
   for (const Vec3& p : path)
     if (!p.allFinite() || p.cwiseAbs().maxCoeff() > mission::limits::kMaxCoordinateM)
       throw std::runtime_error(io::printable(file) + ": a point is not finite or more than 100 km from the area");
-  if (f.vehicle && f.vehicle->end == io::MissionEnd::return_to_launch) {
-    const double gap = (m.goal.head<2>() - path.back().head<2>()).norm();
+  if (returns_to_launch(f)) {
+    const double gap = end_gap_m(f, m.goal);
     if (gap > kEndToleranceM)
       throw std::runtime_error(io::printable(file) + ": " + f.vehicle->end_source +
                                " (NAV_RETURN_TO_LAUNCH) lands at home, " +
@@ -125,11 +134,7 @@ mission::Mission scored_mission(const mission::Mission& m, const Flight& f, std:
                        " (its home or TAKEOFF altitude differs from the plan's): scored from where it takes off");
   }
   if (!planning::has_legs(m)) return out;
-  const Vec3& end = f.flown.path.back();
-  // RETURN_TO_LAUNCH lands at home, on the ground: its place is what counts.
-  const bool rtl = f.vehicle && f.vehicle->end == io::MissionEnd::return_to_launch;
-  const auto gap = [&](const Vec3& to) { return rtl ? (end - to).head<2>().norm() : (end - to).norm(); };
-  if (gap(out.start) <= kEndToleranceM && gap(m.goal) > kEndToleranceM)
+  if (end_gap_m(f, out.start) <= kEndToleranceM && end_gap_m(f, m.goal) > kEndToleranceM)
     return planning::leg_mission(out, out.start, out.start);
   return out;
 }
