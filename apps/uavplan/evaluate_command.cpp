@@ -335,7 +335,9 @@ int run_evaluate(const EvaluateArgs& args) {
         f.vehicle ? cost::breakdown_with_stops(flight, cost, path, f.flown.speeds, f.vehicle->stop, f.vehicle->hold_s)
                   : cost.breakdown(path, f.flown.speeds);
     std::vector<std::string> problems;
-    nlohmann::json j = scored_json(flight, path, b, LegNames{}, {}, problems);
+    LegNames names;  // a vehicle file's legs by the rows the user edits
+    if (f.vehicle) names.sources = f.vehicle->source;
+    nlohmann::json j = scored_json(flight, path, b, names, {}, problems);
     auto warnings = flight_warnings(flight, path, b, false);  // a path given: no margin was planned
     warnings.insert(warnings.begin(), scoring_warnings.begin(), scoring_warnings.end());
     warnings.insert(warnings.end(), param_warnings.begin(), param_warnings.end());

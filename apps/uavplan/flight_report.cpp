@@ -32,12 +32,16 @@ std::string LegNames::leg(std::size_t segment, std::size_t points) const {
   std::string text = "the leg " + from + " -> " + to;
   if (at + 1 < items.size())
     text += " (items " + std::to_string(items[at]) + " -> " + std::to_string(items[at + 1]) + " of " + file + ")";
+  else if (at + 1 < sources.size())
+    text += " (" + sources[at] + " -> " + sources[at + 1] + ")";
   return text;
 }
 
 LegNames plan_leg_names(const mission::Mission& m, const Path& path, const cost::CostBreakdown& c) {
   if (!m.geo || path.size() < 2) return {};
-  return {io::mission_item_numbers(path, c.speeds_mps)};
+  LegNames names;
+  names.items = io::mission_item_numbers(path, c.speeds_mps);
+  return names;
 }
 
 namespace {

@@ -28,6 +28,9 @@ struct LegNames {
   std::string file = "mission.waypoints";
   std::size_t first = 0;        ///< the path's first point in the file's path
   std::size_t file_points = 0;  ///< points of the file's path; 0: the path's own
+  /// Per point of a file read back (evaluate): the row it came from ("line 9,
+  /// item 7, NAV_WAYPOINT"), named instead of `items`.
+  std::vector<std::string> sources;
   [[nodiscard]] std::string leg(std::size_t segment, std::size_t points) const;
 };
 /// A plan's names: the items of the vehicle file it writes (geodetic missions).

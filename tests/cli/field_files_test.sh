@@ -152,6 +152,7 @@ def copy():
 waypoints = [i for i, r in enumerate(rows) if r[3] == "16" and i > 0]
 rs = copy(); rs[waypoints[2]][3] = "82"; rs[waypoints[2]][8:10] = ["12.2333247", "109.1147211"]; save("spline.waypoints", rs)
 rs = copy(); rs[-1][8:10] = ["12.2333247", "109.1147211"]; save("land-on-tree.waypoints", rs)  # tree-09
+rs = copy(); rs[waypoints[1]][8:10] = ["12.2333247", "109.1147211"]; save("wp-on-tree.waypoints", rs)
 rs = copy(); rs.insert(len(rs) - 1, ["0", "0", "0", "177", str(waypoints[0]), "60", "0", "0", "0", "0", "0", "1"]); save("jump.waypoints", rs)
 rs = copy(); rs[waypoints[3]][4] = "3600"; save("hold.waypoints", rs)
 rs = copy(); rs.insert(waypoints[4], ["0", "0", "3", "20"] + ["0"] * 7 + ["1"]); save("rtl.waypoints", rs)
@@ -169,6 +170,10 @@ PY
   grep -q "spline.waypoints: line [0-9]*, item [0-9]* (NAV_SPLINE_WAYPOINT)" err || fail "spline: $(cat err)"
   expect_exit 2 "$uavplan" evaluate "$examples/orchard.yaml" land-on-tree.waypoints
   grep -q "from the mission's goal .* (the flight ends at line" err || fail "LAND moved: $(cat err)"
+  # A finding names the file's rows, as Mission Planner numbers them (it named W-numbers alone).
+  expect_exit 3 "$uavplan" evaluate "$examples/orchard.yaml" wp-on-tree.waypoints
+  grep -q "not flyable: collision_free: tree 'tree-09': .* (line [0-9]*, item [0-9]*, NAV_[A-Z]* -> line [0-9]*, item [0-9]*, NAV_[A-Z]*)" err ||
+    fail "the rows are not named: $(cat err)"
   # ArduCopter takes off where it is armed, to the file's TAKEOFF altitude:
   # a home or TAKEOFF edited by hand is scored from there, and said (it was
   # refused, exit 2, with no score).
