@@ -141,9 +141,12 @@ mission::Mission scored_mission(const mission::Mission& m, const Flight& f, std:
 
 // Which visit points the path's waypoints still visit: a file edited by
 // hand may drop one, or move it, and fly safely past the job it was for.
-void add_visit_coverage(const mission::Mission& m, const Path& path, nlohmann::json& j,
-                        std::vector<std::string>& warnings) {
-  if (!planning::has_legs(m)) return;
+// `whole`: the path is the whole mission (not one sortie of several), so a
+// point missed is a problem (visit_reached, as `plan` checks it), else a
+// warning. Returns whether every point is visited.
+bool add_visit_coverage(const mission::Mission& m, const Path& path, bool whole, nlohmann::json& j,
+                        std::vector<std::string>& problems, std::vector<std::string>& warnings) {
+  if (!planning::has_legs(m)) return true;
   const std::vector<double> gaps = planning::visit_waypoint_gaps_m(m, path);
   std::vector<std::string> visited, missed;
   std::string missed_text, visited_text;
@@ -160,11 +163,15 @@ void add_visit_coverage(const mission::Mission& m, const Path& path, nlohmann::j
   }
   j["visit_points_visited"] = visited;
   j["visit_points_missed"] = missed;
-  if (!missed.empty())
-    warnings.push_back("no waypoint within " + io::number_text(planning::kVisitReachM) + " m of visit point(s) " +
-                       missed_text + " (the nearest's distance): not visited" +
-                       (visited.empty() ? "" : "; visited: " + visited_text) +
-                       " (a mission of several sorties visits the rest in its other files)");
+  if (missed.empty()) return true;
+  const std::string text = "no waypoint within " + io::number_text(planning::kVisitReachM) + " m of visit point(s) " +
+                           missed_text + " (the nearest's distance): not visited" +
+                           (visited.empty() ? "" : "; visited: " + visited_text);
+  if (whole)
+    problems.push_back("visit_reached: " + text);
+  else
+    warnings.push_back(text + " (a mission of several sorties visits the rest in its other files)");
+  return false;
 }
 
 // The paths evaluate scores in bounded time (issue 28: 5,000 points that
@@ -286,7 +293,7 @@ ExitCode evaluate_sorties(const mission::Mission& m, const EvaluateArgs& args, c
     time += b.flight_time_s;
     out["sorties"].push_back(std::move(j));
   }
-  add_visit_coverage(m, every_point, out, warnings);
+  if (!add_visit_coverage(m, every_point, true, out, problems, warnings)) flyable = false;  // the plan's every sortie
   out["flyable"] = flyable;
   out["energy_J"] = energy;
   out["flight_time_s"] = time;
@@ -345,7 +352,12 @@ int run_evaluate(const EvaluateArgs& args) {
     nlohmann::json parameters = nlohmann::json::object();
     for (const auto& p : io::arducopter_parameters(flight.vehicle)) parameters[p.name] = p.value;
     j["autopilot_parameters"] = parameters;
-    add_visit_coverage(m, path, j, warnings);
+    // With `sorties: auto` a file may be one sortie of several; otherwise it is the whole mission.
+    const bool whole = m.sorties != mission::Sorties::automatic && flight.goal == m.goal;
+    const bool visited = add_visit_coverage(m, path, whole, j, problems, warnings);
+    const bool flyable = b.flyable && (visited || !whole);
+    j["flyable"] = flyable;
+    j["problems"] = problems;
     if (flight.goal != m.goal)
       warnings.push_back("scored as a sortie that flies back to the start (the mission's goal ends another sortie)");
     if (f.vehicle) {
@@ -365,7 +377,7 @@ int run_evaluate(const EvaluateArgs& args) {
     j["warnings"] = warnings;
     std::printf("%s\n", j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
     for (const auto& p : problems) std::fprintf(stderr, "uavplan: not flyable: %s\n", io::printable(p).c_str());
-    return b.flyable ? kSuccess : kNoFeasiblePath;
+    return flyable ? kSuccess : kNoFeasiblePath;
   });
 }
 

@@ -59,6 +59,18 @@ PY
   # The file as written, scored as ArduCopter flies it: flyable, and no part in the house's margin.
   expect_exit 0 "$uavplan" evaluate "$examples/orchard-inspection.yaml" insp/mission.waypoints
   python3 -c "import json,sys; d=json.load(open('out')); assert d['flyable'], d" || fail "evaluate: $(head -c 400 out)"
+  # A held waypoint moved 2 m by hand: the one flight no longer visits that point: not flyable, as
+  # plan would judge it (it was flyable with a warning that other sorties visit the rest).
+  awk -F'\t' 'BEGIN {OFS = "\t"} $4 == 16 && $5 == 1 && !done {$9 = sprintf("%.9f", $9 + 0.000018); done = 1} {print}' \
+    insp/mission.waypoints > moved.waypoints
+  expect_exit 3 "$uavplan" evaluate "$examples/orchard-inspection.yaml" moved.waypoints
+  grep -q "not flyable: visit_reached: no waypoint within 0.5 m of visit point(s) 'inspect-[0-9]*' ([12].[0-9]* m)" err ||
+    fail "the missed point is not a problem: $(cat err)"
+  # With sorties: auto the file may be one sortie of several: a warning.
+  { cat "$examples/orchard-inspection.yaml"; echo "sorties: auto"; } > auto.yaml
+  expect_exit 0 "$uavplan" evaluate auto.yaml moved.waypoints
+  python3 -c "import json; d=json.load(open('out')); assert d['flyable'] and len(d['visit_points_missed']) == 1, d" ||
+    fail "sorties: auto: $(head -c 400 out)"
   ;;
 optimum-tour)
   # `optimum` of several legs: on an open field (no obstacles) every exact leg is the straight line,
