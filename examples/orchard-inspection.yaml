@@ -58,7 +58,7 @@ planner:
   migration: {interval: 10, migrants: 2, timeout_ms: 200}
   deadline_s: 10
 visit:
-  order: best                     # the order of least total J (exact up to 10 points, a bound beyond)
+  order: best                     # the order of least total J (exact up to 12 points, a bound beyond)
   points:
     - {id: inspect-02, tree: tree-02, side_deg: 90, standoff_m: 1.0, agl_m: 2.5}
     - {id: inspect-04, tree: tree-04, side_deg: 270, standoff_m: 1.0, agl_m: 2.5}

@@ -87,9 +87,11 @@ std::vector<MissionProblem> mission_problems(const mission::Mission& m, const pl
         out.push_back({subject, "flyable", "not flyable as flown", s + 1, {}});
     }
     if (!sortie.flight.within_battery) {
-      std::snprintf(line, sizeof line, "needs %.0f J%s, over the battery's reserve%s",
+      const auto& battery = m.vehicle.energy;
+      std::snprintf(line, sizeof line, "needs %.0f J%s, over the %.0f J the battery leaves above its %.0f %% reserve%s",
                     sortie.flight.energy_J + sortie.flight.takeoff_landing_J,
                     sortie.flight.takeoff_landing_J > 0 ? " with its TAKEOFF and LAND" : "",
+                    (1 - battery.reserve) * battery.e_max_j, 100 * battery.reserve,
                     m.sorties == mission::Sorties::automatic ? "" : " (sorties: auto splits it)");
       out.push_back({subject, "within_battery", line, s + 1, {}});
     }

@@ -282,6 +282,15 @@ unclear-cases-say-why)
   expect_exit 2 "$uavplan" plan at-start.yaml --out st
   grep -q "visit.points\[0\]: 'home' .* is the start: every flight begins there" err || fail "a point at the start: $(cat err)"
   [ ! -e tw/mission.waypoints ] && [ ! -e st/mission.waypoints ] || fail "a point from itself wrote a vehicle file"
+  # Corners given as [lon, lat], or a start's lat and lon swapped: the distance, and the likely slip.
+  printf 'frame: geodetic\narea: {corners: [[8.24, 50.08], [8.2404, 50.0805]], height_m: 20}\nstart: {lat: 50.0801, lon: 8.2403, agl_m: 2}\ngoal: {lat: 50.0802, lon: 8.2402, agl_m: 2}\n' > lonlat.yaml
+  expect_exit 2 "$uavplan" world lonlat.yaml
+  grep -q "start: is .* km from the area's south-west corner (at most 141 km); with lat and lon swapped, here or in area.corners (\[lat, lon\] pairs), it would lie in reach" err ||
+    fail "corners as lon, lat: $(cat err)"
+  printf 'frame: geodetic\narea: {corners: [[50.08, 8.24], [50.0805, 8.2404]], height_m: 20}\nstart: {lat: 8.2403, lon: 50.0801, agl_m: 2}\ngoal: {lat: 50.0802, lon: 8.2402, agl_m: 2}\n' > swapped.yaml
+  expect_exit 2 "$uavplan" world swapped.yaml
+  grep -q "start: is .* km from the area's south-west corner (at most 141 km); with lat and lon swapped, here or in area.corners (\[lat, lon\] pairs), it would lie in reach" err ||
+    fail "start's lat, lon swapped: $(cat err)"
   # 5,000 points that leave the area by 99 km: refused at once, saying why.
   expect_exit 0 "$uavplan" plan "$o" --iterations 5 --islands 1 --out p
   python3 - p/result.json <<'PY'

@@ -195,7 +195,7 @@ PY
 sorties-keep-the-reserve)
   far_mission > far.yaml
   expect_exit 3 "$uavplan" plan far.yaml --out one
-  grep -q "over the battery's reserve (sorties: auto splits it)" err || fail "no reason given: $(cat err)"
+  grep -q "over the 13600 J the battery leaves above its 20 % reserve (sorties: auto splits it)" err || fail "no reason given: $(cat err)"
   # Rule 1: not flyable, so no file a vehicle could fly (and no sortie of it).
   ! ls one/*.waypoints one/*.plan >/dev/null 2>&1 || fail "a vehicle file for an unflyable mission: $(ls one)"
   echo "sorties: auto" >> far.yaml

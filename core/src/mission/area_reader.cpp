@@ -9,6 +9,19 @@
 
 namespace uavplan::mission::reading {
 
+namespace {
+
+// Where a position far from the area would be near it with its lat and lon
+// swapped, the likelier slip is a swap: here, or in area.corners (the two
+// are the same test, each swapped against the other).
+std::string swapped_hint(const geodesy::LocalFrame& area, double lat, double lon) {
+  if (std::abs(lon) <= 90 && area.distance_m(lon, lat) <= limits::kMaxGeodeticDistanceM)
+    return "; with lat and lon swapped, here or in area.corners ([lat, lon] pairs), it would lie in reach";
+  return "";
+}
+
+}  // namespace
+
 Vec2 read_position(const Context& c, const YAML::Node& node, const std::string& path) {
   if (c.frame == Frame::geodetic) {
     const double lat = c.r.number(c.r.required(node, path, "lat"), path + ".lat");
@@ -16,9 +29,9 @@ Vec2 read_position(const Context& c, const YAML::Node& node, const std::string& 
     if (!table::kLatitude.contains(lat) || !table::kLongitude.contains(lon))
       c.r.fail(node, path, "expected lat in [-90, 90], lon in [-180, 180]");
     if (const double d = c.geo->distance_m(lat, lon); !(d <= limits::kMaxGeodeticDistanceM))
-      c.r.fail(
-          node, path,
-          "is " + io::number_text(std::round(d / 100) / 10) + " km from the area's south-west corner (at most 141 km)");
+      c.r.fail(node, path,
+               "is " + io::number_text(std::round(d / 100) / 10) +
+                   " km from the area's south-west corner (at most 141 km)" + swapped_hint(*c.geo, lat, lon));
     return c.geo->to_enu(lat, lon);
   }
   return {c.r.number(c.r.required(node, path, "x"), path + ".x"),
