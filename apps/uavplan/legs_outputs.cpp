@@ -37,6 +37,7 @@ nlohmann::json plan_to_json(const mission::Mission& m, const planning::MissionPl
   j["mission"] = m.name;
   j["flyable"] = plan.flyable;
   j["J_total"] = plan.J_total;
+  j["J_flown"] = plan.J_flown;
   j["length_m"] = plan.length_m;
   j["energy_J"] = plan.energy_J;
   j["flight_time_s"] = plan.flight_time_s;
@@ -110,9 +111,13 @@ void print_plan(const mission::Mission& m, const planning::MissionPlan& plan, co
                 f.flyable ? "flyable as ArduCopter flies the file" : "NOT flyable as flown",
                 f.within_battery ? "" : " (over the battery's reserve)");
   }
-  std::printf("result      %s: J_total %.4f, %.2f m, %.1f s, %.0f J, %zu evaluations in %.2f s\n",
-              plan.flyable ? "flyable" : "NOT flyable", plan.J_total, plan.length_m, plan.flight_time_s, plan.energy_J,
-              plan.evaluations, plan.wall_time_s);
+  // The legs' J as planned (what the order minimises) and the sorties as their files fly: two sets of
+  // figures, each named (the legs' sum stood beside the sorties' length, time and energy).
+  std::printf(
+      "result      %s: J_total %.4f (the legs as planned); the sorties as flown: J %.4f, %.2f m, %.1f s, %.0f J; "
+      "%zu evaluations in %.2f s\n",
+      plan.flyable ? "flyable" : "NOT flyable", plan.J_total, plan.J_flown, plan.length_m, plan.flight_time_s,
+      plan.energy_J, plan.evaluations, plan.wall_time_s);
   std::string unsafe_list;
   for (const auto& f : unsafe) unsafe_list += ", " + f;
   if (!unsafe.empty()) unsafe_list += " (NOT flyable, --force-unsafe: do not fly it)";

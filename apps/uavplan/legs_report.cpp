@@ -116,12 +116,20 @@ std::string legs_html(const LegsReportInputs& in) {
         << fixed(c.J_total, "%.3f") << "</td><td class=\"num\">" << fixed(c.min_clearance_m, "%.2f m") << "</td><td>"
         << verdict(c.flyable) << "</td></tr>\n";
     }
-  h << "<tr class=\"total\"><td colspan=\"4\">all legs</td><td class=\"num\">" << fixed(in.plan.length_m, "%.2f m")
-    << "</td><td class=\"num\">" << fixed(in.plan.flight_time_s, "%.1f s") << "</td><td class=\"num\">"
-    << fixed(in.plan.energy_J, "%.0f J") << "</td><td class=\"num\">" << fixed(in.plan.J_total, "%.3f")
-    << "</td><td></td><td>" << verdict(in.plan.flyable) << "</td></tr>\n</table>\n"
-    << "<p class=\"note\">A leg's time and energy are its own flight, start to end at rest; the sorties' "
-       "figures above are the files' flights, holds included.</p>\n";
+  double length = 0, time = 0, energy = 0;  // the rows above, summed
+  for (const auto& leg : in.plan.legs) {
+    length += leg.result.cost.length_m, time += leg.result.cost.flight_time_s, energy += leg.result.cost.energy_J;
+  }
+  h << "<tr class=\"total\"><td colspan=\"4\">all legs, as planned</td><td class=\"num\">" << fixed(length, "%.2f m")
+    << "</td><td class=\"num\">" << fixed(time, "%.1f s") << "</td><td class=\"num\">" << fixed(energy, "%.0f J")
+    << "</td><td class=\"num\">" << fixed(in.plan.J_total, "%.3f") << "</td><td></td><td></td></tr>\n"
+    << "<tr class=\"total\"><td colspan=\"4\">the sorties, as their files fly</td><td class=\"num\">"
+    << fixed(in.plan.length_m, "%.2f m") << "</td><td class=\"num\">" << fixed(in.plan.flight_time_s, "%.1f s")
+    << "</td><td class=\"num\">" << fixed(in.plan.energy_J, "%.0f J") << "</td><td class=\"num\">"
+    << fixed(in.plan.J_flown, "%.3f") << "</td><td></td><td>" << verdict(in.plan.flyable) << "</td></tr>\n</table>\n"
+    << "<p class=\"note\">A leg's time and energy are its own flight, start to end at rest; a sortie's file "
+       "flies its legs joined, at rest and holding at each visit point: its figures (the sorties' table above) are "
+       "that flight's.</p>\n";
   return h.str();
 }
 

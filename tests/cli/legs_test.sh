@@ -43,7 +43,15 @@ assert s["returns_to_start"] and s["flyable"], s
 assert len(s["visit_miss_m"]) == 12 and max(s["visit_miss_m"]) <= 0.5, f"a point missed: {s['visit_miss_m']}"
 assert s["min_clearance_m"] > 0, "inside a tree's or the house's margin"
 assert len(r["legs"]) == 13 and all(l["flyable"] for l in r["legs"]), "a leg not flyable"
+# Two sets of totals, each named: the legs as planned, the sorties as their files fly.
+assert abs(r["J_total"] - sum(l["J_total"] for l in r["legs"])) < 1e-6, r["J_total"]
+assert abs(r["J_flown"] - sum(s["J_total"] for s in r["sorties"])) < 1e-6, r["J_flown"]
+assert abs(r["energy_J"] - sum(s["energy_J"] for s in r["sorties"])) < 1e-6, r["energy_J"]
 PY
+  grep -q "^result      flyable: J_total [0-9.]* (the legs as planned); the sorties as flown: J [0-9.]*, " out ||
+    fail "the totals are not named: $(grep ^result out)"
+  grep -q "all legs, as planned" insp/report.html && grep -q "the sorties, as their files fly" insp/report.html ||
+    fail "report.html: the totals are not named"
   # report.html: the order, a row per leg, the sortie's battery; KML and GeoJSON beside the files.
   for f in report.html mission.kml mission-path.geojson mission-no-fly.geojson top-view.svg; do
     [ -s "insp/$f" ] || fail "no $f: $(ls insp)"

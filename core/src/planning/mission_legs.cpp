@@ -371,6 +371,7 @@ MissionPlan plan_legs(const mission::Mission& m, const PlanOptions& options, con
     plan.flyable = plan.flyable && leg.result.cost.flyable;
   }
   for (const auto& s : plan.sorties) {
+    plan.J_flown += s.flight.J_total;
     plan.length_m += s.flight.length_m;
     plan.energy_J += s.flight.energy_J;
     plan.flight_time_s += s.flight.flight_time_s;

@@ -71,7 +71,8 @@ struct MissionPlan {
   TourOrder order;  ///< the visit nodes, in flying order; cost: the estimates'
   std::vector<LegPlan> legs;
   std::vector<Sortie> sorties;
-  double J_total = 0;  ///< the legs' J summed
+  double J_total = 0;  ///< the legs' J summed, each as planned (what the order minimises)
+  double J_flown = 0;  ///< the sorties' J summed, each its file's flight (holds and stops included)
   double length_m = 0, energy_J = 0, flight_time_s = 0;
   std::size_t evaluations = 0;
   double wall_time_s = 0;
