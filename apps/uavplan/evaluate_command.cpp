@@ -200,7 +200,7 @@ nlohmann::json scored_json(const mission::Mission& m, const Path& path, const co
   j["battery_margin_J"] = m.vehicle.energy.e_max_j - b.energy_J;
   for (const auto& f : check_findings(m, path, b, names, holds_s)) problems.push_back(f.check + ": " + f.where);
   j["problems"] = problems;
-  if (const auto o = closest_obstacle(m, path, b)) {
+  if (const auto o = closest_obstacle(m, path, b, holds_s)) {
     j["closest_obstacle"] = {{"id", o->id},
                              {"kind", o->building ? "building" : "tree"},
                              {"surface_distance_m", o->surface_m},
@@ -282,7 +282,8 @@ ExitCode evaluate_sorties(const mission::Mission& m, const EvaluateArgs& args, c
     const auto b = cost::breakdown_with_stops(flight, cost, path, flown.speeds, stops, holds);
     const std::string name = sortie_file(k, sorties.size(), "waypoints");
     std::vector<std::string> found;
-    nlohmann::json j = scored_json(flight, path, b, sortie_names(m, path, flown.speeds, name), holds, found);
+    nlohmann::json j = scored_json(flight, path, b, sortie_names(m, path, flown.speeds, name),
+                                   cost::holds_with_stops(path, stops, holds), found);
     j["file"] = name;
     const auto said = flight_warnings(flight, path, b, false);
     j["warnings"] = said;
@@ -344,7 +345,10 @@ int run_evaluate(const EvaluateArgs& args) {
     std::vector<std::string> problems;
     LegNames names;  // a vehicle file's legs by the rows the user edits
     if (f.vehicle) names.sources = f.vehicle->source;
-    nlohmann::json j = scored_json(flight, path, b, names, {}, problems);
+    // The findings and the closest obstacle on the flight that was scored, stops and holds included.
+    const std::vector<double> holds =
+        f.vehicle ? cost::holds_with_stops(path, f.vehicle->stop, f.vehicle->hold_s) : std::vector<double>{};
+    nlohmann::json j = scored_json(flight, path, b, names, holds, problems);
     auto warnings = flight_warnings(flight, path, b, false);  // a path given: no margin was planned
     warnings.insert(warnings.begin(), scoring_warnings.begin(), scoring_warnings.end());
     warnings.insert(warnings.end(), param_warnings.begin(), param_warnings.end());

@@ -80,8 +80,8 @@ std::optional<ClosestObstacle> closest_on(const mission::Mission& m, const Track
 }  // namespace
 
 std::optional<ClosestObstacle> closest_obstacle(const mission::Mission& m, const Path& path,
-                                                const cost::CostBreakdown& c) {
-  return closest_on(m, track_of(m, path, c));
+                                                const cost::CostBreakdown& c, const std::vector<double>& holds_s) {
+  return closest_on(m, track_of(m, path, c, holds_s));
 }
 
 std::string clearance_text(const mission::Mission& m, const ClosestObstacle& o, const LegNames& names,

@@ -67,6 +67,10 @@ PY
   # The file as written, scored as ArduCopter flies it: flyable, and no part in the house's margin.
   expect_exit 0 "$uavplan" evaluate "$examples/orchard-inspection.yaml" insp/mission.waypoints
   python3 -c "import json,sys; d=json.load(open('out')); assert d['flyable'], d" || fail "evaluate: $(head -c 400 out)"
+  # The closest obstacle is found on the flight that was scored, stopping and holding at the points
+  # (it was taken on the file flown without them: 1 cm closer than min_clearance_m).
+  python3 -c "import json; d=json.load(open('out')); assert abs(d['min_clearance_m'] - d['closest_obstacle']['margin_beyond_r_plus_r_safe_m']) < 1e-9, d" ||
+    fail "two clearances: $(grep -A3 closest_obstacle out)"
   # A held waypoint moved 2 m by hand: the one flight no longer visits that point: not flyable, as
   # plan would judge it (it was flyable with a warning that other sorties visit the rest).
   awk -F'\t' 'BEGIN {OFS = "\t"} $4 == 16 && $5 == 1 && !done {$9 = sprintf("%.9f", $9 + 0.000018); done = 1} {print}' \

@@ -17,10 +17,7 @@ constexpr double kStopHoldS = 1e-3;
 CostBreakdown arducopter_with_stops(const mission::Mission& mission, const CostModel& cost, const Path& path,
                                     const std::vector<double>& speeds, const std::vector<bool>& stop,
                                     const std::vector<double>& hold_s) {
-  std::vector<double> holds(path.size(), 0.0);
-  for (std::size_t i = 1; i + 1 < path.size(); ++i) holds[i] = std::max(hold_s[i], stop[i] ? kStopHoldS : 0.0);
-  if (path.size() >= 2) holds.back() = std::max(0.0, hold_s.back());
-  CostBreakdown b = cost.breakdown(path, speeds, holds);
+  CostBreakdown b = cost.breakdown(path, speeds, holds_with_stops(path, stop, hold_s));
   const double before = std::max(0.0, hold_s.front());
   b.flight_time_s += before;
   b.energy_J += before * hover_power_w(mission, cost.energy());
@@ -29,6 +26,14 @@ CostBreakdown arducopter_with_stops(const mission::Mission& mission, const CostM
 }
 
 }  // namespace
+
+std::vector<double> holds_with_stops(const Path& path, const std::vector<bool>& stop,
+                                     const std::vector<double>& hold_s) {
+  std::vector<double> holds(path.size(), 0.0);
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) holds[i] = std::max(hold_s[i], stop[i] ? kStopHoldS : 0.0);
+  if (path.size() >= 2) holds.back() = std::max(0.0, hold_s.back());
+  return holds;
+}
 
 double hover_power_w(const mission::Mission& mission, const EnergyModel& energy) {
   if (const MomentumFlight* f = energy.momentum()) return f->cruise_power_w(Vec3::UnitX(), 0.0);

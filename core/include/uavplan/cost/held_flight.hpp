@@ -22,6 +22,14 @@ namespace uavplan::cost {
                                                  const Path& path, const std::vector<double>& speeds,
                                                  const std::vector<bool>& stop, const std::vector<double>& hold_s);
 
+/// The holds ArduCopter's flight of breakdown_with_stops() takes, one per
+/// point: each point's hold, a stop without one a hold of a millisecond
+/// (the vehicle comes to rest there); the take-off point's hold is hover
+/// before the flight (0 here). What its track and every finding on it
+/// (CostModel::flown) must be given to be the flight that was scored.
+[[nodiscard]] std::vector<double> holds_with_stops(const Path& path, const std::vector<bool>& stop,
+                                                   const std::vector<double>& hold_s);
+
 /// Power to hover in the mission's wind (the momentum model at rest, or
 /// the paper model's P_hover).
 [[nodiscard]] double hover_power_w(const mission::Mission& mission, const EnergyModel& energy);
