@@ -87,14 +87,14 @@ std::optional<ClosestObstacle> closest_obstacle(const mission::Mission& m, const
 std::string clearance_text(const mission::Mission& m, const ClosestObstacle& o, const LegNames& names,
                            std::size_t points) {
   const std::string what = (o.no_fly ? "no-fly zone '" : o.building ? "building '" : "tree '") + o.id + "'";
-  const std::string surface = o.building ? "its walls" : "its trunk surface";
+  // A tree's radius is what the mission gives (a trunk or a crown), a building's a prism passed beside or above.
+  const std::string surface = o.building ? "its walls or roof" : "its surface";
   const std::string r_safe = format("%.2f m", m.vehicle.safety_radius_m);
   std::string text = what + ": ";
   text += o.surface_m < 0 ? format("%.2f m", -o.surface_m) + " inside " + surface
                           : format("%.2f m", o.surface_m) + " from " + surface;
   text += ", " + format("%.2f m", std::abs(o.margin_m)) + (o.margin_m < 0 ? " inside" : " beyond") +
-          (o.building ? " r_safe (" + r_safe + ")"
-                      : " r + r_safe (" + format("%.2f", o.radius_m) + " + " + r_safe + " from its centre)");
+          (o.building ? " r_safe (" + r_safe + ")" : " r + r_safe = " + format("%.2f", o.radius_m) + " + " + r_safe);
   return text + ", on " + names.leg(o.segment, points);
 }
 

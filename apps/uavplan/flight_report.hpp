@@ -52,7 +52,7 @@ struct ClosestObstacle {
 /// (cost::holds_with_stops for a file that stops).
 std::optional<ClosestObstacle> closest_obstacle(const mission::Mission& m, const Path& path,
                                                 const cost::CostBreakdown& c, const std::vector<double>& holds_s = {});
-/// "tree 'T02': 1.65 m from its trunk surface, 1.15 m beyond r + r_safe (1.40 + 0.50 m), on the leg W2 -> W3 ..."
+/// "tree 'T02': 1.65 m from its surface, 1.15 m beyond r + r_safe = 1.40 + 0.50 m, on the leg W2 -> W3 ..."
 std::string clearance_text(const mission::Mission& m, const ClosestObstacle& o, const LegNames& names,
                            std::size_t points);
 

@@ -314,7 +314,7 @@ gcs-formats-read-back)
   # A path through a tree: exit 3, with where.
   printf '2,2,2\n12,10,2\n38,28,2\n' > "$work/tree.csv"
   expect_exit 3 "$uavplan" evaluate "$data/vectors/small-enu.yaml" "$work/tree.csv"
-  grep -q "not flyable: collision_free: tree 'a': .* inside its trunk surface, .* on the leg start -> W1" "$work/err" || fail "no collision reason: $(cat "$work/err")"
+  grep -q "not flyable: collision_free: tree 'a': .* inside its surface, .* on the leg start -> W1" "$work/err" || fail "no collision reason: $(cat "$work/err")"
   ;;
 field-data-in)
   # Trees from KML (and the same trees as GeoJSON, GeoPackage and CSV, made by ogr2ogr), terrain from a

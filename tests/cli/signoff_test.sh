@@ -171,8 +171,8 @@ import json, re, sys
 d = json.load(open(sys.argv[1]))
 out = open(sys.argv[2]).read()
 rows = [l.split("\t") for l in open(sys.argv[3]).read().splitlines()[1:]]
-line = re.search(r"^closest     tree '(T0[123])': ([0-9.]+) m from its trunk surface, ([0-9.]+) m beyond r \+ r_safe "
-                 r"\(([0-9.]+) \+ 0\.50 m from its centre\), on the leg (\w+) -> (\w+) \(items (\d+) -> (\d+) of mission.waypoints\)$",
+line = re.search(r"^closest     tree '(T0[123])': ([0-9.]+) m from its surface, ([0-9.]+) m beyond r \+ r_safe "
+                 r"= ([0-9.]+) \+ 0\.50 m, on the leg (\w+) -> (\w+) \(items (\d+) -> (\d+) of mission.waypoints\)$",
                  out, re.M)
 assert line, out
 tree, surface, margin, r, w_from, w_to, i_from, i_to = line.groups()
@@ -188,7 +188,7 @@ for w, item in ((w_from, int(i_from)), (w_to, int(i_to))):
     assert int(row[0]) == item and row[3] in ("16", "22"), row
     lat, lon, _ = d["waypoints_geodetic"][names.index(w)]
     assert abs(float(row[8]) - lat) < 1e-8 and abs(float(row[9]) - lon) < 1e-8, (w, row, lat, lon)
-assert f"closest tree &apos;{tree}&apos;: {surface} m from its trunk surface" in open(sys.argv[4]).read(), "report.html"
+assert f"closest tree &apos;{tree}&apos;: {surface} m from its surface" in open(sys.argv[4]).read(), "report.html"
 PY
   grep -q "^warning     .*: the planner keeps that margin" out || fail "gepso kept a margin and did not say so: $(grep warning out)"
   # RRT* keeps no margin, and evaluate plans none: neither says it does.
@@ -197,14 +197,14 @@ PY
   ! grep -q "keeps that margin" out r/result.json r/report.html || fail "rrtstar says the planner keeps a margin"
   expect_exit 0 "$uavplan" evaluate m.yaml o/mission.waypoints
   ! grep -q "keeps that margin" out || fail "evaluate says the planner keeps a margin"
-  # Through a trunk: "inside its trunk surface", the tree by its id, no segment index.
+  # Through a tree: "inside its surface", the tree by its id, no segment index.
   python3 - o/result.json > straight.csv <<'PY'
 import json, sys
 w = json.load(open(sys.argv[1]))["waypoints_enu"]
 print(f"{w[0][0]},{w[0][1]},{w[0][2]}\n{w[-1][0]},{w[-1][1]},{w[-1][2]}")
 PY
   expect_exit 3 "$uavplan" evaluate m.yaml straight.csv
-  grep -q "not flyable: collision_free: tree 'T01': [0-9.]* m inside its trunk surface, [0-9.]* m inside r + r_safe (1.60 + 0.50 m from its centre), on the leg start -> goal" err ||
+  grep -q "not flyable: collision_free: tree 'T01': [0-9.]* m inside its surface, [0-9.]* m inside r + r_safe = 1.60 + 0.50 m, on the leg start -> goal" err ||
     fail "through T01: $(cat err)"
   ! grep -q "segment [0-9]" err out || fail "a segment index: $(cat err)"
   ;;
