@@ -159,9 +159,9 @@ std::string plots_html(const LegsReportInputs& in) {
       {"top-view",
        "The field from above: trees with their safety margins, buildings and no-fly zones, each "
        "sortie's path."},
-      {"altitude", "Altitude along the first sortie over the terrain under it, with the altitude band."},
+      {"altitude", "Altitude along the sorties, one after another, over the terrain under them, with the band."},
       {"power",
-       "Power drawn along the first sortie's path (its holds at the points not drawn) and the "
+       "Power drawn in each sortie's flight as ArduCopter flies its file, holds and stops included, and the "
        "battery used."}};
   std::ostringstream h;
   for (const auto& [plot, caption] : plots) {
