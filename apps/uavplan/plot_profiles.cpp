@@ -28,12 +28,6 @@ std::string fixed(double v, const char* fmt) {
   return text;
 }
 
-double path_length(const Path& path) {
-  double length = 0;
-  for (std::size_t j = 0; j + 1 < path.size(); ++j) length += (path[j + 1] - path[j]).norm();
-  return length;
-}
-
 double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 d = b - a;
   const double len2 = d.squaredNorm();
@@ -119,14 +113,14 @@ Script altitude(const std::string& dir, const mission::Mission& m, const std::ve
   // the first sortie's alone, the second drawn over them as if 6 m high.
   Path plan;
   std::vector<double> plan_speeds, x0(paths.size(), 0.0);
-  double joined = 0;  // path_length(plan), kept as it grows
+  double joined = 0;  // polyline_length(plan), kept as it grows
   for (std::size_t i = 0; i < paths.size(); ++i) {
     if (i > 0 && !paths[i].follows) break;
     const Path& p = paths[i].path;
     if (p.size() < 2) continue;
     x0[i] = joined;
     if (!plan.empty()) joined += (plan.back() - p.front()).norm();
-    joined += path_length(p);
+    joined += polyline_length(p);
     if (!plan.empty() && (plan.back() - p.front()).norm() < 1e-9) plan.pop_back();  // the joint at home, once
     plan.insert(plan.end(), p.begin(), p.end());
     std::vector<double> v = paths[i].speeds;

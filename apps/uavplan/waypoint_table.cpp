@@ -40,8 +40,7 @@ std::vector<WaypointRow> waypoint_table(const mission::Mission& m, const Path& p
 }
 
 std::string length_as_flown(const Path& path, double flown_m) {
-  double straight = 0;
-  for (std::size_t j = 0; j + 1 < path.size(); ++j) straight += (path[j + 1] - path[j]).norm();
+  const double straight = polyline_length(path);
   char text[96];
   if (std::isfinite(flown_m) && std::abs(straight - flown_m) >= 0.01)
     std::snprintf(text, sizeof text, "%.2f m as flown (%.2f m through the waypoints)", flown_m, straight);
