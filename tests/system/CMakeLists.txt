@@ -38,7 +38,8 @@ uavplan_system_cases(comparator_test.py comparator-end-to-end compare-without-a-
 # The same kill -9 over loopback.xml (UDP + shared memory), the profile
 # docs/deployment.md offers beside the default: docs/results.md, "kill -9 and
 # shared memory", saw it fail once in 200+ runs (a write blocked behind the
-# dead peer's port); 3 of 3 passed when this test was added.
+# dead peer's port); 3 of 3 passed when this test was added. An answer lost
+# in a port the kill broke (Fast DDS issue 5469) is run once more: faults_test.py.
 add_test(NAME system.kill-planner-mid-request-shm
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.py --bin $<TARGET_FILE_DIR:uavplan>
                  --examples ${CMAKE_SOURCE_DIR}/examples --profile ${CMAKE_SOURCE_DIR}/deploy/fastdds/loopback.xml

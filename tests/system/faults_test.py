@@ -10,6 +10,23 @@ from system_harness import main, System, args, check, finish, forest_mission, fu
 
 
 def kill_planner_mid_request(s):
+    """planner-2 killed mid-request: the answer comes from planner-1's islands, labelled partial. Over shared
+    memory, Fast DDS can lose the port a kill -9 lands in (issue 5469): once the estimator has logged the right
+    answer and the client heard nothing of it, the case runs once more on a fresh system (docs/results.md,
+    "kill -9 and shared memory"); anything else fails at once, and so does a second loss."""
+    if _kill_planner_once(s) == "lost in shared memory":
+        print("the estimator answered, the client never heard it: a shared-memory port lost to the kill "
+              "(Fast DDS issue 5469); once more on a fresh system", flush=True)
+        s.stop()
+        s.__init__(avoid=(s.domain,))
+        check(_kill_planner_once(s) == "answered", "the answer was lost in shared memory twice running")
+
+
+def _uses_shared_memory():
+    return "<type>SHM</type>" in open(args.profile).read()
+
+
+def _kill_planner_once(s):
     full_system(s, planners=2, islands=2)
     out_dir = os.path.join(s.dir, "out")
     t0 = time.monotonic()
@@ -24,6 +41,9 @@ def kill_planner_mid_request(s):
     s.kill("planner-2")
     stdout, stderr = client.communicate(timeout=60)
     elapsed = time.monotonic() - t0
+    answered = re.search(r"from planner-1 island \d+ \(2 of 4 islands\)", s.log("estimator"))
+    if client.returncode == 4 and "TIMEOUT: no result" in stderr and answered and _uses_shared_memory():
+        return "lost in shared memory"
     check(client.returncode in (0, 3), f"client exit {client.returncode}: {stderr}")
     # Not at the deadline: the estimator stopped waiting for planner-2's 2
     # islands when its heartbeats stopped, and answered with all it still
@@ -38,6 +58,7 @@ def kill_planner_mid_request(s):
           f"a partial answer not labelled so: {r['stop_reason']} {r.get('islands_answered')}")
     check("partial: 2 of 4 islands answered (0, 1)" in stdout, f"the client does not say it is partial: {stdout}")
     print(f"result in {elapsed:.2f} s from {r['islands']} islands ({r['stop_reason']})", flush=True)
+    return "answered"
 
 
 def frozen_mid_request(s):
