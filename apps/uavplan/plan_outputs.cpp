@@ -329,6 +329,8 @@ nlohmann::json outcome_json(const PlanArgs& args, const mission::Mission& m, con
   j["warnings"] = warnings;
   j["merged_waypoints"] = merged;
   j["vehicle_file"] = vehicle_file ? nlohmann::json(*vehicle_file) : nlohmann::json(nullptr);
+  // As a mission of several legs lists its sorties' files: one script reads both.
+  j["vehicle_files"] = vehicle_file ? nlohmann::json::array({*vehicle_file}) : nlohmann::json::array();
   if (comparison) j["comparison"] = planning::comparison_to_json(m, *comparison);
   return j;
 }

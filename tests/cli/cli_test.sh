@@ -397,6 +397,7 @@ r = json.load(open(os.path.join(out, "result.json")))
 assert j["exit_code"] == 0 and j["flyable"] is True and j["cost"]["J_total"] == r["J_total"], j
 assert set(j["files"]) == {f for f in os.listdir(out) if not f.startswith(".")} - {"plot-data"}, (j["files"], os.listdir(out))  # (.uavplan-outputs: the list of them)
 assert j["vehicle_file"] == "mission.waypoints" and len(j["mission_sha256"]) == 64
+assert j["vehicle_files"] == ["mission.waypoints"], j["vehicle_files"]
 PY
   # The report: the mission file's hash, every J term (energy too), a row per waypoint.
   sha=$(sha256sum "$examples/orchard.yaml" | cut -d' ' -f1)
