@@ -7,6 +7,7 @@
 #include <ogrsf_frmts.h>
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -238,30 +239,38 @@ geometry::Polygon footprint_of(const Part& part, OGRCoordinateTransformation* to
   return world::normalized_footprint(std::move(ring));
 }
 
+// The column names a CSV's position is looked for under when the mapping
+// names none, as spreadsheets and GIS exports write them; in a geodetic
+// mission x and y are lon and lat too (an ENU one's are metres: metre_cells).
+constexpr std::array<const char*, 2> kLatitudeNames = {"lat", "latitude"};
+constexpr std::array<const char*, 4> kLongitudeNames = {"lon", "longitude", "lng", "long"};
+
 // A CSV row's position from its own lat/lon columns (a mapping's, or the
 // default names), read with the file's decimal mark: GDAL's own reading of
 // "50,08" as a coordinate would be 50.
 Part position_cells(OGRFeature& f, const ObstacleColumns& columns, const std::string& where, bool decimal_comma) {
-  const auto cell = [&](const std::string& column, std::initializer_list<const char*> names, const char* what) {
+  const auto cell = [&](const std::string& column, const auto& names, const char* also, const char* what) {
     std::vector<const char*> tried;
-    if (!column.empty())
+    if (!column.empty()) {
       tried.push_back(column.c_str());
-    else
-      tried.assign(names);
+    } else {
+      tried.assign(names.begin(), names.end());
+      tried.push_back(also);
+    }
     for (const char* n : tried)
       if (const int i = f.GetFieldIndex(n); i >= 0 && f.IsFieldSetAndNotNull(i))
         return cell_number(f, i, where, decimal_comma, "degrees");
     throw std::runtime_error(where + ": no " + what + " (a CSV needs a lat and a lon column, or columns.lat/lon)");
   };
-  const double lat = cell(columns.lat, {"lat", "latitude", "y"}, "latitude");
-  const double lon = cell(columns.lon, {"lon", "longitude", "lng", "long", "x"}, "longitude");
+  const double lat = cell(columns.lat, kLatitudeNames, "y", "latitude");
+  const double lon = cell(columns.lon, kLongitudeNames, "x", "longitude");
   return {false, {{lon, lat}}};
 }
 
 bool has_degree_columns(OGRFeature& f) {
-  for (const char* name : {"lat", "latitude", "lon", "longitude", "lng", "long"})
-    if (f.GetFieldIndex(name) >= 0) return true;
-  return false;
+  const auto has = [&](const char* name) { return f.GetFieldIndex(name) >= 0; };
+  return std::any_of(kLatitudeNames.begin(), kLatitudeNames.end(), has) ||
+         std::any_of(kLongitudeNames.begin(), kLongitudeNames.end(), has);
 }
 
 // An ENU mission's CSV row without lon/lat: its x and y cells in metres, or
