@@ -231,6 +231,11 @@ TEST(AutopilotLegProfile, AcceleratingAndDeceleratingAtAreAtFromEitherEnd) {
       ASSERT_NEAR(c.speed, d.speed, 1e-9) << trial << " " << t;
       ASSERT_NEAR(c.accel, d.accel, 1e-9) << trial << " " << t;
       ASSERT_NEAR(c.distance, d.distance, 1e-9 * p.length()) << trial << " " << t;
+      ASSERT_EQ(p.decelerating_distance_at(t), c.distance) << trial << " " << t;
+    }
+    // The objective's cruise reads its speed without a phase search.
+    if (p.decel_start() > p.accel_end()) {
+      EXPECT_EQ(p.cruise_speed(), q.speed_at(0.5 * (p.accel_end() + p.decel_start()))) << trial;
     }
   }
 }

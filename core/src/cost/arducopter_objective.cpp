@@ -98,7 +98,7 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
     const double tau = a.end() - b.start;
     if (tau > 0) {
       const autopilot::TargetTimeline::BlendMidpoint& mid = timeline.blend_midpoint(k);
-      track.push_back(to_enu(a.origin + a.unit * a.profile.decelerating_at(tau).distance));
+      track.push_back(to_enu(a.origin + a.unit * a.profile.decelerating_distance_at(tau)));
       track.push_back(to_enu(a.origin + a.unit * mid.distance + b.unit * mid.next_distance));
       track.push_back(to_enu(b.origin + b.unit * b.profile.accelerating_distance_at(tau)));
     } else {
@@ -127,11 +127,11 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
     // In still air the airspeed's parts are the speed's times fixed ones.
     const bool calm = table.wind().isZero();
     const double along_h = along.head<2>().norm(), along_z = along.z();
-    auto single = [&](double t) {
-      const double s = leg.profile.speed_at(t - leg.start) * scale;
+    auto cruise = [&](double s) {
       if (!(s > 1e-9)) return hover_w;
       return calm ? table.airspeed_power_w(s * along_h, s * along_z) : table.cruise_power_w(s * along);
     };
+    auto single = [&](double t) { return cruise(leg.profile.speed_at(t - leg.start) * scale); };
     // The cruise at one speed, the ramps either side by quadrature.
     const double c0 = std::clamp(leg.start + leg.profile.accel_end(), a, b);
     const double c1 = std::clamp(leg.start + leg.profile.decel_start(), a, b);
@@ -140,7 +140,7 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
       if (!(x1 > x0)) continue;
       energy += x1 - x0 < kShortRampS ? integrate(kShortRamp, x0, x1, single) : integrate(kRamp, x0, x1, single);
     }
-    if (c1 > c0) energy += (c1 - c0) * single(0.5 * (c0 + c1));
+    if (c1 > c0) energy += (c1 - c0) * cruise(leg.profile.cruise_speed() * scale);
     return energy;
   };
   // A corner: the two legs' velocities add.
@@ -153,9 +153,16 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
   // leg k decelerates, leg k+1 starts no earlier): the pieces in order are
   // each leg alone, then the corner to the next, a blend or a hover while
   // the vehicle holds.
+  // Exactly, leg k-1 ends no later than leg k+1 starts; they meet where leg
+  // k has no cruise and both its blends start at their earliest, and there
+  // rounding of the clocks can put them a few ulps the wrong way round (a
+  // quarter of near-converged paths). A piece that short overlaps its
+  // neighbour for a nanosecond at most: nothing an energy shows.
+  constexpr double kOrderSlackS = 1e-9;
   bool two_at_most = true;
   for (std::size_t k = 1; k + 1 < legs.size(); ++k)
-    two_at_most = two_at_most && legs[k - 1].end() <= legs[k + 1].start && legs[k - 1].end() <= legs[k].end();
+    two_at_most = two_at_most && legs[k - 1].end() <= legs[k + 1].start + kOrderSlackS &&
+                  legs[k - 1].end() <= legs[k].end() + kOrderSlackS;
   if (two_at_most) {
     for (std::size_t k = 0; k < legs.size(); ++k) {
       const autopilot::TimedLeg& leg = legs[k];

@@ -149,6 +149,17 @@ class LegProfile {
   /// so this is accelerating_at(t) mirrored (equal but for rounding): the
   /// acceleration turned, the distance counted back from the end.
   [[nodiscard]] LegState decelerating_at(double t) const;
+  /// decelerating_at(t).distance alone (the objective's track corners).
+  [[nodiscard]] double decelerating_distance_at(double t) const {
+    if (!mirrored_) return at(duration() - t).distance;
+    return std::max(0.0, end_distance() - accelerating_distance_at(t));
+  }
+  /// The speed half way between accel_end() and decel_start(): the
+  /// cruise's, for a leg flown from rest to rest (0 for an empty leg).
+  [[nodiscard]] double cruise_speed() const {
+    if (!built_) return 0;
+    return mirrored_ ? phases_[kAccelEnd].end.speed : speed_at(0.5 * (accel_end() + decel_start()));
+  }
   /// at(t).distance for t at or after duration(): where the leg ends.
   [[nodiscard]] double end_distance() const { return built_ ? std::max(0.0, phases_[kDecelEnd].end.distance) : 0.0; }
 
