@@ -245,6 +245,25 @@ geometry::Polygon footprint_of(const Part& part, OGRCoordinateTransformation* to
 constexpr std::array<const char*, 2> kLatitudeNames = {"lat", "latitude"};
 constexpr std::array<const char*, 4> kLongitudeNames = {"lon", "longitude", "lng", "long"};
 
+// GDAL's X_ or Y_POSSIBLE_NAMES value for `names` and then `also`, each as
+// written, capitalised and in capitals: "lon,Lon,LON,longitude,...".
+std::string possible_names(std::span<const char* const> names, const char* also) {
+  std::vector<std::string> variants;
+  const auto add = [&](std::string name) {
+    const auto upper = [](char c) { return static_cast<char>(std::toupper(static_cast<unsigned char>(c))); };
+    std::string capital = name, capitals = name;
+    capital[0] = upper(capital[0]);
+    std::transform(capitals.begin(), capitals.end(), capitals.begin(), upper);
+    for (std::string* v : {&name, &capital, &capitals})
+      if (std::find(variants.begin(), variants.end(), *v) == variants.end()) variants.push_back(*v);
+  };
+  for (const char* n : names) add(n);
+  if (also) add(also);
+  std::string out;
+  for (const std::string& v : variants) out += (out.empty() ? "" : ",") + v;
+  return out;
+}
+
 // A CSV row's position from its own lat/lon columns (a mapping's, or the
 // default names), read with the file's decimal mark: GDAL's own reading of
 // "50,08" as a coordinate would be 50.
@@ -326,11 +345,11 @@ Obstacles read_obstacles(const ObstacleSource& source, const geodesy::LocalFrame
   if (own_positions)
     options_text = {"KEEP_GEOM_COLUMNS=YES"};
   else if (metre_positions)
-    options_text = {"X_POSSIBLE_NAMES=lon,Lon,LON,longitude,Longitude,LONGITUDE,lng,Lng,LNG,long,Long,LONG",
-                    "Y_POSSIBLE_NAMES=lat,Lat,LAT,latitude,Latitude,LATITUDE", "KEEP_GEOM_COLUMNS=YES"};
+    options_text = {"X_POSSIBLE_NAMES=" + possible_names(kLongitudeNames, nullptr),
+                    "Y_POSSIBLE_NAMES=" + possible_names(kLatitudeNames, nullptr), "KEEP_GEOM_COLUMNS=YES"};
   else if (csv)
-    options_text = {"X_POSSIBLE_NAMES=lon,Lon,LON,longitude,Longitude,LONGITUDE,lng,Lng,LNG,long,Long,LONG,x,X",
-                    "Y_POSSIBLE_NAMES=lat,Lat,LAT,latitude,Latitude,LATITUDE,y,Y", "KEEP_GEOM_COLUMNS=NO"};
+    options_text = {"X_POSSIBLE_NAMES=" + possible_names(kLongitudeNames, "x"),
+                    "Y_POSSIBLE_NAMES=" + possible_names(kLatitudeNames, "y"), "KEEP_GEOM_COLUMNS=NO"};
   std::vector<char*> options;
   for (auto& o : options_text) options.push_back(o.data());
   options.push_back(nullptr);
