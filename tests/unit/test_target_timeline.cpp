@@ -190,6 +190,26 @@ TEST(AutopilotLegProfile, SpeedAtDistanceAtAndEndDistanceAreAtsOwn) {
   EXPECT_EQ(LegProfile().end_distance(), 0);
 }
 
+// A leg walks to the phase from the one it found last (the objective's
+// quadrature reads up from a leg's start and back from its end): reads in
+// any order give what a search from the start gives.
+TEST(AutopilotLegProfile, ReadsInAnyOrderAreThoseOfAFreshSearch) {
+  std::mt19937_64 rng(29);
+  for (int trial = 0; trial < 100; ++trial) {
+    const LegProfile p = random_trial_leg(rng, trial), unread = p;
+    std::vector<double> times;
+    for (double t = -0.1; t < p.duration() + 0.5; t += 0.017) times.push_back(t);
+    std::shuffle(times.begin(), times.end(), rng);
+    for (double t : times) {
+      const LegProfile speed = unread, distance = unread, state = unread;
+      ASSERT_EQ(p.speed_at(t), speed.speed_at(t)) << trial << " " << t;
+      ASSERT_EQ(p.distance_at(t), distance.distance_at(t)) << trial << " " << t;
+      if (t > p.accel_end()) continue;
+      ASSERT_EQ(p.accelerating_at(t).speed, state.accelerating_at(t).speed) << trial << " " << t;
+    }
+  }
+}
+
 // From rest to rest the deceleration is the acceleration run backwards
 // (build_from_rest() mirrors the block rather than appending it): speed,
 // acceleration and distance to go at time T - t are those at t.

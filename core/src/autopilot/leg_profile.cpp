@@ -1,7 +1,9 @@
 #include "uavplan/autopilot/leg_profile.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace uavplan::autopilot {
@@ -32,20 +34,40 @@ double pulses_distance(double per_jerk, double ramp, double v0, double a) {
   return ((a * per_jerk * per_jerk + 2 * ramp * per_jerk) * a + ramp * ramp + 2 * v0 * per_jerk) * a + 2 * v0 * ramp;
 }
 
+// A bound on cbrt(q) from above, within 0.1 %: an estimate from the
+// exponent's bits (a few per cent off), then one Newton step, which lands
+// above the root from any positive start (the mean of y, y and q / y^2 is
+// at least their geometric mean, cbrt(q)); rounding may leave it an ulp
+// below. accel_for_distance() needs only a start above its root, and
+// std::cbrt cost more than the rest of its search.
+double cube_root_above(double q) {
+  if (!(q > 1e-300 && q < 1e300)) return std::cbrt(q);
+  const double y = std::bit_cast<double>(std::bit_cast<std::uint64_t>(q) / 3 + 0x2A9F7893782DA1CEull);
+  return (2 * y + q / (y * y)) * (1.0 / 3);
+}
+
 // The acceleration that reaches `distance` with full pulses and no hold at
 // it: the root A > 0 of A^3/J^2 + 2 t A^2/J + (t^2 + 2 v0/J) A + 2 v0 t = d.
-double accel_for_distance(double per_jerk, double ramp, double v0, double distance) {
+// (`jerk` and `per_ramp` give 1 / c3 and 1 / c2 without a division.)
+double accel_for_distance(double jerk, double per_jerk, double ramp, double per_ramp, double v0, double distance) {
   // f is increasing and convex on A > 0, so Newton from above falls to the root.
   const double c3 = per_jerk * per_jerk, c2 = 2 * ramp * per_jerk, c1 = ramp * ramp + 2 * v0 * per_jerk,
                c0 = 2 * v0 * ramp - distance;
   if (c0 >= 0) return 0;
-  // Each term alone reaching -c0 bounds the root from above.
-  double a = std::min({std::cbrt(-c0 / c3), std::sqrt(-c0 / c2), -c0 / c1});
+  // Each term alone reaching -c0 bounds the root from above (each within
+  // rounding: Newton from a start an ulp below stops there, as close).
+  const double by_linear = v0 == 0 ? -c0 * per_ramp * per_ramp : -c0 / c1;
+  double a = std::min({cube_root_above(-c0 * jerk * jerk), std::sqrt(-c0 * 0.5 * jerk * per_ramp), by_linear});
+  // Newton converges quadratically: after a step of relative size s the
+  // error is about s^2, so once a step is under 1e-7 the root is there to
+  // rounding and no further step (a division, on the build's critical
+  // path) need confirm it.
   for (int i = 0; i < 50; ++i) {
     const double f = ((c3 * a + c2) * a + c1) * a + c0;
     const double step = f / ((3 * c3 * a + 2 * c2) * a + c1);
     if (!(step > 1e-14 * a)) break;
     a -= step;
+    if (step < 1e-7 * a) break;
   }
   return a;
 }
@@ -87,6 +109,7 @@ void LegProfile::reset(double length, const LegLimits& limits) {
   limits_ = limits;
   length_ = length;
   hint_ = 0;
+  accel_hint_ = 1;
   built_ = false;
   mirrored_ = false;
   complete_ = true;
@@ -113,12 +136,14 @@ LegProfile::Block LegProfile::solve_block(double v0, double v1, double distance)
   if (!(reach > 0)) return none;
 
   // The hold at the acceleration that the speed or the distance still allows.
-  auto accel_hold = [&](double a, double j) {
-    const double by_speed = (v1 - v0) / a - ramp - a / j;
-    const double p = ramp + a / j;  // one pulse's length in time, less a ramp
+  // (`a_per_j` is a / j: a multiplication at the jerk limit.)
+  auto accel_hold = [&](double a, double a_per_j) {
+    const double per_a = 1 / a;
+    const double by_speed = (v1 - v0) * per_a - ramp - a_per_j;
+    const double p = ramp + a_per_j;  // one pulse's length in time, less a ramp
     const double b = v0 + 1.5 * a * p;
     const double disc = b * b - 2 * a * (2 * v0 * p + a * p * p - distance);
-    const double by_distance = (-b + std::sqrt(std::max(0.0, disc))) / a;
+    const double by_distance = (-b + std::sqrt(std::max(0.0, disc))) * per_a;
     return std::max(0.0, std::min(by_speed, by_distance));
   };
 
@@ -135,7 +160,7 @@ LegProfile::Block LegProfile::solve_block(double v0, double v1, double distance)
       jerk = accel / ramp;
     }
     if (!(v1 <= v0 + 2 * accel * ramp || distance <= 4 * v0 * ramp + 4 * accel * ramp * ramp))
-      out.hold_accel = accel_hold(accel, jerk);
+      out.hold_accel = accel_hold(accel, accel / jerk);
   } else {
     const double per_jerk = 1 / jerk;
     const bool no_hold =
@@ -148,10 +173,10 @@ LegProfile::Block LegProfile::solve_block(double v0, double v1, double distance)
       // The distance binds only if the pulses at `accel` overrun it (the
       // root's equation is increasing): most legs skip the Newton search.
       if (pulses_distance(per_jerk, ramp, v0, accel) > distance)
-        accel = std::min(accel, accel_for_distance(per_jerk, ramp, v0, distance));
+        accel = std::min(accel, accel_for_distance(jerk, per_jerk, ramp, per_ramp, v0, distance));
     }
     out.hold_up = out.hold_down = accel * per_jerk - ramp;
-    if (!no_hold) out.hold_accel = accel_hold(accel, jerk);
+    if (!no_hold) out.hold_accel = accel_hold(accel, accel * per_jerk);
   }
   out.jerk = jerk;
   out.ramp = ramp;
@@ -159,7 +184,7 @@ LegProfile::Block LegProfile::solve_block(double v0, double v1, double distance)
   return out;
 }
 
-void LegProfile::append(std::size_t& i, Shape shape, double duration, double jerk) {
+void LegProfile::append(std::size_t& i, Shape shape, double duration, double jerk, double per_ramp) {
   const Phase& prev = phases_[i - 1];
   Phase& p = phases_[i++];
   const LegState s = prev.end;
@@ -184,7 +209,7 @@ void LegProfile::append(std::size_t& i, Shape shape, double duration, double jer
     case Shape::fall: {
       // At the ramp's end sin(pi) = 0 and cos(pi) = -1 (see evaluate()).
       const double sign = shape == Shape::rise ? -1.0 : 1.0, k = t * detail::kInvPi, k2 = k * k;
-      p.per_k = kPi / t;
+      p.per_k = per_ramp;
       p.end = {
           s.accel + 0.5 * jerk * t, s.speed + s.accel * t + 0.5 * jerk * (0.5 * t * t + sign * 2 * k2),
           s.distance + s.speed * t + 0.5 * s.accel * t * t + 0.5 * jerk * (t * t * t * detail::kSixth + sign * k2 * t)};
@@ -193,17 +218,18 @@ void LegProfile::append(std::size_t& i, Shape shape, double duration, double jer
   }
 }
 
-void LegProfile::append_pulse(std::size_t& i, double ramp, double jerk, double hold) {
-  append(i, Shape::rise, ramp, jerk);
+void LegProfile::append_pulse(std::size_t& i, double ramp, double per_ramp, double jerk, double hold) {
+  append(i, Shape::rise, ramp, jerk, per_ramp);
   append(i, Shape::polynomial, hold, jerk);
-  append(i, Shape::fall, ramp, jerk);
+  append(i, Shape::fall, ramp, jerk, per_ramp);
 }
 
 void LegProfile::append_block(std::size_t& i, const Block& b, bool decelerate) {
   const double j = decelerate ? -b.jerk : b.jerk;
-  append_pulse(i, b.ramp, j, decelerate ? b.hold_down : b.hold_up);
+  const double per_ramp = b.ramp > 0 ? kPi / b.ramp : 0.0;
+  append_pulse(i, b.ramp, per_ramp, j, decelerate ? b.hold_down : b.hold_up);
   append(i, Shape::polynomial, b.hold_accel, 0);
-  append_pulse(i, b.ramp, -j, decelerate ? b.hold_up : b.hold_down);
+  append_pulse(i, b.ramp, per_ramp, -j, decelerate ? b.hold_up : b.hold_down);
 }
 
 void LegProfile::fill_from(std::size_t first, std::size_t last, std::size_t source) {

@@ -131,23 +131,42 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
       if (!(s > 1e-9)) return hover_w;
       return calm ? table.airspeed_power_w(s * along_h, s * along_z) : table.cruise_power_w(s * along);
     };
-    auto single = [&](double t) { return cruise(leg.profile.speed_at(t - leg.start) * scale); };
-    // The cruise at one speed, the ramps either side by quadrature.
+    // The cruise at one speed, the ramps either side by quadrature: every
+    // node's speed first, then the powers (as blend() below).
     const double c0 = std::clamp(leg.start + leg.profile.accel_end(), a, b);
     const double c1 = std::clamp(leg.start + leg.profile.decel_start(), a, b);
-    double energy = 0;
+    std::array<double, 2 * kRamp.x.size()> speed{}, weight{};
+    std::size_t nodes = 0;
     for (const auto& [x0, x1] : {std::pair{a, c0}, std::pair{c1, b}}) {
       if (!(x1 > x0)) continue;
-      energy += x1 - x0 < kShortRampS ? integrate(kShortRamp, x0, x1, single) : integrate(kRamp, x0, x1, single);
+      const double half = 0.5 * (x1 - x0), mid = 0.5 * (x0 + x1);
+      auto add = [&](const auto& rule) {
+        for (std::size_t i = 0; i < rule.x.size(); ++i, ++nodes) {
+          speed[nodes] = leg.profile.speed_at(mid + half * rule.x[i] - leg.start) * scale;
+          weight[nodes] = half * rule.w[i];
+        }
+      };
+      x1 - x0 < kShortRampS ? add(kShortRamp) : add(kRamp);
     }
+    double energy = 0;
+    for (std::size_t i = 0; i < nodes; ++i) energy += weight[i] * cruise(speed[i]);
     if (c1 > c0) energy += (c1 - c0) * cruise(leg.profile.cruise_speed() * scale);
     return energy;
   };
   // A corner: the two legs' velocities add.
+  // The speeds at every node first, then the powers: the reads are
+  // independent of each other and the out-of-order core overlaps them.
   auto blend = [&](const autopilot::TimedLeg& l0, const autopilot::TimedLeg& l1, double a, double b) {
-    return integrate(kBlend, a, b, [&](double t) {
-      return power(l0.unit * l0.profile.speed_at(t - l0.start) + l1.unit * l1.profile.speed_at(t - l1.start));
-    });
+    const double half = 0.5 * (b - a), mid = 0.5 * (a + b);
+    std::array<double, kBlend.x.size()> s0, s1;
+    for (std::size_t i = 0; i < s0.size(); ++i) {
+      const double t = mid + half * kBlend.x[i];
+      s0[i] = l0.profile.speed_at(t - l0.start);
+      s1[i] = l1.profile.speed_at(t - l1.start);
+    }
+    double sum = 0;
+    for (std::size_t i = 0; i < s0.size(); ++i) sum += kBlend.w[i] * power(l0.unit * s0[i] + l1.unit * s1[i]);
+    return half * sum;
   };
   // The blend rule keeps at most two legs under way (leg k-1 ends before
   // leg k decelerates, leg k+1 starts no earlier): the pieces in order are

@@ -19,19 +19,20 @@ namespace detail {
 // profile evaluates them for every leg at every control step. With
 // x = w - pi/2 (|x| <= pi/2): sin(w) = cos(x), cos(w) = -sin(x).
 inline double series_sin(double x, double x2) {
-  return x * (1 + x2 * (-1.0 / 6 +
-                        x2 * (1.0 / 120 +
-                              x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800 +
-                                                                             x2 * (1.0 / 6227020800.0 +
-                                                                                   x2 * (-1.0 / 1307674368000.0))))))));
+  // Estrin's scheme: pairs of terms in x^2 combined by x^4 and x^8, so
+  // the dependent chain is four multiply-adds long rather than eight (the
+  // speed at a quadrature node waits on it).
+  const double x4 = x2 * x2, x8 = x4 * x4;
+  const double p01 = 1 + x2 * (-1.0 / 6), p23 = 1.0 / 120 + x2 * (-1.0 / 5040);
+  const double p45 = 1.0 / 362880 + x2 * (-1.0 / 39916800), p67 = 1.0 / 6227020800.0 + x2 * (-1.0 / 1307674368000.0);
+  return x * ((p01 + x4 * p23) + x8 * (p45 + x4 * p67));
 }
 
 inline double series_cos(double x2) {
-  return 1 + x2 * (-1.0 / 2 +
-                   x2 * (1.0 / 24 +
-                         x2 * (-1.0 / 720 +
-                               x2 * (1.0 / 40320 +
-                                     x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200.0)))))));
+  const double x4 = x2 * x2, x8 = x4 * x4;
+  const double p01 = 1 + x2 * (-1.0 / 2), p23 = 1.0 / 24 + x2 * (-1.0 / 720);
+  const double p45 = 1.0 / 40320 + x2 * (-1.0 / 3628800), p67 = 1.0 / 479001600 + x2 * (-1.0 / 87178291200.0);
+  return (p01 + x4 * p23) + x8 * (p45 + x4 * p67);
 }
 
 // A ramp's phase runs at pi / duration: each ramp keeps that rate, so that
@@ -204,8 +205,10 @@ class LegProfile {
   };
   [[nodiscard]] Block solve_block(double v0, double v1, double distance) const;
 
-  void append(std::size_t& i, Shape shape, double duration, double jerk);
-  void append_pulse(std::size_t& i, double ramp, double jerk, double hold);
+  // `per_ramp` is pi / duration for a ramp (a block's four ramps share one
+  // duration: one division), unused for a polynomial phase.
+  void append(std::size_t& i, Shape shape, double duration, double jerk, double per_ramp = 0);
+  void append_pulse(std::size_t& i, double ramp, double per_ramp, double jerk, double hold);
   void append_block(std::size_t& i, const Block& b, bool decelerate);
   void fill_from(std::size_t first, std::size_t last, std::size_t source);
   void mirror_accel_block();
@@ -250,8 +253,17 @@ class LegProfile {
     return std::max(0.0, top.end.distance + top.end.speed * (t - top.end_time));
   }
   // The first acceleration phase (1 to kAccelEnd) not over at t, or
-  // kAccelEnd + 1 at or after the acceleration's end.
-  [[nodiscard]] std::size_t accel_phase_at(double t) const { return first_not_over(1, kAccelEnd, t); }
+  // kAccelEnd + 1 at or after the acceleration's end: first_not_over(1,
+  // kAccelEnd, t), walked to from the phase found last. The energy
+  // quadrature reads a leg's ramps in order, up from its start and back
+  // from its end, so the walk mostly stays or moves one phase, where a
+  // bisection takes three data-dependent branches.
+  [[nodiscard]] std::size_t accel_phase_at(double t) const {
+    std::size_t i = accel_hint_;
+    while (i <= kAccelEnd && !(t < phases_[i].end_time)) ++i;
+    while (i > 1 && t < phases_[i - 1].end_time) --i;
+    return accel_hint_ = i;
+  }
   // The first of `count` phases from `first` whose end is after t (their
   // end times never decrease), or first + count: a bisection.
   [[nodiscard]] std::size_t first_not_over(std::size_t first, std::size_t count, double t) const {
@@ -281,7 +293,8 @@ class LegProfile {
   }
 
   std::array<Phase, kPhases> phases_{};
-  mutable std::size_t hint_ = 0;  ///< the phase the last at() found: time mostly moves on
+  mutable std::size_t hint_ = 0;        ///< the phase the last at() found: time mostly moves on
+  mutable std::size_t accel_hint_ = 1;  ///< the same for accel_phase_at(), 1 to kAccelEnd + 1
   LegLimits limits_;
   double length_ = 0;
   bool built_ = false;
