@@ -89,9 +89,11 @@ int open_log(const std::string& path, bool append) {
       ::open(path.c_str(), O_WRONLY | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC | (append ? O_APPEND : 0), 0644);
   if (fd < 0) throw std::runtime_error("cannot open log " + path + ": " + std::strerror(errno));
   struct stat st {};
-  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) || (!append && ::ftruncate(fd, 0) != 0)) {
+  const bool regular = ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode);
+  if (!regular || (!append && ::ftruncate(fd, 0) != 0)) {
+    const std::string why = regular ? std::strerror(errno) : "not a regular file";
     ::close(fd);
-    throw std::runtime_error("cannot write log " + path + ": not a regular file");
+    throw std::runtime_error("cannot write log " + path + ": " + why);
   }
   ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
   return fd;

@@ -7,9 +7,6 @@ namespace uavplan::io {
 
 namespace {
 
-// A crossing shows in continuous longitudes as leaving [-180, 180].
-std::vector<LonLat> unwrapped(const std::vector<LonLat>& points) { return continuous_longitudes(points); }
-
 // Which copy of [-180, 180) an unwrapped longitude lies in (0 for the
 // world itself); +180 itself is the world's, not the next copy's.
 int sheet_of(double lon) { return lon == 180 ? 0 : static_cast<int>(std::floor((lon + 180) / 360)); }
@@ -24,6 +21,7 @@ LonLat on_sheet(LonLat p, int sheet) {
   return p;
 }
 
+// In continuous longitudes a crossing shows as leaving [-180, 180].
 bool crosses(const std::vector<LonLat>& unwrapped_points) {
   return std::any_of(unwrapped_points.begin(), unwrapped_points.end(),
                      [](const LonLat& p) { return p[0] < -180 || p[0] > 180; });
@@ -54,7 +52,7 @@ std::vector<LonLat> continuous_longitudes(const std::vector<LonLat>& points) {
 }
 
 std::vector<std::vector<LonLat>> cut_line_at_antimeridian(const std::vector<LonLat>& line) {
-  const std::vector<LonLat> u = unwrapped(line);
+  const std::vector<LonLat> u = continuous_longitudes(line);
   if (!crosses(u)) return {line};
   std::vector<std::vector<LonLat>> parts(1);
   int sheet = sheet_of(u.front()[0]);
@@ -74,14 +72,13 @@ std::vector<std::vector<LonLat>> cut_line_at_antimeridian(const std::vector<LonL
 }
 
 std::vector<std::vector<LonLat>> cut_ring_at_antimeridian(const std::vector<LonLat>& ring) {
-  const std::vector<LonLat> u = unwrapped(ring);
+  const std::vector<LonLat> u = continuous_longitudes(ring);
   if (ring.size() < 4 || !crosses(u)) return {ring};
   int lo = sheet_of(u.front()[0]), hi = lo;
   for (const LonLat& p : u) lo = std::min(lo, sheet_of(p[0])), hi = std::max(hi, sheet_of(p[0]));
   std::vector<std::vector<LonLat>> parts;
   for (int s = lo; s <= hi; ++s) {
-    std::vector<LonLat> part = u;
-    part = clip(part, -180 + 360.0 * s, true);
+    std::vector<LonLat> part = clip(u, -180 + 360.0 * s, true);
     if (part.size() >= 3) part.push_back(part.front());
     part = part.size() >= 4 ? clip(part, 180 + 360.0 * s, false) : std::vector<LonLat>{};
     if (part.size() < 3) continue;  // this copy holds no area of it
