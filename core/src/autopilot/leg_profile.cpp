@@ -460,17 +460,25 @@ LegState LegProfile::peak_magnitudes(double& jerk) const {
   LegState peak;
   jerk = 0;
   if (!built_) return peak;
-  // Mirrored, the deceleration repeats the acceleration's magnitudes; the
-  // cruise holds the speed the acceleration ends at.
-  const std::size_t last = mirrored_ ? kAccelEnd : kPhases - 1;
-  for (std::size_t i = 0; i <= last; ++i) {
+  if (mirrored_) {
+    // From rest the acceleration block pulses its jerk up and down (phases
+    // 1-3 at +jerk, 5-7 at -jerk), holds its largest acceleration in phase
+    // kAccelHold and gains speed to its end; the deceleration repeats these
+    // magnitudes and the leg ends farthest. (Equal to the scan below but
+    // for rounding at phase ends: the blend search's bounds allow for it.)
+    for (std::size_t i = 1; i <= 3; ++i) jerk = std::max(jerk, std::abs(phases_[i].jerk));
+    peak.accel = std::abs(phases_[kAccelHold].end.accel);
+    peak.speed = phases_[kAccelEnd].end.speed;
+    peak.distance = std::abs(phases_[kDecelEnd].end.distance);
+    return peak;
+  }
+  for (std::size_t i = 0; i < kPhases; ++i) {
     const Phase& p = phases_[i];
     jerk = std::max(jerk, std::abs(p.jerk));
     peak.accel = std::max(peak.accel, std::abs(p.end.accel));
     peak.speed = std::max(peak.speed, std::abs(p.end.speed));
     peak.distance = std::max(peak.distance, std::abs(p.end.distance));
   }
-  if (mirrored_) peak.distance = std::max(peak.distance, std::abs(phases_[kDecelEnd].end.distance));
   return peak;
 }
 

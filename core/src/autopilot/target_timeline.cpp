@@ -63,7 +63,13 @@ void TargetTimeline::reset(const WaypointMission& mission, const NavigationLimit
   }
 }
 
-TargetTimeline::BlendCheck TargetTimeline::blend_check(std::size_t k, double elapsed) const {
+std::array<double, 4> TargetTimeline::blend_limits(std::size_t k) const {
+  return {limits_.wp_radius, std::min(legs_[k].profile.limits().speed, legs_[k + 1].profile.limits().speed),
+          limits_.accel_corner * (1 + kLimitTolerance), limits_.accel_z * (1 + kLimitTolerance)};
+}
+
+TargetTimeline::BlendCheck TargetTimeline::blend_check(std::size_t k, double elapsed,
+                                                       const std::array<double, 4>& limit) const {
   const TimedLeg &a = legs_[k], &b = legs_[k + 1];
   // Both legs at `half` from the blend's ends: within leg a's deceleration
   // and leg b's acceleration (blend_start() begins no earlier).
@@ -76,8 +82,7 @@ TargetTimeline::BlendCheck TargetTimeline::blend_check(std::size_t k, double ela
   BlendCheck out;
   out.midpoint = {sa.distance, sb.distance};
   out.measured = {p.squaredNorm(), v.squaredNorm(), acc.head<2>().squaredNorm(), std::abs(acc.z())};
-  out.limit = {limits_.wp_radius, std::min(a.profile.limits().speed, b.profile.limits().speed),
-               limits_.accel_corner * (1 + kLimitTolerance), limits_.accel_z * (1 + kLimitTolerance)};
+  out.limit = limit;
   out.allowed = length_below(out.measured[0], out.limit[0]) && length_below(out.measured[1], out.limit[1]) &&
                 length_below(out.measured[2], out.limit[2]) && out.measured[3] < out.limit[3];
   return out;
@@ -110,7 +115,8 @@ double TargetTimeline::blend_start(std::size_t k) const {
   if (a.profile.empty() || b.profile.empty()) return duration;  // an empty leg stops the vehicle
   const double lo = std::max(a.profile.decel_start(), duration - b.profile.accel_end());
   if (lo >= duration) return duration;
-  BlendCheck check = blend_check(k, lo);
+  const std::array<double, 4> limit = blend_limits(k);  // the same at every probe
+  BlendCheck check = blend_check(k, lo, limit);
   if (check.allowed) {
     midpoints_[k] = check.midpoint;
     return lo;
@@ -141,7 +147,7 @@ double TargetTimeline::blend_start(std::size_t k) const {
   for (double e = lo + kScanStepS;; e += kScanStepS) {
     const double at = std::min(e, duration);
     if (!(at - checked < horizon)) {
-      check = blend_check(k, at);
+      check = blend_check(k, at, limit);
       if (check.allowed) {
         // Bisection between the last failing and the first passing scan
         // point; a probe the bounds decide (fails after a failing check,
@@ -155,7 +161,7 @@ double TargetTimeline::blend_start(std::size_t k) const {
           } else if (mid > pass_from) {
             passed = mid;
           } else {
-            const BlendCheck c = blend_check(k, mid);
+            const BlendCheck c = blend_check(k, mid, limit);
             if (c.allowed) {
               passed = measured = mid;
               midpoint = c.midpoint;
@@ -166,7 +172,7 @@ double TargetTimeline::blend_start(std::size_t k) const {
             }
           }
         }
-        midpoints_[k] = measured == passed ? midpoint : blend_check(k, passed).midpoint;
+        midpoints_[k] = measured == passed ? midpoint : blend_check(k, passed, limit).midpoint;
         return passed;
       }
       checked = at;

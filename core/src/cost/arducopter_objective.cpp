@@ -109,19 +109,23 @@ ArduCopterObjective::Flight ArduCopterObjective::fly(const Vec3* p, std::size_t 
   // `tau`, leg k's last tau seconds and leg k+1's first, when no other leg
   // is under way (leg k-1 ends before leg k decelerates, leg k+2 starts
   // after leg k+1 accelerates).
+  // Written in place: at most three points a corner.
+  track.resize(3 * (n - 2) + 2);
+  std::size_t points = 1;
   for (std::size_t k = 0; k + 1 < legs.size(); ++k) {
     const autopilot::TimedLeg &a = legs[k], &b = legs[k + 1];
     const double tau = a.end() - b.start;
     if (tau > 0) {
       const autopilot::TargetTimeline::BlendMidpoint& mid = timeline.blend_midpoint(k);
-      track.push_back(to_enu(a.origin + a.unit * a.profile.decelerating_distance_at(tau)));
-      track.push_back(to_enu(a.origin + a.unit * mid.distance + b.unit * mid.next_distance));
-      track.push_back(to_enu(b.origin + b.unit * b.profile.accelerating_distance_at(tau)));
+      track[points++] = to_enu(a.origin + a.unit * a.profile.decelerating_distance_at(tau));
+      track[points++] = to_enu(a.origin + a.unit * mid.distance + b.unit * mid.next_distance);
+      track[points++] = to_enu(b.origin + b.unit * b.profile.accelerating_distance_at(tau));
     } else {
-      track.push_back(p[k + 1]);
+      track[points++] = p[k + 1];
     }
   }
-  track.push_back(p[n - 1]);
+  track[points++] = p[n - 1];
+  track.resize(points);
   for (std::size_t i = 0; i + 1 < track.size(); ++i) out.length_m += (track[i + 1] - track[i]).norm();
 
   // Energy: the cruise power along the target's velocity, Gauss-Legendre on

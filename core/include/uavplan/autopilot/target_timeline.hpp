@@ -59,7 +59,9 @@ class TargetTimeline {
     /// search past a failing first check needs them (the square roots).
     [[nodiscard]] std::array<double, 4> excess() const;
   };
-  [[nodiscard]] BlendCheck blend_check(std::size_t k, double elapsed) const;
+  /// What blend_check() tests against at corner k (measured as there).
+  [[nodiscard]] std::array<double, 4> blend_limits(std::size_t k) const;
+  [[nodiscard]] BlendCheck blend_check(std::size_t k, double elapsed, const std::array<double, 4>& limit) const;
   /// Bounds on how fast each excess changes with the elapsed time.
   [[nodiscard]] std::array<double, 4> blend_rates(std::size_t k) const;
 
