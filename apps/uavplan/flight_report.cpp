@@ -84,6 +84,13 @@ std::optional<ClosestObstacle> closest_obstacle(const mission::Mission& m, const
   return closest_on(m, track_of(m, path, c, holds_s));
 }
 
+std::string clearance_margin_text(const mission::Mission& m, double min_clearance_m) {
+  if (m.world.obstacles.empty() && m.world.prisms.empty()) return "- (no obstacles)";
+  char text[48] = "-";
+  if (std::isfinite(min_clearance_m)) std::snprintf(text, sizeof text, "%.2f m", min_clearance_m);
+  return std::string(text) + " beyond r + r_safe";
+}
+
 std::string clearance_text(const mission::Mission& m, const ClosestObstacle& o, const LegNames& names,
                            std::size_t points) {
   const std::string what = (o.no_fly ? "no-fly zone '" : o.building ? "building '" : "tree '") + o.id + "'";

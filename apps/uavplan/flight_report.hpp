@@ -56,6 +56,10 @@ std::optional<ClosestObstacle> closest_obstacle(const mission::Mission& m, const
 std::string clearance_text(const mission::Mission& m, const ClosestObstacle& o, const LegNames& names,
                            std::size_t points);
 
+/// The flight's smallest margin beyond r + r_safe, "1.15 m beyond r + r_safe";
+/// "- (no obstacles)" for a world with nothing to clear (the margin is infinite).
+std::string clearance_margin_text(const mission::Mission& m, double min_clearance_m);
+
 /// One finding per failed check, its worst place. Empty when flyable.
 /// `holds_s` (one per point, or empty): where the flight hovers, as the
 /// breakdown `c` was taken (a sortie's visit points).

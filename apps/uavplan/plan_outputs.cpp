@@ -116,11 +116,10 @@ void print_summary(const mission::Mission& m, const planning::PlanResult& r, con
   const double energy_term = (r.energy_ignored ? 0.0 : m.weights.energy) * c.J_energy;
   std::printf("J_total     %.4f  (range %.3f + safe %.3f + task %.3f + area %.3f + energy %s)\n", c.J_total, c.J_range,
               c.J_safe, c.J_task, c.J_area, figure(energy_term, "%.3f").c_str());
-  std::printf(
-      "length      %s, flight time %s, energy %s J (%s %% of the battery), min clearance %s beyond r + r_safe\n",
-      length_as_flown(r.path, c.length_m).c_str(), figure(c.flight_time_s, "%.1f s").c_str(),
-      figure(c.energy_J, "%.0f").c_str(), figure(c.battery_percent, "%.2f").c_str(),
-      figure(c.min_clearance_m, "%.2f m").c_str());
+  std::printf("length      %s, flight time %s, energy %s J (%s %% of the battery), min clearance %s\n",
+              length_as_flown(r.path, c.length_m).c_str(), figure(c.flight_time_s, "%.1f s").c_str(),
+              figure(c.energy_J, "%.0f").c_str(), figure(c.battery_percent, "%.2f").c_str(),
+              clearance_margin_text(m, c.min_clearance_m).c_str());
   const auto signoff = io::sign_off_figures(m, c);
   std::printf("flight      %s s in all: %s\n", figure(signoff.total_time_s, "%.1f").c_str(),
               signoff.time_includes.c_str());

@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "flight_report.hpp"
 #include "report_comparison.hpp"
 #include "uavplan/io/gcs_formats.hpp"
 #include "uavplan/io/result_json.hpp"
@@ -153,7 +154,7 @@ std::string checks_table_html(const mission::Mission& m, const cost::CostBreakdo
     << check("collision_free", c.collision_free,
              "no segment comes within the safety radius (" + fixed(m.vehicle.safety_radius_m, "%.2f m") +
                  ") of a tree" + (m.world.prisms.empty() ? "" : " or a building") + "; min clearance " +
-                 fixed(c.min_clearance_m, "%.2f m"))
+                 clearance_margin_text(m, c.min_clearance_m))
     << check("feasible", c.feasible, "no collision cost, a finite altitude cost (the paper's meaning)")
     << check("above_terrain", c.above_terrain, "every 0.25 m sample is above the terrain")
     << check("within_band", c.within_band,
@@ -372,7 +373,7 @@ std::string render_report_html(const ReportInputs& in) {
                                      fixed(100 * in.mission.vehicle.energy.reserve, "%.0f %%") +
                                      (c.within_battery ? "" : ": <b class=\"bad\">under the reserve</b>"))
     << row("battery margin", fixed(signoff.battery_margin_to_reserve_J, "%.0f J") + " to the reserve") << speed_rows(in)
-    << row("min clearance", fixed(c.min_clearance_m, "%.2f m") + " beyond r + r_safe" +
+    << row("min clearance", clearance_margin_text(in.mission, c.min_clearance_m) +
                                 (in.clearance ? "; closest " + xml_escape(*in.clearance) : std::string()))
     << "</table>\n";
   h << "<h2>Flight checks</h2>\n" << checks_table_html(m, c, in.findings);

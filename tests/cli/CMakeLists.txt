@@ -17,7 +17,7 @@ uavplan_cli_cases(launch_test.sh launch-takes-a-preset launch-restarts-a-failed-
 uavplan_cli_cases(compare_test.sh plan-compare-writes-comparison compare-when-rrtstar-finds-no-path)
 uavplan_cli_cases(report_test.sh top-view-labels speed-hint-stops-within-the-margin report-renders plot-failure-is-said)
 uavplan_cli_cases(hostile_test.sh no-code-from-data hostile-files hostile-geodata)
-uavplan_cli_cases(geodetic_test.sh geodetic-across-the-antimeridian)
+uavplan_cli_cases(geodetic_test.sh geodetic-across-the-antimeridian geodetic-high-latitude-open-field)
 
 # Field data as GIS tools write it, vehicle files as ArduCopter flies them,
 # outputs that stay one set (issue 28).

@@ -5,6 +5,17 @@ set -euo pipefail
 uavplan=$1 examples=$2 data=$3 case=$4
 . "$(dirname "$0")/cli_work_lib.sh"
 
+small_field() {  # what the test fields share: a 0.5-6 m band, the paper's vehicle, a quick search
+  cat <<'EOF'
+altitude_band_m: [0.5, 6.0]
+vehicle:
+  safety_radius_m: 0.5
+  cruise_speed_mps: 3.0
+  energy: {model: momentum, e_max_j: 277000, reserve: 0.2}
+planner: {algorithm: gepso, waypoints: 6, particles: 40, iterations: 40, seed: 1, islands: 1}
+EOF
+}
+
 case $case in
 geodetic-across-the-antimeridian)
   # A 65 m field on Taveuni (Fiji), which the 180th meridian crosses: the
@@ -12,7 +23,7 @@ geodetic-across-the-antimeridian)
   # writes them. The plan flies the short way (never the 40 000 km one
   # round the globe), its vehicle file reads back as flown, and the GIS
   # lines are cut where they cross (RFC 7946 section 3.1.9).
-  cat > "$work/dateline.yaml" <<'EOF'
+  { cat <<'EOF'
 name: dateline-field
 frame: geodetic
 area:
@@ -22,16 +33,11 @@ area:
 terrain: {flat_m: 0.0}
 start: {lat: -16.80020, lon: 179.99980, agl_m: 2.0}
 goal: {lat: -16.79980, lon: -179.99980, agl_m: 2.0}
-altitude_band_m: [0.5, 6.0]
 obstacles:
   - {id: palm-1, lat: -16.80000, lon: 180.0, radius_m: 2.0, height_m: 8.0}
   - {id: palm-2, lat: -16.79990, lon: -179.99990, radius_m: 1.5, height_m: 7.0}
-vehicle:
-  safety_radius_m: 0.5
-  cruise_speed_mps: 3.0
-  energy: {model: momentum, e_max_j: 277000, reserve: 0.2}
-planner: {algorithm: gepso, waypoints: 6, particles: 40, iterations: 40, seed: 1, islands: 1}
 EOF
+    small_field; } > "$work/dateline.yaml"
   o="$work/o"
   expect_exit 0 "$uavplan" plan "$work/dateline.yaml" --out "$o"
   [ "$(json "$o/result.json" "d['flyable'] and d['length_m'] < 150")" = True ] ||
@@ -72,6 +78,31 @@ EOF
     ogrinfo -ro -al -so "$o/$f.geojson" > "$work/ogr" 2>&1 && grep -qE "^Geometry: (3D )?Multi Line String" "$work/ogr" ||
       fail "GDAL does not read $f.geojson as lines: $(cat "$work/ogr")"
   done
+  ;;
+geodetic-high-latitude-open-field)
+  # A field at Longyearbyen (78.2 N), where a degree of longitude is 22.8 km,
+  # and nothing in it to clear: start and goal 44.6 m apart north and
+  # 45.5 m east (the great-circle 63.7 m); the summary and the report say
+  # there is no obstacle rather than print a margin of "-".
+  { cat <<'EOF'
+name: longyearbyen-field
+frame: geodetic
+area:
+  corners: [[78.22300, 15.6400], [78.22360, 15.6430]]
+  ref_alt_m: 0.0
+  height_m: 20.0
+terrain: {flat_m: 0.0}
+start: {lat: 78.22310, lon: 15.6405, agl_m: 2.0}
+goal: {lat: 78.22350, lon: 15.6425, agl_m: 2.0}
+EOF
+    small_field; } > "$work/svalbard.yaml"
+  o="$work/o"
+  expect_exit 0 "$uavplan" plan "$work/svalbard.yaml" --out "$o"
+  [ "$(json "$o/result.json" "d['flyable'] and 63.6 < d['length_m'] < 65")" = True ] ||
+    fail "not flyable, or not the 63.7 m between start and goal: $(json "$o/result.json" "d['length_m']")"
+  grep -q "min clearance - (no obstacles)$" "$work/out" || fail "summary: $(grep "min clearance" "$work/out")"
+  grep -q "<th>min clearance</th><td>- (no obstacles)</td>" "$o/report.html" ||
+    fail "report: $(grep "min clearance" "$o/report.html")"
   ;;
 *)
   echo "unknown case $case" >&2
